@@ -1,0 +1,45 @@
+"""The one exception root of knowplan.
+
+Bad input (``SceneError``, ``QueryError``, ``DomainError``, ``BackendError``) is kept
+apart from "no solution" (``PlanNotFound``, ``MotionInfeasible``), as networkx keeps
+``NetworkXError`` apart from ``NetworkXUnfeasible``. The hierarchy lives in ``kb``
+because ``kb`` is the bottom layer: every other package may import it.
+"""
+
+from __future__ import annotations
+
+
+class KnowplanError(Exception):
+    """Root of every error knowplan raises on purpose."""
+
+
+class SceneError(KnowplanError, ValueError):
+    """A scene file or scene description is malformed (names file, field and expectation)."""
+
+
+class QueryError(KnowplanError, ValueError):
+    """A knowledge-base query is malformed, names an unknown predicate, or Prolog raised."""
+
+
+class DomainError(KnowplanError, ValueError):
+    """A PDDL domain, problem or goal is malformed or names unknown symbols."""
+
+
+class BackendError(KnowplanError, LookupError):
+    """A backend (planner, motion planner, loader, simulator) name is unknown or unusable."""
+
+
+class Unsolvable(KnowplanError):
+    """Root of the "no solution exists (within the limits)" errors."""
+
+
+class PlanNotFound(Unsolvable):
+    """The task planner found no plan; ``status`` carries the planner's own verdict."""
+
+    def __init__(self, message: str, *, status: str = "UNSOLVABLE"):
+        super().__init__(message)
+        self.status = status
+
+
+class MotionInfeasible(Unsolvable):
+    """No collision-free motion was found within the limits."""
