@@ -1,0 +1,70 @@
+; Grocery fulfillment for a mobile manipulator (paper, section IV.C.3 / Figure 17).
+;
+; Typed STRIPS only (no negative preconditions) so every UP engine, pyperplan
+; included, can plan with it; negation is expressed with complementary facts.
+;
+; targets are what the base can stand at: a furniture front (place) or a
+; viewpoint close to an item ("moved closer to the target").
+; The problem (objects, initial state) is generated from knowledge-base queries
+; by planners/state.py; nothing here names an individual.
+(define (domain fulfillment)
+  (:requirements :strips :typing)
+  (:types
+    target - object
+    place item - target
+    robot - object)
+
+  (:predicates
+    ; base of ?r stands at furniture front or close to an item
+    (robot_at ?r - robot ?t - target)
+    ; the hand of ?r holds nothing
+    (hand_empty ?r - robot)
+    ; ?i is held (single-hand robot)
+    (holding ?i - item)
+    ; ?i stands on ?p and its pose is believed current (KB on_physical + located)
+    (on ?i - item ?p - place)
+    ; ?i may be found at ?p (KB believed_at, minus told not_found) -> FindObj
+    (candidate ?i - item ?p - place)
+    ; occlusion chain: ?x is the first object in the way of ?i; (next_in_way ?i ?i) = ?i is clear
+    (next_in_way ?x - item ?i - item)
+    ; once ?o is relocated, ?next is the next object in the way of ?i (?next = ?i: clear)
+    (then_in_way ?o - item ?next - item ?i - item)
+    ; ?i was picked from ?p (where an occluder goes back to, in an empty slot)
+    (picked_from ?i - item ?p - place)
+    ; ?p has an empty slot to release an item on (KB empty_slot)
+    (has_space ?p - place))
+
+  ; Move the base from one target to another (place front or close to an item).
+  (:action MoveBase
+    :parameters (?r - robot ?from - target ?to - target)
+    :precondition (robot_at ?r ?from)
+    :effect (and (robot_at ?r ?to) (not (robot_at ?r ?from))))
+
+  ; Look for an item at a furniture it may be on; afterwards its pose is known.
+  (:action FindObj
+    :parameters (?r - robot ?i - item ?p - place)
+    :precondition (and (robot_at ?r ?p) (candidate ?i ?p))
+    :effect (on ?i ?p))
+
+  ; Pick a located, unoccluded item with the base close to it.
+  (:action PickObject
+    :parameters (?r - robot ?i - item ?p - place)
+    :precondition (and (robot_at ?r ?i) (on ?i ?p) (hand_empty ?r) (next_in_way ?i ?i))
+    :effect (and (holding ?i) (picked_from ?i ?p)
+                 (not (on ?i ?p)) (not (hand_empty ?r))))
+
+  ; Release the held item on a furniture the base stands at.
+  (:action ReleaseObject
+    :parameters (?r - robot ?i - item ?p - place)
+    :precondition (and (robot_at ?r ?p) (holding ?i) (has_space ?p))
+    :effect (and (on ?i ?p) (hand_empty ?r) (not (holding ?i))))
+
+  ; Release an occluder on the furniture it came from, to an empty slot, which
+  ; takes it out of the way of ?i (relocation, section IV.D.1).
+  (:action ReleaseAside
+    :parameters (?r - robot ?o - item ?p - place ?i - item ?next - item)
+    :precondition (and (robot_at ?r ?o) (holding ?o) (picked_from ?o ?p) (has_space ?p)
+                       (next_in_way ?o ?i) (then_in_way ?o ?next ?i))
+    :effect (and (on ?o ?p) (hand_empty ?r) (next_in_way ?next ?i)
+                 (not (holding ?o)) (not (next_in_way ?o ?i))))
+)

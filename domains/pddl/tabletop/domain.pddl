@@ -1,0 +1,43 @@
+; Fixed-base clutter scene: remove the objects in the way of a target into the
+; basket until the target can be picked (paper, Figure 19b). Typed STRIPS only.
+; The base does not move: the robot reaches the table and the basket from where it stands.
+(define (domain tabletop)
+  (:requirements :strips :typing)
+  (:types target - object  place item - target  robot - object)
+
+  (:predicates
+    (robot_at ?r - robot ?t - target)
+    (hand_empty ?r - robot)
+    (holding ?i - item)
+    (on ?i - item ?p - place)
+    (candidate ?i - item ?p - place)
+    (next_in_way ?x - item ?i - item)
+    (then_in_way ?o - item ?next - item ?i - item)
+    (picked_from ?i - item ?p - place)
+    (has_space ?p - place)
+    ; ?dest is where objects cleared off ?p go (the basket beside the table)
+    (clear_into ?p - place ?dest - place))
+
+  (:action FindObj
+    :parameters (?r - robot ?i - item ?p - place)
+    :precondition (and (robot_at ?r ?p) (candidate ?i ?p))
+    :effect (on ?i ?p))
+
+  (:action PickObject
+    :parameters (?r - robot ?i - item ?p - place)
+    :precondition (and (robot_at ?r ?p) (on ?i ?p) (hand_empty ?r) (next_in_way ?i ?i))
+    :effect (and (holding ?i) (picked_from ?i ?p) (not (on ?i ?p)) (not (hand_empty ?r))))
+
+  (:action ReleaseObject
+    :parameters (?r - robot ?i - item ?p - place)
+    :precondition (and (robot_at ?r ?p) (holding ?i) (has_space ?p))
+    :effect (and (on ?i ?p) (hand_empty ?r) (not (holding ?i))))
+
+  ; Drop an object that is in the way of ?i into the basket.
+  (:action ReleaseAside
+    :parameters (?r - robot ?o - item ?p - place ?dest - place ?i - item ?next - item)
+    :precondition (and (holding ?o) (picked_from ?o ?p) (clear_into ?p ?dest)
+                       (next_in_way ?o ?i) (then_in_way ?o ?next ?i))
+    :effect (and (on ?o ?dest) (hand_empty ?r) (next_in_way ?next ?i)
+                 (not (holding ?o)) (not (next_in_way ?o ?i))))
+)

@@ -1,0 +1,306 @@
+"""Task planning through unified-planning: a PDDL domain, a state from the KB, a goal -> a Plan.
+
+The domain file is parsed once per ``TaskPlanner``; each call builds the problem
+with the unified-planning API from a ``SymbolicState`` (so user-supplied names are
+never pasted into PDDL text, and are validated anyway) and asks the engine named
+in the constructor, through UP's factory, for a plan.
+
+Example::
+
+    planner = TaskPlanner("fulfillment", engine="fast-downward")
+    plan = planner.plan(symbolic_state(kb), "(on coffee_can_1 counter_1)")
+    [str(a) for a in plan.actions]   # ['MoveBase(robot_1, counter_1, display_1)', ...]
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable
+
+import yaml
+
+from kb.errors import BackendError, DomainError, PlanNotFound
+from kb.paths import PDDL_DIR
+from planners.actions import Action
+
+NAME_PATTERN = re.compile(r"[a-z][a-z0-9_-]*\Z")
+_TOKEN = re.compile(r"\(|\)|[^\s()]+")
+_SOLVED = {"SOLVED_SATISFICING", "SOLVED_OPTIMALLY"}
+
+
+def check_name(value: Any, what: str = "name") -> str:
+    """Return ``value`` if it is a safe PDDL symbol, else raise DomainError naming it.
+
+    Why: names come from users and scene files; only ``[a-z][a-z0-9_-]*`` reaches a planner.
+    """
+    if not isinstance(value, str) or not NAME_PATTERN.match(value):
+        raise DomainError(f"Invalid {what} {value!r}: expected a PDDL symbol matching [a-z][a-z0-9_-]*")
+    return value
+
+
+@dataclass
+class SymbolicState:
+    """Objects with their PDDL types and the ground facts that hold (closed world).
+
+    ``objects`` maps name -> PDDL type (``robot``, ``place``, ``item``); ``facts`` holds
+    tuples such as ``("on", "coffee_can_1", "display_1")``. ``classes`` keeps the
+    ontology class of each object for reports.
+    """
+
+    objects: dict[str, str] = field(default_factory=dict)
+    facts: set[tuple[str, ...]] = field(default_factory=set)
+    classes: dict[str, str] = field(default_factory=dict)
+
+    def add_object(self, name: str, pddl_type: str, cls: str = "") -> None:
+        self.objects[check_name(name, "object name")] = pddl_type
+        if cls:
+            self.classes[name] = cls
+
+    def add(self, *fact: str) -> None:
+        self.facts.add(tuple(fact))
+
+    def holds(self, *fact: str) -> bool:
+        return tuple(fact) in self.facts
+
+    def of_type(self, pddl_type: str) -> list[str]:
+        return sorted(n for n, t in self.objects.items() if t == pddl_type)
+
+
+@dataclass
+class Plan:
+    """A sequence of executive actions with their annotations, and how it was found."""
+
+    actions: list[Action]
+    engine: str
+    planning_time: float
+    status: str = "SOLVED_SATISFICING"
+
+    def __len__(self) -> int:
+        return len(self.actions)
+
+    def __str__(self) -> str:
+        return ", ".join(str(a) for a in self.actions)
+
+
+@dataclass
+class Domain:
+    """A parsed PDDL domain (as a UP problem without objects) and its annotations."""
+
+    name: str
+    path: Path
+    problem: Any  # unified_planning.model.Problem holding only the domain
+    annotations: dict[str, dict[str, Any]]
+
+    def predicates(self) -> dict[str, int]:
+        """Predicate name -> arity."""
+        return {f.name: f.arity for f in self.problem.fluents}
+
+    def types(self) -> list[str]:
+        return [t.name for t in self.problem.user_types]
+
+
+def _quiet_up() -> None:
+    """Silence UP's credits banner (it would pollute stdout and JSON output)."""
+    from unified_planning.shortcuts import get_environment
+
+    get_environment().credits_stream = None
+
+
+def _domain_path(name_or_path: str | Path) -> Path:
+    path = Path(name_or_path)
+    if path.suffix != ".pddl":
+        path = PDDL_DIR / str(name_or_path) / "domain.pddl"
+    if not path.is_file():
+        known = sorted(p.parent.name for p in PDDL_DIR.glob("*/domain.pddl"))
+        raise DomainError(f"Unknown domain {str(name_or_path)!r} (no file {path}); known: {', '.join(known)}")
+    return path
+
+
+def _parse_error(path: Path, error: Exception) -> DomainError:
+    """A DomainError that names the file and, when the parser tells, the line."""
+    line = getattr(error, "lineno", None) or getattr(error, "line_number", None)
+    where = f"{path}:{line}" if isinstance(line, int) else str(path)
+    return DomainError(f"PDDL domain {where}: does not parse: {error}")
+
+
+def _load_annotations(path: Path, problem: Any) -> dict[str, dict[str, Any]]:
+    """Read annotations.yaml beside the domain; check every entry against the actions."""
+    file = path.parent / "annotations.yaml"
+    entries = yaml.safe_load(file.read_text()) if file.is_file() else {}
+    actions = {a.name.lower(): a for a in problem.actions}
+    result: dict[str, dict[str, Any]] = {}
+    for key, entry in (entries or {}).items():
+        action = actions.get(str(key).lower())
+        if action is None:
+            raise DomainError(f"{file}: annotation for unknown action {key!r}; actions: {', '.join(actions)}")
+        params = [p.name for p in action.parameters]
+        args = entry.get("args", params)
+        unknown = [a for a in args if a not in params]
+        if unknown:
+            raise DomainError(f"{file}: {key}.args names {unknown}; parameters of {key}: {params}")
+        result[action.name] = {"action": entry.get("action", key), "args": args, "say": entry.get("say", "")}
+    for name, action in actions.items():
+        result.setdefault(name, {"action": name, "args": [p.name for p in action.parameters], "say": ""})
+    return result
+
+
+def load_domain(name_or_path: str | Path) -> Domain:
+    """Parse a domain by name (``domains/pddl/<name>/domain.pddl``) or by file path.
+
+    Raises DomainError naming the file (and line) when it does not parse.
+    """
+    from unified_planning.io import PDDLReader
+
+    _quiet_up()
+    path = _domain_path(name_or_path)
+    try:
+        problem = PDDLReader().parse_problem(str(path))
+    except Exception as error:  # the reader raises pyparsing and UP errors alike
+        raise _parse_error(path, error) from error
+    return Domain(problem.name or path.parent.name, path, problem, _load_annotations(path, problem))
+
+
+def installed_engines() -> list[str]:
+    """Names of the installed UP engines that can be used as one-shot planners."""
+    from unified_planning.shortcuts import get_environment
+
+    factory = get_environment().factory
+    return [name for name in factory.engines if factory.engine(name).is_oneshot_planner()]
+
+
+def parse_goal(goal: str, domain: Domain, objects: dict[str, str]) -> list[tuple[str, ...]]:
+    """Parse ``(pred a b)`` or ``(and (..) (..))`` into ground atoms, checking every name."""
+    if not isinstance(goal, str):
+        raise DomainError(f"Goal must be a PDDL formula string, got {goal!r}")
+    tokens = _TOKEN.findall(goal.lower())
+    atoms: list[tuple[str, ...]] = []
+    position = _parse_formula(tokens, 0, atoms, goal)
+    if position != len(tokens):
+        raise DomainError(f"Goal {goal!r}: unexpected text after the formula: {' '.join(tokens[position:])!r}")
+    predicates = domain.predicates()
+    for atom in atoms:
+        _check_atom(atom, predicates, objects, goal)
+    return atoms
+
+
+def _parse_formula(tokens: list[str], i: int, atoms: list[tuple[str, ...]], goal: str) -> int:
+    if i >= len(tokens) or tokens[i] != "(":
+        raise DomainError(f"Goal {goal!r}: expected '(' at token {i}")
+    if i + 1 < len(tokens) and tokens[i + 1] == "and":
+        i += 2
+        while i < len(tokens) and tokens[i] == "(":
+            i = _parse_formula(tokens, i, atoms, goal)
+        if i >= len(tokens) or tokens[i] != ")":
+            raise DomainError(f"Goal {goal!r}: unbalanced parentheses")
+        return i + 1
+    end = i + 1
+    while end < len(tokens) and tokens[end] not in "()":
+        end += 1
+    if end >= len(tokens) or tokens[end] != ")" or end == i + 1:
+        raise DomainError(f"Goal {goal!r}: expected an atom '(predicate object ...)' (only 'and' of atoms is supported)")
+    atoms.append(tuple(tokens[i + 1 : end]))
+    return end + 1
+
+
+def _check_atom(atom: tuple[str, ...], predicates: dict[str, int], objects: dict[str, str], goal: str) -> None:
+    name, args = atom[0], atom[1:]
+    for value in atom:
+        check_name(value, "symbol in goal")
+    if name not in predicates:
+        raise DomainError(f"Goal {goal!r}: unknown predicate {name!r}; known: {', '.join(sorted(predicates))}")
+    if len(args) != predicates[name]:
+        raise DomainError(f"Goal {goal!r}: {name} takes {predicates[name]} arguments, got {len(args)}")
+    for arg in args:
+        if arg not in objects:
+            raise DomainError(f"Goal {goal!r}: unknown object {arg!r}; known: {', '.join(sorted(objects))}")
+
+
+class TaskPlanner:
+    """Plans for goals over a SymbolicState with one PDDL domain and one UP engine.
+
+    Parameters: ``domain`` name or path; ``engine`` a UP one-shot planner name
+    (BackendError lists the installed ones); ``time_limit`` seconds per call.
+    """
+
+    def __init__(self, domain: str | Path = "fulfillment", *, engine: str = "fast-downward", time_limit: float = 10.0):
+        engines = installed_engines()
+        if engine not in engines:
+            raise BackendError(f"Unknown task planner engine {engine!r}; installed: {', '.join(engines)}")
+        self.engine = engine
+        self.time_limit = float(time_limit)
+        self.domain = load_domain(domain)
+
+    def plan(self, state: SymbolicState, goal: str) -> Plan:
+        """Plan from ``state`` to ``goal``; an already true goal gives an empty plan.
+
+        Raises DomainError for bad names/goals, PlanNotFound (with ``status``) when the
+        engine finds no plan within the time limit.
+        """
+        started = time.perf_counter()
+        atoms = parse_goal(goal, self.domain, state.objects)
+        if all(atom in state.facts for atom in atoms):
+            return Plan([], self.engine, time.perf_counter() - started, "GOAL_ALREADY_TRUE")
+        problem = self._problem(state, atoms)
+        result = self._solve(problem)
+        status = result.status.name
+        if status not in _SOLVED or result.plan is None:
+            raise PlanNotFound(f"No plan for {goal} with {self.engine}: {status}", status=status)
+        actions = [self._action(ai) for ai in result.plan.actions]
+        return Plan(actions, self.engine, time.perf_counter() - started, status)
+
+    def _solve(self, problem: Any) -> Any:
+        import warnings
+
+        from unified_planning.shortcuts import OneshotPlanner
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # engines warn when they ignore the timeout
+            with OneshotPlanner(name=self.engine) as planner:
+                planner.error_on_failed_checks = False
+                return planner.solve(problem, timeout=self.time_limit)
+
+    def _problem(self, state: SymbolicState, atoms: list[tuple[str, ...]]) -> Any:
+        """The UP problem: domain + typed objects + true facts + goal atoms."""
+        from unified_planning.model import Object
+
+        problem = self.domain.problem.clone()
+        problem.name = "knowplan_problem"
+        types = {t.name: t for t in problem.user_types}
+        objects = {}
+        for name, type_name in sorted(state.objects.items()):
+            if type_name not in types:
+                raise DomainError(f"Object {name!r} has type {type_name!r}; domain {self.domain.name} types: {', '.join(types)}")
+            objects[name] = Object(check_name(name, "object name"), types[type_name])
+        problem.add_objects(objects.values())
+        predicates = {f.name: f for f in problem.fluents}
+        for fact in sorted(state.facts):
+            problem.set_initial_value(self._ground(fact, predicates, objects), True)
+        for atom in atoms:
+            problem.add_goal(self._ground(atom, predicates, objects))
+        return problem
+
+    def _ground(self, fact: tuple[str, ...], predicates: dict[str, Any], objects: dict[str, Any]) -> Any:
+        fluent = predicates.get(fact[0])
+        if fluent is None:
+            raise DomainError(f"Fact {fact}: unknown predicate {fact[0]!r}; known: {', '.join(sorted(predicates))}")
+        missing = [a for a in fact[1:] if a not in objects]
+        if missing or len(fact) - 1 != fluent.arity:
+            raise DomainError(f"Fact {fact}: expected {fluent.arity} known objects, unknown: {missing}")
+        return fluent(*(objects[a] for a in fact[1:]))
+
+    def _action(self, instance: Any) -> Action:
+        """A UP action instance -> executive Action with its annotation sentence."""
+        action = instance.action
+        values = {p.name: v.object().name for p, v in zip(action.parameters, instance.actual_parameters)}
+        note = self.domain.annotations[action.name]
+        args = tuple(values[a] for a in note["args"])
+        return Action(note["action"], args, note["say"].format(**values))
+
+
+def plan_names(plan: Plan | Iterable[Action]) -> list[str]:
+    """Action names of a plan, handy for comparing with the paper's figures."""
+    actions = plan.actions if isinstance(plan, Plan) else plan
+    return [a.name for a in actions]
