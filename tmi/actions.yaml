@@ -1,0 +1,54 @@
+# The TMI action library (paper III.B.4 (A), Figure 8a): each symbolic action of the
+# task plan is split into atomic steps; each step names the primitive the executor runs.
+#
+# params:  the action's PDDL parameters, in order (domains/pddl/fulfillment/domain.pddl);
+#          names the executor looks for: robot, item, place, from, to, hand.
+# steps:   run in order. Fields:
+#   name       what the step is called in Outcome.motions
+#   primitive  executor primitive: base_plan, base_approach, point_camera, perceive,
+#              arm_plan, gripper_close, gripper_open, check_grasp, check_release
+#   goal       the pose the step moves to (computed by tmi.poses / tmi.grasps):
+#              ready, pregrasp, grasp, lift, postgrasp, prerelease, release, retreat,
+#              base_goal, viewpoint
+#   phase      "plan" steps are planned for every yaw try before anything moves;
+#              execution follows once all of a try's motions are found
+#   held       true when the hand carries the item (the collision checker includes it)
+#   near       true for the short cautious motion into clutter (contacts with the
+#              target are allowed at the goal)
+
+PickObject:
+  params: [item, place]
+  yaw_variation: true
+  steps:
+    - {name: reach_pregrasp, primitive: arm_plan, goal: pregrasp}
+    - {name: approach_grasp, primitive: arm_plan, goal: grasp, near: true}
+    - {name: close_gripper, primitive: gripper_close}
+    - {name: check_grasp, primitive: check_grasp}
+    - {name: lift, primitive: arm_plan, goal: lift, held: true, near: true}
+    - {name: postgrasp, primitive: arm_plan, goal: postgrasp, held: true}
+    - {name: return_ready, primitive: arm_plan, goal: ready, held: true}
+
+ReleaseObject:
+  params: [item, place]
+  yaw_variation: true
+  steps:
+    - {name: reach_prerelease, primitive: arm_plan, goal: prerelease, held: true}
+    - {name: approach_release, primitive: arm_plan, goal: release, held: true, near: true}
+    - {name: open_gripper, primitive: gripper_open}
+    - {name: retreat, primitive: arm_plan, goal: retreat, near: true}
+    - {name: return_ready, primitive: arm_plan, goal: ready}
+    - {name: check_release, primitive: check_release}
+
+MoveBase:
+  params: [robot, from, to]
+  yaw_variation: false
+  steps:
+    - {name: global_navigation, primitive: base_plan, goal: base_goal}
+    - {name: local_approach, primitive: base_approach, goal: base_goal}
+
+FindObj:
+  params: [item, place]
+  yaw_variation: false
+  steps:
+    - {name: point_camera, primitive: point_camera, goal: viewpoint}
+    - {name: perceive, primitive: perceive}

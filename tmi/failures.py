@@ -1,0 +1,188 @@
+"""Failure handling (paper III.B.4 (D), IV.C.4): adjust the goal, then explain the failure.
+
+(i) When motion planning fails for a grasp, the approach yaw is varied about the initial
+orientation in steps of 8 degrees, alternating sides (0, +8, -8, +16, -16, ...), at most
+11 tries (-40..40 degrees), within a time limit for the whole action.
+(ii) When every try fails, the failures are classified into a ``Cause`` the task planner
+can act on: ``OUT_OF_REACH`` (insert a MoveBase), ``BLOCKED_BY`` with the names of the
+objects in the way (relocate them), ``NO_GRASP``, ``NOT_FOUND``, and at execution time
+``GRASP_LOST`` / ``RELEASE_FAILED``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Iterable, Iterator
+
+from planners.actions import Cause
+
+__all__ = [
+    "YAW_STEP_DEG",
+    "MAX_TRIES",
+    "yaw_schedule",
+    "Deadline",
+    "TryRecord",
+    "Diagnosis",
+    "classify_motion_failures",
+    "gripper_holds",
+    "release_ok",
+]
+
+YAW_STEP_DEG = 8.0
+MAX_TRIES = 11
+
+
+def yaw_schedule(
+    initial: float = 0.0,
+    *,
+    step: float = math.radians(YAW_STEP_DEG),
+    max_tries: int = MAX_TRIES,
+    limit: float | None = None,
+) -> list[float]:
+    """Approach yaws to try, in order: initial, initial+step, initial-step, +2 step, ...
+
+    ``limit`` (radians) drops offsets whose magnitude exceeds it, e.g. where a box's chord
+    no longer fits the gripper; with the defaults the offsets span -40..40 degrees.
+    """
+    if max_tries < 1:
+        raise ValueError(f"expected max_tries >= 1, got {max_tries}")
+    offsets = [0.0]
+    k = 1
+    while len(offsets) < max_tries:
+        offsets.append(k * step)
+        if len(offsets) < max_tries:
+            offsets.append(-k * step)
+        k += 1
+    if limit is not None:
+        offsets = [o for o in offsets if abs(o) <= limit + 1e-9]
+    return [initial + o for o in offsets]
+
+
+def yaw_offsets(**kwargs) -> list[float]:
+    """The offsets of ``yaw_schedule`` about zero."""
+    return yaw_schedule(0.0, **kwargs)
+
+
+@dataclass
+class Deadline:
+    """A time budget for one action: every try checks it before starting."""
+
+    seconds: float
+    start: float = field(default_factory=time.perf_counter)
+
+    def remaining(self) -> float:
+        return self.seconds - (time.perf_counter() - self.start)
+
+    def expired(self) -> bool:
+        return self.remaining() <= 0.0
+
+
+@dataclass
+class TryRecord:
+    """What one try (one approach yaw) of a pick or release ended with.
+
+    ``stage`` names where it failed: ``ik`` (no IK solution for a goal), ``ik_collision``
+    (every IK solution collides), ``plan`` (the motion planner failed) or ``ok``.
+    ``blockers`` are KB ids of the movable objects found in collision at the goal;
+    ``reach`` is the distance from the arm base to the goal and ``max_reach`` the arm's.
+    """
+
+    yaw: float
+    stage: str
+    motion: str = ""
+    status: str = ""
+    blockers: tuple[str, ...] = ()
+    reach: float = 0.0
+    max_reach: float = math.inf
+    message: str = ""
+
+
+@dataclass(frozen=True)
+class Diagnosis:
+    """The explanation of a failed action: cause, the objects it is about, a message."""
+
+    cause: Cause
+    objects: tuple[str, ...] = ()
+    message: str = ""
+
+
+def classify_motion_failures(
+    target: str,
+    tries: Iterable[TryRecord],
+    *,
+    occluders: Iterable[str] = (),
+    timed_out: bool = False,
+) -> Diagnosis:
+    """Explain why every try failed, in the terms of the paper's section III.B.4 (D).
+
+    - The goal lies beyond the arm's reach from this base pose and IK found nothing
+      -> OUT_OF_REACH (the planner inserts a MoveBase).
+    - IK solutions or the approach collide with named movable objects, or the KB says
+      objects occlude the target -> BLOCKED_BY those objects (relocate them first).
+    - IK fails although the goal is within reach -> OUT_OF_REACH as well (the arm's
+      workspace is not a ball; from another base pose it may be reachable).
+    - Otherwise MOTION_FAILED.
+    """
+    tries = list(tries)
+    occluders = tuple(o for o in occluders if o != target)
+    blockers = Counter(b for t in tries for b in t.blockers if b != target)
+    if not tries:
+        if occluders:
+            return Diagnosis(Cause.BLOCKED_BY, occluders, f"{target}: blocked by {', '.join(occluders)}")
+        return Diagnosis(Cause.MOTION_FAILED, (), f"{target}: no try was made (time limit)")
+    beyond = [t for t in tries if t.stage == "ik" and t.reach > t.max_reach]
+    if len(beyond) == len(tries):
+        t = beyond[0]
+        return Diagnosis(
+            Cause.OUT_OF_REACH,
+            (),
+            f"{target}: goal {t.reach:.2f} m from the arm base, beyond its reach of {t.max_reach:.2f} m",
+        )
+    if blockers or (occluders and any(t.stage in ("ik_collision", "plan") for t in tries)):
+        names = tuple(sorted(blockers, key=lambda b: (-blockers[b], b)))
+        names = names + tuple(o for o in occluders if o not in names)
+        return Diagnosis(
+            Cause.BLOCKED_BY,
+            names,
+            f"{target}: every approach collides with {', '.join(names)} ({len(tries)} tries)",
+        )
+    if all(t.stage == "ik" for t in tries):
+        return Diagnosis(
+            Cause.OUT_OF_REACH,
+            (),
+            f"{target}: no IK solution for any of {len(tries)} approach yaws from this base pose",
+        )
+    stages = Counter(t.stage for t in tries)
+    detail = ", ".join(f"{k}: {v}" for k, v in sorted(stages.items()))
+    suffix = " before the time limit" if timed_out else ""
+    return Diagnosis(Cause.MOTION_FAILED, (), f"{target}: no motion found in {len(tries)} tries{suffix} ({detail})")
+
+
+def gripper_holds(opening: float, expected_width: float, *, min_opening: float = 0.004, slack: float = 0.02) -> bool:
+    """Whether the finger opening says something is held (the paper reads the joint values).
+
+    Fingers that closed fully (below ``min_opening``) hold nothing; fingers stopped near
+    the object's width hold it.
+    """
+    return opening > min_opening and opening <= expected_width + slack
+
+
+def release_ok(intended, observed, *, tolerance_xy: float = 0.05, tolerance_z: float = 0.03) -> bool:
+    """Whether an object perceived at ``observed`` rests where it was released (``intended``)."""
+    if observed is None:
+        return False
+    dx = observed[0] - intended[0]
+    dy = observed[1] - intended[1]
+    dz = observed[2] - intended[2]
+    return math.hypot(dx, dy) <= tolerance_xy and abs(dz) <= tolerance_z
+
+
+def iterate_with_deadline(values: Iterable, deadline: Deadline) -> Iterator:
+    """Yield values until the deadline expires (the first value is always tried)."""
+    for i, value in enumerate(values):
+        if i > 0 and deadline.expired():
+            return
+        yield value

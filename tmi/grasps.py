@@ -1,0 +1,335 @@
+"""Grasp synthesis from a perceived bounding cuboid (paper III.B.1 (D), Figure 5b).
+
+A grasp is the triple the paper names: the Grasp Centre Point (GCP), the Gripper
+Approaching Direction (GAD) and the Gripper Closing Direction (GCD). Only side
+approaches from the robot's side are produced (overhand grasps are excluded as in the
+paper: shelves leave no room above the items). The closing direction is the horizontal
+axis across the face pair that fits the gripper opening.
+
+Pure numpy: no simulator, no planner. ``grasp_pose`` turns a grasp into an end-effector
+pose whose z axis is the GAD and whose y axis is the GCD (the Panda convention: the
+fingers slide along the hand's y axis).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from kb.geometry import Pose, quaternion_from_rotation, rotation_from_quaternion
+
+__all__ = [
+    "GripperModel",
+    "Grasp",
+    "GraspSet",
+    "synthesize_grasps",
+    "grasp_pose",
+    "pregrasp_pose",
+    "postgrasp_pose",
+    "closing_width",
+    "yaw_limit",
+]
+
+_Z = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class GripperModel:
+    """A parallel-jaw gripper: the range of its opening and the depth of its fingers.
+
+    ``margin`` is the clearance kept on each side between an open finger and the object
+    when approaching, so an object fits when ``width + 2 * margin <= max_opening``.
+    ``finger_depth`` is how far the finger pads reach from the grasp centre back to the
+    palm: the GCP is moved toward the robot so a deep object never hits the palm.
+    """
+
+    max_opening: float = 0.08
+    finger_depth: float = 0.025
+    min_opening: float = 0.005
+    margin: float = 0.004
+
+    def fits(self, width: float) -> bool:
+        """Whether an object ``width`` wide can be approached open and closed upon."""
+        return self.min_opening <= width and width + 2.0 * self.margin <= self.max_opening
+
+
+@dataclass(frozen=True)
+class Grasp:
+    """One grasp: GCP (world point), GAD and GCD (world unit vectors), closing width.
+
+    ``approach_yaw`` is the world yaw of the GAD; ``yaw_range`` is how far (radians,
+    each side) the approach yaw may turn about the vertical through the GCP while the
+    chord along the GCD still fits the gripper (``inf`` for a cylinder).
+    """
+
+    gcp: tuple[float, float, float]
+    gad: tuple[float, float, float]
+    gcd: tuple[float, float, float]
+    width: float
+    approach_yaw: float
+    score: float
+    depth: float = 0.0  # object extent along the GAD (for the chord at a yaw offset)
+    yaw_range: float = math.inf
+    face: str = ""  # which face the hand enters through: "+x", "-x", "+y", "-y", "side"
+
+
+@dataclass(frozen=True)
+class GraspSet:
+    """Candidate grasps, best first; empty with a ``reason`` when nothing fits."""
+
+    grasps: tuple[Grasp, ...] = ()
+    reason: str = ""
+    initial_yaw: float = 0.0  # the centre of the reachable approach directions
+    object_size: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    meta: dict = field(default_factory=dict, compare=False)
+
+    def __bool__(self) -> bool:
+        return bool(self.grasps)
+
+    def __len__(self) -> int:
+        return len(self.grasps)
+
+    def __iter__(self):
+        return iter(self.grasps)
+
+    def __getitem__(self, index: int) -> Grasp:
+        return self.grasps[index]
+
+    @property
+    def best(self) -> Grasp | None:
+        return self.grasps[0] if self.grasps else None
+
+
+def _unit(v) -> np.ndarray:
+    v = np.asarray(v, float)
+    n = float(np.linalg.norm(v))
+    if n < 1e-12:
+        raise ValueError(f"expected a non-zero vector, got {v.tolist()}")
+    return v / n
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def closing_width(grasp: Grasp, yaw_offset: float = 0.0) -> float:
+    """The chord through the GCP along the GCD after turning the hand by ``yaw_offset``.
+
+    A box of width w (across the GCD) and depth d (along the GAD) grasped at an angle
+    presents the chord ``min(w / |cos|, d / |sin|)`` to the fingers; a cylinder always
+    presents its diameter.
+    """
+    if math.isinf(grasp.yaw_range):
+        return grasp.width
+    c, s = abs(math.cos(yaw_offset)), abs(math.sin(yaw_offset))
+    chords = [grasp.width / c if c > 1e-9 else math.inf, grasp.depth / s if s > 1e-9 else math.inf]
+    return min(chords)
+
+
+def yaw_limit(width: float, depth: float, gripper: GripperModel) -> float:
+    """Largest |yaw offset| at which the chord ``width / cos`` still fits the opening."""
+    usable = gripper.max_opening - 2.0 * gripper.margin
+    if width > usable:
+        return -1.0
+    if depth <= usable:  # the chord is bounded by the depth too: any angle fits
+        return math.pi / 2.0
+    return math.acos(min(1.0, width / usable))
+
+
+def _in_yaw_range(yaw: float, allowed: tuple[float, float] | None) -> bool:
+    if allowed is None:
+        return True
+    low, high = allowed
+    centre = 0.5 * (low + high)
+    return abs(_wrap(yaw - centre)) <= 0.5 * (high - low) + 1e-9
+
+
+def synthesize_grasps(
+    cuboid_pose: Pose,
+    size,
+    robot_xy,
+    gripper: GripperModel | None = None,
+    *,
+    shape: str = "box",
+    allowed_yaw_range: tuple[float, float] | None = None,
+    object_id: str = "object",
+) -> GraspSet:
+    """Side grasps for an upright cuboid (or cylinder), seen from ``robot_xy``, best first.
+
+    Parameters
+    ----------
+    cuboid_pose: centre and orientation of the bounding cuboid (world frame).
+    size: full extents (sx, sy, sz) along the cuboid's local axes.
+    robot_xy: where the robot (its arm base) stands; only faces turned toward it are used.
+    shape: ``"box"`` (four faces) or ``"cylinder"`` (any horizontal approach, width = sx).
+    allowed_yaw_range: (low, high) world yaws of the GAD the hand may take, e.g. for an
+        object with limited reachable directions; its centre is the initial orientation.
+
+    Returns
+    -------
+    A ``GraspSet``; empty with ``reason`` when the object is wider than the opening on
+    every side turned to the robot (the caller reports ``Cause.NO_GRASP``).
+    """
+    gripper = gripper or GripperModel()
+    size = tuple(float(v) for v in size)
+    if len(size) != 3 or min(size) <= 0:
+        raise ValueError(f"{object_id}: expected 3 positive extents for the cuboid size, got {size}")
+    centre = np.asarray(cuboid_pose.position, float)
+    to_object = centre[:2] - np.asarray(robot_xy, float)[:2]
+    if float(np.linalg.norm(to_object)) < 1e-9:
+        raise ValueError(f"{object_id}: the robot stands at the object's centre {centre.tolist()}")
+    view = _unit(np.array([to_object[0], to_object[1], 0.0]))
+    view_yaw = math.atan2(view[1], view[0])
+    if shape == "cylinder":
+        return _cylinder_grasps(centre, size, view, view_yaw, gripper, allowed_yaw_range, object_id)
+    return _box_grasps(cuboid_pose, centre, size, view, gripper, allowed_yaw_range, object_id)
+
+
+def _gcp(centre: np.ndarray, gad: np.ndarray, depth: float, gripper: GripperModel) -> np.ndarray:
+    """Grasp centre: the cuboid centre, moved toward the robot when the object is deeper
+    than the fingers, so the palm stops at the near face instead of inside the object."""
+    shift = max(0.0, 0.5 * depth - gripper.finger_depth)
+    return centre - gad * shift
+
+
+def _box_grasps(pose, centre, size, view, gripper, allowed, object_id) -> GraspSet:
+    rotation = rotation_from_quaternion(pose.orientation)
+    if abs(rotation[2, 2]) < 0.9:
+        # A lying-over cuboid: use whichever local axes are the most horizontal.
+        order = np.argsort(np.abs(rotation[2, :]))
+        axes = [order[0], order[1]]
+    else:
+        axes = [0, 1]
+    candidates, rejected = [], []
+    for axis in axes:
+        other = axes[1] if axis == axes[0] else axes[0]
+        normal = rotation[:, axis].copy()
+        normal[2] = 0.0
+        normal = _unit(normal)
+        for sign, label in ((1.0, "+"), (-1.0, "-")):
+            face_normal = sign * normal
+            gad = -face_normal  # enter through the face, toward the centre
+            alignment = float(gad @ view)
+            if alignment <= 1e-6:
+                continue  # a face turned away from the robot
+            approach_yaw = math.atan2(gad[1], gad[0])
+            if not _in_yaw_range(approach_yaw, allowed):
+                rejected.append(f"face {label}{'xyz'[axis]} outside the allowed approach yaws")
+                continue
+            width, depth = size[other], size[axis]
+            if not gripper.fits(width):
+                rejected.append(
+                    f"face {label}{'xyz'[axis]}: width {width:.3f} m does not fit the opening "
+                    f"{gripper.min_opening:.3f}..{gripper.max_opening - 2 * gripper.margin:.3f} m"
+                )
+                continue
+            gcd = np.cross(_Z, gad)
+            gcd = _unit(gcd)
+            gcp = _gcp(centre, gad, depth, gripper)
+            centred = 1.0 - min(1.0, np.linalg.norm(gcp - centre) / max(1e-9, 0.5 * depth))
+            score = alignment + 0.1 * centred + 0.05 * (1.0 - width / gripper.max_opening)
+            candidates.append(
+                Grasp(
+                    gcp=tuple(float(v) for v in gcp),
+                    gad=tuple(float(v) for v in gad),
+                    gcd=tuple(float(v) for v in gcd),
+                    width=width,
+                    approach_yaw=approach_yaw,
+                    score=score,
+                    depth=depth,
+                    yaw_range=yaw_limit(width, depth, gripper),
+                    face=f"{label}{'xyz'[axis]}",
+                )
+            )
+    candidates.sort(key=lambda g: -g.score)
+    initial = candidates[0].approach_yaw if candidates else 0.0
+    if allowed is not None:
+        initial = 0.5 * (allowed[0] + allowed[1])
+    if not candidates:
+        why = "; ".join(rejected) or "no face is turned toward the robot"
+        return GraspSet((), f"{object_id}: no side grasp fits ({why})", initial, size)
+    return GraspSet(tuple(candidates), "", initial, size)
+
+
+def _cylinder_grasps(centre, size, view, view_yaw, gripper, allowed, object_id) -> GraspSet:
+    diameter = max(size[0], size[1])
+    if not gripper.fits(diameter):
+        return GraspSet(
+            (),
+            f"{object_id}: diameter {diameter:.3f} m does not fit the opening "
+            f"{gripper.min_opening:.3f}..{gripper.max_opening - 2 * gripper.margin:.3f} m",
+            view_yaw,
+            size,
+        )
+    yaw = view_yaw
+    if allowed is not None:
+        yaw = 0.5 * (allowed[0] + allowed[1])
+        if float(np.array([math.cos(yaw), math.sin(yaw), 0.0]) @ view) <= 0:
+            return GraspSet((), f"{object_id}: the allowed approach yaws face away from the robot", yaw, size)
+    gad = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    gcd = _unit(np.cross(_Z, gad))
+    gcp = _gcp(centre, gad, diameter, gripper)
+    grasp = Grasp(
+        gcp=tuple(float(v) for v in gcp),
+        gad=tuple(float(v) for v in gad),
+        gcd=tuple(float(v) for v in gcd),
+        width=diameter,
+        approach_yaw=yaw,
+        score=float(gad @ view) + 0.1,
+        depth=diameter,
+        yaw_range=math.inf,
+        face="side",
+    )
+    return GraspSet((grasp,), "", yaw, size)
+
+
+def _rotation_about_z(angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def hand_axes(grasp: Grasp, yaw_offset: float = 0.0, *, flip: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """(GAD, GCD) after turning the hand by ``yaw_offset`` about the vertical."""
+    turn = _rotation_about_z(yaw_offset)
+    gad = turn @ np.asarray(grasp.gad)
+    gcd = turn @ np.asarray(grasp.gcd)
+    return gad, (-gcd if flip else gcd)
+
+
+def grasp_pose(grasp: Grasp, yaw_offset: float = 0.0, *, flip: bool = False) -> Pose:
+    """End-effector pose at the GCP: z along the GAD, y (fingers) along the GCD.
+
+    ``flip`` turns the hand 180 degrees about the approach axis (the same grasp for a
+    parallel gripper, another wrist configuration for the arm).
+    """
+    gad, gcd = hand_axes(grasp, yaw_offset, flip=flip)
+    x_axis = np.cross(gcd, gad)
+    rotation = np.column_stack([x_axis, gcd, gad])
+    return Pose(tuple(float(v) for v in grasp.gcp), quaternion_from_rotation(rotation))
+
+
+def pregrasp_pose(grasp: Grasp, distance: float = 0.10, yaw_offset: float = 0.0, *, flip: bool = False) -> Pose:
+    """The grasp pose backed off ``distance`` along -GAD: the end of the free-space motion."""
+    pose = grasp_pose(grasp, yaw_offset, flip=flip)
+    gad, _ = hand_axes(grasp, yaw_offset)
+    position = np.asarray(grasp.gcp) - gad * distance
+    return Pose(tuple(float(v) for v in position), pose.orientation)
+
+
+def postgrasp_pose(
+    grasp: Grasp, lift: float = 0.03, retreat: float = 0.10, yaw_offset: float = 0.0, *, flip: bool = False
+) -> Pose:
+    """Lift the object off its support by ``lift``, then back off ``retreat`` along -GAD."""
+    pose = grasp_pose(grasp, yaw_offset, flip=flip)
+    gad, _ = hand_axes(grasp, yaw_offset)
+    position = np.asarray(grasp.gcp) + _Z * lift - gad * retreat
+    return Pose(tuple(float(v) for v in position), pose.orientation)
+
+
+def lift_pose(grasp: Grasp, lift: float = 0.03, yaw_offset: float = 0.0, *, flip: bool = False) -> Pose:
+    """The grasp pose raised by ``lift``: the object clears its support before retreating."""
+    pose = grasp_pose(grasp, yaw_offset, flip=flip)
+    position = np.asarray(grasp.gcp) + _Z * lift
+    return Pose(tuple(float(v) for v in position), pose.orientation)

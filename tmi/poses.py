@@ -1,0 +1,245 @@
+"""Goal and intermediate poses (paper III.B.4 (B), (C)) from the knowledge base's beliefs.
+
+- Base pose for a target (an item, an empty slot or a piece of furniture): on the
+  furniture's front (local +x) side, facing it, at a standoff from which the camera sees
+  the place and the arm reaches the target with a side grasp.
+- Viewpoints for FindObj: the base pose first, then others shifted sideways and back
+  ("change the base pose to look again").
+- Release pose: an empty slot from ``empty_slot/3`` on the destination surface, with
+  clearance from its neighbours, preferring the front and the robot's reach.
+- Intermediate poses lie along the approach direction (see ``tmi.grasps``) so the long
+  motion ends in free space and only the short approach is near clutter.
+
+Everything here is arithmetic on poses the KB believes: never the simulator's truth.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Iterable, Protocol
+
+import numpy as np
+
+from kb.geometry import Pose
+
+__all__ = [
+    "BasePoseModel",
+    "Furniture",
+    "furniture_of",
+    "front_normal",
+    "base_pose_for_point",
+    "base_pose_for_target",
+    "viewpoint",
+    "choose_slot",
+    "local_xy",
+    "KnowledgeBase",
+]
+
+
+class KnowledgeBase(Protocol):
+    """The part of ``kb.KnowledgeBase`` the TMI reads and writes (its beliefs)."""
+
+    def pose_of(self, individual: str) -> Pose | None: ...
+
+    def size_of(self, individual: str): ...
+
+    def class_of(self, individual: str) -> str: ...
+
+    def furniture_info(self, individual: str) -> dict: ...
+
+    def ask(self, predicate: str, *args) -> list[dict[str, Any]]: ...
+
+
+@dataclass(frozen=True)
+class BasePoseModel:
+    """How the robot stands at a piece of furniture.
+
+    ``reach`` is the preferred horizontal distance from the arm's shoulder to a side-grasp
+    target (comfortably inside the arm's workspace); ``arm_offset`` is where the shoulder
+    sits in the base frame (x forward, y left); ``clearance`` keeps the base's footprint
+    (``robot_radius``) off the furniture front.
+    """
+
+    reach: float = 0.55
+    arm_offset: tuple[float, float] = (0.0, 0.0)
+    robot_radius: float = 0.3
+    clearance: float = 0.05
+    lateral_step: float = 0.25
+    back_step: float = 0.15
+
+
+@dataclass(frozen=True)
+class Furniture:
+    """A piece of furniture as the KB knows it a priori: footprint pose, size, levels."""
+
+    id: str
+    pose: Pose
+    size: tuple[float, float, float]
+    levels: tuple[float, ...] = ()
+
+    @property
+    def front_x(self) -> float:
+        """Local x of the front face."""
+        return 0.5 * self.size[0]
+
+
+def furniture_of(kb: KnowledgeBase, furniture_id: str) -> Furniture:
+    """Read a furniture's a-priori pose, size and levels from the KB."""
+    info = kb.furniture_info(furniture_id)
+    if not info:
+        raise ValueError(f"unknown furniture {furniture_id!r}: the KB has no pose and size for it")
+    pose = info["pose"]
+    if not isinstance(pose, Pose):
+        pose = Pose.from_xyz_yaw(*_xyz_yaw(pose))
+    return Furniture(furniture_id, pose, tuple(float(v) for v in info["size"]), tuple(info.get("levels") or ()))
+
+
+def _xyz_yaw(value) -> tuple[float, float, float, float]:
+    values = list(value)
+    if len(values) == 3:  # x, y, yaw
+        return values[0], values[1], 0.0, values[2]
+    return values[0], values[1], values[2], values[3]
+
+
+def front_normal(furniture: Furniture) -> np.ndarray:
+    """The world direction out of the furniture's front face (its local +x)."""
+    yaw = furniture.pose.yaw
+    return np.array([math.cos(yaw), math.sin(yaw)])
+
+
+def local_xy(furniture: Furniture, point) -> np.ndarray:
+    """A world point in the furniture's footprint frame (x toward the front, y to its left)."""
+    yaw = furniture.pose.yaw
+    d = np.asarray(point, float)[:2] - np.asarray(furniture.pose.position[:2])
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+
+
+def _world_xy(furniture: Furniture, local) -> np.ndarray:
+    yaw = furniture.pose.yaw
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.asarray(furniture.pose.position[:2]) + np.array([c * local[0] - s * local[1], s * local[0] + c * local[1]])
+
+
+def base_pose_for_point(
+    furniture: Furniture,
+    point,
+    model: BasePoseModel = BasePoseModel(),
+    *,
+    lateral: float = 0.0,
+    back: float = 0.0,
+) -> Pose:
+    """The base pose facing ``furniture`` from its front with the shoulder ``reach`` from ``point``.
+
+    The base looks along the furniture's -x (yaw = furniture yaw + pi) and stands in line
+    with the point (plus ``lateral``), never closer to the front than its radius plus the
+    clearance.
+    """
+    local = local_xy(furniture, point)
+    # in the furniture frame the base's forward axis is -x, its left axis is -y
+    shoulder_x = local[0] + model.reach
+    base_x = shoulder_x + model.arm_offset[0]
+    base_x = max(base_x, furniture.front_x + model.robot_radius + model.clearance) + back
+    base_y = local[1] + model.arm_offset[1] + lateral
+    xy = _world_xy(furniture, (base_x, base_y))
+    return Pose.from_xyz_yaw(xy[0], xy[1], 0.0, _wrap(furniture.pose.yaw + math.pi))
+
+
+def base_pose_for_target(
+    kb: KnowledgeBase,
+    target: str,
+    model: BasePoseModel = BasePoseModel(),
+    *,
+    furniture_id: str | None = None,
+    lateral: float = 0.0,
+    back: float = 0.0,
+) -> Pose:
+    """Base pose for a target the KB knows: an item (its believed pose) or a furniture.
+
+    For an item, ``furniture_id`` names the furniture it is on (looked up with
+    ``on_physical`` when not given); an item with no believed pose or a furniture is
+    served from the middle of the furniture's front.
+    """
+    furniture = None
+    if furniture_id is None and _is_furniture(kb, target):
+        furniture_id = target
+    if furniture_id is None:
+        furniture_id = support_of(kb, target)
+    if furniture_id is None:
+        raise ValueError(f"{target}: no furniture to stand at (the KB knows no support for it)")
+    furniture = furniture_of(kb, furniture_id)
+    pose = kb.pose_of(target) if target != furniture_id else None
+    if pose is None:
+        point = _world_xy(furniture, (0.0, 0.0))
+    else:
+        point = pose.position
+    return base_pose_for_point(furniture, point, model, lateral=lateral, back=back)
+
+
+def _is_furniture(kb: KnowledgeBase, individual: str) -> bool:
+    try:
+        return bool(kb.furniture_info(individual))
+    except Exception:  # noqa: BLE001 - an unknown id is simply not furniture
+        return False
+
+
+def support_of(kb: KnowledgeBase, item: str) -> str | None:
+    """The furniture an item is believed to stand on (``on_physical``, transitively)."""
+    seen = {item}
+    current = item
+    for _ in range(4):
+        answers = kb.ask("on_physical", current, "S")
+        supports = [a["S"] for a in answers if a.get("S") not in seen]
+        if not supports:
+            return None
+        for s in supports:
+            if _is_furniture(kb, s):
+                return s
+        current = supports[0]
+        seen.add(current)
+    return None
+
+
+def viewpoint(
+    furniture: Furniture, point, attempt: int = 0, model: BasePoseModel = BasePoseModel()
+) -> Pose:
+    """The ``attempt``-th base pose to look at ``point`` from: straight on first, then
+    shifted sideways (left, right) and backed off for a wider view."""
+    if attempt <= 0:
+        return base_pose_for_point(furniture, point, model)
+    k = (attempt + 1) // 2
+    side = 1.0 if attempt % 2 == 1 else -1.0
+    return base_pose_for_point(
+        furniture, point, model, lateral=side * k * model.lateral_step, back=k * model.back_step
+    )
+
+
+def choose_slot(
+    furniture: Furniture,
+    candidates: Iterable,
+    *,
+    level_z: float | None = None,
+    prefer_xy=None,
+) -> list[np.ndarray]:
+    """Order empty-slot centres: on the wanted level, near the front, near ``prefer_xy``.
+
+    The KB's ``empty_slot/3`` has already kept the slot clear of neighbours; this only
+    ranks, so the arm reaches in shallow and straight.
+    """
+    points = [np.asarray(c, float) for c in candidates]
+    if level_z is not None:
+        on_level = [p for p in points if abs(p[2] - level_z) < 0.25]
+        points = on_level or points
+
+    def cost(p):
+        local = local_xy(furniture, p)
+        depth = furniture.front_x - local[0]
+        side = 0.0 if prefer_xy is None else float(np.linalg.norm(p[:2] - np.asarray(prefer_xy)[:2]))
+        return depth + 0.5 * side
+
+    return sorted(points, key=cost)
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
