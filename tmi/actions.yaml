@@ -1,8 +1,10 @@
 # The TMI action library (paper III.B.4 (A), Figure 8a): each symbolic action of the
 # task plan is split into atomic steps; each step names the primitive the executor runs.
 #
-# params:  the action's PDDL parameters, in order (domains/pddl/fulfillment/domain.pddl);
-#          names the executor looks for: robot, item, place, from, to, hand.
+# params:  the action's PDDL parameters, in order (domains/pddl/*/domain.pddl); a list
+#          of lists gives alternative signatures, chosen by the number of arguments.
+#          Names the executor looks for: robot, item, place (where an item is picked
+#          from or released to), from, to; others are carried along unused.
 # steps:   run in order. Fields:
 #   name       what the step is called in Outcome.motions
 #   primitive  executor primitive: base_plan, base_approach, point_camera, perceive,
@@ -17,7 +19,7 @@
 #              target are allowed at the goal)
 
 PickObject:
-  params: [item, place]
+  params: [robot, item, place]
   yaw_variation: true
   steps:
     - {name: reach_pregrasp, primitive: arm_plan, goal: pregrasp}
@@ -28,8 +30,8 @@ PickObject:
     - {name: postgrasp, primitive: arm_plan, goal: postgrasp, held: true}
     - {name: return_ready, primitive: arm_plan, goal: ready, held: true}
 
-ReleaseObject:
-  params: [item, place]
+ReleaseObject: &release
+  params: [robot, item, place]
   yaw_variation: true
   steps:
     - {name: reach_prerelease, primitive: arm_plan, goal: prerelease, held: true}
@@ -47,8 +49,17 @@ MoveBase:
     - {name: local_approach, primitive: base_approach, goal: base_goal}
 
 FindObj:
-  params: [item, place]
+  params: [robot, item, place]
   yaw_variation: false
   steps:
     - {name: point_camera, primitive: point_camera, goal: viewpoint}
     - {name: perceive, primitive: perceive}
+
+# Relocate an occluder out of the way of another item (paper IV.D.1): the same steps as
+# ReleaseObject. Fulfillment releases it back on the furniture it came from; the
+# tabletop domain drops it into the destination (the basket).
+ReleaseAside:
+  <<: *release
+  params:
+    - [robot, item, place, beneficiary, next]
+    - [robot, item, from, place, beneficiary, next]

@@ -58,15 +58,20 @@ class ActionSpec:
     params: tuple[str, ...]
     steps: tuple[StepSpec, ...]
     yaw_variation: bool = False
+    alternatives: tuple[tuple[str, ...], ...] = ()  # other signatures, chosen by arity
+
+    @property
+    def signatures(self) -> tuple[tuple[str, ...], ...]:
+        return (self.params,) + tuple(self.alternatives)
 
     def bind(self, args) -> dict[str, str]:
         """Map the action's arguments to parameter names (``item``, ``place``, ...)."""
         args = tuple(args)
-        if len(args) != len(self.params):
-            raise DomainError(
-                f"{self.name}: expected {len(self.params)} arguments ({', '.join(self.params)}), got {list(args)}"
-            )
-        return dict(zip(self.params, args))
+        for params in self.signatures:
+            if len(params) == len(args):
+                return dict(zip(params, args))
+        expected = " or ".join(f"{len(p)} ({', '.join(p)})" for p in self.signatures)
+        raise DomainError(f"{self.name}: expected {expected} arguments, got {list(args)}")
 
     def steps_with(self, primitive: str) -> tuple[StepSpec, ...]:
         return tuple(s for s in self.steps if s.primitive == primitive)
@@ -97,7 +102,7 @@ class ActionLibrary:
         """A copy whose ``name`` takes ``params`` (to follow a PDDL domain's parameter list)."""
         spec = self[name]
         specs = dict(self._specs)
-        specs[name] = ActionSpec(spec.name, tuple(params), spec.steps, spec.yaw_variation)
+        specs[name] = ActionSpec(spec.name, tuple(params), spec.steps, spec.yaw_variation, spec.alternatives)
         return ActionLibrary(specs, self.source)
 
 
@@ -136,15 +141,20 @@ def load_library(path: str | Path | None = None) -> ActionLibrary:
         if not isinstance(raw, dict):
             raise DomainError(f"{source}: {name}: expected a mapping with params and steps, got {raw!r}")
         params = raw.get("params")
-        if not isinstance(params, list) or not all(isinstance(p, str) for p in params):
-            raise DomainError(f"{source}: {name}.params: expected a list of parameter names, got {params!r}")
+        signatures = params if isinstance(params, list) and params and isinstance(params[0], list) else [params]
+        for sig in signatures:
+            if not isinstance(sig, list) or not all(isinstance(p, str) for p in sig):
+                raise DomainError(
+                    f"{source}: {name}.params: expected a list of parameter names (or of such lists), got {params!r}"
+                )
         steps = raw.get("steps")
         if not isinstance(steps, list) or not steps:
             raise DomainError(f"{source}: {name}.steps: expected a non-empty list of steps, got {steps!r}")
         specs[name] = ActionSpec(
             str(name),
-            tuple(params),
+            tuple(signatures[0]),
             tuple(_step(name, i, s, source) for i, s in enumerate(steps)),
             bool(raw.get("yaw_variation", False)),
+            tuple(tuple(sig) for sig in signatures[1:]),
         )
     return ActionLibrary(specs, source)

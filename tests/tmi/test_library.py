@@ -32,6 +32,18 @@ def test_bad_primitive_is_rejected_with_its_path(tmp_path):
 
 def test_bind_checks_the_arity():
     spec = load_library()["PickObject"]
-    assert spec.bind(("coffee_can_1", "display_1")) == {"item": "coffee_can_1", "place": "display_1"}
-    with pytest.raises(DomainError, match="expected 2 arguments"):
+    assert spec.bind(("robot_1", "coffee_can_1", "display_1")) == {
+        "robot": "robot_1",
+        "item": "coffee_can_1",
+        "place": "display_1",
+    }
+    with pytest.raises(DomainError, match="expected 3"):
         spec.bind(("coffee_can_1",))
+
+
+def test_alternative_signatures_follow_both_domains():
+    spec = load_library()["ReleaseAside"]
+    fulfillment = spec.bind(("robot_1", "cookie_box_1", "display_1", "coffee_can_1", "coffee_can_1"))
+    tabletop = spec.bind(("robot_1", "cookie_box_1", "table_1", "basket_1", "coffee_can_1", "coffee_can_1"))
+    assert fulfillment["place"] == "display_1" and tabletop["place"] == "basket_1"
+    assert [s.primitive for s in spec.steps] == [s.primitive for s in load_library()["ReleaseObject"].steps]
