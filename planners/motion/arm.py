@@ -1,0 +1,207 @@
+"""Joint-space arm motion planning with OMPL (the paper's AM, section III.B.5).
+
+The planner is an OMPL geometric planner chosen by name through ``PLANNERS`` (a
+``kb.registry.Registry``); only planners present in the installed bindings are
+registered, so the known names in an error are the usable ones. The validity checker
+is a ``CollisionChecker`` (PyBullet), called from OMPL through a Python callable.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Sequence
+
+import numpy as np
+import ompl.base as ob
+import ompl.geometric as og
+import ompl.util as ou
+
+from kb.errors import BackendError
+from kb.registry import Registry
+from planners.motion.collision import CollisionChecker
+from planners.motion.results import MotionResult, MotionStatus
+
+#: OMPL geometric planners we know how to drive, in order of preference. BiTRRT, TRRT
+#: and EST are not exposed by the ompl 2.0.1 PyPI bindings; they register if a later
+#: build has them.
+CANDIDATE_PLANNERS = (
+    "RRTConnect", "BiTRRT", "TRRT", "RRT", "PRM", "PRMstar", "KPIECE1", "BKPIECE1", "LBKPIECE1",
+    "EST", "BiEST", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "FMT", "BFMT", "AORRTC",
+)
+
+PLANNERS = Registry("motion planner", default_preference=["RRTConnect"])
+for _name in CANDIDATE_PLANNERS:
+    if hasattr(og, _name):
+        PLANNERS.register(_name, f"ompl.geometric:{_name}")
+
+ou.setLogLevel(ou.LOG_WARN)
+
+
+def planner_names() -> list[str]:
+    """Names of the OMPL planners usable in this installation."""
+    return PLANNERS.names()
+
+
+def seed_ompl(seed: int) -> None:
+    """Seed OMPL's global RNG so the next planner/sampler draws are reproducible.
+
+    OMPL complains (but obeys) when re-seeded after its first draw, and ignores 0, so
+    the message is silenced and the seed shifted by one.
+    """
+    level = ou.getLogLevel()
+    ou.setLogLevel(ou.LOG_NONE)
+    try:
+        ou.RNG.setSeed(int(seed) % (2**31 - 2) + 1)
+    finally:
+        ou.setLogLevel(level)
+
+
+def _state_space(lower: np.ndarray, upper: np.ndarray) -> ob.RealVectorStateSpace:
+    space = ob.RealVectorStateSpace(len(lower))
+    bounds = ob.RealVectorBounds(len(lower))
+    for i, (lo, hi) in enumerate(zip(lower, upper)):
+        bounds.setLow(i, float(lo))
+        bounds.setHigh(i, float(hi))
+    space.setBounds(bounds)
+    return space
+
+
+def _to_state(space: ob.StateSpace, values: Sequence[float]):
+    state = space.allocState()
+    for i, v in enumerate(values):
+        state[i] = float(v)
+    return state
+
+
+class ArmMotionPlanner:
+    """Plans collision-free joint paths for the checker's joints.
+
+    Parameters
+    ----------
+    checker: validity of configurations (robot, obstacles, held object).
+    limits: (lower, upper) joint limits; default: read from the URDF through PyBullet.
+    planner: an OMPL geometric planner name (``planner_names()``).
+    time_limit: seconds per query (the paper uses 0.5 s).
+    simplify: shortcut and smooth the path (deterministic ``simplifyMax``).
+    resolution: collision-checking step along motions, as a fraction of the space's
+        extent (OMPL's ``setStateValidityCheckingResolution``).
+    interpolation_step: the returned path has at most this joint-space distance (rad)
+        between consecutive states.
+    seed: seeds OMPL's RNG before each query so a run is reproduced from its seed.
+
+    Raises
+    ------
+    BackendError: unknown planner name (the message lists the known ones).
+    """
+
+    def __init__(
+        self,
+        checker: CollisionChecker,
+        *,
+        planner: str = "RRTConnect",
+        time_limit: float = 0.5,
+        simplify: bool = True,
+        seed: int = 0,
+        limits: tuple[Sequence[float], Sequence[float]] | None = None,
+        resolution: float = 0.005,
+        interpolation_step: float = 0.05,
+    ):
+        self.planner_class = PLANNERS.load(planner)
+        self.planner_name = planner
+        if time_limit <= 0:
+            raise ValueError(f"time_limit: expected seconds > 0, got {time_limit}")
+        self.checker = checker
+        self.time_limit = float(time_limit)
+        self.simplify = simplify
+        self.seed = int(seed)
+        self.resolution = float(resolution)
+        self.interpolation_step = float(interpolation_step)
+        self.lower, self.upper = self._limits(limits)
+
+    def _limits(self, limits) -> tuple[np.ndarray, np.ndarray]:
+        if limits is None:
+            limits = joint_limits(self.checker.client, self.checker.body, self.checker.joints)
+        lower, upper = (np.asarray(v, float) for v in limits)
+        if lower.shape != (len(self.checker.joints),) or upper.shape != lower.shape or np.any(lower >= upper):
+            raise ValueError(f"limits: expected lower < upper for {len(self.checker.joints)} joints, got {limits}")
+        return lower, upper
+
+    def _within_limits(self, q: np.ndarray) -> bool:
+        return bool(np.all(q >= self.lower - 1e-9) and np.all(q <= self.upper + 1e-9))
+
+    def plan(self, start_q: Sequence[float], goal_q: Sequence[float]) -> MotionResult:
+        """A collision-free path from ``start_q`` to ``goal_q`` (robot state restored afterwards)."""
+        start, goal = np.asarray(start_q, float), np.asarray(goal_q, float)
+        n = len(self.checker.joints)
+        if start.shape != (n,) or goal.shape != (n,):
+            raise ValueError(f"plan: expected start and goal of {n} joint values, got {start.shape} and {goal.shape}")
+        with self.checker.preserved_state():
+            self.checker.refresh()
+            return self._plan(start, goal)
+
+    def _failure(self, status: MotionStatus, checks0: int, began: float, colliding=()) -> MotionResult:
+        return MotionResult(
+            status, planning_time_s=time.perf_counter() - began, validity_checks=self.checker.checks - checks0,
+            colliding_at_goal=set(colliding), planner=self.planner_name,
+        )
+
+    def _plan(self, start: np.ndarray, goal: np.ndarray) -> MotionResult:
+        began, checks0 = time.perf_counter(), self.checker.checks
+        if not self._within_limits(start) or not self.checker.is_valid(start):
+            return self._failure(MotionStatus.START_IN_COLLISION, checks0, began)
+        if not self._within_limits(goal):
+            return self._failure(MotionStatus.GOAL_IN_COLLISION, checks0, began)
+        colliding = self.checker.colliding_bodies(goal)
+        if colliding:
+            return self._failure(MotionStatus.GOAL_IN_COLLISION, checks0, began, colliding)
+        seed_ompl(self.seed)
+        setup, space = self._setup(start, goal)
+        status = setup.solve(self.time_limit)
+        if not setup.haveExactSolutionPath() or status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
+            return self._failure(MotionStatus.TIMEOUT, checks0, began)
+        path = setup.getSolutionPath()
+        if self.simplify:
+            og.PathSimplifier(setup.getSpaceInformation()).simplifyMax(path)
+        states = self._interpolated(path, start, goal)
+        return MotionResult(
+            MotionStatus.SOLVED, path=states, planning_time_s=time.perf_counter() - began,
+            validity_checks=self.checker.checks - checks0, planner=self.planner_name, goal=goal,
+        )
+
+    def _setup(self, start: np.ndarray, goal: np.ndarray):
+        space = _state_space(self.lower, self.upper)
+        setup = og.SimpleSetup(space)
+        checker = self.checker
+        setup.setStateValidityChecker(lambda s: checker.is_valid([s[i] for i in range(len(start))]))
+        info = setup.getSpaceInformation()
+        info.setStateValidityCheckingResolution(self.resolution)
+        setup.setStartAndGoalStates(_to_state(space, start), _to_state(space, goal))
+        objective = ob.PathLengthOptimizationObjective(info)
+        objective.setCostThreshold(ob.Cost(math.inf))  # optimizing planners stop at the first solution
+        setup.setOptimizationObjective(objective)
+        setup.setPlanner(self.planner_class(info))
+        return setup, space
+
+    def _interpolated(self, path, start: np.ndarray, goal: np.ndarray) -> list[np.ndarray]:
+        count = max(2, int(math.ceil(path.length() / self.interpolation_step)) + 1)
+        path.interpolate(count)
+        n = len(start)
+        states = [np.array([s[i] for i in range(n)]) for s in path.getStates()]
+        states[0], states[-1] = start.copy(), goal.copy()
+        return states
+
+
+def joint_limits(client: int, body: int, joints: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) of ``joints`` from the URDF; continuous joints get [-pi, pi]."""
+    import pybullet as p
+
+    lower, upper = [], []
+    for joint in joints:
+        info = p.getJointInfo(body, joint, physicsClientId=client)
+        lo, hi = info[8], info[9]
+        if lo >= hi:  # continuous or unlimited joint
+            lo, hi = -math.pi, math.pi
+        lower.append(lo)
+        upper.append(hi)
+    return np.array(lower), np.array(upper)
