@@ -24,10 +24,12 @@ from planners.motion.results import MotionResult, MotionStatus
 
 #: OMPL geometric planners we know how to drive, in order of preference. BiTRRT, TRRT
 #: and EST are not exposed by the ompl 2.0.1 PyPI bindings; they register if a later
-#: build has them.
+#: build has them. Left out on purpose: FMT and BFMT (a fixed batch of 1000 samples
+#: fails even easy 7-DOF queries and overruns the time limit) and AORRTC (in 2.0.1 it
+#: reports "zero-length path" on a direct connection and can abort the interpreter).
 CANDIDATE_PLANNERS = (
     "RRTConnect", "BiTRRT", "TRRT", "RRT", "PRM", "PRMstar", "KPIECE1", "BKPIECE1", "LBKPIECE1",
-    "EST", "BiEST", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "FMT", "BFMT", "AORRTC",
+    "EST", "BiEST", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar",
 )
 
 PLANNERS = Registry("motion planner", default_preference=["RRTConnect"])
@@ -184,12 +186,20 @@ class ArmMotionPlanner:
         return setup, space
 
     def _interpolated(self, path, start: np.ndarray, goal: np.ndarray) -> list[np.ndarray]:
-        count = max(2, int(math.ceil(path.length() / self.interpolation_step)) + 1)
-        path.interpolate(count)
         n = len(start)
-        states = [np.array([s[i] for i in range(n)]) for s in path.getStates()]
-        states[0], states[-1] = start.copy(), goal.copy()
-        return states
+        vertices = [np.array([s[i] for i in range(n)]) for s in path.getStates()]
+        vertices[0], vertices[-1] = start.copy(), goal.copy()
+        return interpolate(vertices, self.interpolation_step)
+
+
+def interpolate(vertices: Sequence[np.ndarray], step: float) -> list[np.ndarray]:
+    """Straight segments between ``vertices`` cut so no two states are more than ``step`` apart."""
+    states = [np.asarray(vertices[0], float)]
+    for a, b in zip(vertices, vertices[1:]):
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        pieces = max(1, int(math.ceil(np.linalg.norm(b - a) / step)))
+        states.extend(a + (b - a) * (k / pieces) for k in range(1, pieces + 1))
+    return states
 
 
 def joint_limits(client: int, body: int, joints: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:

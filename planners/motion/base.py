@@ -80,7 +80,7 @@ class BasePlanner:
     def colliding(self, x: float, y: float, radius: float | None = None) -> set[int | None]:
         """Footprints (their ``body``, or index when None) the disc at (x, y) overlaps."""
         radius = self.robot_radius if radius is None else radius
-        return {f.body if f.body is not None else i for i, f in enumerate(self.footprints) if f.distance(x, y) < radius}
+        return {f.body if f.body is not None else i for i, f in enumerate(self.footprints) if f.distance(x, y) < max(radius, 1e-9)}
 
     def is_valid(self, x: float, y: float, radius: float | None = None) -> bool:
         self.checks += 1
@@ -88,7 +88,7 @@ class BasePlanner:
         if not (xmin <= x <= xmax and ymin <= y <= ymax):
             return False
         radius = self.robot_radius if radius is None else radius
-        return all(f.distance(x, y) >= radius for f in self.footprints)
+        return all(f.distance(x, y) >= max(radius, 1e-9) for f in self.footprints)
 
     def plan(self, start: Sequence[float], goal: Sequence[float]) -> MotionResult:
         """Global mode: a collision-free (x, y, yaw) path from ``start`` to ``goal``."""
@@ -132,7 +132,7 @@ class BasePlanner:
         state = space.allocState()
         state.setX(float(pose[0]))
         state.setY(float(pose[1]))
-        state.setYaw(float(pose[2]))
+        state.setYaw(_wrap(float(pose[2])))  # SO2 bounds are [-pi, pi)
         return state
 
     def approach_path(
@@ -148,6 +148,7 @@ class BasePlanner:
         count = max(2, int(math.ceil(np.hypot(*(b[:2] - a[:2])) / step)) + 1)
         dyaw = _wrap(b[2] - a[2])
         states = [np.array([*(a[:2] + t * (b[:2] - a[:2])), _wrap(a[2] + t * dyaw)]) for t in np.linspace(0.0, 1.0, count)]
+        states[-1] = b.copy()
         result = MotionResult(MotionStatus.SOLVED, path=states, planner="straight-line", goal=b)
         for i, s in enumerate(states):
             if not self.is_valid(s[0], s[1], radius):

@@ -36,7 +36,8 @@ class HeldObject:
 
     ``link_from_object`` maps object coordinates into the link frame (the grasp).
     ``touch_links`` are robot links allowed to touch the object (the hand and fingers);
-    ``None`` means the holding link and every link below it in the tree.
+    ``None`` means every link rigidly attached to the holding link (no planned joint
+    between them): their contact with the object cannot change while planning.
     """
 
     body: int
@@ -162,7 +163,8 @@ class CollisionChecker:
     def _touch_links(self, held: HeldObject) -> frozenset[int]:
         if held.touch_links is not None:
             return frozenset(held.touch_links)
-        return frozenset(link for link in self.links if held.link in self._ancestors(link) or link == held.link)
+        rigid = self._moving_joints(held.link)
+        return frozenset(link for link in self.links if self._moving_joints(link) == rigid)
 
     def _body_aabb(self, body: int) -> AABB:
         count = p.getNumJoints(body, physicsClientId=self.client)

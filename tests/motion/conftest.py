@@ -1,0 +1,67 @@
+"""Small PyBullet scenes for the motion planners: a fixed Panda, a shelf board, a wall.
+
+Each module gets its own DIRECT client so tests cannot disturb one another's world.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as p
+import pybullet_data
+import pytest
+
+from planners.motion import CollisionChecker, InverseKinematics, joint_limits
+
+READY_Q = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+ARM_JOINTS = list(range(7))
+GRASP_LINK = 11  # panda_grasptarget
+DOWN = (1.0, 0.0, 0.0, 0.0)  # gripper z axis pointing down
+
+
+@dataclass
+class PandaScene:
+    client: int
+    robot: int
+    shelf: int
+    wall: int
+    limits: tuple[np.ndarray, np.ndarray]
+    ready_q = READY_Q
+    joints = ARM_JOINTS
+    grasp_link = GRASP_LINK
+    down = DOWN
+
+    @property
+    def obstacles(self) -> list[int]:
+        return [self.shelf, self.wall]
+
+    def checker(self, **kwargs) -> CollisionChecker:
+        kwargs.setdefault("obstacles", self.obstacles)
+        return CollisionChecker(self.client, self.robot, ARM_JOINTS, **kwargs)
+
+    def ik(self, checker=None) -> InverseKinematics:
+        return InverseKinematics(self.client, self.robot, ARM_JOINTS, GRASP_LINK, self.limits, ready_q=READY_Q, checker=checker)
+
+    def box(self, position, half_extents, mass=0.0) -> int:
+        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half_extents, physicsClientId=self.client)
+        return p.createMultiBody(mass, shape, basePosition=position, physicsClientId=self.client)
+
+
+def build_panda_scene() -> PandaScene:
+    """Panda at the origin; a shelf board 0.3 m high in front; a wall splitting left from right above it."""
+    client = p.connect(p.DIRECT)
+    p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=client)
+    robot = p.loadURDF("franka_panda/panda.urdf", useFixedBase=True, physicsClientId=client)
+    scene = PandaScene(client, robot, -1, -1, joint_limits(client, robot, ARM_JOINTS))
+    scene.shelf = scene.box((0.55, 0.0, 0.3), (0.15, 0.4, 0.01))
+    scene.wall = scene.box((0.5, 0.0, 0.55), (0.1, 0.02, 0.25))
+    p.resetJointStatesMultiDof(robot, ARM_JOINTS, [[v] for v in READY_Q], physicsClientId=client)
+    return scene
+
+
+@pytest.fixture(scope="module")
+def scene():
+    built = build_panda_scene()
+    yield built
+    p.disconnect(built.client)
