@@ -141,7 +141,7 @@ def _load_annotations(path: Path, problem: Any) -> dict[str, dict[str, Any]]:
         unknown = [a for a in args if a not in params]
         if unknown:
             raise DomainError(f"{file}: {key}.args names {unknown}; parameters of {key}: {params}")
-        result[action.name] = {"action": entry.get("action", key), "args": args, "say": entry.get("say", "")}
+        result[action.name] = {"action": entry.get("action", str(key)), "args": args, "say": entry.get("say", "")}
     for name, action in actions.items():
         result.setdefault(name, {"action": name, "args": [p.name for p in action.parameters], "say": ""})
     return result
@@ -277,6 +277,8 @@ class TaskPlanner:
         problem.add_objects(objects.values())
         predicates = {f.name: f for f in problem.fluents}
         for fact in sorted(state.facts):
+            if fact[0] not in predicates:
+                continue  # the state speaks of more than this domain does (e.g. clear_into)
             problem.set_initial_value(self._ground(fact, predicates, objects), True)
         for atom in atoms:
             problem.add_goal(self._ground(atom, predicates, objects))

@@ -1,23 +1,15 @@
-# How each PDDL action becomes an executive Action (planners.actions.Action):
-#   action: the name the executive sees, args: which PDDL parameters it gets (in order),
-#   say: the sentence for the user interface and speech ({param} = PDDL parameter name).
+# Sentences for the user interface and speech, one per PDDL action ({param} = the
+# value of PDDL parameter ?param). The executive Action keeps the action's name as
+# written here and all PDDL parameters in order (the TMI library, tmi/actions.yaml,
+# reads them positionally). Optional per action: `action` (another executive name),
+# `args` (a subset/reordering of the parameters).
 MoveBase:
-  action: MoveBase
-  args: [r, from, to]
   say: "I am moving from {from} to {to}"
 FindObj:
-  action: FindObj
-  args: [i, p]
   say: "I am looking for {i} on {p}"
 PickObject:
-  action: PickObject
-  args: [i, p]
   say: "I am picking up {i} from {p}"
 ReleaseObject:
-  action: ReleaseObject
-  args: [i, p]
   say: "I am putting {i} on {p}"
 ReleaseAside:
-  action: ReleaseObject
-  args: [o, p]
   say: "I am moving {o} aside on {p} because it is in the way of {i}"

@@ -31,20 +31,22 @@
     (then_in_way ?o - item ?next - item ?i - item)
     ; ?i was picked from ?p (where an occluder goes back to, in an empty slot)
     (picked_from ?i - item ?p - place)
+    ; the base can go to ?t: any furniture front, or close to an item whose pose is known
+    (can_approach ?t - target)
     ; ?p has an empty slot to release an item on (KB empty_slot)
     (has_space ?p - place))
 
   ; Move the base from one target to another (place front or close to an item).
   (:action MoveBase
     :parameters (?r - robot ?from - target ?to - target)
-    :precondition (robot_at ?r ?from)
+    :precondition (and (robot_at ?r ?from) (can_approach ?to))
     :effect (and (robot_at ?r ?to) (not (robot_at ?r ?from))))
 
   ; Look for an item at a furniture it may be on; afterwards its pose is known.
   (:action FindObj
     :parameters (?r - robot ?i - item ?p - place)
     :precondition (and (robot_at ?r ?p) (candidate ?i ?p))
-    :effect (on ?i ?p))
+    :effect (and (on ?i ?p) (can_approach ?i)))
 
   ; Pick a located, unoccluded item with the base close to it.
   (:action PickObject

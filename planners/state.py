@@ -1,0 +1,135 @@
+"""The PDDL initial state, generated from knowledge-base queries only.
+
+Every fact of the ``SymbolicState`` comes from a ``kb.ask`` answer (rules over the
+metric world model, a-priori beliefs, told failure facts); nothing is written by
+hand, so the planner always plans from what the robot currently believes.
+
+Mapping (KB -> PDDL):
+
+- ``individuals(cls="Robot"/"Furniture"/"Item")`` -> objects typed robot / place / item
+- ``robot_at(R, F)`` -> ``(robot_at R F)``; told ``base_near(R, I)`` -> ``(robot_at R I)`` instead
+  (the base stands close to item I, "moved closer to the target")
+- ``empty_hand(H)`` -> ``(hand_empty R)``; ``grasped_by(I, H)`` -> ``(holding I)``
+- ``located(I)`` and ``on_physical(I, F)`` -> ``(on I F)``, ``(can_approach I)`` (the base may go
+  close to it); every furniture -> ``(can_approach F)``
+- ``believed_at(I, F)`` minus told ``not_found(I, F)`` -> ``(candidate I F)``; when every
+  believed place is ruled out, the storage furniture becomes the candidate (IV.D.1)
+- ``occludes(O, I)`` -> occlusion chain ``(next_in_way O I)``, ``(then_in_way O next I)``;
+  no occluder -> ``(next_in_way I I)`` (clear)
+- ``empty_slot(F, L, S)`` -> ``(has_space F)``; a Basket B beside F -> ``(clear_into F B)``
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from typing import Any, Iterable
+
+from planners.task import SymbolicState
+
+BASE_NEAR = "base_near"  # told by the TaskManager: robot's base stands close to an item
+
+
+def _ask(kb: Any, predicate: str, *args: str) -> list[dict[str, str]]:
+    return list(kb.ask(predicate, *args))
+
+
+def _instances(kb: Any, cls: str) -> set[str]:
+    """Individuals of ``cls`` (subclass closure); an ontology without ``cls`` has none.
+
+    Why not ``ask("instance_of", x, cls)``: capitalised strings are variables in ``kb.ask``.
+    """
+    try:
+        return set(kb.individuals(cls=cls))
+    except Exception:  # the ontology has no such class
+        return set()
+
+
+def storage_places(kb: Any, places: Iterable[str]) -> list[str]:
+    """Furniture the stock is kept in: instances of Storage (or named storage_*)."""
+    storages = _instances(kb, "Storage")
+    return sorted(p for p in places if p.startswith("storage") or p in storages)
+
+
+def symbolic_state(kb: Any, robot: str = "robot_1") -> SymbolicState:
+    """Fill a SymbolicState for ``robot`` from KB queries (see the module docstring)."""
+    state = SymbolicState()
+    places = sorted(kb.individuals(cls="Furniture"))
+    items = sorted(kb.individuals(cls="Item"))
+    state.add_object(robot, "robot", kb.class_of(robot) or "Robot")
+    for place in places:
+        state.add_object(place, "place", kb.class_of(place) or "")
+    for item in items:
+        state.add_object(item, "item", kb.class_of(item) or "")
+    _robot_facts(kb, state, robot, places, items)
+    _item_facts(kb, state, places, items)
+    _occlusion_facts(kb, state, items)
+    _space_facts(kb, state, places)
+    return state
+
+
+def _robot_facts(kb: Any, state: SymbolicState, robot: str, places: list[str], items: list[str]) -> None:
+    near = [a["I"] for a in _ask(kb, BASE_NEAR, robot, "I") if a["I"] in items]
+    if near:
+        state.add("robot_at", robot, near[0])
+    else:
+        at = sorted(a["F"] for a in _ask(kb, "robot_at", robot, "F") if a["F"] in places)
+        if at:
+            state.add("robot_at", robot, at[0])
+        else:  # in the aisle, at no furniture: a start pose the base can leave from
+            start = f"{robot}_start"
+            state.add_object(start, "target")
+            state.add("robot_at", robot, start)
+    held = [a["I"] for a in _ask(kb, "grasped_by", "I", "H") if a["I"] in items]
+    for item in held:
+        state.add("holding", item)
+    if not held and _ask(kb, "empty_hand", "H"):
+        state.add("hand_empty", robot)
+
+
+def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[str]) -> None:
+    located = {a["I"] for a in _ask(kb, "located", "I")}
+    for place in places:
+        state.add("can_approach", place)
+    for answer in _ask(kb, "on_physical", "I", "F"):
+        if answer["I"] in located and answer["I"] in items and answer["F"] in places:
+            state.add("on", answer["I"], answer["F"])
+            state.add("can_approach", answer["I"])
+    believed: dict[str, set[str]] = defaultdict(set)
+    for answer in _ask(kb, "believed_at", "I", "F"):
+        if answer["I"] in items and answer["F"] in places:
+            believed[answer["I"]].add(answer["F"])
+    ruled_out: dict[str, set[str]] = defaultdict(set)
+    for answer in _ask(kb, "not_found", "I", "F"):
+        ruled_out[answer["I"]].add(answer["F"])
+    storage = storage_places(kb, places)
+    for item in items:
+        if state.holds("holding", item) or any(state.holds("on", item, p) for p in places):
+            continue  # held or located: nothing to search for
+        open_places = believed[item] - ruled_out[item]
+        if not open_places:  # "KM reasoned that the item could be in the storage"
+            open_places = set(storage) - ruled_out[item]
+        for place in sorted(open_places):
+            state.add("candidate", item, place)
+
+
+def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str]) -> None:
+    """Occluders of each item as a chain: relocate them one after the other, then pick."""
+    occluders: dict[str, list[str]] = defaultdict(list)
+    for answer in _ask(kb, "occludes", "O", "T"):
+        if answer["O"] in items and answer["T"] in items and answer["O"] != answer["T"]:
+            occluders[answer["T"]].append(answer["O"])
+    for item in items:
+        chain = sorted(set(occluders[item]))
+        state.add("next_in_way", chain[0] if chain else item, item)
+        for before, after in zip(chain, chain[1:] + [item]):
+            state.add("then_in_way", before, after, item)
+
+
+def _space_facts(kb: Any, state: SymbolicState, places: list[str]) -> None:
+    baskets = sorted(_instances(kb, "Basket") & set(places))
+    for place in places:
+        if _ask(kb, "empty_slot", place, "L", "S"):
+            state.add("has_space", place)
+        for basket in baskets:
+            if basket != place:
+                state.add("clear_into", place, basket)
