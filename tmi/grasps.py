@@ -48,7 +48,7 @@ class GripperModel:
     max_opening: float = 0.08
     finger_depth: float = 0.025
     min_opening: float = 0.005
-    margin: float = 0.004
+    margin: float = 0.002
 
     def fits(self, width: float) -> bool:
         """Whether an object ``width`` wide can be approached open and closed upon."""

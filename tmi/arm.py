@@ -1,0 +1,141 @@
+"""Arm motion queries for the TMI: collision checkers, IK and OMPL planning over one robot.
+
+A thin layer over ``planners.motion`` that builds the checker for each kind of motion
+(free space, near the target, holding the item) and maps colliding PyBullet bodies back
+to KB ids through the planning scene, because the task planner reasons in KB names.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable
+
+import numpy as np
+
+from kb.geometry import Pose
+from planners.motion import ArmMotionPlanner, CollisionChecker, HeldObject, InverseKinematics, MotionResult, MotionStatus
+
+from tmi.interfaces import PlanningScene, RobotBody
+
+__all__ = ["ArmPlanning", "IKAnswer", "PANDA_REACH"]
+
+#: Horizontal-ish reach of the Panda from its shoulder (joint 2) to the grasp centre.
+PANDA_REACH = 0.855 + 0.105 - 0.107  # link lengths to the flange, plus the hand, minus the wrist offset
+
+
+@dataclass
+class IKAnswer:
+    """An IK query's answer: the solution, or why there is none (unreachable / colliding)."""
+
+    q: np.ndarray | None
+    reachable: int = 0
+    colliding: tuple[str, ...] = ()  # KB ids (or body names) hit by the reachable solutions
+    colliding_bodies: frozenset[int] = frozenset()
+
+
+class ArmPlanning:
+    """IK and joint-space planning for ``robot`` among ``scene``'s bodies."""
+
+    def __init__(
+        self,
+        robot: RobotBody,
+        scene: PlanningScene,
+        *,
+        planner: str = "RRTConnect",
+        time_limit: float = 0.5,
+        seed: int = 0,
+        ik_random_seeds: int = 6,
+    ):
+        self.robot = robot
+        self.scene = scene
+        self.planner_name = planner
+        self.time_limit = float(time_limit)
+        self.seed = int(seed)
+        self.rng = np.random.default_rng(seed)
+        self.ik_random_seeds = int(ik_random_seeds)
+        self.limits = tuple(np.asarray(v, float) for v in robot.arm_limits())
+        self.hand_link = int(getattr(robot, "hand_link", robot.ee_link))
+        self._queries = 0
+
+    # ------------------------------------------------------------ checkers
+    def checker(self, *, exclude: Iterable[str] = (), held: HeldObject | None = None) -> CollisionChecker:
+        """A checker against every scene body but the robot and the ``exclude``d KB ids."""
+        exclude = [e for e in exclude if e]
+        excluded_bodies = {self.scene.body_of(e) for e in exclude} - {None}
+        obstacles = [b for b in self.scene.obstacle_bodies(exclude=tuple(exclude)) if b not in excluded_bodies]
+        return CollisionChecker(self.robot.client, self.robot.body, self.robot.arm_joints, obstacles=obstacles, held=held)
+
+    def held(self, item: str, world_from_ee: Pose, world_from_item: Pose) -> HeldObject | None:
+        """The item attached to the hand as it will be once grasped at ``world_from_ee``."""
+        body = self.scene.body_of(item)
+        if body is None:
+            return None
+        world_from_hand = self._hand_from_ee_at(world_from_ee)
+        return HeldObject(body, self.hand_link, world_from_hand.inverse().compose(world_from_item))
+
+    def _hand_from_ee_at(self, world_from_ee: Pose) -> Pose:
+        """World pose of the hand link when the end-effector is at ``world_from_ee``."""
+        if self.hand_link == self.robot.ee_link:
+            return world_from_ee
+        ee_from_hand = self.robot.link_pose(self.robot.ee_link).inverse().compose(self.robot.link_pose(self.hand_link))
+        return world_from_ee.compose(ee_from_hand)
+
+    def names(self, bodies: Iterable[int]) -> tuple[str, ...]:
+        """KB ids of bodies (the robot itself is left out)."""
+        names = []
+        for body in bodies:
+            if body == self.robot.body:
+                continue
+            name = self.scene.name_of(body)
+            if name and name not in names:
+                names.append(name)
+        return tuple(names)
+
+    # ------------------------------------------------------------ queries
+    def ik(self, pose: Pose, checker: CollisionChecker, *, seeds: Iterable | None = None) -> IKAnswer:
+        """A collision-free IK solution of ``pose``, or why there is none."""
+        solver = InverseKinematics(
+            self.robot.client, self.robot.body, self.robot.arm_joints, self.robot.ee_link, self.limits,
+            ready_q=self.robot.ready_configuration, checker=checker,
+        )
+        extra = [self.rng.uniform(*self.limits) for _ in range(self.ik_random_seeds)]
+        candidates = [np.asarray(s, float) for s in (seeds or [])]
+        candidates += [np.asarray(self.robot.ready_configuration, float), np.asarray(self.robot.arm_configuration())]
+        candidates += extra
+        with checker.preserved_state():
+            checker.refresh()
+            q = solver.solve(pose, seeds=candidates, collision_free=True)
+        report = solver.report
+        bodies = frozenset(report.colliding_bodies)
+        return IKAnswer(q, report.reachable, self.names(bodies), bodies)
+
+    def plan(self, start, goal, checker: CollisionChecker) -> MotionResult:
+        """An OMPL path between two configurations (the seed advances per query: reproducible)."""
+        self._queries += 1
+        planner = ArmMotionPlanner(
+            checker, planner=self.planner_name, time_limit=self.time_limit, seed=self.seed * 7919 + self._queries,
+            limits=self.limits,
+        )
+        return planner.plan(start, goal)
+
+    def shoulder(self) -> np.ndarray:
+        """World position of the arm's shoulder (joint 2): where reach is measured from."""
+        try:
+            return np.asarray(self.robot.link_pose(self.robot.arm_joints[1]).position)
+        except Exception:  # noqa: BLE001 - robots without link_pose: base position at shoulder height
+            base = self.robot.base_pose()
+            return np.asarray(base.position) + np.array([0.0, 0.0, 0.9])
+
+    def reach_to(self, point) -> float:
+        return float(np.linalg.norm(np.asarray(point, float) - self.shoulder()))
+
+
+def straight_path(start, goal, step: float = 0.05) -> list[np.ndarray]:
+    """Joint-space straight line (for tiny moves the planner need not search)."""
+    a, b = np.asarray(start, float), np.asarray(goal, float)
+    count = max(2, int(math.ceil(np.max(np.abs(b - a)) / step)) + 1)
+    return [a + t * (b - a) for t in np.linspace(0.0, 1.0, count)]
+
+
+SOLVED = MotionStatus.SOLVED

@@ -1,0 +1,712 @@
+"""The Task-Motion Interface executor: one symbolic action in, an ``Outcome`` out.
+
+``TaskMotionExecutor.execute(action)`` follows the paper's Figure 8:
+(A) the action library splits the action into steps; (B) goal poses come from the KB's
+beliefs (item poses, furniture, empty slots) and grasp synthesis; (C) pregrasp/postgrasp
+poses put the long motion in free space; (D) when planning fails the approach yaw is
+varied (0, +-8, ..., +-40 degrees) within a time limit, and a failure is explained as a
+``Cause`` the task planner acts on. Execution results (gripper joint values, perception)
+are checked and written back into the KB.
+
+Poses of items are read from the KB only; the simulator provides the robot's body, its
+sensors and the collision geometry (``PlanningScene``), never a target's pose.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+
+from kb.geometry import Pose
+from planners.actions import Action, Cause, Outcome
+from planners.motion import BasePlanner, Footprint, MotionStatus
+
+from tmi import failures as fl
+from tmi import grasps as gr
+from tmi import poses as ps
+from tmi.arm import PANDA_REACH, ArmPlanning, straight_path
+from tmi.library import ActionLibrary, ActionSpec, load_library
+
+__all__ = ["TaskMotionExecutor", "HeldState"]
+
+_WORLD_Z = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass
+class HeldState:
+    """What the hand holds, as the TMI believes it: item, its pose in the hand, its size."""
+
+    item: str
+    ee_from_item: Pose
+    size: tuple[float, float, float]
+    shape: str = "box"
+
+
+@dataclass
+class _Try:
+    """One yaw try of a pick or release: its goal poses, the motions planned, the verdict."""
+
+    yaw: float
+    goals: dict[str, Any] = field(default_factory=dict)
+    plans: dict[str, Any] = field(default_factory=dict)
+    record: fl.TryRecord | None = None
+
+
+class _Run:
+    """Book-keeping of one action: motions, tries and seconds per phase."""
+
+    def __init__(self, action: Action, deadline: fl.Deadline):
+        self.action = action
+        self.deadline = deadline
+        self.motions: list[dict[str, Any]] = []
+        self.tries = 0
+        self.timings = {"tmi": 0.0, "motion": 0.0, "execution": 0.0, "perception": 0.0}
+        self.started = time.perf_counter()
+
+    def add(self, phase: str, seconds: float) -> None:
+        self.timings[phase] = self.timings.get(phase, 0.0) + seconds
+
+    def motion(self, kind: str, result, **extra) -> None:
+        status = result.status.name if hasattr(result, "status") else str(result)
+        self.motions.append(
+            {
+                "kind": kind,
+                "status": status,
+                "time_s": float(getattr(result, "planning_time_s", 0.0)),
+                "checks": int(getattr(result, "validity_checks", 0)),
+                "planner": getattr(result, "planner", ""),
+                **extra,
+            }
+        )
+
+    def details(self) -> dict[str, Any]:
+        total = time.perf_counter() - self.started
+        accounted = sum(v for k, v in self.timings.items() if k != "tmi")
+        self.timings["tmi"] = max(0.0, total - accounted)
+        return {"motions": self.motions, "tries": self.tries, "timings": dict(self.timings)}
+
+    def ok(self, message: str = "") -> Outcome:
+        return Outcome.ok(self.action, message=message, **self.details())
+
+    def failed(self, cause: Cause, message: str, objects=()) -> Outcome:
+        return Outcome.failed(self.action, cause, message, objects=tuple(objects), **self.details())
+
+
+class TaskMotionExecutor:
+    """Executes ``MoveBase``, ``FindObj``, ``PickObject``, ``ReleaseObject`` (and
+    ``ReleaseAside``) on a robot, planning with OMPL and reasoning with the KB.
+
+    Parameters
+    ----------
+    kb: the knowledge base (beliefs are read from it and observations written to it).
+    robot: the robot body (``tmi.interfaces.RobotBody``; ``sim.Robot`` fits).
+    perception: ``perceive(target_point) -> detections`` (``sim.Perception`` fits).
+    arm_executor: runs arm paths and the gripper, says what is held; also the planning
+        scene (``obstacle_bodies``/``name_of``/``body_of``) and base executor unless
+        ``scene`` / ``base_executor`` are given (``sim.SimWorld`` is all three).
+    motion_planner: OMPL planner name; ``planning_time_limit`` per query (paper: 0.5 s).
+    time_limit_per_action: the budget of the yaw-variation loop and the whole action.
+    clock: the time stamped on KB events (default: ``time.time``).
+    """
+
+    def __init__(
+        self,
+        kb,
+        robot,
+        perception,
+        arm_executor,
+        *,
+        base_executor=None,
+        scene=None,
+        motion_planner: str = "RRTConnect",
+        planning_time_limit: float = 0.5,
+        time_limit_per_action: float = 30.0,
+        seed: int = 0,
+        library: ActionLibrary | None = None,
+        gripper: gr.GripperModel | None = None,
+        base_model: ps.BasePoseModel | None = None,
+        max_tries: int = fl.MAX_TRIES,
+        find_viewpoints: int = 3,
+        clock: Callable[[], float] | None = None,
+    ):
+        self.kb = kb
+        self.robot = robot
+        self.perception = perception
+        self.arm_executor = arm_executor
+        self.base_executor = base_executor or arm_executor
+        self.scene = scene or arm_executor
+        self.library = library or load_library()
+        self.gripper = gripper or gr.GripperModel(max_opening=float(getattr(robot, "max_opening", 0.08)))
+        self.base_model = base_model or ps.BasePoseModel(
+            arm_offset=_arm_offset(robot), robot_radius=float(getattr(robot, "radius", 0.3))
+        )
+        self.time_limit = float(time_limit_per_action)
+        self.max_tries = int(max_tries)
+        self.find_viewpoints = int(find_viewpoints)
+        self.clock = clock or time.time
+        self.seed = int(seed)
+        self.arm = ArmPlanning(robot, self.scene, planner=motion_planner, time_limit=planning_time_limit, seed=seed)
+        self.max_reach = float(getattr(robot, "max_reach", PANDA_REACH))
+        self.held: HeldState | None = None
+        self._look_attempts: dict[tuple[str, str], int] = {}
+        self._handlers = {
+            "MoveBase": self._move_base,
+            "FindObj": self._find_obj,
+            "PickObject": self._pick,
+            "ReleaseObject": self._release,
+            "ReleaseAside": self._release,
+        }
+
+    # ================================================================= front door
+    def execute(self, action: Action) -> Outcome:
+        """Run one symbolic action; every outcome carries motions, tries, timings, cause."""
+        spec = self.library[action.name]
+        if action.name not in self._handlers:
+            raise KeyError(f"{action.name}: in the library but no TMI handler; known: {', '.join(self._handlers)}")
+        args = spec.bind(action.args)
+        run = _Run(action, fl.Deadline(self.time_limit))
+        return self._handlers[action.name](spec, args, run)
+
+    # ================================================================= MoveBase
+    def _move_base(self, spec: ActionSpec, args: dict, run: _Run) -> Outcome:
+        target = args["to"]
+        began = time.perf_counter()
+        goal = self._base_goal(target)
+        if goal is None:
+            return run.failed(Cause.BASE_BLOCKED, f"MoveBase: no base pose known for target {target!r}")
+        run.add("tmi", 0.0)
+        for step in spec.steps:
+            if step.primitive == "base_plan":
+                outcome = self._base_global(goal, run)
+            elif step.primitive == "base_approach":
+                outcome = self._base_local(goal, run)
+            else:
+                raise ValueError(f"MoveBase step {step.name}: primitive {step.primitive} is not a base primitive")
+            if outcome is not None:
+                return outcome
+        self._tell_base()
+        run.tries = 1
+        return run.ok(f"base at {target} ({time.perf_counter() - began:.2f} s)")
+
+    def _base_goal(self, target: str) -> Pose | None:
+        """Where to stand for ``target``: an item's reach pose or a furniture's front."""
+        try:
+            return ps.base_pose_for_target(self.kb, target, self.base_model)
+        except (ValueError, KeyError, TypeError):
+            return None
+
+    def _staging(self, goal: Pose) -> np.ndarray:
+        """The global-mode goal: in front of the final pose, far enough for the disc model."""
+        yaw = goal.yaw
+        backward = -np.array([math.cos(yaw), math.sin(yaw)])
+        planner = self._base_planner()
+        xy = np.asarray(goal.position[:2])
+        for k in range(0, 20):
+            candidate = xy + backward * 0.05 * k
+            if planner.is_valid(candidate[0], candidate[1]):
+                return np.array([candidate[0], candidate[1], yaw])
+        return np.array([xy[0], xy[1], yaw])
+
+    def _base_planner(self) -> BasePlanner:
+        footprints, lo, hi = [], np.array([-5.0, -5.0]), np.array([5.0, 5.0])
+        for furniture_id in self._furniture_ids():
+            f = ps.furniture_of(self.kb, furniture_id)
+            footprints.append(Footprint(f.pose.position[0], f.pose.position[1], f.pose.yaw, f.size[0], f.size[1],
+                                        body=self.scene.body_of(furniture_id)))
+            corner = np.asarray(f.pose.position[:2])
+            lo, hi = np.minimum(lo, corner - 3.0), np.maximum(hi, corner + 3.0)
+        base = np.asarray(self.robot.base_pose().position[:2])
+        lo, hi = np.minimum(lo, base - 1.0), np.maximum(hi, base + 1.0)
+        radius = float(getattr(self.robot, "radius", 0.3))
+        return BasePlanner(footprints, radius, (lo[0], hi[0], lo[1], hi[1]), seed=self.seed,
+                           time_limit=min(2.0, max(0.5, self.arm.time_limit * 2)))
+
+    def _furniture_ids(self) -> list[str]:
+        try:
+            return sorted(self.kb.individuals("Furniture"))
+        except TypeError:
+            return sorted(self.kb.individuals(cls="Furniture"))
+
+    def _base_global(self, goal: Pose, run: _Run) -> Outcome | None:
+        began = time.perf_counter()
+        planner = self._base_planner()
+        start = _xyyaw(self.robot.base_pose())
+        staging = self._staging(goal)
+        if np.linalg.norm(staging[:2] - start[:2]) < 0.02 and abs(_wrap(staging[2] - start[2])) < 0.02:
+            run.add("motion", time.perf_counter() - began)
+            return None
+        if not planner.is_valid(start[0], start[1]):
+            # already close to furniture (the local mode brought it there): back out straight
+            result = planner.approach_path(start, staging)
+        else:
+            result = planner.plan(start, staging)
+        run.add("motion", time.perf_counter() - began)
+        run.motion("global_navigation", result)
+        if not result.solved:
+            names = self.arm.names(b for b in result.colliding_at_goal if isinstance(b, int))
+            return run.failed(Cause.BASE_BLOCKED, f"MoveBase: no base path to {staging.round(2).tolist()} "
+                                                  f"({result.status.name})", names)
+        return self._follow_base(result.path, run)
+
+    def _base_local(self, goal: Pose, run: _Run) -> Outcome | None:
+        began = time.perf_counter()
+        planner = self._base_planner()
+        start = _xyyaw(self.robot.base_pose())
+        result = planner.approach_path(start, _xyyaw(goal), radius=0.0)
+        run.add("motion", time.perf_counter() - began)
+        run.motion("local_approach", result)
+        if not result.solved:
+            return run.failed(Cause.BASE_BLOCKED, f"MoveBase: the final approach is blocked ({result.status.name})")
+        return self._follow_base(result.path, run)
+
+    def _follow_base(self, path, run: _Run) -> Outcome | None:
+        began = time.perf_counter()
+        self._ensure_ready(run)
+        self.base_executor.follow_base_path(path)
+        run.add("execution", time.perf_counter() - began)
+        return None
+
+    def _tell_base(self) -> None:
+        _call(self.kb, "set_robot_base", self.robot.base_pose(), self.clock())
+
+    def _ensure_ready(self, run: _Run) -> None:
+        """Fold the arm before the base moves (the long motion happens in free space)."""
+        q = np.asarray(self.robot.arm_configuration())
+        ready = np.asarray(self.robot.ready_configuration)
+        if np.max(np.abs(q - ready)) < 1e-2:
+            return
+        checker = self.arm.checker(exclude=self._held_ids(), held=self._held_object_model())
+        result = self.arm.plan(q, ready, checker)
+        run.motion("return_ready", result)
+        if result.solved:
+            self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs())
+
+    # ================================================================= FindObj
+    def _find_obj(self, spec: ActionSpec, args: dict, run: _Run) -> Outcome:
+        item, place = args["item"], args["place"]
+        furniture = ps.furniture_of(self.kb, place)
+        key = (item, place)
+        attempt = self._look_attempts.get(key, 0)
+        for view in range(self.find_viewpoints):
+            run.tries += 1
+            if view > 0 or attempt > 0:
+                if run.deadline.expired():
+                    break
+                moved = self._move_to_viewpoint(furniture, item, attempt + view, run)
+                if moved is not None:
+                    continue
+            for point in self._look_points(furniture, item):
+                seen = self._look(point, run)
+                if item in seen:
+                    self._look_attempts[key] = 0
+                    return run.ok(f"{item} seen on {place} from view {attempt + view}")
+        self._look_attempts[key] = attempt + self.find_viewpoints
+        _call(self.kb, "forget_pose", item, self.clock())
+        return run.failed(Cause.NOT_FOUND, f"FindObj: {item} not seen on {place} from {run.tries} viewpoints")
+
+    def _look_points(self, furniture: ps.Furniture, item: str) -> list[np.ndarray]:
+        """Where to point the camera: the item's believed pose, else each level's centre."""
+        pose = _safe(lambda: self.kb.pose_of(item))
+        if pose is not None:
+            return [np.asarray(pose.position)]
+        levels = furniture.levels or (furniture.size[2],)
+        centre = np.asarray(furniture.pose.position[:2])
+        return [np.array([centre[0], centre[1], z + 0.08]) for z in levels]
+
+    def _look(self, point, run: _Run) -> set[str]:
+        began = time.perf_counter()
+        self.robot.point_camera_at(point)
+        detections = self.perception.perceive(point)
+        run.add("perception", time.perf_counter() - began)
+        seen = set()
+        for d in detections:
+            seen.add(d.id)
+            _call(self.kb, "perceive", d.id, d.cls, d.pose, tuple(d.size), float(d.confidence), float(d.time))
+        return seen
+
+    def _move_to_viewpoint(self, furniture, item, attempt: int, run: _Run) -> Outcome | None:
+        pose = _safe(lambda: self.kb.pose_of(item))
+        point = pose.position if pose is not None else furniture.pose.position
+        goal = ps.viewpoint(furniture, point, attempt, self.base_model)
+        failure = self._base_local(goal, run)
+        if failure is None:
+            self._tell_base()
+        return failure
+
+    # ================================================================= PickObject
+    def _pick(self, spec: ActionSpec, args: dict, run: _Run) -> Outcome:
+        item, place = args["item"], args.get("place", "")
+        if self.held is not None:
+            return run.failed(Cause.MOTION_FAILED, f"PickObject({item}): the hand already holds {self.held.item}")
+        plan = self._plan_pick(spec, item, place, run)
+        if isinstance(plan, Outcome):
+            return plan
+        return self._execute_pick(spec, item, *plan, run)
+
+    def plan_pick(self, item: str, place: str = "") -> tuple[Outcome, dict | None]:
+        """Plan (do not execute) a pick of ``item``: the outcome of planning and the motions.
+
+        The benchmark of Table 3 measures exactly this: whether TMI and AM find grasp
+        poses and collision-free motions, with how many tries and how much planning time.
+        """
+        action = Action("PickObject", (getattr(self.robot, "id", "robot_1"), item, place))
+        spec = self.library["PickObject"]
+        run = _Run(action, fl.Deadline(self.time_limit))
+        plan = self._plan_pick(spec, item, place, run)
+        if isinstance(plan, Outcome):
+            return plan, None
+        pose, size, shape, grasp, attempt = plan
+        return run.ok(f"planned {item} at yaw {math.degrees(attempt.yaw):.0f} deg"), {
+            "grasp": grasp, "yaw": attempt.yaw, "plans": attempt.plans, "goals": attempt.goals,
+        }
+
+    def _plan_pick(self, spec: ActionSpec, item: str, place: str, run: _Run):
+        """Grasps from the believed cuboid, then the yaw tries; a failure Outcome or the plan."""
+        began = time.perf_counter()
+        pose = _safe(lambda: self.kb.pose_of(item))
+        if pose is None:
+            return run.failed(Cause.NOT_FOUND, f"PickObject: the KB believes no pose of {item}; FindObj first")
+        size = tuple(float(v) for v in self.kb.size_of(item))
+        shape = self._shape_of(item)
+        shoulder = self.arm.shoulder()
+        grasps = gr.synthesize_grasps(pose, size, shoulder[:2], self.gripper, shape=shape, object_id=item,
+                                      allowed_yaw_range=self._allowed_yaws(item))
+        run.add("tmi", time.perf_counter() - began)
+        if not grasps:
+            return run.failed(Cause.NO_GRASP, grasps.reason)
+        support = place or ps.support_of(self.kb, item) or ""
+        tries: list[fl.TryRecord] = []
+        for yaw in fl.yaw_schedule(grasps.initial_yaw, max_tries=self.max_tries):
+            if run.tries and run.deadline.expired():
+                break
+            choice = _grasp_for_yaw(grasps, yaw, shoulder)
+            if choice is None:
+                continue
+            grasp, offset = choice
+            run.tries += 1
+            attempt = self._plan_pick_try(spec, item, support, pose, grasp, offset, run)
+            tries.append(attempt.record)
+            if attempt.record.stage == "ok":
+                return pose, size, shape, grasp, attempt
+        occluders = self._occluders(item)
+        diagnosis = fl.classify_motion_failures(item, tries, occluders=occluders, timed_out=run.deadline.expired())
+        return run.failed(diagnosis.cause, f"PickObject: {diagnosis.message}", diagnosis.objects)
+
+    def _shape_of(self, item: str) -> str:
+        shape = _safe(lambda: self.kb.shape_of(item)) if hasattr(self.kb, "shape_of") else None
+        return shape if shape in ("box", "cylinder") else "box"
+
+    def _allowed_yaws(self, item: str):
+        """Limited reachable directions, if the KB knows them (``reachable_yaws(item, Lo, Hi)``)."""
+        return None
+
+    def _occluders(self, item: str) -> tuple[str, ...]:
+        answers = _safe(lambda: self.kb.ask("occludes", "X", item)) or []
+        return tuple(sorted({a["X"] for a in answers if a.get("X") and a["X"] != item}))
+
+    def _plan_pick_try(self, spec, item, support, pose, grasp, offset, run) -> _Try:
+        """Goal poses of one try, IK for each, then a plan for every arm step (nothing moves)."""
+        attempt = _Try(yaw=grasp.approach_yaw + offset)
+        for flip in (False, True):
+            goals = {
+                "pregrasp": gr.pregrasp_pose(grasp, 0.10, offset, flip=flip),
+                "grasp": gr.grasp_pose(grasp, offset, flip=flip),
+                "lift": gr.lift_pose(grasp, 0.03, offset, flip=flip),
+                "postgrasp": gr.postgrasp_pose(grasp, 0.03, 0.10, offset, flip=flip),
+            }
+            held = self.arm.held(item, goals["grasp"], pose)
+            record = self._plan_steps(spec, attempt, goals, item=item, support=support, held=held, run=run)
+            attempt.record = record
+            if record.stage == "ok" or record.stage == "plan":
+                break
+        return attempt
+
+    def _plan_steps(self, spec, attempt: _Try, goals: dict, *, item, support, held, run) -> fl.TryRecord:
+        """IK for every goal of a try and a motion plan between consecutive goals."""
+        began = time.perf_counter()
+        yaw = attempt.yaw
+        q = np.asarray(self.robot.arm_configuration(), float)
+        previous_goal = None
+        plans = {}
+        for step in spec.steps_with("arm_plan"):
+            exclude = [item] if step.near or step.held else []
+            if step.held and step.near and support:
+                exclude.append(support)
+            checker = self.arm.checker(exclude=exclude + self._held_ids(), held=held if step.held else None)
+            if step.goal == "ready":
+                goal_q = np.asarray(self.robot.ready_configuration, float)
+            else:
+                answer = self.arm.ik(goals[step.goal], checker, seeds=[q] + ([previous_goal] if previous_goal is not None else []))
+                if answer.q is None:
+                    run.add("motion", time.perf_counter() - began)
+                    point = goals[step.goal].position
+                    stage = "ik_collision" if answer.reachable else "ik"
+                    blockers = tuple(n for n in answer.colliding if self._movable(n) and n != item)
+                    run.motion(step.name, _Status("NO_IK" if not answer.reachable else "GOAL_IN_COLLISION"),
+                               yaw_deg=math.degrees(yaw), blockers=list(blockers))
+                    return fl.TryRecord(yaw, stage, step.name, "NO_IK" if stage == "ik" else "GOAL_IN_COLLISION",
+                                        blockers, self.arm.reach_to(point), self.max_reach)
+                goal_q = answer.q
+            if step.near and previous_goal is not None and np.max(np.abs(goal_q - q)) < 0.02:
+                result = _Solved(straight_path(q, goal_q))
+            else:
+                result = self.arm.plan(q, goal_q, checker)
+            run.motion(step.name, result, yaw_deg=math.degrees(yaw))
+            if not result.solved:
+                run.add("motion", time.perf_counter() - began)
+                blockers = tuple(n for n in self.arm.names(result.colliding_at_goal) if self._movable(n) and n != item)
+                return fl.TryRecord(yaw, "plan", step.name, result.status.name, blockers)
+            plans[step.name] = result
+            previous_goal = goal_q
+            q = goal_q
+        attempt.goals = goals
+        attempt.plans = plans
+        run.add("motion", time.perf_counter() - began)
+        return fl.TryRecord(yaw, "ok")
+
+    def _movable(self, individual: str) -> bool:
+        """Items can be relocated; furniture and the robot cannot (they never 'block')."""
+        if individual in (getattr(self.robot, "id", ""), getattr(self.robot, "hand_id", "")):
+            return False
+        return not ps._is_furniture(self.kb, individual)
+
+    def _execute_pick(self, spec, item, pose, size, shape, grasp, attempt: _Try, run: _Run) -> Outcome:  # noqa: PLR0913
+        began = time.perf_counter()
+        grasp_ee = attempt.goals["grasp"]
+        for step in spec.steps:
+            if step.primitive == "arm_plan":
+                kwargs = self._follow_kwargs(allowed=(item,) if step.near or step.held else ())
+                self.arm_executor.follow_arm_path(attempt.plans[step.name].path, **kwargs)
+            elif step.primitive == "gripper_close":
+                self.arm_executor.close_gripper()
+                # the hand now holds the item: it moves with the hand from here on
+                self.held = HeldState(item, grasp_ee.inverse().compose(pose), size, shape)
+            elif step.primitive == "check_grasp":
+                if not self._holds(item, grasp.width):
+                    run.add("execution", time.perf_counter() - began)
+                    return self._grasp_lost(item, run, "after closing the gripper")
+        run.add("execution", time.perf_counter() - began)
+        if not self._holds(item, grasp.width):
+            return self._grasp_lost(item, run, "after lifting it")
+        now = self.clock()
+        _call(self.kb, "grasped", item, self.robot.hand_id, now)
+        _call(self.kb, "set_hand", True, float(self.robot.gripper_opening()), now)
+        return run.ok(f"picked {item} at yaw {math.degrees(attempt.yaw):.0f} deg after {run.tries} tries")
+
+    def _holds(self, item: str, width: float) -> bool:
+        """The paper reads the gripper's joint values; the executor also says what it holds."""
+        opening = float(self.robot.gripper_opening())
+        if not fl.gripper_holds(opening, width, min_opening=self.gripper.min_opening * 0.5, slack=0.03):
+            return False
+        held = _safe(self.arm_executor.held_object)
+        if held is None:
+            return False
+        name = held if isinstance(held, str) else self.scene.name_of(held)
+        return name == item
+
+    def _grasp_lost(self, item: str, run: _Run, when: str) -> Outcome:
+        opening = float(self.robot.gripper_opening())
+        self.held = None
+        _safe(self.arm_executor.open_gripper)
+        now = self.clock()
+        _call(self.kb, "forget_pose", item, now)
+        _call(self.kb, "set_hand", False, float(self.robot.gripper_opening()), now)
+        self._ensure_ready(run)
+        return run.failed(Cause.GRASP_LOST, f"PickObject: {item} is not in the hand {when} (opening {opening:.3f} m)",
+                          (item,))
+
+    # ================================================================= ReleaseObject
+    def _release(self, spec: ActionSpec, args: dict, run: _Run) -> Outcome:
+        item, place = args["item"], args["place"]
+        began = time.perf_counter()
+        if self.held is None or self.held.item != item:
+            holding = self.held.item if self.held else "nothing"
+            return run.failed(Cause.GRASP_LOST, f"ReleaseObject: expected to hold {item}, the hand holds {holding}",
+                              (item,))
+        if not self._holds(item, min(self.held.size[:2])):
+            return self._grasp_lost(item, run, "before releasing it")
+        furniture = ps.furniture_of(self.kb, place)
+        slots = self._slots(furniture, item)
+        run.add("tmi", time.perf_counter() - began)
+        if not slots:
+            return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: no empty slot for {item} on {place}")
+        shoulder = self.arm.shoulder()
+        world_from_ee = self.robot.ee_pose()
+        tries: list[fl.TryRecord] = []
+        for slot in slots[:3]:
+            heading = math.atan2(slot[1] - shoulder[1], slot[0] - shoulder[0])
+            for yaw in fl.yaw_schedule(heading, max_tries=self.max_tries):
+                if run.tries and run.deadline.expired():
+                    break
+                run.tries += 1
+                attempt = self._plan_release_try(spec, item, place, slot, yaw, world_from_ee, run)
+                tries.append(attempt.record)
+                if attempt.record.stage == "ok":
+                    return self._execute_release(spec, item, place, attempt, run)
+        diagnosis = fl.classify_motion_failures(item, tries, timed_out=run.deadline.expired())
+        return run.failed(diagnosis.cause, f"ReleaseObject: {diagnosis.message}", diagnosis.objects)
+
+    def _slots(self, furniture: ps.Furniture, item: str) -> list[np.ndarray]:
+        size = list(self.held.size)
+        answers = _safe(lambda: self.kb.ask("empty_slot", furniture.id, size, "P")) or []
+        points = [np.asarray(a["P"], float) for a in answers if "P" in a]
+        reachable = [p for p in points if self.arm.reach_to(p) <= self.max_reach - 0.1]
+        return ps.choose_slot(furniture, reachable or points, prefer_xy=self.arm.shoulder())
+
+    def _plan_release_try(self, spec, item, place, slot, yaw, world_from_ee: Pose, run) -> _Try:
+        """The item at the slot with the hand approaching along ``yaw``; mirrors the pick."""
+        attempt = _Try(yaw=yaw)
+        item_pose_now = world_from_ee.compose(self.held.ee_from_item)
+        ee_yaw_now = _approach_yaw(world_from_ee)
+        turn = _yaw_pose(_wrap(yaw - ee_yaw_now))
+        rotated = Pose((0.0, 0.0, 0.0), turn.compose(Pose((0, 0, 0), item_pose_now.orientation)).orientation)
+        item_goal = Pose((float(slot[0]), float(slot[1]), float(slot[2]) + 0.01), rotated.orientation)
+        release = item_goal.compose(self.held.ee_from_item.inverse())
+        gad = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+        goals = {
+            "prerelease": Pose(tuple(np.asarray(release.position) - 0.10 * gad + 0.01 * _WORLD_Z), release.orientation),
+            "release": release,
+            "retreat": Pose(tuple(np.asarray(release.position) - 0.10 * gad), release.orientation),
+        }
+        attempt.goals = {**goals, "item_goal": item_goal}
+        held_model = self.arm.held(item, release, item_goal)
+        record = self._plan_steps(spec, attempt, goals, item=item, support=place, held=held_model, run=run)
+        attempt.goals["item_goal"] = item_goal
+        attempt.record = record
+        return attempt
+
+    def _execute_release(self, spec, item, place, attempt: _Try, run: _Run) -> Outcome:
+        began = time.perf_counter()
+        intended = attempt.goals["item_goal"]
+        for step in spec.steps:
+            if step.primitive == "arm_plan":
+                kwargs = self._follow_kwargs(allowed=(item,) if step.near or step.held else ())
+                self.arm_executor.follow_arm_path(attempt.plans[step.name].path, **kwargs)
+            elif step.primitive == "gripper_open":
+                self.arm_executor.open_gripper()
+                self.held = None
+                now = self.clock()
+                _call(self.kb, "released", item, self.robot.hand_id, now)
+                _call(self.kb, "set_hand", False, float(self.robot.gripper_opening()), now)
+            elif step.primitive == "check_release":
+                run.add("execution", time.perf_counter() - began)
+                return self._check_release(item, place, intended, run)
+        run.add("execution", time.perf_counter() - began)
+        return run.ok(f"released {item} on {place}")
+
+    def _check_release(self, item, place, intended: Pose, run: _Run) -> Outcome:
+        """Perceive the slot again: the item must rest where it was released."""
+        expected = np.asarray(intended.position) - np.array([0.0, 0.0, 0.01])
+        seen = self._look(expected, run)
+        observed = _safe(lambda: self.kb.pose_of(item)) if item in seen else None
+        if observed is None or not fl.release_ok(expected, observed.position):
+            where = "not seen" if observed is None else f"seen at {np.round(observed.position, 3).tolist()}"
+            if observed is None:
+                _call(self.kb, "forget_pose", item, self.clock())
+            return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: {item} expected at "
+                                                    f"{np.round(expected, 3).tolist()} on {place}, {where}", (item,))
+        return run.ok(f"released {item} on {place}")
+
+    # ================================================================= helpers
+    def _held_ids(self) -> list[str]:
+        return [self.held.item] if self.held else []
+
+    def _held_object_model(self):
+        if self.held is None:
+            return None
+        world_from_ee = self.robot.ee_pose()
+        return self.arm.held(self.held.item, world_from_ee, world_from_ee.compose(self.held.ee_from_item))
+
+    def _follow_kwargs(self, allowed=()) -> dict:
+        kwargs = {}
+        if self.held is not None:
+            kwargs["held"] = self.held.item
+        if allowed:
+            kwargs["allowed_contacts"] = tuple(allowed)
+        return kwargs
+
+
+# --------------------------------------------------------------------- small helpers
+class _Status:
+    """A motion 'result' for a failed IK query (no planner ran)."""
+
+    def __init__(self, name: str):
+        self.status = type("S", (), {"name": name})()
+        self.planning_time_s = 0.0
+        self.validity_checks = 0
+        self.planner = "ik"
+
+
+class _Solved:
+    """A straight joint path that needed no planner (a negligible approach)."""
+
+    def __init__(self, path):
+        self.path = path
+        self.status = MotionStatus.SOLVED
+        self.solved = True
+        self.planning_time_s = 0.0
+        self.validity_checks = 0
+        self.planner = "straight"
+        self.colliding_at_goal = set()
+
+
+def _grasp_for_yaw(grasps: gr.GraspSet, yaw: float, shoulder) -> tuple[gr.Grasp, float] | None:
+    """The grasp that reaches approach ``yaw`` with the smallest turn of the hand, if any."""
+    best = None
+    for g in grasps:
+        offset = _wrap(yaw - g.approach_yaw)
+        if abs(offset) > g.yaw_range + 1e-9:
+            continue
+        gad = np.array([math.cos(yaw), math.sin(yaw)])
+        if gad @ (np.asarray(g.gcp[:2]) - np.asarray(shoulder[:2])) <= 0:
+            continue
+        if best is None or abs(offset) < abs(best[1]):
+            best = (g, offset)
+    return best
+
+
+def _approach_yaw(world_from_ee: Pose) -> float:
+    z = world_from_ee.matrix()[:3, 2]
+    return math.atan2(z[1], z[0])
+
+
+def _yaw_pose(yaw: float) -> Pose:
+    return Pose.from_xyz_yaw(0.0, 0.0, 0.0, yaw)
+
+
+def _xyyaw(pose: Pose) -> np.ndarray:
+    return np.array([pose.position[0], pose.position[1], pose.yaw])
+
+
+def _wrap(angle: float) -> float:
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def _arm_offset(robot) -> tuple[float, float]:
+    """Where the arm's shoulder sits in the base frame (for base pose computation)."""
+    try:
+        base = robot.base_pose()
+        shoulder = robot.link_pose(robot.arm_joints[1]).position
+        local = base.inverse().transform_point(shoulder)
+        return (float(local[0]), float(local[1]))
+    except Exception:  # noqa: BLE001
+        return (0.0, 0.0)
+
+
+def _safe(fn):
+    try:
+        return fn()
+    except Exception:  # noqa: BLE001 - a belief the KB does not have is simply absent
+        return None
+
+
+def _call(kb, method: str, *args):
+    """Write an observation into the KB if it supports that kind of event."""
+    fn = getattr(kb, method, None)
+    if fn is not None:
+        return fn(*args)
+    return None
