@@ -1,0 +1,251 @@
+"""Picking-motion planning time on grocery.yaml (the paper's footnote 4: 2.93 s with
+RRTConnect, 3.25 s with BiTRRT over 10 repetitions).
+
+For each front-row item of the display shelf the mobile Panda, parked in front of the
+display, plans ready -> pregrasp -> grasp with a horizontal side grasp computed from the
+item's ground-truth pose (approach along the shelf's -x, its front being its local +x
+face; pregrasp 10 cm back). IK goals are computed once per item (seeded); the timed part
+is OMPL planning of both segments. During pregrasp -> grasp the target item is not an
+obstacle (the open gripper closes around it; MoveIt's pick pipeline allows the same).
+
+BiTRRT is not exposed by the ompl 2.0.1 PyPI bindings (neither is TRRT); the "BiTRRT"
+entry then runs BKPIECE1, the other bidirectional tree planner the bindings have, and
+says so in its ``planner`` field.
+
+    python benchmarks/motion.py [--reps 20] [--json] [--plot FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import time
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pybullet as p
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from kb.geometry import Pose  # noqa: E402
+from planners.motion import ArmMotionPlanner, CollisionChecker, InverseKinematics, planner_names  # noqa: E402
+
+SCENE = "grocery"
+SHELF = "display_1"
+PREGRASP_BACK = 0.10
+BASE_CLEARANCE = 0.25  # chassis front to shelf front: the shoulder then sits ~0.55 m from the front row
+
+
+def substitute(name: str) -> str:
+    """The planner run for ``name``: itself if the bindings have it, else the closest one."""
+    if name in planner_names():
+        return name
+    if name == "BiTRRT":
+        for candidate in ("TRRT", "BKPIECE1", "LBKPIECE1"):
+            if candidate in planner_names():
+                return candidate
+    raise SystemExit(f"planner {name!r} is not in the bindings; known: {', '.join(planner_names())}")
+
+
+# --------------------------------------------------------------------------- world
+def _box(client, centre, half, yaw=0.0, colour=(0.7, 0.7, 0.7, 1.0)) -> int:
+    shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
+    visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=colour, physicsClientId=client)
+    return p.createMultiBody(0, shape, visual, basePosition=centre,
+                             baseOrientation=p.getQuaternionFromEuler((0, 0, yaw)), physicsClientId=client)
+
+
+def _furniture_bodies(client, furniture) -> list[int]:
+    """Boards, sides and back of a shelf (or one solid box), as static boxes."""
+    depth, width, height = furniture.size
+    t = furniture.board
+    frame = furniture.world_from_furniture()
+    parts = []  # (local centre, half extents)
+    if furniture.cls == "Shelf":
+        for level in furniture.levels:
+            parts.append(((0.0, 0.0, level - t / 2), (depth / 2, width / 2, t / 2)))
+        parts.append(((0.0, 0.0, height - t / 2), (depth / 2, width / 2, t / 2)))
+        for side in (-1, 1):
+            parts.append(((0.0, side * (width / 2 - t / 2), height / 2), (depth / 2, t / 2, height / 2)))
+        parts.append(((-depth / 2 + t / 2, 0.0, height / 2), (t / 2, width / 2, height / 2)))
+    else:
+        parts.append(((0.0, 0.0, height / 2), (depth / 2, width / 2, height / 2)))
+    return [_box(client, frame.transform_point(c), h, furniture.pose.yaw) for c, h in parts]
+
+
+def _item_body(client, scene, item) -> int:
+    pose = scene.item_world_pose(item)
+    sx, sy, sz = item.size
+    if item.shape == "cylinder":
+        shape = p.createCollisionShape(p.GEOM_CYLINDER, radius=sx / 2, height=sz, physicsClientId=client)
+    else:
+        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=(sx / 2, sy / 2, sz / 2), physicsClientId=client)
+    return p.createMultiBody(item.mass, shape, basePosition=pose.position, baseOrientation=pose.orientation,
+                             physicsClientId=client)
+
+
+def build_world(client):
+    """The grocery scene in PyBullet: (scene, robot, {name: body id}).
+
+    Uses ``sim.SimWorld`` when the simulator provides it, otherwise builds the furniture
+    and items from the scene file here (static boxes and cylinders, no physics stepping).
+    """
+    import sim
+
+    scene = sim.load_scene(SCENE)
+    if hasattr(sim, "SimWorld"):
+        world = sim.SimWorld(scene, client=client) if "client" in sim.SimWorld.__init__.__code__.co_varnames else sim.SimWorld(scene)
+        return scene, world.robot, dict(world.bodies)
+    bodies = {}
+    for furniture in scene.furniture:
+        for k, body in enumerate(_furniture_bodies(client, furniture)):
+            bodies[f"{furniture.id}#{k}"] = body
+    for item in scene.items:
+        bodies[item.id] = _item_body(client, scene, item)
+    robot = sim.Robot(client, scene.robot.model)
+    return scene, robot, bodies
+
+
+def park_in_front(scene, robot) -> None:
+    """Base facing the display, its chassis BASE_CLEARANCE in front of the shelf's front face."""
+    shelf = scene.furniture_by_id(SHELF)
+    frame = shelf.world_from_furniture()
+    distance = shelf.size[0] / 2 + 0.25 + BASE_CLEARANCE  # chassis half-depth 0.25
+    x, y, _ = frame.transform_point((distance, 0.0, 0.0))
+    robot.set_base_pose(x, y, shelf.pose.yaw + math.pi)
+
+
+def side_grasp(scene, item) -> tuple[Pose, Pose]:
+    """(pregrasp, grasp) poses of the grasp centre: gripper z along the shelf's -x, fingers across y."""
+    shelf = scene.furniture_by_id(item.placement.on)
+    centre = scene.item_world_pose(item)
+    yaw = shelf.pose.yaw
+    approach = np.array([-math.cos(yaw), -math.sin(yaw), 0.0])  # into the shelf
+    closing = np.array([-math.sin(yaw), math.cos(yaw), 0.0])
+    rotation = np.column_stack([np.cross(closing, approach), closing, approach])
+    grasp = np.eye(4)
+    grasp[:3, :3], grasp[:3, 3] = rotation, centre.position
+    pregrasp = grasp.copy()
+    pregrasp[:3, 3] -= PREGRASP_BACK * approach
+    return Pose.from_matrix(pregrasp), Pose.from_matrix(grasp)
+
+
+def front_items(scene):
+    """Front-row items of the display (the largest offset x on each level)."""
+    items = scene.items_on(SHELF)
+    front_x = max(i.placement.offset[0] for i in items)
+    return [i for i in items if abs(i.placement.offset[0] - front_x) < 1e-9]
+
+
+# --------------------------------------------------------------------------- run
+def goals(scene, robot, bodies, items):
+    """IK goals (pregrasp_q, grasp_q) per item; items without collision-free IK are reported."""
+    obstacles = list(bodies.values())
+    limits = robot.arm_limits()
+    found, missing = {}, []
+    for item in items:
+        pre_pose, grasp_pose = side_grasp(scene, item)
+        full = CollisionChecker(robot.client, robot.body, robot.arm_joints, obstacles=obstacles)
+        near = CollisionChecker(robot.client, robot.body, robot.arm_joints,
+                                obstacles=[b for b in obstacles if b != bodies[item.id]])
+        rng = np.random.default_rng(0)
+        pre = InverseKinematics(robot.client, robot.body, robot.arm_joints, robot.ee_link, limits,
+                                ready_q=robot.ready_configuration, checker=full).solve(
+            pre_pose, rng=rng, random_seeds=20, collision_free=True)
+        grasp = None
+        if pre is not None:
+            grasp = InverseKinematics(robot.client, robot.body, robot.arm_joints, robot.ee_link, limits,
+                                      ready_q=pre, checker=near).solve(
+                grasp_pose, seeds=[pre, *[rng.uniform(*limits) for _ in range(20)]], collision_free=True)
+        if pre is None or grasp is None:
+            missing.append(item.id)
+        else:
+            found[item.id] = (pre, grasp, full, near)
+    return found, missing
+
+
+def run(planner_key: str, goals_by_item, ready, reps: int, progress) -> dict:
+    name = substitute(planner_key)
+    times, solved, checks, check_seconds = [], 0, 0, 0.0
+    for item_id, (pre, grasp, full, near) in goals_by_item.items():
+        for rep in range(reps):
+            seed = 1000 * rep + zlib.crc32(item_id.encode()) % 997
+            first = ArmMotionPlanner(full, planner=name, seed=seed).plan(ready, pre)
+            second = ArmMotionPlanner(near, planner=name, seed=seed).plan(pre, grasp) if first.solved else None
+            elapsed = first.planning_time_s + (second.planning_time_s if second else 0.0)
+            times.append(elapsed)
+            solved += bool(second and second.solved)
+            checks += first.validity_checks + (second.validity_checks if second else 0)
+            check_seconds += elapsed
+            progress.update(1)
+    ordered = sorted(times)
+    return {
+        "success": solved / len(times),
+        "median_s": statistics.median(ordered),
+        "p95_s": ordered[min(len(ordered) - 1, math.ceil(0.95 * len(ordered)) - 1)],
+        "checks_per_s": checks / check_seconds if check_seconds else 0.0,
+        "planner": name,
+        "_times": times,
+    }
+
+
+def plot(results: dict, path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axis = plt.subplots(figsize=(6, 4))
+    labels = [f"{key}\n({r['planner']})" if r["planner"] != key else key for key, r in results.items()]
+    axis.boxplot([r["_times"] for r in results.values()], labels=labels)
+    axis.axhline(0.3, linestyle="--", color="grey", label="target median 0.3 s")
+    axis.set_ylabel("planning time ready -> pregrasp -> grasp (s)")
+    axis.set_title("grocery.yaml, display_1 front items")
+    axis.legend()
+    figure.tight_layout()
+    figure.savefig(path)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--reps", type=int, default=20)
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--plot", metavar="FILE", help="save a box plot of the planning times")
+    args = parser.parse_args(argv)
+    from tqdm import tqdm
+
+    client = p.connect(p.DIRECT)
+    try:
+        scene, robot, bodies = build_world(client)
+        park_in_front(scene, robot)
+        robot.set_arm_configuration(robot.ready_configuration)
+        ready = np.asarray(robot.ready_configuration, float)
+        began = time.perf_counter()
+        goals_by_item, missing = goals(scene, robot, bodies, front_items(scene))
+        ik_seconds = time.perf_counter() - began
+        keys = ["RRTConnect", "BiTRRT"]
+        with tqdm(total=len(keys) * len(goals_by_item) * args.reps, file=sys.stderr, desc="motion") as progress:
+            results = {key: run(key, goals_by_item, ready, args.reps, progress) for key in keys}
+    finally:
+        p.disconnect(client)
+    if args.plot:
+        plot(results, args.plot)
+    public = {key: {k: v for k, v in r.items() if not k.startswith("_")} for key, r in results.items()}
+    if args.json:
+        print(json.dumps(public))
+        return 0
+    print(f"scene {SCENE}: {len(goals_by_item)} front items of {SHELF} with IK goals ({ik_seconds:.2f} s of IK)"
+          + (f"; no collision-free IK for {', '.join(missing)}" if missing else ""))
+    for key, r in public.items():
+        label = key if r["planner"] == key else f"{key} (absent; ran {r['planner']})"
+        print(f"{label:32s} success {r['success']:.2f}  median {r['median_s']:.3f} s  p95 {r['p95_s']:.3f} s  "
+              f"{r['checks_per_s']:.0f} checks/s")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
