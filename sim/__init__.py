@@ -1,6 +1,12 @@
 """The simulator: scenes, PyBullet world, robot models, perception, execution, faults."""
 
-from sim.robots import Robot
-from sim.scene import Furniture, Item, Scene, load_scene
+from sim.execution import ExecutionResult, ExecutionStatus
+from sim.faults import FaultConfig
+from sim.robots import ROBOT_MODELS, Robot
+from sim.scene import FURNITURE_CLASSES, ITEM_CLASSES, Furniture, Item, Scene, available_scenes, load_scene
+from sim.world import SimWorld
 
-__all__ = ["Furniture", "Item", "Robot", "Scene", "load_scene"]
+__all__ = [
+    "ExecutionResult", "ExecutionStatus", "FaultConfig", "FURNITURE_CLASSES", "Furniture", "ITEM_CLASSES",
+    "Item", "ROBOT_MODELS", "Robot", "Scene", "SimWorld", "available_scenes", "load_scene",
+]

@@ -189,6 +189,47 @@ class Robot:
         """World z of joint 2 (the shoulder), which sets the reachable shelf band."""
         return self.link_pose(self._link_index["panda_link2"]).position[2]
 
+    def inverse_kinematics(self, pose: Pose, *, seeds=(), attempts: int = 10, tolerance: float = 0.005,
+                           angle_tolerance: float = 0.05, rng: np.random.Generator | None = None):
+        """Arm configuration (7) putting ``ee_link`` at ``pose`` with the base fixed, or ``None``.
+
+        PyBullet's damped least squares with heavy damping on the base and head joints
+        (so only the arm moves), iterated from the current configuration, the given seeds
+        and random seeds; the result is within joint limits. Restores the arm afterwards.
+        """
+        rng = rng or np.random.default_rng(0)
+        lower, upper = self.arm_limits()
+        start = self.arm_configuration()
+        movable = [j for j in range(p.getNumJoints(self.body, physicsClientId=self.client))
+                   if p.getJointInfo(self.body, j, physicsClientId=self.client)[2] != p.JOINT_FIXED]
+        damping = [0.01 if j in self.arm_joints else 100.0 for j in movable]
+        candidates = [start, *[np.asarray(s, float) for s in seeds if s is not None]]
+        candidates += [rng.uniform(lower, upper) for _ in range(max(0, attempts - len(candidates)))]
+        found = None
+        for seed in candidates:
+            self.set_arm_configuration(seed)
+            for _ in range(30):
+                solution = p.calculateInverseKinematics(self.body, self.ee_link, list(pose.position),
+                                                        list(pose.orientation), jointDamping=damping,
+                                                        maxNumIterations=50, residualThreshold=1e-5,
+                                                        physicsClientId=self.client)
+                q = np.clip([solution[movable.index(j)] for j in self.arm_joints], lower, upper)
+                self.set_arm_configuration(q)
+                if self._pose_error(pose) < (tolerance / 5, angle_tolerance / 5):
+                    break
+            position_error, angle_error = self._pose_error(pose)
+            if position_error < tolerance and angle_error < angle_tolerance:
+                found = q
+                break
+        self.set_arm_configuration(start)
+        return found
+
+    def _pose_error(self, pose: Pose) -> tuple[float, float]:
+        current = self.ee_pose()
+        position_error = float(np.linalg.norm(np.subtract(current.position, pose.position)))
+        dot = abs(float(np.dot(current.orientation, pose.orientation)))
+        return position_error, 2.0 * math.acos(min(1.0, dot))
+
     # ----------------------------------------------------------------- camera
     def _default_look_point(self):
         """A point 1 m ahead of the robot at 0.8 m height (mobile) or on the table (fixed)."""

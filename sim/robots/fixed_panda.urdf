@@ -9,7 +9,7 @@
     <inertial><origin xyz="0 0 0.36"/><mass value="20"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
     <visual><origin xyz="0 0 0.36"/><geometry><box size="0.2 0.2 0.72"/></geometry>
       <material name="post_grey"><color rgba="0.45 0.45 0.5 1"/></material></visual>
-    <collision><origin xyz="0 0 0.36"/><geometry><box size="0.2 0.2 0.72"/></geometry></collision>
+    <collision><origin xyz="0 0 0.365"/><geometry><box size="0.2 0.2 0.71"/></geometry></collision>
   </link>
   <joint name="arm_mount" type="fixed">
     <parent link="post"/><child link="panda_link0"/>

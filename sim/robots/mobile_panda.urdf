@@ -29,11 +29,11 @@
     <axis xyz="0 0 1"/><limit effort="1000" velocity="1.5"/>
   </joint>
   <link name="base_link">
-    <inertial><origin xyz="0 0 0.15"/><mass value="40"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
-    <!-- chassis 0.5 x 0.5 x 0.3 -->
-    <visual><origin xyz="0 0 0.15"/><geometry><box size="0.5 0.5 0.3"/></geometry>
+    <inertial><origin xyz="0 0 0.16"/><mass value="40"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <!-- chassis 0.5 x 0.5 x 0.3, 1 cm above the floor so it never touches it -->
+    <visual><origin xyz="0 0 0.16"/><geometry><box size="0.5 0.5 0.3"/></geometry>
       <material name="base_grey"><color rgba="0.35 0.35 0.4 1"/></material></visual>
-    <collision><origin xyz="0 0 0.15"/><geometry><box size="0.5 0.5 0.3"/></geometry></collision>
+    <collision><origin xyz="0 0 0.16"/><geometry><box size="0.5 0.5 0.3"/></geometry></collision>
     <!-- column under the arm: top at 0.57 -->
     <visual><origin xyz="0.12 0 0.435"/><geometry><box size="0.18 0.18 0.27"/></geometry>
       <material name="column_grey"><color rgba="0.6 0.6 0.65 1"/></material></visual>

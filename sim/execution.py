@@ -1,0 +1,302 @@
+"""Execution of motions in the simulator, with collision monitoring and faults.
+
+Arm paths run under position control while physics steps; every contact of the
+robot or the held object with a body that is not allowed is reported by name and
+stops the motion (a safety stop). A grasp is a fixed constraint between the hand
+and the object found between the closed fingers. Released objects settle under
+physics, so a badly placed object falls and later perception shows it.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as p
+
+from kb.geometry import Pose
+
+ARM_STEP_RAD = 0.03       # interpolation step of arm paths
+BASE_STEP_M = 0.05        # interpolation step of base paths
+BASE_STEP_RAD = 0.1
+ARM_FORCE = 250.0
+FINGER_FORCE = 40.0
+SUBSTEPS = 4              # physics steps per interpolated waypoint
+
+
+class ExecutionStatus(enum.Enum):
+    SUCCEEDED = "SUCCEEDED"
+    COLLISION = "COLLISION"          # stopped: contact with a body that was not allowed
+    DROPPED = "DROPPED"              # the held object slipped out of the hand
+    NOTHING_GRASPED = "NOTHING_GRASPED"
+    STOPPED_SHORT = "STOPPED_SHORT"  # the base slipped and stopped before its goal
+    INVALID = "INVALID"              # malformed request (e.g. wrong path shape)
+
+
+@dataclass(frozen=True)
+class ExecutionResult:
+    """What an execution call did. ``contacts`` names the bodies hit (COLLISION)."""
+
+    status: ExecutionStatus
+    action: str
+    contacts: tuple[str, ...] = ()
+    held: str | None = None
+    duration_s: float = 0.0
+    message: str = ""
+    details: dict = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.status is ExecutionStatus.SUCCEEDED
+
+
+# ------------------------------------------------------------------ contacts
+def unexpected_contacts(world, allowed_names=()) -> list[str]:
+    """Names of bodies touching the robot or the held object that are not allowed."""
+    robot = world.robot.body
+    held_body = world.body_of(world.grasped) if world.grasped else None
+    allowed = {world.body_of(n) for n in allowed_names if n in world._bodies} | {robot}
+    if held_body is not None:
+        allowed.add(held_body)
+    hits = set()
+    for body in ([robot] + ([held_body] if held_body is not None else [])):
+        for contact in p.getContactPoints(bodyA=body, physicsClientId=world.client):
+            other = contact[2]
+            if other in allowed:
+                continue
+            if contact[8] > -0.0005:    # touching within half a millimetre is not a collision
+                continue
+            hits.add(world.name_of(other))
+    return sorted(hits)
+
+
+# ------------------------------------------------------------------ arm
+def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> ExecutionResult:
+    """Run a joint-space path (list of 7-vectors) with position control.
+
+    ``held`` names the object the caller believes is in the hand (checked against the
+    constraint); ``allowed_contacts`` names bodies that may be touched (the support of
+    the object being grasped or placed, the object itself). Grasp slip (faults) drops
+    the held object midway and returns DROPPED.
+    """
+    world.begin_action()
+    start_time = world.time
+    robot = world.robot
+    path = [np.asarray(q, float) for q in path]
+    if not path or any(q.shape != (7,) for q in path):
+        return ExecutionResult(ExecutionStatus.INVALID, "arm", message="expected a list of 7-vectors")
+    allowed = set(allowed_contacts) | ({held} if held else set())
+    waypoints = _interpolate([robot.arm_configuration()] + path, ARM_STEP_RAD)
+    slip_at = None
+    if world.grasped and world.injector.grasp_slips():
+        slip_at = len(waypoints) // 2
+    for index, q in enumerate(waypoints):
+        if slip_at is not None and index == slip_at:
+            dropped = world.grasped
+            _release_constraint(world)
+            _drive_fingers(world, robot.max_opening, steps=30)
+            world.settle(0.5)
+            return ExecutionResult(ExecutionStatus.DROPPED, "arm", held=None, duration_s=world.time - start_time,
+                                   message=f"{dropped} slipped out of the hand", details={"dropped": dropped})
+        p.setJointMotorControlArray(robot.body, list(robot.arm_joints), p.POSITION_CONTROL, targetPositions=list(q),
+                                    forces=[ARM_FORCE] * 7, physicsClientId=world.client)
+        world.step(SUBSTEPS)
+        hits = unexpected_contacts(world, allowed)
+        if hits:
+            _freeze_arm(world)
+            return ExecutionResult(ExecutionStatus.COLLISION, "arm", contacts=tuple(hits), held=world.held_object(),
+                                   duration_s=world.time - start_time,
+                                   message=f"arm stopped on contact with {', '.join(hits)}",
+                                   details={"waypoint": index, "of": len(waypoints)})
+    _converge(world, path[-1])
+    return ExecutionResult(ExecutionStatus.SUCCEEDED, "arm", held=world.held_object(),
+                           duration_s=world.time - start_time)
+
+
+def _interpolate(configurations, max_step: float) -> list[np.ndarray]:
+    """Waypoints no more than ``max_step`` apart (infinity norm), start excluded."""
+    result = []
+    for a, b in zip(configurations, configurations[1:]):
+        count = max(1, int(np.ceil(np.max(np.abs(b - a)) / max_step)))
+        result += [a + (b - a) * (k / count) for k in range(1, count + 1)]
+    return result
+
+
+def _converge(world, q, steps: int = 60, tolerance: float = 2e-3) -> None:
+    """Let the position controller reach the last waypoint."""
+    for _ in range(steps // 5):
+        if np.max(np.abs(world.robot.arm_configuration() - q)) < tolerance:
+            return
+        world.step(5)
+
+
+def _freeze_arm(world) -> None:
+    robot = world.robot
+    q = robot.arm_configuration()
+    p.setJointMotorControlArray(robot.body, list(robot.arm_joints), p.POSITION_CONTROL, targetPositions=list(q),
+                                forces=[ARM_FORCE] * 7, physicsClientId=world.client)
+
+
+# ------------------------------------------------------------------ gripper
+def _drive_fingers(world, opening: float, steps: int) -> None:
+    robot = world.robot
+    half = opening / 2.0
+    p.setJointMotorControlArray(robot.body, list(robot.finger_joints), p.POSITION_CONTROL,
+                                targetPositions=[half, half], forces=[FINGER_FORCE] * 2, physicsClientId=world.client)
+    world.step(steps)
+
+
+def object_between_fingers(world) -> str | None:
+    """The movable object both fingers touch, if any."""
+    robot = world.robot
+    touched = []
+    for finger in robot.finger_joints:
+        names = set()
+        for contact in p.getContactPoints(bodyA=robot.body, linkIndexA=finger, physicsClientId=world.client):
+            name = world.name_of(contact[2])
+            if name in world.item_ids():
+                names.add(name)
+        touched.append(names)
+    common = touched[0] & touched[1]
+    return sorted(common)[0] if common else None
+
+
+def close_gripper(world) -> ExecutionResult:
+    """Close the fingers; an object between them is attached by a fixed constraint."""
+    world.begin_action()
+    start = world.time
+    if world.grasped:
+        return ExecutionResult(ExecutionStatus.SUCCEEDED, "close_gripper", held=world.grasped,
+                               duration_s=0.0, message="already holding")
+    _drive_fingers(world, 0.0, steps=90)
+    name = object_between_fingers(world)
+    if name is None:
+        return ExecutionResult(ExecutionStatus.NOTHING_GRASPED, "close_gripper", duration_s=world.time - start,
+                               message="the fingers closed on nothing",
+                               details={"opening": world.robot.gripper_opening()})
+    _attach(world, name)
+    return ExecutionResult(ExecutionStatus.SUCCEEDED, "close_gripper", held=name, duration_s=world.time - start,
+                           details={"opening": world.robot.gripper_opening()})
+
+
+def _attach(world, name: str) -> None:
+    robot = world.robot
+    body = world.body_of(name)
+    world_from_hand = robot.link_pose(robot.hand_link)
+    position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=world.client)
+    hand_from_object = world_from_hand.inverse().compose(Pose(tuple(position), tuple(orientation)))
+    world.grasp_constraint = p.createConstraint(
+        robot.body, robot.hand_link, body, -1, p.JOINT_FIXED, [0, 0, 0],
+        parentFramePosition=list(hand_from_object.position), childFramePosition=[0, 0, 0],
+        parentFrameOrientation=list(hand_from_object.orientation), physicsClientId=world.client)
+    p.changeConstraint(world.grasp_constraint, maxForce=500, physicsClientId=world.client)
+    world.grasped = name
+    world.hand_from_object = hand_from_object
+
+
+def _release_constraint(world) -> None:
+    if world.grasp_constraint is not None:
+        p.removeConstraint(world.grasp_constraint, physicsClientId=world.client)
+    world.grasp_constraint = None
+    world.grasped = None
+    world.hand_from_object = None
+
+
+def open_gripper(world, *, settle_s: float = 0.5) -> ExecutionResult:
+    """Release: remove the constraint, open the fingers, let physics settle."""
+    world.begin_action()
+    start = world.time
+    released = world.grasped
+    _release_constraint(world)
+    _drive_fingers(world, world.robot.max_opening, steps=60)
+    world.settle(settle_s)
+    return ExecutionResult(ExecutionStatus.SUCCEEDED, "open_gripper", duration_s=world.time - start,
+                           details={"released": released})
+
+
+def held_object(world) -> str | None:
+    """The held object: a grasp constraint exists and the fingers did not close fully."""
+    if world.grasp_constraint is None:
+        return None
+    return world.grasped if world.robot.gripper_opening() > 0.003 else None
+
+
+# ------------------------------------------------------------------ base
+def follow_base_path(world, path, *, allowed_contacts=()) -> ExecutionResult:
+    """Drive the holonomic base through (x, y, yaw) waypoints.
+
+    The base is moved kinematically waypoint by waypoint (the held object follows its
+    constraint pose); overlaps with anything not allowed stop the base (COLLISION).
+    Base slip (faults) ends the motion short of the goal (STOPPED_SHORT, with the
+    shortfall in ``details``).
+    """
+    world.begin_action()
+    start = world.time
+    robot = world.robot
+    if not robot.base_joints:
+        return ExecutionResult(ExecutionStatus.INVALID, "base", message=f"{robot.model} has a fixed base")
+    path = [np.asarray(w, float) for w in path]
+    if not path or any(w.shape != (3,) for w in path):
+        return ExecutionResult(ExecutionStatus.INVALID, "base", message="expected a list of (x, y, yaw)")
+    waypoints = _base_waypoints([robot.base_configuration()] + path)
+    shortfall = world.injector.base_shortfall()
+    waypoints = _cut_short(waypoints, shortfall) if shortfall > 0 else waypoints
+    obstacles = world.obstacle_bodies(exclude=[n for n in allowed_contacts] + ([world.grasped] if world.grasped else []))
+    for index, (x, y, yaw) in enumerate(waypoints):
+        robot.set_base_pose(x, y, yaw)
+        _carry_held(world)
+        hits = _overlaps(world, obstacles)
+        if hits:
+            return ExecutionResult(ExecutionStatus.COLLISION, "base", contacts=tuple(hits), held=world.held_object(),
+                                   duration_s=world.time - start, message=f"base stopped on contact with {', '.join(hits)}",
+                                   details={"waypoint": index, "of": len(waypoints)})
+        world.step(1)
+    status = ExecutionStatus.STOPPED_SHORT if shortfall > 0.005 else ExecutionStatus.SUCCEEDED
+    return ExecutionResult(status, "base", held=world.held_object(), duration_s=world.time - start,
+                           details={"shortfall_m": shortfall, "final": tuple(robot.base_configuration())})
+
+
+def _base_waypoints(configurations) -> list[np.ndarray]:
+    result = []
+    for a, b in zip(configurations, configurations[1:]):
+        delta = b - a
+        delta[2] = (delta[2] + np.pi) % (2 * np.pi) - np.pi
+        count = max(1, int(np.ceil(max(np.hypot(delta[0], delta[1]) / BASE_STEP_M, abs(delta[2]) / BASE_STEP_RAD))))
+        result += [a + delta * (k / count) for k in range(1, count + 1)]
+    return result
+
+
+def _cut_short(waypoints, shortfall: float) -> list[np.ndarray]:
+    """Drop the end of the path so the base stops ``shortfall`` metres (of travel) early."""
+    goal = waypoints[-1]
+    travelled_back = 0.0
+    for index in range(len(waypoints) - 1, 0, -1):
+        step = float(np.hypot(*(waypoints[index][:2] - waypoints[index - 1][:2])))
+        if travelled_back + step >= shortfall:
+            fraction = (shortfall - travelled_back) / step if step > 0 else 0.0
+            end = waypoints[index] + (waypoints[index - 1] - waypoints[index]) * fraction
+            end[2] = goal[2]
+            return waypoints[:index] + [end]
+        travelled_back += step
+    return waypoints[:1]
+
+
+def _carry_held(world) -> None:
+    if world.grasped is None:
+        return
+    world_from_hand = world.robot.link_pose(world.robot.hand_link)
+    pose = world_from_hand.compose(world.hand_from_object)
+    p.resetBasePositionAndOrientation(world.body_of(world.grasped), pose.position, pose.orientation,
+                                      physicsClientId=world.client)
+
+
+def _overlaps(world, obstacles) -> list[str]:
+    robot_bodies = [world.robot.body] + ([world.body_of(world.grasped)] if world.grasped else [])
+    hits = set()
+    for body in robot_bodies:
+        for other in obstacles:
+            points = p.getClosestPoints(body, other, 0.0, physicsClientId=world.client)
+            if any(pt[8] < -0.0005 for pt in points):
+                hits.add(world.name_of(other))
+    return sorted(hits)

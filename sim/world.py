@@ -1,0 +1,278 @@
+"""The PyBullet world of a scene: floor, furniture from boxes, items, the robot.
+
+Each ``SimWorld`` owns its own PyBullet client (``DIRECT`` unless ``gui=True``) and
+passes ``physicsClientId`` everywhere, so several worlds (e.g. a planning copy and
+the executing one) coexist in one process. Ground truth (``ground_truth_pose``) is
+for tests and benchmarks only; the planner learns poses through ``sim.perception``.
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pybullet as p
+import pybullet_data
+
+from kb.errors import SceneError
+from kb.geometry import Pose, quaternion_from_yaw
+from sim import execution
+from sim.faults import FaultConfig, FaultInjector
+from sim.robots import Robot
+from sim.scene import Furniture, Item, Scene, load_scene
+
+TIME_STEP = 1.0 / 240.0
+ITEM_FRICTION = 0.9
+
+
+class SimWorld:
+    """A scene loaded into PyBullet, with execution and fault injection.
+
+    Parameters: ``scene`` (a ``Scene``, scene name or path), ``gui`` (open the
+    PyBullet GUI), ``seed`` (seeds the world's generator when ``faults`` has none),
+    ``faults`` (a ``FaultConfig``).
+    """
+
+    def __init__(self, scene: Scene | str | Path, *, gui: bool = False, seed: int = 0,
+                 faults: FaultConfig | None = None):
+        self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        self.seed = seed
+        self.faults = faults or FaultConfig(seed=seed)
+        self.injector = FaultInjector(self.faults)
+        self.rng = np.random.default_rng(seed)
+        self.steps = 0
+        self.action_count = 0
+        self._bodies: dict[str, int] = {}
+        self._names: dict[int, str] = {}
+        self._classes: dict[str, str] = {}
+        self._sizes: dict[str, tuple[float, float, float]] = {}
+        self.grasp_constraint: int | None = None
+        self.grasped: str | None = None
+        self.hand_from_object: Pose | None = None
+        p.setGravity(0, 0, -9.81, physicsClientId=self.client)
+        p.setTimeStep(TIME_STEP, physicsClientId=self.client)
+        self._build()
+
+    # ----------------------------------------------------------- lifecycle
+    def close(self) -> None:
+        if self.client is not None and p.isConnected(self.client):
+            p.disconnect(self.client)
+        self.client = None
+
+    def __enter__(self) -> "SimWorld":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    @property
+    def time(self) -> float:
+        """Simulated seconds since the world was built."""
+        return self.steps * TIME_STEP
+
+    def step(self, count: int = 1) -> None:
+        for _ in range(count):
+            p.stepSimulation(physicsClientId=self.client)
+        self.steps += count
+
+    def settle(self, seconds: float = 0.5) -> None:
+        """Let physics run so loose objects come to rest."""
+        self.step(max(1, int(seconds / TIME_STEP)))
+
+    # ------------------------------------------------------------- building
+    def _build(self) -> None:
+        floor = p.loadURDF(str(Path(pybullet_data.getDataPath()) / "plane.urdf"), physicsClientId=self.client)
+        self._register("floor", floor, "Floor")
+        for furniture in self.scene.furniture:
+            self._register(furniture.id, self._build_furniture(furniture), furniture.cls, tuple(furniture.size))
+        for item in self.scene.items:
+            self._register(item.id, self._build_item(item), item.cls, tuple(item.size))
+        spec = self.scene.robot
+        self.robot = Robot(self.client, spec.model, base=(spec.base.x, spec.base.y, spec.base.yaw), robot_id=spec.id)
+        self._register(spec.id, self.robot.body, "Robot")
+        self.settle(0.25)
+
+    def _register(self, name: str, body: int, cls: str, size=None) -> None:
+        self._bodies[name] = body
+        self._names[body] = name
+        self._classes[name] = cls
+        if size is not None:
+            self._sizes[name] = size
+
+    def _build_furniture(self, furniture: Furniture) -> int:
+        """One static body per furniture, a compound of boxes (see domains/scenes/README.md)."""
+        boxes = furniture_boxes(furniture)
+        half_extents = [list(np.asarray(size) / 2) for _, size in boxes]
+        positions = [list(centre) for centre, _ in boxes]
+        collision = p.createCollisionShapeArray([p.GEOM_BOX] * len(boxes), halfExtents=half_extents,
+                                                collisionFramePositions=positions, physicsClientId=self.client)
+        visual = p.createVisualShapeArray([p.GEOM_BOX] * len(boxes), halfExtents=half_extents,
+                                          visualFramePositions=positions, rgbaColors=[furniture.colour] * len(boxes),
+                                          physicsClientId=self.client)
+        body = p.createMultiBody(0, collision, visual, [furniture.pose.x, furniture.pose.y, 0.0],
+                                 quaternion_from_yaw(furniture.pose.yaw), physicsClientId=self.client)
+        p.changeDynamics(body, -1, lateralFriction=ITEM_FRICTION, physicsClientId=self.client)
+        return body
+
+    def _build_item(self, item: Item) -> int:
+        pose = self.scene.item_world_pose(item)
+        return self.create_object(item.shape, item.size, item.mass, item.colour, pose)
+
+    def create_object(self, shape: str, size, mass: float, colour, pose: Pose) -> int:
+        """A box or upright cylinder body with the given full extents and mass."""
+        sx, sy, sz = size
+        if shape == "box":
+            collision = p.createCollisionShape(p.GEOM_BOX, halfExtents=[sx / 2, sy / 2, sz / 2], physicsClientId=self.client)
+            visual = p.createVisualShape(p.GEOM_BOX, halfExtents=[sx / 2, sy / 2, sz / 2], rgbaColor=colour,
+                                         physicsClientId=self.client)
+        else:
+            collision = p.createCollisionShape(p.GEOM_CYLINDER, radius=sx / 2, height=sz, physicsClientId=self.client)
+            visual = p.createVisualShape(p.GEOM_CYLINDER, radius=sx / 2, length=sz, rgbaColor=colour,
+                                         physicsClientId=self.client)
+        body = p.createMultiBody(mass, collision, visual, list(pose.position), list(pose.orientation),
+                                 physicsClientId=self.client)
+        p.changeDynamics(body, -1, lateralFriction=ITEM_FRICTION, spinningFriction=0.001, rollingFriction=0.0005,
+                         physicsClientId=self.client)
+        return body
+
+    # --------------------------------------------------------------- lookup
+    def body_of(self, name: str) -> int:
+        if name not in self._bodies:
+            raise SceneError(f"Unknown body {name!r}; known: {', '.join(sorted(self._bodies))}")
+        return self._bodies[name]
+
+    def name_of(self, body: int) -> str:
+        return self._names.get(body, f"body_{body}")
+
+    def class_of(self, name: str) -> str:
+        return self._classes[name]
+
+    def size_of(self, name: str) -> tuple[float, float, float]:
+        return self._sizes[name]
+
+    def item_ids(self) -> list[str]:
+        """Ids of the movable objects (scene items and any spawned obstacle)."""
+        return [name for name, cls in self._classes.items() if name in self._sizes
+                and name not in {f.id for f in self.scene.furniture}]
+
+    def obstacle_bodies(self, exclude=()) -> list[int]:
+        """Every body except the robot and the named ones (e.g. the held object)."""
+        skip = {self.robot.body} | {self.body_of(name) if isinstance(name, str) else name for name in exclude}
+        return [body for body in self._names if body not in skip]
+
+    def ground_truth_pose(self, name: str) -> Pose:
+        """The simulator's true pose of a body. Tests and benchmarks only, never the planner."""
+        if name == self.robot.id:
+            return self.robot.base_pose()
+        position, orientation = p.getBasePositionAndOrientation(self.body_of(name), physicsClientId=self.client)
+        return Pose(tuple(position), tuple(orientation))
+
+    # ------------------------------------------------------------ snapshots
+    def snapshot(self, path, camera: str = "overview") -> Path:
+        """Write a PNG from a named scene camera ("robot" = the robot's own camera)."""
+        if camera == "robot":
+            width, height = 640, 480
+            view, projection = self.robot.camera_matrices(width, height)
+        else:
+            if camera not in self.scene.cameras:
+                raise SceneError(f"Unknown camera {camera!r}; known: robot, {', '.join(self.scene.cameras)}")
+            spec = self.scene.cameras[camera]
+            width, height = spec.width, spec.height
+            view = p.computeViewMatrix(spec.eye, spec.target, [0, 0, 1], physicsClientId=self.client)
+            projection = p.computeProjectionMatrixFOV(spec.fov, width / height, 0.05, 20.0, physicsClientId=self.client)
+        _, _, rgba, _, _ = p.getCameraImage(width, height, view, projection, renderer=p.ER_TINY_RENDERER,
+                                            physicsClientId=self.client)
+        rgb = np.asarray(rgba, np.uint8).reshape(height, width, 4)[:, :, :3]
+        path = Path(path)
+        write_png(path, rgb)
+        return path
+
+    # ------------------------------------------------------------ execution
+    def follow_arm_path(self, path, *, held=None, allowed_contacts=()):
+        return execution.follow_arm_path(self, path, held=held, allowed_contacts=allowed_contacts)
+
+    def follow_base_path(self, path, *, allowed_contacts=()):
+        return execution.follow_base_path(self, path, allowed_contacts=allowed_contacts)
+
+    def close_gripper(self):
+        return execution.close_gripper(self)
+
+    def open_gripper(self, *, settle_s: float = 0.5):
+        return execution.open_gripper(self, settle_s=settle_s)
+
+    def held_object(self) -> str | None:
+        return execution.held_object(self)
+
+    # --------------------------------------------------------------- faults
+    def trigger_extra_obstacle(self) -> str:
+        """Spawn the configured extra obstacle now (a static box named ``obstacle_1``)."""
+        spec = self.faults.extra_obstacle or {"size": [0.1, 0.1, 0.3], "pose": {"x": 0.0, "y": 0.0, "z": 0.15}}
+        pose = spec["pose"]
+        size = tuple(float(v) for v in spec["size"])
+        name = f"obstacle_{sum(1 for n in self._names.values() if n.startswith('obstacle_')) + 1}"
+        body = self.create_object("box", size, 1.0, [0.2, 0.2, 0.2, 1.0],
+                                  Pose.from_xyz_yaw(pose["x"], pose["y"], pose.get("z", size[2] / 2), pose.get("yaw", 0.0)))
+        p.changeDynamics(body, -1, mass=0.0, physicsClientId=self.client)
+        self._register(name, body, "Obstacle", size)
+        self.injector.obstacle_spawned = True
+        return name
+
+    def begin_action(self) -> None:
+        """Count an execution call and fire the extra obstacle when it is due."""
+        if self.injector.obstacle_due(self.action_count):
+            self.trigger_extra_obstacle()
+        self.action_count += 1
+
+
+def furniture_boxes(furniture: Furniture) -> list[tuple[tuple[float, float, float], tuple[float, float, float]]]:
+    """(centre, size) of the boxes a furniture is made of, in its own frame."""
+    depth, width, height = furniture.size
+    t = furniture.board
+    levels = furniture.levels
+    if furniture.cls == "Shelf":
+        boxes = [((0.0, 0.0, levels[0] / 2), (depth, width - 2 * t, levels[0]))]  # plinth
+        for level in levels[1:]:
+            boxes.append(((t / 2, 0.0, level - t / 2), (depth - t, width - 2 * t, t)))
+        boxes.append(((0.0, 0.0, height - t / 2), (depth, width, t)))  # top board
+        for side in (-1, 1):
+            boxes.append(((0.0, side * (width - t) / 2, (height - t) / 2), (depth, t, height - t)))
+        boxes.append(((-(depth - t) / 2, 0.0, height / 2), (t, width - 2 * t, height - t)))  # back
+        return boxes
+    if furniture.cls == "Counter":
+        return [((0.0, 0.0, levels[0] / 2), (depth, width, levels[0]))]
+    if furniture.cls == "Table":
+        top = levels[0]
+        leg = 0.05
+        boxes = [((0.0, 0.0, top - t / 2), (depth, width, t))]
+        for sx in (-1, 1):
+            for sy in (-1, 1):
+                boxes.append(((sx * (depth - leg) / 2, sy * (width - leg) / 2, (top - t) / 2), (leg, leg, top - t)))
+        return boxes
+    # Basket: a stand up to the basket floor, four walls up to the height
+    floor = levels[0]
+    wall = height - floor
+    boxes = [((0.0, 0.0, floor / 2), (depth, width, floor))]
+    for side in (-1, 1):
+        boxes.append(((side * (depth - t) / 2, 0.0, floor + wall / 2), (t, width, wall)))
+        boxes.append(((0.0, side * (width - t) / 2, floor + wall / 2), (depth - 2 * t, t, wall)))
+    return boxes
+
+
+def write_png(path: Path, rgb: np.ndarray) -> None:
+    """A minimal PNG writer (8-bit RGB), so snapshots need no imaging library."""
+    height, width, _ = rgb.shape
+    raw = b"".join(b"\x00" + rgb[row].tobytes() for row in range(height))
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+
+    header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(raw, 6))
+                     + chunk(b"IEND", b""))
+
+
