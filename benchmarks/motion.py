@@ -88,26 +88,40 @@ def _item_body(client, scene, item) -> int:
                              physicsClientId=client)
 
 
-def build_world(client):
-    """The grocery scene in PyBullet: (scene, robot, {name: body id}).
+class World:
+    """What the benchmark needs of a world: scene, robot, client, bodies by name, true poses."""
 
-    Uses ``sim.SimWorld`` when the simulator provides it, otherwise builds the furniture
-    and items from the scene file here (static boxes and cylinders, no physics stepping).
-    """
-    import sim
+    def __init__(self):
+        import sim
 
-    scene = sim.load_scene(SCENE)
-    if hasattr(sim, "SimWorld"):
-        world = sim.SimWorld(scene, client=client) if "client" in sim.SimWorld.__init__.__code__.co_varnames else sim.SimWorld(scene)
-        return scene, world.robot, dict(world.bodies)
-    bodies = {}
-    for furniture in scene.furniture:
-        for k, body in enumerate(_furniture_bodies(client, furniture)):
-            bodies[f"{furniture.id}#{k}"] = body
-    for item in scene.items:
-        bodies[item.id] = _item_body(client, scene, item)
-    robot = sim.Robot(client, scene.robot.model)
-    return scene, robot, bodies
+        self.scene = sim.load_scene(SCENE)
+        self._sim = None
+        if hasattr(sim, "SimWorld"):  # the simulator's own world builder
+            self._sim = sim.SimWorld(self.scene)
+            self.client, self.robot = self._sim.client, self._sim.robot
+            names = [f.id for f in self.scene.furniture] + [i.id for i in self.scene.items]
+            self.bodies = {name: self._sim.body_of(name) for name in names}
+        else:  # fallback: static boxes and cylinders from the scene file
+            self.client = p.connect(p.DIRECT)
+            self.bodies = {}
+            for furniture in self.scene.furniture:
+                for k, body in enumerate(_furniture_bodies(self.client, furniture)):
+                    self.bodies[f"{furniture.id}#{k}"] = body
+            for item in self.scene.items:
+                self.bodies[item.id] = _item_body(self.client, self.scene, item)
+            self.robot = sim.Robot(self.client, self.scene.robot.model)
+
+    def true_pose(self, item_id: str) -> Pose:
+        """Ground truth of an item (benchmarks may use it; the planner stack never does)."""
+        if self._sim is not None:
+            return self._sim.ground_truth_pose(item_id)
+        return self.scene.item_world_pose(item_id)
+
+    def close(self) -> None:
+        if self._sim is not None:
+            self._sim.close()
+        else:
+            p.disconnect(self.client)
 
 
 def park_in_front(scene, robot) -> None:
@@ -119,10 +133,9 @@ def park_in_front(scene, robot) -> None:
     robot.set_base_pose(x, y, shelf.pose.yaw + math.pi)
 
 
-def side_grasp(scene, item) -> tuple[Pose, Pose]:
-    """(pregrasp, grasp) poses of the grasp centre: gripper z along the shelf's -x, fingers across y."""
+def side_grasp(scene, item, centre: Pose) -> tuple[Pose, Pose]:
+    """(pregrasp, grasp) poses of the grasp centre at ``centre``: gripper z along the shelf's -x, fingers across y."""
     shelf = scene.furniture_by_id(item.placement.on)
-    centre = scene.item_world_pose(item)
     yaw = shelf.pose.yaw
     approach = np.array([-math.cos(yaw), -math.sin(yaw), 0.0])  # into the shelf
     closing = np.array([-math.sin(yaw), math.cos(yaw), 0.0])
@@ -142,13 +155,14 @@ def front_items(scene):
 
 
 # --------------------------------------------------------------------------- run
-def goals(scene, robot, bodies, items):
+def goals(world: World, items):
     """IK goals (pregrasp_q, grasp_q) per item; items without collision-free IK are reported."""
+    robot, bodies = world.robot, world.bodies
     obstacles = list(bodies.values())
     limits = robot.arm_limits()
     found, missing = {}, []
     for item in items:
-        pre_pose, grasp_pose = side_grasp(scene, item)
+        pre_pose, grasp_pose = side_grasp(world.scene, item, world.true_pose(item.id))
         full = CollisionChecker(robot.client, robot.body, robot.arm_joints, obstacles=obstacles)
         near = CollisionChecker(robot.client, robot.body, robot.arm_joints,
                                 obstacles=[b for b in obstacles if b != bodies[item.id]])
@@ -218,20 +232,20 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     from tqdm import tqdm
 
-    client = p.connect(p.DIRECT)
+    world = World()
     try:
-        scene, robot, bodies = build_world(client)
+        scene, robot = world.scene, world.robot
         park_in_front(scene, robot)
         robot.set_arm_configuration(robot.ready_configuration)
         ready = np.asarray(robot.ready_configuration, float)
         began = time.perf_counter()
-        goals_by_item, missing = goals(scene, robot, bodies, front_items(scene))
+        goals_by_item, missing = goals(world, front_items(scene))
         ik_seconds = time.perf_counter() - began
         keys = ["RRTConnect", "BiTRRT"]
         with tqdm(total=len(keys) * len(goals_by_item) * args.reps, file=sys.stderr, desc="motion") as progress:
             results = {key: run(key, goals_by_item, ready, args.reps, progress) for key in keys}
     finally:
-        p.disconnect(client)
+        world.close()
     if args.plot:
         plot(results, args.plot)
     public = {key: {k: v for k, v in r.items() if not k.startswith("_")} for key, r in results.items()}
