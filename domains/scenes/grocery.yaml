@@ -5,7 +5,10 @@ name: grocery
 description: >
   Small retail store: counter_1 where the customer waits, display_1 (three-level shelf,
   front faces +x world) and storage_1 (three-level shelf, front faces -x world).
-  Back-row items stand behind front-row items and are occluded from the front.
+  Back-row items stand behind taller or equal front-row items and are occluded when the
+  head camera looks straight at them (snack_can_2 behind juice_bottle_1, soup_can_2 behind
+  water_bottle_1, cookie_box_2 behind cookie_box_1, tea_box_1 behind coffee_can_1,
+  cereal_box_2 behind cereal_box_1, soda_can_2 behind soda_can_1 in the storage).
   coffee_can_1 is the only CoffeeCan on the display (front row, middle level, centre);
   coffee_can_2 is in the storage. SodaCan and MilkCarton are stocked in the storage
   only (replenishment). Free display slots (furniture frame offsets, front row x = 0.09):
@@ -40,7 +43,7 @@ items:
   - {id: soup_can_1, cls: SoupCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.35,
      colour: [0.8, 0.1, 0.1], placement: {on: display_1, level: 0, offset: [0.09, -0.36]}}
   - {id: soup_can_2, cls: SoupCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.35,
-     colour: [0.8, 0.1, 0.1], placement: {on: display_1, level: 0, offset: [-0.09, -0.36]}}   # behind soup_can_1
+     colour: [0.8, 0.1, 0.1], placement: {on: display_1, level: 0, offset: [-0.09, 0.18]}}    # behind water_bottle_1
   - {id: juice_bottle_1, cls: JuiceBottle, shape: cylinder, size: [0.065, 0.065, 0.22], mass: 0.5,
      colour: [1.0, 0.6, 0.1], placement: {on: display_1, level: 0, offset: [0.09, -0.18]}}
   - {id: snack_can_2, cls: SnackCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.15,

@@ -3,7 +3,7 @@
      a holonomic base driven by three joints of the same body (base_x, base_y prismatic,
      base_yaw continuous) so the base is planned and collision-checked like the arm,
      a column that puts the Panda shoulder (joint 2) at 0.903 m so horizontal side grasps
-     reach shelf levels 0.45 .. 1.15 m, and a mast with a pan/tilt head camera (1.57 m) beside and above the folded arm.
+     reach shelf levels 0.45 .. 1.15 m, and a mast with a pan/tilt head camera (1.13 m) beside and above the folded arm.
      The Panda's own links are inserted at the marker below at run time (sim/robots.py),
      copied from pybullet_data/franka_panda/panda.urdf with absolute mesh paths. -->
 <robot name="mobile_panda">
@@ -38,14 +38,14 @@
     <visual><origin xyz="0.12 0 0.435"/><geometry><box size="0.18 0.18 0.27"/></geometry>
       <material name="column_grey"><color rgba="0.6 0.6 0.65 1"/></material></visual>
     <collision><origin xyz="0.12 0 0.435"/><geometry><box size="0.18 0.18 0.27"/></geometry></collision>
-    <!-- camera mast at the rear right corner, beside the folded arm: top at 1.5 -->
-    <visual><origin xyz="-0.12 -0.21 0.9"/><geometry><box size="0.05 0.05 1.2"/></geometry>
+    <!-- camera mast at the rear right corner, beside the folded arm: top at 1.06 -->
+    <visual><origin xyz="-0.12 -0.21 0.68"/><geometry><box size="0.05 0.05 0.76"/></geometry>
       <material name="column_grey"/></visual>
-    <collision><origin xyz="-0.12 -0.21 0.9"/><geometry><box size="0.05 0.05 1.2"/></geometry></collision>
+    <collision><origin xyz="-0.12 -0.21 0.68"/><geometry><box size="0.05 0.05 0.76"/></geometry></collision>
   </link>
   <joint name="head_pan" type="revolute">
     <parent link="base_link"/><child link="head_pan_link"/>
-    <origin xyz="-0.12 -0.21 1.52"/><axis xyz="0 0 1"/><limit lower="-2.9" upper="2.9" effort="10" velocity="2"/>
+    <origin xyz="-0.12 -0.21 1.08"/><axis xyz="0 0 1"/><limit lower="-2.9" upper="2.9" effort="10" velocity="2"/>
   </joint>
   <link name="head_pan_link">
     <inertial><mass value="0.05"/><inertia ixx="0.0001" ixy="0" ixz="0" iyy="0.0001" iyz="0" izz="0.0001"/></inertial>
