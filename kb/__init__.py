@@ -1,1 +1,25 @@
-"""kb."""
+"""kb: the Knowledge Manager (ontology, world model, Prolog rules, query processor).
+
+Also holds the shared basics every package builds on: ``kb.errors``, ``kb.registry``,
+``kb.geometry`` and ``kb.paths``.
+"""
+
+from kb.errors import QueryError
+from kb.geometry import Pose
+from kb.knowledge_base import COMPUTED_PREDICATES, GRAPH_RELATIONS, TOLD_PREDICATES, KnowledgeBase
+from kb.ontology import ONTOLOGY_LOADERS, Ontology, OntologyError, load_ontology
+from kb.prolog import Var
+
+__all__ = [
+    "COMPUTED_PREDICATES",
+    "GRAPH_RELATIONS",
+    "KnowledgeBase",
+    "ONTOLOGY_LOADERS",
+    "Ontology",
+    "OntologyError",
+    "Pose",
+    "QueryError",
+    "TOLD_PREDICATES",
+    "Var",
+    "load_ontology",
+]

@@ -1,0 +1,522 @@
+"""The Knowledge Manager: ontology + world model + Prolog rules + query processor.
+
+>>> from kb import KnowledgeBase
+>>> from kb.geometry import Pose
+>>> kb = KnowledgeBase(loader="rdflib")
+>>> kb.add_furniture("display_1", "Shelf", pose=Pose.from_xyz_yaw(2, 0, 0, 0), size=(0.4, 1.0, 1.4), levels=[0.45, 0.85])
+>>> kb.add_item("coffee_can_1", "CoffeeCan", size=(0.07, 0.07, 0.12), believed_at="display_1")
+>>> kb.perceive("coffee_can_1", "CoffeeCan", Pose.from_xyz_yaw(2.0, 0.1, 0.51), (0.07, 0.07, 0.12), time=1.0)
+>>> kb.ask("on_physical", "Top", "display_1")
+[{'Top': 'coffee_can_1'}]
+
+The Python side keeps the world model (individuals, a-priori facts, event
+history) and mirrors each change as facts into the KB's own Prolog module; the
+relations themselves (``on_physical``, ``occludes``, ...) are computed by the rules
+in ``kb/rules/*.pl`` at query time from the latest beliefs.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+from kb.errors import QueryError, SceneError
+from kb.geometry import Pose
+from kb.ontology import Ontology, load_ontology
+from kb.prolog import Compound, PrologEngine, Var
+from kb.world import (
+    Belief,
+    Event,
+    HandState,
+    Individual,
+    check_id,
+    check_levels,
+    check_pose,
+    check_size,
+    check_time,
+    pose_to_dict,
+)
+
+#: Predicates computed by the rules (name -> arity); each also holds when told.
+COMPUTED_PREDICATES: dict[str, int] = {
+    "instance_of": 2,
+    "on_physical": 2,
+    "on_level": 3,
+    "in_front_of": 2,
+    "behind": 2,
+    "left_of": 2,
+    "right_of": 2,
+    "near": 2,
+    "inside": 2,
+    "occludes": 2,
+    "empty_slot": 3,
+    "empty_hand": 1,
+    "open_hand": 1,
+    "close_hand": 1,
+    "grasped_by": 2,
+    "robot_at": 2,
+    "located": 1,
+    "believed_at": 2,
+}
+#: Predicates that hold only when told (other packages may declare more).
+TOLD_PREDICATES: dict[str, int] = {"not_found": 2, "unreachable_from": 2}
+#: Relations drawn as edges of the knowledge graph.
+GRAPH_RELATIONS = ("on_physical", "grasped_by", "inside", "in_front_of", "occludes", "robot_at")
+
+_NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
+
+
+def _is_variable_name(value: str) -> bool:
+    return bool(value) and (value[0].isupper() or value[0] == "_")
+
+
+def _query_arg(value: Any) -> Any:
+    """ask() convention: Var or capitalised string = variable; anything else a constant."""
+    if isinstance(value, Var):
+        return value
+    if isinstance(value, str):
+        return Var(value) if _is_variable_name(value) else value
+    if isinstance(value, (list, tuple)):
+        return [_query_arg(item) for item in value]
+    if isinstance(value, (bool, int, float)):
+        return value
+    if hasattr(value, "__float__"):
+        return float(value)
+    raise QueryError(f"Query argument {value!r} ({type(value).__name__}): expected str, number, list or Var")
+
+
+def _fact_arg(value: Any, predicate: str) -> Any:
+    """tell() arguments are constants; ids must be printable."""
+    if isinstance(value, Var):
+        raise QueryError(f"tell({predicate}, ...): arguments must be constants, got variable {value.name}")
+    if isinstance(value, str):
+        if any(ord(ch) < 32 or ord(ch) == 127 for ch in value):
+            raise QueryError(f"tell({predicate}, ...): argument {value!r} contains control characters")
+        return value
+    if isinstance(value, (list, tuple)):
+        return [_fact_arg(item, predicate) for item in value]
+    if isinstance(value, (bool, int, float)):
+        return value
+    raise QueryError(f"tell({predicate}, ...): argument {value!r}: expected str, number or list")
+
+
+class KnowledgeBase:
+    """One knowledge base: its ontology, world model and Prolog module.
+
+    Parameters
+    ----------
+    ontology:
+        Turtle file of the ontology (default ``ontology/knowplan.ttl``).
+    loader:
+        Ontology loader name from ``kb.ontology.ONTOLOGY_LOADERS`` (``owlready2`` or ``rdflib``).
+    reasoner:
+        Run HermiT's consistency check on load (owlready2 only; needs Java).
+    """
+
+    def __init__(self, ontology: str | Path | None = None, *, loader: str = "owlready2", reasoner: bool = False):
+        self.ontology: Ontology = load_ontology(ontology, loader=loader, reasoner=reasoner)
+        self._engine = PrologEngine.get()
+        self._lock = self._engine.lock
+        self.module = self._engine.new_module()
+        self._individuals: dict[str, Individual] = {}
+        self._beliefs: dict[str, Belief] = {}
+        self._hands: dict[str, HandState] = {}
+        self._robot_base: dict[str, tuple[Pose, float]] = {}
+        self._told: dict[str, int] = dict(TOLD_PREDICATES)
+        self._clock = 0.0
+        self._rdf_cache: tuple[int, Any] | None = None
+        self._version = 0
+        pairs = [Compound("-", pair) for pair in self.ontology.closure_pairs()]
+        self._engine.run(self.module, Compound("isa", (pairs,)))
+
+    # ------------------------------------------------------------ plumbing
+    def _op(self, name: str, *args: Any) -> None:
+        self._version += 1
+        self._engine.run(self.module, Compound(name, args))
+
+    def _ops(self, ops: Sequence[Compound]) -> None:
+        self._version += 1
+        self._engine.run_many(self.module, ops)
+
+    def _tick(self, time: float | None, what: str) -> float:
+        value = self._clock if time is None else check_time(time, what)
+        self._clock = max(self._clock, value)
+        return value
+
+    def _check_class(self, cls: str, base: str, what: str) -> str:
+        if not isinstance(cls, str) or cls not in self.ontology.parents:
+            raise SceneError(f"{what}: unknown class {cls!r}; known {base} classes: {', '.join(self.ontology.subclasses(base))}")
+        if not self.ontology.is_subclass(cls, base):
+            raise SceneError(f"{what}: class {cls!r} is not a {base}; expected one of {', '.join(self.ontology.subclasses(base))}")
+        return cls
+
+    def _individual(self, id: str, what: str = "individual") -> Individual:
+        individual = self._individuals.get(id)
+        if individual is None:
+            known = ", ".join(list(self._individuals)[:20])
+            raise QueryError(f"Unknown {what} {id!r}; known: {known}{' ...' if len(self._individuals) > 20 else ''}")
+        return individual
+
+    def _register(self, individual: Individual) -> None:
+        self._individuals[individual.id] = individual
+        self._op("individual", individual.id, individual.cls)
+
+    def close(self) -> None:
+        """Drop this KB's facts from Prolog (the module itself stays, empty)."""
+        with self._lock:
+            self._op("clear")
+
+    def __enter__(self) -> "KnowledgeBase":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # ------------------------------------------------------ a-priori facts
+    def add_furniture(self, id: str, cls: str, *, pose: Pose, size: Sequence[float], levels: Sequence[float] = ()) -> None:
+        """A static support: pose = footprint centre on the floor + yaw, size = (depth, width, height) along
+        its local axes, levels = world z of each support surface (lowest first; default: its top)."""
+        what = f"furniture {id!r}"
+        check_id(id, "furniture id")
+        self._check_class(cls, "Furniture", what)
+        check_pose(pose, what)
+        size = check_size(size, f"{what}: size")
+        level_list = check_levels(levels, size[2], what) if levels else (size[2],)
+        with self._lock:
+            self._register(Individual(id, cls, size=size, pose=pose, levels=level_list))
+            x, y, _ = pose.position
+            self._op("furniture", id, x, y, pose.yaw, size[0], size[1], size[2], list(level_list))
+
+    def add_item(self, id: str, cls: str, *, size: Sequence[float] | None = None, mass: float | None = None,
+                 believed_at: str | None = None) -> None:
+        """A-priori knowledge of an item: class, dimensions, mass, where it is stocked. No pose:
+        the rules see an item only once it is perceived."""
+        what = f"item {id!r}"
+        check_id(id, "item id")
+        self._check_class(cls, "Item", what)
+        size_tuple = check_size(size, f"{what}: size") if size is not None else None
+        with self._lock:
+            if believed_at is not None:
+                self._individual(believed_at, "furniture")
+            self._register(Individual(id, cls, size=size_tuple, mass=None if mass is None else float(mass),
+                                      stocked_at=believed_at))
+            if believed_at is not None:
+                self._op("stock", id, believed_at)
+
+    def add_robot(self, id: str = "robot_1", *, hand: str = "hand_1", base_pose: Pose | None = None,
+                  time: float = 0.0) -> None:
+        """A robot with one hand; the hand starts open and empty."""
+        check_id(id, "robot id")
+        check_id(hand, "hand id")
+        with self._lock:
+            self._register(Individual(id, "Robot", hand=hand))
+            self._register(Individual(hand, "Hand", robot=id))
+            self._hands[hand] = HandState(time=float(time))
+            self._ops([Compound("hand", (hand, id)), Compound("hand_state", (hand, "open", 0.0))])
+            if base_pose is not None:
+                self.set_robot_base(base_pose, time, robot=id)
+
+    # -------------------------------------------------------------- events
+    def _only_robot(self, robot: str | None) -> str:
+        if robot is not None:
+            self._individual(robot, "robot")
+            return robot
+        robots = [i.id for i in self._individuals.values() if i.cls == "Robot"]
+        if len(robots) != 1:
+            raise QueryError(f"Name the robot: expected exactly one robot in the KB, found {robots}")
+        return robots[0]
+
+    def _only_hand(self, hand: str | None) -> str:
+        if hand is not None:
+            if hand not in self._hands:
+                raise QueryError(f"Unknown hand {hand!r}; known: {', '.join(self._hands)}")
+            return hand
+        if len(self._hands) != 1:
+            raise QueryError(f"Name the hand: expected exactly one hand in the KB, found {list(self._hands)}")
+        return next(iter(self._hands))
+
+    def set_robot_base(self, pose: Pose, time: float | None = None, *, robot: str | None = None) -> None:
+        """Odometry: the robot base is at ``pose`` (a BaseMotion event)."""
+        check_pose(pose, "robot base")
+        with self._lock:
+            robot = self._only_robot(robot)
+            stamp = self._tick(time, "set_robot_base: time")
+            self._robot_base[robot] = (pose, stamp)
+            self._individuals[robot].events.append(Event("BaseMotion", robot, stamp, pose=pose))
+            self._op("robot_base", robot, pose.position[0], pose.position[1], pose.yaw)
+
+    def set_hand(self, closed: bool, opening: float = 0.0, time: float | None = None, *, hand: str | None = None) -> None:
+        """Gripper joint state: closed or open, and the finger opening (m)."""
+        with self._lock:
+            hand = self._only_hand(hand)
+            state = self._hands[hand]
+            state.closed, state.opening = bool(closed), float(opening)
+            state.time = self._tick(time, "set_hand: time")
+            self._op("hand_state", hand, "closed" if closed else "open", float(opening))
+
+    def perceive(self, id: str, cls: str | None, pose: Pose, size: Sequence[float] | None = None,
+                 confidence: float = 1.0, time: float | None = None) -> None:
+        """A VisualObjectPerception event: ``id`` of class ``cls`` seen at ``pose`` with ``size``.
+
+        The latest perception (by time, ties by call order) is the belief the rules see;
+        older ones stay in ``events(id)``. Unknown ids become new items of ``cls``."""
+        what = f"perception of {id!r}"
+        check_id(id, "perceived id")
+        check_pose(pose, what)
+        with self._lock:
+            individual = self._individuals.get(id)
+            if individual is None:
+                if cls is None:
+                    raise SceneError(f"{what}: unknown object, so its class is needed")
+                self._check_class(cls, "Item", what)
+                individual = Individual(id, cls, size=None)
+                self._register(individual)
+            elif cls is not None and cls != individual.cls:
+                self._check_class(cls, "Item", what)
+                individual.cls = cls
+                self._op("individual", id, cls)
+            if size is None:
+                if individual.size is None:
+                    raise SceneError(f"{what}: no size given and none known a priori")
+                size_tuple = individual.size
+            else:
+                size_tuple = check_size(size, f"{what}: size")
+            stamp = self._tick(time, f"{what}: time")
+            event = Event("VisualObjectPerception", id, stamp, pose=pose, size=size_tuple, confidence=float(confidence))
+            individual.events.append(event)
+            current = self._beliefs.get(id)
+            if current is None or stamp >= current.time:
+                self._set_belief(id, Belief(pose, size_tuple, float(confidence), stamp))
+
+    def _set_belief(self, id: str, belief: Belief) -> None:
+        self._beliefs[id] = belief
+        x, y, z = belief.pose.position
+        self._op("pose", id, x, y, z, belief.pose.yaw, *belief.size)
+
+    def forget_pose(self, id: str, time: float | None = None) -> None:
+        """The pose belief of ``id`` is stale (e.g. a pick failed): ``located(id)`` stops holding."""
+        with self._lock:
+            individual = self._individual(id, "object")
+            stamp = self._tick(time, f"forget_pose({id!r}): time")
+            individual.events.append(Event("BeliefRetraction", id, stamp))
+            self._beliefs.pop(id, None)
+            self._op("forget", id)
+
+    def grasped(self, obj: str, hand: str | None = None, time: float | None = None) -> None:
+        """A Grasping event: ``obj`` is now held by ``hand`` (and rests on nothing)."""
+        with self._lock:
+            individual = self._individual(obj, "object")
+            hand = self._only_hand(hand)
+            stamp = self._tick(time, f"grasped({obj!r}): time")
+            self._hands[hand].holding = obj
+            individual.events.append(Event("Grasping", obj, stamp, hand=hand))
+            self._op("grasp", obj, hand)
+
+    def released(self, obj: str, hand: str | None = None, time: float | None = None, *, pose: Pose | None = None) -> None:
+        """A Releasing event. With ``pose`` the object is believed there (e.g. the release pose);
+        without it the old pose belief is dropped until the object is perceived again."""
+        with self._lock:
+            individual = self._individual(obj, "object")
+            hand = self._only_hand(hand)
+            stamp = self._tick(time, f"released({obj!r}): time")
+            if self._hands[hand].holding == obj:
+                self._hands[hand].holding = None
+            individual.events.append(Event("Releasing", obj, stamp, pose=pose, hand=hand))
+            self._op("release", obj, hand)
+            if pose is not None:
+                check_pose(pose, f"released({obj!r})")
+                size = self._beliefs[obj].size if obj in self._beliefs else individual.size
+                if size is None:
+                    raise SceneError(f"released({obj!r}): pose given but the object's size is unknown")
+                self._set_belief(obj, Belief(pose, size, 1.0, stamp))
+            else:
+                self._beliefs.pop(obj, None)
+                self._op("forget", obj)
+
+    # ------------------------------------------------------------- queries
+    def known_predicates(self) -> dict[str, int]:
+        """Every predicate ask() accepts, name -> arity."""
+        return {**COMPUTED_PREDICATES, **self._told}
+
+    def _check_predicate(self, predicate: str, arity: int) -> None:
+        known = self.known_predicates()
+        if predicate not in known:
+            listing = ", ".join(f"{name}/{n}" for name, n in sorted(known.items()))
+            raise QueryError(f"Unknown predicate {predicate!r}; known: {listing}")
+        if known[predicate] != arity:
+            raise QueryError(f"Predicate {predicate} takes {known[predicate]} arguments, got {arity}")
+
+    def ask(self, predicate: str, *args: Any) -> list[dict[str, Any]]:
+        """Solve ``predicate(args...)``: capitalised strings and ``Var`` are variables.
+
+        Returns one dict per solution mapping each named variable to its value,
+        e.g. ``kb.ask("on_physical", "Top", "display_1") -> [{"Top": "coffee_can_1"}]``;
+        a ground query answers ``[{}]`` (true) or ``[]`` (false)."""
+        self._check_predicate(predicate, len(args))
+        converted = [_query_arg(arg) for arg in args]
+        return self._engine.ask(self.module, predicate, converted)
+
+    def holds(self, predicate: str, *args: Any) -> bool:
+        """True when ``ask`` has at least one solution."""
+        return bool(self.ask(predicate, *args))
+
+    def ask_raw(self, goal: str) -> list[dict[str, Any]]:
+        """Solve a Prolog goal given as text (for notebooks), e.g.
+        ``"on_physical(X, display_1), instance_of(X, 'CoffeeCan')"``. Only the KB predicates and
+        side-effect-free builtins (comparison, arithmetic, member, findall, ...) may be called."""
+        if not isinstance(goal, str) or not goal.strip():
+            raise QueryError(f"ask_raw: expected a Prolog goal as text, got {goal!r}")
+        known = [Compound("/", (name, arity)) for name, arity in sorted(self.known_predicates().items())]
+        return self._engine.ask_text(self.module, goal, known)
+
+    def tell(self, predicate: str, *args: Any) -> None:
+        """Assert ``predicate(args...)`` (all constants). For a computed predicate the told fact holds
+        in addition to what the rules compute."""
+        self._check_predicate(predicate, len(args))
+        goal = Compound(predicate, tuple(_fact_arg(arg, predicate) for arg in args))
+        with self._lock:
+            self._op("tell_fact" if predicate in self._told else "tell_computed", goal)
+
+    def retract(self, predicate: str, *args: Any) -> None:
+        """Remove told facts matching ``predicate(args...)`` (``Var`` / capitalised strings match anything).
+        Computed relations cannot be retracted: change the world model instead."""
+        self._check_predicate(predicate, len(args))
+        goal = Compound(predicate, tuple(_query_arg(arg) for arg in args))
+        with self._lock:
+            self._op("retract_fact" if predicate in self._told else "retract_computed", goal)
+
+    def declare_told(self, predicate: str, arity: int) -> None:
+        """Let other packages tell and ask a new predicate, e.g. ``declare_told("unreachable_from", 2)``."""
+        if not isinstance(predicate, str) or not _NAME.match(predicate):
+            raise QueryError(f"declare_told: {predicate!r} is not a predicate name (expected lower_snake_case)")
+        if not isinstance(arity, int) or not 0 <= arity <= 8:
+            raise QueryError(f"declare_told({predicate!r}): arity must be an int in 0..8, got {arity!r}")
+        if predicate in COMPUTED_PREDICATES and COMPUTED_PREDICATES[predicate] != arity or predicate in {"told", "pose"}:
+            raise QueryError(f"declare_told: {predicate}/{arity} clashes with a computed predicate")
+        if predicate in COMPUTED_PREDICATES or self._told.get(predicate) == arity:
+            return
+        with self._lock:
+            self._told[predicate] = arity
+            self._op("declare", predicate, arity)
+
+    # ---------------------------------------------------- direct look-ups
+    def pose_of(self, id: str) -> Pose | None:
+        """The believed pose (items), the a-priori pose (furniture), the base pose (robots); None if unknown."""
+        with self._lock:
+            individual = self._individual(id)
+            if id in self._beliefs:
+                return self._beliefs[id].pose
+            if individual.pose is not None:
+                return individual.pose
+            if id in self._robot_base:
+                return self._robot_base[id][0]
+            return None
+
+    def size_of(self, id: str) -> tuple[float, float, float]:
+        """The believed size (latest perception) or the a-priori size."""
+        with self._lock:
+            individual = self._individual(id)
+            if id in self._beliefs:
+                return self._beliefs[id].size
+            if individual.size is None:
+                raise QueryError(f"The size of {id!r} is unknown (not given a priori, never perceived)")
+            return individual.size
+
+    def mass_of(self, id: str) -> float | None:
+        return self._individual(id).mass
+
+    def class_of(self, id: str) -> str:
+        return self._individual(id).cls
+
+    def furniture_info(self, id: str) -> dict[str, Any]:
+        """``{"pose": Pose, "size": (depth, width, height), "levels": [z, ...], "class": str}``."""
+        individual = self._individual(id, "furniture")
+        if individual.pose is None:
+            raise QueryError(f"{id!r} is a {individual.cls}, not furniture")
+        return {"pose": individual.pose, "size": individual.size, "levels": list(individual.levels), "class": individual.cls}
+
+    def individuals(self, cls: str = "SpatialThing") -> list[str]:
+        """Ids of the individuals whose class is ``cls`` or a subclass of it, in insertion order."""
+        if cls not in self.ontology.parents:
+            raise QueryError(f"Unknown class {cls!r}; known: {', '.join(self.ontology.classes)}")
+        with self._lock:
+            return [i.id for i in self._individuals.values() if self.ontology.is_subclass(i.cls, cls)]
+
+    def events(self, id: str) -> list[dict[str, Any]]:
+        """The history of ``id``: perceptions, grasps, releases, base motions, belief retractions."""
+        with self._lock:
+            return [event.to_dict() for event in self._individual(id).events]
+
+    def belief(self, id: str) -> dict[str, Any] | None:
+        """The current belief of ``id`` (pose, size, confidence, time) or None."""
+        with self._lock:
+            belief = self._beliefs.get(id)
+            if belief is None:
+                return None
+            return {"pose": belief.pose, "size": belief.size, "confidence": belief.confidence, "time": belief.time}
+
+    def hand_state(self, hand: str | None = None) -> dict[str, Any]:
+        with self._lock:
+            state = self._hands[self._only_hand(hand)]
+            return {"closed": state.closed, "opening": state.opening, "time": state.time, "holding": state.holding}
+
+    # ------------------------------------------------------ graph, export
+    def relations(self, names: Iterable[str] = GRAPH_RELATIONS) -> dict[str, list[tuple[str, str]]]:
+        """Current pairs of each binary relation (computed + told)."""
+        result: dict[str, list[tuple[str, str]]] = {}
+        with self._lock:
+            for name in names:
+                rows = self.ask(name, Var("A"), Var("B"))
+                result[name] = sorted({(row["A"], row["B"]) for row in rows})
+        return result
+
+    def graph(self, *, relations: Iterable[str] = GRAPH_RELATIONS, include_classes: bool = False):
+        """The knowledge graph (Figure 15) as a networkx MultiDiGraph; see ``kb.graph``."""
+        from kb.graph import knowledge_graph
+
+        return knowledge_graph(self, relations=relations, include_classes=include_classes)
+
+    def graph_html(self, path: str | Path, **options: Any) -> Path:
+        """Write the knowledge graph as an interactive vis-network HTML page (pyvis)."""
+        from kb.graph import graph_html
+
+        return graph_html(self.graph(**options), path)
+
+    def sparql(self, query: str) -> list[dict[str, Any]]:
+        """Run SPARQL over the ontology plus the individuals and current relations (prefix ``kp:``)."""
+        from kb.graph import rdf_graph, sparql_rows
+
+        with self._lock:
+            if self._rdf_cache is None or self._rdf_cache[0] != self._version:
+                self._rdf_cache = (self._version, rdf_graph(self))
+            graph = self._rdf_cache[1]
+        return sparql_rows(graph, query)
+
+    def snapshot(self) -> dict[str, Any]:
+        """JSON-able view of the current beliefs and relations (for execution reports)."""
+        with self._lock:
+            objects = {}
+            for individual in self._individuals.values():
+                entry: dict[str, Any] = {"class": individual.cls}
+                if individual.pose is not None:
+                    entry.update(pose=pose_to_dict(individual.pose), size=list(individual.size or ()),
+                                 levels=list(individual.levels))
+                elif individual.id in self._beliefs:
+                    belief = self._beliefs[individual.id]
+                    entry.update(pose=pose_to_dict(belief.pose), size=list(belief.size),
+                                 confidence=belief.confidence, time=belief.time)
+                elif individual.size is not None:
+                    entry["size"] = list(individual.size)
+                if individual.stocked_at is not None:
+                    entry["stocked_at"] = individual.stocked_at
+                objects[individual.id] = entry
+            for robot, (pose, stamp) in self._robot_base.items():
+                objects[robot].update(pose=pose_to_dict(pose), time=stamp)
+            hands = {hand: {"closed": s.closed, "opening": s.opening, "holding": s.holding} for hand, s in self._hands.items()}
+            relations = {name: [list(pair) for pair in pairs] for name, pairs in self.relations().items()}
+            relations["believed_at"] = sorted([row["O"], row["F"]] for row in self.ask("believed_at", "O", "F"))
+            for name, arity in sorted(self._told.items()):
+                rows = self.ask(name, *[Var(f"A{i}") for i in range(arity)])
+                relations[name] = [[row[f"A{i}"] for i in range(arity)] for row in rows]
+            return {"time": self._clock, "objects": objects, "hands": hands, "relations": relations}

@@ -1,0 +1,126 @@
+"""The world model: individuals, a-priori facts and timestamped events (Figure 6b).
+
+Pure Python bookkeeping; ``KnowledgeBase`` mirrors every change into its Prolog
+module. The latest perception of an object is its belief (what the rules see);
+every event stays in the history.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+from kb.errors import SceneError
+from kb.geometry import Pose
+
+
+@dataclass(frozen=True)
+class Event:
+    """One entry of an object's history; ``kind`` is an ontology Event class."""
+
+    kind: str
+    object: str
+    time: float
+    pose: Pose | None = None
+    size: tuple[float, float, float] | None = None
+    confidence: float | None = None
+    hand: str | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        result: dict[str, Any] = {"type": self.kind, "object": self.object, "time": self.time}
+        if self.pose is not None:
+            result["pose"] = pose_to_dict(self.pose)
+        if self.size is not None:
+            result["size"] = list(self.size)
+        if self.confidence is not None:
+            result["confidence"] = self.confidence
+        if self.hand is not None:
+            result["hand"] = self.hand
+        return result
+
+
+@dataclass
+class Belief:
+    """The current pose belief of an object (from its latest perception)."""
+
+    pose: Pose
+    size: tuple[float, float, float]
+    confidence: float
+    time: float
+
+
+@dataclass
+class Individual:
+    """An individual of the ABox with its a-priori knowledge."""
+
+    id: str
+    cls: str
+    size: tuple[float, float, float] | None = None
+    mass: float | None = None
+    stocked_at: str | None = None
+    pose: Pose | None = None            # furniture only (static, a priori)
+    levels: tuple[float, ...] = ()      # furniture only
+    hand: str | None = None             # robots only
+    robot: str | None = None            # hands only
+    events: list[Event] = field(default_factory=list)
+
+
+@dataclass
+class HandState:
+    closed: bool = False
+    opening: float = 0.0
+    time: float = 0.0
+    holding: str | None = None
+
+
+def pose_to_dict(pose: Pose) -> dict[str, Any]:
+    return {"position": [round(v, 6) for v in pose.position], "yaw": round(pose.yaw, 6),
+            "orientation": [round(v, 6) for v in pose.orientation]}
+
+
+def check_id(value: Any, what: str) -> str:
+    """Ids are non-empty strings without control characters (they would break the answer encoding)."""
+    if not isinstance(value, str) or not value:
+        raise SceneError(f"{what}: expected a non-empty string id, got {value!r}")
+    if any(ord(ch) < 32 or ord(ch) == 127 for ch in value):
+        raise SceneError(f"{what} {value!r}: ids may not contain control characters")
+    return value
+
+
+def check_size(value: Any, what: str) -> tuple[float, float, float]:
+    try:
+        size = tuple(float(v) for v in value)
+    except (TypeError, ValueError):
+        size = ()
+    if len(size) != 3 or not all(math.isfinite(v) and v > 0 for v in size):
+        raise SceneError(f"{what}: expected 3 positive numbers (depth/sx, width/sy, height/sz), got {value!r}")
+    return size  # type: ignore[return-value]
+
+
+def check_pose(value: Any, what: str) -> Pose:
+    if not isinstance(value, Pose):
+        raise SceneError(f"{what}: expected a kb.geometry.Pose, got {type(value).__name__}")
+    if not all(math.isfinite(v) for v in value.position):
+        raise SceneError(f"{what}: pose position must be finite, got {value.position}")
+    return value
+
+
+def check_levels(value: Sequence[Any], height: float, what: str) -> tuple[float, ...]:
+    try:
+        levels = tuple(float(v) for v in value)
+    except (TypeError, ValueError):
+        raise SceneError(f"{what}: levels: expected a list of heights, got {value!r}") from None
+    if any(b <= a for a, b in zip(levels, levels[1:])) or any(v < 0 or v > height + 1e-9 for v in levels):
+        raise SceneError(f"{what}: levels: expected increasing heights within 0..{height}, got {list(value)}")
+    return levels
+
+
+def check_time(value: Any, what: str) -> float:
+    try:
+        time = float(value)
+    except (TypeError, ValueError):
+        raise SceneError(f"{what}: expected a time in seconds, got {value!r}") from None
+    if not math.isfinite(time):
+        raise SceneError(f"{what}: expected a finite time, got {value!r}")
+    return time
