@@ -83,7 +83,9 @@ class CollisionChecker:
         other and are not adjacent in the tree (pairs that always touch are skipped).
     held: an object carried by the robot, checked against obstacles and the robot.
     ignore_pairs: extra pairs of robot link indices to skip in self-collision checks.
-    margin: a distance below which bodies count as colliding (metres, >= 0).
+    margin: a distance below which the robot (or held object) and an obstacle count as
+        colliding (metres, >= 0). Self collisions use no margin: the Panda's own links
+        pass within a centimetre of each other in ordinary configurations.
     """
 
     def __init__(
@@ -214,13 +216,15 @@ class CollisionChecker:
         client, margin = self.client, self.margin
         return {link: _box(*p.getAABB(body, link, physicsClientId=client), margin) for link in links}
 
-    def _touching(self, body_a: int, body_b: int, link_a: int | None = None, link_b: int | None = None) -> bool:
+    def _touching(self, body_a: int, body_b: int, link_a: int | None = None, link_b: int | None = None,
+                  distance: float | None = None) -> bool:
         kwargs = {}
         if link_a is not None:
             kwargs["linkIndexA"] = link_a
         if link_b is not None:
             kwargs["linkIndexB"] = link_b
-        return bool(p.getClosestPoints(body_a, body_b, self.margin, physicsClientId=self.client, **kwargs))
+        distance = self.margin if distance is None else distance
+        return bool(p.getClosestPoints(body_a, body_b, distance, physicsClientId=self.client, **kwargs))
 
     def _collisions(self, q: Sequence[float], *, first_only: bool) -> set[int]:
         """Body ids in collision at ``q`` (the robot's own id for a self collision)."""
@@ -235,7 +239,7 @@ class CollisionChecker:
                 if first_only:
                     return hits
         for a, b in self.self_pairs:
-            if _overlap(boxes[a], boxes[b]) and self._touching(self.body, self.body, a, b):
+            if _overlap(boxes[a], boxes[b]) and self._touching(self.body, self.body, a, b, distance=0.0):
                 hits.add(self.body)
                 if first_only:
                     return hits
