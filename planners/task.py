@@ -218,19 +218,48 @@ def _check_atom(atom: tuple[str, ...], predicates: dict[str, int], objects: dict
             raise DomainError(f"Goal {goal!r}: unknown object {arg!r}; known: {', '.join(sorted(objects))}")
 
 
+def relevant_part(state: SymbolicState, atoms: list[tuple[str, ...]]) -> SymbolicState:
+    """The state restricted to the items a plan can need; the rest only inflates grounding.
+
+    Needed: items named in the goal, the held item (it must be put down first), and,
+    transitively, the objects in the way of a needed item. In these domains no other
+    item's fact appears in a precondition a needed action can reach, so dropping them
+    keeps every plan (and makes 300-item shelves plan as fast as 3-item ones).
+    """
+    items = {n for n, t in state.objects.items() if t == "item"}
+    needed = {a for atom in atoms for a in atom[1:] if a in items}
+    needed |= {f[1] for f in state.facts if f[0] == "holding"}
+    in_way = [(f[1], f[2]) for f in state.facts if f[0] == "next_in_way"]
+    in_way += [(f[1], f[3]) for f in state.facts if f[0] == "then_in_way"] + [(f[2], f[3]) for f in state.facts if f[0] == "then_in_way"]
+    changed = True
+    while changed:
+        grown = needed | {blocker for blocker, target in in_way if target in needed}
+        changed, needed = grown != needed, grown
+    keep = {n for n, t in state.objects.items() if t != "item"} | needed
+    return SymbolicState(
+        {n: t for n, t in state.objects.items() if n in keep},
+        {f for f in state.facts if all(a in keep for a in f[1:])},
+        {n: c for n, c in state.classes.items() if n in keep},
+    )
+
+
 class TaskPlanner:
     """Plans for goals over a SymbolicState with one PDDL domain and one UP engine.
 
     Parameters: ``domain`` name or path; ``engine`` a UP one-shot planner name
-    (BackendError lists the installed ones); ``time_limit`` seconds per call.
+    (BackendError lists the installed ones); ``time_limit`` seconds per call; ``prune``
+    plans over the relevant part of the state only (``relevant_part``).
     """
 
-    def __init__(self, domain: str | Path = "fulfillment", *, engine: str = "fast-downward", time_limit: float = 10.0):
+    def __init__(
+        self, domain: str | Path = "fulfillment", *, engine: str = "fast-downward", time_limit: float = 10.0, prune: bool = True
+    ):
         engines = installed_engines()
         if engine not in engines:
             raise BackendError(f"Unknown task planner engine {engine!r}; installed: {', '.join(engines)}")
         self.engine = engine
         self.time_limit = float(time_limit)
+        self.prune = prune
         self.domain = load_domain(domain)
 
     def plan(self, state: SymbolicState, goal: str) -> Plan:
@@ -240,9 +269,13 @@ class TaskPlanner:
         engine finds no plan within the time limit.
         """
         started = time.perf_counter()
+        for name in state.objects:  # every name, even those pruned away below
+            check_name(name, "object name")
         atoms = parse_goal(goal, self.domain, state.objects)
         if all(atom in state.facts for atom in atoms):
             return Plan([], self.engine, time.perf_counter() - started, "GOAL_ALREADY_TRUE")
+        if self.prune:
+            state = relevant_part(state, atoms)
         problem = self._problem(state, atoms)
         result = self._solve(problem)
         status = result.status.name
