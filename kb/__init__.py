@@ -6,12 +6,13 @@ Also holds the shared basics every package builds on: ``kb.errors``, ``kb.regist
 
 from kb.errors import QueryError
 from kb.geometry import Pose
-from kb.knowledge_base import COMPUTED_PREDICATES, GRAPH_RELATIONS, TOLD_PREDICATES, KnowledgeBase
+from kb.knowledge_base import COMPUTED_PREDICATES, GRAPH_RELATIONS, TOLD_PREDICATES, Const, KnowledgeBase
 from kb.ontology import ONTOLOGY_LOADERS, Ontology, OntologyError, load_ontology
 from kb.prolog import Var
 
 __all__ = [
     "COMPUTED_PREDICATES",
+    "Const",
     "GRAPH_RELATIONS",
     "KnowledgeBase",
     "ONTOLOGY_LOADERS",

@@ -71,11 +71,21 @@ def _is_variable_name(value: str) -> bool:
     return bool(value) and (value[0].isupper() or value[0] == "_")
 
 
+class Const(str):
+    """A constant even when capitalised: ``kb.ask("instance_of", "X", Const("Item"))``."""
+
+
 def _query_arg(value: Any) -> Any:
-    """ask() convention: Var or capitalised string = variable; anything else a constant."""
+    """ask() convention: Var or capitalised string = variable; anything else a constant.
+
+    ``Const("Item")`` and a Prolog-quoted string ``"'Item'"`` are constants."""
     if isinstance(value, Var):
         return value
+    if isinstance(value, Const):
+        return str(value)
     if isinstance(value, str):
+        if len(value) >= 2 and value[0] == value[-1] == "'":
+            return value[1:-1]
         return Var(value) if _is_variable_name(value) else value
     if isinstance(value, (list, tuple)):
         return [_query_arg(item) for item in value]
@@ -350,11 +360,16 @@ class KnowledgeBase:
     def ask(self, predicate: str, *args: Any) -> list[dict[str, Any]]:
         """Solve ``predicate(args...)``: capitalised strings and ``Var`` are variables.
 
-        Returns one dict per solution mapping each named variable to its value,
+        In the class position of ``instance_of`` an ontology class name (``"Item"``) is the class;
+        use ``Var("Item")`` for a variable there. Returns one dict per solution mapping each named
+        variable to its value,
         e.g. ``kb.ask("on_physical", "Top", "display_1") -> [{"Top": "coffee_can_1"}]``;
         a ground query answers ``[{}]`` (true) or ``[]`` (false)."""
         self._check_predicate(predicate, len(args))
         converted = [_query_arg(arg) for arg in args]
+        if predicate == "instance_of" and isinstance(args[1], str) and not isinstance(args[1], Var) \
+                and args[1] in self.ontology.parents:
+            converted[1] = str(args[1])  # a class name in the class position is the class, not a variable
         return self._engine.ask(self.module, predicate, converted)
 
     def holds(self, predicate: str, *args: Any) -> bool:
