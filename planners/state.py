@@ -27,6 +27,7 @@ from typing import Any, Iterable
 from planners.task import SymbolicState
 
 BASE_NEAR = "base_near"  # told by the TaskManager: robot's base stands close to an item
+SLOT_SIZE = (0.1, 0.1, 0.2)  # footprint asked of empty_slot/3: fits the grocery items
 
 
 def _ask(kb: Any, predicate: str, *args: str) -> list[dict[str, str]]:
@@ -128,7 +129,7 @@ def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str]) -> None:
 def _space_facts(kb: Any, state: SymbolicState, places: list[str]) -> None:
     baskets = sorted(_instances(kb, "Basket") & set(places))
     for place in places:
-        if _ask(kb, "empty_slot", place, "L", "S"):
+        if _ask(kb, "empty_slot", place, list(SLOT_SIZE), "S"):
             state.add("has_space", place)
         for basket in baskets:
             if basket != place:
