@@ -299,6 +299,12 @@ class TaskManager:
         report.outcomes.append(outcome)
         if outcome.success and action.name == "MoveBase":
             self._base_moved(action.args[0], action.args[2])
+        if outcome.success and action.name == "ReleaseAside":  # relocated: no longer in the way
+            blocker, beneficiary = action.args[1], action.args[-2]
+            try:
+                self.kb.retract("occludes", blocker, beneficiary)
+            except Exception:  # nothing told: the occlusion was computed from geometry
+                pass
         return outcome
 
     # -- failure causes into the KB ----------------------------------------------------

@@ -62,6 +62,7 @@ def test_occluded_target_relocates_occluder_first(planner):
     picks = [i for i, a in enumerate(actions) if a.startswith("PickObject(robot_1, coffee_can_1")]
     assert picks[0] < aside < picks[-1]  # the failed pick, relocation, then the pick that works
     assert executor.truth["cookie_box_2"].place == "display_1"
+    assert sum(a.startswith("ReleaseAside") for a in actions) == 1
     assert kb.ask("on_physical", "coffee_can_1", "counter_1") == [{}]
 
 
