@@ -1,0 +1,157 @@
+"""The `knowplan` command: demo, plan, query, bench.
+
+    knowplan demo grocery                 the store service of the paper's scenario
+    knowplan plan SCENE GOAL [--planner fast-downward] [--gui] [--report run.jsonl]
+    knowplan query SCENE "on_physical(X, display_1)"
+    knowplan bench NAME [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import runpy
+import sys
+from pathlib import Path
+
+from kb.errors import KnowplanError
+from kb.paths import REPO_ROOT
+
+BENCHMARKS_DIR = REPO_ROOT / "benchmarks"
+QUERY_PATTERN = re.compile(r"^\s*([a-z][a-zA-Z0-9_]*)\s*(?:\((.*)\))?\s*$")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = _parser()
+    arguments = parser.parse_args(argv)
+    try:
+        return arguments.handler(arguments)
+    except KnowplanError as error:
+        print(f"knowplan: {type(error).__name__}: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("knowplan: interrupted; the report keeps everything up to here", file=sys.stderr)
+        return 130
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="knowplan", description="Knowledge-and-planning engine for service robots")
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    demo = commands.add_parser("demo", help="run the store service scenario of a scene")
+    demo.add_argument("scene", nargs="?", default="grocery")
+    _add_run_options(demo)
+    demo.set_defaults(handler=_run_demo)
+
+    plan = commands.add_parser("plan", help="plan and execute one PDDL goal in a scene")
+    plan.add_argument("scene")
+    plan.add_argument("goal", help='PDDL goal over KB individuals, e.g. "(on coffee_can_1 counter_1)"')
+    _add_run_options(plan)
+    plan.set_defaults(handler=_run_plan)
+
+    query = commands.add_parser("query", help="ask the knowledge base, e.g. 'on_physical(X, display_1)'")
+    query.add_argument("scene")
+    query.add_argument("query")
+    query.add_argument("--no-survey", action="store_true", help="do not perceive the furniture first (a-priori knowledge only)")
+    query.set_defaults(handler=_run_query)
+
+    bench = commands.add_parser("bench", help="run a benchmark script of benchmarks/")
+    bench.add_argument("name", help="one of: " + ", ".join(_benchmark_names()))
+    bench.add_argument("rest", nargs=argparse.REMAINDER, help="arguments passed to the benchmark (e.g. --json)")
+    bench.set_defaults(handler=_run_bench)
+    return parser
+
+
+def _add_run_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--planner", default="fast-downward", help="unified-planning engine name")
+    parser.add_argument("--motion", default="RRTConnect", help="OMPL planner name")
+    parser.add_argument("--mode", default="offline", choices=["offline", "online"])
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--gui", action="store_true", help="open the PyBullet window")
+    parser.add_argument("--report", type=Path, help="write the execution report here (JSON Lines, appended live)")
+    parser.add_argument("--snapshots", type=Path, help="save a PNG of the scene after each action into this folder")
+
+
+def _engine(arguments, scene: str):
+    from knowplan.engine import Engine
+
+    return Engine(
+        scene,
+        planner=arguments.planner,
+        motion=arguments.motion,
+        mode=arguments.mode,
+        seed=arguments.seed,
+        gui=arguments.gui,
+        report_path=arguments.report,
+        snapshots=arguments.snapshots,
+        on_action=_print_progress,
+    )
+
+
+def _print_progress(record) -> None:
+    mark = "ok " if record.success else "FAIL"
+    detail = "" if record.success else f"  <- {record.cause} {' '.join(record.objects)} {record.message}".rstrip()
+    print(f"[{record.index:2d}] {mark} {record.annotation or record.action}{detail}", flush=True)
+
+
+def _run_demo(arguments) -> int:
+    from knowplan.scenarios import run_demo
+
+    with _engine(arguments, arguments.scene) as engine:
+        report = run_demo(engine, printer=print)
+    print(report.summary_text())
+    return 0 if report.success else 1
+
+
+def _run_plan(arguments) -> int:
+    with _engine(arguments, arguments.scene) as engine:
+        engine.post_goal(arguments.goal)
+        report = engine.run()
+    print(report.summary_text())
+    return 0 if report.success else 1
+
+
+def _run_query(arguments) -> int:
+    from knowplan.engine import Engine
+
+    predicate, args = parse_query(arguments.query)
+    with Engine(arguments.scene) as engine:
+        if not arguments.no_survey:
+            engine.survey()
+        answers = engine.kb.ask(predicate, *args)
+    if not answers:
+        print("false.")
+    for answer in answers:
+        print(", ".join(f"{name} = {value}" for name, value in answer.items()) or "true.")
+    return 0
+
+
+def parse_query(text: str) -> tuple[str, list[str]]:
+    """Split ``pred(a, B)`` into the predicate and its arguments (no Prolog text is built)."""
+    match = QUERY_PATTERN.match(text)
+    if not match:
+        from kb.errors import QueryError
+
+        raise QueryError(f"Query {text!r}: expected predicate(arg, ...), e.g. on_physical(X, display_1)")
+    predicate, inner = match.group(1), match.group(2)
+    args = [arg.strip() for arg in inner.split(",")] if inner and inner.strip() else []
+    return predicate, args
+
+
+def _benchmark_names() -> list[str]:
+    return sorted(path.stem for path in BENCHMARKS_DIR.glob("*.py"))
+
+
+def _run_bench(arguments) -> int:
+    script = BENCHMARKS_DIR / f"{arguments.name}.py"
+    if not script.exists():
+        from kb.errors import BackendError
+
+        raise BackendError(f"Unknown benchmark {arguments.name!r}; known: {', '.join(_benchmark_names())}")
+    sys.argv = [str(script), *arguments.rest]
+    runpy.run_path(str(script), run_name="__main__")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,228 @@
+"""The front door: a scene goes in, a goal is posted, an executed and checked plan comes out.
+
+``Engine`` wires the layers of DESIGN.md together: ``sim.SimWorld`` (the robot and its
+world), ``kb.KnowledgeBase`` (a-priori knowledge from the scene, perception events as
+they come), ``planners.TaskManager`` (goals, plans, replanning) and
+``tmi.TaskMotionExecutor`` (goal poses, OMPL motions, failure causes). Item poses are
+never handed to the KB: the robot perceives them.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+from kb.errors import DomainError, KnowplanError, PlanNotFound
+from kb.knowledge_base import KnowledgeBase
+from planners.actions import Action, Outcome
+from planners.manager import GoalReport, GoalStatus, TaskManager
+from planners.task import TaskPlanner
+from sim import FaultConfig, SimWorld, load_scene
+from sim.perception import Perception
+from tmi.executor import TaskMotionExecutor
+
+from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
+
+DOMAIN_OF_ROBOT = {"mobile_panda": "fulfillment", "fixed_panda": "tabletop"}
+HOME_OF_DOMAIN = {"fulfillment": "counter_1", "tabletop": "basket_1"}
+
+
+def knowledge_from_scene(scene, robot, *, loader: str = "owlready2") -> KnowledgeBase:
+    """A KB holding only what the scene declares known a priori (no item poses)."""
+    kb = KnowledgeBase(loader=loader)
+    for furniture in scene.furniture:
+        kb.add_furniture(furniture.id, furniture.cls, pose=furniture.world_from_furniture(), size=furniture.size,
+                         levels=furniture.levels)
+    for item in scene.items:
+        kb.add_item(item.id, item.cls, size=item.size, mass=item.mass, believed_at=item.believed_at)
+    kb.add_robot(scene.robot.id, hand=robot.hand_id, base_pose=robot.base_pose(), time=0.0)
+    return kb
+
+
+class Engine:
+    """One robot in one scene, serving goals.
+
+    Parameters
+    ----------
+    scene: a scene name under ``domains/scenes/`` or a path to a scene file.
+    planner: unified-planning engine name; motion: OMPL planner name.
+    mode: "offline" (plan the goal, replan on failure) or "online" (replan after each action).
+    seed: seeds the simulator, perception noise, faults and the motion planner.
+    faults: ``sim.FaultConfig`` or a dict of its fields (grasp slip, pose noise, base slip, ...).
+    report_path: stream the execution report there (JSON Lines) while the run goes.
+    snapshots: save a PNG of the scene after each action into this folder.
+    on_action: called with each ``ActionRecord`` as soon as the action has run.
+    """
+
+    def __init__(self, scene: str | Path = "grocery", *, planner: str = "fast-downward", motion: str = "RRTConnect",
+                 mode: str = "offline", seed: int = 0, faults: FaultConfig | dict | None = None, gui: bool = False,
+                 report_path: str | Path | None = None, snapshots: str | Path | None = None,
+                 on_action: Callable[[ActionRecord], None] | None = None, time_limit_per_action: float = 30.0):
+        self.scene = load_scene(scene)
+        self.seed = int(seed)
+        self.world = SimWorld(self.scene, gui=gui, seed=self.seed, faults=_fault_config(faults, self.seed))
+        try:
+            self.kb = knowledge_from_scene(self.scene, self.world.robot)
+            self.perception = Perception(self.world, seed=self.seed, known_sizes=_class_sizes(self.scene))
+            shapes = {item.id: item.shape for item in self.scene.items}
+            self.tmi = TaskMotionExecutor(self.kb, self.world.robot, self.perception, self.world,
+                                          motion_planner=motion, seed=self.seed, clock=lambda: self.world.time,
+                                          shape_of=shapes.get, time_limit_per_action=time_limit_per_action)
+            self.domain = DOMAIN_OF_ROBOT.get(self.scene.robot.model, "fulfillment")
+            self.manager = TaskManager(self.kb, _Recorder(self), planner=TaskPlanner(self.domain, engine=planner),
+                                       mode=mode, robot=self.scene.robot.id, home=HOME_OF_DOMAIN[self.domain])
+        except BaseException:
+            self.world.close()
+            raise
+        self.report = ExecutionReport(scene=self.scene.name, seed=self.seed)
+        self.report_path = Path(report_path) if report_path else None
+        self.snapshots = Path(snapshots) if snapshots else None
+        self.on_action = on_action
+        self.action_hooks: list[Callable[[ActionRecord], None]] = []
+
+    # -- goals ---------------------------------------------------------------------------
+    def post_goal(self, goal: str, priority: int | None = None, *, kind: str = "order", name: str = ""):
+        """Queue a PDDL goal over KB individuals, e.g. ``"(on coffee_can_1 counter_1)"``."""
+        started = time.perf_counter()
+        try:
+            queued = self.manager.post_goal(goal, priority, kind=kind, name=name)
+        finally:
+            self.report.add_time("kb", time.perf_counter() - started)
+        self.report.goal = " ".join(filter(None, [self.report.goal, queued.formula]))
+        return queued
+
+    def order(self, item_class: str, *, to: str | None = None, priority: int | None = None):
+        """Order an item of ``item_class`` (an ontology class) delivered to ``to``."""
+        options = {} if priority is None else {"priority": priority}
+        queued = self.manager.order(item_class, to=to, **options)
+        self.report.goal = " ".join(filter(None, [self.report.goal, queued.formula]))
+        return queued
+
+    def survey(self) -> None:
+        """Perceive every furniture from its front once, so the KB believes item poses."""
+        for furniture in self.scene.furniture:
+            info = self.kb.furniture_info(furniture.id)
+            target = info["pose"].position[:2] + (max(info["levels"], default=0.5),)
+            self.world.robot.point_camera_at(target)
+            for detection in self.perception.perceive(target):
+                self.kb.perceive(detection.id, detection.cls, detection.pose, detection.size,
+                                 detection.confidence, detection.time)
+
+    # -- running -------------------------------------------------------------------------
+    def run(self, until_idle: bool = True) -> ExecutionReport:
+        """Serve the queued goals (and, with ``until_idle``, due replenishment) to the end."""
+        if self.report_path and self.report._sink is None:
+            self.report.save(self.report_path)
+        status, message = "SUCCESS", ""
+        try:
+            goal_reports = self.manager.run(until_idle=until_idle)
+        except KeyboardInterrupt:
+            self.report.finish(success=False, status="INTERRUPTED", message="interrupted by the user",
+                               final_state=self._final_state())
+            raise
+        except PlanNotFound as error:
+            goal_reports, status, message = list(self.manager.reports), "PLAN_NOT_FOUND", str(error)
+        for goal_report in goal_reports:
+            self._record_goal(goal_report)
+        achieved = all(goal_report.success for goal_report in goal_reports) and status == "SUCCESS"
+        if not achieved and status == "SUCCESS":
+            failed = [g for g in goal_reports if not g.success]
+            status = failed[0].status.name if failed else "FAILED"
+            message = "; ".join(f"{g.goal.formula}: {g.reason or g.status.value}" for g in failed)
+        self.report.finish(success=achieved, status=status, message=message, final_state=self._final_state())
+        return self.report
+
+    def _record_goal(self, goal_report: GoalReport) -> None:
+        goal = goal_report.goal
+        self.report.add_goal({
+            "formula": goal.formula, "name": goal.name, "kind": goal.kind, "priority": goal.priority,
+            "status": goal_report.status.name, "reason": goal_report.reason, "replans": goal_report.replans,
+            "preempted": goal_report.preempted, "actions": [str(a) for a in goal_report.actions],
+        })
+        self.report.add_time("kb", goal_report.timings.get("kb", 0.0))
+        self.report.add_time("task", goal_report.timings.get("task", 0.0))
+        if goal_report.status is GoalStatus.GAVE_UP and not goal_report.reason:
+            goal_report.reason = "gave up"
+
+    def _final_state(self) -> dict[str, Any]:
+        try:
+            return self.kb.snapshot()
+        except KnowplanError as error:
+            return {"error": str(error)}
+
+    def _after_action(self, outcome: Outcome) -> ActionRecord:
+        goal = self.manager.current.goal.formula if self.manager.current else ""
+        record = ActionRecord.from_outcome(len(self.report.actions), goal, outcome)
+        self.report.add_action(record)
+        for component in ("tmi", "motion", "execution", "perception"):
+            self.report.add_time(component, outcome.timings.get(component, 0.0))
+        if not outcome.success:
+            self.report.add_failure(FailureRecord(record.index, goal, record.action, record.cause, record.objects,
+                                                  record.message, replan=len(self.report.replans)))
+            self.report.add_replan({"after_action": record.index, "goal": goal, "cause": record.cause,
+                                    "objects": record.objects})
+        if self.snapshots:
+            self.world.snapshot(self.snapshots / f"{record.index:03d}_{record.name}.png")
+        if self.on_action:
+            self.on_action(record)
+        for hook in list(self.action_hooks):
+            hook(record)
+        return record
+
+    # -- lifetime ------------------------------------------------------------------------
+    def close(self) -> None:
+        self.report.close()
+        self.kb.close()
+        self.world.close()
+
+    def __enter__(self) -> "Engine":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+class _Recorder:
+    """The executor the Task Manager sees: the TMI, with every outcome reported live."""
+
+    def __init__(self, engine: Engine):
+        self.engine = engine
+
+    def execute(self, action: Action) -> Outcome:
+        outcome = self.engine.tmi.execute(action)
+        self.engine._after_action(outcome)
+        return outcome
+
+
+def plan_and_execute(goal: str, scene: str | Path = "grocery", *, planner: str = "fast-downward",
+                     motion: str = "RRTConnect", mode: str = "offline", seed: int = 0,
+                     faults: FaultConfig | dict | None = None, gui: bool = False,
+                     report_path: str | Path | None = None) -> ExecutionReport:
+    """Plan and execute one PDDL goal in a scene; returns the ``ExecutionReport``.
+
+    >>> report = plan_and_execute("(on coffee_can_1 counter_1)", scene="grocery")  # doctest: +SKIP
+    >>> report.success, [a.action for a in report.actions]                        # doctest: +SKIP
+    """
+    with Engine(scene, planner=planner, motion=motion, mode=mode, seed=seed, faults=faults, gui=gui,
+                report_path=report_path) as engine:
+        engine.post_goal(goal)
+        return engine.run(until_idle=False)
+
+
+def _fault_config(faults: FaultConfig | dict | None, seed: int) -> FaultConfig:
+    if faults is None:
+        return FaultConfig(seed=seed)
+    if isinstance(faults, FaultConfig):
+        return faults
+    if not isinstance(faults, dict):
+        raise DomainError(f"faults: expected a FaultConfig or a dict of its fields, got {type(faults).__name__}")
+    try:
+        return FaultConfig(**{"seed": seed, **faults})
+    except TypeError as error:
+        raise DomainError(f"faults: {error}; fields: {', '.join(FaultConfig.__dataclass_fields__)}") from error
+
+
+def _class_sizes(scene) -> dict[str, tuple[float, float, float]]:
+    """The a-priori size of each item class (perception completes half-seen cuboids with it)."""
+    return {item.cls: tuple(item.size) for item in scene.items}
