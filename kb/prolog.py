@@ -88,6 +88,8 @@ _thread_self.restype = c_int
 _thread_attach = _lib.PL_thread_attach_engine
 _thread_attach.argtypes = [c_void_p]
 _thread_attach.restype = c_int
+_thread_destroy = _lib.PL_thread_destroy_engine
+_thread_destroy.restype = c_int
 
 _ATOM = _core.PL_ATOM | _core.REP_UTF8
 _GET_TEXT = _core.CVT_ATOM | _core.CVT_STRING | _core.REP_UTF8 | _core.BUF_DISCARDABLE
@@ -228,7 +230,6 @@ class PrologEngine:
         self._functors: dict = {}
         self._predicates: dict = {}
         self._module_ids = itertools.count(1)
-        self._attached: set[int] = set()
         with self.lock:
             self._load_rules(str(RULES_DIR / "core.pl"))
             for name in RULE_FILES:
@@ -236,7 +237,7 @@ class PrologEngine:
 
     def _load_rules(self, path: str) -> None:
         """consult/1 a rules file into user (before core.pl exists, so no kp_* helper)."""
-        self._attach_thread()
+        attached = self._attach_thread()
         frame = _open_frame()
         try:
             ref = _new_term_refs(1)
@@ -245,6 +246,8 @@ class PrologEngine:
                 raise QueryError(f"Could not load the rules file {path}")
         finally:
             _discard_frame(frame)
+            if attached:
+                _thread_destroy()
 
     @classmethod
     def get(cls) -> "PrologEngine":
@@ -260,13 +263,14 @@ class PrologEngine:
         self.run(name, Compound("new_module", ()))
         return name
 
-    def _attach_thread(self) -> None:
-        ident = threading.get_ident()
-        if ident in self._attached:
-            return
-        if _thread_self() == -1 and _thread_attach(None) < 0:
+    def _attach_thread(self) -> bool:
+        """Give this thread a Prolog engine if it has none; True if one was attached for this call
+        (it is destroyed after the call, so short-lived threads leave no engine behind)."""
+        if _thread_self() != -1:
+            return False
+        if _thread_attach(None) < 0:
             raise QueryError("Unable to attach a Prolog engine to this thread")
-        self._attached.add(ident)
+        return True
 
     def _pred(self, name: str, arity: int):
         key = (name, arity)
@@ -278,7 +282,7 @@ class PrologEngine:
 
     def _call_text(self, name: str, args: Sequence[Any]) -> str:
         """Call user:name(args..., Out) once; return Out's text. The lock is held by the caller."""
-        self._attach_thread()
+        attached = self._attach_thread()
         frame = _open_frame()
         try:
             builder = _TermBuilder(self._functors)
@@ -294,6 +298,8 @@ class PrologEngine:
             return string_at(pointer, length.value).decode("utf-8")
         finally:
             _discard_frame(frame)
+            if attached:
+                _thread_destroy()
 
     @staticmethod
     def _check(text: str) -> str:
