@@ -28,7 +28,7 @@ def make_kb(request):
 
 @pytest.fixture
 def kb():
-    """One KB (owlready2 loader) for the geometry tests."""
+    """One KB (rdflib loader: the fastest to build) for the geometry tests."""
     knowledge = KnowledgeBase(loader="rdflib")
     yield knowledge
     knowledge.close()
