@@ -65,7 +65,7 @@ def unexpected_contacts(world, allowed_names=()) -> list[str]:
             other = contact[2]
             if other in allowed:
                 continue
-            if contact[8] > -0.0005:    # touching within half a millimetre is not a collision
+            if contact[8] > 0.0005 and contact[9] <= 0.0:   # a speculative contact point, not touching
                 continue
             hits.add(world.name_of(other))
     return sorted(hits)
@@ -183,7 +183,7 @@ def close_gripper(world) -> ExecutionResult:
 def _attach(world, name: str) -> None:
     robot = world.robot
     body = world.body_of(name)
-    world_from_hand = robot.link_pose(robot.hand_link)
+    world_from_hand = _hand_com_pose(world)
     position, orientation = p.getBasePositionAndOrientation(body, physicsClientId=world.client)
     hand_from_object = world_from_hand.inverse().compose(Pose(tuple(position), tuple(orientation)))
     world.grasp_constraint = p.createConstraint(
@@ -193,6 +193,13 @@ def _attach(world, name: str) -> None:
     p.changeConstraint(world.grasp_constraint, maxForce=500, physicsClientId=world.client)
     world.grasped = name
     world.hand_from_object = hand_from_object
+
+
+def _hand_com_pose(world) -> Pose:
+    """The hand's centre-of-mass frame: PyBullet constraint frames are relative to it."""
+    state = p.getLinkState(world.robot.body, world.robot.hand_link, computeForwardKinematics=True,
+                           physicsClientId=world.client)
+    return Pose(tuple(state[0]), tuple(state[1]))
 
 
 def _release_constraint(world) -> None:
@@ -285,8 +292,7 @@ def _cut_short(waypoints, shortfall: float) -> list[np.ndarray]:
 def _carry_held(world) -> None:
     if world.grasped is None:
         return
-    world_from_hand = world.robot.link_pose(world.robot.hand_link)
-    pose = world_from_hand.compose(world.hand_from_object)
+    pose = _hand_com_pose(world).compose(world.hand_from_object)
     p.resetBasePositionAndOrientation(world.body_of(world.grasped), pose.position, pose.orientation,
                                       physicsClientId=world.client)
 

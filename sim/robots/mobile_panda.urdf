@@ -2,8 +2,8 @@
 <!-- Mobile manipulator of knowplan (the paper's M-Hubo, Figure 12a, as a Franka Panda):
      a holonomic base driven by three joints of the same body (base_x, base_y prismatic,
      base_yaw continuous) so the base is planned and collision-checked like the arm,
-     a column that puts the Panda shoulder (joint 2) at 0.903 m so horizontal side grasps
-     reach shelf levels 0.45 .. 1.15 m, and a mast with a pan/tilt head camera (1.13 m) beside and above the folded arm.
+     a column that puts the Panda shoulder (joint 2) at 1.0 m so horizontal side grasps
+     reach shelf levels 0.45 .. 1.15 m (the wrist singularity band within 5 cm of shoulder height falls between levels 1 and 2), and a mast with a pan/tilt head camera (1.13 m) beside and above the folded arm.
      The Panda's own links are inserted at the marker below at run time (sim/robots.py),
      copied from pybullet_data/franka_panda/panda.urdf with absolute mesh paths. -->
 <robot name="mobile_panda">
@@ -34,10 +34,10 @@
     <visual><origin xyz="0 0 0.16"/><geometry><box size="0.5 0.5 0.3"/></geometry>
       <material name="base_grey"><color rgba="0.35 0.35 0.4 1"/></material></visual>
     <collision><origin xyz="0 0 0.16"/><geometry><box size="0.5 0.5 0.3"/></geometry></collision>
-    <!-- column under the arm: top at 0.57 -->
-    <visual><origin xyz="0.12 0 0.435"/><geometry><box size="0.18 0.18 0.27"/></geometry>
+    <!-- column under the arm: top at 0.667 -->
+    <visual><origin xyz="0.12 0 0.4885"/><geometry><box size="0.18 0.18 0.357"/></geometry>
       <material name="column_grey"><color rgba="0.6 0.6 0.65 1"/></material></visual>
-    <collision><origin xyz="0.12 0 0.435"/><geometry><box size="0.18 0.18 0.27"/></geometry></collision>
+    <collision><origin xyz="0.12 0 0.4885"/><geometry><box size="0.18 0.18 0.357"/></geometry></collision>
     <!-- camera mast at the rear right corner, beside the folded arm: top at 1.06 -->
     <visual><origin xyz="-0.12 -0.21 0.68"/><geometry><box size="0.05 0.05 0.76"/></geometry>
       <material name="column_grey"/></visual>
@@ -63,7 +63,7 @@
   </link>
   <joint name="arm_mount" type="fixed">
     <parent link="base_link"/><child link="panda_link0"/>
-    <origin xyz="0.12 0 0.57"/>
+    <origin xyz="0.12 0 0.667"/>
   </joint>
   <!-- PANDA_ARM -->
 </robot>
