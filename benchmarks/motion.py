@@ -215,7 +215,8 @@ def plot(results: dict, path: str) -> None:
 
     figure, axis = plt.subplots(figsize=(6, 4))
     labels = [f"{key}\n({r['planner']})" if r["planner"] != key else key for key, r in results.items()]
-    axis.boxplot([r["_times"] for r in results.values()], labels=labels)
+    axis.boxplot([r["_times"] for r in results.values()])
+    axis.set_xticks(range(1, len(labels) + 1), labels)
     axis.axhline(0.3, linestyle="--", color="grey", label="target median 0.3 s")
     axis.set_ylabel("planning time ready -> pregrasp -> grasp (s)")
     axis.set_title("grocery.yaml, display_1 front items")

@@ -91,6 +91,9 @@ class ArmMotionPlanner:
     interpolation_step: the returned path has at most this joint-space distance (rad)
         between consecutive states.
     seed: seeds OMPL's RNG before each query so a run is reproduced from its seed.
+    try_direct: first check the straight joint-space segment (OMPL's motion validator)
+        and return it when free; RRTConnect never tries it itself, and short motions
+        such as pregrasp -> grasp are mostly straight.
 
     Raises
     ------
@@ -108,7 +111,9 @@ class ArmMotionPlanner:
         limits: tuple[Sequence[float], Sequence[float]] | None = None,
         resolution: float = 0.005,
         interpolation_step: float = 0.05,
+        try_direct: bool = True,
     ):
+        self.try_direct = try_direct
         self.planner_class = PLANNERS.load(planner)
         self.planner_name = planner
         if time_limit <= 0:
@@ -159,13 +164,18 @@ class ArmMotionPlanner:
             return self._failure(MotionStatus.GOAL_IN_COLLISION, checks0, began, colliding)
         seed_ompl(self.seed)
         setup, space = self._setup(start, goal)
-        status = setup.solve(self.time_limit)
-        if not setup.haveExactSolutionPath() or status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
-            return self._failure(MotionStatus.TIMEOUT, checks0, began)
-        path = setup.getSolutionPath()
-        if self.simplify:
-            shortcut(setup.getSpaceInformation(), path)
-        states = self._interpolated(path, start, goal)
+        info = setup.getSpaceInformation()
+        info.setup()
+        if self.try_direct and info.checkMotion(_to_state(space, start), _to_state(space, goal)):
+            states = interpolate([start, goal], self.interpolation_step)  # e.g. pregrasp -> grasp
+        else:
+            status = setup.solve(self.time_limit)
+            if not setup.haveExactSolutionPath() or status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
+                return self._failure(MotionStatus.TIMEOUT, checks0, began)
+            path = setup.getSolutionPath()
+            if self.simplify:
+                shortcut(info, path)
+            states = self._interpolated(path, start, goal)
         return MotionResult(
             MotionStatus.SOLVED, path=states, planning_time_s=time.perf_counter() - began,
             validity_checks=self.checker.checks - checks0, planner=self.planner_name, goal=goal,

@@ -1,7 +1,8 @@
 """Inverse kinematics for end-effector goal poses, within joint limits, from several seeds.
 
-PyBullet's ``calculateInverseKinematics`` (null-space variant: joint limits, rest pose)
-gives a first guess from each seed; it moves every movable joint of the body, so only
+From each seed a damped-least-squares descent over the planned joints is tried first
+(it stays near the seed); failing that, PyBullet's ``calculateInverseKinematics``
+(null-space variant: joint limits, rest pose) gives a guess; it moves every movable joint of the body, so only
 the planned joints are kept, and a damped-least-squares refinement over the planned
 joints alone (PyBullet Jacobian) closes the remaining error. Every answer is verified
 with forward kinematics against the tolerances and the limits: an unreachable pose
@@ -68,7 +69,7 @@ class InverseKinematics:
         *,
         ready_q: Sequence[float] | None = None,
         checker: CollisionChecker | None = None,
-        max_iterations: int = 60,
+        max_iterations: int = 200,
     ):
         self.client, self.body, self.ee_link = int(client), int(body), int(ee_link)
         self.joints = [int(j) for j in joints]
@@ -137,8 +138,17 @@ class InverseKinematics:
     def _refine(self, q: np.ndarray, target: Pose, position_tolerance: float, orientation_tolerance: float) -> np.ndarray:
         """Damped least squares on the planned joints only, clamped to the limits."""
         damping = 0.05
+        best_q, best = q, np.inf
+        stalled = 0
         for _ in range(self.max_iterations):
             dpos, drot, error = self._errors(q, target)
+            score = dpos / position_tolerance + drot / orientation_tolerance
+            if score < best - 1e-3:
+                best_q, best, stalled = q, score, 0
+            else:
+                stalled += 1
+                if stalled > 15:  # stuck against a limit or in a singularity: give up on this seed
+                    break
             if dpos < position_tolerance * 0.2 and drot < orientation_tolerance * 0.2:
                 break
             jac = self._jacobian()
@@ -147,7 +157,20 @@ class InverseKinematics:
             if norm > 0.3:
                 step *= 0.3 / norm
             q = np.clip(q + step, self.lower, self.upper)
-        return q
+        return best_q
+
+    def _from_seed(self, seed: np.ndarray, target: Pose, position_tolerance: float, orientation_tolerance: float):
+        """Solutions from one seed: local DLS first (stays on the seed's branch: a pregrasp
+        seed gives a grasp next to it), then PyBullet's null-space IK from the seed, refined."""
+        seed = np.clip(seed, self.lower, self.upper)
+        found = []
+        for start in (lambda: seed, lambda: self._bullet_guess(seed, target)):
+            q = self._refine(start(), target, position_tolerance, orientation_tolerance)
+            dpos, drot, _ = self._errors(q, target)
+            if dpos <= position_tolerance and drot <= orientation_tolerance:
+                if all(np.linalg.norm(q - other) > 1e-3 for other in found):
+                    found.append(q)
+                    yield q
 
     # ----------------------------------------------------------------- public
     def seeds(self, rng: np.random.Generator, count: int) -> list[np.ndarray]:
@@ -181,11 +204,8 @@ class InverseKinematics:
         self.report = IKReport()
         saved = np.asarray([s[0] for s in p.getJointStates(self.body, self.joints, physicsClientId=self.client)])
         try:
-            for seed in candidates:
-                q = self._refine(self._bullet_guess(seed, ee_pose), ee_pose, position_tolerance, orientation_tolerance)
-                dpos, drot, _ = self._errors(q, ee_pose)
-                if dpos > position_tolerance or drot > orientation_tolerance:
-                    continue
+            for q in (q for seed in candidates
+                      for q in self._from_seed(seed, ee_pose, position_tolerance, orientation_tolerance)):
                 if np.any(q < self.lower) or np.any(q > self.upper):
                     continue
                 self.report.reachable += 1
