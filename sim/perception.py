@@ -132,13 +132,36 @@ class Perception:
         return Pose.from_xyz_yaw(x, y, z, yaw)
 
 
+def principal_yaw(xy: np.ndarray) -> float:
+    """Yaw of the major principal axis of the horizontal coordinates (Figure 5a)."""
+    centred = xy - xy.mean(axis=0)
+    eigenvalues, eigenvectors = np.linalg.eigh(np.cov(centred.T) if len(xy) > 2 else np.eye(2))
+    major = eigenvectors[:, int(np.argmax(eigenvalues))]
+    return math.atan2(major[1], major[0])
+
+
+def refine_yaw(xy: np.ndarray, initial: float, span_deg: float = 45.0, step_deg: float = 0.5) -> float:
+    """The yaw near ``initial`` whose axis-aligned rectangle around the points is smallest.
+
+    PCA alone is pulled off by the mix of faces a camera sees (front and top of a box);
+    the minimum-area rectangle of the same points locks onto the box's edges.
+    """
+    angles = initial + np.radians(np.arange(-span_deg, span_deg + step_deg, step_deg))
+    c, s = np.cos(angles), np.sin(angles)
+    u = np.outer(c, xy[:, 0]) + np.outer(s, xy[:, 1])
+    v = np.outer(-s, xy[:, 0]) + np.outer(c, xy[:, 1])
+    areas = (u.max(axis=1) - u.min(axis=1)) * (v.max(axis=1) - v.min(axis=1))
+    best = int(np.argmin(areas))
+    yaw = float(angles[best])
+    if (v[best].max() - v[best].min()) > (u[best].max() - u[best].min()):
+        yaw += math.pi / 2          # keep the major axis first
+    return yaw
+
+
 def fit_cuboid(points: np.ndarray, eye, known_size=None) -> tuple[Pose, tuple[float, float, float]]:
     """Bounding cuboid of a point cloud: PCA yaw, extents, completion away from ``eye``."""
     xy = points[:, :2]
-    centred = xy - xy.mean(axis=0)
-    eigenvalues, eigenvectors = np.linalg.eigh(np.cov(centred.T) if len(points) > 2 else np.eye(2))
-    major = eigenvectors[:, int(np.argmax(eigenvalues))]
-    yaw = math.atan2(major[1], major[0])
+    yaw = refine_yaw(xy, principal_yaw(xy))
     axes = np.array([[math.cos(yaw), math.sin(yaw)], [-math.sin(yaw), math.cos(yaw)]])
     local = xy @ axes.T                      # coordinates along (major, minor)
     low = np.array([*local.min(axis=0), points[:, 2].min()])
@@ -150,8 +173,10 @@ def fit_cuboid(points: np.ndarray, eye, known_size=None) -> tuple[Pose, tuple[fl
         centre = (low + high) / 2
     else:
         sx, sy, sz = known_size
-        # which known horizontal dimension lies along the major axis: the one that fits the seen extents better
-        along_major_first = abs(seen[0] - sx) + abs(seen[1] - sy) <= abs(seen[0] - sy) + abs(seen[1] - sx)
+        # which known horizontal dimension lies along the major axis: the assignment whose well-seen
+        # extents match (an extent seen edge-on is short and says little, hence the weights)
+        along_major_first = (seen[0] * abs(seen[0] - sx) + seen[1] * abs(seen[1] - sy)
+                             <= seen[0] * abs(seen[0] - sy) + seen[1] * abs(seen[1] - sx))
         if not along_major_first:
             yaw += math.pi / 2               # item x axis = the minor axis
         dims = np.array([sx, sy, sz]) if along_major_first else np.array([sy, sx, sz])

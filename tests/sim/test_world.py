@@ -97,14 +97,14 @@ def test_grasped_object_moves_with_the_hand_and_settles_on_the_counter(grocery):
     assert np.linalg.norm(np.asarray(grocery.ground_truth_pose("coffee_can_1").position)
                           - grocery.robot.ee_pose().position) < 0.06          # carried along to the counter
     robot = grocery.robot
-    place = robot.inverse_kinematics(pose_at((1.5, 2.35, 0.9 + 0.065 + 0.01), (0.0, 1.0, 0.0)))
+    place = robot.inverse_kinematics(pose_at((1.5, 2.35, 0.75 + 0.065 + 0.01), (0.0, 1.0, 0.0)))
     assert place is not None
     result = grocery.follow_arm_path([place], held="coffee_can_1", allowed_contacts=["counter_1"])
     assert result.ok, result.message
     assert grocery.open_gripper().details["released"] == "coffee_can_1"
     assert grocery.held_object() is None
     settled = grocery.ground_truth_pose("coffee_can_1").position
-    assert settled[2] == pytest.approx(0.9 + 0.065, abs=0.01)                   # standing on the counter top
+    assert settled[2] == pytest.approx(0.75 + 0.065, abs=0.01)                   # standing on the counter top
     assert abs(settled[1] - 2.35) < 0.03
 
 
@@ -130,8 +130,10 @@ def test_grasp_slip_with_probability_one_drops_the_object():
         result = world.follow_arm_path([lift, retreat], held="coffee_can_1", allowed_contacts=["display_1"])
         assert result.status is ExecutionStatus.DROPPED and result.details["dropped"] == "coffee_can_1"
         assert world.held_object() is None
-        assert np.linalg.norm(np.asarray(world.ground_truth_pose("coffee_can_1").position)
-                              - world.robot.ee_pose().position) > 0.03
+        fallen = world.ground_truth_pose("coffee_can_1").position
+        assert fallen[2] == pytest.approx(0.80 + 0.065, abs=0.01)     # dropped back onto the middle board
+        assert world.follow_arm_path([retreat]).ok                        # the hand leaves without it
+        assert np.linalg.norm(np.subtract(world.ground_truth_pose("coffee_can_1").position, fallen)) < 0.02
 
 
 def test_base_slip_stops_short_and_base_collision_names_the_furniture():
