@@ -8,6 +8,7 @@ to KB ids through the planning scene, because the task planner reasons in KB nam
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 from typing import Iterable
 
@@ -118,6 +119,46 @@ class ArmPlanning:
             limits=self.limits,
         )
         return planner.plan(start, goal)
+
+    def cartesian(self, start_q, goal: Pose, checker: CollisionChecker, *, step: float = 0.01) -> MotionResult:
+        """A straight end-effector line from the pose at ``start_q`` to ``goal`` (orientation
+        kept), by IK at every ``step`` metres seeded with the previous solution.
+
+        This is the cautious approach into clutter of the paper's (C): a joint-space
+        planner may sweep the fingers sideways through the target; a straight line does not.
+        Fails with NO_IK when a waypoint is unreachable or the arm would jump (a wrist flip),
+        with GOAL_IN_COLLISION / PATH_IN_COLLISION (and the bodies) when a waypoint collides.
+        """
+        began, checks0 = time.perf_counter(), checker.checks
+        solver = InverseKinematics(
+            self.robot.client, self.robot.body, self.robot.arm_joints, self.robot.ee_link, self.limits,
+            ready_q=self.robot.ready_configuration, checker=checker,
+        )
+        q = np.asarray(start_q, float)
+        with checker.preserved_state():
+            checker.refresh()
+            start_pose = solver.forward(q)
+            a, b = np.asarray(start_pose.position), np.asarray(goal.position)
+            count = max(1, int(math.ceil(np.linalg.norm(b - a) / step)))
+            path = [q.copy()]
+
+            def failure(status, bodies=()):
+                return MotionResult(status, planning_time_s=time.perf_counter() - began,
+                                    validity_checks=checker.checks - checks0, colliding_at_goal=set(bodies),
+                                    planner="cartesian")
+
+            for k in range(1, count + 1):
+                waypoint = Pose(tuple(a + (b - a) * (k / count)), goal.orientation)
+                nxt = solver.solve(waypoint, seeds=[q], position_tolerance=0.003, orientation_tolerance=0.03)
+                if nxt is None or np.max(np.abs(nxt - q)) > 0.35:
+                    return failure(MotionStatus.NO_IK)
+                hits = checker.colliding_bodies(nxt)
+                if hits:
+                    return failure(MotionStatus.GOAL_IN_COLLISION if k == count else MotionStatus.PATH_IN_COLLISION, hits)
+                q = nxt
+                path.append(q.copy())
+        return MotionResult(MotionStatus.SOLVED, path=path, planning_time_s=time.perf_counter() - began,
+                            validity_checks=checker.checks - checks0, planner="cartesian", goal=q)
 
     def shoulder(self) -> np.ndarray:
         """World position of the arm's shoulder (joint 2): where reach is measured from."""

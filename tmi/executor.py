@@ -44,6 +44,7 @@ class HeldState:
     ee_from_item: Pose
     size: tuple[float, float, float]
     shape: str = "box"
+    picked_at: Pose | None = None  # the item's (upright) pose when it was grasped
 
 
 @dataclass
@@ -110,7 +111,10 @@ class TaskMotionExecutor:
         ``scene`` / ``base_executor`` are given (``sim.SimWorld`` is all three).
     motion_planner: OMPL planner name; ``planning_time_limit`` per query (paper: 0.5 s).
     time_limit_per_action: the budget of the yaw-variation loop and the whole action.
-    clock: the time stamped on KB events (default: ``time.time``).
+    clock: the time stamped on KB events (default: ``time.time``; pass the simulator's
+        clock so KB events and detections share one time line).
+    shape_of: item id -> ``"box"`` or ``"cylinder"`` (the a-priori shape; the KB does not
+        keep shapes yet). Default: ``kb.shape_of`` when the KB has it, else ``"box"``.
     """
 
     def __init__(
@@ -132,6 +136,7 @@ class TaskMotionExecutor:
         max_tries: int = fl.MAX_TRIES,
         find_viewpoints: int = 3,
         clock: Callable[[], float] | None = None,
+        shape_of: Callable[[str], str] | None = None,
     ):
         self.kb = kb
         self.robot = robot
@@ -148,10 +153,12 @@ class TaskMotionExecutor:
         self.max_tries = int(max_tries)
         self.find_viewpoints = int(find_viewpoints)
         self.clock = clock or time.time
+        self.shape_lookup = shape_of
         self.seed = int(seed)
         self.arm = ArmPlanning(robot, self.scene, planner=motion_planner, time_limit=planning_time_limit, seed=seed)
         self.max_reach = float(getattr(robot, "max_reach", PANDA_REACH))
         self.held: HeldState | None = None
+        self.release_drop = 0.01  # the item is let go this far above its surface
         self._look_attempts: dict[tuple[str, str], int] = {}
         self._handlers = {
             "MoveBase": self._move_base,
@@ -264,11 +271,17 @@ class TaskMotionExecutor:
         return self._follow_base(result.path, run)
 
     def _follow_base(self, path, run: _Run) -> Outcome | None:
-        began = time.perf_counter()
         self._ensure_ready(run)
-        self.base_executor.follow_base_path(path)
+        began = time.perf_counter()
+        result = self.base_executor.follow_base_path(path)
         run.add("execution", time.perf_counter() - began)
-        return None
+        status = getattr(getattr(result, "status", None), "name", "SUCCEEDED")
+        if status in ("SUCCEEDED", "STOPPED_SHORT"):
+            return None  # a short stop is corrected by the local approach (or left to perception)
+        contacts = tuple(getattr(result, "contacts", ()))
+        self._tell_base()
+        return run.failed(Cause.BASE_BLOCKED, f"MoveBase: the base stopped ({status}) on {', '.join(contacts) or '?'}",
+                          tuple(c for c in contacts if self._movable(c)))
 
     def _tell_base(self) -> None:
         _call(self.kb, "set_robot_base", self.robot.base_pose(), self.clock())
@@ -283,7 +296,9 @@ class TaskMotionExecutor:
         result = self.arm.plan(q, ready, checker)
         run.motion("return_ready", result)
         if result.solved:
+            began = time.perf_counter()
             self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs())
+            run.add("execution", time.perf_counter() - began)
 
     # ================================================================= FindObj
     def _find_obj(self, spec: ActionSpec, args: dict, run: _Run) -> Outcome:
@@ -397,7 +412,8 @@ class TaskMotionExecutor:
         return run.failed(diagnosis.cause, f"PickObject: {diagnosis.message}", diagnosis.objects)
 
     def _shape_of(self, item: str) -> str:
-        shape = _safe(lambda: self.kb.shape_of(item)) if hasattr(self.kb, "shape_of") else None
+        lookup = self.shape_lookup or getattr(self.kb, "shape_of", None)
+        shape = _safe(lambda: lookup(item)) if lookup is not None else None
         return shape if shape in ("box", "cylinder") else "box"
 
     def _allowed_yaws(self, item: str):
@@ -437,36 +453,68 @@ class TaskMotionExecutor:
             if step.held and step.near and support:
                 exclude.append(support)
             checker = self.arm.checker(exclude=exclude + self._held_ids(), held=held if step.held else None)
-            if step.goal == "ready":
-                goal_q = np.asarray(self.robot.ready_configuration, float)
+            if step.near and step.goal != "ready":
+                # the short cautious motion into clutter: a straight line of the hand
+                result = self.arm.cartesian(q, goals[step.goal], checker)
+                if result.solved:
+                    goal_q = result.path[-1]
             else:
-                answer = self.arm.ik(goals[step.goal], checker, seeds=[q] + ([previous_goal] if previous_goal is not None else []))
-                if answer.q is None:
-                    run.add("motion", time.perf_counter() - began)
-                    point = goals[step.goal].position
-                    stage = "ik_collision" if answer.reachable else "ik"
-                    blockers = tuple(n for n in answer.colliding if self._movable(n) and n != item)
-                    run.motion(step.name, _Status("NO_IK" if not answer.reachable else "GOAL_IN_COLLISION"),
-                               yaw_deg=math.degrees(yaw), blockers=list(blockers))
-                    return fl.TryRecord(yaw, stage, step.name, "NO_IK" if stage == "ik" else "GOAL_IN_COLLISION",
-                                        blockers, self.arm.reach_to(point), self.max_reach)
-                goal_q = answer.q
-            if step.near and previous_goal is not None and np.max(np.abs(goal_q - q)) < 0.02:
-                result = _Solved(straight_path(q, goal_q))
-            else:
+                if step.goal == "ready":
+                    goal_q = np.asarray(self.robot.ready_configuration, float)
+                    if step.held and held is not None:
+                        goal_q = self._carry_configuration(checker, q, goal_q)
+                else:
+                    seeds = [q] + ([previous_goal] if previous_goal is not None else [])
+                    answer = self.arm.ik(goals[step.goal], checker, seeds=seeds)
+                    if answer.q is None:
+                        run.add("motion", time.perf_counter() - began)
+                        point = goals[step.goal].position
+                        stage = "ik_collision" if answer.reachable else "ik"
+                        blockers = tuple(n for n in answer.colliding if self._movable(n) and n != item)
+                        run.motion(step.name, _Status("NO_IK" if not answer.reachable else "GOAL_IN_COLLISION"),
+                                   yaw_deg=math.degrees(yaw), blockers=list(blockers))
+                        return fl.TryRecord(yaw, stage, step.name, "NO_IK" if stage == "ik" else "GOAL_IN_COLLISION",
+                                            blockers, self.arm.reach_to(point), self.max_reach)
+                    goal_q = answer.q
                 result = self.arm.plan(q, goal_q, checker)
-            run.motion(step.name, result, yaw_deg=math.degrees(yaw))
+            hit = sorted(self.arm.names(result.colliding_at_goal)) + (
+                ["self"] if self.robot.body in getattr(result, "colliding_at_goal", ()) else [])
+            run.motion(step.name, result, yaw_deg=math.degrees(yaw), **({"colliding": hit} if hit else {}))
             if not result.solved:
                 run.add("motion", time.perf_counter() - began)
                 blockers = tuple(n for n in self.arm.names(result.colliding_at_goal) if self._movable(n) and n != item)
-                return fl.TryRecord(yaw, "plan", step.name, result.status.name, blockers)
+                stage = "ik" if result.status is MotionStatus.NO_IK else "plan"
+                point = goals[step.goal].position if step.goal in goals else self.robot.ee_pose().position
+                return fl.TryRecord(yaw, stage, step.name, result.status.name, blockers,
+                                    self.arm.reach_to(point), self.max_reach)
             plans[step.name] = result
             previous_goal = goal_q
             q = goal_q
-        attempt.goals = goals
+        attempt.goals = {**goals, "support": support}
         attempt.plans = plans
         run.add("motion", time.perf_counter() - began)
         return fl.TryRecord(yaw, "ok")
+
+    #: where the hand carries an object when the folded ready configuration cannot take
+    #: it (a tall object hits the robot's body): (x, y, z) in the base frame, hand level
+    CARRY_POINTS = ((0.40, 0.0, 1.10), (0.45, 0.0, 1.0), (0.35, 0.0, 1.20), (0.45, 0.0, 1.20), (0.50, 0.0, 1.10))
+
+    def _carry_configuration(self, checker, q, ready):
+        """Ready if it is free with the object in hand, else a carry pose close to the body
+        at a height above counters, hand level and pointing forward as when grasping."""
+        with checker.preserved_state():
+            checker.refresh()
+            if not checker.colliding_bodies(ready):
+                return ready
+        base = self.robot.base_pose()
+        for point in self.CARRY_POINTS:
+            position = base.transform_point(point)
+            for turn in (0.0, math.pi):
+                goal = Pose(tuple(float(v) for v in position), _hand_forward(base, turn))
+                answer = self.arm.ik(goal, checker, seeds=[q, ready])
+                if answer.q is not None:
+                    return answer.q
+        return ready
 
     def _movable(self, individual: str) -> bool:
         """Items can be relocated; furniture and the robot cannot (they never 'block')."""
@@ -477,14 +525,18 @@ class TaskMotionExecutor:
     def _execute_pick(self, spec, item, pose, size, shape, grasp, attempt: _Try, run: _Run) -> Outcome:  # noqa: PLR0913
         began = time.perf_counter()
         grasp_ee = attempt.goals["grasp"]
+        support = attempt.goals.get("support", "")
         for step in spec.steps:
             if step.primitive == "arm_plan":
-                kwargs = self._follow_kwargs(allowed=(item,) if step.near or step.held else ())
-                self.arm_executor.follow_arm_path(attempt.plans[step.name].path, **kwargs)
+                allowed = (item, support) if step.near or step.held else ()
+                result = self.arm_executor.follow_arm_path(attempt.plans[step.name].path, **self._follow_kwargs(allowed))
+                failure = self._execution_failure(step.name, item, result, run, began)
+                if failure is not None:
+                    return failure
             elif step.primitive == "gripper_close":
                 self.arm_executor.close_gripper()
                 # the hand now holds the item: it moves with the hand from here on
-                self.held = HeldState(item, grasp_ee.inverse().compose(pose), size, shape)
+                self.held = HeldState(item, grasp_ee.inverse().compose(pose), size, shape, pose)
             elif step.primitive == "check_grasp":
                 if not self._holds(item, grasp.width):
                     run.add("execution", time.perf_counter() - began)
@@ -496,6 +548,30 @@ class TaskMotionExecutor:
         _call(self.kb, "grasped", item, self.robot.hand_id, now)
         _call(self.kb, "set_hand", True, float(self.robot.gripper_opening()), now)
         return run.ok(f"picked {item} at yaw {math.degrees(attempt.yaw):.0f} deg after {run.tries} tries")
+
+    def _execution_failure(self, step: str, item: str, result, run: _Run, began: float) -> Outcome | None:
+        """Turn a failed arm execution into a cause: a drop is GRASP_LOST, a safety stop on
+        contact is BLOCKED_BY the bodies hit (perceive again, relocate or retry)."""
+        status = getattr(getattr(result, "status", None), "name", "SUCCEEDED")
+        if status == "SUCCEEDED" or result is None:
+            return None
+        run.add("execution", time.perf_counter() - began)
+        run.motions.append({"kind": f"execute_{step}", "status": status, "time_s": float(getattr(result, "duration_s", 0.0)),
+                            "checks": 0, "planner": "", "contacts": list(getattr(result, "contacts", ()))})
+        if status == "DROPPED":
+            return self._grasp_lost(self.held.item if self.held else item, run, f"during {step}")
+        contacts = tuple(c for c in getattr(result, "contacts", ()) if self._movable(c) and c != item)
+        self._recover_arm(run)
+        if contacts:
+            return run.failed(Cause.BLOCKED_BY, f"{step}: the arm stopped on contact with {', '.join(contacts)}", contacts)
+        return run.failed(Cause.MOTION_FAILED, f"{step}: execution failed ({status}: {getattr(result, 'message', '')})")
+
+    def _recover_arm(self, run: _Run) -> None:
+        """After a safety stop: back to the ready configuration if a path exists."""
+        try:
+            self._ensure_ready(run)
+        except Exception:  # noqa: BLE001 - recovery is best effort; the failure is reported anyway
+            pass
 
     def _holds(self, item: str, width: float) -> bool:
         """The paper reads the gripper's joint values; the executor also says what it holds."""
@@ -551,7 +627,10 @@ class TaskMotionExecutor:
         return run.failed(diagnosis.cause, f"ReleaseObject: {diagnosis.message}", diagnosis.objects)
 
     def _slots(self, furniture: ps.Furniture, item: str) -> list[np.ndarray]:
-        size = list(self.held.size)
+        # the slot must take the item at any approach yaw: ask for its footprint's diagonal square
+        sx, sy, sz = self.held.size
+        diagonal = math.hypot(sx, sy) if self.held.shape == "box" else max(sx, sy)
+        size = [diagonal, diagonal, sz]
         answers = _safe(lambda: self.kb.ask("empty_slot", furniture.id, size, "P")) or []
         points = [np.asarray(a["P"], float) for a in answers if "P" in a]
         reachable = [p for p in points if self.arm.reach_to(p) <= self.max_reach - 0.1]
@@ -560,11 +639,15 @@ class TaskMotionExecutor:
     def _plan_release_try(self, spec, item, place, slot, yaw, world_from_ee: Pose, run) -> _Try:
         """The item at the slot with the hand approaching along ``yaw``; mirrors the pick."""
         attempt = _Try(yaw=yaw)
-        item_pose_now = world_from_ee.compose(self.held.ee_from_item)
-        ee_yaw_now = _approach_yaw(world_from_ee)
-        turn = _yaw_pose(_wrap(yaw - ee_yaw_now))
-        rotated = Pose((0.0, 0.0, 0.0), turn.compose(Pose((0, 0, 0), item_pose_now.orientation)).orientation)
-        item_goal = Pose((float(slot[0]), float(slot[1]), float(slot[2]) + 0.01), rotated.orientation)
+        # put the item down as it stood when picked (upright), turned about the vertical so
+        # that the hand approaches along ``yaw``; the hand-item relation stays the grasp's
+        item_at_pick = self.held.picked_at or world_from_ee.compose(self.held.ee_from_item)
+        ee_at_pick = item_at_pick.compose(self.held.ee_from_item.inverse())
+        turn = _yaw_pose(_wrap(yaw - _approach_yaw(ee_at_pick)))
+        rotated = Pose((0.0, 0.0, 0.0), turn.compose(Pose((0, 0, 0), item_at_pick.orientation)).orientation)
+        # empty_slot/3 answers the surface point; the item's centre is half its height above
+        centre_z = float(slot[2]) + 0.5 * self.held.size[2] + self.release_drop
+        item_goal = Pose((float(slot[0]), float(slot[1]), centre_z), rotated.orientation)
         release = item_goal.compose(self.held.ee_from_item.inverse())
         gad = np.array([math.cos(yaw), math.sin(yaw), 0.0])
         goals = {
@@ -584,8 +667,11 @@ class TaskMotionExecutor:
         intended = attempt.goals["item_goal"]
         for step in spec.steps:
             if step.primitive == "arm_plan":
-                kwargs = self._follow_kwargs(allowed=(item,) if step.near or step.held else ())
-                self.arm_executor.follow_arm_path(attempt.plans[step.name].path, **kwargs)
+                allowed = (item, place) if step.near else ()
+                result = self.arm_executor.follow_arm_path(attempt.plans[step.name].path, **self._follow_kwargs(allowed))
+                failure = self._execution_failure(step.name, item, result, run, began)
+                if failure is not None:
+                    return failure
             elif step.primitive == "gripper_open":
                 self.arm_executor.open_gripper()
                 self.held = None
@@ -600,7 +686,7 @@ class TaskMotionExecutor:
 
     def _check_release(self, item, place, intended: Pose, run: _Run) -> Outcome:
         """Perceive the slot again: the item must rest where it was released."""
-        expected = np.asarray(intended.position) - np.array([0.0, 0.0, 0.01])
+        expected = np.asarray(intended.position) - np.array([0.0, 0.0, self.release_drop])
         seen = self._look(expected, run)
         observed = _safe(lambda: self.kb.pose_of(item)) if item in seen else None
         if observed is None or not fl.release_ok(expected, observed.position):
@@ -667,6 +753,16 @@ def _grasp_for_yaw(grasps: gr.GraspSet, yaw: float, shoulder) -> tuple[gr.Grasp,
         if best is None or abs(offset) < abs(best[1]):
             best = (g, offset)
     return best
+
+
+def _hand_forward(base: Pose, turn: float) -> tuple[float, float, float, float]:
+    """Orientation of a level hand pointing along the base's forward axis (z = forward),
+    fingers closing sideways (y horizontal), turned by ``turn`` about the approach axis."""
+    forward = base.matrix()[:3, 0]
+    side = np.cross([0.0, 0.0, 1.0], forward)
+    y_axis = side if turn == 0.0 else -side
+    x_axis = np.cross(y_axis, forward)
+    return gr.quaternion_from_rotation(np.column_stack([x_axis, y_axis, forward]))
 
 
 def _approach_yaw(world_from_ee: Pose) -> float:

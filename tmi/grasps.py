@@ -41,12 +41,18 @@ class GripperModel:
 
     ``margin`` is the clearance kept on each side between an open finger and the object
     when approaching, so an object fits when ``width + 2 * margin <= max_opening``.
-    ``finger_depth`` is how far the finger pads reach from the grasp centre back to the
-    palm: the GCP is moved toward the robot so a deep object never hits the palm.
+    The grasp centre (the end-effector frame) sits at the fingertips. ``finger_depth`` is
+    how far the fingers reach from it back to the palm; ``pad_centre`` is where along them
+    the object's centre is best held (squeezing a cylinder at the tips pushes it out).
+    ``finger_length`` is how much of the object's depth the fingers enclose (sets how far
+    a box may be turned in the hand, see ``closing_width``).
     """
 
     max_opening: float = 0.08
-    finger_depth: float = 0.025
+    finger_depth: float = 0.045
+    finger_length: float = 0.045
+    pad_centre: float = 0.02
+    palm_clearance: float = 0.005
     min_opening: float = 0.005
     margin: float = 0.002
 
@@ -114,28 +120,34 @@ def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def closing_width(grasp: Grasp, yaw_offset: float = 0.0) -> float:
-    """The chord through the GCP along the GCD after turning the hand by ``yaw_offset``.
+def closing_width(grasp: Grasp, yaw_offset: float = 0.0, gripper: GripperModel | None = None) -> float:
+    """The opening the fingers need after turning the hand by ``yaw_offset``.
 
-    A box of width w (across the GCD) and depth d (along the GAD) grasped at an angle
-    presents the chord ``min(w / |cos|, d / |sin|)`` to the fingers; a cylinder always
-    presents its diameter.
+    Parallel fingers closing on a box turned by theta must clear its extent across the
+    closing direction, ``w |cos| + L |sin|``, where w is the width across the GCD and L
+    the part of the depth the fingers enclose (``min(depth, finger_length)``: the
+    fingertips reach only that far past the near face). A cylinder presents its diameter.
     """
     if math.isinf(grasp.yaw_range):
         return grasp.width
-    c, s = abs(math.cos(yaw_offset)), abs(math.sin(yaw_offset))
-    chords = [grasp.width / c if c > 1e-9 else math.inf, grasp.depth / s if s > 1e-9 else math.inf]
-    return min(chords)
+    gripper = gripper or GripperModel()
+    enclosed = min(grasp.depth, gripper.finger_length)
+    return grasp.width * abs(math.cos(yaw_offset)) + enclosed * abs(math.sin(yaw_offset))
 
 
 def yaw_limit(width: float, depth: float, gripper: GripperModel) -> float:
-    """Largest |yaw offset| at which the chord ``width / cos`` still fits the opening."""
+    """Largest |yaw offset| (up to 90 degrees) at which the box still fits the opening."""
     usable = gripper.max_opening - 2.0 * gripper.margin
+    enclosed = min(depth, gripper.finger_length)
     if width > usable:
         return -1.0
-    if depth <= usable:  # the chord is bounded by the depth too: any angle fits
-        return math.pi / 2.0
-    return math.acos(min(1.0, width / usable))
+    limit = 0.0
+    for degrees in np.arange(0.0, 90.01, 0.5):
+        theta = math.radians(degrees)
+        if width * math.cos(theta) + enclosed * math.sin(theta) > usable:
+            break
+        limit = theta
+    return limit
 
 
 def _in_yaw_range(yaw: float, allowed: tuple[float, float] | None) -> bool:
@@ -188,10 +200,12 @@ def synthesize_grasps(
 
 
 def _gcp(centre: np.ndarray, gad: np.ndarray, depth: float, gripper: GripperModel) -> np.ndarray:
-    """Grasp centre: the cuboid centre, moved toward the robot when the object is deeper
-    than the fingers, so the palm stops at the near face instead of inside the object."""
-    shift = max(0.0, 0.5 * depth - gripper.finger_depth)
-    return centre - gad * shift
+    """Grasp centre (where the fingertip frame goes): beyond the object's centre by
+    ``pad_centre`` so the pads hold it across its middle, but never so deep that the palm
+    touches the near face; always inside the cuboid."""
+    insert = min(gripper.pad_centre, gripper.finger_depth - 0.5 * depth - gripper.palm_clearance)
+    insert = float(np.clip(insert, -0.5 * depth + 1e-3, 0.5 * depth - 1e-3))
+    return centre + gad * insert
 
 
 def _box_grasps(pose, centre, size, view, gripper, allowed, object_id) -> GraspSet:

@@ -185,14 +185,16 @@ def _is_furniture(kb: KnowledgeBase, individual: str) -> bool:
 
 
 def support_of(kb: KnowledgeBase, item: str) -> str | None:
-    """The furniture an item is believed to stand on (``on_physical``, transitively)."""
+    """The furniture an item is believed to stand on (``on_physical``, transitively), else
+    where it is believed stocked (``believed_at``: an item not perceived yet)."""
     seen = {item}
     current = item
     for _ in range(4):
         answers = kb.ask("on_physical", current, "S")
         supports = [a["S"] for a in answers if a.get("S") not in seen]
         if not supports:
-            return None
+            stocked = [a["F"] for a in kb.ask("believed_at", item, "F")] if current == item else []
+            return stocked[0] if stocked else None
         for s in supports:
             if _is_furniture(kb, s):
                 return s

@@ -71,7 +71,14 @@ def test_deep_object_moves_gcp_toward_the_robot_but_stays_inside():
     size = (0.20, 0.06, 0.1)
     g = synthesize_grasps(pose, size, (1.0, 0.0), GRIPPER).best
     assert g.gcp[0] > 0.0 and _inside(g.gcp, pose, size)
-    assert g.gcp[0] == pytest.approx(0.1 - GRIPPER.finger_depth)
+    # the palm (finger_depth behind the fingertips) stops palm_clearance short of the near face
+    assert g.gcp[0] + GRIPPER.finger_depth == pytest.approx(0.1 + GRIPPER.palm_clearance)
+
+
+def test_small_object_is_held_across_its_middle():
+    pose = Pose.from_xyz_yaw(0.0, 0.0, 0.9, 0.0)
+    g = synthesize_grasps(pose, (0.04, 0.04, 0.1), (1.0, 0.0), GRIPPER).best
+    assert g.gcp[0] == pytest.approx(-GRIPPER.pad_centre)  # fingertips beyond the centre
 
 
 def test_cylinder_any_horizontal_approach_width_is_diameter():
@@ -98,8 +105,14 @@ def test_box_chord_grows_with_the_yaw_offset():
     pose = Pose.from_xyz_yaw(0.0, 0.0, 0.9, 0.0)
     g = synthesize_grasps(pose, (0.12, 0.06, 0.1), (1.0, 0.0), GRIPPER).best
     assert closing_width(g, 0.0) == pytest.approx(0.06)
-    assert closing_width(g, math.radians(30)) == pytest.approx(0.06 / math.cos(math.radians(30)))
-    assert 0 < g.yaw_range < math.pi / 2
+    theta = math.radians(20)
+    expected = 0.06 * math.cos(theta) + GRIPPER.finger_length * math.sin(theta)
+    assert closing_width(g, theta, GRIPPER) == pytest.approx(expected)
+    assert closing_width(g, g.yaw_range, GRIPPER) <= GRIPPER.max_opening - 2 * GRIPPER.margin
+    wide = synthesize_grasps(pose, (0.12, 0.07, 0.1), (1.0, 0.0), GRIPPER).best
+    assert 0 < wide.yaw_range < math.radians(40), "a wide box can only be turned a little in the hand"
+    assert closing_width(wide, wide.yaw_range, GRIPPER) <= GRIPPER.max_opening - 2 * GRIPPER.margin
+    assert closing_width(wide, wide.yaw_range + 0.05, GRIPPER) > GRIPPER.max_opening - 2 * GRIPPER.margin
 
 
 def test_poses_follow_the_approach_direction():

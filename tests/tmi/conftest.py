@@ -1,0 +1,70 @@
+"""Fixtures: a real SimWorld + Perception + KnowledgeBase + TaskMotionExecutor per scene.
+
+The KB receives what ``known_a_priori`` says (furniture poses, item classes, sizes,
+where items are stocked) and the robot's base; item poses only through perception.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from kb.knowledge_base import KnowledgeBase
+from sim import SimWorld, load_scene
+from sim.perception import Perception
+from sim.scene import scene_from_dict
+from tmi.executor import TaskMotionExecutor
+
+
+def kb_from_scene(scene, robot) -> KnowledgeBase:
+    kb = KnowledgeBase(loader="rdflib")
+    for f in scene.furniture:
+        kb.add_furniture(f.id, f.cls, pose=f.world_from_furniture(), size=f.size, levels=f.levels)
+    for item in scene.items:
+        cls = item.cls if item.cls in kb.ontology.subclasses("Item") else "Item"  # sim knows a few more classes
+        kb.add_item(item.id, cls, size=item.size, mass=item.mass, believed_at=item.believed_at)
+    kb.add_robot(scene.robot.id, hand=robot.hand_id, base_pose=robot.base_pose(), time=0.0)
+    return kb
+
+
+class Rig:
+    """Everything one test needs, built from a scene; ``close()`` frees the PyBullet client."""
+
+    def __init__(self, scene, *, seed: int = 0, **executor_options):
+        self.scene = scene
+        self.world = SimWorld(scene, seed=seed)
+        self.robot = self.world.robot
+        # the a-priori sizes of the classes let perception complete half-seen cuboids
+        known = {item.cls: tuple(item.size) for item in scene.items}
+        self.perception = Perception(self.world, seed=seed, known_sizes=known)
+        self.kb = kb_from_scene(scene, self.robot)
+        shapes = {item.id: item.shape for item in scene.items}
+        options = {"seed": seed, "time_limit_per_action": 20.0, **executor_options}
+        self.tmi = TaskMotionExecutor(self.kb, self.robot, self.perception, self.world,
+                                      clock=lambda: self.world.time, shape_of=shapes.get, **options)
+
+    def tell_true_pose(self, item: str) -> None:
+        """Give the KB an item's pose as a perfect perception would (for motion-only tests)."""
+        pose = self.world.ground_truth_pose(item)
+        self.kb.perceive(item, self.world.class_of(item), pose, self.world.size_of(item), 1.0, self.world.time)
+
+    def close(self) -> None:
+        self.kb.close()
+        self.world.close()
+
+
+@pytest.fixture
+def rig_factory():
+    rigs = []
+
+    def make(scene, **options):
+        if isinstance(scene, dict):
+            scene = scene_from_dict(scene, source="test")
+        elif isinstance(scene, str):
+            scene = load_scene(scene)
+        rig = Rig(scene, **options)
+        rigs.append(rig)
+        return rig
+
+    yield make
+    for rig in rigs:
+        rig.close()
