@@ -37,8 +37,8 @@ BASE_JOINT_NAMES = ("base_x", "base_y", "base_yaw")
 EE_LINK_NAME = "panda_grasptarget"
 HAND_LINK_NAME = "panda_hand"
 
-#: Arm folded above the base footprint, hand pointing down in front of the chest:
-#: clear of shelves when the base drives up to them and out of the head camera's view.
+#: Arm folded within the base footprint (x -0.30..0.34, top about 1.34 m on the mobile base):
+#: clear of shelves when the base drives up to them; the side-mounted head camera sees past it.
 READY_CONFIGURATION = (0.0, -1.7, 0.0, -3.0, 0.0, 1.5, 0.785)
 
 
