@@ -29,9 +29,9 @@ def kb_from_scene(scene, robot) -> KnowledgeBase:
 class Rig:
     """Everything one test needs, built from a scene; ``close()`` frees the PyBullet client."""
 
-    def __init__(self, scene, *, seed: int = 0, **executor_options):
+    def __init__(self, scene, *, seed: int = 0, faults=None, **executor_options):
         self.scene = scene
-        self.world = SimWorld(scene, seed=seed)
+        self.world = SimWorld(scene, seed=seed, faults=faults)
         self.robot = self.world.robot
         # the a-priori sizes of the classes let perception complete half-seen cuboids
         known = {item.cls: tuple(item.size) for item in scene.items}

@@ -77,8 +77,9 @@ def test_deep_object_moves_gcp_toward_the_robot_but_stays_inside():
 
 def test_small_object_is_held_across_its_middle():
     pose = Pose.from_xyz_yaw(0.0, 0.0, 0.9, 0.0)
-    g = synthesize_grasps(pose, (0.04, 0.04, 0.1), (1.0, 0.0), GRIPPER).best
-    assert g.gcp[0] == pytest.approx(-GRIPPER.pad_centre)  # fingertips beyond the centre
+    long_fingers = GripperModel(finger_depth=0.06)
+    g = synthesize_grasps(pose, (0.05, 0.05, 0.1), (1.0, 0.0), long_fingers).best
+    assert g.gcp[0] == pytest.approx(-long_fingers.pad_centre)  # fingertips beyond the centre
 
 
 def test_cylinder_any_horizontal_approach_width_is_diameter():

@@ -1,0 +1,128 @@
+"""The TMI executor on the real simulator, motion planner and KB: each cause from a
+purpose-built scene, and a whole fetch (find, pick, carry, release) on grocery.yaml."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+
+from planners.actions import Action, Cause
+from sim import FaultConfig
+
+SHELF = {"id": "shelf_1", "cls": "Shelf", "pose": {"x": 0.0, "y": 0.0, "yaw": 0.0}, "size": [0.4, 0.8, 1.25],
+         "levels": [0.3, 0.8], "board": 0.02}
+CAN = {"cls": "SodaCan", "shape": "cylinder", "size": [0.066, 0.066, 0.12], "mass": 0.3}
+BOX = {"cls": "CookieBox", "shape": "box", "size": [0.12, 0.06, 0.18], "mass": 0.2}
+
+
+def scene(items, base=(1.0, 0.0, 3.14159265)):
+    """One shelf facing +x, the robot in front of it, the given items on level 1."""
+    return {"name": "tmi_test", "robot": {"model": "mobile_panda", "id": "robot_1",
+                                          "base": {"x": base[0], "y": base[1], "yaw": base[2]}},
+            "furniture": [copy.deepcopy(SHELF)], "items": items}
+
+
+def item(item_id, spec, x, y, yaw=0.0, level=1):
+    return {"id": item_id, **copy.deepcopy(spec), "placement": {"on": "shelf_1", "level": level,
+                                                                  "offset": [x, y], "yaw": yaw}}
+
+
+def act(name, *args):
+    return Action(name, ("robot_1",) + args)
+
+
+def assert_reported(outcome):
+    """Every outcome carries the motions planned, the tries and the seconds per phase."""
+    assert set(outcome.timings) >= {"tmi", "motion", "execution", "perception"}
+    assert all({"kind", "status", "time_s", "checks"} <= set(m) for m in outcome.motions)
+
+
+def test_item_behind_another_is_blocked_by_the_front_item(rig_factory):
+    rig = rig_factory(scene([item("soda_can_1", CAN, 0.10, 0.0), item("soda_can_2", CAN, -0.05, 0.0)]))
+    for name in ("soda_can_1", "soda_can_2"):
+        rig.tell_true_pose(name)
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "soda_can_2")).success
+    outcome = rig.tmi.execute(act("PickObject", "soda_can_2", "shelf_1"))
+    assert not outcome.success and outcome.cause is Cause.BLOCKED_BY, outcome.message
+    assert outcome.objects[0] == "soda_can_1"
+    assert outcome.tries == 11 and len(outcome.motions) >= 11
+    assert_reported(outcome)
+
+
+def test_base_too_far_is_out_of_reach(rig_factory):
+    rig = rig_factory(scene([item("soda_can_1", CAN, 0.10, 0.0)], base=(1.6, 0.0, 3.14159265)))
+    rig.tell_true_pose("soda_can_1")
+    outcome = rig.tmi.execute(act("PickObject", "soda_can_1", "shelf_1"))
+    assert not outcome.success and outcome.cause is Cause.OUT_OF_REACH, outcome.message
+    assert "beyond its reach" in outcome.message
+    assert_reported(outcome)
+    # the planner's remedy works: move closer, then the pick is planned
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "soda_can_1")).success
+    planned, motions = rig.tmi.plan_pick("soda_can_1", "shelf_1")
+    assert planned.success, planned.message
+
+
+def test_oversized_box_has_no_grasp(rig_factory):
+    big = {"cls": "CerealBox", "shape": "box", "size": [0.15, 0.15, 0.2], "mass": 0.5}
+    rig = rig_factory(scene([item("cereal_box_1", big, 0.05, 0.0)], base=(0.75, 0.0, 3.14159265)))
+    rig.tell_true_pose("cereal_box_1")
+    outcome = rig.tmi.execute(act("PickObject", "cereal_box_1", "shelf_1"))
+    assert not outcome.success and outcome.cause is Cause.NO_GRASP
+    assert "cereal_box_1" in outcome.message and "does not fit" in outcome.message
+    assert outcome.motions == []  # nothing was planned for an object no grasp fits
+
+
+def test_hidden_item_is_not_found_and_its_belief_is_dropped(rig_factory):
+    wall = {"cls": "CerealBox", "shape": "box", "size": [0.05, 0.3, 0.3], "mass": 0.5}
+    rig = rig_factory(scene([item("cereal_box_1", wall, 0.12, 0.0), item("soda_can_1", CAN, -0.1, 0.0)]))
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "shelf_1")).success
+    outcome = rig.tmi.execute(act("FindObj", "soda_can_1", "shelf_1"))
+    assert not outcome.success and outcome.cause is Cause.NOT_FOUND
+    assert outcome.tries >= 2  # looked again from another base pose
+    assert outcome.timings["perception"] > 0
+    assert rig.kb.pose_of("soda_can_1") is None
+    assert rig.kb.pose_of("cereal_box_1") is not None  # what it did see went into the KB
+
+
+def test_pick_without_a_belief_asks_for_findobj(rig_factory):
+    rig = rig_factory(scene([item("soda_can_1", CAN, 0.10, 0.0)]))
+    outcome = rig.tmi.execute(act("PickObject", "soda_can_1", "shelf_1"))
+    assert outcome.cause is Cause.NOT_FOUND and "FindObj" in outcome.message
+
+
+def test_slipping_grasp_is_detected_as_grasp_lost(rig_factory):
+    rig = rig_factory(scene([item("cookie_box_1", BOX, 0.10, 0.0)]), faults=FaultConfig(grasp_slip_probability=1.0))
+    rig.tell_true_pose("cookie_box_1")
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "cookie_box_1")).success
+    outcome = rig.tmi.execute(act("PickObject", "cookie_box_1", "shelf_1"))
+    assert not outcome.success and outcome.cause is Cause.GRASP_LOST, outcome.message
+    assert rig.tmi.held is None and rig.kb.pose_of("cookie_box_1") is None
+
+
+def test_fetch_on_grocery_finds_picks_carries_and_releases(rig_factory):
+    rig = rig_factory("grocery")
+    plan = [
+        act("MoveBase", "robot_1_start", "display_1"),
+        act("FindObj", "cookie_box_1", "display_1"),
+        act("MoveBase", "display_1", "cookie_box_1"),
+        act("PickObject", "cookie_box_1", "display_1"),
+        act("MoveBase", "cookie_box_1", "counter_1"),
+        act("ReleaseObject", "cookie_box_1", "counter_1"),
+    ]
+    outcomes = []
+    for action in plan:
+        outcome = rig.tmi.execute(action)
+        outcomes.append(outcome)
+        assert outcome.success, f"{action}: {outcome.cause} {outcome.message}"
+        assert_reported(outcome)
+        if action.name == "PickObject":
+            assert rig.kb.ask("grasped_by", "cookie_box_1", "H") == [{"H": "hand_1"}]
+            assert rig.world.held_object() == "cookie_box_1"
+            kinds = [m["kind"] for m in outcome.motions if m["status"] == "SOLVED"]
+            assert kinds[-5:] == ["reach_pregrasp", "approach_grasp", "lift", "postgrasp", "return_ready"]
+    assert {"F": "counter_1"} in rig.kb.ask("on_physical", "cookie_box_1", "F")
+    assert rig.kb.ask("grasped_by", "cookie_box_1", "H") == []
+    truth = rig.world.ground_truth_pose("cookie_box_1")
+    assert truth.position[2] == pytest.approx(0.75 + 0.09, abs=0.02)  # standing upright on the counter
+    assert outcomes[1].timings["perception"] > 0 and outcomes[3].timings["motion"] > 0
