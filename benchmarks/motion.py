@@ -12,7 +12,10 @@ BiTRRT is not exposed by the ompl 2.0.1 PyPI bindings (neither is TRRT); the "Bi
 entry then runs BKPIECE1, the other bidirectional tree planner the bindings have, and
 says so in its ``planner`` field.
 
-    python benchmarks/motion.py [--reps 20] [--json] [--plot FILE]
+By default each query first checks the straight joint-space segment (``try_direct``);
+``--no-direct`` sends every query through the OMPL planner, as MoveIt would.
+
+    python benchmarks/motion.py [--reps 20] [--json] [--plot FILE] [--no-direct]
 """
 
 from __future__ import annotations
@@ -182,14 +185,15 @@ def goals(world: World, items):
     return found, missing
 
 
-def run(planner_key: str, goals_by_item, ready, reps: int, progress) -> dict:
+def run(planner_key: str, goals_by_item, ready, reps: int, progress, *, direct: bool = True) -> dict:
     name = substitute(planner_key)
     times, solved, checks, check_seconds = [], 0, 0, 0.0
     for item_id, (pre, grasp, full, near) in goals_by_item.items():
         for rep in range(reps):
             seed = 1000 * rep + zlib.crc32(item_id.encode()) % 997
-            first = ArmMotionPlanner(full, planner=name, seed=seed).plan(ready, pre)
-            second = ArmMotionPlanner(near, planner=name, seed=seed).plan(pre, grasp) if first.solved else None
+            first = ArmMotionPlanner(full, planner=name, seed=seed, try_direct=direct).plan(ready, pre)
+            second = (ArmMotionPlanner(near, planner=name, seed=seed, try_direct=direct).plan(pre, grasp)
+                      if first.solved else None)
             elapsed = first.planning_time_s + (second.planning_time_s if second else 0.0)
             times.append(elapsed)
             solved += bool(second and second.solved)
@@ -230,6 +234,8 @@ def main(argv=None) -> int:
     parser.add_argument("--reps", type=int, default=20)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--plot", metavar="FILE", help="save a box plot of the planning times")
+    parser.add_argument("--no-direct", action="store_true",
+                        help="skip the straight-segment check: every query goes through the OMPL planner")
     args = parser.parse_args(argv)
     from tqdm import tqdm
 
@@ -244,7 +250,8 @@ def main(argv=None) -> int:
         ik_seconds = time.perf_counter() - began
         keys = ["RRTConnect", "BiTRRT"]
         with tqdm(total=len(keys) * len(goals_by_item) * args.reps, file=sys.stderr, desc="motion") as progress:
-            results = {key: run(key, goals_by_item, ready, args.reps, progress) for key in keys}
+            results = {key: run(key, goals_by_item, ready, args.reps, progress, direct=not args.no_direct)
+                       for key in keys}
     finally:
         world.close()
     if args.plot:

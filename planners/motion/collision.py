@@ -86,6 +86,9 @@ class CollisionChecker:
     margin: a distance below which the robot (or held object) and an obstacle count as
         colliding (metres, >= 0). Self collisions use no margin: the Panda's own links
         pass within a centimetre of each other in ordinary configurations.
+
+    ``is_valid`` and ``colliding_bodies`` leave the robot at the checked ``q`` (that is
+    what makes them cheap); wrap direct use in ``preserved_state()``.
     """
 
     def __init__(
