@@ -40,7 +40,7 @@ if str(ROOT) not in sys.path:
 SHELF = {"id": "shelf_1", "cls": "Shelf", "pose": {"x": 0.0, "y": 0.0, "yaw": 0.0}, "size": [0.4, 0.8, 1.25],
          "levels": [0.3, 0.8], "board": 0.02, "colour": [0.8, 0.75, 0.65]}
 CYLINDER = {"shape": "cylinder", "size": [0.066, 0.066, 0.12], "cls": "SodaCan", "mass": 0.3}
-TARGET_BOX = {"shape": "box", "size": [0.12, 0.055, 0.16], "cls": "CookieBox", "mass": 0.2}
+TARGET_BOX = {"shape": "box", "size": [0.12, 0.065, 0.16], "cls": "CookieBox", "mass": 0.2}
 LEVEL = 1
 FRONT_X = (0.07, 0.13)  # furniture-frame x range of the front row (front face at 0.2)
 BACK_X = (-0.12, -0.02)
@@ -50,7 +50,8 @@ ORIENTATIONS_DEG = (-40.0, 0.0, 40.0)
 
 
 def _free(points, xy, min_gap) -> bool:
-    return all(math.hypot(xy[0] - q[0], xy[1] - q[1]) >= min_gap for q in points)
+    """Bounding squares apart by ``min_gap`` (the scene validator compares bounding boxes)."""
+    return all(max(abs(xy[0] - q[0]), abs(xy[1] - q[1])) >= min_gap for q in points)
 
 
 def _sample(rng, region, taken, min_gap, tries=500):
@@ -106,3 +107,142 @@ def scene_dict(items: list[dict], robot_base) -> dict:
     return {"name": "table3", "robot": {"model": "mobile_panda", "id": "robot_1",
                                         "base": {"x": robot_base[0], "y": robot_base[1], "yaw": robot_base[2]}},
             "furniture": [SHELF], "items": items}
+
+
+# ---------------------------------------------------------------------- one instance
+def _kb_for(scene, robot):
+    from kb.knowledge_base import KnowledgeBase
+
+    kb = KnowledgeBase(loader="rdflib")
+    for f in scene.furniture:
+        kb.add_furniture(f.id, f.cls, pose=f.world_from_furniture(), size=f.size, levels=f.levels)
+    for it in scene.items:
+        kb.add_item(it.id, it.cls, size=it.size, mass=it.mass, believed_at=it.believed_at)
+    kb.add_robot(scene.robot.id, hand=robot.hand_id, base_pose=robot.base_pose(), time=0.0)
+    return kb
+
+
+def run_instance(items: list[dict], target: str, *, seed: int, planner: str = "RRTConnect",
+                 time_limit_per_action: float = 30.0) -> dict:
+    """Plan a pick of ``target`` among ``items``; success, tries, motion planning seconds."""
+    from kb.geometry import Pose
+    from sim import SimWorld
+    from sim.scene import scene_from_dict
+    from tmi import poses as ps
+    from tmi.executor import TaskMotionExecutor
+
+    scene = scene_from_dict(scene_dict(items, (1.0, 0.0, math.pi)), source=f"table3[{seed}]")
+    world = SimWorld(scene, seed=seed)
+    kb = _kb_for(scene, world.robot)
+    try:
+        robot = world.robot
+        shapes = {it.id: it.shape for it in scene.items}
+        tmi = TaskMotionExecutor(kb, robot, None, world, motion_planner=planner, seed=seed,
+                                 time_limit_per_action=time_limit_per_action, clock=lambda: world.time,
+                                 shape_of=shapes.get)
+        # the robot stands where the TMI puts it for the middle of the front row
+        furniture = ps.furniture_of(kb, SHELF["id"])
+        centre = furniture.pose.transform_point((float(np.mean(FRONT_X)), 0.0, 0.0))
+        base = ps.base_pose_for_point(furniture, centre, tmi.base_model)
+        robot.set_base_pose(base.position[0], base.position[1], base.yaw)
+        kb.set_robot_base(base, world.time)
+        for it in scene.items:  # what perception would have told the KB
+            kb.perceive(it.id, it.cls, world.ground_truth_pose(it.id), it.size, 1.0, world.time)
+        began = time.perf_counter()
+        outcome, _ = tmi.plan_pick(target, SHELF["id"])
+        return {"success": bool(outcome.success), "tries": int(outcome.tries),
+                "time_s": float(outcome.timings.get("motion", 0.0)), "wall_s": time.perf_counter() - began,
+                "cause": outcome.cause.name if outcome.cause else None, "message": outcome.message}
+    finally:
+        kb.close()
+        world.close()
+
+
+def instances(total: int, seed: int):
+    """(set, row, items, target, seed) for ``total`` instances split 4:3 like 200:150."""
+    set1_arrangements = max(1, round(total * 200 / 350 / 4))
+    set2_per_orientation = max(1, round(total * 150 / 350 / 3))
+    rng = np.random.default_rng(seed)
+    for k in range(set1_arrangements):
+        items = set1_arrangement(rng)
+        for loc in range(4):
+            yield "set1", f"loc{loc + 1}", items, f"soda_can_{loc + 1}", seed * 100003 + k * 10 + loc
+    for k in range(set2_per_orientation):
+        for ori, degrees in enumerate(ORIENTATIONS_DEG):
+            yield "set2", f"ori{ori + 1}", set2_arrangement(rng, degrees), "cookie_box_1", seed * 100003 + 50000 + k * 10 + ori
+
+
+def summarise(results: dict) -> dict:
+    table = {"set1": {}, "set2": {}}
+    total = wins = 0
+    for (group, row), runs in sorted(results.items()):
+        ok = [r for r in runs if r["success"]]
+        table[group][row] = {
+            "success": len(ok) / len(runs),
+            "tries": float(np.mean([r["tries"] for r in ok])) if ok else None,
+            "time_s": float(np.mean([r["time_s"] for r in ok])) if ok else None,
+            "n": len(runs),
+        }
+        total += len(runs)
+        wins += len(ok)
+    table["overall_success"] = wins / total if total else 0.0
+    table["instances"] = total
+    return table
+
+
+def print_table(table: dict) -> None:
+    print(f"{'row':<14}{'success':>9}{'tries':>8}{'time (s)':>10}{'n':>6}")
+    for group, label in (("set1", "Location"), ("set2", "Orientation")):
+        for row, values in table[group].items():
+            tries = "-" if values["tries"] is None else f"{values['tries']:.2f}"
+            secs = "-" if values["time_s"] is None else f"{values['time_s']:.3f}"
+            print(f"{group} {label[:3]} {row[-1]:<5}{values['success'] * 100:>8.1f}%{tries:>8}{secs:>10}{values['n']:>6}")
+    print(f"overall success {table['overall_success'] * 100:.1f}% over {table['instances']} instances")
+
+
+def plot(table: dict, path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [(f"{g}/{r}", v) for g in ("set1", "set2") for r, v in table[g].items()]
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.5))
+    for ax, key, title in zip(axes, ("success", "tries", "time_s"), ("success rate", "mean tries", "planning time (s)")):
+        ax.bar([name for name, _ in rows], [v[key] or 0.0 for _, v in rows], color="tab:blue")
+        ax.set_title(title)
+        ax.tick_params(axis="x", rotation=45)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--instances", type=int, default=350, help="total instances (default 350, as in the paper)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--planner", default="RRTConnect")
+    parser.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    parser.add_argument("--plot", metavar="FILE", help="write a bar chart of the rows")
+    parser.add_argument("--verbose", action="store_true", help="print every failure to stderr")
+    args = parser.parse_args(argv)
+    from tqdm import tqdm
+
+    work = list(instances(args.instances, args.seed))
+    results: dict = {}
+    for group, row, items, target, seed in tqdm(work, file=sys.stderr, desc="table3", unit="inst"):
+        result = run_instance(items, target, seed=seed, planner=args.planner)
+        results.setdefault((group, row), []).append(result)
+        if args.verbose and not result["success"]:
+            print(f"{group}/{row} seed {seed}: {result['cause']} {result['message']}", file=sys.stderr)
+    table = summarise(results)
+    if args.plot:
+        plot(table, args.plot)
+    if args.json:
+        print(json.dumps(table))
+    else:
+        print_table(table)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
