@@ -197,6 +197,8 @@ class TaskMotionExecutor:
                 return outcome
         self._tell_base()
         run.tries = 1
+        if self.held is not None and not self._holds(self.held.item, min(self.held.size[:2])):
+            return self._grasp_lost(self.held.item, run, f"after moving to {target}")
         return run.ok(f"base at {target} ({time.perf_counter() - began:.2f} s)")
 
     def _base_goal(self, target: str) -> Pose | None:
@@ -259,16 +261,24 @@ class TaskMotionExecutor:
                                                   f"({result.status.name})", names)
         return self._follow_base(result.path, run)
 
-    def _base_local(self, goal: Pose, run: _Run) -> Outcome | None:
-        began = time.perf_counter()
+    def _base_local(self, goal: Pose, run: _Run, *, attempts: int = 2) -> Outcome | None:
+        """Local mode: a straight line to the goal; once more if the base stopped short
+        (base slip, as on the carpet of the paper's demonstration)."""
         planner = self._base_planner()
-        start = _xyyaw(self.robot.base_pose())
-        result = planner.approach_path(start, _xyyaw(goal), radius=0.0)
-        run.add("motion", time.perf_counter() - began)
-        run.motion("local_approach", result)
-        if not result.solved:
-            return run.failed(Cause.BASE_BLOCKED, f"MoveBase: the final approach is blocked ({result.status.name})")
-        return self._follow_base(result.path, run)
+        for _ in range(attempts):
+            began = time.perf_counter()
+            start = _xyyaw(self.robot.base_pose())
+            if np.linalg.norm(start[:2] - _xyyaw(goal)[:2]) < 0.01 and abs(_wrap(start[2] - goal.yaw)) < 0.02:
+                return None
+            result = planner.approach_path(start, _xyyaw(goal), radius=0.0)
+            run.add("motion", time.perf_counter() - began)
+            run.motion("local_approach", result)
+            if not result.solved:
+                return run.failed(Cause.BASE_BLOCKED, f"MoveBase: the final approach is blocked ({result.status.name})")
+            failure = self._follow_base(result.path, run)
+            if failure is not None:
+                return failure
+        return None
 
     def _follow_base(self, path, run: _Run) -> Outcome | None:
         self._ensure_ready(run)
@@ -325,12 +335,13 @@ class TaskMotionExecutor:
 
     def _look_points(self, furniture: ps.Furniture, item: str) -> list[np.ndarray]:
         """Where to point the camera: the item's believed pose, else each level's centre."""
-        pose = _safe(lambda: self.kb.pose_of(item))
-        if pose is not None:
-            return [np.asarray(pose.position)]
         levels = furniture.levels or (furniture.size[2],)
         centre = np.asarray(furniture.pose.position[:2])
-        return [np.array([centre[0], centre[1], z + 0.08]) for z in levels]
+        points = [np.array([centre[0], centre[1], z + 0.08]) for z in levels]
+        pose = _safe(lambda: self.kb.pose_of(item))
+        if pose is not None:  # where it was seen last, then every level (it may have moved)
+            points.insert(0, np.asarray(pose.position))
+        return points
 
     def _look(self, point, run: _Run) -> set[str]:
         began = time.perf_counter()
@@ -388,8 +399,7 @@ class TaskMotionExecutor:
         size = tuple(float(v) for v in self.kb.size_of(item))
         shape = self._shape_of(item)
         shoulder = self.arm.shoulder()
-        grasps = gr.synthesize_grasps(pose, size, shoulder[:2], self.gripper, shape=shape, object_id=item,
-                                      allowed_yaw_range=self._allowed_yaws(item))
+        grasps = gr.synthesize_grasps(pose, size, shoulder[:2], self.gripper, shape=shape, object_id=item)
         run.add("tmi", time.perf_counter() - began)
         if not grasps:
             return run.failed(Cause.NO_GRASP, grasps.reason)
@@ -415,10 +425,6 @@ class TaskMotionExecutor:
         lookup = self.shape_lookup or getattr(self.kb, "shape_of", None)
         shape = _safe(lambda: lookup(item)) if lookup is not None else None
         return shape if shape in ("box", "cylinder") else "box"
-
-    def _allowed_yaws(self, item: str):
-        """Limited reachable directions, if the KB knows them (``reachable_yaws(item, Lo, Hi)``)."""
-        return None
 
     def _occluders(self, item: str) -> tuple[str, ...]:
         answers = _safe(lambda: self.kb.ask("occludes", "X", item)) or []
@@ -606,7 +612,7 @@ class TaskMotionExecutor:
         if not self._holds(item, min(self.held.size[:2])):
             return self._grasp_lost(item, run, "before releasing it")
         furniture = ps.furniture_of(self.kb, place)
-        slots = self._slots(furniture, item)
+        slots = self._slots(furniture, item, keep_clear=args.get("beneficiary", ""))
         run.add("tmi", time.perf_counter() - began)
         if not slots:
             return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: no empty slot for {item} on {place}")
@@ -626,7 +632,25 @@ class TaskMotionExecutor:
         diagnosis = fl.classify_motion_failures(item, tries, timed_out=run.deadline.expired())
         return run.failed(diagnosis.cause, f"ReleaseObject: {diagnosis.message}", diagnosis.objects)
 
-    def _slots(self, furniture: ps.Furniture, item: str) -> list[np.ndarray]:
+    def _slots(self, furniture: ps.Furniture, item: str, keep_clear: str = "") -> list[np.ndarray]:
+        """Empty slots for the held item, reachable ones first; with ``keep_clear`` (the
+        item a relocation makes room for) never in the corridor in front of that item."""
+        slots = self._empty_slots(furniture, item)
+        beneficiary = _safe(lambda: self.kb.pose_of(keep_clear)) if keep_clear else None
+        if beneficiary is None:
+            return slots
+        b = ps.local_xy(furniture, beneficiary.position)
+        b_size = _safe(lambda: self.kb.size_of(keep_clear)) or (0.08, 0.08, 0.1)
+        b_floor = beneficiary.position[2] - 0.5 * b_size[2]
+        half = 0.5 * max(b_size[:2]) + 0.5 * math.hypot(*self.held.size[:2]) + 0.04
+
+        def in_corridor(point) -> bool:
+            local = ps.local_xy(furniture, point)
+            return abs(point[2] - b_floor) < 0.05 and abs(local[1] - b[1]) < half and local[0] > b[0] - half
+
+        return [p for p in slots if not in_corridor(p)]
+
+    def _empty_slots(self, furniture: ps.Furniture, item: str) -> list[np.ndarray]:
         # the slot must take the item at any approach yaw: ask for its footprint's diagonal square
         sx, sy, sz = self.held.size
         diagonal = math.hypot(sx, sy) if self.held.shape == "box" else max(sx, sy)

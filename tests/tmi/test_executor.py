@@ -126,3 +126,19 @@ def test_fetch_on_grocery_finds_picks_carries_and_releases(rig_factory):
     truth = rig.world.ground_truth_pose("cookie_box_1")
     assert truth.position[2] == pytest.approx(0.75 + 0.09, abs=0.02)  # standing upright on the counter
     assert outcomes[1].timings["perception"] > 0 and outcomes[3].timings["motion"] > 0
+
+
+def test_relocating_an_occluder_clears_the_way(rig_factory):
+    rig = rig_factory(scene([item("cookie_box_1", BOX, 0.12, 0.0), item("cookie_box_2", BOX, -0.06, 0.0)]))
+    for name in ("cookie_box_1", "cookie_box_2"):
+        rig.tell_true_pose(name)
+    assert {"X": "cookie_box_1"} in rig.kb.ask("occludes", "X", "cookie_box_2")
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "cookie_box_1")).success
+    picked = rig.tmi.execute(act("PickObject", "cookie_box_1", "shelf_1"))
+    assert picked.success, picked.message
+    aside = rig.tmi.execute(act("ReleaseAside", "cookie_box_1", "shelf_1", "cookie_box_2", "cookie_box_2"))
+    assert aside.success, aside.message
+    assert rig.kb.ask("occludes", "X", "cookie_box_2") == []
+    assert rig.tmi.execute(act("MoveBase", "cookie_box_1", "cookie_box_2")).success
+    planned, _ = rig.tmi.plan_pick("cookie_box_2", "shelf_1")
+    assert planned.success, planned.message
