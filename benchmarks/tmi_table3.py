@@ -77,9 +77,21 @@ def set1_arrangement(rng) -> list[dict]:
     return items
 
 
+def _in_corridor(xy, target_xy, yaw: float, half_width: float = 0.12) -> bool:
+    """Whether a point lies in the strip the hand sweeps when it approaches the target
+    along its reachable direction (the box's +x face, turned by ``yaw``): in front of the
+    target and within the hand's half-width (the Panda hand is 0.21 m wide) of its axis."""
+    axis = np.array([math.cos(yaw), math.sin(yaw)])
+    d = np.asarray(xy) - np.asarray(target_xy)
+    along = float(d @ axis)
+    across = abs(float(d @ np.array([-axis[1], axis[0]])))
+    return along > 0.0 and across < half_width
+
+
 def set2_arrangement(rng, orientation_deg: float) -> list[dict]:
     """The target box at the centre of the front row, rotated; neighbours at random,
-    kept out of the corridor in front of the target (that corridor is how it is reached)."""
+    kept out of the corridor in front of the target's graspable face (the only way it can
+    be reached: a neighbour there makes the instance BLOCKED_BY, not a grasping test)."""
     target_xy = (0.09, 0.0)
     items = [_item("cookie_box_1", TARGET_BOX, target_xy, math.radians(orientation_deg))]
     taken = [target_xy]
@@ -90,7 +102,7 @@ def set2_arrangement(rng, orientation_deg: float) -> list[dict]:
         xy = _sample(rng, ((-0.12, 0.13), (-0.34, 0.34)), taken, gap)
         if math.hypot(xy[0] - target_xy[0], xy[1] - target_xy[1]) < target_gap:
             continue
-        if xy[0] > 0.0 and abs(xy[1]) < 0.12:  # in front of the target: its approach corridor
+        if _in_corridor(xy, target_xy, math.radians(orientation_deg)):
             continue
         taken.append(xy)
         items.append(_item(f"soda_can_{count + 1}", CYLINDER, xy, 0.0))

@@ -170,13 +170,3 @@ class ArmPlanning:
 
     def reach_to(self, point) -> float:
         return float(np.linalg.norm(np.asarray(point, float) - self.shoulder()))
-
-
-def straight_path(start, goal, step: float = 0.05) -> list[np.ndarray]:
-    """Joint-space straight line (for tiny moves the planner need not search)."""
-    a, b = np.asarray(start, float), np.asarray(goal, float)
-    count = max(2, int(math.ceil(np.max(np.abs(b - a)) / step)) + 1)
-    return [a + t * (b - a) for t in np.linspace(0.0, 1.0, count)]
-
-
-SOLVED = MotionStatus.SOLVED

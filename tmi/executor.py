@@ -28,7 +28,7 @@ from planners.motion import BasePlanner, Footprint, MotionStatus
 from tmi import failures as fl
 from tmi import grasps as gr
 from tmi import poses as ps
-from tmi.arm import PANDA_REACH, ArmPlanning, straight_path
+from tmi.arm import PANDA_REACH, ArmPlanning
 from tmi.library import ActionLibrary, ActionSpec, load_library
 
 __all__ = ["TaskMotionExecutor", "HeldState"]
@@ -749,19 +749,6 @@ class _Status:
         self.planning_time_s = 0.0
         self.validity_checks = 0
         self.planner = "ik"
-
-
-class _Solved:
-    """A straight joint path that needed no planner (a negligible approach)."""
-
-    def __init__(self, path):
-        self.path = path
-        self.status = MotionStatus.SOLVED
-        self.solved = True
-        self.planning_time_s = 0.0
-        self.validity_checks = 0
-        self.planner = "straight"
-        self.colliding_at_goal = set()
 
 
 def _grasp_for_yaw(grasps: gr.GraspSet, yaw: float, shoulder) -> tuple[gr.Grasp, float] | None:

@@ -15,7 +15,7 @@ import math
 import time
 from collections import Counter
 from dataclasses import dataclass, field
-from typing import Iterable, Iterator
+from typing import Iterable
 
 from planners.actions import Cause
 
@@ -178,11 +178,3 @@ def release_ok(intended, observed, *, tolerance_xy: float = 0.05, tolerance_z: f
     dy = observed[1] - intended[1]
     dz = observed[2] - intended[2]
     return math.hypot(dx, dy) <= tolerance_xy and abs(dz) <= tolerance_z
-
-
-def iterate_with_deadline(values: Iterable, deadline: Deadline) -> Iterator:
-    """Yield values until the deadline expires (the first value is always tried)."""
-    for i, value in enumerate(values):
-        if i > 0 and deadline.expired():
-            return
-        yield value
