@@ -60,12 +60,26 @@ class ArmPlanning:
         self._queries = 0
 
     # ------------------------------------------------------------ checkers
-    def checker(self, *, exclude: Iterable[str] = (), held: HeldObject | None = None) -> CollisionChecker:
+    def checker(self, *, exclude: Iterable[str] = (), held: HeldObject | None = None,
+                margin: float = 0.0) -> CollisionChecker:
         """A checker against every scene body but the robot and the ``exclude``d KB ids."""
         exclude = [e for e in exclude if e]
         excluded_bodies = {self.scene.body_of(e) for e in exclude} - {None}
         obstacles = [b for b in self.scene.obstacle_bodies(exclude=tuple(exclude)) if b not in excluded_bodies]
-        return CollisionChecker(self.robot.client, self.robot.body, self.robot.arm_joints, obstacles=obstacles, held=held)
+        return CollisionChecker(self.robot.client, self.robot.body, self.robot.arm_joints, obstacles=obstacles,
+                                held=held, margin=margin)
+
+    def held_checker(self, start_q, *, exclude: Iterable[str], held: HeldObject, margin: float) -> CollisionChecker:
+        """A checker that keeps ``margin`` around the carried object where it can: the
+        object's pose in the hand is only believed (it may have slipped while grasping).
+        Falls back to no margin when the start itself is that close to something."""
+        exclude = list(exclude)
+        checker = self.checker(exclude=exclude, held=held, margin=margin)
+        with checker.preserved_state():
+            checker.refresh()
+            if checker.is_valid(start_q):
+                return checker
+        return self.checker(exclude=exclude, held=held)
 
     def held(self, item: str, world_from_ee: Pose, world_from_item: Pose) -> HeldObject | None:
         """The item attached to the hand as it will be once grasped at ``world_from_ee``."""

@@ -159,6 +159,8 @@ class TaskMotionExecutor:
         self.max_reach = float(getattr(robot, "max_reach", PANDA_REACH))
         self.held: HeldState | None = None
         self.release_drop = 0.01  # the item is let go this far above its surface
+        self.release_above = 0.05  # the prerelease pose is this far above the release pose
+        self.held_margin = 0.02  # clearance around a carried object in free-space motions
         self._look_attempts: dict[tuple[str, str], int] = {}
         self._handlers = {
             "MoveBase": self._move_base,
@@ -458,7 +460,11 @@ class TaskMotionExecutor:
             exclude = [item] if step.near or step.held else []
             if step.held and step.near and support:
                 exclude.append(support)
-            checker = self.arm.checker(exclude=exclude + self._held_ids(), held=held if step.held else None)
+            if step.held and not step.near and held is not None:
+                checker = self.arm.held_checker(q, exclude=exclude + self._held_ids(), held=held,
+                                                margin=self.held_margin)
+            else:
+                checker = self.arm.checker(exclude=exclude + self._held_ids(), held=held if step.held else None)
             if step.near and step.goal != "ready":
                 # the short cautious motion into clutter: a straight line of the hand
                 result = self.arm.cartesian(q, goals[step.goal], checker)
@@ -675,7 +681,8 @@ class TaskMotionExecutor:
         release = item_goal.compose(self.held.ee_from_item.inverse())
         gad = np.array([math.cos(yaw), math.sin(yaw), 0.0])
         goals = {
-            "prerelease": Pose(tuple(np.asarray(release.position) - 0.10 * gad + 0.01 * _WORLD_Z), release.orientation),
+            "prerelease": Pose(tuple(np.asarray(release.position) - 0.10 * gad + self.release_above * _WORLD_Z),
+                               release.orientation),
             "release": release,
             "retreat": Pose(tuple(np.asarray(release.position) - 0.10 * gad), release.orientation),
         }
@@ -689,16 +696,21 @@ class TaskMotionExecutor:
     def _execute_release(self, spec, item, place, attempt: _Try, run: _Run) -> Outcome:
         began = time.perf_counter()
         intended = attempt.goals["item_goal"]
+        opened = False
         for step in spec.steps:
             if step.primitive == "arm_plan":
                 allowed = (item, place) if step.near else ()
-                result = self.arm_executor.follow_arm_path(attempt.plans[step.name].path, **self._follow_kwargs(allowed))
+                path = attempt.plans[step.name].path
+                if opened:  # the item now stands in the slot: plan around where it really is
+                    path = self._replan_after_release(step, item, attempt, run) or path
+                result = self.arm_executor.follow_arm_path(path, **self._follow_kwargs(allowed))
                 failure = self._execution_failure(step.name, item, result, run, began)
                 if failure is not None:
                     return failure
             elif step.primitive == "gripper_open":
                 self.arm_executor.open_gripper()
                 self.held = None
+                opened = True
                 now = self.clock()
                 _call(self.kb, "released", item, self.robot.hand_id, now)
                 _call(self.kb, "set_hand", False, float(self.robot.gripper_opening()), now)
@@ -707,6 +719,20 @@ class TaskMotionExecutor:
                 return self._check_release(item, place, intended, run)
         run.add("execution", time.perf_counter() - began)
         return run.ok(f"released {item} on {place}")
+
+    def _replan_after_release(self, step, item: str, attempt: _Try, run: _Run):
+        """Re-plan a step after the hand let go: the pre-planned path was checked while
+        the item was still in the hand, so it does not avoid the item in its slot."""
+        began = time.perf_counter()
+        q = np.asarray(self.robot.arm_configuration(), float)
+        checker = self.arm.checker(exclude=[item] if step.near else [])
+        if step.near:
+            result = self.arm.cartesian(q, attempt.goals[step.goal], checker)
+        else:
+            result = self.arm.plan(q, attempt.plans[step.name].path[-1], checker)
+        run.add("motion", time.perf_counter() - began)
+        run.motion(f"{step.name}_replanned", result)
+        return result.path if result.solved else None
 
     def _check_release(self, item, place, intended: Pose, run: _Run) -> Outcome:
         """Perceive the slot again: the item must rest where it was released."""
