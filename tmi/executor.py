@@ -299,7 +299,10 @@ class TaskMotionExecutor:
         _call(self.kb, "set_robot_base", self.robot.base_pose(), self.clock())
 
     def _ensure_ready(self, run: _Run) -> None:
-        """Fold the arm before the base moves (the long motion happens in free space)."""
+        """Fold the arm before the base moves (the long motion happens in free space).
+        Holding something, the pick already left the arm where it carries the item."""
+        if self.held is not None:
+            return
         q = np.asarray(self.robot.arm_configuration())
         ready = np.asarray(self.robot.ready_configuration)
         if np.max(np.abs(q - ready)) < 1e-2:
