@@ -1,0 +1,130 @@
+"""End-to-end fulfillment with faults on (issue 6): 50 seeded episodes of a random order.
+
+Each episode builds the grocery store anew from its seed, orders one item from the
+display to the counter (one target in three is an occluded one), and runs the whole
+stack: perception, KB, task planning, TMI, OMPL, PyBullet. Faults: pose noise sigma
+1 cm, grasp slip probability 0.1, base slip up to 5 cm.
+
+    .venv/bin/python benchmarks/fulfillment.py [--episodes 50] [--json] [--plot FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from knowplan.engine import Engine  # noqa: E402
+from knowplan.report import COMPONENTS  # noqa: E402
+from sim import load_scene  # noqa: E402
+
+FAULTS = {"pose_noise_m": 0.01, "grasp_slip_probability": 0.1, "base_slip_max_m": 0.05}
+DISPLAY, COUNTER = "display_1", "counter_1"
+
+
+def occluded_and_clear(scene) -> tuple[list[str], list[str]]:
+    """Display items split by whether another item stands in front of them (scene geometry)."""
+    items = [item for item in scene.items if item.placement and item.placement.on == DISPLAY]
+    occluded, clear = [], []
+    for item in items:
+        in_front = [
+            other for other in items
+            if other is not item and other.placement.level == item.placement.level
+            and other.placement.offset[0] > item.placement.offset[0]
+            and abs(other.placement.offset[1] - item.placement.offset[1]) < (other.size[1] + item.size[1]) / 2
+        ]
+        (occluded if in_front else clear).append(item.id)
+    return occluded, clear
+
+
+def choose_target(rng: np.random.Generator, occluded: list[str], clear: list[str]) -> str:
+    pool = occluded if occluded and rng.random() < 1.0 / 3.0 else clear
+    return str(rng.choice(sorted(pool)))
+
+
+def run_episode(seed: int, target: str) -> dict:
+    started = time.perf_counter()
+    with Engine("grocery", seed=seed, faults=FAULTS) as engine:
+        engine.post_goal(f"(on {target} {COUNTER})")
+        report = engine.run(until_idle=False)
+    return {
+        "seed": seed, "target": target, "success": report.success, "status": report.status,
+        "replans": len(report.replans), "actions": len(report.actions),
+        "wall_s": time.perf_counter() - started, "components": dict(report.timings),
+    }
+
+
+def summarise(episodes: list[dict]) -> dict:
+    return {
+        "episodes": len(episodes),
+        "success_rate": sum(e["success"] for e in episodes) / len(episodes),
+        "replans_mean": statistics.fmean(e["replans"] for e in episodes),
+        "median_wall_s": statistics.median(e["wall_s"] for e in episodes),
+        "components_s": {c: statistics.median(e["components"].get(c, 0.0) for e in episodes) for c in COMPONENTS},
+        "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+        "failed": [{"seed": e["seed"], "target": e["target"], "status": e["status"]} for e in episodes if not e["success"]],
+    }
+
+
+def plot(episodes: list[dict], path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axis = plt.subplots(figsize=(7, 3.5))
+    bottoms = np.zeros(len(episodes))
+    for component in COMPONENTS:
+        values = np.array([e["components"].get(component, 0.0) for e in episodes])
+        axis.bar(range(len(episodes)), values, bottom=bottoms, label=component)
+        bottoms += values
+    axis.set_xlabel("episode (seed)")
+    axis.set_ylabel("seconds")
+    axis.set_title("Fulfillment: time per component per order")
+    axis.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=50)
+    parser.add_argument("--seed", type=int, default=0, help="seed of the first episode")
+    parser.add_argument("--json", action="store_true")
+    parser.add_argument("--plot", help="save a plot of time per component per episode")
+    arguments = parser.parse_args(argv)
+
+    occluded, clear = occluded_and_clear(load_scene("grocery"))
+    episodes = []
+    for seed in tqdm(range(arguments.seed, arguments.seed + arguments.episodes), desc="episodes", file=sys.stderr):
+        target = choose_target(np.random.default_rng(seed), occluded, clear)
+        episodes.append(run_episode(seed, target))
+    summary = summarise(episodes)
+    if arguments.plot:
+        plot(episodes, arguments.plot)
+    if arguments.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    print(f"episodes           {summary['episodes']}")
+    print(f"success rate       {summary['success_rate']:.2f}")
+    print(f"replans / episode  {summary['replans_mean']:.2f}")
+    print(f"median wall s      {summary['median_wall_s']:.2f}")
+    for component, seconds in summary["components_s"].items():
+        print(f"  {component:<16} {seconds:.2f} s (median)")
+    print(f"peak RSS MB        {summary['peak_rss_mb']:.0f}")
+    for failure in summary["failed"]:
+        print(f"  failed: seed {failure['seed']} target {failure['target']}: {failure['status']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
