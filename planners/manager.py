@@ -108,6 +108,8 @@ class TaskManager:
         self.executor = executor
         self.planner = planner if isinstance(planner, TaskPlanner) else TaskPlanner(engine=planner)
         self.mode = mode
+        # A domain without MoveBase is for a fixed-base arm (the tabletop platform).
+        self.mobile = any(action.name == "MoveBase" for action in self.planner.domain.problem.actions)
         self.max_replans = max_replans
         self.robot, self.home, self.display = robot, home, display
         self.queue: list[_Running] = []
@@ -242,7 +244,7 @@ class TaskManager:
 
     def _state(self, report: GoalReport | None = None) -> SymbolicState:
         started = time.perf_counter()
-        state = symbolic_state(self.kb, self.robot)
+        state = symbolic_state(self.kb, self.robot, mobile=self.mobile)
         if report is not None:
             report.timings["kb"] += time.perf_counter() - started
         return state

@@ -51,8 +51,12 @@ def storage_places(kb: Any, places: Iterable[str]) -> list[str]:
     return sorted(p for p in places if p.startswith("storage") or p in storages)
 
 
-def symbolic_state(kb: Any, robot: str = "robot_1") -> SymbolicState:
-    """Fill a SymbolicState for ``robot`` from KB queries (see the module docstring)."""
+def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True) -> SymbolicState:
+    """Fill a SymbolicState for ``robot`` from KB queries (see the module docstring).
+
+    ``mobile``: the robot moves its base (MoveBase), so it stands at one place at a
+    time; a fixed-base arm is at every furniture it reaches (a table and its basket).
+    """
     state = SymbolicState()
     places = sorted(kb.individuals(cls="Furniture"))
     items = sorted(kb.individuals(cls="Item"))
@@ -61,22 +65,23 @@ def symbolic_state(kb: Any, robot: str = "robot_1") -> SymbolicState:
         state.add_object(place, "place", kb.class_of(place) or "")
     for item in items:
         state.add_object(item, "item", kb.class_of(item) or "")
-    _robot_facts(kb, state, robot, places, items)
+    _robot_facts(kb, state, robot, places, items, mobile)
     _item_facts(kb, state, places, items)
     _occlusion_facts(kb, state, items)
     _space_facts(kb, state, places)
     return state
 
 
-def _robot_facts(kb: Any, state: SymbolicState, robot: str, places: list[str], items: list[str]) -> None:
+def _robot_facts(kb: Any, state: SymbolicState, robot: str, places: list[str], items: list[str],
+                 mobile: bool = True) -> None:
     near = [a["I"] for a in _ask(kb, BASE_NEAR, robot, "I") if a["I"] in items]
     if near:
         state.add("robot_at", robot, near[0])
     else:
         at = sorted(a["F"] for a in _ask(kb, "robot_at", robot, "F") if a["F"] in places)
-        if at:
-            state.add("robot_at", robot, at[0])
-        else:  # in the aisle, at no furniture: a start pose the base can leave from
+        for place in at[:1] if mobile else at:
+            state.add("robot_at", robot, place)
+        if not at:  # in the aisle, at no furniture: a start pose the base can leave from
             start = f"{robot}_start"
             state.add_object(start, "target")
             state.add("robot_at", robot, start)
