@@ -17,8 +17,9 @@ from kb.errors import DomainError, KnowplanError, PlanNotFound
 from kb.knowledge_base import KnowledgeBase
 from planners.actions import Action, Outcome
 from planners.manager import GoalReport, GoalStatus, TaskManager
+from planners.motion import PLANNERS as MOTION_PLANNERS
 from planners.task import TaskPlanner
-from sim import FaultConfig, SimWorld, load_scene
+from sim import FaultConfig, Scene, SimWorld, load_scene
 from sim.perception import Perception
 from tmi.executor import TaskMotionExecutor
 
@@ -45,7 +46,7 @@ class Engine:
 
     Parameters
     ----------
-    scene: a scene name under ``domains/scenes/`` or a path to a scene file.
+    scene: a scene name under ``domains/scenes/``, a path to a scene file, or a ``sim.Scene``.
     planner: unified-planning engine name; motion: OMPL planner name.
     mode: "offline" (plan the goal, replan on failure) or "online" (replan after each action).
     seed: seeds the simulator, perception noise, faults and the motion planner.
@@ -59,7 +60,8 @@ class Engine:
                  mode: str = "offline", seed: int = 0, faults: FaultConfig | dict | None = None, gui: bool = False,
                  report_path: str | Path | None = None, snapshots: str | Path | None = None,
                  on_action: Callable[[ActionRecord], None] | None = None, time_limit_per_action: float = 30.0):
-        self.scene = load_scene(scene)
+        MOTION_PLANNERS.load(motion)  # an unknown name fails here, listing the known ones
+        self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
         self.seed = int(seed)
         self.world = SimWorld(self.scene, gui=gui, seed=self.seed, faults=_fault_config(faults, self.seed))
         try:
@@ -76,6 +78,7 @@ class Engine:
             self.world.close()
             raise
         self.report = ExecutionReport(scene=self.scene.name, seed=self.seed)
+        self._posted: list[str] = []
         self.report_path = Path(report_path) if report_path else None
         self.snapshots = Path(snapshots) if snapshots else None
         self.on_action = on_action
@@ -84,35 +87,46 @@ class Engine:
     # -- goals ---------------------------------------------------------------------------
     def post_goal(self, goal: str, priority: int | None = None, *, kind: str = "order", name: str = ""):
         """Queue a PDDL goal over KB individuals, e.g. ``"(on coffee_can_1 counter_1)"``."""
-        started = time.perf_counter()
-        try:
-            queued = self.manager.post_goal(goal, priority, kind=kind, name=name)
-        finally:
-            self.report.add_time("kb", time.perf_counter() - started)
-        self.report.goal = " ".join(filter(None, [self.report.goal, queued.formula]))
+        queued = self.manager.post_goal(goal, priority, kind=kind, name=name)
+        self._posted.append(queued.formula)
         return queued
 
     def order(self, item_class: str, *, to: str | None = None, priority: int | None = None):
         """Order an item of ``item_class`` (an ontology class) delivered to ``to``."""
         options = {} if priority is None else {"priority": priority}
         queued = self.manager.order(item_class, to=to, **options)
-        self.report.goal = " ".join(filter(None, [self.report.goal, queued.formula]))
+        self._posted.append(queued.formula)
         return queued
 
     def survey(self) -> None:
-        """Perceive every furniture from its front once, so the KB believes item poses."""
+        """Drive to each furniture and look at each of its levels, telling the KB what is seen.
+
+        This is how ``knowplan query`` learns item poses: the robot perceives them (the
+        scene's item poses are never handed to the KB).
+        """
+        robot = self.scene.robot.id
         for furniture in self.scene.furniture:
+            if furniture.cls == "Basket" and self.domain == "fulfillment":
+                continue
+            here = (self.kb.ask("robot_at", robot, "F") or [{"F": robot}])[0]["F"]
+            if here != furniture.id and self.world.robot.base_joints:
+                self.tmi.execute(Action("MoveBase", (robot, here, furniture.id)))
             info = self.kb.furniture_info(furniture.id)
-            target = info["pose"].position[:2] + (max(info["levels"], default=0.5),)
-            self.world.robot.point_camera_at(target)
-            for detection in self.perception.perceive(target):
-                self.kb.perceive(detection.id, detection.cls, detection.pose, detection.size,
-                                 detection.confidence, detection.time)
+            x, y, _ = info["pose"].position
+            for level in info["levels"]:
+                for detection in self.perception.perceive((x, y, level + 0.05)):
+                    self.kb.perceive(detection.id, detection.cls, detection.pose, detection.size,
+                                     detection.confidence, detection.time)
 
     # -- running -------------------------------------------------------------------------
     def run(self, until_idle: bool = True) -> ExecutionReport:
-        """Serve the queued goals (and, with ``until_idle``, due replenishment) to the end."""
-        if self.report_path and self.report._sink is None:
+        """Serve the queued goals (and, with ``until_idle``, due replenishment) to the end.
+
+        Each call returns a new report (``self.report``) covering that run only.
+        """
+        self.report = ExecutionReport(goal=" ".join(self._posted), scene=self.scene.name, seed=self.seed)
+        self._posted = []
+        if self.report_path:
             self.report.save(self.report_path)
         status, message = "SUCCESS", ""
         try:
