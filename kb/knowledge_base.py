@@ -58,6 +58,7 @@ COMPUTED_PREDICATES: dict[str, int] = {
     "robot_at": 2,
     "located": 1,
     "believed_at": 2,
+    "may_hide": 2,
 }
 #: Predicates that hold only when told (other packages may declare more).
 TOLD_PREDICATES: dict[str, int] = {"not_found": 2, "unreachable_from": 2}
@@ -213,6 +214,8 @@ class KnowledgeBase:
                                       stocked_at=believed_at))
             if believed_at is not None:
                 self._op("stock", id, believed_at)
+            if size_tuple is not None:  # a-priori size: where it could stand unseen (may_hide/2)
+                self._op("item_size", id, *size_tuple)
 
     def add_robot(self, id: str = "robot_1", *, hand: str = "hand_1", base_pose: Pose | None = None,
                   time: float = 0.0) -> None:

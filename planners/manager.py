@@ -8,7 +8,10 @@ the next action boundary.
 
 Every plan starts from ``planners.state.symbolic_state(kb)``. When an action fails,
 the cause is written into the KB (``not_found``, ``occludes``, ``unreachable_from``,
-a forgotten pose) and the goal is replanned from the updated state.
+a forgotten pose) and the goal is replanned from the updated state. An item not found
+anywhere it may be is looked for behind the items that may hide it (KB ``may_hide``):
+each is moved aside once (told ``moved_for``), the stale ``not_found`` is retracted and
+the item is looked for again, at most ``max_uncover`` times; then the give-up rule.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from typing import Any
 
 from kb.errors import DomainError, PlanNotFound
 from planners.actions import Action, Cause, Executor, Outcome
-from planners.state import BASE_NEAR, storage_places, symbolic_state
+from planners.state import BASE_NEAR, MAX_UNCOVER, MOVED_FOR, storage_places, symbolic_state
 from planners.task import Plan, SymbolicState, TaskPlanner, check_name, parse_goal
 
 ORDER_PRIORITY = 10
@@ -87,7 +90,8 @@ class TaskManager:
     ``planner`` a TaskPlanner or an engine name; ``mode`` "offline" (plan the whole goal,
     replan on failure) or "online" (replan after every action); ``max_replans`` per goal;
     ``home`` where orders are delivered and the robot returns on give-up; ``display``
-    the shelf the replenishment rule keeps stocked.
+    the shelf the replenishment rule keeps stocked; ``max_uncover`` how many items that may
+    hide a not-found item are moved aside to look behind them, per item (KB ``may_hide``).
     """
 
     def __init__(
@@ -101,6 +105,7 @@ class TaskManager:
         robot: str = "robot_1",
         home: str = "counter_1",
         display: str = "display_1",
+        max_uncover: int = MAX_UNCOVER,
     ):
         if mode not in ("offline", "online"):
             raise DomainError(f"Unknown mode {mode!r}; expected 'offline' or 'online'")
@@ -111,6 +116,7 @@ class TaskManager:
         # A domain without MoveBase is for a fixed-base arm (the tabletop platform).
         self.mobile = any(action.name == "MoveBase" for action in self.planner.domain.problem.actions)
         self.max_replans = max_replans
+        self.max_uncover = int(max_uncover)
         self.robot, self.home, self.display = robot, home, display
         self.queue: list[_Running] = []
         self.current: _Running | None = None
@@ -120,7 +126,7 @@ class TaskManager:
 
     def _declare_told(self) -> None:
         """Facts the TM tells the KB (failure causes, base close to an item)."""
-        for name in (BASE_NEAR, "not_found", "unreachable_from", "occludes"):
+        for name in (BASE_NEAR, MOVED_FOR, "not_found", "unreachable_from", "occludes"):
             try:
                 self.kb.declare_told(name, 2)
             except Exception:  # already declared / computed by a rule that accepts told facts
@@ -244,7 +250,7 @@ class TaskManager:
 
     def _state(self, report: GoalReport | None = None) -> SymbolicState:
         started = time.perf_counter()
-        state = symbolic_state(self.kb, self.robot, mobile=self.mobile)
+        state = symbolic_state(self.kb, self.robot, mobile=self.mobile, max_uncover=self.max_uncover)
         if report is not None:
             report.timings["kb"] += time.perf_counter() - started
         return state
@@ -307,7 +313,16 @@ class TaskManager:
                 self.kb.retract("occludes", blocker, beneficiary)
             except Exception:  # nothing told: the occlusion was computed from geometry
                 pass
+            self._uncovered(blocker, beneficiary, action.args[2])
         return outcome
+
+    def _uncovered(self, blocker: str, item: str, place: str) -> None:
+        """``blocker`` was moved aside while ``item`` is not found at ``place``: the item may
+        be visible now, so not_found is stale (look again); each blocker is moved once per item."""
+        if self.kb.ask("located", item) or not self.kb.ask("not_found", item, place):
+            return
+        self.kb.tell(MOVED_FOR, blocker, item)
+        self.kb.retract("not_found", item, place)
 
     # -- failure causes into the KB ----------------------------------------------------
 

@@ -14,6 +14,11 @@ Mapping (KB -> PDDL):
   close to it); every furniture -> ``(can_approach F)``
 - ``believed_at(I, F)`` minus told ``not_found(I, F)`` -> ``(candidate I F)``; when every
   believed place is ruled out, the storage furniture becomes the candidate (IV.D.1)
+- still nowhere to look, "the item could be occluded by other objects": the first
+  ``may_hide(X, I)`` (KB rule) at a ruled-out place, X not yet moved for I (told
+  ``moved_for(X, I)``), at most ``max_uncover`` removals per item -> ``(candidate I F)``
+  with X first in the way of I: the plan moves X aside, then looks again (FindObj
+  needs ``(next_in_way I I)``); the Task Manager retracts ``not_found(I, F)`` once X is moved
 - ``occludes(O, I)`` -> occlusion chain ``(next_in_way O I)``, ``(then_in_way O next I)``;
   no occluder -> ``(next_in_way I I)`` (clear)
 - ``empty_slot(F, L, S)`` -> ``(has_space F)``; a Basket B beside F -> ``(clear_into F B)``
@@ -27,6 +32,8 @@ from typing import Any, Iterable
 from planners.task import SymbolicState
 
 BASE_NEAR = "base_near"  # told by the TaskManager: robot's base stands close to an item
+MOVED_FOR = "moved_for"  # told by the TaskManager: moved_for(X, I), X was moved aside to look for I
+MAX_UNCOVER = 2  # removals of items that may hide a not-found item, per item
 SLOT_SIZE = (0.1, 0.1, 0.2)  # footprint asked of empty_slot/3: fits the grocery items
 
 
@@ -51,11 +58,13 @@ def storage_places(kb: Any, places: Iterable[str]) -> list[str]:
     return sorted(p for p in places if p.startswith("storage") or p in storages)
 
 
-def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True) -> SymbolicState:
+def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
+                   max_uncover: int = MAX_UNCOVER) -> SymbolicState:
     """Fill a SymbolicState for ``robot`` from KB queries (see the module docstring).
 
     ``mobile``: the robot moves its base (MoveBase), so it stands at one place at a
     time; a fixed-base arm is at every furniture it reaches (a table and its basket).
+    ``max_uncover``: how many items that may hide a not-found item are moved, per item.
     """
     state = SymbolicState()
     places = sorted(kb.individuals(cls="Furniture"))
@@ -66,8 +75,8 @@ def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True) -> S
     for item in items:
         state.add_object(item, "item", kb.class_of(item) or "")
     _robot_facts(kb, state, robot, places, items, mobile)
-    _item_facts(kb, state, places, items)
-    _occlusion_facts(kb, state, items)
+    hidden_by = _item_facts(kb, state, places, items, max_uncover)
+    _occlusion_facts(kb, state, items, hidden_by)
     _space_facts(kb, state, places)
     return state
 
@@ -92,7 +101,9 @@ def _robot_facts(kb: Any, state: SymbolicState, robot: str, places: list[str], i
         state.add("hand_empty", robot)
 
 
-def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[str]) -> None:
+def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[str],
+                max_uncover: int = MAX_UNCOVER) -> dict[str, str]:
+    """on / can_approach / candidate facts; returns {item: the item that may hide it}."""
     located = {a["I"] for a in _ask(kb, "located", "I")}
     for place in places:
         state.add("can_approach", place)
@@ -108,24 +119,62 @@ def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[st
     for answer in _ask(kb, "not_found", "I", "F"):
         ruled_out[answer["I"]].add(answer["F"])
     storage = storage_places(kb, places)
+    hidden_by: dict[str, str] = {}
     for item in items:
         if state.holds("holding", item) or any(state.holds("on", item, p) for p in places):
             continue  # held or located: nothing to search for
         open_places = believed[item] - ruled_out[item]
         if not open_places:  # "KM reasoned that the item could be in the storage"
             open_places = set(storage) - ruled_out[item]
+        if not open_places:  # "KM inferred that the item could be occluded by other objects"
+            found = _hider(kb, state, item, sorted(believed[item]) + storage, ruled_out[item], max_uncover)
+            if found:
+                hidden_by[item], place = found
+                open_places = {place}
         for place in sorted(open_places):
             state.add("candidate", item, place)
+    return hidden_by
 
 
-def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str]) -> None:
-    """Occluders of each item as a chain: relocate them one after the other, then pick."""
+def _hider(kb: Any, state: SymbolicState, item: str, places: list[str], ruled_out: set[str],
+           max_uncover: int) -> tuple[str, str] | None:
+    """(X, place): the best located X that may hide ``item`` at a ruled-out place, not moved yet.
+
+    Bounded: each X is moved once for ``item`` (told ``moved_for``), at most ``max_uncover`` in all.
+    """
+    if max_uncover <= 0:
+        return None
+    try:
+        moved = {a["X"] for a in _ask(kb, MOVED_FOR, "X", item)}
+    except Exception:  # never told (no Task Manager declared it): nothing moved yet
+        moved = set()
+    if len(moved) >= max_uncover:
+        return None
+    for answer in _ask(kb, "may_hide", "X", item):
+        hider = answer["X"]
+        if hider in moved or hider == item:
+            continue
+        for place in places:
+            if place in ruled_out and state.holds("on", hider, place):
+                return hider, place
+    return None
+
+
+def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str], hidden_by: dict[str, str] | None = None) -> None:
+    """Occluders of each item as a chain: relocate them one after the other, then pick.
+
+    An item that may be hidden has its hider first in the chain (it is moved, then the
+    item is looked for: FindObj needs the chain cleared as PickObject does).
+    """
     occluders: dict[str, list[str]] = defaultdict(list)
     for answer in _ask(kb, "occludes", "O", "T"):
         if answer["O"] in items and answer["T"] in items and answer["O"] != answer["T"]:
             occluders[answer["T"]].append(answer["O"])
+    hidden_by = hidden_by or {}
     for item in items:
-        chain = sorted(set(occluders[item]))
+        chain = sorted(set(occluders[item]) - {hidden_by.get(item)})
+        if item in hidden_by:
+            chain.insert(0, hidden_by[item])
         state.add("next_in_way", chain[0] if chain else item, item)
         for before, after in zip(chain, chain[1:] + [item]):
             state.add("then_in_way", before, after, item)

@@ -31,6 +31,7 @@ kp_fact(hand/2).              % hand(Hand, Robot)
 kp_fact(hand_state/3).        % hand_state(Hand, open|closed, Opening)
 kp_fact(robot_base/4).        % robot_base(Robot, X, Y, Yaw)
 kp_fact(stock/2).             % stock(O, F): a-priori place where O is stocked
+kp_fact(item_size/4).         % item_size(O, SX, SY, SZ): a-priori size of an item
 kp_fact(last_seen/2).         % last_seen(O, F): furniture O was last perceived on
 kp_fact(told/1).              % told(Goal): a computed predicate told explicitly
 kp_fact(not_found/2).         % told-only predicates
@@ -240,6 +241,9 @@ kp_do(M, forget(O)) :-
 kp_do(M, stock(O, F)) :-
     retractall(M:stock(O, _)),
     assertz(M:stock(O, F)).
+kp_do(M, item_size(O, SX, SY, SZ)) :-
+    retractall(M:item_size(O, _, _, _)),
+    assertz(M:item_size(O, SX, SY, SZ)).
 kp_do(M, grasp(O, H)) :-
     retractall(M:grasped(O, _)),
     assertz(M:grasped(O, H)).

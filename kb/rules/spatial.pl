@@ -291,3 +291,113 @@ slot_free(LX, LY, SX, SY, Obstacles) :-
     \+ ( member(b(OX, OY, OEX, OEY), Obstacles),
          abs(LX - OX) < HX + OEX,
          abs(LY - OY) < HY + OEY ).
+
+/* -------------------------------------------------------------- may_hide */
+
+%% may_hide(X, T): T is not located (not seen where it is believed), and the located
+%% item X may hide it from the camera: on a level of T's believed place there is a
+%% free position (no located item overlaps T's a-priori footprint there) that the
+%% items standing wholly in front of it cover, seen from the front, over at least
+%% 1 - hide_visible of T's width, and X is one of those items.  Perception detects an
+%% object when hide_visible of it shows (sim/perception.py), so such a position is
+%% one T may stand at unseen.  Answers come best first, without repeats: the items
+%% whose removal alone uncovers a hidden position (essential), most such positions
+%% first; when no single item is essential, every covering item, most positions first.
+%%
+%%   hide_visible 0.3    share of T's width that must show for a detection
+%%   hide_height  0.5    an item lower than this share of T's height hides nothing
+%%   hide_step    0.025  grid step of the candidate positions of T (its centre)
+%%
+%% T's footprint is taken as a square of its smaller side (its yaw is unknown), so
+%% the rule errs towards "may hide" (a removal too many, never a region missed).
+
+hide_visible(0.3).
+hide_height(0.5).
+hide_step(0.025).
+
+may_hide(X, T) :- told(may_hide(X, T)).
+may_hide(X, T) :-
+    hide_target(T),
+    hiders(T, Ranked),
+    member(X, Ranked),
+    \+ told(may_hide(X, T)).
+
+hide_target(T) :- nonvar(T), !, item_size(T, _, _, _), \+ located(T), \+ held(T).
+hide_target(T) :- item_size(T, _, _, _), \+ located(T), \+ held(T).
+
+%% hiders(+T, -Xs): the items that may hide T at its believed place, best first.
+hiders(T, Xs) :-
+    believed_place(T, F),
+    item_size(T, SX, SY, SZ),
+    H is min(SX, SY) / 2,
+    findall(Cs, hidden_position(F, H, SZ, Cs), Hidden),
+    Hidden \== [],
+    findall(X, ( member(Cs, Hidden), essential_caster(Cs, H, X) ), Essential),
+    (   Essential \== []
+    ->  Pool = Essential
+    ;   findall(X, ( member(Cs, Hidden), member(c(X, _, _), Cs) ), Pool)
+    ),
+    msort(Pool, Sorted),
+    clumped_pairs(Sorted, Counts),
+    findall(N1-X, ( member(X-N, Counts), N1 is -N ), Keyed),
+    keysort(Keyed, Ranked),
+    findall(X, member(_-X, Ranked), Xs).
+
+clumped_pairs([], []).
+clumped_pairs([X|Xs], [X-N|Rest]) :- clump_count(Xs, X, 1, N, Tail), clumped_pairs(Tail, Rest).
+clump_count([Y|Ys], X, N0, N, Tail) :- Y == X, !, N1 is N0 + 1, clump_count(Ys, X, N1, N, Tail).
+clump_count(Tail, _, N, N, Tail).
+
+%% hidden_position(+F, +H, +SZ, -Cs): a free centre (local PX, PY) on a level of F for a
+%% footprint of half side H and height SZ, covered enough from the front; Cs lists the
+%% covering items c(X, Lo, Hi) with the lateral interval each covers of [PY - H, PY + H].
+hidden_position(F, H, SZ, Cs) :-
+    furniture(F, _, _, _, _, _, Depth, Width, _),
+    level(F, I, Z),
+    (   I1 is I + 1, level(F, I1, Next) -> Next - Z >= SZ ; true ),
+    hide_height(HR), MinTop is Z + HR * SZ,
+    findall(c(X, CX, CY, CEX, CEY),
+            ( support(X, F, I), free_item(X),
+              pose(X, _, _, XZ, _, _, _, XSZ, _, _), XZ + XSZ / 2 >= MinTop,
+              local_box(X, F, CX, CY, CEX, CEY) ),
+            Casters),
+    Casters \== [],
+    slot_obstacles(F, Z, SZ, Obstacles),
+    hide_step(Step), dir_tol(Tol), hide_visible(V),
+    XMax is Depth / 2 - H, YMax is Width / 2 - H,
+    XMax >= 0, YMax >= 0,
+    NX is floor(2 * XMax / Step + 1.0e-9), NY is floor(2 * YMax / Step + 1.0e-9),
+    between(0, NX, IX), PX is -XMax + IX * Step,
+    between(0, NY, IY), PY is -YMax + IY * Step,
+    \+ ( member(b(OX, OY, OEX, OEY), Obstacles),
+         abs(PX - OX) < H + OEX, abs(PY - OY) < H + OEY ),
+    findall(c(X, Lo, Hi),
+            ( member(c(X, CX, CY, CEX, CEY), Casters),
+              CX - CEX >= PX + H - Tol,
+              Lo is max(CY - CEY, PY - H), Hi is min(CY + CEY, PY + H), Hi > Lo ),
+            Cs),
+    Cs \== [],
+    covered_length(Cs, Len),
+    Len >= (1 - V) * 2 * H.
+
+%% essential_caster(+Cs, +H, -X): without X the others leave the position visible.
+essential_caster(Cs, H, X) :-
+    hide_visible(V),
+    select(c(X, _, _), Cs, Rest),
+    covered_length(Rest, Len),
+    Len < (1 - V) * 2 * H.
+
+%% covered_length(+Cs, -Len): length of the union of the intervals of Cs.
+covered_length(Cs, Len) :-
+    findall(Lo-Hi, member(c(_, Lo, Hi), Cs), Intervals),
+    msort(Intervals, Sorted),
+    union_length(Sorted, Len).
+
+union_length([], 0.0).
+union_length([Lo-Hi|Rest], Len) :- union_length_(Rest, Lo, Hi, 0.0, Len).
+union_length_([], Lo, Hi, Acc, Len) :- Len is Acc + Hi - Lo.
+union_length_([L2-H2|Rest], Lo, Hi, Acc, Len) :-
+    (   L2 =< Hi
+    ->  H3 is max(Hi, H2), union_length_(Rest, Lo, H3, Acc, Len)
+    ;   Acc2 is Acc + Hi - Lo, union_length_(Rest, L2, H2, Acc2, Len)
+    ).

@@ -43,9 +43,10 @@
     :effect (and (robot_at ?r ?to) (not (robot_at ?r ?from))))
 
   ; Look for an item at a furniture it may be on; afterwards its pose is known.
+  ; Nothing may be in its way: an item that may hide it is moved aside first.
   (:action FindObj
     :parameters (?r - robot ?i - item ?p - place)
-    :precondition (and (robot_at ?r ?p) (candidate ?i ?p))
+    :precondition (and (robot_at ?r ?p) (candidate ?i ?p) (next_in_way ?i ?i))
     :effect (and (on ?i ?p) (can_approach ?i)))
 
   ; Pick a located, unoccluded item with the base close to it.

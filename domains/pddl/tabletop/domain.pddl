@@ -18,9 +18,10 @@
     ; ?dest is where objects cleared off ?p go (the basket beside the table)
     (clear_into ?p - place ?dest - place))
 
+  ; Look for an item (nothing that may hide it left in its way); afterwards its pose is known.
   (:action FindObj
     :parameters (?r - robot ?i - item ?p - place)
-    :precondition (and (robot_at ?r ?p) (candidate ?i ?p))
+    :precondition (and (robot_at ?r ?p) (candidate ?i ?p) (next_in_way ?i ?i))
     :effect (on ?i ?p))
 
   (:action PickObject
