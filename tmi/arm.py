@@ -33,6 +33,7 @@ class IKAnswer:
     reachable: int = 0
     colliding: tuple[str, ...] = ()  # KB ids (or body names) hit by the reachable solutions
     colliding_bodies: frozenset[int] = frozenset()
+    solution_hits: tuple[frozenset[int], ...] = ()  # per reachable solution: the bodies it hit
 
 
 class ArmPlanning:
@@ -123,13 +124,27 @@ class ArmPlanning:
             q = solver.solve(pose, seeds=candidates, collision_free=True)
         report = solver.report
         bodies = frozenset(report.colliding_bodies)
-        return IKAnswer(q, report.reachable, self.names(bodies), bodies)
+        return IKAnswer(q, report.reachable, self.names(bodies), bodies, tuple(report.solution_hits))
 
-    def plan(self, start, goal, checker: CollisionChecker) -> MotionResult:
-        """An OMPL path between two configurations (the seed advances per query: reproducible)."""
+    def movable_blockers(self, answer: IKAnswer, movable, ignore=()) -> tuple[str, ...]:
+        """KB ids hit by the IK solutions that collided with movable objects only (not the
+        robot itself, not furniture): relocating those would free such a solution."""
+        names: list[str] = []
+        for hits in answer.solution_hits:
+            if self.robot.body in hits:
+                continue
+            hit_names = [n for n in self.names(hits) if n not in ignore]
+            if hit_names and all(movable(n) for n in hit_names):
+                names += [n for n in hit_names if n not in names]
+        return tuple(names)
+
+    def plan(self, start, goal, checker: CollisionChecker, *, time_limit: float | None = None) -> MotionResult:
+        """An OMPL path between two configurations (the seed advances per query: reproducible).
+        ``time_limit`` caps the query below the default (what is left of an action's budget)."""
         self._queries += 1
+        limit = self.time_limit if time_limit is None else max(0.05, min(self.time_limit, float(time_limit)))
         planner = ArmMotionPlanner(
-            checker, planner=self.planner_name, time_limit=self.time_limit, seed=self.seed * 7919 + self._queries,
+            checker, planner=self.planner_name, time_limit=limit, seed=self.seed * 7919 + self._queries,
             limits=self.limits,
         )
         return planner.plan(start, goal)

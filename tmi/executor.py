@@ -162,6 +162,7 @@ class TaskMotionExecutor:
         self.release_above = 0.05  # the prerelease pose is this far above the release pose
         self.held_margin = 0.02  # clearance around a carried object in free-space motions
         self._look_attempts: dict[tuple[str, str], int] = {}
+        self._ik_failures: dict[tuple, fl.TryRecord] = {}  # IK verdicts that need no second query
         self._handlers = {
             "MoveBase": self._move_base,
             "FindObj": self._find_obj,
@@ -409,6 +410,8 @@ class TaskMotionExecutor:
         if not grasps:
             return run.failed(Cause.NO_GRASP, grasps.reason)
         support = place or ps.support_of(self.kb, item) or ""
+        self._world_signature = tuple(sorted((n, tuple(np.round(p.position, 3)))
+                                             for n, p in self._scene_poses().items()))
         tries: list[fl.TryRecord] = []
         for yaw in fl.yaw_schedule(grasps.initial_yaw, max_tries=self.max_tries):
             if run.tries and run.deadline.expired():
@@ -435,22 +438,91 @@ class TaskMotionExecutor:
         answers = _safe(lambda: self.kb.ask("occludes", "X", item)) or []
         return tuple(sorted({a["X"] for a in answers if a.get("X") and a["X"] != item}))
 
+    #: downward tilts of the approach tried after the level hand (radians): a short object
+    #: deep in a shelf leaves no room under a level wrist (it would rest on the board)
+    PICK_PITCHES = (0.0, math.radians(30.0), math.radians(40.0))
+    #: the pregrasp leaves the fingertips this far outside the furniture's front
+    PREGRASP_OUTSIDE = 0.03
+    PREGRASP_MIN, PREGRASP_MAX = 0.10, 0.20
+
     def _plan_pick_try(self, spec, item, support, pose, grasp, offset, run) -> _Try:
-        """Goal poses of one try, IK for each, then a plan for every arm step (nothing moves)."""
+        """Goal poses of one try, IK for each, then a plan for every arm step (nothing moves).
+
+        The hand variants of a yaw: level first, then tilted downward; each with the hand
+        turned either way about its approach axis. The pregrasp lies outside the
+        furniture's front, so the OMPL motion ends in free space and only the straight
+        (Cartesian) approach enters the shelf; a deep (back-row) target is reached through
+        the gap its front neighbour left.
+        """
         attempt = _Try(yaw=grasp.approach_yaw + offset)
-        for flip in (False, True):
-            goals = {
-                "pregrasp": gr.pregrasp_pose(grasp, 0.10, offset, flip=flip),
-                "grasp": gr.grasp_pose(grasp, offset, flip=flip),
-                "lift": gr.lift_pose(grasp, 0.03, offset, flip=flip),
-                "postgrasp": gr.postgrasp_pose(grasp, 0.03, 0.10, offset, flip=flip),
-            }
-            held = self.arm.held(item, goals["grasp"], pose)
-            record = self._plan_steps(spec, attempt, goals, item=item, support=support, held=held, run=run)
-            attempt.record = record
-            if record.stage == "ok" or record.stage == "plan":
-                break
+        records = []
+        for pitch in self.PICK_PITCHES:
+            for flip in (False, True):
+                if records and run.deadline.expired():
+                    break
+                key = self._ik_key(item, pose, grasp, offset, pitch, flip)
+                known = self._ik_failures.get(key)
+                if known is not None:  # this variant's IK already failed in this very state
+                    records.append(known)
+                    continue
+                pre = self._pregrasp_distance(support, grasp, offset)
+                grasp_ee = gr.grasp_pose(grasp, offset, flip=flip, pitch=pitch)
+                # a tilted hand still enters level (just above the grasp height): along its
+                # own axis it would come down from near the board above
+                entry = np.asarray(grasp.gcp) - pre * gr.horizontal_gad(grasp, offset) + (0.02 if pitch else 0.0) * _WORLD_Z
+                goals = {
+                    "pregrasp": Pose(tuple(float(v) for v in entry), grasp_ee.orientation),
+                    "grasp": grasp_ee,
+                    "lift": gr.lift_pose(grasp, 0.03, offset, flip=flip, pitch=pitch),
+                    "postgrasp": gr.postgrasp_pose(grasp, 0.03, pre, offset,
+                                                   flip=flip, pitch=pitch),
+                }
+                held = self.arm.held(item, goals["grasp"], pose)
+                record = self._plan_steps(spec, attempt, goals, item=item, support=support, held=held, run=run)
+                records.append(record)
+                if record.stage == "ok":
+                    attempt.record = record
+                    return attempt
+                if record.stage in ("ik", "ik_collision"):
+                    self._ik_failures[key] = record
+                if record.stage == "plan":
+                    break  # the goals are fine, the motion is not: the other turn will not help
+        attempt.record = _merge_records(attempt.yaw, records)
         return attempt
+
+    def _ik_key(self, item, pose, grasp, offset, pitch, flip):
+        """What an IK verdict depends on: the robot's base, the target's and every other
+        body's believed pose, the hand variant. The same key means the same answer."""
+        base = _xyyaw(self.robot.base_pose())
+        world = getattr(self, "_world_signature", ())
+        return (item, tuple(np.round(pose.position, 3)), round(pose.yaw, 2), grasp.face, round(offset, 3),
+                round(pitch, 3), flip, tuple(np.round(base, 3)), self.held.item if self.held else "", world)
+
+    def _scene_poses(self) -> dict:
+        """The KB's believed item poses (the obstacles the IK checks against come from the
+        scene, which follows what was perceived and moved)."""
+        poses = {}
+        names = _safe(lambda: sorted(self.kb.individuals("Item")))
+        if names is None:
+            names = _safe(lambda: sorted(self.kb.individuals(cls="Item"))) or []
+        for name in names:
+            pose = _safe(lambda n=name: self.kb.pose_of(n))
+            if pose is not None:
+                poses[name] = pose
+        return poses
+
+    def _pregrasp_distance(self, support: str, grasp: gr.Grasp, offset: float) -> float:
+        """How far the pregrasp backs off from the GCP: the fingertips outside the front
+        face of the furniture the target stands on (at least ``PREGRASP_MIN``)."""
+        furniture = _safe(lambda: ps.furniture_of(self.kb, support)) if support else None
+        if furniture is None:
+            return self.PREGRASP_MIN
+        h = gr.horizontal_gad(grasp, offset)[:2]
+        into = -float(h @ ps.front_normal(furniture))  # cosine between the approach and the inward normal
+        if into < 0.3:
+            return self.PREGRASP_MIN
+        depth = furniture.front_x - float(ps.local_xy(furniture, grasp.gcp)[0])
+        return float(np.clip(depth / into + self.PREGRASP_OUTSIDE, self.PREGRASP_MIN, self.PREGRASP_MAX))
 
     def _plan_steps(self, spec, attempt: _Try, goals: dict, *, item, support, held, run) -> fl.TryRecord:
         """IK for every goal of a try and a motion plan between consecutive goals."""
@@ -460,6 +532,9 @@ class TaskMotionExecutor:
         previous_goal = None
         plans = {}
         for step in spec.steps_with("arm_plan"):
+            if run.deadline.expired():  # the action's time limit bounds every try
+                run.add("motion", time.perf_counter() - began)
+                return fl.TryRecord(yaw, "plan", step.name, "TIMEOUT", (), 0.0, self.max_reach)
             exclude = [item] if step.near or step.held else []
             if step.held and step.near and support:
                 exclude.append(support)
@@ -485,13 +560,13 @@ class TaskMotionExecutor:
                         run.add("motion", time.perf_counter() - began)
                         point = goals[step.goal].position
                         stage = "ik_collision" if answer.reachable else "ik"
-                        blockers = tuple(n for n in answer.colliding if self._movable(n) and n != item)
+                        blockers = self.arm.movable_blockers(answer, self._movable, ignore=(item,))
                         run.motion(step.name, _Status("NO_IK" if not answer.reachable else "GOAL_IN_COLLISION"),
                                    yaw_deg=math.degrees(yaw), blockers=list(blockers))
                         return fl.TryRecord(yaw, stage, step.name, "NO_IK" if stage == "ik" else "GOAL_IN_COLLISION",
                                             blockers, self.arm.reach_to(point), self.max_reach)
                     goal_q = answer.q
-                result = self.arm.plan(q, goal_q, checker)
+                result = self.arm.plan(q, goal_q, checker, time_limit=run.deadline.remaining())
             hit = sorted(self.arm.names(result.colliding_at_goal)) + (
                 ["self"] if self.robot.body in getattr(result, "colliding_at_goal", ()) else [])
             run.motion(step.name, result, yaw_deg=math.degrees(yaw), **({"colliding": hit} if hit else {}))
@@ -778,6 +853,24 @@ class _Status:
         self.planning_time_s = 0.0
         self.validity_checks = 0
         self.planner = "ik"
+
+
+def _merge_records(yaw: float, records: list) -> fl.TryRecord:
+    """One record for a yaw from its hand variants: the most informative failure (a plan
+    failure over an IK collision over no IK), blockers only when every colliding variant
+    names some (a variant that hits only furniture cannot be helped by relocating)."""
+    if not records:
+        return fl.TryRecord(yaw, "ik", status="NO_IK")
+    rank = {"plan": 0, "ik_collision": 1, "ik": 2}
+    best = min(records, key=lambda r: rank.get(r.stage, 3))
+    colliding = [r for r in records if r.stage in ("ik_collision", "plan")]
+    blockers = ()
+    if colliding and all(r.blockers for r in colliding):
+        names = []
+        for r in colliding:
+            names += [b for b in r.blockers if b not in names]
+        blockers = tuple(names)
+    return fl.TryRecord(yaw, best.stage, best.motion, best.status, blockers, best.reach, best.max_reach, best.message)
 
 
 def _grasp_for_yaw(grasps: gr.GraspSet, yaw: float, shoulder) -> tuple[gr.Grasp, float] | None:

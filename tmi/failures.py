@@ -149,7 +149,16 @@ def classify_motion_failures(
             names,
             f"{target}: every approach collides with {', '.join(names)} ({len(tries)} tries)",
         )
-    if all(t.stage == "ik" for t in tries):
+    if all(t.stage in ("ik", "ik_collision") for t in tries):
+        # IK found nothing, or only solutions that hit fixed things (the furniture's boards,
+        # the robot itself): no relocation helps, another base pose may
+        if any(t.stage == "ik_collision" for t in tries):
+            return Diagnosis(
+                Cause.OUT_OF_REACH,
+                (),
+                f"{target}: every arm configuration reaching it hits the furniture or the robot from this "
+                f"base pose ({len(tries)} approach yaws)",
+            )
         return Diagnosis(
             Cause.OUT_OF_REACH,
             (),

@@ -45,6 +45,9 @@ class IKReport:
 
     reachable: int = 0
     colliding_bodies: set[int] = field(default_factory=set)
+    #: what each reachable solution hit, in the order found (a solution hitting only
+    #: movable objects says "relocate them"; one hitting furniture says nothing of them)
+    solution_hits: list[frozenset[int]] = field(default_factory=list)
 
 
 class InverseKinematics:
@@ -213,6 +216,7 @@ class InverseKinematics:
                     hits = self.checker.colliding_bodies(q)
                     if hits:
                         self.report.colliding_bodies |= hits
+                        self.report.solution_hits.append(frozenset(hits))
                         continue
                 return q
             return None
