@@ -72,9 +72,11 @@ items:
      colour: [0.9, 0.9, 0.95], placement: {on: display_1, level: 2, offset: [0.09, 0.36]}}
   # ---- storage_1 (front faces -x world)
   - {id: soda_can_1, cls: SodaCan, shape: cylinder, size: [0.066, 0.066, 0.12], mass: 0.35,
-     colour: [0.7, 0.0, 0.0], placement: {on: storage_1, level: 0, offset: [0.09, -0.18]}}
+     colour: [0.7, 0.0, 0.0], placement: {on: storage_1, level: 1, offset: [0.09, -0.18]}}
   - {id: soda_can_2, cls: SodaCan, shape: cylinder, size: [0.066, 0.066, 0.12], mass: 0.35,
-     colour: [0.7, 0.0, 0.0], placement: {on: storage_1, level: 0, offset: [-0.09, -0.18]}}   # behind soda_can_1
+     colour: [0.7, 0.0, 0.0], placement: {on: storage_1, level: 1, offset: [-0.09, -0.18]}}   # behind soda_can_1
+  # (the soda cans stand on level 1: a back-row item on level 0 is out of the arm's reach,
+  #  its forearm meets the board above)
   - {id: milk_carton_1, cls: MilkCarton, shape: box, size: [0.07, 0.07, 0.2], mass: 1.0,
      colour: [0.95, 0.95, 0.95], placement: {on: storage_1, level: 0, offset: [0.09, 0.18]}}
   - {id: water_bottle_2, cls: WaterBottle, shape: cylinder, size: [0.065, 0.065, 0.21], mass: 0.5,
