@@ -142,3 +142,57 @@ def test_relocating_an_occluder_clears_the_way(rig_factory):
     assert rig.tmi.execute(act("MoveBase", "cookie_box_1", "cookie_box_2")).success
     planned, _ = rig.tmi.plan_pick("cookie_box_2", "shelf_1")
     assert planned.success, planned.message
+
+
+def _grocery_without(rig_factory, *removed):
+    """grocery.yaml with some items taken away (the front row already cleared)."""
+    from sim import load_scene
+
+    base = load_scene("grocery")
+    rig = rig_factory(base.model_copy(update={"items": [i for i in base.items if i.id not in removed]}))
+    for i in rig.scene.items:
+        rig.tell_true_pose(i.id)
+    return rig
+
+
+def test_back_row_box_is_picked_once_the_front_slot_is_clear(rig_factory):
+    # tea_box_1 (7 cm tall) stands behind coffee_can_1: a level wrist would rest on the board
+    rig = _grocery_without(rig_factory, "coffee_can_1")
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "tea_box_1")).success
+    outcome = rig.tmi.execute(act("PickObject", "tea_box_1", "display_1"))
+    assert outcome.success, f"{outcome.cause} {outcome.message}"
+    assert rig.world.held_object() == "tea_box_1"
+    assert rig.kb.ask("grasped_by", "tea_box_1", "H") == [{"H": "hand_1"}]
+
+
+def test_storage_back_row_can_is_picked_and_restocked_on_the_display(rig_factory):
+    rig = _grocery_without(rig_factory, "soda_can_1")
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "soda_can_2")).success
+    outcome = rig.tmi.execute(act("PickObject", "soda_can_2", "storage_1"))
+    assert outcome.success, f"{outcome.cause} {outcome.message}"
+    assert rig.tmi.execute(act("MoveBase", "soda_can_2", "display_1")).success
+    released = rig.tmi.execute(act("ReleaseObject", "soda_can_2", "display_1"))
+    assert released.success, f"{released.cause} {released.message}"
+    assert {"F": "display_1"} in rig.kb.ask("on_physical", "soda_can_2", "F")
+
+
+def test_low_front_row_storage_pick(rig_factory):
+    # milk_carton_1 stands on storage level 0 (z 0.45), the lowest board
+    rig = _grocery_without(rig_factory)
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "milk_carton_1")).success
+    outcome = rig.tmi.execute(act("PickObject", "milk_carton_1", "storage_1"))
+    assert outcome.success, f"{outcome.cause} {outcome.message}"
+    assert rig.world.held_object() == "milk_carton_1"
+
+
+def test_furniture_only_ik_collisions_are_out_of_reach_and_cheap(rig_factory):
+    # a back-row can on the lowest board: every arm configuration meets the board above
+    rig = rig_factory(scene([item("soda_can_2", CAN, -0.09, 0.0, level=0)]))
+    rig.tell_true_pose("soda_can_2")
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "soda_can_2")).success
+    rig.tmi.time_limit = 4.0
+    outcome = rig.tmi.execute(act("PickObject", "soda_can_2", "shelf_1"))
+    assert not outcome.success
+    assert outcome.cause in (Cause.OUT_OF_REACH, Cause.MOTION_FAILED)
+    assert outcome.objects == ()  # no item to relocate: the shelf is in the way
+    assert sum(outcome.timings.values()) < 4.0 + 1.5  # the action's time limit bounds it
