@@ -114,7 +114,7 @@ class TaskManager:
         self.planner = planner if isinstance(planner, TaskPlanner) else TaskPlanner(engine=planner)
         self.mode = mode
         # A domain without MoveBase is for a fixed-base arm (the tabletop platform).
-        self.mobile = any(action.name == "MoveBase" for action in self.planner.domain.problem.actions)
+        self.mobile = any(action.name.lower() == "movebase" for action in self.planner.domain.problem.actions)
         self.max_replans = max_replans
         self.max_uncover = int(max_uncover)
         self.robot, self.home, self.display = robot, home, display
@@ -272,14 +272,30 @@ class TaskManager:
 
     def _give_up(self, entry: _Running, state: SymbolicState, error: PlanNotFound) -> None:
         """No plan: the item is nowhere left to look -> back home, empty-handed, say why."""
-        report, item = entry.report, entry.goal.item
+        report, item = entry.report, entry.goal.item or self._sought_item(entry.goal, state)
         searched = sorted(a["F"] for a in self.kb.ask("not_found", item, "F")) if item else []
         if item and searched:
             report.reason = f"{item} not found at {', '.join(searched)}"
+            moved = sorted(a["X"] for a in self.kb.ask(MOVED_FOR, "X", item))
+            if moved:
+                report.reason += f" (also looked behind {', '.join(moved)})"
         else:
             report.reason = f"no plan for {entry.goal.formula}: {error.status}"
         report.status = GoalStatus.GAVE_UP if searched else GoalStatus.FAILED
         self._return_home(report)
+        return None
+
+    def _sought_item(self, goal: Goal, state: SymbolicState) -> str | None:
+        """The first item a goal formula names that is neither held nor located (searched for)."""
+        try:
+            atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
+        except DomainError:
+            return None
+        for atom in atoms:
+            for name in atom[1:]:
+                if state.objects.get(name) == "item" and not state.holds("holding", name) \
+                        and not any(f[0] == "on" and f[1] == name for f in state.facts):
+                    return name
         return None
 
     def _return_home(self, report: GoalReport) -> None:

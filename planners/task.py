@@ -281,7 +281,7 @@ class TaskPlanner:
         status = result.status.name
         if status not in _SOLVED or result.plan is None:
             raise PlanNotFound(f"No plan for {goal} with {self.engine}: {status}", status=status)
-        actions = [self._action(ai) for ai in result.plan.actions]
+        actions = merge_moves([self._action(ai) for ai in result.plan.actions], self.domain)
         return Plan(actions, self.engine, time.perf_counter() - started, status)
 
     def _solve(self, problem: Any) -> Any:
@@ -330,9 +330,41 @@ class TaskPlanner:
         """A UP action instance -> executive Action with its annotation sentence."""
         action = instance.action
         values = {p.name: v.object().name for p, v in zip(action.parameters, instance.actual_parameters)}
-        note = self.domain.annotations[action.name]
-        args = tuple(values[a] for a in note["args"])
-        return Action(note["action"], args, note["say"].format(**values))
+        return annotated(self.domain, action.name, values)
+
+
+def annotated(domain: Domain, name: str, values: dict[str, str]) -> Action:
+    """The executive Action of PDDL action ``name`` with parameter ``values``, annotated."""
+    note = domain.annotations[name]
+    args = tuple(values[a] for a in note["args"])
+    return Action(note["action"], args, note["say"].format(**values))
+
+
+def merge_moves(actions: list[Action], domain: Domain) -> list[Action]:
+    """Fold consecutive base moves ``MoveBase(r, a, b), MoveBase(r, b, c)`` into ``MoveBase(r, a, c)``.
+
+    Why: satisficing engines (Fast Downward's lama-first) sometimes route the base through
+    a third place. In these domains MoveBase needs only ``(robot_at r from)`` and
+    ``(can_approach to)`` and changes nothing else, so the folded plan reaches the same state;
+    a move back to where the base already stood is dropped.
+    """
+    move = next((a for a in domain.problem.actions if a.name.lower() == "movebase"), None)
+    if move is None or [p.name for p in move.parameters] != ["r", "from", "to"] \
+            or domain.annotations[move.name]["args"] != ["r", "from", "to"]:
+        return actions
+    name = domain.annotations[move.name]["action"]
+    merged: list[Action] = []
+    for action in actions:
+        last = merged[-1] if merged else None
+        if action.name == name and last is not None and last.name == name \
+                and last.args[0] == action.args[0] and last.args[2] == action.args[1]:
+            merged.pop()
+            robot, start, goal = last.args[0], last.args[1], action.args[2]
+            if start != goal:
+                merged.append(annotated(domain, move.name, {"r": robot, "from": start, "to": goal}))
+            continue
+        merged.append(action)
+    return merged
 
 
 def plan_names(plan: Plan | Iterable[Action]) -> list[str]:

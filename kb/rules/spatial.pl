@@ -357,7 +357,7 @@ hidden_position(F, H, SZ, Cs) :-
     (   I1 is I + 1, level(F, I1, Next) -> Next - Z >= SZ ; true ),
     hide_height(HR), MinTop is Z + HR * SZ,
     findall(c(X, CX, CY, CEX, CEY),
-            ( support(X, F, I), free_item(X),
+            ( support_group(F, I, Group), member(X, Group),
               pose(X, _, _, XZ, _, _, _, XSZ, _, _), XZ + XSZ / 2 >= MinTop,
               local_box(X, F, CX, CY, CEX, CEY) ),
             Casters),

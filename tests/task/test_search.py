@@ -1,0 +1,89 @@
+"""Looking for an item that is not seen: storage, then behind the items that may hide it (IV.D.1)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from planners.actions import Action
+from planners.manager import GoalStatus, TaskManager
+from planners.task import merge_moves
+
+from .conftest import ScriptedExecutor, Spot, make_kb
+
+
+@dataclass
+class HidingExecutor(ScriptedExecutor):
+    """The camera does not see an item while the item hiding it stands where it stood."""
+
+    hides: dict[str, str] = field(default_factory=dict)  # hidden item -> the item in front of it
+
+    def __post_init__(self):
+        self._front = {hider: self.truth[hider] for hider in self.hides.values()}
+
+    def _perceive_all(self, place):
+        hidden = {item for item, hider in self.hides.items() if self.truth.get(hider) == self._front[hider]}
+        seen = super()._perceive_all(place)
+        for item in hidden & set(seen):
+            self.kb.forget_pose(item, self.tick())
+        return [item for item in seen if item not in hidden]
+
+
+def _world(truth, hides, believed):
+    kb = make_kb(believed)
+    return kb, HidingExecutor(kb, dict(truth), hides=hides)
+
+
+def test_hidden_item_is_found_after_moving_what_may_hide_it(planner):
+    truth = {"coffee_can_1": Spot("display_1", 1, 0.0, x=-0.1), "cookie_box_2": Spot("display_1", 1, 0.0, x=0.08)}
+    kb, executor = _world(truth, {"coffee_can_1": "cookie_box_2"}, {i: "display_1" for i in truth})
+    manager = TaskManager(kb, executor, planner=planner)
+    manager.post_goal("(on coffee_can_1 counter_1)")
+    [report] = manager.run()
+    assert report.status is GoalStatus.ACHIEVED
+    actions = [str(a) for a in report.actions]
+    finds = [a for a in actions if a.startswith("FindObj")]
+    assert finds == ["FindObj(robot_1, coffee_can_1, display_1)", "FindObj(robot_1, coffee_can_1, storage_1)",
+                     "FindObj(robot_1, coffee_can_1, display_1)"]
+    aside = actions.index("ReleaseAside(robot_1, cookie_box_2, display_1, coffee_can_1, coffee_can_1)")
+    assert actions[aside - 1] == "PickObject(robot_1, cookie_box_2, display_1)"
+    assert actions.index(finds[-1], aside) > aside
+    assert kb.ask("moved_for", "X", "coffee_can_1") == [{"X": "cookie_box_2"}]
+    assert kb.ask("not_found", "coffee_can_1", "display_1") == []  # stale after the move, then seen
+    assert kb.ask("on_physical", "coffee_can_1", "counter_1") == [{}]
+    # no detour: consecutive base moves are folded into one
+    assert not any(a.name == b.name == "MoveBase" for a, b in zip(report.actions, report.actions[1:]))
+
+
+def test_removals_are_bounded_then_the_robot_gives_up(planner):
+    truth = {"coffee_can_1": None,
+             "cookie_box_1": Spot("display_1", 1, -0.3, x=0.08), "cookie_box_2": Spot("display_1", 1, 0.3, x=0.08),
+             "cookie_box_3": Spot("display_1", 1, 0.0, x=0.08)}
+    kb, executor = _world(truth, {}, {i: "display_1" for i in truth})
+    manager = TaskManager(kb, executor, planner=planner, max_uncover=2)
+    manager.order("CoffeeCan")
+    [report] = manager.run()
+    assert report.status is GoalStatus.GAVE_UP
+    assert report.reason.startswith("coffee_can_1 not found at display_1, storage_1 (also looked behind ")
+    moved = [a["X"] for a in kb.ask("moved_for", "X", "coffee_can_1")]
+    assert len(moved) == 2 and len(set(moved)) == 2
+    assert sum(a.name == "ReleaseAside" for a in report.actions) == 2
+    assert kb.ask("robot_at", "robot_1", "counter_1") == [{}] and kb.ask("grasped_by", "I", "H") == []
+
+
+def test_no_removal_without_budget(planner):
+    truth = {"coffee_can_1": None, "cookie_box_2": Spot("display_1", 1, 0.0, x=0.08)}
+    kb, executor = _world(truth, {}, {i: "display_1" for i in truth})
+    manager = TaskManager(kb, executor, planner=planner, max_uncover=0)
+    manager.post_goal("(on coffee_can_1 counter_1)")
+    [report] = manager.run()
+    assert report.status is GoalStatus.GAVE_UP and report.reason == "coffee_can_1 not found at display_1, storage_1"
+    assert not any(a.name == "ReleaseAside" for a in report.actions)
+
+
+def test_merge_moves_folds_a_detour(planner):
+    moves = [Action("MoveBase", ("robot_1", "display_1", "counter_1")), Action("MoveBase", ("robot_1", "counter_1", "storage_1")),
+             Action("FindObj", ("robot_1", "coffee_can_1", "storage_1")),
+             Action("MoveBase", ("robot_1", "storage_1", "counter_1")), Action("MoveBase", ("robot_1", "counter_1", "storage_1"))]
+    merged = merge_moves(moves, planner.domain)
+    assert [str(a) for a in merged] == ["MoveBase(robot_1, display_1, storage_1)", "FindObj(robot_1, coffee_can_1, storage_1)"]
+    assert merged[0].annotation == "I am moving from display_1 to storage_1"
