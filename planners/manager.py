@@ -366,6 +366,8 @@ class TaskManager:
         robot = action.args[0]
         item = action.args[1] if action.name in _ITEM_ACTIONS else None
         place = action.args[2] if action.name in _ITEM_ACTIONS else None
+        if item and not outcome.success and self._tried_hider(action, cause, item):
+            pass  # counted against the removals for the hidden item; the item's own fact follows
         if cause is Cause.NOT_FOUND and action.name == "FindObj":
             self.kb.tell("not_found", item, place)
         elif cause is Cause.BLOCKED_BY and item:
@@ -382,6 +384,21 @@ class TaskManager:
             self._forget_base_near(robot)
         elif cause is Cause.RELEASE_FAILED and item and not self._holds(item):
             self.kb.forget_pose(item)
+
+    def _tried_hider(self, action: Action, cause: Cause | None, item: str) -> bool:
+        """A pick that cannot work (NO_GRASP) or a failed move aside of an item moved to look
+        behind it for a hidden item: it counts as tried (told moved_for), so the next plan
+        tries another item or gives up instead of retrying it."""
+        if not (action.name == "ReleaseAside" or action.name == "PickObject" and cause is Cause.NO_GRASP):
+            return False
+        hidden = [action.args[-2]] if action.name == "ReleaseAside" else \
+            [a["T"] for a in self.kb.ask("may_hide", item, "T")]
+        tried = False
+        for target in hidden:
+            if target != item and not self.kb.ask("located", target) and self.kb.ask("not_found", target, "F"):
+                self.kb.tell(MOVED_FOR, item, target)
+                tried = True
+        return tried
 
     def _holds(self, item: str) -> bool:
         return bool(self.kb.ask("grasped_by", item, "H"))

@@ -221,7 +221,8 @@ def _check_atom(atom: tuple[str, ...], predicates: dict[str, int], objects: dict
 def relevant_part(state: SymbolicState, atoms: list[tuple[str, ...]]) -> SymbolicState:
     """The state restricted to the items a plan can need; the rest only inflates grounding.
 
-    Needed: items named in the goal, the held item (it must be put down first), and,
+    Needed: items named in the goal, the held item (it must be put down first), the item
+    the base stands close to (where every move starts from), and,
     transitively, the objects in the way of a needed item. In these domains no other
     item's fact appears in a precondition a needed action can reach, so dropping them
     keeps every plan (and makes 300-item shelves plan as fast as 3-item ones).
@@ -229,6 +230,7 @@ def relevant_part(state: SymbolicState, atoms: list[tuple[str, ...]]) -> Symboli
     items = {n for n, t in state.objects.items() if t == "item"}
     needed = {a for atom in atoms for a in atom[1:] if a in items}
     needed |= {f[1] for f in state.facts if f[0] == "holding"}
+    needed |= {f[2] for f in state.facts if f[0] == "robot_at" and f[2] in items}  # the base stands close to it
     in_way = [(f[1], f[2]) for f in state.facts if f[0] == "next_in_way"]
     in_way += [(f[1], f[3]) for f in state.facts if f[0] == "then_in_way"] + [(f[2], f[3]) for f in state.facts if f[0] == "then_in_way"]
     changed = True

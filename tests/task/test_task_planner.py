@@ -130,3 +130,19 @@ def test_annotations_cover_every_action():
     domain = load_domain("fulfillment")
     assert {n["action"] for n in domain.annotations.values()} == {"MoveBase", "FindObj", "PickObject", "ReleaseObject", "ReleaseAside"}
     assert all(n["say"] for n in domain.annotations.values())
+
+
+def test_pruning_keeps_the_item_the_base_stands_at(planner):
+    """The base close to an item that is no longer located must still be able to leave it."""
+    from planners.task import SymbolicState
+
+    state = SymbolicState()
+    state.add_object("robot_1", "robot")
+    for place in ("counter_1", "display_1"):
+        state.add_object(place, "place")
+        state.add("can_approach", place)
+    state.add_object("soup_can_1", "item")
+    state.add("robot_at", "robot_1", "soup_can_1")
+    state.add("hand_empty", "robot_1")
+    plan = planner.plan(state, "(robot_at robot_1 counter_1)")
+    assert [str(a) for a in plan.actions] == ["MoveBase(robot_1, soup_can_1, counter_1)"]
