@@ -159,7 +159,9 @@ class Robot:
             x, y, yaw = (s[0] for s in p.getJointStates(self.body, self.base_joints, physicsClientId=self.client))
             return Pose.from_xyz_yaw(x, y, 0.0, yaw)
         position, orientation = p.getBasePositionAndOrientation(self.body, physicsClientId=self.client)
-        return Pose(tuple(position), tuple(orientation))
+        # PyBullet reports the base's inertial frame; the base frame is that minus its local offset
+        inertial = Pose(tuple(position), tuple(orientation))
+        return inertial.compose(self._inertial_offset().inverse()) if self._has_inertial_offset() else inertial
 
     def base_configuration(self) -> np.ndarray:
         """(x, y, yaw) of the base."""
@@ -173,8 +175,18 @@ class Robot:
                 p.resetJointState(self.body, joint, float(value), physicsClientId=self.client)
             self._hold_joints(self.base_joints, (x, y, yaw))
         else:
-            p.resetBasePositionAndOrientation(self.body, (x, y, 0.0), quaternion_from_yaw(yaw),
+            # PyBullet places the base's inertial frame: add its local offset so the link frame is at (x, y, 0)
+            frame = Pose.from_xyz_yaw(x, y, 0.0, yaw).compose(self._inertial_offset())
+            p.resetBasePositionAndOrientation(self.body, frame.position, frame.orientation,
                                               physicsClientId=self.client)
+
+    def _inertial_offset(self) -> Pose:
+        info = p.getDynamicsInfo(self.body, -1, physicsClientId=self.client)
+        return Pose(tuple(info[3]), tuple(info[4]))
+
+    def _has_inertial_offset(self) -> bool:
+        offset = self._inertial_offset()
+        return bool(np.linalg.norm(offset.position) > 1e-9 or abs(abs(offset.orientation[3]) - 1.0) > 1e-9)
 
     # ----------------------------------------------------------------- frames
     def link_pose(self, link: int) -> Pose:
