@@ -42,3 +42,20 @@ def test_a_goal_already_true_gives_a_successful_empty_report(engine_factory):
     engine.post_goal("(on coffee_can_1 counter_1)")
     again = engine.run(until_idle=False)
     assert again.success and again.actions == []
+
+
+def test_an_occluded_target_is_reached_by_relocating_the_occluder_first(engine_factory):
+    """Figure 19a: the item in front is moved to an empty slot of the same shelf."""
+    engine = engine_factory("grocery")
+    engine.post_goal("(on tea_box_1 counter_1)")
+    report = engine.run(until_idle=False)
+
+    assert report.success, report.summary_text()
+    blocked = [f for f in report.failures if f.cause == "BLOCKED_BY"]
+    assert blocked and "coffee_can_1" in blocked[0].objects
+    names = [a.action for a in report.actions if a.success]
+    relocate = names.index("PickObject(robot_1, coffee_can_1, display_1)")
+    assert names[relocate + 1].startswith("ReleaseAside(robot_1, coffee_can_1, display_1")
+    assert names.index("PickObject(robot_1, tea_box_1, display_1)") > relocate
+    assert engine.kb.ask("on_physical", "coffee_can_1", "display_1") == [{}]
+    assert engine.kb.ask("on_physical", "tea_box_1", "counter_1") == [{}]

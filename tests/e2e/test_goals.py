@@ -1,0 +1,36 @@
+"""Goals with priorities end to end (paper IV.D.1): orders outrank replenishment."""
+
+from __future__ import annotations
+
+
+def _goal_sequence(report) -> list[str]:
+    """The goal each executed action served, with consecutive repeats collapsed."""
+    sequence: list[str] = []
+    for action in report.actions:
+        if not sequence or sequence[-1] != action.goal:
+            sequence.append(action.goal)
+    return sequence
+
+
+def test_idle_robot_restocks_the_display_and_an_order_placed_meanwhile_is_served_first(engine_factory):
+    engine = engine_factory("grocery")
+    restock = [g for g in engine.manager.check_replenishment() if g.cls == "MilkCarton"]
+    assert restock, "the display lacks milk, the storage has it: the rule posts a restock goal"
+    for other in [entry for entry in engine.manager.queue if entry.goal is not restock[0]]:
+        engine.manager.queue.remove(other)  # keep the run short: one restock goal
+    ordered = []
+
+    def order_once(record) -> None:
+        if not ordered:
+            ordered.append(engine.post_goal("(on coffee_can_1 counter_1)"))
+
+    engine.action_hooks.append(order_once)
+    report = engine.run(until_idle=False)
+
+    restock_formula, order_formula = restock[0].formula, ordered[0].formula
+    assert _goal_sequence(report) == [restock_formula, order_formula, restock_formula]
+    assert report.success, report.summary_text()
+    assert engine.kb.ask("on_physical", "milk_carton_1", "display_1") == [{}]
+    assert engine.kb.ask("on_physical", "coffee_can_1", "counter_1") == [{}]
+    statuses = {goal["formula"]: goal for goal in report.goals}
+    assert statuses[restock_formula]["preempted"] >= 1
