@@ -4,6 +4,7 @@
     knowplan plan SCENE GOAL [--planner fast-downward] [--gui] [--report run.jsonl]
     knowplan query SCENE "on_physical(X, display_1)"
     knowplan bench NAME [--json]
+    knowplan backends                     the names each pluggable part accepts
 """
 
 from __future__ import annotations
@@ -54,6 +55,9 @@ def _parser() -> argparse.ArgumentParser:
     query.add_argument("query")
     query.add_argument("--no-survey", action="store_true", help="do not perceive the furniture first (a-priori knowledge only)")
     query.set_defaults(handler=_run_query)
+
+    backends = commands.add_parser("backends", help="list the names each pluggable part accepts")
+    backends.set_defaults(handler=_run_backends)
 
     bench = commands.add_parser("bench", help="run a benchmark script of benchmarks/")
     bench.add_argument("name", help="one of: " + ", ".join(_benchmark_names()))
@@ -123,6 +127,14 @@ def _run_query(arguments) -> int:
         print("false.")
     for answer in answers:
         print(", ".join(f"{name} = {value}" for name, value in answer.items()) or "true.")
+    return 0
+
+
+def _run_backends(arguments) -> int:
+    from knowplan.backends import available
+
+    for kind, names in available().items():
+        print(f"{kind}: {', '.join(names)}")
     return 0
 
 

@@ -64,6 +64,7 @@ class Engine:
         self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
         self.seed = int(seed)
         self.world = SimWorld(self.scene, gui=gui, seed=self.seed, faults=_fault_config(faults, self.seed))
+        self.kb = None
         try:
             self.kb = knowledge_from_scene(self.scene, self.world.robot)
             self.perception = Perception(self.world, seed=self.seed, known_sizes=_class_sizes(self.scene))
@@ -75,6 +76,8 @@ class Engine:
             self.manager = TaskManager(self.kb, _Recorder(self), planner=TaskPlanner(self.domain, engine=planner),
                                        mode=mode, robot=self.scene.robot.id, home=HOME_OF_DOMAIN[self.domain])
         except BaseException:
+            if self.kb is not None:
+                self.kb.close()
             self.world.close()
             raise
         self.report = ExecutionReport(scene=self.scene.name, seed=self.seed)

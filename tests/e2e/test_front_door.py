@@ -98,3 +98,11 @@ def test_sigint_leaves_a_valid_report_of_everything_up_to_the_interruption(tmp_p
     assert report.goal == "(on coffee_can_1 counter_1)"
     assert [a.name for a in report.actions][:2] == ["MoveBase", "FindObj"]
     assert all(a.success for a in report.actions[:2])
+
+
+def test_cli_backends_lists_every_pluggable_part(capsys):
+    assert main(["backends"]) == 0
+    lines = dict(line.split(": ", 1) for line in capsys.readouterr().out.splitlines())
+    assert {"fast-downward", "pyperplan"} <= set(lines["task planners"].split(", "))
+    assert "RRTConnect" in lines["motion planners"].split(", ")
+    assert lines["ontology loaders"] == "owlready2, rdflib"
