@@ -176,11 +176,14 @@ class TaskManager:
         on_display = {i for i in state.objects if state.holds("on", i, self.display) or state.holds("candidate", i, self.display)}
         shown = {self.kb.class_of(i) for i in on_display}
         wanted = {e.goal.item for e in self._entries()}
+        # A restock that failed once is not retried on its own: the rule would post it
+        # again at every idle moment and the robot would loop on the same failure.
+        failed = {r.goal.item for r in self.reports if r.goal.kind == "replenish" and not r.success}
         posted: list[Goal] = []
         for item in sorted(state.of_type("item")):
             cls = self.kb.class_of(item)
             in_storage = any(state.holds("on", item, s) or state.holds("candidate", item, s) for s in storages)
-            if cls in shown or not in_storage or item in wanted:
+            if cls in shown or not in_storage or item in wanted | failed:
                 continue
             goal = Goal(f"(on {item} {self.display})", REPLENISH_PRIORITY, "replenish", f"replenish_{cls}", item=item, cls=cls)
             posted.append(self.post_goal(goal))

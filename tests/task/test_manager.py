@@ -136,3 +136,13 @@ def test_replenishment_rule_uses_kb_classes():
     goals = manager.check_replenishment()
     assert [g.formula for g in goals] == ["(on cookie_box_3 display_1)"]
     assert manager.check_replenishment() == []  # not posted twice
+
+
+def test_a_failed_restock_is_not_posted_again_when_idle():
+    truth = {"cookie_box_3": Spot("storage_1", 1, 0.0)}
+    fail = {("PickObject", "cookie_box_3"): [(Cause.MOTION_FAILED, ())] * 20}
+    kb, executor = _world(truth, believed={"coffee_can_1": "display_1", "cookie_box_3": "storage_1"}, fail=fail)
+    manager = TaskManager(kb, executor, planner="pyperplan", max_replans=2)
+    reports = manager.run(until_idle=True)
+    assert [(r.goal.formula, r.status) for r in reports] == [("(on cookie_box_3 display_1)", GoalStatus.FAILED)]
+    assert manager.check_replenishment() == []
