@@ -97,8 +97,11 @@ class Robot:
         self.camera_link = self._link_index["head_link"] if model == "mobile_panda" else None
         self.radius = 0.36 if model == "mobile_panda" else 0.15
         self.ready_configuration = READY_CONFIGURATION
-        # fixed robots: camera 0.75 m above the arm base, a little behind it (post frame)
-        self._fixed_camera_offset = np.array([-0.15, 0.0, 1.55])
+        # fixed robots: an RGB-D sensor on a bracket at the front of the post (post frame):
+        # 0.30 m above the arm base and 0.10 m ahead of it, below and in front of the folded
+        # hand (READY_CONFIGURATION), so the arm is out of its view and it sees the tabletop
+        # nearly level (the back row stays hidden behind tall items in front, Figure 12b)
+        self._fixed_camera_offset = np.array([0.10, 0.0, 1.02])
         self._fixed_camera_target = None
         self._set_finger_friction()
         self.set_base_pose(*base)
@@ -187,6 +190,11 @@ class Robot:
     def _has_inertial_offset(self) -> bool:
         offset = self._inertial_offset()
         return bool(np.linalg.norm(offset.position) > 1e-9 or abs(abs(offset.orientation[3]) - 1.0) > 1e-9)
+
+    @property
+    def mobile(self) -> bool:
+        """Whether the base can move (``mobile_panda``); a fixed arm sees from one viewpoint."""
+        return bool(self.base_joints)
 
     # ----------------------------------------------------------------- frames
     def link_pose(self, link: int) -> Pose:

@@ -322,14 +322,16 @@ class TaskMotionExecutor:
         furniture = ps.furniture_of(self.kb, place)
         key = (item, place)
         attempt = self._look_attempts.get(key, 0)
-        for view in range(self.find_viewpoints):
+        mobile = getattr(self.robot, "mobile", True)
+        for view in range(self.find_viewpoints if mobile else 1):  # a fixed base: one viewpoint
             run.tries += 1
             if view > 0 or attempt > 0:
                 if run.deadline.expired():
                     break
-                moved = self._move_to_viewpoint(furniture, item, attempt + view, run)
-                if moved is not None:
-                    continue
+                if mobile:  # a fixed base looks again from where it stands
+                    moved = self._move_to_viewpoint(furniture, item, attempt + view, run)
+                    if moved is not None:
+                        continue
             for point in self._look_points(furniture, item):
                 seen = self._look(point, run)
                 if item in seen:
@@ -696,7 +698,10 @@ class TaskMotionExecutor:
         if not self._holds(item, min(self.held.size[:2])):
             return self._grasp_lost(item, run, "before releasing it")
         furniture = ps.furniture_of(self.kb, place)
-        slots = self._slots(furniture, item, keep_clear=args.get("beneficiary", ""))
+        if self._is_container(place):  # a basket: drop it in from just above the rim
+            slots = self._drop_points(furniture, place)
+        else:
+            slots = self._slots(furniture, item, keep_clear=args.get("beneficiary", ""))
         run.add("tmi", time.perf_counter() - began)
         if not slots:
             return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: no empty slot for {item} on {place}")
@@ -733,6 +738,25 @@ class TaskMotionExecutor:
             return abs(point[2] - b_floor) < 0.05 and abs(local[1] - b[1]) < half and local[0] > b[0] - half
 
         return [p for p in slots if not in_corridor(p)]
+
+    def _is_container(self, place: str) -> bool:
+        """Whether ``place`` is a Basket (items are dropped into it, not set down on it)."""
+        cls = (_safe(lambda: self.kb.furniture_info(place)) or {}).get("class", "")
+        ontology = getattr(self.kb, "ontology", None)
+        is_subclass = getattr(ontology, "is_subclass", None)
+        return bool(cls) and (cls == "Basket" or bool(is_subclass and _safe(lambda: is_subclass(cls, "Basket"))))
+
+    def _drop_points(self, furniture: ps.Furniture, place: str) -> list[np.ndarray]:
+        """Points over the basket's inside, just above its rim (and above what lies in it),
+        away from the items believed in it; ``_plan_release_try`` takes each as the point
+        where the item's bottom is let go (as a slot's surface point)."""
+        inside = [a.get("A") for a in (_safe(lambda: self.kb.ask("inside", "A", place)) or [])]
+        occupied = []
+        for other in inside:
+            pose, size = _safe(lambda o=other: self.kb.pose_of(o)), _safe(lambda o=other: self.kb.size_of(o))
+            if pose is not None and size is not None:
+                occupied.append((pose.position[0], pose.position[1], pose.position[2] + 0.5 * size[2]))
+        return ps.drop_points(furniture, self.held.size, occupied=occupied, prefer_xy=self.arm.shoulder())
 
     def _empty_slots(self, furniture: ps.Furniture, item: str) -> list[np.ndarray]:
         # the slot must take the item at any approach yaw: ask for its footprint's diagonal square
@@ -813,7 +837,20 @@ class TaskMotionExecutor:
         return result.path if result.solved else None
 
     def _check_release(self, item, place, intended: Pose, run: _Run) -> Outcome:
-        """Perceive the slot again: the item must rest where it was released."""
+        """Perceive the slot again: the item must rest where it was released (dropped
+        into a basket: anywhere inside it, as the KB's ``inside/2`` says)."""
+        if self._is_container(place):
+            furniture = ps.furniture_of(self.kb, place)
+            floor = furniture.levels[0] if furniture.levels else 0.0
+            seen = self._look((intended.position[0], intended.position[1], floor), run)
+            if item in seen and _safe(lambda: self.kb.ask("inside", item, place)):
+                return run.ok(f"dropped {item} into {place}")
+            observed = _safe(lambda: self.kb.pose_of(item)) if item in seen else None
+            where = "not seen" if observed is None else f"seen at {np.round(observed.position, 3).tolist()}"
+            if observed is None:
+                _call(self.kb, "forget_pose", item, self.clock())
+            return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: {item} dropped over {place}, not inside it: "
+                                                    f"{where}", (item,))
         expected = np.asarray(intended.position) - np.array([0.0, 0.0, self.release_drop])
         seen = self._look(expected, run)
         observed = _safe(lambda: self.kb.pose_of(item)) if item in seen else None

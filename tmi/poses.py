@@ -6,7 +6,9 @@
 - Viewpoints for FindObj: the base pose first, then others shifted sideways and back
   ("change the base pose to look again").
 - Release pose: an empty slot from ``empty_slot/3`` on the destination surface, with
-  clearance from its neighbours, preferring the front and the robot's reach.
+  clearance from its neighbours, preferring the front and the robot's reach. Into a
+  container (a Basket) the item is dropped instead: held just above the rim over the
+  inside of the footprint (``drop_points``), so the hand never reaches down past a wall.
 - Intermediate poses lie along the approach direction (see ``tmi.grasps``) so the long
   motion ends in free space and only the short approach is near clutter.
 
@@ -32,6 +34,7 @@ __all__ = [
     "base_pose_for_target",
     "viewpoint",
     "choose_slot",
+    "drop_points",
     "local_xy",
     "KnowledgeBase",
 ]
@@ -239,6 +242,53 @@ def choose_slot(
         depth = furniture.front_x - local[0]
         side = 0.0 if prefer_xy is None else float(np.linalg.norm(p[:2] - np.asarray(prefer_xy)[:2]))
         return depth + 0.5 * side
+
+    return sorted(points, key=cost)
+
+
+def drop_points(
+    furniture: Furniture,
+    item_size,
+    *,
+    wall: float = 0.015,
+    clearance: float = 0.01,
+    occupied: Iterable = (),
+    prefer_xy=None,
+    step: float = 0.04,
+) -> list[np.ndarray]:
+    """Where to let go of an item over a container: world points (x, y, z) in the footprint.
+
+    x, y: a grid over the inside of the walls, inset so that the item's footprint (its
+    diagonal, any yaw) stays within them; z: the rim (the furniture's height) plus
+    ``clearance``, raised above any ``occupied`` item (x, y, top z) under the footprint.
+    The point is where the item's bottom is let go (as an ``empty_slot/3`` answer is the
+    surface point). Best first: farthest from the items already inside, then nearest
+    ``prefer_xy`` (the arm's shoulder: a short reach), then the centre.
+    """
+    depth, width, height = furniture.size
+    sx, sy = float(item_size[0]), float(item_size[1])
+    half = 0.5 * math.hypot(sx, sy) + 0.01
+    x_max, y_max = 0.5 * depth - wall - half, 0.5 * width - wall - half
+    if x_max < 0 or y_max < 0:  # narrower than the item: the centre is the only hope
+        x_max, y_max = max(x_max, 0.0), max(y_max, 0.0)
+    xs = np.arange(-x_max, x_max + 1e-9, step) if x_max > 0 else np.array([0.0])
+    ys = np.arange(-y_max, y_max + 1e-9, step) if y_max > 0 else np.array([0.0])
+    others = [np.asarray(o, float) for o in occupied]
+    points = []
+    for lx in xs:
+        for ly in ys:
+            xy = _world_xy(furniture, (lx, ly))
+            z = float(height)
+            for o in others:
+                if np.linalg.norm(o[:2] - xy) < half + 0.05:
+                    z = max(z, float(o[2]))
+            points.append(np.array([xy[0], xy[1], z + clearance]))
+
+    def cost(p):
+        nearest = min((float(np.linalg.norm(o[:2] - p[:2])) for o in others), default=1.0)
+        reach = 0.0 if prefer_xy is None else float(np.linalg.norm(p[:2] - np.asarray(prefer_xy)[:2]))
+        centre = float(np.linalg.norm(local_xy(furniture, p)))
+        return (-round(min(nearest, 0.3), 2), round(reach + 0.5 * centre, 3))
 
     return sorted(points, key=cost)
 
