@@ -78,7 +78,10 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> Execution
     ``held`` names the object the caller believes is in the hand (checked against the
     constraint); ``allowed_contacts`` names bodies that may be touched (the support of
     the object being grasped or placed, the object itself). Grasp slip (faults) drops
-    the held object midway and returns DROPPED.
+    the held object and returns DROPPED: a failed grasp (the default ``lift`` phase) in
+    the first carrying motion after the grasp, once the object has risen a centimetre,
+    so it falls back onto its support; in the ``transport`` phase midway through any
+    carrying motion.
     """
     world.begin_action()
     start_time = world.time
@@ -87,31 +90,74 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> Execution
     if not path or any(q.shape != (7,) for q in path):
         return ExecutionResult(ExecutionStatus.INVALID, "arm", message="expected a list of 7-vectors")
     allowed = set(allowed_contacts) | ({held} if held else set())
-    waypoints = _interpolate([robot.arm_configuration()] + path, ARM_STEP_RAD)
-    slip_at = None
-    if world.grasped and world.injector.grasp_slips():
+    start_q = robot.arm_configuration()
+    waypoints = _interpolate([start_q] + path, ARM_STEP_RAD)
+    segment_ends = np.cumsum([len(_interpolate([a, b], ARM_STEP_RAD)) for a, b in zip([start_q] + path, path)])
+    slip_at = None                        # transport phase: midway through a carrying motion
+    lift_slip_end = None                  # lift phase: by the end of the first segment at the latest
+    if world.grasped and world.slip_pending:
+        lift_slip_end = len(_interpolate([start_q, path[0]], ARM_STEP_RAD)) - 1
+    elif world.grasped and world.injector.slip_in_transport():
         slip_at = len(waypoints) // 2
     for index, q in enumerate(waypoints):
         if slip_at is not None and index == slip_at:
-            dropped = world.grasped
-            _release_constraint(world)
-            _drive_fingers(world, robot.max_opening, steps=30)
-            world.settle(0.5)
-            return ExecutionResult(ExecutionStatus.DROPPED, "arm", held=None, duration_s=world.time - start_time,
-                                   message=f"{dropped} slipped out of the hand", details={"dropped": dropped})
+            return _slip(world, start_time, "during transport")
         p.setJointMotorControlArray(robot.body, list(robot.arm_joints), p.POSITION_CONTROL, targetPositions=list(q),
                                     forces=[ARM_FORCE] * 7, physicsClientId=world.client)
         world.step(SUBSTEPS)
+        if lift_slip_end is not None and (index >= lift_slip_end or _lifted(world) >= world.faults.slip_lift_m):
+            return _slip(world, start_time, "while lifting it off its support")
         hits = unexpected_contacts(world, allowed)
         if hits:
             _freeze_arm(world)
             return ExecutionResult(ExecutionStatus.COLLISION, "arm", contacts=tuple(hits), held=world.held_object(),
                                    duration_s=world.time - start_time,
                                    message=f"arm stopped on contact with {', '.join(hits)}",
-                                   details={"waypoint": index, "of": len(waypoints)})
+                                   details={"waypoint": index, "of": len(waypoints),
+                                            # the way back: the path's vertices passed, to its start
+                                            "retrace": [start_q.copy()] if index < segment_ends[0] else
+                                            [np.asarray(v).copy() for v in reversed([start_q] + path[:int(np.searchsorted(segment_ends, index, side="right"))])],
+                                            "touching": _who_touches(world, hits),
+                                            "tracking_error_rad": float(np.max(np.abs(robot.arm_configuration() - q)))})
     _converge(world, path[-1])
     return ExecutionResult(ExecutionStatus.SUCCEEDED, "arm", held=world.held_object(),
                            duration_s=world.time - start_time)
+
+
+def _who_touches(world, names) -> list[str]:
+    """Which part of the robot (link name) or the held object touches each named body."""
+    robot = world.robot.body
+    bodies = {world.body_of(n): n for n in names if n in world._bodies}
+    touching = set()
+    for body in [robot] + ([world.body_of(world.grasped)] if world.grasped else []):
+        for contact in p.getContactPoints(bodyA=body, physicsClientId=world.client):
+            if contact[2] in bodies:
+                if body == robot:
+                    link = contact[3]
+                    part = p.getJointInfo(robot, link, physicsClientId=world.client)[12].decode() if link >= 0 else "base"
+                else:
+                    part = world.grasped
+                touching.add(f"{part}-{bodies[contact[2]]}")
+    return sorted(touching)
+
+
+def _lifted(world) -> float:
+    """How far the held object has risen since the grasp (metres)."""
+    z = p.getBasePositionAndOrientation(world.body_of(world.grasped), physicsClientId=world.client)[0][2]
+    return float(z - world.grasp_z)
+
+
+def _slip(world, start_time: float, when: str) -> ExecutionResult:
+    """The held object slips out: the constraint goes, the fingers open, physics settles."""
+    dropped = world.grasped
+    robot = world.robot
+    _freeze_arm(world)
+    _release_constraint(world)
+    _drive_fingers(world, robot.max_opening, steps=30)
+    world.settle(0.5)
+    return ExecutionResult(ExecutionStatus.DROPPED, "arm", held=None, duration_s=world.time - start_time,
+                           message=f"{dropped} slipped out of the hand {when}",
+                           details={"dropped": dropped, "when": when})
 
 
 def _interpolate(configurations, max_step: float) -> list[np.ndarray]:
@@ -193,6 +239,8 @@ def _attach(world, name: str) -> None:
     p.changeConstraint(world.grasp_constraint, maxForce=500, physicsClientId=world.client)
     world.grasped = name
     world.hand_from_object = hand_from_object
+    world.grasp_z = float(position[2])
+    world.slip_pending = world.injector.slip_on_grasp()   # a failed grasp slips during the lift
 
 
 def _hand_com_pose(world) -> Pose:
@@ -208,6 +256,7 @@ def _release_constraint(world) -> None:
     world.grasp_constraint = None
     world.grasped = None
     world.hand_from_object = None
+    world.slip_pending = False
 
 
 def open_gripper(world, *, settle_s: float = 0.5) -> ExecutionResult:

@@ -53,6 +53,8 @@ class SimWorld:
         self.grasp_constraint: int | None = None
         self.grasped: str | None = None
         self.hand_from_object: Pose | None = None
+        self.grasp_z = 0.0            # the held object's height when it was grasped
+        self.slip_pending = False     # this grasp fails during the lift (faults)
         p.setGravity(0, 0, -9.81, physicsClientId=self.client)
         p.setTimeStep(TIME_STEP, physicsClientId=self.client)
         self._build()

@@ -62,20 +62,21 @@ class ArmPlanning:
 
     # ------------------------------------------------------------ checkers
     def checker(self, *, exclude: Iterable[str] = (), held: HeldObject | None = None,
-                margin: float = 0.0) -> CollisionChecker:
+                margin: float = 0.0, held_margin: float = 0.0) -> CollisionChecker:
         """A checker against every scene body but the robot and the ``exclude``d KB ids."""
         exclude = [e for e in exclude if e]
         excluded_bodies = {self.scene.body_of(e) for e in exclude} - {None}
         obstacles = [b for b in self.scene.obstacle_bodies(exclude=tuple(exclude)) if b not in excluded_bodies]
         return CollisionChecker(self.robot.client, self.robot.body, self.robot.arm_joints, obstacles=obstacles,
-                                held=held, margin=margin)
+                                held=held, margin=margin, held_margin=held_margin)
 
     def held_checker(self, start_q, *, exclude: Iterable[str], held: HeldObject, margin: float) -> CollisionChecker:
         """A checker that keeps ``margin`` around the carried object where it can: the
         object's pose in the hand is only believed (it may have slipped while grasping).
-        Falls back to no margin when the start itself is that close to something."""
+        The margin is the held object's only (the robot's base stands next to the floor
+        and the furniture). Falls back to no margin when the start itself is that close."""
         exclude = list(exclude)
-        checker = self.checker(exclude=exclude, held=held, margin=margin)
+        checker = self.checker(exclude=exclude, held=held, held_margin=margin)
         with checker.preserved_state():
             checker.refresh()
             if checker.is_valid(start_q):

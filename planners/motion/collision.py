@@ -86,6 +86,10 @@ class CollisionChecker:
     margin: a distance below which the robot (or held object) and an obstacle count as
         colliding (metres, >= 0). Self collisions use no margin: the Panda's own links
         pass within a centimetre of each other in ordinary configurations.
+    held_margin: the same for the held object only (its pose in the hand is believed, not
+        known): the carried object keeps this distance from obstacles while the robot's
+        own links, which stand close to the floor and to the furniture it serves, do not
+        need to. The held object uses the larger of ``margin`` and ``held_margin``.
 
     ``is_valid`` and ``colliding_bodies`` leave the robot at the checked ``q`` (that is
     what makes them cheap); wrap direct use in ``preserved_state()``.
@@ -102,6 +106,7 @@ class CollisionChecker:
         held: HeldObject | None = None,
         ignore_pairs: Iterable[tuple[int, int]] = (),
         margin: float = 0.0,
+        held_margin: float = 0.0,
     ):
         self.client = int(client)
         self.body = int(body)
@@ -113,6 +118,9 @@ class CollisionChecker:
         if margin < 0:
             raise ValueError(f"margin: expected a distance >= 0, got {margin}")
         self.margin = float(margin)
+        if held_margin < 0:
+            raise ValueError(f"held_margin: expected a distance >= 0, got {held_margin}")
+        self.held_margin = max(self.margin, float(held_margin))
         self.held = held
         self.obstacles = [int(o) for o in obstacles if int(o) != self.body and (held is None or int(o) != held.body)]
         self.stats = CollisionStats()
@@ -253,9 +261,12 @@ class CollisionChecker:
 
     def _held_collisions(self, robot_boxes: dict[int, AABB], *, first_only: bool) -> set[int]:
         hits: set[int] = set()
+        extra = self.held_margin - self.margin    # the obstacle boxes already carry ``margin``
         held_box = self._body_aabb(self.held.body)
+        if extra > 0:
+            held_box = _box(held_box[:3], held_box[3:], extra)
         for obstacle, box in self._obstacle_boxes.items():
-            if _overlap(held_box, box) and self._touching(self.held.body, obstacle):
+            if _overlap(held_box, box) and self._touching(self.held.body, obstacle, distance=self.held_margin):
                 hits.add(obstacle)
                 if first_only:
                     return hits

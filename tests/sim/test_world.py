@@ -124,16 +124,40 @@ def test_arm_collision_is_reported_by_name(grocery):
     assert set(result.contacts) & {"coffee_can_1", "display_1"} and "robot_1" not in result.contacts
 
 
-def test_grasp_slip_with_probability_one_drops_the_object():
+def test_grasp_slip_with_probability_one_drops_the_object_back_on_its_shelf_during_the_lift():
     with SimWorld("grocery", faults=FaultConfig(grasp_slip_probability=1.0, seed=3)) as world:
         _, _, lift, retreat = _pick(world, "coffee_can_1")
+        grasped_at = np.asarray(world.ground_truth_pose("coffee_can_1").position)
         result = world.follow_arm_path([lift, retreat], held="coffee_can_1", allowed_contacts=["display_1"])
         assert result.status is ExecutionStatus.DROPPED and result.details["dropped"] == "coffee_can_1"
+        assert "lifting" in result.message
         assert world.held_object() is None
-        fallen = world.ground_truth_pose("coffee_can_1").position
-        assert fallen[2] == pytest.approx(0.80 + 0.065, abs=0.01)     # dropped back onto the middle board
-        assert world.follow_arm_path([retreat]).ok                        # the hand leaves without it
-        assert np.linalg.norm(np.subtract(world.ground_truth_pose("coffee_can_1").position, fallen)) < 0.02
+        # the slip came in the lift (first segment), before the retreat: the hand is still at the shelf
+        assert np.linalg.norm(np.asarray(world.robot.ee_pose().position)[:2] - grasped_at[:2]) < 0.08
+        fallen = world.ground_truth_pose("coffee_can_1")
+        assert fallen.position[2] == pytest.approx(0.80 + 0.065, abs=0.01)     # back onto the middle board
+        assert np.linalg.norm(np.subtract(fallen.position[:2], grasped_at[:2])) < 0.03
+        assert fallen.matrix()[2, 2] > 0.95                                     # standing upright
+        assert world.follow_arm_path([retreat], allowed_contacts=["coffee_can_1"]).ok   # the hand leaves without it
+        assert np.linalg.norm(np.subtract(world.ground_truth_pose("coffee_can_1").position, fallen.position)) < 0.02
+
+
+def test_transport_slip_drops_the_object_midway_through_a_carrying_motion():
+    faults = FaultConfig(grasp_slip_probability=1.0, grasp_slip_phase="transport", seed=3)
+    with SimWorld("grocery", faults=faults) as world:
+        _, _, lift, retreat = _pick(world, "coffee_can_1")
+        result = world.follow_arm_path([lift, retreat], held="coffee_can_1", allowed_contacts=["display_1"])
+        assert result.status is ExecutionStatus.DROPPED and "transport" in result.message
+        assert world.held_object() is None
+
+
+def test_no_slip_without_probability_and_bad_phase_is_rejected():
+    with pytest.raises(ValueError, match="grasp_slip_phase"):
+        FaultConfig(grasp_slip_phase="sometimes")
+    with SimWorld("grocery", faults=FaultConfig(grasp_slip_probability=0.0, seed=3)) as world:
+        _, _, lift, retreat = _pick(world, "coffee_can_1")
+        assert world.follow_arm_path([lift, retreat], held="coffee_can_1", allowed_contacts=["display_1"]).ok
+        assert world.held_object() == "coffee_can_1"
 
 
 def test_base_slip_stops_short_and_base_collision_names_the_furniture():

@@ -100,6 +100,45 @@ def test_slipping_grasp_is_detected_as_grasp_lost(rig_factory):
     assert rig.tmi.held is None and rig.kb.pose_of("cookie_box_1") is None
 
 
+def test_a_slip_while_lifting_leaves_the_item_on_its_shelf_and_a_retry_picks_it(rig_factory):
+    # faults seed 8: the first grasp slips (p = 0.5), the second holds
+    rig = rig_factory(scene([item("soda_can_1", CAN, 0.10, 0.0)]),
+                      faults=FaultConfig(grasp_slip_probability=0.5, seed=8))
+    assert rig.tmi.execute(act("FindObj", "soda_can_1", "shelf_1")).success
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "soda_can_1")).success
+    lost = rig.tmi.execute(act("PickObject", "soda_can_1", "shelf_1"))
+    assert lost.cause is Cause.GRASP_LOST and "lift" in lost.message, lost.message
+    assert rig.tmi.held is None and rig.world.held_object() is None
+    assert rig.kb.ask("grasped_by", "soda_can_1", "H") == [] and rig.kb.pose_of("soda_can_1") is None
+    assert not rig.kb.hand_state()["closed"]
+    assert any(m["kind"] == "back_out" and m["status"] == "SOLVED" for m in lost.motions)
+    truth = rig.world.ground_truth_pose("soda_can_1")
+    assert truth.position[2] == pytest.approx(0.8 + 0.06, abs=0.01) and truth.matrix()[2, 2] > 0.95  # upright on level 1
+    # the paper's retry (Figure 17b): perceive again, adjust the base, pick
+    for action in (act("FindObj", "soda_can_1", "shelf_1"), act("MoveBase", "soda_can_1", "soda_can_1"),
+                   act("PickObject", "soda_can_1", "shelf_1")):
+        outcome = rig.tmi.execute(action)
+        assert outcome.success, f"{action}: {outcome.cause} {outcome.message}"
+    assert rig.kb.ask("grasped_by", "soda_can_1", "H") == [{"H": "hand_1"}]
+    assert rig.world.held_object() == "soda_can_1"
+
+
+def test_an_item_lost_before_the_release_is_no_longer_believed_held(rig_factory):
+    rig = rig_factory(scene([item("soda_can_1", CAN, 0.10, 0.0)]))
+    rig.tell_true_pose("soda_can_1")
+    assert rig.tmi.execute(act("MoveBase", "robot_1_start", "soda_can_1")).success
+    assert rig.tmi.execute(act("PickObject", "soda_can_1", "shelf_1")).success
+    assert rig.kb.ask("grasped_by", "soda_can_1", "H") == [{"H": "hand_1"}]
+    rig.world.open_gripper()  # the can slips out of the hand in transport
+    outcome = rig.tmi.execute(act("ReleaseObject", "soda_can_1", "shelf_1"))
+    assert outcome.cause is Cause.GRASP_LOST, outcome.message
+    assert rig.kb.ask("grasped_by", "soda_can_1", "H") == [] and rig.kb.hand_state()["holding"] is None
+    assert rig.kb.pose_of("soda_can_1") is None and not rig.kb.hand_state()["closed"]
+    # the TMI and the KB agree that the hand is empty: a second release says so again
+    again = rig.tmi.execute(act("ReleaseObject", "soda_can_1", "shelf_1"))
+    assert again.cause is Cause.GRASP_LOST and rig.kb.ask("grasped_by", "soda_can_1", "H") == []
+
+
 def test_fetch_on_grocery_finds_picks_carries_and_releases(rig_factory):
     rig = rig_factory("grocery")
     plan = [
