@@ -201,7 +201,7 @@ class TaskMotionExecutor:
         self._tell_base()
         run.tries = 1
         if self.held is not None and not self._holds(self.held.item, min(self.held.size[:2])):
-            return self._grasp_lost(self.held.item, run, f"after moving to {target}")
+            return self._grasp_lost(self.held.item, run, f"after moving to {target}", action="MoveBase")
         return run.ok(f"base at {target} ({time.perf_counter() - began:.2f} s)")
 
     def _base_goal(self, target: str) -> Pose | None:
@@ -651,12 +651,27 @@ class TaskMotionExecutor:
         run.motions.append({"kind": f"execute_{step}", "status": status, "time_s": float(getattr(result, "duration_s", 0.0)),
                             "checks": 0, "planner": "", "contacts": list(getattr(result, "contacts", ()))})
         if status == "DROPPED":
-            return self._grasp_lost(self.held.item if self.held else item, run, f"during {step}")
+            action = "ReleaseObject" if run.action.name.startswith("Release") else "PickObject"
+            return self._grasp_lost(self.held.item if self.held else item, run, f"during {step}", action=action)
         contacts = tuple(c for c in getattr(result, "contacts", ()) if self._movable(c) and c != item)
+        self._retrace(result, run)
         self._recover_arm(run)
         if contacts:
             return run.failed(Cause.BLOCKED_BY, f"{step}: the arm stopped on contact with {', '.join(contacts)}", contacts)
         return run.failed(Cause.MOTION_FAILED, f"{step}: execution failed ({status}: {getattr(result, 'message', '')})")
+
+    def _retrace(self, result, run: _Run) -> None:
+        """After a safety stop, back along the part of the path already run (it was free
+        when planned) so that the arm, and what it carries, no longer touches anything."""
+        back = (getattr(result, "details", None) or {}).get("retrace")
+        if not back:
+            return
+        began = time.perf_counter()
+        allowed = tuple(getattr(result, "contacts", ()))
+        outcome = _safe(lambda: self.arm_executor.follow_arm_path(back, **self._follow_kwargs(allowed)))
+        run.add("execution", time.perf_counter() - began)
+        run.motions.append({"kind": "retrace", "status": getattr(getattr(outcome, "status", None), "name", "?"),
+                            "time_s": float(getattr(outcome, "duration_s", 0.0)), "checks": 0, "planner": ""})
 
     def _recover_arm(self, run: _Run) -> None:
         """After a safety stop: back to the ready configuration if a path exists."""
@@ -676,16 +691,58 @@ class TaskMotionExecutor:
         name = held if isinstance(held, str) else self.scene.name_of(held)
         return name == item
 
-    def _grasp_lost(self, item: str, run: _Run, when: str) -> Outcome:
+    def _grasp_lost(self, item: str, run: _Run, when: str, *, action: str = "PickObject") -> Outcome:
+        """The hand holds nothing although ``item`` was believed in it: open the hand, tell
+        the KB (no longer grasped, pose unknown until perceived again), back the empty
+        hand out of the furniture and fold the arm; the cause is GRASP_LOST."""
         opening = float(self.robot.gripper_opening())
         self.held = None
         _safe(self.arm_executor.open_gripper)
-        now = self.clock()
-        _call(self.kb, "forget_pose", item, now)
-        _call(self.kb, "set_hand", False, float(self.robot.gripper_opening()), now)
+        self._tell_not_held(item)
+        self._back_out(item, run)
         self._ensure_ready(run)
-        return run.failed(Cause.GRASP_LOST, f"PickObject: {item} is not in the hand {when} (opening {opening:.3f} m)",
+        return run.failed(Cause.GRASP_LOST, f"{action}: {item} is not in the hand {when} (opening {opening:.3f} m)",
                           (item,))
+
+    def _tell_not_held(self, item: str) -> None:
+        """Observation: the hand is empty. The KB stops believing ``item`` is grasped (a
+        Releasing event without a pose drops its pose belief too), the hand is open."""
+        now = self.clock()
+        believed = _safe(lambda: self.kb.ask("grasped_by", item, "H")) or []
+        holding = (_safe(lambda: self.kb.hand_state()) or {}).get("holding")
+        if believed or holding == item:
+            _call(self.kb, "released", item, self.robot.hand_id, now)
+        else:
+            _call(self.kb, "forget_pose", item, now)
+        _call(self.kb, "set_hand", False, float(self.robot.gripper_opening()), now)
+
+    #: how far the empty hand backs out along its approach axis after losing the item
+    BACK_OUT_M = 0.15
+
+    def _back_out(self, item: str, run: _Run) -> None:
+        """After a slip the open hand may still be around the item in the shelf: a straight
+        line back along the approach axis (and a little up) before folding the arm."""
+        q = np.asarray(self.robot.arm_configuration(), float)
+        ready = np.asarray(self.robot.ready_configuration, float)
+        if np.max(np.abs(q - ready)) < 1e-2:
+            return
+        ee = self.robot.ee_pose()
+        approach = ee.matrix()[:3, 2].copy()
+        approach[2] = 0.0
+        norm = float(np.linalg.norm(approach))
+        if norm < 1e-6:
+            return
+        back = -approach / norm
+        checker = self.arm.checker(exclude=[item])
+        for distance, up in ((self.BACK_OUT_M, 0.01), (0.10, 0.0), (0.06, 0.0)):
+            goal = Pose(tuple(np.asarray(ee.position) + distance * back + up * _WORLD_Z), ee.orientation)
+            result = self.arm.cartesian(q, goal, checker)
+            run.motion("back_out", result)
+            if result.solved:
+                began = time.perf_counter()
+                self.arm_executor.follow_arm_path(result.path[1:] or result.path, allowed_contacts=(item,))
+                run.add("execution", time.perf_counter() - began)
+                return
 
     # ================================================================= ReleaseObject
     def _release(self, spec: ActionSpec, args: dict, run: _Run) -> Outcome:
@@ -693,10 +750,14 @@ class TaskMotionExecutor:
         began = time.perf_counter()
         if self.held is None or self.held.item != item:
             holding = self.held.item if self.held else "nothing"
+            held = _safe(self.arm_executor.held_object)
+            if held is None or (held if isinstance(held, str) else self.scene.name_of(held)) != item:
+                # the KB may still believe it held: it is not
+                self._tell_not_held(item)
             return run.failed(Cause.GRASP_LOST, f"ReleaseObject: expected to hold {item}, the hand holds {holding}",
                               (item,))
         if not self._holds(item, min(self.held.size[:2])):
-            return self._grasp_lost(item, run, "before releasing it")
+            return self._grasp_lost(item, run, "before releasing it", action="ReleaseObject")
         furniture = ps.furniture_of(self.kb, place)
         if self._is_container(place):  # a basket: drop it in from just above the rim
             slots = self._drop_points(furniture, place)
@@ -807,14 +868,21 @@ class TaskMotionExecutor:
                     path = self._replan_after_release(step, item, attempt, run) or path
                 result = self.arm_executor.follow_arm_path(path, **self._follow_kwargs(allowed))
                 failure = self._execution_failure(step.name, item, result, run, began)
-                if failure is not None:
+                if failure is not None and not opened:
                     return failure
+                if failure is not None:
+                    # the item is already down; the empty hand stopped on its way out (it
+                    # backed off and folded as best it could): whether the release worked
+                    # is for perception to say, the stop itself does not undo it
+                    return self._check_release(item, place, intended, run)
             elif step.primitive == "gripper_open":
                 self.arm_executor.open_gripper()
                 self.held = None
                 opened = True
                 now = self.clock()
-                _call(self.kb, "released", item, self.robot.hand_id, now)
+                # believed where it was let go (on a surface) until the check perceives it
+                where = {} if self._is_container(place) else {"pose": intended}
+                _call(self.kb, "released", item, self.robot.hand_id, now, **where)
                 _call(self.kb, "set_hand", False, float(self.robot.gripper_opening()), now)
             elif step.primitive == "check_release":
                 run.add("execution", time.perf_counter() - began)
@@ -970,9 +1038,9 @@ def _safe(fn):
         return None
 
 
-def _call(kb, method: str, *args):
+def _call(kb, method: str, *args, **kwargs):
     """Write an observation into the KB if it supports that kind of event."""
     fn = getattr(kb, method, None)
     if fn is not None:
-        return fn(*args)
+        return fn(*args, **kwargs)
     return None
