@@ -816,7 +816,8 @@ class TaskMotionExecutor:
         for other in inside:
             pose, size = _safe(lambda o=other: self.kb.pose_of(o)), _safe(lambda o=other: self.kb.size_of(o))
             if pose is not None and size is not None:
-                occupied.append((pose.position[0], pose.position[1], pose.position[2] + 0.5 * size[2]))
+                occupied.append((pose.position[0], pose.position[1], pose.position[2] + 0.5 * size[2],
+                                 0.5 * math.hypot(size[0], size[1])))
         return ps.drop_points(furniture, self.held.size, occupied=occupied, prefer_xy=self.arm.shoulder())
 
     def _empty_slots(self, furniture: ps.Furniture, item: str) -> list[np.ndarray]:
@@ -849,6 +850,8 @@ class TaskMotionExecutor:
             "release": release,
             "retreat": Pose(tuple(np.asarray(release.position) - 0.10 * gad), release.orientation),
         }
+        if self._is_container(place):  # dropped: the open hand rises off the falling item first
+            goals["retreat"] = Pose(tuple(np.asarray(release.position) + 0.10 * _WORLD_Z), release.orientation)
         attempt.goals = {**goals, "item_goal": item_goal}
         held_model = self.arm.held(item, release, item_goal)
         record = self._plan_steps(spec, attempt, goals, item=item, support=place, held=held_model, run=run)

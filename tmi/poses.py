@@ -260,37 +260,31 @@ def drop_points(
 
     x, y: a grid over the inside of the walls, inset so that the item's footprint (its
     diagonal, any yaw) stays within them; z: the rim (the furniture's height) plus
-    ``clearance``, raised above any ``occupied`` item (x, y, top z) under the footprint.
-    The point is where the item's bottom is let go (as an ``empty_slot/3`` answer is the
-    surface point). Best first: farthest from the items already inside, then nearest
-    ``prefer_xy`` (the arm's shoulder: a short reach), then the centre.
+    ``clearance``. ``occupied`` are the items already inside as (x, y, top z, radius):
+    points whose footprint overlaps one come last, raised above its top. The point is
+    where the item's bottom is let go (as an ``empty_slot/3`` answer is the surface
+    point). Best first: clear of the items inside, then nearest ``prefer_xy`` (the arm's
+    shoulder: a short reach; the basket fills from its near end), then the centre.
     """
     depth, width, height = furniture.size
     sx, sy = float(item_size[0]), float(item_size[1])
-    half = 0.5 * math.hypot(sx, sy) + 0.01
-    x_max, y_max = 0.5 * depth - wall - half, 0.5 * width - wall - half
-    if x_max < 0 or y_max < 0:  # narrower than the item: the centre is the only hope
-        x_max, y_max = max(x_max, 0.0), max(y_max, 0.0)
+    half = 0.5 * math.hypot(sx, sy) + 0.02   # a falling item must not catch on a wall
+    x_max, y_max = max(0.5 * depth - wall - half, 0.0), max(0.5 * width - wall - half, 0.0)
     xs = np.arange(-x_max, x_max + 1e-9, step) if x_max > 0 else np.array([0.0])
     ys = np.arange(-y_max, y_max + 1e-9, step) if y_max > 0 else np.array([0.0])
     others = [np.asarray(o, float) for o in occupied]
-    points = []
+    scored = []
     for lx in xs:
         for ly in ys:
             xy = _world_xy(furniture, (lx, ly))
-            z = float(height)
+            z, blocked = float(height), 0
             for o in others:
-                if np.linalg.norm(o[:2] - xy) < half + 0.05:
-                    z = max(z, float(o[2]))
-            points.append(np.array([xy[0], xy[1], z + clearance]))
-
-    def cost(p):
-        nearest = min((float(np.linalg.norm(o[:2] - p[:2])) for o in others), default=1.0)
-        reach = 0.0 if prefer_xy is None else float(np.linalg.norm(p[:2] - np.asarray(prefer_xy)[:2]))
-        centre = float(np.linalg.norm(local_xy(furniture, p)))
-        return (-round(min(nearest, 0.3), 2), round(reach + 0.5 * centre, 3))
-
-    return sorted(points, key=cost)
+                if np.linalg.norm(o[:2] - xy) < half + o[3]:
+                    z, blocked = max(z, float(o[2])), 1
+            point = np.array([xy[0], xy[1], z + clearance])
+            reach = 0.0 if prefer_xy is None else float(np.linalg.norm(xy - np.asarray(prefer_xy)[:2]))
+            scored.append(((blocked, round(reach, 3), round(math.hypot(lx, ly), 3)), point))
+    return [point for _, point in sorted(scored, key=lambda pair: pair[0])]
 
 
 def _wrap(angle: float) -> float:

@@ -9,7 +9,7 @@ description: >
   table; table_1 in front of it (top 0.72 m, spanning world x 0.30 .. 0.80); eight items in
   three rows; the target coffee_can_1 stands in the back row (world x 0.70) right behind
   the tall cereal_box_1 (turned to show its narrow side, so a side grasp fits it), which
-  hides it from the camera; basket_1 (a low tray: floor 0.50 m, rim 0.58 m) stands to the
+  hides it from the camera; basket_1 (a low tray: floor 0.50 m, rim 0.55 m) stands to the
   robot's right, within reach.
 
 known_a_priori:
@@ -29,7 +29,7 @@ cameras:
 furniture:
   - {id: table_1, cls: Table, pose: {x: 0.55, y: 0.0, yaw: 3.1415927}, size: [0.5, 0.9, 0.72],
      levels: [0.72], board: 0.03, colour: [0.7, 0.55, 0.4]}
-  - {id: basket_1, cls: Basket, pose: {x: 0.15, y: -0.45, yaw: 1.5707963}, size: [0.26, 0.36, 0.58],
+  - {id: basket_1, cls: Basket, pose: {x: 0.08, y: -0.47, yaw: 1.5707963}, size: [0.3, 0.44, 0.55],
      levels: [0.50], board: 0.015, colour: [0.3, 0.3, 0.6]}
 
 items:
