@@ -34,3 +34,18 @@ def test_idle_robot_restocks_the_display_and_an_order_placed_meanwhile_is_served
     assert engine.kb.ask("on_physical", "coffee_can_1", "counter_1") == [{}]
     statuses = {goal["formula"]: goal for goal in report.goals}
     assert statuses[restock_formula]["preempted"] >= 1
+
+
+def test_an_order_placed_during_another_order_waits_behind_it(engine_factory):
+    engine = engine_factory("grocery")
+    first = engine.post_goal("(on coffee_can_1 counter_1)")
+    second = []
+
+    def order_once(record) -> None:
+        if not second:
+            second.append(engine.post_goal("(on cookie_box_1 counter_1)"))
+
+    engine.action_hooks.append(order_once)
+    report = engine.run(until_idle=False)
+    assert _goal_sequence(report) == [first.formula, second[0].formula]
+    assert report.success, report.summary_text()
