@@ -86,7 +86,7 @@ class Perception:
             if fraction < self.min_visible_fraction:
                 continue
             cls = self.world.class_of(name)
-            pose, size = fit_cuboid(points[mask], eye, self.known_sizes.get(cls))
+            pose, size = fit_cuboid(points[mask], eye, self.known_sizes.get(cls), cut=cut_ends(points, mask, eye))
             detections.append(Detection(name, cls, self._noisy(pose), size, round(fraction, 3),
                                         round(min(1.0, fraction), 3), self.world.time))
         return detections
@@ -158,8 +158,36 @@ def refine_yaw(xy: np.ndarray, initial: float, span_deg: float = 45.0, step_deg:
     return yaw
 
 
-def fit_cuboid(points: np.ndarray, eye, known_size=None) -> tuple[Pose, tuple[float, float, float]]:
-    """Bounding cuboid of a point cloud: PCA yaw, extents, completion away from ``eye``."""
+def cut_ends(points: np.ndarray, mask: np.ndarray, eye, *, step: float = 0.01) -> tuple[float, float]:
+    """How much of an object's upper and lower image outline is cut by something in front
+    of it: per image column of the mask, whether the pixel just above its top (below its
+    bottom) is nearer to the camera than the object by more than ``step`` (a shelf board
+    or another item hides that end) or lies outside the image. Fractions of the columns."""
+    rows, cols = np.nonzero(mask)
+    if rows.size == 0:
+        return 0.0, 0.0
+    h = mask.shape[0]
+    eye = np.asarray(eye, float)
+    distance = np.linalg.norm(points - eye, axis=-1)
+    top, bottom = 0, 0
+    columns = np.unique(cols)
+    for c in columns:
+        in_column = rows[cols == c]
+        r_top, r_bottom = int(in_column.min()), int(in_column.max())
+        if r_top == 0 or distance[r_top - 1, c] < distance[r_top, c] - step:
+            top += 1
+        if r_bottom == h - 1 or distance[r_bottom + 1, c] < distance[r_bottom, c] - step:
+            bottom += 1
+    return top / len(columns), bottom / len(columns)
+
+
+def fit_cuboid(points: np.ndarray, eye, known_size=None, cut: tuple[float, float] = (0.0, 0.0)
+               ) -> tuple[Pose, tuple[float, float, float]]:
+    """Bounding cuboid of a point cloud: PCA yaw, extents, completion away from ``eye``.
+
+    ``cut`` (``cut_ends``): the fractions of the outline's top and bottom hidden by
+    something in front. A vertical extent seen short is completed toward the hidden end
+    (an item under a shelf board shows its bottom, not its top), else away from the eye."""
     xy = points[:, :2]
     yaw = refine_yaw(xy, principal_yaw(xy))
     axes = np.array([[math.cos(yaw), math.sin(yaw)], [-math.sin(yaw), math.cos(yaw)]])
@@ -184,6 +212,10 @@ def fit_cuboid(points: np.ndarray, eye, known_size=None) -> tuple[Pose, tuple[fl
         for axis in range(3):
             if seen[axis] >= dims[axis] - 0.002:
                 centre[axis] = (low[axis] + high[axis]) / 2
+            elif axis == 2 and cut[0] > 0.5 > cut[1]:
+                centre[axis] = low[axis] + dims[axis] / 2      # the top is hidden: extend up
+            elif axis == 2 and cut[1] > 0.5 > cut[0]:
+                centre[axis] = high[axis] - dims[axis] / 2     # the bottom is hidden: extend down
             elif eye_local[axis] <= (low[axis] + high[axis]) / 2:
                 centre[axis] = low[axis] + dims[axis] / 2      # seen the low face: extend to high
             else:
