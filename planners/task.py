@@ -14,7 +14,10 @@ Example::
 
 from __future__ import annotations
 
+import contextlib
 import re
+import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +32,9 @@ from planners.actions import Action
 NAME_PATTERN = re.compile(r"[a-z][a-z0-9_-]*\Z")
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
 _SOLVED = {"SOLVED_SATISFICING", "SOLVED_OPTIMALLY"}
+
+
+_PLANNING_LOCK = threading.Lock()  # chdir is process-wide: one planning call at a time
 
 
 def check_name(value: Any, what: str = "name") -> str:
@@ -291,11 +297,15 @@ class TaskPlanner:
 
         from unified_planning.shortcuts import OneshotPlanner
 
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # engines warn when they ignore the timeout
-            with OneshotPlanner(name=self.engine) as planner:
-                planner.error_on_failed_checks = False
-                return planner.solve(problem, timeout=self.time_limit)
+        # Fast Downward's translator writes output.sas into the working directory: two
+        # planners running in one folder (two processes, or CI beside a shell) would read
+        # each other's tasks. Each call therefore plans in a private folder.
+        with _PLANNING_LOCK, tempfile.TemporaryDirectory(prefix="knowplan-plan-") as folder, contextlib.chdir(folder):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # engines warn when they ignore the timeout
+                with OneshotPlanner(name=self.engine) as planner:
+                    planner.error_on_failed_checks = False
+                    return planner.solve(problem, timeout=self.time_limit)
 
     def _problem(self, state: SymbolicState, atoms: list[tuple[str, ...]]) -> Any:
         """The UP problem: domain + typed objects + true facts + goal atoms."""
