@@ -64,8 +64,13 @@ class Perception:
         self.width, self.height = width, height
 
     # ------------------------------------------------------------------ api
-    def perceive(self, target_point=None) -> list[Detection]:
-        """Detect the movable objects the camera sees (after turning it to ``target_point``)."""
+    def perceive(self, target_point=None, *, frames: int = 1, only=None) -> list[Detection]:
+        """Detect the movable objects the camera sees (after turning it to ``target_point``).
+
+        ``frames``: detections from that many camera frames of the (static) scene, each with
+        its own pose noise (one detection per object per frame; the scene is rendered once,
+        since the frames would show the same image). ``only``: ids to detect (a detector
+        asked for those objects); others are skipped."""
         robot = self.world.robot
         if target_point is not None:
             robot.point_camera_at(target_point)
@@ -75,7 +80,7 @@ class Perception:
         eye = np.asarray(robot.camera_pose().position)
         detections = []
         for name in self.world.item_ids():
-            if name == self.world.grasped:
+            if name == self.world.grasped or (only is not None and name not in only):
                 continue
             body = self.world.body_of(name)
             mask = segmentation == body
@@ -87,8 +92,9 @@ class Perception:
                 continue
             cls = self.world.class_of(name)
             pose, size = fit_cuboid(points[mask], eye, self.known_sizes.get(cls), cut=cut_ends(points, mask, eye))
-            detections.append(Detection(name, cls, self._noisy(pose), size, round(fraction, 3),
-                                        round(min(1.0, fraction), 3), self.world.time))
+            for _ in range(max(1, int(frames))):
+                detections.append(Detection(name, cls, self._noisy(pose), size, round(fraction, 3),
+                                            round(min(1.0, fraction), 3), self.world.time))
         return detections
 
     # ------------------------------------------------------------ rendering
@@ -150,8 +156,14 @@ def refine_yaw(xy: np.ndarray, initial: float, span_deg: float = 45.0, step_deg:
     c, s = np.cos(angles), np.sin(angles)
     u = np.outer(c, xy[:, 0]) + np.outer(s, xy[:, 1])
     v = np.outer(-s, xy[:, 0]) + np.outer(c, xy[:, 1])
-    areas = (u.max(axis=1) - u.min(axis=1)) * (v.max(axis=1) - v.min(axis=1))
-    best = int(np.argmin(areas))
+    # the faces a camera sees lie on the rectangle's edges: the mean distance of the points
+    # to the nearest edge (the minimum area alone is ambiguous for the two faces of a box
+    # seen at a corner: the triangle they span has the same area along its hypotenuse)
+    u_lo, u_hi = u.min(axis=1, keepdims=True), u.max(axis=1, keepdims=True)
+    v_lo, v_hi = v.min(axis=1, keepdims=True), v.max(axis=1, keepdims=True)
+    edge = np.minimum(np.minimum(u - u_lo, u_hi - u), np.minimum(v - v_lo, v_hi - v)).mean(axis=1)
+    areas = (u_hi - u_lo)[:, 0] * (v_hi - v_lo)[:, 0]
+    best = int(np.argmin(edge + 1e-3 * np.sqrt(areas)))
     yaw = float(angles[best])
     if (v[best].max() - v[best].min()) > (u[best].max() - u[best].min()):
         yaw += math.pi / 2          # keep the major axis first

@@ -161,6 +161,8 @@ class TaskMotionExecutor:
         self.release_drop = 0.01  # the item is let go this far above its surface
         self.release_above = 0.05  # the prerelease pose is this far above the release pose
         self.held_margin = 0.02  # clearance around a carried object in free-space motions
+        self.look_frames = 3  # camera frames fused per look
+        self.grasp_look_frames = 8  # frames fused by the close look right before a grasp
         self._look_attempts: dict[tuple[str, str], int] = {}
         self._ik_failures: dict[tuple, fl.TryRecord] = {}  # IK verdicts that need no second query
         self._handlers = {
@@ -351,16 +353,35 @@ class TaskMotionExecutor:
             points.insert(0, np.asarray(pose.position))
         return points
 
-    def _look(self, point, run: _Run) -> set[str]:
+    def _look(self, point, run: _Run, *, frames: int | None = None, only=None) -> set[str]:
+        """Perceive around ``point``: the detections of ``frames`` camera frames are fused
+        per object (median position, mean yaw about the first) into one KB perception."""
         began = time.perf_counter()
         self.robot.point_camera_at(point)
-        detections = self.perception.perceive(point)
+        frames = self.look_frames if frames is None else int(frames)
+        try:
+            detections = self.perception.perceive(point, frames=frames, only=only)
+        except TypeError:  # a perception without frames: one frame
+            detections = self.perception.perceive(point)
         run.add("perception", time.perf_counter() - began)
-        seen = set()
+        by_id: dict[str, list] = {}
         for d in detections:
-            seen.add(d.id)
-            _call(self.kb, "perceive", d.id, d.cls, d.pose, tuple(d.size), float(d.confidence), float(d.time))
-        return seen
+            by_id.setdefault(d.id, []).append(d)
+        for name, group in by_id.items():
+            d = group[-1]
+            pose = d.pose if len(group) == 1 else _fuse_poses([g.pose for g in group])
+            _call(self.kb, "perceive", d.id, d.cls, pose, tuple(d.size), float(d.confidence), float(d.time))
+        return set(by_id)
+
+    def _look_closely(self, item: str, run: _Run) -> bool:
+        """Before a grasp, from the base pose it is grasped from: perceive the target again
+        over several frames (the pose noise of one detection is about the gripper's free
+        play around a tall box or bottle). The belief is left as it was when not seen."""
+        pose = _safe(lambda: self.kb.pose_of(item))
+        if pose is None or self.grasp_look_frames <= 0:
+            return False
+        seen = self._look(np.asarray(pose.position), run, frames=self.grasp_look_frames, only={item})
+        return item in seen
 
     def _move_to_viewpoint(self, furniture, item, attempt: int, run: _Run) -> Outcome | None:
         pose = _safe(lambda: self.kb.pose_of(item))
@@ -376,6 +397,7 @@ class TaskMotionExecutor:
         item, place = args["item"], args.get("place", "")
         if self.held is not None:
             return run.failed(Cause.MOTION_FAILED, f"PickObject({item}): the hand already holds {self.held.item}")
+        self._look_closely(item, run)
         plan = self._plan_pick(spec, item, place, run)
         if isinstance(plan, Outcome):
             return plan
@@ -979,6 +1001,16 @@ def _merge_records(yaw: float, records: list) -> fl.TryRecord:
             names += [b for b in r.blockers if b not in names]
         blockers = tuple(names)
     return fl.TryRecord(yaw, best.stage, best.motion, best.status, blockers, best.reach, best.max_reach, best.message)
+
+
+def _fuse_poses(poses: list[Pose]) -> Pose:
+    """One pose from several noisy detections of an item: the median position and the
+    mean yaw (each yaw taken within a quarter turn of the first: a cuboid's half-turn
+    symmetry)."""
+    position = np.median(np.array([p.position for p in poses], float), axis=0)
+    first = poses[0].yaw
+    yaws = [first + ((p.yaw - first + math.pi / 2) % math.pi - math.pi / 2) for p in poses]
+    return Pose.from_xyz_yaw(float(position[0]), float(position[1]), float(position[2]), float(np.mean(yaws)))
 
 
 def _grasp_for_yaw(grasps: gr.GraspSet, yaw: float, shoulder) -> tuple[gr.Grasp, float] | None:
