@@ -132,6 +132,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     parser.add_argument("--repeats", type=int, default=300)
+    parser.add_argument("--plot", metavar="FILE", help="save a bar chart of the median query times")
     args = parser.parse_args(argv)
     try:
         from tqdm import tqdm
@@ -143,8 +144,30 @@ def main(argv=None) -> int:
     result = run(args.repeats, progress)
     if bar is not None:
         bar.close()
+    if args.plot:
+        plot(result, args.plot)
     print(json.dumps(result) if args.json else table(result))
     return 0
+
+
+def plot(result: dict, path: str) -> None:
+    """Median per query type beside the paper's Table 2 (log scale)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(result["queries"])
+    figure, axis = plt.subplots(figsize=(7, 3.5))
+    positions = np.arange(len(names))
+    axis.bar(positions - 0.2, [result["queries"][n]["median_ms"] for n in names], 0.4, label="knowplan (median)")
+    axis.bar(positions + 0.2, [PAPER_MS[n] for n in names], 0.4, label="paper Table 2 (mean)")
+    axis.set_xticks(positions, names, rotation=20)
+    axis.set_yscale("log")
+    axis.set_ylabel("ms")
+    axis.legend()
+    figure.tight_layout()
+    figure.savefig(path)
 
 
 if __name__ == "__main__":

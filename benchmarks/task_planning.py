@@ -100,14 +100,35 @@ def main() -> None:
     parser.add_argument("--limit", type=float, default=60.0, help="seconds per call before it counts as a timeout")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--no-prune", action="store_true", help="plan over every item (no relevance pruning)")
+    parser.add_argument("--plot", metavar="FILE", help="save a plot of planning time against the number of items")
     args = parser.parse_args()
     results = run(args.engines, args.sizes, repeats=args.repeats, limit=args.limit, seed=args.seed, prune=not args.no_prune)
+    if args.plot:
+        plot(results, args.plot)
     if args.json:
         print(json.dumps(results))
         return
     print(f"{'engine':<16}" + "".join(f"{n:>10}" for n in args.sizes))
     for engine, row in results.items():
         print(f"{engine:<16}" + "".join(f"{'timeout' if v is None else f'{v:.3f}':>10}" for v in row.values()))
+
+
+def plot(results: dict, path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axis = plt.subplots(figsize=(6, 3.5))
+    for engine, row in results.items():
+        points = [(int(n), t) for n, t in row.items() if t is not None]
+        axis.plot([n for n, _ in points], [t for _, t in points], marker="o", label=engine)
+    axis.set_xscale("log")
+    axis.set_xlabel("items")
+    axis.set_ylabel("planning time (s)")
+    axis.legend()
+    figure.tight_layout()
+    figure.savefig(path)
 
 
 if __name__ == "__main__":
