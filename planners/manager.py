@@ -12,6 +12,15 @@ a forgotten pose) and the goal is replanned from the updated state. An item not 
 anywhere it may be is looked for behind the items that may hide it (KB ``may_hide``):
 each is moved aside once (told ``moved_for``), the stale ``not_found`` is retracted and
 the item is looked for again, at most ``max_uncover`` times; then the give-up rule.
+
+An occluder that cannot be set down aside where it came from (``ReleaseAside`` fails
+while it is still held) is told ``no_release(base target, place)`` and the next plan
+puts it anywhere else with space (another slot from the furniture front, the storage,
+the counter); the goal goes on with the target. A base target the base fails to reach
+twice (``BASE_BLOCKED``) is approached from the other side of the pair item / its
+furniture front; when that fails too it is told ``base_blocked(robot, target)``, it leaves
+the approachable targets, and the goal is replanned or given up with the reason.
+Both kinds of told facts last for the goal only.
 """
 
 from __future__ import annotations
@@ -24,12 +33,14 @@ from typing import Any
 
 from kb.errors import DomainError, PlanNotFound
 from planners.actions import Action, Cause, Executor, Outcome
-from planners.state import BASE_NEAR, MAX_UNCOVER, MOVED_FOR, storage_places, symbolic_state
+from planners.state import BASE_BLOCKED, BASE_NEAR, MAX_UNCOVER, MOVED_FOR, NO_RELEASE, storage_places, symbolic_state
 from planners.task import Plan, SymbolicState, TaskPlanner, check_name, parse_goal
 
 ORDER_PRIORITY = 10
 REPLENISH_PRIORITY = 1
 _ITEM_ACTIONS = {"FindObj", "PickObject", "ReleaseObject", "ReleaseAside"}
+_RELEASES = {"ReleaseObject", "ReleaseAside"}
+BASE_BLOCKED_TRIES = 2  # BASE_BLOCKED on one base target this often: approach it another way
 
 
 class GoalStatus(enum.Enum):
@@ -122,11 +133,14 @@ class TaskManager:
         self.current: _Running | None = None
         self.reports: list[GoalReport] = []
         self._seq = itertools.count()
+        self._base_failures: dict[str, int] = {}  # base target -> BASE_BLOCKED count (this goal)
+        self._detour: dict[str, str] = {}  # blocked base target -> the target stood at instead
+        self._detoured: str | None = None  # the symbolic target of the last detoured MoveBase
         self._declare_told()
 
     def _declare_told(self) -> None:
         """Facts the TM tells the KB (failure causes, base close to an item)."""
-        for name in (BASE_NEAR, MOVED_FOR, "not_found", "unreachable_from", "occludes"):
+        for name in (BASE_NEAR, MOVED_FOR, NO_RELEASE, BASE_BLOCKED, "not_found", "unreachable_from", "occludes"):
             try:
                 self.kb.declare_told(name, 2)
             except Exception:  # already declared / computed by a rule that accepts told facts
@@ -208,12 +222,24 @@ class TaskManager:
                 self.current.report.status = GoalStatus.RUNNING
             done = self._step(self.current)
             if done:
+                self._goal_done()
                 finished.append(self.current.report)
                 self.reports.append(self.current.report)
                 self.current = None
             else:
                 self._maybe_preempt()
         return finished
+
+    def _goal_done(self) -> None:
+        """Forget what was told about releases and base targets for the finished goal."""
+        for name in (NO_RELEASE, BASE_BLOCKED):
+            try:
+                self.kb.retract(name, "A", "B")
+            except Exception:
+                pass
+        self._base_failures.clear()
+        self._detour.clear()
+        self._detoured = None
 
     def _maybe_preempt(self) -> None:
         """Between actions: a strictly higher-priority goal takes over; the current one waits."""
@@ -284,6 +310,9 @@ class TaskManager:
                 report.reason += f" (also looked behind {', '.join(moved)})"
         else:
             report.reason = f"no plan for {entry.goal.formula}: {error.status}"
+            blocked = sorted(a["T"] for a in self.kb.ask(BASE_BLOCKED, self.robot, "T"))
+            if blocked:
+                report.reason += f" (the base cannot reach {', '.join(blocked)})"
         report.status = GoalStatus.GAVE_UP if searched else GoalStatus.FAILED
         self._return_home(report)
         return None
@@ -320,20 +349,32 @@ class TaskManager:
                     break
 
     def _execute(self, action: Action, report: GoalReport) -> Outcome:
+        symbolic = None
+        if action.name == "MoveBase" and action.args[2] in self._detour:
+            # this base target was blocked: stand at the other one of the pair instead
+            symbolic = action.args[2]
+            action = Action(action.name, (*action.args[:2], self._detour[symbolic]), action.annotation)
+        self._detoured = symbolic if action.name == "MoveBase" else self._detoured
         started = time.perf_counter()
         outcome = self.executor.execute(action)
         report.timings["execution"] += time.perf_counter() - started
         report.outcomes.append(outcome)
         if outcome.success and action.name == "MoveBase":
             self._base_moved(action.args[0], action.args[2])
+        if outcome.success and action.name in _RELEASES:
+            self._released(action)
         if outcome.success and action.name == "ReleaseAside":  # relocated: no longer in the way
-            blocker, beneficiary = action.args[1], action.args[-2]
+            self._uncovered(action.args[1], action.args[-2], action.args[2])
+        return outcome
+
+    def _released(self, action: Action) -> None:
+        """A released item stands where the geometry says: told occlusions by it are stale,
+        and so are the failed releases of the hand (they were about the held item)."""
+        for name, args in (("occludes", (action.args[1], "T")), (NO_RELEASE, ("T", "F"))):
             try:
-                self.kb.retract("occludes", blocker, beneficiary)
+                self.kb.retract(name, *args)
             except Exception:  # nothing told: the occlusion was computed from geometry
                 pass
-            self._uncovered(blocker, beneficiary, action.args[2])
-        return outcome
 
     def _uncovered(self, blocker: str, item: str, place: str) -> None:
         """``blocker`` was moved aside while ``item`` is not found at ``place``: the item may
@@ -371,6 +412,17 @@ class TaskManager:
         place = action.args[2] if action.name in _ITEM_ACTIONS else None
         if item and not outcome.success and self._tried_hider(action, cause, item):
             pass  # counted against the removals for the hidden item; the item's own fact follows
+        if action.name == "MoveBase" and cause is Cause.BASE_BLOCKED:
+            self._base_blocked(robot, action.args[2])
+            return
+        if self._detoured and cause is Cause.OUT_OF_REACH:  # the detour does not reach either
+            self.kb.tell(BASE_BLOCKED, robot, self._detoured)
+            self._detour.pop(self._detoured, None)
+        if action.name in _RELEASES and self._holds(item) and cause is not Cause.GRASP_LOST:
+            # still in the hand: not from here onto there; the next plan sets it down elsewhere
+            self.kb.tell(NO_RELEASE, self._base_target(robot), place)
+            self._forget_base_near(robot) if cause is Cause.OUT_OF_REACH else None
+            return
         if cause is Cause.NOT_FOUND and action.name == "FindObj":
             self.kb.tell("not_found", item, place)
         elif cause is Cause.BLOCKED_BY and item:
@@ -387,6 +439,45 @@ class TaskManager:
             self._forget_base_near(robot)
         elif cause is Cause.RELEASE_FAILED and item and not self._holds(item):
             self.kb.forget_pose(item)
+
+    def _base_target(self, robot: str) -> str:
+        """The symbolic base target the robot stands at: close to an item, or a furniture front."""
+        near = [a["I"] for a in self.kb.ask(BASE_NEAR, robot, "I")]
+        if near:
+            return near[0]
+        at = sorted(a["F"] for a in self.kb.ask("robot_at", robot, "F"))
+        return at[0] if at else f"{robot}_start"
+
+    def _base_blocked(self, robot: str, target: str) -> None:
+        """BASE_BLOCKED on ``target`` (the one driven to): once more unchanged (base slip),
+        then from the other target of the pair item / furniture front, then never again."""
+        self._base_failures[target] = self._base_failures.get(target, 0) + 1
+        if self._base_failures[target] < BASE_BLOCKED_TRIES:
+            return
+        detoured = [t for t, alt in self._detour.items() if alt == target]
+        if detoured:  # the detour is blocked too
+            for symbolic in detoured:
+                self.kb.tell(BASE_BLOCKED, robot, symbolic)
+                self._detour.pop(symbolic)
+            self.kb.tell(BASE_BLOCKED, robot, target)
+            return
+        alternative = self._alternative_target(target)
+        if alternative and self._base_failures.get(alternative, 0) < BASE_BLOCKED_TRIES:
+            self._detour[target] = alternative
+        else:
+            self.kb.tell(BASE_BLOCKED, robot, target)
+
+    def _alternative_target(self, target: str) -> str | None:
+        """An item's furniture front, or a furniture's located item (the goal's item first)."""
+        places = set(self.kb.individuals(cls="Furniture"))
+        located = {a["I"] for a in self.kb.ask("located", "I")}
+        if target not in places:
+            on = sorted(a["F"] for a in self.kb.ask("on_physical", target, "F") if a["F"] in places)
+            return on[0] if on else None
+        wanted = self.current.goal.item if self.current else None
+        items = sorted((a["I"] for a in self.kb.ask("on_physical", "I", target) if a["I"] in located),
+                       key=lambda i: (i != wanted, i))
+        return items[0] if items else None
 
     def _tried_hider(self, action: Action, cause: Cause | None, item: str) -> bool:
         """A pick that cannot work (NO_GRASP) or a failed move aside of an item moved to look

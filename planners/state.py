@@ -21,7 +21,12 @@ Mapping (KB -> PDDL):
   needs ``(next_in_way I I)``); the Task Manager retracts ``not_found(I, F)`` once X is moved
 - ``occludes(O, I)`` -> occlusion chain ``(next_in_way O I)``, ``(then_in_way O next I)``;
   no occluder -> ``(next_in_way I I)`` (clear)
+- an occlusion whose occluder O is located on another furniture than the item is stale
+  (O was carried away): O is no longer in the way
 - ``empty_slot(F, L, S)`` -> ``(has_space F)``; a Basket B beside F -> ``(clear_into F B)``
+- where a held item can be set down: ``(release_from F F)`` for every furniture (from its
+  front), ``(release_from O F)`` for a held O with F where the items it occludes are (or
+  ``believed_at(O, F)``), minus told ``no_release(T, F)`` (a release from T onto F failed)
 """
 
 from __future__ import annotations
@@ -33,6 +38,8 @@ from planners.task import SymbolicState
 
 BASE_NEAR = "base_near"  # told by the TaskManager: robot's base stands close to an item
 MOVED_FOR = "moved_for"  # told by the TaskManager: moved_for(X, I), X was moved aside to look for I
+NO_RELEASE = "no_release"  # told by the TaskManager: no_release(T, F), releasing from base target T onto F failed
+BASE_BLOCKED = "base_blocked"  # told by the TaskManager: base_blocked(R, T), the base cannot reach target T
 MAX_UNCOVER = 2  # removals of items that may hide a not-found item, per item
 SLOT_SIZE = (0.1, 0.1, 0.2)  # footprint asked of empty_slot/3: fits the grocery items
 
@@ -78,7 +85,45 @@ def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
     hidden_by = _item_facts(kb, state, places, items, max_uncover)
     _occlusion_facts(kb, state, items, hidden_by)
     _space_facts(kb, state, places)
+    _release_facts(kb, state, places, items)
+    _blocked_targets(kb, state, robot)
     return state
+
+
+def _told(kb: Any, predicate: str, *args: str) -> list[dict[str, str]]:
+    """Answers of a predicate only the Task Manager tells; none if never declared."""
+    try:
+        return _ask(kb, predicate, *args)
+    except Exception:
+        return []
+
+
+def _places_of(state: SymbolicState, item: str) -> set[str]:
+    return {f[2] for f in state.facts if f[0] in ("on", "candidate") and f[1] == item}
+
+
+def _release_facts(kb: Any, state: SymbolicState, places: list[str], items: list[str]) -> None:
+    failed = {(a["T"], a["F"]) for a in _told(kb, NO_RELEASE, "T", "F")}
+    for place in places:
+        if (place, place) not in failed:
+            state.add("release_from", place, place)
+    for item in items:
+        if not state.holds("holding", item):
+            continue
+        origins = {a["F"] for a in _ask(kb, "believed_at", item, "F")}
+        for answer in _ask(kb, "occludes", item, "T"):
+            origins |= _places_of(state, answer["T"])
+        for place in sorted(origins & set(places)):
+            if (item, place) not in failed:
+                state.add("release_from", item, place)
+
+
+def _blocked_targets(kb: Any, state: SymbolicState, robot: str) -> None:
+    """A base target told ``base_blocked`` cannot be approached (unless the base is there)."""
+    for answer in _told(kb, BASE_BLOCKED, robot, "T"):
+        target = answer["T"]
+        if not state.holds("robot_at", robot, target):
+            state.facts.discard(("can_approach", target))
 
 
 def _robot_facts(kb: Any, state: SymbolicState, robot: str, places: list[str], items: list[str],
@@ -171,6 +216,10 @@ def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str], hidden_by:
         if answer["O"] in items and answer["T"] in items and answer["O"] != answer["T"]:
             occluders[answer["T"]].append(answer["O"])
     hidden_by = hidden_by or {}
+    for item, blockers in occluders.items():  # an occluder carried to another furniture is out of the way
+        where = _places_of(state, item)
+        occluders[item] = [o for o in blockers if not where or not _places_of(state, o)
+                           or _places_of(state, o) & where]
     for item in items:
         chain = sorted(set(occluders[item]) - {hidden_by.get(item)})
         if item in hidden_by:

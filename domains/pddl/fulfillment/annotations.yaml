@@ -13,3 +13,4 @@ ReleaseObject:
   say: "I am putting {i} on {p}"
 ReleaseAside:
   say: "I am moving {o} aside on {p} because it is in the way of {i}"
+  args: [r, o, p, i, next]  # the base target ?t stays symbolic (the TMI releases from where the base is)

@@ -29,8 +29,10 @@
     (next_in_way ?x - item ?i - item)
     ; once ?o is relocated, ?next is the next object in the way of ?i (?next = ?i: clear)
     (then_in_way ?o - item ?next - item ?i - item)
-    ; ?i was picked from ?p (where an occluder goes back to, in an empty slot)
-    (picked_from ?i - item ?p - place)
+    ; with the base at ?t the hand can set a held item down on ?p: every furniture
+    ; from its own front, and the furniture ?p an item was picked from with the base
+    ; still close to that item (minus told no_release(?t, ?p): tried and failed)
+    (release_from ?t - target ?p - place)
     ; the base can go to ?t: any furniture front, or close to an item whose pose is known
     (can_approach ?t - target)
     ; ?p has an empty slot to release an item on (KB empty_slot)
@@ -53,7 +55,7 @@
   (:action PickObject
     :parameters (?r - robot ?i - item ?p - place)
     :precondition (and (robot_at ?r ?i) (on ?i ?p) (hand_empty ?r) (next_in_way ?i ?i))
-    :effect (and (holding ?i) (picked_from ?i ?p)
+    :effect (and (holding ?i) (release_from ?i ?p)
                  (not (on ?i ?p)) (not (hand_empty ?r))))
 
   ; Release the held item on a furniture the base stands at.
@@ -62,11 +64,13 @@
     :precondition (and (robot_at ?r ?p) (holding ?i) (has_space ?p))
     :effect (and (on ?i ?p) (hand_empty ?r) (not (holding ?i))))
 
-  ; Release an occluder on the furniture it came from, to an empty slot, which
-  ; takes it out of the way of ?i (relocation, section IV.D.1).
+  ; Move an occluder out of the way of ?i: release it on ?p, an empty slot of the
+  ; furniture it came from (base still close to it, the usual relocation, IV.D.1)
+  ; or of any furniture the base stands at (another slot, another level, the storage,
+  ; the counter) when that failed. The executive gets (?r ?o ?p ?i ?next) (annotations).
   (:action ReleaseAside
-    :parameters (?r - robot ?o - item ?p - place ?i - item ?next - item)
-    :precondition (and (robot_at ?r ?o) (holding ?o) (picked_from ?o ?p) (has_space ?p)
+    :parameters (?r - robot ?o - item ?t - target ?p - place ?i - item ?next - item)
+    :precondition (and (robot_at ?r ?t) (release_from ?t ?p) (holding ?o) (has_space ?p)
                        (next_in_way ?o ?i) (then_in_way ?o ?next ?i))
     :effect (and (on ?o ?p) (hand_empty ?r) (next_in_way ?next ?i)
                  (not (holding ?o)) (not (next_in_way ?o ?i))))
