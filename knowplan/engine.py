@@ -215,14 +215,14 @@ class _Recorder:
 def plan_and_execute(goal: str, scene: str | Path = "grocery", *, planner: str = "fast-downward",
                      motion: str = "RRTConnect", mode: str = "offline", seed: int = 0,
                      faults: FaultConfig | dict | None = None, gui: bool = False,
-                     report_path: str | Path | None = None) -> ExecutionReport:
+                     report_path: str | Path | None = None, snapshots: str | Path | None = None) -> ExecutionReport:
     """Plan and execute one PDDL goal in a scene; returns the ``ExecutionReport``.
 
     >>> report = plan_and_execute("(on coffee_can_1 counter_1)", scene="grocery")  # doctest: +SKIP
     >>> report.success, [a.action for a in report.actions]                        # doctest: +SKIP
     """
     with Engine(scene, planner=planner, motion=motion, mode=mode, seed=seed, faults=faults, gui=gui,
-                report_path=report_path) as engine:
+                report_path=report_path, snapshots=snapshots) as engine:
         engine.post_goal(goal)
         return engine.run(until_idle=False)
 

@@ -26,9 +26,13 @@ def test_a_coffee_can_order_runs_figure_17a_and_the_graph_follows_figure_15(engi
     assert ["coffee_can_1", "counter_1"] in report.final_state["relations"]["on_physical"]
 
 
-def test_every_action_carries_its_annotation_and_motions():
-    report = plan_and_execute("(on coffee_can_1 counter_1)", scene="grocery", seed=1)
+def test_every_action_carries_its_annotation_and_motions_and_leaves_a_snapshot(tmp_path):
+    report = plan_and_execute("(on coffee_can_1 counter_1)", scene="grocery", seed=1, snapshots=tmp_path)
     assert report.success
+    snapshots = sorted(tmp_path.glob("*.png"))
+    assert [path.name for path in snapshots][:2] == ["000_MoveBase.png", "001_FindObj.png"]
+    assert len(snapshots) == len(report.actions)
+    assert all(path.stat().st_size > 10_000 for path in snapshots)  # a rendered image, not an empty file
     pick = next(a for a in report.actions if a.name == "PickObject")
     assert pick.annotation == "I am picking up coffee_can_1 from display_1"
     assert pick.motions and all("status" in motion for motion in pick.motions)
