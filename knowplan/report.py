@@ -172,6 +172,8 @@ class ExecutionReport:
             f"status: {self.status}{' - ' + self.message if self.message else ''}",
             f"actions: {len(self.actions)} executed, {len(self.failures)} failed, {len(self.replans)} replans",
         ]
+        lines += [f"  goal {g['formula']} ({g['kind']}, priority {g['priority']}): {g['status']}"
+                  + (f" - {g['reason']}" if g.get("reason") else "") for g in self.goals]
         lines += [f"  failure: {f.action} -> {f.cause} {' '.join(f.objects)} {f.message}".rstrip() for f in self.failures]
         lines.append("time: " + ", ".join(f"{name} {self.timings.get(name, 0.0):.2f}s" for name in COMPONENTS))
         return "\n".join(lines)
