@@ -54,3 +54,13 @@ def test_an_interrupted_run_loads_as_interrupted_with_its_actions(tmp_path):
     loaded = ExecutionReport.load(path)
     assert loaded.status == "INTERRUPTED"
     assert [a.name for a in loaded.actions] == ["MoveBase"]
+
+
+def test_the_summary_names_each_goal_its_status_and_the_time_per_component():
+    report = ExecutionReport(goal="(on coffee_can_1 counter_1)")
+    report.add_goal({"formula": "(on coffee_can_1 counter_1)", "kind": "order", "priority": 10,
+                     "status": "GAVE_UP", "reason": "coffee_can_1 not found at display_1, storage_1"})
+    report.add_time("task", 0.5)
+    text = report.summary_text()
+    assert "goal (on coffee_can_1 counter_1) (order, priority 10): GAVE_UP - coffee_can_1 not found at display_1, storage_1" in text
+    assert "task 0.50s" in text
