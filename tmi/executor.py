@@ -552,7 +552,9 @@ class TaskMotionExecutor:
         """IK for every goal of a try and a motion plan between consecutive goals."""
         began = time.perf_counter()
         yaw = attempt.yaw
-        q = np.asarray(self.robot.arm_configuration(), float)
+        # the arm may rest a hair beyond a joint limit after tracking a path that ended at it:
+        # the planner would call such a start invalid (START_IN_COLLISION)
+        q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
         previous_goal = None
         plans = {}
         for step in spec.steps_with("arm_plan"):
@@ -850,7 +852,14 @@ class TaskMotionExecutor:
         answers = _safe(lambda: self.kb.ask("empty_slot", furniture.id, size, "P")) or []
         points = [np.asarray(a["P"], float) for a in answers if "P" in a]
         reachable = [p for p in points if self.arm.reach_to(p) <= self.max_reach - 0.1]
-        return ps.choose_slot(furniture, reachable or points, prefer_xy=self.arm.shoulder())
+        ranked = ps.choose_slot(furniture, reachable or points, prefer_xy=self.arm.shoulder())
+        # a slot right at the robot's front cramps the arm (the carried item meets the base):
+        # those go last, keeping the order otherwise (stable sort)
+        shoulder = np.asarray(self.arm.shoulder())[:2]
+        return sorted(ranked, key=lambda p: float(np.linalg.norm(np.asarray(p[:2]) - shoulder)) < self.SLOT_MIN_HORIZONTAL)
+
+    #: a release slot closer than this (horizontally) to the shoulder is tried last
+    SLOT_MIN_HORIZONTAL = 0.42
 
     def _plan_release_try(self, spec, item, place, slot, yaw, world_from_ee: Pose, run) -> _Try:
         """The item at the slot with the hand approaching along ``yaw``; mirrors the pick."""
@@ -866,8 +875,9 @@ class TaskMotionExecutor:
         item_goal = Pose((float(slot[0]), float(slot[1]), centre_z), rotated.orientation)
         release = item_goal.compose(self.held.ee_from_item.inverse())
         gad = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+        back = self._prerelease_distance(place, item_goal, gad)
         goals = {
-            "prerelease": Pose(tuple(np.asarray(release.position) - 0.10 * gad + self.release_above * _WORLD_Z),
+            "prerelease": Pose(tuple(np.asarray(release.position) - back * gad + self.release_above * _WORLD_Z),
                                release.orientation),
             "release": release,
             "retreat": Pose(tuple(np.asarray(release.position) - 0.10 * gad), release.orientation),
@@ -880,6 +890,26 @@ class TaskMotionExecutor:
         attempt.goals["item_goal"] = item_goal
         attempt.record = record
         return attempt
+
+    PRERELEASE_MIN, PRERELEASE_MAX = 0.10, 0.30
+
+    def _prerelease_distance(self, place: str, item_goal: Pose, gad: np.ndarray) -> float:
+        """How far the prerelease backs off from the release along the approach: the whole
+        carried item outside the furniture's front (a large box half inside the shelf at
+        the end of the free-space motion grazes the boards), at least ``PRERELEASE_MIN``."""
+        furniture = _safe(lambda: ps.furniture_of(self.kb, place)) if place else None
+        if furniture is None or self._is_container(place) or self.held is None:
+            return self.PRERELEASE_MIN
+        slot_floor = float(item_goal.position[2]) - 0.5 * self.held.size[2]
+        if furniture.size[2] <= slot_floor + 0.02:  # an open top (a counter): nothing to graze above
+            return self.PRERELEASE_MIN
+        into = -float(gad[:2] @ ps.front_normal(furniture))
+        if into < 0.3:
+            return self.PRERELEASE_MIN
+        depth = furniture.front_x - float(ps.local_xy(furniture, item_goal.position)[0])
+        # the item's extent along the approach (its footprint's half diagonal bounds it)
+        half = 0.5 * math.hypot(*self.held.size[:2])
+        return float(np.clip((depth + half) / into + self.PREGRASP_OUTSIDE, self.PRERELEASE_MIN, self.PRERELEASE_MAX))
 
     def _execute_release(self, spec, item, place, attempt: _Try, run: _Run) -> Outcome:
         began = time.perf_counter()
