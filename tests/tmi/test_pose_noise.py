@@ -1,0 +1,99 @@
+"""Grasps robust to perception error (paper IV.D.2: "If the pose of an object was noisy so
+the robot could not grasp the object, the robot tried again after updating the pose").
+
+Real simulator, perception, KB, OMPL; the ground truth is read only by the assertions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+import knowplan
+from kb.geometry import Pose
+from planners.actions import Action
+from sim import load_scene
+from sim.faults import FaultConfig
+from tmi import failures as fl
+from tmi import poses as ps
+from tmi.executor import HeldState, _Run
+
+
+def _find_and_approach(rig, item: str) -> None:
+    for action in (Action("MoveBase", ("robot_1", "counter_1", "display_1")),
+                   Action("FindObj", ("robot_1", item, "display_1")),
+                   Action("MoveBase", ("robot_1", "display_1", item))):
+        outcome = rig.tmi.execute(action)
+        assert outcome.success, outcome.message
+
+
+def test_an_item_under_a_shelf_board_is_believed_at_its_height(rig_factory):
+    # from the display's front the board of level 1 hides the top of the juice bottle:
+    # the half-seen cuboid is completed upward (it was believed 15 cm too low)
+    rig = rig_factory(load_scene("grocery"))
+    outcome = rig.tmi.execute(Action("MoveBase", ("robot_1", "counter_1", "display_1")))
+    assert outcome.success
+    assert rig.tmi.execute(Action("FindObj", ("robot_1", "juice_bottle_1", "display_1"))).success
+    believed = np.asarray(rig.kb.pose_of("juice_bottle_1").position)
+    truth = np.asarray(rig.world.ground_truth_pose("juice_bottle_1").position)
+    assert abs(believed[2] - truth[2]) < 0.01, (believed, truth)
+
+
+def test_a_box_seen_at_its_corner_gets_its_yaw_and_centre(rig_factory):
+    # from the close base pose the camera sees the front and a side of the cereal box; the
+    # minimum-area rectangle of those two faces is ambiguous (the hypotenuse), the edges are not
+    rig = rig_factory(load_scene("grocery"))
+    _find_and_approach(rig, "cereal_box_1")
+    run = _Run(Action("PickObject", ("robot_1", "cereal_box_1", "display_1")), fl.Deadline(10.0))
+    assert rig.tmi._look_closely("cereal_box_1", run)
+    believed = rig.kb.pose_of("cereal_box_1")
+    truth = rig.world.ground_truth_pose("cereal_box_1")
+    yaw_error = (believed.yaw - truth.yaw + math.pi / 2) % math.pi - math.pi / 2
+    assert abs(yaw_error) < math.radians(3), math.degrees(yaw_error)
+    assert np.linalg.norm(np.subtract(believed.position, truth.position)[:2]) < 0.01
+
+
+def test_the_close_look_fuses_frames_against_pose_noise(rig_factory):
+    # 1 cm noise per detection; the look right before the grasp fuses eight frames
+    rig = rig_factory(load_scene("grocery"), seed=3, faults=FaultConfig(pose_noise_m=0.01, seed=3))
+    _find_and_approach(rig, "juice_bottle_1")
+    truth = np.asarray(rig.world.ground_truth_pose("juice_bottle_1").position)
+    errors = []
+    for _ in range(4):
+        run = _Run(Action("PickObject", ("robot_1", "juice_bottle_1", "display_1")), fl.Deadline(10.0))
+        assert rig.tmi._look_closely("juice_bottle_1", run)
+        errors.append(np.linalg.norm(np.asarray(rig.kb.pose_of("juice_bottle_1").position)[:2] - truth[:2]))
+    assert max(errors) < 0.012, errors
+    assert np.mean(errors) < 0.008, errors
+
+
+def test_the_prerelease_keeps_a_large_box_outside_the_shelf(rig_factory):
+    rig = rig_factory(load_scene("grocery"))
+    tmi = rig.tmi
+    tmi.held = HeldState("cereal_box_1", rig.world.ground_truth_pose("cereal_box_1"), (0.16, 0.065, 0.24))
+    shelf = ps.furniture_of(rig.kb, "display_1")
+    slot = ps._world_xy(shelf, (shelf.front_x - 0.12, 0.2))
+    goal = Pose.from_xyz_yaw(float(slot[0]), float(slot[1]), shelf.levels[1] + 0.13, 0.0)
+    gad = -ps.front_normal(shelf)
+    gad = np.array([gad[0], gad[1], 0.0])
+    back = tmi._prerelease_distance("display_1", goal, gad)
+    # the whole footprint (half diagonal) behind the front face at the prerelease
+    deepest = 0.12 + 0.5 * math.hypot(0.16, 0.065)
+    assert back >= deepest, (back, deepest)
+    # on the counter's open top the short prerelease stays
+    counter = ps.furniture_of(rig.kb, "counter_1")
+    top = Pose.from_xyz_yaw(*ps._world_xy(counter, (counter.front_x - 0.12, 0.0)), counter.levels[-1] + 0.13, 0.0)
+    gad_c = -ps.front_normal(counter)
+    assert tmi._prerelease_distance("counter_1", top, np.array([gad_c[0], gad_c[1], 0.0])) == tmi.PRERELEASE_MIN
+
+
+def test_an_order_with_pose_noise_slip_and_base_slip_is_delivered():
+    # seed 0: the pick after the close look leaves the arm a hair beyond a joint limit; the
+    # release plans from the clipped configuration (every try was START_IN_COLLISION)
+    report = knowplan.plan_and_execute("(on juice_bottle_1 counter_1)", scene="grocery", seed=0,
+                                       faults={"pose_noise_m": 0.01, "grasp_slip_probability": 0.1,
+                                               "base_slip_max_m": 0.05})
+    steps = [(a.name, a.cause) for a in report.actions]
+    assert report.success, steps
+    assert not [s for s in steps if s[1] is not None], steps
