@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
 import numpy as np
@@ -164,6 +164,7 @@ class TaskMotionExecutor:
         self.look_frames = 3  # camera frames fused per look
         self.grasp_look_frames = 8  # frames fused by the close look right before a grasp
         self._look_attempts: dict[tuple[str, str], int] = {}
+        self._pick_failures: dict[str, int] = {}  # failed picks per item (shift the base)
         self._ik_failures: dict[tuple, fl.TryRecord] = {}  # IK verdicts that need no second query
         self._handlers = {
             "MoveBase": self._move_base,
@@ -206,10 +207,16 @@ class TaskMotionExecutor:
             return self._grasp_lost(self.held.item, run, f"after moving to {target}", action="MoveBase")
         return run.ok(f"base at {target} ({time.perf_counter() - began:.2f} s)")
 
+    #: (lateral, back) shifts of the base pose for an item after failed picks from there
+    #: (the paper: "tried again after updating the pose or changing its base pose")
+    BASE_VARIATIONS = ((0.0, 0.0), (0.07, 0.0), (-0.07, 0.0), (0.0, 0.06), (0.12, 0.03), (-0.12, 0.03))
+
     def _base_goal(self, target: str) -> Pose | None:
-        """Where to stand for ``target``: an item's reach pose or a furniture's front."""
+        """Where to stand for ``target``: an item's reach pose or a furniture's front; after
+        failed picks of the item, shifted sideways or back (another arm posture)."""
+        lateral, back = self.BASE_VARIATIONS[self._pick_failures.get(target, 0) % len(self.BASE_VARIATIONS)]
         try:
-            return ps.base_pose_for_target(self.kb, target, self.base_model)
+            return ps.base_pose_for_target(self.kb, target, self.base_model, lateral=lateral, back=back)
         except (ValueError, KeyError, TypeError):
             return None
 
@@ -399,9 +406,12 @@ class TaskMotionExecutor:
             return run.failed(Cause.MOTION_FAILED, f"PickObject({item}): the hand already holds {self.held.item}")
         self._look_closely(item, run)
         plan = self._plan_pick(spec, item, place, run)
-        if isinstance(plan, Outcome):
-            return plan
-        return self._execute_pick(spec, item, *plan, run)
+        outcome = plan if isinstance(plan, Outcome) else self._execute_pick(spec, item, *plan, run)
+        if outcome.success:
+            self._pick_failures.pop(item, None)
+        elif outcome.cause in (Cause.MOTION_FAILED, Cause.OUT_OF_REACH, Cause.GRASP_LOST):
+            self._pick_failures[item] = self._pick_failures.get(item, 0) + 1
+        return outcome
 
     def plan_pick(self, item: str, place: str = "") -> tuple[Outcome, dict | None]:
         """Plan (do not execute) a pick of ``item``: the outcome of planning and the motions.
@@ -465,6 +475,8 @@ class TaskMotionExecutor:
     #: downward tilts of the approach tried after the level hand (radians): a short object
     #: deep in a shelf leaves no room under a level wrist (it would rest on the board)
     PICK_PITCHES = (0.0, math.radians(30.0), math.radians(40.0))
+    #: items at least this tall are also tried grasped ``TALL_RAISE`` of their height above the centre
+    TALL_ITEM_M, TALL_RAISE = 0.18, 0.2
     #: the pregrasp leaves the fingertips this far outside the furniture's front
     PREGRASP_OUTSIDE = 0.03
     PREGRASP_MIN, PREGRASP_MAX = 0.10, 0.20
@@ -480,11 +492,18 @@ class TaskMotionExecutor:
         """
         attempt = _Try(yaw=grasp.approach_yaw + offset)
         records = []
-        for pitch in self.PICK_PITCHES:
+        height = float(self.kb.size_of(item)[2]) if _safe(lambda: self.kb.size_of(item)) else 0.0
+        variants = [(pitch, 0.0) for pitch in self.PICK_PITCHES]
+        if height >= self.TALL_ITEM_M:  # a tall item: also held higher up (the wrist clears the board below)
+            variants.append((0.0, self.TALL_RAISE * height))
+        centre_grasp = grasp
+        for pitch, raise_by in variants:
+            grasp = centre_grasp if not raise_by else replace(
+                centre_grasp, gcp=tuple(float(v) for v in np.asarray(centre_grasp.gcp) + raise_by * _WORLD_Z))
             for flip in (False, True):
                 if records and run.deadline.expired():
                     break
-                key = self._ik_key(item, pose, grasp, offset, pitch, flip)
+                key = self._ik_key(item, pose, grasp, offset, pitch, flip) + (round(raise_by, 3),)
                 known = self._ik_failures.get(key)
                 if known is not None:  # this variant's IK already failed in this very state
                     records.append(known)
@@ -647,6 +666,10 @@ class TaskMotionExecutor:
                 allowed = (item, support) if step.near or step.held else ()
                 result = self.arm_executor.follow_arm_path(attempt.plans[step.name].path, **self._follow_kwargs(allowed))
                 failure = self._execution_failure(step.name, item, result, run, began)
+                if failure is not None and step.held and not step.near and self.held is not None \
+                        and failure.cause is Cause.BLOCKED_BY and self._holds(item, grasp.width) \
+                        and self._carry_home(run):
+                    continue  # stopped on a neighbour while carrying it out: backed off, then home
                 if failure is not None:
                     return failure
             elif step.primitive == "gripper_close":
@@ -696,6 +719,24 @@ class TaskMotionExecutor:
         run.add("execution", time.perf_counter() - began)
         run.motions.append({"kind": "retrace", "status": getattr(getattr(outcome, "status", None), "name", "?"),
                             "time_s": float(getattr(outcome, "duration_s", 0.0)), "checks": 0, "planner": ""})
+
+    def _carry_home(self, run: _Run) -> bool:
+        """Holding the item after a safety stop (retraced off the contact): plan again, with
+        the held object's margin, to where the hand carries it. Whether that worked."""
+        q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
+        held = self._held_object_model()
+        if held is None:
+            return False
+        checker = self.arm.held_checker(q, exclude=self._held_ids(), held=held, margin=self.held_margin)
+        goal = self._carry_configuration(checker, q, np.asarray(self.robot.ready_configuration, float))
+        result = self.arm.plan(q, goal, checker, time_limit=max(0.2, run.deadline.remaining()))
+        run.motion("carry_home", result)
+        if not result.solved:
+            return False
+        began = time.perf_counter()
+        outcome = self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs())
+        run.add("execution", time.perf_counter() - began)
+        return getattr(getattr(outcome, "status", None), "name", "SUCCEEDED") == "SUCCEEDED"
 
     def _recover_arm(self, run: _Run) -> None:
         """After a safety stop: back to the ready configuration if a path exists."""
@@ -852,14 +893,7 @@ class TaskMotionExecutor:
         answers = _safe(lambda: self.kb.ask("empty_slot", furniture.id, size, "P")) or []
         points = [np.asarray(a["P"], float) for a in answers if "P" in a]
         reachable = [p for p in points if self.arm.reach_to(p) <= self.max_reach - 0.1]
-        ranked = ps.choose_slot(furniture, reachable or points, prefer_xy=self.arm.shoulder())
-        # a slot right at the robot's front cramps the arm (the carried item meets the base):
-        # those go last, keeping the order otherwise (stable sort)
-        shoulder = np.asarray(self.arm.shoulder())[:2]
-        return sorted(ranked, key=lambda p: float(np.linalg.norm(np.asarray(p[:2]) - shoulder)) < self.SLOT_MIN_HORIZONTAL)
-
-    #: a release slot closer than this (horizontally) to the shoulder is tried last
-    SLOT_MIN_HORIZONTAL = 0.42
+        return ps.choose_slot(furniture, reachable or points, prefer_xy=self.arm.shoulder())
 
     def _plan_release_try(self, spec, item, place, slot, yaw, world_from_ee: Pose, run) -> _Try:
         """The item at the slot with the hand approaching along ``yaw``; mirrors the pick."""

@@ -97,3 +97,20 @@ def test_an_order_with_pose_noise_slip_and_base_slip_is_delivered():
     steps = [(a.name, a.cause) for a in report.actions]
     assert report.success, steps
     assert not [s for s in steps if s[1] is not None], steps
+
+
+def test_after_a_failed_pick_the_base_pose_for_the_item_changes(rig_factory):
+    # "the robot tried again after updating the pose or changing its base pose" (IV.D.2)
+    rig = rig_factory(load_scene("grocery"))
+    rig.tell_true_pose("cereal_box_2")
+    first = rig.tmi._base_goal("cereal_box_2")
+    seen = [tuple(np.round(first.position[:2], 3))]
+    for failures in range(1, 4):
+        rig.tmi._pick_failures["cereal_box_2"] = failures
+        goal = rig.tmi._base_goal("cereal_box_2")
+        assert abs(goal.yaw - first.yaw) < 1e-9
+        seen.append(tuple(np.round(goal.position[:2], 3)))
+    assert len(set(seen)) == len(seen), seen            # each retry from another base pose
+    assert max(np.linalg.norm(np.subtract(s, seen[0])) for s in seen) <= 0.13
+    rig.tmi._pick_failures.clear()                       # a successful pick resets the shifts
+    assert np.allclose(rig.tmi._base_goal("cereal_box_2").position, first.position)
