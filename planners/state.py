@@ -103,19 +103,27 @@ def _places_of(state: SymbolicState, item: str) -> set[str]:
 
 
 def _release_facts(kb: Any, state: SymbolicState, places: list[str], items: list[str]) -> None:
+    """Where an occluder may be set down: back on its own furniture (Figure 19a).
+
+    Only when every release there has failed for an item in the hand may it go onto any
+    other furniture's front (storage, counter): otherwise the planner, which has no
+    action costs, would as gladly carry an occluder to the counter.
+    """
     failed = {(a["T"], a["F"]) for a in _told(kb, NO_RELEASE, "T", "F")}
-    for place in places:
-        if (place, place) not in failed:
-            state.add("release_from", place, place)
+    stranded = False
     for item in items:
-        if not state.holds("holding", item):
-            continue
-        origins = {a["F"] for a in _ask(kb, "believed_at", item, "F")}
+        held = state.holds("holding", item)
+        origins = {a["F"] for a in _ask(kb, "believed_at", item, "F")} if held else set()
         for answer in _ask(kb, "occludes", item, "T"):
             origins |= _places_of(state, answer["T"])
-        for place in sorted(origins & set(places)):
-            if (item, place) not in failed:
-                state.add("release_from", item, place)
+        viable = [place for place in sorted(origins & set(places)) if (item, place) not in failed]
+        for place in viable:
+            state.add("release_from", item, place)
+        stranded |= held and not viable
+    if stranded:
+        for place in places:
+            if (place, place) not in failed:
+                state.add("release_from", place, place)
 
 
 def _blocked_targets(kb: Any, state: SymbolicState, robot: str) -> None:

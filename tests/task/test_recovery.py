@@ -52,7 +52,7 @@ def test_release_aside_failing_everywhere_but_one_place_still_clears_the_target(
     kb, executor = _world(OCCLUDED, fail=fail)
     manager = TaskManager(kb, executor, planner=planner)
     manager.order("CoffeeCan")
-    [report] = manager.run()
+    [report] = manager.run(until_idle=False)  # the moved occluder may leave a restock due
     assert report.status is GoalStatus.ACHIEVED, (report.reason, _strs(report))
     asides = [(str(o.action), o.success) for o in report.outcomes if o.action.name == "ReleaseAside"]
     assert [ok for _, ok in asides] == [False, False, False, True]
