@@ -9,14 +9,13 @@ never handed to the KB: the robot perceives them.
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 from typing import Any, Callable
 
 from kb.errors import DomainError, KnowplanError, PlanNotFound
 from kb.knowledge_base import KnowledgeBase
 from planners.actions import Action, Outcome
-from planners.manager import GoalReport, GoalStatus, TaskManager
+from planners.manager import GoalReport, TaskManager
 from planners.motion import PLANNERS as MOTION_PLANNERS
 from planners.task import TaskPlanner
 from sim import FaultConfig, Scene, SimWorld, load_scene
@@ -159,8 +158,6 @@ class Engine:
         })
         self.report.add_time("kb", goal_report.timings.get("kb", 0.0))
         self.report.add_time("task", goal_report.timings.get("task", 0.0))
-        if goal_report.status is GoalStatus.GAVE_UP and not goal_report.reason:
-            goal_report.reason = "gave up"
 
     def _final_state(self) -> dict[str, Any]:
         try:

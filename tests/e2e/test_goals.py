@@ -12,19 +12,26 @@ def _goal_sequence(report) -> list[str]:
     return sequence
 
 
+def _post_once_after_first_action(engine, goal: str) -> list:
+    """Hook the engine so ``goal`` is posted right after the first action; returns the
+    list that receives the posted Goal."""
+    posted: list = []
+
+    def post(record) -> None:
+        if not posted:
+            posted.append(engine.post_goal(goal))
+
+    engine.action_hooks.append(post)
+    return posted
+
+
 def test_idle_robot_restocks_the_display_and_an_order_placed_meanwhile_is_served_first(engine_factory):
     engine = engine_factory("grocery")
     restock = [g for g in engine.manager.check_replenishment() if g.cls == "MilkCarton"]
     assert restock, "the display lacks milk, the storage has it: the rule posts a restock goal"
     for other in [entry for entry in engine.manager.queue if entry.goal is not restock[0]]:
         engine.manager.queue.remove(other)  # keep the run short: one restock goal
-    ordered = []
-
-    def order_once(record) -> None:
-        if not ordered:
-            ordered.append(engine.post_goal("(on coffee_can_1 counter_1)"))
-
-    engine.action_hooks.append(order_once)
+    ordered = _post_once_after_first_action(engine, "(on coffee_can_1 counter_1)")
     report = engine.run(until_idle=False)
 
     restock_formula, order_formula = restock[0].formula, ordered[0].formula
@@ -39,13 +46,7 @@ def test_idle_robot_restocks_the_display_and_an_order_placed_meanwhile_is_served
 def test_an_order_placed_during_another_order_waits_behind_it(engine_factory):
     engine = engine_factory("grocery")
     first = engine.post_goal("(on coffee_can_1 counter_1)")
-    second = []
-
-    def order_once(record) -> None:
-        if not second:
-            second.append(engine.post_goal("(on cookie_box_1 counter_1)"))
-
-    engine.action_hooks.append(order_once)
+    second = _post_once_after_first_action(engine, "(on cookie_box_1 counter_1)")
     report = engine.run(until_idle=False)
     assert _goal_sequence(report) == [first.formula, second[0].formula]
     assert report.success, report.summary_text()

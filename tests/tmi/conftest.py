@@ -9,6 +9,7 @@ from __future__ import annotations
 import pytest
 
 from kb.knowledge_base import KnowledgeBase
+from knowplan.engine import knowledge_from_scene
 from sim import SimWorld, load_scene
 from sim.perception import Perception
 from sim.scene import scene_from_dict
@@ -16,14 +17,7 @@ from tmi.executor import TaskMotionExecutor
 
 
 def kb_from_scene(scene, robot) -> KnowledgeBase:
-    kb = KnowledgeBase(loader="rdflib")
-    for f in scene.furniture:
-        kb.add_furniture(f.id, f.cls, pose=f.world_from_furniture(), size=f.size, levels=f.levels)
-    for item in scene.items:
-        cls = item.cls if item.cls in kb.ontology.subclasses("Item") else "Item"  # sim knows a few more classes
-        kb.add_item(item.id, cls, size=item.size, mass=item.mass, believed_at=item.believed_at)
-    kb.add_robot(scene.robot.id, hand=robot.hand_id, base_pose=robot.base_pose(), time=0.0)
-    return kb
+    return knowledge_from_scene(scene, robot, loader="rdflib")
 
 
 class Rig:
