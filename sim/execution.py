@@ -264,8 +264,10 @@ def open_gripper(world, *, settle_s: float = 0.5) -> ExecutionResult:
     world.begin_action()
     start = world.time
     released = world.grasped
-    _release_constraint(world)
+    # the fingers part first, then the object is let go: a rigid grasp has no finger
+    # drag the object along while opening, so it stands centred between open fingers
     _drive_fingers(world, world.robot.max_opening, steps=60)
+    _release_constraint(world)
     world.settle(settle_s)
     return ExecutionResult(ExecutionStatus.SUCCEEDED, "open_gripper", duration_s=world.time - start,
                            details={"released": released})

@@ -151,9 +151,13 @@ class Robot:
                                     forces=[200.0] * len(joints), physicsClientId=self.client)
 
     def _set_finger_friction(self) -> None:
-        """High finger friction so a friction grasp also holds before the constraint is made."""
+        """High finger friction so a friction grasp also holds before the constraint is made.
+
+        The URDF's ``friction_anchor`` is switched off: with it a finger that merely
+        touches a released box (an off-centre grasp) keeps hold of it, and the open hand
+        drags the box along as it backs out."""
         for joint in self.finger_joints:
-            p.changeDynamics(self.body, joint, lateralFriction=1.5, physicsClientId=self.client)
+            p.changeDynamics(self.body, joint, lateralFriction=1.5, frictionAnchor=0, physicsClientId=self.client)
 
     # ------------------------------------------------------------------- base
     def base_pose(self) -> Pose:

@@ -50,3 +50,20 @@ def test_an_order_placed_during_another_order_waits_behind_it(engine_factory):
     report = engine.run(until_idle=False)
     assert _goal_sequence(report) == [first.formula, second[0].formula]
     assert report.success, report.summary_text()
+
+
+def test_the_store_demo_serves_both_orders_and_then_restocks_the_display(engine_factory):
+    """``knowplan demo grocery``: an order, restocking when idle, a second order placed
+    during restocking served first; afterwards every restock goal is achieved, so the empty
+    hand left each release free of the item it put down (the base was never blocked by it)."""
+    from knowplan.scenarios import run_demo
+
+    engine = engine_factory("grocery")
+    report = run_demo(engine, printer=lambda line: None)
+    assert report.success, report.summary_text()
+    kinds = [(goal["kind"], goal["status"]) for goal in report.goals]
+    assert ("order", "ACHIEVED") in kinds and kinds.count(("order", "ACHIEVED")) == 2
+    assert any(kind == "replenish" for kind, _ in kinds)
+    assert all(status == "ACHIEVED" for _, status in kinds), kinds
+    assert engine.kb.ask("on_physical", "cookie_box_1", "counter_1") == [{}]
+    assert not [a for a in report.actions if a.cause == "BASE_BLOCKED"]
