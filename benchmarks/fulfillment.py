@@ -1,7 +1,8 @@
 """End-to-end fulfillment with faults on (issue 6): 50 seeded episodes of a random order.
 
 Each episode builds the grocery store anew from its seed, orders one item from the
-display to the counter (one target in three is an occluded one), and runs the whole
+display to the counter (one target in three is an occluded one; only items the gripper
+can hold are ordered, as the paper chose graspable products), and runs the whole
 stack: perception, KB, task planning, TMI, OMPL, PyBullet. Faults: pose noise sigma
 1 cm, grasp slip probability 0.1, base slip up to 5 cm.
 
@@ -26,13 +27,23 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from knowplan.engine import Engine  # noqa: E402
 from knowplan.report import COMPONENTS  # noqa: E402
 from sim import load_scene  # noqa: E402
+from tmi.grasps import GripperModel  # noqa: E402
 
 FAULTS = {"pose_noise_m": 0.01, "grasp_slip_probability": 0.1, "base_slip_max_m": 0.05}
 DISPLAY, COUNTER = "display_1", "counter_1"
 
 
+def too_wide(scene, gripper: GripperModel | None = None) -> list[str]:
+    """Display items the gripper cannot close on from any side (an order of one ends NO_GRASP)."""
+    gripper = gripper or GripperModel()
+    return [item.id for item in scene.items
+            if item.placement and item.placement.on == DISPLAY and not gripper.fits(min(item.size[:2]))]
+
+
 def occluded_and_clear(scene) -> tuple[list[str], list[str]]:
-    """Display items split by whether another item stands in front of them (scene geometry)."""
+    """Orderable display items (not too wide for the gripper) split by whether another item
+    stands in front of them (scene geometry)."""
+    excluded = set(too_wide(scene))
     items = [item for item in scene.items if item.placement and item.placement.on == DISPLAY]
     occluded, clear = [], []
     for item in items:
@@ -42,7 +53,8 @@ def occluded_and_clear(scene) -> tuple[list[str], list[str]]:
             and other.placement.offset[0] > item.placement.offset[0]
             and abs(other.placement.offset[1] - item.placement.offset[1]) < (other.size[1] + item.size[1]) / 2
         ]
-        (occluded if in_front else clear).append(item.id)
+        if item.id not in excluded:
+            (occluded if in_front else clear).append(item.id)
     return occluded, clear
 
 
@@ -58,20 +70,23 @@ def run_episode(seed: int, target: str) -> dict:
         report = engine.run(until_idle=False)
     return {
         "seed": seed, "target": target, "success": report.success, "status": report.status,
+        "message": report.message,
         "replans": len(report.replans), "actions": len(report.actions),
         "wall_s": time.perf_counter() - started, "components": dict(report.timings),
     }
 
 
-def summarise(episodes: list[dict]) -> dict:
+def summarise(episodes: list[dict], not_ordered: list[str]) -> dict:
     return {
         "episodes": len(episodes),
+        "not_ordered_too_wide": not_ordered,
         "success_rate": sum(e["success"] for e in episodes) / len(episodes),
         "replans_mean": statistics.fmean(e["replans"] for e in episodes),
         "median_wall_s": statistics.median(e["wall_s"] for e in episodes),
         "components_s": {c: statistics.median(e["components"].get(c, 0.0) for e in episodes) for c in COMPONENTS},
         "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
-        "failed": [{"seed": e["seed"], "target": e["target"], "status": e["status"]} for e in episodes if not e["success"]],
+        "failed": [{"seed": e["seed"], "target": e["target"], "status": e["status"], "message": e["message"]}
+                   for e in episodes if not e["success"]],
     }
 
 
@@ -103,12 +118,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--plot", help="save a plot of time per component per episode")
     arguments = parser.parse_args(argv)
 
-    occluded, clear = occluded_and_clear(load_scene("grocery"))
+    scene = load_scene("grocery")
+    occluded, clear = occluded_and_clear(scene)
     episodes = []
     for seed in tqdm(range(arguments.seed, arguments.seed + arguments.episodes), desc="episodes", file=sys.stderr):
         target = choose_target(np.random.default_rng(seed), occluded, clear)
         episodes.append(run_episode(seed, target))
-    summary = summarise(episodes)
+    summary = summarise(episodes, too_wide(scene))
     if arguments.plot:
         plot(episodes, arguments.plot)
     if arguments.json:
@@ -121,8 +137,10 @@ def main(argv: list[str] | None = None) -> int:
     for component, seconds in summary["components_s"].items():
         print(f"  {component:<16} {seconds:.2f} s (median)")
     print(f"peak RSS MB        {summary['peak_rss_mb']:.0f}")
+    print(f"not ordered        {', '.join(summary['not_ordered_too_wide']) or '-'} (wider than the gripper opens)")
     for failure in summary["failed"]:
-        print(f"  failed: seed {failure['seed']} target {failure['target']}: {failure['status']}")
+        print(f"  failed: seed {failure['seed']} target {failure['target']}: {failure['status']} - "
+              f"{failure['message']}")
     return 0
 
 

@@ -665,11 +665,16 @@ class TaskMotionExecutor:
             if step.primitive == "arm_plan":
                 allowed = (item, support) if step.near or step.held else ()
                 result = self.arm_executor.follow_arm_path(attempt.plans[step.name].path, **self._follow_kwargs(allowed))
-                failure = self._execution_failure(step.name, item, result, run, began)
-                if failure is not None and step.held and not step.near and self.held is not None \
-                        and failure.cause is Cause.BLOCKED_BY and self._holds(item, grasp.width) \
-                        and self._carry_home(run):
-                    continue  # stopped on a neighbour while carrying it out: backed off, then home
+                failure = self._execution_failure(step.name, item, result, run, began, support=support)
+                if failure is not None and step.held and self.held is not None \
+                        and failure.cause in (Cause.BLOCKED_BY, Cause.MOTION_FAILED) and self._holds(item, grasp.width):
+                    if self._free_and_carry(item, support, attempt, failure.objects, run):
+                        break  # stopped on a neighbour while carrying it out: freed, then home
+                    if self._over(support):
+                        return self._let_go(item, failure, run)
+                    # the hand does hold it (stuck): the planner must know to put it down
+                    self._tell_held(item)
+                    return failure
                 if failure is not None:
                     return failure
             elif step.primitive == "gripper_close":
@@ -683,12 +688,61 @@ class TaskMotionExecutor:
         run.add("execution", time.perf_counter() - began)
         if not self._holds(item, grasp.width):
             return self._grasp_lost(item, run, "after lifting it")
+        self._tell_held(item)
+        return run.ok(f"picked {item} at yaw {math.degrees(attempt.yaw):.0f} deg after {run.tries} tries")
+
+    def _tell_held(self, item: str) -> None:
         now = self.clock()
         _call(self.kb, "grasped", item, self.robot.hand_id, now)
         _call(self.kb, "set_hand", True, float(self.robot.gripper_opening()), now)
-        return run.ok(f"picked {item} at yaw {math.degrees(attempt.yaw):.0f} deg after {run.tries} tries")
 
-    def _execution_failure(self, step: str, item: str, result, run: _Run, began: float) -> Outcome | None:
+    def _over(self, furniture_id: str) -> bool:
+        """Whether the hand is over ``furniture_id``'s footprint (letting go there sets the
+        item down on it rather than dropping it on the floor)."""
+        furniture = _safe(lambda: ps.furniture_of(self.kb, furniture_id)) if furniture_id else None
+        if furniture is None:
+            return False
+        local = ps.local_xy(furniture, self.robot.ee_pose().position)
+        return abs(local[0]) < 0.5 * furniture.size[0] and abs(local[1]) < 0.5 * furniture.size[1]
+
+    def _let_go(self, item: str, failure: Outcome, run: _Run) -> Outcome:
+        """Stuck holding ``item`` in the furniture it came from: open the hand there (the
+        item stays on its support), back the empty hand out and fold the arm, so the
+        robot can move again; the item's pose is unknown until perceived again."""
+        self.held = None
+        _safe(self.arm_executor.open_gripper)
+        self._tell_not_held(item)
+        self._back_out(item, run)
+        self._ensure_ready(run)
+        return run.failed(Cause.MOTION_FAILED, f"{failure.message}; no way out holding {item}: let go of it "
+                                               f"and backed out", failure.objects)
+
+    def _free_and_carry(self, item: str, support: str, attempt: _Try, touching, run: _Run) -> bool:
+        """Holding ``item`` after a safety stop on the way out: to the carry pose, and if
+        the arm cannot plan from where it stopped (the item still touches the neighbour or
+        the board), first a straight line of the hand out to the postgrasp pose, brushing
+        what it touches. Whether the item is now carried clear of the furniture."""
+        if self._carry_home(run, allowed=tuple(touching)):
+            return True
+        goal = attempt.goals.get("postgrasp")
+        if goal is None:
+            return False
+        brushed = tuple(dict.fromkeys([*touching, *([support] if support else [])]))
+        q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
+        checker = self.arm.checker(exclude=[*brushed, *self._held_ids()], held=self._held_object_model())
+        result = self.arm.cartesian(q, goal, checker)
+        run.motion("escape", result)
+        if not result.solved:
+            return False
+        began = time.perf_counter()
+        outcome = self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs(brushed))
+        run.add("execution", time.perf_counter() - began)
+        if getattr(getattr(outcome, "status", None), "name", "SUCCEEDED") != "SUCCEEDED":
+            return False
+        return self._carry_home(run, allowed=brushed)
+
+    def _execution_failure(self, step: str, item: str, result, run: _Run, began: float, *,
+                           support: str = "") -> Outcome | None:
         """Turn a failed arm execution into a cause: a drop is GRASP_LOST, a safety stop on
         contact is BLOCKED_BY the bodies hit (perceive again, relocate or retry)."""
         status = getattr(getattr(result, "status", None), "name", "SUCCEEDED")
@@ -701,26 +755,27 @@ class TaskMotionExecutor:
             action = "ReleaseObject" if run.action.name.startswith("Release") else "PickObject"
             return self._grasp_lost(self.held.item if self.held else item, run, f"during {step}", action=action)
         contacts = tuple(c for c in getattr(result, "contacts", ()) if self._movable(c) and c != item)
-        self._retrace(result, run)
+        # carrying the item, backing off may brush the furniture it came from
+        self._retrace(result, run, also_allowed=(support,) if support and self.held is not None else ())
         self._recover_arm(run)
         if contacts:
             return run.failed(Cause.BLOCKED_BY, f"{step}: the arm stopped on contact with {', '.join(contacts)}", contacts)
         return run.failed(Cause.MOTION_FAILED, f"{step}: execution failed ({status}: {getattr(result, 'message', '')})")
 
-    def _retrace(self, result, run: _Run) -> None:
+    def _retrace(self, result, run: _Run, also_allowed=()) -> None:
         """After a safety stop, back along the part of the path already run (it was free
         when planned) so that the arm, and what it carries, no longer touches anything."""
         back = (getattr(result, "details", None) or {}).get("retrace")
         if not back:
             return
         began = time.perf_counter()
-        allowed = tuple(getattr(result, "contacts", ()))
+        allowed = tuple(getattr(result, "contacts", ())) + tuple(also_allowed)
         outcome = _safe(lambda: self.arm_executor.follow_arm_path(back, **self._follow_kwargs(allowed)))
         run.add("execution", time.perf_counter() - began)
         run.motions.append({"kind": "retrace", "status": getattr(getattr(outcome, "status", None), "name", "?"),
                             "time_s": float(getattr(outcome, "duration_s", 0.0)), "checks": 0, "planner": ""})
 
-    def _carry_home(self, run: _Run) -> bool:
+    def _carry_home(self, run: _Run, allowed=()) -> bool:
         """Holding the item after a safety stop (retraced off the contact): plan again, with
         the held object's margin, to where the hand carries it. Whether that worked."""
         q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
@@ -734,7 +789,8 @@ class TaskMotionExecutor:
         if not result.solved:
             return False
         began = time.perf_counter()
-        outcome = self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs())
+        # ``allowed``: what the item touched where it stopped (the plan leaves it at once)
+        outcome = self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs(allowed))
         run.add("execution", time.perf_counter() - began)
         return getattr(getattr(outcome, "status", None), "name", "SUCCEEDED") == "SUCCEEDED"
 

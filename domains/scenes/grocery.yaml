@@ -5,14 +5,16 @@ name: grocery
 description: >
   Small retail store: counter_1 where the customer waits, display_1 (three-level shelf,
   front faces +x world) and storage_1 (three-level shelf, front faces -x world).
-  Back-row items stand behind taller or equal front-row items and are occluded when the
+  Back-row items stand behind taller front-row items and are occluded when the
   head camera looks straight at them (snack_can_2 behind juice_bottle_1, soup_can_2 behind
   water_bottle_1, cookie_box_2 behind cookie_box_1, tea_box_1 behind coffee_can_1,
   cereal_box_2 behind cereal_box_1, soda_can_2 behind soda_can_1 in the storage).
+  The lowest boards hold a front row only: reaching the back row there, the Panda's
+  forearm meets the board above.
   coffee_can_1 is the only CoffeeCan on the display (front row, middle level, centre);
   coffee_can_2 is in the storage. SodaCan and MilkCarton are stocked in the storage
   only (replenishment). Free display slots (furniture frame offsets, front row x = 0.09):
-  level 0 y = 0.0 and 0.36; level 1 y = -0.18 and 0.36; level 2 y = -0.18, 0.18
+  level 0 y = -0.18, 0.0, 0.18 and 0.36; level 1 y = -0.18; level 2 y = -0.18
   (and every back-row slot not listed below).
 
 known_a_priori:
@@ -33,23 +35,15 @@ cameras:
 furniture:
   - {id: counter_1, cls: Counter, pose: {x: 1.5, y: 2.5, yaw: -1.5707963}, size: [0.6, 1.2, 0.75],
      levels: [0.75], colour: [0.55, 0.42, 0.3]}
-  - {id: display_1, cls: Shelf, pose: {x: 0.0, y: 0.0, yaw: 0.0}, size: [0.4, 1.0, 1.45],
+  - {id: display_1, cls: Shelf, pose: {x: 0.0, y: 0.0, yaw: 0.0}, size: [0.4, 1.0, 1.55],
      levels: [0.45, 0.80, 1.15], board: 0.02, colour: [0.85, 0.8, 0.7]}
-  - {id: storage_1, cls: Shelf, pose: {x: 3.0, y: -2.5, yaw: 3.1415927}, size: [0.4, 1.0, 1.45],
+  - {id: storage_1, cls: Shelf, pose: {x: 3.0, y: -2.5, yaw: 3.1415927}, size: [0.4, 1.0, 1.55],
      levels: [0.45, 0.80, 1.15], board: 0.02, colour: [0.6, 0.65, 0.7]}
 
 items:
-  # ---- display_1, level 0 (z 0.45)
+  # ---- display_1, level 0 (z 0.45): a front row only (the back row is out of the arm's reach)
   - {id: soup_can_1, cls: SoupCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.35,
      colour: [0.8, 0.1, 0.1], placement: {on: display_1, level: 0, offset: [0.09, -0.36]}}
-  - {id: soup_can_2, cls: SoupCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.35,
-     colour: [0.8, 0.1, 0.1], placement: {on: display_1, level: 0, offset: [-0.09, 0.18]}}    # behind water_bottle_1
-  - {id: juice_bottle_1, cls: JuiceBottle, shape: cylinder, size: [0.065, 0.065, 0.22], mass: 0.5,
-     colour: [1.0, 0.6, 0.1], placement: {on: display_1, level: 0, offset: [0.09, -0.18]}}
-  - {id: snack_can_2, cls: SnackCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.15,
-     colour: [0.9, 0.8, 0.1], placement: {on: display_1, level: 0, offset: [-0.09, -0.18]}}  # behind juice_bottle_1
-  - {id: water_bottle_1, cls: WaterBottle, shape: cylinder, size: [0.065, 0.065, 0.21], mass: 0.5,
-     colour: [0.5, 0.8, 1.0], placement: {on: display_1, level: 0, offset: [0.09, 0.18]}}
   # ---- display_1, level 1 (z 0.80)
   - {id: cookie_box_1, cls: CookieBox, shape: box, size: [0.12, 0.06, 0.18], mass: 0.2,
      colour: [0.6, 0.35, 0.15], placement: {on: display_1, level: 1, offset: [0.09, -0.36]}}
@@ -61,6 +55,10 @@ items:
      colour: [0.2, 0.6, 0.3], placement: {on: display_1, level: 1, offset: [-0.09, 0.0]}}      # behind coffee_can_1
   - {id: snack_can_1, cls: SnackCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.15,
      colour: [0.9, 0.8, 0.1], placement: {on: display_1, level: 1, offset: [0.09, 0.18]}}
+  - {id: juice_bottle_1, cls: JuiceBottle, shape: cylinder, size: [0.065, 0.065, 0.22], mass: 0.5,
+     colour: [1.0, 0.6, 0.1], placement: {on: display_1, level: 1, offset: [0.09, 0.36]}}
+  - {id: snack_can_2, cls: SnackCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.15,
+     colour: [0.9, 0.8, 0.1], placement: {on: display_1, level: 1, offset: [-0.09, 0.36]}}   # behind juice_bottle_1
   # ---- display_1, level 2 (z 1.15)
   - {id: cereal_box_1, cls: CerealBox, shape: box, size: [0.16, 0.065, 0.24], mass: 0.35,
      colour: [0.95, 0.85, 0.3], placement: {on: display_1, level: 2, offset: [0.09, -0.36]}}
@@ -70,6 +68,10 @@ items:
      colour: [0.1, 0.5, 0.2], placement: {on: display_1, level: 2, offset: [0.09, 0.0]}}
   - {id: mug_1, cls: Mug, shape: cylinder, size: [0.08, 0.08, 0.095], mass: 0.3,
      colour: [0.9, 0.9, 0.95], placement: {on: display_1, level: 2, offset: [0.09, 0.36]}}
+  - {id: water_bottle_1, cls: WaterBottle, shape: cylinder, size: [0.065, 0.065, 0.21], mass: 0.5,
+     colour: [0.5, 0.8, 1.0], placement: {on: display_1, level: 2, offset: [0.09, 0.18]}}
+  - {id: soup_can_2, cls: SoupCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.35,
+     colour: [0.8, 0.1, 0.1], placement: {on: display_1, level: 2, offset: [-0.09, 0.18]}}    # behind water_bottle_1
   # ---- storage_1 (front faces -x world)
   - {id: soda_can_1, cls: SodaCan, shape: cylinder, size: [0.066, 0.066, 0.12], mass: 0.35,
      colour: [0.7, 0.0, 0.0], placement: {on: storage_1, level: 1, offset: [0.09, -0.18]}}
