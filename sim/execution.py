@@ -23,6 +23,7 @@ BASE_STEP_RAD = 0.1
 ARM_FORCE = 250.0
 FINGER_FORCE = 40.0
 SUBSTEPS = 4              # physics steps per interpolated waypoint
+LINGER_WAYPOINTS = 20     # how long a contact present at a motion's start may last
 
 
 class ExecutionStatus(enum.Enum):
@@ -99,6 +100,9 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> Execution
         lift_slip_end = len(_interpolate([start_q, path[0]], ARM_STEP_RAD)) - 1
     elif world.grasped and world.injector.slip_in_transport():
         slip_at = len(waypoints) // 2
+    # a contact already there at the start (a carried item resting a hair against a board)
+    # is tolerated while the motion leaves it, for the first LINGER_WAYPOINTS at most
+    lingering = set(unexpected_contacts(world, allowed))
     for index, q in enumerate(waypoints):
         if slip_at is not None and index == slip_at:
             return _slip(world, start_time, "during transport")
@@ -108,6 +112,8 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> Execution
         if lift_slip_end is not None and (index >= lift_slip_end or _lifted(world) >= world.faults.slip_lift_m):
             return _slip(world, start_time, "while lifting it off its support")
         hits = unexpected_contacts(world, allowed)
+        lingering = lingering & set(hits) if index < LINGER_WAYPOINTS else set()
+        hits = [h for h in hits if h not in lingering]
         if hits:
             _freeze_arm(world)
             return ExecutionResult(ExecutionStatus.COLLISION, "arm", contacts=tuple(hits), held=world.held_object(),

@@ -320,6 +320,16 @@ class TaskMotionExecutor:
         checker = self.arm.checker(exclude=self._held_ids(), held=self._held_object_model())
         result = self.arm.plan(q, ready, checker)
         run.motion("return_ready", result)
+        if result.status is MotionStatus.START_IN_COLLISION:
+            # the empty hand rests against something (a neighbour of a released item, a
+            # board): back it out along its approach axis first, brushing what it touches
+            with checker.preserved_state():
+                checker.refresh()
+                touching = self.arm.names(checker.colliding_bodies(q))
+            if touching and self._back_out(touching, run):
+                q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
+                result = self.arm.plan(q, ready, self.arm.checker())
+                run.motion("return_ready", result)
         if result.solved:
             began = time.perf_counter()
             self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs())
@@ -479,7 +489,7 @@ class TaskMotionExecutor:
     TALL_ITEM_M, TALL_RAISE = 0.18, 0.2
     #: the pregrasp leaves the fingertips this far outside the furniture's front
     PREGRASP_OUTSIDE = 0.03
-    PREGRASP_MIN, PREGRASP_MAX = 0.10, 0.20
+    PREGRASP_MIN, PREGRASP_MAX, PREGRASP_MAX_TILTED = 0.10, 0.30, 0.20
 
     def _plan_pick_try(self, spec, item, support, pose, grasp, offset, run) -> _Try:
         """Goal poses of one try, IK for each, then a plan for every arm step (nothing moves).
@@ -509,6 +519,9 @@ class TaskMotionExecutor:
                     records.append(known)
                     continue
                 pre = self._pregrasp_distance(support, grasp, offset)
+                if pitch and self._board_above(support, grasp.gcp[2]):
+                    # a tilted hand enters from nearer: farther out it would meet the board above
+                    pre = min(pre, self.PREGRASP_MAX_TILTED)
                 grasp_ee = gr.grasp_pose(grasp, offset, flip=flip, pitch=pitch)
                 # a tilted hand still enters level (just above the grasp height): along its
                 # own axis it would come down from near the board above
@@ -553,6 +566,11 @@ class TaskMotionExecutor:
             if pose is not None:
                 poses[name] = pose
         return poses
+
+    def _board_above(self, support: str, z: float) -> bool:
+        """Whether ``support`` has a board (or its top) above height ``z`` (a shelf does, a table not)."""
+        furniture = _safe(lambda: ps.furniture_of(self.kb, support)) if support else None
+        return furniture is not None and furniture.size[2] > float(z) + 0.02
 
     def _pregrasp_distance(self, support: str, grasp: gr.Grasp, offset: float) -> float:
         """How far the pregrasp backs off from the GCP: the fingertips outside the front
@@ -840,30 +858,33 @@ class TaskMotionExecutor:
     #: how far the empty hand backs out along its approach axis after losing the item
     BACK_OUT_M = 0.15
 
-    def _back_out(self, item: str, run: _Run) -> None:
-        """After a slip the open hand may still be around the item in the shelf: a straight
-        line back along the approach axis (and a little up) before folding the arm."""
-        q = np.asarray(self.robot.arm_configuration(), float)
+    def _back_out(self, touching: str | tuple[str, ...], run: _Run) -> bool:
+        """After a slip the open hand may still be around the item in the shelf (or rest
+        against what it ``touching``): a straight line back along the approach axis (and a
+        little up) before folding the arm. Whether the hand backed out."""
+        touching = (touching,) if isinstance(touching, str) else tuple(touching)
+        q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
         ready = np.asarray(self.robot.ready_configuration, float)
         if np.max(np.abs(q - ready)) < 1e-2:
-            return
+            return False
         ee = self.robot.ee_pose()
         approach = ee.matrix()[:3, 2].copy()
         approach[2] = 0.0
         norm = float(np.linalg.norm(approach))
         if norm < 1e-6:
-            return
+            return False
         back = -approach / norm
-        checker = self.arm.checker(exclude=[item])
+        checker = self.arm.checker(exclude=list(touching))
         for distance, up in ((self.BACK_OUT_M, 0.01), (0.10, 0.0), (0.06, 0.0)):
             goal = Pose(tuple(np.asarray(ee.position) + distance * back + up * _WORLD_Z), ee.orientation)
             result = self.arm.cartesian(q, goal, checker)
             run.motion("back_out", result)
             if result.solved:
                 began = time.perf_counter()
-                self.arm_executor.follow_arm_path(result.path[1:] or result.path, allowed_contacts=(item,))
+                self.arm_executor.follow_arm_path(result.path[1:] or result.path, allowed_contacts=touching)
                 run.add("execution", time.perf_counter() - began)
-                return
+                return True
+        return False
 
     # ================================================================= ReleaseObject
     def _release(self, spec: ActionSpec, args: dict, run: _Run) -> Outcome:
@@ -1012,8 +1033,12 @@ class TaskMotionExecutor:
                 if opened:  # the item now stands in the slot: plan around where it really is
                     path = self._replan_after_release(step, item, attempt, run) or path
                 result = self.arm_executor.follow_arm_path(path, **self._follow_kwargs(allowed))
-                failure = self._execution_failure(step.name, item, result, run, began)
+                failure = self._execution_failure(step.name, item, result, run, began, support=place)
                 if failure is not None and not opened:
+                    if self.held is not None and self._holds(item, min(self.held.size[:2])):
+                        # still carrying it: to the carry pose, clear of what it touched, so
+                        # that the base can move and the release be tried again
+                        self._carry_home(run, allowed=tuple(getattr(result, "contacts", ())) + (place,))
                     return failure
                 if failure is not None:
                     # the item is already down; the empty hand stopped on its way out (it

@@ -70,6 +70,10 @@ class BasePoseModel:
     clearance: float = 0.05
     lateral_step: float = 0.25
     back_step: float = 0.15
+    #: beyond ``shallow_depth`` inside the front, the shoulder stands farther back by this
+    #: fraction of the extra depth (a bent arm's elbow would rise into the board above)
+    deep_stretch: float = 0.8
+    shallow_depth: float = 0.10
 
 
 @dataclass(frozen=True)
@@ -140,8 +144,10 @@ def base_pose_for_point(
     clearance.
     """
     local = local_xy(furniture, point)
-    # in the furniture frame the base's forward axis is -x, its left axis is -y
-    shoulder_x = local[0] + model.reach
+    # in the furniture frame the base's forward axis is -x, its left axis is -y; a point
+    # deep inside is reached with the arm stretched (the forearm flat under the board above)
+    depth = furniture.front_x - local[0]
+    shoulder_x = local[0] + model.reach + model.deep_stretch * max(0.0, depth - model.shallow_depth)
     base_x = shoulder_x + model.arm_offset[0]
     base_x = max(base_x, furniture.front_x + model.robot_radius + model.clearance) + back
     base_y = local[1] + model.arm_offset[1] + lateral

@@ -14,7 +14,7 @@ description: >
   coffee_can_1 is the only CoffeeCan on the display (front row, middle level, centre);
   coffee_can_2 is in the storage. SodaCan and MilkCarton are stocked in the storage
   only (replenishment). Free display slots (furniture frame offsets, front row x = 0.09):
-  level 0 y = -0.18, 0.0, 0.18 and 0.36; level 1 y = -0.18; level 2 y = -0.18
+  level 0 y = -0.18, 0.0, 0.18 and 0.36; level 1 y = 0.36; level 2 y = 0.18
   (and every back-row slot not listed below).
 
 known_a_priori:
@@ -56,9 +56,9 @@ items:
   - {id: snack_can_1, cls: SnackCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.15,
      colour: [0.9, 0.8, 0.1], placement: {on: display_1, level: 1, offset: [0.09, 0.18]}}
   - {id: juice_bottle_1, cls: JuiceBottle, shape: cylinder, size: [0.065, 0.065, 0.22], mass: 0.5,
-     colour: [1.0, 0.6, 0.1], placement: {on: display_1, level: 1, offset: [0.09, 0.36]}}
+     colour: [1.0, 0.6, 0.1], placement: {on: display_1, level: 1, offset: [0.09, -0.18]}}
   - {id: snack_can_2, cls: SnackCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.15,
-     colour: [0.9, 0.8, 0.1], placement: {on: display_1, level: 1, offset: [-0.09, 0.36]}}   # behind juice_bottle_1
+     colour: [0.9, 0.8, 0.1], placement: {on: display_1, level: 1, offset: [-0.09, -0.18]}}   # behind juice_bottle_1
   # ---- display_1, level 2 (z 1.15)
   - {id: cereal_box_1, cls: CerealBox, shape: box, size: [0.16, 0.065, 0.24], mass: 0.35,
      colour: [0.95, 0.85, 0.3], placement: {on: display_1, level: 2, offset: [0.09, -0.36]}}
@@ -69,9 +69,9 @@ items:
   - {id: mug_1, cls: Mug, shape: cylinder, size: [0.08, 0.08, 0.095], mass: 0.3,
      colour: [0.9, 0.9, 0.95], placement: {on: display_1, level: 2, offset: [0.09, 0.36]}}
   - {id: water_bottle_1, cls: WaterBottle, shape: cylinder, size: [0.065, 0.065, 0.21], mass: 0.5,
-     colour: [0.5, 0.8, 1.0], placement: {on: display_1, level: 2, offset: [0.09, 0.18]}}
+     colour: [0.5, 0.8, 1.0], placement: {on: display_1, level: 2, offset: [0.09, -0.18]}}
   - {id: soup_can_2, cls: SoupCan, shape: cylinder, size: [0.07, 0.07, 0.10], mass: 0.35,
-     colour: [0.8, 0.1, 0.1], placement: {on: display_1, level: 2, offset: [-0.09, 0.18]}}    # behind water_bottle_1
+     colour: [0.8, 0.1, 0.1], placement: {on: display_1, level: 2, offset: [-0.09, -0.18]}}   # behind water_bottle_1
   # ---- storage_1 (front faces -x world)
   - {id: soda_can_1, cls: SodaCan, shape: cylinder, size: [0.066, 0.066, 0.12], mass: 0.35,
      colour: [0.7, 0.0, 0.0], placement: {on: storage_1, level: 1, offset: [0.09, -0.18]}}

@@ -49,6 +49,7 @@ def test_without_known_sizes_the_cuboid_is_what_the_camera_saw(grocery):
 
 
 @pytest.mark.parametrize("front, back", [("cookie_box_1", "cookie_box_2"), ("juice_bottle_1", "snack_can_2"),
+                                         ("water_bottle_1", "soup_can_2"),
                                          ("coffee_can_1", "tea_box_1")])
 def test_item_behind_another_is_not_detected_until_the_front_one_is_gone(grocery, front, back):
     _face(grocery, front)

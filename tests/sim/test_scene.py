@@ -65,7 +65,7 @@ BROKEN = [
     (("items", 4, "placement", "on"), "shelf_9", r"items\[4\]\.placement\.on: expected a furniture id"),
     (("items", 5, "placement", "level"), 7, r"items\[5\]\.placement\.level: expected 0\.\.2"),
     (("items", 6, "id"), "cookie_box_1", r"items\[6\]\.id: duplicate id 'cookie_box_1'"),
-    (("items", 7, "placement", "offset"), [0.09, 0.18], r"items\[7\]: snack_can_2 overlaps snack_can_1"),
+    (("items", 7, "placement", "offset"), [0.09, 0.0], r"items\[7\]: snack_can_2 overlaps coffee_can_1"),
     (("items", 0, "placement", "offset"), [0.09, 0.49], r"items\[0\]\.placement: soup_can_1 sticks out of display_1"),
     (("robot", "model"), "pr2", r"robot\.model: expected a robot model"),
     (("furniture", 1, "levels"), [0.8, 0.45], r"furniture\[1\]\.levels: expected one or more increasing"),

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sim.execution import ExecutionStatus
+from sim.execution import ExecutionStatus, unexpected_contacts
 from sim.faults import FaultConfig
 from sim.world import SimWorld
 
@@ -185,3 +185,21 @@ def test_fixed_panda_world():
         assert world.follow_base_path([(0.1, 0.0, 0.0)]).status is ExecutionStatus.INVALID
         target = world.ground_truth_pose("soda_can_1").position
         assert robot.inverse_kinematics(pose_at(target, (1.0, 0.0, 0.0))) is not None
+
+
+def test_a_contact_present_at_the_start_is_tolerated_while_the_motion_leaves_it(grocery):
+    """The hand resting on a board: rising off it runs; sliding along it into an item stops
+    on the item (the lingering board contact does not hide a new one)."""
+    robot = grocery.robot
+    robot.set_base_pose(0.72, 0.36, np.pi)
+    on_board = robot.inverse_kinematics(pose_at((0.05, 0.36, 0.82), (-1.0, 0.0, 0.0)))
+    robot.set_arm_configuration(on_board)
+    grocery.step(2)
+    assert unexpected_contacts(grocery) == ["display_1"]
+    above = robot.inverse_kinematics(pose_at((0.05, 0.36, 0.90), (-1.0, 0.0, 0.0)), seeds=[on_board])
+    assert grocery.follow_arm_path([above]).ok
+    robot.set_arm_configuration(on_board)
+    grocery.step(2)
+    along = robot.inverse_kinematics(pose_at((0.05, 0.10, 0.82), (-1.0, 0.0, 0.0)), seeds=[on_board])
+    slid = grocery.follow_arm_path([along])
+    assert slid.status is ExecutionStatus.COLLISION and slid.contacts == ("snack_can_1",)

@@ -29,9 +29,13 @@ def _find_and_approach(rig, item: str) -> None:
 
 
 def test_an_item_under_a_shelf_board_is_believed_at_its_height(rig_factory):
-    # from the display's front the board of level 1 hides the top of the juice bottle:
-    # the half-seen cuboid is completed upward (it was believed 15 cm too low)
-    rig = rig_factory(load_scene("grocery"))
+    # on the display's lowest board (moved there: the shipped scene keeps that board's
+    # back row empty) the board of level 1 hides the top of the juice bottle from the
+    # display's front: the half-seen cuboid is completed upward (it was believed 15 cm too low)
+    data = load_scene("grocery").model_dump()
+    juice = next(item for item in data["items"] if item["id"] == "juice_bottle_1")
+    juice["placement"].update(level=0, offset=[0.09, -0.18])
+    rig = rig_factory(data)
     outcome = rig.tmi.execute(Action("MoveBase", ("robot_1", "counter_1", "display_1")))
     assert outcome.success
     assert rig.tmi.execute(Action("FindObj", ("robot_1", "juice_bottle_1", "display_1"))).success

@@ -35,6 +35,18 @@ def test_base_pose_faces_the_front_at_reach_in_line_with_the_item(kb):
     assert base.position[1] - 2.0 >= 0.2 + MODEL.robot_radius  # clear of the front
 
 
+def test_a_deep_item_is_reached_with_the_arm_stretched_from_farther_back(kb):
+    """A back-row item 0.3 m inside the front: the shoulder stands ``deep_stretch`` of the
+    depth beyond ``shallow_depth`` farther than ``reach`` (the forearm flat under the board)."""
+    kb.add_item("soda_can_2", "SodaCan", size=(0.066, 0.066, 0.12), believed_at="shelf_1")
+    kb.perceive("soda_can_2", "SodaCan", Pose.from_xyz_yaw(0.2, 1.9, 0.86), (0.066, 0.066, 0.12), 1.0, 1.0)
+    base = ps.base_pose_for_target(kb, "soda_can_2", MODEL)
+    shoulder_y = base.position[1] - 0.12
+    extra = MODEL.deep_stretch * (0.3 - MODEL.shallow_depth)
+    assert extra > 0.1
+    assert shoulder_y - 1.9 == pytest.approx(MODEL.reach + extra)
+
+
 def test_furniture_target_is_served_from_the_middle_of_its_front(kb):
     base = ps.base_pose_for_target(kb, "shelf_1", MODEL)
     assert base.position[0] == pytest.approx(0.0)
