@@ -710,6 +710,7 @@ class TaskMotionExecutor:
         return run.ok(f"picked {item} at yaw {math.degrees(attempt.yaw):.0f} deg after {run.tries} tries")
 
     def _tell_held(self, item: str) -> None:
+        """Observation: the hand holds ``item`` (closed on it)."""
         now = self.clock()
         _call(self.kb, "grasped", item, self.robot.hand_id, now)
         _call(self.kb, "set_hand", True, float(self.robot.gripper_opening()), now)
@@ -748,16 +749,19 @@ class TaskMotionExecutor:
         brushed = tuple(dict.fromkeys([*touching, *([support] if support else [])]))
         q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
         checker = self.arm.checker(exclude=[*brushed, *self._held_ids()], held=self._held_object_model())
-        result = self.arm.cartesian(q, goal, checker)
-        run.motion("escape", result)
+        if not self._run_motion("escape", self.arm.cartesian(q, goal, checker), run, allowed=brushed):
+            return False
+        return self._carry_home(run, allowed=brushed)
+
+    def _run_motion(self, kind: str, result, run: _Run, *, allowed=()) -> bool:
+        """Record a planned motion and, if it was found, execute it; whether it ran through."""
+        run.motion(kind, result)
         if not result.solved:
             return False
         began = time.perf_counter()
-        outcome = self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs(brushed))
+        outcome = self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs(allowed))
         run.add("execution", time.perf_counter() - began)
-        if getattr(getattr(outcome, "status", None), "name", "SUCCEEDED") != "SUCCEEDED":
-            return False
-        return self._carry_home(run, allowed=brushed)
+        return getattr(getattr(outcome, "status", None), "name", "SUCCEEDED") == "SUCCEEDED"
 
     def _execution_failure(self, step: str, item: str, result, run: _Run, began: float, *,
                            support: str = "") -> Outcome | None:
@@ -803,14 +807,8 @@ class TaskMotionExecutor:
         checker = self.arm.held_checker(q, exclude=self._held_ids(), held=held, margin=self.held_margin)
         goal = self._carry_configuration(checker, q, np.asarray(self.robot.ready_configuration, float))
         result = self.arm.plan(q, goal, checker, time_limit=max(0.2, run.deadline.remaining()))
-        run.motion("carry_home", result)
-        if not result.solved:
-            return False
-        began = time.perf_counter()
         # ``allowed``: what the item touched where it stopped (the plan leaves it at once)
-        outcome = self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs(allowed))
-        run.add("execution", time.perf_counter() - began)
-        return getattr(getattr(outcome, "status", None), "name", "SUCCEEDED") == "SUCCEEDED"
+        return self._run_motion("carry_home", result, run, allowed=allowed)
 
     def _recover_arm(self, run: _Run) -> None:
         """After a safety stop: back to the ready configuration if a path exists."""
@@ -860,8 +858,8 @@ class TaskMotionExecutor:
 
     def _back_out(self, touching: str | tuple[str, ...], run: _Run) -> bool:
         """After a slip the open hand may still be around the item in the shelf (or rest
-        against what it ``touching``): a straight line back along the approach axis (and a
-        little up) before folding the arm. Whether the hand backed out."""
+        against the bodies named in ``touching``): a straight line back along the approach
+        axis (and a little up), brushing them, before folding the arm. Whether it backed out."""
         touching = (touching,) if isinstance(touching, str) else tuple(touching)
         q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
         ready = np.asarray(self.robot.ready_configuration, float)
