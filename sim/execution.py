@@ -307,10 +307,15 @@ def follow_base_path(world, path, *, allowed_contacts=()) -> ExecutionResult:
     shortfall = world.injector.base_shortfall()
     waypoints = _cut_short(waypoints, shortfall) if shortfall > 0 else waypoints
     obstacles = world.obstacle_bodies(exclude=[n for n in allowed_contacts] + ([world.grasped] if world.grasped else []))
+    # as for the arm: an overlap already there at the start (a carried item against the
+    # shelf the base leaves) is tolerated while it lasts, for LINGER_WAYPOINTS at most
+    lingering = set(_overlaps(world, obstacles))
     for index, (x, y, yaw) in enumerate(waypoints):
         robot.set_base_pose(x, y, yaw)
         _carry_held(world)
         hits = _overlaps(world, obstacles)
+        lingering = lingering & set(hits) if index < LINGER_WAYPOINTS else set()
+        hits = [h for h in hits if h not in lingering]
         if hits:
             return ExecutionResult(ExecutionStatus.COLLISION, "base", contacts=tuple(hits), held=world.held_object(),
                                    duration_s=world.time - start, message=f"base stopped on contact with {', '.join(hits)}",

@@ -203,3 +203,15 @@ def test_a_contact_present_at_the_start_is_tolerated_while_the_motion_leaves_it(
     along = robot.inverse_kinematics(pose_at((0.05, 0.10, 0.82), (-1.0, 0.0, 0.0)), seeds=[on_board])
     slid = grocery.follow_arm_path([along])
     assert slid.status is ExecutionStatus.COLLISION and slid.contacts == ("snack_can_1",)
+
+
+def test_a_base_overlap_present_at_the_start_is_tolerated_while_the_base_leaves_it(grocery):
+    """The folded arm starting inside the display's front (against chips_tube_1 and the top
+    board): backing away runs; driving along the front stops on the next item it meets
+    (the lingering overlaps do not hide a new one)."""
+    robot = grocery.robot
+    robot.set_base_pose(0.42, 0.0, np.pi)
+    assert grocery.follow_base_path([(1.0, 0.0, np.pi)]).ok
+    robot.set_base_pose(0.42, 0.0, np.pi)
+    along = grocery.follow_base_path([(0.42, 1.2, np.pi)])
+    assert along.status is ExecutionStatus.COLLISION and along.contacts == ("mug_1",)
