@@ -2,7 +2,7 @@
 
 Each episode builds the grocery store anew from its seed, orders one item from the
 display to the counter (one target in three is an occluded one; only items the gripper
-can hold are ordered, as the paper chose graspable products), and runs the whole
+can hold are ordered: for a wider one NO_GRASP is the right answer), and runs the whole
 stack: perception, KB, task planning, TMI, OMPL, PyBullet. Faults: pose noise sigma
 1 cm, grasp slip probability 0.1, base slip up to 5 cm.
 

@@ -270,8 +270,8 @@ def open_gripper(world, *, settle_s: float = 0.5) -> ExecutionResult:
     world.begin_action()
     start = world.time
     released = world.grasped
-    # the fingers part first, then the object is let go: a rigid grasp has no finger
-    # drag the object along while opening, so it stands centred between open fingers
+    # the fingers part first, then the object is let go: held by the constraint while
+    # they open, it is not dragged along by either finger and stands between them
     _drive_fingers(world, world.robot.max_opening, steps=60)
     _release_constraint(world)
     world.settle(settle_s)
