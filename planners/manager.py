@@ -421,7 +421,8 @@ class TaskManager:
         if action.name in _RELEASES and self._holds(item) and cause is not Cause.GRASP_LOST:
             # still in the hand: not from here onto there; the next plan sets it down elsewhere
             self.kb.tell(NO_RELEASE, self._base_target(robot), place)
-            self._forget_base_near(robot) if cause is Cause.OUT_OF_REACH else None
+            if cause is Cause.OUT_OF_REACH:
+                self._forget_base_near(robot)
             return
         if cause is Cause.NOT_FOUND and action.name == "FindObj":
             self.kb.tell("not_found", item, place)

@@ -102,6 +102,13 @@ def _places_of(state: SymbolicState, item: str) -> set[str]:
     return {f[2] for f in state.facts if f[0] in ("on", "candidate") and f[1] == item}
 
 
+def _shares_place(state: SymbolicState, occluder: str, where: set[str]) -> bool:
+    """Whether ``occluder`` may still be in the way of an item at ``where``: either place is
+    unknown, or they share a furniture."""
+    there = _places_of(state, occluder)
+    return not where or not there or bool(there & where)
+
+
 def _release_facts(kb: Any, state: SymbolicState, places: list[str], items: list[str]) -> None:
     """Where an occluder may be set down: back on its own furniture (Figure 19a).
 
@@ -226,8 +233,7 @@ def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str], hidden_by:
     hidden_by = hidden_by or {}
     for item, blockers in occluders.items():  # an occluder carried to another furniture is out of the way
         where = _places_of(state, item)
-        occluders[item] = [o for o in blockers if not where or not _places_of(state, o)
-                           or _places_of(state, o) & where]
+        occluders[item] = [o for o in blockers if _shares_place(state, o, where)]
     for item in items:
         chain = sorted(set(occluders[item]) - {hidden_by.get(item)})
         if item in hidden_by:

@@ -111,9 +111,7 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> Execution
         world.step(SUBSTEPS)
         if lift_slip_end is not None and (index >= lift_slip_end or _lifted(world) >= world.faults.slip_lift_m):
             return _slip(world, start_time, "while lifting it off its support")
-        hits = unexpected_contacts(world, allowed)
-        lingering = lingering & set(hits) if index < LINGER_WAYPOINTS else set()
-        hits = [h for h in hits if h not in lingering]
+        hits, lingering = _beyond_lingering(unexpected_contacts(world, allowed), lingering, index)
         if hits:
             _freeze_arm(world)
             return ExecutionResult(ExecutionStatus.COLLISION, "arm", contacts=tuple(hits), held=world.held_object(),
@@ -128,6 +126,13 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> Execution
     _converge(world, path[-1])
     return ExecutionResult(ExecutionStatus.SUCCEEDED, "arm", held=world.held_object(),
                            duration_s=world.time - start_time)
+
+
+def _beyond_lingering(hits, lingering: set, index: int) -> tuple[list[str], set]:
+    """The contacts at waypoint ``index`` that stop a motion, and the start contacts still
+    tolerated: those present since the start, while they last, for LINGER_WAYPOINTS."""
+    lingering = lingering & set(hits) if index < LINGER_WAYPOINTS else set()
+    return [h for h in hits if h not in lingering], lingering
 
 
 def _who_touches(world, names) -> list[str]:
@@ -313,9 +318,7 @@ def follow_base_path(world, path, *, allowed_contacts=()) -> ExecutionResult:
     for index, (x, y, yaw) in enumerate(waypoints):
         robot.set_base_pose(x, y, yaw)
         _carry_held(world)
-        hits = _overlaps(world, obstacles)
-        lingering = lingering & set(hits) if index < LINGER_WAYPOINTS else set()
-        hits = [h for h in hits if h not in lingering]
+        hits, lingering = _beyond_lingering(_overlaps(world, obstacles), lingering, index)
         if hits:
             return ExecutionResult(ExecutionStatus.COLLISION, "base", contacts=tuple(hits), held=world.held_object(),
                                    duration_s=world.time - start, message=f"base stopped on contact with {', '.join(hits)}",

@@ -327,13 +327,11 @@ class TaskMotionExecutor:
                 checker.refresh()
                 touching = self.arm.names(checker.colliding_bodies(q))
             if touching and self._back_out(touching, run):
-                q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
+                q = self._arm_q()
                 result = self.arm.plan(q, ready, self.arm.checker())
                 run.motion("return_ready", result)
         if result.solved:
-            began = time.perf_counter()
-            self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs())
-            run.add("execution", time.perf_counter() - began)
+            self._follow(result.path, run)
 
     # ================================================================= FindObj
     def _find_obj(self, spec: ActionSpec, args: dict, run: _Run) -> Outcome:
@@ -507,6 +505,7 @@ class TaskMotionExecutor:
         if height >= self.TALL_ITEM_M:  # a tall item: also held higher up (the wrist clears the board below)
             variants.append((0.0, self.TALL_RAISE * height))
         centre_grasp = grasp
+        support_furniture = _safe(lambda: ps.furniture_of(self.kb, support)) if support else None
         for pitch, raise_by in variants:
             grasp = centre_grasp if not raise_by else replace(
                 centre_grasp, gcp=tuple(float(v) for v in np.asarray(centre_grasp.gcp) + raise_by * _WORLD_Z))
@@ -519,7 +518,7 @@ class TaskMotionExecutor:
                     records.append(known)
                     continue
                 pre = self._pregrasp_distance(support, grasp, offset)
-                if pitch and self._board_above(support, grasp.gcp[2]):
+                if pitch and _board_above(support_furniture, grasp.gcp[2]):
                     # a tilted hand enters from nearer: farther out it would meet the board above
                     pre = min(pre, self.PREGRASP_MAX_TILTED)
                 grasp_ee = gr.grasp_pose(grasp, offset, flip=flip, pitch=pitch)
@@ -567,11 +566,6 @@ class TaskMotionExecutor:
                 poses[name] = pose
         return poses
 
-    def _board_above(self, support: str, z: float) -> bool:
-        """Whether ``support`` has a board (or its top) above height ``z`` (a shelf does, a table not)."""
-        furniture = _safe(lambda: ps.furniture_of(self.kb, support)) if support else None
-        return furniture is not None and furniture.size[2] > float(z) + 0.02
-
     def _pregrasp_distance(self, support: str, grasp: gr.Grasp, offset: float) -> float:
         """How far the pregrasp backs off from the GCP: the fingertips outside the front
         face of the furniture the target stands on (at least ``PREGRASP_MIN``)."""
@@ -589,9 +583,7 @@ class TaskMotionExecutor:
         """IK for every goal of a try and a motion plan between consecutive goals."""
         began = time.perf_counter()
         yaw = attempt.yaw
-        # the arm may rest a hair beyond a joint limit after tracking a path that ended at it:
-        # the planner would call such a start invalid (START_IN_COLLISION)
-        q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
+        q = self._arm_q()
         previous_goal = None
         plans = {}
         for step in spec.steps_with("arm_plan"):
@@ -747,7 +739,7 @@ class TaskMotionExecutor:
         if goal is None:
             return False
         brushed = tuple(dict.fromkeys([*touching, *([support] if support else [])]))
-        q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
+        q = self._arm_q()
         checker = self.arm.checker(exclude=[*brushed, *self._held_ids()], held=self._held_object_model())
         if not self._run_motion("escape", self.arm.cartesian(q, goal, checker), run, allowed=brushed):
             return False
@@ -756,12 +748,20 @@ class TaskMotionExecutor:
     def _run_motion(self, kind: str, result, run: _Run, *, allowed=()) -> bool:
         """Record a planned motion and, if it was found, execute it; whether it ran through."""
         run.motion(kind, result)
-        if not result.solved:
-            return False
+        return result.solved and self._follow(result.path, run, allowed)
+
+    def _follow(self, path, run: _Run, allowed=()) -> bool:
+        """Execute an arm path (timed as execution); whether it ran through without a stop."""
         began = time.perf_counter()
-        outcome = self.arm_executor.follow_arm_path(result.path, **self._follow_kwargs(allowed))
+        outcome = self.arm_executor.follow_arm_path(path, **self._follow_kwargs(allowed))
         run.add("execution", time.perf_counter() - began)
         return getattr(getattr(outcome, "status", None), "name", "SUCCEEDED") == "SUCCEEDED"
+
+    def _arm_q(self) -> np.ndarray:
+        """The arm's configuration clipped to the joint limits: after tracking a path that
+        ended at a limit the arm may rest a hair beyond it, which the planner would call an
+        invalid start (START_IN_COLLISION)."""
+        return np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
 
     def _execution_failure(self, step: str, item: str, result, run: _Run, began: float, *,
                            support: str = "") -> Outcome | None:
@@ -800,7 +800,7 @@ class TaskMotionExecutor:
     def _carry_home(self, run: _Run, allowed=()) -> bool:
         """Holding the item after a safety stop (retraced off the contact): plan again, with
         the held object's margin, to where the hand carries it. Whether that worked."""
-        q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
+        q = self._arm_q()
         held = self._held_object_model()
         if held is None:
             return False
@@ -822,11 +822,14 @@ class TaskMotionExecutor:
         opening = float(self.robot.gripper_opening())
         if not fl.gripper_holds(opening, width, min_opening=self.gripper.min_opening * 0.5, slack=0.03):
             return False
+        return self._in_hand() == item
+
+    def _in_hand(self) -> str | None:
+        """What the executor says the hand holds (its KB id), if anything."""
         held = _safe(self.arm_executor.held_object)
         if held is None:
-            return False
-        name = held if isinstance(held, str) else self.scene.name_of(held)
-        return name == item
+            return None
+        return held if isinstance(held, str) else self.scene.name_of(held)
 
     def _grasp_lost(self, item: str, run: _Run, when: str, *, action: str = "PickObject") -> Outcome:
         """The hand holds nothing although ``item`` was believed in it: open the hand, tell
@@ -861,7 +864,7 @@ class TaskMotionExecutor:
         against the bodies named in ``touching``): a straight line back along the approach
         axis (and a little up), brushing them, before folding the arm. Whether it backed out."""
         touching = (touching,) if isinstance(touching, str) else tuple(touching)
-        q = np.clip(np.asarray(self.robot.arm_configuration(), float), *self.arm.limits)
+        q = self._arm_q()
         ready = np.asarray(self.robot.ready_configuration, float)
         if np.max(np.abs(q - ready)) < 1e-2:
             return False
@@ -878,9 +881,7 @@ class TaskMotionExecutor:
             result = self.arm.cartesian(q, goal, checker)
             run.motion("back_out", result)
             if result.solved:
-                began = time.perf_counter()
-                self.arm_executor.follow_arm_path(result.path[1:] or result.path, allowed_contacts=touching)
-                run.add("execution", time.perf_counter() - began)
+                self._follow(result.path[1:] or result.path, run, touching)
                 return True
         return False
 
@@ -890,8 +891,7 @@ class TaskMotionExecutor:
         began = time.perf_counter()
         if self.held is None or self.held.item != item:
             holding = self.held.item if self.held else "nothing"
-            held = _safe(self.arm_executor.held_object)
-            if held is None or (held if isinstance(held, str) else self.scene.name_of(held)) != item:
+            if self._in_hand() != item:
                 # the KB may still believe it held: it is not
                 self._tell_not_held(item)
             return run.failed(Cause.GRASP_LOST, f"ReleaseObject: expected to hold {item}, the hand holds {holding}",
@@ -1010,7 +1010,7 @@ class TaskMotionExecutor:
         if furniture is None or self._is_container(place) or self.held is None:
             return self.PRERELEASE_MIN
         slot_floor = float(item_goal.position[2]) - 0.5 * self.held.size[2]
-        if furniture.size[2] <= slot_floor + 0.02:  # an open top (a counter): nothing to graze above
+        if not _board_above(furniture, slot_floor):  # an open top (a counter): nothing to graze above
             return self.PRERELEASE_MIN
         into = -float(gad[:2] @ ps.front_normal(furniture))
         if into < 0.3:
@@ -1144,6 +1144,11 @@ def _merge_records(yaw: float, records: list) -> fl.TryRecord:
             names += [b for b in r.blockers if b not in names]
         blockers = tuple(names)
     return fl.TryRecord(yaw, best.stage, best.motion, best.status, blockers, best.reach, best.max_reach, best.message)
+
+
+def _board_above(furniture: ps.Furniture | None, z: float) -> bool:
+    """Whether ``furniture`` has a board (or its top) above height ``z`` (a shelf does, a table not)."""
+    return furniture is not None and furniture.size[2] > float(z) + 0.02
 
 
 def _fuse_poses(poses: list[Pose]) -> Pose:
