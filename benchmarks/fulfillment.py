@@ -7,11 +7,16 @@ stack: perception, KB, task planning, TMI, OMPL, PyBullet. Faults: pose noise si
 1 cm, grasp slip probability 0.1, base slip up to 5 cm.
 
     .venv/bin/python benchmarks/fulfillment.py [--episodes 50] [--json] [--plot FILE]
+
+Every episode prints a digest of its actions and causes (``ExecutionReport.digest``); the
+first ``--check-repeat`` episodes (default 5) are run a second time and ``reproducible``
+says whether every digest came out the same (limits count work, not seconds).
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import resource
 import statistics
@@ -71,14 +76,19 @@ def run_episode(seed: int, target: str) -> dict:
     return {
         "seed": seed, "target": target, "success": report.success, "status": report.status,
         "message": report.message,
-        "replans": len(report.replans), "actions": len(report.actions),
+        "replans": len(report.replans), "actions": len(report.actions), "digest": report.digest(),
         "wall_s": time.perf_counter() - started, "components": dict(report.timings),
     }
 
 
-def summarise(episodes: list[dict], not_ordered: list[str]) -> dict:
+def summarise(episodes: list[dict], not_ordered: list[str], repeats: list[dict]) -> dict:
+    digests = {e["seed"]: e["digest"] for e in episodes}
     return {
         "episodes": len(episodes),
+        "digest": hashlib.sha256(" ".join(e["digest"] for e in episodes).encode()).hexdigest()[:16],
+        "episode_digests": digests,
+        "reproducible": all(r["digest"] == digests[r["seed"]] for r in repeats) if repeats else None,
+        "repeated_seeds": [r["seed"] for r in repeats],
         "not_ordered_too_wide": not_ordered,
         "success_rate": sum(e["success"] for e in episodes) / len(episodes),
         "replans_mean": statistics.fmean(e["replans"] for e in episodes),
@@ -116,6 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="seed of the first episode")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", help="save a plot of time per component per episode")
+    parser.add_argument("--check-repeat", type=int, default=5,
+                        help="run this many first episodes twice and compare their digests (0: off)")
     arguments = parser.parse_args(argv)
 
     scene = load_scene("grocery")
@@ -124,7 +136,9 @@ def main(argv: list[str] | None = None) -> int:
     for seed in tqdm(range(arguments.seed, arguments.seed + arguments.episodes), desc="episodes", file=sys.stderr):
         target = choose_target(np.random.default_rng(seed), occluded, clear)
         episodes.append(run_episode(seed, target))
-    summary = summarise(episodes, too_wide(scene))
+    repeats = [run_episode(e["seed"], e["target"]) for e in
+               tqdm(episodes[:arguments.check_repeat], desc="repeat", file=sys.stderr)]
+    summary = summarise(episodes, too_wide(scene), repeats)
     if arguments.plot:
         plot(episodes, arguments.plot)
     if arguments.json:
@@ -137,6 +151,10 @@ def main(argv: list[str] | None = None) -> int:
     for component, seconds in summary["components_s"].items():
         print(f"  {component:<16} {seconds:.2f} s (median)")
     print(f"peak RSS MB        {summary['peak_rss_mb']:.0f}")
+    print(f"digest             {summary['digest']}")
+    print(f"reproducible       {summary['reproducible']} (seeds {summary['repeated_seeds']} run twice)")
+    for seed, digest in summary["episode_digests"].items():
+        print(f"  seed {seed:>3} digest {digest}")
     print(f"not ordered        {', '.join(summary['not_ordered_too_wide']) or '-'} (wider than the gripper opens)")
     for failure in summary["failed"]:
         print(f"  failed: seed {failure['seed']} target {failure['target']}: {failure['status']} - "

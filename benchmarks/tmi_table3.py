@@ -134,14 +134,13 @@ def _kb_for(scene, robot):
     return kb
 
 
-def run_instance(items: list[dict], target: str, *, seed: int, planner: str = "RRTConnect",
-                 time_limit_per_action: float = 30.0) -> dict:
+def run_instance(items: list[dict], target: str, *, seed: int, planner: str = "RRTConnect") -> dict:
     """Plan a pick of ``target`` among ``items``; success, tries, motion planning seconds."""
     from kb.geometry import Pose
     from sim import SimWorld
     from sim.scene import scene_from_dict
     from tmi import poses as ps
-    from tmi.executor import TaskMotionExecutor
+    from knowplan.engine import tmi_for_world
 
     scene = scene_from_dict(scene_dict(items, (1.0, 0.0, math.pi)), source=f"table3[{seed}]")
     world = SimWorld(scene, seed=seed)
@@ -149,13 +148,11 @@ def run_instance(items: list[dict], target: str, *, seed: int, planner: str = "R
     try:
         robot = world.robot
         shapes = {it.id: it.shape for it in scene.items}
-        tmi = TaskMotionExecutor(kb, robot, None, world, motion_planner=planner, seed=seed,
-                                 time_limit_per_action=time_limit_per_action, clock=lambda: world.time,
-                                 shape_of=shapes.get)
+        tmi = tmi_for_world(world, kb, None, motion=planner, seed=seed, shape_of=shapes.get)
         # the robot stands where the TMI puts it for the middle of the front row
         furniture = ps.furniture_of(kb, SHELF["id"])
         centre = furniture.pose.transform_point((float(np.mean(FRONT_X)), 0.0, 0.0))
-        base = ps.base_pose_for_point(furniture, centre, tmi.base_model)
+        base = ps.base_pose_for_point(furniture, centre, tmi.ctx.base_model)
         robot.set_base_pose(base.position[0], base.position[1], base.yaw)
         kb.set_robot_base(base, world.time)
         for it in scene.items:  # what perception would have told the KB

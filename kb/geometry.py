@@ -88,3 +88,8 @@ def quaternion_from_rotation(rotation: np.ndarray) -> tuple[float, float, float,
 def pose_from_matrix(matrix: np.ndarray) -> Pose:
     matrix = np.asarray(matrix, float)
     return Pose(tuple(float(v) for v in matrix[:3, 3]), quaternion_from_rotation(matrix[:3, :3]))
+
+
+def wrap_angle(angle: float) -> float:
+    """``angle`` (radians) brought into [-pi, pi): the one angle wrap every layer uses."""
+    return (float(angle) + math.pi) % (2.0 * math.pi) - math.pi

@@ -17,10 +17,12 @@ from kb.knowledge_base import KnowledgeBase
 from planners.actions import Action, Outcome
 from planners.manager import GoalReport, TaskManager
 from planners.motion import PLANNERS as MOTION_PLANNERS
+from planners.motion import ArmPlanning
 from planners.task import TaskPlanner
 from sim import FaultConfig, Scene, SimWorld, load_scene
 from sim.perception import Perception
 from tmi.executor import TaskMotionExecutor
+from tmi.params import TmiParams
 
 from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
 
@@ -40,6 +42,15 @@ def knowledge_from_scene(scene, robot, *, loader: str = "owlready2") -> Knowledg
     return kb
 
 
+def tmi_for_world(world: SimWorld, kb, perception, *, motion: str = "RRTConnect", seed: int = 0,
+                  shape_of: Callable[[str], str] | None = None, params: TmiParams | None = None,
+                  library=None) -> TaskMotionExecutor:
+    """The TMI over a simulated world: OMPL motion planning in the world's PyBullet client,
+    the world as executor and planning scene, its clock on the KB's events."""
+    return TaskMotionExecutor(kb, world.robot, perception, world, motion=ArmPlanning(world.robot, world, planner=motion),
+                              seed=seed, clock=lambda: world.time, shape_of=shape_of, params=params, library=library)
+
+
 class Engine:
     """One robot in one scene, serving goals.
 
@@ -53,12 +64,15 @@ class Engine:
     report_path: stream the execution report there (JSON Lines) while the run goes.
     snapshots: save a PNG of the scene after each action into this folder.
     on_action: called with each ``ActionRecord`` as soon as the action has run.
+    tmi_params: the TMI's tunables and work budgets: a ``TmiParams``, a dict of overrides
+        of its defaults, or a YAML file of them (per scene or robot).
     """
 
     def __init__(self, scene: str | Path = "grocery", *, planner: str = "fast-downward", motion: str = "RRTConnect",
                  mode: str = "offline", seed: int = 0, faults: FaultConfig | dict | None = None, gui: bool = False,
                  report_path: str | Path | None = None, snapshots: str | Path | None = None,
-                 on_action: Callable[[ActionRecord], None] | None = None, time_limit_per_action: float = 30.0):
+                 on_action: Callable[[ActionRecord], None] | None = None,
+                 tmi_params: TmiParams | dict | str | Path | None = None):
         MOTION_PLANNERS.load(motion)  # an unknown name fails here, listing the known ones
         self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
         self.seed = int(seed)
@@ -68,9 +82,8 @@ class Engine:
             self.kb = knowledge_from_scene(self.scene, self.world.robot)
             self.perception = Perception(self.world, seed=self.seed, known_sizes=_class_sizes(self.scene))
             shapes = {item.id: item.shape for item in self.scene.items}
-            self.tmi = TaskMotionExecutor(self.kb, self.world.robot, self.perception, self.world,
-                                          motion_planner=motion, seed=self.seed, clock=lambda: self.world.time,
-                                          shape_of=shapes.get, time_limit_per_action=time_limit_per_action)
+            self.tmi = tmi_for_world(self.world, self.kb, self.perception, motion=motion, seed=self.seed,
+                                     shape_of=shapes.get, params=_tmi_params(tmi_params))
             self.domain = DOMAIN_OF_ROBOT.get(self.scene.robot.model, "fulfillment")
             self.manager = TaskManager(self.kb, _Recorder(self), planner=TaskPlanner(self.domain, engine=planner),
                                        mode=mode, robot=self.scene.robot.id, home=HOME_OF_DOMAIN[self.domain])
@@ -235,6 +248,15 @@ def _fault_config(faults: FaultConfig | dict | None, seed: int) -> FaultConfig:
         return FaultConfig(**{"seed": seed, **faults})
     except TypeError as error:
         raise DomainError(f"faults: {error}; fields: {', '.join(FaultConfig.__dataclass_fields__)}") from error
+
+
+def _tmi_params(params: TmiParams | dict | str | Path | None) -> TmiParams:
+    """The TMI's parameters: given, overrides of the defaults, or a YAML file of overrides."""
+    if params is None or isinstance(params, TmiParams):
+        return params or TmiParams()
+    if isinstance(params, dict):
+        return TmiParams.from_mapping(params, source="tmi_params")
+    return TmiParams.from_yaml(params)
 
 
 def _class_sizes(scene) -> dict[str, tuple[float, float, float]]:

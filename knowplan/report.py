@@ -8,6 +8,7 @@ keeps everything up to the interruption. ``ExecutionReport.load`` reads it back.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from dataclasses import asdict, dataclass, field
@@ -34,8 +35,15 @@ class ActionRecord:
     objects: list[str] = field(default_factory=list)
     message: str = ""
     tries: int = 0
+    checks: int = 0  # validity checks the action's motion queries spent
     motions: list[dict[str, Any]] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
+
+    def fingerprint(self) -> list:
+        """What a seeded run must reproduce exactly: the action, its verdict and cause, and
+        each motion's kind, status and validity checks (never seconds)."""
+        motions = [[m.get("kind"), m.get("status"), m.get("checks", 0)] for m in self.motions]
+        return [self.action, self.success, self.cause, list(self.objects), self.tries, self.checks, motions]
 
     @staticmethod
     def from_outcome(index: int, goal: str, outcome: Outcome) -> "ActionRecord":
@@ -52,6 +60,7 @@ class ActionRecord:
             objects=list(outcome.objects),
             message=outcome.message,
             tries=outcome.tries,
+            checks=outcome.checks,
             motions=[_jsonable(motion) for motion in outcome.motions],
             timings=dict(outcome.timings),
         )
@@ -154,6 +163,12 @@ class ExecutionReport:
                 break
             _apply_record(report, record)
         return report
+
+    def digest(self) -> str:
+        """A hash of every action's fingerprint (``ActionRecord.fingerprint``): two runs of
+        the same seeded episode have the same digest, on an idle or a busy machine."""
+        payload = json.dumps([a.fingerprint() for a in self.actions], sort_keys=True, default=str)
+        return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
     def to_dict(self) -> dict[str, Any]:
         return {

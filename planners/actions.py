@@ -53,6 +53,7 @@ class Outcome:
     message: str = ""
     motions: list[dict[str, Any]] = field(default_factory=list)
     tries: int = 0
+    checks: int = 0  # validity checks of the collision checker spent (the work budget's unit)
     timings: dict[str, float] = field(default_factory=dict)
 
     @staticmethod

@@ -9,12 +9,12 @@ physics, so a badly placed object falls and later perception shows it.
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass, field
 
 import numpy as np
 import pybullet as p
 
+from kb.execution import ExecutionStatus  # re-exported: sim.execution.ExecutionStatus
 from kb.geometry import Pose
 
 ARM_STEP_RAD = 0.03       # interpolation step of arm paths
@@ -24,15 +24,6 @@ ARM_FORCE = 250.0
 FINGER_FORCE = 40.0
 SUBSTEPS = 4              # physics steps per interpolated waypoint
 LINGER_WAYPOINTS = 20     # how long a contact present at a motion's start may last
-
-
-class ExecutionStatus(enum.Enum):
-    SUCCEEDED = "SUCCEEDED"
-    COLLISION = "COLLISION"          # stopped: contact with a body that was not allowed
-    DROPPED = "DROPPED"              # the held object slipped out of the hand
-    NOTHING_GRASPED = "NOTHING_GRASPED"
-    STOPPED_SHORT = "STOPPED_SHORT"  # the base slipped and stopped before its goal
-    INVALID = "INVALID"              # malformed request (e.g. wrong path shape)
 
 
 @dataclass(frozen=True)

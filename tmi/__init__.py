@@ -8,7 +8,6 @@
 from tmi.failures import (
     MAX_TRIES,
     YAW_STEP_DEG,
-    Deadline,
     Diagnosis,
     TryRecord,
     classify_motion_failures,
@@ -27,17 +26,27 @@ from tmi.grasps import (
     pregrasp_pose,
     synthesize_grasps,
 )
-from tmi.interfaces import ArmExecutor, BaseExecutor, Detection, Perception, PlanningScene, RobotBody
+from tmi.interfaces import (
+    ArmExecutor,
+    BaseExecutor,
+    CollisionCheck,
+    Detection,
+    MotionPlanning,
+    Perception,
+    PlanningScene,
+    RobotBody,
+)
 from tmi.library import ActionLibrary, ActionSpec, StepSpec, load_library
+from tmi.params import TmiParams
 from tmi.poses import BasePoseModel, Furniture, base_pose_for_point, base_pose_for_target, choose_slot, viewpoint
 
 __all__ = [
-    "ActionLibrary", "ActionSpec", "ArmExecutor", "BaseExecutor", "BasePoseModel", "Deadline", "Detection",
+    "ActionLibrary", "ActionSpec", "ArmExecutor", "BaseExecutor", "BasePoseModel", "CollisionCheck", "MotionPlanning", "Detection",
     "Diagnosis", "Furniture", "Grasp", "GraspSet", "GripperModel", "MAX_TRIES", "Perception", "PlanningScene",
     "RobotBody", "StepSpec", "TaskMotionExecutor", "TryRecord", "YAW_STEP_DEG", "base_pose_for_point",
     "base_pose_for_target", "choose_slot", "classify_motion_failures", "closing_width", "grasp_pose",
     "gripper_holds", "lift_pose", "load_library", "postgrasp_pose", "pregrasp_pose", "release_ok",
-    "synthesize_grasps", "viewpoint", "yaw_schedule",
+    "synthesize_grasps", "TmiParams", "viewpoint", "yaw_schedule",
 ]
 
 

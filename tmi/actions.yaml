@@ -1,10 +1,15 @@
 # The TMI action library (paper III.B.4 (A), Figure 8a): each symbolic action of the
 # task plan is split into atomic steps; each step names the primitive the executor runs.
 #
+# handler: "module:Class" of the TMI handler that performs the action (a subclass of
+#          tmi.actions.base.ActionHandler); your own package may provide one, so a new
+#          action needs a PDDL operator, an entry here and a handler, no knowplan edit.
 # params:  the action's PDDL parameters, in order (domains/pddl/*/domain.pddl); a list
 #          of lists gives alternative signatures, chosen by the number of arguments.
 #          Names the executor looks for: robot, item, place (where an item is picked
 #          from or released to), from, to; others are carried along unused.
+# yaw_variation: whether the handler varies the approach yaw (+-8 degree steps) when
+#          planning fails (paper III.B.4 (D)); false: only the initial approach is tried.
 # steps:   run in order. Fields:
 #   name       what the step is called in Outcome.motions
 #   primitive  executor primitive: base_plan, base_approach, point_camera, perceive,
@@ -12,13 +17,14 @@
 #   goal       the pose the step moves to (computed by tmi.poses / tmi.grasps):
 #              ready, pregrasp, grasp, lift, postgrasp, prerelease, release, retreat,
 #              base_goal, viewpoint
-#   phase      "plan" steps are planned for every yaw try before anything moves;
-#              execution follows once all of a try's motions are found
+#              (every arm_plan step of a try is planned before anything moves;
+#              execution follows once all of the try's motions are found)
 #   held       true when the hand carries the item (the collision checker includes it)
 #   near       true for the short cautious motion into clutter (contacts with the
 #              target are allowed at the goal)
 
 PickObject:
+  handler: tmi.actions.pick:PickObject
   params: [robot, item, place]
   yaw_variation: true
   steps:
@@ -31,6 +37,7 @@ PickObject:
     - {name: return_ready, primitive: arm_plan, goal: ready, held: true}
 
 ReleaseObject: &release
+  handler: tmi.actions.release:ReleaseObject
   params: [robot, item, place]
   yaw_variation: true
   steps:
@@ -42,6 +49,7 @@ ReleaseObject: &release
     - {name: check_release, primitive: check_release}
 
 MoveBase:
+  handler: tmi.actions.move_base:MoveBase
   params: [robot, from, to]
   yaw_variation: false
   steps:
@@ -49,6 +57,7 @@ MoveBase:
     - {name: local_approach, primitive: base_approach, goal: base_goal}
 
 FindObj:
+  handler: tmi.actions.find_obj:FindObj
   params: [robot, item, place]
   yaw_variation: false
   steps:

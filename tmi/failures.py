@@ -2,7 +2,7 @@
 
 (i) When motion planning fails for a grasp, the approach yaw is varied about the initial
 orientation in steps of 8 degrees, alternating sides (0, +8, -8, +16, -16, ...), at most
-11 tries (-40..40 degrees), within a time limit for the whole action.
+11 tries (-40..40 degrees), within the action's work budget (``TmiParams``).
 (ii) When every try fails, the failures are classified into a ``Cause`` the task planner
 can act on: ``OUT_OF_REACH`` (insert a MoveBase), ``BLOCKED_BY`` with the names of the
 objects in the way (relocate them), ``NO_GRASP``, ``NOT_FOUND``, and at execution time
@@ -12,18 +12,17 @@ objects in the way (relocate them), ``NO_GRASP``, ``NOT_FOUND``, and at executio
 from __future__ import annotations
 
 import math
-import time
 from collections import Counter
 from dataclasses import dataclass, field
 from typing import Iterable
 
+from kb.errors import DomainError
 from planners.actions import Cause
 
 __all__ = [
     "YAW_STEP_DEG",
     "MAX_TRIES",
     "yaw_schedule",
-    "Deadline",
     "TryRecord",
     "Diagnosis",
     "classify_motion_failures",
@@ -48,7 +47,7 @@ def yaw_schedule(
     no longer fits the gripper; with the defaults the offsets span -40..40 degrees.
     """
     if max_tries < 1:
-        raise ValueError(f"expected max_tries >= 1, got {max_tries}")
+        raise DomainError(f"expected max_tries >= 1, got {max_tries}")
     offsets = [0.0]
     k = 1
     while len(offsets) < max_tries:
@@ -64,20 +63,6 @@ def yaw_schedule(
 def yaw_offsets(**kwargs) -> list[float]:
     """The offsets of ``yaw_schedule`` about zero."""
     return yaw_schedule(0.0, **kwargs)
-
-
-@dataclass
-class Deadline:
-    """A time budget for one action: every try checks it before starting."""
-
-    seconds: float
-    start: float = field(default_factory=time.perf_counter)
-
-    def remaining(self) -> float:
-        return self.seconds - (time.perf_counter() - self.start)
-
-    def expired(self) -> bool:
-        return self.remaining() <= 0.0
 
 
 @dataclass
@@ -166,15 +151,15 @@ def classify_motion_failures(
         )
     stages = Counter(t.stage for t in tries)
     detail = ", ".join(f"{k}: {v}" for k, v in sorted(stages.items()))
-    suffix = " before the time limit" if timed_out else ""
+    suffix = " before the work budget ran out" if timed_out else ""
     return Diagnosis(Cause.MOTION_FAILED, (), f"{target}: no motion found in {len(tries)} tries{suffix} ({detail})")
 
 
-def gripper_holds(opening: float, expected_width: float, *, min_opening: float = 0.004, slack: float = 0.02) -> bool:
+def gripper_holds(opening: float, expected_width: float, *, min_opening: float, slack: float) -> bool:
     """Whether the finger opening says something is held (the paper reads the joint values).
 
-    Fingers that closed fully (below ``min_opening``) hold nothing; fingers stopped near
-    the object's width hold it.
+    Fingers that closed fully (below ``min_opening``, ``TmiParams.fingers_closed_m``) hold
+    nothing; fingers stopped within ``slack`` of the object's width hold it.
     """
     return opening > min_opening and opening <= expected_width + slack
 

@@ -18,7 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from kb.geometry import Pose, quaternion_from_rotation, rotation_from_quaternion
+from kb.errors import DomainError
+from kb.geometry import Pose, quaternion_from_rotation, rotation_from_quaternion, wrap_angle
 
 __all__ = [
     "GripperModel",
@@ -112,12 +113,8 @@ def _unit(v) -> np.ndarray:
     v = np.asarray(v, float)
     n = float(np.linalg.norm(v))
     if n < 1e-12:
-        raise ValueError(f"expected a non-zero vector, got {v.tolist()}")
+        raise DomainError(f"expected a non-zero vector, got {v.tolist()}")
     return v / n
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def closing_width(grasp: Grasp, yaw_offset: float = 0.0, gripper: GripperModel | None = None) -> float:
@@ -155,7 +152,7 @@ def _in_yaw_range(yaw: float, allowed: tuple[float, float] | None) -> bool:
         return True
     low, high = allowed
     centre = 0.5 * (low + high)
-    return abs(_wrap(yaw - centre)) <= 0.5 * (high - low) + 1e-9
+    return abs(wrap_angle(yaw - centre)) <= 0.5 * (high - low) + 1e-9
 
 
 def synthesize_grasps(
@@ -187,11 +184,11 @@ def synthesize_grasps(
     gripper = gripper or GripperModel()
     size = tuple(float(v) for v in size)
     if len(size) != 3 or min(size) <= 0:
-        raise ValueError(f"{object_id}: expected 3 positive extents for the cuboid size, got {size}")
+        raise DomainError(f"{object_id}: expected 3 positive extents for the cuboid size, got {size}")
     centre = np.asarray(cuboid_pose.position, float)
     to_object = centre[:2] - np.asarray(robot_xy, float)[:2]
     if float(np.linalg.norm(to_object)) < 1e-9:
-        raise ValueError(f"{object_id}: the robot stands at the object's centre {centre.tolist()}")
+        raise DomainError(f"{object_id}: the robot stands at the object's centre {centre.tolist()}")
     view = _unit(np.array([to_object[0], to_object[1], 0.0]))
     view_yaw = math.atan2(view[1], view[0])
     if shape == "cylinder":

@@ -1,38 +1,37 @@
-"""What the TMI needs from the robot, its sensors and the world (DESIGN.md: tmi never
-imports sim). ``sim.Robot``, ``sim.Perception`` and ``sim.SimWorld`` satisfy these
-protocols structurally; a real robot driver would implement the same few methods.
+"""What the TMI needs from the robot, its sensors, the world and motion planning
+(DESIGN.md: tmi never imports sim). None of these carries a simulator handle: bodies
+are opaque keys that only the planning scene and the motion planning interpret, so a
+real robot driver (and another planner) can stand in without touching ``tmi``.
+
+``sim.Robot``, ``sim.Perception`` and ``sim.SimWorld`` satisfy the robot, perception,
+executor and scene protocols structurally; ``planners.motion.ArmPlanning`` provides
+``MotionPlanning``.
 """
 
 from __future__ import annotations
 
-from typing import Any, Iterable, Protocol, Sequence, runtime_checkable
+from typing import Any, ContextManager, Hashable, Iterable, Protocol, Sequence, runtime_checkable
 
 from kb.geometry import Pose
 
-__all__ = ["RobotBody", "Detection", "Perception", "ArmExecutor", "BaseExecutor", "PlanningScene"]
+__all__ = [
+    "RobotBody", "Detection", "Perception", "ArmExecutor", "BaseExecutor", "PlanningScene",
+    "CollisionCheck", "IKVerdict", "MotionPlanning",
+]
 
 
 @runtime_checkable
 class RobotBody(Protocol):
-    """The robot's kinematic model in a PyBullet client (the motion planner's robot)."""
+    """The robot as the TMI sees it: its state, its hand, its camera."""
 
-    client: int
-    body: int
-    arm_joints: Sequence[int]
-    finger_joints: Sequence[int]
-    base_joints: Sequence[int]
-    ee_link: int
+    id: str
+    hand_id: str
     ready_configuration: Sequence[float]
     max_opening: float
     radius: float
-    id: str
-    hand_id: str
-
-    def arm_limits(self): ...
+    mobile: bool  # False: a fixed base (FindObj looks from where it stands)
 
     def arm_configuration(self): ...
-
-    def set_arm_configuration(self, q) -> None: ...
 
     def base_pose(self) -> Pose: ...
 
@@ -58,17 +57,28 @@ class Detection(Protocol):
 class Perception(Protocol):
     """Renders the robot's camera and returns the detected objects (paper's PR)."""
 
-    def perceive(self, target_point=None) -> list[Any]: ...
+    def perceive(self, target_point=None, *, frames: int = 1, only=None) -> list[Any]: ...
+
+
+class ExecutionReport(Protocol):
+    """What an execution call returns: ``status`` is a ``kb.execution.ExecutionStatus``."""
+
+    status: Any
+    contacts: tuple[str, ...]
+    duration_s: float
+    message: str
+    details: dict
 
 
 class ArmExecutor(Protocol):
-    """Runs arm and gripper motions on the robot with collision monitoring."""
+    """Runs arm and gripper motions on the robot with collision monitoring. ``phase``
+    names the step or recovery motion (fault injection and logs key on it)."""
 
-    def follow_arm_path(self, path, **kwargs) -> Any: ...
+    def follow_arm_path(self, path, *, held=None, allowed_contacts=(), phase: str = "") -> ExecutionReport: ...
 
-    def close_gripper(self, *args, **kwargs) -> Any: ...
+    def close_gripper(self) -> Any: ...
 
-    def open_gripper(self, *args, **kwargs) -> Any: ...
+    def open_gripper(self) -> Any: ...
 
     def held_object(self) -> Any: ...
 
@@ -76,19 +86,67 @@ class ArmExecutor(Protocol):
 class BaseExecutor(Protocol):
     """Runs base paths ((x, y, yaw) waypoints)."""
 
-    def follow_base_path(self, path, **kwargs) -> Any: ...
+    def follow_base_path(self, path, *, allowed_contacts=(), phase: str = "") -> ExecutionReport: ...
 
 
 class PlanningScene(Protocol):
-    """The collision world the motion planner checks against, with names for its bodies.
+    """The collision world's names: which KB individual an opaque body key is.
 
     The TMI takes goal poses only from the KB's beliefs; the geometry for collision
-    checking comes from here (on a real robot: the sensed occupancy), and the names map
-    a colliding body back to the KB individual it is (for ``BLOCKED_BY``).
+    checking is the motion planning's (on a real robot: the sensed occupancy), and the
+    names map a colliding body back to the KB individual it is (for ``BLOCKED_BY``).
     """
 
-    def obstacle_bodies(self, exclude: Iterable = ()) -> list[int]: ...
+    def name_of(self, body: Hashable) -> str | None: ...
 
-    def name_of(self, body: int) -> str | None: ...
+    def body_of(self, individual: str) -> Hashable | None: ...
 
-    def body_of(self, individual: str) -> int | None: ...
+
+class CollisionCheck(Protocol):
+    """A validity checker of arm configurations (counts its calls: the work budget)."""
+
+    checks: int
+
+    def is_valid(self, q) -> bool: ...
+
+    def colliding_bodies(self, q) -> set: ...
+
+    def preserved_state(self) -> ContextManager: ...
+
+    def refresh(self) -> None: ...
+
+
+class IKVerdict(Protocol):
+    """An IK answer: the solution, or how many solutions reached the pose but collided."""
+
+    q: Any
+    reachable: int
+
+
+class MotionPlanning(Protocol):
+    """IK, joint-space plans, straight hand lines and collision checks for one arm."""
+
+    limits: tuple
+
+    def checker(self, *, exclude: Iterable[str] = (), held=None, margin: float = 0.0,
+                held_margin: float = 0.0) -> CollisionCheck: ...
+
+    def held_checker(self, start_q, *, exclude: Iterable[str], held, margin: float) -> CollisionCheck: ...
+
+    def held(self, item: str, world_from_ee: Pose, world_from_item: Pose) -> Any: ...
+
+    def names(self, bodies: Iterable) -> tuple[str, ...]: ...
+
+    def hit_names(self, bodies: Iterable) -> list[str]: ...
+
+    def ik(self, pose: Pose, checker: CollisionCheck, *, seeds=None, seed: int = 0) -> IKVerdict: ...
+
+    def movable_blockers(self, answer: IKVerdict, movable, ignore=()) -> tuple[str, ...]: ...
+
+    def plan(self, start, goal, checker: CollisionCheck, *, max_checks: int, seed: int) -> Any: ...
+
+    def cartesian(self, start_q, goal: Pose, checker: CollisionCheck, *, step: float = 0.01) -> Any: ...
+
+    def shoulder(self): ...
+
+    def reach_to(self, point) -> float: ...

@@ -7,7 +7,8 @@ that is a mix of the known primitives needs a new entry in the file, not new cod
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import re
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import yaml
@@ -36,6 +37,8 @@ PRIMITIVES = frozenset(
 GOALS = frozenset(
     {"ready", "pregrasp", "grasp", "lift", "postgrasp", "prerelease", "release", "retreat", "base_goal", "viewpoint"}
 )
+_HANDLER = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
+_ACTION_FIELDS = frozenset({"params", "steps", "yaw_variation", "handler"})
 _NEEDS_GOAL = frozenset({"arm_plan", "base_plan", "base_approach", "point_camera"})
 
 
@@ -59,6 +62,7 @@ class ActionSpec:
     steps: tuple[StepSpec, ...]
     yaw_variation: bool = False
     alternatives: tuple[tuple[str, ...], ...] = ()  # other signatures, chosen by arity
+    handler: str = ""  # "module:Class" of the TMI handler that performs it (tmi.actions.base.ActionHandler)
 
     @property
     def signatures(self) -> tuple[tuple[str, ...], ...]:
@@ -102,7 +106,7 @@ class ActionLibrary:
         """A copy whose ``name`` takes ``params`` (to follow a PDDL domain's parameter list)."""
         spec = self[name]
         specs = dict(self._specs)
-        specs[name] = ActionSpec(spec.name, tuple(params), spec.steps, spec.yaw_variation, spec.alternatives)
+        specs[name] = replace(spec, params=tuple(params))
         return ActionLibrary(specs, self.source)
 
 
@@ -140,6 +144,12 @@ def load_library(path: str | Path | None = None) -> ActionLibrary:
     for name, raw in data.items():
         if not isinstance(raw, dict):
             raise DomainError(f"{source}: {name}: expected a mapping with params and steps, got {raw!r}")
+        unknown = set(raw) - _ACTION_FIELDS
+        if unknown:
+            raise DomainError(f"{source}: {name}: unknown fields {sorted(unknown)}; expected {', '.join(sorted(_ACTION_FIELDS))}")
+        handler = raw.get("handler")
+        if not isinstance(handler, str) or not _HANDLER.match(handler):
+            raise DomainError(f"{source}: {name}.handler: expected 'package.module:Class' of a TMI handler, got {handler!r}")
         params = raw.get("params")
         signatures = params if isinstance(params, list) and params and isinstance(params[0], list) else [params]
         for sig in signatures:
@@ -156,5 +166,6 @@ def load_library(path: str | Path | None = None) -> ActionLibrary:
             tuple(_step(name, i, s, source) for i, s in enumerate(steps)),
             bool(raw.get("yaw_variation", False)),
             tuple(tuple(sig) for sig in signatures[1:]),
+            handler,
         )
     return ActionLibrary(specs, source)

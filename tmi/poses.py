@@ -23,7 +23,8 @@ from typing import Any, Iterable, Protocol
 
 import numpy as np
 
-from kb.geometry import Pose
+from kb.errors import DomainError, QueryError
+from kb.geometry import Pose, wrap_angle
 
 __all__ = [
     "BasePoseModel",
@@ -95,7 +96,7 @@ def furniture_of(kb: KnowledgeBase, furniture_id: str) -> Furniture:
     """Read a furniture's a-priori pose, size and levels from the KB."""
     info = kb.furniture_info(furniture_id)
     if not info:
-        raise ValueError(f"unknown furniture {furniture_id!r}: the KB has no pose and size for it")
+        raise DomainError(f"unknown furniture {furniture_id!r}: the KB has no pose and size for it")
     pose = info["pose"]
     if not isinstance(pose, Pose):
         pose = Pose.from_xyz_yaw(*_xyz_yaw(pose))
@@ -152,7 +153,7 @@ def base_pose_for_point(
     base_x = max(base_x, furniture.front_x + model.robot_radius + model.clearance) + back
     base_y = local[1] + model.arm_offset[1] + lateral
     xy = _world_xy(furniture, (base_x, base_y))
-    return Pose.from_xyz_yaw(xy[0], xy[1], 0.0, _wrap(furniture.pose.yaw + math.pi))
+    return Pose.from_xyz_yaw(xy[0], xy[1], 0.0, wrap_angle(furniture.pose.yaw + math.pi))
 
 
 def base_pose_for_target(
@@ -176,7 +177,7 @@ def base_pose_for_target(
     if furniture_id is None:
         furniture_id = support_of(kb, target)
     if furniture_id is None:
-        raise ValueError(f"{target}: no furniture to stand at (the KB knows no support for it)")
+        raise DomainError(f"{target}: no furniture to stand at (the KB knows no support for it)")
     furniture = furniture_of(kb, furniture_id)
     pose = kb.pose_of(target) if target != furniture_id else None
     if pose is None:
@@ -189,7 +190,7 @@ def base_pose_for_target(
 def _is_furniture(kb: KnowledgeBase, individual: str) -> bool:
     try:
         return bool(kb.furniture_info(individual))
-    except Exception:  # noqa: BLE001 - an unknown id is simply not furniture
+    except QueryError:  # an unknown id, or an item: not furniture
         return False
 
 
@@ -291,7 +292,3 @@ def drop_points(
             reach = 0.0 if prefer_xy is None else float(np.linalg.norm(xy - np.asarray(prefer_xy)[:2]))
             scored.append(((blocked, round(reach, 3), round(math.hypot(lx, ly), 3)), point))
     return [point for _, point in sorted(scored, key=lambda pair: pair[0])]
-
-
-def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi

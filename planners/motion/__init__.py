@@ -9,10 +9,11 @@ from planners.motion.arm import CANDIDATE_PLANNERS, PLANNERS, ArmMotionPlanner, 
 from planners.motion.base import BasePlanner, Footprint
 from planners.motion.collision import CollisionChecker, HeldObject
 from planners.motion.ik import InverseKinematics, IKReport, plan_to_pose
+from planners.motion.planning import ArmPlanning, IKAnswer
 from planners.motion.results import MotionResult, MotionStatus
 
 __all__ = [
-    "ArmMotionPlanner", "BasePlanner", "CANDIDATE_PLANNERS", "CollisionChecker", "Footprint", "HeldObject",
+    "ArmMotionPlanner", "ArmPlanning", "BasePlanner", "IKAnswer", "CANDIDATE_PLANNERS", "CollisionChecker", "Footprint", "HeldObject",
     "IKReport", "InverseKinematics", "MotionResult", "MotionStatus", "PLANNERS", "joint_limits", "plan_to_pose",
     "planner_names", "seed_ompl",
 ]

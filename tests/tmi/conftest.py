@@ -13,7 +13,7 @@ from knowplan.engine import knowledge_from_scene
 from sim import SimWorld, load_scene
 from sim.perception import Perception
 from sim.scene import scene_from_dict
-from tmi.executor import TaskMotionExecutor
+from knowplan.engine import tmi_for_world
 
 
 def kb_from_scene(scene, robot) -> KnowledgeBase:
@@ -32,9 +32,8 @@ class Rig:
         self.perception = Perception(self.world, seed=seed, known_sizes=known)
         self.kb = kb_from_scene(scene, self.robot)
         shapes = {item.id: item.shape for item in scene.items}
-        options = {"seed": seed, "time_limit_per_action": 20.0, **executor_options}
-        self.tmi = TaskMotionExecutor(self.kb, self.robot, self.perception, self.world,
-                                      clock=lambda: self.world.time, shape_of=shapes.get, **options)
+        self.tmi = tmi_for_world(self.world, self.kb, self.perception, seed=seed, shape_of=shapes.get,
+                                 **executor_options)
 
     def tell_true_pose(self, item: str) -> None:
         """Give the KB an item's pose as a perfect perception would (for motion-only tests)."""

@@ -9,6 +9,7 @@ import pytest
 
 from planners.actions import Action, Cause
 from sim import FaultConfig
+from tmi.params import TmiParams
 
 SHELF = {"id": "shelf_1", "cls": "Shelf", "pose": {"x": 0.0, "y": 0.0, "yaw": 0.0}, "size": [0.4, 0.8, 1.25],
          "levels": [0.3, 0.8], "board": 0.02}
@@ -226,12 +227,14 @@ def test_low_front_row_storage_pick(rig_factory):
 
 def test_furniture_only_ik_collisions_are_out_of_reach_and_cheap(rig_factory):
     # a back-row can on the lowest board: every arm configuration meets the board above
-    rig = rig_factory(scene([item("soda_can_2", CAN, -0.09, 0.0, level=0)]))
+    budget = 40000
+    rig = rig_factory(scene([item("soda_can_2", CAN, -0.09, 0.0, level=0)]),
+                      params=TmiParams(max_checks_per_action=budget))
     rig.tell_true_pose("soda_can_2")
     assert rig.tmi.execute(act("MoveBase", "robot_1_start", "soda_can_2")).success
-    rig.tmi.time_limit = 4.0
     outcome = rig.tmi.execute(act("PickObject", "soda_can_2", "shelf_1"))
     assert not outcome.success
     assert outcome.cause in (Cause.OUT_OF_REACH, Cause.MOTION_FAILED)
     assert outcome.objects == ()  # no item to relocate: the shelf is in the way
-    assert sum(outcome.timings.values()) < 4.0 + 1.5  # the action's time limit bounds it
+    # the action's work budget bounds it: at most one query's worth beyond it
+    assert outcome.checks <= budget + rig.tmi.params.max_checks_per_query, outcome.checks

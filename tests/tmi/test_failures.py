@@ -5,6 +5,7 @@ import math
 import pytest
 
 from planners.actions import Cause
+from tmi.params import TmiParams
 from tmi.failures import TryRecord, classify_motion_failures, gripper_holds, release_ok, yaw_schedule
 
 
@@ -47,8 +48,11 @@ def test_motion_failed_otherwise():
 
 
 def test_gripper_and_release_checks():
-    assert gripper_holds(0.05, 0.05)
-    assert not gripper_holds(0.0, 0.05)
+    params = TmiParams()
+    tolerances = {"min_opening": params.fingers_closed_m, "slack": params.grasp_slack_m}
+    assert gripper_holds(0.05, 0.05, **tolerances)
+    assert not gripper_holds(0.0, 0.05, **tolerances)          # fully closed: nothing between the fingers
+    assert not gripper_holds(0.05 + 0.031, 0.05, **tolerances)  # open wider than the item: not on it
     assert release_ok((0, 0, 1), (0.01, 0.0, 1.0))
     assert not release_ok((0, 0, 1), (0.0, 0.0, 0.5))
     assert not release_ok((0, 0, 1), None)

@@ -15,9 +15,16 @@ from kb.geometry import Pose
 from planners.actions import Action
 from sim import load_scene
 from sim.faults import FaultConfig
-from tmi import failures as fl
 from tmi import poses as ps
-from tmi.executor import HeldState, _Run
+from tmi.actions.looking import look_closely
+from tmi.actions.move_base import base_goal
+from tmi.actions.release import prerelease_distance
+from tmi.context import ActionRun, HeldState
+
+
+def _run(rig, item: str) -> ActionRun:
+    action = Action("PickObject", ("robot_1", item, "display_1"))
+    return ActionRun(action, index=0, seed=0, params=rig.tmi.params)
 
 
 def _find_and_approach(rig, item: str) -> None:
@@ -49,8 +56,7 @@ def test_a_box_seen_at_its_corner_gets_its_yaw_and_centre(rig_factory):
     # minimum-area rectangle of those two faces is ambiguous (the hypotenuse), the edges are not
     rig = rig_factory(load_scene("grocery"))
     _find_and_approach(rig, "cereal_box_1")
-    run = _Run(Action("PickObject", ("robot_1", "cereal_box_1", "display_1")), fl.Deadline(10.0))
-    assert rig.tmi._look_closely("cereal_box_1", run)
+    assert look_closely(rig.tmi.ctx, "cereal_box_1", _run(rig, "cereal_box_1"))
     believed = rig.kb.pose_of("cereal_box_1")
     truth = rig.world.ground_truth_pose("cereal_box_1")
     yaw_error = (believed.yaw - truth.yaw + math.pi / 2) % math.pi - math.pi / 2
@@ -65,8 +71,7 @@ def test_the_close_look_fuses_frames_against_pose_noise(rig_factory):
     truth = np.asarray(rig.world.ground_truth_pose("juice_bottle_1").position)
     errors = []
     for _ in range(4):
-        run = _Run(Action("PickObject", ("robot_1", "juice_bottle_1", "display_1")), fl.Deadline(10.0))
-        assert rig.tmi._look_closely("juice_bottle_1", run)
+        assert look_closely(rig.tmi.ctx, "juice_bottle_1", _run(rig, "juice_bottle_1"))
         errors.append(np.linalg.norm(np.asarray(rig.kb.pose_of("juice_bottle_1").position)[:2] - truth[:2]))
     assert max(errors) < 0.012, errors
     assert np.mean(errors) < 0.008, errors
@@ -74,14 +79,14 @@ def test_the_close_look_fuses_frames_against_pose_noise(rig_factory):
 
 def test_the_prerelease_keeps_a_large_box_outside_the_shelf(rig_factory):
     rig = rig_factory(load_scene("grocery"))
-    tmi = rig.tmi
-    tmi.held = HeldState("cereal_box_1", rig.world.ground_truth_pose("cereal_box_1"), (0.16, 0.065, 0.24))
+    ctx = rig.tmi.ctx
+    held = HeldState("cereal_box_1", rig.world.ground_truth_pose("cereal_box_1"), (0.16, 0.065, 0.24))
     shelf = ps.furniture_of(rig.kb, "display_1")
     slot = ps._world_xy(shelf, (shelf.front_x - 0.12, 0.2))
     goal = Pose.from_xyz_yaw(float(slot[0]), float(slot[1]), shelf.levels[1] + 0.13, 0.0)
     gad = -ps.front_normal(shelf)
     gad = np.array([gad[0], gad[1], 0.0])
-    back = tmi._prerelease_distance("display_1", goal, gad)
+    back = prerelease_distance(ctx, held, shelf, goal, gad)
     # the whole footprint (half diagonal) behind the front face at the prerelease
     deepest = 0.12 + 0.5 * math.hypot(0.16, 0.065)
     assert back >= deepest, (back, deepest)
@@ -89,7 +94,8 @@ def test_the_prerelease_keeps_a_large_box_outside_the_shelf(rig_factory):
     counter = ps.furniture_of(rig.kb, "counter_1")
     top = Pose.from_xyz_yaw(*ps._world_xy(counter, (counter.front_x - 0.12, 0.0)), counter.levels[-1] + 0.13, 0.0)
     gad_c = -ps.front_normal(counter)
-    assert tmi._prerelease_distance("counter_1", top, np.array([gad_c[0], gad_c[1], 0.0])) == tmi.PRERELEASE_MIN
+    short = prerelease_distance(ctx, held, counter, top, np.array([gad_c[0], gad_c[1], 0.0]))
+    assert short == ctx.params.prerelease_min_m
 
 
 def test_an_order_with_pose_noise_slip_and_base_slip_is_delivered():
@@ -107,14 +113,15 @@ def test_after_a_failed_pick_the_base_pose_for_the_item_changes(rig_factory):
     # "the robot tried again after updating the pose or changing its base pose" (IV.D.2)
     rig = rig_factory(load_scene("grocery"))
     rig.tell_true_pose("cereal_box_2")
-    first = rig.tmi._base_goal("cereal_box_2")
+    ctx, memory = rig.tmi.ctx, rig.tmi.memory
+    first = base_goal(ctx, memory, "cereal_box_2")
     seen = [tuple(np.round(first.position[:2], 3))]
     for failures in range(1, 4):
-        rig.tmi._pick_failures["cereal_box_2"] = failures
-        goal = rig.tmi._base_goal("cereal_box_2")
+        memory.pick_failures["cereal_box_2"] = failures
+        goal = base_goal(ctx, memory, "cereal_box_2")
         assert abs(goal.yaw - first.yaw) < 1e-9
         seen.append(tuple(np.round(goal.position[:2], 3)))
     assert len(set(seen)) == len(seen), seen            # each retry from another base pose
     assert max(np.linalg.norm(np.subtract(s, seen[0])) for s in seen) <= 0.13
-    rig.tmi._pick_failures.clear()                       # a successful pick resets the shifts
-    assert np.allclose(rig.tmi._base_goal("cereal_box_2").position, first.position)
+    memory.pick_failures.clear()                         # a successful pick resets the shifts
+    assert np.allclose(base_goal(ctx, memory, "cereal_box_2").position, first.position)

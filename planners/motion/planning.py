@@ -1,8 +1,10 @@
-"""Arm motion queries for the TMI: collision checkers, IK and OMPL planning over one robot.
+"""Arm motion queries for the TMI (``tmi.interfaces.MotionPlanning``): collision
+checkers, IK, OMPL planning and straight hand lines over one robot in PyBullet.
 
-A thin layer over ``planners.motion`` that builds the checker for each kind of motion
-(free space, near the target, holding the item) and maps colliding PyBullet bodies back
-to KB ids through the planning scene, because the task planner reasons in KB names.
+It builds the checker for each kind of motion (free space, near the target, holding the
+item) and maps colliding PyBullet bodies back to KB ids through the planning scene,
+because the task planner reasons in KB names. Every query is bounded by work (validity
+checks, IK iterations) and seeded by its caller, so a seeded run is reproducible.
 """
 
 from __future__ import annotations
@@ -15,14 +17,12 @@ from typing import Iterable
 import numpy as np
 
 from kb.geometry import Pose
-from planners.motion import ArmMotionPlanner, CollisionChecker, HeldObject, InverseKinematics, MotionResult, MotionStatus
+from planners.motion.arm import ArmMotionPlanner
+from planners.motion.collision import CollisionChecker, HeldObject
+from planners.motion.ik import InverseKinematics
+from planners.motion.results import MotionResult, MotionStatus
 
-from tmi.interfaces import PlanningScene, RobotBody
-
-__all__ = ["ArmPlanning", "IKAnswer", "PANDA_REACH"]
-
-#: Horizontal-ish reach of the Panda from its shoulder (joint 2) to the grasp centre.
-PANDA_REACH = 0.855 + 0.105 - 0.107  # link lengths to the flange, plus the hand, minus the wrist offset
+__all__ = ["ArmPlanning", "IKAnswer"]
 
 
 @dataclass
@@ -37,28 +37,17 @@ class IKAnswer:
 
 
 class ArmPlanning:
-    """IK and joint-space planning for ``robot`` among ``scene``'s bodies."""
+    """IK and joint-space planning for ``robot`` (a ``sim.Robot``: PyBullet client, body,
+    joints, links) among ``scene``'s bodies (``obstacle_bodies``/``name_of``/``body_of``).
+    """
 
-    def __init__(
-        self,
-        robot: RobotBody,
-        scene: PlanningScene,
-        *,
-        planner: str = "RRTConnect",
-        time_limit: float = 0.5,
-        seed: int = 0,
-        ik_random_seeds: int = 6,
-    ):
+    def __init__(self, robot, scene, *, planner: str = "RRTConnect", ik_random_seeds: int = 6):
         self.robot = robot
         self.scene = scene
         self.planner_name = planner
-        self.time_limit = float(time_limit)
-        self.seed = int(seed)
-        self.rng = np.random.default_rng(seed)
         self.ik_random_seeds = int(ik_random_seeds)
         self.limits = tuple(np.asarray(v, float) for v in robot.arm_limits())
         self.hand_link = int(getattr(robot, "hand_link", robot.ee_link))
-        self._queries = 0
 
     # ------------------------------------------------------------ checkers
     def checker(self, *, exclude: Iterable[str] = (), held: HeldObject | None = None,
@@ -98,6 +87,11 @@ class ArmPlanning:
         ee_from_hand = self.robot.link_pose(self.robot.ee_link).inverse().compose(self.robot.link_pose(self.hand_link))
         return world_from_ee.compose(ee_from_hand)
 
+    def hit_names(self, bodies: Iterable[int]) -> list[str]:
+        """KB ids of the bodies hit, sorted, and "self" when the robot hit itself."""
+        bodies = set(bodies)
+        return sorted(self.names(bodies)) + (["self"] if self.robot.body in bodies else [])
+
     def names(self, bodies: Iterable[int]) -> tuple[str, ...]:
         """KB ids of bodies (the robot itself is left out)."""
         names = []
@@ -110,13 +104,16 @@ class ArmPlanning:
         return tuple(names)
 
     # ------------------------------------------------------------ queries
-    def ik(self, pose: Pose, checker: CollisionChecker, *, seeds: Iterable | None = None) -> IKAnswer:
-        """A collision-free IK solution of ``pose``, or why there is none."""
+    def ik(self, pose: Pose, checker: CollisionChecker, *, seeds: Iterable | None = None, seed: int = 0) -> IKAnswer:
+        """A collision-free IK solution of ``pose``, or why there is none. ``seeds`` are
+        tried first, then ready, the current configuration and random ones drawn from
+        ``seed`` (so the answer does not depend on the queries before it)."""
+        rng = np.random.default_rng(seed)
         solver = InverseKinematics(
             self.robot.client, self.robot.body, self.robot.arm_joints, self.robot.ee_link, self.limits,
             ready_q=self.robot.ready_configuration, checker=checker,
         )
-        extra = [self.rng.uniform(*self.limits) for _ in range(self.ik_random_seeds)]
+        extra = [rng.uniform(*self.limits) for _ in range(self.ik_random_seeds)]
         candidates = [np.asarray(s, float) for s in (seeds or [])]
         candidates += [np.asarray(self.robot.ready_configuration, float), np.asarray(self.robot.arm_configuration())]
         candidates += extra
@@ -139,15 +136,11 @@ class ArmPlanning:
                 names += [n for n in hit_names if n not in names]
         return tuple(names)
 
-    def plan(self, start, goal, checker: CollisionChecker, *, time_limit: float | None = None) -> MotionResult:
-        """An OMPL path between two configurations (the seed advances per query: reproducible).
-        ``time_limit`` caps the query below the default (what is left of an action's budget)."""
-        self._queries += 1
-        limit = self.time_limit if time_limit is None else max(0.05, min(self.time_limit, float(time_limit)))
-        planner = ArmMotionPlanner(
-            checker, planner=self.planner_name, time_limit=limit, seed=self.seed * 7919 + self._queries,
-            limits=self.limits,
-        )
+    def plan(self, start, goal, checker: CollisionChecker, *, max_checks: int, seed: int) -> MotionResult:
+        """An OMPL path between two configurations within ``max_checks`` validity checks,
+        seeded with ``seed``."""
+        planner = ArmMotionPlanner(checker, planner=self.planner_name, max_checks=max_checks, seed=seed,
+                                   limits=self.limits)
         return planner.plan(start, goal)
 
     def cartesian(self, start_q, goal: Pose, checker: CollisionChecker, *, step: float = 0.01) -> MotionResult:
@@ -192,11 +185,7 @@ class ArmPlanning:
 
     def shoulder(self) -> np.ndarray:
         """World position of the arm's shoulder (joint 2): where reach is measured from."""
-        try:
-            return np.asarray(self.robot.link_pose(self.robot.arm_joints[1]).position)
-        except Exception:  # noqa: BLE001 - robots without link_pose: base position at shoulder height
-            base = self.robot.base_pose()
-            return np.asarray(base.position) + np.array([0.0, 0.0, 0.9])
+        return np.asarray(self.robot.link_pose(self.robot.arm_joints[1]).position)
 
     def reach_to(self, point) -> float:
         return float(np.linalg.norm(np.asarray(point, float) - self.shoulder()))

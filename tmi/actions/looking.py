@@ -1,0 +1,58 @@
+"""Looking: point the camera, fuse a few frames' detections per object, tell the KB.
+
+Used by FindObj (search), PickObject (the close look before a grasp) and the release
+check (is the item where it was let go?).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from kb.geometry import Pose
+
+from tmi.context import ActionRun, TmiContext
+
+__all__ = ["look", "look_closely", "fuse_poses"]
+
+
+def look(ctx: TmiContext, point, run: ActionRun, *, frames: int | None = None, only=None) -> set[str]:
+    """Perceive around ``point``: the detections of ``frames`` camera frames are fused
+    per object (median position, mean yaw about the first) into one KB perception.
+    The ids seen."""
+    began = time.perf_counter()
+    ctx.robot.point_camera_at(point)
+    frames = ctx.params.look_frames if frames is None else int(frames)
+    detections = ctx.perception.perceive(point, frames=frames, only=only)
+    run.add("perception", time.perf_counter() - began)
+    by_id: dict[str, list] = {}
+    for d in detections:
+        by_id.setdefault(d.id, []).append(d)
+    for group in by_id.values():
+        d = group[-1]
+        pose = d.pose if len(group) == 1 else fuse_poses([g.pose for g in group])
+        ctx.kb.perceived(d.id, d.cls, pose, d.size, d.confidence, d.time)
+    return set(by_id)
+
+
+def look_closely(ctx: TmiContext, item: str, run: ActionRun) -> bool:
+    """Before a grasp, from the base pose it is grasped from: perceive the target again
+    over several frames (the pose noise of one detection is about the gripper's free
+    play around a tall box or bottle). The belief is left as it was when not seen."""
+    pose = ctx.kb.pose(item)
+    if pose is None or ctx.params.grasp_look_frames <= 0:
+        return False
+    seen = look(ctx, np.asarray(pose.position), run, frames=ctx.params.grasp_look_frames, only={item})
+    return item in seen
+
+
+def fuse_poses(poses: list[Pose]) -> Pose:
+    """One pose from several noisy detections of an item: the median position and the
+    mean yaw (each yaw taken within a quarter turn of the first: a cuboid's half-turn
+    symmetry)."""
+    position = np.median(np.array([p.position for p in poses], float), axis=0)
+    first = poses[0].yaw
+    yaws = [first + ((p.yaw - first + math.pi / 2) % math.pi - math.pi / 2) for p in poses]
+    return Pose.from_xyz_yaw(float(position[0]), float(position[1]), float(position[2]), float(np.mean(yaws)))

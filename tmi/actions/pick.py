@@ -1,0 +1,246 @@
+"""PickObject (paper III.B.4, IV.C.3): grasps from the believed cuboid, the yaw-variation
+loop over hand variants, every motion planned before anything moves, then execution
+with its checks; a failure is explained as a ``Cause``.
+
+A try's hand variants: level first, then tilted downward; each with the hand turned
+either way about its approach axis; a tall item also held higher up. The pregrasp lies
+outside the furniture's front, so the OMPL motion ends in free space and only the
+straight (Cartesian) approach enters the shelf.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from kb.geometry import Pose, wrap_angle
+from planners.actions import Action, Cause, Outcome
+
+from tmi import failures as fl
+from tmi import grasps as gr
+from tmi import poses as ps
+from tmi import recovery as rc
+from tmi.actions import steps as st
+from tmi.actions.base import ActionHandler
+from tmi.actions.looking import look_closely
+from tmi.context import ActionRun, HeldState
+from tmi.library import ActionSpec
+
+__all__ = ["PickObject", "pregrasp_distance"]
+
+#: the failures after which the next base pose for the item is shifted
+_SHIFT_BASE_AFTER = (Cause.MOTION_FAILED, Cause.OUT_OF_REACH, Cause.GRASP_LOST)
+
+
+class PickObject(ActionHandler):
+    """Pick ``item`` (from ``place`` when given, else from where the KB believes it)."""
+
+    required = ("item",)
+
+    def _perform(self, spec: ActionSpec, args: dict, run: ActionRun) -> Outcome:
+        item, place = args["item"], args.get("place", "")
+        if self.memory.held is not None:
+            return run.failed(Cause.MOTION_FAILED, f"PickObject({item}): the hand already holds {self.memory.held.item}")
+        look_closely(self.ctx, item, run)
+        plan = self.plan(spec, item, place, run)
+        outcome = plan if isinstance(plan, Outcome) else self._execute(spec, item, *plan, run)
+        failures = self.memory.pick_failures
+        if outcome.success:
+            failures.pop(item, None)
+        elif outcome.cause in _SHIFT_BASE_AFTER:
+            failures[item] = failures.get(item, 0) + 1
+        return outcome
+
+    # ------------------------------------------------------------ planning
+    def plan(self, spec: ActionSpec, item: str, place: str, run: ActionRun):
+        """Grasps from the believed cuboid, then the yaw tries; a failure Outcome or the
+        plan (pose, size, shape, grasp, try)."""
+        ctx = self.ctx
+        began = time.perf_counter()
+        pose = ctx.kb.pose(item)
+        if pose is None:
+            return run.failed(Cause.NOT_FOUND, f"PickObject: the KB believes no pose of {item}; FindObj first")
+        size = ctx.kb.size(item)
+        shape = self._shape_of(item)
+        shoulder = ctx.motion.shoulder()
+        grasps = gr.synthesize_grasps(pose, size, shoulder[:2], ctx.gripper, shape=shape, object_id=item)
+        run.add("tmi", time.perf_counter() - began)
+        if not grasps:
+            return run.failed(Cause.NO_GRASP, grasps.reason)
+        support = place or ps.support_of(ctx.kb.kb, item) or ""
+        self.memory.world_signature = self._world_signature()
+        tries: list[fl.TryRecord] = []
+        max_tries = ctx.params.max_yaw_tries if spec.yaw_variation else 1
+        for yaw in fl.yaw_schedule(grasps.initial_yaw, step=ctx.params.yaw_step_rad, max_tries=max_tries):
+            if run.tries and run.exhausted():
+                break
+            choice = _grasp_for_yaw(grasps, yaw, shoulder)
+            if choice is None:
+                continue
+            grasp, offset = choice
+            run.tries += 1
+            attempt = self._plan_try(spec, item, support, pose, grasp, offset, run)
+            tries.append(attempt.record)
+            if attempt.record.stage == "ok":
+                return pose, size, shape, grasp, attempt
+        diagnosis = fl.classify_motion_failures(item, tries, occluders=self._occluders(item),
+                                                timed_out=run.exhausted())
+        return run.failed(diagnosis.cause, f"PickObject: {diagnosis.message}", diagnosis.objects)
+
+    def _shape_of(self, item: str) -> str:
+        shape = self.ctx.shape_of(item)
+        return shape if shape in ("box", "cylinder") else "box"
+
+    def _occluders(self, item: str) -> tuple[str, ...]:
+        answers = self.ctx.kb.ask("occludes", "X", item)
+        return tuple(sorted({a["X"] for a in answers if a.get("X") and a["X"] != item}))
+
+    def _variants(self, item_height: float) -> list[tuple[float, float]]:
+        """(pitch, raise) of the hand variants of a yaw: level, tilted, (tall) held higher."""
+        params = self.ctx.params
+        variants = [(pitch, 0.0) for pitch in params.pick_pitches_rad]
+        if item_height >= params.tall_item_m:  # the wrist clears the board below
+            variants.append((0.0, params.tall_raise_fraction * item_height))
+        return variants
+
+    def _plan_try(self, spec, item, support, pose, grasp, offset, run) -> st.Try:
+        """Goal poses of one try, IK for each, then a plan for every arm step (nothing moves)."""
+        ctx, memory = self.ctx, self.memory
+        attempt = st.Try(yaw=grasp.approach_yaw + offset)
+        records = []
+        size = ctx.kb.size(item)
+        centre_grasp = grasp
+        support_furniture = st.furniture(ctx, support)
+        for pitch, raise_by in self._variants(size[2] if size else 0.0):
+            grasp = centre_grasp if not raise_by else replace(
+                centre_grasp, gcp=tuple(float(v) for v in np.asarray(centre_grasp.gcp) + raise_by * st.WORLD_Z))
+            for flip in (False, True):
+                if records and run.exhausted():
+                    break
+                key = self._ik_key(item, pose, grasp, offset, pitch, flip) + (round(raise_by, 3),)
+                known = memory.ik_failures.get(key)
+                if known is not None:  # this variant's IK already failed in this very state
+                    records.append(known)
+                    continue
+                goals = self._goals(support, support_furniture, grasp, offset, pitch, flip)
+                held = ctx.motion.held(item, goals["grasp"], pose)
+                record = st.plan_steps(ctx, memory, spec, attempt, goals, item=item, support=support, held=held,
+                                       run=run)
+                records.append(record)
+                if record.stage == "ok":
+                    attempt.record = record
+                    return attempt
+                if record.stage in ("ik", "ik_collision"):
+                    memory.ik_failures[key] = record
+                if record.stage == "plan":
+                    break  # the goals are fine, the motion is not: the other turn will not help
+        attempt.record = st.merge_records(attempt.yaw, records)
+        return attempt
+
+    def _goals(self, support, support_furniture, grasp, offset, pitch, flip) -> dict[str, Pose]:
+        params = self.ctx.params
+        pre = pregrasp_distance(self.ctx, support_furniture, grasp, offset)
+        if pitch and st.board_above(support_furniture, grasp.gcp[2]):
+            # a tilted hand enters from nearer: farther out it would meet the board above
+            pre = min(pre, params.pregrasp_max_tilted_m)
+        grasp_ee = gr.grasp_pose(grasp, offset, flip=flip, pitch=pitch)
+        # a tilted hand still enters level (just above the grasp height): along its own
+        # axis it would come down from near the board above
+        entry = (np.asarray(grasp.gcp) - pre * gr.horizontal_gad(grasp, offset)
+                 + (params.tilted_entry_raise_m if pitch else 0.0) * st.WORLD_Z)
+        return {
+            "pregrasp": Pose(tuple(float(v) for v in entry), grasp_ee.orientation),
+            "grasp": grasp_ee,
+            "lift": gr.lift_pose(grasp, params.lift_m, offset, flip=flip, pitch=pitch),
+            "postgrasp": gr.postgrasp_pose(grasp, params.lift_m, pre, offset, flip=flip, pitch=pitch),
+        }
+
+    def _ik_key(self, item, pose, grasp, offset, pitch, flip):
+        """What an IK verdict depends on: the robot's base, the target's and every other
+        body's believed pose, the hand variant. The same key means the same answer."""
+        base = self.ctx.robot.base_pose()
+        held = self.memory.held.item if self.memory.held else ""
+        return (item, tuple(np.round(pose.position, 3)), round(pose.yaw, 2), grasp.face, round(offset, 3),
+                round(pitch, 3), flip, tuple(np.round([*base.position[:2], base.yaw], 3)), held,
+                self.memory.world_signature)
+
+    def _world_signature(self) -> tuple:
+        """The KB's believed item poses (the obstacles the IK checks against come from the
+        scene, which follows what was perceived and moved)."""
+        poses = ((name, self.ctx.kb.pose(name)) for name in self.ctx.kb.individuals("Item"))
+        return tuple((name, tuple(np.round(p.position, 3))) for name, p in poses if p is not None)
+
+    # ------------------------------------------------------------ execution
+    def _execute(self, spec, item, pose, size, shape, grasp, attempt: st.Try, run: ActionRun) -> Outcome:  # noqa: PLR0913
+        ctx, memory = self.ctx, self.memory
+        began = time.perf_counter()
+        grasp_ee = attempt.goals["grasp"]
+        support = attempt.goals.get("support", "")
+        for step in spec.steps:
+            if step.primitive == "arm_plan":
+                allowed = (item, support) if step.near or step.held else ()
+                result = st.follow(ctx, memory, attempt.plans[step.name].path, run, allowed=allowed, phase=step.name)
+                failure = rc.execution_failure(ctx, memory, step.name, item, result, run, began, support=support)
+                if failure is not None and step.held and memory.held is not None \
+                        and failure.cause in (Cause.BLOCKED_BY, Cause.MOTION_FAILED) and st.holds(ctx, item, grasp.width):
+                    return self._stuck_on_way_out(item, support, grasp, attempt, failure, run)
+                if failure is not None:
+                    return failure
+            elif step.primitive == "gripper_close":
+                ctx.arm_executor.close_gripper()
+                # the hand now holds the item: it moves with the hand from here on
+                memory.held = HeldState(item, grasp_ee.inverse().compose(pose), size, shape, pose)
+            elif step.primitive == "check_grasp" and not st.holds(ctx, item, grasp.width):
+                run.add("execution", time.perf_counter() - began)
+                return rc.grasp_lost(ctx, memory, item, run, "after closing the gripper")
+        run.add("execution", time.perf_counter() - began)
+        return self._picked(item, grasp, attempt, run)
+
+    def _stuck_on_way_out(self, item, support, grasp, attempt: st.Try, failure: Outcome, run: ActionRun) -> Outcome:
+        """Stopped on a neighbour while carrying the item out: freed and carried home, or
+        let go over its shelf, or (stuck in the hand) the KB is told it is held."""
+        ctx, memory = self.ctx, self.memory
+        if rc.free_and_carry(ctx, memory, support, attempt.goals.get("postgrasp"), failure.objects, run):
+            return self._picked(item, grasp, attempt, run)
+        if rc.over(ctx, support):
+            return rc.let_go(ctx, memory, item, failure, run)
+        st.tell_held(ctx, item)  # the hand does hold it (stuck): the planner must put it down
+        return failure
+
+    def _picked(self, item: str, grasp: gr.Grasp, attempt: st.Try, run: ActionRun) -> Outcome:
+        if not st.holds(self.ctx, item, grasp.width):
+            return rc.grasp_lost(self.ctx, self.memory, item, run, "after lifting it")
+        st.tell_held(self.ctx, item)
+        return run.ok(f"picked {item} at yaw {math.degrees(attempt.yaw):.0f} deg after {run.tries} tries")
+
+
+def pregrasp_distance(ctx, furniture: ps.Furniture | None, grasp: gr.Grasp, offset: float) -> float:
+    """How far the pregrasp backs off from the GCP: the fingertips outside the front
+    face of the furniture the target stands on (at least ``pregrasp_min_m``)."""
+    params = ctx.params
+    if furniture is None:
+        return params.pregrasp_min_m
+    h = gr.horizontal_gad(grasp, offset)[:2]
+    into = -float(h @ ps.front_normal(furniture))  # cosine between the approach and the inward normal
+    if into < 0.3:
+        return params.pregrasp_min_m
+    depth = furniture.front_x - float(ps.local_xy(furniture, grasp.gcp)[0])
+    return float(np.clip(depth / into + params.pregrasp_outside_m, params.pregrasp_min_m, params.pregrasp_max_m))
+
+
+def _grasp_for_yaw(grasps: gr.GraspSet, yaw: float, shoulder) -> tuple[gr.Grasp, float] | None:
+    """The grasp that reaches approach ``yaw`` with the smallest turn of the hand, if any."""
+    best = None
+    for g in grasps:
+        offset = wrap_angle(yaw - g.approach_yaw)
+        if abs(offset) > g.yaw_range + 1e-9:
+            continue
+        gad = np.array([math.cos(yaw), math.sin(yaw)])
+        if gad @ (np.asarray(g.gcp[:2]) - np.asarray(shoulder[:2])) <= 0:
+            continue
+        if best is None or abs(offset) < abs(best[1]):
+            best = (g, offset)
+    return best

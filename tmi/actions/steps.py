@@ -1,0 +1,268 @@
+"""Steps every handler shares: the arm's state, running a path, what the hand holds,
+and planning one try's motions (IK for every goal, a motion between consecutive goals).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from kb.execution import ExecutionStatus
+from kb.geometry import Pose
+from planners.motion import MotionStatus
+
+from tmi import failures as fl
+from tmi import poses as ps
+from tmi.context import ActionRun, TmiContext, TmiMemory
+
+__all__ = [
+    "WORLD_Z", "Try", "NoMotion", "arm_q", "at_ready", "follow", "follow_kwargs", "held_object_model", "holds",
+    "in_hand", "movable", "is_container", "board_above", "tell_base", "tell_held", "plan_steps",
+    "carry_configuration", "merge_records", "hand_forward", "succeeded",
+]
+
+WORLD_Z = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass
+class Try:
+    """One yaw try of a pick or release: its goal poses, the motions planned, the verdict."""
+
+    yaw: float
+    goals: dict[str, Any] = field(default_factory=dict)
+    plans: dict[str, Any] = field(default_factory=dict)
+    record: fl.TryRecord | None = None
+
+
+@dataclass(frozen=True)
+class NoMotion:
+    """A motion 'result' for a failed IK query (no planner ran)."""
+
+    status: MotionStatus
+    planning_time_s: float = 0.0
+    validity_checks: int = 0
+    planner: str = "ik"
+
+
+def succeeded(result) -> bool:
+    """Whether an execution ran through (a missing result is a failure, never success)."""
+    return result is not None and result.status is ExecutionStatus.SUCCEEDED
+
+
+# ------------------------------------------------------------------ the arm and the hand
+def arm_q(ctx: TmiContext) -> np.ndarray:
+    """The arm's configuration clipped to the joint limits: after tracking a path that
+    ended at a limit the arm may rest a hair beyond it, which the planner would call an
+    invalid start (START_IN_COLLISION)."""
+    return np.clip(np.asarray(ctx.robot.arm_configuration(), float), *ctx.motion.limits)
+
+
+def at_ready(ctx: TmiContext, q) -> bool:
+    ready = np.asarray(ctx.robot.ready_configuration, float)
+    return float(np.max(np.abs(np.asarray(q, float) - ready))) < ctx.params.ready_tolerance_rad
+
+
+def follow_kwargs(memory: TmiMemory, allowed=(), phase: str = "") -> dict:
+    kwargs: dict[str, Any] = {"phase": phase}
+    if memory.held is not None:
+        kwargs["held"] = memory.held.item
+    if allowed:
+        kwargs["allowed_contacts"] = tuple(allowed)
+    return kwargs
+
+
+def follow(ctx: TmiContext, memory: TmiMemory, path, run: ActionRun, *, allowed=(), phase: str):
+    """Execute an arm path (timed as execution); the executor's result."""
+    began = time.perf_counter()
+    result = ctx.arm_executor.follow_arm_path(path, **follow_kwargs(memory, allowed, phase))
+    run.add("execution", time.perf_counter() - began)
+    return result
+
+
+def held_object_model(ctx: TmiContext, memory: TmiMemory):
+    """The held item as the motion planning attaches it to the hand, if anything is held."""
+    if memory.held is None:
+        return None
+    world_from_ee = ctx.robot.ee_pose()
+    return ctx.motion.held(memory.held.item, world_from_ee, world_from_ee.compose(memory.held.ee_from_item))
+
+
+def in_hand(ctx: TmiContext) -> str | None:
+    """What the executor says the hand holds (its KB id), if anything."""
+    held = ctx.arm_executor.held_object()
+    if held is None:
+        return None
+    return held if isinstance(held, str) else ctx.scene.name_of(held)
+
+
+def holds(ctx: TmiContext, item: str, width: float) -> bool:
+    """The paper reads the gripper's joint values; the executor also says what it holds."""
+    opening = float(ctx.robot.gripper_opening())
+    if not fl.gripper_holds(opening, width, min_opening=ctx.params.fingers_closed_m, slack=ctx.params.grasp_slack_m):
+        return False
+    return in_hand(ctx) == item
+
+
+def movable(ctx: TmiContext, individual: str) -> bool:
+    """Items can be relocated; furniture and the robot cannot (they never 'block')."""
+    if individual in (ctx.robot.id, ctx.robot.hand_id):
+        return False
+    return not ctx.kb.furniture_class(individual)
+
+
+def is_container(ctx: TmiContext, place: str) -> bool:
+    """Whether ``place`` is a Basket (items are dropped into it, not set down on it)."""
+    return ctx.kb.is_a(ctx.kb.furniture_class(place), "Basket")
+
+
+def board_above(furniture: ps.Furniture | None, z: float) -> bool:
+    """Whether ``furniture`` has a board (or its top) above height ``z`` (a shelf does, a table not)."""
+    return furniture is not None and furniture.size[2] > float(z) + 0.02
+
+
+def furniture(ctx: TmiContext, individual: str) -> ps.Furniture | None:
+    """The furniture's model, or None when ``individual`` is not furniture the KB knows."""
+    if not individual or not ctx.kb.furniture_class(individual):
+        return None
+    return ps.furniture_of(ctx.kb.kb, individual)
+
+
+def tell_base(ctx: TmiContext) -> None:
+    ctx.kb.set_robot_base(ctx.robot.base_pose(), ctx.clock())
+
+
+def tell_held(ctx: TmiContext, item: str) -> None:
+    """Observation: the hand holds ``item`` (closed on it)."""
+    now = ctx.clock()
+    ctx.kb.grasped(item, ctx.robot.hand_id, now)
+    ctx.kb.set_hand(True, ctx.robot.gripper_opening(), now)
+
+
+def hand_forward(base: Pose, turn: float) -> tuple[float, float, float, float]:
+    """Orientation of a level hand pointing along the base's forward axis (z = forward),
+    fingers closing sideways (y horizontal), turned by ``turn`` about the approach axis."""
+    from tmi.grasps import quaternion_from_rotation
+
+    forward = base.matrix()[:3, 0]
+    side = np.cross([0.0, 0.0, 1.0], forward)
+    y_axis = side if turn == 0.0 else -side
+    x_axis = np.cross(y_axis, forward)
+    return quaternion_from_rotation(np.column_stack([x_axis, y_axis, forward]))
+
+
+# ------------------------------------------------------------------ planning a try
+def carry_configuration(ctx: TmiContext, checker, q, ready, run: ActionRun):
+    """Ready if it is free with the object in hand, else a carry pose close to the body
+    at a height above counters, hand level and pointing forward as when grasping."""
+    with checker.preserved_state():
+        checker.refresh()
+        if not checker.colliding_bodies(ready):
+            return ready
+    base = ctx.robot.base_pose()
+    for point in ctx.params.carry_points_m:
+        position = base.transform_point(point)
+        for turn in (0.0, math.pi):
+            goal = Pose(tuple(float(v) for v in position), hand_forward(base, turn))
+            answer = _ik(ctx, goal, checker, run, seeds=[q, ready])
+            if answer.q is not None:
+                return answer.q
+    return ready
+
+
+def _ik(ctx: TmiContext, pose: Pose, checker, run: ActionRun, *, seeds):
+    before = checker.checks
+    answer = ctx.motion.ik(pose, checker, seeds=seeds, seed=run.query_seed())
+    run.charge(checker.checks - before)
+    return answer
+
+
+def _checker_for(ctx: TmiContext, memory: TmiMemory, step, q, *, item: str, support: str, held):
+    """The collision checker of one arm step: what it may touch and what it carries."""
+    exclude = [item] if step.near or step.held else []
+    if step.held and step.near and support:
+        exclude.append(support)
+    exclude += memory.held_ids()
+    if step.held and not step.near and held is not None:
+        return ctx.motion.held_checker(q, exclude=exclude, held=held, margin=ctx.params.held_margin_m)
+    return ctx.motion.checker(exclude=exclude, held=held if step.held else None)
+
+
+def plan_steps(ctx: TmiContext, memory: TmiMemory, spec, attempt: Try, goals: dict, *, item: str, support: str,
+               held, run: ActionRun) -> fl.TryRecord:
+    """IK for every goal of a try and a motion plan between consecutive goals (nothing moves)."""
+    began = time.perf_counter()
+    yaw, q, previous_goal, plans = attempt.yaw, arm_q(ctx), None, {}
+    try:
+        for step in spec.steps_with("arm_plan"):
+            if run.exhausted():  # the action's work budget bounds every try
+                return fl.TryRecord(yaw, "plan", step.name, MotionStatus.BUDGET_EXHAUSTED.name, (), 0.0, ctx.max_reach)
+            checker = _checker_for(ctx, memory, step, q, item=item, support=support, held=held)
+            if step.near and step.goal != "ready":
+                # the short cautious motion into clutter: a straight line of the hand
+                result = ctx.motion.cartesian(q, goals[step.goal], checker)
+                goal_q = result.path[-1] if result.solved else None
+            else:
+                goal_q, answer = _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run)
+                if goal_q is None:
+                    return _ik_failure(ctx, step, goals, answer, yaw, item, run)
+                result = ctx.motion.plan(q, goal_q, checker, max_checks=run.query_checks(), seed=run.query_seed())
+            hit = ctx.motion.hit_names(result.colliding_at_goal)
+            run.motion(step.name, result, yaw_deg=math.degrees(yaw), **({"colliding": hit} if hit else {}))
+            if not result.solved:
+                blockers = tuple(n for n in ctx.motion.names(result.colliding_at_goal) if movable(ctx, n) and n != item)
+                stage = "ik" if result.status is MotionStatus.NO_IK else "plan"
+                point = goals[step.goal].position if step.goal in goals else ctx.robot.ee_pose().position
+                return fl.TryRecord(yaw, stage, step.name, result.status.name, blockers,
+                                    ctx.motion.reach_to(point), ctx.max_reach)
+            plans[step.name] = result
+            previous_goal = q = goal_q
+        attempt.goals = {**goals, "support": support}
+        attempt.plans = plans
+        return fl.TryRecord(yaw, "ok")
+    finally:
+        run.add("motion", time.perf_counter() - began)
+
+
+def _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run):
+    """The configuration an arm step ends in: ready (or the carry pose), else by IK;
+    with the IK answer, which says why there is none."""
+    if step.goal == "ready":
+        ready = np.asarray(ctx.robot.ready_configuration, float)
+        goal = carry_configuration(ctx, checker, q, ready, run) if step.held and held is not None else ready
+        return goal, None
+    seeds = [q] + ([previous_goal] if previous_goal is not None else [])
+    answer = _ik(ctx, goals[step.goal], checker, run, seeds=seeds)
+    return answer.q, answer
+
+
+def _ik_failure(ctx, step, goals, answer, yaw: float, item: str, run: ActionRun) -> fl.TryRecord:
+    """The record of a try whose goal has no IK solution: unreachable, or every solution
+    collides (then the movable bodies it hits are the blockers)."""
+    stage = "ik_collision" if answer.reachable else "ik"
+    status = MotionStatus.NO_IK if stage == "ik" else MotionStatus.GOAL_IN_COLLISION
+    blockers = ctx.motion.movable_blockers(answer, lambda n: movable(ctx, n), ignore=(item,))
+    run.motion(step.name, NoMotion(status), yaw_deg=math.degrees(yaw), blockers=list(blockers))
+    return fl.TryRecord(yaw, stage, step.name, status.name, blockers,
+                        ctx.motion.reach_to(goals[step.goal].position), ctx.max_reach)
+
+
+def merge_records(yaw: float, records: list) -> fl.TryRecord:
+    """One record for a yaw from its hand variants: the most informative failure (a plan
+    failure over an IK collision over no IK), blockers only when every colliding variant
+    names some (a variant that hits only furniture cannot be helped by relocating)."""
+    if not records:
+        return fl.TryRecord(yaw, "ik", status="NO_IK")
+    rank = {"plan": 0, "ik_collision": 1, "ik": 2}
+    best = min(records, key=lambda r: rank.get(r.stage, 3))
+    colliding = [r for r in records if r.stage in ("ik_collision", "plan")]
+    blockers = ()
+    if colliding and all(r.blockers for r in colliding):
+        names = []
+        for r in colliding:
+            names += [b for b in r.blockers if b not in names]
+        blockers = tuple(names)
+    return fl.TryRecord(yaw, best.stage, best.motion, best.status, blockers, best.reach, best.max_reach, best.message)

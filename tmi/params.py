@@ -1,0 +1,149 @@
+"""Every tunable of the TMI in one place, with its unit in its name (CONVENTIONS 14).
+
+``TmiParams`` is frozen; ``TmiParams.from_mapping`` / ``from_yaml`` override the
+documented defaults (per scene or robot: ``Engine(..., tmi_params=...)``), and an unknown
+name or a value of the wrong kind raises ``DomainError`` naming it.
+
+Limits count work, not seconds (CONVENTIONS 15): a motion query stops after
+``max_checks_per_query`` validity checks and an action after ``max_checks_per_action``,
+so a seeded run is the same on an idle and on a busy machine; the wall-clock
+``safety_time_s_per_action`` only guards against a runaway action.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+from typing import Any, Mapping
+
+import yaml
+
+from kb.errors import DomainError
+
+__all__ = ["TmiParams"]
+
+
+@dataclass(frozen=True)
+class TmiParams:
+    """The TMI's tunables. Defaults are the values the benchmarks were measured with."""
+
+    # --- yaw variation (paper III.B.4 (D)): 0, +8, -8, ... degrees, at most 11 tries
+    yaw_step_deg: float = 8.0
+    max_yaw_tries: int = 11
+    # --- work budgets (validity checks of the collision checker)
+    max_checks_per_query: int = 6000        # one OMPL arm query (about the paper's 0.5 s)
+    min_checks_per_query: int = 300         # a query never starts with less than this left
+    base_max_checks_per_query: int = 20000  # one SE2 base query (disc checks are cheap)
+    max_checks_per_action: int = 150000     # all queries of one action together
+    safety_time_s_per_action: float = 900.0  # a safety net far above normal use, never the limit
+    # --- perception
+    look_frames: int = 3                   # camera frames fused per look
+    grasp_look_frames: int = 8             # frames fused by the close look right before a grasp
+    find_viewpoints: int = 3               # viewpoints FindObj tries per action
+    look_above_level_m: float = 0.08       # an empty guess looks this far above a shelf level
+    # --- grasping
+    fingers_closed_m: float = 0.0025       # an opening below this holds nothing
+    grasp_slack_m: float = 0.03            # fingers stopped this much wider than the item still hold it
+    pick_pitches_deg: tuple[float, ...] = (0.0, 30.0, 40.0)  # level hand first, then tilted down
+    tall_item_m: float = 0.18              # items this tall are also tried grasped higher up
+    tall_raise_fraction: float = 0.2       # ... this fraction of their height above the centre
+    lift_m: float = 0.03                   # the lift off the support after closing
+    pregrasp_outside_m: float = 0.03       # fingertips this far outside the furniture's front
+    pregrasp_min_m: float = 0.10
+    pregrasp_max_m: float = 0.30
+    pregrasp_max_tilted_m: float = 0.20    # a tilted hand enters from nearer (the board above)
+    tilted_entry_raise_m: float = 0.02     # a tilted hand enters level, this far above the grasp
+    #: (lateral, back) shifts of the base pose for an item after failed picks of it
+    base_variations_m: tuple[tuple[float, float], ...] = (
+        (0.0, 0.0), (0.07, 0.0), (-0.07, 0.0), (0.0, 0.06), (0.12, 0.03), (-0.12, 0.03))
+    # --- carrying and releasing
+    held_margin_m: float = 0.02            # clearance around a carried object in free space
+    release_drop_m: float = 0.01           # the item is let go this far above its surface
+    release_above_m: float = 0.05          # the prerelease is this far above the release
+    retreat_m: float = 0.10                # the open hand backs (or, over a basket, rises) this far
+    prerelease_min_m: float = 0.10
+    prerelease_max_m: float = 0.30
+    release_slots: int = 3                 # empty slots tried per release
+    release_reach_margin_m: float = 0.10   # slots this far inside the arm's reach come first
+    #: where the hand carries an object the folded arm cannot take: (x, y, z) in the base frame
+    carry_points_m: tuple[tuple[float, float, float], ...] = (
+        (0.40, 0.0, 1.10), (0.45, 0.0, 1.0), (0.35, 0.0, 1.20), (0.45, 0.0, 1.20), (0.50, 0.0, 1.10))
+    #: (distance, rise) of the straight back-outs of an empty hand, tried in order
+    back_out_m: tuple[tuple[float, float], ...] = ((0.15, 0.01), (0.10, 0.0), (0.06, 0.0))
+    ready_tolerance_rad: float = 0.01      # the arm counts as folded within this of ready
+    # --- base
+    local_approach_attempts: int = 2       # the straight approach again after a short stop
+    base_goal_tolerance_m: float = 0.01
+    base_goal_tolerance_rad: float = 0.02
+    staging_step_m: float = 0.05           # the global goal backs off in these steps ...
+    staging_steps: int = 20                # ... at most this many
+    floor_margin_m: float = 3.0            # the base planner's floor around the furniture
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            numbers = _flatten(value)
+            if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in numbers):
+                raise DomainError(f"TmiParams.{f.name}: expected finite numbers, got {value!r}")
+            if any(v < 0 for v in numbers) and not f.name.startswith(("base_variations", "carry_points")):
+                raise DomainError(f"TmiParams.{f.name}: expected non-negative values, got {value!r}")
+        for name in ("max_yaw_tries", "max_checks_per_query", "max_checks_per_action", "find_viewpoints",
+                     "release_slots", "local_approach_attempts", "staging_steps"):
+            if int(getattr(self, name)) < 1:
+                raise DomainError(f"TmiParams.{name}: expected an integer >= 1, got {getattr(self, name)!r}")
+
+    @property
+    def yaw_step_rad(self) -> float:
+        return math.radians(self.yaw_step_deg)
+
+    @property
+    def pick_pitches_rad(self) -> tuple[float, ...]:
+        return tuple(math.radians(v) for v in self.pick_pitches_deg)
+
+    @classmethod
+    def from_mapping(cls, overrides: Mapping[str, Any] | None, *, source: str = "tmi params") -> "TmiParams":
+        """The defaults with ``overrides`` applied; an unknown name raises ``DomainError``."""
+        if not overrides:
+            return cls()
+        if not isinstance(overrides, Mapping):
+            raise DomainError(f"{source}: expected a mapping of parameter -> value, got {overrides!r}")
+        known = {f.name: f for f in fields(cls)}
+        unknown = sorted(set(overrides) - set(known))
+        if unknown:
+            raise DomainError(f"{source}: unknown TMI parameters {unknown}; known: {', '.join(sorted(known))}")
+        default = cls()
+        values = {name: _like(getattr(default, name), value, f"{source}: {name}") for name, value in overrides.items()}
+        return replace(default, **values)
+
+    @classmethod
+    def from_yaml(cls, path: str | Path) -> "TmiParams":
+        """Overrides read from a YAML mapping file."""
+        path = Path(path)
+        try:
+            data = yaml.safe_load(path.read_text())
+        except (OSError, yaml.YAMLError) as error:
+            raise DomainError(f"{path}: cannot read TMI parameters: {error}") from None
+        return cls.from_mapping(data or {}, source=str(path))
+
+
+def _flatten(value) -> list:
+    if isinstance(value, (tuple, list)):
+        return [v for item in value for v in _flatten(item)]
+    return [value]
+
+
+def _like(default, value, where: str):
+    """``value`` in the shape of ``default`` (tuples of tuples stay tuples)."""
+    if isinstance(default, tuple):
+        if not isinstance(value, (list, tuple)):
+            raise DomainError(f"{where}: expected a list like {list(default)!r}, got {value!r}")
+        inner = default[0] if default else 0.0
+        return tuple(_like(inner, v, where) for v in value)
+    if isinstance(default, int) and not isinstance(default, bool):
+        if not isinstance(value, int) or isinstance(value, bool):
+            raise DomainError(f"{where}: expected an integer, got {value!r}")
+        return value
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        raise DomainError(f"{where}: expected a number, got {value!r}")
+    return float(value)
