@@ -8,7 +8,10 @@ the next action boundary.
 
 Every plan starts from ``planners.state.symbolic_state(kb)``. When an action fails,
 the cause is written into the KB (``not_found``, ``occludes``, ``unreachable_from``,
-a forgotten pose) and the goal is replanned from the updated state. An item not found
+a forgotten pose) and the goal is replanned from the updated state. Which facts each
+cause tells for each action role (move, find, pick, release, relocate) is data: the
+``recovery.yaml`` beside the PDDL domain (``planners.recovery``), carried out by
+``planners.reactions.Reactor``; nothing here names an action. An item not found
 anywhere it may be is looked for behind the items that may hide it (KB ``may_hide``):
 each is moved aside once (told ``moved_for``), the stale ``not_found`` is retracted and
 the item is looked for again, at most ``max_uncover`` times; then the give-up rule.
@@ -33,14 +36,13 @@ from typing import Any
 
 from kb.errors import DomainError, PlanNotFound
 from planners.actions import Action, Cause, Executor, Outcome
-from planners.state import BASE_BLOCKED, BASE_NEAR, MAX_UNCOVER, MOVED_FOR, NO_RELEASE, storage_places, symbolic_state
+from planners.reactions import Reactor
+from planners.recovery import Reaction, load_recovery
+from planners.state import BASE_BLOCKED, MAX_UNCOVER, MOVED_FOR, storage_places, symbolic_state
 from planners.task import Plan, SymbolicState, TaskPlanner, check_name, parse_goal
 
 ORDER_PRIORITY = 10
 REPLENISH_PRIORITY = 1
-_ITEM_ACTIONS = {"FindObj", "PickObject", "ReleaseObject", "ReleaseAside"}
-_RELEASES = {"ReleaseObject", "ReleaseAside"}
-BASE_BLOCKED_TRIES = 2  # BASE_BLOCKED on one base target this often: approach it another way
 
 
 class GoalStatus(enum.Enum):
@@ -124,8 +126,11 @@ class TaskManager:
         self.executor = executor
         self.planner = planner if isinstance(planner, TaskPlanner) else TaskPlanner(engine=planner)
         self.mode = mode
-        # A domain without MoveBase is for a fixed-base arm (the tabletop platform).
-        self.mobile = any(action.name.lower() == "movebase" for action in self.planner.domain.problem.actions)
+        # what each failure cause makes the KB told, per action role: the domain's recovery.yaml
+        self.recovery = load_recovery(self.planner.domain)
+        self.reactor = Reactor(kb, self.recovery)
+        # A domain without a base move is for a fixed-base arm (the tabletop platform).
+        self.mobile = self.recovery.mobile
         self.max_replans = max_replans
         self.max_uncover = int(max_uncover)
         self.robot, self.home, self.display = robot, home, display
@@ -133,18 +138,6 @@ class TaskManager:
         self.current: _Running | None = None
         self.reports: list[GoalReport] = []
         self._seq = itertools.count()
-        self._base_failures: dict[str, int] = {}  # base target -> BASE_BLOCKED count (this goal)
-        self._detour: dict[str, str] = {}  # blocked base target -> the target stood at instead
-        self._detoured: str | None = None  # the symbolic target of the last detoured MoveBase
-        self._declare_told()
-
-    def _declare_told(self) -> None:
-        """Facts the TM tells the KB (failure causes, base close to an item)."""
-        for name in (BASE_NEAR, MOVED_FOR, NO_RELEASE, BASE_BLOCKED, "not_found", "unreachable_from", "occludes"):
-            try:
-                self.kb.declare_told(name, 2)
-            except Exception:  # already declared / computed by a rule that accepts told facts
-                pass
 
     # -- goals -------------------------------------------------------------------------
 
@@ -232,14 +225,7 @@ class TaskManager:
 
     def _goal_done(self) -> None:
         """Forget what was told about releases and base targets for the finished goal."""
-        for name in (NO_RELEASE, BASE_BLOCKED):
-            try:
-                self.kb.retract(name, "A", "B")
-            except Exception:
-                pass
-        self._base_failures.clear()
-        self._detour.clear()
-        self._detoured = None
+        self.reactor.goal_done()
 
     def _maybe_preempt(self) -> None:
         """Between actions: a strictly higher-priority goal takes over; the current one waits."""
@@ -268,8 +254,12 @@ class TaskManager:
                 entry.remaining = None
             return False
         report.failures.append(outcome)
-        self._record_failure(outcome)
+        reaction = self._record_failure(outcome)
         entry.remaining = None
+        if not reaction.replan:  # recovery.yaml: this failure ends the goal (like the replan limit)
+            report.status = GoalStatus.FAILED
+            report.reason = f"no recovery from {outcome.cause.name if outcome.cause else 'failure'} at {outcome.action}"
+            return True
         report.replans += 1
         if report.replans > self.max_replans:
             report.status = GoalStatus.FAILED
@@ -349,151 +339,22 @@ class TaskManager:
                     break
 
     def _execute(self, action: Action, report: GoalReport) -> Outcome:
-        symbolic = None
-        if action.name == "MoveBase" and action.args[2] in self._detour:
-            # this base target was blocked: stand at the other one of the pair instead
-            symbolic = action.args[2]
-            action = Action(action.name, (*action.args[:2], self._detour[symbolic]), action.annotation)
-        self._detoured = symbolic if action.name == "MoveBase" else self._detoured
+        action = self.reactor.before(action)  # a blocked base target: its detour instead
         started = time.perf_counter()
         outcome = self.executor.execute(action)
         report.timings["execution"] += time.perf_counter() - started
         report.outcomes.append(outcome)
-        if outcome.success and action.name == "MoveBase":
-            self._base_moved(action.args[0], action.args[2])
-        if outcome.success and action.name in _RELEASES:
-            self._released(action)
-        if outcome.success and action.name == "ReleaseAside":  # relocated: no longer in the way
-            self._uncovered(action.args[1], action.args[-2], action.args[2])
+        if outcome.success:
+            self.reactor.succeeded(action, self._wanted())
         return outcome
 
-    def _released(self, action: Action) -> None:
-        """A released item stands where the geometry says: told occlusions by it are stale,
-        and so are the failed releases of the hand (they were about the held item)."""
-        for name, args in (("occludes", (action.args[1], "T")), (NO_RELEASE, ("T", "F"))):
-            try:
-                self.kb.retract(name, *args)
-            except Exception:  # nothing told: the occlusion was computed from geometry
-                pass
-
-    def _uncovered(self, blocker: str, item: str, place: str) -> None:
-        """``blocker`` was moved aside while ``item`` is not found at ``place``: the item may
-        be visible now, so not_found is stale (look again); each blocker is moved once per item."""
-        if self.kb.ask("located", item) or not self.kb.ask("not_found", item, place):
-            return
-        self.kb.tell(MOVED_FOR, blocker, item)
-        self.kb.retract("not_found", item, place)
-
-    # -- failure causes into the KB ----------------------------------------------------
-
-    def _base_moved(self, robot: str, to: str) -> None:
-        """Keep the told base_near(robot, item) fact in step with the base."""
-        self._forget_base_near(robot)
-        if to in set(self.kb.individuals(cls="Item")):
-            self.kb.tell(BASE_NEAR, robot, to)
-
-    def _forget_base_near(self, robot: str) -> None:
-        for answer in self.kb.ask(BASE_NEAR, robot, "I"):
-            self.kb.retract(BASE_NEAR, robot, answer["I"])
-
-    def _record_failure(self, outcome: Outcome) -> None:
+    def _record_failure(self, outcome: Outcome) -> Reaction:
         """Write why an action failed into the KB so the next plan differs (DESIGN step 5).
 
-        NOT_FOUND at FindObj -> not_found(item, place): that place leaves the candidates.
-        BLOCKED_BY -> occludes(obj, item) for each blocking object: relocation is planned.
-        OUT_OF_REACH -> unreachable_from(item, place) and the base is no longer "close": a MoveBase closer.
-        GRASP_LOST / NO_GRASP / MOTION_FAILED / NOT_FOUND at a pick -> the item's pose is stale:
-        forget it (FindObj again) and the base pose (MoveBase closer again), Figure 17b.
-        RELEASE_FAILED -> the item's pose is unknown: forget it.  BASE_BLOCKED -> retried.
+        What is told for each action role and cause is the domain's recovery.yaml
+        (``planners.recovery``), carried out by ``planners.reactions.Reactor``.
         """
-        action, cause = outcome.action, outcome.cause
-        robot = action.args[0]
-        item = action.args[1] if action.name in _ITEM_ACTIONS else None
-        place = action.args[2] if action.name in _ITEM_ACTIONS else None
-        if item and not outcome.success and self._tried_hider(action, cause, item):
-            pass  # counted against the removals for the hidden item; the item's own fact follows
-        if action.name == "MoveBase" and cause is Cause.BASE_BLOCKED:
-            self._base_blocked(robot, action.args[2])
-            return
-        if self._detoured and cause is Cause.OUT_OF_REACH:  # the detour does not reach either
-            self.kb.tell(BASE_BLOCKED, robot, self._detoured)
-            self._detour.pop(self._detoured, None)
-        if action.name in _RELEASES and self._holds(item) and cause is not Cause.GRASP_LOST:
-            # still in the hand: not from here onto there; the next plan sets it down elsewhere
-            self.kb.tell(NO_RELEASE, self._base_target(robot), place)
-            if cause is Cause.OUT_OF_REACH:
-                self._forget_base_near(robot)
-            return
-        if cause is Cause.NOT_FOUND and action.name == "FindObj":
-            self.kb.tell("not_found", item, place)
-        elif cause is Cause.BLOCKED_BY and item:
-            for blocker in outcome.objects:
-                if blocker != item:
-                    self.kb.tell("occludes", blocker, item)
-        elif cause is Cause.OUT_OF_REACH:
-            if item:
-                self.kb.tell("unreachable_from", item, place)
-            self._forget_base_near(robot)
-        elif action.name == "PickObject" or cause is Cause.GRASP_LOST:
-            if item and not self._holds(item):
-                self.kb.forget_pose(item)
-            self._forget_base_near(robot)
-        elif cause is Cause.RELEASE_FAILED and item and not self._holds(item):
-            self.kb.forget_pose(item)
+        return self.reactor.failed(outcome, self._wanted())
 
-    def _base_target(self, robot: str) -> str:
-        """The symbolic base target the robot stands at: close to an item, or a furniture front."""
-        near = [a["I"] for a in self.kb.ask(BASE_NEAR, robot, "I")]
-        if near:
-            return near[0]
-        at = sorted(a["F"] for a in self.kb.ask("robot_at", robot, "F"))
-        return at[0] if at else f"{robot}_start"
-
-    def _base_blocked(self, robot: str, target: str) -> None:
-        """BASE_BLOCKED on ``target`` (the one driven to): once more unchanged (base slip),
-        then from the other target of the pair item / furniture front, then never again."""
-        self._base_failures[target] = self._base_failures.get(target, 0) + 1
-        if self._base_failures[target] < BASE_BLOCKED_TRIES:
-            return
-        detoured = [t for t, alt in self._detour.items() if alt == target]
-        if detoured:  # the detour is blocked too
-            for symbolic in detoured:
-                self.kb.tell(BASE_BLOCKED, robot, symbolic)
-                self._detour.pop(symbolic)
-            self.kb.tell(BASE_BLOCKED, robot, target)
-            return
-        alternative = self._alternative_target(target)
-        if alternative and self._base_failures.get(alternative, 0) < BASE_BLOCKED_TRIES:
-            self._detour[target] = alternative
-        else:
-            self.kb.tell(BASE_BLOCKED, robot, target)
-
-    def _alternative_target(self, target: str) -> str | None:
-        """An item's furniture front, or a furniture's located item (the goal's item first)."""
-        places = set(self.kb.individuals(cls="Furniture"))
-        located = {a["I"] for a in self.kb.ask("located", "I")}
-        if target not in places:
-            on = sorted(a["F"] for a in self.kb.ask("on_physical", target, "F") if a["F"] in places)
-            return on[0] if on else None
-        wanted = self.current.goal.item if self.current else None
-        items = sorted((a["I"] for a in self.kb.ask("on_physical", "I", target) if a["I"] in located),
-                       key=lambda i: (i != wanted, i))
-        return items[0] if items else None
-
-    def _tried_hider(self, action: Action, cause: Cause | None, item: str) -> bool:
-        """A pick that cannot work (NO_GRASP) or a failed move aside of an item moved to look
-        behind it for a hidden item: it counts as tried (told moved_for), so the next plan
-        tries another item or gives up instead of retrying it."""
-        if not (action.name == "ReleaseAside" or action.name == "PickObject" and cause is Cause.NO_GRASP):
-            return False
-        hidden = [action.args[-2]] if action.name == "ReleaseAside" else \
-            [a["T"] for a in self.kb.ask("may_hide", item, "T")]
-        tried = False
-        for target in hidden:
-            if target != item and not self.kb.ask("located", target) and self.kb.ask("not_found", target, "F"):
-                self.kb.tell(MOVED_FOR, item, target)
-                tried = True
-        return tried
-
-    def _holds(self, item: str) -> bool:
-        return bool(self.kb.ask("grasped_by", item, "H"))
+    def _wanted(self) -> str | None:
+        return self.current.goal.item if self.current else None

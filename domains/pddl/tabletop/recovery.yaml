@@ -1,0 +1,36 @@
+# See ../fulfillment/recovery.yaml for the format. No base motion here (fixed-base arm).
+actions:
+  FindObj:       {kind: find, params: {robot: r, item: i, place: p}}
+  PickObject:    {kind: pick, params: {robot: r, item: i, place: p}}
+  ReleaseObject: {kind: release, params: {robot: r, item: i, place: p}}
+  # place is the table the object came from (where the beneficiary was not found)
+  ReleaseAside:  {kind: relocate, params: {robot: r, item: o, place: p, beneficiary: i}}
+
+reactions:
+  find:
+    NOT_FOUND: [not_found]
+    BLOCKED_BY: [occludes]
+    OUT_OF_REACH: [detour_unreachable, unreachable_from, forget_base_near]
+    GRASP_LOST: [forget_pose, forget_base_near]
+    RELEASE_FAILED: [forget_pose]
+  pick:
+    NO_GRASP: [moved_for_hidden, forget_pose, forget_base_near]
+    BLOCKED_BY: [occludes]
+    OUT_OF_REACH: [detour_unreachable, unreachable_from, forget_base_near]
+    default: [forget_pose, forget_base_near]
+  release:
+    success: [released]
+    BLOCKED_BY: {tell: [occludes], when_held: [no_release]}
+    OUT_OF_REACH: {tell: [detour_unreachable, unreachable_from, forget_base_near],
+                   when_held: [detour_unreachable, no_release, forget_base_near]}
+    GRASP_LOST: [forget_pose, forget_base_near]
+    RELEASE_FAILED: {tell: [forget_pose], when_held: [no_release]}
+    default: {tell: [], when_held: [no_release]}
+  relocate:
+    success: [released, uncovered]
+    BLOCKED_BY: {tell: [moved_for_beneficiary, occludes], when_held: [moved_for_beneficiary, no_release]}
+    OUT_OF_REACH: {tell: [moved_for_beneficiary, detour_unreachable, unreachable_from, forget_base_near],
+                   when_held: [moved_for_beneficiary, detour_unreachable, no_release, forget_base_near]}
+    GRASP_LOST: [moved_for_beneficiary, forget_pose, forget_base_near]
+    RELEASE_FAILED: {tell: [moved_for_beneficiary, forget_pose], when_held: [moved_for_beneficiary, no_release]}
+    default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, no_release]}
