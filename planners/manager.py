@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from kb.errors import DomainError, PlanNotFound
-from planners.actions import Action, Cause, Executor, Outcome
+from planners.actions import Action, Executor, Outcome
 from planners.reactions import Reactor
 from planners.recovery import Reaction, load_recovery
 from planners.state import BASE_BLOCKED, MAX_UNCOVER, MOVED_FOR, storage_places, symbolic_state
