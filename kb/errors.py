@@ -1,8 +1,9 @@
 """The one exception root of knowplan.
 
-Bad input (``SceneError``, ``QueryError``, ``DomainError``, ``BackendError``) is kept
-apart from "no solution" (``PlanNotFound``, ``MotionInfeasible``), as networkx keeps
-``NetworkXError`` apart from ``NetworkXUnfeasible``. The hierarchy lives in ``kb``
+Bad input (``SceneError``, ``FaultConfigError``, ``QueryError``, ``DomainError``,
+``BackendError``) is kept apart from "no solution" (``PlanNotFound``,
+``MotionInfeasible``), as networkx keeps ``NetworkXError`` apart from
+``NetworkXUnfeasible``. The hierarchy lives in ``kb``
 because ``kb`` is the bottom layer: every other package may import it.
 """
 
@@ -15,6 +16,10 @@ class KnowplanError(Exception):
 
 class SceneError(KnowplanError, ValueError):
     """A scene file or scene description is malformed (names file, field and expectation)."""
+
+
+class FaultConfigError(KnowplanError, ValueError):
+    """A fault-injection configuration (``sim.FaultConfig``) is malformed (names the field)."""
 
 
 class QueryError(KnowplanError, ValueError):

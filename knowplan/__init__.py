@@ -15,6 +15,7 @@ from typing import Any
 from kb.errors import (
     BackendError,
     DomainError,
+    FaultConfigError,
     KnowplanError,
     MotionInfeasible,
     PlanNotFound,
@@ -33,7 +34,7 @@ _LAZY = {
 }
 
 __all__ = [
-    "BackendError", "DomainError", "KnowplanError", "MotionInfeasible", "PlanNotFound", "QueryError", "SceneError",
+    "BackendError", "DomainError", "FaultConfigError", "KnowplanError", "MotionInfeasible", "PlanNotFound", "QueryError", "SceneError",
     *sorted(_LAZY),
 ]
 

@@ -73,16 +73,18 @@ def unexpected_contacts(world, allowed_names=()) -> list[str]:
 
 
 # ------------------------------------------------------------------ arm
-def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> ExecutionResult:
+def follow_arm_path(world, path, *, held=None, allowed_contacts=(), phase: str = "") -> ExecutionResult:
     """Run a joint-space path (list of 7-vectors) with position control.
 
     ``held`` names the object the caller believes is in the hand (checked against the
     constraint); ``allowed_contacts`` names bodies that may be touched (the support of
-    the object being grasped or placed, the object itself). Grasp slip (faults) drops
-    the held object and returns DROPPED: a failed grasp (the default ``lift`` phase) in
-    the first carrying motion after the grasp, once the object has risen a centimetre,
-    so it falls back onto its support; in the ``transport`` phase midway through any
-    carrying motion.
+    the object being grasped or placed, the object itself); ``phase`` says what the
+    motion is for (e.g. ``"postgrasp"``; "" for none), which the ``contact_stop`` fault
+    matches. Grasp slip (faults) drops the held object and returns DROPPED: a failed
+    grasp (the default ``lift`` phase) in the first carrying motion after the grasp,
+    once the object has risen a centimetre, so it falls back onto its support; in the
+    ``transport`` phase midway through any carrying motion. A contact stop (faults)
+    ends the motion as a real safety stop on contact does (COLLISION).
     """
     world.begin_action()
     start_time = world.time
@@ -103,6 +105,8 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> Execution
     # a contact already there at the start (a carried item resting a hair against a board)
     # is tolerated while the motion leaves it, for the first LINGER_WAYPOINTS at most
     lingering = set(unexpected_contacts(world, allowed))
+    stop = world.injector.contact_stop(phase)       # faults: a safety stop at this phase
+    stop_at = min(stop["after_waypoints"], len(waypoints)) - 1 if stop else None
     for index, q in enumerate(waypoints):
         if slip_at is not None and index == slip_at:
             return _slip(world, start_time, "during transport")
@@ -112,6 +116,9 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> Execution
         if lift_slip_end is not None and (index >= lift_slip_end or _lifted(world) >= world.faults.slip_lift_m):
             return _slip(world, start_time, "while lifting it off its support")
         hits, lingering = _beyond_lingering(unexpected_contacts(world, allowed), lingering, index)
+        injected = {}
+        if not hits and index == stop_at:
+            hits, injected = [stop["contact"]], {"injected": {"fault": "contact_stop", **stop}}
         if hits:
             _freeze_arm(world)
             return ExecutionResult(ExecutionStatus.COLLISION, "arm", contacts=tuple(hits), held=world.held_object(),
@@ -122,7 +129,8 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=()) -> Execution
                                             "retrace": [start_q.copy()] if index < segment_ends[0] else
                                             [np.asarray(v).copy() for v in reversed([start_q] + path[:int(np.searchsorted(segment_ends, index, side="right"))])],
                                             "touching": _who_touches(world, hits),
-                                            "tracking_error_rad": float(np.max(np.abs(robot.arm_configuration() - q)))})
+                                            "tracking_error_rad": float(np.max(np.abs(robot.arm_configuration() - q))),
+                                            **injected})
     _converge(world, path[-1])
     return ExecutionResult(ExecutionStatus.SUCCEEDED, "arm", held=world.held_object(),
                            duration_s=world.time - start_time)
@@ -292,13 +300,15 @@ def held_object(world) -> str | None:
 
 
 # ------------------------------------------------------------------ base
-def follow_base_path(world, path, *, allowed_contacts=()) -> ExecutionResult:
+def follow_base_path(world, path, *, allowed_contacts=(), phase: str = "") -> ExecutionResult:
     """Drive the holonomic base through (x, y, yaw) waypoints.
 
     The base is moved kinematically waypoint by waypoint (the held object follows its
     constraint pose); overlaps with anything not allowed stop the base (COLLISION).
     Base slip (faults) ends the motion short of the goal (STOPPED_SHORT, with the
-    shortfall in ``details``).
+    shortfall in ``details``). ``phase`` says what the motion is for (e.g.
+    ``"local_approach"``; "" for none): a contact stop (faults) at that phase stops the
+    base as an overlap does (COLLISION).
     """
     world.begin_action()
     start = world.time
@@ -315,14 +325,19 @@ def follow_base_path(world, path, *, allowed_contacts=()) -> ExecutionResult:
     # as for the arm: an overlap already there at the start (a carried item against the
     # shelf the base leaves) is tolerated while it lasts, for LINGER_WAYPOINTS at most
     lingering = set(_overlaps(world, obstacles))
+    stop = world.injector.contact_stop(phase)       # faults: a stop on contact at this phase
+    stop_at = min(stop["after_waypoints"], len(waypoints)) - 1 if stop else None
     for index, (x, y, yaw) in enumerate(waypoints):
         robot.set_base_pose(x, y, yaw)
         _carry_held(world)
         hits, lingering = _beyond_lingering(_overlaps(world, obstacles), lingering, index)
+        injected = {}
+        if not hits and index == stop_at:
+            hits, injected = [stop["contact"]], {"injected": {"fault": "contact_stop", **stop}}
         if hits:
             return ExecutionResult(ExecutionStatus.COLLISION, "base", contacts=tuple(hits), held=world.held_object(),
                                    duration_s=world.time - start, message=f"base stopped on contact with {', '.join(hits)}",
-                                   details={"waypoint": index, "of": len(waypoints)})
+                                   details={"waypoint": index, "of": len(waypoints), **injected})
         world.step(1)
     status = ExecutionStatus.STOPPED_SHORT if shortfall > 0.005 else ExecutionStatus.SUCCEEDED
     return ExecutionResult(status, "base", held=world.held_object(), duration_s=world.time - start,

@@ -1,8 +1,10 @@
-"""Seeded fault injection: grasp slip, pose-estimate noise, base slip, an extra obstacle.
+"""Seeded fault injection: grasp slip, pose-estimate noise, base slip, an extra obstacle,
+a safety stop on contact at a chosen phase.
 
 The world applies the faults (``sim.world`` / ``sim.execution``), perception reads the
 pose noise. One ``numpy.random.Generator`` from ``seed`` drives every draw, so a faulty
-run is reproduced from its seed.
+run is reproduced from its seed; the contact stop draws nothing (it fires where it is
+configured), so adding one leaves the other faults' draws as they were.
 """
 
 from __future__ import annotations
@@ -12,8 +14,11 @@ from typing import Any
 
 import numpy as np
 
+from kb.errors import FaultConfigError
 
 SLIP_PHASES = ("lift", "transport")
+#: the keys of one ``contact_stop`` entry, with their defaults (None: required)
+CONTACT_STOP_KEYS = {"phase": None, "contact": None, "after_waypoints": 1, "times": 1}
 
 
 @dataclass(frozen=True)
@@ -38,6 +43,15 @@ class FaultConfig:
     extra_obstacle: ``{"at_action": 3, "size": [sx, sy, sz], "pose": {x, y, z, yaw}}``;
         a box appears before the world's ``at_action``-th execution call (0-based), or
         when ``world.trigger_extra_obstacle()`` is called.
+    contact_stop: ``{"phase": "postgrasp", "contact": "<body id>", "after_waypoints": 3,
+        "times": 1}``, or a list of such entries: an execution call whose ``phase``
+        keyword equals ``phase`` (an arm motion such as ``"postgrasp"``, ``"escape"``, or
+        a base motion, ``"global_navigation"`` / ``"local_approach"``) stops after
+        ``after_waypoints`` interpolated waypoints (default 1; at its last waypoint if it
+        has fewer) as a safety stop on contact with ``contact`` does: status COLLISION,
+        ``contacts == (contact,)``, an arm's ``details["retrace"]``. Each entry fires on
+        the first ``times`` (default 1) matching calls; ``details["injected"]`` tells an
+        injected stop from a real one. ``contact`` must name a body of the world.
     """
 
     grasp_slip_probability: float = 0.0
@@ -47,20 +61,58 @@ class FaultConfig:
     pose_noise_rad: float = 0.0
     base_slip_max_m: float = 0.0
     extra_obstacle: dict[str, Any] | None = None
+    contact_stop: dict[str, Any] | list[dict[str, Any]] | None = None
     seed: int = 0
 
     def __post_init__(self):
+        """Raises ``FaultConfigError`` (a ``ValueError``) naming the field that is wrong."""
         if not 0.0 <= self.grasp_slip_probability <= 1.0:
-            raise ValueError(f"grasp_slip_probability: expected a probability in [0, 1], got {self.grasp_slip_probability}")
+            raise FaultConfigError(f"grasp_slip_probability: expected a probability in [0, 1], "
+                                   f"got {self.grasp_slip_probability}")
         if self.grasp_slip_phase not in SLIP_PHASES:
-            raise ValueError(f"grasp_slip_phase: expected one of {', '.join(SLIP_PHASES)}, got {self.grasp_slip_phase!r}")
+            raise FaultConfigError(f"grasp_slip_phase: expected one of {', '.join(SLIP_PHASES)}, "
+                                   f"got {self.grasp_slip_phase!r}")
         for name in ("slip_lift_m", "pose_noise_m", "pose_noise_rad", "base_slip_max_m"):
             if getattr(self, name) < 0:
-                raise ValueError(f"{name}: expected a non-negative number, got {getattr(self, name)}")
+                raise FaultConfigError(f"{name}: expected a non-negative number, got {getattr(self, name)}")
         if self.extra_obstacle is not None:
             missing = {"size", "pose"} - set(self.extra_obstacle)
             if missing:
-                raise ValueError(f"extra_obstacle: expected keys size and pose (and at_action), missing {sorted(missing)}")
+                raise FaultConfigError(f"extra_obstacle: expected keys size and pose (and at_action), "
+                                       f"missing {sorted(missing)}")
+        self.contact_stops  # noqa: B018 - validates the entries
+
+    @property
+    def contact_stops(self) -> tuple[dict[str, Any], ...]:
+        """The ``contact_stop`` entries, each with every key (defaults filled in), validated."""
+        spec = self.contact_stop
+        if spec is None:
+            return ()
+        entries = [spec] if isinstance(spec, dict) else spec
+        if not isinstance(entries, (list, tuple)) or not entries:
+            raise FaultConfigError(f"contact_stop: expected a dict or a non-empty list of dicts with keys "
+                                   f"{', '.join(CONTACT_STOP_KEYS)}, got {spec!r}")
+        return tuple(_contact_stop(entry, "contact_stop" if isinstance(spec, dict) else f"contact_stop[{index}]")
+                     for index, entry in enumerate(entries))
+
+
+def _contact_stop(entry, where: str) -> dict[str, Any]:
+    """One validated ``contact_stop`` entry with its defaults; ``where`` names it in errors."""
+    if not isinstance(entry, dict):
+        raise FaultConfigError(f"{where}: expected a dict with keys {', '.join(CONTACT_STOP_KEYS)}, got {entry!r}")
+    unknown = sorted(set(entry) - set(CONTACT_STOP_KEYS))
+    if unknown:
+        raise FaultConfigError(f"{where}: unknown keys {unknown}; known: {', '.join(CONTACT_STOP_KEYS)}")
+    result = {key: entry.get(key, default) for key, default in CONTACT_STOP_KEYS.items()}
+    for key in ("phase", "contact"):
+        if not isinstance(result[key], str) or not result[key]:
+            raise FaultConfigError(f"{where}.{key}: expected a non-empty string, got {result[key]!r}")
+    for key in ("after_waypoints", "times"):
+        value = result[key]
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise FaultConfigError(f"{where}.{key}: expected a positive integer, got {value!r}")
+        result[key] = int(value)
+    return result
 
 
 @dataclass
@@ -70,10 +122,24 @@ class FaultInjector:
     config: FaultConfig = field(default_factory=FaultConfig)
     rng: np.random.Generator = None
     obstacle_spawned: bool = False
+    contact_stops_fired: list[int] = None   # per ``contact_stop`` entry: how often it fired
 
     def __post_init__(self):
         if self.rng is None:
             self.rng = np.random.default_rng(self.config.seed)
+        if self.contact_stops_fired is None:
+            self.contact_stops_fired = [0] * len(self.config.contact_stops)
+
+    def contact_stop(self, phase: str) -> dict[str, Any] | None:
+        """The ``contact_stop`` entry an execution call of ``phase`` fires (counted as
+        fired), if any: the first for that phase that has not fired ``times`` yet."""
+        if not phase:
+            return None
+        for index, entry in enumerate(self.config.contact_stops):
+            if entry["phase"] == phase and self.contact_stops_fired[index] < entry["times"]:
+                self.contact_stops_fired[index] += 1
+                return entry
+        return None
 
     def grasp_slips(self) -> bool:
         """One draw of the slip probability (per grasp or per carrying motion)."""

@@ -17,7 +17,7 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from kb.errors import SceneError
+from kb.errors import FaultConfigError, SceneError
 from kb.geometry import Pose, quaternion_from_yaw
 from sim import execution
 from sim.faults import FaultConfig, FaultInjector
@@ -58,6 +58,18 @@ class SimWorld:
         p.setGravity(0, 0, -9.81, physicsClientId=self.client)
         p.setTimeStep(TIME_STEP, physicsClientId=self.client)
         self._build()
+        self._check_faults()
+
+    def _check_faults(self) -> None:
+        """The bodies the faults name exist in this world (else FaultConfigError, and the
+        client is freed)."""
+        single = isinstance(self.faults.contact_stop, dict)
+        for index, entry in enumerate(self.faults.contact_stops):
+            if entry["contact"] not in self._bodies:
+                self.close()
+                where = "contact_stop" if single else f"contact_stop[{index}]"
+                raise FaultConfigError(f"{where}.contact: unknown body {entry['contact']!r}; "
+                                       f"known: {', '.join(sorted(self._bodies))}")
 
     # ----------------------------------------------------------- lifecycle
     def close(self) -> None:
@@ -194,11 +206,11 @@ class SimWorld:
         return path
 
     # ------------------------------------------------------------ execution
-    def follow_arm_path(self, path, *, held=None, allowed_contacts=()):
-        return execution.follow_arm_path(self, path, held=held, allowed_contacts=allowed_contacts)
+    def follow_arm_path(self, path, *, held=None, allowed_contacts=(), phase: str = ""):
+        return execution.follow_arm_path(self, path, held=held, allowed_contacts=allowed_contacts, phase=phase)
 
-    def follow_base_path(self, path, *, allowed_contacts=()):
-        return execution.follow_base_path(self, path, allowed_contacts=allowed_contacts)
+    def follow_base_path(self, path, *, allowed_contacts=(), phase: str = ""):
+        return execution.follow_base_path(self, path, allowed_contacts=allowed_contacts, phase=phase)
 
     def close_gripper(self):
         return execution.close_gripper(self)

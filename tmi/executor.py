@@ -271,7 +271,7 @@ class TaskMotionExecutor:
             names = self.arm.names(b for b in result.colliding_at_goal if isinstance(b, int))
             return run.failed(Cause.BASE_BLOCKED, f"MoveBase: no base path to {staging.round(2).tolist()} "
                                                   f"({result.status.name})", names)
-        return self._follow_base(result.path, run)
+        return self._follow_base(result.path, run, phase="global_navigation")
 
     def _base_local(self, goal: Pose, run: _Run, *, attempts: int = 2) -> Outcome | None:
         """Local mode: a straight line to the goal; once more if the base stopped short
@@ -287,15 +287,15 @@ class TaskMotionExecutor:
             run.motion("local_approach", result)
             if not result.solved:
                 return run.failed(Cause.BASE_BLOCKED, f"MoveBase: the final approach is blocked ({result.status.name})")
-            failure = self._follow_base(result.path, run)
+            failure = self._follow_base(result.path, run, phase="local_approach")
             if failure is not None:
                 return failure
         return None
 
-    def _follow_base(self, path, run: _Run) -> Outcome | None:
+    def _follow_base(self, path, run: _Run, *, phase: str = "") -> Outcome | None:
         self._ensure_ready(run)
         began = time.perf_counter()
-        result = self.base_executor.follow_base_path(path)
+        result = self.base_executor.follow_base_path(path, phase=phase)
         run.add("execution", time.perf_counter() - began)
         status = getattr(getattr(result, "status", None), "name", "SUCCEEDED")
         if status in ("SUCCEEDED", "STOPPED_SHORT"):
@@ -331,7 +331,7 @@ class TaskMotionExecutor:
                 result = self.arm.plan(q, ready, self.arm.checker())
                 run.motion("return_ready", result)
         if result.solved:
-            self._follow(result.path, run)
+            self._follow(result.path, run, phase="return_ready")
 
     # ================================================================= FindObj
     def _find_obj(self, spec: ActionSpec, args: dict, run: _Run) -> Outcome:
@@ -674,7 +674,8 @@ class TaskMotionExecutor:
         for step in spec.steps:
             if step.primitive == "arm_plan":
                 allowed = (item, support) if step.near or step.held else ()
-                result = self.arm_executor.follow_arm_path(attempt.plans[step.name].path, **self._follow_kwargs(allowed))
+                result = self.arm_executor.follow_arm_path(attempt.plans[step.name].path,
+                                                           **self._follow_kwargs(allowed, phase=step.name))
                 failure = self._execution_failure(step.name, item, result, run, began, support=support)
                 if failure is not None and step.held and self.held is not None \
                         and failure.cause in (Cause.BLOCKED_BY, Cause.MOTION_FAILED) and self._holds(item, grasp.width):
@@ -748,12 +749,12 @@ class TaskMotionExecutor:
     def _run_motion(self, kind: str, result, run: _Run, *, allowed=()) -> bool:
         """Record a planned motion and, if it was found, execute it; whether it ran through."""
         run.motion(kind, result)
-        return result.solved and self._follow(result.path, run, allowed)
+        return result.solved and self._follow(result.path, run, allowed, phase=kind)
 
-    def _follow(self, path, run: _Run, allowed=()) -> bool:
+    def _follow(self, path, run: _Run, allowed=(), *, phase: str = "") -> bool:
         """Execute an arm path (timed as execution); whether it ran through without a stop."""
         began = time.perf_counter()
-        outcome = self.arm_executor.follow_arm_path(path, **self._follow_kwargs(allowed))
+        outcome = self.arm_executor.follow_arm_path(path, **self._follow_kwargs(allowed, phase=phase))
         run.add("execution", time.perf_counter() - began)
         return getattr(getattr(outcome, "status", None), "name", "SUCCEEDED") == "SUCCEEDED"
 
@@ -792,7 +793,7 @@ class TaskMotionExecutor:
             return
         began = time.perf_counter()
         allowed = tuple(getattr(result, "contacts", ())) + tuple(also_allowed)
-        outcome = _safe(lambda: self.arm_executor.follow_arm_path(back, **self._follow_kwargs(allowed)))
+        outcome = _safe(lambda: self.arm_executor.follow_arm_path(back, **self._follow_kwargs(allowed, phase="retrace")))
         run.add("execution", time.perf_counter() - began)
         run.motions.append({"kind": "retrace", "status": getattr(getattr(outcome, "status", None), "name", "?"),
                             "time_s": float(getattr(outcome, "duration_s", 0.0)), "checks": 0, "planner": ""})
@@ -881,7 +882,7 @@ class TaskMotionExecutor:
             result = self.arm.cartesian(q, goal, checker)
             run.motion("back_out", result)
             if result.solved:
-                self._follow(result.path[1:] or result.path, run, touching)
+                self._follow(result.path[1:] or result.path, run, touching, phase="back_out")
                 return True
         return False
 
@@ -1030,7 +1031,7 @@ class TaskMotionExecutor:
                 path = attempt.plans[step.name].path
                 if opened:  # the item now stands in the slot: plan around where it really is
                     path = self._replan_after_release(step, item, attempt, run) or path
-                result = self.arm_executor.follow_arm_path(path, **self._follow_kwargs(allowed))
+                result = self.arm_executor.follow_arm_path(path, **self._follow_kwargs(allowed, phase=step.name))
                 failure = self._execution_failure(step.name, item, result, run, began, support=place)
                 if failure is not None and not opened:
                     if self.held is not None and self._holds(item, min(self.held.size[:2])):
@@ -1108,8 +1109,10 @@ class TaskMotionExecutor:
         world_from_ee = self.robot.ee_pose()
         return self.arm.held(self.held.item, world_from_ee, world_from_ee.compose(self.held.ee_from_item))
 
-    def _follow_kwargs(self, allowed=()) -> dict:
-        kwargs = {}
+    def _follow_kwargs(self, allowed=(), *, phase: str = "") -> dict:
+        """Keywords of an arm execution: the held item, the bodies it may touch, and the
+        ``phase`` (the library step or recovery motion it runs, e.g. "postgrasp", "escape")."""
+        kwargs = {"phase": phase} if phase else {}
         if self.held is not None:
             kwargs["held"] = self.held.item
         if allowed:
