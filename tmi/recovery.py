@@ -187,9 +187,12 @@ def tell_not_held(ctx: TmiContext, item: str) -> None:
 
 
 def execution_failure(ctx: TmiContext, memory: TmiMemory, step: str, item: str, result, run: ActionRun,
-                      began: float, *, support: str = "") -> Outcome | None:
+                      began: float, *, support: str = "", retrace_path: bool = True) -> Outcome | None:
     """Turn a failed arm execution into a cause: a drop is GRASP_LOST, a safety stop on
-    contact is BLOCKED_BY the bodies hit (perceive again, relocate or retry)."""
+    contact is BLOCKED_BY the bodies hit (perceive again, relocate or retry).
+
+    ``retrace_path`` False: do not back along the path already run (after a release it
+    leads the open hand back onto the item just let go); folding backs out instead."""
     if st.succeeded(result):
         return None
     if result is None:
@@ -202,7 +205,8 @@ def execution_failure(ctx: TmiContext, memory: TmiMemory, step: str, item: str, 
                           action=action)
     contacts = tuple(c for c in result.contacts if st.movable(ctx, c) and c != item)
     # carrying the item, backing off may brush the furniture it came from
-    retrace(ctx, memory, result, run, also_allowed=(support,) if support and memory.held is not None else ())
+    if retrace_path:
+        retrace(ctx, memory, result, run, also_allowed=(support,) if support and memory.held is not None else ())
     ensure_ready(ctx, memory, run)
     if contacts:
         return run.failed(Cause.BLOCKED_BY, f"{step}: the arm stopped on contact with {', '.join(contacts)}", contacts)

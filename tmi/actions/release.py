@@ -98,13 +98,19 @@ class ReleaseObject(ActionHandler):
         intended = attempt.goals["item_goal"]
         opened = False
         for step in spec.steps:
+            if step.primitive == "arm_plan" and opened and step.goal == "ready":
+                # the item now stands in the slot: fold from where the hand really is (an
+                # open hand still against the item backs out first, never drags it along)
+                rc.ensure_ready(ctx, memory, run)
+                continue
             if step.primitive == "arm_plan":
                 allowed = (item, place) if step.near else ()
                 path = attempt.plans[step.name].path
                 if opened:  # the item now stands in the slot: plan around where it really is
                     path = self._replan_after_release(step, item, attempt, run) or path
                 result = st.follow(ctx, memory, path, run, allowed=allowed, phase=step.name)
-                failure = rc.execution_failure(ctx, memory, step.name, item, result, run, began, support=place)
+                failure = rc.execution_failure(ctx, memory, step.name, item, result, run, began, support=place,
+                                               retrace_path=not opened)
                 if failure is not None and not opened:
                     if memory.held is not None and st.holds(ctx, item, min(memory.held.size[:2])):
                         # still carrying it: to the carry pose, clear of what it touched, so
@@ -139,7 +145,7 @@ class ReleaseObject(ActionHandler):
         checker = ctx.motion.checker(exclude=[item] if step.near else [])
         if step.near:
             result = ctx.motion.cartesian(q, attempt.goals[step.goal], checker)
-        else:
+        else:  # a step to a planned configuration (the library's steps after the release)
             result = ctx.motion.plan(q, attempt.plans[step.name].path[-1], checker, max_checks=run.query_checks(),
                                      seed=run.query_seed())
         run.add("motion", time.perf_counter() - began)
