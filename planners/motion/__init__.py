@@ -1,18 +1,22 @@
 """The Action Manager's motion planners: arm (OMPL joint space), IK, and base (OMPL SE2).
 
+Every OMPL query ends on a budget of validity checks (``max_checks``), not on seconds.
+
 >>> from planners.motion import planner_names
 >>> "RRTConnect" in planner_names()
 True
 """
 
 from planners.motion.arm import CANDIDATE_PLANNERS, PLANNERS, ArmMotionPlanner, joint_limits, planner_names, seed_ompl
-from planners.motion.base import BasePlanner, Footprint
+from planners.motion.base import DEFAULT_BASE_MAX_CHECKS, BasePlanner, Footprint
+from planners.motion.budget import DEFAULT_MAX_CHECKS, DEFAULT_SAFETY_TIME_S, CheckBudget
 from planners.motion.collision import CollisionChecker, HeldObject
 from planners.motion.ik import InverseKinematics, IKReport, plan_to_pose
 from planners.motion.results import MotionResult, MotionStatus
 
 __all__ = [
-    "ArmMotionPlanner", "BasePlanner", "CANDIDATE_PLANNERS", "CollisionChecker", "Footprint", "HeldObject",
+    "ArmMotionPlanner", "BasePlanner", "CANDIDATE_PLANNERS", "CheckBudget", "CollisionChecker",
+    "DEFAULT_BASE_MAX_CHECKS", "DEFAULT_MAX_CHECKS", "DEFAULT_SAFETY_TIME_S", "Footprint", "HeldObject",
     "IKReport", "InverseKinematics", "MotionResult", "MotionStatus", "PLANNERS", "joint_limits", "plan_to_pose",
     "planner_names", "seed_ompl",
 ]

@@ -4,6 +4,10 @@ The planner is an OMPL geometric planner chosen by name through ``PLANNERS`` (a
 ``kb.registry.Registry``); only planners present in the installed bindings are
 registered, so the known names in an error are the usable ones. The validity checker
 is a ``CollisionChecker`` (PyBullet), called from OMPL through a Python callable.
+
+A query stops on a budget of validity checks (``max_checks``, see
+``planners.motion.budget``), never on seconds, so a seeded query returns the same path
+on a busy machine; the wall clock (``safety_time_s``) is only a safety net.
 """
 
 from __future__ import annotations
@@ -19,13 +23,14 @@ import ompl.util as ou
 
 from kb.errors import BackendError
 from kb.registry import Registry
+from planners.motion.budget import DEFAULT_MAX_CHECKS, DEFAULT_SAFETY_TIME_S, CheckBudget, validated
 from planners.motion.collision import CollisionChecker
 from planners.motion.results import MotionResult, MotionStatus
 
 #: OMPL geometric planners we know how to drive, in order of preference. BiTRRT, TRRT
 #: and EST are not exposed by the ompl 2.0.1 PyPI bindings; they register if a later
 #: build has them. Left out on purpose: FMT and BFMT (a fixed batch of 1000 samples
-#: fails even easy 7-DOF queries and overruns the time limit) and AORRTC (in 2.0.1 it
+#: fails even easy 7-DOF queries and overruns the budget) and AORRTC (in 2.0.1 it
 #: reports "zero-length path" on a direct connection and can abort the interpreter).
 CANDIDATE_PLANNERS = (
     "RRTConnect", "BiTRRT", "TRRT", "RRT", "PRM", "PRMstar", "KPIECE1", "BKPIECE1", "LBKPIECE1",
@@ -84,7 +89,11 @@ class ArmMotionPlanner:
     checker: validity of configurations (robot, obstacles, held object).
     limits: (lower, upper) joint limits; default: read from the URDF through PyBullet.
     planner: an OMPL geometric planner name (``planner_names()``).
-    time_limit: seconds per query (the paper uses 0.5 s).
+    max_checks: validity checks per query (start, goal, direct segment and planner;
+        ``DEFAULT_MAX_CHECKS`` says how the default was measured against the paper's 0.5 s). When they are spent without an exact
+        solution the status is BUDGET_EXHAUSTED. The shortcut of a found path is bounded
+        on its own (``shortcut``) and its checks are counted in ``validity_checks`` too.
+    safety_time_s: wall-clock safety net per query (status TIMEOUT); far above normal use.
     simplify: shortcut the path (``shortcut``: deterministic, bounded cost).
     resolution: collision-checking step along motions, as a fraction of the space's
         extent (OMPL's ``setStateValidityCheckingResolution``).
@@ -98,6 +107,7 @@ class ArmMotionPlanner:
     Raises
     ------
     BackendError: unknown planner name (the message lists the known ones).
+    ValueError: a budget that is not a whole number >= 1 or a safety net <= 0 s.
     """
 
     def __init__(
@@ -105,7 +115,8 @@ class ArmMotionPlanner:
         checker: CollisionChecker,
         *,
         planner: str = "RRTConnect",
-        time_limit: float = 0.5,
+        max_checks: int = DEFAULT_MAX_CHECKS,
+        safety_time_s: float = DEFAULT_SAFETY_TIME_S,
         simplify: bool = True,
         seed: int = 0,
         limits: tuple[Sequence[float], Sequence[float]] | None = None,
@@ -116,10 +127,8 @@ class ArmMotionPlanner:
         self.try_direct = try_direct
         self.planner_class = PLANNERS.load(planner)
         self.planner_name = planner
-        if time_limit <= 0:
-            raise ValueError(f"time_limit: expected seconds > 0, got {time_limit}")
+        self.max_checks, self.safety_time_s = validated(max_checks, safety_time_s)
         self.checker = checker
-        self.time_limit = float(time_limit)
         self.simplify = simplify
         self.seed = int(seed)
         self.resolution = float(resolution)
@@ -155,6 +164,7 @@ class ArmMotionPlanner:
 
     def _plan(self, start: np.ndarray, goal: np.ndarray) -> MotionResult:
         began, checks0 = time.perf_counter(), self.checker.checks
+        budget = CheckBudget(lambda: self.checker.checks, max_checks=self.max_checks, safety_time_s=self.safety_time_s)
         if not self._within_limits(start) or not self.checker.is_valid(start):
             return self._failure(MotionStatus.START_IN_COLLISION, checks0, began)
         if not self._within_limits(goal):
@@ -162,16 +172,19 @@ class ArmMotionPlanner:
         colliding = self.checker.colliding_bodies(goal)
         if colliding:
             return self._failure(MotionStatus.GOAL_IN_COLLISION, checks0, began, colliding)
-        seed_ompl(self.seed)
-        setup, space = self._setup(start, goal)
+        seed_ompl(self.seed)  # before any OMPL object with an RNG (sampler, planner, simplifier) exists
+        setup, space = self._setup(start, goal, budget)
         info = setup.getSpaceInformation()
         info.setup()
         if self.try_direct and info.checkMotion(_to_state(space, start), _to_state(space, goal)):
             states = interpolate([start, goal], self.interpolation_step)  # e.g. pregrasp -> grasp
         else:
-            status = setup.solve(self.time_limit)
+            if budget.spent():  # on the start, goal and direct checks already
+                return self._failure(budget.failure(), checks0, began)
+            status = setup.solve(budget.condition())
             if not setup.haveExactSolutionPath() or status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
-                return self._failure(MotionStatus.TIMEOUT, checks0, began)
+                return self._failure(budget.failure(), checks0, began)
+            budget.active = False  # the shortcut is bounded by its own step counts
             path = setup.getSolutionPath()
             if self.simplify:
                 shortcut(info, path)
@@ -181,11 +194,12 @@ class ArmMotionPlanner:
             validity_checks=self.checker.checks - checks0, planner=self.planner_name, goal=goal,
         )
 
-    def _setup(self, start: np.ndarray, goal: np.ndarray):
+    def _setup(self, start: np.ndarray, goal: np.ndarray, budget: CheckBudget):
         space = _state_space(self.lower, self.upper)
         setup = og.SimpleSetup(space)
-        checker = self.checker
-        setup.setStateValidityChecker(lambda s: checker.is_valid([s[i] for i in range(len(start))]))
+        checker, n = self.checker, len(start)
+        # a check the budget refuses reports the state invalid without running it
+        setup.setStateValidityChecker(lambda s: budget.check(lambda: checker.is_valid([s[i] for i in range(n)])))
         info = setup.getSpaceInformation()
         info.setStateValidityCheckingResolution(self.resolution)
         setup.setStartAndGoalStates(_to_state(space, start), _to_state(space, goal))
@@ -207,6 +221,9 @@ def shortcut(info: ob.SpaceInformation, path) -> None:
 
     ``simplifyMax`` (and time-bounded ``simplify``) cost 3-6x the planning time here and
     the latter is not reproducible; a single shortcut pass removes most of RRT's detours.
+    Deterministic: the simplifier's RNG is created after ``seed_ompl``. Bounded: each of
+    the three passes tries at most as many shortcuts as the path has vertices (OMPL's
+    default ``maxSteps``), each one motion check of at most the path's length.
     """
     simplifier = og.PathSimplifier(info)
     simplifier.reduceVertices(path)

@@ -4,12 +4,16 @@ The paper navigates globally with a map and A*, then switches to a local mode fo
 last centimetres because localisation is not precise enough to get close. Here the
 global mode is OMPL in SE2 against the footprints inflated by the robot's radius (the
 robot is a disc for the global mode), and the local mode is a straight line.
+
+A global query stops on a budget of validity checks (``max_checks``), as the arm's does;
+the wall clock (``safety_time_s``) is only a safety net.
 """
 
 from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -18,6 +22,7 @@ import ompl.base as ob
 import ompl.geometric as og
 
 from planners.motion.arm import PLANNERS, seed_ompl
+from planners.motion.budget import DEFAULT_SAFETY_TIME_S, CheckBudget, validated
 from planners.motion.results import MotionResult, MotionStatus
 
 
@@ -45,10 +50,34 @@ def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
+#: Validity checks per global base query (a check is a few footprint distances; with
+#: OMPL's work ~45 us each). Measured on grocery.yaml (the start and the three furniture
+#: fronts, every ordered pair, seeds 0-2): planning used 194-619 checks (median ~380).
+#: 20000 is ~30x the hardest of them and about what the old 0.5-1 s limit allowed.
+DEFAULT_BASE_MAX_CHECKS = 20000
+
+#: Checks the simplification of a found base path may spend (OMPL's ``simplify`` under a
+#: check-count condition: deterministic, unlike its time-bounded form). On the same
+#: queries ``simplifyMax`` (unbounded) used 1800 (median) to 6600 checks; 10000 lets it
+#: finish there, so paths match the former ``simplifyMax`` ones.
+DEFAULT_BASE_SIMPLIFY_CHECKS = 10000
+
+
 class BasePlanner:
     """Plans (x, y, yaw) paths for a disc robot of ``robot_radius`` among footprints.
 
-    ``bounds`` is (xmin, xmax, ymin, ymax) of the floor.
+    Parameters
+    ----------
+    footprints: the furniture, as ``Footprint`` or its constructor arguments.
+    robot_radius: metres kept between the base centre and every footprint (global mode).
+    bounds: (xmin, xmax, ymin, ymax) of the floor.
+    max_checks: validity checks per global query; spent without an exact solution, the
+        status is BUDGET_EXHAUSTED.
+    simplify_checks: validity checks the simplification of a found path may spend.
+    safety_time_s: wall-clock safety net per query (status TIMEOUT); far above normal use.
+    seed: seeds OMPL's RNG before each query.
+    time_limit: deprecated and ignored (queries end on ``max_checks``); accepted only
+        while ``tmi/executor.py`` still passes it.
     """
 
     def __init__(
@@ -57,10 +86,13 @@ class BasePlanner:
         robot_radius: float,
         bounds: tuple[float, float, float, float],
         *,
-        time_limit: float = 0.5,
+        max_checks: int = DEFAULT_BASE_MAX_CHECKS,
+        simplify_checks: int = DEFAULT_BASE_SIMPLIFY_CHECKS,
+        safety_time_s: float = DEFAULT_SAFETY_TIME_S,
         seed: int = 0,
         planner: str = "RRTConnect",
         interpolation_step: float = 0.05,
+        time_limit: float | None = None,
     ):
         self.footprints = [f if isinstance(f, Footprint) else Footprint(*f) for f in footprints]
         if robot_radius < 0:
@@ -70,7 +102,11 @@ class BasePlanner:
             raise ValueError(f"bounds: expected (xmin < xmax, ymin < ymax), got {bounds}")
         self.robot_radius = float(robot_radius)
         self.bounds = tuple(float(b) for b in bounds)
-        self.time_limit = float(time_limit)
+        if time_limit is not None:
+            warnings.warn("BasePlanner(time_limit=...) is ignored: a query ends on max_checks validity checks "
+                          "(safety_time_s is the wall-clock safety net)", DeprecationWarning, stacklevel=2)
+        self.max_checks, self.safety_time_s = validated(max_checks, safety_time_s)
+        self.simplify_checks, _ = validated(simplify_checks, safety_time_s)
         self.seed = int(seed)
         self.planner_name = planner
         self.planner_class = PLANNERS.load(planner)
@@ -103,29 +139,44 @@ class BasePlanner:
             return fail(MotionStatus.START_IN_COLLISION)
         if not self.is_valid(goal[0], goal[1]):
             return fail(MotionStatus.GOAL_IN_COLLISION, self.colliding(goal[0], goal[1]))
-        seed_ompl(self.seed)
+        budget = CheckBudget(lambda: self.checks, max_checks=self.max_checks, safety_time_s=self.safety_time_s)
+        seed_ompl(self.seed)  # before any OMPL object with an RNG exists
         space = ob.SE2StateSpace()
         bounds = ob.RealVectorBounds(2)
         xmin, xmax, ymin, ymax = self.bounds
         bounds.setLow(0, xmin), bounds.setHigh(0, xmax), bounds.setLow(1, ymin), bounds.setHigh(1, ymax)
         space.setBounds(bounds)
         setup = og.SimpleSetup(space)
-        setup.setStateValidityChecker(lambda s: self.is_valid(s.getX(), s.getY()))
+        # a check the budget refuses reports the state invalid without running it
+        setup.setStateValidityChecker(lambda s: budget.check(lambda: self.is_valid(s.getX(), s.getY())))
         info = setup.getSpaceInformation()
         info.setStateValidityCheckingResolution(0.002)
         setup.setStartAndGoalStates(self._state(space, start), self._state(space, goal))
         setup.setPlanner(self.planner_class(info))
-        setup.solve(self.time_limit)
-        if not setup.haveExactSolutionPath():
-            return fail(MotionStatus.TIMEOUT)
+        if budget.spent():  # on the start and goal checks already
+            return fail(budget.failure())
+        status = setup.solve(budget.condition())
+        if not setup.haveExactSolutionPath() or status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
+            return fail(budget.failure())
+        budget.active = False
         path = setup.getSolutionPath()
-        og.PathSimplifier(info).simplifyMax(path)
+        self._simplify(info, path)
         count = max(2, int(math.ceil(path.length() / self.interpolation_step)) + 1)
         path.interpolate(count)
         states = [np.array([s.getX(), s.getY(), s.getYaw()]) for s in path.getStates()]
         states[0], states[-1] = start.copy(), goal.copy()
         return MotionResult(MotionStatus.SOLVED, path=states, planning_time_s=time.perf_counter() - began,
                             validity_checks=self.checks - checks0, planner=self.planner_name, goal=goal)
+
+    def _simplify(self, info, path) -> None:
+        """OMPL's full simplification (shortcuts, B-spline smoothing, vertex reduction),
+        stopped once ``simplify_checks`` checks are spent: deterministic (a count, not
+        seconds) and bounded (OMPL tests the condition between its steps, each of which
+        is bounded; checks are not refused here, so every step it keeps is verified)."""
+        budget = CheckBudget(lambda: self.checks, max_checks=self.simplify_checks, safety_time_s=self.safety_time_s,
+                             refuse=False)
+        info.setStateValidityChecker(lambda s: budget.check(lambda: self.is_valid(s.getX(), s.getY())))
+        og.PathSimplifier(info).simplify(path, budget.condition(), False)  # not atLeastOnce: the first round is unbounded
 
     @staticmethod
     def _state(space, pose: np.ndarray):

@@ -12,7 +12,8 @@ class MotionStatus(enum.Enum):
     """Why a motion query ended; the TMI maps the failures to task-level causes."""
 
     SOLVED = "solved"
-    TIMEOUT = "timeout"  # no exact solution within the time limit
+    BUDGET_EXHAUSTED = "budget_exhausted"  # no exact solution within the validity-check budget
+    TIMEOUT = "timeout"  # the wall-clock safety net stopped the query (not a normal outcome)
     START_IN_COLLISION = "start_in_collision"
     GOAL_IN_COLLISION = "goal_in_collision"  # colliding_at_goal says with what
     NO_IK = "no_ik"  # the end-effector pose is out of reach
