@@ -15,7 +15,8 @@ from typing import Iterable
 import numpy as np
 
 from kb.geometry import Pose
-from planners.motion import ArmMotionPlanner, CollisionChecker, HeldObject, InverseKinematics, MotionResult, MotionStatus
+from planners.motion import (DEFAULT_MAX_CHECKS, DEFAULT_SAFETY_TIME_S, ArmMotionPlanner, CollisionChecker, HeldObject,
+                             InverseKinematics, MotionResult, MotionStatus)
 
 from tmi.interfaces import PlanningScene, RobotBody
 
@@ -37,7 +38,13 @@ class IKAnswer:
 
 
 class ArmPlanning:
-    """IK and joint-space planning for ``robot`` among ``scene``'s bodies."""
+    """IK and joint-space planning for ``robot`` among ``scene``'s bodies.
+
+    ``max_checks`` is each OMPL query's budget of validity checks and ``safety_time_s``
+    its wall-clock safety net (``ArmMotionPlanner``). ``time_limit`` is deprecated and
+    does not limit queries; it is kept (as the attribute too) while ``tmi/executor.py``
+    still passes it and sizes its base planner from it.
+    """
 
     def __init__(
         self,
@@ -45,14 +52,18 @@ class ArmPlanning:
         scene: PlanningScene,
         *,
         planner: str = "RRTConnect",
-        time_limit: float = 0.5,
+        max_checks: int = DEFAULT_MAX_CHECKS,
+        safety_time_s: float = DEFAULT_SAFETY_TIME_S,
         seed: int = 0,
         ik_random_seeds: int = 6,
+        time_limit: float | None = None,
     ):
         self.robot = robot
         self.scene = scene
         self.planner_name = planner
-        self.time_limit = float(time_limit)
+        self.max_checks = int(max_checks)
+        self.safety_time_s = float(safety_time_s)
+        self.time_limit = None if time_limit is None else float(time_limit)
         self.seed = int(seed)
         self.rng = np.random.default_rng(seed)
         self.ik_random_seeds = int(ik_random_seeds)
@@ -139,14 +150,20 @@ class ArmPlanning:
                 names += [n for n in hit_names if n not in names]
         return tuple(names)
 
-    def plan(self, start, goal, checker: CollisionChecker, *, time_limit: float | None = None) -> MotionResult:
+    def plan(self, start, goal, checker: CollisionChecker, *, max_checks: int | None = None,
+             time_limit: float | None = None) -> MotionResult:
         """An OMPL path between two configurations (the seed advances per query: reproducible).
-        ``time_limit`` caps the query below the default (what is left of an action's budget)."""
+
+        ``max_checks`` caps the query's check budget below the default (what is left of an
+        action's work budget). ``time_limit`` is the wall-clock time left to the calling
+        action: it can only lower the safety net (to at least 0.05 s), never the budget,
+        so it decides an outcome only when the action's own deadline is running out."""
         self._queries += 1
-        limit = self.time_limit if time_limit is None else max(0.05, min(self.time_limit, float(time_limit)))
+        checks = self.max_checks if max_checks is None else max(1, min(self.max_checks, int(max_checks)))
+        safety = self.safety_time_s if time_limit is None else max(0.05, min(self.safety_time_s, float(time_limit)))
         planner = ArmMotionPlanner(
-            checker, planner=self.planner_name, time_limit=limit, seed=self.seed * 7919 + self._queries,
-            limits=self.limits,
+            checker, planner=self.planner_name, max_checks=checks, safety_time_s=safety,
+            seed=self.seed * 7919 + self._queries, limits=self.limits,
         )
         return planner.plan(start, goal)
 
