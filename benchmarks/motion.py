@@ -15,7 +15,11 @@ says so in its ``planner`` field.
 By default each query first checks the straight joint-space segment (``try_direct``);
 ``--no-direct`` sends every query through the OMPL planner, as MoveIt would.
 
-    python benchmarks/motion.py [--reps 20] [--json] [--plot FILE] [--no-direct]
+Each planner call stops on a budget of validity checks (``--max-checks``, default
+``DEFAULT_MAX_CHECKS``), not on seconds; the table gives the median validity checks of a
+query (both segments) beside its median time.
+
+    python benchmarks/motion.py [--reps 20] [--json] [--plot FILE] [--no-direct] [--max-checks N]
 """
 
 from __future__ import annotations
@@ -35,7 +39,8 @@ import pybullet as p
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from kb.geometry import Pose  # noqa: E402
-from planners.motion import ArmMotionPlanner, CollisionChecker, InverseKinematics, planner_names  # noqa: E402
+from planners.motion import (DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker, InverseKinematics,  # noqa: E402
+                             planner_names)
 
 SCENE = "grocery"
 SHELF = "display_1"
@@ -185,27 +190,35 @@ def goals(world: World, items):
     return found, missing
 
 
-def run(planner_key: str, goals_by_item, ready, reps: int, progress, *, direct: bool = True) -> dict:
+def _p95(values):
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, math.ceil(0.95 * len(ordered)) - 1)]
+
+
+def run(planner_key: str, goals_by_item, ready, reps: int, progress, *, direct: bool = True,
+        max_checks: int = DEFAULT_MAX_CHECKS) -> dict:
+    """Success, time and validity checks of ready -> pregrasp -> grasp (one query = both segments)."""
     name = substitute(planner_key)
-    times, solved, checks, check_seconds = [], 0, 0, 0.0
+    times, query_checks, solved = [], [], 0
     for item_id, (pre, grasp, full, near) in goals_by_item.items():
         for rep in range(reps):
             seed = 1000 * rep + zlib.crc32(item_id.encode()) % 997
-            first = ArmMotionPlanner(full, planner=name, seed=seed, try_direct=direct).plan(ready, pre)
-            second = (ArmMotionPlanner(near, planner=name, seed=seed, try_direct=direct).plan(pre, grasp)
-                      if first.solved else None)
-            elapsed = first.planning_time_s + (second.planning_time_s if second else 0.0)
-            times.append(elapsed)
+            options = dict(planner=name, seed=seed, try_direct=direct, max_checks=max_checks)
+            first = ArmMotionPlanner(full, **options).plan(ready, pre)
+            second = ArmMotionPlanner(near, **options).plan(pre, grasp) if first.solved else None
+            times.append(first.planning_time_s + (second.planning_time_s if second else 0.0))
+            query_checks.append(first.validity_checks + (second.validity_checks if second else 0))
             solved += bool(second and second.solved)
-            checks += first.validity_checks + (second.validity_checks if second else 0)
-            check_seconds += elapsed
             progress.update(1)
-    ordered = sorted(times)
+    seconds = sum(times)
     return {
         "success": solved / len(times),
-        "median_s": statistics.median(ordered),
-        "p95_s": ordered[min(len(ordered) - 1, math.ceil(0.95 * len(ordered)) - 1)],
-        "checks_per_s": checks / check_seconds if check_seconds else 0.0,
+        "median_s": statistics.median(times),
+        "p95_s": _p95(times),
+        "median_checks": statistics.median(query_checks),
+        "p95_checks": _p95(query_checks),
+        "max_checks": max_checks,
+        "checks_per_s": sum(query_checks) / seconds if seconds else 0.0,
         "planner": name,
         "_times": times,
     }
@@ -236,6 +249,8 @@ def main(argv=None) -> int:
     parser.add_argument("--plot", metavar="FILE", help="save a box plot of the planning times")
     parser.add_argument("--no-direct", action="store_true",
                         help="skip the straight-segment check: every query goes through the OMPL planner")
+    parser.add_argument("--max-checks", type=int, default=DEFAULT_MAX_CHECKS,
+                        help=f"validity-check budget of each planner call (default {DEFAULT_MAX_CHECKS})")
     args = parser.parse_args(argv)
     from tqdm import tqdm
 
@@ -250,8 +265,8 @@ def main(argv=None) -> int:
         ik_seconds = time.perf_counter() - began
         keys = ["RRTConnect", "BiTRRT"]
         with tqdm(total=len(keys) * len(goals_by_item) * args.reps, file=sys.stderr, desc="motion") as progress:
-            results = {key: run(key, goals_by_item, ready, args.reps, progress, direct=not args.no_direct)
-                       for key in keys}
+            results = {key: run(key, goals_by_item, ready, args.reps, progress, direct=not args.no_direct,
+                                max_checks=args.max_checks) for key in keys}
     finally:
         world.close()
     if args.plot:
@@ -265,7 +280,8 @@ def main(argv=None) -> int:
     for key, r in public.items():
         label = key if r["planner"] == key else f"{key} (absent; ran {r['planner']})"
         print(f"{label:32s} success {r['success']:.2f}  median {r['median_s']:.3f} s  p95 {r['p95_s']:.3f} s  "
-              f"{r['checks_per_s']:.0f} checks/s")
+              f"median {r['median_checks']:.0f} checks  p95 {r['p95_checks']:.0f} checks  "
+              f"{r['checks_per_s']:.0f} checks/s  (budget {r['max_checks']} checks per call)")
     return 0
 
 

@@ -40,8 +40,31 @@ def test_start_in_collision():
 
 def test_seeded_base_plans_repeat():
     a = _planner(seed=4).plan((-1.5, 0.0, 0.0), (1.5, 0.0, 0.0))
+    _planner(seed=5).plan((-1.5, 0.5, 0.0), (1.5, -0.5, 0.0))  # an unrelated query in between
     b = _planner(seed=4).plan((-1.5, 0.0, 0.0), (1.5, 0.0, 0.0))
-    np.testing.assert_allclose(np.array(a.path), np.array(b.path))
+    assert a.solved and np.array_equal(np.array(a.path), np.array(b.path))
+    assert a.validity_checks == b.validity_checks
+
+
+def test_spent_base_budget_is_budget_exhausted():
+    planner = _planner(max_checks=40, seed=1)
+    result = planner.plan((-1.5, 0.0, 0.0), (1.5, 0.0, math.pi))
+    assert result.status is MotionStatus.BUDGET_EXHAUSTED and not result.path
+    assert 40 <= result.validity_checks <= 40 + 5 and result.validity_checks == planner.checks
+
+
+def test_base_checks_are_exact_and_bounded():
+    planner = _planner(seed=2, max_checks=5000, simplify_checks=1000)
+    result = planner.plan((-1.5, 0.0, 0.0), (1.5, 0.0, math.pi))
+    assert result.solved and result.validity_checks == planner.checks
+    assert result.validity_checks <= 5000 + 1000 + 2000  # simplification stops between bounded steps
+
+
+def test_base_time_limit_is_deprecated_and_bad_budgets_are_rejected():
+    with pytest.warns(DeprecationWarning, match="max_checks"):
+        _planner(time_limit=0.5)
+    with pytest.raises(ValueError, match="max_checks"):
+        _planner(max_checks=0)
 
 
 def test_approach_reaches_the_front_in_small_steps():

@@ -55,7 +55,7 @@ def test_arm_reaches_a_front_item_of_the_display(world):
     checker = CollisionChecker(world.client, robot.body, robot.arm_joints, obstacles=obstacles, margin=0.01)
     ik = InverseKinematics(world.client, robot.body, robot.arm_joints, robot.ee_link, robot.arm_limits(),
                            ready_q=robot.ready_configuration, checker=checker)
-    planner = ArmMotionPlanner(checker, seed=3, time_limit=2.0)
+    planner = ArmMotionPlanner(checker, seed=3, max_checks=20000)
     result = plan_to_pose(planner, ik, robot.ready_configuration, _side_pregrasp(world, "coffee_can_1"),
                           rng=np.random.default_rng(0))
     assert result.solved, result.status

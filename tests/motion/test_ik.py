@@ -45,7 +45,7 @@ def test_solve_leaves_the_robot_where_it_was(scene):
 
 def test_plan_to_pose_solves_no_ik_and_goal_in_collision(scene):
     checker = scene.checker()
-    planner, ik = ArmMotionPlanner(checker, time_limit=1.0), scene.ik(checker)
+    planner, ik = ArmMotionPlanner(checker, max_checks=10000), scene.ik(checker)
     solved = plan_to_pose(planner, ik, scene.ready_q, Pose((0.45, 0.25, 0.45), scene.down))
     assert solved.solved
     assert np.linalg.norm(np.subtract(ik.forward(solved.path[-1]).position, (0.45, 0.25, 0.45))) <= 0.005
