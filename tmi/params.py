@@ -20,6 +20,7 @@ from typing import Any, Mapping
 import yaml
 
 from kb.errors import DomainError
+from planners.motion import DEFAULT_BASE_MAX_CHECKS, DEFAULT_MAX_CHECKS
 
 __all__ = ["TmiParams"]
 
@@ -32,9 +33,9 @@ class TmiParams:
     yaw_step_deg: float = 8.0
     max_yaw_tries: int = 11
     # --- work budgets (validity checks of the collision checker)
-    max_checks_per_query: int = 6000        # one OMPL arm query (about the paper's 0.5 s)
+    max_checks_per_query: int = DEFAULT_MAX_CHECKS  # one OMPL arm query (4000: at least the paper's 0.5 s)
     min_checks_per_query: int = 300         # a query never starts with less than this left
-    base_max_checks_per_query: int = 20000  # one SE2 base query (disc checks are cheap)
+    base_max_checks_per_query: int = DEFAULT_BASE_MAX_CHECKS  # one SE2 base query (disc checks are cheap)
     max_checks_per_action: int = 150000     # all queries of one action together
     safety_time_s_per_action: float = 900.0  # a safety net far above normal use, never the limit
     # --- perception

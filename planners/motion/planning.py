@@ -18,6 +18,7 @@ import numpy as np
 
 from kb.geometry import Pose
 from planners.motion.arm import ArmMotionPlanner
+from planners.motion.budget import DEFAULT_SAFETY_TIME_S
 from planners.motion.collision import CollisionChecker, HeldObject
 from planners.motion.ik import InverseKinematics
 from planners.motion.results import MotionResult, MotionStatus
@@ -136,11 +137,12 @@ class ArmPlanning:
                 names += [n for n in hit_names if n not in names]
         return tuple(names)
 
-    def plan(self, start, goal, checker: CollisionChecker, *, max_checks: int, seed: int) -> MotionResult:
+    def plan(self, start, goal, checker: CollisionChecker, *, max_checks: int, seed: int,
+             safety_time_s: float = DEFAULT_SAFETY_TIME_S) -> MotionResult:
         """An OMPL path between two configurations within ``max_checks`` validity checks,
-        seeded with ``seed``."""
+        seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only)."""
         planner = ArmMotionPlanner(checker, planner=self.planner_name, max_checks=max_checks, seed=seed,
-                                   limits=self.limits)
+                                   safety_time_s=safety_time_s, limits=self.limits)
         return planner.plan(start, goal)
 
     def cartesian(self, start_q, goal: Pose, checker: CollisionChecker, *, step: float = 0.01) -> MotionResult:
