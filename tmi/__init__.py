@@ -37,7 +37,6 @@ from tmi.interfaces import (
     RobotBody,
 )
 from tmi.library import ActionLibrary, ActionSpec, StepSpec, load_library
-from tmi.params import TmiParams
 from tmi.poses import BasePoseModel, Furniture, base_pose_for_point, base_pose_for_target, choose_slot, viewpoint
 
 __all__ = [
@@ -51,9 +50,14 @@ __all__ = [
 
 
 def __getattr__(name):
-    """``TaskMotionExecutor`` imports OMPL and PyBullet: load it on first use only."""
+    """``TaskMotionExecutor`` and ``TmiParams`` import OMPL (the motion budgets' defaults)
+    and PyBullet: load them on first use only."""
     if name == "TaskMotionExecutor":
         from tmi.executor import TaskMotionExecutor
 
         return TaskMotionExecutor
+    if name == "TmiParams":
+        from tmi.params import TmiParams
+
+        return TmiParams
     raise AttributeError(f"module 'tmi' has no attribute {name!r}")
