@@ -1,7 +1,8 @@
 """Every way the TMI makes the arm and the hand safe again after a failure.
 
 - ``ensure_ready``: fold the arm before the base moves; an empty hand resting against
-  something (START_IN_COLLISION) backs out along its approach axis first.
+  something (START_IN_COLLISION), or too deep in a shelf for the planner to find the way
+  out within its budget, backs out along its approach axis first.
 - ``execution_failure``: a stopped execution -> its cause (DROPPED -> GRASP_LOST, a
   contact -> BLOCKED_BY the movable bodies hit, else MOTION_FAILED), after retracing the
   part of the path already run and folding the arm.
@@ -54,13 +55,17 @@ def ensure_ready(ctx: TmiContext, memory: TmiMemory, run: ActionRun) -> None:
     checker = ctx.motion.checker(exclude=memory.held_ids(), held=st.held_object_model(ctx, memory))
     result = ctx.motion.plan(q, ready, checker, max_checks=run.query_checks(), seed=run.query_seed())
     run.motion("return_ready", result)
-    if result.status is MotionStatus.START_IN_COLLISION:
+    if not result.solved and result.status is not MotionStatus.GOAL_IN_COLLISION:
         # the empty hand rests against something (a neighbour of a released item, a
-        # board): back it out along its approach axis first, brushing what it touches
-        with checker.preserved_state():
-            checker.refresh()
-            touching = ctx.motion.names(checker.colliding_bodies(q))
-        if touching and back_out(ctx, memory, touching, run):
+        # board), or is too deep in the furniture for the planner to find the way out:
+        # back it out along its approach axis first, brushing what it touches
+        touching: tuple[str, ...] = ()
+        if result.status is MotionStatus.START_IN_COLLISION:
+            with checker.preserved_state():
+                checker.refresh()
+                touching = ctx.motion.names(checker.colliding_bodies(q))
+        stuck = bool(touching) or result.status is not MotionStatus.START_IN_COLLISION
+        if stuck and back_out(ctx, memory, touching, run):
             result = ctx.motion.plan(st.arm_q(ctx), ready, ctx.motion.checker(), max_checks=run.query_checks(),
                                      seed=run.query_seed())
             run.motion("return_ready", result)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from kb.errors import BackendError
+from kb.errors import BackendError, DomainError
 from planners.motion import BasePlanner, Footprint, MotionStatus
 
 TABLE = Footprint(0.0, 0.0, math.radians(20), 1.0, 2.0, body=42)
@@ -60,11 +60,11 @@ def test_base_checks_are_exact_and_bounded():
     assert result.validity_checks <= 5000 + 1000 + 2000  # simplification stops between bounded steps
 
 
-def test_base_time_limit_is_deprecated_and_bad_budgets_are_rejected():
-    with pytest.warns(DeprecationWarning, match="max_checks"):
-        _planner(time_limit=0.5)
-    with pytest.raises(ValueError, match="max_checks"):
+def test_bad_budgets_are_rejected_and_seconds_are_no_limit():
+    with pytest.raises(DomainError, match="max_checks: expected a whole number of validity checks >= 1, got 0"):
         _planner(max_checks=0)
+    with pytest.raises(TypeError):
+        _planner(time_limit=0.5)
 
 
 def test_approach_reaches_the_front_in_small_steps():

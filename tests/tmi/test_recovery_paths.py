@@ -158,7 +158,8 @@ def test_a_base_stopped_on_contact_is_blocked_and_the_kb_knows_where_it_stopped(
     assert not outcome.success and outcome.cause is Cause.BASE_BLOCKED
     assert outcome.objects == objects
     assert outcome.message == f"MoveBase: the base stopped (COLLISION) on {contact}"
-    assert kinds(outcome)[-1] == phase
+    assert kinds(outcome)[-2:] == [phase, f"execute_{phase}"]      # planned, then stopped while driving it
+    assert status_of(outcome, f"execute_{phase}") == ["COLLISION"]
     stopped = rig.robot.base_pose().position
     assert rig.kb.pose_of("robot_1").position == pytest.approx(stopped, abs=1e-6)
     # it set off toward the shelf and stopped before its goal (0.77 m in front of the can)

@@ -10,13 +10,14 @@ import copy
 import pytest
 
 from kb.geometry import Pose
+from knowplan.engine import tmi_for_world
 from planners.actions import Cause
 from sim import FaultConfig
 from sim.scene import scene_from_dict
 from tests.tmi.conftest import kb_from_scene
 from tests.tmi.test_recovery_paths import LEVEL_1_CAN_Z, SHELF, act, assert_held, assert_let_go, can, kinds, \
     scene, status_of
-from tmi.executor import TaskMotionExecutor
+from tmi.params import TmiParams
 
 PLANNED_RELEASE = ["reach_prerelease", "approach_release", "retreat", "return_ready"]
 
@@ -66,20 +67,21 @@ def test_a_stop_on_the_way_into_the_slot_carries_the_item_home_still_held(rig_fa
 
 
 # ------------------------------------------- (3) + (5) stopped after opening: the check
-def test_a_stop_after_opening_backs_the_hand_out_and_perception_confirms_the_release(rig_factory):
-    # the retreat stops at once; retraced to the release pose the open hand rests against
-    # the can it let go, so the fold starts in collision: back out first, then fold
-    stop = {"phase": "retreat", "after_waypoints": 1, "contact": "shelf_1"}
+@pytest.mark.parametrize("after", [1, 2])
+def test_a_stop_after_opening_backs_the_hand_out_and_perception_confirms_the_release(rig_factory, after):
+    # the retreat stops early; the hand is not led back along the path it ran (that would
+    # put the open hand back onto the can it let go): the fold starts from where it
+    # stopped, backing out first when the hand still touches something
+    stop = {"phase": "retreat", "after_waypoints": after, "contact": "shelf_1"}
     rig = holding_rig(rig_factory, faults=FaultConfig(contact_stop=stop))
     outcome = rig.tmi.execute(act("ReleaseObject", "soda_can_1", "shelf_1"))
     assert outcome.success, f"{outcome.cause} {outcome.message}"
     assert outcome.message == "released soda_can_1 on shelf_1"
-    assert kinds(outcome, "execute_retreat") == ["execute_retreat", "retrace", "return_ready", "back_out",
-                                                 "back_out", "return_ready"]
+    after_stop = kinds(outcome, "execute_retreat")
+    assert after_stop[0] == "execute_retreat" and "retrace" not in after_stop
     assert status_of(outcome, "execute_retreat") == ["COLLISION"]
-    assert status_of(outcome, "return_ready")[-2:] == ["START_IN_COLLISION", "SOLVED"]
-    assert status_of(outcome, "back_out")[-1] == "SOLVED"
-    assert "return_ready_replanned" not in kinds(outcome)       # the library's fold did not run
+    assert after_stop[-1] == "return_ready" and status_of(outcome, "return_ready")[-1] == "SOLVED"
+    assert set(after_stop[1:]) <= {"return_ready", "back_out"}
     # the KB: the hand is empty, the can perceived where it was let go
     assert rig.kb.ask("grasped_by", "soda_can_1", "H") == [] and rig.kb.hand_state()["holding"] is None
     truth = rig.world.ground_truth_pose("soda_can_1").position
@@ -119,7 +121,7 @@ def test_dropped_onto_what_heaps_a_basket_is_not_inside_it(rig_factory):
     outcome = rig.tmi.execute(act("ReleaseObject", "soda_can_1", "basket_1"))
     assert not outcome.success and outcome.cause is Cause.RELEASE_FAILED and outcome.objects == ("soda_can_1",)
     assert "dropped over basket_1, not inside it: seen at" in outcome.message
-    assert released_planned(outcome) and kinds(outcome)[-2:] == ["retreat_replanned", "return_ready_replanned"]
+    assert released_planned(outcome) and kinds(outcome)[-2:] == ["retreat_replanned", "return_ready"]
     # the KB: let go, believed where perception saw it, on the box, not inside the basket
     assert rig.kb.ask("grasped_by", "soda_can_1", "H") == [] and rig.world.held_object() is None
     truth = rig.world.ground_truth_pose("soda_can_1").position
@@ -137,8 +139,7 @@ def test_an_item_seen_off_its_release_pose_fails_the_release_and_is_believed_whe
     believed["furniture"][1]["size"][2] = believed["furniture"][1]["levels"][0] = 0.81
     rig.kb.close()
     rig.kb = kb_from_scene(scene_from_dict(believed, source="test"), rig.robot)
-    rig.tmi = TaskMotionExecutor(rig.kb, rig.robot, rig.perception, rig.world, seed=0, time_limit_per_action=20.0,
-                                 clock=lambda: rig.world.time, shape_of={"soda_can_1": "cylinder"}.get)
+    rig.tmi = tmi_for_world(rig.world, rig.kb, rig.perception, seed=0, shape_of={"soda_can_1": "cylinder"}.get)
     rig.tell_true_pose("soda_can_1")
     for action in (act("MoveBase", "robot_1_start", "soda_can_1"), act("PickObject", "soda_can_1", "shelf_1"),
                    act("MoveBase", "soda_can_1", "counter_1")):
@@ -155,12 +156,12 @@ def test_an_item_seen_off_its_release_pose_fails_the_release_and_is_believed_whe
 
 # ---------------------------------------------------------------- (6) GRASP_LOST
 def test_a_grasp_that_closes_on_nothing_is_lost_and_the_hand_backs_out(rig_factory):
-    rig = rig_factory(scene([can("soda_can_1", 0.10, 0.0)]))
+    # no close look before the grasp: it would correct the belief
+    rig = rig_factory(scene([can("soda_can_1", 0.10, 0.0)]), params=TmiParams(grasp_look_frames=0))
     truth = rig.world.ground_truth_pose("soda_can_1").position
-    # believed 12 cm to the side of where it stands (and no close look to correct it)
+    # believed 12 cm to the side of where it stands
     rig.kb.perceive("soda_can_1", "SodaCan", Pose.from_xyz_yaw(truth[0], truth[1] + 0.12, truth[2], 0.0),
                     (0.066, 0.066, 0.12), 1.0, rig.world.time)
-    rig.tmi.grasp_look_frames = 0
     assert rig.tmi.execute(act("MoveBase", "robot_1_start", "soda_can_1")).success
     outcome = rig.tmi.execute(act("PickObject", "soda_can_1", "shelf_1"))
     assert not outcome.success and outcome.cause is Cause.GRASP_LOST and outcome.objects == ("soda_can_1",)

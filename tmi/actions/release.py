@@ -165,12 +165,12 @@ class ReleaseObject(ActionHandler):
             seen = look(ctx, (intended.position[0], intended.position[1], floor), run)
             if item in seen and ctx.kb.ask("inside", item, place):
                 return run.ok(f"dropped {item} into {place}")
-            return self._not_there(item, seen, run, f"dropped over {place}, not inside it")
+            return self._not_there(item, seen, run, f"dropped over {place}, not inside it:")
         expected = np.asarray(intended.position) - np.array([0.0, 0.0, ctx.params.release_drop_m])
         seen = look(ctx, expected, run)
         observed = ctx.kb.pose(item) if item in seen else None
         if observed is None or not fl.release_ok(expected, observed.position):
-            return self._not_there(item, seen, run, f"expected at {np.round(expected, 3).tolist()} on {place}")
+            return self._not_there(item, seen, run, f"expected at {np.round(expected, 3).tolist()} on {place},")
         return run.ok(f"released {item} on {place}")
 
     def _not_there(self, item: str, seen: set[str], run: ActionRun, expectation: str) -> Outcome:
@@ -179,7 +179,7 @@ class ReleaseObject(ActionHandler):
         if observed is None:
             self.ctx.kb.forget_pose(item, self.ctx.clock())
         where = "not seen" if observed is None else f"seen at {np.round(observed.position, 3).tolist()}"
-        return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: {item} {expectation}: {where}", (item,))
+        return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: {item} {expectation} {where}", (item,))
 
 
 def _item_goal(ctx: TmiContext, held: HeldState, slot, yaw: float, world_from_ee: Pose) -> Pose:
