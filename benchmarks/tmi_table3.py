@@ -136,7 +136,6 @@ def _kb_for(scene, robot):
 
 def run_instance(items: list[dict], target: str, *, seed: int, planner: str = "RRTConnect") -> dict:
     """Plan a pick of ``target`` among ``items``; success, tries, motion planning seconds."""
-    from kb.geometry import Pose
     from sim import SimWorld
     from sim.scene import scene_from_dict
     from tmi import poses as ps

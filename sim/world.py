@@ -8,7 +8,6 @@ for tests and benchmarks only; the planner learns poses through ``sim.perception
 
 from __future__ import annotations
 
-import math
 import struct
 import zlib
 from pathlib import Path

@@ -21,7 +21,6 @@ import ompl.base as ob
 import ompl.geometric as og
 import ompl.util as ou
 
-from kb.errors import BackendError
 from kb.registry import Registry
 from planners.motion.budget import DEFAULT_MAX_CHECKS, DEFAULT_SAFETY_TIME_S, CheckBudget, validated
 from planners.motion.collision import CollisionChecker

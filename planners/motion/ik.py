@@ -18,7 +18,7 @@ from typing import Iterable, Sequence
 import numpy as np
 import pybullet as p
 
-from kb.geometry import Pose, quaternion_from_rotation, rotation_from_quaternion
+from kb.geometry import Pose, rotation_from_quaternion
 from planners.motion.arm import ArmMotionPlanner
 from planners.motion.collision import CollisionChecker
 from planners.motion.results import MotionResult, MotionStatus

@@ -2,7 +2,6 @@
 
 import math
 
-import pytest
 
 from planners.actions import Cause
 from tmi.params import TmiParams

@@ -17,7 +17,7 @@ from dataclasses import replace
 import numpy as np
 
 from kb.geometry import Pose, wrap_angle
-from planners.actions import Action, Cause, Outcome
+from planners.actions import Cause, Outcome
 
 from tmi import failures as fl
 from tmi import grasps as gr

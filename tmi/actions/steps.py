@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from kb.execution import ExecutionStatus
-from kb.geometry import Pose
+from kb.geometry import Pose, quaternion_from_rotation
 from planners.motion import MotionStatus
 
 from tmi import failures as fl
@@ -145,8 +145,6 @@ def tell_held(ctx: TmiContext, item: str) -> None:
 def hand_forward(base: Pose, turn: float) -> tuple[float, float, float, float]:
     """Orientation of a level hand pointing along the base's forward axis (z = forward),
     fingers closing sideways (y horizontal), turned by ``turn`` about the approach axis."""
-    from tmi.grasps import quaternion_from_rotation
-
     forward = base.matrix()[:3, 0]
     side = np.cross([0.0, 0.0, 1.0], forward)
     y_axis = side if turn == 0.0 else -side
