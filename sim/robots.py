@@ -213,79 +213,6 @@ class Robot:
         """World z of joint 2 (the shoulder), which sets the reachable shelf band."""
         return self.link_pose(self._link_index["panda_link2"]).position[2]
 
-    def inverse_kinematics(self, pose: Pose, *, seeds=(), attempts: int = 12, tolerance: float = 0.003,
-                           angle_tolerance: float = 0.03, rng: np.random.Generator | None = None):
-        """Arm configuration (7) putting ``ee_link`` at ``pose`` with the base fixed, or ``None``.
-
-        Damped least squares on the arm's own Jacobian (``calculateJacobian``), so the
-        base and head never move, with joint limits enforced at every step; tried from
-        the current configuration, the given seeds, then seeded random ones. The arm
-        is restored afterwards.
-        """
-        rng = rng or np.random.default_rng(0)
-        lower, upper = self.arm_limits()
-        start = self.arm_configuration()
-        candidates = [start, *[np.asarray(s, float) for s in seeds if s is not None]]
-        candidates += [rng.uniform(lower, upper) for _ in range(max(0, attempts - len(candidates)))]
-        found = None
-        for seed in candidates:
-            for solver in (self._dls, self._pybullet_then_dls):
-                q = solver(np.clip(seed, lower, upper), pose, lower, upper)
-                if self._pose_error(pose) < (tolerance, angle_tolerance):
-                    break
-            position_error, angle_error = self._pose_error(pose)
-            if position_error < tolerance and angle_error < angle_tolerance:
-                found = q
-                break
-        self.set_arm_configuration(start)
-        return found
-
-    def _pybullet_then_dls(self, q, pose: Pose, lower, upper) -> np.ndarray:
-        """PyBullet's IK (base and head heavily damped) to get near, then DLS within limits."""
-        movable = [j for j in range(p.getNumJoints(self.body, physicsClientId=self.client))
-                   if p.getJointInfo(self.body, j, physicsClientId=self.client)[2] != p.JOINT_FIXED]
-        damping = [0.01 if j in self.arm_joints else 100.0 for j in movable]
-        self.set_arm_configuration(q)
-        for _ in range(10):
-            solution = p.calculateInverseKinematics(self.body, self.ee_link, list(pose.position), list(pose.orientation),
-                                                    jointDamping=damping, maxNumIterations=50,
-                                                    residualThreshold=1e-5, physicsClientId=self.client)
-            q = np.clip([solution[movable.index(j)] for j in self.arm_joints], lower, upper)
-            self.set_arm_configuration(q)
-        return self._dls(q, pose, lower, upper, iterations=60)
-
-    def _dls(self, q, pose: Pose, lower, upper, iterations: int = 150, damping: float = 0.05) -> np.ndarray:
-        movable = [j for j in range(p.getNumJoints(self.body, physicsClientId=self.client))
-                   if p.getJointInfo(self.body, j, physicsClientId=self.client)[2] != p.JOINT_FIXED]
-        columns = [movable.index(j) for j in self.arm_joints]
-        target_position = np.asarray(pose.position)
-        target_rotation = pose.matrix()[:3, :3]
-        for _ in range(iterations):
-            self.set_arm_configuration(q)
-            current = self.ee_pose()
-            error_position = target_position - np.asarray(current.position)
-            rotation_error = target_rotation @ current.matrix()[:3, :3].T
-            error_angle = _rotation_vector(rotation_error)
-            if np.linalg.norm(error_position) < 5e-4 and np.linalg.norm(error_angle) < 5e-3:
-                break
-            states = [p.getJointState(self.body, j, physicsClientId=self.client)[0] for j in movable]
-            linear, angular = p.calculateJacobian(self.body, self.ee_link, [0, 0, 0], states, [0.0] * len(states),
-                                                  [0.0] * len(states), physicsClientId=self.client)
-            jacobian = np.vstack([np.asarray(linear)[:, columns], np.asarray(angular)[:, columns]])
-            error = np.concatenate([error_position, 0.5 * error_angle])
-            step = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + damping ** 2 * np.eye(6), error)
-            norm = np.linalg.norm(step)
-            if norm > 0.3:
-                step *= 0.3 / norm
-            q = np.clip(q + step, lower, upper)
-        return q
-
-    def _pose_error(self, pose: Pose) -> tuple[float, float]:
-        current = self.ee_pose()
-        position_error = float(np.linalg.norm(np.subtract(current.position, pose.position)))
-        dot = abs(float(np.dot(current.orientation, pose.orientation)))
-        return position_error, 2.0 * math.acos(min(1.0, dot))
-
     # ----------------------------------------------------------------- camera
     def _default_look_point(self):
         """A point 1 m ahead of the robot at 0.8 m height (mobile) or on the table (fixed)."""
@@ -334,19 +261,6 @@ class Robot:
         projection = p.computeProjectionMatrixFOV(self.camera_fov_deg, width / height, self.camera_near,
                                                   self.camera_far, physicsClientId=self.client)
         return view, projection
-
-
-def _rotation_vector(rotation: np.ndarray) -> np.ndarray:
-    """Axis * angle of a rotation matrix (the orientation error of the IK)."""
-    cos_angle = np.clip((np.trace(rotation) - 1.0) / 2.0, -1.0, 1.0)
-    angle = math.acos(cos_angle)
-    if angle < 1e-9:
-        return np.zeros(3)
-    axis = np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]])
-    if math.sin(angle) < 1e-6:   # half turn: take the axis from the diagonal
-        axis = np.sqrt(np.maximum((np.diag(rotation) + 1.0) / 2.0, 0.0))
-        return axis * angle
-    return axis / (2.0 * math.sin(angle)) * angle
 
 
 def _look_quaternion(eye, target):

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from planners.motion import InverseKinematics
 from sim.execution import ExecutionStatus, unexpected_contacts
 from sim.faults import FaultConfig
 from sim.world import SimWorld
@@ -19,6 +20,20 @@ def side_grasp_orientation(approach):
 
 def pose_at(point, approach):
     return Pose(tuple(float(v) for v in point), side_grasp_orientation(approach))
+
+
+def solve_ik(robot, pose, *, seeds=()):
+    """Arm configuration putting the robot's ``ee_link`` at ``pose`` (base fixed), or None.
+
+    The planner's solver (``planners.motion.InverseKinematics``) on the robot's arm, tried
+    from the given seeds first (so a pregrasp leads to the grasp next to it), then the
+    current and ready configurations and seeded random ones; 3 mm / 0.03 rad.
+    """
+    ik = InverseKinematics(robot.client, robot.body, robot.arm_joints, robot.ee_link, robot.arm_limits(),
+                           ready_q=robot.ready_configuration)
+    rng = np.random.default_rng(0)
+    candidates = [*(s for s in seeds if s is not None), *ik.seeds(rng, 10)]
+    return ik.solve(pose, seeds=candidates, position_tolerance=0.003, orientation_tolerance=0.03)
 
 
 def test_items_rest_where_the_scene_puts_them(grocery):
@@ -61,7 +76,7 @@ def test_every_shelf_item_is_reachable_by_a_horizontal_side_grasp(grocery, furni
         base = world_from_shelf.transform_point((0.72, item.placement.offset[1], 0.0))
         grocery.robot.set_base_pose(base[0], base[1], furniture.pose.yaw + np.pi)
         target = grocery.scene.item_world_pose(item).position
-        assert grocery.robot.inverse_kinematics(pose_at(target, approach)) is not None, item.id
+        assert solve_ik(grocery.robot, pose_at(target, approach)) is not None, item.id
 
 
 def _pick(world, item_id, base=(0.72, 0.0, np.pi), approach=(-1.0, 0.0, 0.0)):
@@ -69,17 +84,17 @@ def _pick(world, item_id, base=(0.72, 0.0, np.pi), approach=(-1.0, 0.0, 0.0)):
     robot.set_base_pose(*base)
     target = np.asarray(world.ground_truth_pose(item_id).position)
     back = -np.asarray(approach)
-    outside = robot.inverse_kinematics(pose_at(target + 0.25 * back, approach))
-    pre = robot.inverse_kinematics(pose_at(target + 0.08 * back, approach), seeds=[outside])
-    grasp = robot.inverse_kinematics(pose_at(target, approach), seeds=[pre])
+    outside = solve_ik(robot, pose_at(target + 0.25 * back, approach))
+    pre = solve_ik(robot, pose_at(target + 0.08 * back, approach), seeds=[outside])
+    grasp = solve_ik(robot, pose_at(target, approach), seeds=[pre])
     assert outside is not None and pre is not None and grasp is not None
     to_pre = world.follow_arm_path([outside, pre])
     assert to_pre.status is ExecutionStatus.SUCCEEDED, to_pre.message
     assert world.follow_arm_path([grasp], allowed_contacts=[item_id]).ok
     closed = world.close_gripper()
     assert closed.status is ExecutionStatus.SUCCEEDED and closed.held == item_id
-    lift = robot.inverse_kinematics(pose_at(target + [0, 0, 0.02], approach), seeds=[grasp])
-    retreat = robot.inverse_kinematics(pose_at(target + [0, 0, 0.02] + 0.15 * back, approach), seeds=[lift])
+    lift = solve_ik(robot, pose_at(target + [0, 0, 0.02], approach), seeds=[grasp])
+    retreat = solve_ik(robot, pose_at(target + [0, 0, 0.02] + 0.15 * back, approach), seeds=[lift])
     return pre, grasp, lift, retreat
 
 
@@ -97,7 +112,7 @@ def test_grasped_object_moves_with_the_hand_and_settles_on_the_counter(grocery):
     assert np.linalg.norm(np.asarray(grocery.ground_truth_pose("coffee_can_1").position)
                           - grocery.robot.ee_pose().position) < 0.06          # carried along to the counter
     robot = grocery.robot
-    place = robot.inverse_kinematics(pose_at((1.5, 2.35, 0.75 + 0.065 + 0.01), (0.0, 1.0, 0.0)))
+    place = solve_ik(robot, pose_at((1.5, 2.35, 0.75 + 0.065 + 0.01), (0.0, 1.0, 0.0)))
     assert place is not None
     result = grocery.follow_arm_path([place], held="coffee_can_1", allowed_contacts=["counter_1"])
     assert result.ok, result.message
@@ -117,8 +132,8 @@ def test_arm_collision_is_reported_by_name(grocery):
     robot = grocery.robot
     robot.set_base_pose(0.72, 0.0, np.pi)
     target = np.asarray(grocery.ground_truth_pose("coffee_can_1").position)
-    outside = robot.inverse_kinematics(pose_at(target + [0.25, 0, 0], (-1.0, 0.0, 0.0)))
-    through = robot.inverse_kinematics(pose_at(target + [-0.05, 0, 0], (-1.0, 0.0, 0.0)), seeds=[outside])
+    outside = solve_ik(robot, pose_at(target + [0.25, 0, 0], (-1.0, 0.0, 0.0)))
+    through = solve_ik(robot, pose_at(target + [-0.05, 0, 0], (-1.0, 0.0, 0.0)), seeds=[outside])
     result = grocery.follow_arm_path([outside, through])
     assert result.status is ExecutionStatus.COLLISION
     assert set(result.contacts) & {"coffee_can_1", "display_1"} and "robot_1" not in result.contacts
@@ -184,7 +199,7 @@ def test_fixed_panda_world():
         assert robot.base_joints == () and len(robot.arm_joints) == 7
         assert world.follow_base_path([(0.1, 0.0, 0.0)]).status is ExecutionStatus.INVALID
         target = world.ground_truth_pose("soda_can_1").position
-        assert robot.inverse_kinematics(pose_at(target, (1.0, 0.0, 0.0))) is not None
+        assert solve_ik(robot, pose_at(target, (1.0, 0.0, 0.0))) is not None
 
 
 def test_a_contact_present_at_the_start_is_tolerated_while_the_motion_leaves_it(grocery):
@@ -192,15 +207,15 @@ def test_a_contact_present_at_the_start_is_tolerated_while_the_motion_leaves_it(
     on the item (the lingering board contact does not hide a new one)."""
     robot = grocery.robot
     robot.set_base_pose(0.72, 0.36, np.pi)
-    on_board = robot.inverse_kinematics(pose_at((0.05, 0.36, 0.82), (-1.0, 0.0, 0.0)))
+    on_board = solve_ik(robot, pose_at((0.05, 0.36, 0.82), (-1.0, 0.0, 0.0)))
     robot.set_arm_configuration(on_board)
     grocery.step(2)
     assert unexpected_contacts(grocery) == ["display_1"]
-    above = robot.inverse_kinematics(pose_at((0.05, 0.36, 0.90), (-1.0, 0.0, 0.0)), seeds=[on_board])
+    above = solve_ik(robot, pose_at((0.05, 0.36, 0.90), (-1.0, 0.0, 0.0)), seeds=[on_board])
     assert grocery.follow_arm_path([above]).ok
     robot.set_arm_configuration(on_board)
     grocery.step(2)
-    along = robot.inverse_kinematics(pose_at((0.05, 0.10, 0.82), (-1.0, 0.0, 0.0)), seeds=[on_board])
+    along = solve_ik(robot, pose_at((0.05, 0.10, 0.82), (-1.0, 0.0, 0.0)), seeds=[on_board])
     slid = grocery.follow_arm_path([along])
     assert slid.status is ExecutionStatus.COLLISION and slid.contacts == ("snack_can_1",)
 
