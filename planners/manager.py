@@ -240,11 +240,18 @@ class TaskManager:
         """Plan if needed, then execute one action. Returns True when the goal is finished."""
         report = entry.report
         if not entry.remaining:
+            ran_through = entry.remaining == []  # the last plan's actions all succeeded
             plan = self._plan(entry)
             if plan is None:
                 return True
             if not plan.actions:
                 report.status = GoalStatus.ACHIEVED
+                return True
+            if ran_through and self._over_replan_limit(report):
+                # a plan that runs through without reaching the goal (the world is not as
+                # the plan expected) counts like a failure, or it would repeat forever
+                report.reason = (f"gave up after {self.max_replans} replans; the plan ran through without "
+                                 f"achieving the goal")
                 return True
             entry.remaining = list(plan.actions)
         action = entry.remaining.pop(0)
@@ -260,10 +267,16 @@ class TaskManager:
             report.status = GoalStatus.FAILED
             report.reason = f"no recovery from {outcome.cause.name if outcome.cause else 'failure'} at {outcome.action}"
             return True
+        if self._over_replan_limit(report):
+            report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"
+            return True
+        return False
+
+    def _over_replan_limit(self, report: GoalReport) -> bool:
+        """Count one replan; past the limit the goal has FAILED (the caller says why)."""
         report.replans += 1
         if report.replans > self.max_replans:
             report.status = GoalStatus.FAILED
-            report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"
             return True
         return False
 

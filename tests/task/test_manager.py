@@ -146,3 +146,29 @@ def test_a_failed_restock_is_not_posted_again_when_idle():
     reports = manager.run(until_idle=True)
     assert [(r.goal.formula, r.status) for r in reports] == [("(on cookie_box_3 display_1)", GoalStatus.FAILED)]
     assert manager.check_replenishment() == []
+
+
+class _SeenAbove(ScriptedExecutor):
+    """The camera sees the item 10 cm above where it stands (resting on something the KB
+    does not know): finding it never makes the goal hold, although no action fails."""
+
+    def _perceive_all(self, place):
+        seen = super()._perceive_all(place)
+        for item in seen:
+            pose = self.kb.pose_of(item)
+            above = type(pose)((pose.position[0], pose.position[1], pose.position[2] + 0.10), pose.orientation)
+            self.kb.perceive(item, "CoffeeCan", above, self.kb.size_of(item), time=self.tick())
+        return seen
+
+
+def test_a_plan_that_runs_through_without_reaching_the_goal_counts_as_a_replan(planner):
+    kb = make_kb({"coffee_can_1": "counter_1"})
+    executor = _SeenAbove(kb, {"coffee_can_1": Spot("counter_1", 0, 0.0)})
+    manager = TaskManager(kb, executor, planner=planner, max_replans=2)
+    manager.post_goal("(on coffee_can_1 counter_1)")
+    [report] = manager.run()
+    assert report.status is GoalStatus.FAILED
+    assert report.reason == "gave up after 2 replans; the plan ran through without achieving the goal"
+    assert report.replans == 3 and report.failures == []
+    assert kb.ask("on_physical", "coffee_can_1", "counter_1") == []
+    assert len(report.plans) == 4 and len(executor.log) < 40  # bounded, not max_steps actions

@@ -78,13 +78,13 @@ class ReleaseObject(ActionHandler):
         back = prerelease_distance(ctx, held, None if container else furniture, item_goal, gad)
         position = np.asarray(release.position)
         prerelease = position - back * gad + ctx.params.release_above_m * st.WORLD_Z
-        # the open hand leaves the way it came in (back and a little up): straight back,
-        # a palm resting on the item's top edge would drag the item along
-        way_out = (prerelease - position) / np.linalg.norm(prerelease - position)
+        # the open hand backs out and rises a little: straight back, a palm resting on the
+        # item's top edge drags the item along; steeply up, the finger pads lift it
+        retreat = position - ctx.params.retreat_m * gad + ctx.params.retreat_rise_m * st.WORLD_Z
         goals = {
             "prerelease": Pose(tuple(prerelease), release.orientation),
             "release": release,
-            "retreat": Pose(tuple(position + ctx.params.retreat_m * way_out), release.orientation),
+            "retreat": Pose(tuple(retreat), release.orientation),
         }
         if container:  # dropped: the open hand rises off the falling item first
             goals["retreat"] = Pose(tuple(position + ctx.params.retreat_m * st.WORLD_Z), release.orientation)
