@@ -62,8 +62,7 @@ class TmiParams:
     held_margin_m: float = 0.02            # clearance around a carried object in free space
     release_drop_m: float = 0.01           # the item is let go this far above its surface
     release_above_m: float = 0.05          # the prerelease is this far above the release
-    retreat_m: float = 0.10                # the open hand backs (over a basket: rises) this far ...
-    retreat_rise_m: float = 0.01           # ... and rises this much while backing off a surface
+    retreat_m: float = 0.10                # the open hand backs (over a basket: rises) this far
     prerelease_min_m: float = 0.10
     prerelease_max_m: float = 0.30
     release_slots: int = 3                 # empty slots tried per release

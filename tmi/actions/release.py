@@ -78,9 +78,13 @@ class ReleaseObject(ActionHandler):
         back = prerelease_distance(ctx, held, None if container else furniture, item_goal, gad)
         position = np.asarray(release.position)
         prerelease = position - back * gad + ctx.params.release_above_m * st.WORLD_Z
-        # the open hand backs out and rises a little: straight back, a palm resting on the
-        # item's top edge drags the item along; steeply up, the finger pads lift it
-        retreat = position - ctx.params.retreat_m * gad + ctx.params.retreat_rise_m * st.WORLD_Z
+        # the open hand backs out: under a board the way it came in (back and up toward the
+        # prerelease: a palm resting on the item's top edge, backed out level, dragged a
+        # carton out of its slot); on an open top level (rising there, the finger pads
+        # lifted a can)
+        retreat = position - ctx.params.retreat_m * gad
+        if not container and st.board_above(furniture, float(item_goal.position[2]) - 0.5 * held.size[2]):
+            retreat = position + ctx.params.retreat_m * (prerelease - position) / np.linalg.norm(prerelease - position)
         goals = {
             "prerelease": Pose(tuple(prerelease), release.orientation),
             "release": release,
