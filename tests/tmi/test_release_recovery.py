@@ -15,7 +15,7 @@ from planners.actions import Cause
 from sim import FaultConfig
 from sim.scene import scene_from_dict
 from tests.tmi.conftest import kb_from_scene
-from tests.tmi.test_recovery_paths import LEVEL_1_CAN_Z, act, assert_held, assert_let_go, can, kinds, \
+from tests.tmi.recovery_world import LEVEL_1_CAN_Z, act, assert_held, assert_let_go, can, kinds, \
     scene, status_of
 from tmi.params import TmiParams
 
