@@ -238,3 +238,16 @@ def test_furniture_only_ik_collisions_are_out_of_reach_and_cheap(rig_factory):
     assert outcome.objects == ()  # no item to relocate: the shelf is in the way
     # the action's work budget bounds it: at most one query's worth beyond it
     assert outcome.checks <= budget + rig.tmi.params.max_checks_per_query, outcome.checks
+
+
+def test_an_obstacle_of_no_known_class_in_view_is_left_out_of_the_kb(rig_factory):
+    # a box of no ontology class appears on the display next to the front row: the look
+    # that sees it must not fail, and the KB gets no individual for it
+    obstacle = {"at_action": 0, "size": [0.08, 0.08, 0.12], "pose": {"x": 0.12, "y": 0.42, "z": 0.86}}
+    rig = rig_factory("grocery", faults=FaultConfig(extra_obstacle=obstacle))
+    name = rig.world.trigger_extra_obstacle()
+    assert rig.tmi.execute(act("MoveBase", "counter_1", "display_1")).success
+    found = rig.tmi.execute(act("FindObj", "coffee_can_1", "display_1"))
+    assert found.success, found.message
+    assert name not in rig.kb.individuals("SpatialThing")
+    assert any(d.id == name for d in rig.perception.perceive((0.12, 0.42, 0.86)))  # it was in view

@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 
+from kb.errors import SceneError
 from kb.geometry import Pose
 
 from tmi.context import ActionRun, TmiContext
@@ -21,7 +22,8 @@ __all__ = ["look", "look_closely", "fuse_poses"]
 def look(ctx: TmiContext, point, run: ActionRun, *, frames: int | None = None, only=None) -> set[str]:
     """Perceive around ``point``: the detections of ``frames`` camera frames are fused
     per object (median position, mean yaw about the first) into one KB perception.
-    The ids seen."""
+    The ids seen (an object of a class the ontology does not know is left out: the KB
+    cannot reason about it; the planning scene still avoids it)."""
     began = time.perf_counter()
     ctx.robot.point_camera_at(point)
     frames = ctx.params.look_frames if frames is None else int(frames)
@@ -30,11 +32,16 @@ def look(ctx: TmiContext, point, run: ActionRun, *, frames: int | None = None, o
     by_id: dict[str, list] = {}
     for d in detections:
         by_id.setdefault(d.id, []).append(d)
-    for group in by_id.values():
+    seen = set()
+    for name, group in by_id.items():
         d = group[-1]
         pose = d.pose if len(group) == 1 else fuse_poses([g.pose for g in group])
-        ctx.kb.perceived(d.id, d.cls, pose, d.size, d.confidence, d.time)
-    return set(by_id)
+        try:
+            ctx.kb.perceived(d.id, d.cls, pose, d.size, d.confidence, d.time)
+        except SceneError:  # an object of no class the ontology knows (an obstacle): not an individual
+            continue
+        seen.add(name)
+    return seen
 
 
 def look_closely(ctx: TmiContext, item: str, run: ActionRun) -> bool:
