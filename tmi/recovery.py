@@ -18,8 +18,6 @@ as its ``phase``.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from kb.execution import ExecutionStatus
@@ -157,7 +155,7 @@ def let_go(ctx: TmiContext, memory: TmiMemory, item: str, failure: Outcome, run:
     item stays on its support), back the empty hand out and fold the arm, so the
     robot can move again; the item's pose is unknown until perceived again."""
     memory.held = None
-    ctx.arm_executor.open_gripper()
+    st.gripper(ctx, run, opening=True)
     tell_not_held(ctx, item)
     back_out(ctx, memory, item, run)
     ensure_ready(ctx, memory, run)
@@ -172,7 +170,7 @@ def grasp_lost(ctx: TmiContext, memory: TmiMemory, item: str, run: ActionRun, wh
     hand out of the furniture and fold the arm; the cause is GRASP_LOST."""
     opening = float(ctx.robot.gripper_opening())
     memory.held = None
-    ctx.arm_executor.open_gripper()
+    st.gripper(ctx, run, opening=True)
     tell_not_held(ctx, item)
     back_out(ctx, memory, item, run)
     ensure_ready(ctx, memory, run)
@@ -191,8 +189,8 @@ def tell_not_held(ctx: TmiContext, item: str) -> None:
     ctx.kb.set_hand(False, ctx.robot.gripper_opening(), now)
 
 
-def execution_failure(ctx: TmiContext, memory: TmiMemory, step: str, item: str, result, run: ActionRun,
-                      began: float, *, support: str = "", retrace_path: bool = True) -> Outcome | None:
+def execution_failure(ctx: TmiContext, memory: TmiMemory, step: str, item: str, result, run: ActionRun, *,
+                      support: str = "", retrace_path: bool = True) -> Outcome | None:
     """Turn a failed arm execution into a cause: a drop is GRASP_LOST, a safety stop on
     contact is BLOCKED_BY the bodies hit (perceive again, relocate or retry).
 
@@ -202,7 +200,6 @@ def execution_failure(ctx: TmiContext, memory: TmiMemory, step: str, item: str, 
         return None
     if result is None:
         return run.failed(Cause.MOTION_FAILED, f"{step}: the arm executor returned no result")
-    run.add("execution", time.perf_counter() - began)
     run.executed(f"execute_{step}", result, contacts=list(result.contacts))
     if result.status is ExecutionStatus.DROPPED:
         action = "ReleaseObject" if run.action.name.startswith("Release") else "PickObject"

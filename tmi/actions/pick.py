@@ -176,27 +176,24 @@ class PickObject(ActionHandler):
     # ------------------------------------------------------------ execution
     def _execute(self, spec, item, pose, size, shape, grasp, attempt: st.Try, run: ActionRun) -> Outcome:  # noqa: PLR0913
         ctx, memory = self.ctx, self.memory
-        began = time.perf_counter()
         grasp_ee = attempt.goals["grasp"]
         support = attempt.goals.get("support", "")
         for step in spec.steps:
             if step.primitive == "arm_plan":
                 allowed = (item, support) if step.near or step.held else ()
                 result = st.follow(ctx, memory, attempt.plans[step.name].path, run, allowed=allowed, phase=step.name)
-                failure = rc.execution_failure(ctx, memory, step.name, item, result, run, began, support=support)
+                failure = rc.execution_failure(ctx, memory, step.name, item, result, run, support=support)
                 if failure is not None and step.held and memory.held is not None \
                         and failure.cause in (Cause.BLOCKED_BY, Cause.MOTION_FAILED) and st.holds(ctx, item, grasp.width):
                     return self._stuck_on_way_out(item, support, grasp, attempt, failure, run)
                 if failure is not None:
                     return failure
             elif step.primitive == "gripper_close":
-                ctx.arm_executor.close_gripper()
+                st.gripper(ctx, run, opening=False)
                 # the hand now holds the item: it moves with the hand from here on
                 memory.held = HeldState(item, grasp_ee.inverse().compose(pose), size, shape, pose)
             elif step.primitive == "check_grasp" and not st.holds(ctx, item, grasp.width):
-                run.add("execution", time.perf_counter() - began)
                 return rc.grasp_lost(ctx, memory, item, run, "after closing the gripper")
-        run.add("execution", time.perf_counter() - began)
         return self._picked(item, grasp, attempt, run)
 
     def _stuck_on_way_out(self, item, support, grasp, attempt: st.Try, failure: Outcome, run: ActionRun) -> Outcome:

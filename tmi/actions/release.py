@@ -101,7 +101,6 @@ class ReleaseObject(ActionHandler):
     # ------------------------------------------------------------ execution
     def _execute(self, spec, item, place, container: bool, attempt: st.Try, run: ActionRun) -> Outcome:
         ctx, memory = self.ctx, self.memory
-        began = time.perf_counter()
         intended = attempt.goals["item_goal"]
         opened = False
         for step in spec.steps:
@@ -116,7 +115,7 @@ class ReleaseObject(ActionHandler):
                 if opened:  # the item now stands in the slot: plan around where it really is
                     path = self._replan_after_release(step, item, attempt, run) or path
                 result = st.follow(ctx, memory, path, run, allowed=allowed, phase=step.name)
-                failure = rc.execution_failure(ctx, memory, step.name, item, result, run, began, support=place,
+                failure = rc.execution_failure(ctx, memory, step.name, item, result, run, support=place,
                                                retrace_path=not opened)
                 if failure is not None and not opened:
                     if memory.held is not None and st.holds(ctx, item, min(memory.held.size[:2])):
@@ -130,7 +129,7 @@ class ReleaseObject(ActionHandler):
                     # is for perception to say, the stop itself does not undo it
                     return self._check(item, place, container, intended, run)
             elif step.primitive == "gripper_open":
-                ctx.arm_executor.open_gripper()
+                st.gripper(ctx, run, opening=True)
                 memory.held = None
                 opened = True
                 now = ctx.clock()
@@ -138,9 +137,7 @@ class ReleaseObject(ActionHandler):
                 ctx.kb.released(item, ctx.robot.hand_id, now, pose=None if container else intended)
                 ctx.kb.set_hand(False, ctx.robot.gripper_opening(), now)
             elif step.primitive == "check_release":
-                run.add("execution", time.perf_counter() - began)
                 return self._check(item, place, container, intended, run)
-        run.add("execution", time.perf_counter() - began)
         return run.ok(f"released {item} on {place}")
 
     def _replan_after_release(self, step, item: str, attempt: st.Try, run: ActionRun):

@@ -20,7 +20,7 @@ from tmi import poses as ps
 from tmi.context import ActionRun, TmiContext, TmiMemory
 
 __all__ = [
-    "WORLD_Z", "Try", "NoMotion", "arm_q", "at_ready", "follow", "follow_kwargs", "held_object_model", "holds",
+    "WORLD_Z", "Try", "NoMotion", "arm_q", "at_ready", "follow", "follow_kwargs", "gripper", "held_object_model", "holds",
     "in_hand", "movable", "is_container", "board_above", "tell_base", "tell_held", "plan_steps",
     "carry_configuration", "merge_records", "hand_forward", "succeeded",
 ]
@@ -79,6 +79,14 @@ def follow(ctx: TmiContext, memory: TmiMemory, path, run: ActionRun, *, allowed=
     """Execute an arm path (timed as execution); the executor's result."""
     began = time.perf_counter()
     result = ctx.arm_executor.follow_arm_path(path, **follow_kwargs(memory, allowed, phase))
+    run.add("execution", time.perf_counter() - began)
+    return result
+
+
+def gripper(ctx: TmiContext, run: ActionRun, *, opening: bool):
+    """Open or close the gripper (timed as execution); the executor's result."""
+    began = time.perf_counter()
+    result = ctx.arm_executor.open_gripper() if opening else ctx.arm_executor.close_gripper()
     run.add("execution", time.perf_counter() - began)
     return result
 
