@@ -22,7 +22,7 @@ from tmi.context import ActionRun, TmiContext, TmiMemory
 __all__ = [
     "WORLD_Z", "Try", "NoMotion", "arm_q", "at_ready", "follow", "follow_kwargs", "gripper", "held_object_model", "holds",
     "in_hand", "movable", "is_container", "board_above", "tell_base", "tell_held", "plan_steps",
-    "carry_configuration", "merge_records", "hand_forward", "succeeded",
+    "carry_configuration", "merge_records", "hand_forward", "succeeded", "furniture",
 ]
 
 WORLD_Z = np.array([0.0, 0.0, 1.0])
