@@ -23,7 +23,7 @@ from typing import Any, Iterable, Sequence
 
 from kb.errors import QueryError, SceneError
 from kb.geometry import Pose
-from kb.ontology import Ontology, load_ontology
+from kb.ontology import FURNITURE_ROLES, Ontology, OntologyExtension, load_ontology
 from kb.prolog import Compound, PrologEngine, Var
 from kb.world import (
     Belief,
@@ -61,7 +61,7 @@ COMPUTED_PREDICATES: dict[str, int] = {
     "may_hide": 2,
 }
 #: Predicates that hold only when told (other packages may declare more).
-TOLD_PREDICATES: dict[str, int] = {"not_found": 2, "unreachable_from": 2}
+TOLD_PREDICATES: dict[str, int] = {"not_found": 2, "unreachable_from": 2, "has_role": 2}
 #: Relations drawn as edges of the knowledge graph.
 GRAPH_RELATIONS = ("on_physical", "grasped_by", "inside", "in_front_of", "occludes", "robot_at")
 
@@ -125,8 +125,9 @@ class KnowledgeBase:
         Run HermiT's consistency check on load (owlready2 only; needs Java).
     """
 
-    def __init__(self, ontology: str | Path | None = None, *, loader: str = "owlready2", reasoner: bool = False):
-        self.ontology: Ontology = load_ontology(ontology, loader=loader, reasoner=reasoner)
+    def __init__(self, ontology: str | Path | None = None, *, loader: str = "owlready2", reasoner: bool = False,
+                 extension: OntologyExtension | None = None):
+        self.ontology: Ontology = load_ontology(ontology, loader=loader, reasoner=reasoner, extension=extension)
         self._engine = PrologEngine.get()
         self._lock = self._engine.lock
         self.module = self._engine.new_module()
@@ -185,12 +186,17 @@ class KnowledgeBase:
         self.close()
 
     # ------------------------------------------------------ a-priori facts
-    def add_furniture(self, id: str, cls: str, *, pose: Pose, size: Sequence[float], levels: Sequence[float] = ()) -> None:
+    def add_furniture(self, id: str, cls: str, *, pose: Pose, size: Sequence[float], levels: Sequence[float] = (),
+                      roles: Sequence[str] = ()) -> None:
         """A static support: pose = footprint centre on the floor + yaw, size = (depth, width, height) along
-        its local axes, levels = world z of each support surface (lowest first; default: its top)."""
+        its local axes, levels = world z of each support surface (lowest first; default: its top);
+        roles = what it is for (``home``, ``display``, ``storage``), told as ``has_role(F, Role)``."""
         what = f"furniture {id!r}"
         check_id(id, "furniture id")
         self._check_class(cls, "Furniture", what)
+        for role in roles:
+            if role not in FURNITURE_ROLES:
+                raise SceneError(f"{what}: unknown role {role!r}; expected one of {', '.join(FURNITURE_ROLES)}")
         check_pose(pose, what)
         size = check_size(size, f"{what}: size")
         level_list = check_levels(levels, size[2], what) if levels else (size[2],)
@@ -198,6 +204,14 @@ class KnowledgeBase:
             self._register(Individual(id, cls, size=size, pose=pose, levels=level_list))
             x, y, _ = pose.position
             self._op("furniture", id, x, y, pose.yaw, size[0], size[1], size[2], list(level_list))
+        for role in roles:
+            self.tell("has_role", id, role)
+
+    def with_role(self, role: str) -> list[str]:
+        """The furniture that has ``role`` (``home``, ``display``, ``storage``), sorted."""
+        if role not in FURNITURE_ROLES:
+            raise QueryError(f"Unknown role {role!r}; expected one of {', '.join(FURNITURE_ROLES)}")
+        return sorted(answer["F"] for answer in self.ask("has_role", "F", role))
 
     def add_item(self, id: str, cls: str, *, size: Sequence[float] | None = None, mass: float | None = None,
                  believed_at: str | None = None) -> None:

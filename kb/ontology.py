@@ -11,8 +11,10 @@ rdflib once and handed over as N-Triples.
 from __future__ import annotations
 
 import io
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Mapping, Sequence
 
 import rdflib
 from rdflib.namespace import OWL, RDF, RDFS
@@ -24,6 +26,9 @@ from kb.registry import Registry
 DEFAULT_ONTOLOGY = ONTOLOGY_DIR / "knowplan.ttl"
 NAMESPACE = "http://knowplan.org/ontology#"
 KP = rdflib.Namespace(NAMESPACE)
+#: What a furniture may be for (scene ``roles:``; ``kp:furnitureRole`` on a class).
+FURNITURE_ROLES = ("home", "display", "storage")
+CLASS_NAME = re.compile(r"^[A-Z][A-Za-z0-9]*$")
 
 
 class OntologyError(KnowplanError, ValueError):
@@ -74,6 +79,42 @@ class Ontology:
     def iri(self, name: str) -> rdflib.URIRef:
         return KP[name]
 
+    def default_roles(self, cls: str) -> frozenset[str]:
+        """Roles (``kp:furnitureRole``) the instances of ``cls`` take when a scene declares none."""
+        return frozenset(str(role) for ancestor in self.ancestors(cls)
+                         for role in self.graph.objects(KP[ancestor], KP.furnitureRole))
+
+
+@dataclass(frozen=True)
+class OntologyExtension:
+    """What a scene adds to the ontology: extra Turtle files and classes under known ones.
+
+    ``classes`` holds (class, parent) pairs, e.g. ``(("Yogurt", "Food"),)``.
+    """
+
+    files: tuple[Path, ...] = ()
+    classes: tuple[tuple[str, str], ...] = ()
+
+    @classmethod
+    def of(cls, files: Sequence[str | Path] = (), classes: Mapping[str, str] | None = None) -> "OntologyExtension":
+        return cls(tuple(Path(f) for f in files), tuple(sorted((classes or {}).items())))
+
+    def apply(self, graph: rdflib.Graph) -> None:
+        """Parse the files into ``graph``, then declare the classes (their parents must exist)."""
+        for path in self.files:
+            graph += _parse_turtle(path)
+        known = {_local_name(c) for c in graph.subjects(RDF.type, OWL.Class)}
+        for name, parent in self.classes:
+            if not isinstance(name, str) or not CLASS_NAME.match(name):
+                raise OntologyError(f"class {name!r}: expected a CamelCase class name like 'Yogurt'")
+            if name in known:
+                raise OntologyError(f"class {name!r} is already in the ontology; declare only new classes")
+            if parent not in known and parent not in dict(self.classes):
+                raise OntologyError(f"class {name!r}: unknown parent {parent!r}; expected a class of the ontology")
+        for name, parent in self.classes:
+            graph.add((KP[name], RDF.type, OWL.Class))
+            graph.add((KP[name], RDFS.subClassOf, KP[parent]))
+
 
 def _parse_turtle(path: Path) -> rdflib.Graph:
     if not path.is_file():
@@ -87,6 +128,13 @@ def _parse_turtle(path: Path) -> rdflib.Graph:
     return graph
 
 
+def _extended_graph(path: Path, extension: OntologyExtension | None) -> rdflib.Graph:
+    graph = _parse_turtle(path)
+    if extension is not None:
+        extension.apply(graph)
+    return graph
+
+
 def _local_name(iri) -> str | None:
     text = str(iri)
     return text[len(NAMESPACE):] if text.startswith(NAMESPACE) else None
@@ -97,10 +145,10 @@ class RdflibLoader:
 
     name = "rdflib"
 
-    def load(self, path: Path, *, reasoner: bool = False) -> Ontology:
+    def load(self, path: Path, *, reasoner: bool = False, extension: OntologyExtension | None = None) -> Ontology:
         if reasoner:
             raise BackendError("ontology loader 'rdflib' has no reasoner; use loader='owlready2' for HermiT")
-        graph = _parse_turtle(path)
+        graph = _extended_graph(path, extension)
         parents: dict[str, set[str]] = {}
         for cls in graph.subjects(RDF.type, OWL.Class):
             name = _local_name(cls)
@@ -119,10 +167,10 @@ class Owlready2Loader:
 
     name = "owlready2"
 
-    def load(self, path: Path, *, reasoner: bool = False) -> Ontology:
+    def load(self, path: Path, *, reasoner: bool = False, extension: OntologyExtension | None = None) -> Ontology:
         import owlready2
 
-        graph = _parse_turtle(path)
+        graph = _extended_graph(path, extension)
         world = owlready2.World()
         data = graph.serialize(format="nt", encoding="utf-8")
         ontology = world.get_ontology(NAMESPACE.rstrip("#")).load(fileobj=io.BytesIO(data), format="ntriples")
@@ -158,7 +206,10 @@ ONTOLOGY_LOADERS = Registry(
 )
 
 
-def load_ontology(path: str | Path | None = None, *, loader: str = "owlready2", reasoner: bool = False) -> Ontology:
-    """Load ``path`` (default ``ontology/knowplan.ttl``) with the loader named ``loader``."""
+def load_ontology(path: str | Path | None = None, *, loader: str = "owlready2", reasoner: bool = False,
+                  extension: OntologyExtension | None = None) -> Ontology:
+    """Load ``path`` (default ``ontology/knowplan.ttl``) with the loader named ``loader``,
+    plus what ``extension`` adds (a scene's Turtle files and declared classes)."""
     loader_class = ONTOLOGY_LOADERS.load(loader)
-    return loader_class().load(Path(path) if path is not None else DEFAULT_ONTOLOGY, reasoner=reasoner)
+    return loader_class().load(Path(path) if path is not None else DEFAULT_ONTOLOGY, reasoner=reasoner,
+                               extension=extension)

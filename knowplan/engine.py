@@ -19,7 +19,7 @@ from planners.manager import GoalReport, TaskManager
 from planners.motion import PLANNERS as MOTION_PLANNERS
 from planners.motion import ArmPlanning
 from planners.task import TaskPlanner
-from sim import FaultConfig, Scene, SimWorld, load_scene
+from sim import FaultConfig, Scene, SimWorld, load_scene, scene_roles
 from sim.perception import Perception
 from tmi.executor import TaskMotionExecutor
 from tmi.params import TmiParams
@@ -27,15 +27,16 @@ from tmi.params import TmiParams
 from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
 
 DOMAIN_OF_ROBOT = {"mobile_panda": "fulfillment", "fixed_panda": "tabletop"}
-HOME_OF_DOMAIN = {"fulfillment": "counter_1", "tabletop": "basket_1"}
 
 
-def knowledge_from_scene(scene, robot, *, loader: str = "owlready2") -> KnowledgeBase:
-    """A KB holding only what the scene declares known a priori (no item poses)."""
-    kb = KnowledgeBase(loader=loader)
+def knowledge_from_scene(scene, robot, *, loader: str = "owlready2", required_roles: tuple[str, ...] = ()) -> KnowledgeBase:
+    """A KB holding only what the scene declares known a priori (no item poses): its ontology
+    extension, furniture with their roles (``sim.scene_roles``), items with their beliefs."""
+    roles = scene_roles(scene, required=required_roles)
+    kb = KnowledgeBase(loader=loader, extension=scene.ontology_extension())
     for furniture in scene.furniture:
         kb.add_furniture(furniture.id, furniture.cls, pose=furniture.world_from_furniture(), size=furniture.size,
-                         levels=furniture.levels)
+                         levels=furniture.levels, roles=[role for role, ids in roles.items() if furniture.id in ids])
     for item in scene.items:
         kb.add_item(item.id, item.cls, size=item.size, mass=item.mass, believed_at=item.believed_at)
     kb.add_robot(scene.robot.id, hand=robot.hand_id, base_pose=robot.base_pose(), time=0.0)
@@ -79,14 +80,14 @@ class Engine:
         self.world = SimWorld(self.scene, gui=gui, seed=self.seed, faults=_fault_config(faults, self.seed))
         self.kb = None
         try:
-            self.kb = knowledge_from_scene(self.scene, self.world.robot)
+            self.kb = knowledge_from_scene(self.scene, self.world.robot, required_roles=("home",))
             self.perception = Perception(self.world, seed=self.seed, known_sizes=_class_sizes(self.scene))
             shapes = {item.id: item.shape for item in self.scene.items}
             self.tmi = tmi_for_world(self.world, self.kb, self.perception, motion=motion, seed=self.seed,
                                      shape_of=shapes.get, params=_tmi_params(tmi_params))
             self.domain = DOMAIN_OF_ROBOT.get(self.scene.robot.model, "fulfillment")
             self.manager = TaskManager(self.kb, _Recorder(self), planner=TaskPlanner(self.domain, engine=planner),
-                                       mode=mode, robot=self.scene.robot.id, home=HOME_OF_DOMAIN[self.domain])
+                                       mode=mode, robot=self.scene.robot.id)
         except BaseException:
             if self.kb is not None:
                 self.kb.close()
@@ -106,6 +107,11 @@ class Engine:
         self._posted.append(queued.formula)
         return queued
 
+    @property
+    def home(self) -> str:
+        """The furniture with the role ``home``: where orders go and the robot returns."""
+        return self.manager.home
+
     def order(self, item_class: str, *, to: str | None = None, priority: int | None = None):
         """Order an item of ``item_class`` (an ontology class) delivered to ``to``."""
         options = {} if priority is None else {"priority": priority}
@@ -121,7 +127,7 @@ class Engine:
         """
         robot = self.scene.robot.id
         for furniture in self.scene.furniture:
-            if furniture.cls == "Basket" and self.domain == "fulfillment":
+            if furniture.kind == "Basket" and self.domain == "fulfillment":
                 continue
             here = (self.kb.ask("robot_at", robot, "F") or [{"F": robot}])[0]["F"]
             if here != furniture.id and self.world.robot.base_joints:

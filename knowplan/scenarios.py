@@ -24,7 +24,7 @@ def run_demo(engine: Engine, printer: Callable[[str], None] = print) -> Executio
 
 def _store(engine: Engine, printer) -> ExecutionReport:
     printer("customer: one coffee can, please")
-    engine.order("CoffeeCan", to="counter_1")
+    engine.order("CoffeeCan", to=engine.home)
     order_placed = []
 
     def order_during_replenishment(record) -> None:
@@ -32,7 +32,7 @@ def _store(engine: Engine, printer) -> ExecutionReport:
         if not order_placed and current is not None and current.goal.kind == "replenish":
             order_placed.append(True)
             printer("customer (while the robot restocks): one cookie box, please")
-            engine.order("CookieBox", to="counter_1")
+            engine.order("CookieBox", to=engine.home)
 
     engine.action_hooks.append(order_during_replenishment)
     return engine.run(until_idle=True)
@@ -41,7 +41,7 @@ def _store(engine: Engine, printer) -> ExecutionReport:
 def _tabletop(engine: Engine, printer) -> ExecutionReport:
     target = _tabletop_target(engine)
     printer(f"retrieve {target} from the clutter into the basket")
-    engine.post_goal(f"(on {target} basket_1)")
+    engine.post_goal(f"(on {target} {engine.home})")
     return engine.run(until_idle=False)
 
 

@@ -96,14 +96,24 @@ class _Running:
     remaining: list[Action] | None = None
 
 
+def _home_of(kb: Any) -> str:
+    """The one furniture with the role ``home`` in the KB."""
+    homes = kb.with_role("home")
+    if len(homes) != 1:
+        raise DomainError(f"expected one furniture with the role 'home' (told has_role(F, home)), got "
+                          f"{homes or 'none'}; declare `roles: [home]` on one furniture of the scene")
+    return homes[0]
+
+
 class TaskManager:
     """Manages goals for one robot and drives an ``Executor`` through plans.
 
     Parameters: ``kb`` the KnowledgeBase; ``executor`` anything with ``execute(action)``;
     ``planner`` a TaskPlanner or an engine name; ``mode`` "offline" (plan the whole goal,
     replan on failure) or "online" (replan after every action); ``max_replans`` per goal;
-    ``home`` where orders are delivered and the robot returns on give-up; ``display``
-    the shelf the replenishment rule keeps stocked; ``max_uncover`` how many items that may
+    ``home`` where orders are delivered and the robot returns on give-up (default: the
+    furniture the KB says ``has_role(F, home)``); the replenishment rule keeps each
+    ``display`` furniture stocked from the ``storage`` ones (KB roles); ``max_uncover`` how many items that may
     hide a not-found item are moved aside to look behind them, per item (KB ``may_hide``).
     """
 
@@ -116,8 +126,7 @@ class TaskManager:
         mode: str = "offline",
         max_replans: int = 8,
         robot: str = "robot_1",
-        home: str = "counter_1",
-        display: str = "display_1",
+        home: str | None = None,
         max_uncover: int = MAX_UNCOVER,
     ):
         if mode not in ("offline", "online"):
@@ -133,7 +142,7 @@ class TaskManager:
         self.mobile = self.recovery.mobile
         self.max_replans = max_replans
         self.max_uncover = int(max_uncover)
-        self.robot, self.home, self.display = robot, home, display
+        self.robot, self.home = robot, home or _home_of(kb)
         self.queue: list[_Running] = []
         self.current: _Running | None = None
         self.reports: list[GoalReport] = []
@@ -176,11 +185,16 @@ class TaskManager:
         return sorted(free, key=lambda i: (i not in located, i))[0]
 
     def check_replenishment(self) -> list[Goal]:
-        """Post a restock goal for each item class the storage has but the display lacks."""
-        places = sorted(self.kb.individuals(cls="Furniture"))
-        storages = storage_places(self.kb, places)
+        """Post a restock goal for each item class a storage has but a display lacks (KB roles)."""
+        storages = storage_places(self.kb)
         state = self._state()
-        on_display = {i for i in state.objects if state.holds("on", i, self.display) or state.holds("candidate", i, self.display)}
+        posted: list[Goal] = []
+        for display in self.kb.with_role("display"):
+            posted += self._restock(display, storages, state)
+        return posted
+
+    def _restock(self, display: str, storages: list[str], state: SymbolicState) -> list[Goal]:
+        on_display = {i for i in state.objects if state.holds("on", i, display) or state.holds("candidate", i, display)}
         shown = {self.kb.class_of(i) for i in on_display}
         wanted = {e.goal.item for e in self._entries()}
         # A restock that failed once is not retried on its own: the rule would post it
@@ -192,7 +206,7 @@ class TaskManager:
             in_storage = any(state.holds("on", item, s) or state.holds("candidate", item, s) for s in storages)
             if cls in shown or not in_storage or item in wanted | failed:
                 continue
-            goal = Goal(f"(on {item} {self.display})", REPLENISH_PRIORITY, "replenish", f"replenish_{cls}", item=item, cls=cls)
+            goal = Goal(f"(on {item} {display})", REPLENISH_PRIORITY, "replenish", f"replenish_{cls}", item=item, cls=cls)
             posted.append(self.post_goal(goal))
             shown.add(cls)
         return posted

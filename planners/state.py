@@ -59,10 +59,9 @@ def _instances(kb: Any, cls: str) -> set[str]:
         return set()
 
 
-def storage_places(kb: Any, places: Iterable[str]) -> list[str]:
-    """Furniture the stock is kept in: instances of Storage (or named storage_*)."""
-    storages = _instances(kb, "Storage")
-    return sorted(p for p in places if p.startswith("storage") or p in storages)
+def storage_places(kb: Any) -> list[str]:
+    """Furniture the stock is kept in: told ``has_role(F, storage)`` (scene roles, Storage class)."""
+    return kb.with_role("storage")
 
 
 def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
@@ -178,7 +177,7 @@ def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[st
     ruled_out: dict[str, set[str]] = defaultdict(set)
     for answer in _ask(kb, "not_found", "I", "F"):
         ruled_out[answer["I"]].add(answer["F"])
-    storage = storage_places(kb, places)
+    storage = storage_places(kb)
     hidden_by: dict[str, str] = {}
     for item in items:
         if state.holds("holding", item) or any(state.holds("on", item, p) for p in places):

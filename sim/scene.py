@@ -13,24 +13,18 @@ import re
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-import numpy as np
 import yaml
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from kb.errors import SceneError
 from kb.geometry import Pose
+from kb.ontology import FURNITURE_ROLES, OntologyExtension
 from kb.paths import SCENES_DIR
+from sim.scene_checks import TOLERANCE, semantic_problems
+from sim.scene_classes import class_problems, scene_ontology
 
-#: Ontology classes the scene may use (ontology/: furniture and grocery item classes).
-FURNITURE_CLASSES = ("Shelf", "Counter", "Table", "Basket")
-ITEM_CLASSES = (
-    "CoffeeCan", "CookieBox", "SnackCan", "JuiceBottle", "Mug", "CerealBox", "TeaBox",
-    "SodaCan", "WaterBottle", "ChipsTube", "SoupCan", "MilkCarton", "Apple", "Banana", "Bowl",
-)
 ROBOT_MODELS = ("mobile_panda", "fixed_panda")
 ID_PATTERN = re.compile(r"^[a-z][a-z0-9_]*$")
-#: Tolerance of the overlap and containment checks (metres).
-TOLERANCE = 1e-3
 
 
 # --------------------------------------------------------------- field types
@@ -96,10 +90,15 @@ class FreePose(Strict):
 
 
 class Furniture(Strict):
-    """Shelf, counter, table or basket; pose at its floor centre, front = local +x face."""
+    """Shelf, counter, table or basket (or a subclass); pose at its floor centre, front = local +x face.
+
+    ``roles``: what it is for (``home``, ``display``, ``storage``; ``sim.scene_classes``).
+    ``kind``: the built class its ``cls`` descends from (``sim.furniture``), set on validation.
+    """
 
     id: str
     cls: str
+    roles: list[Literal[FURNITURE_ROLES]] = []  # type: ignore[valid-type]
     pose: Pose2D
     size: Size3 = Field(description="depth, width, height along local x, y, z")
     levels: list[float] = Field(description="world z of the support surfaces, lowest first")
@@ -111,12 +110,7 @@ class Furniture(Strict):
     def _snake_id(cls, value: str) -> str:
         return _check_id(value)
 
-    @field_validator("cls")
-    @classmethod
-    def _known_class(cls, value: str) -> str:
-        if value not in FURNITURE_CLASSES:
-            raise ValueError(f"expected a furniture class, one of {', '.join(FURNITURE_CLASSES)}; got {value!r}")
-        return value
+    _kind: str = PrivateAttr("")
 
     @field_validator("levels")
     @classmethod
@@ -131,6 +125,14 @@ class Furniture(Strict):
             raise ValueError(f"levels: the highest level {self.levels[-1]} is above the height {self.size[2]}")
         return self
 
+    @property
+    def kind(self) -> str:
+        """Shelf, Counter, Table or Basket: how it is built (its own class until validated)."""
+        return self._kind or self.cls
+
+    def set_kind(self, kind: str) -> None:
+        self._kind = kind
+
     # ---- geometry helpers used by the world builder and the TMI
     def world_from_furniture(self) -> Pose:
         return Pose.from_xyz_yaw(self.pose.x, self.pose.y, 0.0, self.pose.yaw)
@@ -143,15 +145,15 @@ class Furniture(Strict):
         """
         depth, width, _ = self.size
         t = self.board
-        if self.cls == "Shelf":
+        if self.kind == "Shelf":
             return (-depth / 2 + t, depth / 2, -width / 2 + t, width / 2 - t)
-        if self.cls == "Basket":
+        if self.kind == "Basket":
             return (-depth / 2 + t, depth / 2 - t, -width / 2 + t, width / 2 - t)
         return (-depth / 2, depth / 2, -width / 2, width / 2)
 
     def clearance_above(self, level: int) -> float:
         """Free height above support ``level``: up to the next board or, on top, unbounded."""
-        if self.cls == "Shelf":
+        if self.kind == "Shelf":
             ceiling = self.levels[level + 1] if level + 1 < len(self.levels) else self.size[2]
             return ceiling - self.board - self.levels[level]
         return math.inf
@@ -183,13 +185,6 @@ class Item(Strict):
     @classmethod
     def _snake_id(cls, value: str) -> str:
         return _check_id(value)
-
-    @field_validator("cls")
-    @classmethod
-    def _known_class(cls, value: str) -> str:
-        if value not in ITEM_CLASSES:
-            raise ValueError(f"expected an item class, one of {', '.join(ITEM_CLASSES)}; got {value!r}")
-        return value
 
     @model_validator(mode="after")
     def _one_location(self) -> "Item":
@@ -233,17 +228,34 @@ class KnownAPriori(Strict):
     perceived: list[str] = ["item poses"]
 
 
+class ClassSpec(Strict):
+    """A class the scene adds to the ontology, under a known one: ``Yogurt: {parent: Food}``."""
+
+    parent: str
+
+
 class Scene(Strict):
-    """A whole scene. Build with ``load_scene``; the helpers resolve ids and placements."""
+    """A whole scene. Build with ``load_scene``; the helpers resolve ids and placements.
+
+    ``ontology``: extra Turtle files (relative to the scene file); ``classes``: new classes.
+    """
 
     name: str
     description: str = ""
+    ontology: list[str] = []
+    classes: dict[str, ClassSpec] = {}
     known_a_priori: KnownAPriori = KnownAPriori()
     robot: RobotSpec
     cameras: dict[str, CameraSpec] = {}
     furniture: list[Furniture]
     items: list[Item] = []
     source: str = Field("<memory>", exclude=True)
+    _base_dir: Path = PrivateAttr(Path("."))
+
+    def ontology_extension(self) -> OntologyExtension:
+        """What this scene adds to the ontology (files resolved against the scene's folder)."""
+        files = [path if (path := Path(f)).is_absolute() else self._base_dir / path for f in self.ontology]
+        return OntologyExtension.of(files, {name: spec.parent for name, spec in self.classes.items()})
 
     def furniture_by_id(self, furniture_id: str) -> Furniture:
         for furniture in self.furniture:
@@ -311,11 +323,14 @@ def load_scene(name_or_path: str | Path) -> Scene:
         data = yaml.load(path.read_text(), Loader=_Yaml12Loader)
     except yaml.YAMLError as error:
         raise SceneError(f"scene {path.name}: not valid YAML: {error}") from error
-    return scene_from_dict(data, source=path.name)
+    return scene_from_dict(data, source=path.name, base_dir=path.parent)
 
 
-def scene_from_dict(data: Any, *, source: str = "<memory>") -> Scene:
-    """Validate a parsed scene (fields, then the scene as a whole)."""
+def scene_from_dict(data: Any, *, source: str = "<memory>", base_dir: str | Path = ".") -> Scene:
+    """Validate a parsed scene (fields, classes against the ontology, then the scene as a whole).
+
+    ``base_dir``: where the scene's relative ``ontology`` files are.
+    """
     if not isinstance(data, dict):
         raise SceneError(f"scene {source}: expected a mapping at the top level, got {type(data).__name__}")
     try:
@@ -323,7 +338,8 @@ def scene_from_dict(data: Any, *, source: str = "<memory>") -> Scene:
     except ValidationError as error:
         raise SceneError(f"scene {source}: " + "; ".join(_describe(e) for e in error.errors())) from None
     scene.source = source
-    problems = semantic_problems(scene)
+    scene._base_dir = Path(base_dir)
+    problems = class_problems(scene, scene_ontology(scene)) or semantic_problems(scene)
     if problems:
         raise SceneError(f"scene {source}: " + "; ".join(problems))
     return scene
@@ -338,95 +354,3 @@ def _describe(error: dict) -> str:
     if "got" not in message and error["type"] not in ("missing",):
         message += f", got {error.get('input')!r}"
     return f"{path or '<top>'}: {message}"
-
-
-# ----------------------------------------------------------- semantic checks
-def semantic_problems(scene: Scene) -> list[str]:
-    """Everything wrong with the scene as a whole (empty list: fine)."""
-    problems = _duplicate_ids(scene)
-    furniture = {f.id: f for f in scene.furniture}
-    for index, item in enumerate(scene.items):
-        problems += _placement_problems(item, index, furniture)
-        if item.believed_at is not None and item.believed_at not in furniture:
-            problems.append(f"items[{index}].believed_at: expected a furniture id ({', '.join(furniture)}), "
-                            f"got {item.believed_at!r}")
-    if not problems:
-        problems += _overlaps(scene)
-    return problems
-
-
-def _duplicate_ids(scene: Scene) -> list[str]:
-    seen: dict[str, str] = {scene.robot.id: "robot.id"}
-    problems = []
-    entries = [(f"furniture[{i}].id", f.id) for i, f in enumerate(scene.furniture)]
-    entries += [(f"items[{i}].id", item.id) for i, item in enumerate(scene.items)]
-    for path, identifier in entries:
-        if identifier in seen:
-            problems.append(f"{path}: duplicate id {identifier!r} (already used by {seen[identifier]})")
-        else:
-            seen[identifier] = path
-    return problems
-
-
-def _placement_problems(item: Item, index: int, furniture: dict[str, Furniture]) -> list[str]:
-    if item.placement is None:
-        return []
-    place = item.placement
-    path = f"items[{index}].placement"
-    if place.on not in furniture:
-        return [f"{path}.on: expected a furniture id ({', '.join(furniture)}), got {place.on!r}"]
-    host = furniture[place.on]
-    if place.level >= len(host.levels):
-        return [f"{path}.level: expected 0..{len(host.levels) - 1} ({host.id} has {len(host.levels)} levels), "
-                f"got {place.level}"]
-    x_min, x_max, y_min, y_max = host.inner_extent()
-    corners = _footprint(place.offset[0], place.offset[1], place.yaw, item)
-    problems = []
-    if (corners[:, 0].min() < x_min - TOLERANCE or corners[:, 0].max() > x_max + TOLERANCE
-            or corners[:, 1].min() < y_min - TOLERANCE or corners[:, 1].max() > y_max + TOLERANCE):
-        problems.append(f"{path}: {item.id} sticks out of {host.id} level {place.level} (usable x "
-                        f"{x_min:.3f}..{x_max:.3f}, y {y_min:.3f}..{y_max:.3f} in the furniture frame)")
-    if item.size[2] > host.clearance_above(place.level) + TOLERANCE:
-        problems.append(f"{path}: {item.id} ({item.size[2]} m tall) does not fit under the board above "
-                        f"level {place.level} of {host.id} ({host.clearance_above(place.level):.3f} m free)")
-    return problems
-
-
-def _footprint(x: float, y: float, yaw: float, item: Item) -> np.ndarray:
-    """Corners (4x2) of the item's rectangle on the floor plane."""
-    hx, hy = item.size[0] / 2, item.size[1] / 2
-    c, s = math.cos(yaw), math.sin(yaw)
-    local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
-    return local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
-
-
-def _overlaps(scene: Scene) -> list[str]:
-    """Pairs of items whose cuboids intersect (separating-axis test, cylinders as boxes)."""
-    boxes = []
-    for index, item in enumerate(scene.items):
-        pose = scene.item_world_pose(item)
-        z = pose.position[2]
-        corners = _footprint(pose.position[0], pose.position[1], pose.yaw, item)
-        boxes.append((index, item, corners, z - item.size[2] / 2, z + item.size[2] / 2))
-    problems = []
-    for a in range(len(boxes)):
-        for b in range(a + 1, len(boxes)):
-            ia, item_a, ca, lo_a, hi_a = boxes[a]
-            ib, item_b, cb, lo_b, hi_b = boxes[b]
-            if hi_a <= lo_b + TOLERANCE or hi_b <= lo_a + TOLERANCE:
-                continue
-            if _rectangles_overlap(ca, cb):
-                problems.append(f"items[{ib}]: {item_b.id} overlaps {item_a.id} (items[{ia}])")
-    return problems
-
-
-def _rectangles_overlap(a: np.ndarray, b: np.ndarray) -> bool:
-    for corners in (a, b):
-        for k in range(2):
-            edge = corners[k + 1] - corners[k]
-            axis = np.array([-edge[1], edge[0]])
-            axis /= np.linalg.norm(axis)
-            pa, pb = a @ axis, b @ axis
-            if pa.max() <= pb.min() + TOLERANCE or pb.max() <= pa.min() + TOLERANCE:
-                return False
-    return True

@@ -20,6 +20,7 @@ from kb.errors import FaultConfigError, SceneError
 from kb.geometry import Pose, quaternion_from_yaw
 from sim import execution
 from sim.faults import FaultConfig, FaultInjector
+from sim.furniture import furniture_boxes
 from sim.robots import Robot
 from sim.scene import Furniture, Item, Scene, load_scene
 
@@ -239,40 +240,6 @@ class SimWorld:
         if self.injector.obstacle_due(self.action_count):
             self.trigger_extra_obstacle()
         self.action_count += 1
-
-
-def furniture_boxes(furniture: Furniture) -> list[tuple[tuple[float, float, float], tuple[float, float, float]]]:
-    """(centre, size) of the boxes a furniture is made of, in its own frame."""
-    depth, width, height = furniture.size
-    t = furniture.board
-    levels = furniture.levels
-    if furniture.cls == "Shelf":
-        boxes = [((0.0, 0.0, levels[0] / 2), (depth, width - 2 * t, levels[0]))]  # plinth
-        for level in levels[1:]:
-            boxes.append(((t / 2, 0.0, level - t / 2), (depth - t, width - 2 * t, t)))
-        boxes.append(((0.0, 0.0, height - t / 2), (depth, width, t)))  # top board
-        for side in (-1, 1):
-            boxes.append(((0.0, side * (width - t) / 2, (height - t) / 2), (depth, t, height - t)))
-        boxes.append(((-(depth - t) / 2, 0.0, height / 2), (t, width - 2 * t, height - t)))  # back
-        return boxes
-    if furniture.cls == "Counter":
-        return [((0.0, 0.0, levels[0] / 2), (depth, width, levels[0]))]
-    if furniture.cls == "Table":
-        top = levels[0]
-        leg = 0.05
-        boxes = [((0.0, 0.0, top - t / 2), (depth, width, t))]
-        for sx in (-1, 1):
-            for sy in (-1, 1):
-                boxes.append(((sx * (depth - leg) / 2, sy * (width - leg) / 2, (top - t) / 2), (leg, leg, top - t)))
-        return boxes
-    # Basket: a stand up to the basket floor, four walls up to the height
-    floor = levels[0]
-    wall = height - floor
-    boxes = [((0.0, 0.0, floor / 2), (depth, width, floor))]
-    for side in (-1, 1):
-        boxes.append(((side * (depth - t) / 2, 0.0, floor + wall / 2), (t, width, wall)))
-        boxes.append(((0.0, side * (width - t) / 2, floor + wall / 2), (depth - 2 * t, t, wall)))
-    return boxes
 
 
 def write_png(path: Path, rgb: np.ndarray) -> None:

@@ -29,7 +29,7 @@ cameras:
 furniture:
   - {id: table_1, cls: Table, pose: {x: 0.55, y: 0.0, yaw: 3.1415927}, size: [0.5, 0.9, 0.72],
      levels: [0.72], board: 0.03, colour: [0.7, 0.55, 0.4]}
-  - {id: basket_1, cls: Basket, pose: {x: 0.08, y: -0.47, yaw: 1.5707963}, size: [0.3, 0.44, 0.55],
+  - {id: basket_1, cls: Basket, roles: [home], pose: {x: 0.08, y: -0.47, yaw: 1.5707963}, size: [0.3, 0.44, 0.55],
      levels: [0.50], board: 0.015, colour: [0.3, 0.3, 0.6]}
 
 items:

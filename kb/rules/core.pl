@@ -36,6 +36,7 @@ kp_fact(last_seen/2).         % last_seen(O, F): furniture O was last perceived 
 kp_fact(told/1).              % told(Goal): a computed predicate told explicitly
 kp_fact(not_found/2).         % told-only predicates
 kp_fact(unreachable_from/2).
+kp_fact(has_role/2).          % has_role(F, Role): what a furniture is for (home, display, storage)
 
 %% kp_band(+M, +Z, -Band): height band of width z_tol (spatial.pl), so contacts
 %% within the tolerance are found by looking up the band and its two neighbours.

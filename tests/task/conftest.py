@@ -25,6 +25,7 @@ FURNITURE = {  # id: (class, x, y, (depth, width, height), levels)
     "display_1": ("Shelf", 0.0, 3.0, (0.4, 1.2, 1.2), [0.45, 0.8, 1.15]),
     "storage_1": ("Shelf", 0.0, -3.0, (0.4, 1.2, 1.2), [0.45, 0.8, 1.15]),
 }
+ROLES = {"counter_1": ["home"], "display_1": ["display"], "storage_1": ["storage"]}
 SIZES = {"CoffeeCan": (0.07, 0.07, 0.12), "CookieBox": (0.05, 0.15, 0.2), "SnackCan": (0.07, 0.07, 0.15)}
 SLOTS = [-0.45, -0.3, -0.15, 0.0, 0.15, 0.3, 0.45]  # y offsets along a shelf board
 
@@ -57,7 +58,8 @@ def make_kb(believed: dict[str, str]) -> KnowledgeBase:
     """The grocery world of the tests: furniture, robot at the counter, a-priori item beliefs."""
     kb = KnowledgeBase()
     for name, (cls, x, y, size, levels) in FURNITURE.items():
-        kb.add_furniture(name, cls, pose=Pose.from_xyz_yaw(x, y, 0.0, 0.0), size=size, levels=levels)
+        kb.add_furniture(name, cls, pose=Pose.from_xyz_yaw(x, y, 0.0, 0.0), size=size, levels=levels,
+                         roles=ROLES[name])
     for item, place in believed.items():
         cls = class_of_id(item)
         kb.add_item(item, cls, size=SIZES[cls], mass=0.3, believed_at=place)
