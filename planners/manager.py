@@ -28,65 +28,19 @@ Both kinds of told facts last for the goal only.
 
 from __future__ import annotations
 
-import enum
 import itertools
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 from kb.errors import DomainError, PlanNotFound
-from planners.actions import Action, Executor, Outcome
+from planners.actions import Action, Cause, Executor, Outcome
+from planners.attempts import Attempt, AttemptLog
+from planners.goals import ORDER_PRIORITY, REPLENISH_PRIORITY, Goal, GoalReport, GoalStatus
 from planners.reactions import Reactor
-from planners.recovery import Reaction, load_recovery
-from planners.state import BASE_BLOCKED, MAX_UNCOVER, MOVED_FOR, storage_places, symbolic_state
+from planners.recovery import FIND, MOVE, Reaction, load_recovery
+from planners.state import BASE_BLOCKED, BASE_NEAR, MAX_UNCOVER, MOVED_FOR, told_answers, storage_places, symbolic_state
 from planners.task import Plan, SymbolicState, TaskPlanner, check_name, parse_goal
-
-ORDER_PRIORITY = 10
-REPLENISH_PRIORITY = 1
-
-
-class GoalStatus(enum.Enum):
-    PENDING = "pending"
-    RUNNING = "running"
-    ACHIEVED = "achieved"
-    GAVE_UP = "gave_up"  # a give-up rule ended the goal (robot sent back home)
-    FAILED = "failed"  # too many replans or no plan without a give-up rule
-
-
-@dataclass
-class Goal:
-    """A PDDL goal formula with a priority; ``item`` is the ordered/restocked item, if any."""
-
-    formula: str
-    priority: int = ORDER_PRIORITY
-    kind: str = "order"  # "order" | "replenish" | other user kinds
-    name: str = ""
-    item: str | None = None
-    cls: str | None = None
-    seq: int = 0
-
-
-@dataclass
-class GoalReport:
-    """What happened to one goal: status, executed actions with outcomes, failures, replans."""
-
-    goal: Goal
-    status: GoalStatus = GoalStatus.PENDING
-    outcomes: list[Outcome] = field(default_factory=list)
-    failures: list[Outcome] = field(default_factory=list)
-    plans: list[Plan] = field(default_factory=list)
-    replans: int = 0
-    preempted: int = 0
-    reason: str = ""
-    timings: dict[str, float] = field(default_factory=lambda: {"kb": 0.0, "task": 0.0, "execution": 0.0})
-
-    @property
-    def actions(self) -> list[Action]:
-        return [o.action for o in self.outcomes]
-
-    @property
-    def success(self) -> bool:
-        return self.status is GoalStatus.ACHIEVED
 
 
 @dataclass
@@ -128,6 +82,7 @@ class TaskManager:
         robot: str = "robot_1",
         home: str | None = None,
         max_uncover: int = MAX_UNCOVER,
+        grip_problem: Callable[[str], str | None] | None = None,
     ):
         if mode not in ("offline", "online"):
             raise DomainError(f"Unknown mode {mode!r}; expected 'offline' or 'online'")
@@ -143,6 +98,9 @@ class TaskManager:
         self.max_replans = max_replans
         self.max_uncover = int(max_uncover)
         self.robot, self.home = robot, home or _home_of(kb)
+        # why the gripper cannot hold an item at all (its a-priori size), None if it can
+        self.grip_problem = grip_problem or (lambda item: None)
+        self.attempts = AttemptLog()
         self.queue: list[_Running] = []
         self.current: _Running | None = None
         self.reports: list[GoalReport] = []
@@ -168,7 +126,7 @@ class TaskManager:
         """Order an item of class ``cls`` delivered to ``to`` (default: home counter)."""
         to = check_name(to or self.home, "destination")
         item = self._resolve(cls, to)
-        goal = Goal(f"(on {item} {to})", priority, "order", f"order_{cls}_{item}", item=item, cls=cls)
+        goal = Goal(f"(on {item} {to})", priority, "order", f"order_{cls}_{item}", item=item, cls=cls, to=to)
         return self.post_goal(goal)
 
     def _resolve(self, cls: str, to: str, exclude: set[str] = frozenset()) -> str:
@@ -227,6 +185,7 @@ class TaskManager:
                     break
                 self.current = self.queue.pop(0)
                 self.current.report.status = GoalStatus.RUNNING
+                self.attempts.world_changed()  # what failed for another goal may not fail for this one
             done = self._step(self.current)
             if done:
                 self._goal_done()
@@ -281,10 +240,62 @@ class TaskManager:
             report.status = GoalStatus.FAILED
             report.reason = f"no recovery from {outcome.cause.name if outcome.cause else 'failure'} at {outcome.action}"
             return True
+        exhausted = self._exhausted(outcome)
+        if exhausted is not None:
+            return self._other_option(entry, exhausted.describe(self.attempts.limit))
         if self._over_replan_limit(report):
             report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"
             return True
         return False
+
+    def _exhausted(self, outcome: Outcome) -> Attempt | None:
+        """The failed attempt when it failed as often as the log allows under unchanged
+        conditions (base motions have their own detours in recovery.yaml)."""
+        role = self.recovery.role(outcome.action)
+        if role is not None and role.kind == MOVE:
+            return None
+        return self.attempts.failed(outcome, self._base_location())
+
+    def _base_location(self) -> str:
+        near = [a["I"] for a in told_answers(self.kb, BASE_NEAR, self.robot, "I")]
+        at = near or sorted(a["F"] for a in self.kb.ask("robot_at", self.robot, "F"))
+        return ", ".join(at) or "the aisle"
+
+    def _other_option(self, entry: _Running, reason: str) -> bool:
+        """The goal's way is exhausted: an order of a class takes another instance (False: go on),
+        else the goal is given up at once with ``reason`` and the robot goes home (True)."""
+        goal, report = entry.goal, entry.report
+        if goal.cls and goal.item and goal.to:
+            goal.dropped.append(goal.item)
+            try:
+                item = self._resolve(goal.cls, goal.to, exclude=set(goal.dropped))
+            except DomainError:
+                item = None
+            if item is not None:
+                report.reason = f"{goal.item}: {reason}; ordered {item} instead"
+                goal.item, goal.formula = item, f"(on {item} {goal.to})"
+                entry.remaining = None
+                self.attempts.world_changed()
+                return False
+        report.reason, report.status = reason, GoalStatus.GAVE_UP
+        self._return_home(report)
+        return True
+
+    def _grip_problem_of_goal(self, goal: Goal, state: SymbolicState) -> str | None:
+        """Why an item the goal must move cannot be held at all (known before the first try)."""
+        try:
+            atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
+        except DomainError:
+            return None
+        for atom in atoms:
+            if atom in state.facts:
+                continue
+            for name in atom[1:]:
+                if state.objects.get(name) == "item" and not state.holds("holding", name):
+                    problem = self.grip_problem(name)
+                    if problem:
+                        return f"{problem} ({Cause.NO_GRASP.name}: no grasp fits, not tried)"
+        return None
 
     def _over_replan_limit(self, report: GoalReport) -> bool:
         """Count one replan; past the limit the goal has FAILED (the caller says why)."""
@@ -296,15 +307,24 @@ class TaskManager:
 
     def _state(self, report: GoalReport | None = None) -> SymbolicState:
         started = time.perf_counter()
-        state = symbolic_state(self.kb, self.robot, mobile=self.mobile, max_uncover=self.max_uncover)
+        items = self.kb.individuals(cls="Item")
+        unholdable = {item for item in items if self.grip_problem(item)}
+        state = symbolic_state(self.kb, self.robot, mobile=self.mobile, max_uncover=self.max_uncover,
+                               unholdable=unholdable)
         if report is not None:
             report.timings["kb"] += time.perf_counter() - started
         return state
 
     def _plan(self, entry: _Running) -> Plan | None:
-        """A plan for the goal from the KB state; on PlanNotFound apply the give-up rules."""
+        """A plan for the goal from the KB state; on PlanNotFound apply the give-up rules.
+
+        An item the gripper cannot hold is not tried: another instance, or give up now.
+        """
         report = entry.report
         state = self._state(report)
+        grip = self._grip_problem_of_goal(entry.goal, state)
+        if grip is not None:
+            return None if self._other_option(entry, grip) else self._plan(entry)
         started = time.perf_counter()
         try:
             plan = self.planner.plan(state, entry.goal.formula)
@@ -373,6 +393,9 @@ class TaskManager:
         report.outcomes.append(outcome)
         if outcome.success:
             self.reactor.succeeded(action, self._wanted())
+            role = self.recovery.role(action)
+            if role is not None and role.kind not in (MOVE, FIND):
+                self.attempts.world_changed()  # something was moved: failed attempts may succeed now
         return outcome
 
     def _record_failure(self, outcome: Outcome) -> Reaction:

@@ -29,6 +29,7 @@ from planners.actions import Action, Cause
 
 FILE_NAME = "recovery.yaml"
 MOVE = "move"  # the kind of the base motion: detours apply to it; no move = fixed-base arm
+FIND = "find"  # the kind of looking for an item: it moves nothing
 SUCCESS, DEFAULT = "success", "default"  # reaction keys besides the causes
 ROLES = ("robot", "item", "place", "target", "beneficiary")
 STEPS: dict[str, tuple[str, ...]] = {  # step -> the roles it reads (see recovery.yaml)

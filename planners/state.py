@@ -13,7 +13,9 @@ Mapping (KB -> PDDL):
 - ``located(I)`` and ``on_physical(I, F)`` -> ``(on I F)``, ``(can_approach I)`` (the base may go
   close to it); every furniture -> ``(can_approach F)``
 - ``believed_at(I, F)`` minus told ``not_found(I, F)`` -> ``(candidate I F)``; when every
-  believed place is ruled out, the storage furniture becomes the candidate (IV.D.1)
+  believed place is ruled out (or there is none), the next furniture in search order is the
+  candidate: where other instances of the class are stocked, then the storage (IV.D.1), then
+  by distance from the base (``_SearchOrder``): every furniture is searched
 - still nowhere to look, "the item could be occluded by other objects": the first
   ``may_hide(X, I)`` (KB rule) at a ruled-out place, X not yet moved for I (told
   ``moved_for(X, I)``), at most ``max_uncover`` removals per item -> ``(candidate I F)``
@@ -31,8 +33,9 @@ Mapping (KB -> PDDL):
 
 from __future__ import annotations
 
+import math
 from collections import defaultdict
-from typing import Any, Iterable
+from typing import Any
 
 from planners.task import SymbolicState
 
@@ -65,12 +68,13 @@ def storage_places(kb: Any) -> list[str]:
 
 
 def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
-                   max_uncover: int = MAX_UNCOVER) -> SymbolicState:
+                   max_uncover: int = MAX_UNCOVER, unholdable: frozenset[str] | set[str] = frozenset()) -> SymbolicState:
     """Fill a SymbolicState for ``robot`` from KB queries (see the module docstring).
 
     ``mobile``: the robot moves its base (MoveBase), so it stands at one place at a
     time; a fixed-base arm is at every furniture it reaches (a table and its basket).
     ``max_uncover``: how many items that may hide a not-found item are moved, per item.
+    ``unholdable``: items the gripper cannot hold (too wide): never relocated out of the way.
     """
     state = SymbolicState()
     places = sorted(kb.individuals(cls="Furniture"))
@@ -81,15 +85,15 @@ def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
     for item in items:
         state.add_object(item, "item", kb.class_of(item) or "")
     _robot_facts(kb, state, robot, places, items, mobile)
-    hidden_by = _item_facts(kb, state, places, items, max_uncover)
-    _occlusion_facts(kb, state, items, hidden_by)
+    hidden_by = _item_facts(kb, state, places, items, max_uncover, unholdable)
+    _occlusion_facts(kb, state, items, hidden_by, unholdable)
     _space_facts(kb, state, places)
     _release_facts(kb, state, places, items)
     _blocked_targets(kb, state, robot)
     return state
 
 
-def _told(kb: Any, predicate: str, *args: str) -> list[dict[str, str]]:
+def told_answers(kb: Any, predicate: str, *args: str) -> list[dict[str, str]]:
     """Answers of a predicate only the Task Manager tells; none if never declared."""
     try:
         return _ask(kb, predicate, *args)
@@ -115,7 +119,7 @@ def _release_facts(kb: Any, state: SymbolicState, places: list[str], items: list
     other furniture's front (storage, counter): otherwise the planner, which has no
     action costs, would as gladly carry an occluder to the counter.
     """
-    failed = {(a["T"], a["F"]) for a in _told(kb, NO_RELEASE, "T", "F")}
+    failed = {(a["T"], a["F"]) for a in told_answers(kb, NO_RELEASE, "T", "F")}
     stranded = False
     for item in items:
         held = state.holds("holding", item)
@@ -134,7 +138,7 @@ def _release_facts(kb: Any, state: SymbolicState, places: list[str], items: list
 
 def _blocked_targets(kb: Any, state: SymbolicState, robot: str) -> None:
     """A base target told ``base_blocked`` cannot be approached (unless the base is there)."""
-    for answer in _told(kb, BASE_BLOCKED, robot, "T"):
+    for answer in told_answers(kb, BASE_BLOCKED, robot, "T"):
         target = answer["T"]
         if not state.holds("robot_at", robot, target):
             state.facts.discard(("can_approach", target))
@@ -161,7 +165,7 @@ def _robot_facts(kb: Any, state: SymbolicState, robot: str, places: list[str], i
 
 
 def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[str],
-                max_uncover: int = MAX_UNCOVER) -> dict[str, str]:
+                max_uncover: int = MAX_UNCOVER, unholdable: frozenset[str] | set[str] = frozenset()) -> dict[str, str]:
     """on / can_approach / candidate facts; returns {item: the item that may hide it}."""
     located = {a["I"] for a in _ask(kb, "located", "I")}
     for place in places:
@@ -177,16 +181,17 @@ def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[st
     ruled_out: dict[str, set[str]] = defaultdict(set)
     for answer in _ask(kb, "not_found", "I", "F"):
         ruled_out[answer["I"]].add(answer["F"])
-    storage = storage_places(kb)
+    order = _SearchOrder(kb, state, places, believed)
     hidden_by: dict[str, str] = {}
     for item in items:
         if state.holds("holding", item) or any(state.holds("on", item, p) for p in places):
             continue  # held or located: nothing to search for
         open_places = believed[item] - ruled_out[item]
-        if not open_places:  # "KM reasoned that the item could be in the storage"
-            open_places = set(storage) - ruled_out[item]
+        if not open_places:  # every furniture, in search order (IV.D.1: "could be in the storage")
+            open_places = set(order.places(item)[:1]) - ruled_out[item]
         if not open_places:  # "KM inferred that the item could be occluded by other objects"
-            found = _hider(kb, state, item, sorted(believed[item]) + storage, ruled_out[item], max_uncover)
+            found = _hider(kb, state, item, order.places(item, ruled_out=set()), ruled_out[item], max_uncover,
+                           unholdable)
             if found:
                 hidden_by[item], place = found
                 open_places = {place}
@@ -195,8 +200,47 @@ def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[st
     return hidden_by
 
 
+class _SearchOrder:
+    """Where to look for an item not seen where it is believed: every furniture, ordered by
+    belief, then where its class is stocked (another instance believed or seen there), then
+    the storage, then by distance from the base. One place is offered to the planner at a
+    time, so the robot looks in this order (the planner has no action costs)."""
+
+    def __init__(self, kb: Any, state: SymbolicState, places: list[str], believed: dict[str, set[str]]):
+        self.kb, self.state, self.all = kb, state, places
+        self.believed = believed
+        self.storage = set(storage_places(kb))
+        self.distance = _distances_from_base(kb, state, places)
+        self._ruled_out = {(a["I"], a["F"]) for a in _ask(kb, "not_found", "I", "F")}
+
+    def places(self, item: str, ruled_out: set[str] | None = None) -> list[str]:
+        """The furniture to look at for ``item``, best first, minus where it was not found."""
+        if ruled_out is None:
+            ruled_out = {place for (other, place) in self._ruled_out if other == item}
+        cls = self.kb.class_of(item)
+        stocked = {place for other in self.state.of_type("item") if other != item and self.kb.class_of(other) == cls
+                   for place in self.believed[other] | _places_of(self.state, other)}
+        rank = {place: (place not in self.believed[item], place not in stocked, place not in self.storage,
+                        self.distance.get(place, 0.0), place) for place in self.all}
+        return sorted((place for place in self.all if place not in ruled_out), key=rank.__getitem__)
+
+
+def _distances_from_base(kb: Any, state: SymbolicState, places: list[str]) -> dict[str, float]:
+    """Floor distance from the robot's base to each furniture's centre (0 when unknown)."""
+    robots = state.of_type("robot")
+    base = kb.pose_of(robots[0]) if robots else None
+    if base is None:
+        return {}
+    distances = {}
+    for place in places:
+        pose = kb.pose_of(place)
+        if pose is not None:
+            distances[place] = math.hypot(pose.position[0] - base.position[0], pose.position[1] - base.position[1])
+    return distances
+
+
 def _hider(kb: Any, state: SymbolicState, item: str, places: list[str], ruled_out: set[str],
-           max_uncover: int) -> tuple[str, str] | None:
+           max_uncover: int, unholdable: frozenset[str] | set[str] = frozenset()) -> tuple[str, str] | None:
     """(X, place): the best located X that may hide ``item`` at a ruled-out place, not moved yet.
 
     Bounded: each X is moved once for ``item`` (told ``moved_for``), at most ``max_uncover`` in all.
@@ -211,7 +255,7 @@ def _hider(kb: Any, state: SymbolicState, item: str, places: list[str], ruled_ou
         return None
     for answer in _ask(kb, "may_hide", "X", item):
         hider = answer["X"]
-        if hider in moved or hider == item:
+        if hider in moved or hider == item or hider in unholdable:
             continue
         for place in places:
             if place in ruled_out and state.holds("on", hider, place):
@@ -219,14 +263,19 @@ def _hider(kb: Any, state: SymbolicState, item: str, places: list[str], ruled_ou
     return None
 
 
-def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str], hidden_by: dict[str, str] | None = None) -> None:
+def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str], hidden_by: dict[str, str] | None = None,
+                     unholdable: frozenset[str] | set[str] = frozenset()) -> None:
     """Occluders of each item as a chain: relocate them one after the other, then pick.
 
     An item that may be hidden has its hider first in the chain (it is moved, then the
-    item is looked for: FindObj needs the chain cleared as PickObject does).
+    item is looked for: FindObj needs the chain cleared as PickObject does). An occluder
+    the gripper cannot hold stays out of the chain: the pick goes around it (another
+    approach) or fails with the cause, rather than a relocation that cannot be.
     """
     occluders: dict[str, list[str]] = defaultdict(list)
     for answer in _ask(kb, "occludes", "O", "T"):
+        if answer["O"] in unholdable:
+            continue
         if answer["O"] in items and answer["T"] in items and answer["O"] != answer["T"]:
             occluders[answer["T"]].append(answer["O"])
     hidden_by = hidden_by or {}

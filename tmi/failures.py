@@ -26,6 +26,7 @@ __all__ = [
     "TryRecord",
     "Diagnosis",
     "classify_motion_failures",
+    "best_approach_blockers",
     "gripper_holds",
     "release_ok",
 ]
@@ -105,15 +106,15 @@ def classify_motion_failures(
 
     - The goal lies beyond the arm's reach from this base pose and IK found nothing
       -> OUT_OF_REACH (the planner inserts a MoveBase).
-    - IK solutions or the approach collide with named movable objects, or the KB says
-      objects occlude the target -> BLOCKED_BY those objects (relocate them first).
+    - IK solutions or the approach collide with named movable objects -> BLOCKED_BY the
+      fewest of them that block one approach (``best_approach_blockers``), else the KB's
+      occluders of the target (relocate them first).
     - IK fails although the goal is within reach -> OUT_OF_REACH as well (the arm's
       workspace is not a ball; from another base pose it may be reachable).
     - Otherwise MOTION_FAILED.
     """
     tries = list(tries)
     occluders = tuple(o for o in occluders if o != target)
-    blockers = Counter(b for t in tries for b in t.blockers if b != target)
     if not tries:
         if occluders:
             return Diagnosis(Cause.BLOCKED_BY, occluders, f"{target}: blocked by {', '.join(occluders)}")
@@ -126,13 +127,13 @@ def classify_motion_failures(
             (),
             f"{target}: goal {t.reach:.2f} m from the arm base, beyond its reach of {t.max_reach:.2f} m",
         )
-    if blockers or (occluders and any(t.stage in ("ik_collision", "plan") for t in tries)):
-        names = tuple(sorted(blockers, key=lambda b: (-blockers[b], b)))
-        names = names + tuple(o for o in occluders if o not in names)
+    names = best_approach_blockers(target, tries)
+    if names or (occluders and any(t.stage in ("ik_collision", "plan") for t in tries)):
+        names = names or occluders
         return Diagnosis(
             Cause.BLOCKED_BY,
             names,
-            f"{target}: every approach collides with {', '.join(names)} ({len(tries)} tries)",
+            f"{target}: the best of {len(tries)} approaches collides with {', '.join(names)}",
         )
     if all(t.stage in ("ik", "ik_collision") for t in tries):
         # IK found nothing, or only solutions that hit fixed things (the furniture's boards,
@@ -153,6 +154,18 @@ def classify_motion_failures(
     detail = ", ".join(f"{k}: {v}" for k, v in sorted(stages.items()))
     suffix = " before the work budget ran out" if timed_out else ""
     return Diagnosis(Cause.MOTION_FAILED, (), f"{target}: no motion found in {len(tries)} tries{suffix} ({detail})")
+
+
+def best_approach_blockers(target: str, tries: Iterable[TryRecord]) -> tuple[str, ...]:
+    """The fewest movable objects that block one approach: moving them frees that approach.
+
+    Not the union over every approach yaw: an item 25 cm to the side that a wide
+    approach grazes is no reason to move it when a straight approach is blocked by one.
+    Ties go to the earlier try (closer to the preferred approach).
+    """
+    sets = [tuple(sorted(set(t.blockers) - {target})) for t in tries]
+    sets = [blockers for blockers in sets if blockers]
+    return min(sets, key=len) if sets else ()
 
 
 def gripper_holds(opening: float, expected_width: float, *, min_opening: float, slack: float) -> bool:

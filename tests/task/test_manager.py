@@ -84,8 +84,11 @@ def test_give_up_returns_to_counter_empty_handed(planner):
     manager.order("CoffeeCan")
     [report] = manager.run()
     assert report.status is GoalStatus.GAVE_UP
-    assert "coffee_can_1 not found at display_1, storage_1" in report.reason
-    assert report.actions[-1].name == "MoveBase" and report.actions[-1].args[2] == "counter_1"
+    assert "coffee_can_1 not found at counter_1, display_1, storage_1" in report.reason
+    # every furniture is searched: the believed display, the storage, then the counter (nearest)
+    assert [str(a) for a in report.actions if a.name == "FindObj"] == [
+        "FindObj(robot_1, coffee_can_1, display_1)", "FindObj(robot_1, coffee_can_1, storage_1)",
+        "FindObj(robot_1, coffee_can_1, counter_1)"]
     assert kb.ask("robot_at", "robot_1", "counter_1") == [{}]
     assert kb.ask("grasped_by", "I", "H") == []
 
@@ -144,7 +147,10 @@ def test_a_failed_restock_is_not_posted_again_when_idle():
     kb, executor = _world(truth, believed={"coffee_can_1": "display_1", "cookie_box_3": "storage_1"}, fail=fail)
     manager = TaskManager(kb, executor, planner="pyperplan", max_replans=2)
     reports = manager.run(until_idle=True)
-    assert [(r.goal.formula, r.status) for r in reports] == [("(on cookie_box_3 display_1)", GoalStatus.FAILED)]
+    assert [(r.goal.formula, r.status) for r in reports] == [("(on cookie_box_3 display_1)", GoalStatus.GAVE_UP)]
+    # the same pick failing twice under unchanged conditions is not replanned a third time
+    assert sum(a.name == "PickObject" for a in reports[0].actions) == 2
+    assert "PickObject(robot_1, cookie_box_3, storage_1) failed 2 times with MOTION_FAILED" in reports[0].reason
     assert manager.check_replenishment() == []
 
 

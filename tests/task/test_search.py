@@ -43,7 +43,7 @@ def test_hidden_item_is_found_after_moving_what_may_hide_it(planner):
     actions = [str(a) for a in report.actions]
     finds = [a for a in actions if a.startswith("FindObj")]
     assert finds == ["FindObj(robot_1, coffee_can_1, display_1)", "FindObj(robot_1, coffee_can_1, storage_1)",
-                     "FindObj(robot_1, coffee_can_1, display_1)"]
+                     "FindObj(robot_1, coffee_can_1, counter_1)", "FindObj(robot_1, coffee_can_1, display_1)"]
     aside = actions.index("ReleaseAside(robot_1, cookie_box_2, display_1, coffee_can_1, coffee_can_1)")
     assert actions[aside - 1] == "PickObject(robot_1, cookie_box_2, display_1)"
     assert actions.index(finds[-1], aside) > aside
@@ -63,7 +63,7 @@ def test_removals_are_bounded_then_the_robot_gives_up(planner):
     manager.order("CoffeeCan")
     [report] = manager.run()
     assert report.status is GoalStatus.GAVE_UP
-    assert report.reason.startswith("coffee_can_1 not found at display_1, storage_1 (also looked behind ")
+    assert report.reason.startswith("coffee_can_1 not found at counter_1, display_1, storage_1 (also looked behind ")
     moved = [a["X"] for a in kb.ask("moved_for", "X", "coffee_can_1")]
     assert len(moved) == 2 and len(set(moved)) == 2
     assert sum(a.name == "ReleaseAside" for a in report.actions) == 2
@@ -76,7 +76,7 @@ def test_no_removal_without_budget(planner):
     manager = TaskManager(kb, executor, planner=planner, max_uncover=0)
     manager.post_goal("(on coffee_can_1 counter_1)")
     [report] = manager.run()
-    assert report.status is GoalStatus.GAVE_UP and report.reason == "coffee_can_1 not found at display_1, storage_1"
+    assert report.status is GoalStatus.GAVE_UP and report.reason == "coffee_can_1 not found at counter_1, display_1, storage_1"
     assert not any(a.name == "ReleaseAside" for a in report.actions)
 
 

@@ -47,8 +47,8 @@ def test_item_in_neither_place_ends_at_the_counter_empty_handed(tmp_path, planne
         engine.post_goal("(on coffee_can_1 counter_1)")
         report = engine.run(until_idle=False)
         assert not report.success and report.status == "GAVE_UP"
-        assert "coffee_can_1 not found at display_1, storage_1" in report.message
+        assert "coffee_can_1 not found at counter_1, display_1, storage_1" in report.message
         assert engine.kb.ask("robot_at", "robot_1", "counter_1") == [{}]
         assert engine.kb.ask("grasped_by", "I", "H") == []
-        assert report.actions[-1].action.startswith("MoveBase(robot_1, ")
-        assert report.actions[-1].action.endswith(", counter_1)")
+        finds = [a.action for a in report.actions if a.action.startswith("FindObj")]
+        assert [f.split(", ")[-1] for f in finds][-1] == "counter_1)"  # every furniture searched, the counter last

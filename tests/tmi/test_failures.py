@@ -25,14 +25,15 @@ def test_out_of_reach_when_ik_fails_beyond_the_arm():
     assert d.cause is Cause.OUT_OF_REACH and "0.85" in d.message
 
 
-def test_blocked_by_names_the_colliding_items_most_frequent_first():
+def test_blocked_by_names_the_fewest_items_that_block_one_approach_not_the_union():
     tries = [
-        TryRecord(0.0, "ik_collision", blockers=("cookie_box_1",)),
-        TryRecord(0.1, "plan", blockers=("cookie_box_1", "snack_can_2")),
-        TryRecord(0.2, "ik_collision", blockers=("coffee_can_1",)),  # the target itself never blocks
+        TryRecord(0.0, "plan", blockers=("cookie_box_1", "snack_can_2")),
+        TryRecord(0.1, "ik_collision", blockers=("mug_1",)),
+        TryRecord(0.2, "ik_collision", blockers=("coffee_can_1", "soup_can_1")),  # the target never blocks
+        TryRecord(0.3, "ik_collision", blockers=("tea_box_1", "juice_bottle_1", "cereal_box_1")),
     ]
     d = classify_motion_failures("coffee_can_1", tries)
-    assert d.cause is Cause.BLOCKED_BY and d.objects == ("cookie_box_1", "snack_can_2")
+    assert d.cause is Cause.BLOCKED_BY and d.objects == ("mug_1",)
 
 
 def test_occluders_from_the_kb_complete_the_blockers():

@@ -1,0 +1,71 @@
+"""What a goal has tried and seen fail, so the Task Manager never replans into it unchanged.
+
+An attempt is the failed action with its arguments, the cause, the objects the cause
+names and where the base stood. The same attempt failing ``limit`` times (default 2: the
+first failure is retried once, after the reaction of ``recovery.yaml`` re-perceived or
+re-approached) while nothing in the world moved means the option is exhausted: the
+Task Manager then takes another one (another instance of an ordered class) or gives up
+with the cause at once, instead of replanning the same action until the replan limit.
+Anything moved by the robot (a pick, release or relocation that succeeded) changes the
+conditions, and every option is open again.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+from planners.actions import Cause, Outcome
+
+#: Causes a retry under unchanged conditions may cure: a slip is chance, the next grasp may hold.
+BY_CHANCE = frozenset({Cause.GRASP_LOST})
+#: What would have to change for the same attempt to end otherwise (named in the reason).
+NEEDS = {
+    Cause.BLOCKED_BY: "the blocking objects moved out of the way",
+    Cause.OUT_OF_REACH: "a base pose from which the arm reaches",
+    Cause.NO_GRASP: "a grasp that fits the item",
+    Cause.NOT_FOUND: "another place or viewpoint",
+    Cause.RELEASE_FAILED: "another release slot",
+    Cause.MOTION_FAILED: "another base pose or a changed scene",
+}
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """One failed try: action (with its arguments), cause, the objects named, base location."""
+
+    action: str
+    cause: Cause | None
+    objects: tuple[str, ...]
+    base: str
+
+    @classmethod
+    def of(cls, outcome: Outcome, base: str) -> "Attempt":
+        return cls(str(outcome.action), outcome.cause, tuple(sorted(outcome.objects)), base)
+
+    def describe(self, times: int) -> str:
+        cause = self.cause.name if self.cause else "failure"
+        needs = NEEDS.get(self.cause, "a changed world")
+        blame = f" by {', '.join(self.objects)}" if self.objects else ""
+        return (f"{self.action} failed {times} times with {cause}{blame} from {self.base} under unchanged "
+                f"conditions; a retry needs {needs}")
+
+
+@dataclass
+class AttemptLog:
+    """Counts each failed attempt since the world last changed."""
+
+    limit: int = 2
+    counts: Counter = field(default_factory=Counter)
+
+    def failed(self, outcome: Outcome, base: str) -> Attempt | None:
+        """Record a failure; the attempt when it is exhausted (retrying it cannot differ)."""
+        if outcome.cause in BY_CHANCE:
+            return None
+        attempt = Attempt.of(outcome, base)
+        self.counts[attempt] += 1
+        return attempt if self.counts[attempt] >= self.limit else None
+
+    def world_changed(self) -> None:
+        """Something was moved: every attempt may end otherwise now."""
+        self.counts.clear()
