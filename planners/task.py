@@ -3,7 +3,9 @@
 The domain file is parsed once per ``TaskPlanner``; each call builds the problem
 with the unified-planning API from a ``SymbolicState`` (so user-supplied names are
 never pasted into PDDL text, and are validated anyway) and asks the engine named
-in the constructor, through UP's factory, for a plan.
+in the constructor, through UP's factory, for a plan. Objects enter the problem as
+``planners.symbols`` symbols (``obj_<id>``, so an item called ``item`` or ``on`` cannot
+clash with the domain's names) and the plan's actions come back with the ids.
 
 Example::
 
@@ -28,6 +30,7 @@ import yaml
 from kb.errors import BackendError, DomainError, PlanNotFound
 from kb.paths import PDDL_DIR
 from planners.actions import Action
+from planners.symbols import check_domain_names, from_symbol, to_symbol
 
 NAME_PATTERN = re.compile(r"[a-z][a-z0-9_-]*\Z")
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
@@ -166,6 +169,7 @@ def load_domain(name_or_path: str | Path) -> Domain:
         problem = PDDLReader().parse_problem(str(path))
     except Exception as error:  # the reader raises pyparsing and UP errors alike
         raise _parse_error(path, error) from error
+    check_domain_names(problem, str(path))
     return Domain(problem.name or path.parent.name, path, problem, _load_annotations(path, problem))
 
 
@@ -308,7 +312,11 @@ class TaskPlanner:
                     return planner.solve(problem, timeout=self.time_limit)
 
     def _problem(self, state: SymbolicState, atoms: list[tuple[str, ...]]) -> Any:
-        """The UP problem: domain + typed objects + true facts + goal atoms."""
+        """The UP problem: domain + typed objects + true facts + goal atoms.
+
+        Each object is the symbol ``to_symbol(id)``; ``objects`` maps the ids to them, so
+        facts and goal atoms (over ids) are grounded without renaming them.
+        """
         from unified_planning.model import Object
 
         problem = self.domain.problem.clone()
@@ -318,7 +326,7 @@ class TaskPlanner:
         for name, type_name in sorted(state.objects.items()):
             if type_name not in types:
                 raise DomainError(f"Object {name!r} has type {type_name!r}; domain {self.domain.name} types: {', '.join(types)}")
-            objects[name] = Object(check_name(name, "object name"), types[type_name])
+            objects[name] = Object(to_symbol(check_name(name, "object name")), types[type_name])
         problem.add_objects(objects.values())
         predicates = {f.name: f for f in problem.fluents}
         for fact in sorted(state.facts):
@@ -339,9 +347,9 @@ class TaskPlanner:
         return fluent(*(objects[a] for a in fact[1:]))
 
     def _action(self, instance: Any) -> Action:
-        """A UP action instance -> executive Action with its annotation sentence."""
+        """A UP action instance -> executive Action over the scene ids, with its annotation sentence."""
         action = instance.action
-        values = {p.name: v.object().name for p, v in zip(action.parameters, instance.actual_parameters)}
+        values = {p.name: from_symbol(v.object().name) for p, v in zip(action.parameters, instance.actual_parameters)}
         return annotated(self.domain, action.name, values)
 
 
