@@ -4,6 +4,15 @@ A report is a sequence of records (header, action, failure, replan, goal, summar
 ``save(path)`` writes the records so far as JSON Lines and keeps the file attached:
 every later record is appended and flushed as it happens, so an interrupted run
 keeps everything up to the interruption. ``ExecutionReport.load`` reads it back.
+
+A run serves the goals the user *requested* and, when idle, restocking goals the Task
+Manager posts on its own (*extra* goals: kind "replenish", not posted by the user).
+``success`` and ``status`` tell whether the requested goals were achieved; the extra
+goals have their own outcome (``extra_outcome``), so a failed restock after a delivered
+order does not make the order look failed. Each goal record says ``requested``; the
+summary record carries both outcomes. A run that ends on an error still ends with a
+summary record: status ``INTERRUPTED`` (Ctrl-C) or ``ABORTED`` (any other error, named
+in ``message``).
 """
 
 from __future__ import annotations
@@ -81,7 +90,8 @@ class FailureRecord:
 
 @dataclass
 class ExecutionReport:
-    """Everything a run did. ``success`` is True when every goal was achieved."""
+    """Everything a run did. ``success`` is True when every requested goal was achieved
+    (extra restocking goals do not count: see ``extra_outcome`` and ``all_achieved``)."""
 
     goal: str = ""
     scene: str = ""
@@ -180,15 +190,47 @@ class ExecutionReport:
             "goals": self.goals,
         }
 
+    # -- outcomes ------------------------------------------------------------------
+    @property
+    def requested_goals(self) -> list[dict[str, Any]]:
+        """The goal records of the goals the user posted (records without the flag count as requested)."""
+        return [g for g in self.goals if g.get("requested", True)]
+
+    @property
+    def extra_goals(self) -> list[dict[str, Any]]:
+        """The goal records of the restocking the Task Manager posted on its own."""
+        return [g for g in self.goals if not g.get("requested", True)]
+
+    def requested_outcome(self) -> dict[str, Any]:
+        """The requested goals: ``status`` (the run's), achieved formulas, the others with why."""
+        return {"status": self.status, **_outcome_of(self.requested_goals)}
+
+    def extra_outcome(self) -> dict[str, Any]:
+        """The extra goals: ``status`` NONE (there were none), ACHIEVED (all) or FAILED (any
+        not achieved), achieved formulas, the others with status and reason."""
+        outcome = _outcome_of(self.extra_goals)
+        status = "FAILED" if outcome["not_achieved"] else "ACHIEVED" if outcome["achieved"] else "NONE"
+        return {"status": status, **outcome}
+
+    @property
+    def all_achieved(self) -> bool:
+        """Requested and extra goals alike were achieved (what ``knowplan demo`` exits 0 on)."""
+        return self.success and self.extra_outcome()["status"] != "FAILED"
+
     def summary_text(self) -> str:
-        """A few human-readable lines: outcome, actions, failures, time per component."""
+        """A few human-readable lines: outcome, actions, failures, time per component;
+        restocking the user did not request on a line of its own."""
         lines = [
             f"goal: {self.goal}",
             f"status: {self.status}{' - ' + self.message if self.message else ''}",
             f"actions: {len(self.actions)} executed, {len(self.failures)} failed, {len(self.replans)} replans",
         ]
-        lines += [f"  goal {g['formula']} ({g['kind']}, priority {g['priority']}): {g['status']}"
-                  + (f" - {g['reason']}" if g.get("reason") else "") for g in self.goals]
+        lines += [_goal_line(g) for g in self.requested_goals]
+        if self.extra_goals:
+            extra = self.extra_outcome()
+            lines.append(f"restocking (not requested): {extra['status']} - {len(extra['achieved'])} of "
+                         f"{len(self.extra_goals)} goals achieved")
+            lines += [_goal_line(g) for g in self.extra_goals]
         lines += [f"  failure: {f.action} -> {f.cause} {' '.join(f.objects)} {f.message}".rstrip() for f in self.failures]
         lines.append("time: " + ", ".join(f"{name} {self.timings.get(name, 0.0):.2f}s" for name in COMPONENTS))
         return "\n".join(lines)
@@ -202,6 +244,8 @@ class ExecutionReport:
             "success": self.success,
             "status": self.status,
             "message": self.message,
+            "requested": self.requested_outcome(),
+            "extra": self.extra_outcome(),
             "timings": self.timings,
             "final_state": self.final_state,
         }
@@ -228,6 +272,20 @@ def _apply_record(report: ExecutionReport, record: dict[str, Any]) -> None:
     elif kind == "summary":
         report.success, report.status, report.message = record["success"], record["status"], record["message"]
         report.timings, report.final_state = record["timings"], record["final_state"]
+
+
+def _outcome_of(goals: list[dict[str, Any]]) -> dict[str, Any]:
+    """Achieved formulas, and the goals not achieved with their status and reason."""
+    return {
+        "achieved": [g["formula"] for g in goals if g["status"] == "ACHIEVED"],
+        "not_achieved": [{"formula": g["formula"], "status": g["status"], "reason": g.get("reason", "")}
+                         for g in goals if g["status"] != "ACHIEVED"],
+    }
+
+
+def _goal_line(goal: dict[str, Any]) -> str:
+    return (f"  goal {goal['formula']} ({goal['kind']}, priority {goal['priority']}): {goal['status']}"
+            + (f" - {goal['reason']}" if goal.get("reason") else ""))
 
 
 def _jsonable(value: Any) -> Any:

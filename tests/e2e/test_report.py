@@ -64,3 +64,39 @@ def test_the_summary_names_each_goal_its_status_and_the_time_per_component():
     text = report.summary_text()
     assert "goal (on coffee_can_1 counter_1) (order, priority 10): GAVE_UP - coffee_can_1 not found at display_1, storage_1" in text
     assert "task 0.50s" in text
+
+
+def _goal(formula: str, kind: str, status: str, requested: bool, reason: str = "") -> dict:
+    return {"formula": formula, "kind": kind, "priority": 10 if requested else 1, "requested": requested,
+            "status": status, "reason": reason}
+
+
+def test_restocking_not_requested_is_an_outcome_of_its_own(tmp_path):
+    path = tmp_path / "run.jsonl"
+    report = ExecutionReport(goal="(on coffee_can_1 counter_1)")
+    report.save(path)
+    report.add_goal(_goal("(on coffee_can_1 counter_1)", "order", "ACHIEVED", True))
+    report.add_goal(_goal("(on soda_can_1 display_1)", "replenish", "GAVE_UP", False, "soda_can_1 not found at storage_1"))
+    report.finish(success=True, status="SUCCESS")
+
+    assert report.success and not report.all_achieved
+    assert report.extra_outcome() == {"status": "FAILED", "achieved": [], "not_achieved": [
+        {"formula": "(on soda_can_1 display_1)", "status": "GAVE_UP", "reason": "soda_can_1 not found at storage_1"}]}
+    summary = json.loads(path.read_text().splitlines()[-1])
+    assert summary["requested"] == {"status": "SUCCESS", "achieved": ["(on coffee_can_1 counter_1)"], "not_achieved": []}
+    assert summary["extra"]["status"] == "FAILED"
+    lines = report.summary_text().splitlines()
+    assert lines[1] == "status: SUCCESS"
+    restocking = lines.index("restocking (not requested): FAILED - 0 of 1 goals achieved")
+    assert lines[restocking + 1].startswith("  goal (on soda_can_1 display_1) (replenish, priority 1): GAVE_UP")
+    loaded = ExecutionReport.load(path)
+    assert loaded.success and loaded.extra_outcome() == report.extra_outcome()
+
+
+def test_a_run_without_restocking_has_no_extra_outcome_and_no_restocking_line():
+    report = ExecutionReport(goal="(on coffee_can_1 counter_1)")
+    report.add_goal({"formula": "(on coffee_can_1 counter_1)", "kind": "order", "priority": 10, "status": "ACHIEVED"})
+    report.finish(success=True, status="SUCCESS")
+    assert report.extra_outcome()["status"] == "NONE" and report.all_achieved
+    assert report.requested_goals == report.goals  # records without the flag (older files) count as requested
+    assert "restocking" not in report.summary_text()
