@@ -5,6 +5,13 @@
     knowplan query SCENE "on_physical(X, display_1)"
     knowplan bench NAME [--json]
     knowplan backends                     the names each pluggable part accepts
+
+Exit codes: 0 done; 1 not achieved; 2 bad input or an error that ended the run (one line
+``knowplan: DomainError: ...``; a ``--report`` file still ends with its summary record,
+status ABORTED); 130 interrupted (status INTERRUPTED). ``plan`` exits 0 when the
+requested goal was achieved: restocking the idle robot does afterwards is reported on a
+line of its own and does not change the exit code. ``demo`` exits 0 only when the whole
+scenario was achieved, restocking included, since restocking is part of what it shows.
 """
 
 from __future__ import annotations
@@ -104,13 +111,13 @@ def _run_demo(arguments) -> int:
     with _engine(arguments, arguments.scene) as engine:
         report = run_demo(engine, printer=print)
     print(report.summary_text())
-    return 0 if report.success else 1
+    return 0 if report.all_achieved else 1  # the demo shows restocking too: it must work
 
 
 def _run_plan(arguments) -> int:
     with _engine(arguments, arguments.scene) as engine:
         engine.post_goal(arguments.goal)
-        report = engine.run()
+        report = engine.run()  # the idle robot may restock afterwards; that is not the requested goal
     print(report.summary_text())
     return 0 if report.success else 1
 

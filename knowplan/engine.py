@@ -94,6 +94,7 @@ class Engine:
             raise
         self.report = ExecutionReport(scene=self.scene.name, seed=self.seed)
         self._posted: list[str] = []
+        self._requested: set[int] = set()  # seqs of the goals posted through this Engine
         self.report_path = Path(report_path) if report_path else None
         self.snapshots = Path(snapshots) if snapshots else None
         self.on_action = on_action
@@ -103,15 +104,25 @@ class Engine:
     def post_goal(self, goal: str, priority: int | None = None, *, kind: str = "order", name: str = ""):
         """Queue a PDDL goal over KB individuals, e.g. ``"(on coffee_can_1 counter_1)"``."""
         queued = self.manager.post_goal(goal, priority, kind=kind, name=name)
-        self._posted.append(queued.formula)
+        self._note_requested(queued)
         return queued
 
     def order(self, item_class: str, *, to: str | None = None, priority: int | None = None):
         """Order an item of ``item_class`` (an ontology class) delivered to ``to``."""
         options = {} if priority is None else {"priority": priority}
         queued = self.manager.order(item_class, to=to, **options)
-        self._posted.append(queued.formula)
+        self._note_requested(queued)
         return queued
+
+    def _note_requested(self, goal) -> None:
+        """Remember a goal the user posted: the report's outcome is about these."""
+        self._posted.append(goal.formula)
+        self._requested.add(goal.seq)
+
+    def _is_requested(self, goal) -> bool:
+        """Posted by the user, or anything but restocking (only the Task Manager posts goals
+        on its own, and those are of kind "replenish")."""
+        return goal.seq in self._requested or goal.kind != "replenish"
 
     def survey(self) -> None:
         """Drive to each furniture and look at each of its levels, telling the KB what is seen.
@@ -137,36 +148,70 @@ class Engine:
     def run(self, until_idle: bool = True) -> ExecutionReport:
         """Serve the queued goals (and, with ``until_idle``, due replenishment) to the end.
 
-        Each call returns a new report (``self.report``) covering that run only.
+        Each call returns a new report (``self.report``) covering that run only. Its
+        ``success`` says whether the goals posted through ``post_goal``/``order`` were
+        achieved; restocking the manager posted on its own is reported apart (extra goals).
+        Whatever error ends the run, the report still gets its summary record (status
+        INTERRUPTED or ABORTED, naming the error), then the error propagates.
         """
         self.report = ExecutionReport(goal=" ".join(self._posted), scene=self.scene.name, seed=self.seed)
         self._posted = []
         if self.report_path:
             self.report.save(self.report_path)
+        first = len(self.manager.reports)  # the manager's reports before this run are not this run's
         status, message = "SUCCESS", ""
         try:
             goal_reports = self.manager.run(until_idle=until_idle)
-        except KeyboardInterrupt:
-            self.report.finish(success=False, status="INTERRUPTED", message="interrupted by the user",
-                               final_state=self._final_state())
-            raise
         except PlanNotFound as error:
-            goal_reports, status, message = list(self.manager.reports), "PLAN_NOT_FOUND", str(error)
+            goal_reports, status, message = self.manager.reports[first:], "PLAN_NOT_FOUND", str(error)
+        except BaseException as error:
+            self._abort(error, self.manager.reports[first:])
+            raise
         for goal_report in goal_reports:
             self._record_goal(goal_report)
-        achieved = all(goal_report.success for goal_report in goal_reports) and status == "SUCCESS"
-        if not achieved and status == "SUCCESS":
-            failed = [g for g in goal_reports if not g.success]
-            status = failed[0].status.name if failed else "FAILED"
-            message = "; ".join(f"{g.goal.formula}: {g.reason or g.status.value}" for g in failed)
-        self.report.finish(success=achieved, status=status, message=message, final_state=self._final_state())
+        if status == "SUCCESS":
+            status, message = self._requested_status(goal_reports)
+        self.report.finish(success=status == "SUCCESS", status=status, message=message,
+                           final_state=self._final_state())
         return self.report
 
-    def _record_goal(self, goal_report: GoalReport) -> None:
+    def _requested_status(self, goal_reports: list[GoalReport]) -> tuple[str, str]:
+        """SUCCESS when every requested goal was achieved; else the first failed one's
+        status and why each failed. A requested goal still queued (the manager ran out of
+        steps) is not achieved either."""
+        failed = [g for g in goal_reports if self._is_requested(g.goal) and not g.success]
+        unfinished = [e.goal for e in self.manager.queue + [self.manager.current]
+                      if e is not None and self._is_requested(e.goal)]
+        if not failed and not unfinished:
+            return "SUCCESS", ""
+        message = "; ".join([f"{g.goal.formula}: {g.reason or g.status.value}" for g in failed]
+                            + [f"{goal.formula}: not finished" for goal in unfinished])
+        return (failed[0].status.name if failed else "UNFINISHED"), message
+
+    def _abort(self, error: BaseException, finished: list[GoalReport]) -> None:
+        """Close the report of a run an error ended: the goals finished so far, the goal
+        that was running (status INTERRUPTED or ABORTED), and the summary naming the error."""
+        if isinstance(error, KeyboardInterrupt):
+            status, message = "INTERRUPTED", "interrupted by the user"
+        else:
+            status, message = "ABORTED", f"{type(error).__name__}: {error}"
+        for goal_report in finished:
+            self._record_goal(goal_report)
+        if self.manager.current is not None:
+            self._record_goal(self.manager.current.report, status=status, reason=message)
+        try:
+            final_state = self._final_state()
+        except Exception as failure:  # the error may have left the KB unreadable: still write the summary
+            final_state = {"error": f"{type(failure).__name__}: {failure}"}
+        self.report.finish(success=False, status=status, message=message, final_state=final_state)
+
+    def _record_goal(self, goal_report: GoalReport, *, status: str | None = None, reason: str | None = None) -> None:
+        """One goal record; ``status``/``reason`` override the manager's for a goal an error cut short."""
         goal = goal_report.goal
         self.report.add_goal({
             "formula": goal.formula, "name": goal.name, "kind": goal.kind, "priority": goal.priority,
-            "status": goal_report.status.name, "reason": goal_report.reason, "replans": goal_report.replans,
+            "requested": self._is_requested(goal), "status": status or goal_report.status.name,
+            "reason": goal_report.reason if reason is None else reason, "replans": goal_report.replans,
             "preempted": goal_report.preempted, "actions": [str(a) for a in goal_report.actions],
         })
         self.report.add_time("kb", goal_report.timings.get("kb", 0.0))

@@ -36,7 +36,8 @@ def test_idle_robot_restocks_the_display_and_an_order_placed_meanwhile_is_served
 
     restock_formula, order_formula = restock[0].formula, ordered[0].formula
     assert _goal_sequence(report) == [restock_formula, order_formula, restock_formula]
-    assert report.success, report.summary_text()
+    assert report.all_achieved, report.summary_text()  # the order (requested) and the restock (extra)
+    assert [g["requested"] for g in report.goals] == [True, False]
     assert engine.kb.ask("on_physical", "milk_carton_1", "display_1") == [{}]
     assert engine.kb.ask("on_physical", "coffee_can_1", "counter_1") == [{}]
     statuses = {goal["formula"]: goal for goal in report.goals}
@@ -60,7 +61,7 @@ def test_the_store_demo_serves_both_orders_and_then_restocks_the_display(engine_
 
     engine = engine_factory("grocery")
     report = run_demo(engine, printer=lambda line: None)
-    assert report.success, report.summary_text()
+    assert report.all_achieved, report.summary_text()  # what `knowplan demo` exits 0 on
     kinds = [(goal["kind"], goal["status"]) for goal in report.goals]
     assert ("order", "ACHIEVED") in kinds and kinds.count(("order", "ACHIEVED")) == 2
     assert any(kind == "replenish" for kind, _ in kinds)
