@@ -455,6 +455,10 @@ class KnowledgeBase:
                 raise QueryError(f"The size of {id!r} is unknown (not given a priori, never perceived)")
             return individual.size
 
+    def a_priori_size_of(self, id: str) -> tuple[float, float, float] | None:
+        """The size the scene gave before any perception (noise-free), None if not given."""
+        return self._individual(id).size
+
     def mass_of(self, id: str) -> float | None:
         return self._individual(id).mass
 

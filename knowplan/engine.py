@@ -87,7 +87,7 @@ class Engine:
                                      shape_of=shapes.get, params=_tmi_params(tmi_params))
             self.domain = DOMAIN_OF_ROBOT.get(self.scene.robot.model, "fulfillment")
             self.manager = TaskManager(self.kb, _Recorder(self), planner=TaskPlanner(self.domain, engine=planner),
-                                       mode=mode, robot=self.scene.robot.id)
+                                       mode=mode, robot=self.scene.robot.id, grip_problem=self.tmi.grip_problem)
         except BaseException:
             if self.kb is not None:
                 self.kb.close()

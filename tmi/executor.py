@@ -104,6 +104,21 @@ class TaskMotionExecutor:
         args = spec.bind(action.args)
         return self._handlers[action.name].perform(spec, args, self._new_run(action))
 
+    def grip_problem(self, item: str) -> str | None:
+        """Why the gripper cannot hold ``item`` from any side (its known size), or None.
+
+        The Task Manager asks this before planning, so an item too wide is planned around
+        (never relocated, never tried) instead of failing NO_GRASP at every replan.
+        """
+        size = self.ctx.kb.a_priori_size(item)  # perceived sizes carry noise
+        if size is None:
+            return None
+        width, gripper = min(size[:2]), self.ctx.gripper
+        if gripper.fits(width):
+            return None
+        return (f"{item} is {width:.3f} m wide; the gripper closes on {gripper.min_opening:.3f}.."
+                f"{gripper.max_opening - 2 * gripper.margin:.3f} m")
+
     def plan_pick(self, item: str, place: str = "") -> tuple[Outcome, dict | None]:
         """Plan (do not execute) a pick of ``item``: the outcome of planning and the motions.
 

@@ -17,7 +17,7 @@ __all__ = ["KbView", "REQUIRED_KB_METHODS"]
 
 #: the knowledge-base methods the TMI calls (``kb.KnowledgeBase`` has them all)
 REQUIRED_KB_METHODS = (
-    "ask", "pose_of", "size_of", "individuals", "furniture_info", "hand_state",
+    "ask", "pose_of", "size_of", "a_priori_size_of", "individuals", "furniture_info", "hand_state",
     "perceive", "forget_pose", "grasped", "released", "set_hand", "set_robot_base",
 )
 
@@ -44,6 +44,14 @@ class KbView:
             return tuple(float(v) for v in self.kb.size_of(individual))
         except QueryError:
             return None
+
+    def a_priori_size(self, individual: str) -> tuple[float, float, float] | None:
+        """The size known before perception (the scene's), None when not given or unknown."""
+        try:
+            size = self.kb.a_priori_size_of(individual)
+        except QueryError:
+            return None
+        return None if size is None else tuple(float(v) for v in size)
 
     def ask(self, predicate: str, *args: Any) -> list[dict[str, Any]]:
         return self.kb.ask(predicate, *args)

@@ -18,9 +18,9 @@ robot:
 furniture:
   - {id: counter_1, cls: Counter, pose: {x: 1.5, y: 2.5, yaw: -1.5707963}, size: [0.6, 1.2, 0.75],
      levels: [0.75], colour: [0.55, 0.42, 0.3]}
-  - {id: display_1, cls: Shelf, pose: {x: 0.0, y: 0.0, yaw: 0.0}, size: [0.4, 1.0, 1.55],
+  - {id: display_1, cls: Shelf, roles: [display], pose: {x: 0.0, y: 0.0, yaw: 0.0}, size: [0.4, 1.0, 1.55],
      levels: [0.45, 0.80, 1.15], board: 0.02, colour: [0.85, 0.8, 0.7]}
-  - {id: storage_1, cls: Shelf, pose: {x: 3.0, y: -2.5, yaw: 3.1415927}, size: [0.4, 1.0, 1.55],
+  - {id: storage_1, cls: Shelf, roles: [storage], pose: {x: 3.0, y: -2.5, yaw: 3.1415927}, size: [0.4, 1.0, 1.55],
      levels: [0.45, 0.80, 1.15], board: 0.02, colour: [0.6, 0.65, 0.7]}
 
 items:
