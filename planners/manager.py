@@ -30,16 +30,17 @@ from __future__ import annotations
 
 import itertools
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable
 
 from kb.errors import DomainError, PlanNotFound
-from planners.actions import Action, Cause, Executor, Outcome
-from planners.attempts import Attempt, AttemptLog
+from planners.actions import Action, Executor, Outcome
+from planners.attempts import AttemptLog
+from planners.giving_up import GivingUp
 from planners.goals import ORDER_PRIORITY, REPLENISH_PRIORITY, Goal, GoalReport, GoalStatus
 from planners.reactions import Reactor
 from planners.recovery import FIND, MOVE, Reaction, load_recovery
-from planners.state import BASE_BLOCKED, BASE_NEAR, MAX_UNCOVER, MOVED_FOR, told_answers, storage_places, symbolic_state
+from planners.state import MAX_UNCOVER, storage_places, symbolic_state
 from planners.task import Plan, SymbolicState, TaskPlanner, check_name, parse_goal
 
 
@@ -59,7 +60,7 @@ def _home_of(kb: Any) -> str:
     return homes[0]
 
 
-class TaskManager:
+class TaskManager(GivingUp):
     """Manages goals for one robot and drives an ``Executor`` through plans.
 
     Parameters: ``kb`` the KnowledgeBase; ``executor`` anything with ``execute(action)``;
@@ -234,68 +235,20 @@ class TaskManager:
                 entry.remaining = None
             return False
         report.failures.append(outcome)
+        base = self._base_location()  # where the base stood, before the reaction moves the belief
         reaction = self._record_failure(outcome)
         entry.remaining = None
         if not reaction.replan:  # recovery.yaml: this failure ends the goal (like the replan limit)
             report.status = GoalStatus.FAILED
             report.reason = f"no recovery from {outcome.cause.name if outcome.cause else 'failure'} at {outcome.action}"
             return True
-        exhausted = self._exhausted(outcome)
+        exhausted = self._exhausted(outcome, base)
         if exhausted is not None:
             return self._other_option(entry, exhausted.describe(self.attempts.limit))
         if self._over_replan_limit(report):
             report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"
             return True
         return False
-
-    def _exhausted(self, outcome: Outcome) -> Attempt | None:
-        """The failed attempt when it failed as often as the log allows under unchanged
-        conditions (base motions have their own detours in recovery.yaml)."""
-        role = self.recovery.role(outcome.action)
-        if role is not None and role.kind == MOVE:
-            return None
-        return self.attempts.failed(outcome, self._base_location())
-
-    def _base_location(self) -> str:
-        near = [a["I"] for a in told_answers(self.kb, BASE_NEAR, self.robot, "I")]
-        at = near or sorted(a["F"] for a in self.kb.ask("robot_at", self.robot, "F"))
-        return ", ".join(at) or "the aisle"
-
-    def _other_option(self, entry: _Running, reason: str) -> bool:
-        """The goal's way is exhausted: an order of a class takes another instance (False: go on),
-        else the goal is given up at once with ``reason`` and the robot goes home (True)."""
-        goal, report = entry.goal, entry.report
-        if goal.cls and goal.item and goal.to:
-            goal.dropped.append(goal.item)
-            try:
-                item = self._resolve(goal.cls, goal.to, exclude=set(goal.dropped))
-            except DomainError:
-                item = None
-            if item is not None:
-                report.reason = f"{goal.item}: {reason}; ordered {item} instead"
-                goal.item, goal.formula = item, f"(on {item} {goal.to})"
-                entry.remaining = None
-                self.attempts.world_changed()
-                return False
-        report.reason, report.status = reason, GoalStatus.GAVE_UP
-        self._return_home(report)
-        return True
-
-    def _grip_problem_of_goal(self, goal: Goal, state: SymbolicState) -> str | None:
-        """Why an item the goal must move cannot be held at all (known before the first try)."""
-        try:
-            atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
-        except DomainError:
-            return None
-        for atom in atoms:
-            if atom in state.facts:
-                continue
-            for name in atom[1:]:
-                if state.objects.get(name) == "item" and not state.holds("holding", name):
-                    problem = self.grip_problem(name)
-                    if problem:
-                        return f"{problem} ({Cause.NO_GRASP.name}: no grasp fits, not tried)"
-        return None
 
     def _over_replan_limit(self, report: GoalReport) -> bool:
         """Count one replan; past the limit the goal has FAILED (the caller says why)."""
@@ -335,55 +288,6 @@ class TaskManager:
         if plan.actions:
             report.plans.append(plan)
         return plan
-
-    def _give_up(self, entry: _Running, state: SymbolicState, error: PlanNotFound) -> None:
-        """No plan: the item is nowhere left to look -> back home, empty-handed, say why."""
-        report, item = entry.report, entry.goal.item or self._sought_item(entry.goal, state)
-        searched = sorted(a["F"] for a in self.kb.ask("not_found", item, "F")) if item else []
-        if item and searched:
-            report.reason = f"{item} not found at {', '.join(searched)}"
-            moved = sorted(a["X"] for a in self.kb.ask(MOVED_FOR, "X", item))
-            if moved:
-                report.reason += f" (also looked behind {', '.join(moved)})"
-        else:
-            report.reason = f"no plan for {entry.goal.formula}: {error.status}"
-            blocked = sorted(a["T"] for a in self.kb.ask(BASE_BLOCKED, self.robot, "T"))
-            if blocked:
-                report.reason += f" (the base cannot reach {', '.join(blocked)})"
-        report.status = GoalStatus.GAVE_UP if searched else GoalStatus.FAILED
-        self._return_home(report)
-        return None
-
-    def _sought_item(self, goal: Goal, state: SymbolicState) -> str | None:
-        """The first item a goal formula names that is neither held nor located (searched for)."""
-        try:
-            atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
-        except DomainError:
-            return None
-        for atom in atoms:
-            for name in atom[1:]:
-                if state.objects.get(name) == "item" and not state.holds("holding", name) \
-                        and not any(f[0] == "on" and f[1] == name for f in state.facts):
-                    return name
-        return None
-
-    def _return_home(self, report: GoalReport) -> None:
-        """Plan and run `(robot_at robot home) (hand_empty robot)`; failures are only recorded."""
-        formula = f"(and (robot_at {self.robot} {self.home}) (hand_empty {self.robot}))"
-        for _ in range(self.max_replans + 1):
-            try:
-                plan = self.planner.plan(self._state(report), formula)
-            except PlanNotFound:
-                report.reason += "; could not return home"
-                return
-            if not plan.actions:
-                return
-            for action in plan.actions:
-                outcome = self._execute(action, report)
-                if not outcome.success:
-                    report.failures.append(outcome)
-                    self._record_failure(outcome)
-                    break
 
     def _execute(self, action: Action, report: GoalReport) -> Outcome:
         action = self.reactor.before(action)  # a blocked base target: its detour instead
