@@ -62,19 +62,21 @@ class GivingUp:
 
     def _grip_problem_of_goal(self, goal: Goal, state: SymbolicState) -> str | None:
         """Why an item the goal must move cannot be held at all (known before the first try)."""
+        for name in self._unheld_goal_items(goal, state, pending_only=True):
+            problem = self.grip_problem(name)
+            if problem:
+                return f"{problem} ({Cause.NO_GRASP.name}: no grasp fits, not tried)"
+        return None
+
+    def _unheld_goal_items(self, goal: Goal, state: SymbolicState, *, pending_only: bool = False) -> list[str]:
+        """Items the goal formula names that are not in the hand (in atoms not yet true, with
+        ``pending_only``)."""
         try:
             atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
         except DomainError:
-            return None
-        for atom in atoms:
-            if atom in state.facts:
-                continue
-            for name in atom[1:]:
-                if state.objects.get(name) == "item" and not state.holds("holding", name):
-                    problem = self.grip_problem(name)
-                    if problem:
-                        return f"{problem} ({Cause.NO_GRASP.name}: no grasp fits, not tried)"
-        return None
+            return []
+        return [name for atom in atoms if not (pending_only and atom in state.facts) for name in atom[1:]
+                if state.objects.get(name) == "item" and not state.holds("holding", name)]
 
     def _give_up(self, entry: _Running, state: SymbolicState, error: PlanNotFound) -> None:
         """No plan: the item is nowhere left to look -> back home, empty-handed, say why."""
@@ -96,16 +98,8 @@ class GivingUp:
 
     def _sought_item(self, goal: Goal, state: SymbolicState) -> str | None:
         """The first item a goal formula names that is neither held nor located (searched for)."""
-        try:
-            atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
-        except DomainError:
-            return None
-        for atom in atoms:
-            for name in atom[1:]:
-                if state.objects.get(name) == "item" and not state.holds("holding", name) \
-                        and not any(f[0] == "on" and f[1] == name for f in state.facts):
-                    return name
-        return None
+        located = {f[1] for f in state.facts if f[0] == "on"}
+        return next((name for name in self._unheld_goal_items(goal, state) if name not in located), None)
 
     def _return_home(self, report: GoalReport) -> None:
         """Plan and run `(robot_at robot home) (hand_empty robot)`; failures are only recorded."""
