@@ -14,8 +14,9 @@ Mapping (KB -> PDDL):
   close to it); every furniture -> ``(can_approach F)``
 - ``believed_at(I, F)`` minus told ``not_found(I, F)`` -> ``(candidate I F)``; when every
   believed place is ruled out (or there is none), the next furniture in search order is the
-  candidate: where other instances of the class are stocked, then the storage (IV.D.1), then
-  by distance from the base (``_SearchOrder``): every furniture is searched
+  candidate: where other instances of the class are stocked, then the storage (IV.D.1); then
+  behind what may hide it there (below); then every other furniture by distance from the
+  base (``_SearchOrder``), and behind what may hide it there: every furniture is searched
 - still nowhere to look, "the item could be occluded by other objects": the first
   ``may_hide(X, I)`` (KB rule) at a ruled-out place, X not yet moved for I (told
   ``moved_for(X, I)``), at most ``max_uncover`` removals per item -> ``(candidate I F)``
@@ -187,14 +188,15 @@ def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[st
         if state.holds("holding", item) or any(state.holds("on", item, p) for p in places):
             continue  # held or located: nothing to search for
         open_places = believed[item] - ruled_out[item]
-        if not open_places:  # every furniture, in search order (IV.D.1: "could be in the storage")
-            open_places = set(order.places(item)[:1]) - ruled_out[item]
-        if not open_places:  # "KM inferred that the item could be occluded by other objects"
-            found = _hider(kb, state, item, order.places(item, ruled_out=set()), ruled_out[item], max_uncover,
-                           unholdable)
-            if found:
-                hidden_by[item], place = found
-                open_places = {place}
+        for likely in (True, False):  # where it is likely, behind what may hide it there; then anywhere
+            if not open_places:  # IV.D.1: "KM reasoned that the item could be in the storage"
+                open_places = set(order.places(item, likely=likely)[:1])
+            if not open_places:  # "KM inferred that the item could be occluded by other objects"
+                seen_at = order.places(item, likely=likely, ruled_out=set())
+                found = _hider(kb, state, item, seen_at, ruled_out[item], max_uncover, unholdable)
+                if found:
+                    hidden_by[item], place = found
+                    open_places = {place}
         for place in sorted(open_places):
             state.add("candidate", item, place)
     return hidden_by
@@ -203,8 +205,9 @@ def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[st
 class _SearchOrder:
     """Where to look for an item not seen where it is believed: every furniture, ordered by
     belief, then where its class is stocked (another instance believed or seen there), then
-    the storage, then by distance from the base. One place is offered to the planner at a
-    time, so the robot looks in this order (the planner has no action costs)."""
+    the storage (these are the *likely* places; behind what may hide it there comes next),
+    then every other furniture by distance from the base. One place is offered to the
+    planner at a time, so the robot looks in this order (the planner has no action costs)."""
 
     def __init__(self, kb: Any, state: SymbolicState, places: list[str], believed: dict[str, set[str]]):
         self.kb, self.state, self.all = kb, state, places
@@ -213,8 +216,9 @@ class _SearchOrder:
         self.distance = _distances_from_base(kb, state, places)
         self._ruled_out = {(a["I"], a["F"]) for a in _ask(kb, "not_found", "I", "F")}
 
-    def places(self, item: str, ruled_out: set[str] | None = None) -> list[str]:
-        """The furniture to look at for ``item``, best first, minus where it was not found."""
+    def places(self, item: str, *, likely: bool = False, ruled_out: set[str] | None = None) -> list[str]:
+        """The furniture to look at for ``item``, best first, minus where it was not found;
+        ``likely``: only where it is believed, its class stocked, or the storage."""
         if ruled_out is None:
             ruled_out = {place for (other, place) in self._ruled_out if other == item}
         cls = self.kb.class_of(item)
@@ -222,7 +226,8 @@ class _SearchOrder:
                    for place in self.believed[other] | _places_of(self.state, other)}
         rank = {place: (place not in self.believed[item], place not in stocked, place not in self.storage,
                         self.distance.get(place, 0.0), place) for place in self.all}
-        return sorted((place for place in self.all if place not in ruled_out), key=rank.__getitem__)
+        chosen = [place for place in self.all if place not in ruled_out and not (likely and all(rank[place][:3]))]
+        return sorted(chosen, key=rank.__getitem__)
 
 
 def _distances_from_base(kb: Any, state: SymbolicState, places: list[str]) -> dict[str, float]:
@@ -257,8 +262,8 @@ def _hider(kb: Any, state: SymbolicState, item: str, places: list[str], ruled_ou
         hider = answer["X"]
         if hider in moved or hider == item or hider in unholdable:
             continue
-        for place in places:
-            if place in ruled_out and state.holds("on", hider, place):
+        for place in places:  # a hider whose pose was forgotten (it slipped) is looked for again there
+            if place in ruled_out and place in _places_of(state, hider):
                 return hider, place
     return None
 

@@ -33,7 +33,7 @@ def test_plan_exits_0_when_the_order_is_delivered_though_the_restock_after_it_fa
     assert summary["extra"]["status"] == "FAILED" and summary["extra"]["achieved"] == []
     [restock] = summary["extra"]["not_achieved"]
     assert restock["formula"] == RESTOCK and restock["status"] == "GAVE_UP"
-    assert "soda_can_1 not found at storage_1" in restock["reason"]
+    assert "soda_can_1 not found at counter_1, display_1, storage_1" in restock["reason"]
 
     goals = {g["formula"]: g for g in ExecutionReport.load(report_path).goals}
     assert goals[ORDER]["requested"] and goals[ORDER]["status"] == "ACHIEVED"

@@ -44,8 +44,10 @@ def test_figure_17b_failed_pick_relocates_and_moves_base(planner, cause):
     assert report.status is GoalStatus.ACHIEVED
     names = plan_names(report.actions)
     assert names[:4] == FIG_17A[:4]
-    # after the failed pick: FindObj again, a new base pose close to the target, pick
-    assert names[4:] == ["FindObj", "MoveBase", "PickObject", "MoveBase", "ReleaseObject"]
+    # after the failed pick: perceive again (FindObj; after a slip the TMI has already
+    # looked where the item stood, recovery.yaml), a new base pose close to the target, pick
+    again = ["FindObj"] if cause is Cause.MOTION_FAILED else []
+    assert names[4:] == again + ["MoveBase", "PickObject", "MoveBase", "ReleaseObject"]
     assert report.replans == 1 and report.failures[0].cause is cause
 
 

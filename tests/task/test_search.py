@@ -42,8 +42,9 @@ def test_hidden_item_is_found_after_moving_what_may_hide_it(planner):
     assert report.status is GoalStatus.ACHIEVED
     actions = [str(a) for a in report.actions]
     finds = [a for a in actions if a.startswith("FindObj")]
+    # where it is believed, the storage, behind what may hide it there (before the counter)
     assert finds == ["FindObj(robot_1, coffee_can_1, display_1)", "FindObj(robot_1, coffee_can_1, storage_1)",
-                     "FindObj(robot_1, coffee_can_1, counter_1)", "FindObj(robot_1, coffee_can_1, display_1)"]
+                     "FindObj(robot_1, coffee_can_1, display_1)"]
     aside = actions.index("ReleaseAside(robot_1, cookie_box_2, display_1, coffee_can_1, coffee_can_1)")
     assert actions[aside - 1] == "PickObject(robot_1, cookie_box_2, display_1)"
     assert actions.index(finds[-1], aside) > aside

@@ -25,7 +25,7 @@ from tmi import poses as ps
 from tmi import recovery as rc
 from tmi.actions import steps as st
 from tmi.actions.base import ActionHandler
-from tmi.actions.looking import look_closely
+from tmi.actions.looking import look, look_closely
 from tmi.context import ActionRun, HeldState
 from tmi.library import ActionSpec
 
@@ -193,23 +193,33 @@ class PickObject(ActionHandler):
                 # the hand now holds the item: it moves with the hand from here on
                 memory.held = HeldState(item, grasp_ee.inverse().compose(pose), size, shape, pose)
             elif step.primitive == "check_grasp" and not st.holds(ctx, item, grasp.width):
-                return rc.grasp_lost(ctx, memory, item, run, "after closing the gripper")
-        return self._picked(item, grasp, attempt, run)
+                return self._lost(item, pose, run, "after closing the gripper")
+        return self._picked(item, pose, grasp, attempt, run)
+
+    def _lost(self, item: str, pose, run: ActionRun, when: str) -> Outcome:
+        """The grasp missed or slipped: the hand is made safe, then where the item stood is
+        looked at again, so the KB knows where it is now (or that it is not seen) before the
+        replan, and what may hide another item there is known again."""
+        outcome = rc.grasp_lost(self.ctx, self.memory, item, run, when)
+        look(self.ctx, np.asarray(pose.position), run)
+        return outcome
 
     def _stuck_on_way_out(self, item, support, grasp, attempt: st.Try, failure: Outcome, run: ActionRun) -> Outcome:
         """Stopped on a neighbour while carrying the item out: freed and carried home, or
         let go over its shelf, or (stuck in the hand) the KB is told it is held."""
         ctx, memory = self.ctx, self.memory
         if rc.free_and_carry(ctx, memory, support, attempt.goals.get("postgrasp"), failure.objects, run):
-            return self._picked(item, grasp, attempt, run)
+            return self._picked(item, memory.held.picked_at if memory.held else None, grasp, attempt, run)
         if rc.over(ctx, support):
             return rc.let_go(ctx, memory, item, failure, run)
         st.tell_held(ctx, item)  # the hand does hold it (stuck): the planner must put it down
         return failure
 
-    def _picked(self, item: str, grasp: gr.Grasp, attempt: st.Try, run: ActionRun) -> Outcome:
+    def _picked(self, item: str, pose, grasp: gr.Grasp, attempt: st.Try, run: ActionRun) -> Outcome:
         if not st.holds(self.ctx, item, grasp.width):
-            return rc.grasp_lost(self.ctx, self.memory, item, run, "after lifting it")
+            if pose is None:
+                return rc.grasp_lost(self.ctx, self.memory, item, run, "after lifting it")
+            return self._lost(item, pose, run, "after lifting it")
         st.tell_held(self.ctx, item)
         return run.ok(f"picked {item} at yaw {math.degrees(attempt.yaw):.0f} deg after {run.tries} tries")
 

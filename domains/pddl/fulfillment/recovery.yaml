@@ -54,7 +54,8 @@ reactions:
     NO_GRASP: [moved_for_hidden, forget_pose, forget_base_near]
     BLOCKED_BY: [occludes]
     OUT_OF_REACH: [detour_unreachable, unreachable_from, forget_base_near]
-    default: [forget_pose, forget_base_near]  # GRASP_LOST, MOTION_FAILED, NOT_FOUND, ...: Figure 17b
+    GRASP_LOST: [forget_base_near]  # the TMI looked where it stood after the slip: the KB knows
+    default: [forget_pose, forget_base_near]  # MOTION_FAILED, NOT_FOUND, ...: Figure 17b
   release:
     success: [released]
     BLOCKED_BY: {tell: [occludes], when_held: [no_release]}

@@ -17,6 +17,7 @@ reactions:
     NO_GRASP: [moved_for_hidden, forget_pose, forget_base_near]
     BLOCKED_BY: [occludes]
     OUT_OF_REACH: [detour_unreachable, unreachable_from, forget_base_near]
+    GRASP_LOST: [forget_base_near]  # the TMI looked where it stood after the slip: the KB knows
     default: [forget_pose, forget_base_near]
   release:
     success: [released]
