@@ -1,0 +1,2 @@
+TABLETOP_SITUATIONS=()
+def generate_tabletop(seed, **o): raise NotImplementedError
