@@ -25,9 +25,9 @@ TOP_ABOVE_M = 0.35
 SLOT_GAP_M = (0.16, 0.19)
 #: the lowest level at most this high, with a board above: its back row is out of the
 #: Panda's reach (its forearm meets the board above, as in grocery.yaml)
-LOW_LEVEL_M = 0.45
+LOW_LEVEL_M = 0.43
 #: the unreachable shelf's board above its lowest level comes at most this far above it
-LOW_GAP_M = 0.35
+LOW_GAP_M = 0.33
 #: free height kept above an item (the lift after closing, and some room for the fingers)
 LIFT_ROOM_M = 0.06
 

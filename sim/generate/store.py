@@ -9,9 +9,9 @@ The situations and how each is set up:
 - ``no_belief``: a front-row item on such a level, ``believed_at: null``.
 - ``too_wide``: a front-row item on such a level, at least 0.085 m wide from every side
   (the gripper holds 0.076 m): not achievable, the cause is ``NO_GRASP``.
-- ``unreachable``: a back-row item on a lowest level at most 0.45 m high under a board at
-  most 0.35 m above, with the front row around it empty: the Panda's forearm meets the
-  board above; not achievable, the cause is ``OUT_OF_REACH``.
+- ``unreachable``: an item against the back of a lowest level at most 0.43 m high under a
+  board at most 0.33 m above, with the front row around it empty: the Panda's forearm
+  meets the board above; not achievable, the cause is ``OUT_OF_REACH``.
 
 Ordered items' classes are unique in their world (no other item has them): an order by
 class then names the same item as the benchmark's order by id.
@@ -28,7 +28,7 @@ from sim.generate.common import (
     build_world, declared_class, item_leaf_classes, make_rng,
 )
 from sim.generate.layout import place_all
-from sim.generate.shelves import LOW_LEVEL_M, ShelfPlan, make_shelf
+from sim.generate.shelves import BOARD_M, DEPTH_M, LOW_LEVEL_M, ShelfPlan, make_shelf
 
 #: levels whose front row the arm reaches comfortably (the ordered items stand there)
 REACH_LEVEL_M = (0.6, 1.25)
@@ -138,6 +138,9 @@ def _unreachable(store: _Store) -> Order | None:
         return None
     shelf.blocked |= {(0, "front", s) for s in (slot - 1, slot, slot + 1)}
     item = store.place(shelf, 0, "back", slot, kind)
+    # against the back board rather than in the back row: a grasp there is deeper still
+    shelf.items[(0, "back", slot)]["placement"]["offset"][0] = _round(-(DEPTH_M / 2 - BOARD_M) + kind.size[0] / 2
+                                                                      + 0.005)
     return Order(item, "unreachable", False, CAUSES["unreachable"])
 
 
