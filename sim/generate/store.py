@@ -38,6 +38,8 @@ OCCLUDED_HEIGHT_M = (0.08, 0.14)
 #: an occluder is at least this much taller than what it hides
 OCCLUDER_TALLER_M = 0.05
 UNREACHABLE_HEIGHT_M = (0.08, 0.14)
+#: ordered items stand at least this far (slot centre) from a shelf's side boards
+SIDE_CLEARANCE_M = 0.12
 
 
 class _Store:
@@ -55,7 +57,10 @@ class _Store:
         return candidates[int(self.rng.integers(len(candidates)))]
 
     def reachable_front(self, shelf: ShelfPlan, level: int, slot: int) -> bool:
-        return REACH_LEVEL_M[0] <= shelf.levels[level] <= REACH_LEVEL_M[1] and shelf.free(level, "front", slot)
+        """A free front slot on a level in reach, clear of the sides (the hand needs room)."""
+        inner = shelf.entry["size"][1] / 2 - BOARD_M - SIDE_CLEARANCE_M
+        return (REACH_LEVEL_M[0] <= shelf.levels[level] <= REACH_LEVEL_M[1] and shelf.free(level, "front", slot)
+                and abs(shelf.slots[slot]) <= inner)
 
     def place(self, shelf: ShelfPlan, level: int, row: str, slot: int, kind, **believed) -> str:
         item_id = self.names.item(kind.cls)

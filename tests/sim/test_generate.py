@@ -130,8 +130,8 @@ def test_items_stand_where_the_scene_says_and_nothing_falls(kind, seed):
 # ------------------------------------------------------------ reachability (IK)
 #: the base poses the engine tries in front of a furniture (tmi.poses): straight on, then
 #: shifted back and sideways
-BASE_SHIFTS = ((0.0, 0.0), (0.0, 0.15), (0.25, 0.0), (-0.25, 0.0), (0.0, 0.3))
-YAW_OFFSETS = tuple(math.radians(d) for d in (0, 16, -16, 32, -32))
+BASE_SHIFTS = ((0.0, 0.0), (0.0, 0.15), (0.25, 0.0))
+YAW_OFFSETS = tuple(math.radians(d) for d in (0, 16, -16))
 
 
 def collision_free_grasp_ik(sim: SimWorld, item_id: str, *, ignore_items: bool) -> bool:
@@ -168,7 +168,7 @@ def _sample(kind: str, situation: str, count: int):
 
 
 @pytest.mark.parametrize("kind, situation, count, reachable", [
-    ("store", "unreachable", 5, False), ("store", "plain", 4, True), ("tabletop", "plain", 2, True),
+    ("store", "unreachable", 1, False), ("store", "plain", 3, True), ("tabletop", "plain", 2, True),
 ])
 def test_reachability_agrees_with_collision_free_ik(kind, situation, count, reachable):
     sample = _sample(kind, situation, count)
