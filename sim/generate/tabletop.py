@@ -88,12 +88,13 @@ def _table(rng, names: Names) -> dict:
 
 
 def _basket(rng, names: Names) -> dict:
-    """The home, beside the robot on its left or right, within reach."""
+    """The home, beside the robot on its left or right, within reach, its front (local +x)
+    turned toward the robot's side as in tabletop_clutter.yaml."""
     ontology = base_ontology()
     classes = [c for c in ontology.subclasses("Basket") if ontology.default_roles(c) <= {"home"}]
     side = 1.0 if rng.random() < 0.5 else -1.0
     return {"id": names.furniture("basket"), "cls": str(rng.choice(classes)), "roles": ["home"],
-            "pose": {"x": 0.0, "y": _round(side * rng.uniform(0.45, 0.50), 2), "yaw": round(side * math.pi / 2, 7)},
+            "pose": {"x": 0.0, "y": _round(side * rng.uniform(0.45, 0.50), 2), "yaw": round(-side * math.pi / 2, 7)},
             "size": [0.3, 0.44, 0.55], "levels": [0.50], "board": 0.015,
             "colour": [_round(v, 2) for v in rng.uniform(0.2, 0.6, 3)]}
 
