@@ -33,8 +33,8 @@ from knowplan.engine import Engine  # noqa: E402
 from sim.generate import CAUSES, SITUATIONS, generate_store, generate_tabletop  # noqa: E402
 
 #: words a report's goal reason or failure message uses for each cause
-CAUSE_WORDS = {"NO_GRASP": ("too wide", "no side grasp fits", "does not fit the opening"),
-               "OUT_OF_REACH": ("reach",)}
+CAUSE_WORDS = {"NO_GRASP": ("no_grasp", "too wide", "no side grasp fits", "does not fit the opening"),
+               "OUT_OF_REACH": ("out_of_reach", "reach")}
 
 
 def right_cause(situation: str, report) -> bool:

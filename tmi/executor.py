@@ -116,7 +116,7 @@ class TaskMotionExecutor:
         width, gripper = min(size[:2]), self.ctx.gripper
         if gripper.fits(width):
             return None
-        return (f"{item} is {width:.3f} m wide; the gripper closes on {gripper.min_opening:.3f}.."
+        return (f"{item} is too wide for the gripper: {width:.3f} m, it closes on {gripper.min_opening:.3f}.."
                 f"{gripper.max_opening - 2 * gripper.margin:.3f} m")
 
     def plan_pick(self, item: str, place: str = "") -> tuple[Outcome, dict | None]:
