@@ -24,6 +24,12 @@ twice (``BASE_BLOCKED``) is approached from the other side of the pair item / it
 furniture front; when that fails too it is told ``base_blocked(robot, target)``, it leaves
 the approachable targets, and the goal is replanned or given up with the reason.
 Both kinds of told facts last for the goal only.
+
+An attempt (action, cause, blamed objects, base location) that failed twice while nothing
+was moved is not replanned a third time (``planners.attempts``): an order of a class takes
+another instance, any other goal is given up at once with the cause (``planners.giving_up``).
+An item too wide for the gripper is known from its size before any try, and is never
+planned to be moved.
 """
 
 from __future__ import annotations
@@ -68,8 +74,10 @@ class TaskManager(GivingUp):
     replan on failure) or "online" (replan after every action); ``max_replans`` per goal;
     ``home`` where orders are delivered and the robot returns on give-up (default: the
     furniture the KB says ``has_role(F, home)``); the replenishment rule keeps each
-    ``display`` furniture stocked from the ``storage`` ones (KB roles); ``max_uncover`` how many items that may
-    hide a not-found item are moved aside to look behind them, per item (KB ``may_hide``).
+    ``display`` furniture stocked from the ``storage`` ones (KB roles); ``max_uncover`` how
+    many items that may hide a not-found item are moved aside to look behind them, per item
+    (KB ``may_hide``); ``grip_problem(item)`` why the gripper cannot hold an item at all
+    (the TMI's ``grip_problem``), None when it can.
     """
 
     def __init__(
