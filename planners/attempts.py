@@ -30,6 +30,11 @@ NEEDS = {
 }
 
 
+#: (action kind, cause) of an exhausted attempt naming no blocker: the arm does not get to
+#: the item from where the base can stand, whatever the planner's word for it was.
+UNREACHABLE = frozenset({("pick", Cause.MOTION_FAILED), ("pick", Cause.OUT_OF_REACH)})
+
+
 @dataclass(frozen=True)
 class Attempt:
     """One failed try: action (with its arguments), cause, the objects named, base location."""
@@ -43,12 +48,17 @@ class Attempt:
     def of(cls, outcome: Outcome, base: str) -> "Attempt":
         return cls(str(outcome.action), outcome.cause, tuple(sorted(outcome.objects)), base)
 
-    def describe(self, times: int) -> str:
+    def describe(self, times: int, kind: str = "") -> str:
+        """Why the option is exhausted; ``kind`` (the action's role) lets an unblocked pick
+        that found no motion twice be called what it is: out of reach."""
         cause = self.cause.name if self.cause else "failure"
         needs = NEEDS.get(self.cause, "a changed world")
         blame = f" by {', '.join(self.objects)}" if self.objects else ""
-        return (f"{self.action} failed {times} times with {cause}{blame} from {self.base} under unchanged "
+        text = (f"{self.action} failed {times} times with {cause}{blame} from {self.base} under unchanged "
                 f"conditions; a retry needs {needs}")
+        if (kind, self.cause) in UNREACHABLE and not self.objects:
+            return f"out of the arm's reach (OUT_OF_REACH): {text}"
+        return text
 
 
 @dataclass

@@ -252,7 +252,8 @@ class TaskManager(GivingUp):
             return True
         exhausted = self._exhausted(outcome, base)
         if exhausted is not None:
-            return self._other_option(entry, exhausted.describe(self.attempts.limit))
+            role = self.recovery.role(outcome.action)
+            return self._other_option(entry, exhausted.describe(self.attempts.limit, role.kind if role else ""))
         if self._over_replan_limit(report):
             report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"
             return True

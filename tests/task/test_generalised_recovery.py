@@ -64,6 +64,6 @@ def test_an_unreachable_item_takes_at_most_two_tries_per_base_option(planner):
     manager.post_goal("(on coffee_can_1 counter_1)")
     [report] = manager.run()
     assert report.status in (GoalStatus.GAVE_UP, GoalStatus.FAILED)
-    assert "OUT_OF_REACH" in report.reason
+    assert report.reason.startswith("out of the arm's reach (OUT_OF_REACH): ")
     assert len(_picks(report, "coffee_can_1")) <= 4
     assert kb.ask("grasped_by", "I", "H") == []

@@ -153,6 +153,7 @@ def test_a_failed_restock_is_not_posted_again_when_idle():
     # the same pick failing twice under unchanged conditions is not replanned a third time
     assert sum(a.name == "PickObject" for a in reports[0].actions) == 2
     assert "PickObject(robot_1, cookie_box_3, storage_1) failed 2 times with MOTION_FAILED" in reports[0].reason
+    assert reports[0].reason.startswith("out of the arm's reach (OUT_OF_REACH): ")  # no blocker, no motion
     assert manager.check_replenishment() == []
 
 
