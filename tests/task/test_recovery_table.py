@@ -123,8 +123,8 @@ def test_release_failed_with_the_item_dropped_forgets_its_pose_and_looks_again(p
     assert kb.ask("on_physical", "coffee_can_1", "counter_1") == [{}]
 
 
-@pytest.mark.parametrize("cause", [Cause.GRASP_LOST, Cause.NOT_FOUND])
-def test_a_failed_pick_forgets_the_pose_and_the_base_pose(planner, cause):
+def test_a_failed_pick_forgets_the_pose_and_the_base_pose(planner):
+    cause = Cause.NOT_FOUND
     fail = {("PickObject", "coffee_can_1"): [(cause, ())]}
     kb, executor = _world({"coffee_can_1": Spot("display_1", 1, 0.0)}, fail=fail)
     manager = TaskManager(kb, executor, planner=planner)
@@ -135,6 +135,20 @@ def test_a_failed_pick_forgets_the_pose_and_the_base_pose(planner, cause):
     assert "coffee_can_1" not in after["located"] and after["base_near"] == set()
     assert after["not_found"] == set()  # only FindObj tells not_found
     assert plan_names(report.plans[1])[:2] == ["FindObj", "MoveBase"]
+
+
+def test_a_slipped_grasp_keeps_the_pose_the_tmi_saw_again_and_forgets_the_base_pose(planner):
+    # after GRASP_LOST the TMI has looked where the item stood (tmi/actions/pick.py): the
+    # pose it told is kept, the base moves closer again, no FindObj first
+    fail = {("PickObject", "coffee_can_1"): [(Cause.GRASP_LOST, ())]}
+    kb, executor = _world({"coffee_can_1": Spot("display_1", 1, 0.0)}, fail=fail)
+    manager = TaskManager(kb, executor, planner=planner)
+    manager.order("CoffeeCan")
+    [report] = manager.run()
+    assert report.status is GoalStatus.ACHIEVED, report.reason
+    after = executor.after(report, _failed(report, Cause.GRASP_LOST))
+    assert "coffee_can_1" in after["located"] and after["base_near"] == set()
+    assert plan_names(report.plans[1])[:2] == ["MoveBase", "PickObject"]
 
 
 def test_not_found_at_find_tells_not_found_and_looks_in_storage(planner):
