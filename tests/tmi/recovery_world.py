@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import copy
 
+import pytest
+
 from planners.actions import Action
 from sim import FaultConfig
 
@@ -66,12 +68,17 @@ def assert_held(rig, item="soda_can_1"):
     assert rig.world.held_object() == item
 
 
-def assert_let_go(rig, item="soda_can_1"):
-    """The hand is empty and open; the item's pose is not believed until perceived again."""
+def assert_let_go(rig, item="soda_can_1", *, seen_again: bool = False):
+    """The hand is empty and open; the item's pose is not believed until perceived again
+    (``seen_again``: the TMI has looked, the KB believes it where it truly stands)."""
     assert rig.kb.ask("grasped_by", item, "H") == []
     hand = rig.kb.hand_state()
     assert hand["holding"] is None and not hand["closed"]
-    assert rig.kb.pose_of(item) is None
+    if seen_again:
+        truth = rig.world.ground_truth_pose(item).position
+        assert rig.kb.pose_of(item).position == pytest.approx(truth, abs=0.02)
+    else:
+        assert rig.kb.pose_of(item) is None
     assert rig.world.held_object() is None
 
 

@@ -168,7 +168,7 @@ def test_a_grasp_that_closes_on_nothing_is_lost_and_the_hand_backs_out(rig_facto
     assert outcome.message == "PickObject: soda_can_1 is not in the hand after closing the gripper (opening 0.000 m)"
     assert kinds(outcome) == ["reach_pregrasp", "approach_grasp", "lift", "postgrasp", "return_ready",
                               "back_out", "return_ready"]
-    assert_let_go(rig)
+    assert_let_go(rig, seen_again=True)  # the TMI looked where it stood: the wrong belief is corrected
     assert rig.world.ground_truth_pose("soda_can_1").position == pytest.approx(truth, abs=0.01)   # untouched
 
 
