@@ -6,7 +6,9 @@ Also holds the shared basics every package builds on: ``kb.errors``, ``kb.regist
 
 from kb.errors import QueryError
 from kb.geometry import Pose
-from kb.knowledge_base import COMPUTED_PREDICATES, GRAPH_RELATIONS, TOLD_PREDICATES, Const, KnowledgeBase
+from kb.export import GRAPH_RELATIONS
+from kb.knowledge_base import COMPUTED_PREDICATES, TOLD_PREDICATES, KnowledgeBase
+from kb.query_args import Const
 from kb.ontology import ONTOLOGY_LOADERS, Ontology, OntologyError, load_ontology
 from kb.prolog import Var
 

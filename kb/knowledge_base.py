@@ -12,19 +12,23 @@
 The Python side keeps the world model (individuals, a-priori facts, event
 history) and mirrors each change as facts into the KB's own Prolog module; the
 relations themselves (``on_physical``, ``occludes``, ...) are computed by the rules
-in ``kb/rules/*.pl`` at query time from the latest beliefs.
+in ``kb/rules/*.pl`` at query time from the latest beliefs. Argument conversion is in
+``kb.query_args``, direct look-ups in ``kb.lookups``, graph/SPARQL/snapshot in ``kb.export``.
 """
 
 from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any, Sequence
 
 from kb.errors import QueryError, SceneError
 from kb.geometry import Pose
 from kb.ontology import FURNITURE_ROLES, Ontology, OntologyExtension, load_ontology
+from kb.export import KnowledgeExport
+from kb.lookups import KnowledgeLookups
 from kb.prolog import Compound, PrologEngine, Var
+from kb.query_args import fact_arg, query_arg
 from kb.world import (
     Belief,
     Event,
@@ -35,7 +39,6 @@ from kb.world import (
     check_pose,
     check_size,
     check_time,
-    pose_to_dict,
 )
 
 #: Predicates computed by the rules (name -> arity); each also holds when told.
@@ -62,57 +65,11 @@ COMPUTED_PREDICATES: dict[str, int] = {
 }
 #: Predicates that hold only when told (other packages may declare more).
 TOLD_PREDICATES: dict[str, int] = {"not_found": 2, "unreachable_from": 2, "has_role": 2}
-#: Relations drawn as edges of the knowledge graph.
-GRAPH_RELATIONS = ("on_physical", "grasped_by", "inside", "in_front_of", "occludes", "robot_at")
 
 _NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
 
 
-def _is_variable_name(value: str) -> bool:
-    return bool(value) and (value[0].isupper() or value[0] == "_")
-
-
-class Const(str):
-    """A constant even when capitalised: ``kb.ask("instance_of", "X", Const("Item"))``."""
-
-
-def _query_arg(value: Any) -> Any:
-    """ask() convention: Var or capitalised string = variable; anything else a constant.
-
-    ``Const("Item")`` and a Prolog-quoted string ``"'Item'"`` are constants."""
-    if isinstance(value, Var):
-        return value
-    if isinstance(value, Const):
-        return str(value)
-    if isinstance(value, str):
-        if len(value) >= 2 and value[0] == value[-1] == "'":
-            return value[1:-1]
-        return Var(value) if _is_variable_name(value) else value
-    if isinstance(value, (list, tuple)):
-        return [_query_arg(item) for item in value]
-    if isinstance(value, (bool, int, float)):
-        return value
-    if hasattr(value, "__float__"):
-        return float(value)
-    raise QueryError(f"Query argument {value!r} ({type(value).__name__}): expected str, number, list or Var")
-
-
-def _fact_arg(value: Any, predicate: str) -> Any:
-    """tell() arguments are constants; ids must be printable."""
-    if isinstance(value, Var):
-        raise QueryError(f"tell({predicate}, ...): arguments must be constants, got variable {value.name}")
-    if isinstance(value, str):
-        if any(ord(ch) < 32 or ord(ch) == 127 for ch in value):
-            raise QueryError(f"tell({predicate}, ...): argument {value!r} contains control characters")
-        return value
-    if isinstance(value, (list, tuple)):
-        return [_fact_arg(item, predicate) for item in value]
-    if isinstance(value, (bool, int, float)):
-        return value
-    raise QueryError(f"tell({predicate}, ...): argument {value!r}: expected str, number or list")
-
-
-class KnowledgeBase:
+class KnowledgeBase(KnowledgeLookups, KnowledgeExport):
     """One knowledge base: its ontology, world model and Prolog module.
 
     Parameters
@@ -383,7 +340,7 @@ class KnowledgeBase:
         e.g. ``kb.ask("on_physical", "Top", "display_1") -> [{"Top": "coffee_can_1"}]``;
         a ground query answers ``[{}]`` (true) or ``[]`` (false)."""
         self._check_predicate(predicate, len(args))
-        converted = [_query_arg(arg) for arg in args]
+        converted = [query_arg(arg) for arg in args]
         if predicate == "instance_of" and isinstance(args[1], str) and not isinstance(args[1], Var) \
                 and args[1] in self.ontology.parents:
             converted[1] = str(args[1])  # a class name in the class position is the class, not a variable
@@ -406,7 +363,7 @@ class KnowledgeBase:
         """Assert ``predicate(args...)`` (all constants). For a computed predicate the told fact holds
         in addition to what the rules compute."""
         self._check_predicate(predicate, len(args))
-        goal = Compound(predicate, tuple(_fact_arg(arg, predicate) for arg in args))
+        goal = Compound(predicate, tuple(fact_arg(arg, predicate) for arg in args))
         with self._lock:
             self._op("tell_fact" if predicate in self._told else "tell_computed", goal)
 
@@ -414,7 +371,7 @@ class KnowledgeBase:
         """Remove told facts matching ``predicate(args...)`` (``Var`` / capitalised strings match anything).
         Computed relations cannot be retracted: change the world model instead."""
         self._check_predicate(predicate, len(args))
-        goal = Compound(predicate, tuple(_query_arg(arg) for arg in args))
+        goal = Compound(predicate, tuple(query_arg(arg) for arg in args))
         with self._lock:
             self._op("retract_fact" if predicate in self._told else "retract_computed", goal)
 
@@ -431,128 +388,3 @@ class KnowledgeBase:
         with self._lock:
             self._told[predicate] = arity
             self._op("declare", predicate, arity)
-
-    # ---------------------------------------------------- direct look-ups
-    def pose_of(self, id: str) -> Pose | None:
-        """The believed pose (items), the a-priori pose (furniture), the base pose (robots); None if unknown."""
-        with self._lock:
-            individual = self._individual(id)
-            if id in self._beliefs:
-                return self._beliefs[id].pose
-            if individual.pose is not None:
-                return individual.pose
-            if id in self._robot_base:
-                return self._robot_base[id][0]
-            return None
-
-    def size_of(self, id: str) -> tuple[float, float, float]:
-        """The believed size (latest perception) or the a-priori size."""
-        with self._lock:
-            individual = self._individual(id)
-            if id in self._beliefs:
-                return self._beliefs[id].size
-            if individual.size is None:
-                raise QueryError(f"The size of {id!r} is unknown (not given a priori, never perceived)")
-            return individual.size
-
-    def a_priori_size_of(self, id: str) -> tuple[float, float, float] | None:
-        """The size the scene gave before any perception (noise-free), None if not given."""
-        return self._individual(id).size
-
-    def mass_of(self, id: str) -> float | None:
-        return self._individual(id).mass
-
-    def class_of(self, id: str) -> str:
-        return self._individual(id).cls
-
-    def furniture_info(self, id: str) -> dict[str, Any]:
-        """``{"pose": Pose, "size": (depth, width, height), "levels": [z, ...], "class": str}``."""
-        individual = self._individual(id, "furniture")
-        if individual.pose is None:
-            raise QueryError(f"{id!r} is a {individual.cls}, not furniture")
-        return {"pose": individual.pose, "size": individual.size, "levels": list(individual.levels), "class": individual.cls}
-
-    def individuals(self, cls: str = "SpatialThing") -> list[str]:
-        """Ids of the individuals whose class is ``cls`` or a subclass of it, in insertion order."""
-        if cls not in self.ontology.parents:
-            raise QueryError(f"Unknown class {cls!r}; known: {', '.join(self.ontology.classes)}")
-        with self._lock:
-            return [i.id for i in self._individuals.values() if self.ontology.is_subclass(i.cls, cls)]
-
-    def events(self, id: str) -> list[dict[str, Any]]:
-        """The history of ``id``: perceptions, grasps, releases, base motions, belief retractions."""
-        with self._lock:
-            return [event.to_dict() for event in self._individual(id).events]
-
-    def belief(self, id: str) -> dict[str, Any] | None:
-        """The current belief of ``id`` (pose, size, confidence, time) or None."""
-        with self._lock:
-            belief = self._beliefs.get(id)
-            if belief is None:
-                return None
-            return {"pose": belief.pose, "size": belief.size, "confidence": belief.confidence, "time": belief.time}
-
-    def hand_state(self, hand: str | None = None) -> dict[str, Any]:
-        with self._lock:
-            state = self._hands[self._only_hand(hand)]
-            return {"closed": state.closed, "opening": state.opening, "time": state.time, "holding": state.holding}
-
-    # ------------------------------------------------------ graph, export
-    def relations(self, names: Iterable[str] = GRAPH_RELATIONS) -> dict[str, list[tuple[str, str]]]:
-        """Current pairs of each binary relation (computed + told)."""
-        result: dict[str, list[tuple[str, str]]] = {}
-        with self._lock:
-            for name in names:
-                rows = self.ask(name, Var("A"), Var("B"))
-                result[name] = sorted({(row["A"], row["B"]) for row in rows})
-        return result
-
-    def graph(self, *, relations: Iterable[str] = GRAPH_RELATIONS, include_classes: bool = False):
-        """The knowledge graph (Figure 15) as a networkx MultiDiGraph; see ``kb.graph``."""
-        from kb.graph import knowledge_graph
-
-        return knowledge_graph(self, relations=relations, include_classes=include_classes)
-
-    def graph_html(self, path: str | Path, **options: Any) -> Path:
-        """Write the knowledge graph as an interactive vis-network HTML page (pyvis)."""
-        from kb.graph import graph_html
-
-        return graph_html(self.graph(**options), path)
-
-    def sparql(self, query: str) -> list[dict[str, Any]]:
-        """Run SPARQL over the ontology plus the individuals and current relations (prefix ``kp:``)."""
-        from kb.graph import rdf_graph, sparql_rows
-
-        with self._lock:
-            if self._rdf_cache is None or self._rdf_cache[0] != self._version:
-                self._rdf_cache = (self._version, rdf_graph(self))
-            graph = self._rdf_cache[1]
-        return sparql_rows(graph, query)
-
-    def snapshot(self) -> dict[str, Any]:
-        """JSON-able view of the current beliefs and relations (for execution reports)."""
-        with self._lock:
-            objects = {}
-            for individual in self._individuals.values():
-                entry: dict[str, Any] = {"class": individual.cls}
-                if individual.pose is not None:
-                    entry.update(pose=pose_to_dict(individual.pose), size=list(individual.size or ()),
-                                 levels=list(individual.levels))
-                elif individual.id in self._beliefs:
-                    belief = self._beliefs[individual.id]
-                    entry.update(pose=pose_to_dict(belief.pose), size=list(belief.size),
-                                 confidence=belief.confidence, time=belief.time)
-                elif individual.size is not None:
-                    entry["size"] = list(individual.size)
-                if individual.stocked_at is not None:
-                    entry["stocked_at"] = individual.stocked_at
-                objects[individual.id] = entry
-            for robot, (pose, stamp) in self._robot_base.items():
-                objects[robot].update(pose=pose_to_dict(pose), time=stamp)
-            hands = {hand: {"closed": s.closed, "opening": s.opening, "holding": s.holding} for hand, s in self._hands.items()}
-            relations = {name: [list(pair) for pair in pairs] for name, pairs in self.relations().items()}
-            relations["believed_at"] = sorted([row["O"], row["F"]] for row in self.ask("believed_at", "O", "F"))
-            for name, arity in sorted(self._told.items()):
-                rows = self.ask(name, *[Var(f"A{i}") for i in range(arity)])
-                relations[name] = [[row[f"A{i}"] for i in range(arity)] for row in rows]
-            return {"time": self._clock, "objects": objects, "hands": hands, "relations": relations}

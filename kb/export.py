@@ -1,0 +1,79 @@
+"""The KB seen whole: relation pairs, the knowledge graph, SPARQL, a JSON snapshot.
+
+A mixin of ``kb.knowledge_base.KnowledgeBase`` (reads its individuals, beliefs, hands and
+told predicates under its lock).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Iterable
+
+from kb.prolog import Var
+from kb.world import pose_to_dict
+
+#: Relations drawn as edges of the knowledge graph.
+GRAPH_RELATIONS = ("on_physical", "grasped_by", "inside", "in_front_of", "occludes", "robot_at")
+
+
+class KnowledgeExport:
+    """Views of the whole KB for graphs, queries over RDF and execution reports."""
+
+    def relations(self, names: Iterable[str] = GRAPH_RELATIONS) -> dict[str, list[tuple[str, str]]]:
+        """Current pairs of each binary relation (computed + told)."""
+        result: dict[str, list[tuple[str, str]]] = {}
+        with self._lock:
+            for name in names:
+                rows = self.ask(name, Var("A"), Var("B"))
+                result[name] = sorted({(row["A"], row["B"]) for row in rows})
+        return result
+
+    def graph(self, *, relations: Iterable[str] = GRAPH_RELATIONS, include_classes: bool = False):
+        """The knowledge graph (Figure 15) as a networkx MultiDiGraph; see ``kb.graph``."""
+        from kb.graph import knowledge_graph
+
+        return knowledge_graph(self, relations=relations, include_classes=include_classes)
+
+    def graph_html(self, path: str | Path, **options: Any) -> Path:
+        """Write the knowledge graph as an interactive vis-network HTML page (pyvis)."""
+        from kb.graph import graph_html
+
+        return graph_html(self.graph(**options), path)
+
+    def sparql(self, query: str) -> list[dict[str, Any]]:
+        """Run SPARQL over the ontology plus the individuals and current relations (prefix ``kp:``)."""
+        from kb.graph import rdf_graph, sparql_rows
+
+        with self._lock:
+            if self._rdf_cache is None or self._rdf_cache[0] != self._version:
+                self._rdf_cache = (self._version, rdf_graph(self))
+            graph = self._rdf_cache[1]
+        return sparql_rows(graph, query)
+
+    def snapshot(self) -> dict[str, Any]:
+        """JSON-able view of the current beliefs and relations (for execution reports)."""
+        with self._lock:
+            objects = {}
+            for individual in self._individuals.values():
+                entry: dict[str, Any] = {"class": individual.cls}
+                if individual.pose is not None:
+                    entry.update(pose=pose_to_dict(individual.pose), size=list(individual.size or ()),
+                                 levels=list(individual.levels))
+                elif individual.id in self._beliefs:
+                    belief = self._beliefs[individual.id]
+                    entry.update(pose=pose_to_dict(belief.pose), size=list(belief.size),
+                                 confidence=belief.confidence, time=belief.time)
+                elif individual.size is not None:
+                    entry["size"] = list(individual.size)
+                if individual.stocked_at is not None:
+                    entry["stocked_at"] = individual.stocked_at
+                objects[individual.id] = entry
+            for robot, (pose, stamp) in self._robot_base.items():
+                objects[robot].update(pose=pose_to_dict(pose), time=stamp)
+            hands = {hand: {"closed": s.closed, "opening": s.opening, "holding": s.holding} for hand, s in self._hands.items()}
+            relations = {name: [list(pair) for pair in pairs] for name, pairs in self.relations().items()}
+            relations["believed_at"] = sorted([row["O"], row["F"]] for row in self.ask("believed_at", "O", "F"))
+            for name, arity in sorted(self._told.items()):
+                rows = self.ask(name, *[Var(f"A{i}") for i in range(arity)])
+                relations[name] = [[row[f"A{i}"] for i in range(arity)] for row in rows]
+            return {"time": self._clock, "objects": objects, "hands": hands, "relations": relations}
