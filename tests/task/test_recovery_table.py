@@ -56,6 +56,17 @@ def _strs(actions):
     return [str(a) for a in actions]
 
 
+def _order_with_one_failed_pick(planner, cause):
+    """Order the coffee can; its first pick fails with ``cause``. (executor, report)"""
+    fail = {("PickObject", "coffee_can_1"): [(cause, ())]}
+    kb, executor = _world({"coffee_can_1": Spot("display_1", 1, 0.0)}, fail=fail)
+    manager = TaskManager(kb, executor, planner=planner)
+    manager.order("CoffeeCan")
+    [report] = manager.run()
+    assert report.status is GoalStatus.ACHIEVED, report.reason
+    return executor, report
+
+
 def test_out_of_reach_at_a_pick_tells_unreachable_and_approaches_again(planner):
     fail = {("PickObject", "coffee_can_1"): [(Cause.OUT_OF_REACH, ())]}
     kb, executor = _world({"coffee_can_1": Spot("display_1", 1, 0.0)}, fail=fail)
@@ -125,12 +136,7 @@ def test_release_failed_with_the_item_dropped_forgets_its_pose_and_looks_again(p
 
 def test_a_failed_pick_forgets_the_pose_and_the_base_pose(planner):
     cause = Cause.NOT_FOUND
-    fail = {("PickObject", "coffee_can_1"): [(cause, ())]}
-    kb, executor = _world({"coffee_can_1": Spot("display_1", 1, 0.0)}, fail=fail)
-    manager = TaskManager(kb, executor, planner=planner)
-    manager.order("CoffeeCan")
-    [report] = manager.run()
-    assert report.status is GoalStatus.ACHIEVED, report.reason
+    executor, report = _order_with_one_failed_pick(planner, cause)
     after = executor.after(report, _failed(report, cause))
     assert "coffee_can_1" not in after["located"] and after["base_near"] == set()
     assert after["not_found"] == set()  # only FindObj tells not_found
@@ -140,12 +146,7 @@ def test_a_failed_pick_forgets_the_pose_and_the_base_pose(planner):
 def test_a_slipped_grasp_keeps_the_pose_the_tmi_saw_again_and_forgets_the_base_pose(planner):
     # after GRASP_LOST the TMI has looked where the item stood (tmi/actions/pick.py): the
     # pose it told is kept, the base moves closer again, no FindObj first
-    fail = {("PickObject", "coffee_can_1"): [(Cause.GRASP_LOST, ())]}
-    kb, executor = _world({"coffee_can_1": Spot("display_1", 1, 0.0)}, fail=fail)
-    manager = TaskManager(kb, executor, planner=planner)
-    manager.order("CoffeeCan")
-    [report] = manager.run()
-    assert report.status is GoalStatus.ACHIEVED, report.reason
+    executor, report = _order_with_one_failed_pick(planner, Cause.GRASP_LOST)
     after = executor.after(report, _failed(report, Cause.GRASP_LOST))
     assert "coffee_can_1" in after["located"] and after["base_near"] == set()
     assert plan_names(report.plans[1])[:2] == ["MoveBase", "PickObject"]
