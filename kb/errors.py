@@ -1,7 +1,7 @@
 """The one exception root of knowplan.
 
 Bad input (``SceneError``, ``FaultConfigError``, ``QueryError``, ``DomainError``,
-``BackendError``) is kept apart from "no solution" (``PlanNotFound``,
+``ReportError``, ``OptionError``, ``BackendError``) is kept apart from "no solution" (``PlanNotFound``,
 ``MotionInfeasible``), as networkx keeps ``NetworkXError`` apart from
 ``NetworkXUnfeasible``. The hierarchy lives in ``kb``
 because ``kb`` is the bottom layer: every other package may import it.
@@ -28,6 +28,14 @@ class QueryError(KnowplanError, ValueError):
 
 class DomainError(KnowplanError, ValueError):
     """A PDDL domain, problem or goal is malformed or names unknown symbols."""
+
+
+class ReportError(KnowplanError, ValueError):
+    """An execution report file cannot be read or written (names the file, line or path)."""
+
+
+class OptionError(KnowplanError, ValueError):
+    """An Engine, CLI or goal option (seed, priority, limit, ...) has a bad value (names it)."""
 
 
 class BackendError(KnowplanError, LookupError):

@@ -18,8 +18,10 @@ from kb.errors import (
     FaultConfigError,
     KnowplanError,
     MotionInfeasible,
+    OptionError,
     PlanNotFound,
     QueryError,
+    ReportError,
     SceneError,
 )
 
@@ -34,7 +36,8 @@ _LAZY = {
 }
 
 __all__ = [
-    "BackendError", "DomainError", "FaultConfigError", "KnowplanError", "MotionInfeasible", "PlanNotFound", "QueryError", "SceneError",
+    "BackendError", "DomainError", "FaultConfigError", "KnowplanError", "MotionInfeasible", "OptionError", "PlanNotFound",
+    "QueryError", "ReportError", "SceneError",
     *sorted(_LAZY),
 ]
 
