@@ -56,3 +56,17 @@ class PlanNotFound(Unsolvable):
 
 class MotionInfeasible(Unsolvable):
     """No collision-free motion was found within the limits."""
+
+
+MESSAGE_VALUE_CHARS = 80  # a value quoted in an error message is cut to this many characters
+
+
+def shown(value: object, limit: int = MESSAGE_VALUE_CHARS) -> str:
+    """``repr(value)`` cut to ``limit`` characters, for error messages: a 40-million-character
+    value (a YAML anchor bomb, a 10,000-character command) must not become the message."""
+    try:
+        text = repr(value)
+    except Exception:  # a broken __repr__ must not hide the real error
+        text = f"<{type(value).__name__}>"
+    text = text.encode("utf-8", "backslashreplace").decode("utf-8")  # lone surrogates print
+    return text if len(text) <= limit else f"{text[:limit - 15]}... ({len(text)} chars)"
