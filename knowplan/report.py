@@ -3,7 +3,9 @@
 A report is a sequence of records (header, action, failure, replan, goal, summary).
 ``save(path)`` writes the records so far as JSON Lines and keeps the file attached:
 every later record is appended and flushed as it happens, so an interrupted run
-keeps everything up to the interruption. ``ExecutionReport.load`` reads it back.
+keeps everything up to the interruption. ``ExecutionReport.load`` reads it back, keeping
+every intact record of a damaged file (``knowplan.report_io``); a write that fails (disk
+full) raises ``ReportError`` once and the records stay in memory.
 
 A run serves the goals the user *requested* and, when idle, restocking goals the Task
 Manager posts on its own (*extra* goals: kind "replenish", not posted by the user).
@@ -24,7 +26,12 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, IO
 
+from kb.errors import ReportError
+from knowplan.report_io import ReportWarning, check_report_path, check_snapshot_dir, read_records
 from planners.actions import Outcome
+
+__all__ = ["ActionRecord", "ExecutionReport", "FailureRecord", "ReportWarning", "check_report_path",
+           "check_snapshot_dir"]
 
 COMPONENTS = ("kb", "task", "tmi", "motion", "execution")
 
@@ -105,7 +112,10 @@ class ExecutionReport:
     goals: list[dict[str, Any]] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=lambda: {name: 0.0 for name in COMPONENTS})
     final_state: dict[str, Any] = field(default_factory=dict)
+    skipped_lines: list[int] = field(default_factory=list, repr=False, compare=False)  # by ``load``
+    write_error: ReportError | None = field(default=None, repr=False, compare=False)  # the sink broke
     _sink: IO[str] | None = field(default=None, repr=False, compare=False)
+    _path: Path | None = field(default=None, repr=False, compare=False)
 
     # -- building the report while a run goes ------------------------------------
     def add_action(self, record: ActionRecord) -> None:
@@ -135,11 +145,19 @@ class ExecutionReport:
 
     # -- persistence ---------------------------------------------------------------
     def save(self, path: str | os.PathLike) -> Path:
-        """Write all records so far to ``path`` (JSON Lines) and append later ones there."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
+        """Write all records so far to ``path`` (JSON Lines) and append later ones there.
+
+        Raises ``ReportError`` naming the path when it cannot be written (a directory, under
+        a file, no permission, disk full): before a run, not after its first action.
+        """
         self.close()
-        self._sink = path.open("w", encoding="utf-8")
+        path = check_report_path(path)
+        self._path, self.write_error = path, None
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            self._sink = path.open("w", encoding="utf-8")
+        except OSError as error:
+            raise self._broken(error) from None
         self._emit("header", self._header())
         for goal in self.goals:
             self._emit("goal", goal)
@@ -154,24 +172,32 @@ class ExecutionReport:
         return path
 
     def close(self) -> None:
-        if self._sink is not None:
-            self._sink.close()
-            self._sink = None
+        """Detach the file; quiet when the sink already failed (its error was raised then)."""
+        sink, self._sink = self._sink, None
+        if sink is not None:
+            try:
+                sink.close()
+            except OSError:  # buffered data a full disk refused: ``_emit`` raised for it already
+                pass
 
     @staticmethod
-    def load(path: str | os.PathLike) -> "ExecutionReport":
-        """Read a report written by ``save``; a run cut short loads with status INTERRUPTED."""
+    def load(path: str | os.PathLike, *, strict: bool = False) -> "ExecutionReport":
+        """Read a report written by ``save``.
+
+        Every valid record is kept; a bad line (torn by a killed run, corrupt, not a record)
+        is skipped with a ``ReportWarning`` naming its number, and listed in
+        ``skipped_lines``. The status is the summary record's; a file without one (a run cut
+        short) loads as INTERRUPTED.
+
+        Raises ``ReportError`` naming the file when it is missing, a directory, empty or
+        holds no valid record; with ``strict``, also at the first bad line (named).
+        """
+        read = read_records(path, strict=strict)
         report = ExecutionReport()
         report.status = "INTERRUPTED"
-        for number, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), start=1):
-            if not line.strip():
-                continue
-            try:
-                record = json.loads(line)
-            except json.JSONDecodeError:
-                # The last line of a killed run may be torn; everything before it is intact.
-                break
-            _apply_record(report, record)
+        for kind, record in read.records:
+            _apply_record(report, kind, record)
+        report.skipped_lines = [number for number, _ in read.skipped]
         return report
 
     def digest(self) -> str:
@@ -251,14 +277,28 @@ class ExecutionReport:
         }
 
     def _emit(self, kind: str, payload: dict[str, Any]) -> None:
+        """Append one record to the file, if attached. A failed write raises ``ReportError``
+        once and detaches the file: later records stay in memory only, so the abort path
+        (``finish``, ``close``) does not fail again and the lines written stay intact."""
         if self._sink is None:
             return
-        self._sink.write(json.dumps({"type": kind, **_jsonable(payload)}) + "\n")
-        self._sink.flush()
+        line = json.dumps({"type": kind, **_jsonable(payload)}) + "\n"
+        try:
+            self._sink.write(line)
+            self._sink.flush()
+        except OSError as error:
+            raise self._broken(error) from None
+
+    def _broken(self, error: OSError) -> ReportError:
+        """Detach the failed file; the ReportError to raise, kept in ``write_error``."""
+        self.close()
+        reason = error.strerror or str(error)
+        self.write_error = ReportError(f"could not write the report to {self._path}: {reason}")
+        return self.write_error
 
 
-def _apply_record(report: ExecutionReport, record: dict[str, Any]) -> None:
-    kind = record.pop("type", None)
+def _apply_record(report: ExecutionReport, kind: str, record: dict[str, Any]) -> None:
+    """Add one validated record (``knowplan.report_records``) to ``report``."""
     if kind == "header":
         report.goal, report.scene, report.seed = record["goal"], record["scene"], record["seed"]
     elif kind == "action":
