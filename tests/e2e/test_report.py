@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import json
 
-from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
+import pytest
+
+from kb.errors import ReportError
+from knowplan.report import ActionRecord, ExecutionReport, FailureRecord, ReportWarning
 from planners.actions import Action, Cause, Outcome
 
 
@@ -51,9 +54,13 @@ def test_an_interrupted_run_loads_as_interrupted_with_its_actions(tmp_path):
     report.add_action(ActionRecord.from_outcome(0, report.goal, _outcome("MoveBase")))
     with path.open("a") as sink:
         sink.write('{"type": "action", "index": 1, "go')  # the process died mid-line
-    loaded = ExecutionReport.load(path)
+    with pytest.warns(ReportWarning, match="skipped 1 bad line.* line 3: not JSON"):
+        loaded = ExecutionReport.load(path)
     assert loaded.status == "INTERRUPTED"
     assert [a.name for a in loaded.actions] == ["MoveBase"]
+    assert loaded.skipped_lines == [3] and "skipped_lines" not in loaded.to_dict()
+    with pytest.raises(ReportError, match=f"report {path}: line 3: not JSON"):
+        ExecutionReport.load(path, strict=True)
 
 
 def test_the_summary_names_each_goal_its_status_and_the_time_per_component():
