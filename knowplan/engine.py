@@ -158,12 +158,14 @@ class Engine:
         ``success`` says whether the goals posted through ``post_goal``/``order`` were
         achieved; restocking the manager posted on its own is reported apart (extra goals).
         Whatever error ends the run, the report still gets its summary record (status
-        INTERRUPTED or ABORTED, naming the error), then the error propagates.
+        INTERRUPTED or ABORTED, naming the error), then the error propagates. A report file
+        that cannot be written raises ``ReportError`` before the first action (the goals stay
+        queued); one that fails mid-run raises it after the action whose record failed.
         """
         self.report = ExecutionReport(goal=" ".join(self._posted), scene=self.scene.name, seed=self.seed)
-        self._posted = []
         if self.report_path:
             self.report.save(self.report_path)
+        self._posted = []
         first = len(self.manager.reports)  # the manager's reports before this run are not this run's
         status, message = "SUCCESS", ""
         try:
