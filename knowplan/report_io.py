@@ -43,7 +43,9 @@ class ReadRecords:
 
 def read_records(path: str | os.PathLike, *, strict: bool = False) -> ReadRecords:
     """The valid records of the report file ``path``, bad lines skipped (warned) or, with
-    ``strict``, a ``ReportError`` naming the first. Blank lines are neither records nor bad.
+    ``strict``, a ``ReportError`` naming the first (once the file is known to be a report:
+    a file of prose is "not a report", not "bad line 1"). Blank lines are neither records
+    nor bad.
 
     Raises ``ReportError`` naming the file when it cannot be read or holds no valid record
     at all; an empty file is one too (a run writes its header before anything else).
@@ -59,8 +61,6 @@ def read_records(path: str | os.PathLike, *, strict: bool = False) -> ReadRecord
                 continue
             result.records.append(parse_record(_decode_json(line)))
         except BadRecord as error:
-            if strict:
-                raise ReportError(f"report {path}: line {number}: {error}") from None
             result.skipped.append((number, str(error)))
     if not result.records:
         if not result.skipped:
@@ -68,6 +68,9 @@ def read_records(path: str | os.PathLike, *, strict: bool = False) -> ReadRecord
         number, why = result.skipped[0]
         raise ReportError(f"report {path}: not a knowplan execution report: no valid record in "
                           f"{result.lines} lines (line {number}: {why})")
+    if result.skipped and strict:
+        number, why = result.skipped[0]
+        raise ReportError(f"report {path}: line {number}: {why}")
     if result.skipped:
         warnings.warn(ReportWarning(_skipped_message(path, result)), stacklevel=3)
     return result
