@@ -31,6 +31,7 @@ from bad_inputs import CASES, Case
 HERE = Path(__file__).resolve().parent
 REPO_ROOT = HERE.parents[1]
 WORKER = HERE / "worker.py"
+MAX_MESSAGE_CHARS = 5000  # a sane message: values are cut (kb.errors.shown), problems capped
 CASE_TIMEOUT_S = 60.0  # a safety net per case (the slowest builds an Engine: ~10 s)
 SETUP_TIMEOUT_S = 120.0  # building a group's setup (an Engine) before the first case
 SOLO_GROUPS = ("cli", "run")  # each case of these in a process of its own (a run changes the world)
@@ -150,3 +151,23 @@ def _run_cli(case: Case, scratch: Path, timeout_s: float) -> Result:
 def _usage_line(line: str) -> bool:
     """argparse's usage block (``usage: ...`` and its indented continuation lines)."""
     return line.startswith("usage:") or line.startswith(" ")
+
+
+def problem_of(case: Case, result: Result) -> str | None:
+    """Why ``result`` is not what ``case`` expects, or None when it is."""
+    if case.expect == "ok":
+        return None if result.outcome == "ok" else f"{result.outcome}: {result.message[:2000]}"
+    if result.outcome != "named_error":
+        return f"{result.outcome} {result.type}: {result.message[:2000]}"
+    if case.group == "cli":
+        if result.stderr_lines != 1:
+            return f"expected one stderr line, got:\n{result.message}"
+        if case.expect != "usage" and result.type != case.expect:
+            return f"expected {case.expect}, got: {result.message}"
+    elif case.expect not in result.types:
+        return f"expected {case.expect}, got {result.type}: {result.message[:500]}"
+    if case.contains.lower() not in result.message.lower():
+        return f"{case.contains!r} not in: {result.message[:1000]}"
+    if len(result.message) > MAX_MESSAGE_CHARS:
+        return f"message of {len(result.message)} chars"
+    return None
