@@ -17,7 +17,6 @@ Example::
 from __future__ import annotations
 
 import contextlib
-import re
 import tempfile
 import threading
 import time
@@ -30,24 +29,13 @@ import yaml
 from kb.errors import BackendError, DomainError, PlanNotFound
 from kb.paths import PDDL_DIR
 from planners.actions import Action
+from planners.goal_check import NAME_PATTERN, check_name, contradiction, parse_goal  # noqa: F401 (re-exported)
 from planners.symbols import check_domain_names, from_symbol, to_symbol
 
-NAME_PATTERN = re.compile(r"[a-z][a-z0-9_-]*\Z")
-_TOKEN = re.compile(r"\(|\)|[^\s()]+")
 _SOLVED = {"SOLVED_SATISFICING", "SOLVED_OPTIMALLY"}
 
 
 _PLANNING_LOCK = threading.Lock()  # chdir is process-wide: one planning call at a time
-
-
-def check_name(value: Any, what: str = "name") -> str:
-    """Return ``value`` if it is a safe PDDL symbol, else raise DomainError naming it.
-
-    Why: names come from users and scene files; only ``[a-z][a-z0-9_-]*`` reaches a planner.
-    """
-    if not isinstance(value, str) or not NAME_PATTERN.match(value):
-        raise DomainError(f"Invalid {what} {value!r}: expected a PDDL symbol matching [a-z][a-z0-9_-]*")
-    return value
 
 
 @dataclass
@@ -181,53 +169,6 @@ def installed_engines() -> list[str]:
     return [name for name in factory.engines if factory.engine(name).is_oneshot_planner()]
 
 
-def parse_goal(goal: str, domain: Domain, objects: dict[str, str]) -> list[tuple[str, ...]]:
-    """Parse ``(pred a b)`` or ``(and (..) (..))`` into ground atoms, checking every name."""
-    if not isinstance(goal, str):
-        raise DomainError(f"Goal must be a PDDL formula string, got {goal!r}")
-    tokens = _TOKEN.findall(goal.lower())
-    atoms: list[tuple[str, ...]] = []
-    position = _parse_formula(tokens, 0, atoms, goal)
-    if position != len(tokens):
-        raise DomainError(f"Goal {goal!r}: unexpected text after the formula: {' '.join(tokens[position:])!r}")
-    predicates = domain.predicates()
-    for atom in atoms:
-        _check_atom(atom, predicates, objects, goal)
-    return atoms
-
-
-def _parse_formula(tokens: list[str], i: int, atoms: list[tuple[str, ...]], goal: str) -> int:
-    if i >= len(tokens) or tokens[i] != "(":
-        raise DomainError(f"Goal {goal!r}: expected '(' at token {i}")
-    if i + 1 < len(tokens) and tokens[i + 1] == "and":
-        i += 2
-        while i < len(tokens) and tokens[i] == "(":
-            i = _parse_formula(tokens, i, atoms, goal)
-        if i >= len(tokens) or tokens[i] != ")":
-            raise DomainError(f"Goal {goal!r}: unbalanced parentheses")
-        return i + 1
-    end = i + 1
-    while end < len(tokens) and tokens[end] not in "()":
-        end += 1
-    if end >= len(tokens) or tokens[end] != ")" or end == i + 1:
-        raise DomainError(f"Goal {goal!r}: expected an atom '(predicate object ...)' (only 'and' of atoms is supported)")
-    atoms.append(tuple(tokens[i + 1 : end]))
-    return end + 1
-
-
-def _check_atom(atom: tuple[str, ...], predicates: dict[str, int], objects: dict[str, str], goal: str) -> None:
-    name, args = atom[0], atom[1:]
-    for value in atom:
-        check_name(value, "symbol in goal")
-    if name not in predicates:
-        raise DomainError(f"Goal {goal!r}: unknown predicate {name!r}; known: {', '.join(sorted(predicates))}")
-    if len(args) != predicates[name]:
-        raise DomainError(f"Goal {goal!r}: {name} takes {predicates[name]} arguments, got {len(args)}")
-    for arg in args:
-        if arg not in objects:
-            raise DomainError(f"Goal {goal!r}: unknown object {arg!r}; known: {', '.join(sorted(objects))}")
-
-
 def relevant_part(state: SymbolicState, atoms: list[tuple[str, ...]]) -> SymbolicState:
     """The state restricted to the items a plan can need; the rest only inflates grounding.
 
@@ -284,6 +225,9 @@ class TaskPlanner:
         for name in state.objects:  # every name, even those pruned away below
             check_name(name, "object name")
         atoms = parse_goal(goal, self.domain, state.objects)
+        conflict = contradiction(atoms, self.domain)
+        if conflict:  # the relaxed domain would find a plan and run it: refuse before any action
+            raise PlanNotFound(f"No plan for {goal}: contradictory goal: {conflict}", status="UNSOLVABLE")
         if all(atom in state.facts for atom in atoms):
             return Plan([], self.engine, time.perf_counter() - started, "GOAL_ALREADY_TRUE")
         if self.prune:
