@@ -3,13 +3,30 @@
 from __future__ import annotations
 
 import enum
+import numbers
 from dataclasses import dataclass, field
+from typing import Any
+
+from kb.errors import OptionError, shown
 
 from planners.actions import Action, Outcome
 from planners.task import Plan
 
 ORDER_PRIORITY = 10
 REPLENISH_PRIORITY = 1
+
+
+def check_priority(value: Any, option: str = "priority") -> int:
+    """``value`` as an int if it is a non-negative integer, else OptionError naming ``option``.
+
+    Why so strict: the queue sorts by priority, and NaN (never equal, never smaller) or a
+    string would break its order; a float like 2.5 would be one more order the user did not
+    mean. Higher is served first: orders have 10, restocking 1.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
+        raise OptionError(f"{option}: expected a non-negative integer (orders {ORDER_PRIORITY}, "
+                          f"restocking {REPLENISH_PRIORITY}), got {shown(value)}")
+    return int(value)
 
 
 class GoalStatus(enum.Enum):

@@ -39,11 +39,12 @@ import time
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from kb.errors import DomainError, PlanNotFound
+from kb.errors import DomainError, OptionError, PlanNotFound, shown
 from planners.actions import Action, Executor, Outcome
 from planners.attempts import AttemptLog
 from planners.giving_up import GivingUp
-from planners.goals import ORDER_PRIORITY, REPLENISH_PRIORITY, Goal, GoalReport, GoalStatus
+from planners.goal_check import check_goal_text
+from planners.goals import ORDER_PRIORITY, REPLENISH_PRIORITY, Goal, GoalReport, GoalStatus, check_priority
 from planners.reactions import Reactor
 from planners.recovery import FIND, MOVE, Reaction, load_recovery
 from planners.state import MAX_UNCOVER, storage_places, symbolic_state
@@ -119,10 +120,18 @@ class TaskManager(GivingUp):
 
     def post_goal(self, goal: Goal | str, priority: int | None = None, *, kind: str = "order", name: str = "") -> Goal:
         """Queue a goal by priority (FIFO among equals); returns the queued Goal."""
-        if isinstance(goal, str):
+        if priority is not None:
+            priority = check_priority(priority)
+        for option, value in (("kind", kind), ("name", name)):
+            if not isinstance(value, str) or len(value) > 200 or (option == "kind" and not value):
+                raise OptionError(f"{option}: expected a {'non-empty ' if option == 'kind' else ''}string "
+                                  f"(at most 200 characters), got {shown(value)}")
+        if not isinstance(goal, Goal):
+            check_goal_text(goal)  # DomainError naming what a goal is: not a str, empty, too long, ...
             goal = Goal(goal, ORDER_PRIORITY if priority is None else priority, kind, name)
         elif priority is not None:
             goal.priority = priority
+        check_priority(goal.priority, "goal.priority")
         parse_goal(goal.formula, self.planner.domain, self._state().objects)  # reject bad goals now
         goal.seq = next(self._seq)
         goal.name = goal.name or f"{goal.kind}_{goal.seq}"
@@ -133,6 +142,9 @@ class TaskManager(GivingUp):
 
     def order(self, cls: str, *, to: str | None = None, priority: int = ORDER_PRIORITY) -> Goal:
         """Order an item of class ``cls`` delivered to ``to`` (default: home counter)."""
+        priority = check_priority(priority)
+        if not isinstance(cls, str) or not cls:
+            raise DomainError(f"order: expected an item class name (an ontology class), got {shown(cls)}")
         to = check_name(to or self.home, "destination")
         item = self._resolve(cls, to)
         goal = Goal(f"(on {item} {to})", priority, "order", f"order_{cls}_{item}", item=item, cls=cls, to=to)
