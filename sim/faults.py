@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from kb.errors import FaultConfigError
+from kb.errors import FaultConfigError, shown
 
 SLIP_PHASES = ("lift", "transport")
 #: the keys of one ``contact_stop`` entry, with their defaults (None: required)
@@ -66,20 +66,28 @@ class FaultConfig:
 
     def __post_init__(self):
         """Raises ``FaultConfigError`` (a ``ValueError``) naming the field that is wrong."""
-        if not 0.0 <= self.grasp_slip_probability <= 1.0:
-            raise FaultConfigError(f"grasp_slip_probability: expected a probability in [0, 1], "
-                                   f"got {self.grasp_slip_probability}")
-        if self.grasp_slip_phase not in SLIP_PHASES:
+        probability = self.grasp_slip_probability
+        if not _is_number(probability) or not 0.0 <= probability <= 1.0:
+            raise FaultConfigError(f"grasp_slip_probability: expected a probability in [0, 1], got {shown(probability)}")
+        if not isinstance(self.grasp_slip_phase, str) or self.grasp_slip_phase not in SLIP_PHASES:
             raise FaultConfigError(f"grasp_slip_phase: expected one of {', '.join(SLIP_PHASES)}, "
-                                   f"got {self.grasp_slip_phase!r}")
+                                   f"got {shown(self.grasp_slip_phase)}")
         for name in ("slip_lift_m", "pose_noise_m", "pose_noise_rad", "base_slip_max_m"):
-            if getattr(self, name) < 0:
-                raise FaultConfigError(f"{name}: expected a non-negative number, got {getattr(self, name)}")
+            if not _is_number(getattr(self, name)) or getattr(self, name) < 0:
+                raise FaultConfigError(f"{name}: expected a finite non-negative number, got {shown(getattr(self, name))}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or not 0 <= self.seed < 2**32:
+            raise FaultConfigError(f"seed: expected an integer in 0..2**32-1, got {shown(self.seed)}")
         if self.extra_obstacle is not None:
+            if not isinstance(self.extra_obstacle, dict):
+                raise FaultConfigError(f"extra_obstacle: expected a dict with keys size, pose (and at_action), "
+                                       f"got {shown(self.extra_obstacle)}")
             missing = {"size", "pose"} - set(self.extra_obstacle)
             if missing:
                 raise FaultConfigError(f"extra_obstacle: expected keys size and pose (and at_action), "
                                        f"missing {sorted(missing)}")
+            at = self.extra_obstacle.get("at_action")
+            if at is not None and (isinstance(at, bool) or not isinstance(at, (int, np.integer)) or at < 0):
+                raise FaultConfigError(f"extra_obstacle.at_action: expected a non-negative integer, got {shown(at)}")
         self.contact_stops  # noqa: B018 - validates the entries
 
     @property
@@ -94,6 +102,12 @@ class FaultConfig:
                                    f"{', '.join(CONTACT_STOP_KEYS)}, got {spec!r}")
         return tuple(_contact_stop(entry, "contact_stop" if isinstance(spec, dict) else f"contact_stop[{index}]")
                      for index, entry in enumerate(entries))
+
+
+def _is_number(value) -> bool:
+    """A finite real number (not a bool, not a string such as "often")."""
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool) \
+        and bool(np.isfinite(value))
 
 
 def _contact_stop(entry, where: str) -> dict[str, Any]:

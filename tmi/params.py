@@ -2,7 +2,8 @@
 
 ``TmiParams`` is frozen; ``TmiParams.from_mapping`` / ``from_yaml`` override the
 documented defaults (per scene or robot: ``Engine(..., tmi_params=...)``), and an unknown
-name or a value of the wrong kind raises ``DomainError`` naming it.
+name or a value of the wrong kind raises ``TmiParamsError`` (an ``OptionError`` and a
+``DomainError``) naming it; budgets and counts must be at least 1.
 
 Limits count work, not seconds (CONVENTIONS 15): a motion query stops after
 ``max_checks_per_query`` validity checks and an action after ``max_checks_per_action``,
@@ -19,10 +20,23 @@ from typing import Any, Mapping
 
 import yaml
 
-from kb.errors import DomainError
+from kb.errors import DomainError, OptionError, shown
 from planners.motion import DEFAULT_BASE_MAX_CHECKS, DEFAULT_MAX_CHECKS
 
-__all__ = ["TmiParams"]
+__all__ = ["TmiParams", "TmiParamsError"]
+
+
+class TmiParamsError(OptionError, DomainError):
+    """A TMI parameter is unknown or has a bad value (names it); an ``OptionError`` of the
+    Engine's ``tmi_params`` and, as before, a ``DomainError``."""
+
+
+#: budgets and counts that must be at least 1 (0 would fail every action at once)
+POSITIVE_INTEGERS = ("max_yaw_tries", "max_checks_per_query", "min_checks_per_query", "base_max_checks_per_query",
+                     "max_checks_per_action", "look_frames", "grasp_look_frames", "find_viewpoints", "release_slots",
+                     "local_approach_attempts", "staging_steps")
+#: limits and steps that must be above 0
+POSITIVE_NUMBERS = ("safety_time_s_per_action", "yaw_step_deg", "staging_step_m")
 
 
 @dataclass(frozen=True)
@@ -82,17 +96,25 @@ class TmiParams:
     floor_margin_m: float = 3.0            # the base planner's floor around the furniture
 
     def __post_init__(self):
+        """Raises ``TmiParamsError`` naming the field and what it expects."""
         for f in fields(self):
             value = getattr(self, f.name)
             numbers = _flatten(value)
             if not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in numbers):
-                raise DomainError(f"TmiParams.{f.name}: expected finite numbers, got {value!r}")
+                raise TmiParamsError(f"TmiParams.{f.name}: expected finite numbers, got {shown(value)}")
             if any(v < 0 for v in numbers) and not f.name.startswith(("base_variations", "carry_points")):
-                raise DomainError(f"TmiParams.{f.name}: expected non-negative values, got {value!r}")
-        for name in ("max_yaw_tries", "max_checks_per_query", "max_checks_per_action", "find_viewpoints",
-                     "release_slots", "local_approach_attempts", "staging_steps"):
-            if int(getattr(self, name)) < 1:
-                raise DomainError(f"TmiParams.{name}: expected an integer >= 1, got {getattr(self, name)!r}")
+                raise TmiParamsError(f"TmiParams.{f.name}: expected non-negative values, got {shown(value)}")
+            if isinstance(f.default, int) and not isinstance(value, int):
+                raise TmiParamsError(f"TmiParams.{f.name}: expected an integer, got {shown(value)}")
+        for name in POSITIVE_INTEGERS:
+            if getattr(self, name) < 1:
+                raise TmiParamsError(f"TmiParams.{name}: expected an integer >= 1, got {shown(getattr(self, name))}")
+        for name in POSITIVE_NUMBERS:
+            if getattr(self, name) <= 0:
+                raise TmiParamsError(f"TmiParams.{name}: expected a number > 0, got {shown(getattr(self, name))}")
+        if self.min_checks_per_query > self.max_checks_per_query:
+            raise TmiParamsError(f"TmiParams.min_checks_per_query: expected at most max_checks_per_query "
+                                 f"({self.max_checks_per_query}), got {self.min_checks_per_query}")
 
     @property
     def yaw_step_rad(self) -> float:
@@ -104,15 +126,15 @@ class TmiParams:
 
     @classmethod
     def from_mapping(cls, overrides: Mapping[str, Any] | None, *, source: str = "tmi params") -> "TmiParams":
-        """The defaults with ``overrides`` applied; an unknown name raises ``DomainError``."""
+        """The defaults with ``overrides`` applied; an unknown name raises ``TmiParamsError``."""
         if not overrides:
             return cls()
         if not isinstance(overrides, Mapping):
-            raise DomainError(f"{source}: expected a mapping of parameter -> value, got {overrides!r}")
+            raise TmiParamsError(f"{source}: expected a mapping of parameter -> value, got {shown(overrides)}")
         known = {f.name: f for f in fields(cls)}
         unknown = sorted(set(overrides) - set(known))
         if unknown:
-            raise DomainError(f"{source}: unknown TMI parameters {unknown}; known: {', '.join(sorted(known))}")
+            raise TmiParamsError(f"{source}: unknown TMI parameters {unknown}; known: {', '.join(sorted(known))}")
         default = cls()
         values = {name: _like(getattr(default, name), value, f"{source}: {name}") for name, value in overrides.items()}
         return replace(default, **values)
@@ -124,7 +146,7 @@ class TmiParams:
         try:
             data = yaml.safe_load(path.read_text())
         except (OSError, yaml.YAMLError) as error:
-            raise DomainError(f"{path}: cannot read TMI parameters: {error}") from None
+            raise TmiParamsError(f"{path}: cannot read TMI parameters: {error}") from None
         return cls.from_mapping(data or {}, source=str(path))
 
 
@@ -138,13 +160,13 @@ def _like(default, value, where: str):
     """``value`` in the shape of ``default`` (tuples of tuples stay tuples)."""
     if isinstance(default, tuple):
         if not isinstance(value, (list, tuple)):
-            raise DomainError(f"{where}: expected a list like {list(default)!r}, got {value!r}")
+            raise TmiParamsError(f"{where}: expected a list like {list(default)!r}, got {shown(value)}")
         inner = default[0] if default else 0.0
         return tuple(_like(inner, v, where) for v in value)
     if isinstance(default, int) and not isinstance(default, bool):
         if not isinstance(value, int) or isinstance(value, bool):
-            raise DomainError(f"{where}: expected an integer, got {value!r}")
+            raise TmiParamsError(f"{where}: expected an integer, got {shown(value)}")
         return value
     if not isinstance(value, (int, float)) or isinstance(value, bool):
-        raise DomainError(f"{where}: expected a number, got {value!r}")
+        raise TmiParamsError(f"{where}: expected a number, got {shown(value)}")
     return float(value)
