@@ -12,11 +12,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Callable
 
-from kb.errors import DomainError, KnowplanError, PlanNotFound
+from kb.errors import FaultConfigError, KnowplanError, OptionError, PlanNotFound, shown
 from kb.knowledge_base import KnowledgeBase
 from planners.actions import Action, Outcome
 from planners.manager import GoalReport, TaskManager
-from planners.motion import PLANNERS as MOTION_PLANNERS
 from planners.motion import ArmPlanning
 from planners.task import TaskPlanner
 from sim import FaultConfig, Scene, SimWorld, load_scene, scene_roles
@@ -24,7 +23,9 @@ from sim.perception import Perception
 from tmi.executor import TaskMotionExecutor
 from tmi.params import TmiParams
 
+from knowplan.options import check_engine_options, check_path
 from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
+from knowplan.report_paths import check_report_path, check_snapshot_dir
 
 DOMAIN_OF_ROBOT = {"mobile_panda": "fulfillment", "fixed_panda": "tabletop"}
 
@@ -74,17 +75,21 @@ class Engine:
                  report_path: str | Path | None = None, snapshots: str | Path | None = None,
                  on_action: Callable[[ActionRecord], None] | None = None,
                  tmi_params: TmiParams | dict | str | Path | None = None):
-        MOTION_PLANNERS.load(motion)  # an unknown name fails here, listing the known ones
+        # every option is checked before the world is built (seconds): a bad one fails at once
+        self.seed = check_engine_options(scene=scene, planner=planner, motion=motion, mode=mode, seed=seed,
+                                         gui=gui, on_action=on_action)
+        fault_config, params = _fault_config(faults, self.seed), _tmi_params(tmi_params)
+        self.report_path = check_report_path(path) if (path := check_path(report_path, "report_path")) else None
+        self.snapshots = check_snapshot_dir(path) if (path := check_path(snapshots, "snapshots")) else None
         self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
-        self.seed = int(seed)
-        self.world = SimWorld(self.scene, gui=gui, seed=self.seed, faults=_fault_config(faults, self.seed))
+        self.world = SimWorld(self.scene, gui=gui, seed=self.seed, faults=fault_config)
         self.kb = None
         try:
             self.kb = knowledge_from_scene(self.scene, self.world.robot, required_roles=("home",))
             self.perception = Perception(self.world, seed=self.seed, known_sizes=_class_sizes(self.scene))
             shapes = {item.id: item.shape for item in self.scene.items}
             self.tmi = tmi_for_world(self.world, self.kb, self.perception, motion=motion, seed=self.seed,
-                                     shape_of=shapes.get, params=_tmi_params(tmi_params))
+                                     shape_of=shapes.get, params=params)
             self.domain = DOMAIN_OF_ROBOT.get(self.scene.robot.model, "fulfillment")
             self.manager = TaskManager(self.kb, _Recorder(self), planner=TaskPlanner(self.domain, engine=planner),
                                        mode=mode, robot=self.scene.robot.id, grip_problem=self.tmi.grip_problem)
@@ -96,8 +101,6 @@ class Engine:
         self.report = ExecutionReport(scene=self.scene.name, seed=self.seed)
         self._posted: list[str] = []
         self._requested: set[int] = set()  # seqs of the goals posted through this Engine
-        self.report_path = Path(report_path) if report_path else None
-        self.snapshots = Path(snapshots) if snapshots else None
         self.on_action = on_action
         self.action_hooks: list[Callable[[ActionRecord], None]] = []
 
@@ -293,12 +296,14 @@ def _fault_config(faults: FaultConfig | dict | None, seed: int) -> FaultConfig:
         return FaultConfig(seed=seed)
     if isinstance(faults, FaultConfig):
         return faults
+    fields = ", ".join(FaultConfig.__dataclass_fields__)
     if not isinstance(faults, dict):
-        raise DomainError(f"faults: expected a FaultConfig or a dict of its fields, got {type(faults).__name__}")
-    try:
-        return FaultConfig(**{"seed": seed, **faults})
-    except TypeError as error:
-        raise DomainError(f"faults: {error}; fields: {', '.join(FaultConfig.__dataclass_fields__)}") from error
+        raise FaultConfigError(f"faults: expected a FaultConfig or a dict of its fields ({fields}), "
+                               f"got {type(faults).__name__} {shown(faults)}")
+    unknown = sorted(shown(key) for key in faults if key not in FaultConfig.__dataclass_fields__)
+    if unknown:
+        raise FaultConfigError(f"faults: unknown fields {', '.join(unknown)}; known: {fields}")
+    return FaultConfig(**{"seed": seed, **faults})
 
 
 def _tmi_params(params: TmiParams | dict | str | Path | None) -> TmiParams:
@@ -307,6 +312,9 @@ def _tmi_params(params: TmiParams | dict | str | Path | None) -> TmiParams:
         return params or TmiParams()
     if isinstance(params, dict):
         return TmiParams.from_mapping(params, source="tmi_params")
+    if not isinstance(params, (str, Path)) or not str(params).strip():
+        raise OptionError(f"tmi_params: expected a TmiParams, a dict of overrides or a YAML file path, "
+                          f"got {type(params).__name__} {shown(params)}")
     return TmiParams.from_yaml(params)
 
 
