@@ -8,7 +8,10 @@
 
 Exit codes: 0 done; 1 not achieved; 2 bad input or an error that ended the run (one line
 ``knowplan: DomainError: ...``; a ``--report`` file still ends with its summary record,
-status ABORTED); 130 interrupted (status INTERRUPTED). ``plan`` exits 0 when the
+status ABORTED; argparse's own usage errors exit 2 too); 3 internal error (an exception
+that is not a ``KnowplanError``, i.e. a bug: one line ``knowplan: internal error: ...``);
+130 interrupted (status INTERRUPTED). ``--debug`` (before or after the command) prints the
+traceback as well. ``plan`` exits 0 when the
 requested goal was achieved: restocking the idle robot does afterwards is reported on a
 line of its own and does not change the exit code. ``demo`` exits 0 only when the whole
 scenario was achieved, restocking included, since restocking is part of what it shows.
@@ -20,30 +23,49 @@ import argparse
 import re
 import runpy
 import sys
+import traceback
 from pathlib import Path
 
-from kb.errors import KnowplanError
+from kb.errors import BackendError, KnowplanError, shown
 from kb.paths import REPO_ROOT
 
 BENCHMARKS_DIR = REPO_ROOT / "benchmarks"
 QUERY_PATTERN = re.compile(r"^\s*([a-z][a-zA-Z0-9_]*)\s*(?:\((.*)\))?\s*$")
 
 
+EXIT_BAD_INPUT, EXIT_INTERNAL, EXIT_INTERRUPTED = 2, 3, 130
+BENCHMARK_NAME = re.compile(r"[a-z][a-z0-9_]*\Z")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
     arguments = parser.parse_args(argv)
+    debug = getattr(arguments, "debug", False)
     try:
         return arguments.handler(arguments)
     except KnowplanError as error:
-        print(f"knowplan: {type(error).__name__}: {error}", file=sys.stderr)
-        return 2
+        _explain(f"{type(error).__name__}: {error}", debug)
+        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("knowplan: interrupted; the report keeps everything up to here", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except Exception as error:  # a bug: one line, the traceback with --debug
+        _explain(f"internal error: {type(error).__name__}: {error}" + ("" if debug else " (use --debug for the traceback)"),
+                 debug)
+        return EXIT_INTERNAL
+
+
+def _explain(message: str, debug: bool) -> None:
+    """One line on stderr (newlines folded, so it stays one), after the traceback with ``--debug``."""
+    if debug:
+        traceback.print_exc(file=sys.stderr)
+    line = " ".join(message.split()) if "\n" in message else message
+    print(f"knowplan: {line}", file=sys.stderr)
 
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="knowplan", description="Knowledge-and-planning engine for service robots")
+    parser.add_argument("--debug", action="store_true", help="print the traceback of an error too")
     commands = parser.add_subparsers(dest="command", required=True)
 
     demo = commands.add_parser("demo", help="run the store service scenario of a scene")
@@ -70,6 +92,8 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("name", help="one of: " + ", ".join(_benchmark_names()))
     bench.add_argument("rest", nargs=argparse.REMAINDER, help="arguments passed to the benchmark (e.g. --json)")
     bench.set_defaults(handler=_run_bench)
+    for command in (demo, plan, query, backends, bench):  # --debug after the command works too
+        command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     return parser
 
 
@@ -77,7 +101,7 @@ def _add_run_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--planner", default="fast-downward", help="unified-planning engine name")
     parser.add_argument("--motion", default="RRTConnect", help="OMPL planner name")
     parser.add_argument("--mode", default="offline", choices=["offline", "online"])
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", default="0", help="an integer in 0..2**32-1 (simulator, noise, faults, planners)")
     parser.add_argument("--gui", action="store_true", help="open the PyBullet window")
     parser.add_argument("--report", type=Path, help="write the execution report here (JSON Lines, appended live)")
     parser.add_argument("--snapshots", type=Path, help="save a PNG of the scene after each action into this folder")
@@ -91,12 +115,23 @@ def _engine(arguments, scene: str):
         planner=arguments.planner,
         motion=arguments.motion,
         mode=arguments.mode,
-        seed=arguments.seed,
+        seed=_seed(arguments.seed),
         gui=arguments.gui,
         report_path=arguments.report,
         snapshots=arguments.snapshots,
         on_action=_print_progress,
     )
+
+
+def _seed(text: str) -> int:
+    """``--seed`` as an int in 0..2**32-1; OptionError naming ``--seed`` otherwise."""
+    from knowplan.options import check_seed
+
+    try:
+        value = int(text, 10)
+    except ValueError:
+        value = text
+    return check_seed(value, "--seed")
 
 
 def _print_progress(record) -> None:
@@ -151,22 +186,23 @@ def parse_query(text: str) -> tuple[str, list[str]]:
     if not match:
         from kb.errors import QueryError
 
-        raise QueryError(f"Query {text!r}: expected predicate(arg, ...), e.g. on_physical(X, display_1)")
+        raise QueryError(f"Query {shown(text)}: expected predicate(arg, ...), e.g. on_physical(X, display_1)")
     predicate, inner = match.group(1), match.group(2)
     args = [arg.strip() for arg in inner.split(",")] if inner and inner.strip() else []
     return predicate, args
 
 
 def _benchmark_names() -> list[str]:
-    return sorted(path.stem for path in BENCHMARKS_DIR.glob("*.py"))
+    """The runnable benchmark scripts of benchmarks/ (by name; helpers start with ``_``)."""
+    return sorted(path.stem for path in BENCHMARKS_DIR.glob("*.py") if BENCHMARK_NAME.match(path.stem))
 
 
 def _run_bench(arguments) -> int:
-    script = BENCHMARKS_DIR / f"{arguments.name}.py"
-    if not script.exists():
-        from kb.errors import BackendError
-
-        raise BackendError(f"Unknown benchmark {arguments.name!r}; known: {', '.join(_benchmark_names())}")
+    known = _benchmark_names()
+    name = arguments.name
+    if not BENCHMARK_NAME.match(name) or name not in known:  # a name, never a path to run
+        raise BackendError(f"bench: unknown benchmark {shown(name)}; expected one of: {', '.join(known)}")
+    script = BENCHMARKS_DIR / f"{name}.py"
     sys.argv = [str(script), *arguments.rest]
     runpy.run_path(str(script), run_name="__main__")
     return 0
