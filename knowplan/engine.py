@@ -68,6 +68,12 @@ class Engine:
     on_action: called with each ``ActionRecord`` as soon as the action has run.
     tmi_params: the TMI's tunables and work budgets: a ``TmiParams``, a dict of overrides
         of its defaults, or a YAML file of them (per scene or robot).
+
+    Raises, before the world is built (``knowplan.options``): ``OptionError`` for a bad
+    option (seed not an integer in 0..2**32-1, mode, gui, ...), ``BackendError`` for an
+    unknown planner or motion name (listing the known ones), ``FaultConfigError`` /
+    ``TmiParamsError`` naming the field, ``ReportError`` for a report or snapshot path
+    that cannot be written; then ``SceneError`` for a missing or malformed scene.
     """
 
     def __init__(self, scene: str | Path = "grocery", *, planner: str = "fast-downward", motion: str = "RRTConnect",
@@ -106,7 +112,13 @@ class Engine:
 
     # -- goals ---------------------------------------------------------------------------
     def post_goal(self, goal: str, priority: int | None = None, *, kind: str = "order", name: str = ""):
-        """Queue a PDDL goal over KB individuals, e.g. ``"(on coffee_can_1 counter_1)"``."""
+        """Queue a PDDL goal over KB individuals, e.g. ``"(on coffee_can_1 counter_1)"``.
+
+        ``priority``: a non-negative integer, higher first (orders 10, restocking 1).
+        Raises DomainError for a goal that is not a formula string, malformed, names unknown
+        objects or objects of the wrong type; OptionError for a bad priority. A goal no state
+        satisfies (an item on two places) is queued and fails UNSOLVABLE before any action.
+        """
         queued = self.manager.post_goal(goal, priority, kind=kind, name=name)
         self._note_requested(queued)
         return queued
