@@ -25,7 +25,7 @@ from tmi.params import TmiParams
 
 from knowplan.options import check_engine_options, check_path
 from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
-from knowplan.report_paths import check_report_path, check_snapshot_dir
+from knowplan.report_io import check_report_path, check_snapshot_dir
 
 DOMAIN_OF_ROBOT = {"mobile_panda": "fulfillment", "fixed_panda": "tabletop"}
 

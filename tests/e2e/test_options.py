@@ -63,9 +63,9 @@ def test_bad_report_and_snapshot_paths_fail_before_the_scene_is_loaded(tmp_path)
     a_file.write_text("x")
     with pytest.raises(ReportError, match="is a directory; expected a file path"):
         Engine(NO_SCENE, report_path=tmp_path)
-    with pytest.raises(ReportError, match="notes.txt' is a file; expected a file path in a directory"):
+    with pytest.raises(ReportError, match="notes.txt is a file, not a folder"):
         Engine(NO_SCENE, report_path=a_file / "run.jsonl")
-    with pytest.raises(ReportError, match="snapshots .*notes.txt': is a file; expected a folder"):
+    with pytest.raises(ReportError, match="snapshots folder .*notes.txt: is a file, not a folder"):
         Engine(NO_SCENE, snapshots=a_file)
     with pytest.raises(OptionError, match="report_path: expected a file path"):
         Engine(NO_SCENE, report_path=42)
@@ -145,8 +145,8 @@ def test_a_contradictory_goal_fails_before_any_action_runs(grocery):
     (["bench", "benchmarks/motion"], "BackendError: bench: unknown benchmark 'benchmarks/motion'"),
     (["query", "grocery", "on_physical(X, display_1"], "QueryError: Query .*expected predicate"),
     (["plan", NO_SCENE, ORDER], f"SceneError: .*{NO_SCENE}"),
-    (["plan", "grocery", ORDER, "--report", "."], "ReportError: report '.': is a directory"),
-    (["plan", "grocery", ORDER, "--snapshots", "pyproject.toml"], "ReportError: snapshots 'pyproject.toml': is a file"),
+    (["plan", "grocery", ORDER, "--report", "."], "ReportError: report path .: is a directory"),
+    (["plan", "grocery", ORDER, "--snapshots", "pyproject.toml"], "ReportError: snapshots folder pyproject.toml: is a file"),
 ])
 def test_the_cli_prints_one_line_and_exits_2_on_bad_input(capsys, argv, message):
     assert main(argv) == 2
