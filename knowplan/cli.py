@@ -20,6 +20,7 @@ scenario was achieved, restocking included, since restocking is part of what it 
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import runpy
 import sys
@@ -40,6 +41,7 @@ BENCHMARK_NAME = re.compile(r"[a-z][a-z0-9_]*\Z")
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
     arguments = parser.parse_args(argv)
+    _import_pybullet_quietly()
     debug = getattr(arguments, "debug", False)
     try:
         return arguments.handler(arguments)
@@ -53,6 +55,22 @@ def main(argv: list[str] | None = None) -> int:
         _explain(f"internal error: {type(error).__name__}: {error}" + ("" if debug else " (use --debug for the traceback)"),
                  debug)
         return EXIT_INTERNAL
+
+
+def _import_pybullet_quietly() -> None:
+    """Import PyBullet with the C-level stderr closed: its build-time banner must not make a
+    one-line error two lines. Later imports find the module loaded and print nothing."""
+    if "pybullet" in sys.modules:
+        return
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), 2)
+            import pybullet  # noqa: F401
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
 
 
 def _explain(message: str, debug: bool) -> None:
