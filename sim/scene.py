@@ -9,54 +9,24 @@ the field path (``items[3].size``) and what was expected.
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
-import yaml
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
-from kb.errors import SceneError
+from kb.errors import SceneError, shown
 from kb.geometry import Pose
 from kb.ontology import FURNITURE_ROLES, OntologyExtension
 from kb.paths import SCENES_DIR
 from sim.scene_checks import TOLERANCE, semantic_problems
 from sim.scene_classes import class_problems, scene_ontology
+from sim.scene_fields import ID_PATTERN, MAX_MAGNITUDE, Colour, Integer, Number, Size3, Vec2, Vec3, _check_id  # noqa: F401
+from sim.scene_yaml import _SceneLoader, read_scene_yaml, scene_message
 
 ROBOT_MODELS = ("mobile_panda", "fixed_panda")
-ID_PATTERN = re.compile(r"^[a-z][a-z0-9_]*$")
-
-
-# --------------------------------------------------------------- field types
-def _numbers(value: Any, count: int, *, positive: bool, what: str) -> list[float]:
-    """Parse a list of ``count`` numbers, with a message that shows what was given."""
-    ok = isinstance(value, (list, tuple)) and len(value) == count and all(
-        isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value
-    )
-    if ok and positive:
-        ok = all(v > 0 for v in value)
-    if not ok:
-        raise ValueError(f"expected {count} {'positive ' if positive else ''}{what}, got {value!r}")
-    return [float(v) for v in value]
-
-
-Size3 = Annotated[list[float], BeforeValidator(lambda v: _numbers(v, 3, positive=True, what="numbers"))]
-Vec2 = Annotated[list[float], BeforeValidator(lambda v: _numbers(v, 2, positive=False, what="numbers"))]
-Vec3 = Annotated[list[float], BeforeValidator(lambda v: _numbers(v, 3, positive=False, what="numbers"))]
-
-
-def _colour(value: Any) -> list[float]:
-    if isinstance(value, (list, tuple)) and len(value) == 3:
-        value = [*value, 1.0]
-    ok = isinstance(value, (list, tuple)) and len(value) == 4 and all(
-        isinstance(v, (int, float)) and not isinstance(v, bool) and 0.0 <= v <= 1.0 for v in value
-    )
-    if not ok:
-        raise ValueError(f"expected 3 or 4 numbers in [0, 1] (r, g, b[, a]), got {value!r}")
-    return [float(v) for v in value]
-
-
-Colour = Annotated[list[float], BeforeValidator(_colour)]
+#: most items / furniture in one scene (loading and checking are near-linear; this bounds the work)
+MAX_ITEMS = 20_000
+MAX_FURNITURE = 2_000
 
 
 class Strict(BaseModel):
@@ -65,28 +35,22 @@ class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
-def _check_id(value: str) -> str:
-    if not ID_PATTERN.match(value):
-        raise ValueError(f"expected a snake_case id like 'coffee_can_1', got {value!r}")
-    return value
-
-
 # ------------------------------------------------------------------- models
 class Pose2D(Strict):
     """A pose on the floor: position x, y and yaw (radians)."""
 
-    x: float
-    y: float
-    yaw: float = 0.0
+    x: Number
+    y: Number
+    yaw: Number = 0.0
 
 
 class FreePose(Strict):
     """An item pose given directly: centre of the item's cuboid and yaw."""
 
-    x: float
-    y: float
-    z: float
-    yaw: float = 0.0
+    x: Number
+    y: Number
+    z: Number
+    yaw: Number = 0.0
 
 
 class Furniture(Strict):
@@ -101,8 +65,8 @@ class Furniture(Strict):
     roles: list[Literal[FURNITURE_ROLES]] = []  # type: ignore[valid-type]
     pose: Pose2D
     size: Size3 = Field(description="depth, width, height along local x, y, z")
-    levels: list[float] = Field(description="world z of the support surfaces, lowest first")
-    board: float = Field(0.02, gt=0, description="board (and side/back/wall) thickness")
+    levels: list[Number] = Field(description="world z of the support surfaces, lowest first")
+    board: Number = Field(0.02, gt=0, description="board (and side/back/wall) thickness")
     colour: Colour = [0.75, 0.6, 0.45, 1.0]
 
     @field_validator("id")
@@ -116,13 +80,21 @@ class Furniture(Strict):
     @classmethod
     def _levels_increasing(cls, value: list[float]) -> list[float]:
         if not value or any(v <= 0 for v in value) or any(b <= a for a, b in zip(value, value[1:])):
-            raise ValueError(f"expected one or more increasing positive heights, got {value!r}")
+            raise ValueError(f"expected one or more increasing positive heights, got {shown(value)}")
         return value
 
     @model_validator(mode="after")
     def _levels_inside(self) -> "Furniture":
         if self.levels[-1] > self.size[2] + TOLERANCE:
             raise ValueError(f"levels: the highest level {self.levels[-1]} is above the height {self.size[2]}")
+        depth, width, height = self.size
+        if 2 * self.board >= min(depth, width) or self.board >= height:
+            raise ValueError(f"board: {self.board} m is too thick for size {self.size}; expected less than half "
+                             f"the depth and the width and less than the height")
+        spacing = min((b - a for a, b in zip(self.levels, self.levels[1:])), default=math.inf)
+        if self.board >= spacing:
+            raise ValueError(f"board: {self.board} m is as thick as the level spacing ({spacing:.3f} m); "
+                             f"expected a board thinner than the gap between levels")
         return self
 
     @property
@@ -163,9 +135,9 @@ class Placement(Strict):
     """An item standing on a furniture level, offset (furniture frame) from its centre."""
 
     on: str
-    level: int = Field(0, ge=0)
+    level: Integer = Field(0, ge=0)
     offset: Vec2 = [0.0, 0.0]
-    yaw: float = 0.0
+    yaw: Number = 0.0
 
 
 class Item(Strict):
@@ -175,7 +147,7 @@ class Item(Strict):
     cls: str
     shape: Literal["box", "cylinder"]
     size: Size3
-    mass: float = Field(gt=0)
+    mass: Number = Field(gt=0)
     colour: Colour = [0.8, 0.2, 0.2, 1.0]
     placement: Placement | None = None
     pose: FreePose | None = None
@@ -196,6 +168,15 @@ class Item(Strict):
             self.believed_at = self.placement.on
         return self
 
+    def world_pose(self, host: "Furniture | None") -> Pose:
+        """World pose of the cuboid centre; ``host``: the furniture of the placement (if placed)."""
+        if self.pose is not None:
+            return Pose.from_xyz_yaw(self.pose.x, self.pose.y, self.pose.z, self.pose.yaw)
+        placement = self.placement
+        z = host.levels[placement.level] + self.size[2] / 2
+        local = Pose.from_xyz_yaw(placement.offset[0], placement.offset[1], z, placement.yaw)
+        return host.world_from_furniture().compose(local)
+
 
 class RobotSpec(Strict):
     model: str
@@ -206,7 +187,7 @@ class RobotSpec(Strict):
     @classmethod
     def _known_model(cls, value: str) -> str:
         if value not in ROBOT_MODELS:
-            raise ValueError(f"expected a robot model, one of {', '.join(ROBOT_MODELS)}; got {value!r}")
+            raise ValueError(f"expected a robot model, one of {', '.join(ROBOT_MODELS)}; got {shown(value)}")
         return value
 
 
@@ -215,9 +196,9 @@ class CameraSpec(Strict):
 
     eye: Vec3
     target: Vec3
-    fov: float = Field(60.0, gt=0, lt=180)
-    width: int = Field(640, gt=0)
-    height: int = Field(480, gt=0)
+    fov: Number = Field(60.0, gt=0, lt=180)
+    width: Integer = Field(640, gt=0)
+    height: Integer = Field(480, gt=0)
 
 
 class KnownAPriori(Strict):
@@ -247,8 +228,8 @@ class Scene(Strict):
     known_a_priori: KnownAPriori = KnownAPriori()
     robot: RobotSpec
     cameras: dict[str, CameraSpec] = {}
-    furniture: list[Furniture]
-    items: list[Item] = []
+    furniture: list[Furniture] = Field(max_length=MAX_FURNITURE)
+    items: list[Item] = Field([], max_length=MAX_ITEMS)
     source: str = Field("<memory>", exclude=True)
     _base_dir: Path = PrivateAttr(Path("."))
 
@@ -261,24 +242,19 @@ class Scene(Strict):
         for furniture in self.furniture:
             if furniture.id == furniture_id:
                 return furniture
-        raise SceneError(f"Unknown furniture {furniture_id!r}; known: {', '.join(f.id for f in self.furniture)}")
+        raise SceneError(f"Unknown furniture {shown(furniture_id)}; known: {known_ids(self.furniture)}")
 
     def item_by_id(self, item_id: str) -> Item:
         for item in self.items:
             if item.id == item_id:
                 return item
-        raise SceneError(f"Unknown item {item_id!r}; known: {', '.join(i.id for i in self.items)}")
+        raise SceneError(f"Unknown item {shown(item_id)}; known: {known_ids(self.items)}")
 
     def item_world_pose(self, item: Item | str) -> Pose:
         """World pose of the item's cuboid centre, placement resolved through its furniture."""
         item = self.item_by_id(item) if isinstance(item, str) else item
-        if item.pose is not None:
-            return Pose.from_xyz_yaw(item.pose.x, item.pose.y, item.pose.z, item.pose.yaw)
-        placement = item.placement
-        furniture = self.furniture_by_id(placement.on)
-        z = furniture.levels[placement.level] + item.size[2] / 2
-        local = Pose.from_xyz_yaw(placement.offset[0], placement.offset[1], z, placement.yaw)
-        return furniture.world_from_furniture().compose(local)
+        host = None if item.placement is None else self.furniture_by_id(item.placement.on)
+        return item.world_pose(host)
 
     def items_on(self, furniture_id: str, level: int | None = None) -> list[Item]:
         """Items placed (in the file) on a furniture, optionally on one level."""
@@ -286,17 +262,14 @@ class Scene(Strict):
                 and (level is None or i.placement.level == level)]
 
 
+def known_ids(entries: list, limit: int = 20) -> str:
+    """The first ``limit`` ids of ``entries``, for a message (a scene may hold 10,000 items)."""
+    ids = ", ".join(e.id for e in entries[:limit])
+    return ids + (f", ... ({len(entries)} in all)" if len(entries) > limit else "")
+
+
 # ------------------------------------------------------------------ loading
-class _Yaml12Loader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 booleans: ``on: display_1`` keeps the key ``"on"``."""
-
-
-_Yaml12Loader.yaml_implicit_resolvers = {
-    key: [(tag, regexp) for tag, regexp in resolvers if tag != "tag:yaml.org,2002:bool"]
-    for key, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
-}
-_Yaml12Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
+_Yaml12Loader = _SceneLoader  # the scene loader: YAML 1.2 booleans, bounded depth and expansion
 
 
 def available_scenes() -> list[str]:
@@ -305,24 +278,34 @@ def available_scenes() -> list[str]:
 
 def resolve_scene_path(name_or_path: str | Path) -> Path:
     """A scene name (file stem under domains/scenes/) or a path to a YAML file."""
-    candidate = Path(name_or_path)
-    if candidate.suffix in (".yaml", ".yml") or candidate.exists():
-        if not candidate.exists():
-            raise SceneError(f"Scene file {str(candidate)!r} does not exist")
-        return candidate
-    path = SCENES_DIR / f"{name_or_path}.yaml"
-    if not path.exists():
-        raise SceneError(f"Unknown scene {str(name_or_path)!r}; available: {', '.join(available_scenes())}")
+    if not isinstance(name_or_path, (str, Path)):
+        raise SceneError(f"scene: expected a scene name or a path, got {shown(name_or_path)}")
+    available = f"available: {', '.join(available_scenes())}"
+    try:
+        candidate = Path(name_or_path)
+        if candidate.suffix in (".yaml", ".yml") or candidate.exists():
+            if not candidate.exists():
+                raise SceneError(f"Scene file {shown(str(candidate))} does not exist; expected a path to a "
+                                 f"scene file or a scene name ({available})")
+            return candidate
+        path = SCENES_DIR / f"{name_or_path}.yaml"
+        if not path.exists():
+            raise SceneError(f"Unknown scene {shown(str(name_or_path))}; {available}")
+    except (OSError, ValueError) as error:  # a name with a NUL byte, too long for the file system
+        if isinstance(error, SceneError):
+            raise
+        raise SceneError(f"Unknown scene {shown(str(name_or_path))} ({error}); {available}") from None
     return path
 
 
 def load_scene(name_or_path: str | Path) -> Scene:
-    """Load and validate a scene; raises ``SceneError`` naming file, field and expectation."""
+    """Load and validate a scene; raises ``SceneError`` naming file, field and expectation.
+
+    Files larger than ``sim.scene_yaml.MAX_FILE_BYTES``, nested deeper than ``MAX_DEPTH`` or
+    expanding (aliases included) to more than ``MAX_NODES`` values are refused.
+    """
     path = resolve_scene_path(name_or_path)
-    try:
-        data = yaml.load(path.read_text(), Loader=_Yaml12Loader)
-    except yaml.YAMLError as error:
-        raise SceneError(f"scene {path.name}: not valid YAML: {error}") from error
+    data = read_scene_yaml(path)
     return scene_from_dict(data, source=path.name, base_dir=path.parent)
 
 
@@ -331,17 +314,23 @@ def scene_from_dict(data: Any, *, source: str = "<memory>", base_dir: str | Path
 
     ``base_dir``: where the scene's relative ``ontology`` files are.
     """
+    if data is None:
+        raise SceneError(scene_message(source, ["the file is empty; expected a mapping with name, robot, "
+                                                "furniture and items"]))
     if not isinstance(data, dict):
-        raise SceneError(f"scene {source}: expected a mapping at the top level, got {type(data).__name__}")
+        raise SceneError(scene_message(source, [f"expected a mapping at the top level (name, robot, furniture, "
+                                                f"items), got {type(data).__name__} {shown(data)}"]))
     try:
         scene = Scene.model_validate(data)
     except ValidationError as error:
-        raise SceneError(f"scene {source}: " + "; ".join(_describe(e) for e in error.errors())) from None
+        raise SceneError(scene_message(source, [_describe(e) for e in error.errors()])) from None
+    except RecursionError:  # a dict built in memory, nested without bound
+        raise SceneError(scene_message(source, ["nested too deep; expected a scene a few levels deep"])) from None
     scene.source = source
     scene._base_dir = Path(base_dir)
     problems = class_problems(scene, scene_ontology(scene)) or semantic_problems(scene)
     if problems:
-        raise SceneError(f"scene {source}: " + "; ".join(problems))
+        raise SceneError(scene_message(source, problems))
     return scene
 
 
@@ -352,5 +341,5 @@ def _describe(error: dict) -> str:
         path += f"[{part}]" if isinstance(part, int) else (f".{part}" if path else str(part))
     message = error["msg"].removeprefix("Value error, ")
     if "got" not in message and error["type"] not in ("missing",):
-        message += f", got {error.get('input')!r}"
+        message += f", got {shown(error.get('input'))}"
     return f"{path or '<top>'}: {message}"

@@ -7,10 +7,13 @@ ontology are in ``sim.scene_classes``.
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from kb.errors import shown
 
 if TYPE_CHECKING:
     from sim.scene import Furniture, Item, Scene
@@ -19,18 +22,28 @@ if TYPE_CHECKING:
 TOLERANCE = 1e-3
 
 
+#: an item whose bounding box spans more grid cells than this is checked against every item
+MAX_CELLS_PER_ITEM = 64
+
+
 def semantic_problems(scene: "Scene") -> list[str]:
-    """Everything wrong with the scene as a whole (empty list: fine)."""
+    """Everything wrong with the scene as a whole (empty list: fine). Linear in the number of
+    items, except the overlap check, which only compares items sharing a grid cell."""
     problems = _duplicate_ids(scene) + _declared_role_problems(scene)
     furniture = {f.id: f for f in scene.furniture}
     for index, item in enumerate(scene.items):
         problems += _placement_problems(item, index, furniture)
         if item.believed_at is not None and item.believed_at not in furniture:
-            problems.append(f"items[{index}].believed_at: expected a furniture id ({', '.join(furniture)}), "
-                            f"got {item.believed_at!r}")
+            problems.append(f"items[{index}].believed_at: expected a furniture id ({_ids(furniture)}), "
+                            f"got {shown(item.believed_at)}")
     if not problems:
-        problems += _overlaps(scene)
+        problems += _overlaps(scene, furniture)
     return problems
+
+
+def _ids(furniture: dict[str, "Furniture"], limit: int = 20) -> str:
+    ids = ", ".join(list(furniture)[:limit])
+    return ids + (f", ... ({len(furniture)} in all)" if len(furniture) > limit else "")
 
 
 def _declared_role_problems(scene: "Scene") -> list[str]:
@@ -48,7 +61,7 @@ def _duplicate_ids(scene: "Scene") -> list[str]:
     entries += [(f"items[{i}].id", item.id) for i, item in enumerate(scene.items)]
     for path, identifier in entries:
         if identifier in seen:
-            problems.append(f"{path}: duplicate id {identifier!r} (already used by {seen[identifier]})")
+            problems.append(f"{path}: duplicate id {shown(identifier)} (already used by {seen[identifier]})")
         else:
             seen[identifier] = path
     return problems
@@ -60,7 +73,7 @@ def _placement_problems(item: "Item", index: int, furniture: dict[str, "Furnitur
     place = item.placement
     path = f"items[{index}].placement"
     if place.on not in furniture:
-        return [f"{path}.on: expected a furniture id ({', '.join(furniture)}), got {place.on!r}"]
+        return [f"{path}.on: expected a furniture id ({_ids(furniture)}), got {shown(place.on)}"]
     host = furniture[place.on]
     if place.level >= len(host.levels):
         return [f"{path}.level: expected 0..{len(host.levels) - 1} ({host.id} has {len(host.levels)} levels), "
@@ -86,23 +99,46 @@ def footprint(x: float, y: float, yaw: float, item: "Item") -> np.ndarray:
     return local @ np.array([[c, s], [-s, c]]) + np.array([x, y])
 
 
-def _overlaps(scene: "Scene") -> list[str]:
-    """Pairs of items whose cuboids intersect (separating-axis test, cylinders as boxes)."""
+def _overlaps(scene: "Scene", furniture: dict[str, "Furniture"]) -> list[str]:
+    """Pairs of items whose cuboids intersect (separating-axis test, cylinders as boxes).
+
+    Items go into a 3-D grid of cells about twice the typical item's size; only items
+    sharing a cell are compared, so a scene of n items costs about n, not n^2, tests.
+    """
     boxes = []
     for index, item in enumerate(scene.items):
-        pose = scene.item_world_pose(item)
+        host = None if item.placement is None else furniture[item.placement.on]
+        pose = item.world_pose(host)
         z = pose.position[2]
         corners = footprint(pose.position[0], pose.position[1], pose.yaw, item)
-        boxes.append((index, item, corners, z - item.size[2] / 2, z + item.size[2] / 2))
+        low = (*corners.min(axis=0), z - item.size[2] / 2)
+        high = (*corners.max(axis=0), z + item.size[2] / 2)
+        boxes.append((index, item, corners, low, high))
+    if not boxes:
+        return []
+    extents = sorted(max(h - lo for lo, h in zip(low, high)) for _, _, _, low, high in boxes)
+    cell = max(2 * extents[len(extents) // 2], 0.01)
+    grid: dict[tuple[int, int, int], list[int]] = {}
+    large = []  # spans too many cells: compared with every item
+    for k, (_, _, _, low, high) in enumerate(boxes):
+        first = [math.floor(v / cell) for v in low]
+        last = [math.floor(v / cell) for v in high]
+        if math.prod(b - a + 1 for a, b in zip(first, last)) > MAX_CELLS_PER_ITEM:
+            large.append(k)
+            continue
+        for key in itertools.product(*(range(a, b + 1) for a, b in zip(first, last))):
+            grid.setdefault(key, []).append(k)
+    pairs = {(a, b) for members in grid.values() for a, b in itertools.combinations(members, 2)}
+    pairs |= {(min(a, b), max(a, b)) for a in large for b in range(len(boxes)) if a != b}
     problems = []
-    for a in range(len(boxes)):
-        for b in range(a + 1, len(boxes)):
-            ia, item_a, ca, lo_a, hi_a = boxes[a]
-            ib, item_b, cb, lo_b, hi_b = boxes[b]
-            if hi_a <= lo_b + TOLERANCE or hi_b <= lo_a + TOLERANCE:
-                continue
-            if rectangles_overlap(ca, cb):
-                problems.append(f"items[{ib}]: {item_b.id} overlaps {item_a.id} (items[{ia}])")
+    for a, b in sorted(pairs):
+        ia, item_a, ca, low_a, high_a = boxes[a]
+        ib, item_b, cb, low_b, high_b = boxes[b]
+        if any(hi_a <= lo_b + TOLERANCE or hi_b <= lo_a + TOLERANCE
+               for lo_a, hi_a, lo_b, hi_b in zip(low_a, high_a, low_b, high_b)):
+            continue
+        if rectangles_overlap(ca, cb):
+            problems.append(f"items[{ib}]: {item_b.id} overlaps {item_a.id} (items[{ia}])")
     return problems
 
 

@@ -7,6 +7,7 @@ import yaml
 
 from kb.errors import SceneError
 from sim.scene import load_scene
+from sim.scene_yaml import parse_scene_yaml
 from kb.paths import SCENES_DIR
 
 
@@ -42,7 +43,7 @@ def test_unknown_scene_lists_the_available_ones():
 
 
 def _grocery():
-    return yaml.load((SCENES_DIR / "grocery.yaml").read_text(), Loader=__import__("sim.scene", fromlist=["x"])._Yaml12Loader)
+    return parse_scene_yaml((SCENES_DIR / "grocery.yaml").read_text())
 
 
 def _set(data, path, value):
