@@ -25,7 +25,10 @@ MAX_MAGNITUDE = 1e4
 
 def _is_number(value: Any) -> bool:
     """A real number, not a boolean (``true`` is not 1.0) and not a string."""
-    return isinstance(value, numbers.Real) and not isinstance(value, bool) and type(value).__name__ != "bool_"
+    kind = type(value)
+    if kind is float or kind is int:  # the common case, fast
+        return True
+    return isinstance(value, numbers.Real) and not isinstance(value, bool) and kind.__name__ != "bool_"
 
 
 def _finite(value: Any) -> float:

@@ -30,12 +30,12 @@ MAX_PROBLEMS = 20
 MAX_PROBLEM_CHARS = 400
 
 
-class _SceneLoader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 booleans (``on: display_1`` keeps the key ``"on"``), a depth
-    limit, an expansion budget (aliases counted with what they expand to) and no duplicate keys."""
+class _Bounded:
+    """The scene loader's own rules, over PyYAML's composer and safe constructor: a depth
+    limit, an expansion budget (aliases counted with what they expand to), no duplicate
+    keys, no lone surrogates."""
 
-    def __init__(self, stream: str):
-        super().__init__(stream)
+    def _init_bounds(self) -> None:
         self._depth = 0
         self._expanded: dict[int, int] = {}  # id(node) -> nodes it stands for, itself included
         self._nodes = 0
@@ -43,7 +43,7 @@ class _SceneLoader(yaml.SafeLoader):
     def compose_node(self, parent: Any, index: Any) -> yaml.Node:
         if self.check_event(yaml.AliasEvent):
             event = self.peek_event()
-            node = super().compose_node(parent, index)
+            node = yaml.composer.Composer.compose_node(self, parent, index)
             self._count(self._expanded.get(id(node), 1), event.start_mark)
             return node
         self._depth += 1
@@ -52,7 +52,7 @@ class _SceneLoader(yaml.SafeLoader):
             raise SceneError(f"nested deeper than {MAX_DEPTH} levels (line {mark.line + 1}); "
                              f"expected a scene (lists and mappings a few levels deep)")
         try:
-            node = super().compose_node(parent, index)
+            node = yaml.composer.Composer.compose_node(self, parent, index)
         finally:
             self._depth -= 1
         if isinstance(node, yaml.ScalarNode):
@@ -92,16 +92,36 @@ class _SceneLoader(yaml.SafeLoader):
                 seen[key] = key_node.start_mark.line + 1
             except TypeError:  # unhashable: the constructor names it
                 break
-        return super().construct_mapping(node, deep=deep)
+        return yaml.constructor.SafeConstructor.construct_mapping(self, node, deep=deep)
 
     def construct_yaml_str(self, node: yaml.ScalarNode) -> str:
-        value = super().construct_yaml_str(node)
+        value = yaml.constructor.SafeConstructor.construct_yaml_str(self, node)
         try:
             value.encode("utf-8")
         except UnicodeEncodeError:
             raise SceneError(f"line {node.start_mark.line + 1}: {shown(value)} holds a lone surrogate; "
                              f"expected text that is valid Unicode") from None
         return value
+
+
+if getattr(yaml, "__with_libyaml__", False):  # libyaml's parser (about 10x faster), our Python composer
+    class _SceneLoader(_Bounded, yaml.composer.Composer, yaml.cyaml.CParser, yaml.constructor.SafeConstructor,
+                       yaml.resolver.Resolver):
+        """Scene loader: libyaml events, composed and constructed with the bounds above."""
+
+        def __init__(self, stream: str):
+            yaml.cyaml.CParser.__init__(self, stream)
+            yaml.composer.Composer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+            self._init_bounds()
+else:  # pragma: no cover - PyYAML without libyaml
+    class _SceneLoader(_Bounded, yaml.SafeLoader):  # type: ignore[no-redef]
+        """Scene loader: PyYAML's pure-Python parser, composed and constructed with the bounds above."""
+
+        def __init__(self, stream: str):
+            yaml.SafeLoader.__init__(self, stream)
+            self._init_bounds()
 
 
 _SceneLoader.add_constructor("tag:yaml.org,2002:str", _SceneLoader.construct_yaml_str)
@@ -119,7 +139,7 @@ def parse_scene_yaml(text: str) -> Any:
     try:
         return loader.get_single_data()
     finally:
-        loader.dispose()
+        getattr(loader, "dispose", lambda: None)()
 
 
 def read_scene_yaml(path: Path) -> Any:
