@@ -294,7 +294,8 @@ def resolve_scene_path(name_or_path: str | Path) -> Path:
     except (OSError, ValueError) as error:  # a name with a NUL byte, too long for the file system
         if isinstance(error, SceneError):
             raise
-        raise SceneError(f"Unknown scene {shown(str(name_or_path))} ({error}); {available}") from None
+        reason = getattr(error, "strerror", None) or str(error)[:80]
+        raise SceneError(f"Unknown scene {shown(str(name_or_path))} ({reason}); {available}") from None
     return path
 
 
@@ -338,6 +339,7 @@ def _describe(error: dict) -> str:
     """One pydantic error as ``items[3].size: expected ..., got ...``."""
     path = ""
     for part in error["loc"]:
+        part = part if isinstance(part, int) or len(str(part)) <= 40 else shown(part, 40)
         path += f"[{part}]" if isinstance(part, int) else (f".{part}" if path else str(part))
     message = error["msg"].removeprefix("Value error, ")
     if "got" not in message and error["type"] not in ("missing",):

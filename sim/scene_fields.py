@@ -35,6 +35,8 @@ def _finite(value: Any) -> float:
     """A number (int or float) that is finite and at most ``MAX_MAGNITUDE`` in size."""
     if not _is_number(value):
         raise ValueError(f"expected a number, got {shown(value)}")
+    if isinstance(value, numbers.Integral) and abs(value) > MAX_MAGNITUDE:  # also ints too big for a float
+        raise ValueError(f"expected a number of magnitude at most {MAX_MAGNITUDE:g}, got {shown(value)}")
     try:
         number = float(value)
     except (OverflowError, ValueError):

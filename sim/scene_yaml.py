@@ -104,38 +104,44 @@ class _Bounded:
         return value
 
 
-if getattr(yaml, "__with_libyaml__", False):  # libyaml's parser (about 10x faster), our Python composer
-    class _SceneLoader(_Bounded, yaml.composer.Composer, yaml.cyaml.CParser, yaml.constructor.SafeConstructor,
+class _FastSceneLoader(_Bounded, yaml.composer.Composer, yaml.cyaml.CParser, yaml.constructor.SafeConstructor,
                        yaml.resolver.Resolver):
-        """Scene loader: libyaml events, composed and constructed with the bounds above."""
+    """Scene loader: libyaml's parser (about 10x faster), our bounded Python composer."""
 
-        def __init__(self, stream: str):
-            yaml.cyaml.CParser.__init__(self, stream)
-            yaml.composer.Composer.__init__(self)
-            yaml.constructor.SafeConstructor.__init__(self)
-            yaml.resolver.Resolver.__init__(self)
-            self._init_bounds()
-else:  # pragma: no cover - PyYAML without libyaml
-    class _SceneLoader(_Bounded, yaml.SafeLoader):  # type: ignore[no-redef]
-        """Scene loader: PyYAML's pure-Python parser, composed and constructed with the bounds above."""
-
-        def __init__(self, stream: str):
-            yaml.SafeLoader.__init__(self, stream)
-            self._init_bounds()
+    def __init__(self, stream: str):
+        yaml.cyaml.CParser.__init__(self, stream)
+        yaml.composer.Composer.__init__(self)
+        yaml.constructor.SafeConstructor.__init__(self)
+        yaml.resolver.Resolver.__init__(self)
+        self._init_bounds()
 
 
-_SceneLoader.add_constructor("tag:yaml.org,2002:str", _SceneLoader.construct_yaml_str)
-_SceneLoader.yaml_implicit_resolvers = {
-    key: [(tag, regexp) for tag, regexp in resolvers if tag != "tag:yaml.org,2002:bool"]
-    for key, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
-}
-_SceneLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
+class _PureSceneLoader(_Bounded, yaml.SafeLoader):
+    """Scene loader: PyYAML's pure-Python parser (when libyaml is missing), our bounded composer."""
+
+    def __init__(self, stream: str):
+        yaml.SafeLoader.__init__(self, stream)
+        self._init_bounds()
 
 
-def parse_scene_yaml(text: str) -> Any:
-    """Parse YAML text with the scene loader (raises ``SceneError`` or ``yaml.YAMLError``)."""
-    loader = _SceneLoader(text)
+for _loader in (_FastSceneLoader, _PureSceneLoader):
+    _loader.add_constructor("tag:yaml.org,2002:str", _loader.construct_yaml_str)
+    _loader.yaml_implicit_resolvers = {
+        key: [(tag, regexp) for tag, regexp in resolvers if tag != "tag:yaml.org,2002:bool"]
+        for key, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+    }
+    _loader.add_implicit_resolver(
+        "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
+
+_SceneLoader = _FastSceneLoader if getattr(yaml, "__with_libyaml__", False) else _PureSceneLoader
+
+
+def parse_scene_yaml(text: str, *, pure: bool = False) -> Any:
+    """Parse YAML text with the scene loader (raises ``SceneError`` or ``yaml.YAMLError``).
+
+    ``pure``: use PyYAML's Python parser even where libyaml is installed (same rules).
+    """
+    loader = (_PureSceneLoader if pure else _SceneLoader)(text)
     try:
         return loader.get_single_data()
     finally:
@@ -166,6 +172,11 @@ def read_scene_yaml(path: Path) -> Any:
     except RecursionError:  # a safety net: the depth limit should come first
         raise SceneError(f"scene {name}: nested too deep to read; expected at most {MAX_DEPTH} levels") from None
     except yaml.YAMLError as error:
+        if "maximum nesting depth" in str(error):  # libyaml's own limit (1000) may come before ours
+            mark = getattr(error, "problem_mark", None)
+            where = f" (line {mark.line + 1})" if mark is not None else ""
+            raise SceneError(f"scene {name}: nested deeper than {MAX_DEPTH} levels{where}; expected a scene "
+                             f"(lists and mappings a few levels deep)") from None
         raise SceneError(scene_message(name, [f"not valid YAML: {error}"])) from None
 
 
