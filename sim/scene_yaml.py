@@ -41,35 +41,28 @@ class _Bounded:
         self._nodes = 0
 
     def compose_node(self, parent: Any, index: Any) -> yaml.Node:
-        if self.check_event(yaml.AliasEvent):
-            event = self.peek_event()
+        # self._nodes counts every node composed, an alias as the whole of what it stands for;
+        # an anchored node remembers how many it stood for (the count across its composition)
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
             node = yaml.composer.Composer.compose_node(self, parent, index)
             self._count(self._expanded.get(id(node), 1), event.start_mark)
             return node
         self._depth += 1
         if self._depth > MAX_DEPTH:
-            mark = self.peek_event().start_mark
-            raise SceneError(f"nested deeper than {MAX_DEPTH} levels (line {mark.line + 1}); "
+            raise SceneError(f"nested deeper than {MAX_DEPTH} levels (line {event.start_mark.line + 1}); "
                              f"expected a scene (lists and mappings a few levels deep)")
+        before = self._nodes
+        self._count(1, event.start_mark)
         try:
             node = yaml.composer.Composer.compose_node(self, parent, index)
         finally:
             self._depth -= 1
-        if isinstance(node, yaml.ScalarNode):
-            size = 1
-        elif isinstance(node, yaml.SequenceNode):
-            size = 1 + sum(self._expanded.get(id(child), 1) for child in node.value)
-        else:
-            size = 1 + sum(self._expanded.get(id(k), 1) + self._expanded.get(id(v), 1) for k, v in node.value)
-        self._expanded[id(node)] = size
-        if size > MAX_NODES:
-            self._refuse(node.start_mark)
-        if isinstance(node, yaml.ScalarNode):
-            self._count(1, node.start_mark)
+        if event.anchor is not None:
+            self._expanded[id(node)] = self._nodes - before
         return node
 
     def _count(self, size: int, mark: yaml.Mark) -> None:
-        # scalars and aliases add to the running total; a collection's own node is its children
         self._nodes += size
         if self._nodes > MAX_NODES:
             self._refuse(mark)
