@@ -183,6 +183,11 @@ class RobotSpec(Strict):
     id: str = "robot_1"
     base: Pose2D
 
+    @field_validator("id")
+    @classmethod
+    def _snake_id(cls, value: str) -> str:
+        return _check_id(value)
+
     @field_validator("model")
     @classmethod
     def _known_model(cls, value: str) -> str:

@@ -13,7 +13,7 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
-from kb.errors import KnowplanError, SceneError
+from kb.errors import KnowplanError, SceneError, shown
 from kb.ontology import FURNITURE_ROLES, Ontology, OntologyExtension, load_ontology
 from sim.furniture import builder_kind
 
@@ -29,6 +29,14 @@ def extended_ontology(extension: OntologyExtension) -> Ontology:
 
 def scene_ontology(scene: "Scene") -> Ontology:
     """The ontology the scene's classes are checked against; its errors as ``SceneError``."""
+    for name in scene.classes:  # a cycle among declared classes would have no root
+        seen, current = {name}, scene.classes[name].parent
+        while current in scene.classes:
+            if current in seen:
+                raise SceneError(f"scene {scene.source}: classes.{name if len(name) <= 40 else shown(name, 40)}: its parents lead back to "
+                                 f"itself; expected parents ending in a class of the ontology")
+            seen.add(current)
+            current = scene.classes[current].parent
     try:
         return extended_ontology(scene.ontology_extension())
     except KnowplanError as error:

@@ -46,7 +46,10 @@ class _Bounded:
         event = self.peek_event()
         if isinstance(event, yaml.AliasEvent):
             node = yaml.composer.Composer.compose_node(self, parent, index)
-            self._count(self._expanded.get(id(node), 1), event.start_mark)
+            if id(node) not in self._expanded:  # its anchor is still being composed
+                raise SceneError(f"line {event.start_mark.line + 1}: alias *{event.anchor[:40]} refers to a "
+                                 f"value that contains it; expected aliases to finished values only")
+            self._count(self._expanded[id(node)], event.start_mark)
             return node
         self._depth += 1
         if self._depth > MAX_DEPTH:
