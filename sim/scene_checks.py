@@ -24,6 +24,8 @@ TOLERANCE = 1e-3
 
 #: an item whose bounding box spans more grid cells than this is checked against every item
 MAX_CELLS_PER_ITEM = 64
+#: the overlap check stops after this many overlapping pairs (a message lists at most 20 problems)
+MAX_OVERLAPS = 20
 
 
 def semantic_problems(scene: "Scene") -> list[str]:
@@ -116,30 +118,70 @@ def _overlaps(scene: "Scene", furniture: dict[str, "Furniture"]) -> list[str]:
         boxes.append((index, item, corners, low, high))
     if not boxes:
         return []
-    extents = sorted(max(h - lo for lo, h in zip(low, high)) for _, _, _, low, high in boxes)
+    found: dict[tuple[int, int], str] = {}
+    checked: set[tuple[int, int]] = set()
+    everything = list(range(len(boxes)))
+    large = _grid_pairs(boxes, everything, everything, found, checked)
+    if large and len(found) < MAX_OVERLAPS:  # items much bigger than the typical one: a coarser grid
+        still = _grid_pairs(boxes, everything, large, found, checked)
+        for a in still:  # bigger still (rare): compared with every item
+            for b in everything:
+                if len(found) < MAX_OVERLAPS:
+                    _check_pair(boxes, a, b, found, checked)
+    problems = [found[p] for p in sorted(found)]
+    return problems + (["... more overlaps not listed"] if len(found) >= MAX_OVERLAPS else [])
+
+
+def _grid_pairs(boxes: list, members: list[int], scale_of: list[int], found: dict, checked: set) -> list[int]:
+    """Check the pairs of ``members`` sharing a cell of a grid sized by ``scale_of`` (cells twice
+    their median extent); pairs where neither is in ``scale_of`` are skipped unless it is all.
+    Returns the items spanning more than ``MAX_CELLS_PER_ITEM`` cells (not checked here)."""
+    extents = sorted(max(h - lo for lo, h in zip(boxes[k][3], boxes[k][4])) for k in scale_of)
     cell = max(2 * extents[len(extents) // 2], 0.01)
-    grid: dict[tuple[int, int, int], list[int]] = {}
-    large = []  # spans too many cells: compared with every item
-    for k, (_, _, _, low, high) in enumerate(boxes):
-        first = [math.floor(v / cell) for v in low]
-        last = [math.floor(v / cell) for v in high]
+    subset = None if len(scale_of) == len(boxes) else set(scale_of)
+    grid: dict[tuple[int, ...], list[int]] = {}
+    too_big = []
+    for k in members:
+        first = [math.floor(v / cell) for v in boxes[k][3]]
+        last = [math.floor(v / cell) for v in boxes[k][4]]
         if math.prod(b - a + 1 for a, b in zip(first, last)) > MAX_CELLS_PER_ITEM:
-            large.append(k)
+            too_big.append(k)
             continue
         for key in itertools.product(*(range(a, b + 1) for a, b in zip(first, last))):
             grid.setdefault(key, []).append(k)
-    pairs = {(a, b) for members in grid.values() for a, b in itertools.combinations(members, 2)}
-    pairs |= {(min(a, b), max(a, b)) for a in large for b in range(len(boxes)) if a != b}
-    problems = []
-    for a, b in sorted(pairs):
-        ia, item_a, ca, low_a, high_a = boxes[a]
-        ib, item_b, cb, low_b, high_b = boxes[b]
-        if any(hi_a <= lo_b + TOLERANCE or hi_b <= lo_a + TOLERANCE
-               for lo_a, hi_a, lo_b, hi_b in zip(low_a, high_a, low_b, high_b)):
+    for cell_members in grid.values():
+        if subset is not None and not any(k in subset for k in cell_members):
             continue
-        if rectangles_overlap(ca, cb):
-            problems.append(f"items[{ib}]: {item_b.id} overlaps {item_a.id} (items[{ia}])")
-    return problems
+        ordered = sorted(cell_members, key=lambda k: boxes[k][3][0])  # sort and sweep along x
+        for position, a in enumerate(ordered):
+            high_x = boxes[a][4][0] + TOLERANCE
+            for b in ordered[position + 1:]:
+                if boxes[b][3][0] >= high_x:
+                    break
+                if subset is None or a in subset or b in subset:
+                    _check_pair(boxes, a, b, found, checked)
+                if len(found) >= MAX_OVERLAPS:  # enough to report: a pile of items must not cost n^2
+                    return []
+    return too_big
+
+
+def _check_pair(boxes: list, a: int, b: int, found: dict, checked: set) -> None:
+    pair = (min(a, b), max(a, b))
+    if a == b or pair in checked:
+        return
+    checked.add(pair)
+    if _boxes_overlap(boxes[pair[0]], boxes[pair[1]]):
+        (ia, item_a), (ib, item_b) = boxes[pair[0]][:2], boxes[pair[1]][:2]
+        found[pair] = f"items[{ib}]: {item_b.id} overlaps {item_a.id} (items[{ia}])"
+
+
+def _boxes_overlap(box_a: tuple, box_b: tuple) -> bool:
+    _, _, ca, low_a, high_a = box_a
+    _, _, cb, low_b, high_b = box_b
+    if any(hi_a <= lo_b + TOLERANCE or hi_b <= lo_a + TOLERANCE
+           for lo_a, hi_a, lo_b, hi_b in zip(low_a, high_a, low_b, high_b)):
+        return False
+    return rectangles_overlap(ca, cb)
 
 
 def rectangles_overlap(a: np.ndarray, b: np.ndarray) -> bool:

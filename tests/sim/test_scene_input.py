@@ -306,3 +306,28 @@ def test_the_pure_python_reader_keeps_the_same_rules(text, fragment):
 def test_both_readers_agree_on_a_shipped_scene():
     text = (SCENES_DIR / "grocery.yaml").read_text()
     assert parse_scene_yaml(text, pure=True) == parse_scene_yaml(text)
+
+
+def test_a_pile_of_items_on_one_spot_is_refused_at_once():
+    data = many_item_scene(5000)
+    for item in data["items"]:
+        item["placement"] = {"on": "bench_shelf_0", "level": 0, "offset": [0.0, 0.0]}
+    with pytest.raises(SceneError, match=r"items\[1\]: bench_box_1 overlaps bench_box_0 .*more problems") as caught:
+        scene_from_dict(data, source="pile.yaml")
+    assert len(str(caught.value)) < MAX_MESSAGE_CHARS
+
+
+def test_many_tiny_items_in_one_cell_are_swept_not_paired():
+    data = many_item_scene(2)
+    big = data["items"][0]
+    tiny = [dict(big, id=f"grain_{k}", size=[0.0005, 0.0005, 0.0005],
+                 placement={"on": "bench_shelf_0", "level": 0, "offset": [-0.15 + k * 0.0001, 0.5]})
+            for k in range(3000)]
+    data["items"] = [big, *[dict(big, id=f"box_{k}", placement={"on": "bench_shelf_0", "level": 1 + k % 3,
+                                                                 "offset": [0.0, -0.9 + 0.08 * (k // 3)]})
+                            for k in range(60)], *tiny]
+    assert len(scene_from_dict(data, source="grains.yaml").items) == 3061  # within the 1 mm tolerance: fine
+    data["items"][-1].pop("placement")
+    data["items"][-1]["pose"] = {"x": 0.0, "y": -0.9 + 0.005, "z": 0.65}  # inside box_0, far bigger than a grain
+    with pytest.raises(SceneError, match=r"items\[3061\]: grain_2999 overlaps box_0 \(items\[1\]\)"):
+        scene_from_dict(data, source="grains.yaml")
