@@ -329,5 +329,5 @@ def test_many_tiny_items_in_one_cell_are_swept_not_paired():
     assert len(scene_from_dict(data, source="grains.yaml").items) == 3061  # within the 1 mm tolerance: fine
     data["items"][-1].pop("placement")
     data["items"][-1]["pose"] = {"x": 0.0, "y": -0.9 + 0.005, "z": 0.65}  # inside box_0, far bigger than a grain
-    with pytest.raises(SceneError, match=r"items\[3061\]: grain_2999 overlaps box_0 \(items\[1\]\)"):
+    with pytest.raises(SceneError, match=r"items\[3060\]: grain_2999 overlaps box_0 \(items\[1\]\)"):
         scene_from_dict(data, source="grains.yaml")
