@@ -158,7 +158,7 @@ def test_file_too_large(tmp_path):
         load_scene(path)
 
 
-@pytest.mark.parametrize("text", ["[" * 20_000, "a:\n" + "".join(" " * k + "b:\n" for k in range(1, 2000)),
+@pytest.mark.parametrize("text", ["[" * 20_000, "x: " + "[" * 100 + "]" * 100, "a:\n" + "".join(" " * k + "b:\n" for k in range(1, 2000)),
                                   "x: " + "{a: " * 20_000])
 def test_deep_nesting(tmp_path, text):
     assert f"nested deeper than {MAX_DEPTH} levels" in refused(tmp_path, text)
@@ -204,13 +204,16 @@ def test_merge_keys_may_override(tmp_path):
     assert "duplicate" not in refused(tmp_path, text)  # only the unknown top key 'defaults'
 
 
-def test_bool_is_refused_in_every_numeric_field(tmp_path):
-    fields = ["x: -1.0", "y: 0.0, yaw", "mass: 0.2", "level: 1", "0.8, 1.15]"]
-    for field in fields:
-        message = refused(tmp_path, variant((field, field.replace(field.split(":")[-1].split(",")[0].split("]")[0]
-                                                                  .strip() or "x", "true", 1))))
-        assert "True" in message and ("expected a number" in message or "expected an integer" in message
-                                      or "expected 3" in message or "expected a finite" in message), message
+@pytest.mark.parametrize("old, new, path", [
+    ("x: -1.0", "x: true", "robot.base.x"), ("y: 0.0, yaw", "y: true, yaw", "robot.base.y"),
+    ("yaw: 0.0}}", "yaw: false}}", "robot.base.yaw"), ("pose: {x: 0.0", "pose: {x: true", "furniture[0].pose.x"),
+    ("0.8, 1.15]", "true, 1.15]", "furniture[0].levels[1]"), ("mass: 0.2", "mass: true", "items[0].mass"),
+    ("level: 1", "level: true", "items[0].placement.level"),
+    ("offset: [0.0, 0.0]}", "offset: [0.0, 0.0], yaw: true}", "items[0].placement.yaw"),
+])
+def test_bool_is_refused_in_every_numeric_field(tmp_path, old, new, path):
+    message = refused(tmp_path, variant((old, new)))
+    assert f"{path}: expected" in message and ("True" in message or "False" in message), message
 
 
 def test_ints_still_count_as_floats(tmp_path):
