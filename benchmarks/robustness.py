@@ -26,7 +26,7 @@ import yaml  # noqa: E402
 
 from bad_inputs import CASES  # noqa: E402
 from isolated import problem_of, run_cases  # noqa: E402
-from sim.generate import many_item_scene  # noqa: E402
+from sim.generate.big import many_item_scene  # noqa: E402
 from sim.scene import load_scene  # noqa: E402
 
 OUTCOMES = ("named_error", "ok", "raw_exception", "hang", "crash", "wrong_answer")

@@ -30,50 +30,59 @@ MAX_PROBLEMS = 20
 MAX_PROBLEM_CHARS = 400
 
 
-class _Bounded:
-    """The scene loader's own rules, over PyYAML's composer and safe constructor: a depth
-    limit, an expansion budget (aliases counted with what they expand to), no duplicate
-    keys, no lone surrogates."""
+def check_node_graph(root: yaml.Node) -> None:
+    """Refuse a composed document that nests deeper than ``MAX_DEPTH``, expands to more than
+    ``MAX_NODES`` values (an alias counts with everything it stands for) or holds an alias
+    inside its own anchor's value. Iterative, and each anchored node is sized once, so a
+    "billion laughs" costs its file size, not its expansion."""
+    size: dict[int, int] = {}  # id(node) -> values it stands for, itself included
+    depth: dict[int, int] = {}
+    open_nodes: set[int] = set()
+    stack: list[tuple[yaml.Node, bool]] = [(root, False)]
+    while stack:
+        node, children_done = stack.pop()
+        key = id(node)
+        children = _children(node)
+        if children_done:
+            open_nodes.discard(key)
+            size[key] = 1 + sum(size[id(child)] for child in children)
+            depth[key] = 1 + max((depth[id(child)] for child in children), default=0)
+            if depth[key] > MAX_DEPTH:
+                raise SceneError(f"nested deeper than {MAX_DEPTH} levels (line {node.start_mark.line + 1}); "
+                                 f"expected a scene (lists and mappings a few levels deep)")
+            if size[key] > MAX_NODES:
+                raise SceneError(f"expands to more than {MAX_NODES:,} values (line {node.start_mark.line + 1}; "
+                                 f"aliases count with everything they stand for); expected a smaller scene")
+            continue
+        if key in size:
+            continue
+        if key in open_nodes:
+            raise SceneError(f"line {node.start_mark.line + 1}: an alias refers to a value that contains it; "
+                             f"expected aliases to finished values only")
+        open_nodes.add(key)
+        stack.append((node, True))
+        stack.extend((child, False) for child in children if id(child) not in size)
 
-    def _init_bounds(self) -> None:
-        self._depth = 0
-        self._expanded: dict[int, int] = {}  # id(node) -> nodes it stands for, itself included
-        self._nodes = 0
 
-    def compose_node(self, parent: Any, index: Any) -> yaml.Node:
-        # self._nodes counts every node composed, an alias as the whole of what it stands for;
-        # an anchored node remembers how many it stood for (the count across its composition)
-        event = self.peek_event()
-        if isinstance(event, yaml.AliasEvent):
-            node = yaml.composer.Composer.compose_node(self, parent, index)
-            if id(node) not in self._expanded:  # its anchor is still being composed
-                raise SceneError(f"line {event.start_mark.line + 1}: alias *{event.anchor[:40]} refers to a "
-                                 f"value that contains it; expected aliases to finished values only")
-            self._count(self._expanded[id(node)], event.start_mark)
-            return node
-        self._depth += 1
-        if self._depth > MAX_DEPTH:
-            raise SceneError(f"nested deeper than {MAX_DEPTH} levels (line {event.start_mark.line + 1}); "
-                             f"expected a scene (lists and mappings a few levels deep)")
-        before = self._nodes
-        self._count(1, event.start_mark)
-        try:
-            node = yaml.composer.Composer.compose_node(self, parent, index)
-        finally:
-            self._depth -= 1
-        if event.anchor is not None:
-            self._expanded[id(node)] = self._nodes - before
-        return node
+def _children(node: yaml.Node) -> list[yaml.Node]:
+    if isinstance(node, yaml.MappingNode):
+        return [part for pair in node.value for part in pair]
+    if isinstance(node, yaml.SequenceNode):
+        return list(node.value)
+    return []
 
-    def _count(self, size: int, mark: yaml.Mark) -> None:
-        self._nodes += size
-        if self._nodes > MAX_NODES:
-            self._refuse(mark)
 
-    @staticmethod
-    def _refuse(mark: yaml.Mark) -> None:
-        raise SceneError(f"expands to more than {MAX_NODES:,} values (line {mark.line + 1}; aliases count "
-                         f"with everything they stand for); expected a smaller scene")
+class _Checked:
+    """The scene loader's own rules over PyYAML's composer and safe constructor: the node
+    graph checked before anything is built (``check_node_graph``), no duplicate keys, no
+    lone surrogates."""
+
+    def get_single_data(self) -> Any:
+        node = self.get_single_node()
+        if node is None:
+            return None
+        check_node_graph(node)
+        return self.construct_document(node)
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
         seen: dict[Any, int] = {}
@@ -100,24 +109,12 @@ class _Bounded:
         return value
 
 
-class _FastSceneLoader(_Bounded, yaml.composer.Composer, yaml.cyaml.CParser, yaml.constructor.SafeConstructor,
-                       yaml.resolver.Resolver):
-    """Scene loader: libyaml's parser (about 10x faster), our bounded Python composer."""
-
-    def __init__(self, stream: str):
-        yaml.cyaml.CParser.__init__(self, stream)
-        yaml.composer.Composer.__init__(self)
-        yaml.constructor.SafeConstructor.__init__(self)
-        yaml.resolver.Resolver.__init__(self)
-        self._init_bounds()
+class _FastSceneLoader(_Checked, yaml.CSafeLoader):
+    """Scene loader: libyaml parses and composes (C), our checks, PyYAML's safe constructor."""
 
 
-class _PureSceneLoader(_Bounded, yaml.SafeLoader):
-    """Scene loader: PyYAML's pure-Python parser (when libyaml is missing), our bounded composer."""
-
-    def __init__(self, stream: str):
-        yaml.SafeLoader.__init__(self, stream)
-        self._init_bounds()
+class _PureSceneLoader(_Checked, yaml.SafeLoader):
+    """Scene loader: PyYAML's pure-Python parser (when libyaml is missing), the same rules."""
 
 
 for _loader in (_FastSceneLoader, _PureSceneLoader):
@@ -140,6 +137,9 @@ def parse_scene_yaml(text: str, *, pure: bool = False) -> Any:
     loader = (_PureSceneLoader if pure else _SceneLoader)(text)
     try:
         return loader.get_single_data()
+    except RecursionError:  # the pure composer recurses per level: very deep text ends here
+        raise SceneError(f"nested deeper than {MAX_DEPTH} levels; expected a scene (lists and mappings a few "
+                         f"levels deep)") from None
     finally:
         getattr(loader, "dispose", lambda: None)()
 
@@ -165,8 +165,6 @@ def read_scene_yaml(path: Path) -> Any:
         return parse_scene_yaml(text)
     except SceneError as error:
         raise SceneError(f"scene {name}: {error}") from None
-    except RecursionError:  # a safety net: the depth limit should come first
-        raise SceneError(f"scene {name}: nested too deep to read; expected at most {MAX_DEPTH} levels") from None
     except yaml.YAMLError as error:
         if "maximum nesting depth" in str(error):  # libyaml's own limit (1000) may come before ours
             mark = getattr(error, "problem_mark", None)

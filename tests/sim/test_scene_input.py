@@ -102,7 +102,7 @@ CASES = [
     ("tab indentation", "name: t\nrobot:\n\t model: x\n", "not valid YAML"),
     ("nul byte", "name: t\x00\n", "not valid YAML"),
     ("unhashable key", "? [a, b]\n: 1\n", "not valid YAML"),
-    ("recursive alias", "a: &a [1, *a]\n", "line 1: alias *a refers to a value that contains it"),
+    ("recursive alias", "a: &a [1, *a]\n", "line 1: an alias refers to a value that contains it"),
     ("class cycle", BASE + "classes: {Aa: {parent: Bb}, Bb: {parent: Aa}}\n", "classes.Aa: its parents lead back"),
     ("class its own parent", BASE + "classes: {Aa: {parent: Aa}}\n", "classes.Aa: its parents lead back"),
     ("robot id not snake_case", variant(("base: {x", "id: 'R 2', base: {x")), "robot.id: expected a snake_case id"),
