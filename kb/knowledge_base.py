@@ -22,13 +22,14 @@ import re
 from pathlib import Path
 from typing import Any, Sequence
 
-from kb.errors import QueryError, SceneError
+from kb.errors import QueryError, SceneError, shown
 from kb.geometry import Pose
 from kb.ontology import FURNITURE_ROLES, Ontology, OntologyExtension, load_ontology
 from kb.export import KnowledgeExport
 from kb.lookups import KnowledgeLookups
 from kb.prolog import Compound, PrologEngine, Var
 from kb.query_args import fact_arg, query_arg
+from kb.raw_query import RawQueries, check_limits
 from kb.world import (
     Belief,
     Event,
@@ -69,7 +70,7 @@ TOLD_PREDICATES: dict[str, int] = {"not_found": 2, "unreachable_from": 2, "has_r
 _NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
 
 
-class KnowledgeBase(KnowledgeLookups, KnowledgeExport):
+class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
     """One knowledge base: its ontology, world model and Prolog module.
 
     Parameters
@@ -80,10 +81,14 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport):
         Ontology loader name from ``kb.ontology.ONTOLOGY_LOADERS`` (``owlready2`` or ``rdflib``).
     reasoner:
         Run HermiT's consistency check on load (owlready2 only; needs Java).
+    inference_limit, time_limit_s:
+        Default budget of every query (``kb.raw_query.QUERY_INFERENCE_LIMIT``, ``QUERY_TIME_LIMIT_S``).
     """
 
     def __init__(self, ontology: str | Path | None = None, *, loader: str = "owlready2", reasoner: bool = False,
-                 extension: OntologyExtension | None = None):
+                 extension: OntologyExtension | None = None, inference_limit: int | None = None,
+                 time_limit_s: float | None = None):
+        self._limits = check_limits(inference_limit, time_limit_s, "KnowledgeBase")
         self.ontology: Ontology = load_ontology(ontology, loader=loader, reasoner=reasoner, extension=extension)
         self._engine = PrologEngine.get()
         self._lock = self._engine.lock
@@ -325,39 +330,35 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport):
 
     def _check_predicate(self, predicate: str, arity: int) -> None:
         known = self.known_predicates()
+        if not isinstance(predicate, str):
+            raise QueryError(f"The predicate must be a name (str), got {shown(predicate)} ({type(predicate).__name__})")
         if predicate not in known:
             listing = ", ".join(f"{name}/{n}" for name, n in sorted(known.items()))
-            raise QueryError(f"Unknown predicate {predicate!r}; known: {listing}")
+            raise QueryError(f"Unknown predicate {shown(predicate)}; known: {listing}")
         if known[predicate] != arity:
             raise QueryError(f"Predicate {predicate} takes {known[predicate]} arguments, got {arity}")
 
-    def ask(self, predicate: str, *args: Any) -> list[dict[str, Any]]:
+    def ask(self, predicate: str, *args: Any, inference_limit: int | None = None,
+            time_limit_s: float | None = None) -> list[dict[str, Any]]:
         """Solve ``predicate(args...)``: capitalised strings and ``Var`` are variables.
 
         In the class position of ``instance_of`` an ontology class name (``"Item"``) is the class;
         use ``Var("Item")`` for a variable there. Returns one dict per solution mapping each named
         variable to its value,
         e.g. ``kb.ask("on_physical", "Top", "display_1") -> [{"Top": "coffee_can_1"}]``;
-        a ground query answers ``[{}]`` (true) or ``[]`` (false)."""
+        a ground query answers ``[{}]`` (true) or ``[]`` (false). The query runs within
+        ``inference_limit`` / ``time_limit_s`` (default: the KB's; exceeding them is a QueryError)."""
         self._check_predicate(predicate, len(args))
         converted = [query_arg(arg) for arg in args]
         if predicate == "instance_of" and isinstance(args[1], str) and not isinstance(args[1], Var) \
                 and args[1] in self.ontology.parents:
             converted[1] = str(args[1])  # a class name in the class position is the class, not a variable
-        return self._engine.ask(self.module, predicate, converted)
+        limits = self._query_limits(inference_limit, time_limit_s, f"ask({predicate})")
+        return self._engine.ask(self.module, predicate, converted, limits)
 
     def holds(self, predicate: str, *args: Any) -> bool:
         """True when ``ask`` has at least one solution."""
         return bool(self.ask(predicate, *args))
-
-    def ask_raw(self, goal: str) -> list[dict[str, Any]]:
-        """Solve a Prolog goal given as text (for notebooks), e.g.
-        ``"on_physical(X, display_1), instance_of(X, 'CoffeeCan')"``. Only the KB predicates and
-        side-effect-free builtins (comparison, arithmetic, member, findall, ...) may be called."""
-        if not isinstance(goal, str) or not goal.strip():
-            raise QueryError(f"ask_raw: expected a Prolog goal as text, got {goal!r}")
-        known = [Compound("/", (name, arity)) for name, arity in sorted(self.known_predicates().items())]
-        return self._engine.ask_text(self.module, goal, known)
 
     def tell(self, predicate: str, *args: Any) -> None:
         """Assert ``predicate(args...)`` (all constants). For a computed predicate the told fact holds
@@ -377,7 +378,7 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport):
 
     def declare_told(self, predicate: str, arity: int) -> None:
         """Let other packages tell and ask a new predicate, e.g. ``declare_told("unreachable_from", 2)``."""
-        if not isinstance(predicate, str) or not _NAME.match(predicate):
+        if not isinstance(predicate, str) or not _NAME.fullmatch(predicate):
             raise QueryError(f"declare_told: {predicate!r} is not a predicate name (expected lower_snake_case)")
         if not isinstance(arity, int) or not 0 <= arity <= 8:
             raise QueryError(f"declare_told({predicate!r}): arity must be an int in 0..8, got {arity!r}")
@@ -385,6 +386,6 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport):
             raise QueryError(f"declare_told: {predicate}/{arity} clashes with a computed predicate")
         if predicate in COMPUTED_PREDICATES or self._told.get(predicate) == arity:
             return
-        with self._lock:
-            self._told[predicate] = arity
+        with self._lock:  # Prolog refuses built-in, library and project names: then nothing is registered
             self._op("declare", predicate, arity)
+            self._told[predicate] = arity

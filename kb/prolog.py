@@ -27,7 +27,7 @@ from typing import Any, Sequence
 import pyswip  # noqa: F401  (importing pyswip initialises the engine)
 from pyswip import core as _core
 
-from kb.errors import QueryError
+from kb.errors import QueryError, shown
 from kb.paths import RULES_DIR
 
 _lib = _core._lib
@@ -49,6 +49,7 @@ _new_term_refs = _bind("PL_new_term_refs", _term_t, c_int)
 _put_chars = _bind("PL_put_chars", c_int, _term_t, c_int, c_size_t, c_char_p)
 _put_float = _bind("PL_put_float", c_int, _term_t, c_double)
 _put_int64 = _bind("PL_put_int64", c_int, _term_t, c_int64)
+_chars_to_term = _bind("PL_chars_to_term", c_int, c_char_p, _term_t)
 _put_variable = _bind("PL_put_variable", None, _term_t)
 _put_nil = _bind("PL_put_nil", c_int, _term_t)
 _put_term = _bind("PL_put_term", c_int, _term_t, _term_t)
@@ -73,6 +74,8 @@ _CALL_FLAGS = _core.PL_Q_NODEBUG | _core.PL_Q_CATCH_EXCEPTION
 # character) are refused by the world model, so they never occur inside atoms.
 ROW_SEP, VALUE_SEP, TAG = "\x1e", "\x1f", "\x1d"
 RULE_FILES = ("spatial.pl", "hands.pl")  # copied into every KB module by core.pl
+USER_FILES = ("core.pl", "raw_query.pl")  # consulted into user (the kp_* entry points)
+_INT64_MIN, _INT64_MAX = -(2 ** 63), 2 ** 63 - 1
 
 
 @dataclass(frozen=True)
@@ -105,7 +108,7 @@ class _TermBuilder:
         elif isinstance(value, str):
             self._put_atom(ref, value)
         elif isinstance(value, int):
-            _put_int64(ref, value)
+            self._put_int(ref, value)
         elif isinstance(value, float):
             _put_float(ref, value)
         elif isinstance(value, Compound):
@@ -118,8 +121,21 @@ class _TermBuilder:
             raise QueryError(f"Cannot pass {value!r} ({type(value).__name__}) to Prolog; expected str, number, list or Var")
 
     @staticmethod
+    def _put_int(ref: int, value: int) -> None:
+        """int64 directly; bigger integers as Prolog big integers (from their decimal text)."""
+        if _INT64_MIN <= value <= _INT64_MAX:
+            _put_int64(ref, value)
+            return
+        try:
+            text = str(value).encode("ascii")
+        except ValueError as error:  # more digits than Python converts (sys.get_int_max_str_digits)
+            raise QueryError(f"Integer argument with {value.bit_length()} bits is too large: {error}") from None
+        if not _chars_to_term(text, ref):
+            raise QueryError(f"Integer argument {shown(value)} cannot be passed to Prolog")
+
+    @staticmethod
     def _put_atom(ref: int, text: str) -> None:
-        data = text.encode("utf-8")
+        data = utf8(text, "atom")
         _put_chars(ref, _ATOM, len(data), data)
 
     def _put_var(self, ref: int, name: str) -> None:
@@ -144,7 +160,7 @@ class _TermBuilder:
         key = (name, arity)
         functor = self._functors.get(key)
         if functor is None:
-            functor = _new_functor(_new_atom(name.encode("utf-8")), arity)
+            functor = _new_functor(_new_atom(utf8(name, "functor name")), arity)
             self._functors[key] = functor
         return functor
 
@@ -158,6 +174,24 @@ class _TermBuilder:
         _cons_functor_v(ref, self.functor(name, len(args)), arg_refs)
 
 
+def utf8(text: str, what: str) -> bytes:
+    """``text`` as UTF-8; a lone surrogate (``"\\udc80"``) is a QueryError naming the value."""
+    try:
+        return text.encode("utf-8")
+    except UnicodeEncodeError:
+        raise QueryError(f"{what} {shown(text)} is not valid Unicode text (lone surrogate)") from None
+
+
+def decode_json(text: str) -> Any:
+    """JSON from Prolog (``NaN``/``Infinity`` included); too deep a nesting is a QueryError."""
+    try:
+        return json.loads(text)
+    except RecursionError:
+        raise QueryError("The answer is nested too deeply to decode") from None
+    except ValueError as error:
+        raise QueryError(f"The answer could not be decoded: {error}") from None
+
+
 def decode_value(text: str) -> Any:
     """One value of an answer row: atoms arrive as text, numbers and terms tagged."""
     if not text.startswith(TAG):
@@ -167,7 +201,7 @@ def decode_value(text: str) -> Any:
         return int(body)
     if kind == "f":
         return float(body)
-    return json.loads(body)
+    return decode_json(body)
 
 
 def decode_rows(text: str, names: Sequence[str]) -> list[dict]:
@@ -205,7 +239,8 @@ class PrologEngine:
         self._predicates: dict = {}
         self._module_ids = itertools.count(1)
         with self.lock:
-            self._load_rules(str(RULES_DIR / "core.pl"))
+            for name in USER_FILES:
+                self._load_rules(str(RULES_DIR / name))
             for name in RULE_FILES:
                 self._check(self._call_text("kp_load_rules", (str(RULES_DIR / name),)))
 
@@ -276,9 +311,9 @@ class PrologEngine:
                 _thread_destroy()
 
     @staticmethod
-    def _check(text: str) -> str:
+    def _check(text: str, what: str = "Prolog error") -> str:
         if text.startswith("!"):
-            raise QueryError(f"Prolog error: {text[1:]}")
+            raise QueryError(f"{what}: {text[1:]}")
         return text
 
     def run_user(self, name: str, *args: Any) -> str:
@@ -297,19 +332,20 @@ class PrologEngine:
             with self.lock:
                 self._check(self._call_text("kp_ops", (module, list(ops))))
 
-    def ask(self, module: str, name: str, args: Sequence[Any]) -> list[dict]:
-        """Solve ``module:name(args...)``; variables are ``Var`` objects in args."""
+    def ask(self, module: str, name: str, args: Sequence[Any], limits: Compound) -> list[dict]:
+        """Solve ``module:name(args...)`` within ``limits`` = ``limits(Inferences, Seconds)``;
+        variables are ``Var`` objects in args."""
         names = _variable_names(args)
         template = Compound("v", tuple(Var(n) for n in names)) if names else "v"
         with self.lock:
-            text = self._check(self._call_text("kp_ask", (module, Compound(name, tuple(args)), template)))
-        return decode_rows(text, names)
+            text = self._call_text("kp_ask", (module, Compound(name, tuple(args)), template, limits))
+        return decode_rows(self._check(text, f"ask({name}/{len(args)})"), names)
 
-    def ask_text(self, module: str, goal: str, known: Sequence[str]) -> list[dict]:
-        """Parse and solve a goal given as text; only known predicates and safe builtins may be called."""
+    def ask_text(self, module: str, goal: str, known: Sequence[Compound], limits: Compound) -> list[dict]:
+        """Parse, check (``kp_ask_text/5`` in rules/raw_query.pl) and solve a goal given as text."""
         with self.lock:
-            text = self._check(self._call_text("kp_ask_text", (module, Compound("s", (goal,)), list(known))))
-        return json.loads(text)
+            text = self._call_text("kp_ask_text", (module, Compound("s", (goal,)), list(known), limits))
+        return decode_json(self._check(text, "ask_raw"))
 
 
 def _variable_names(args: Sequence[Any]) -> list[str]:

@@ -7,9 +7,9 @@
     entry points below, with terms built through the foreign interface (never
     with text pasted into a goal), and gets one string back per call:
 
-      kp_ask/4       "N<RS>row<RS>row..."  values of a row joined by <US>;
+      kp_ask/5       "N<RS>row<RS>row..."  values of a row joined by <US>;
                      atoms as their text, numbers and compound terms tagged <GS>
-      kp_ask_text/4  JSON list of {Variable: value} (for notebooks)
+      kp_ask_text/5  JSON list of {Variable: value} (for notebooks)
       kp_op/3        "" on success
     Any exception becomes "!<message>" (the Python side raises QueryError).
 */
@@ -77,6 +77,12 @@ kp_error_text(kp_unknown(N/A, Known), Out) :- !,
     maplist([P, T]>>format(atom(T), '~w', [P]), Known, Ts),
     atomic_list_concat(Ts, ', ', KnownText),
     format(string(Out), "!Unknown predicate ~w/~w; known: ~w", [N, A, KnownText]).
+kp_error_text(kp_limit(inferences, N), Out) :- !,
+    format(string(Out), "!query exceeded ~D inferences (inference_limit=~w)", [N, N]).
+kp_error_text(kp_limit(seconds, S), Out) :- !,
+    format(string(Out), "!query exceeded ~w s (time_limit_s=~w)", [S, S]).
+kp_error_text(kp_reserved(N/A, Why), Out) :- !,
+    format(string(Out), "!declare_told: ~q is ~w; choose another name", [N/A, Why]).
 kp_error_text(E, Out) :-
     (   catch('$messages':translate_message(E, Lines, []), _, fail),
         catch(with_output_to(string(S0), print_message_lines(current_output, '', Lines)), _, fail)
@@ -87,14 +93,16 @@ kp_error_text(E, Out) :-
 
 /* ---------------------------------------------------------------- queries */
 
-kp_ask(M, Goal, Vars, Out) :-
-    catch(kp_ask_(M, Goal, Vars, Out), E, kp_error_text(E, Out)).
+%% kp_ask(+M, +Goal, +Vars, +limits(Inferences, Seconds), -Out): solved within
+%% the limits (kp_bounded/2, raw_query.pl).
+kp_ask(M, Goal, Vars, Limits, Out) :-
+    catch(kp_ask_(M, Goal, Vars, Limits, Out), E, kp_error_text(E, Out)).
 
-kp_ask_(M, Goal, v, Out) :- !,
-    aggregate_all(count, M:Goal, N),
+kp_ask_(M, Goal, v, Limits, Out) :- !,
+    kp_bounded(Limits, aggregate_all(count, M:Goal, N)),
     atom_string(N, Out).
-kp_ask_(M, Goal, Vars, Out) :-
-    findall(Vars, M:Goal, Rows),
+kp_ask_(M, Goal, Vars, Limits, Out) :-
+    kp_bounded(Limits, findall(Vars, M:Goal, Rows)),
     length(Rows, N),
     maplist(kp_row, Rows, Texts),
     char_code(RS, 30),
@@ -120,12 +128,17 @@ kp_json_text(V, Text) :- with_output_to(string(Text), kp_json(V)).
 %% kp_json(+Term): write Term as JSON (atoms and strings as strings, lists as
 %% arrays, unbound as null, other compounds as {"functor": F, "args": [...]}).
 kp_json(V) :- var(V), !, write(null).
-kp_json(V) :- number(V), !, ( float(V), \+ V =:= V -> write(null) ; write(V) ).
+kp_json(V) :- float(V), kp_special_float(V, Text), !, write(Text).  % Python's json reads these
+kp_json(V) :- number(V), !, write(V).
 kp_json(V) :- ( atom(V) ; string(V) ), !, atom_codes(V, Cs), kp_json_string(Cs).
 kp_json(V) :- is_list(V), !, put_char('['), kp_json_items(V), put_char(']').
 kp_json(V) :-
     V =.. [F|Args],
     write('{"functor":'), kp_json(F), write(',"args":'), kp_json(Args), put_char('}').
+
+kp_special_float(V, 'NaN') :- \+ V =:= V.
+kp_special_float(V, 'Infinity') :- V =:= inf.
+kp_special_float(V, '-Infinity') :- V =:= -inf.
 
 kp_json_items([]).
 kp_json_items([X|Xs]) :- kp_json(X), ( Xs == [] -> true ; put_char(',') ), kp_json_items(Xs).
@@ -135,18 +148,6 @@ kp_json_char(34) :- !, write('\\"').
 kp_json_char(92) :- !, write('\\\\').
 kp_json_char(C) :- C < 32, !, format("\\u~|~`0t~16r~4+", [C]).
 kp_json_char(C) :- put_char(C).
-
-%% kp_ask_text(+M, s(+Text), +Known, -Out): parse Text, check that it calls only
-%% Known predicates (Name/Arity) and safe builtins, solve it, answer JSON rows.
-kp_ask_text(M, s(Text), Known, Out) :-
-    catch(kp_ask_text_(M, Text, Known, Out), E, kp_error_text(E, Out)).
-
-kp_ask_text_(M, Text, Known, Out) :-
-    term_string(Goal, Text, [variable_names(Bindings)]),
-    kp_check_goal(Goal, Known),
-    exclude([Name=_]>>sub_atom(Name, 0, 1, _, '_'), Bindings, Named),
-    findall(Named, M:Goal, Rows),
-    with_output_to(string(Out), kp_json_rows(Rows)).
 
 kp_json_rows(Rows) :- put_char('['), kp_json_rows_(Rows), put_char(']').
 kp_json_rows_([]).
@@ -160,39 +161,22 @@ kp_json_pairs([N=V|Ps]) :-
     ( Ps == [] -> true ; put_char(',') ),
     kp_json_pairs(Ps).
 
-kp_check_goal(G, _) :- var(G), !, throw(error(instantiation_error, context(ask_raw/1, 'goal is a variable'))).
-kp_check_goal((A, B), K) :- !, kp_check_goal(A, K), kp_check_goal(B, K).
-kp_check_goal((A ; B), K) :- !, kp_check_goal(A, K), kp_check_goal(B, K).
-kp_check_goal((A -> B), K) :- !, kp_check_goal(A, K), kp_check_goal(B, K).
-kp_check_goal((A *-> B), K) :- !, kp_check_goal(A, K), kp_check_goal(B, K).
-kp_check_goal(\+ A, K) :- !, kp_check_goal(A, K).
-kp_check_goal(once(A), K) :- !, kp_check_goal(A, K).
-kp_check_goal(ignore(A), K) :- !, kp_check_goal(A, K).
-kp_check_goal(forall(A, B), K) :- !, kp_check_goal(A, K), kp_check_goal(B, K).
-kp_check_goal(findall(_, A, _), K) :- !, kp_check_goal(A, K).
-kp_check_goal(aggregate_all(_, A, _), K) :- !, kp_check_goal(A, K).
-kp_check_goal(G, K) :-
-    functor(G, N, A),
-    (   memberchk(N/A, K) -> true
-    ;   kp_safe_builtin(N/A) -> true
-    ;   throw(kp_unknown(N/A, K))
-    ).
-
-%% Builtins a notebook goal may use: pure tests and arithmetic, no side effects.
-kp_safe_builtin(true/0).   kp_safe_builtin(fail/0).   kp_safe_builtin(false/0).
-kp_safe_builtin((=)/2).    kp_safe_builtin((\=)/2).   kp_safe_builtin((==)/2).
-kp_safe_builtin((\==)/2).  kp_safe_builtin((@<)/2).   kp_safe_builtin((@>)/2).
-kp_safe_builtin((@=<)/2).  kp_safe_builtin((@>=)/2).  kp_safe_builtin((is)/2).
-kp_safe_builtin((<)/2).    kp_safe_builtin((>)/2).    kp_safe_builtin((=<)/2).
-kp_safe_builtin((>=)/2).   kp_safe_builtin((=:=)/2).  kp_safe_builtin((=\=)/2).
-kp_safe_builtin(member/2). kp_safe_builtin(memberchk/2). kp_safe_builtin(length/2).
-kp_safe_builtin(nth0/3).   kp_safe_builtin(nth1/3).   kp_safe_builtin(between/3).
-kp_safe_builtin(msort/2).  kp_safe_builtin(sort/2).   kp_safe_builtin(sort/4).
-kp_safe_builtin(sum_list/2). kp_safe_builtin(max_list/2). kp_safe_builtin(min_list/2).
-kp_safe_builtin(last/2).   kp_safe_builtin(atom/1).   kp_safe_builtin(number/1).
-kp_safe_builtin(var/1).    kp_safe_builtin(nonvar/1). kp_safe_builtin(dif/2).
-
 /* ---------------------------------------------------------------- updates */
+
+%% kp_reserved(+M, +Head, -Why): a told predicate may not shadow a built-in, library or
+%% project predicate (e.g. call/1, retract/1, halt/0, or a helper of the rules).
+kp_reserved(_, Head, 'a library predicate') :- functor(Head, N, A), '$in_library'(N, A, _).
+kp_reserved(_, Head, 'a built-in predicate') :- predicate_property(system:Head, defined).
+kp_reserved(_, Head, 'a built-in predicate') :- predicate_property(Head, built_in).
+kp_reserved(_, Head, 'a project predicate') :- predicate_property(user:Head, defined).
+kp_reserved(_, Head, 'a world-model fact of the KB') :- functor(Head, N, A), kp_fact(N/A), \+ kp_told_fact(N/A).
+kp_reserved(M, Head, 'a predicate of the rules') :-
+    predicate_property(M:Head, implementation_module(M)), predicate_property(M:Head, defined),
+    \+ predicate_property(M:Head, dynamic).
+
+kp_told_fact(not_found/2).
+kp_told_fact(unreachable_from/2).
+kp_told_fact(has_role/2).
 
 kp_op(M, Op, Out) :-
     catch(( kp_do(M, Op) -> Out = "" ; format(string(Out), "!update ~q failed", [Op]) ),
@@ -208,6 +192,8 @@ kp_do(M, new_module) :-
 kp_do(M, clear) :-
     forall(kp_fact(N/A), ( functor(H, N, A), retractall(M:H) )).
 kp_do(M, declare(N, A)) :-
+    functor(Head, N, A),
+    (   kp_reserved(M, Head, Why) -> throw(kp_reserved(N/A, Why)) ; true ),
     dynamic(M:N/A).
 kp_do(M, individual(Id, Class)) :-
     retractall(M:individual(Id, _)),

@@ -101,7 +101,7 @@ def test_unknown_predicates_and_bad_arity_name_the_known_ones(kb):
         kb.ask("on_top", "X", "Y")
     with pytest.raises(QueryError, match="takes 2 arguments, got 3"):
         kb.ask("on_physical", "X", "Y", "Z")
-    with pytest.raises(QueryError, match=r"Unknown predicate halt/0; known: .*on_physical/2"):
+    with pytest.raises(QueryError, match=r"halt/0 is not allowed"):
         kb.ask_raw("halt")
     with pytest.raises(QueryError, match=r"shell/1"):
         kb.ask_raw("on_physical(X, Y), shell('rm -rf /')")
