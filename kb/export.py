@@ -40,10 +40,15 @@ class KnowledgeExport:
 
         return graph_html(self.graph(**options), path)
 
-    def sparql(self, query: str) -> list[dict[str, Any]]:
-        """Run SPARQL over the ontology plus the individuals and current relations (prefix ``kp:``)."""
-        from kb.graph import rdf_graph, sparql_rows
+    def sparql(self, query: str, *, allow_service: bool = False) -> list[dict[str, Any]]:
+        """Run SPARQL over the ontology plus the individuals and current relations (prefix ``kp:``).
 
+        The query stays local: SERVICE and FROM / FROM NAMED (which make rdflib fetch remote
+        data) are refused with QueryError unless ``allow_service=True``; see ``kb.sparql_guard``."""
+        from kb.graph import rdf_graph, sparql_rows
+        from kb.sparql_guard import check_sparql
+
+        check_sparql(query, allow_service=allow_service)
         with self._lock:
             if self._rdf_cache is None or self._rdf_cache[0] != self._version:
                 self._rdf_cache = (self._version, rdf_graph(self))
