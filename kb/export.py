@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Iterable
 
+from kb.errors import QueryError
 from kb.prolog import Var
 from kb.world import pose_to_dict
 
@@ -53,7 +54,12 @@ class KnowledgeExport:
             if self._rdf_cache is None or self._rdf_cache[0] != self._version:
                 self._rdf_cache = (self._version, rdf_graph(self))
             graph = self._rdf_cache[1]
-        return sparql_rows(graph, query)
+        try:
+            return sparql_rows(graph, query)
+        except QueryError:
+            raise
+        except Exception as error:  # rdflib evaluates lazily: errors can surface while rows are read
+            raise QueryError(f"SPARQL query failed: {error}") from error
 
     def snapshot(self) -> dict[str, Any]:
         """JSON-able view of the current beliefs and relations (for execution reports)."""

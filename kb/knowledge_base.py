@@ -133,8 +133,8 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
         return individual
 
     def _register(self, individual: Individual) -> None:
+        self._op("individual", individual.id, individual.cls)  # first: an id Prolog refuses is not kept
         self._individuals[individual.id] = individual
-        self._op("individual", individual.id, individual.cls)
 
     def close(self) -> None:
         """Drop this KB's facts from Prolog (the module itself stays, empty)."""

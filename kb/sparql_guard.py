@@ -28,7 +28,7 @@ def check_sparql(query: Any, *, allow_service: bool = False) -> None:
     try:
         parsed = prepareQuery(text)
     except Exception as error:  # pyparsing.ParseException and rdflib's own errors
-        raise QueryError(f"sparql: malformed query: {error}") from None
+        raise QueryError(f"sparql: malformed SPARQL query: {error}") from None
     if allow_service:
         return
     found = _remote_parts(parsed.algebra)
