@@ -16,7 +16,7 @@
         current module, some flags, global variables) are refused anywhere in
         the goal, so ask_raw never changes the world model: updates go only
         through tell/retract.
-    Output the goal writes (format/2, print/1) is captured and dropped.
+    Output the goal writes (format/2) goes to a null stream.
 */
 
 :- use_module(library(sandbox)).
@@ -50,8 +50,12 @@ kp_ask_text_(M, Text, Known, Limits, Out) :-
     kp_read_goal(Text, Goal, Bindings),
     kp_check_query(Goal, M, Known),
     exclude([Name=_]>>sub_atom(Name, 0, 1, _, '_'), Bindings, Named),
-    kp_bounded(Limits, with_output_to(string(_), findall(Named, M:Goal, Rows))),
+    kp_bounded(Limits, kp_silent(findall(Named, M:Goal, Rows))),
     with_output_to(string(Out), kp_json_rows(Rows)).
+
+%% kp_silent(:Goal): what Goal writes to the current output goes to a null stream (kept nowhere).
+kp_silent(Goal) :-
+    setup_call_cleanup(open_null_stream(Null), with_output_to(Null, Goal), close(Null)).
 
 %% kp_read_goal(+Text, -Goal, -Bindings): exactly one term; a final full stop is optional.
 kp_read_goal(Text, Goal, Bindings) :-
@@ -98,6 +102,7 @@ kp_meta((A ; B), [A, B]).
 kp_meta((A -> B), [A, B]).
 kp_meta((A *-> B), [A, B]).
 kp_meta(\+ A, [A]).
+kp_meta(not(A), [A]).
 kp_meta(call(A), [A]).
 kp_meta(once(A), [A]).
 kp_meta(ignore(A), [A]).

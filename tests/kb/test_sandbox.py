@@ -149,3 +149,7 @@ def test_text_after_the_first_full_stop_is_refused(kb):
     with pytest.raises(QueryError, match="[Ss]yntax"):
         kb.ask_raw(".")
     assert_intact(kb)
+
+
+def test_a_huge_output_is_not_kept(kb):
+    assert kb.ask_raw("format('~*c', [50000000, 0'x]), not(fail)") == [{}]
