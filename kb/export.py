@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Iterable
 
+from kb.errors import QueryError
 from kb.prolog import Var
 from kb.world import pose_to_dict
 
@@ -40,15 +41,25 @@ class KnowledgeExport:
 
         return graph_html(self.graph(**options), path)
 
-    def sparql(self, query: str) -> list[dict[str, Any]]:
-        """Run SPARQL over the ontology plus the individuals and current relations (prefix ``kp:``)."""
-        from kb.graph import rdf_graph, sparql_rows
+    def sparql(self, query: str, *, allow_service: bool = False) -> list[dict[str, Any]]:
+        """Run SPARQL over the ontology plus the individuals and current relations (prefix ``kp:``).
 
+        The query stays local: SERVICE and FROM / FROM NAMED (which make rdflib fetch remote
+        data) are refused with QueryError unless ``allow_service=True``; see ``kb.sparql_guard``."""
+        from kb.graph import rdf_graph, sparql_rows
+        from kb.sparql_guard import check_sparql
+
+        check_sparql(query, allow_service=allow_service)
         with self._lock:
             if self._rdf_cache is None or self._rdf_cache[0] != self._version:
                 self._rdf_cache = (self._version, rdf_graph(self))
             graph = self._rdf_cache[1]
-        return sparql_rows(graph, query)
+        try:
+            return sparql_rows(graph, query)
+        except QueryError:
+            raise
+        except Exception as error:  # rdflib evaluates lazily: errors can surface while rows are read
+            raise QueryError(f"SPARQL query failed: {error}") from error
 
     def snapshot(self) -> dict[str, Any]:
         """JSON-able view of the current beliefs and relations (for execution reports)."""
