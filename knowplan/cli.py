@@ -181,6 +181,7 @@ def _run_query(arguments) -> int:
     predicate, args = parse_query(arguments.query)
     with Engine(arguments.scene) as engine:
         if not arguments.no_survey:
+            engine.kb.ask(predicate, *args)  # a bad query fails here, before the survey's seconds
             engine.survey()
         answers = engine.kb.ask(predicate, *args)
     if not answers:
