@@ -49,9 +49,10 @@ class Unsolvable(KnowplanError):
 class PlanNotFound(Unsolvable):
     """The task planner found no plan; ``status`` carries the planner's own verdict."""
 
-    def __init__(self, message: str, *, status: str = "UNSOLVABLE"):
+    def __init__(self, message: str, *, status: str = "UNSOLVABLE", why: str = ""):
         super().__init__(message)
         self.status = status
+        self.why = why  # what makes it unsolvable, when known before planning (a contradiction)
 
 
 class MotionInfeasible(Unsolvable):

@@ -88,7 +88,7 @@ class GivingUp:
             if moved:
                 report.reason += f" (also looked behind {', '.join(moved)})"
         else:
-            report.reason = f"no plan for {entry.goal.formula}: {error.status}"
+            report.reason = f"no plan for {entry.goal.formula}: {error.status}" + (f" ({error.why})" if error.why else "")
             blocked = sorted(a["T"] for a in self.kb.ask(BASE_BLOCKED, self.robot, "T"))
             if blocked:
                 report.reason += f" (the base cannot reach {', '.join(blocked)})"

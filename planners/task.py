@@ -227,7 +227,8 @@ class TaskPlanner:
         atoms = parse_goal(goal, self.domain, state.objects)
         conflict = contradiction(atoms, self.domain)
         if conflict:  # the relaxed domain would find a plan and run it: refuse before any action
-            raise PlanNotFound(f"No plan for {goal}: contradictory goal: {conflict}", status="UNSOLVABLE")
+            raise PlanNotFound(f"No plan for {goal}: contradictory goal: {conflict}", status="UNSOLVABLE",
+                               why=f"contradictory goal: {conflict}")
         if all(atom in state.facts for atom in atoms):
             return Plan([], self.engine, time.perf_counter() - started, "GOAL_ALREADY_TRUE")
         if self.prune:

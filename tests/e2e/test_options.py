@@ -132,6 +132,7 @@ def test_a_contradictory_goal_fails_before_any_action_runs(grocery):
     assert not report.success
     [goal] = report.goals
     assert goal["status"] == "FAILED" and "UNSOLVABLE" in goal["reason"], goal
+    assert "contradictory goal" in goal["reason"] and "coffee_can_1" in goal["reason"], goal
 
 
 # -- the CLI --------------------------------------------------------------------------------
