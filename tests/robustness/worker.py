@@ -46,8 +46,11 @@ def grocery_text() -> str:
 
 
 def grocery_dict() -> dict[str, Any]:
-    """The shipped grocery scene as a dict, to be spoilt by one field per case."""
-    return yaml.safe_load(grocery_text())
+    """The shipped grocery scene as a dict, to be spoilt by one field per case (read as the
+    scene loader reads it: YAML 1.2 booleans, so the key ``on`` stays a string)."""
+    from sim.scene_yaml import parse_scene_yaml
+
+    return parse_scene_yaml(grocery_text())
 
 
 def setup(group: str, folder: Path) -> dict[str, Any]:
