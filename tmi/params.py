@@ -31,9 +31,10 @@ class TmiParamsError(OptionError, DomainError):
     Engine's ``tmi_params`` and, as before, a ``DomainError``."""
 
 
-#: budgets and counts that must be at least 1 (0 would fail every action at once)
+#: budgets and counts that must be at least 1 (0 would fail every action at once);
+#: ``grasp_look_frames`` may be 0: no close look before a grasp
 POSITIVE_INTEGERS = ("max_yaw_tries", "max_checks_per_query", "min_checks_per_query", "base_max_checks_per_query",
-                     "max_checks_per_action", "look_frames", "grasp_look_frames", "find_viewpoints", "release_slots",
+                     "max_checks_per_action", "look_frames", "find_viewpoints", "release_slots",
                      "local_approach_attempts", "staging_steps")
 #: limits and steps that must be above 0
 POSITIVE_NUMBERS = ("safety_time_s_per_action", "yaw_step_deg", "staging_step_m")
