@@ -66,7 +66,7 @@ class ActionLine(_Record):
     tries: int = 0
     checks: int = 0
     motions: list[dict[str, Any]] = []
-    timings: dict[str, float] = {}
+    timings: dict[str, float | None] = {}  # a NaN is written as null
 
 
 class FailureLine(_Record):
@@ -96,7 +96,7 @@ class SummaryRecord(_Record):
     success: bool
     status: Literal[RUN_STATUSES]  # type: ignore[valid-type]
     message: str = ""
-    timings: dict[str, float] = {}
+    timings: dict[str, float | None] = {}  # a NaN is written as null
     final_state: dict[str, Any] = {}
     requested: dict[str, Any] = {}
     extra: dict[str, Any] = {}
