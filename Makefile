@@ -20,7 +20,7 @@ demo: setup
 	$(VENV)/bin/knowplan demo grocery
 
 test: setup
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n 2 --dist loadfile
 
 bench: setup
 	@for f in benchmarks/*.py; do echo "== $$f"; $(PY) $$f || exit 1; done
