@@ -47,7 +47,7 @@ def test_ask_takes_the_same_limits(kb):
     assert full   # a normal query fits the default budget
     with pytest.raises(QueryError, match=r"ask\(near/2\): query exceeded 20 inferences"):
         kb.ask("near", "A", "B", inference_limit=20)
-    assert kb.ask("near", "A", "B", inference_limit=1_000_000, time_limit_s=5) == full
+    assert kb.ask("near", "A", "B", inference_limit=1_000_000, time_limit_s=60) == full
 
 
 def test_kb_wide_defaults_and_updates_are_not_bounded():

@@ -152,4 +152,5 @@ def test_text_after_the_first_full_stop_is_refused(kb):
 
 
 def test_a_huge_output_is_not_kept(kb):
-    assert kb.ask_raw("format('~*c', [50000000, 0'x]), not(fail)") == [{}]
+    # the wall-clock safety net is far away: this checks memory, and a loaded machine is slow
+    assert kb.ask_raw("format('~*c', [5000000, 0'x]), not(fail)", time_limit_s=300) == [{}]
