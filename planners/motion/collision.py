@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import itertools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Iterable, Iterator, Sequence
 
 import numpy as np
@@ -44,6 +44,31 @@ class HeldObject:
     link: int
     link_from_object: Pose
     touch_links: frozenset[int] | None = None
+
+
+@dataclass
+class Clearance:
+    """Signed distances at one configuration, each capped at ``cap`` (metres).
+
+    ``links``: robot link -> (distance to the nearest obstacle, that obstacle's body id);
+    ``held``: the same for the held object (key ``None`` in ``links`` is never used);
+    ``pairs``: checked self-collision pair -> distance; ``held_links``: robot link -> its
+    distance to the held object. Missing entries are farther than ``cap``.
+    """
+
+    cap: float
+    links: dict[int, tuple[float, int]] = field(default_factory=dict)
+    held: tuple[float, int] | None = None
+    pairs: dict[tuple[int, int], float] = field(default_factory=dict)
+    held_links: dict[int, float] = field(default_factory=dict)
+
+    @property
+    def minimum(self) -> float:
+        """The smallest distance of all (``cap`` when nothing is nearer)."""
+        values = [d for d, _ in self.links.values()] + list(self.pairs.values()) + list(self.held_links.values())
+        if self.held is not None:
+            values.append(self.held[0])
+        return min([self.cap, *values])
 
 
 @dataclass
@@ -277,6 +302,49 @@ class CollisionChecker:
                 hits.add(self.body)
                 break
         return hits
+
+    def clearance(self, q: Sequence[float], cap: float) -> Clearance:
+        """Distances at ``q`` between the robot (and held object) and the obstacles, and of the
+        checked self-collision and held-object pairs, capped at ``cap`` metres (one check).
+
+        The same AABB prefilter and pair lists as ``is_valid``, with boxes grown to ``cap``;
+        what is nearer than ``cap`` is measured with ``getClosestPoints(distance=cap)``.
+        """
+        self.stats.checks += 1
+        self.set_configuration(q)
+        cap = float(cap)
+        report = Clearance(cap)
+        client, grow = self.client, cap - self.margin  # the cached obstacle boxes carry ``margin``
+        boxes = {link: _box(*p.getAABB(self.body, link, physicsClientId=client), cap) for link in self.links}
+        robot_box = _union(boxes.values())
+        held_box = None
+        if self.held is not None:
+            held_box = self._body_aabb(self.held.body)
+            held_box = _box(held_box[:3], held_box[3:], max(grow, 0.0))
+        for obstacle, box in self._obstacle_boxes.items():
+            box = _box(box[:3], box[3:], max(grow, 0.0))
+            if _overlap(robot_box, box):
+                for point in p.getClosestPoints(self.body, obstacle, cap, physicsClientId=client):
+                    link, distance = point[3], point[8]
+                    if link not in report.links or distance < report.links[link][0]:
+                        report.links[link] = (distance, obstacle)
+            if held_box is not None and _overlap(held_box, box):
+                for point in p.getClosestPoints(self.held.body, obstacle, cap, physicsClientId=client):
+                    if report.held is None or point[8] < report.held[0]:
+                        report.held = (point[8], obstacle)
+        for a, b in self.self_pairs:
+            if _overlap(boxes[a], boxes[b]):
+                points = p.getClosestPoints(self.body, self.body, cap, linkIndexA=a, linkIndexB=b, physicsClientId=client)
+                if points:
+                    report.pairs[(a, b)] = min(point[8] for point in points)
+        if held_box is not None:
+            for link, box in boxes.items():
+                if link in self._held_touch or not _overlap(held_box, box):
+                    continue
+                points = p.getClosestPoints(self.held.body, self.body, cap, linkIndexB=link, physicsClientId=client)
+                if points:
+                    report.held_links[link] = min(point[8] for point in points)
+        return report
 
     def is_valid(self, q: Sequence[float]) -> bool:
         """True when the robot at ``q`` touches no obstacle, itself, or (holding) the held object."""
