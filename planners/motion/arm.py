@@ -22,6 +22,7 @@ import ompl.geometric as og
 import ompl.util as ou
 
 from kb.registry import Registry
+from planners.motion.certify import certify_edge, certify_path
 from planners.motion.budget import DEFAULT_MAX_CHECKS, DEFAULT_SAFETY_TIME_S, CheckBudget, validated
 from planners.motion.collision import CollisionChecker
 from planners.motion.results import MotionResult, MotionStatus
@@ -100,8 +101,13 @@ class ArmMotionPlanner:
         between consecutive states.
     seed: seeds OMPL's RNG before each query so a run is reproduced from its seed.
     try_direct: first check the straight joint-space segment (OMPL's motion validator)
-        and return it when free; RRTConnect never tries it itself, and short motions
-        such as pregrasp -> grasp are mostly straight.
+        and return it when free and certified; RRTConnect never tries it itself, and
+        short motions such as pregrasp -> grasp are mostly straight.
+    certify_margin_m: a path is SOLVED only when every straight edge between its vertices
+        is certified (``planners.motion.certify``: conservative advancement, no fixed
+        resolution) to keep this clearance (metres) from the obstacles; 0.0 proves no
+        penetration, a positive margin demands that clearance everywhere. A refused edge
+        sends the query back to OMPL (cleared, finer discrete checks) within the budget.
 
     Raises
     ------
@@ -122,7 +128,11 @@ class ArmMotionPlanner:
         resolution: float = 0.005,
         interpolation_step: float = 0.05,
         try_direct: bool = True,
+        certify_margin_m: float = 0.0,
     ):
+        if not certify_margin_m >= 0:
+            raise ValueError(f"certify_margin_m: expected a distance >= 0, got {certify_margin_m!r}")
+        self.certify_margin_m = float(certify_margin_m)
         self.try_direct = try_direct
         self.planner_class = PLANNERS.load(planner)
         self.planner_name = planner
@@ -176,21 +186,39 @@ class ArmMotionPlanner:
         info = setup.getSpaceInformation()
         info.setup()
         if self.try_direct and info.checkMotion(_to_state(space, start), _to_state(space, goal)):
-            states = interpolate([start, goal], self.interpolation_step)  # e.g. pregrasp -> grasp
-        else:
-            if budget.spent():  # on the start, goal and direct checks already
-                return self._failure(budget.failure(), checks0, began)
+            edge = certify_edge(self.checker, start, goal, margin_m=self.certify_margin_m, max_checks=budget.left())
+            if edge.certified:  # e.g. pregrasp -> grasp
+                return self._solved([start, goal], goal, checks0, began, edge.min_clearance_m)
+        resolution = self.resolution
+        while not budget.spent():
             status = setup.solve(budget.condition())
             if not setup.haveExactSolutionPath() or status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
-                return self._failure(budget.failure(), checks0, began)
-            budget.active = False  # the shortcut is bounded by its own step counts
+                break
             path = setup.getSolutionPath()
+            vertices = [self._vertices(path, start, goal)]
             if self.simplify:
+                budget.active = False  # the shortcut is bounded by its own step counts
                 shortcut(info, path)
-            states = self._interpolated(path, start, goal)
+                budget.active = True
+                vertices.insert(0, self._vertices(path, start, goal))
+            for candidate in vertices:  # shortcut first; the planner's own edges are shorter
+                certificate = certify_path(self.checker, candidate, margin_m=self.certify_margin_m,
+                                           max_checks=budget.left())
+                if certificate.certified:
+                    return self._solved(candidate, goal, checks0, began, certificate.min_clearance_m)
+            # an edge grazed between the discrete checks: plan again (OMPL's RNG goes on from
+            # its seed, so this stays reproducible) with discrete checks 4x finer
+            resolution /= 4.0
+            info.setStateValidityCheckingResolution(resolution)
+            info.setup()
+            setup.clear()
+        return self._failure(budget.failure(), checks0, began)
+
+    def _solved(self, vertices, goal, checks0: int, began: float, min_clearance_m: float) -> MotionResult:
         return MotionResult(
-            MotionStatus.SOLVED, path=states, planning_time_s=time.perf_counter() - began,
-            validity_checks=self.checker.checks - checks0, planner=self.planner_name, goal=goal,
+            MotionStatus.SOLVED, path=interpolate(vertices, self.interpolation_step),
+            planning_time_s=time.perf_counter() - began, validity_checks=self.checker.checks - checks0,
+            planner=self.planner_name, goal=goal, certified=True, min_clearance_m=min_clearance_m,
         )
 
     def _setup(self, start: np.ndarray, goal: np.ndarray, budget: CheckBudget):
@@ -208,11 +236,12 @@ class ArmMotionPlanner:
         setup.setPlanner(self.planner_class(info))
         return setup, space
 
-    def _interpolated(self, path, start: np.ndarray, goal: np.ndarray) -> list[np.ndarray]:
+    @staticmethod
+    def _vertices(path, start: np.ndarray, goal: np.ndarray) -> list[np.ndarray]:
         n = len(start)
         vertices = [np.array([s[i] for i in range(n)]) for s in path.getStates()]
         vertices[0], vertices[-1] = start.copy(), goal.copy()
-        return interpolate(vertices, self.interpolation_step)
+        return vertices
 
 
 def shortcut(info: ob.SpaceInformation, path) -> None:

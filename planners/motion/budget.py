@@ -80,6 +80,10 @@ class CheckBudget:
         """Checks run since the query began."""
         return self._count() - self._first
 
+    def left(self) -> int:
+        """Checks still allowed (0 when spent)."""
+        return max(0, self.max_checks - self.used)
+
     def spent(self) -> bool:
         return self.used >= self.max_checks
 

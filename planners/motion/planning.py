@@ -19,6 +19,7 @@ import numpy as np
 from kb.geometry import Pose
 from planners.motion.arm import ArmMotionPlanner
 from planners.motion.budget import DEFAULT_SAFETY_TIME_S
+from planners.motion.certify import certify_edge
 from planners.motion.collision import CollisionChecker, HeldObject
 from planners.motion.ik import InverseKinematics
 from planners.motion.results import MotionResult, MotionStatus
@@ -42,7 +43,9 @@ class ArmPlanning:
     joints, links) among ``scene``'s bodies (``obstacle_bodies``/``name_of``/``body_of``).
     """
 
-    def __init__(self, robot, scene, *, planner: str = "RRTConnect", ik_random_seeds: int = 6):
+    def __init__(self, robot, scene, *, planner: str = "RRTConnect", ik_random_seeds: int = 6,
+                 certify_margin_m: float = 0.0):
+        self.certify_margin_m = float(certify_margin_m)  # clearance every returned edge is proven to keep
         self.robot = robot
         self.scene = scene
         self.planner_name = planner
@@ -142,7 +145,8 @@ class ArmPlanning:
         """An OMPL path between two configurations within ``max_checks`` validity checks,
         seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only)."""
         planner = ArmMotionPlanner(checker, planner=self.planner_name, max_checks=max_checks, seed=seed,
-                                   safety_time_s=safety_time_s, limits=self.limits)
+                                   safety_time_s=safety_time_s, limits=self.limits,
+                                   certify_margin_m=self.certify_margin_m)
         return planner.plan(start, goal)
 
     def cartesian(self, start_q, goal: Pose, checker: CollisionChecker, *, step: float = 0.01) -> MotionResult:
@@ -152,7 +156,9 @@ class ArmPlanning:
         This is the cautious approach into clutter of the paper's (C): a joint-space
         planner may sweep the fingers sideways through the target; a straight line does not.
         Fails with NO_IK when a waypoint is unreachable or the arm would jump (a wrist flip),
-        with GOAL_IN_COLLISION / PATH_IN_COLLISION (and the bodies) when a waypoint collides.
+        with GOAL_IN_COLLISION / PATH_IN_COLLISION (and the bodies) when a waypoint collides,
+        and with PATH_IN_COLLISION (and the nearest bodies) when the joint-space segment
+        between two waypoints cannot be certified collision-free (``certify_edge``).
         """
         began, checks0 = time.perf_counter(), checker.checks
         solver = InverseKinematics(
@@ -166,6 +172,7 @@ class ArmPlanning:
             a, b = np.asarray(start_pose.position), np.asarray(goal.position)
             count = max(1, int(math.ceil(np.linalg.norm(b - a) / step)))
             path = [q.copy()]
+            nearest = float("inf")
 
             def failure(status, bodies=()):
                 return MotionResult(status, planning_time_s=time.perf_counter() - began,
@@ -180,10 +187,15 @@ class ArmPlanning:
                 hits = checker.colliding_bodies(nxt)
                 if hits:
                     return failure(MotionStatus.GOAL_IN_COLLISION if k == count else MotionStatus.PATH_IN_COLLISION, hits)
+                edge = certify_edge(checker, q, nxt, margin_m=self.certify_margin_m)
+                if not edge.certified:
+                    return failure(MotionStatus.PATH_IN_COLLISION, edge.blocking)
+                nearest = min(nearest, edge.min_clearance_m)
                 q = nxt
                 path.append(q.copy())
         return MotionResult(MotionStatus.SOLVED, path=path, planning_time_s=time.perf_counter() - began,
-                            validity_checks=checker.checks - checks0, planner="cartesian", goal=q)
+                            validity_checks=checker.checks - checks0, planner="cartesian", goal=q,
+                            certified=True, min_clearance_m=nearest)
 
     def shoulder(self) -> np.ndarray:
         """World position of the arm's shoulder (joint 2): where reach is measured from."""

@@ -27,7 +27,9 @@ class MotionResult:
     ``path`` holds joint vectors (arm) or (x, y, yaw) arrays (base), start to goal,
     interpolated finely enough to execute. ``colliding_at_goal`` holds the body ids in
     collision at the goal when that is why it failed (the robot's own id for a self
-    collision); the caller maps ids to names.
+    collision); the caller maps ids to names. A SOLVED arm path is ``certified``: its
+    straight edges are proven collision-free (``min_clearance_m``: the nearest approach
+    measured while proving it, capped at the certifier's look-ahead).
     """
 
     status: MotionStatus
@@ -37,6 +39,8 @@ class MotionResult:
     colliding_at_goal: set[int] = field(default_factory=set)
     planner: str = ""
     goal: np.ndarray | None = None
+    certified: bool = False  # every edge proven collision-free (``planners.motion.certify``)
+    min_clearance_m: float = float("nan")  # the smallest clearance seen while certifying
 
     @property
     def solved(self) -> bool:
