@@ -195,11 +195,22 @@ def _p95(values):
     return ordered[min(len(ordered) - 1, math.ceil(0.95 * len(ordered)) - 1)]
 
 
+def fine_valid(checker, path, step_rad: float = 0.005) -> bool:
+    """The independent judge: every state of ``path``'s edges, at most ``step_rad`` apart in
+    every joint, is free (the checker's own margins, no certificate trusted)."""
+    with checker.preserved_state():
+        for a, b in zip(path, path[1:]):
+            count = max(1, int(math.ceil(np.max(np.abs(b - a)) / step_rad)))
+            if not all(checker.is_valid(a + (b - a) * (k / count)) for k in range(1, count + 1)):
+                return False
+    return True
+
+
 def run(planner_key: str, goals_by_item, ready, reps: int, progress, *, direct: bool = True,
         max_checks: int = DEFAULT_MAX_CHECKS) -> dict:
     """Success, time and validity checks of ready -> pregrasp -> grasp (one query = both segments)."""
     name = substitute(planner_key)
-    times, query_checks, solved = [], [], 0
+    times, query_checks, solved, validated = [], [], 0, 0
     for item_id, (pre, grasp, full, near) in goals_by_item.items():
         for rep in range(reps):
             seed = 1000 * rep + zlib.crc32(item_id.encode()) % 997
@@ -209,10 +220,12 @@ def run(planner_key: str, goals_by_item, ready, reps: int, progress, *, direct: 
             times.append(first.planning_time_s + (second.planning_time_s if second else 0.0))
             query_checks.append(first.validity_checks + (second.validity_checks if second else 0))
             solved += bool(second and second.solved)
+            validated += bool(second and second.solved and fine_valid(full, first.path) and fine_valid(near, second.path))
             progress.update(1)
     seconds = sum(times)
     return {
         "success": solved / len(times),
+        "success_validated": validated / len(times),  # re-checked at 0.005 rad (fine_valid)
         "median_s": statistics.median(times),
         "p95_s": _p95(times),
         "median_checks": statistics.median(query_checks),
@@ -279,7 +292,7 @@ def main(argv=None) -> int:
           + (f"; no collision-free IK for {', '.join(missing)}" if missing else ""))
     for key, r in public.items():
         label = key if r["planner"] == key else f"{key} (absent; ran {r['planner']})"
-        print(f"{label:32s} success {r['success']:.2f}  median {r['median_s']:.3f} s  p95 {r['p95_s']:.3f} s  "
+        print(f"{label:32s} success {r['success']:.2f} (validated {r['success_validated']:.2f})  median {r['median_s']:.3f} s  p95 {r['p95_s']:.3f} s  "
               f"median {r['median_checks']:.0f} checks  p95 {r['p95_checks']:.0f} checks  "
               f"{r['checks_per_s']:.0f} checks/s  (budget {r['max_checks']} checks per call)")
     return 0

@@ -194,7 +194,7 @@ def grocery():
 @pytest.mark.parametrize("name", planner_names())
 def test_every_planner_returns_only_paths_that_pass_the_fine_check(grocery, name):
     for label, checker, start, goal in grocery:
-        result = ArmMotionPlanner(checker, planner=name, seed=1).plan(start, goal)
+        result = ArmMotionPlanner(checker, planner=name, seed=1, max_checks=12000).plan(start, goal)
         if name == "RRTConnect":
             assert result.solved, f"{label}: {result.status}"
         if result.solved:
