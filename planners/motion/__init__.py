@@ -1,4 +1,4 @@
-"""The Action Manager's motion planners: arm (OMPL joint space), IK, and base (OMPL SE2).
+"""The Action Manager's motion planners: arm (OMPL joint space, certified edges), IK, and base (OMPL SE2).
 
 Every OMPL query ends on a budget of validity checks (``max_checks``), not on seconds.
 
@@ -10,13 +10,15 @@ True
 from planners.motion.arm import CANDIDATE_PLANNERS, PLANNERS, ArmMotionPlanner, joint_limits, planner_names, seed_ompl
 from planners.motion.base import DEFAULT_BASE_MAX_CHECKS, BasePlanner, Footprint
 from planners.motion.budget import DEFAULT_MAX_CHECKS, DEFAULT_SAFETY_TIME_S, CheckBudget
-from planners.motion.collision import CollisionChecker, HeldObject
+from planners.motion.certify import CertifiedEdge, CertifiedPath, certify_edge, certify_path, motion_bounds
+from planners.motion.collision import Clearance, CollisionChecker, HeldObject
 from planners.motion.ik import InverseKinematics, IKReport, plan_to_pose
 from planners.motion.planning import ArmPlanning, IKAnswer
 from planners.motion.results import MotionResult, MotionStatus
 
 __all__ = [
-    "ArmMotionPlanner", "ArmPlanning", "BasePlanner", "CANDIDATE_PLANNERS", "CheckBudget", "CollisionChecker",
+    "ArmMotionPlanner", "ArmPlanning", "BasePlanner", "CANDIDATE_PLANNERS", "CertifiedEdge", "CertifiedPath",
+    "CheckBudget", "Clearance", "CollisionChecker", "certify_edge", "certify_path", "motion_bounds",
     "DEFAULT_BASE_MAX_CHECKS", "DEFAULT_MAX_CHECKS", "DEFAULT_SAFETY_TIME_S", "Footprint", "HeldObject", "IKAnswer",
     "IKReport", "InverseKinematics", "MotionResult", "MotionStatus", "PLANNERS", "joint_limits", "plan_to_pose",
     "planner_names", "seed_ompl",
