@@ -3,7 +3,9 @@
 The planner is an OMPL geometric planner chosen by name through ``PLANNERS`` (a
 ``kb.registry.Registry``); only planners present in the installed bindings are
 registered, so the known names in an error are the usable ones. The validity checker
-is a ``CollisionChecker`` (PyBullet), called from OMPL through a Python callable.
+is a ``CollisionChecker`` (PyBullet), called from OMPL through a Python callable. OMPL's
+discrete motion checks only propose a path: it is returned (SOLVED) only once every
+straight edge between its vertices is certified (``planners.motion.certify``).
 
 A query stops on a budget of validity checks (``max_checks``, see
 ``planners.motion.budget``), never on seconds, so a seeded query returns the same path
