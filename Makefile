@@ -4,12 +4,17 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 SUDO   := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: setup demo test bench clean
+# Debian packages: SWI-Prolog (the KB's rules), espeak-ng (spoken annotations), Chromium (the
+# browser test of the web page), Link Grammar and WordNet (the spoken-command classifier).
+DEBS   := swi-prolog-nox espeak-ng chromium link-grammar python3-link-grammar wordnet-base
+
+.PHONY: setup demo test serve bench clean
 
 setup: $(STAMP)
 
-$(STAMP): pyproject.toml
-	@command -v swipl >/dev/null 2>&1 || { $(SUDO) apt-get update && $(SUDO) apt-get install -y swi-prolog-nox; }
+$(STAMP): pyproject.toml Makefile
+	@missing=$$(for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	  [ -z "$$missing" ] || { $(SUDO) apt-get update && $(SUDO) apt-get install -y $$missing; }
 	@test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -e '.[dev]'
@@ -21,6 +26,9 @@ demo: setup
 
 test: setup
 	$(PY) -m pytest -q -n 2 --dist loadfile
+
+serve: setup
+	$(VENV)/bin/knowplan serve grocery
 
 bench: setup
 	@for f in benchmarks/*.py; do echo "== $$f"; $(PY) $$f || exit 1; done
