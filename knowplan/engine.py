@@ -135,6 +135,15 @@ class Engine:
         self._note_requested(queued)
         return queued
 
+    def command(self, text: str, *, user=None, bank=None):
+        """Serve a spoken command ("please bring me a coffee can"): classified by its verb,
+        test actions retrieved from the Test Action Bank, nouns grounded in the KB, then acted
+        on (``knowplan.commands``). ``user``: a ``tab.SimulatedUser`` who answers test actions
+        when the command is ambiguous; ``bank``: a ``tab.TestActionBank`` (default: the
+        default bank file). Returns a ``CommandResult``; ``self.report`` has every step."""
+        from knowplan.commands import run_command
+        return run_command(self, text, user=user, bank=bank)
+
     def _note_requested(self, goal) -> None:
         """Remember a goal the user posted: the report's outcome is about these."""
         self._posted.append(goal.formula)
@@ -177,10 +186,26 @@ class Engine:
         that cannot be written raises ``ReportError`` before the first action (the goals stay
         queued); one that fails mid-run raises it after the action whose record failed.
         """
-        self.report = ExecutionReport(goal=" ".join(self._posted), scene=self.scene.name, seed=self.seed)
+        self._open_run(" ".join(self._posted))
+        goal_reports, status, message = self._serve(until_idle)
+        if status == "SUCCESS":
+            status, message = self._requested_status(goal_reports)
+        self._close_run(status, message)
+        return self.report
+
+    # A run in three steps, so that a spoken command (``knowplan.commands``) can serve several
+    # goals one after another (its test actions, then the accepted goal) into one report.
+    def _open_run(self, title: str) -> None:
+        """A new report for the run (streamed to ``report_path``); raises ReportError before any action."""
+        self.report = ExecutionReport(goal=title, scene=self.scene.name, seed=self.seed)
         if self.report_path:
             self.report.save(self.report_path)
         self._posted = []
+
+    def _serve(self, until_idle: bool) -> tuple[list[GoalReport], str, str]:
+        """Serve the queue; each finished goal is recorded. ``(goal reports, status, message)``:
+        status PLAN_NOT_FOUND when planning failed, else SUCCESS (the goals' own outcome is in
+        their reports). Any other error closes the report (``_abort``) and propagates."""
         first = len(self.manager.reports)  # the manager's reports before this run are not this run's
         status, message = "SUCCESS", ""
         try:
@@ -192,11 +217,11 @@ class Engine:
             raise
         for goal_report in goal_reports:
             self._record_goal(goal_report)
-        if status == "SUCCESS":
-            status, message = self._requested_status(goal_reports)
+        return goal_reports, status, message
+
+    def _close_run(self, status: str, message: str) -> None:
         self.report.finish(success=status == "SUCCESS", status=status, message=message,
                            final_state=self._final_state())
-        return self.report
 
     def _requested_status(self, goal_reports: list[GoalReport]) -> tuple[str, str]:
         """SUCCESS when every requested goal was achieved; else the first failed one's

@@ -110,6 +110,7 @@ class ExecutionReport:
     failures: list[FailureRecord] = field(default_factory=list)
     replans: list[dict[str, Any]] = field(default_factory=list)
     goals: list[dict[str, Any]] = field(default_factory=list)
+    commands: list[dict[str, Any]] = field(default_factory=list)  # the steps of a spoken command
     timings: dict[str, float] = field(default_factory=lambda: {name: 0.0 for name in COMPONENTS})
     final_state: dict[str, Any] = field(default_factory=dict)
     skipped_lines: list[int] = field(default_factory=list, repr=False, compare=False)  # by ``load``
@@ -133,6 +134,11 @@ class ExecutionReport:
     def add_goal(self, goal: dict[str, Any]) -> None:
         self.goals.append(goal)
         self._emit("goal", goal)
+
+    def add_command(self, step: dict[str, Any]) -> None:
+        """One step of a spoken command (``knowplan.commands``): heard, classified, retrieved, ..."""
+        self.commands.append(step)
+        self._emit("command", step)
 
     def add_time(self, component: str, seconds: float) -> None:
         self.timings[component] = self.timings.get(component, 0.0) + float(seconds)
@@ -309,6 +315,8 @@ def _apply_record(report: ExecutionReport, kind: str, record: dict[str, Any]) ->
         report.replans.append(record)
     elif kind == "goal":
         report.goals.append(record)
+    elif kind == "command":
+        report.commands.append(record)
     elif kind == "summary":
         report.success, report.status, report.message = record["success"], record["status"], record["message"]
         report.timings, report.final_state = record["timings"], record["final_state"]

@@ -1,7 +1,7 @@
 """The records of an execution report file, one pydantic model per record type.
 
 Each line of a report (JSON Lines) is one object with a ``"type"``: header, goal, action,
-failure, replan or summary. ``parse_record`` checks a decoded line against its model the way
+failure, replan, command or summary. ``parse_record`` checks a decoded line against its model the way
 scene files are checked (``sim.scene``): unknown fields are errors, and types are strict
 (``"yes"`` is not a bool, ``"3"`` is not an int), so a damaged or foreign line is told apart
 from a record instead of loading as a half-filled one.
@@ -18,8 +18,9 @@ from kb.errors import shown
 # What ``Engine`` writes as a goal's status: a ``planners.goals.GoalStatus`` name, or the run's
 # status for the goal an error cut short (spelled out: importing planners.goals loads the planners).
 GOAL_STATUSES = ("PENDING", "RUNNING", "ACHIEVED", "GAVE_UP", "FAILED", "INTERRUPTED", "ABORTED")
-# What a summary's status may be: the run's own verdicts, or the first failed goal's status.
-RUN_STATUSES = ("SUCCESS", "PLAN_NOT_FOUND", "UNFINISHED", "INTERRUPTED", "ABORTED",
+# What a summary's status may be: the run's own verdicts (UNRESOLVED: a spoken command that
+# never became a goal, ``knowplan.commands``), or the first failed goal's status.
+RUN_STATUSES = ("SUCCESS", "PLAN_NOT_FOUND", "UNFINISHED", "INTERRUPTED", "ABORTED", "UNRESOLVED",
                 "PENDING", "RUNNING", "ACHIEVED", "GAVE_UP", "FAILED")
 
 
@@ -92,6 +93,18 @@ class ReplanRecord(_Record):
     objects: list[str] | None = None
 
 
+# The steps ``knowplan.commands`` writes for a spoken command, in the order they happen.
+COMMAND_STEPS = ("heard", "classified", "grounded", "retrieved", "test_action", "response", "goal", "unresolved")
+
+
+class CommandRecord(_Record):
+    """One step of a spoken command; its other fields depend on the step."""
+
+    model_config = ConfigDict(extra="allow", strict=True)
+
+    step: Literal[COMMAND_STEPS]  # type: ignore[valid-type]
+
+
 class SummaryRecord(_Record):
     success: bool
     status: Literal[RUN_STATUSES]  # type: ignore[valid-type]
@@ -104,11 +117,12 @@ class SummaryRecord(_Record):
 
 MODELS: dict[str, type[_Record]] = {
     "header": HeaderRecord, "goal": GoalRecord, "action": ActionLine,
-    "failure": FailureLine, "replan": ReplanRecord, "summary": SummaryRecord,
+    "failure": FailureLine, "replan": ReplanRecord, "command": CommandRecord,
+    "summary": SummaryRecord,
 }
 # Free-form records keep exactly the keys the line had (no defaults added), so they compare
 # equal to what was saved; the others are filled in to the dataclass they load into.
-_AS_WRITTEN = ("goal", "replan")
+_AS_WRITTEN = ("goal", "replan", "command")
 
 
 class BadRecord(ValueError):

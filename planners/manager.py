@@ -150,6 +150,10 @@ class TaskManager(GivingUp):
         goal = Goal(f"(on {item} {to})", priority, "order", f"order_{cls}_{item}", item=item, cls=cls, to=to)
         return self.post_goal(goal)
 
+    def free_instance(self, cls: str, to: str | None = None, exclude: set[str] = frozenset()) -> str:
+        """The instance of ``cls`` an order to ``to`` would take (see ``_resolve``); DomainError if none."""
+        return self._resolve(cls, to or self.home, exclude)
+
     def _resolve(self, cls: str, to: str, exclude: set[str] = frozenset()) -> str:
         """An instance of ``cls`` not delivered yet, not already wanted; located ones first."""
         instances = sorted(self.kb.individuals(cls=cls))
