@@ -3,6 +3,7 @@
     knowplan demo grocery                 the store service of the paper's scenario
     knowplan plan SCENE GOAL [--planner fast-downward] [--gui] [--report run.jsonl]
     knowplan query SCENE "on_physical(X, display_1)"
+    knowplan say SCENE "please bring me a coffee can" [--wants CLASS]   a spoken command
     knowplan bench NAME [--json]
     knowplan backends                     the names each pluggable part accepts
 
@@ -103,6 +104,9 @@ def _parser() -> argparse.ArgumentParser:
     query.add_argument("--no-survey", action="store_true", help="do not perceive the furniture first (a-priori knowledge only)")
     query.set_defaults(handler=_run_query)
 
+    from knowplan.cli_say import add_say_parser
+    say = add_say_parser(commands, _add_run_options, _engine)
+
     backends = commands.add_parser("backends", help="list the names each pluggable part accepts")
     backends.set_defaults(handler=_run_backends)
 
@@ -110,7 +114,7 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("name", help="one of: " + ", ".join(_benchmark_names()))
     bench.add_argument("rest", nargs=argparse.REMAINDER, help="arguments passed to the benchmark (e.g. --json)")
     bench.set_defaults(handler=_run_bench)
-    for command in (demo, plan, query, backends, bench):  # --debug after the command works too
+    for command in (demo, plan, query, say, backends, bench):  # --debug after the command works too
         command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     return parser
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Callable
 
 import yaml
 
@@ -85,13 +85,17 @@ class CommandResult:
 class _CommandRun:
     """One command served into one report: each step is recorded as it happens."""
 
-    def __init__(self, engine: "Engine", text: str, user: SimulatedUser | None, bank: Any):
-        self.engine, self.text, self.user, self.bank = engine, text, user, bank
+    def __init__(self, engine: "Engine", text: str, user: SimulatedUser | None, bank: Any,
+                 on_step: Callable[[dict[str, Any]], None] | None = None):
+        self.engine, self.text, self.user, self.bank, self.on_step = engine, text, user, bank, on_step
         self.goals = TestActionGoals.of_domain(engine.domain)
         self.result = CommandResult(text, UNRESOLVED)
 
     def record(self, step: str, **fields: Any) -> None:
-        self.engine.report.add_command({"step": step, **fields})
+        record = {"step": step, **fields}
+        self.engine.report.add_command(record)
+        if self.on_step:
+            self.on_step(record)
 
     def run(self) -> CommandResult:
         from tab.classify import classify
@@ -198,13 +202,14 @@ class _CommandRun:
         return formula, mine[-1].status.name, mine[-1].reason
 
 
-def run_command(engine: "Engine", text: str, *, user: SimulatedUser | None = None, bank: Any = None) -> CommandResult:
+def run_command(engine: "Engine", text: str, *, user: SimulatedUser | None = None, bank: Any = None,
+                on_step: Callable[[dict[str, Any]], None] | None = None) -> CommandResult:
     """Serve a spoken command on ``engine`` into one report (``engine.report``)."""
     if bank is None:
         from tab.bank import TestActionBank
         bank = TestActionBank.default()
     engine._open_run(text if isinstance(text, str) else shown(text))
-    command = _CommandRun(engine, text, user, bank)
+    command = _CommandRun(engine, text, user, bank, on_step)
     try:
         result = command.run()
     except KnowplanError as error:

@@ -135,14 +135,15 @@ class Engine:
         self._note_requested(queued)
         return queued
 
-    def command(self, text: str, *, user=None, bank=None):
+    def command(self, text: str, *, user=None, bank=None, on_step=None):
         """Serve a spoken command ("please bring me a coffee can"): classified by its verb,
         test actions retrieved from the Test Action Bank, nouns grounded in the KB, then acted
         on (``knowplan.commands``). ``user``: a ``tab.SimulatedUser`` who answers test actions
         when the command is ambiguous; ``bank``: a ``tab.TestActionBank`` (default: the
-        default bank file). Returns a ``CommandResult``; ``self.report`` has every step."""
+        default bank file); ``on_step``: called with each step's record as it happens.
+        Returns a ``CommandResult``; ``self.report`` has every step as a ``command`` record."""
         from knowplan.commands import run_command
-        return run_command(self, text, user=user, bank=bank)
+        return run_command(self, text, user=user, bank=bank, on_step=on_step)
 
     def _note_requested(self, goal) -> None:
         """Remember a goal the user posted: the report's outcome is about these."""
