@@ -21,7 +21,6 @@ the run's execution report as a ``command`` record.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable
 
 import yaml
