@@ -108,6 +108,9 @@ class _CommandRun:
         retrieval = self.result.retrieval = self.bank.retrieve(classification.category, _clue_words(classification))
         self.record("retrieved", task=retrieval.task, path=list(retrieval.path),
                     test_actions=list(retrieval.test_actions))
+        if not self.goals.performable(list(retrieval.test_actions)):
+            return self.unresolved(f"this robot cannot perform the test actions of {retrieval.task!r}: "
+                                   f"{', '.join(retrieval.test_actions) or 'none retrieved'}")
         grounding = self.result.grounding = ground(classification, self.engine.kb)
         classes = _candidate_classes(grounding, self.engine.kb)
         self.record("grounded", candidates=[c.instance for c in grounding.candidates], classes=classes,
@@ -115,9 +118,6 @@ class _CommandRun:
         if not classes:
             return self.unresolved(f"nothing in the store is meant by {shown(', '.join(classification.clues.nouns))}"
                                    f"{': ' + grounding.reason if getattr(grounding, 'reason', '') else ''}")
-        if not self.goals.performable(list(retrieval.test_actions)):
-            return self.unresolved(f"this robot cannot perform the test actions of {retrieval.task!r}: "
-                                   f"{', '.join(retrieval.test_actions) or 'none retrieved'}")
         if len(classes) == 1:
             return self.deliver_class(classes[0], grounding.target)
         return self.ask_user(classes, grounding.target, list(retrieval.test_actions))
