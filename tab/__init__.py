@@ -1,0 +1,15 @@
+"""Spoken commands to goals: the verb-based task classifier and grounding (seed 000).
+
+``classify(text)`` gives a command's task category (pass, move, feed, support) from its
+verb's feature vector (Table 3.1); ``ground(classification, kb)`` resolves its nouns
+to KB instances; ``goal_for(grounding)`` writes the PDDL goal of an unambiguous grounding.
+"""
+
+from tab.classify import UNCLASSIFIED, Classification, Clues, classify
+from tab.errors import CommandError, LanguageDataError, LanguageToolMissing
+from tab.ground import Candidate, Grounding, goal_for, ground
+
+__all__ = [
+    "UNCLASSIFIED", "Candidate", "Classification", "Clues", "CommandError", "Grounding", "LanguageDataError",
+    "LanguageToolMissing", "classify", "goal_for", "ground",
+]

@@ -1,0 +1,184 @@
+"""The verb-based task classifier of the thesis (section 3.3).
+
+A command is parsed (Link Grammar), its useful verb picked (carrier verbs such as "help",
+"could", "mind" are skipped: "could you help me walk upstairs" -> "walk"), the verb's
+feature vector over the 12 nouns of eq. 3.1 read from Table 3.1 (``tab/data/verbs.yaml``),
+and its cosine similarity (eq. 3.2) to each category keyword's vector computed; the
+nearest category wins. A verb missing from the table is mapped through WordNet (synonyms,
+then hypernyms, breadth-first) to the nearest verb of the table. No usable verb gives an
+``unclassified`` result with the reason, never a guess.
+
+Bad input: a command that is not a string, is empty, is longer than
+``max_command_chars`` (``tab/data/classifier.yaml``) or holds a character a spoken sentence
+does not (``'); DROP TABLE tasks; --``, ``X), shell(rm``) raises ``CommandError``; a
+well-formed sentence without a usable verb, or not in English, is ``unclassified``.
+Nothing of the text reaches Prolog, SQL or a shell from here.
+"""
+
+from __future__ import annotations
+
+import math
+import unicodedata
+from dataclasses import dataclass, field
+
+from kb.errors import shown
+from tab import wordnet
+from tab.errors import CommandError
+from tab.lexicon import ClassifierParams, VerbTable, classifier_params, verb_table
+from tab.parse import Parse, VerbPhrase, nouns, parse, particle_indices, verbs
+
+UNCLASSIFIED = "unclassified"
+
+
+@dataclass(frozen=True)
+class Clues:
+    """What else the command says, as lowercase lemmas in sentence order (retrieval's clues, chapter 4.3)."""
+
+    nouns: tuple[str, ...] = ()
+    adjectives: tuple[str, ...] = ()
+    adverbs: tuple[str, ...] = ()
+    indefinite: tuple[str, ...] = ()  # the nouns introduced by "a", "an", "some", "any": any instance will do
+
+
+@dataclass(frozen=True)
+class Classification:
+    """The task category of one command and why."""
+
+    text: str
+    category: str  # pass, move, feed, support or "unclassified"
+    verb: str | None  # the verb of Table 3.1 whose vector was used
+    clues: Clues
+    similarity: dict[str, float] = field(default_factory=dict)  # category -> cosine similarity
+    reason: str = ""
+    mapped_from: str | None = None  # the command's own verb, when WordNet mapped it to ``verb``
+    ambiguous_between: tuple[str, ...] = ()  # categories within the margin of the best, when more than one
+
+    @property
+    def classified(self) -> bool:
+        return self.category != UNCLASSIFIED
+
+    @property
+    def ambiguous(self) -> bool:
+        return len(self.ambiguous_between) > 1
+
+
+def cosine(a: tuple[int, ...], b: tuple[int, ...]) -> float:
+    """Eq. 3.2: A.B / (|A| |B|); 0 when either vector is all zeros."""
+    dot = sum(x * y for x, y in zip(a, b))
+    norm = math.sqrt(sum(x * x for x in a)) * math.sqrt(sum(y * y for y in b))
+    return dot / norm if norm else 0.0
+
+
+def similarities(verb: str, table: VerbTable | None = None) -> dict[str, float]:
+    """Cosine similarity of ``verb``'s vector to each category keyword's vector."""
+    table = table or verb_table()
+    vector = table.vectors[verb]
+    return {category: round(cosine(vector, table.vectors[keyword]), 6)
+            for category, keyword in table.categories.items()}
+
+
+def check_command(text: object, params: ClassifierParams | None = None) -> str:
+    """The command, stripped, or a ``CommandError`` naming what is wrong with it."""
+    params = params or classifier_params()
+    if not isinstance(text, str):
+        raise CommandError(f"command: expected text, got {type(text).__name__} {shown(text)}")
+    stripped = " ".join(text.split())
+    if not stripped:
+        raise CommandError(f"command: expected a sentence, got an empty text {shown(text)}")
+    if len(stripped) > params.max_command_chars:
+        raise CommandError(f"command: {len(stripped)} characters, more than the cap of {params.max_command_chars} "
+                           f"(max_command_chars in tab/data/classifier.yaml): {shown(stripped)}")
+    for position, char in enumerate(stripped):
+        if not (char.isalnum() or char == " " or char in params.allowed_punctuation):
+            raise CommandError(f"command: character {char!r} ({unicodedata.name(char, 'unnamed')}) at {position} is "
+                               f"not expected in a spoken sentence (letters, digits, spaces and "
+                               f"{params.allowed_punctuation!r} only): {shown(stripped)}")
+    return stripped
+
+
+def classify(text: str) -> Classification:
+    """The task category of a spoken command (already transcribed to text)."""
+    params, table = classifier_params(), verb_table()
+    command = check_command(text, params)
+    parsed = parse(command)
+    clues = clues_of(parsed, params)
+    words = [w for w in parsed.words if any(c.isalpha() for c in w.text)]
+    unknown = [w.text for w in words if not w.known]
+    if not words:
+        return Classification(command, UNCLASSIFIED, None, clues, reason="no words in the command")
+    if len(unknown) / len(words) > params.max_unknown_word_fraction:
+        return Classification(command, UNCLASSIFIED, None, clues,
+                              reason=f"not English: {len(unknown)} of {len(words)} words unknown to the parser's "
+                                     f"English dictionary ({', '.join(unknown[:5])})")
+    chosen = _useful_verb(verbs(parsed), table, params)
+    if isinstance(chosen, str):
+        return Classification(command, UNCLASSIFIED, None, clues, reason=chosen)
+    verb, mapped_from, how = chosen
+    scores = similarities(verb, table)
+    best = max(scores.values())
+    if best <= 0.0:
+        return Classification(command, UNCLASSIFIED, verb, clues, scores, mapped_from=mapped_from,
+                              reason=f"the verb {verb!r} is like no category (all similarities 0)")
+    ranked = sorted(scores, key=lambda c: (-scores[c], list(table.categories).index(c)))
+    close = tuple(c for c in ranked if best - scores[c] <= params.ambiguity_margin)
+    return Classification(command, ranked[0], verb, clues, scores, reason=how, mapped_from=mapped_from,
+                          ambiguous_between=close if len(close) > 1 else ())
+
+
+def _useful_verb(found: list[VerbPhrase], table: VerbTable, params: ClassifierParams):
+    """(table verb, original verb or None, how) for the first useful verb; a reason string if none.
+
+    Pass 1: a verb (phrasal first, then its head) that is in the table. Pass 2: the first
+    non-carrier verb WordNet maps to a table verb."""
+    candidates = [v for v in found if v.lemma not in params.carrier_verbs]
+    for verb in candidates:
+        for form in (verb.phrasal, verb.lemma):
+            if form in table.vectors:
+                return form, None, f"the verb {form!r} is in Table 3.1"
+    known = frozenset(table.vectors)
+    for verb in candidates:
+        for form in (verb.phrasal, verb.lemma):
+            if not form:
+                continue
+            mapping = wordnet.nearest_known_verb(form, known, max_depth=params.wordnet_max_depth,
+                                                 max_synsets=params.wordnet_max_synsets)
+            if mapping is not None:
+                step = "a synonym" if mapping.depth == 0 else f"{mapping.depth} hypernym step(s)"
+                return mapping.known, form, (f"the verb {form!r} is not in Table 3.1; WordNet maps it to "
+                                             f"{mapping.known!r} ({step}, synset {mapping.synset})")
+    if not found:
+        return "no verb in the command"
+    if not candidates:
+        return (f"no usable verb: only {', '.join(repr(v.lemma) for v in found)}, which carry another verb "
+                f"(carrier_verbs in tab/data/classifier.yaml)")
+    names = ", ".join(repr(v.phrasal or v.lemma) for v in candidates)
+    return (f"no usable verb: {names} not in Table 3.1, and WordNet reaches no verb of the table within "
+            f"{params.wordnet_max_depth} hypernym levels")
+
+
+def clues_of(parsed: Parse, params: ClassifierParams | None = None) -> Clues:
+    """Nouns (compounds joined), adjectives and adverbs of the command, as lowercase lemmas."""
+    params = params or classifier_params()
+    found_nouns = nouns(parsed)
+    particles = particle_indices(parsed)
+    adjectives, adverbs = [], []
+    for word in parsed.words:
+        lemma = word.lemma
+        if lemma in params.not_clues or word.index in particles:
+            continue
+        if word.pos == "adjective":
+            adjectives.append(lemma)
+        elif word.pos == "adverb" or (word.pos == "particle" and not parsed.linked(word.index, "J")):
+            adverbs.append(lemma)
+        elif word.pos == "other" and any(parsed.links[i][1].startswith("MVa") and word.index in
+                                         (parsed.links[i][0], parsed.links[i][2]) for i in range(len(parsed.links))):
+            adverbs.append(lemma)  # an adverb the dictionary gives no subscript ("together", "quickly")
+    indefinite = tuple(lemma for index, lemma in found_nouns if _indefinite(parsed, index))
+    return Clues(tuple(lemma for _, lemma in found_nouns), tuple(adjectives), tuple(adverbs), indefinite)
+
+
+_INDEFINITE = frozenset({"a", "an", "some", "any", "another"})
+
+
+def _indefinite(parsed: Parse, head: int) -> bool:
+    return any(parsed.words[i].text.lower() in _INDEFINITE for i in parsed.linked(head, "D") if i < head)

@@ -1,0 +1,21 @@
+# Noun synonyms used by grounding (tab/ground.py): a word of a command -> the words the
+# ontology's class names and labels use. General English, nothing about one scene.
+synonyms:
+  crisps: [chips]
+  biscuit: [cookie]
+  biscuits: [cookie]
+  cola: [soda]
+  pop: [soda]
+  soft drink: [soda]
+  tin: [can]
+  carton of milk: [milk carton]
+  milk: [milk carton]
+  cereals: [cereal]
+  flakes: [cereal]
+  juice: [juice bottle]
+  coffee cup: [mug]
+  counter top: [counter]
+  till: [counter]
+  checkout: [counter]
+  shelves: [shelf]
+  rack: [shelf]

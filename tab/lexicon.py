@@ -1,0 +1,103 @@
+"""The data files of ``tab/data/``, read once: Table 3.1, the classifier's tunables, noun synonyms."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from tab.errors import LanguageDataError
+
+DATA_DIR = Path(__file__).resolve().parent / "data"
+
+
+def _load(name: str) -> dict[str, Any]:
+    path = DATA_DIR / name
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as exc:
+        raise LanguageDataError(f"{path}: cannot read: {exc}") from exc
+    if not isinstance(data, dict):
+        raise LanguageDataError(f"{path}: expected a mapping at the top level, got {type(data).__name__}")
+    return data
+
+
+@dataclass(frozen=True)
+class VerbTable:
+    """Table 3.1: verb -> feature vector over ``nouns``; category -> keyword verb."""
+
+    nouns: tuple[str, ...]
+    vectors: dict[str, tuple[int, ...]]
+    categories: dict[str, str]
+    printed: frozenset[str]  # the verbs of the printed table (the others come from the text)
+
+
+@lru_cache(maxsize=1)
+def verb_table() -> VerbTable:
+    data = _load("verbs.yaml")
+    nouns = tuple(data.get("nouns") or ())
+    printed = data.get("table_3_1") or {}
+    extra = data.get("listed_in_text") or {}
+    vectors: dict[str, tuple[int, ...]] = {}
+    for field, rows in (("table_3_1", printed), ("listed_in_text", extra)):
+        for verb, row in rows.items():
+            if not isinstance(row, list) or len(row) != len(nouns) or any(v not in (0, 1) for v in row):
+                raise LanguageDataError(f"{DATA_DIR / 'verbs.yaml'}: {field}.{verb}: expected {len(nouns)} "
+                                        f"values of 0 or 1 (one per noun), got {row!r}")
+            vectors[str(verb)] = tuple(row)
+    categories = {str(c): str(k) for c, k in (data.get("categories") or {}).items()}
+    for category, keyword in categories.items():
+        if keyword not in vectors:
+            raise LanguageDataError(f"{DATA_DIR / 'verbs.yaml'}: categories.{category}: keyword {keyword!r} "
+                                    f"has no row; known verbs: {', '.join(vectors)}")
+    return VerbTable(nouns, vectors, categories, frozenset(printed))
+
+
+@dataclass(frozen=True)
+class ClassifierParams:
+    """The tunables of ``tab/data/classifier.yaml`` (documented there)."""
+
+    max_command_chars: int
+    ambiguity_margin: float
+    wordnet_max_depth: int
+    wordnet_max_synsets: int
+    allowed_punctuation: str
+    max_unknown_word_fraction: float
+    carrier_verbs: frozenset[str]
+    particles: frozenset[str]
+    not_clues: frozenset[str]
+    object_categories: frozenset[str]
+    item_root: str
+    furniture_root: str
+
+
+@lru_cache(maxsize=1)
+def classifier_params() -> ClassifierParams:
+    data = _load("classifier.yaml")
+    try:
+        return ClassifierParams(
+            max_command_chars=int(data["max_command_chars"]),
+            ambiguity_margin=float(data["ambiguity_margin"]),
+            wordnet_max_depth=int(data["wordnet_max_depth"]),
+            wordnet_max_synsets=int(data["wordnet_max_synsets"]),
+            allowed_punctuation=str(data["allowed_punctuation"]),
+            max_unknown_word_fraction=float(data["max_unknown_word_fraction"]),
+            carrier_verbs=frozenset(data["carrier_verbs"]),
+            particles=frozenset(data["particles"]),
+            not_clues=frozenset(data["not_clues"]),
+            object_categories=frozenset(data["object_categories"]),
+            item_root=str(data["item_root"]),
+            furniture_root=str(data["furniture_root"]),
+        )
+    except (KeyError, TypeError, ValueError) as exc:
+        raise LanguageDataError(f"{DATA_DIR / 'classifier.yaml'}: missing or malformed field: {exc}") from exc
+
+
+@lru_cache(maxsize=1)
+def noun_synonyms() -> dict[str, tuple[str, ...]]:
+    data = _load("nouns.yaml")
+    return {str(word).lower(): tuple(str(s).lower() for s in alternatives)
+            for word, alternatives in (data.get("synonyms") or {}).items()}

@@ -1,0 +1,237 @@
+"""Link Grammar parsing of a command: words with parts of speech, lemmas and links.
+
+The parser is the thesis's own (section 3.3.1): Debian's ``link-grammar`` with its Python
+binding ``python3-link-grammar``, installed for the system Python in
+``/usr/lib/python3/dist-packages/linkgrammar``. Only that one package is imported from
+there (by file location), not the whole ``dist-packages`` folder, whose other packages
+would shadow the venv's. Its Info/Debug chatter ("No locale definition") goes to a handler
+that keeps only errors.
+
+Parts of speech come from the subscripts of the linkage's words (``pass.v``, ``cup.n``,
+``red.a``, ``please.e``, ``picking.g``); lemmas from WordNet's morphology (brought ->
+bring). Two structures are read from the links: a verb-particle link (``K``: "take up",
+"put down") or a particle right after the verb ("picking up") makes a phrasal verb; a
+noun-modifier link (``AN``: "coffee.s-AN-can.n") makes a compound noun "coffee can".
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+import sys
+import threading
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from tab import wordnet
+from tab.errors import LanguageToolMissing
+from tab.lexicon import classifier_params
+
+LINKGRAMMAR_DIR = Path("/usr/lib/python3/dist-packages/linkgrammar")
+DEBIAN_PACKAGES = "link-grammar python3-link-grammar"
+_SUBSCRIPT_POS = {"v": "verb", "g": "verb", "w": "verb", "q": "verb",
+                  "n": "noun", "s": "noun", "p": "noun", "m": "noun", "t": "noun", "l": "noun",
+                  "a": "adjective", "e": "adverb", "r": "particle", "j": "conjunction", "d": "determiner",
+                  "b": "noun"}
+_GUESS = re.compile(r"\[[^\]]*\]")
+_lock = threading.Lock()
+
+
+@lru_cache(maxsize=1)
+def _linkgrammar():
+    """The ``linkgrammar`` package of the Debian binding, imported by location, chatter silenced."""
+    init = LINKGRAMMAR_DIR / "__init__.py"
+    if "linkgrammar" in sys.modules:
+        module = sys.modules["linkgrammar"]
+    else:
+        if not init.is_file():
+            raise LanguageToolMissing(f"the Link Grammar parser's Python binding is missing ({init}); install the "
+                                      f"Debian packages {DEBIAN_PACKAGES} (apt-get install {DEBIAN_PACKAGES})")
+        spec = importlib.util.spec_from_file_location("linkgrammar", init,
+                                                      submodule_search_locations=[str(LINKGRAMMAR_DIR)])
+        module = importlib.util.module_from_spec(spec)
+        sys.modules["linkgrammar"] = module
+        try:
+            spec.loader.exec_module(module)
+        except ImportError as exc:
+            del sys.modules["linkgrammar"]
+            raise LanguageToolMissing(f"cannot import the Link Grammar binding from {LINKGRAMMAR_DIR}: {exc}; "
+                                      f"install the Debian packages {DEBIAN_PACKAGES}") from exc
+    module.LG_Error.set_handler(_keep_errors_only)
+    return module
+
+
+_errors: list[str] = []
+
+
+def _keep_errors_only(info, _data) -> None:
+    if info.severity_label in ("Fatal", "Error"):
+        _errors.append(info.text.strip())
+
+
+@lru_cache(maxsize=1)
+def _dictionary():
+    lg = _linkgrammar()
+    dictionary = lg.Dictionary("en")
+    if not dictionary:
+        raise LanguageToolMissing(f"the Link Grammar English dictionary did not open ({'; '.join(_errors)}); "
+                                  f"install the Debian package link-grammar")
+    strict = lg.ParseOptions(verbosity=0, linkage_limit=20, min_null_count=0, max_null_count=0, max_parse_time=2)
+    robust = lg.ParseOptions(verbosity=0, linkage_limit=20, min_null_count=1, max_null_count=250, max_parse_time=2)
+    return dictionary, strict, robust
+
+
+@dataclass(frozen=True)
+class Word:
+    """One word of the linkage: its text, lemma, part of speech and whether the parser knew it."""
+
+    index: int
+    text: str
+    lemma: str
+    pos: str  # verb, noun, adjective, adverb, particle, determiner, conjunction, other
+    known: bool  # False: guessed by the parser (not in its English dictionary)
+
+
+@dataclass(frozen=True)
+class Parse:
+    """A parsed command: its words (walls removed) and links as (left index, label, right index)."""
+
+    text: str
+    words: tuple[Word, ...]
+    links: tuple[tuple[int, str, int], ...]
+    null_count: int  # words the parser had to leave unlinked
+
+    def linked(self, index: int, label_prefix: str) -> list[int]:
+        """Indices of the words linked to word ``index`` by a link whose label starts with ``label_prefix``."""
+        out = []
+        for left, label, right in self.links:
+            if label.startswith(label_prefix):
+                if left == index:
+                    out.append(right)
+                elif right == index:
+                    out.append(left)
+        return out
+
+
+def _split_word(raw: str) -> tuple[str, str, bool]:
+    """``"tea.n-u"`` -> ("tea", "noun", True); ``"xqzv[?].v"`` -> ("xqzv", "verb", False)."""
+    known = "[" not in raw and ".#" not in raw
+    plain = _GUESS.sub("", raw)
+    if ".#" in plain:  # a spelling correction: "das.#this-p"
+        plain = plain.split(".#")[0]
+    text, dot, subscript = plain.rpartition(".")
+    if not dot or not text:
+        return plain, "other", known
+    return text, _SUBSCRIPT_POS.get(subscript[:1], "other"), known
+
+
+def _lemma(text: str, pos: str) -> str:
+    word = text.lower()
+    if pos == "verb":
+        return wordnet.lemma(word, "v")
+    if pos == "noun":
+        return wordnet.lemma(word, "n")
+    return word
+
+
+def parse(text: str) -> Parse:
+    """Parse one sentence (already checked by the caller: non-empty, short, plain characters)."""
+    lg = _linkgrammar()
+    dictionary, strict, robust = _dictionary()
+    with _lock:
+        sentence = lg.Sentence(text, dictionary, strict)
+        linkages = sentence.parse()
+        if len(linkages) == 0:
+            linkages = sentence.parse(robust)
+        linkage = next(iter(linkages), None)
+        if linkage is None:
+            return Parse(text, (), (), len(text.split()))
+        clg = lg.Clinkgrammar
+        raw_words = list(linkage.words())
+        raw_links = [(clg.linkage_get_link_lword(linkage._obj, i), clg.linkage_get_link_label(linkage._obj, i),
+                      clg.linkage_get_link_rword(linkage._obj, i)) for i in range(linkage.num_of_links())]
+        null_count = sentence.null_count()
+    keep = [i for i, w in enumerate(raw_words) if w not in ("LEFT-WALL", "RIGHT-WALL")]
+    renumber = {old: new for new, old in enumerate(keep)}
+    words = []
+    for new, old in enumerate(keep):
+        word_text, pos, known = _split_word(raw_words[old])
+        if pos == "other" and word_text.startswith("[") is False and not any(c.isalnum() for c in word_text):
+            pos = "punctuation"
+        words.append(Word(new, word_text, _lemma(word_text, pos), pos, known))
+    links = tuple((renumber[a], label, renumber[b]) for a, label, b in raw_links if a in renumber and b in renumber)
+    return Parse(text, tuple(words), links, null_count)
+
+
+@dataclass(frozen=True)
+class VerbPhrase:
+    """A verb of the command, with its particle when it is a phrasal verb ("take up")."""
+
+    index: int
+    lemma: str
+    particle: str | None
+
+    @property
+    def phrasal(self) -> str | None:
+        return f"{self.lemma} {self.particle}" if self.particle else None
+
+
+def verbs(parsed: Parse) -> list[VerbPhrase]:
+    """The verbs in sentence order, each with its particle (a ``K`` link, or a particle word
+    right after it that WordNet knows as a phrasal verb with it: "pick up")."""
+    particles = classifier_params().particles
+    out = []
+    for word in parsed.words:
+        if word.pos != "verb":
+            continue
+        particle = None
+        for other in parsed.linked(word.index, "K"):
+            if other > word.index and parsed.words[other].text.lower() in particles:
+                particle = parsed.words[other].text.lower()
+        nxt = word.index + 1
+        if particle is None and nxt < len(parsed.words) and parsed.words[nxt].text.lower() in particles:
+            if wordnet.is_verb(f"{word.lemma} {parsed.words[nxt].text.lower()}"):
+                particle = parsed.words[nxt].text.lower()
+        out.append(VerbPhrase(word.index, word.lemma, particle))
+    return out
+
+
+def particle_indices(parsed: Parse) -> set[int]:
+    """Indices of the words that are particles of phrasal verbs (not adverb clues)."""
+    out = set()
+    for verb in verbs(parsed):
+        if verb.particle:
+            following = [i for i in range(verb.index + 1, len(parsed.words))
+                         if parsed.words[i].text.lower() == verb.particle]
+            out.add(following[0])
+    return out
+
+
+def nouns(parsed: Parse) -> list[tuple[int, str]]:
+    """The nouns as (index of the head, lemma), a compound noun as one ("coffee can"): the
+    words joined to a head noun by ``AN`` links (noun modifiers) precede it in the compound."""
+    skip = classifier_params().not_clues
+    modifiers: dict[int, list[int]] = {}
+    is_modifier = set()
+    for left, label, right in parsed.links:
+        if label.startswith("AN") and left < right:
+            modifiers.setdefault(right, []).append(left)
+            is_modifier.add(left)
+    out = []
+    for word in parsed.words:
+        if word.pos != "noun" or word.index in is_modifier or word.lemma in skip:
+            continue
+        parts = [parsed.words[i].text.lower() for i in sorted(_modifier_chain(word.index, modifiers))]
+        out.append((word.index, " ".join(parts + [word.lemma])))
+    return out
+
+
+def _modifier_chain(head: int, modifiers: dict[int, list[int]]) -> set[int]:
+    seen, todo = set(), list(modifiers.get(head, ()))
+    while todo:
+        index = todo.pop()
+        if index not in seen:
+            seen.add(index)
+            todo.extend(modifiers.get(index, ()))
+    return seen

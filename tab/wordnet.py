@@ -1,0 +1,131 @@
+"""WordNet from the Debian ``wordnet-base`` files, read with nltk's WordNet reader.
+
+Two things stand between nltk 3.10 and ``/usr/share/wordnet``:
+
+* nltk's path security opens corpus files only below an allowed root; the roots are
+  the entries of ``nltk.data.path``. We add exactly two entries (the Debian folder and
+  our cache folder) instead of switching the security off.
+* Debian ships no ``lexnames`` file, which the reader opens first. We write it from
+  ``tab/data/wordnet_lexnames.txt`` into a cache folder (``$KNOWPLAN_CACHE_DIR`` or
+  ``$XDG_CACHE_HOME/knowplan`` or ``~/.cache/knowplan``, never ``/usr``) and open it
+  there, through a second nltk reader rooted at that folder, so both files pass nltk's
+  checks.
+
+The reader also skips nltk's mapping to the OMW multilingual data (``map_wn``): it would
+look for nltk's own downloaded WordNet, which is not there and not needed.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import warnings
+from collections import deque
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from tab.errors import LanguageToolMissing
+from tab.lexicon import DATA_DIR
+
+WORDNET_DIR = Path("/usr/share/wordnet")
+DEBIAN_PACKAGE = "wordnet-base"
+_REQUIRED = ("index.verb", "data.verb", "index.noun", "data.noun", "verb.exc", "noun.exc")
+_lock = threading.Lock()
+
+
+def cache_dir() -> Path:
+    """Where generated files go (created on demand)."""
+    root = os.environ.get("KNOWPLAN_CACHE_DIR") or os.environ.get("XDG_CACHE_HOME")
+    base = Path(root) if root else Path.home() / ".cache"
+    return (base if os.environ.get("KNOWPLAN_CACHE_DIR") else base / "knowplan") / "wordnet"
+
+
+def _write_lexnames(folder: Path) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    wanted = (DATA_DIR / "wordnet_lexnames.txt").read_text(encoding="utf-8")
+    target = folder / "lexnames"
+    if not target.exists() or target.read_text(encoding="utf-8") != wanted:
+        tmp = folder / f".lexnames.{os.getpid()}"
+        tmp.write_text(wanted, encoding="utf-8")
+        tmp.replace(target)  # atomic: a parallel process never reads half a file
+
+
+@lru_cache(maxsize=1)
+def reader():
+    """The one WordNet reader of the process (loading the index takes ~3 s, once)."""
+    missing = [name for name in _REQUIRED if not (WORDNET_DIR / name).is_file()]
+    if missing:
+        raise LanguageToolMissing(f"WordNet files {missing} are missing from {WORDNET_DIR}; install the Debian "
+                                  f"package {DEBIAN_PACKAGE!r} (apt-get install {DEBIAN_PACKAGE})")
+    import nltk.data
+    from nltk.corpus.reader.api import CorpusReader
+    from nltk.corpus.reader.wordnet import WordNetCorpusReader
+
+    folder = cache_dir()
+    _write_lexnames(folder)
+    with _lock:
+        for root in (str(WORDNET_DIR), str(folder)):
+            if root not in nltk.data.path:
+                nltk.data.path.append(root)
+    lexnames = CorpusReader(str(folder), ["lexnames"])
+
+    class DebianWordNet(WordNetCorpusReader):
+        def open(self, fileid):
+            if fileid == "lexnames":
+                return lexnames.open("lexnames")
+            return super().open(fileid)
+
+        def map_wn(self, version="wordnet"):
+            return None
+
+    with warnings.catch_warnings():  # "multilingual functions are not available": we use none
+        warnings.simplefilter("ignore")
+        return DebianWordNet(str(WORDNET_DIR), None)
+
+
+@lru_cache(maxsize=4096)
+def lemma(word: str, pos: str) -> str:
+    """The WordNet base form of ``word`` (``pos`` "v" or "n"): brought -> bring, cans -> can."""
+    base = reader().morphy(word.lower().replace(" ", "_"), pos)
+    return base.replace("_", " ") if base else word.lower()
+
+
+@lru_cache(maxsize=4096)
+def is_verb(word: str) -> bool:
+    return bool(reader().synsets(word.replace(" ", "_"), "v"))
+
+
+@dataclass(frozen=True)
+class VerbMapping:
+    """A verb mapped to a known one: ``known`` reached at hypernym ``depth`` through ``synset``."""
+
+    verb: str
+    known: str
+    depth: int  # 0: a synonym (same synset); n: through n hypernym steps
+    synset: str
+
+
+@lru_cache(maxsize=4096)
+def nearest_known_verb(verb: str, known: frozenset[str], *, max_depth: int, max_synsets: int) -> VerbMapping | None:
+    """Breadth-first from ``verb``'s synsets (most frequent sense first) up their hypernyms,
+    at most ``max_depth`` levels and ``max_synsets`` synsets: the first synset with a lemma
+    in ``known`` gives the mapping (synonyms before hypernyms). None when nothing is reached."""
+    wn = reader()
+    start = wn.synsets(verb.replace(" ", "_"), "v")
+    queue = deque((synset, 0) for synset in start)
+    seen = {synset.name() for synset in start}
+    visited = 0
+    while queue and visited < max_synsets:
+        synset, depth = queue.popleft()
+        visited += 1
+        for name in synset.lemma_names():
+            word = name.replace("_", " ")
+            if word in known and word != verb:
+                return VerbMapping(verb, word, depth, synset.name())
+        if depth < max_depth:
+            for parent in synset.hypernyms():
+                if parent.name() not in seen:
+                    seen.add(parent.name())
+                    queue.append((parent, depth + 1))
+    return None
