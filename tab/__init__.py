@@ -6,10 +6,10 @@ to KB instances; ``goal_for(grounding)`` writes the PDDL goal of an unambiguous 
 """
 
 from tab.classify import UNCLASSIFIED, Classification, Clues, classify
-from tab.errors import CommandError, LanguageDataError, LanguageToolMissing
+from tab.errors import CommandError, GroundingError, LanguageDataError, LanguageToolMissing
 from tab.ground import Candidate, Grounding, goal_for, ground
 
 __all__ = [
-    "UNCLASSIFIED", "Candidate", "Classification", "Clues", "CommandError", "Grounding", "LanguageDataError",
-    "LanguageToolMissing", "classify", "goal_for", "ground",
+    "UNCLASSIFIED", "Candidate", "Classification", "Clues", "CommandError", "Grounding", "GroundingError",
+    "LanguageDataError", "LanguageToolMissing", "classify", "goal_for", "ground",
 ]

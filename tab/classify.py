@@ -96,9 +96,11 @@ def check_command(text: object, params: ClassifierParams | None = None) -> str:
     return stripped
 
 
-def classify(text: str) -> Classification:
-    """The task category of a spoken command (already transcribed to text)."""
-    params, table = classifier_params(), verb_table()
+def classify(text: str, *, table: VerbTable | None = None, params: ClassifierParams | None = None) -> Classification:
+    """The task category of a spoken command (already transcribed to text).
+
+    ``table`` and ``params`` default to ``tab/data/verbs.yaml`` and ``tab/data/classifier.yaml``."""
+    params, table = params or classifier_params(), table or verb_table()
     command = check_command(text, params)
     parsed = parse(command)
     clues = clues_of(parsed, params)
@@ -120,9 +122,16 @@ def classify(text: str) -> Classification:
         return Classification(command, UNCLASSIFIED, verb, clues, scores, mapped_from=mapped_from,
                               reason=f"the verb {verb!r} is like no category (all similarities 0)")
     ranked = sorted(scores, key=lambda c: (-scores[c], list(table.categories).index(c)))
-    close = tuple(c for c in ranked if best - scores[c] <= params.ambiguity_margin)
     return Classification(command, ranked[0], verb, clues, scores, reason=how, mapped_from=mapped_from,
-                          ambiguous_between=close if len(close) > 1 else ())
+                          ambiguous_between=close_categories(scores, params.ambiguity_margin))
+
+
+def close_categories(scores: dict[str, float], margin: float) -> tuple[str, ...]:
+    """The categories within ``margin`` of the best similarity, best first, when there are
+    at least two (an ambiguous verb); else ()."""
+    best = max(scores.values(), default=0.0)
+    close = tuple(sorted((c for c in scores if best - scores[c] <= margin), key=lambda c: -scores[c]))
+    return close if len(close) > 1 else ()
 
 
 def _useful_verb(found: list[VerbPhrase], table: VerbTable, params: ClassifierParams):

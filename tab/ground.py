@@ -90,13 +90,19 @@ def _labels(kb, cls: str) -> set[tuple[str, ...]]:
 
 def _variants(noun: str) -> list[tuple[str, ...]]:
     """The noun and its synonyms (whole phrase, then word by word), each in the singular."""
-    synonyms = noun_synonyms()
-    out = [_singular(noun)] + [_singular(s) for s in synonyms.get(noun, ())]
+    synonyms = _singular_synonyms()
+    out = [_singular(noun)] + [_singular(s) for s in synonyms.get(_singular(noun), ())]
     tokens = noun.split()
     for i, token in enumerate(tokens):
-        for alternative in synonyms.get(token, ()):
+        for alternative in synonyms.get(_singular(token), ()):
             out.append(_singular(" ".join(tokens[:i] + [alternative] + tokens[i + 1:])))
     return list(dict.fromkeys(out))
+
+
+@lru_cache(maxsize=1)
+def _singular_synonyms() -> dict[tuple[str, ...], tuple[str, ...]]:
+    """The synonyms of ``tab/data/nouns.yaml`` keyed by the singular ("crisps" and "crisp" alike)."""
+    return {_singular(word): alternatives for word, alternatives in noun_synonyms().items()}
 
 
 def _score(variant: tuple[str, ...], label: tuple[str, ...]) -> int:
@@ -211,8 +217,8 @@ def _ambiguity(ranked: list[Candidate], classification: Classification, unknown:
     if len(classes) > 1:
         return True, f"{top[0].noun!r} may mean {len(classes)} classes: {', '.join(classes)}"
     if len(top) > 1 and top[0].noun not in classification.clues.indefinite:
-        return True, (f"'the {top[0].noun}' may mean {len(top)} instances of {classes[0]}: "
-                      f"{', '.join(c.instance for c in top)}")
+        return True, (f"{top[0].noun!r} (not introduced by 'a'/'some') may mean {len(top)} instances of "
+                      f"{classes[0]}: {', '.join(c.instance for c in top)}")
     if len(top) > 1:
         return False, (f"'a {top[0].noun}': any of {len(top)} instances of {classes[0]} will do; "
                        f"{top[0].instance} is the first the KB holds")

@@ -38,16 +38,16 @@ _GUESS = re.compile(r"\[[^\]]*\]")
 _lock = threading.Lock()
 
 
-@lru_cache(maxsize=1)
-def _linkgrammar():
-    """The ``linkgrammar`` package of the Debian binding, imported by location, chatter silenced."""
-    init = LINKGRAMMAR_DIR / "__init__.py"
+def load_linkgrammar(folder: Path = LINKGRAMMAR_DIR):
+    """The ``linkgrammar`` package in ``folder``, imported by location, its chatter silenced;
+    ``LanguageToolMissing`` naming the Debian packages when it is not there."""
+    init = folder / "__init__.py"
+    if not init.is_file():
+        raise LanguageToolMissing(f"the Link Grammar parser's Python binding is missing ({init}); install the "
+                                  f"Debian packages {DEBIAN_PACKAGES} (apt-get install {DEBIAN_PACKAGES})")
     if "linkgrammar" in sys.modules:
         module = sys.modules["linkgrammar"]
     else:
-        if not init.is_file():
-            raise LanguageToolMissing(f"the Link Grammar parser's Python binding is missing ({init}); install the "
-                                      f"Debian packages {DEBIAN_PACKAGES} (apt-get install {DEBIAN_PACKAGES})")
         spec = importlib.util.spec_from_file_location("linkgrammar", init,
                                                       submodule_search_locations=[str(LINKGRAMMAR_DIR)])
         module = importlib.util.module_from_spec(spec)
@@ -60,6 +60,11 @@ def _linkgrammar():
                                       f"install the Debian packages {DEBIAN_PACKAGES}") from exc
     module.LG_Error.set_handler(_keep_errors_only)
     return module
+
+
+@lru_cache(maxsize=1)
+def _linkgrammar():
+    return load_linkgrammar(LINKGRAMMAR_DIR)
 
 
 _errors: list[str] = []

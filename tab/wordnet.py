@@ -51,13 +51,18 @@ def _write_lexnames(folder: Path) -> None:
         tmp.replace(target)  # atomic: a parallel process never reads half a file
 
 
+def check_wordnet_files(folder: Path = WORDNET_DIR) -> None:
+    """``LanguageToolMissing`` naming the Debian package when ``folder`` lacks a WordNet file."""
+    missing = [name for name in _REQUIRED if not (folder / name).is_file()]
+    if missing:
+        raise LanguageToolMissing(f"WordNet files {missing} are missing from {folder}; install the Debian "
+                                  f"package {DEBIAN_PACKAGE!r} (apt-get install {DEBIAN_PACKAGE})")
+
+
 @lru_cache(maxsize=1)
 def reader():
     """The one WordNet reader of the process (loading the index takes ~3 s, once)."""
-    missing = [name for name in _REQUIRED if not (WORDNET_DIR / name).is_file()]
-    if missing:
-        raise LanguageToolMissing(f"WordNet files {missing} are missing from {WORDNET_DIR}; install the Debian "
-                                  f"package {DEBIAN_PACKAGE!r} (apt-get install {DEBIAN_PACKAGE})")
+    check_wordnet_files(WORDNET_DIR)
     import nltk.data
     from nltk.corpus.reader.api import CorpusReader
     from nltk.corpus.reader.wordnet import WordNetCorpusReader

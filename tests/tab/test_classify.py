@@ -1,0 +1,193 @@
+"""The verb-based task classifier against the thesis (seeds/000_56da4b5ac2cdd49c.txt,
+chapters 3 and 5): Table 3.1, the similarities of Figure 3.6, the category of each of its
+example commands, the WordNet mapping of verbs the table lacks, and bad input.
+
+Real Link Grammar (Debian link-grammar) and real WordNet (Debian wordnet-base) throughout.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from tab import UNCLASSIFIED, CommandError, LanguageToolMissing, classify
+from tab.classify import close_categories, cosine, similarities
+from tab.lexicon import VerbTable, classifier_params, verb_table
+from tab.parse import load_linkgrammar, nouns, parse, verbs
+from tab.wordnet import check_wordnet_files, lemma
+
+# Table 3.1 as printed in the thesis, over the nouns of eq. 3.1
+EQ_3_1 = ("cup", "beer", "tool", "bed", "fridge", "box", "soup", "water", "apple", "stand", "sit", "walk")
+PASS_ROW, MOVE_ROW = (1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 0), (0, 0, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0)
+FEED_ROW, SUPPORT_ROW = (0, 1, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0), (0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1)
+TABLE_3_1 = {"pass": PASS_ROW, "give": PASS_ROW, "bring": PASS_ROW, "move": MOVE_ROW, "take": MOVE_ROW,
+             "carry": MOVE_ROW, "feed": FEED_ROW, "need": FEED_ROW, "drink": FEED_ROW, "support": SUPPORT_ROW,
+             "stand": SUPPORT_ROW, "sit": SUPPORT_ROW}
+
+# the thesis's example commands and their categories (sections 3.3.4 and 5.4)
+THESIS_COMMANDS = {
+    "Please give me a glass of water.": "pass",
+    "Can you pass me the newspaper?": "pass",
+    "Please bring me a cup of tea.": "pass",
+    "Give me an apple.": "pass",
+    "please bring me a glass of water": "pass",
+    "could you give me a pint of beer": "pass",
+    "please give me an apple": "pass",
+    "please give me a hamburger": "pass",
+    "give me some pizza": "pass",
+    "bring me some salad": "pass",
+    "Could you help me stand up?": "support",
+    "Please help me sit down.": "support",
+    "Help me walk to the upstairs.": "support",
+    "Could you help me walk forward?": "support",
+    "please help me walk downstairs": "support",
+    "Please feed some pizza to me.": "feed",
+    "I need some water.": "feed",
+    "Could you help me drink my soup?": "feed",
+    "Could you feed some more rice to me?": "feed",
+    "Could you help me take this TV?": "move",
+    "Please help me move this bed.": "move",
+    "Help me carry this bucket of water.": "move",
+    "Let us take the fridge together.": "move",
+}
+
+
+def test_the_feature_vectors_reproduce_table_3_1():
+    table = verb_table()
+    assert table.nouns == EQ_3_1
+    assert {verb: table.vectors[verb] for verb in table.printed} == TABLE_3_1
+    assert table.categories == {"pass": "pass", "move": "move", "feed": "feed", "support": "support"}
+    # the text's own vectors of "move" and "pass" (section 3.2.2)
+    assert table.vectors["move"] == (0, 0, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0)
+    assert table.vectors["pass"] == (1, 1, 1, 0, 0, 1, 1, 1, 1, 0, 0, 0)
+
+
+def test_the_similarities_of_a_pass_verb_are_those_of_figure_3_6():
+    scores = similarities("bring")
+    assert scores == {"pass": 1.0, "move": pytest.approx(0.377964, abs=1e-6),
+                      "feed": pytest.approx(0.755929, abs=1e-6), "support": 0.0}
+    assert cosine((0, 0), (1, 1)) == 0.0
+
+
+@pytest.mark.parametrize("command,category", sorted(THESIS_COMMANDS.items()))
+def test_each_example_command_of_the_thesis_gets_its_category(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
+    assert result.similarity[category] == 1.0
+    assert result.mapped_from is None and not result.ambiguous
+
+
+def test_pass_me_a_cup_of_tea():
+    result = classify("please pass me a cup of tea")
+    assert (result.category, result.verb) == ("pass", "pass")
+    assert result.clues.nouns == ("cup", "tea")
+    assert result.similarity["pass"] == 1.0 and result.similarity["support"] == 0.0
+
+
+@pytest.mark.parametrize("command,verb,known,category", [
+    ("please hand me the soup can", "hand", "pass", "pass"),
+    ("fetch a water bottle", "fetch", "bring", "pass"),
+    ("could you lift this box", "lift", "move", "move"),
+    ("I want an apple", "want", "need", "feed"),
+])
+def test_a_verb_the_table_lacks_is_mapped_through_wordnet(command, verb, known, category):
+    table = verb_table()
+    assert verb not in table.vectors
+    result = classify(command)
+    assert (result.mapped_from, result.verb, result.category) == (verb, known, category)
+    assert "WordNet" in result.reason and verb in result.reason
+
+
+@pytest.mark.parametrize("command,why", [
+    ("a glass of water", "no verb"),
+    ("the coffee can", "no usable verb"),  # parsed "the coffee | can ...": a modal verb carries none
+    ("help me", "carry another verb"),
+    ("could you", "no"),
+])
+def test_a_command_without_a_usable_verb_is_unclassified_with_the_reason(command, why):
+    result = classify(command)
+    assert result.category == UNCLASSIFIED and not result.classified
+    assert result.verb is None and why in result.reason
+
+
+def test_a_verb_wordnet_cannot_map_is_unclassified_not_guessed():
+    result = classify("please sing me a song")
+    assert result.category == UNCLASSIFIED
+    assert "'sing'" in result.reason and "WordNet reaches no verb" in result.reason
+
+
+def test_two_close_similarities_make_the_classification_ambiguous():
+    assert close_categories({"pass": 0.714, "move": 0.756, "feed": 0.567, "support": 0.0}, 0.05) == ("move", "pass")
+    assert close_categories({"pass": 1.0, "move": 0.378, "feed": 0.756, "support": 0.0}, 0.05) == ()
+    base = verb_table()
+    # a verb that collocates with the nouns of both "move" and "pass" (a table of our own, not the thesis's)
+    table = VerbTable(base.nouns, {**base.vectors, "haul": (0, 0, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0)}, base.categories,
+                      base.printed)
+    result = classify("haul this box to me", table=table)
+    assert result.category == "move" and result.ambiguous_between == ("move", "pass")
+    narrow = classify("haul this box to me", table=table, params=replace(classifier_params(), ambiguity_margin=0.01))
+    assert narrow.ambiguous_between == ()
+
+
+def test_parts_of_speech_lemmas_phrasal_verbs_and_compound_nouns():
+    parsed = parse("please pass me a cup of tea")
+    pos = {w.text: w.pos for w in parsed.words}
+    assert (pos["pass"], pos["cup"], pos["tea"], pos["please"]) == ("verb", "noun", "noun", "adverb")
+    assert [v.lemma for v in verbs(parse("she brought me the cans"))] == ["bring"]
+    assert [lemma for _, lemma in nouns(parse("she brought me the cans"))] == ["can"]
+    assert [(v.lemma, v.particle) for v in verbs(parse("take up the red can quickly"))] == [("take", "up")]
+    assert [(v.lemma, v.particle) for v in verbs(parse("put down the box"))] == [("put", "down")]
+    assert ("pick", "up") in [(v.lemma, v.particle) for v in verbs(parse("would you mind picking up the coffee can"))]
+    assert [lemma for _, lemma in nouns(parse("bring me the coffee can"))] == ["coffee can"]
+    result = classify("take up the red can quickly")
+    assert result.clues.adjectives == ("red",) and result.clues.adverbs == ("quickly",)
+    assert result.clues.nouns == ("can",)  # the particle "up" is no adverb clue, "me" no noun
+
+
+def test_polite_forms_and_pronoun_objects():
+    for command in ("give me the mug", "please give me the mug", "could you give me the mug",
+                    "would you mind giving me the mug", "can you please give me the mug"):
+        result = classify(command)
+        assert (result.category, result.verb, result.clues.nouns) == ("pass", "give", ("mug",)), command
+
+
+@pytest.mark.parametrize("text", ["", "   \n\t ", None, 42])
+def test_an_empty_or_non_text_command_is_a_command_error(text):
+    with pytest.raises(CommandError, match="command: expected"):
+        classify(text)
+
+
+def test_a_ten_thousand_character_command_is_refused_naming_the_cap():
+    cap = classifier_params().max_command_chars
+    with pytest.raises(CommandError, match=f"10000 characters, more than the cap of {cap}") as info:
+        classify("a" * 10_000)
+    assert len(str(info.value)) < 400  # the message quotes the text cut short
+
+
+@pytest.mark.parametrize("text,char", [
+    ("'); DROP TABLE tasks; --", ")"),
+    ("give me X), shell(rm", ")"),
+    ("bring me the can; halt.", ";"),
+    ('give me "the" can', '"'),
+    ("pass me a cup of tea\\", "\\"),
+])
+def test_sql_and_prolog_metacharacters_are_refused_naming_the_character(text, char):
+    with pytest.raises(CommandError, match="not expected in a spoken sentence") as info:
+        classify(text)
+    assert repr(char) in str(info.value)
+
+
+@pytest.mark.parametrize("text", ["das ist ein Haus", "je voudrais une pomme", "xqzv plorf blick"])
+def test_non_english_text_is_unclassified(text):
+    result = classify(text)
+    assert result.category == UNCLASSIFIED and "not English" in result.reason
+
+
+def test_missing_parser_or_wordnet_names_the_debian_package(tmp_path: Path):
+    with pytest.raises(LanguageToolMissing, match="python3-link-grammar"):
+        load_linkgrammar(tmp_path / "linkgrammar")
+    with pytest.raises(LanguageToolMissing, match="wordnet-base"):
+        check_wordnet_files(tmp_path)
+    assert lemma("brought", "v") == "bring"
