@@ -102,7 +102,8 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
     ``table`` and ``params`` default to ``tab/data/verbs.yaml`` and ``tab/data/classifier.yaml``."""
     params, table = params or classifier_params(), table or verb_table()
     command = check_command(text, params)
-    parsed = parse(command)
+    # the parser's dictionary knows words in lower case or capitalised, not shouted
+    parsed = parse(command.lower() if command.isupper() else command)
     clues = clues_of(parsed, params)
     words = [w for w in parsed.words if any(c.isalpha() for c in w.text)]
     unknown = [w.text for w in words if not w.known]
@@ -112,7 +113,7 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
         return Classification(command, UNCLASSIFIED, None, clues,
                               reason=f"not English: {len(unknown)} of {len(words)} words unknown to the parser's "
                                      f"English dictionary ({', '.join(unknown[:5])})")
-    chosen = _useful_verb(verbs(parsed), table, params)
+    chosen = _useful_verb(verbs(parsed), carriers(parsed), table, params)
     if isinstance(chosen, str):
         return Classification(command, UNCLASSIFIED, None, clues, reason=chosen)
     verb, mapped_from, how = chosen
@@ -134,22 +135,35 @@ def close_categories(scores: dict[str, float], margin: float) -> tuple[str, ...]
     return close if len(close) > 1 else ()
 
 
-def _useful_verb(found: list[VerbPhrase], table: VerbTable, params: ClassifierParams):
+def carriers(parsed: Parse) -> set[int]:
+    """Indices of the verbs that govern an infinitive verb (an ``I`` link to a later verb:
+    "could -I- help", "help -I- walk", "need -IV- stand"): they carry that verb's task."""
+    out = set()
+    for left, label, right in parsed.links:
+        if label.startswith("I") and left < right and parsed.words[left].pos == "verb" \
+                and parsed.words[right].pos == "verb":
+            out.add(left)
+    return out
+
+
+def _useful_verb(found: list[VerbPhrase], carrying: set[int], table: VerbTable, params: ClassifierParams):
     """(table verb, original verb or None, how) for the first useful verb; a reason string if none.
 
     Pass 1: a verb (phrasal first, then its head) that is in the table. Pass 2: the first
-    non-carrier verb WordNet maps to a table verb."""
-    candidates = [v for v in found if v.lemma not in params.carrier_verbs]
+    verb WordNet maps to a table verb. Carrier verbs (listed, or governing an infinitive)
+    and light verbs are skipped."""
+    content = [v for v in found if v.lemma not in params.light_verbs]
+    candidates = [v for v in content if v.lemma not in params.carrier_verbs and v.index not in carrying]
     for verb in candidates:
         for form in (verb.phrasal, verb.lemma):
             if form in table.vectors:
                 return form, None, f"the verb {form!r} is in Table 3.1"
-    known = frozenset(table.vectors)
+    senses = tuple(sorted(table.senses.items()))
     for verb in candidates:
         for form in (verb.phrasal, verb.lemma):
             if not form:
                 continue
-            mapping = wordnet.nearest_known_verb(form, known, max_depth=params.wordnet_max_depth,
+            mapping = wordnet.nearest_known_verb(form, senses, max_depth=params.wordnet_max_depth,
                                                  max_synsets=params.wordnet_max_synsets)
             if mapping is not None:
                 step = "a synonym" if mapping.depth == 0 else f"{mapping.depth} hypernym step(s)"
@@ -157,11 +171,14 @@ def _useful_verb(found: list[VerbPhrase], table: VerbTable, params: ClassifierPa
                                              f"{mapping.known!r} ({step}, synset {mapping.synset})")
     if not found:
         return "no verb in the command"
+    if not content:
+        return (f"no usable verb: only {', '.join(repr(v.lemma) for v in found)}, which name no task "
+                f"(light_verbs in tab/data/classifier.yaml)")
     if not candidates:
-        return (f"no usable verb: only {', '.join(repr(v.lemma) for v in found)}, which carry another verb "
+        return (f"no usable verb: only {', '.join(repr(v.lemma) for v in content)}, which carry another verb "
                 f"(carrier_verbs in tab/data/classifier.yaml)")
     names = ", ".join(repr(v.phrasal or v.lemma) for v in candidates)
-    return (f"no usable verb: {names} not in Table 3.1, and WordNet reaches no verb of the table within "
+    return (f"no usable verb: {names} not in Table 3.1, and WordNet reaches no sense of a table verb within "
             f"{params.wordnet_max_depth} hypernym levels")
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -33,6 +33,7 @@ class VerbTable:
     vectors: dict[str, tuple[int, ...]]
     categories: dict[str, str]
     printed: frozenset[str]  # the verbs of the printed table (the others come from the text)
+    senses: dict[str, str] = field(default_factory=dict)  # WordNet synset name -> the table verb it is a sense of
 
 
 @lru_cache(maxsize=1)
@@ -53,7 +54,14 @@ def verb_table() -> VerbTable:
         if keyword not in vectors:
             raise LanguageDataError(f"{DATA_DIR / 'verbs.yaml'}: categories.{category}: keyword {keyword!r} "
                                     f"has no row; known verbs: {', '.join(vectors)}")
-    return VerbTable(nouns, vectors, categories, frozenset(printed))
+    senses: dict[str, str] = {}
+    for verb, synsets in (data.get("wordnet_senses") or {}).items():
+        if verb not in vectors:
+            raise LanguageDataError(f"{DATA_DIR / 'verbs.yaml'}: wordnet_senses.{verb}: not a verb of the table; "
+                                    f"known: {', '.join(vectors)}")
+        for synset in synsets:
+            senses[str(synset)] = str(verb)
+    return VerbTable(nouns, vectors, categories, frozenset(printed), senses)
 
 
 @dataclass(frozen=True)
@@ -67,6 +75,7 @@ class ClassifierParams:
     allowed_punctuation: str
     max_unknown_word_fraction: float
     carrier_verbs: frozenset[str]
+    light_verbs: frozenset[str]
     particles: frozenset[str]
     not_clues: frozenset[str]
     object_categories: frozenset[str]
@@ -86,6 +95,7 @@ def classifier_params() -> ClassifierParams:
             allowed_punctuation=str(data["allowed_punctuation"]),
             max_unknown_word_fraction=float(data["max_unknown_word_fraction"]),
             carrier_verbs=frozenset(data["carrier_verbs"]),
+            light_verbs=frozenset(data["light_verbs"]),
             particles=frozenset(data["particles"]),
             not_clues=frozenset(data["not_clues"]),
             object_categories=frozenset(data["object_categories"]),

@@ -112,10 +112,13 @@ class VerbMapping:
 
 
 @lru_cache(maxsize=4096)
-def nearest_known_verb(verb: str, known: frozenset[str], *, max_depth: int, max_synsets: int) -> VerbMapping | None:
+def nearest_known_verb(verb: str, senses: tuple[tuple[str, str], ...], *, max_depth: int,
+                       max_synsets: int) -> VerbMapping | None:
     """Breadth-first from ``verb``'s synsets (most frequent sense first) up their hypernyms,
-    at most ``max_depth`` levels and ``max_synsets`` synsets: the first synset with a lemma
-    in ``known`` gives the mapping (synonyms before hypernyms). None when nothing is reached."""
+    at most ``max_depth`` levels and ``max_synsets`` synsets: the first synset that is one of
+    ``senses`` (synset name -> known verb) gives the mapping (synonyms before hypernyms).
+    None when no sense is reached."""
+    known = dict(senses)
     wn = reader()
     start = wn.synsets(verb.replace(" ", "_"), "v")
     queue = deque((synset, 0) for synset in start)
@@ -124,10 +127,8 @@ def nearest_known_verb(verb: str, known: frozenset[str], *, max_depth: int, max_
     while queue and visited < max_synsets:
         synset, depth = queue.popleft()
         visited += 1
-        for name in synset.lemma_names():
-            word = name.replace("_", " ")
-            if word in known and word != verb:
-                return VerbMapping(verb, word, depth, synset.name())
+        if synset.name() in known:
+            return VerbMapping(verb, known[synset.name()], depth, synset.name())
         if depth < max_depth:
             for parent in synset.hypernyms():
                 if parent.name() not in seen:

@@ -10,9 +10,10 @@ max_command_chars: 300
 ambiguity_margin: 0.05
 
 # WordNet mapping of a verb missing from Table 3.1: breadth-first over its synsets,
-# then their hypernyms, up to this many hypernym levels; the nearest level with a
-# table verb among its lemmas wins.
-wordnet_max_depth: 3
+# then their hypernyms, up to this many hypernym levels; the first synset that is a sense
+# of a table verb (wordnet_senses in verbs.yaml) wins. Two levels: "pick up" -> raise ->
+# move (cause to move); further up, everything is a way "to give" or "to move".
+wordnet_max_depth: 2
 # At most this many synsets are visited in all (bounds the search on very polysemous verbs).
 wordnet_max_synsets: 200
 
@@ -28,9 +29,14 @@ max_unknown_word_fraction: 0.5
 
 # Verbs that carry another verb rather than the task ("help me walk", "could you pass",
 # "would you mind taking", "let us take", "please"): the classifier skips them and uses the
-# verb they carry; alone ("help me") they give no usable verb.
+# verb they carry; alone ("help me") they give no usable verb. Besides these, any verb
+# linked to an infinitive it governs ("I need to stand up": need -I- stand) carries it.
 carrier_verbs: [help, let, could, can, would, will, shall, should, may, might, must, mind, please,
                 go, come, try]
+
+# Verbs with no task of their own (the copula, light verbs): "where is the kitchen",
+# "I have a cup" name no action to classify.
+light_verbs: [be, do, have, seem, become]
 
 
 # Particles that make a phrasal verb with the verb they follow ("take up", "put down",

@@ -32,3 +32,23 @@ table_3_1:
 # with "support by arm", Figure 5.17), so its row is the support row.
 listed_in_text:
   walk:    [0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1]
+
+# The WordNet 3.0 sense(s) each verb has in the thesis's commands ("pass me a cup": pass.v.05,
+# "place into the hands of"; "move this bed": move.v.02, "cause to move", not travel.v.01).
+# A verb missing from the table is mapped to the verb whose sense its own senses reach
+# (synonyms: the same synset; then hypernyms), so "hand" -> pass (pass.v.05) but "step",
+# whose hypernym travel.v.01 merely has the lemma "move", reaches no sense of the table.
+wordnet_senses:
+  pass: [pass.v.05]
+  give: [give.v.03]
+  bring: [bring.v.01, bring.v.04]
+  move: [move.v.02]
+  take: [take.v.04]
+  carry: [transport.v.02]
+  feed: [feed.v.01, feed.v.02, feed.v.06]
+  need: [want.v.02, need.v.03]
+  drink: [drink.v.01]
+  support: [hold.v.10]
+  stand: [stand.v.01, stand.v.10]
+  sit: [sit.v.01, sit_down.v.01]
+  walk: [walk.v.01]

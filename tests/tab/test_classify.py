@@ -115,7 +115,36 @@ def test_a_command_without_a_usable_verb_is_unclassified_with_the_reason(command
 def test_a_verb_wordnet_cannot_map_is_unclassified_not_guessed():
     result = classify("please sing me a song")
     assert result.category == UNCLASSIFIED
-    assert "'sing'" in result.reason and "WordNet reaches no verb" in result.reason
+    assert "'sing'" in result.reason and "WordNet reaches no sense of a table verb" in result.reason
+
+
+def test_wordnet_maps_to_the_sense_of_a_table_verb_not_to_its_spelling():
+    # "rise": its hypernym travel.v.01 has the lemma "move", but not the sense "cause to move"
+    # (move.v.02) of "move this bed": no guess; "step" reaches walk.v.01, "push" move.v.02 itself
+    assert classify("help me rise from the chair").category == UNCLASSIFIED
+    step = classify("help me step forward")
+    assert (step.category, step.verb) == ("support", "walk") and "walk.v.01" in step.reason
+    push = classify("help me push the sofa")
+    assert (push.category, push.mapped_from, push.verb) == ("move", "push", "move")
+    assert "move.v.02" in push.reason
+
+
+def test_a_verb_governing_an_infinitive_carries_its_task():
+    assert classify("I need some water").category == "feed"  # "need" with an object: Table 3.1's need
+    stand = classify("I need to stand up")  # "need -I- stand": stand carries the task
+    assert (stand.category, stand.verb) == ("support", "stand")
+    drink = classify("I would like to drink some juice")
+    assert (drink.category, drink.verb) == ("feed", "drink")
+
+
+def test_light_verbs_name_no_task():
+    result = classify("where is the kitchen")
+    assert result.category == UNCLASSIFIED and "light_verbs" in result.reason
+
+
+def test_a_shouted_command_is_read_in_lower_case():
+    result = classify("GIVE ME THE SOUP CAN")
+    assert (result.category, result.clues.nouns) == ("pass", ("soup can",))
 
 
 def test_two_close_similarities_make_the_classification_ambiguous():

@@ -1,0 +1,148 @@
+"""Spoken commands to task categories and grounded items (issue 15).
+
+Over the labelled commands of ``benchmarks/data/commands.yaml`` (the thesis's examples and
+written phrasings, synonyms, polite forms, commands without a verb, distractors): the
+classifier's accuracy per category and overall, the grounding accuracy on a KB built from
+``domains/scenes/grocery.yaml`` (the class of the best candidates, or "ambiguous" / "unknown"),
+and the classification latency (median / p95 over every command, after one warm-up call that
+loads the parser's dictionary and WordNet). ``retrieval_ms`` comes from
+``benchmarks/tab_retrieval.py`` (the Test Action Bank's backward retrieval) when that file exists.
+
+    python benchmarks/commands.py            # table, and every miss
+    python benchmarks/commands.py --json     # one JSON object
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import statistics
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+import yaml
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+from tab import CommandError, classify, ground  # noqa: E402
+
+COMMANDS = HERE / "data" / "commands.yaml"
+REPEATS = 5  # each command is classified this many times for the latency figures
+
+
+def load_commands(path: Path = COMMANDS) -> list[dict]:
+    return yaml.safe_load(path.read_text(encoding="utf-8"))["commands"]
+
+
+def grocery_kb():
+    """The grocery KB as the Engine builds it (a-priori knowledge only)."""
+    from knowplan.engine import knowledge_from_scene
+    from sim import SimWorld, load_scene
+
+    scene = load_scene("grocery")
+    world = SimWorld(scene, seed=0)
+    try:
+        return knowledge_from_scene(scene, world.robot, loader="rdflib", required_roles=("home",))
+    finally:
+        world.close()
+
+
+def grounded_as(grounding) -> str:
+    """The class all best candidates share, else "ambiguous"; "unknown" when there is none."""
+    if not grounding.candidates:
+        return "unknown"
+    top = [c for c in grounding.candidates if c.score == grounding.candidates[0].score]
+    classes = {c.cls for c in top}
+    return classes.pop() if len(classes) == 1 else "ambiguous"
+
+
+def p95(values: list[float]) -> float:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, int(round(0.95 * (len(ordered) - 1))))]
+
+
+def retrieval_figures():
+    path = HERE / "tab_retrieval.py"
+    if not path.is_file():
+        return None
+    spec = importlib.util.spec_from_file_location("tab_retrieval", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.retrieval_ms()
+
+
+def run(commands: list[dict], kb) -> dict:
+    classify("please give me a glass of water")  # warm-up: parser dictionary, WordNet index
+    per_category: Counter = Counter()
+    correct: Counter = Counter()
+    misses, grounding_misses, times_ms = [], [], []
+    grounded_total = grounded_right = 0
+    for command in commands:
+        expected = command["category"]
+        per_category[expected] += 1
+        try:
+            for _ in range(REPEATS):
+                start = time.perf_counter()
+                result = classify(command["text"])
+                times_ms.append((time.perf_counter() - start) * 1000.0)
+            got = result.category
+        except CommandError as exc:
+            result, got = None, f"CommandError: {exc}"
+        if got == expected:
+            correct[expected] += 1
+        else:
+            misses.append((command["text"], expected, got, result.reason if result else ""))
+        if "grounded" in command and result is not None:
+            grounded_total += 1
+            found = grounded_as(ground(result, kb))
+            if found == command["grounded"]:
+                grounded_right += 1
+            else:
+                grounding_misses.append((command["text"], command["grounded"], found))
+    return {
+        "commands": len(commands),
+        "accuracy": round(sum(correct.values()) / len(commands), 4),
+        "per_category": {c: round(correct[c] / n, 4) for c, n in sorted(per_category.items())},
+        "grounding_accuracy": round(grounded_right / grounded_total, 4) if grounded_total else None,
+        "grounded_commands": grounded_total,
+        "classify_ms": {"median": round(statistics.median(times_ms), 3), "p95": round(p95(times_ms), 3)},
+        "misses": misses,
+        "grounding_misses": grounding_misses,
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--commands", type=Path, default=COMMANDS, help="labelled commands (YAML)")
+    args = parser.parse_args()
+    kb = grocery_kb()
+    try:
+        figures = run(load_commands(args.commands), kb)
+    finally:
+        kb.close()
+    figures["retrieval_ms"] = retrieval_figures()
+    if args.json:
+        print(json.dumps({k: figures[k] for k in ("accuracy", "per_category", "grounding_accuracy", "classify_ms",
+                                                  "retrieval_ms", "commands", "grounded_commands")}))
+        return
+    print(f"{figures['commands']} labelled commands ({args.commands})")
+    for category, accuracy in figures["per_category"].items():
+        print(f"  {category:<13} accuracy {accuracy:.3f}")
+    print(f"  overall       accuracy {figures['accuracy']:.3f}   (target >= 0.95)")
+    print(f"grounding accuracy {figures['grounding_accuracy']} over {figures['grounded_commands']} commands")
+    print(f"classify ms: median {figures['classify_ms']['median']}, p95 {figures['classify_ms']['p95']}  "
+          f"(target median <= 5)")
+    print(f"retrieval ms: {figures['retrieval_ms']}")
+    for text, expected, got, reason in figures["misses"]:
+        print(f"  miss: {text!r}: expected {expected}, got {got} ({reason})")
+    for text, expected, got in figures["grounding_misses"]:
+        print(f"  grounding miss: {text!r}: expected {expected}, got {got}")
+
+
+if __name__ == "__main__":
+    main()
