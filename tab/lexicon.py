@@ -43,10 +43,10 @@ def verb_table() -> VerbTable:
     printed = data.get("table_3_1") or {}
     extra = data.get("listed_in_text") or {}
     vectors: dict[str, tuple[int, ...]] = {}
-    for field, rows in (("table_3_1", printed), ("listed_in_text", extra)):
+    for section, rows in (("table_3_1", printed), ("listed_in_text", extra)):
         for verb, row in rows.items():
             if not isinstance(row, list) or len(row) != len(nouns) or any(v not in (0, 1) for v in row):
-                raise LanguageDataError(f"{DATA_DIR / 'verbs.yaml'}: {field}.{verb}: expected {len(nouns)} "
+                raise LanguageDataError(f"{DATA_DIR / 'verbs.yaml'}: {section}.{verb}: expected {len(nouns)} "
                                         f"values of 0 or 1 (one per noun), got {row!r}")
             vectors[str(verb)] = tuple(row)
     categories = {str(c): str(k) for c, k in (data.get("categories") or {}).items()}
