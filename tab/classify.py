@@ -88,6 +88,9 @@ def check_command(text: object, params: ClassifierParams | None = None) -> str:
     if len(stripped) > params.max_command_chars:
         raise CommandError(f"command: {len(stripped)} characters, more than the cap of {params.max_command_chars} "
                            f"(max_command_chars in tab/data/classifier.yaml): {shown(stripped)}")
+    if len(stripped.split()) > params.max_command_words:
+        raise CommandError(f"command: {len(stripped.split())} words, more than the cap of {params.max_command_words} "
+                           f"(max_command_words in tab/data/classifier.yaml): {shown(stripped)}")
     for position, char in enumerate(stripped):
         if not (char.isalnum() or char == " " or char in params.allowed_punctuation):
             raise CommandError(f"command: character {char!r} ({unicodedata.name(char, 'unnamed')}) at {position} is "
@@ -107,6 +110,10 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
     clues = clues_of(parsed, params)
     words = [w for w in parsed.words if any(c.isalpha() for c in w.text)]
     unknown = [w.text for w in words if not w.known]
+    if not parsed.words:
+        return Classification(command, UNCLASSIFIED, None, clues,
+                              reason=f"the parser links no structure over the sentence (more than "
+                                     f"{params.max_unlinked_words} words would stay unlinked)")
     if not words:
         return Classification(command, UNCLASSIFIED, None, clues, reason="no words in the command")
     if len(unknown) / len(words) > params.max_unknown_word_fraction:

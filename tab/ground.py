@@ -115,16 +115,16 @@ def _score(variant: tuple[str, ...], label: tuple[str, ...]) -> int:
     return 0
 
 
-@lru_cache(maxsize=64)
-def _class_labels(kb_key: int, kb, classes: tuple[str, ...]) -> dict[str, set[tuple[str, ...]]]:
-    return {cls: _labels(kb, cls) for cls in classes}
+def _class_labels(kb, root: str) -> dict[str, set[tuple[str, ...]]]:
+    """class -> its labels as singular words, for the classes under ``root`` (read per call:
+    a KB's ontology may grow, and caching by the KB object would outlive it)."""
+    return {cls: _labels(kb, cls) for cls in kb.ontology.subclasses(root)}
 
 
-def _class_scores(kb, noun: str, root: str) -> dict[str, tuple[int, str]]:
-    """class -> (score, why) for the classes under ``root`` that ``noun`` names."""
+def _class_scores(kb, noun: str, labels: dict[str, set[tuple[str, ...]]]) -> dict[str, tuple[int, str]]:
+    """class -> (score, why) for the classes of ``labels`` that ``noun`` names."""
     ontology = kb.ontology
-    classes = tuple(ontology.subclasses(root))
-    labels = _class_labels(id(kb), kb, classes)
+    classes = tuple(labels)
     best: dict[str, tuple[int, str]] = {}
     for variant in _variants(noun):
         for cls in classes:
@@ -140,8 +140,8 @@ def _class_scores(kb, noun: str, root: str) -> dict[str, tuple[int, str]]:
     return best
 
 
-def _candidates(kb, noun: str, root: str, instances: list[str]) -> list[Candidate]:
-    scores = _class_scores(kb, noun, root)
+def _candidates(kb, noun: str, labels: dict[str, set[tuple[str, ...]]], instances: list[str]) -> list[Candidate]:
+    scores = _class_scores(kb, noun, labels)
     out = []
     for instance in instances:
         cls = kb.class_of(instance)
@@ -181,10 +181,11 @@ def ground(classification: Classification, kb) -> Grounding:
     params = classifier_params()
     items = kb.individuals(params.item_root)
     furniture = kb.individuals(params.furniture_root)
+    item_labels, furniture_labels = _class_labels(kb, params.item_root), _class_labels(kb, params.furniture_root)
     objects, places, unknown = [], [], []
     for noun in classification.clues.nouns:
-        as_item = _candidates(kb, noun, params.item_root, items)
-        as_place = _role_candidates(kb, noun) + _candidates(kb, noun, params.furniture_root, furniture)
+        as_item = _candidates(kb, noun, item_labels, items)
+        as_place = _role_candidates(kb, noun) + _candidates(kb, noun, furniture_labels, furniture)
         item_score = max((c.score for c in as_item), default=0)
         place_score = max((c.score for c in as_place), default=0)
         if place_score > item_score:

@@ -69,6 +69,8 @@ class ClassifierParams:
     """The tunables of ``tab/data/classifier.yaml`` (documented there)."""
 
     max_command_chars: int
+    max_command_words: int
+    max_unlinked_words: int
     ambiguity_margin: float
     wordnet_max_depth: int
     wordnet_max_synsets: int
@@ -89,6 +91,8 @@ def classifier_params() -> ClassifierParams:
     try:
         return ClassifierParams(
             max_command_chars=int(data["max_command_chars"]),
+            max_command_words=int(data["max_command_words"]),
+            max_unlinked_words=int(data["max_unlinked_words"]),
             ambiguity_margin=float(data["ambiguity_margin"]),
             wordnet_max_depth=int(data["wordnet_max_depth"]),
             wordnet_max_synsets=int(data["wordnet_max_synsets"]),

@@ -20,6 +20,7 @@ import importlib.util
 import re
 import sys
 import threading
+from collections import deque
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -67,7 +68,7 @@ def _linkgrammar():
     return load_linkgrammar(LINKGRAMMAR_DIR)
 
 
-_errors: list[str] = []
+_errors: deque[str] = deque(maxlen=20)  # the parser's latest error messages, for our own error texts
 
 
 def _keep_errors_only(info, _data) -> None:
@@ -82,8 +83,10 @@ def _dictionary():
     if not dictionary:
         raise LanguageToolMissing(f"the Link Grammar English dictionary did not open ({'; '.join(_errors)}); "
                                   f"install the Debian package link-grammar")
-    strict = lg.ParseOptions(verbosity=0, linkage_limit=20, min_null_count=0, max_null_count=0, max_parse_time=2)
-    robust = lg.ParseOptions(verbosity=0, linkage_limit=20, min_null_count=1, max_null_count=250, max_parse_time=2)
+    # max_parse_time is a safety net only: the work is bounded by the word cap and the null count
+    strict = lg.ParseOptions(verbosity=0, linkage_limit=20, min_null_count=0, max_null_count=0, max_parse_time=10)
+    robust = lg.ParseOptions(verbosity=0, linkage_limit=20, min_null_count=1,
+                             max_null_count=classifier_params().max_unlinked_words, max_parse_time=10)
     return dictionary, strict, robust
 
 
@@ -146,10 +149,13 @@ def parse(text: str) -> Parse:
     dictionary, strict, robust = _dictionary()
     with _lock:
         sentence = lg.Sentence(text, dictionary, strict)
-        linkages = sentence.parse()
-        if len(linkages) == 0:
-            linkages = sentence.parse(robust)
-        linkage = next(iter(linkages), None)
+        try:
+            linkages = sentence.parse()
+            if len(linkages) == 0:
+                linkages = sentence.parse(robust)
+            linkage = next(iter(linkages), None)
+        except lg.LG_TimerExhausted:
+            linkage = None
         if linkage is None:
             return Parse(text, (), (), len(text.split()))
         clg = lg.Clinkgrammar

@@ -4,6 +4,11 @@
 # longer text raises tab.errors.CommandError naming this cap (a 10,000-character text
 # must not reach the parser, whose work grows with the sentence length).
 max_command_chars: 300
+# ... and the most words: the parser's work grows fast with the words it may leave unlinked.
+max_command_words: 40
+# A sentence the parser cannot link whole is parsed again leaving at most this many words
+# unlinked (the parser's null count); none such: no structure, unclassified.
+max_unlinked_words: 4
 
 # Two categories whose cosine similarities lie within this margin of the best one make
 # the classification ambiguous (Classification.ambiguous_between).

@@ -195,6 +195,17 @@ def test_a_ten_thousand_character_command_is_refused_naming_the_cap():
     assert len(str(info.value)) < 400  # the message quotes the text cut short
 
 
+def test_a_command_of_too_many_words_is_refused_naming_the_cap():
+    cap = classifier_params().max_command_words
+    with pytest.raises(CommandError, match=f"{cap + 1} words, more than the cap of {cap}"):
+        classify(" ".join(["go"] * (cap + 1)))
+
+
+def test_a_word_salad_the_parser_cannot_link_is_unclassified():
+    result = classify("quickly a under quickly red tea walk the under table please red cup tea bring a bring me under of")
+    assert result.category == UNCLASSIFIED and "links no structure" in result.reason
+
+
 @pytest.mark.parametrize("text,char", [
     ("'); DROP TABLE tasks; --", ")"),
     ("give me X), shell(rm", ")"),

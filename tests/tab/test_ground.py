@@ -89,3 +89,24 @@ def test_a_renamed_scene_grounds_through_its_own_kb(renamed_kb):
     assert goal_for(can) == f"(on {renamed_kb.individuals('Can')[0]} {home[0]})"
     till = ground(classify("bring the tea box to the till"), renamed_kb)  # "till": a synonym of counter
     assert till.place == home[0] and till.instance == renamed_kb.individuals("TeaBox")[0]
+
+
+def test_a_label_of_the_ontology_names_its_class():
+    """A KB built by hand (no scene): an ``rdfs:label`` added to its ontology is matched too."""
+    from rdflib import Literal
+    from rdflib.namespace import RDFS
+
+    from kb import KnowledgeBase
+    from kb.geometry import Pose
+
+    kb = KnowledgeBase(loader="rdflib")
+    try:
+        kb.add_furniture("bench_7", "Table", pose=Pose.from_xyz_yaw(0, 0, 0, 0), size=(0.6, 1.0, 0.7), levels=[0.7],
+                         roles=["home"])
+        kb.add_item("thing_3", "Sponge", size=(0.1, 0.07, 0.03), believed_at="bench_7")
+        kb.ontology.graph.add((kb.ontology.iri("Sponge"), RDFS.label, Literal("scrubber")))
+        grounding = ground(classify("please bring me a scrubber"), kb)
+        assert goal_for(grounding) == "(on thing_3 bench_7)"
+        assert "scrubber" in grounding.candidates[0].why
+    finally:
+        kb.close()
