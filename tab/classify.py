@@ -25,7 +25,7 @@ from kb.errors import shown
 from tab import wordnet
 from tab.errors import CommandError
 from tab.lexicon import ClassifierParams, VerbTable, classifier_params, verb_table
-from tab.parse import Parse, VerbPhrase, nouns, parse, particle_indices, verbs
+from tab.parse import Parse, VerbPhrase, nouns, of_phrases, parse, particle_indices, verbs
 
 UNCLASSIFIED = "unclassified"
 
@@ -38,6 +38,7 @@ class Clues:
     adjectives: tuple[str, ...] = ()
     adverbs: tuple[str, ...] = ()
     indefinite: tuple[str, ...] = ()  # the nouns introduced by "a", "an", "some", "any": any instance will do
+    of_phrases: tuple[tuple[str, str], ...] = ()  # (container, content) of each "X of Y": ("can", "soda")
 
 
 @dataclass(frozen=True)
@@ -207,7 +208,8 @@ def clues_of(parsed: Parse, params: ClassifierParams | None = None) -> Clues:
                                          (parsed.links[i][0], parsed.links[i][2]) for i in range(len(parsed.links))):
             adverbs.append(lemma)  # an adverb the dictionary gives no subscript ("together", "quickly")
     indefinite = tuple(lemma for index, lemma in found_nouns if _indefinite(parsed, index))
-    return Clues(tuple(lemma for _, lemma in found_nouns), tuple(adjectives), tuple(adverbs), indefinite)
+    return Clues(tuple(lemma for _, lemma in found_nouns), tuple(adjectives), tuple(adverbs), indefinite,
+                 tuple(of_phrases(parsed)))
 
 
 _INDEFINITE = frozenset({"a", "an", "some", "any", "another"})

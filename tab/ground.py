@@ -183,7 +183,18 @@ def ground(classification: Classification, kb) -> Grounding:
     furniture = kb.individuals(params.furniture_root)
     item_labels, furniture_labels = _class_labels(kb, params.item_root), _class_labels(kb, params.furniture_root)
     objects, places, unknown = [], [], []
-    for noun in classification.clues.nouns:
+    nouns = list(classification.clues.nouns)
+    indefinite = set(classification.clues.indefinite)
+    for container, content in classification.clues.of_phrases:
+        # "a can of soda" may name the class "soda can": tried first, kept only if it names one exactly
+        compound = f"{content} {container}"
+        exact = [c for c in _candidates(kb, compound, item_labels, items) if c.score == EXACT]
+        if exact:
+            objects.extend(exact)
+            nouns = [n for n in nouns if n not in (container, content)]
+            if container in indefinite:  # "a can of soda": any soda can
+                indefinite.add(compound)
+    for noun in nouns:
         as_item = _candidates(kb, noun, item_labels, items)
         as_place = _role_candidates(kb, noun) + _candidates(kb, noun, furniture_labels, furniture)
         item_score = max((c.score for c in as_item), default=0)
@@ -203,12 +214,13 @@ def ground(classification: Classification, kb) -> Grounding:
                                                       f"{', '.join(c.instance for c in top_places)}")
     else:
         place, place_why = _home(kb)
-    ambiguous, reason = _ambiguity(ranked, classification, unknown)
+    ambiguous, reason = _ambiguity(ranked, classification, unknown, indefinite)
     return Grounding(classification, tuple(ranked), place, place_why, ambiguous or place is None, tuple(unknown),
                      reason if place is not None or ambiguous else place_why, tuple(place_ranked))
 
 
-def _ambiguity(ranked: list[Candidate], classification: Classification, unknown: list[str]) -> tuple[bool, str]:
+def _ambiguity(ranked: list[Candidate], classification: Classification, unknown: list[str],
+               indefinite: set[str]) -> tuple[bool, str]:
     if not ranked:
         nouns = classification.clues.nouns
         return False, (f"unknown noun(s) {', '.join(map(repr, unknown))}: no item class of the KB is named so"
@@ -217,7 +229,7 @@ def _ambiguity(ranked: list[Candidate], classification: Classification, unknown:
     classes = list(dict.fromkeys(c.cls for c in top))
     if len(classes) > 1:
         return True, f"{top[0].noun!r} may mean {len(classes)} classes: {', '.join(classes)}"
-    if len(top) > 1 and top[0].noun not in classification.clues.indefinite:
+    if len(top) > 1 and top[0].noun not in indefinite:
         return True, (f"{top[0].noun!r} (not introduced by 'a'/'some') may mean {len(top)} instances of "
                       f"{classes[0]}: {', '.join(c.instance for c in top)}")
     if len(top) > 1:

@@ -123,7 +123,10 @@ class Parse:
 
 
 def _split_word(raw: str) -> tuple[str, str, bool]:
-    """``"tea.n-u"`` -> ("tea", "noun", True); ``"xqzv[?].v"`` -> ("xqzv", "verb", False)."""
+    """``"tea.n-u"`` -> ("tea", "noun", True); ``"xqzv[?].v"`` -> ("xqzv", "verb", False);
+    ``"[me]"`` (a word the parser left unlinked) -> ("me", "other", True)."""
+    if len(raw) > 2 and raw.startswith("[") and raw.endswith("]"):
+        return _split_word(raw[1:-1])
     known = "[" not in raw and ".#" not in raw
     plain = _GUESS.sub("", raw)
     if ".#" in plain:  # a spelling correction: "das.#this-p"
@@ -246,3 +249,16 @@ def _modifier_chain(head: int, modifiers: dict[int, list[int]]) -> set[int]:
             seen.add(index)
             todo.extend(modifiers.get(index, ()))
     return seen
+
+
+def of_phrases(parsed: Parse) -> list[tuple[str, str]]:
+    """(container, content) noun lemmas of each "X of Y" ("a can of soda" -> ("can", "soda")):
+    an ``OF`` or ``M`` link from the noun X to "of", a ``J`` link from "of" to the noun Y."""
+    heads = dict(nouns(parsed))
+    out = []
+    for left, label, right in parsed.links:
+        if label.startswith(("OF", "M")) and left in heads and parsed.words[right].text.lower() == "of":
+            for other in parsed.linked(right, "J"):
+                if other > right and other in heads:
+                    out.append((heads[left], heads[other]))
+    return out

@@ -231,3 +231,13 @@ def test_missing_parser_or_wordnet_names_the_debian_package(tmp_path: Path):
     with pytest.raises(LanguageToolMissing, match="wordnet-base"):
         check_wordnet_files(tmp_path)
     assert lemma("brought", "v") == "bring"
+
+
+def test_wordnet_lexnames_go_to_the_cache_folder_named_by_the_environment(tmp_path, monkeypatch):
+    from tab.wordnet import _write_lexnames, cache_dir
+
+    monkeypatch.setenv("KNOWPLAN_CACHE_DIR", str(tmp_path))
+    assert cache_dir() == tmp_path / "wordnet"
+    _write_lexnames(cache_dir())
+    lines = (tmp_path / "wordnet" / "lexnames").read_text().splitlines()
+    assert len(lines) == 45 and lines[29].split() == ["29", "verb.body", "2"]

@@ -64,6 +64,14 @@ def test_synonyms_and_word_matches(grocery_kb):
     assert tea.unknown_nouns == ("cup",) and {c.cls for c in tea.candidates} == {"TeaBox"}
 
 
+def test_a_can_of_soda_is_a_soda_can(grocery_kb):
+    result = classify("please fetch me a can of soda")
+    assert result.clues.nouns == ("can", "soda") and result.clues.of_phrases == (("can", "soda"),)
+    grounding = ground(result, grocery_kb)
+    assert {c.cls for c in grounding.candidates} == {"SodaCan"} and not grounding.ambiguous
+    assert goal_for(grounding) == f"(on {grocery_kb.individuals('SodaCan')[0]} {grocery_kb.with_role('home')[0]})"
+
+
 def test_a_furniture_noun_is_the_place(grocery_kb):
     storage = grocery_kb.with_role("storage")[0]
     grounding = ground(classify("put the mug on the storage"), grocery_kb)
