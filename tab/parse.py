@@ -31,6 +31,10 @@ from tab.lexicon import classifier_params
 
 LINKGRAMMAR_DIR = Path("/usr/lib/python3/dist-packages/linkgrammar")
 DEBIAN_PACKAGES = "link-grammar python3-link-grammar"
+# The subscripts of Link Grammar's English dictionary (the letter after the word's dot):
+# v verb, g gerund, w/q verbs taking clauses/questions; n/s/p/m/t/l/b nouns (s singular,
+# p plural, m measures, t titles, l locations); a adjective, e adverb, r preposition or
+# particle ("up.r", "forward.r"), j conjunction, d determiner.
 _SUBSCRIPT_POS = {"v": "verb", "g": "verb", "w": "verb", "q": "verb",
                   "n": "noun", "s": "noun", "p": "noun", "m": "noun", "t": "noun", "l": "noun",
                   "a": "adjective", "e": "adverb", "r": "particle", "j": "conjunction", "d": "determiner",
@@ -97,7 +101,7 @@ class Word:
     index: int
     text: str
     lemma: str
-    pos: str  # verb, noun, adjective, adverb, particle, determiner, conjunction, other
+    pos: str  # verb, noun, adjective, adverb, particle, determiner, conjunction, punctuation, other
     known: bool  # False: guessed by the parser (not in its English dictionary)
 
 
@@ -147,7 +151,11 @@ def _lemma(text: str, pos: str) -> str:
 
 
 def parse(text: str) -> Parse:
-    """Parse one sentence (already checked by the caller: non-empty, short, plain characters)."""
+    """Parse one sentence (already checked by the caller: non-empty, short, plain characters).
+
+    The first linkage of a parse linking every word; else of one leaving at most
+    ``max_unlinked_words`` unlinked; else a ``Parse`` without words (no structure found).
+    One parse at a time: the parser's dictionary is shared."""
     lg = _linkgrammar()
     dictionary, strict, robust = _dictionary()
     with _lock:
@@ -171,7 +179,7 @@ def parse(text: str) -> Parse:
     words = []
     for new, old in enumerate(keep):
         word_text, pos, known = _split_word(raw_words[old])
-        if pos == "other" and word_text.startswith("[") is False and not any(c.isalnum() for c in word_text):
+        if pos == "other" and not any(c.isalnum() for c in word_text):
             pos = "punctuation"
         words.append(Word(new, word_text, _lemma(word_text, pos), pos, known))
     links = tuple((renumber[a], label, renumber[b]) for a, label, b in raw_links if a in renumber and b in renumber)
