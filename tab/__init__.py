@@ -3,6 +3,18 @@
 ``classify(text)`` gives a command's task category (pass, move, feed, support) from its
 verb's feature vector (Table 3.1); ``ground(classification, kb)`` resolves its nouns
 to KB instances; ``goal_for(grounding)`` writes the PDDL goal of an unambiguous grounding.
+
+>>> from tab import classify
+>>> result = classify("please pass me a cup of tea")
+>>> result.category, result.verb, result.clues.nouns
+('pass', 'pass', ('cup', 'tea'))
+>>> round(result.similarity["feed"], 6)
+0.755929
+>>> classify("hello robot").reason
+'no verb in the command'
+
+Needs the Debian packages link-grammar, python3-link-grammar and wordnet-base (the Makefile
+installs them); the first call loads the parser's dictionary and WordNet's index (~3-10 s).
 """
 
 from tab.classify import UNCLASSIFIED, Classification, Clues, classify

@@ -83,7 +83,8 @@ def check_command(text: object, params: ClassifierParams | None = None) -> str:
     params = params or classifier_params()
     if not isinstance(text, str):
         raise CommandError(f"command: expected text, got {type(text).__name__} {shown(text)}")
-    stripped = " ".join(text.split())
+    # NFKC: full-width and compatibility letters ("ｇｉｖｅ") read as the plain ones
+    stripped = " ".join(unicodedata.normalize("NFKC", text).split())
     if not stripped:
         raise CommandError(f"command: expected a sentence, got an empty text {shown(text)}")
     if len(stripped) > params.max_command_chars:

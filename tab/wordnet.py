@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from tab.errors import LanguageToolMissing
+from tab.errors import LanguageDataError, LanguageToolMissing
 from tab.lexicon import DATA_DIR
 
 WORDNET_DIR = Path("/usr/share/wordnet")
@@ -42,13 +42,17 @@ def cache_dir() -> Path:
 
 
 def _write_lexnames(folder: Path) -> None:
-    folder.mkdir(parents=True, exist_ok=True)
     wanted = (DATA_DIR / "wordnet_lexnames.txt").read_text(encoding="utf-8")
     target = folder / "lexnames"
-    if not target.exists() or target.read_text(encoding="utf-8") != wanted:
-        tmp = folder / f".lexnames.{os.getpid()}"
-        tmp.write_text(wanted, encoding="utf-8")
-        tmp.replace(target)  # atomic: a parallel process never reads half a file
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        if not target.exists() or target.read_text(encoding="utf-8") != wanted:
+            tmp = folder / f".lexnames.{os.getpid()}"
+            tmp.write_text(wanted, encoding="utf-8")
+            tmp.replace(target)  # atomic: a parallel process never reads half a file
+    except OSError as exc:
+        raise LanguageDataError(f"cannot write WordNet's lexnames file into the cache folder {folder} ({exc}); "
+                                f"set KNOWPLAN_CACHE_DIR to a writable folder") from exc
 
 
 def check_wordnet_files(folder: Path = WORDNET_DIR) -> None:

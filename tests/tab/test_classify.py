@@ -142,6 +142,10 @@ def test_light_verbs_name_no_task():
     assert result.category == UNCLASSIFIED and "light_verbs" in result.reason
 
 
+def test_full_width_letters_read_as_plain_ones():
+    assert classify("\uff47\uff49\uff56\uff45 \uff4d\uff45 \uff41 \uff4d\uff55\uff47").category == "pass"
+
+
 def test_a_shouted_command_is_read_in_lower_case():
     result = classify("GIVE ME THE SOUP CAN")
     assert (result.category, result.clues.nouns) == ("pass", ("soup can",))
@@ -212,6 +216,8 @@ def test_a_word_salad_the_parser_cannot_link_is_unclassified():
     ("bring me the can; halt.", ";"),
     ('give me "the" can', '"'),
     ("pass me a cup of tea\\", "\\"),
+    ("pass me the tea \N{SLIGHTLY SMILING FACE}", "\N{SLIGHTLY SMILING FACE}"),
+    ("give me the can\x00", "\x00"),
 ])
 def test_sql_and_prolog_metacharacters_are_refused_naming_the_character(text, char):
     with pytest.raises(CommandError, match="not expected in a spoken sentence") as info:
@@ -219,7 +225,8 @@ def test_sql_and_prolog_metacharacters_are_refused_naming_the_character(text, ch
     assert repr(char) in str(info.value)
 
 
-@pytest.mark.parametrize("text", ["das ist ein Haus", "je voudrais une pomme", "xqzv plorf blick"])
+@pytest.mark.parametrize("text", ["das ist ein Haus", "je voudrais une pomme", "xqzv plorf blick",
+                                  "\u8bf7\u7ed9\u6211\u4e00\u676f\u8336"])
 def test_non_english_text_is_unclassified(text):
     result = classify(text)
     assert result.category == UNCLASSIFIED and "not English" in result.reason
