@@ -9,8 +9,8 @@ then hypernyms, breadth-first) to the nearest verb of the table. No usable verb 
 ``unclassified`` result with the reason, never a guess.
 
 Bad input: a command that is not a string, is empty, is longer than
-``max_command_chars`` (``tab/data/classifier.yaml``) or holds a character a spoken sentence
-does not (``'); DROP TABLE tasks; --``, ``X), shell(rm``) raises ``CommandError``; a
+``max_command_chars`` or ``max_command_words`` (``tab/data/classifier.yaml``) or holds a
+character a spoken sentence does not (``'); DROP TABLE tasks; --``, ``X), shell(rm``) raises ``CommandError``; a
 well-formed sentence without a usable verb, or not in English, is ``unclassified``.
 Nothing of the text reaches Prolog, SQL or a shell from here.
 """

@@ -9,7 +9,8 @@ singular, after the synonyms of ``tab/data/nouns.yaml``. Matches are ranked:
 2. the label's head word ("can" -> CoffeeCan when no class is called "can");
 1. a word of the label ("coffee" -> CoffeeCan).
 
-The object is looked for among the instances under ``item_root``, the place among the
+"X of Y" is tried as the compound "Y X" first ("a can of soda" -> SodaCan), kept when it
+names a class whole. The object is looked for among the instances under ``item_root``, the place among the
 furniture under ``furniture_root`` (also by its role: "the display"); a noun naming
 furniture better than items is the place ("put the can on the shelf"), else the place is
 the furniture with the role ``home``. Several classes among the best candidates, or several
