@@ -1,0 +1,1 @@
+"""Spoken commands to goals: the task classifier and the Test Action Bank (seed 000)."""
