@@ -26,7 +26,7 @@ from kb.errors import shown
 from tab import nested_set
 from tab.bank_checks import check_clues, check_text, command_clues, name_key
 from tab.bank_db import check_present, check_schema, open_database, recreate
-from tab.bank_retrieve import best_match, path_with_actions
+from tab.bank_retrieve import best_match, path_with_actions, root
 from tab.bank_schema import ClueWord, Task, TaskCategory, TaskClue, TaskTestAction, TestAction
 from tab.bank_seed import SEED_FILE, seed
 from tab.bank_types import Retrieval, TaskInfo, TestActionInfo
@@ -46,6 +46,7 @@ class TestActionBank:
 
     def __init__(self, url_or_path: str | Path, *, init: bool = False, seed_file: Path = SEED_FILE):
         self._db = open_database(url_or_path)
+        self._categories: list | None = None  # (id, verb, name) rows; no operation adds categories
         if init:
             recreate(self._db)
             with self._writing() as session:
@@ -113,18 +114,16 @@ class TestActionBank:
         among ``clues``. When nothing matches, the search starts at the root.
         """
         words = command_clues(clues)
-        with self._reading() as session:
-            found = self._category(session, category)
-            match = best_match(session, found.id, words)
-            if match is None:
-                root = session.execute(select(Task.id).where(Task.category_id == found.id, Task.lft == 1)).scalar_one()
-                match = (root, ())
-            task_id, matched = match
-            path, owner, actions = path_with_actions(session, task_id)
-            return Retrieval(category=found.verb, task=path[-1][1], task_idx=path[-1][2],
-                             path=tuple(name for _id, name, _idx in path),
-                             test_actions=tuple(a.name for a in actions), matched_clues=matched,
-                             actions_from=owner, details=tuple(_action_info(a) for a in actions))
+        with self._db.read.connect() as connection:
+            category_id, verb = self._category_row(connection, category)
+            match = best_match(connection, category_id, words)
+            task, matched = match if match is not None else (root(connection, category_id), ())
+            path, owner, actions = path_with_actions(connection, category_id, task)
+            connection.rollback()  # a read never commits
+        details = tuple(TestActionInfo(*action) for action in actions)
+        return Retrieval(category=verb, task=path[-1][1], task_idx=path[-1][2],
+                         path=tuple(name for _id, name, _idx in path), test_actions=tuple(a.name for a in details),
+                         matched_clues=matched, actions_from=owner, details=details)
 
     # -- writing -------------------------------------------------------------------------
 
@@ -198,6 +197,18 @@ class TestActionBank:
                 yield session
         except IntegrityError as error:
             raise TabInputError(f"TAB {self.location}: refused ({_constraint(error)})") from None
+
+    def _category_row(self, connection, category: str) -> tuple[int, str]:
+        """(id, verb) of a category named by verb or name; the four rows are read once per bank."""
+        if self._categories is None:
+            self._categories = connection.execute(select(TaskCategory.id, TaskCategory.verb, TaskCategory.name)
+                                                  .order_by(TaskCategory.id)).all()
+        key = name_key(check_text(category, "category"))
+        for category_id, verb, name in self._categories:
+            if key in (verb.casefold(), name.casefold()):
+                return category_id, verb
+        known = ", ".join(verb for _id, verb, _name in self._categories)
+        raise TabInputError(f"category {shown(category)}: unknown; expected one of: {known}")
 
     def _category(self, session: Session, category: str) -> TaskCategory:
         key = name_key(check_text(category, "category"))
