@@ -5,6 +5,7 @@
     knowplan query SCENE "on_physical(X, display_1)"
     knowplan bench NAME [--json]
     knowplan backends                     the names each pluggable part accepts
+    knowplan tab teach/list/path/retrieve taught tasks of the Test Action Bank (knowplan/cli_tab.py)
 
 Exit codes: 0 done; 1 not achieved; 2 bad input or an error that ended the run (one line
 ``knowplan: DomainError: ...``; a ``--report`` file still ends with its summary record,
@@ -29,6 +30,7 @@ from pathlib import Path
 
 from kb.errors import BackendError, KnowplanError, shown
 from kb.paths import REPO_ROOT
+from knowplan.cli_tab import add_tab_parser
 
 BENCHMARKS_DIR = REPO_ROOT / "benchmarks"
 QUERY_PATTERN = re.compile(r"^\s*([a-z][a-zA-Z0-9_]*)\s*(?:\((.*)\))?\s*$")
@@ -110,6 +112,7 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("name", help="one of: " + ", ".join(_benchmark_names()))
     bench.add_argument("rest", nargs=argparse.REMAINDER, help="arguments passed to the benchmark (e.g. --json)")
     bench.set_defaults(handler=_run_bench)
+    add_tab_parser(commands)  # knowplan tab teach/list/path/retrieve (knowplan/cli_tab.py)
     for command in (demo, plan, query, backends, bench):  # --debug after the command works too
         command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     return parser

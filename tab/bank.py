@@ -24,7 +24,7 @@ from sqlalchemy.orm import Session
 
 from kb.errors import shown
 from tab import nested_set
-from tab.bank_checks import check_clues, check_text, command_clues, name_key
+from tab.bank_checks import check_clues, check_text, command_clues, name_key, phrase_words
 from tab.bank_db import check_present, check_schema, open_database, recreate
 from tab.bank_retrieve import best_match, path_with_actions, root
 from tab.bank_schema import ClueWord, Task, TaskCategory, TaskClue, TaskTestAction, TestAction
@@ -275,13 +275,14 @@ def _test_action_ids(session: Session, names: set[str]) -> dict[str, int]:
     return {name: known[name.casefold()] for name in names}
 
 
-def _insert_clues(session: Session, task_ids: Sequence[int], phrases: Sequence[tuple[tuple[str, ...], ...]]) -> None:
-    rows = [{"task_id": task_id, "phrase": " ".join(words), "word_count": len(words)}
-            for task_id, task_phrases in zip(task_ids, phrases) for words in task_phrases]
+def _insert_clues(session: Session, task_ids: Sequence[int], phrases: Sequence[tuple[str, ...]]) -> None:
+    rows = [{"task_id": task_id, "phrase": phrase, "word_count": len(phrase_words(phrase))}
+            for task_id, task_phrases in zip(task_ids, phrases) for phrase in task_phrases]
     if not rows:
         return
     clue_ids = session.scalars(insert(TaskClue).returning(TaskClue.id, sort_by_parameter_order=True), rows).all()
-    words = [{"clue_id": clue_id, "word": word} for clue_id, row in zip(clue_ids, rows) for word in row["phrase"].split()]
+    words = [{"clue_id": clue_id, "word": word} for clue_id, row in zip(clue_ids, rows)
+             for word in phrase_words(row["phrase"])]
     session.execute(insert(ClueWord), words)
 
 

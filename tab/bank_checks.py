@@ -32,24 +32,28 @@ def name_key(name: str) -> str:
     return name.strip().casefold()
 
 
-def clue_words(phrase: object, field: str = "clue") -> tuple[str, ...]:
-    """A clue phrase as its sorted distinct lowercase words ("Hot  drink" -> ("drink", "hot"))."""
-    text = check_text(phrase, field)
-    return tuple(sorted({word.casefold() for word in text.split()}))
+def clue_phrase(phrase: object, field: str = "clue") -> str:
+    """A clue as stored: lowercase words separated by one blank ("Hot  Drink" -> "hot drink")."""
+    return " ".join(check_text(phrase, field).casefold().split())
 
 
-def check_clues(clues: Iterable[object], field: str = "clues") -> tuple[tuple[str, ...], ...]:
-    """Each clue phrase as its words (``clue_words``); the same phrase twice counts once."""
+def phrase_words(phrase: str) -> tuple[str, ...]:
+    """The distinct words of a stored clue phrase, sorted: all must be among a command's clues."""
+    return tuple(sorted(set(phrase.split())))
+
+
+def check_clues(clues: Iterable[object], field: str = "clues") -> tuple[str, ...]:
+    """Each clue as a stored phrase (``clue_phrase``); the same phrase twice counts once."""
     if isinstance(clues, str):
         raise TabInputError(f"{field}: expected a list of clues, got the text {shown(clues)}")
-    phrases = []
+    phrases: list[str] = []
     for position, clue in enumerate(clues):
-        words = clue_words(clue, f"{field}[{position}]")
-        if words not in phrases:
-            phrases.append(words)
+        phrase = clue_phrase(clue, f"{field}[{position}]")
+        if phrase not in phrases:
+            phrases.append(phrase)
     return tuple(phrases)
 
 
 def command_clues(clues: Iterable[object]) -> frozenset[str]:
     """A command's clues (the classifier's lemmas) as a set of lowercase words."""
-    return frozenset(word for words in check_clues(clues, "clues") for word in words)
+    return frozenset(word for phrase in check_clues(clues, "clues") for word in phrase.split())

@@ -13,7 +13,7 @@ from pathlib import Path
 import yaml
 from sqlalchemy.orm import Session
 
-from tab.bank_checks import check_text, clue_words, name_key
+from tab.bank_checks import check_clues, check_text, name_key, phrase_words
 from tab.bank_schema import SCHEMA_VERSION, ClueWord, Meta, Task, TaskCategory, TaskClue, TaskTestAction, TestAction
 from tab.errors_db import TabDatabaseError
 
@@ -60,7 +60,7 @@ def seed(session: Session, path: Path = SEED_FILE) -> None:
             session.add(task)
             session.flush()
             task_ids[task.idx] = task.id
-            add_clues(session, task.id, [clue_words(clue) for clue in node.get("clues", [])])
+            add_clues(session, task.id, check_clues(node.get("clues", []), f"{path}: {node['idx']}.clues"))
     for action in data["test_actions"]:
         session.add(TestAction(id=action["id"], name=action["name"], intention=action["intention"],
                                action=action["action"]))
@@ -71,10 +71,11 @@ def seed(session: Session, path: Path = SEED_FILE) -> None:
             session.add(TaskTestAction(task_id=task_ids[str(idx)], test_action_id=action["id"]))
 
 
-def add_clues(session: Session, task_id: int, phrases: list[tuple[str, ...]]) -> None:
+def add_clues(session: Session, task_id: int, phrases: tuple[str, ...]) -> None:
     """Store a task's clue phrases and their words (the indexed lookup table)."""
-    for words in phrases:
-        clue = TaskClue(task_id=task_id, phrase=" ".join(words), word_count=len(words))
+    for phrase in phrases:
+        words = phrase_words(phrase)
+        clue = TaskClue(task_id=task_id, phrase=phrase, word_count=len(words))
         session.add(clue)
         session.flush()
         session.add_all(ClueWord(clue_id=clue.id, word=word) for word in words)
