@@ -87,7 +87,7 @@ def check_present(database: Database) -> None:
     if not path.exists():
         raise TabDatabaseMissing(f"TAB database {path}: no such file; {RECREATE}")
     if not path.is_file():
-        raise TabDatabaseCorrupt(f"TAB database {path}: not a file; expected an SQLite file")
+        raise TabDatabaseCorrupt(f"TAB database {path}: not a file (a directory?); expected the path of an SQLite file")
 
 
 def check_schema(database: Database) -> None:
@@ -118,6 +118,8 @@ def check_schema(database: Database) -> None:
 def recreate(database: Database) -> None:
     """Drop the TAB (the whole SQLite file, or only the TAB's tables on another server) and create it empty."""
     if database.path is not None:
+        if database.path.is_dir():
+            raise TabDatabaseCorrupt(f"TAB database {database.path}: a directory; expected the path of a file")
         database.write.dispose()
         database.read.dispose()
         for suffix in ("", "-journal", "-wal", "-shm"):
