@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import random
 import statistics
 import tempfile
@@ -80,11 +81,13 @@ def main() -> None:
     parser.add_argument("--queries", type=int, default=200)
     arguments = parser.parse_args()
     figures = retrieval_ms(queries=arguments.queries)
+    load = round(os.getloadavg()[0], 2)  # the figures scale with the machine's load, not the tree
     if arguments.json:
-        print(json.dumps({"retrieval_ms": figures}))
+        print(json.dumps({"retrieval_ms": figures, "load_average_1min": load}))
         return
     for size, milliseconds in figures.items():
         print(f"retrieve at {int(size):>7,} taught tasks: median {milliseconds:.3f} ms")
+    print(f"load average (1 min) at the end: {load}")
 
 
 if __name__ == "__main__":
