@@ -9,7 +9,6 @@ goal was achieved, 1 when it was not (or never became a goal: status UNRESOLVED)
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any, Callable
 
 
@@ -20,7 +19,7 @@ def add_say_parser(commands: Any, add_run_options: Callable, engine_of: Callable
     say.add_argument("--wants", help="a simulated user who wants this item class or instance answers the robot's "
                                      "test actions when the command is ambiguous")
     say.add_argument("--user-seed", default="0", help="seed of the simulated user's answers")
-    say.add_argument("--db", type=Path, help="the Test Action Bank database (default: the default bank)")
+    say.add_argument("--db", help="the Test Action Bank database, a file or SQLAlchemy URL (default: as `knowplan tab`)")
     add_run_options(say)
     say.set_defaults(handler=lambda arguments: _run_say(arguments, engine_of))
     return say
@@ -28,10 +27,10 @@ def add_say_parser(commands: Any, add_run_options: Callable, engine_of: Callable
 
 def _run_say(arguments, engine_of: Callable) -> int:
     from knowplan.cli import _seed
-    from tab.bank import TestActionBank
+    from knowplan.cli_tab import open_default_bank
     from tab.simulated_user import SimulatedUser
 
-    bank = TestActionBank(arguments.db) if arguments.db else TestActionBank.default()
+    bank = open_default_bank(arguments.db)
     user = SimulatedUser(arguments.wants, seed=_seed(arguments.user_seed)) if arguments.wants else None
     with engine_of(arguments, arguments.scene) as engine:
         # the steps print as they happen, between the engine's progress lines of the actions

@@ -114,13 +114,14 @@ class _CommandRun:
         grounding = self.result.grounding = ground(classification, self.engine.kb)
         classes = _candidate_classes(grounding, self.engine.kb)
         self.record("grounded", candidates=[c.instance for c in grounding.candidates], classes=classes,
-                    target=grounding.target, reason=getattr(grounding, "reason", ""))
+                    target=grounding.place, reason=grounding.reason)
         if not classes:
-            return self.unresolved(f"nothing in the store is meant by {shown(', '.join(classification.clues.nouns))}"
-                                   f"{': ' + grounding.reason if getattr(grounding, 'reason', '') else ''}")
+            return self.unresolved(f"nothing in the store is meant: {grounding.reason}")
+        if grounding.place is None:
+            return self.unresolved(grounding.place_why)
         if len(classes) == 1:
-            return self.deliver_class(classes[0], grounding.target)
-        return self.ask_user(classes, grounding.target, list(retrieval.test_actions))
+            return self.deliver_class(classes[0], grounding.place)
+        return self.ask_user(classes, grounding.place, list(retrieval.test_actions))
 
     # -- the outcomes -------------------------------------------------------------------
     def unresolved(self, reason: str) -> CommandResult:
@@ -205,8 +206,8 @@ def run_command(engine: "Engine", text: str, *, user: SimulatedUser | None = Non
                 on_step: Callable[[dict[str, Any]], None] | None = None) -> CommandResult:
     """Serve a spoken command on ``engine`` into one report (``engine.report``)."""
     if bank is None:
-        from tab.bank import TestActionBank
-        bank = TestActionBank.default()
+        from knowplan.cli_tab import open_default_bank
+        bank = open_default_bank()
     engine._open_run(text if isinstance(text, str) else shown(text))
     command = _CommandRun(engine, text, user, bank, on_step)
     try:

@@ -1,4 +1,5 @@
-"""Spoken commands to goals: the verb-based task classifier and grounding (seed 000).
+"""Spoken commands to goals: the verb-based task classifier, grounding, the Test Action Bank
+and a simulated user who answers test actions (seed 000).
 
 ``classify(text)`` gives a command's task category (pass, move, feed, support) from its
 verb's feature vector (Table 3.1); ``ground(classification, kb)`` resolves its nouns
@@ -17,11 +18,14 @@ Needs the Debian packages link-grammar, python3-link-grammar and wordnet-base (t
 installs them); the first call loads the parser's dictionary and WordNet's index (~3-10 s).
 """
 
+from tab.bank import Retrieval, TestActionBank
 from tab.classify import UNCLASSIFIED, Classification, Clues, classify
 from tab.errors import CommandError, GroundingError, LanguageDataError, LanguageToolMissing
 from tab.ground import Candidate, Grounding, goal_for, ground
+from tab.simulated_user import SimulatedUser, UserResponse
 
 __all__ = [
     "UNCLASSIFIED", "Candidate", "Classification", "Clues", "CommandError", "Grounding", "GroundingError",
-    "LanguageDataError", "LanguageToolMissing", "classify", "goal_for", "ground",
+    "LanguageDataError", "LanguageToolMissing", "Retrieval", "SimulatedUser", "TestActionBank", "UserResponse",
+    "classify", "goal_for", "ground",
 ]
