@@ -249,6 +249,8 @@ def _flatten(forest: Sequence[dict], depth: int = 0, counter: list[int] | None =
         raise TabInputError(f"taught tasks: expected a list of {{name, clues, children}}, got {shown(forest)}")
     nodes = []
     for item in forest:
+        if not isinstance(item, dict):
+            raise TabInputError(f"taught task: expected {{name, clues, test_actions, children}}, got {shown(item)}")
         counter[0] += 1
         node = {"name": check_text(item.get("name"), "name"), "clues": check_clues(item.get("clues", ())),
                 "test_actions": tuple(check_text(a, "test action") for a in item.get("test_actions", ())),

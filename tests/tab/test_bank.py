@@ -212,6 +212,8 @@ def test_move_and_delete_keep_the_trees_consistent(fresh_bank):
     (lambda b: b.teach("x", "drink", clues=["a" * 300]), TabInputError, r"clues\[0\]: expected at most 200"),
     (lambda b: b.teach("x", "drink", category="fly"), TabInputError, "expected one of: move, pass, feed, support"),
     (lambda b: b.retrieve("fly", ["tea"]), TabInputError, "category 'fly'"),
+    (lambda b: b.teach_tree("drink", ["lemonade"]), TabInputError, "taught task: expected"),
+    (lambda b: b.teach_tree("drink", [{"name": "a"}, {"name": "A"}]), TabInputError, "unique in a tree"),
     (lambda b: b.retrieve("pass", ["tea\x00"]), TabInputError, "printable"),
 ])
 def test_bad_input_gets_a_named_error_and_changes_nothing(refused_bank, operation, error, words):
