@@ -94,3 +94,17 @@ def test_a_task_this_robot_cannot_perform_is_reported(idle_engine, bank):
     assert result.classification.category == "support"
     assert result.status == "UNRESOLVED" and not result.report.actions
     assert "cannot perform" in result.reason
+
+
+def test_knowplan_say_prints_each_step_and_exits_1_when_nothing_is_meant(tmp_path, capsys):
+    from knowplan.cli import main
+
+    TestActionBank(tmp_path / "tab.sqlite", init=True).close()
+    code = main(["say", "grocery", "please give me a hamburger", "--db", str(tmp_path / "tab.sqlite")])
+    lines = capsys.readouterr().out.splitlines()
+    assert code == 1
+    assert any(line.startswith("classified:  pass by the verb 'give'") for line in lines)
+    path_line = next(line for line in lines if line.startswith("task path:"))
+    assert path_line.endswith("test actions: Take up, Take back, Put down, Release")
+    assert "hamburger" in path_line
+    assert any(line.startswith("unresolved:  nothing in the store is meant") for line in lines)
