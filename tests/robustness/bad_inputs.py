@@ -317,6 +317,25 @@ CLI = [
     _cli("cli_mode_unknown", ("plan", "grocery", GOAL, "--mode", "fast"), "usage", "mode"),
 ]
 
-CASES: list[Case] = SCENE_FILES + QUERIES + GOALS + ENGINE_OPTIONS + REPORTS + CLI
+# Spoken commands and the Test Action Bank (issue 15): nothing of the text reaches SQL or Prolog.
+_BANK = "from tab.bank import TestActionBank\n"
+INJECTION = "'); DROP TABLE tasks; --"
+COMMANDS = [
+    _code("command_empty", "plain", "from tab import classify\nclassify('')", "CommandError", "empty"),
+    _code("command_10000_chars", "plain", "from tab import classify\nclassify('bring ' * 2000)", "CommandError", "300"),
+    _code("command_sql", "plain", f"from tab import classify\nclassify({INJECTION!r})", "CommandError", "character"),
+    _code("command_prolog", "plain", "from tab import classify\nclassify('bring X), shell(rm')", "CommandError", "character"),
+    _code("command_not_english", "plain", "from tab import classify\nr = classify('bitte gib mir den kaffee')\n"
+          "assert r.category == 'unclassified' and r.reason, r", "ok", ""),
+    _code("bank_plain_text_file", "plain", _BANK + "TestActionBank(files['a_file'])", "TabDatabaseCorrupt", "plain.txt"),
+    _code("bank_missing_file", "plain", _BANK + "TestActionBank(str(tmp / 'none.sqlite'))", "TabDatabaseMissing", "--init"),
+    _code("bank_injection_name", "plain", _BANK + "b = TestActionBank(str(tmp / 'b.sqlite'), init=True)\n"
+          f"b.teach({INJECTION!r}, 'food', category='pass')\n"
+          f"assert b.path({INJECTION!r}, category='pass')[-1] == {INJECTION!r}\nassert len(b.tasks()) > 50",
+          "ok", ""),
+    _cli("cli_tab_corrupt_db", ("tab", "path", "pizza", "--db", "{a_file}"), "TabDatabaseCorrupt", "plain.txt"),
+]
+
+CASES: list[Case] = SCENE_FILES + QUERIES + GOALS + ENGINE_OPTIONS + REPORTS + CLI + COMMANDS
 CASES_BY_ID = {case.id: case for case in CASES}
 assert len(CASES_BY_ID) == len(CASES), "case ids must be unique"
