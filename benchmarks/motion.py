@@ -19,7 +19,11 @@ Each planner call stops on a budget of validity checks (``--max-checks``, defaul
 ``DEFAULT_MAX_CHECKS``), not on seconds; the table gives the median validity checks of a
 query (both segments) beside its median time.
 
+``--collision-model spheres`` makes OMPL's validity checks through the sphere model
+(``planners.motion.spheres``; the same answers, certification stays exact).
+
     python benchmarks/motion.py [--reps 20] [--json] [--plot FILE] [--no-direct] [--max-checks N]
+                                [--collision-model spheres|exact]
 """
 
 from __future__ import annotations
@@ -41,6 +45,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from kb.geometry import Pose  # noqa: E402
 from planners.motion import (DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker, InverseKinematics,  # noqa: E402
                              planner_names)
+from planners.motion.arm import COLLISION_MODELS, DEFAULT_COLLISION_MODEL  # noqa: E402
 
 SCENE = "grocery"
 SHELF = "display_1"
@@ -207,14 +212,15 @@ def fine_valid(checker, path, step_rad: float = 0.005) -> bool:
 
 
 def run(planner_key: str, goals_by_item, ready, reps: int, progress, *, direct: bool = True,
-        max_checks: int = DEFAULT_MAX_CHECKS) -> dict:
+        max_checks: int = DEFAULT_MAX_CHECKS, collision_model: str = DEFAULT_COLLISION_MODEL) -> dict:
     """Success, time and validity checks of ready -> pregrasp -> grasp (one query = both segments)."""
     name = substitute(planner_key)
     times, query_checks, solved, validated = [], [], 0, 0
     for item_id, (pre, grasp, full, near) in goals_by_item.items():
         for rep in range(reps):
             seed = 1000 * rep + zlib.crc32(item_id.encode()) % 997
-            options = dict(planner=name, seed=seed, try_direct=direct, max_checks=max_checks)
+            options = dict(planner=name, seed=seed, try_direct=direct, max_checks=max_checks,
+                           collision_model=collision_model)
             first = ArmMotionPlanner(full, **options).plan(ready, pre)
             second = ArmMotionPlanner(near, **options).plan(pre, grasp) if first.solved else None
             times.append(first.planning_time_s + (second.planning_time_s if second else 0.0))
@@ -233,6 +239,7 @@ def run(planner_key: str, goals_by_item, ready, reps: int, progress, *, direct: 
         "max_checks": max_checks,
         "checks_per_s": sum(query_checks) / seconds if seconds else 0.0,
         "planner": name,
+        "collision_model": collision_model,
         "_times": times,
     }
 
@@ -264,6 +271,8 @@ def main(argv=None) -> int:
                         help="skip the straight-segment check: every query goes through the OMPL planner")
     parser.add_argument("--max-checks", type=int, default=DEFAULT_MAX_CHECKS,
                         help=f"validity-check budget of each planner call (default {DEFAULT_MAX_CHECKS})")
+    parser.add_argument("--collision-model", choices=COLLISION_MODELS, default=DEFAULT_COLLISION_MODEL,
+                        help=f"validity checks while planning (default {DEFAULT_COLLISION_MODEL}); certification is exact")
     args = parser.parse_args(argv)
     from tqdm import tqdm
 
@@ -279,7 +288,7 @@ def main(argv=None) -> int:
         keys = ["RRTConnect", "BiTRRT"]
         with tqdm(total=len(keys) * len(goals_by_item) * args.reps, file=sys.stderr, desc="motion") as progress:
             results = {key: run(key, goals_by_item, ready, args.reps, progress, direct=not args.no_direct,
-                                max_checks=args.max_checks) for key in keys}
+                                max_checks=args.max_checks, collision_model=args.collision_model) for key in keys}
     finally:
         world.close()
     if args.plot:

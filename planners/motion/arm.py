@@ -23,11 +23,19 @@ import ompl.base as ob
 import ompl.geometric as og
 import ompl.util as ou
 
+from kb.errors import DomainError
 from kb.registry import Registry
 from planners.motion.certify import certify_edge, certify_path
 from planners.motion.budget import DEFAULT_MAX_CHECKS, DEFAULT_SAFETY_TIME_S, CheckBudget, validated
 from planners.motion.collision import CollisionChecker
+from planners.motion.spheres import SphereChecker
 from planners.motion.results import MotionResult, MotionStatus
+
+#: Validity checking during planning: "spheres" (``SphereChecker``: the sphere model in
+#: front of PyBullet, the same answers) or "exact" (PyBullet only). Certification is exact
+#: either way. See benchmarks/README.md (issue 13, item 3) for the measurement behind the default.
+COLLISION_MODELS = ("spheres", "exact")
+DEFAULT_COLLISION_MODEL = "exact"
 
 #: OMPL geometric planners we know how to drive, in order of preference. BiTRRT, TRRT
 #: and EST are not exposed by the ompl 2.0.1 PyPI bindings; they register if a later
@@ -110,10 +118,13 @@ class ArmMotionPlanner:
         resolution) to keep this clearance (metres) from the obstacles; 0.0 proves no
         penetration, a positive margin demands that clearance everywhere. A refused edge
         sends the query back to OMPL (cleared, finer discrete checks) within the budget.
+    collision_model: the validity checks OMPL makes ("spheres": a ``SphereChecker`` in front
+        of ``checker``; "exact": ``checker`` alone); certification always uses ``checker``.
 
     Raises
     ------
     BackendError: unknown planner name (the message lists the known ones).
+    DomainError: an unknown ``collision_model``.
     ValueError: a budget that is not a whole number >= 1 or a safety net <= 0 s.
     """
 
@@ -131,7 +142,11 @@ class ArmMotionPlanner:
         interpolation_step: float = 0.05,
         try_direct: bool = True,
         certify_margin_m: float = 0.0,
+        collision_model: str = DEFAULT_COLLISION_MODEL,
     ):
+        if collision_model not in COLLISION_MODELS:
+            raise DomainError(f"collision_model: expected one of {', '.join(COLLISION_MODELS)}, got {collision_model!r}")
+        self.collision_model = collision_model
         if not certify_margin_m >= 0:
             raise ValueError(f"certify_margin_m: expected a distance >= 0, got {certify_margin_m!r}")
         self.certify_margin_m = float(certify_margin_m)
@@ -165,7 +180,20 @@ class ArmMotionPlanner:
             raise ValueError(f"plan: expected start and goal of {n} joint values, got {start.shape} and {goal.shape}")
         with self.checker.preserved_state():
             self.checker.refresh()
+            self.validity = self._validity_checker()
             return self._plan(start, goal)
+
+    def _validity_checker(self):
+        """What OMPL's validity checks ask: the exact checker, or a sphere model in front of it
+        (built once per checker, refreshed per query like the checker)."""
+        if self.collision_model == "exact":
+            return self.checker
+        spheres = getattr(self.checker, "_sphere_model", None)
+        if spheres is None:
+            spheres = self.checker._sphere_model = SphereChecker(self.checker)
+        else:
+            spheres.refresh()
+        return spheres
 
     def _failure(self, status: MotionStatus, checks0: int, began: float, colliding=()) -> MotionResult:
         return MotionResult(
@@ -226,7 +254,7 @@ class ArmMotionPlanner:
     def _setup(self, start: np.ndarray, goal: np.ndarray, budget: CheckBudget):
         space = _state_space(self.lower, self.upper)
         setup = og.SimpleSetup(space)
-        checker, n = self.checker, len(start)
+        checker, n = self.validity, len(start)
         # a check the budget refuses reports the state invalid without running it
         setup.setStateValidityChecker(lambda s: budget.check(lambda: checker.is_valid([s[i] for i in range(n)])))
         info = setup.getSpaceInformation()

@@ -1,0 +1,116 @@
+"""Validity-check cost of the sphere model against the exact PyBullet checker (issue 13, item 3).
+
+grocery.yaml, the mobile Panda parked in front of display_1 (as benchmarks/motion.py parks
+it), the whole scene as obstacles. Configurations: half uniform in the joint limits, half
+around side pregrasps of the display's front items (seeded). Printed per model: the median
+and mean microseconds of one ``is_valid`` call (the sphere model's includes its PyBullet
+fallbacks), the sphere test alone per configuration when vectorised over all samples, the
+false-alarm rate (spheres say "may collide", PyBullet says free) and how many colliding
+configurations the spheres missed (must be 0).
+
+    python benchmarks/collision_model.py [--samples 10000] [--calls 2000] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.motion import World, front_items, park_in_front, side_grasp  # noqa: E402
+from planners.motion import CollisionChecker, InverseKinematics  # noqa: E402
+from planners.motion.spheres import SphereChecker  # noqa: E402
+
+
+def samples(world: World, exact: CollisionChecker, count: int, seed: int = 13) -> np.ndarray:
+    robot = world.robot
+    lower, upper = robot.arm_limits()
+    rng = np.random.default_rng(seed)
+    ik = InverseKinematics(robot.client, robot.body, robot.arm_joints, robot.ee_link, (lower, upper),
+                           ready_q=robot.ready_configuration)
+    anchors = []
+    with exact.preserved_state():
+        for item in front_items(world.scene):
+            pre, grasp = side_grasp(world.scene, item, world.true_pose(item.id))
+            for pose in (pre, grasp):
+                q = ik.solve(pose, seeds=[robot.ready_configuration, *rng.uniform(lower, upper, (6, len(lower)))])
+                if q is not None:
+                    anchors.append(q)
+    uniform = rng.uniform(lower, upper, (count // 2, len(lower)))
+    near = np.asarray(anchors)[rng.integers(len(anchors), size=count - len(uniform))]
+    return np.vstack([uniform, np.clip(near + rng.normal(0.0, 0.25, near.shape), lower, upper)])
+
+
+def per_call_us(check, configurations) -> list[float]:
+    times = []
+    for q in configurations:
+        began = time.perf_counter()
+        check(q)
+        times.append((time.perf_counter() - began) * 1e6)
+    return times
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--samples", type=int, default=10_000)
+    parser.add_argument("--calls", type=int, default=2000, help="timed is_valid calls per model")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args(argv)
+    world = World()
+    try:
+        robot = world.robot
+        park_in_front(world.scene, robot)
+        robot.set_arm_configuration(robot.ready_configuration)
+        exact = CollisionChecker(robot.client, robot.body, robot.arm_joints, obstacles=list(world.bodies.values()))
+        began = time.perf_counter()
+        spheres = SphereChecker(exact)
+        setup_s = time.perf_counter() - began
+        qs = samples(world, exact, args.samples)
+        began = time.perf_counter()
+        alarm = spheres.spheres_collide(qs)
+        batch_us = (time.perf_counter() - began) / len(qs) * 1e6
+        with exact.preserved_state():
+            collides = np.array([not exact.is_valid(q) for q in qs])
+            timed = qs[: args.calls]
+            exact_us = per_call_us(exact.is_valid, timed)
+            fallbacks = spheres.fallbacks
+            sphere_us = per_call_us(spheres.is_valid, timed)
+            fallback_share = (spheres.fallbacks - fallbacks) / len(timed)
+    finally:
+        world.close()
+    free = ~collides
+    result = {
+        "samples": len(qs),
+        "colliding": float(collides.mean()),
+        "missed": int((collides & ~alarm).sum()),
+        "false_alarm_rate": float((alarm & free).sum() / max(1, free.sum())),
+        "exact_median_us": statistics.median(exact_us),
+        "exact_mean_us": statistics.fmean(exact_us),
+        "spheres_median_us": statistics.median(sphere_us),
+        "spheres_mean_us": statistics.fmean(sphere_us),
+        "spheres_fallback_share": fallback_share,
+        "spheres_batch_us_per_config": batch_us,
+        "spheres_setup_s": setup_s,
+        "spheres": int(sum(len(e["spheres"]) for e in spheres.data["links"].values())),
+    }
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f"{result['samples']} configurations ({result['colliding']:.1%} colliding), {args.calls} timed calls each")
+    print(f"exact   is_valid: median {result['exact_median_us']:.1f} us, mean {result['exact_mean_us']:.1f} us")
+    print(f"spheres is_valid: median {result['spheres_median_us']:.1f} us, mean {result['spheres_mean_us']:.1f} us "
+          f"({result['spheres_fallback_share']:.1%} asked PyBullet)")
+    print(f"spheres vectorised over all samples: {result['spheres_batch_us_per_config']:.2f} us per configuration")
+    print(f"false alarms {result['false_alarm_rate']:.1%} of free configurations; missed collisions {result['missed']}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

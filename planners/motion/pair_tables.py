@@ -1,0 +1,69 @@
+"""Exact distance tables for self-collision pairs that one or two planned joints move apart.
+
+Spheres that contain a link bulge out of it; two links that pass within a centimetre of
+each other by design (the Panda's wrist: ``panda_link5`` and ``panda_link7``) then overlap
+in nearly every configuration, and a sphere test would raise a false alarm every time.
+But such a pair's relative pose depends only on the planned joints between them (one or
+two), so PyBullet's distance can be tabulated once on a grid over those joints. The table
+is made conservative with the Lipschitz bound of the pair (``certify.motion_bounds``: no
+point of one link moves relative to the other by more than ``sum_j radius_j * |dq_j|``):
+the stored value of a cell is the distance at its grid point minus the largest change
+within half a grid step, so it is a lower bound of the distance anywhere in the cell.
+
+Tables depend on the unplanned joints too (the fingers' opening), so they are kept per
+robot, pair and unplanned state, in memory for the process.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pybullet as p
+
+CAP_M = 0.1  # distances are measured up to this; beyond it a cell stores CAP_M
+STEPS = {1: 400, 2: 64}  # grid points per joint for tables over one or two joints
+
+_CACHE: dict = {}
+
+
+class PairTable:
+    """Lower bounds of the signed distance of a link pair on a grid over ``columns`` (planned joint columns)."""
+
+    def __init__(self, columns: np.ndarray, lower: np.ndarray, step: np.ndarray, bound: np.ndarray):
+        self.columns, self.lower, self.step, self.bound = columns, lower, step, bound
+
+    def lower_bound(self, q: np.ndarray) -> np.ndarray:
+        """(N,) lower bounds of the pair's distance at configurations ``q`` (N, F)."""
+        index = np.rint((q[:, self.columns] - self.lower) / self.step).astype(int)
+        index = np.clip(index, 0, np.array(self.bound.shape) - 1)
+        return self.bound[tuple(index.T)]
+
+
+def build_table(checker, link_a: int, link_b: int, columns: list[int], rates: np.ndarray,
+                lower: np.ndarray, upper: np.ndarray, q_ref: np.ndarray) -> PairTable:
+    """Tabulate PyBullet's distance of ``link_a``/``link_b`` over the planned joint ``columns``
+    (the other planned joints at ``q_ref``: they do not move the pair apart); ``rates[j]``
+    bounds the pair's relative motion per radian of column ``j``."""
+    steps = STEPS[len(columns)]
+    grids = [np.linspace(lower[c], upper[c], steps) for c in columns]
+    step = np.array([g[1] - g[0] for g in grids])
+    slack = float(np.sum(rates[columns] * step / 2))
+    body, client = checker.body, checker.client
+    values = np.empty([steps] * len(columns))
+    q = np.array(q_ref, float)
+    for index in itertools.product(range(steps), repeat=len(columns)):
+        for k, c in enumerate(columns):
+            q[c] = grids[k][index[k]]
+        checker.set_configuration(q)
+        points = p.getClosestPoints(body, body, CAP_M, linkIndexA=link_a, linkIndexB=link_b, physicsClientId=client)
+        values[index] = min([pt[8] for pt in points] + [CAP_M])
+    bound = values - slack  # a capped value is a lower bound too: the distance there is >= CAP_M
+    return PairTable(np.array(columns), np.array([g[0] for g in grids]), step, bound)
+
+
+def pair_table(checker, key: tuple, *args) -> PairTable:
+    """``build_table`` once per ``key`` (robot, pair, joints, unplanned state) in this process."""
+    if key not in _CACHE:
+        _CACHE[key] = build_table(checker, *args)
+    return _CACHE[key]
