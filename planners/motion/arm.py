@@ -28,6 +28,7 @@ from kb.registry import Registry
 from planners.motion.certify import certify_edge, certify_path
 from planners.motion.budget import DEFAULT_MAX_CHECKS, DEFAULT_SAFETY_TIME_S, CheckBudget, validated
 from planners.motion.collision import CollisionChecker
+from planners.motion.batch_motion import BATCH_PLANNERS, SphereMotionValidator
 from planners.motion.spheres import SphereChecker
 from planners.motion.results import MotionResult, MotionStatus
 
@@ -119,7 +120,8 @@ class ArmMotionPlanner:
         penetration, a positive margin demands that clearance everywhere. A refused edge
         sends the query back to OMPL (cleared, finer discrete checks) within the budget.
     collision_model: the validity checks OMPL makes ("spheres": a ``SphereChecker`` in front
-        of ``checker``; "exact": ``checker`` alone); certification always uses ``checker``.
+        of ``checker``, whole motions at once for ``BATCH_PLANNERS``; "exact": ``checker``
+        alone); the answers are the same, certification always uses ``checker``.
 
     Raises
     ------
@@ -259,6 +261,9 @@ class ArmMotionPlanner:
         setup.setStateValidityChecker(lambda s: budget.check(lambda: checker.is_valid([s[i] for i in range(n)])))
         info = setup.getSpaceInformation()
         info.setStateValidityCheckingResolution(self.resolution)
+        if isinstance(checker, SphereChecker) and self.planner_name in BATCH_PLANNERS:
+            self._motion_validator = SphereMotionValidator(info, checker, budget, n)  # kept alive with the setup
+            info.setMotionValidator(self._motion_validator)
         setup.setStartAndGoalStates(_to_state(space, start), _to_state(space, goal))
         objective = ob.PathLengthOptimizationObjective(info)
         objective.setCostThreshold(ob.Cost(math.inf))  # optimizing planners stop at the first solution

@@ -273,10 +273,28 @@ class SphereChecker:
         began = time.perf_counter()
         obstacle, pairs = self.alarms(q)
         self.sphere_seconds += time.perf_counter() - began
-        if obstacle[0]:
+        return self._settle(q, obstacle[0], pairs[0])
+
+    def all_valid(self, configurations: np.ndarray) -> bool:
+        """Are all ``configurations`` (N, F) valid (the exact checker's answers)? One vectorised
+        sphere test for all; PyBullet for the alarmed ones, in order, up to the first invalid
+        one. Counts N checks (and one more per configuration asked of PyBullet)."""
+        configurations = np.atleast_2d(np.asarray(configurations, float))
+        self.stats.checks += len(configurations)
+        began = time.perf_counter()
+        obstacle, pairs = self.alarms(configurations)
+        self.sphere_seconds += time.perf_counter() - began
+        for row in np.flatnonzero(obstacle | pairs.any(axis=1)):
+            if not self._settle(configurations[row], obstacle[row], pairs[row]):
+                return False
+        return True
+
+    def _settle(self, q, obstacle_alarm: bool, pair_alarms: np.ndarray) -> bool:
+        """PyBullet's answer where the spheres raised an alarm (no alarm: free)."""
+        if obstacle_alarm:
             self.fallbacks += 1
             return self.exact.is_valid(q)
-        alarmed = np.flatnonzero(pairs[0])
+        alarmed = np.flatnonzero(pair_alarms)
         if not len(alarmed):
             return True
         self.fallbacks += 1
