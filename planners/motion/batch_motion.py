@@ -4,9 +4,11 @@ OMPL's ``DiscreteMotionValidator`` asks the validity checker state by state alon
 one Python call each. The sphere model is cheap per configuration only when it is given
 many at once, so ``SphereMotionValidator`` checks the same states (``validSegmentCount``
 pieces, the end state included, the start assumed valid like OMPL does) in one
-``SphereChecker.all_valid`` call. Every state counts as one validity check, and the
-query's ``CheckBudget`` refuses a motion whose states no longer fit in it (and fires its
-termination condition), as it refuses single checks.
+sphere test; then it walks them in OMPL's order (``discrete_order``), asking PyBullet
+where the spheres raised an alarm, and stops at the first invalid one. Each state walked
+counts as one validity check and passes the query's ``CheckBudget`` like a single check,
+so a query makes the same decisions and counts the same checks as with the exact checker
+alone (``tests/motion/test_spheres.py`` compares the paths).
 
 Only the two-state ``checkMotion(s1, s2)`` can be written in Python: the overload that
 reports the last valid state passes a pair the bindings copy. ``BATCH_PLANNERS`` lists the
@@ -16,6 +18,8 @@ own validator (state by state through the sphere model).
 """
 
 from __future__ import annotations
+
+from collections import deque
 
 import numpy as np
 import ompl.base as ob
@@ -38,15 +42,24 @@ class SphereMotionValidator(ob.MotionValidator):
             raise BackendError("SphereMotionValidator: only checkMotion(s1, s2) is supported; "
                                f"the planner asked for the {len(states)}-argument form (see BATCH_PLANNERS)")
         s1, s2 = states
-        budget = self._budget
         pieces = max(1, int(self._space.validSegmentCount(s1, s2)))
-        if budget.active and pieces > budget.left():  # refused whole, so the count never passes the budget
-            budget.exhaust()
-            return False
         a = np.array([s1[i] for i in range(self._n)])
         b = np.array([s2[i] for i in range(self._n)])
-        t = np.arange(1, pieces + 1) / pieces
-        valid = self._spheres.all_valid(a + (b - a) * t[:, None])
-        if budget.active and budget.spent():
-            budget.exhaust()
-        return valid
+        order = discrete_order(pieces)
+        configurations = a + (b - a) * (order / pieces)[:, None]  # OMPL's interpolation, term for term
+        return self._spheres.states_valid(configurations, self._budget)
+
+
+def discrete_order(pieces: int) -> np.ndarray:
+    """The order in which OMPL's ``DiscreteMotionValidator`` checks the states ``k / pieces``
+    of a motion: the end first, then the middles of a queue of halved intervals."""
+    order, queue = [pieces], deque([(1, pieces - 1)] if pieces >= 2 else [])
+    while queue:
+        first, last = queue.popleft()
+        middle = (first + last) // 2
+        order.append(middle)
+        if first < middle:
+            queue.append((first, middle - 1))
+        if last > middle:
+            queue.append((middle + 1, last))
+    return np.array(order, float)

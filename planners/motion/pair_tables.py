@@ -40,6 +40,31 @@ class PairTable:
         return self.bound[tuple(index.T)]
 
 
+class StackedTables:
+    """Tables over the same grid looked up at once (one index computation for all pairs)."""
+
+    def __init__(self, tables: list[PairTable]):
+        first = tables[0]
+        self.columns, self.lower, self.step = first.columns, first.lower, first.step
+        self.bound = np.stack([t.bound for t in tables], axis=-1)  # (..grid.., T)
+        self._last = np.array(first.bound.shape) - 1
+
+    def lower_bounds(self, q: np.ndarray) -> np.ndarray:
+        """(N, T) lower bounds of the stacked pairs' distances at configurations ``q`` (N, F)."""
+        index = np.rint((q[:, self.columns] - self.lower) / self.step).astype(int)
+        index = np.minimum(np.maximum(index, 0), self._last)
+        return self.bound[tuple(index.T)]
+
+
+def stack_tables(tables: list[PairTable]) -> list[tuple[list[int], StackedTables]]:
+    """Group tables by grid: [(positions in ``tables``, stacked)], so one lookup serves each group."""
+    groups: dict = {}
+    for k, table in enumerate(tables):
+        key = (tuple(table.columns), tuple(table.lower), tuple(table.step), table.bound.shape)
+        groups.setdefault(key, []).append(k)
+    return [(positions, StackedTables([tables[k] for k in positions])) for positions in groups.values()]
+
+
 def build_table(checker, link_a: int, link_b: int, columns: list[int], rates: np.ndarray,
                 lower: np.ndarray, upper: np.ndarray, q_ref: np.ndarray) -> PairTable:
     """Tabulate PyBullet's distance of ``link_a``/``link_b`` over the planned joint ``columns``

@@ -16,8 +16,8 @@ checked against the obstacles once per ``refresh()`` with PyBullet, and their bo
 kept exactly as self-collision primitives; certification and execution monitoring use the
 exact checker (``planners.motion.certify``).
 
-Counting: every configuration costs one check in the exact checker's ``stats`` (shared),
-and one more when the exact checker is asked, so budgets count the work done.
+Counting: every configuration is one check in the exact checker's ``stats`` (shared),
+whichever model answers it, so a query counts the same checks as with the exact checker.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ from planners.motion.kinematics import JointChain
 from planners.motion.collision import _box, _overlap
 from planners.motion.primitives import Primitives, body_primitives, shape_primitive, signed_distance
 from planners.motion.certify import motion_bounds
-from planners.motion.pair_tables import pair_table
+from planners.motion.pair_tables import pair_table, stack_tables
 from planners.motion.spheres_build import link_name, robot_name, spheres_for
 
 NEVER = -1e9  # threshold of a pair that is never checked
@@ -146,6 +146,7 @@ class SphereChecker:
         self.pair_b = np.array([b for _, b, _ in spheres], int)
         self.pair_threshold = np.array([t for _, _, t in spheres], float)
         self.tables = tables
+        self._stacked = stack_tables([table for _, _, table in tables]) if tables else []
         self.pair_links = [(self.groups[a], self.groups[b], t) for a, b, t in spheres]
         self.pair_links += [(la, lb, 0.0) for la, lb, _ in tables]
 
@@ -237,8 +238,8 @@ class SphereChecker:
         q = np.atleast_2d(np.asarray(q, float))
         obstacle = np.full(len(q), bool(self.blocked))
         pairs = np.zeros((len(q), len(self.pair_links)), bool)
-        for k, (_, _, table) in enumerate(self.tables):
-            pairs[:, len(self.pair_a) + k] = table.lower_bound(q) < 0.0
+        for positions, stacked in self._stacked:
+            pairs[:, len(self.pair_a) + np.asarray(positions)] = stacked.lower_bounds(q) < 0.0
         centres, bounds = self.sphere_centres(q)
         prims = self.primitives
         if len(prims) and not self.blocked:
@@ -275,30 +276,40 @@ class SphereChecker:
         self.sphere_seconds += time.perf_counter() - began
         return self._settle(q, obstacle[0], pairs[0])
 
-    def all_valid(self, configurations: np.ndarray) -> bool:
+    def states_valid(self, configurations: np.ndarray, budget=None) -> bool:
         """Are all ``configurations`` (N, F) valid (the exact checker's answers)? One vectorised
-        sphere test for all; PyBullet for the alarmed ones, in order, up to the first invalid
-        one. Counts N checks (and one more per configuration asked of PyBullet)."""
+        sphere test for all, then a walk in the given order that asks PyBullet where the
+        spheres raised an alarm and stops at the first invalid one. Each state walked is one
+        check and passes ``budget`` (a ``CheckBudget``) like a single check would."""
         configurations = np.atleast_2d(np.asarray(configurations, float))
-        self.stats.checks += len(configurations)
         began = time.perf_counter()
         obstacle, pairs = self.alarms(configurations)
+        alarm = obstacle | pairs.any(axis=1)
         self.sphere_seconds += time.perf_counter() - began
-        for row in np.flatnonzero(obstacle | pairs.any(axis=1)):
-            if not self._settle(configurations[row], obstacle[row], pairs[row]):
+        for row, q in enumerate(configurations):
+            if budget is None:
+                self.stats.checks += 1
+                valid = not alarm[row] or self._settle(q, obstacle[row], pairs[row])
+            else:
+                valid = budget.check(lambda: self._count(not alarm[row] or self._settle(q, obstacle[row], pairs[row])))
+            if not valid:
                 return False
         return True
+
+    def _count(self, valid: bool) -> bool:
+        self.stats.checks += 1
+        return valid
 
     def _settle(self, q, obstacle_alarm: bool, pair_alarms: np.ndarray) -> bool:
         """PyBullet's answer where the spheres raised an alarm (no alarm: free)."""
         if obstacle_alarm:
             self.fallbacks += 1
+            self.stats.checks -= 1  # the exact checker counts this configuration itself
             return self.exact.is_valid(q)
         alarmed = np.flatnonzero(pair_alarms)
         if not len(alarmed):
             return True
         self.fallbacks += 1
-        self.stats.checks += 1
         self.exact.set_configuration(q)
         return not any(self._pair_touching(k) for k in alarmed)
 

@@ -94,7 +94,8 @@ def test_is_valid_gives_the_exact_answers_and_counts_its_work(checkers, samples)
         before, fallbacks = exact.checks, spheres.fallbacks
         answers = [spheres.is_valid(q) for q in subset]
     assert answers == expected
-    assert exact.checks - before == len(subset) + spheres.fallbacks - fallbacks
+    assert exact.checks - before == len(subset)  # one check per configuration, whoever answers it
+    assert spheres.fallbacks > fallbacks  # some were asked of PyBullet
 
 
 def test_stored_spheres_cover_every_vertex_and_the_surface_of_each_link(grocery):
@@ -197,8 +198,9 @@ def test_planning_with_spheres_returns_certified_paths_that_pass_the_fine_check(
             for a, b in zip(result.path, result.path[1:]):
                 count = max(1, int(math.ceil(np.max(np.abs(b - a)) / 0.005)))
                 assert all(checker.is_valid(a + (b - a) * (k / count)) for k in range(count + 1))
-        if runs["exact"].solved:  # the same validity answers: the same seeded path
-            assert np.allclose(np.array(result.path), np.array(runs["exact"].path))
+        # the same validity answers in the same order: the same seeded path and check count
+        assert np.array_equal(np.array(result.path), np.array(runs["exact"].path))
+        assert result.validity_checks == runs["exact"].validity_checks
 
 
 def test_an_unknown_collision_model_is_a_named_error(checkers):
