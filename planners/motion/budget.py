@@ -101,10 +101,6 @@ class CheckBudget:
             self._condition.terminate()
         return result
 
-    def exhaust(self) -> None:
-        """Fire the termination condition now (a batched motion check that did not fit)."""
-        self._condition.terminate()
-
     def condition(self) -> ob.PlannerTerminationCondition:
         """OMPL's termination condition for this query: the safety net, fired early by ``check``."""
         if self.spent():

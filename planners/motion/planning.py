@@ -17,7 +17,7 @@ from typing import Iterable
 import numpy as np
 
 from kb.geometry import Pose
-from planners.motion.arm import ArmMotionPlanner
+from planners.motion.arm import DEFAULT_COLLISION_MODEL, ArmMotionPlanner
 from planners.motion.budget import DEFAULT_SAFETY_TIME_S
 from planners.motion.certify import certify_edge
 from planners.motion.collision import CollisionChecker, HeldObject
@@ -44,7 +44,8 @@ class ArmPlanning:
     """
 
     def __init__(self, robot, scene, *, planner: str = "RRTConnect", ik_random_seeds: int = 6,
-                 certify_margin_m: float = 0.0):
+                 certify_margin_m: float = 0.0, collision_model: str = DEFAULT_COLLISION_MODEL):
+        self.collision_model = collision_model  # validity checks while planning (certification is exact)
         self.certify_margin_m = float(certify_margin_m)  # clearance every returned edge is proven to keep
         self.robot = robot
         self.scene = scene
@@ -146,7 +147,7 @@ class ArmPlanning:
         seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only)."""
         planner = ArmMotionPlanner(checker, planner=self.planner_name, max_checks=max_checks, seed=seed,
                                    safety_time_s=safety_time_s, limits=self.limits,
-                                   certify_margin_m=self.certify_margin_m)
+                                   certify_margin_m=self.certify_margin_m, collision_model=self.collision_model)
         return planner.plan(start, goal)
 
     def cartesian(self, start_q, goal: Pose, checker: CollisionChecker, *, step: float = 0.01) -> MotionResult:
