@@ -4,7 +4,9 @@ grocery.yaml, the mobile Panda parked in front of display_1 (as benchmarks/motio
 it), the whole scene as obstacles. Configurations: half uniform in the joint limits, half
 around side pregrasps of the display's front items (seeded). Printed per model: the median
 and mean microseconds of one ``is_valid`` call (the sphere model's includes its PyBullet
-fallbacks), the sphere test alone per configuration when vectorised over all samples, the
+fallbacks; the calls of both models interleaved, so both see the same machine load), the
+sphere test alone per call and per configuration when vectorised over 10, 30, 100 or all
+samples, the
 false-alarm rate (spheres say "may collide", PyBullet says free) and how many colliding
 configurations the spheres missed (must be 0).
 
@@ -48,13 +50,25 @@ def samples(world: World, exact: CollisionChecker, count: int, seed: int = 13) -
     return np.vstack([uniform, np.clip(near + rng.normal(0.0, 0.25, near.shape), lower, upper)])
 
 
-def per_call_us(check, configurations) -> list[float]:
-    times = []
+def per_call_us(checks, configurations) -> list[list[float]]:
+    """Microseconds of each call of each check, interleaved per configuration (the same load for all)."""
+    times = [[] for _ in checks]
     for q in configurations:
-        began = time.perf_counter()
-        check(q)
-        times.append((time.perf_counter() - began) * 1e6)
+        for check, out in zip(checks, times):
+            began = time.perf_counter()
+            check(q)
+            out.append((time.perf_counter() - began) * 1e6)
     return times
+
+
+def chunked_us(spheres, configurations, size: int) -> float:
+    """Microseconds per configuration of the vectorised sphere test on chunks of ``size``
+    (a motion of OMPL's is ~10-60 states)."""
+    chunks = [configurations[k:k + size] for k in range(0, len(configurations) - size + 1, size)]
+    began = time.perf_counter()
+    for chunk in chunks:
+        spheres.alarms(chunk)
+    return (time.perf_counter() - began) / (len(chunks) * size) * 1e6
 
 
 def main(argv=None) -> int:
@@ -79,10 +93,10 @@ def main(argv=None) -> int:
         with exact.preserved_state():
             collides = np.array([not exact.is_valid(q) for q in qs])
             timed = qs[: args.calls]
-            exact_us = per_call_us(exact.is_valid, timed)
             fallbacks = spheres.fallbacks
-            sphere_us = per_call_us(spheres.is_valid, timed)
+            exact_us, sphere_us, alarm_us = per_call_us([exact.is_valid, spheres.is_valid, spheres.alarms], timed)
             fallback_share = (spheres.fallbacks - fallbacks) / len(timed)
+            chunk_us = {size: chunked_us(spheres, qs, size) for size in (10, 30, 100)}
     finally:
         world.close()
     free = ~collides
@@ -96,6 +110,8 @@ def main(argv=None) -> int:
         "spheres_median_us": statistics.median(sphere_us),
         "spheres_mean_us": statistics.fmean(sphere_us),
         "spheres_fallback_share": fallback_share,
+        "sphere_test_median_us": statistics.median(alarm_us),
+        "spheres_chunk_us_per_config": chunk_us,
         "spheres_batch_us_per_config": batch_us,
         "spheres_setup_s": setup_s,
         "spheres": int(sum(len(e["spheres"]) for e in spheres.data["links"].values())),
@@ -107,6 +123,8 @@ def main(argv=None) -> int:
     print(f"exact   is_valid: median {result['exact_median_us']:.1f} us, mean {result['exact_mean_us']:.1f} us")
     print(f"spheres is_valid: median {result['spheres_median_us']:.1f} us, mean {result['spheres_mean_us']:.1f} us "
           f"({result['spheres_fallback_share']:.1%} asked PyBullet)")
+    print(f"sphere test alone (no PyBullet): median {result['sphere_test_median_us']:.1f} us per call; vectorised "
+          + ", ".join(f"{size} at once {us:.1f} us" for size, us in chunk_us.items()) + " per configuration")
     print(f"spheres vectorised over all samples: {result['spheres_batch_us_per_config']:.2f} us per configuration")
     print(f"false alarms {result['false_alarm_rate']:.1%} of free configurations; missed collisions {result['missed']}")
     return 0

@@ -45,6 +45,10 @@ class Primitives:
                           np.concatenate([self.half, other.half]), np.concatenate([self.cylinder, other.cylinder]),
                           self.owner + other.owner)
 
+    def radius(self) -> np.ndarray:
+        """(P,) radii of the primitives' bounding spheres about their centres."""
+        return np.linalg.norm(self.half, axis=1) if len(self) else np.zeros(0)
+
     def subset(self, keep: np.ndarray) -> "Primitives":
         keep = np.asarray(keep, bool)
         return Primitives(self.rotation[keep], self.centre[keep], self.half[keep], self.cylinder[keep],

@@ -195,7 +195,9 @@ class SphereChecker:
         own = Primitives.empty()
         for link in self.fixed:
             own = own.concat(body_primitives(self.client, self.body, [link], owner=("link", link)))
+        obstacles = obstacles.subset(self._within_reach(obstacles))
         self.primitives = obstacles.concat(own)
+        self._reach_sum = self.bound_radius[:, None] + self.primitives.radius()[None, :]
         checked = {tuple(sorted(pair)) for pair in exact.self_pairs}
         threshold = np.full((len(self.groups), len(self.primitives)), NEVER)
         for g, link in enumerate(self.groups):
@@ -209,6 +211,20 @@ class SphereChecker:
                     threshold[g, len(obstacles) + k] = 0.0
         self.threshold = threshold
         self.blocked = self._fixed_links_blocked()
+
+    def _within_reach(self, prims: Primitives) -> np.ndarray:
+        """(P,) bool: primitives the moving links (and held object) can come near. With only
+        revolute joints planned, every moving point stays within the sum of the frame
+        offsets (plus a group's bound) of the first planned joint's origin; else keep all."""
+        chain = self.chain
+        if chain.prismatic.any() or not len(prims) or np.any(chain.parent_frame[1:] == -1):
+            return np.ones(len(prims), bool)
+        origin = chain.poses(np.zeros((1, len(self.joints))))[0, 0, :3, 3]  # on joint 1's axis at any q
+        offsets = float(np.linalg.norm(chain.parent_from_joint[1:, :3, 3], axis=1).sum())
+        reach = offsets + float(np.max(np.linalg.norm(self.bound_centre, axis=1) + self.bound_radius))
+        margin = max(self.exact.margin, self.exact.held_margin)
+        distance = signed_distance(origin, prims.rotation, prims.centre, prims.half, prims.cylinder)
+        return distance < reach + margin
 
     def _fixed_links_blocked(self) -> bool:
         """Do the links no planned joint moves touch an obstacle (then every q collides)?"""
@@ -243,8 +259,13 @@ class SphereChecker:
         centres, bounds = self.sphere_centres(q)
         prims = self.primitives
         if len(prims) and not self.blocked:
-            near = signed_distance(bounds[:, :, None, :], prims.rotation, prims.centre, prims.half, prims.cylinder)
-            n, g, k = np.nonzero(near - self.bound_radius[:, None] < self.threshold)
+            # 1: link bounds against the primitives' bounding spheres; 2: against the primitives
+            gap = np.linalg.norm(bounds[:, :, None, :] - prims.centre, axis=3) - self._reach_sum
+            n, g, k = np.nonzero(gap < self.threshold)
+            if len(n):
+                near = signed_distance(bounds[n, g], prims.rotation[k], prims.centre[k], prims.half[k], prims.cylinder[k])
+                close = near - self.bound_radius[g] < self.threshold[g, k]
+                n, g, k = n[close], g[close], k[close]
             if len(n):
                 d = signed_distance(centres[n, g], prims.rotation[k][:, None], prims.centre[k][:, None],
                                     prims.half[k][:, None], prims.cylinder[k][:, None])
