@@ -47,6 +47,7 @@ class SphereMotionValidator(ob.MotionValidator):
         b = np.array([s2[i] for i in range(self._n)])
         order = discrete_order(pieces)
         configurations = a + (b - a) * (order / pieces)[:, None]  # OMPL's interpolation, term for term
+        configurations[0] = b  # OMPL checks the end state itself (a + (b - a) may differ from b in the last bit)
         return self._spheres.states_valid(configurations, self._budget)
 
 
