@@ -1,4 +1,5 @@
-"""The Action Manager's motion planners: arm (OMPL joint space, certified edges), IK, and base (OMPL SE2).
+"""The Action Manager's motion planners: arm (OMPL joint space, certified edges, exact or sphere
+collision model while planning), IK, and base (OMPL SE2).
 
 Every OMPL query ends on a budget of validity checks (``max_checks``), not on seconds.
 
@@ -15,11 +16,12 @@ from planners.motion.collision import Clearance, CollisionChecker, HeldObject
 from planners.motion.ik import InverseKinematics, IKReport, plan_to_pose
 from planners.motion.planning import ArmPlanning, IKAnswer
 from planners.motion.results import MotionResult, MotionStatus
+from planners.motion.spheres import SphereChecker
 
 __all__ = [
     "ArmMotionPlanner", "ArmPlanning", "BasePlanner", "CANDIDATE_PLANNERS", "CertifiedEdge", "CertifiedPath",
     "CheckBudget", "Clearance", "CollisionChecker", "certify_edge", "certify_path", "motion_bounds",
     "DEFAULT_BASE_MAX_CHECKS", "DEFAULT_MAX_CHECKS", "DEFAULT_SAFETY_TIME_S", "Footprint", "HeldObject", "IKAnswer",
     "IKReport", "InverseKinematics", "MotionResult", "MotionStatus", "PLANNERS", "joint_limits", "plan_to_pose",
-    "planner_names", "seed_ompl",
+    "planner_names", "seed_ompl", "SphereChecker",
 ]
