@@ -5,6 +5,7 @@
     knowplan query SCENE "on_physical(X, display_1)"
     knowplan bench NAME [--json]
     knowplan backends                     the names each pluggable part accepts
+    knowplan serve [SCENE] [--host 127.0.0.1] [--port 8000] [--seed N] [--token T] [--data DIR] [--mute]
 
 Exit codes: 0 done; 1 not achieved; 2 bad input or an error that ended the run (one line
 ``knowplan: DomainError: ...``; a ``--report`` file still ends with its summary record,
@@ -110,7 +111,16 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("name", help="one of: " + ", ".join(_benchmark_names()))
     bench.add_argument("rest", nargs=argparse.REMAINDER, help="arguments passed to the benchmark (e.g. --json)")
     bench.set_defaults(handler=_run_bench)
-    for command in (demo, plan, query, backends, bench):  # --debug after the command works too
+    serve = commands.add_parser("serve", help="the web front end: orders, live plan, knowledge graph, speech")
+    serve.add_argument("scene", nargs="?", default="grocery")
+    serve.add_argument("--host", default="127.0.0.1", help="bind address; other than loopback needs --token")
+    serve.add_argument("--port", default="8000", help="TCP port (0..65535)")
+    serve.add_argument("--seed", default="0", help="an integer in 0..2**32-1")
+    serve.add_argument("--token", help="every request must send 'Authorization: Bearer TOKEN' (or ?token=)")
+    serve.add_argument("--data", default=".knowplan-serve", help="folder of the order queue, reports and speech")
+    serve.add_argument("--mute", action="store_true", help="no spoken annotations")
+    serve.set_defaults(handler=_run_serve)
+    for command in (demo, plan, query, backends, bench, serve):  # --debug after the command works too
         command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     return parser
 
@@ -197,6 +207,18 @@ def _run_backends(arguments) -> int:
     for kind, names in available().items():
         print(f"{kind}: {', '.join(names)}")
     return 0
+
+
+def _run_serve(arguments) -> int:
+    from knowplan.web import serve
+
+    return serve(scene=arguments.scene, host=arguments.host, port=_port(arguments.port), seed=_seed(arguments.seed),
+                 token=arguments.token, data_dir=arguments.data, mute=arguments.mute)
+
+
+def _port(text: str):
+    """``--port`` as an int when it is one (the serve options check the range and name it)."""
+    return int(text, 10) if text.isdigit() else text
 
 
 def parse_query(text: str) -> tuple[str, list[str]]:

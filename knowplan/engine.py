@@ -109,6 +109,8 @@ class Engine:
         self._requested: set[int] = set()  # seqs of the goals posted through this Engine
         self.on_action = on_action
         self.action_hooks: list[Callable[[ActionRecord], None]] = []
+        # called with each Action just before it runs (the web front end speaks its annotation)
+        self.before_action_hooks: list[Callable[[Action], None]] = []
 
     # -- goals ---------------------------------------------------------------------------
     def post_goal(self, goal: str, priority: int | None = None, *, kind: str = "order", name: str = ""):
@@ -164,6 +166,14 @@ class Engine:
                 for detection in self.perception.perceive((x, y, level + 0.05)):
                     self.kb.perceive(detection.id, detection.cls, detection.pose, detection.size,
                                      detection.confidence, detection.time)
+
+    def current_plan(self) -> tuple[list[Outcome], list[Action]]:
+        """The running goal's outcomes so far and the actions its current plan has left
+        (both empty when no goal runs). Read it between actions, from the thread that runs."""
+        running = self.manager.current
+        if running is None:
+            return [], []
+        return list(running.report.outcomes), list(running.remaining or [])
 
     # -- running -------------------------------------------------------------------------
     def run(self, until_idle: bool = True) -> ExecutionReport:
@@ -285,6 +295,8 @@ class _Recorder:
         self.engine = engine
 
     def execute(self, action: Action) -> Outcome:
+        for hook in list(self.engine.before_action_hooks):
+            hook(action)
         outcome = self.engine.tmi.execute(action)
         self.engine._after_action(outcome)
         return outcome

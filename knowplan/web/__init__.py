@@ -1,0 +1,24 @@
+"""The web front end (issue 14): orders from a page, the live plan, the knowledge graph, speech.
+
+One Engine runs in a background worker thread (``knowplan.web.worker``); the FastAPI app
+(``knowplan.web.app.create_app``) answers from a snapshot the worker publishes and from
+the SQLite order store, so no request waits on planning. ``knowplan serve`` starts it.
+"""
+
+from __future__ import annotations
+
+from knowplan.web.config import ServeConfig, check_serve_options
+
+__all__ = ["ServeConfig", "check_serve_options", "create_app", "serve"]
+
+
+def create_app(config: ServeConfig):
+    from knowplan.web.app import create_app as build
+
+    return build(config)
+
+
+def serve(**options) -> int:
+    from knowplan.web.server import serve as run
+
+    return run(**options)

@@ -1,0 +1,181 @@
+"""The one thread that owns the Engine: PyBullet, SWI-Prolog and the planners live here.
+
+It builds the Engine, publishes the catalogue, then serves the order queue of the store
+one order at a time, highest priority first (FIFO among equals): an order is posted to
+the Engine only at its turn (``engine.order(cls)`` for a class, ``engine.post_goal("(on
+ITEM HOME)")`` for an instance), so cancelling a waiting order never has to reach into
+the Task Manager's queue. Before each action it synthesises the action's sentence and
+announces it (event ``speak``), and when a page listens it waits until the page fetched
+the sentence (at most ``speech_wait_s``): the robot speaks before it acts. After each
+action it publishes the plan, the failures and the knowledge graph (event ``action``).
+
+Each order's execution report streams to ``reports/ORDER_ATTEMPT.jsonl`` in the data
+folder (JSON Lines, flushed per record), so a killed server keeps it.
+"""
+
+from __future__ import annotations
+
+import threading
+import traceback
+from pathlib import Path
+from typing import Any
+
+from kb.errors import KnowplanError
+
+from knowplan.web.config import ServeConfig
+from knowplan.web.events import Board
+from knowplan.web.speech import Speech, SpeechError
+from knowplan.web.store import OrderStore
+from knowplan.web.views import catalogue, graph_view, plan_view
+
+IDLE_POLL_S = 0.5
+
+
+class _Stopping(BaseException):
+    """Raised between actions when the server shuts down: the running order is interrupted."""
+
+
+class Worker(threading.Thread):
+    """Serves the store's orders with one Engine built and used in this thread only."""
+
+    def __init__(self, config: ServeConfig, store: OrderStore, board: Board, speech: Speech):
+        super().__init__(name="knowplan-worker", daemon=True)
+        self.config, self.store, self.board, self.speech = config, store, board, speech
+        self.reports_dir = Path(config.data_dir) / "reports"
+        self._wake = threading.Event()
+        self._stop = threading.Event()
+        self._sentences: dict[str, str] = {}  # speech key (action number or action text) -> sentence
+        self._sentences_lock = threading.Lock()
+        self._count = 0  # actions announced since the server started
+        self._order: dict[str, Any] | None = None
+        self._failures: list[dict[str, Any]] = []
+        self.engine = None
+
+    # -- control from other threads ----------------------------------------------------
+    def wake(self) -> None:
+        """A new order was stored: look at the queue now."""
+        self._wake.set()
+
+    def stop(self, timeout_s: float = 30.0) -> None:
+        """Interrupt at the next action boundary (the running order is marked interrupted)."""
+        self._stop.set()
+        self._wake.set()
+        if self.is_alive():
+            self.join(timeout_s)
+
+    def sentence_of(self, key: str) -> str | None:
+        with self._sentences_lock:
+            return self._sentences.get(key)
+
+    # -- the thread ------------------------------------------------------------------
+    def run(self) -> None:
+        from knowplan.engine import Engine
+
+        try:
+            engine = Engine(self.config.scene, seed=self.config.seed)
+        except Exception as error:  # a bad scene: the page and GET /state say why
+            self.board.publish("error", {"message": f"{type(error).__name__}: {error}"}, status="error",
+                               error=f"{type(error).__name__}: {error}")
+            return
+        self.engine = engine
+        try:
+            engine.before_action_hooks.append(self._before_action)
+            engine.action_hooks.append(self._after_action)
+            self.board.publish("ready", {}, status="idle", scene=engine.scene.name, home=engine.home,
+                               catalogue=catalogue(engine.kb), graph=graph_view(engine.kb), plan=[], failures=[],
+                               order=None, speaking=None)
+            while not self._stop.is_set():
+                order = self.store.claim_next()
+                if order is None:
+                    self._wake.wait(IDLE_POLL_S)
+                    self._wake.clear()
+                    continue
+                self._serve(engine, order)
+        except _Stopping:
+            pass
+        finally:
+            self.board.publish("stopped", {}, status="stopped")
+            engine.close()
+
+    def _serve(self, engine, order: dict[str, Any]) -> None:
+        self._order = order
+        self.board.publish("order", {"id": order["id"], "status": "running"}, status="working", order=order,
+                           plan=[], speaking=None)
+        try:
+            goal = self._post(engine, order)
+        except KnowplanError as error:  # e.g. no instance of the class left: fails at once, honestly
+            self._finish(order, "failed", f"{type(error).__name__}: {error}")
+            return
+        self.store.note_goal(order["id"], goal.formula, goal.item or order["target"])
+        engine.report_path = self.reports_dir / f"{order['id']:06d}_{order['attempts']}.jsonl"
+        try:
+            engine.run(until_idle=False)
+        except _Stopping:
+            self._finish(order, "interrupted", "the server stopped while this order ran; re-queued")
+            raise
+        except Exception as error:  # the run ended on an error: the order failed with it
+            self._forget_running(engine)
+            detail = f"{type(error).__name__}: {error}"
+            if not isinstance(error, KnowplanError):
+                traceback.print_exc()
+                detail = f"internal error: {detail}"
+            self._finish(order, "failed", detail)
+            return
+        report = next((r for r in reversed(engine.manager.reports) if r.goal.seq == goal.seq), None)
+        if report is not None and report.success:
+            self._finish(order, "served", "")
+        else:
+            why = (report.reason or report.status.name) if report is not None else "the goal did not finish"
+            self._finish(order, "failed", f"{report.status.name if report else 'UNFINISHED'}: {why}")
+
+    def _post(self, engine, order: dict[str, Any]):
+        """The order as a goal of the Engine; its own checks name a bad value."""
+        if order["kind"] == "class":
+            return engine.order(order["target"], priority=order["priority"])
+        return engine.post_goal(f"(on {order['target']} {engine.home})", order["priority"])
+
+    @staticmethod
+    def _forget_running(engine) -> None:
+        """After a run an error ended, the goal it left running is dropped: the order failed,
+        and the next order must not resume it (the worker posts one goal at a time)."""
+        engine.manager.current = None
+        engine.manager.queue.clear()
+
+    def _finish(self, order: dict[str, Any], status: str, cause: str) -> None:
+        self.store.finish(order["id"], status, cause)
+        self._order = None
+        self.board.publish("order", {"id": order["id"], "status": status, "cause": cause},
+                           status="idle", order=None, speaking=None)
+
+    # -- engine hooks (called in this thread, between actions) -------------------------
+    def _before_action(self, action) -> None:
+        """Speak, then act: the sentence is synthesised and announced before the action runs."""
+        if self._stop.is_set():
+            raise _Stopping()
+        self._count += 1
+        key = str(self._count)
+        audio = None
+        if action.annotation and not self.speech.mute:
+            with self._sentences_lock:
+                self._sentences[key] = self._sentences[str(action)] = action.annotation
+            try:
+                self.speech.wav(action.annotation)
+                audio = f"/speech/{key}"
+            except SpeechError as error:
+                self.board.publish("speech_error", {"message": str(error)})
+        speaking = {"index": key, "action": str(action), "say": action.annotation, "audio": audio,
+                    "order": self._order["id"] if self._order else None}
+        self.board.publish("speak", speaking, speaking=speaking, plan=plan_view(self.engine, running=action))
+        if audio is not None and self.board.listeners > 0:
+            self.board.wait_fetched(key, self.config.speech_wait_s)
+
+    def _after_action(self, record) -> None:
+        if not record.success:
+            self._failures.append({"order": self._order["id"] if self._order else None, "action": record.action,
+                                   "say": record.annotation, "cause": record.cause, "objects": list(record.objects),
+                                   "message": record.message, "replan": len(self.engine.report.replans)})
+        result = {"index": str(self._count), "action": record.action, "success": record.success,
+                  "cause": record.cause, "order": self._order["id"] if self._order else None}
+        self.board.publish("action", result, plan=plan_view(self.engine, finished=record),
+                           failures=self._failures[-50:], graph=graph_view(self.engine.kb), last_action=result)
+
