@@ -43,7 +43,7 @@ class Worker(threading.Thread):
         self.config, self.store, self.board, self.speech = config, store, board, speech
         self.reports_dir = Path(config.data_dir) / "reports"
         self._wake = threading.Event()
-        self._stop = threading.Event()
+        self._halt = threading.Event()
         self._sentences: dict[str, str] = {}  # speech key (action number or action text) -> sentence
         self._sentences_lock = threading.Lock()
         self._count = 0  # actions announced since the server started
@@ -58,7 +58,7 @@ class Worker(threading.Thread):
 
     def stop(self, timeout_s: float = 30.0) -> None:
         """Interrupt at the next action boundary (the running order is marked interrupted)."""
-        self._stop.set()
+        self._halt.set()
         self._wake.set()
         if self.is_alive():
             self.join(timeout_s)
@@ -84,7 +84,7 @@ class Worker(threading.Thread):
             self.board.publish("ready", {}, status="idle", scene=engine.scene.name, home=engine.home,
                                catalogue=catalogue(engine.kb), graph=graph_view(engine.kb), plan=[], failures=[],
                                order=None, speaking=None)
-            while not self._stop.is_set():
+            while not self._halt.is_set():
                 order = self.store.claim_next()
                 if order is None:
                     self._wake.wait(IDLE_POLL_S)
@@ -150,7 +150,7 @@ class Worker(threading.Thread):
     # -- engine hooks (called in this thread, between actions) -------------------------
     def _before_action(self, action) -> None:
         """Speak, then act: the sentence is synthesised and announced before the action runs."""
-        if self._stop.is_set():
+        if self._halt.is_set():
             raise _Stopping()
         self._count += 1
         key = str(self._count)
