@@ -1,0 +1,80 @@
+"""Orders and the report survive a killed server: SIGKILL, restart on the same data folder.
+
+The order that ran when the server died is marked ``interrupted`` and re-queued (served
+again at its turn, by a world rebuilt from the scene file); waiting orders keep waiting.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+
+import httpx
+import pytest
+
+from tests.web.conftest import free_port, order_row, wait_until
+
+
+def _serve(data_dir, log):
+    port = free_port()
+    process = subprocess.Popen([sys.executable, "-m", "knowplan.cli", "serve", "grocery", "--port", str(port),
+                                "--data", str(data_dir), "--mute"], stdout=log, stderr=subprocess.STDOUT,
+                               env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    client = httpx.Client(base_url=f"http://127.0.0.1:{port}", timeout=30)
+
+    def answers():
+        if process.poll() is not None:
+            pytest.fail(f"the server exited with {process.returncode}")
+        try:
+            return client.get("/orders").status_code == 200
+        except httpx.TransportError:
+            return False
+
+    wait_until(answers, "the server to answer")
+    return process, client
+
+
+def _report_records(client):
+    return [json.loads(line) for line in client.get("/report").text.splitlines()]
+
+
+def test_a_killed_server_keeps_its_waiting_orders_and_its_report(tmp_path):
+    data = tmp_path / "data"
+    with open(tmp_path / "server.out", "wb") as log:
+        process, client = _serve(data, log)
+        try:
+            wait_until(lambda: client.get("/state").json()["status"] != "starting", "the engine")
+            first = client.post("/orders", json={"item_class": "CoffeeCan"}).json()
+            later = [client.post("/orders", json=body).json() for body in
+                     ({"instance": "juice_bottle_1", "priority": 5}, {"item_class": "TeaBox", "priority": 1})]
+            wait_until(lambda: order_row(client, first["id"])["status"] == "running"
+                       and any(r["type"] == "action" for r in _report_records(client)), "the first action")
+            before = client.get("/report").text
+        finally:
+            process.send_signal(signal.SIGKILL)
+            process.wait(60)
+
+        process, client = _serve(data, log)
+        try:
+            rows = {row["id"]: row for row in client.get("/orders").json()}
+            assert rows[first["id"]]["status"] in ("interrupted", "running")  # re-queued: it may run again already
+            assert "re-queued" in rows[first["id"]]["cause"]
+            assert client.get("/state").json()["recovered"] == [first["id"]]
+            assert [rows[o["id"]]["status"] for o in later] == ["waiting", "waiting"]
+            assert client.get("/report").text.startswith(before)           # every line written before the kill
+            resumed = wait_until(lambda: (row := order_row(client, first["id"]))["attempts"] == 2 and row,
+                                 "the interrupted order to run again")
+            assert resumed["status"] in ("running", "served")
+        finally:
+            process.send_signal(signal.SIGTERM)  # a clean stop interrupts the running order between actions
+            assert process.wait(120) in (0, -signal.SIGTERM)  # uvicorn re-raises the signal after its shutdown
+    assert "interrupted" in (data / "server.log").read_text().splitlines()[-2]  # the clean stop said so
+    db = sqlite3.connect(str(data / "orders.sqlite3"))
+    statuses = dict(db.execute("SELECT id, status FROM orders"))
+    db.close()
+    assert statuses[first["id"]] in ("interrupted", "served")
+    assert "running" not in statuses.values()
