@@ -72,7 +72,7 @@ def test_a_killed_server_keeps_its_waiting_orders_and_its_report(tmp_path):
         finally:
             process.send_signal(signal.SIGTERM)  # a clean stop interrupts the running order between actions
             assert process.wait(120) in (0, -signal.SIGTERM)  # uvicorn re-raises the signal after its shutdown
-    assert "interrupted" in (data / "server.log").read_text().splitlines()[-2]  # the clean stop said so
+    assert (data / "server.log").read_text().splitlines()[-1].endswith("event stopped {}")  # a clean stop
     db = sqlite3.connect(str(data / "orders.sqlite3"))
     statuses = dict(db.execute("SELECT id, status FROM orders"))
     db.close()
