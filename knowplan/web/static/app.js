@@ -116,6 +116,7 @@ function renderGraph(graph) {
       edges: { arrows: "to", font: { size: 10, align: "middle" } },
       physics: { stabilization: { iterations: 80 } },
     });
+    network.on("stabilizationIterationsDone", () => network.fit());
   }
   const nodeIds = new Set(graph.nodes.map((n) => n.id));
   nodes.remove(nodes.getIds().filter((id) => !nodeIds.has(id)));
@@ -125,6 +126,7 @@ function renderGraph(graph) {
   const kept = new Set(edgeIds);
   edges.remove(edges.getIds().filter((id) => !kept.has(id)));
   edges.update(graph.edges.map((e) => ({ id: e.id, from: e.from, to: e.to, label: e.label })));
+  if (nodes.length !== nodeIds.size || !network.fitted) { network.fit(); network.fitted = true; }
   const history = window.knowplanGraphHistory;
   const last = history.length ? history[history.length - 1].join("\n") : null;
   if (last !== edgeIds.join("\n")) history.push(edgeIds);
