@@ -7,6 +7,7 @@
     GET    /graph           the knowledge graph (nodes, edges)
     GET    /report          the execution reports of the run so far, JSON Lines
     GET    /speech/{action} the WAV of an announced action's sentence (its number or its text)
+    GET    /snapshots/{action}/{view}  the PNG of the robot camera or the overview after an action
     GET    /events          Server-Sent Events: one per published change
 
 Handlers never wait on planning: they read the store (SQLite) and the board the worker
@@ -20,7 +21,7 @@ from __future__ import annotations
 import hmac
 from contextlib import asynccontextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from fastapi import FastAPI, HTTPException, Request
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response, StreamingResponse
@@ -189,6 +190,14 @@ def _add_view_routes(app: FastAPI, services: Services) -> None:
         board.note_request("GET", f"/speech/{action} fetched", 200)  # before the worker may go on
         board.note_fetched(action)
         return FileResponse(path, media_type="audio/wav")
+
+    @app.get("/snapshots/{action}/{view}", summary="The robot camera's image or the overview after an action",
+             response_class=FileResponse)
+    def get_snapshot(action: int, view: Literal["robot", "overview"]) -> FileResponse:
+        path = Path(services.config.data_dir) / "images" / f"{action}_{view}.png"  # built from checked values only
+        if not path.is_file():
+            raise HTTPException(404, f"no {view} image after action {action}")
+        return FileResponse(path, media_type="image/png")
 
     @app.get("/events", summary="Server-Sent Events of every published change")
     async def events(request: Request) -> StreamingResponse:

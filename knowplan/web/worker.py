@@ -42,6 +42,7 @@ class Worker(threading.Thread):
         super().__init__(name="knowplan-worker", daemon=True)
         self.config, self.store, self.board, self.speech = config, store, board, speech
         self.reports_dir = Path(config.data_dir) / "reports"
+        self.images_dir = Path(config.data_dir) / "images"
         self._wake = threading.Event()
         self._halt = threading.Event()
         self._sentences: dict[str, str] = {}  # speech key (action number or action text) -> sentence
@@ -176,6 +177,22 @@ class Worker(threading.Thread):
                                    "message": record.message, "replan": len(self.engine.report.replans)})
         result = {"index": str(self._count), "action": record.action, "success": record.success,
                   "cause": record.cause, "order": self._order["id"] if self._order else None}
+        if self.config.images:
+            result["images"] = self._snapshots(result["index"])
         self.board.publish("action", result, plan=plan_view(self.engine, finished=record),
                            failures=self._failures[-50:], graph=graph_view(self.engine.kb), last_action=result)
+
+    def _snapshots(self, key: str) -> dict[str, str]:
+        """The robot camera's image and the scene's overview (its camera named overview, else
+        its first one) after an action, as PNG files; their URLs by view."""
+        cameras = list(self.engine.scene.cameras)
+        views = {"robot": "robot"}
+        if cameras:
+            views["overview"] = "overview" if "overview" in cameras else cameras[0]
+        self.images_dir.mkdir(parents=True, exist_ok=True)
+        urls = {}
+        for view, camera in views.items():
+            self.engine.world.snapshot(self.images_dir / f"{key}_{view}.png", camera=camera)
+            urls[view] = f"/snapshots/{key}/{view}"
+        return urls
 

@@ -54,6 +54,7 @@ def served(tmp_path_factory):
                     "failures": page.eval_on_selector_all("#failures li", "items => items.map(li => li.textContent)"),
                     "history": page.evaluate("window.knowplanGraphHistory"),
                     "status": page.text_content('#orders tr[data-order-id="1"] td:nth-child(4)'),
+                    "images": {view: page.get_attribute(f"#image-{view}", "src") for view in ("robot", "overview")},
                 }
                 page.screenshot(path=str(ARTIFACTS / "web.png"), full_page=True)
             finally:
@@ -125,3 +126,14 @@ def test_a_sentence_is_a_wav_of_a_plausible_length_for_its_words(served, tmp_pat
     by_text = httpx.get(served["url"] + "/speech/" + speak["action"], timeout=30)
     assert by_text.content == response.content                     # the action's text names it too
     assert httpx.get(served["url"] + "/speech/999999", timeout=30).status_code == 404
+
+
+def test_the_page_shows_the_robot_camera_and_an_overview_after_the_last_action(served):
+    last = sum(1 for r in served["report"] if r["type"] == "action")
+    assert served["images"] == {view: f"/snapshots/{last}/{view}" for view in ("robot", "overview")}
+    for view in ("robot", "overview"):
+        for index in range(1, last + 1):  # one per action
+            response = httpx.get(f"{served['url']}/snapshots/{index}/{view}", timeout=30)
+            assert response.status_code == 200 and response.content[:8] == b"\x89PNG\r\n\x1a\n"
+    assert httpx.get(f"{served['url']}/snapshots/{last + 1}/robot", timeout=30).status_code == 404
+    assert httpx.get(f"{served['url']}/snapshots/1/..%2Forders.sqlite3", timeout=30).status_code == 422

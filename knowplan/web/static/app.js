@@ -116,7 +116,7 @@ function renderGraph(graph) {
       edges: { arrows: "to", font: { size: 10, align: "middle" } },
       physics: { stabilization: { iterations: 80 } },
     });
-    network.on("stabilizationIterationsDone", () => network.fit());
+    network.on("stabilized", () => network.fit());
   }
   const nodeIds = new Set(graph.nodes.map((n) => n.id));
   nodes.remove(nodes.getIds().filter((id) => !nodeIds.has(id)));
@@ -132,6 +132,19 @@ function renderGraph(graph) {
   if (last !== edgeIds.join("\n")) history.push(edgeIds);
   const list = $("#edges");
   list.replaceChildren(...graph.edges.map((e) => element("li", `${e.from} ${e.label} ${e.to}`, { "data-edge": e.id })));
+}
+
+// -- images: the robot camera and the overview after the last action -------------------
+function renderImages(action) {
+  const images = (action && action.images) || {};
+  for (const view of ["robot", "overview"]) {
+    const image = $(`#image-${view}`);
+    if (images[view] && image.dataset.src !== images[view]) {
+      image.dataset.src = images[view];
+      image.src = withToken(images[view]);
+    }
+  }
+  $("#images-action").textContent = action ? `after ${action.action}` : "";
 }
 
 // -- speech -----------------------------------------------------------------------------
@@ -167,6 +180,7 @@ async function refresh() {
       renderOrders(state.orders || []);
       renderPlan(state);
       renderGraph(state.graph);
+      renderImages(state.last_action);
       document.body.dataset.version = state.version;
     } while (again);
   })().finally(() => { refreshing = null; });
