@@ -91,7 +91,11 @@ class Worker(threading.Thread):
                     self._wake.wait(IDLE_POLL_S)
                     self._wake.clear()
                     continue
-                self._serve(engine, order)
+                try:
+                    self._serve(engine, order)
+                except Exception as error:  # a bug must not stop the queue: the order fails, named
+                    traceback.print_exc()
+                    self.store.finish(order["id"], "failed", f"internal error: {type(error).__name__}: {error}")
         except _Stopping:
             pass
         finally:
@@ -178,7 +182,10 @@ class Worker(threading.Thread):
         result = {"index": str(self._count), "action": record.action, "success": record.success,
                   "cause": record.cause, "order": self._order["id"] if self._order else None}
         if self.config.images:
-            result["images"] = self._snapshots(result["index"])
+            try:
+                result["images"] = self._snapshots(result["index"])
+            except Exception as error:  # a picture that fails to render must not fail the order
+                self.board.publish("image_error", {"message": f"{type(error).__name__}: {error}"})
         self.board.publish("action", result, plan=plan_view(self.engine, finished=record),
                            failures=self._failures[-50:], graph=graph_view(self.engine.kb), last_action=result)
 
