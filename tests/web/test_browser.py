@@ -136,4 +136,5 @@ def test_the_page_shows_the_robot_camera_and_an_overview_after_the_last_action(s
             response = httpx.get(f"{served['url']}/snapshots/{index}/{view}", timeout=30)
             assert response.status_code == 200 and response.content[:8] == b"\x89PNG\r\n\x1a\n"
     assert httpx.get(f"{served['url']}/snapshots/{last + 1}/robot", timeout=30).status_code == 404
-    assert httpx.get(f"{served['url']}/snapshots/1/..%2Forders.sqlite3", timeout=30).status_code == 422
+    assert httpx.get(f"{served['url']}/snapshots/1/depth", timeout=30).status_code == 422     # robot or overview
+    assert httpx.get(f"{served['url']}/snapshots/1/..%2F..%2Forders.sqlite3", timeout=30).status_code in (404, 422)
