@@ -8,7 +8,7 @@ every order has finished. Prints the latency of ``POST /orders`` and ``GET /stat
 (median, p95) while the robot works, the time from the first order to the first spoken
 sentence, and orders served per minute.
 
-    PYTHONPATH=$PWD .venv/bin/python benchmarks/serve.py [--orders 20] [--clients 4] [--seed 0] [--json]
+    PYTHONPATH=$PWD .venv/bin/python benchmarks/serve.py [--orders 20] [--clients 4] [--seed 0] [--limit-s S] [--json]
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ import numpy as np
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 FINAL = ("served", "failed", "cancelled")
-SAFETY_NET_S = 3600.0
+SAFETY_NET_S = 3600.0  # default --limit-s: then the orders not finished are reported as unfinished
 
 
 def free_port() -> int:
@@ -104,7 +104,7 @@ def client_work(url: str, targets: list[str], done: threading.Event, out: dict, 
         out["ids"] += ids
 
 
-def run(orders: int, clients: int, seed: int) -> dict:
+def run(orders: int, clients: int, seed: int, limit_s: float = SAFETY_NET_S) -> dict:
     with tempfile.TemporaryDirectory(prefix="knowplan-serve-bench-") as folder:
         port = free_port()
         url = f"http://127.0.0.1:{port}"
@@ -123,7 +123,7 @@ def run(orders: int, clients: int, seed: int) -> dict:
                        for k in range(clients)]
             for thread in threads:
                 thread.start()
-            deadline = time.monotonic() + SAFETY_NET_S
+            deadline = time.monotonic() + limit_s
             while time.monotonic() < deadline:
                 time.sleep(1.0)
                 rows = httpx.get(url + "/orders", timeout=60).json()
@@ -146,6 +146,7 @@ def run(orders: int, clients: int, seed: int) -> dict:
         "first_speech_s": round(listener.first_speech - first_post, 2) if listener.first_speech else None,
         "served_per_min": round(served / ((finished - first_post) / 60.0), 2),
         "served": served, "failed": sum(1 for r in rows.values() if r["status"] == "failed"), "lost": lost,
+        "unfinished": sum(1 for r in rows.values() if r["status"] not in FINAL),
         "orders": orders, "accepted": len(out["ids"]), "state_requests": len(out["states"]), "sentences_fetched": listener.spoken,
         "wall_s": round(finished - first_post, 1),
         "failures": sorted({r["cause"].split(":")[0] + ": " + r["target"] for r in rows.values() if r["status"] == "failed"}),
@@ -157,14 +158,17 @@ def main() -> None:
     parser.add_argument("--orders", type=int, default=20)
     parser.add_argument("--clients", type=int, default=4)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--limit-s", type=float, default=SAFETY_NET_S,
+                        help="stop waiting after this long (a safety net; unfinished orders are counted)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     arguments = parser.parse_args()
-    figures = run(arguments.orders, arguments.clients, arguments.seed)
+    figures = run(arguments.orders, arguments.clients, arguments.seed, arguments.limit_s)
     if arguments.json:
         print(json.dumps(figures))
         return
     print(f"orders {figures['orders']} from {arguments.clients} clients: served {figures['served']}, "
-          f"failed {figures['failed']}, lost {figures['lost']}, in {figures['wall_s']} s")
+          f"failed {figures['failed']}, unfinished {figures['unfinished']}, lost {figures['lost']}, "
+          f"in {figures['wall_s']} s")
     print(f"POST /orders: median {figures['post_median_ms']} ms, p95 {figures['post_p95_ms']} ms")
     print(f"GET /state while the robot works: median {figures['state_median_ms']} ms, p95 {figures['state_p95_ms']} ms "
           f"({figures['state_requests']} requests)")
