@@ -70,6 +70,12 @@ class Listener(threading.Thread):
         self.spoken = 0
 
     def run(self) -> None:
+        try:
+            self._follow()
+        except httpx.HTTPError:  # the server stopped at the end of the run
+            pass
+
+    def _follow(self) -> None:
         with httpx.Client(base_url=self.url, timeout=None) as client:
             with client.stream("GET", "/events") as stream:
                 for line in stream.iter_lines():
