@@ -108,23 +108,54 @@ class ArmPlanning:
         return tuple(names)
 
     # ------------------------------------------------------------ queries
-    def ik(self, pose: Pose, checker: CollisionChecker, *, seeds: Iterable | None = None, seed: int = 0) -> IKAnswer:
-        """A collision-free IK solution of ``pose``, or why there is none. ``seeds`` are
-        tried first, then ready, the current configuration and random ones drawn from
-        ``seed`` (so the answer does not depend on the queries before it)."""
-        rng = np.random.default_rng(seed)
-        solver = InverseKinematics(
+    def _solver(self, checker: CollisionChecker) -> InverseKinematics:
+        return InverseKinematics(
             self.robot.client, self.robot.body, self.robot.arm_joints, self.robot.ee_link, self.limits,
             ready_q=self.robot.ready_configuration, checker=checker,
         )
+
+    def _ik_seeds(self, seeds: Iterable | None, seed: int) -> list[np.ndarray]:
+        """``seeds``, then the current and ready configurations, then random ones from ``seed``."""
+        rng = np.random.default_rng(seed)
         extra = [rng.uniform(*self.limits) for _ in range(self.ik_random_seeds)]
         candidates = [np.asarray(s, float) for s in (seeds or [])]
-        candidates += [np.asarray(self.robot.ready_configuration, float), np.asarray(self.robot.arm_configuration())]
-        candidates += extra
+        candidates += [np.asarray(self.robot.arm_configuration()), np.asarray(self.robot.ready_configuration, float)]
+        return candidates + extra
+
+    def ik(self, pose: Pose, checker: CollisionChecker, *, seeds: Iterable | None = None, seed: int = 0) -> IKAnswer:
+        """A collision-free IK solution of ``pose``, or why there is none.
+
+        The solution nearest the first of ``seeds`` (else the current configuration) is
+        preferred (``InverseKinematics.solve``): it is tried first, with restarts around
+        it, then the current and ready configurations and random seeds drawn from
+        ``seed`` (so the answer does not depend on the queries before it)."""
+        solver = self._solver(checker)
+        candidates = self._ik_seeds(seeds, seed)
         with checker.preserved_state():
             checker.refresh()
             q = solver.solve(pose, seeds=candidates, collision_free=True)
-        report = solver.report
+        return self._answer(q, solver.report)
+
+    def ik_approach(self, first: Pose, second: Pose, checker: CollisionChecker, second_checker: CollisionChecker,
+                    *, seeds: Iterable | None = None, seed: int = 0) -> tuple[IKAnswer, IKAnswer]:
+        """IK answers for a move ``first`` -> ``second`` (pregrasp, grasp) on one IK branch:
+        a pregrasp from which the grasp is a short joint move, not a wrist flip away
+        (``InverseKinematics.solve_approach``). Seeds as in ``ik``. When no pair exists,
+        the answers say why (the pregrasp's, or the grasp's from the pregrasp)."""
+        solver = self._solver(checker)
+        candidates = self._ik_seeds(seeds, seed)
+        with checker.preserved_state(), second_checker.preserved_state():
+            checker.refresh()
+            second_checker.refresh()
+            pair = solver.solve_approach(first, second, seeds=candidates, second_checker=second_checker)
+        if pair is not None:
+            return IKAnswer(pair[0], 1), IKAnswer(pair[1], 1)
+        first_answer = self.ik(first, checker, seeds=seeds, seed=seed)
+        if first_answer.q is None:
+            return first_answer, IKAnswer(None)
+        return first_answer, self.ik(second, second_checker, seeds=[first_answer.q], seed=seed)
+
+    def _answer(self, q, report) -> IKAnswer:
         bodies = frozenset(report.colliding_bodies)
         return IKAnswer(q, report.reachable, self.names(bodies), bodies, tuple(report.solution_hits))
 
