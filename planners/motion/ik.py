@@ -32,8 +32,9 @@ from planners.motion.results import MotionResult, MotionStatus
 
 #: a solution within this of the reference on every joint is on its branch (rad)
 NEAR_RAD = math.pi / 2
-#: seeds perturbed around the reference before the others, and by how much (rad)
-RESTARTS = 4
+#: seeds perturbed around the reference before the others (none by default: a
+#: straight hand line steps from its previous waypoint), and by how much (rad)
+RESTARTS = 0
 RESTART_RAD = 0.15
 #: seeds tried after the first valid but far solution, for a nearer one
 SPARE_SEEDS = 3
@@ -292,6 +293,7 @@ class InverseKinematics:
         second_checker: CollisionChecker | None = None,
         near_rad: float = NEAR_RAD,
         collision_free: bool = True,
+        restarts: int = 4,
     ) -> tuple[np.ndarray, np.ndarray] | None:
         """(q_first, q_second) for a move ``first`` -> ``second`` (a pregrasp, then the
         grasp) that stays on one IK branch, or None.
@@ -316,7 +318,8 @@ class InverseKinematics:
                     continue
                 firsts.append(q1)
                 self.checker = second_checker if second_checker is not None else checker
-                q2 = self.solve(second, seeds=[q1], collision_free=collision_free, near_rad=near_rad)
+                q2 = self.solve(second, seeds=[q1], collision_free=collision_free, near_rad=near_rad,
+                                restarts=restarts)
                 if q2 is None:
                     continue
                 gap = float(np.max(np.abs(q2 - q1)))

@@ -26,6 +26,10 @@ from planners.motion.results import MotionResult, MotionStatus
 
 __all__ = ["ArmPlanning", "IKAnswer"]
 
+#: seeds perturbed around the reference of a goal IK query (``InverseKinematics.solve``);
+#: none: with 4 a tabletop pick chose another grasp configuration and the box slipped
+IK_RESTARTS = 0
+
 
 @dataclass
 class IKAnswer:
@@ -115,25 +119,26 @@ class ArmPlanning:
         )
 
     def _ik_seeds(self, seeds: Iterable | None, seed: int) -> list[np.ndarray]:
-        """``seeds``, then the current and ready configurations, then random ones from ``seed``."""
+        """``seeds``, then the ready and current configurations, then random ones from ``seed``."""
         rng = np.random.default_rng(seed)
         extra = [rng.uniform(*self.limits) for _ in range(self.ik_random_seeds)]
         candidates = [np.asarray(s, float) for s in (seeds or [])]
-        candidates += [np.asarray(self.robot.arm_configuration()), np.asarray(self.robot.ready_configuration, float)]
+        candidates += [np.asarray(self.robot.ready_configuration, float), np.asarray(self.robot.arm_configuration())]
         return candidates + extra
 
     def ik(self, pose: Pose, checker: CollisionChecker, *, seeds: Iterable | None = None, seed: int = 0) -> IKAnswer:
         """A collision-free IK solution of ``pose``, or why there is none.
 
         The solution nearest the first of ``seeds`` (else the current configuration) is
-        preferred (``InverseKinematics.solve``): it is tried first, with restarts around
-        it, then the current and ready configurations and random seeds drawn from
+        preferred (``InverseKinematics.solve``): it is tried first, then the ready and current configurations and random seeds drawn from
         ``seed`` (so the answer does not depend on the queries before it)."""
         solver = self._solver(checker)
         candidates = self._ik_seeds(seeds, seed)
         with checker.preserved_state():
             checker.refresh()
-            q = solver.solve(pose, seeds=candidates, collision_free=True)
+            reference = candidates[0] if seeds else np.asarray(self.robot.arm_configuration())
+            q = solver.solve(pose, seeds=candidates, reference=reference, collision_free=True,
+                             restarts=IK_RESTARTS)
         return self._answer(q, solver.report)
 
     def ik_approach(self, first: Pose, second: Pose, checker: CollisionChecker, second_checker: CollisionChecker,
