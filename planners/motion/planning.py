@@ -29,6 +29,9 @@ __all__ = ["ArmPlanning", "IKAnswer"]
 #: seeds perturbed around the reference of a goal IK query (``InverseKinematics.solve``);
 #: none: with 4 a tabletop pick chose another grasp configuration and the box slipped
 IK_RESTARTS = 0
+#: seeds tried past the first valid far solution: none, for the same reason (a release
+#: then dropped the box beside the basket); ``ik_approach`` is the way to a near pair
+IK_SPARE_SEEDS = 0
 
 
 @dataclass
@@ -138,7 +141,7 @@ class ArmPlanning:
             checker.refresh()
             reference = candidates[0] if seeds else np.asarray(self.robot.arm_configuration())
             q = solver.solve(pose, seeds=candidates, reference=reference, collision_free=True,
-                             restarts=IK_RESTARTS)
+                             restarts=IK_RESTARTS, spare_seeds=IK_SPARE_SEEDS)
         return self._answer(q, solver.report)
 
     def ik_approach(self, first: Pose, second: Pose, checker: CollisionChecker, second_checker: CollisionChecker,
