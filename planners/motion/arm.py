@@ -68,6 +68,13 @@ def seed_ompl(seed: int) -> None:
         ou.setLogLevel(level)
 
 
+def _count(name: str, value) -> int:
+    """``value`` as a whole number >= 1 (a count of passes or checks), else ValueError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or int(value) != value or value < 1:
+        raise ValueError(f"{name}: expected a whole number >= 1, got {value!r}")
+    return int(value)
+
+
 def _state_space(lower: np.ndarray, upper: np.ndarray) -> ob.RealVectorStateSpace:
     space = ob.RealVectorStateSpace(len(lower))
     bounds = ob.RealVectorBounds(len(lower))
@@ -152,10 +159,9 @@ class ArmMotionPlanner:
         self.max_checks, self.safety_time_s = validated(max_checks, safety_time_s)
         self.checker = checker
         self.simplify = simplify
-        self.simplify_checks, _ = validated(simplify_checks, safety_time_s)
-        if isinstance(simplify_passes, bool) or int(simplify_passes) != simplify_passes or simplify_passes < 1:
-            raise ValueError(f"simplify_passes: expected a whole number of passes >= 1, got {simplify_passes!r}")
-        self.simplify_passes = int(simplify_passes)
+        self.simplify_passes, self.simplify_checks = (_count(name, value) for name, value in
+                                                      (("simplify_passes", simplify_passes),
+                                                       ("simplify_checks", simplify_checks)))
         if range_fraction is not None and not range_fraction > 0:
             raise ValueError(f"range_fraction: expected a fraction > 0 or None, got {range_fraction!r}")
         self.range_fraction = range_fraction
