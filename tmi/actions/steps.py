@@ -250,11 +250,12 @@ def _on_one_branch(ctx, reached, step, goals, checker, q, run: ActionRun):
     previous, start, previous_checker = reached
     before = previous_checker.checks + checker.checks
     pre, grasp = ctx.motion.ik_approach(goals[previous.goal], goals[step.goal], previous_checker, checker,
-                                        seeds=[start], seed=run.query_seed())
+                                        seeds=[start], seed=run.side_seed("approach ik"))
     run.charge(previous_checker.checks + checker.checks - before)
     if pre.q is None or grasp.q is None or np.allclose(pre.q, q, atol=1e-6):
         return None
-    motion = ctx.motion.plan(start, pre.q, previous_checker, max_checks=run.query_checks(), seed=run.query_seed())
+    motion = ctx.motion.plan(start, pre.q, previous_checker, max_checks=run.query_checks(),
+                             seed=run.side_seed("approach pregrasp"))
     approach = ctx.motion.cartesian(pre.q, goals[step.goal], checker) if motion.solved else None
     if approach is None or not approach.solved:
         run.charge(motion.validity_checks + (approach.validity_checks if approach is not None else 0))
