@@ -32,6 +32,10 @@ IK_RESTARTS = 0
 #: seeds tried past the first valid far solution: none, for the same reason (a release
 #: then dropped the box beside the basket); ``ik_approach`` is the way to a near pair
 IK_SPARE_SEEDS = 0
+#: the TMI keeps OMPL's default planner range for now: with the range from the query
+#: (``planners.motion.simplify``) tests/e2e/test_scenarios.py's occluded-target order
+#: released coffee_can_1 21 cm from its slot (another carry path; cause not yet found)
+TMI_RANGE_FRACTION = None
 
 
 @dataclass
@@ -185,7 +189,7 @@ class ArmPlanning:
         seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only)."""
         planner = ArmMotionPlanner(checker, planner=self.planner_name, max_checks=max_checks, seed=seed,
                                    safety_time_s=safety_time_s, limits=self.limits,
-                                   certify_margin_m=self.certify_margin_m)
+                                   certify_margin_m=self.certify_margin_m, range_fraction=TMI_RANGE_FRACTION)
         return planner.plan(start, goal)
 
     def cartesian(self, start_q, goal: Pose, checker: CollisionChecker, *, step: float = 0.01) -> MotionResult:
