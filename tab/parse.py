@@ -16,6 +16,7 @@ noun-modifier link (``AN``: "coffee.s-AN-can.n") makes a compound noun "coffee c
 
 from __future__ import annotations
 
+import atexit
 import importlib.util
 import re
 import sys
@@ -78,6 +79,11 @@ _errors: deque[str] = deque(maxlen=20)  # the parser's latest error messages, fo
 def _keep_errors_only(info, _data) -> None:
     if info.severity_label in ("Fatal", "Error"):
         _errors.append(info.text.strip())
+
+
+# The binding's Dictionary.__del__ needs its C module: drop the cached dictionary at exit,
+# before the interpreter tears modules down (else "Exception ignored in Dictionary.__del__").
+atexit.register(lambda: _dictionary.cache_clear())
 
 
 @lru_cache(maxsize=1)
