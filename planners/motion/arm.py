@@ -175,6 +175,7 @@ class ArmMotionPlanner:
         self.planner_name = planner
         self.max_checks, self.safety_time_s = validated(max_checks, safety_time_s)
         self.checker = checker
+        self.validity = checker  # what OMPL asks; ``plan`` sets it per query from ``collision_model``
         self.simplify = simplify
         self.simplify_passes, self.simplify_checks = (_count(name, value) for name, value in
                                                       (("simplify_passes", simplify_passes),
