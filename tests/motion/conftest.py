@@ -65,3 +65,17 @@ def scene():
     built = build_panda_scene()
     yield built
     p.disconnect(built.client)
+
+
+@pytest.fixture(scope="session")
+def side_pose():
+    """``side_pose(centre, back)``: a horizontal side grasp of an item at ``centre`` on a
+    display of yaw 0 (gripper z along world -x), ``back`` metres out from it."""
+    from kb.geometry import Pose
+
+    def pose(centre, back):
+        rotation = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
+        matrix = np.eye(4)
+        matrix[:3, :3], matrix[:3, 3] = rotation, np.asarray(centre) + np.array([back, 0.0, 0.0])
+        return Pose.from_matrix(matrix)
+    return pose

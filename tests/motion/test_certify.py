@@ -150,15 +150,8 @@ def test_certification_is_counted_and_reproducible(graze):
 
 
 # ---------------------------------------------------------------- grocery queries
-def _side_pose(centre, back):
-    rotation = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])  # z along world -x (display yaw 0)
-    matrix = np.eye(4)
-    matrix[:3, :3], matrix[:3, 3] = rotation, np.asarray(centre) + np.array([back, 0.0, 0.0])
-    return Pose.from_matrix(matrix)
-
-
 @pytest.fixture(scope="module")
-def grocery():
+def grocery(side_pose):
     """Front-item pregrasp -> grasp (coffee_can_1) and ready -> a back-row pregrasp (level 1,
     the free back slot at y 0.36: the hand reaches between the front row's neighbours)."""
     with SimWorld("grocery") as world:
@@ -184,10 +177,10 @@ def grocery():
 
         ready = np.asarray(robot.ready_configuration, float)
         can = np.asarray(world.ground_truth_pose("coffee_can_1").position)
-        pre = solve(full, _side_pose(can, 0.10), [ready])
-        grasp = solve(near, _side_pose(can, 0.0), [pre])
+        pre = solve(full, side_pose(can, 0.10), [ready])
+        grasp = solve(near, side_pose(can, 0.0), [pre])
         back_slot = can + np.array([-0.18, 0.36, 0.0])
-        deep = solve(full, _side_pose(back_slot, 0.10), [ready])
+        deep = solve(full, side_pose(back_slot, 0.10), [ready])
         yield [("front pregrasp -> grasp", near, pre, grasp), ("ready -> back-row pregrasp", full, ready, deep)]
 
 

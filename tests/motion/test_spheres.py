@@ -22,13 +22,6 @@ from sim import SimWorld
 SAMPLES = 10_000
 
 
-def _side_pose(centre, back):
-    rotation = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])  # z along world -x (display yaw 0)
-    matrix = np.eye(4)
-    matrix[:3, :3], matrix[:3, 3] = rotation, np.asarray(centre) + np.array([back, 0.0, 0.0])
-    return Pose.from_matrix(matrix)
-
-
 @pytest.fixture(scope="module")
 def grocery():
     """The mobile Panda parked 0.5 m in front of grocery.yaml's display, as test_certify places it."""
@@ -49,7 +42,7 @@ def checkers(grocery):
 
 
 @pytest.fixture(scope="module")
-def samples(grocery, checkers):
+def samples(grocery, checkers, side_pose):
     """10,000 seeded configurations: half uniform in the joint limits, half around side
     pregrasps and grasps of the display's items (the arm among the shelf boards and items)."""
     exact, _ = checkers
@@ -64,7 +57,7 @@ def samples(grocery, checkers):
             centre = grocery.ground_truth_pose(item).position
             for back in (0.0, 0.1):
                 seeds = [robot.ready_configuration, *rng.uniform(lower, upper, (6, 7))]
-                q = ik.solve(_side_pose(centre, back), seeds=seeds)
+                q = ik.solve(side_pose(centre, back), seeds=seeds)
                 if q is not None:
                     anchors.append(q)
     assert len(anchors) >= 4, "test set-up: too few IK anchors near the shelf"
@@ -171,7 +164,7 @@ def test_held_object_spheres_follow_the_hand(grocery):
     assert not np.any(collides & ~alarm)
 
 
-def test_planning_with_spheres_returns_certified_paths_that_pass_the_fine_check(grocery, checkers):
+def test_planning_with_spheres_returns_certified_paths_that_pass_the_fine_check(grocery, checkers, side_pose):
     robot = grocery.robot
     exact, _ = checkers
     target = grocery.body_of("coffee_can_1")
@@ -184,10 +177,10 @@ def test_planning_with_spheres_returns_certified_paths_that_pass_the_fine_check(
     ready = np.asarray(robot.ready_configuration, float)
     with exact.preserved_state():
         seeds = [ready, *[rng.uniform(*robot.arm_limits()) for _ in range(20)]]
-        pre = ik.solve(_side_pose(can, 0.10), seeds=seeds, collision_free=True)
+        pre = ik.solve(side_pose(can, 0.10), seeds=seeds, collision_free=True)
         assert pre is not None, "test set-up: no IK for the pregrasp"
         grasp = InverseKinematics(grocery.client, robot.body, robot.arm_joints, robot.ee_link, robot.arm_limits(),
-                                  ready_q=pre, checker=near).solve(_side_pose(can, 0.0), seeds=[pre], collision_free=True)
+                                  ready_q=pre, checker=near).solve(side_pose(can, 0.0), seeds=[pre], collision_free=True)
         assert grasp is not None, "test set-up: no IK for the grasp"
     for checker, start, goal in ((exact, ready, pre), (near, pre, grasp)):
         runs = {model: ArmMotionPlanner(checker, seed=2, max_checks=12000, collision_model=model).plan(start, goal)
