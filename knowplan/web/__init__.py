@@ -1,6 +1,7 @@
 """The web front end (issue 14): orders from a page, the live plan, the knowledge graph, speech.
 
-One Engine runs in a background worker thread (``knowplan.web.worker``); the FastAPI app
+One Engine runs in a worker child process (``knowplan.web.child``, ``knowplan.web.worker``),
+so planning never holds the web process's GIL; the FastAPI app
 (``knowplan.web.app.create_app``) answers from a snapshot the worker publishes and from
 the SQLite order store, so no request waits on planning. ``knowplan serve`` starts it.
 """

@@ -3,15 +3,15 @@
     POST   /orders          {"item_class": "CoffeeCan"} or {"instance": "coffee_can_1"}, "priority": 10
     GET    /orders          every order, in the order they are served (priority, then arrival)
     DELETE /orders/{id}     cancel a waiting order (409 when it runs or has finished)
-    GET    /state           the worker's snapshot: catalogue, order, plan, failures, graph, speech
+    GET    /state           the worker's snapshot: catalogue, order, plan, failures, graph, speech, its pid
     GET    /graph           the knowledge graph (nodes, edges)
     GET    /report          the execution reports of the run so far, JSON Lines
     GET    /speech/{action} the WAV of an announced action's sentence (its number or its text)
     GET    /snapshots/{action}/{view}  the PNG of the robot camera or the overview after an action
     GET    /events          Server-Sent Events: one per published change
 
-Handlers never wait on planning: they read the store (SQLite) and the board the worker
-publishes. Safety: no CORS middleware (a page of another origin cannot read the API, nor
+Handlers never wait on planning: the Engine runs in a child process (``knowplan.web.child``);
+they read the store (SQLite) and the board the worker publishes. Safety: no CORS middleware (a page of another origin cannot read the API, nor
 send it JSON: that needs a preflight nobody answers); on loopback the Host header must be
 a loopback name (no DNS rebinding); with a token every request needs it.
 """
@@ -33,7 +33,7 @@ from knowplan.web.config import ServeConfig, is_loopback
 from knowplan.web.events import Board, event_stream
 from knowplan.web.speech import Speech, SpeechError
 from knowplan.web.store import OrderStore
-from knowplan.web.worker import Worker
+from knowplan.web.child import WorkerProcess
 
 STATIC = Path(__file__).parent / "static"
 LOOPBACK_NAMES = ["127.0.0.1", "localhost", "[::1]", "::1"]
@@ -65,7 +65,7 @@ class Services:
         self.recovered = self.store.recover()
         self.board = Board(data / "server.log")
         self.speech = Speech(data / "speech", mute=config.mute)
-        self.worker = Worker(config, self.store, self.board, self.speech)
+        self.worker = WorkerProcess(config, self.board)
         self.stopping = False
 
     def close(self) -> None:
@@ -162,7 +162,8 @@ def _add_view_routes(app: FastAPI, services: Services) -> None:
 
     @app.get("/state", summary="The worker's latest snapshot, with the orders")
     def get_state() -> dict[str, Any]:
-        return {**board.state(), "orders": store.all(), "mute": speech.mute, "recovered": services.recovered}
+        return {**board.state(), "orders": store.all(), "mute": speech.mute, "recovered": services.recovered,
+                "worker_pid": worker.pid}
 
     @app.get("/graph", summary="The knowledge graph: individuals and relations")
     def get_graph() -> dict[str, Any]:
@@ -189,6 +190,7 @@ def _add_view_routes(app: FastAPI, services: Services) -> None:
             raise HTTPException(500, str(error)) from None
         board.note_request("GET", f"/speech/{action} fetched", 200)  # before the worker may go on
         board.note_fetched(action)
+        worker.note_fetched(action)
         return FileResponse(path, media_type="audio/wav")
 
     @app.get("/snapshots/{action}/{view}", summary="The robot camera's image or the overview after an action",

@@ -1,6 +1,7 @@
 """What the worker publishes and the page follows: a state snapshot and a stream of events.
 
-The worker thread replaces the snapshot (under a lock) after every event; web handlers
+The worker's pump thread (``knowplan.web.child``) replaces the snapshot (under a lock)
+with every event the worker process sends; web handlers
 only read it, so no request waits on planning. Events are numbered; the page follows
 them by Server-Sent Events (``GET /events``) and re-reads ``GET /state`` on each, so a
 reload shows the same state as a page that watched all along.
@@ -15,6 +16,7 @@ from __future__ import annotations
 import asyncio
 import copy
 import json
+import multiprocessing
 import threading
 import time
 from collections import deque
@@ -36,10 +38,19 @@ class Board:
         self._seq = 0
         self._fetched: set[str] = set()
         self._fetched_signal = threading.Condition(self._lock)
-        self.listeners = 0  # open event streams (the worker waits for speech only if someone listens)
+        # open event streams: the worker (another process) waits for speech only if someone listens
+        self.listener_count = multiprocessing.get_context("spawn").Value("i", 0)
         self.log_path = Path(log_path)
         self.log_path.parent.mkdir(parents=True, exist_ok=True)
         self._log = self.log_path.open("a", encoding="utf-8")
+
+    @property
+    def listeners(self) -> int:
+        return self.listener_count.value
+
+    @listeners.setter
+    def listeners(self, count: int) -> None:
+        self.listener_count.value = count
 
     def close(self) -> None:
         with self._lock:

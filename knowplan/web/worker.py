@@ -1,4 +1,10 @@
-"""The one thread that owns the Engine: PyBullet, SWI-Prolog and the planners live here.
+"""The loop that owns the Engine: PyBullet, SWI-Prolog and the planners live here.
+
+It runs in a child process (``knowplan.web.child``), never in the web process: PyBullet,
+pyswip and OMPL hold the GIL while they work, and a web handler waiting on the GIL is a
+slow answer. The loop talks to the web process only through the ``board`` it is given
+(a ``ChildBoard``: every publish, sentence and "fetched?" goes over multiprocessing
+queues) and the SQLite store (its own connection).
 
 It builds the Engine, publishes the catalogue, then serves the order queue of the store
 one order at a time, highest priority first (FIFO among equals): an order is posted to
@@ -15,7 +21,7 @@ folder (JSON Lines, flushed per record), so a killed server keeps it.
 
 from __future__ import annotations
 
-import threading
+import os
 import traceback
 from pathlib import Path
 from typing import Any
@@ -23,7 +29,6 @@ from typing import Any
 from kb.errors import KnowplanError
 
 from knowplan.web.config import ServeConfig
-from knowplan.web.events import Board
 from knowplan.web.speech import Speech, SpeechError
 from knowplan.web.store import OrderStore
 from knowplan.web.views import catalogue, graph_view, plan_view
@@ -35,40 +40,26 @@ class _Stopping(BaseException):
     """Raised between actions when the server shuts down: the running order is interrupted."""
 
 
-class Worker(threading.Thread):
-    """Serves the store's orders with one Engine built and used in this thread only."""
+class Worker:
+    """Serves the store's orders with one Engine built and used in this process only.
 
-    def __init__(self, config: ServeConfig, store: OrderStore, board: Board, speech: Speech):
-        super().__init__(name="knowplan-worker", daemon=True)
+    ``wake`` and ``halt`` are events the web process sets (a new order; stop at the next
+    action boundary); ``board`` publishes, announces sentences and waits for fetches."""
+
+    def __init__(self, config: ServeConfig, store: OrderStore, board, speech: Speech, *, wake, halt):
         self.config, self.store, self.board, self.speech = config, store, board, speech
         self.reports_dir = Path(config.data_dir) / "reports"
         self.images_dir = Path(config.data_dir) / "images"
-        self._wake = threading.Event()
-        self._halt = threading.Event()
-        self._sentences: dict[str, str] = {}  # speech key (action number or action text) -> sentence
-        self._sentences_lock = threading.Lock()
+        self._wake, self._halt = wake, halt
+        self._parent = os.getppid()  # an orphan (the web process was killed) claims nothing more
         self._count = 0  # actions announced since the server started
         self._order: dict[str, Any] | None = None
         self._failures: list[dict[str, Any]] = []
         self.engine = None
 
-    # -- control from other threads ----------------------------------------------------
-    def wake(self) -> None:
-        """A new order was stored: look at the queue now."""
-        self._wake.set()
+    def _stopping(self) -> bool:
+        return self._halt.is_set() or os.getppid() != self._parent
 
-    def stop(self, timeout_s: float = 30.0) -> None:
-        """Interrupt at the next action boundary (the running order is marked interrupted)."""
-        self._halt.set()
-        self._wake.set()
-        if self.is_alive():
-            self.join(timeout_s)
-
-    def sentence_of(self, key: str) -> str | None:
-        with self._sentences_lock:
-            return self._sentences.get(key)
-
-    # -- the thread ------------------------------------------------------------------
     def run(self) -> None:
         from knowplan.engine import Engine
 
@@ -85,7 +76,7 @@ class Worker(threading.Thread):
             self.board.publish("ready", {}, status="idle", scene=engine.scene.name, home=engine.home,
                                catalogue=catalogue(engine.kb), graph=graph_view(engine.kb), plan=[], failures=[],
                                order=None, speaking=None)
-            while not self._halt.is_set():
+            while not self._stopping():
                 order = self.store.claim_next()
                 if order is None:
                     self._wake.wait(IDLE_POLL_S)
@@ -152,17 +143,16 @@ class Worker(threading.Thread):
         self.board.publish("order", {"id": order["id"], "status": status, "cause": cause},
                            status="idle", order=None, speaking=None)
 
-    # -- engine hooks (called in this thread, between actions) -------------------------
+    # -- engine hooks (called between actions) -------------------------
     def _before_action(self, action) -> None:
         """Speak, then act: the sentence is synthesised and announced before the action runs."""
-        if self._halt.is_set():
+        if self._stopping():
             raise _Stopping()
         self._count += 1
         key = str(self._count)
         audio = None
         if action.annotation and not self.speech.mute:
-            with self._sentences_lock:
-                self._sentences[key] = self._sentences[str(action)] = action.annotation
+            self.board.announce({key: action.annotation, str(action): action.annotation})
             try:
                 self.speech.wav(action.annotation)
                 audio = f"/speech/{key}"

@@ -17,6 +17,7 @@ import httpx
 import pytest
 
 from tests.web.conftest import free_port, order_row, wait_until
+from tests.web.test_process import is_gone
 
 
 def _serve(data_dir, log):
@@ -54,9 +55,11 @@ def test_a_killed_server_keeps_its_waiting_orders_and_its_report(tmp_path):
             wait_until(lambda: order_row(client, first["id"])["status"] == "running"
                        and any(r["type"] == "action" for r in _report_records(client)), "the first action")
             before = client.get("/report").text
+            worker = client.get("/state").json()["worker_pid"]
         finally:
             process.send_signal(signal.SIGKILL)
             process.wait(60)
+        wait_until(lambda: is_gone(worker), "the orphaned worker process to exit")  # no robot left running alone
 
         process, client = _serve(data, log)
         try:
