@@ -23,7 +23,6 @@ scenario was achieved, restocking included, since restocking is part of what it 
 from __future__ import annotations
 
 import argparse
-import os
 import re
 import runpy
 import sys
@@ -33,6 +32,7 @@ from pathlib import Path
 from kb.errors import BackendError, KnowplanError, shown
 from kb.paths import REPO_ROOT
 from knowplan.cli_tab import add_tab_parser
+from knowplan.quiet_import import import_pybullet_quietly
 
 BENCHMARKS_DIR = REPO_ROOT / "benchmarks"
 QUERY_PATTERN = re.compile(r"^\s*([a-z][a-zA-Z0-9_]*)\s*(?:\((.*)\))?\s*$")
@@ -45,7 +45,8 @@ BENCHMARK_NAME = re.compile(r"[a-z][a-z0-9_]*\Z")
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
     arguments = parser.parse_args(argv)
-    _import_pybullet_quietly()
+    if arguments.handler is not _run_serve:  # the web process never loads the physics (its worker child does)
+        import_pybullet_quietly()
     debug = getattr(arguments, "debug", False)
     try:
         return arguments.handler(arguments)
@@ -59,22 +60,6 @@ def main(argv: list[str] | None = None) -> int:
         _explain(f"internal error: {type(error).__name__}: {error}" + ("" if debug else " (use --debug for the traceback)"),
                  debug)
         return EXIT_INTERNAL
-
-
-def _import_pybullet_quietly() -> None:
-    """Import PyBullet with the C-level stderr closed: its build-time banner must not make a
-    one-line error two lines. Later imports find the module loaded and print nothing."""
-    if "pybullet" in sys.modules:
-        return
-    sys.stderr.flush()
-    saved = os.dup(2)
-    try:
-        with open(os.devnull, "w") as devnull:
-            os.dup2(devnull.fileno(), 2)
-            import pybullet  # noqa: F401
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
 
 
 def _explain(message: str, debug: bool) -> None:

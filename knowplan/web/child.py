@@ -161,10 +161,12 @@ def main(config: ServeConfig, parent: int, outbox, fetched, wake, halt, listener
     """The child process: build the Engine and serve the store until ``halt`` or the parent's death."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the whole group: the parent stops us
     threading.Thread(target=_exit_when_orphaned, args=(parent,), name="knowplan-orphan-watch", daemon=True).start()
+    from knowplan.quiet_import import import_pybullet_quietly
     from knowplan.web.speech import Speech
     from knowplan.web.store import OrderStore
     from knowplan.web.worker import Worker
 
+    import_pybullet_quietly()
     board = ChildBoard(outbox, fetched, listeners)
     store = None
     try:

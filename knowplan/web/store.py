@@ -1,9 +1,11 @@
 """The order queue, persisted in SQLite (``orders.sqlite3`` in the data folder).
 
 Every statement takes its values as bound parameters; no text of a request is ever
-formatted into SQL. One connection is shared by the web handlers (a thread pool) and the
-worker thread under one lock: SQLite serialises writes anyway, and the statements are
-short (no handler waits on planning).
+formatted into SQL. Two processes open the file: the web process (one connection shared
+by its handlers' thread pool under one lock) and the worker child (its own connection).
+Every write is one ``BEGIN IMMEDIATE`` transaction that reads the clock only once it holds
+SQLite's write lock, so the ``created`` and ``started`` times follow the order in which
+the writes happened: an order created before another was started was visible to it.
 
 Order states: ``waiting`` -> ``running`` -> ``served`` | ``failed`` (with a cause);
 ``waiting`` -> ``cancelled`` (DELETE); ``running`` -> ``interrupted`` when the server
@@ -17,11 +19,13 @@ from __future__ import annotations
 import sqlite3
 import threading
 import time
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 QUEUED = ("waiting", "interrupted")  # served at their turn
 FINAL = ("served", "failed", "cancelled")
+BUSY_TIMEOUT_S = 30.0  # how long a write waits for the other process's write to end
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS orders (
@@ -52,7 +56,8 @@ class OrderStore:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._lock = threading.Lock()
-        self._db = sqlite3.connect(str(self.path), check_same_thread=False, isolation_level=None)
+        self._db = sqlite3.connect(str(self.path), check_same_thread=False, isolation_level=None,
+                                   timeout=BUSY_TIMEOUT_S)
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute("PRAGMA synchronous=FULL")  # an accepted order survives a kill
         self._db.executescript(_SCHEMA)
@@ -61,9 +66,22 @@ class OrderStore:
         with self._lock:
             self._db.close()
 
+    @contextmanager
+    def _write(self):
+        """One write transaction, holding SQLite's write lock from its start (and this
+        process's lock); yields the time read under it."""
+        with self._lock:
+            self._db.execute("BEGIN IMMEDIATE")
+            try:
+                yield time.time()
+            except BaseException:
+                self._db.execute("ROLLBACK")
+                raise
+            self._db.execute("COMMIT")
+
     def recover(self) -> list[int]:
         """Orders a dead server left ``running``: marked ``interrupted`` (re-queued). Returns their ids."""
-        with self._lock:
+        with self._write():
             ids = [row[0] for row in self._db.execute("SELECT id FROM orders WHERE status = ?", ("running",))]
             self._db.execute("UPDATE orders SET status = ?, cause = ? WHERE status = ?",
                              ("interrupted", "the server stopped while this order ran; re-queued", "running"))
@@ -71,10 +89,10 @@ class OrderStore:
 
     def add(self, kind: str, target: str, priority: int) -> dict[str, Any]:
         """A new waiting order; returns its row."""
-        with self._lock:
+        with self._write() as now:
             cursor = self._db.execute(
                 "INSERT INTO orders (kind, target, priority, status, created) VALUES (?, ?, ?, ?, ?)",
-                (kind, target, priority, "waiting", time.time()))
+                (kind, target, priority, "waiting", now))
             return self._get(cursor.lastrowid)
 
     def get(self, order_id: int) -> dict[str, Any] | None:
@@ -92,24 +110,25 @@ class OrderStore:
 
     def cancel(self, order_id: int) -> tuple[bool, dict[str, Any] | None]:
         """Cancel a queued order: (True, row) if it was; (False, row or None) if it is not queued."""
-        with self._lock:
+        with self._write() as now:
             cursor = self._db.execute(
                 "UPDATE orders SET status = ?, finished = ? WHERE id = ? AND status IN (?, ?)",
-                ("cancelled", time.time(), order_id, *QUEUED))
+                ("cancelled", now, order_id, *QUEUED))
             return cursor.rowcount == 1, self._get(order_id)
 
     def claim_next(self) -> dict[str, Any] | None:
         """The next queued order (priority, then arrival), marked ``running``; None if none.
 
-        One statement picks and marks it, so a DELETE cannot cancel it half-way."""
-        with self._lock:
+        One write transaction picks and marks it, so a DELETE cannot cancel it half-way and
+        an order stored meanwhile (by the web process) is either seen or created later."""
+        with self._write() as now:
             row = self._db.execute(
                 f"{_SELECT} WHERE status IN (?, ?) ORDER BY priority DESC, id LIMIT 1", QUEUED).fetchone()
             if row is None:
                 return None
             cursor = self._db.execute(
                 "UPDATE orders SET status = ?, started = ?, attempts = attempts + 1 WHERE id = ? AND status IN (?, ?)",
-                ("running", time.time(), row[0], *QUEUED))
+                ("running", now, row[0], *QUEUED))
             return self._get(row[0]) if cursor.rowcount == 1 else None
 
     def note_goal(self, order_id: int, goal: str, item: str) -> None:
@@ -118,9 +137,9 @@ class OrderStore:
 
     def finish(self, order_id: int, status: str, cause: str = "") -> None:
         """A running order ends: ``served``, ``failed`` (with its cause) or ``interrupted``."""
-        with self._lock:
+        with self._write() as now:
             self._db.execute("UPDATE orders SET status = ?, cause = ?, finished = ? WHERE id = ? AND status = ?",
-                             (status, cause, None if status == "interrupted" else time.time(), order_id, "running"))
+                             (status, cause, None if status == "interrupted" else now, order_id, "running"))
 
     def queued_count(self) -> int:
         with self._lock:
