@@ -1,7 +1,7 @@
 """JSON views of the Engine for the page: catalogue, current plan, knowledge graph.
 
-Run in the worker thread only (they read the KB, which lives with PyBullet and SWI-Prolog
-in that thread); the results go onto the board as plain data. Nothing here names a class,
+Run in the worker process only (they read the KB, which lives with PyBullet and SWI-Prolog
+in that process); the results go onto the board as plain data. Nothing here names a class,
 an item or a furniture of a particular store: all comes from the KB.
 """
 
