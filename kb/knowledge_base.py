@@ -323,6 +323,19 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
                 self._beliefs.pop(obj, None)
                 self._op("forget", obj)
 
+    def remove_item(self, id: str) -> None:
+        """``id`` left the world (a customer took it away): the KB forgets it entirely, so
+        no rule, plan, order or restock sees it again. A held item cannot leave."""
+        with self._lock:
+            individual = self._individual(id, "item")
+            if not self.ontology.is_subclass(individual.cls, "Item"):
+                raise SceneError(f"remove_item({id!r}): a {individual.cls} is not an item")
+            if any(state.holding == id for state in self._hands.values()):
+                raise SceneError(f"remove_item({id!r}): the robot holds it")
+            self._op("remove", id, [Compound("/", (name, arity)) for name, arity in self._told.items()])
+            del self._individuals[id]
+            self._beliefs.pop(id, None)
+
     # ------------------------------------------------------------- queries
     def known_predicates(self) -> dict[str, int]:
         """Every predicate ask() accepts, name -> arity."""

@@ -12,7 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Callable
 
-from kb.errors import FaultConfigError, KnowplanError, OptionError, PlanNotFound, shown
+from kb.errors import DomainError, FaultConfigError, KnowplanError, OptionError, PlanNotFound, shown
 from kb.knowledge_base import KnowledgeBase
 from planners.actions import Action, Outcome
 from planners.manager import GoalReport, TaskManager
@@ -136,6 +136,17 @@ class Engine:
         queued = self.manager.order(item_class, to=to, **options)
         self._note_requested(queued)
         return queued
+
+    def hand_over(self, item: str) -> None:
+        """A customer takes ``item`` from the home place: it leaves the simulated world and
+        the KB (a later order of its class takes another instance, or finds none left).
+        DomainError if the KB does not believe it is on the home place or a goal wants it."""
+        if not isinstance(item, str) or not self.kb.holds("on_physical", item, self.home):
+            raise DomainError(f"hand_over: {shown(item)} is not on {self.home} (only a delivered item can be taken)")
+        if item in self.manager.wanted_items():
+            raise DomainError(f"hand_over: a queued goal still wants {item}")
+        self.world.remove_object(item)
+        self.kb.remove_item(item)
 
     def command(self, text: str, *, user=None, bank=None, on_step=None):
         """Serve a spoken command ("please bring me a coffee can"): classified by its verb,

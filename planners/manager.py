@@ -194,6 +194,10 @@ class TaskManager(GivingUp):
             shown.add(cls)
         return posted
 
+    def wanted_items(self) -> set[str]:
+        """The items a queued or running goal is about."""
+        return {e.goal.item for e in self._entries() if e.goal.item}
+
     def _entries(self) -> list[_Running]:
         return self.queue + ([self.current] if self.current else [])
 

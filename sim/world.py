@@ -173,6 +173,17 @@ class SimWorld:
         return [name for name, cls in self._classes.items() if name in self._sizes
                 and name not in {f.id for f in self.scene.furniture}]
 
+    def remove_object(self, name: str) -> None:
+        """Take a movable object out of the world (a customer took it away)."""
+        if name not in self.item_ids():
+            raise SceneError(f"remove_object: {name!r} is not a movable object; known: {', '.join(sorted(self.item_ids()))}")
+        if self.grasp_constraint is not None and self.grasped == name:
+            raise SceneError(f"remove_object: the robot holds {name!r}")
+        body = self._bodies.pop(name)
+        p.removeBody(body, physicsClientId=self.client)
+        del self._names[body], self._classes[name]
+        self._sizes.pop(name, None)
+
     def obstacle_bodies(self, exclude=()) -> list[int]:
         """Every body except the robot and the named ones (e.g. the held object)."""
         skip = {self.robot.body} | {self.body_of(name) if isinstance(name, str) else name for name in exclude}

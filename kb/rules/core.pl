@@ -225,6 +225,11 @@ kp_do(M, forget(O)) :-
     retractall(M:pose(O, _, _, _, _, _, _, _, _, _)),
     retractall(M:bottom_band(_, O)),
     retractall(M:top_band(_, O)).
+kp_do(M, remove(O, Declared)) :-       % O left the world (a customer took it): every fact naming it goes
+    kp_do(M, forget(O)),
+    forall(( ( kp_fact(N/A) ; member(N/A, Declared) ), A > 0, functor(H, N, A), M:H, once(( arg(_, H, X), X == O )) ),
+           retract(M:H)),
+    forall(( M:told(G), once(( arg(_, G, X), X == O )) ), retract(M:told(G))).
 kp_do(M, stock(O, F)) :-
     retractall(M:stock(O, _)),
     assertz(M:stock(O, F)).

@@ -238,3 +238,30 @@ def test_lookups(kb):
     assert kb.pose_of("robot_1").position[0] == pytest.approx(2.8)
     with pytest.raises(QueryError, match="Unknown individual 'nope'"):
         kb.class_of("nope")
+
+
+def test_a_removed_item_is_forgotten_by_every_rule(kb):
+    grocery(kb)
+    kb.tell("not_found", "coffee_can_1", "counter_1")
+    kb.declare_told("reserved_for", 2)
+    kb.tell("reserved_for", "coffee_can_1", "order_7")
+    kb.tell("occludes", "cookie_box_1", "coffee_can_1")
+    assert kb.ask("on_physical", "coffee_can_1", "display_1") == [{}]
+    kb.remove_item("coffee_can_1")
+    assert "coffee_can_1" not in kb.individuals(cls="Item")
+    assert kb.ask("on_physical", "O", "display_1") == [{"O": "cookie_box_1"}]
+    assert kb.ask("located", "O") == [{"O": "cookie_box_1"}] and kb.ask("believed_at", "coffee_can_1", "F") == []
+    assert kb.ask("not_found", "X", "Y") == [] and kb.ask("reserved_for", "X", "Y") == []
+    assert kb.ask("occludes", "X", "Y") == []
+    with pytest.raises(QueryError, match="Unknown item 'coffee_can_1'"):
+        kb.remove_item("coffee_can_1")
+
+
+def test_a_held_item_or_a_furniture_cannot_be_removed(kb):
+    grocery(kb)
+    kb.grasped("coffee_can_1", "hand_1", time=2.0)
+    with pytest.raises(SceneError, match="the robot holds it"):
+        kb.remove_item("coffee_can_1")
+    with pytest.raises(SceneError, match="is not an item"):
+        kb.remove_item("counter_1")
+    assert kb.ask("grasped_by", "coffee_can_1", "H") == [{"H": "hand_1"}]
