@@ -8,6 +8,7 @@
     knowplan backends                     the names each pluggable part accepts
     knowplan tab teach/list/path/retrieve taught tasks of the Test Action Bank (knowplan/cli_tab.py)
     knowplan serve [SCENE] [--host 127.0.0.1] [--port 8000] [--seed N] [--token T] [--data DIR] [--mute]
+                                          [--hand-over]
 
 Exit codes: 0 done; 1 not achieved; 2 bad input or an error that ended the run (one line
 ``knowplan: DomainError: ...``; a ``--report`` file still ends with its summary record,
@@ -111,6 +112,8 @@ def _parser() -> argparse.ArgumentParser:
     serve.add_argument("--token", help="every request must send 'Authorization: Bearer TOKEN' (or ?token=)")
     serve.add_argument("--data", default=".knowplan-serve", help="folder of the order queue, reports and speech")
     serve.add_argument("--mute", action="store_true", help="no spoken annotations")
+    serve.add_argument("--hand-over", action="store_true",
+                       help="a customer takes each served item from the counter (it leaves the world and the KB)")
     serve.set_defaults(handler=_run_serve)
     for command in (demo, plan, query, say, backends, bench, serve):  # --debug after the command works too
         command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
@@ -205,7 +208,7 @@ def _run_serve(arguments) -> int:
     from knowplan.web import serve
 
     return serve(scene=arguments.scene, host=arguments.host, port=_port(arguments.port), seed=_seed(arguments.seed),
-                 token=arguments.token, data_dir=arguments.data, mute=arguments.mute)
+                 token=arguments.token, data_dir=arguments.data, mute=arguments.mute, hand_over=arguments.hand_over)
 
 
 def _port(text: str):

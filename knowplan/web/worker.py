@@ -14,6 +14,9 @@ the Task Manager's queue. Before each action it synthesises the action's sentenc
 announces it (event ``speak``), and when a page listens it waits until the page fetched
 the sentence (at most ``speech_wait_s``): the robot speaks before it acts. After each
 action it publishes the plan, the failures and the knowledge graph (event ``action``).
+With ``hand_over`` a customer takes each served item from the home place
+(``Engine.hand_over``: it leaves the world and the KB; event ``hand_over``), so the counter
+never fills up and a class whose last instance was taken is sold out.
 
 Each order's execution report streams to ``reports/ORDER_ATTEMPT.jsonl`` in the data
 folder (JSON Lines, flushed per record), so a killed server keeps it.
@@ -120,9 +123,21 @@ class Worker:
         report = next((r for r in reversed(engine.manager.reports) if r.goal.seq == goal.seq), None)
         if report is not None and report.success:
             self._finish(order, "served", "")
+            if self.config.hand_over:
+                self._hand_over(engine, goal.item or order["target"])
         else:
             why = (report.reason or report.status.name) if report is not None else "the goal did not finish"
             self._finish(order, "failed", f"{report.status.name if report else 'UNFINISHED'}: {why}")
+
+    def _hand_over(self, engine, item: str) -> None:
+        """The customer takes the served item: it leaves the world and the KB, so the
+        catalogue and the graph change (a sold-out class can no longer be ordered)."""
+        try:
+            engine.hand_over(item)
+        except KnowplanError as error:  # e.g. it fell off the counter: it stays, the order is served
+            self.board.publish("hand_over_error", {"item": item, "message": str(error)})
+            return
+        self.board.publish("hand_over", {"item": item}, catalogue=catalogue(engine.kb), graph=graph_view(engine.kb))
 
     def _post(self, engine, order: dict[str, Any]):
         """The order as a goal of the Engine; its own checks name a bad value."""

@@ -37,10 +37,10 @@ class Running:
 
 
 def start_server(data_dir: Path, *, scene="grocery", host="127.0.0.1", token=None, mute=True,
-                 speech_wait_s=2.0) -> Running:
+                 speech_wait_s=2.0, hand_over=False) -> Running:
     port = free_port()
     config = check_serve_options(scene=scene, host=host, port=port, token=token, data_dir=data_dir, mute=mute,
-                                 speech_wait_s=speech_wait_s)
+                                 speech_wait_s=speech_wait_s, hand_over=hand_over)
     thread = ServerThread(config)
     thread.start()
     thread.wait_started()
