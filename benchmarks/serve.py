@@ -6,9 +6,12 @@ page does. Four clients each post their share of the orders (item classes drawn,
 from the catalogue the server lists) and poll ``GET /state`` four times a second until
 every order has finished. Prints the latency of ``POST /orders`` and ``GET /state``
 (median, p95) while the robot works, the time from the first order to the first spoken
-sentence, and orders served per minute.
+sentence, and orders served per minute. The server runs with ``--hand-over`` (a customer
+takes each served item from the counter, as in a store); ``--no-hand-over`` lets the
+counter fill up, and then orders fail once it has no free place.
 
-    PYTHONPATH=$PWD .venv/bin/python benchmarks/serve.py [--orders 20] [--clients 4] [--seed 0] [--limit-s S] [--json]
+    PYTHONPATH=$PWD .venv/bin/python benchmarks/serve.py [--orders 20] [--clients 4] [--seed 0] [--limit-s S]
+                                                       [--no-hand-over] [--json]
 """
 
 from __future__ import annotations
@@ -38,10 +41,11 @@ def free_port() -> int:
         return probe.getsockname()[1]
 
 
-def start_server(data_dir: Path, port: int, seed: int) -> subprocess.Popen:
+def start_server(data_dir: Path, port: int, seed: int, hand_over: bool) -> subprocess.Popen:
     env = {**os.environ, "PYTHONPATH": str(REPO_ROOT)}
     return subprocess.Popen([sys.executable, "-m", "knowplan.cli", "serve", "grocery", "--port", str(port),
-                             "--seed", str(seed), "--data", str(data_dir)], env=env,
+                             "--seed", str(seed), "--data", str(data_dir)] + (["--hand-over"] if hand_over else []),
+                            env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
@@ -110,11 +114,11 @@ def client_work(url: str, targets: list[str], done: threading.Event, out: dict, 
         out["ids"] += ids
 
 
-def run(orders: int, clients: int, seed: int, limit_s: float = SAFETY_NET_S) -> dict:
+def run(orders: int, clients: int, seed: int, limit_s: float = SAFETY_NET_S, hand_over: bool = True) -> dict:
     with tempfile.TemporaryDirectory(prefix="knowplan-serve-bench-") as folder:
         port = free_port()
         url = f"http://127.0.0.1:{port}"
-        process = start_server(Path(folder), port, seed)
+        process = start_server(Path(folder), port, seed, hand_over)
         try:
             state = wait_ready(url, process)
             listener = Listener(url)
@@ -166,9 +170,12 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--limit-s", type=float, default=SAFETY_NET_S,
                         help="stop waiting after this long (a safety net; unfinished orders are counted)")
+    parser.add_argument("--no-hand-over", action="store_true",
+                        help="customers never take served items (the counter fills up)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     arguments = parser.parse_args()
-    figures = run(arguments.orders, arguments.clients, arguments.seed, arguments.limit_s)
+    figures = run(arguments.orders, arguments.clients, arguments.seed, arguments.limit_s,
+                  hand_over=not arguments.no_hand_over)
     if arguments.json:
         print(json.dumps(figures))
         return
