@@ -19,6 +19,7 @@ a loopback name (no DNS rebinding); with a token every request needs it.
 from __future__ import annotations
 
 import hmac
+import json
 from contextlib import asynccontextmanager
 from pathlib import Path
 from typing import Any, Literal
@@ -37,6 +38,8 @@ from knowplan.web.child import WorkerProcess
 
 STATIC = Path(__file__).parent / "static"
 LOOPBACK_NAMES = ["127.0.0.1", "localhost", "[::1]", "::1"]
+# pre-encoded JSON answers (a snapshot is encoded once per version, not per request)
+_JSON_DOC = {200: {"content": {"application/json": {}}, "description": "JSON"}}
 
 
 class OrderIn(BaseModel):
@@ -137,9 +140,10 @@ def _add_order_routes(app: FastAPI, services: Services) -> None:
         worker.wake()
         return row
 
-    @app.get("/orders", summary="Every order, in serving order (priority, then arrival)")
-    def get_orders() -> list[dict[str, Any]]:
-        return store.all()
+    @app.get("/orders", summary="Every order, in serving order (priority, then arrival)", response_class=Response,
+             responses=_JSON_DOC)
+    def get_orders() -> Response:
+        return Response(store.all_json(), media_type="application/json")
 
     @app.delete("/orders/{order_id}", summary="Cancel a waiting order")
     def cancel_order(order_id: int) -> dict[str, Any]:
@@ -160,14 +164,19 @@ def _add_view_routes(app: FastAPI, services: Services) -> None:
         query = f"?token={services.config.token}" if services.config.token else ""  # URL-safe by its check
         return HTMLResponse((STATIC / "index.html").read_text(encoding="utf-8").replace("{{asset_query}}", query))
 
-    @app.get("/state", summary="The worker's latest snapshot, with the orders")
-    def get_state() -> dict[str, Any]:
-        return {**board.state(), "orders": store.all(), "mute": speech.mute, "recovered": services.recovered,
-                "worker_pid": worker.pid}
+    @app.get("/state", summary="The worker's latest snapshot, with the orders", response_class=Response,
+             responses=_JSON_DOC)
+    def get_state() -> Response:
+        extras = json.dumps({"mute": speech.mute, "recovered": services.recovered, "worker_pid": worker.pid})
+        # the snapshot's object, its last brace replaced by the orders and the extras
+        body = b"".join((board.state_json()[:-1], b',"orders":', store.all_json(), b",", extras[1:].encode()))
+        return Response(body, media_type="application/json")
 
-    @app.get("/graph", summary="The knowledge graph: individuals and relations")
-    def get_graph() -> dict[str, Any]:
-        return board.part("graph") or {"nodes": [], "edges": []}
+    @app.get("/graph", summary="The knowledge graph: individuals and relations", response_class=Response,
+             responses=_JSON_DOC)
+    def get_graph() -> Response:
+        graph = board.state_json("graph")
+        return Response(graph if graph != b"null" else b'{"nodes":[],"edges":[]}', media_type="application/json")
 
     @app.get("/report", summary="The execution reports of the run so far (JSON Lines)")
     def get_report() -> Response:

@@ -36,6 +36,7 @@ class Board:
         self._state: dict[str, Any] = {"status": "starting", "version": 0}
         self._events: deque[dict[str, Any]] = deque(maxlen=MAX_EVENTS)
         self._seq = 0
+        self._encoded: dict[str | None, tuple[int, bytes]] = {}  # part (None: all) -> (version, JSON)
         self._fetched: set[str] = set()
         self._fetched_signal = threading.Condition(self._lock)
         # open event streams: the worker (another process) waits for speech only if someone listens
@@ -80,13 +81,21 @@ class Board:
             return True
 
     # -- the handlers' side ----------------------------------------------------------
-    def state(self) -> dict[str, Any]:
-        with self._lock:
-            return copy.deepcopy(self._state)
-
     def part(self, key: str) -> Any:
         with self._lock:
             return copy.deepcopy(self._state.get(key))
+
+    def state_json(self, key: str | None = None) -> bytes:
+        """The snapshot (or its part ``key``) as JSON, encoded once per version: every
+        ``GET /state`` between two events shares one encoding instead of copying and
+        encoding the graph and the plan again (that was most of a request's time)."""
+        with self._lock:
+            cached = self._encoded.get(key)
+            if cached is None or cached[0] != self._seq:
+                value = self._state if key is None else self._state.get(key)
+                cached = (self._seq, json.dumps(value, separators=(",", ":")).encode())
+                self._encoded[key] = cached
+            return cached[1]
 
     def events_after(self, seq: int) -> list[dict[str, Any]]:
         with self._lock:

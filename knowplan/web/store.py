@@ -16,6 +16,7 @@ simulated world from the scene file).
 
 from __future__ import annotations
 
+import json
 import sqlite3
 import threading
 import time
@@ -61,6 +62,8 @@ class OrderStore:
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute("PRAGMA synchronous=FULL")  # an accepted order survives a kill
         self._db.executescript(_SCHEMA)
+        self._writes = 0  # this connection's commits; PRAGMA data_version counts the other process's
+        self._encoded: tuple[tuple[int, int], bytes] | None = None  # (versions, JSON of all())
 
     def close(self) -> None:
         with self._lock:
@@ -78,6 +81,7 @@ class OrderStore:
                 self._db.execute("ROLLBACK")
                 raise
             self._db.execute("COMMIT")
+            self._writes += 1
 
     def recover(self) -> list[int]:
         """Orders a dead server left ``running``: marked ``interrupted`` (re-queued). Returns their ids."""
@@ -106,7 +110,19 @@ class OrderStore:
     def all(self) -> list[dict[str, Any]]:
         """Every order, highest priority first, then by arrival (the order they are served in)."""
         with self._lock:
-            return [_as_dict(row) for row in self._db.execute(f"{_SELECT} ORDER BY priority DESC, id")]
+            return self._all()
+
+    def _all(self) -> list[dict[str, Any]]:
+        return [_as_dict(row) for row in self._db.execute(f"{_SELECT} ORDER BY priority DESC, id")]
+
+    def all_json(self) -> bytes:
+        """``all()`` as JSON, encoded again only when an order changed (here or in the
+        worker's process: SQLite's data_version tells)."""
+        with self._lock:
+            versions = (self._db.execute("PRAGMA data_version").fetchone()[0], self._writes)
+            if self._encoded is None or self._encoded[0] != versions:
+                self._encoded = (versions, json.dumps(self._all(), separators=(",", ":")).encode())
+            return self._encoded[1]
 
     def cancel(self, order_id: int) -> tuple[bool, dict[str, Any] | None]:
         """Cancel a queued order: (True, row) if it was; (False, row or None) if it is not queued."""
@@ -132,7 +148,7 @@ class OrderStore:
             return self._get(row[0]) if cursor.rowcount == 1 else None
 
     def note_goal(self, order_id: int, goal: str, item: str) -> None:
-        with self._lock:
+        with self._write():
             self._db.execute("UPDATE orders SET goal = ?, item = ? WHERE id = ?", (goal, item, order_id))
 
     def finish(self, order_id: int, status: str, cause: str = "") -> None:
