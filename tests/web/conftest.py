@@ -4,8 +4,12 @@ what the tests assert are states, codes and rows, never durations."""
 
 from __future__ import annotations
 
+import os
 import socket
+import subprocess
+import sys
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,6 +50,37 @@ def start_server(data_dir: Path, *, scene="grocery", host="127.0.0.1", token=Non
     thread.wait_started()
     headers = {"Authorization": f"Bearer {token}"} if token else {}
     return Running(f"http://127.0.0.1:{port}", thread, data_dir, headers)
+
+
+@contextmanager
+def serving(data_dir: Path, **options):
+    """A client of a server (in a thread) whose Engine is built; the server stops after."""
+    running = start_server(data_dir, **options)
+    with running.client() as client:
+        wait_ready(client)
+        yield client
+    running.thread.stop()
+
+
+def spawn_cli_server(data_dir: Path, log) -> tuple[subprocess.Popen, httpx.Client]:
+    """``knowplan serve grocery --mute`` as a real child process, and a client of it once it
+    answers (its Engine may still be starting)."""
+    port = free_port()
+    process = subprocess.Popen([sys.executable, "-m", "knowplan.cli", "serve", "grocery", "--port", str(port),
+                                "--data", str(data_dir), "--mute"], stdout=log, stderr=subprocess.STDOUT,
+                               env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    client = httpx.Client(base_url=f"http://127.0.0.1:{port}", timeout=30)
+
+    def answers():
+        if process.poll() is not None:
+            pytest.fail(f"the server exited with {process.returncode}")
+        try:
+            return client.get("/orders").status_code == 200
+        except httpx.TransportError:
+            return False
+
+    wait_until(answers, "the server to answer")
+    return process, client
 
 
 def wait_until(check, what: str, *, poll_s: float = 0.2, safety_net_s: float = SAFETY_NET_S):

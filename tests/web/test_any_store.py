@@ -8,18 +8,15 @@ import pytest
 
 from sim.scene import load_scene
 
-from tests.web.conftest import start_server, wait_final, wait_ready
+from tests.web.conftest import serving, wait_final
 
 SCENE = Path(__file__).resolve().parents[1] / "e2e" / "scenes" / "renamed_store.yaml"
 
 
 @pytest.fixture(scope="module")
 def client(tmp_path_factory):
-    running = start_server(tmp_path_factory.mktemp("renamed"), scene=SCENE)
-    with running.client() as client:
-        wait_ready(client)
+    with serving(tmp_path_factory.mktemp("renamed"), scene=SCENE) as client:
         yield client
-    running.thread.stop()
 
 
 def test_the_catalogue_of_a_renamed_store_is_its_own(client):

@@ -6,16 +6,13 @@ from __future__ import annotations
 
 import pytest
 
-from tests.web.conftest import start_server, wait_final, wait_ready, wait_until
+from tests.web.conftest import serving, wait_final, wait_until
 
 
 @pytest.fixture(scope="module")
 def client(tmp_path_factory):
-    running = start_server(tmp_path_factory.mktemp("hand_over"), hand_over=True)
-    with running.client() as api:
-        wait_ready(api)
+    with serving(tmp_path_factory.mktemp("hand_over"), hand_over=True) as api:
         yield api
-    running.thread.stop()
 
 
 def _instances(state):

@@ -7,36 +7,12 @@ again at its turn, by a world rebuilt from the scene file); waiting orders keep 
 from __future__ import annotations
 
 import json
-import os
 import signal
 import sqlite3
-import subprocess
-import sys
 
-import httpx
-import pytest
 
-from tests.web.conftest import free_port, order_row, wait_until
+from tests.web.conftest import order_row, spawn_cli_server, wait_until
 from tests.web.test_process import is_gone
-
-
-def _serve(data_dir, log):
-    port = free_port()
-    process = subprocess.Popen([sys.executable, "-m", "knowplan.cli", "serve", "grocery", "--port", str(port),
-                                "--data", str(data_dir), "--mute"], stdout=log, stderr=subprocess.STDOUT,
-                               env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    client = httpx.Client(base_url=f"http://127.0.0.1:{port}", timeout=30)
-
-    def answers():
-        if process.poll() is not None:
-            pytest.fail(f"the server exited with {process.returncode}")
-        try:
-            return client.get("/orders").status_code == 200
-        except httpx.TransportError:
-            return False
-
-    wait_until(answers, "the server to answer")
-    return process, client
 
 
 def _report_records(client):
@@ -46,7 +22,7 @@ def _report_records(client):
 def test_a_killed_server_keeps_its_waiting_orders_and_its_report(tmp_path):
     data = tmp_path / "data"
     with open(tmp_path / "server.out", "wb") as log:
-        process, client = _serve(data, log)
+        process, client = spawn_cli_server(data, log)
         try:
             wait_until(lambda: client.get("/state").json()["status"] != "starting", "the engine")
             first = client.post("/orders", json={"item_class": "CoffeeCan"}).json()
@@ -61,7 +37,7 @@ def test_a_killed_server_keeps_its_waiting_orders_and_its_report(tmp_path):
             process.wait(60)
         wait_until(lambda: is_gone(worker), "the orphaned worker process to exit")  # no robot left running alone
 
-        process, client = _serve(data, log)
+        process, client = spawn_cli_server(data, log)
         try:
             rows = {row["id"]: row for row in client.get("/orders").json()}
             assert rows[first["id"]]["status"] in ("interrupted", "running")  # re-queued: it may run again already

@@ -5,14 +5,11 @@ from __future__ import annotations
 
 import os
 import signal
-import subprocess
-import sys
 from pathlib import Path
 
-import httpx
 import pytest
 
-from tests.web.conftest import free_port, order_row, wait_until
+from tests.web.conftest import order_row, spawn_cli_server, wait_until
 
 
 def loaded_libraries(pid: int) -> str:
@@ -32,20 +29,11 @@ def is_gone(pid: int) -> bool:
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
     data = tmp_path_factory.mktemp("process")
-    port = free_port()
     with open(data / "server.out", "wb") as log:
-        process = subprocess.Popen([sys.executable, "-m", "knowplan.cli", "serve", "grocery", "--port", str(port),
-                                    "--data", str(data / "data"), "--mute"], stdout=log, stderr=subprocess.STDOUT,
-                                   env={**os.environ, "PYTHONUNBUFFERED": "1"})
-        client = httpx.Client(base_url=f"http://127.0.0.1:{port}", timeout=30)
+        process, client = spawn_cli_server(data / "data", log)
 
         def ready():
-            if process.poll() is not None:
-                pytest.fail(f"the server exited with {process.returncode}")
-            try:
-                state = client.get("/state").json()
-            except httpx.TransportError:
-                return None
+            state = client.get("/state").json()
             return state if state["status"] != "starting" else None
 
         try:
