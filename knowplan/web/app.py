@@ -198,7 +198,6 @@ def _add_view_routes(app: FastAPI, services: Services) -> None:
         except SpeechError as error:
             raise HTTPException(500, str(error)) from None
         board.note_request("GET", f"/speech/{action} fetched", 200)  # before the worker may go on
-        board.note_fetched(action)
         worker.note_fetched(action)
         return FileResponse(path, media_type="audio/wav")
 

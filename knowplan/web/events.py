@@ -29,7 +29,7 @@ KEEPALIVE_S = 15.0
 
 
 class Board:
-    """The published state, the numbered events, the server log and who fetched what speech."""
+    """The published state, the numbered events, the server log and the number of open streams."""
 
     def __init__(self, log_path: str | Path):
         self._lock = threading.Lock()
@@ -37,8 +37,6 @@ class Board:
         self._events: deque[dict[str, Any]] = deque(maxlen=MAX_EVENTS)
         self._seq = 0
         self._encoded: dict[str | None, tuple[int, bytes]] = {}  # part (None: all) -> (version, JSON)
-        self._fetched: set[str] = set()
-        self._fetched_signal = threading.Condition(self._lock)
         # open event streams: the worker (another process) waits for speech only if someone listens
         self.listener_count = multiprocessing.get_context("spawn").Value("i", 0)
         self.log_path = Path(log_path)
@@ -69,17 +67,6 @@ class Board:
             self._write(f"event {kind} {json.dumps(payload or {}, sort_keys=True)}")
             return self._seq
 
-    def wait_fetched(self, key: str, timeout_s: float) -> bool:
-        """Wait until a client fetched the speech ``key`` (or the time-out); True if it did."""
-        deadline = time.monotonic() + timeout_s
-        with self._fetched_signal:
-            while key not in self._fetched:
-                left = deadline - time.monotonic()
-                if left <= 0:
-                    return False
-                self._fetched_signal.wait(left)
-            return True
-
     # -- the handlers' side ----------------------------------------------------------
     def part(self, key: str) -> Any:
         with self._lock:
@@ -109,11 +96,6 @@ class Board:
     def note_request(self, method: str, path: str, status: int) -> None:
         with self._lock:
             self._write(f"request {method} {path} {status}")
-
-    def note_fetched(self, key: str) -> None:
-        with self._fetched_signal:
-            self._fetched.add(key)
-            self._fetched_signal.notify_all()
 
     def _write(self, line: str) -> None:
         if not self._log.closed:
