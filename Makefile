@@ -28,7 +28,7 @@ test: setup
 	$(PY) -m pytest -q -n 2 --dist loadfile
 
 serve: setup
-	$(VENV)/bin/knowplan serve grocery
+	$(VENV)/bin/knowplan serve grocery --hand-over
 
 bench: setup
 	@for f in benchmarks/*.py; do echo "== $$f"; $(PY) $$f || exit 1; done
