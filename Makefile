@@ -30,8 +30,16 @@ test: setup
 serve: setup
 	$(VENV)/bin/knowplan serve grocery
 
-bench: setup
-	@for f in benchmarks/*.py; do echo "== $$f"; $(PY) $$f || exit 1; done
+# the side-by-side motion benchmark's peer (pybullet-planning) is the optional `peers` extra;
+# benchmarks/_*.py are helper modules, not benchmarks
+PEERS  := $(VENV)/.peers-installed
+
+$(PEERS): $(STAMP)
+	$(PY) -m pip install -q -e '.[peers]'
+	@touch $@
+
+bench: setup $(PEERS)
+	@for f in benchmarks/[a-z]*.py; do echo "== $$f"; $(PY) $$f || exit 1; done
 
 clean:
 	rm -rf $(VENV) .pytest_cache
