@@ -19,7 +19,9 @@ Per planner and query set: ``success_claimed`` (every segment returned a path),
 ``success_validated`` (and the judge passed every one), ``median_s`` / ``p95_s`` (planning
 seconds of a query, all segments, failures included), ``path_rad`` (median joint-space
 length of the validated queries' paths), ``checks_per_s`` (validity checks per planning
-second; the peer's counted by wrapping its collision function).
+second; the peer's counted by wrapping its collision function); besides them
+``path_ratio_to_peer`` (median of our length over the peer's, on the query seeds both got
+validated), check counts and the ``not_validated`` queries.
 
 By default each of our queries first checks the straight joint-space segment
 (``try_direct``); ``--no-direct`` sends every query through OMPL, as MoveIt would.
@@ -61,6 +63,7 @@ SUMMARY_FIELDS = ("success_validated", "success_claimed", "median_s", "p95_s", "
 class Outcome:
     """One query planned once: did every segment return a path, did the judge pass them all."""
 
+    key: str  # "query name #rep"
     claimed: bool
     validated: bool
     seconds: float
@@ -94,12 +97,21 @@ def summary(outcomes: list[Outcome]) -> dict:
         "queries": len(outcomes),
         "median_checks": statistics.median(checks),
         "p95_checks": _p95(checks),
+        "not_validated": [o.key for o in outcomes if not o.validated],
     }
 
 
-def run_query(plan_segment, query, seed: int, judge: PathJudge) -> Outcome:
+def path_ratio(ours: list[Outcome], peer: list[Outcome]) -> float | None:
+    """Median of our path length over the peer's, over the queries (and seeds) both got validated."""
+    theirs = {o.key: o.length_rad for o in peer if o.validated and o.length_rad > 0}
+    ratios = [o.length_rad / theirs[o.key] for o in ours if o.validated and o.key in theirs]
+    return statistics.median(ratios) if ratios else None
+
+
+def run_query(plan_segment, query, rep: int, judge: PathJudge) -> Outcome:
     """Plan ``query``'s segments in turn (stop at the first without a path), judge each path."""
     seconds, checks, length, claimed, validated = 0.0, 0, 0.0, True, True
+    seed = query_seed(query.name, rep)
     for segment in query.segments:
         path, spent_s, spent_checks = plan_segment(segment, seed)
         seconds, checks = seconds + spent_s, checks + spent_checks
@@ -108,7 +120,7 @@ def run_query(plan_segment, query, seed: int, judge: PathJudge) -> Outcome:
             break
         length += path_length_rad(path)
         validated = validated and judge.valid(path, segment.obstacles, start=segment.start, goal=segment.goal)
-    return Outcome(claimed, validated, seconds, checks, length)
+    return Outcome(f"{query.name} #{rep}", claimed, validated, seconds, checks, length)
 
 
 class OurPlanner:
@@ -140,19 +152,21 @@ def peer_segment_planner(peer: PeerPlanner):
 
 
 def run_all(planners: dict, queries: dict, reps: int, judge: PathJudge, progress) -> dict:
-    """{planner: {set: summary}} and the raw times (for --plot)."""
-    results, times = {}, {}
+    """{planner: {set: summary}} (with ``path_ratio_to_peer`` when the peer ran) and the raw times (for --plot)."""
+    outcomes = {}
     for label, plan_segment in planners.items():
-        results[label] = {}
         for kind, kind_queries in queries.items():
-            outcomes = []
+            outcomes[(label, kind)] = []
             for query in kind_queries:
                 for rep in range(reps):
-                    outcomes.append(run_query(plan_segment, query, query_seed(query.name, rep), judge))
+                    outcomes[(label, kind)].append(run_query(plan_segment, query, rep, judge))
                     progress.update(1)
-            results[label][kind] = summary(outcomes)
-            times[(label, kind)] = [o.seconds for o in outcomes]
-    return results, times
+    results = {label: {} for label in planners}
+    for (label, kind), done in outcomes.items():
+        results[label][kind] = summary(done)
+        if PEER_NAME in planners and label != PEER_NAME:
+            results[label][kind]["path_ratio_to_peer"] = path_ratio(done, outcomes[(PEER_NAME, kind)])
+    return results, {key: [o.seconds for o in done] for key, done in outcomes.items()}
 
 
 def plot(times: dict, path: str) -> None:
@@ -259,12 +273,17 @@ def print_table(report: dict) -> None:
     for kind, items in report["no_ik"].items():
         print(f"{kind}: no collision-free IK for {', '.join(items)}")
     print(f"{'planner':20s} {'set':6s} {'validated':>9s} {'claimed':>8s} {'median s':>9s} {'p95 s':>8s} "
-          f"{'path rad':>8s} {'checks/s':>9s} {'med checks':>10s}")
+          f"{'path rad':>8s} {'/ peer':>6s} {'checks/s':>9s} {'med checks':>10s}")
     for label, by_set in report["results"].items():
         for kind, r in by_set.items():
             print(f"{label:20s} {kind:6s} {_cell(r['success_validated'], '.3f'):>9s} {_cell(r['success_claimed'], '.3f'):>8s} "
                   f"{_cell(r['median_s'], '.4f'):>9s} {_cell(r['p95_s'], '.3f'):>8s} {_cell(r['path_rad'], '.2f'):>8s} "
+                  f"{_cell(r.get('path_ratio_to_peer'), '.2f'):>6s} "
                   f"{_cell(r['checks_per_s'], '.0f'):>9s} {_cell(r.get('median_checks'), '.0f'):>10s}")
+    for label, by_set in report["results"].items():
+        for kind, r in by_set.items():
+            if r.get("not_validated"):
+                print(f"{label} {kind} not validated: {', '.join(r['not_validated'])}")
 
 
 if __name__ == "__main__":
