@@ -29,7 +29,7 @@ By default each of our queries first checks the straight joint-space segment
 (certification stays exact). Without the ``peers`` extra installed the peer's rows are left
 out and the output says so.
 
-    python benchmarks/motion.py [--reps 20] [--json] [--plot FILE] [--no-direct] [--max-checks N]
+    python benchmarks/motion.py [--reps 3] [--json] [--plot FILE] [--no-direct] [--max-checks N]
         [--collision-model spheres|exact] [--planners RRTConnect,PRM] [--sets front,deep,cross]
         [--cross N] [--peer-max-time-s S] [--no-peer]
 """
@@ -198,7 +198,7 @@ def _names(text: str | None, known: list[str], what: str) -> list[str]:
 
 def arguments(argv):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--reps", type=int, default=20, help="seeds per query (default 20)")
+    parser.add_argument("--reps", type=int, default=3, help="seeds per query (default 3)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--plot", metavar="FILE", help="save a box plot of the planning times")
     parser.add_argument("--no-direct", action="store_true",
