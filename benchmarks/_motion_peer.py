@@ -11,9 +11,10 @@ disabled_collisions, ..., **kwargs)`` does, read from 0.6.1's source, and how it
   does. ``attachments`` (held objects) are empty: no query here carries an object.
 - ``self_collisions=True`` tests moving links against fixed ones and moving pairs with
   different planned ancestors, less direct parent/child pairs and ``disabled_collisions``.
-  Its pairs include some our checker and the judge skip (e.g. the Panda's link7 and hand,
-  joined through the shapeless link8, which touch at every configuration); those are passed
-  as ``disabled_collisions``, so the peer tests exactly the judge's self-collision pairs.
+  On the mobile Panda its pairs between links with collision shapes are exactly the judge's
+  (52; our ``CollisionChecker`` has the same); the others (64) involve a link without a
+  shape, can never collide, and are passed as ``disabled_collisions`` (that only saves calls),
+  so the peer tests the judge's self-collision pairs.
 - The rest of ``**kwargs`` goes to ``birrt`` (``random_restarts`` over ``rrt_connect``, then
   ``smooth_path``): ``max_time`` is **wall-clock seconds** (``time.time()``) for the whole
   call, planning and smoothing; ``max_iterations`` (default 20 per attempt), ``restarts``
