@@ -151,7 +151,7 @@ def peer_segment_planner(peer: PeerPlanner):
     return plan
 
 
-def run_all(planners: dict, queries: dict, reps: int, judge: PathJudge, progress) -> dict:
+def run_all(planners: dict, queries: dict, reps: int, judge: PathJudge, progress) -> tuple[dict, dict]:
     """{planner: {set: summary}} (with ``path_ratio_to_peer`` when the peer ran) and the raw times (for --plot)."""
     outcomes = {}
     for label, plan_segment in planners.items():
