@@ -19,6 +19,8 @@ Self-collision pairs need only no penetration (the checker uses no margin for th
 
 from __future__ import annotations
 
+import contextlib
+
 from dataclasses import dataclass, field
 from typing import Sequence
 
@@ -61,6 +63,25 @@ class MotionBounds:
         return self.radius[i] * only_a + self.radius[j] * only_b
 
 
+@contextlib.contextmanager
+def _canonical_pose(client: int, body: int, infos: dict):
+    """Every joint of ``body`` at 0 (clipped into its limits), restored after. The bounds
+    below read world-aligned AABBs, whose size depends on the links' orientation: measured
+    at one fixed pose they are the same for every query, whatever the robot did before
+    (measured at the current pose, a query's check count depended on the queries before it)."""
+    joints = [j for j, info in infos.items() if info[2] != p.JOINT_FIXED]
+    saved = p.getJointStates(body, joints, physicsClientId=client)
+    for j in joints:
+        lower, upper = infos[j][8], infos[j][9]
+        p.resetJointState(body, j, float(np.clip(0.0, lower, upper)) if lower <= upper else 0.0,
+                          physicsClientId=client)
+    try:
+        yield
+    finally:
+        for j, state in zip(joints, saved):
+            p.resetJointState(body, j, state[0], state[1], physicsClientId=client)
+
+
 def motion_bounds(checker: CollisionChecker) -> MotionBounds:
     """The checker's ``MotionBounds``, computed once per checker (body, joints, held object).
 
@@ -77,7 +98,7 @@ def motion_bounds(checker: CollisionChecker) -> MotionBounds:
     infos = {j: p.getJointInfo(body, j, physicsClientId=client) for j in range(p.getNumJoints(body, physicsClientId=client))}
     parent = {j: info[16] for j, info in infos.items()}
     prismatic = {j for j, info in infos.items() if info[2] == p.JOINT_PRISMATIC}
-    with checker.preserved_state():
+    with checker.preserved_state(), _canonical_pose(client, body, infos):
         checker.set_configuration(checker.configuration())  # places the held object
         origin = {j: np.asarray(p.getLinkState(body, j, computeForwardKinematics=True, physicsClientId=client)[4])
                   for j in infos}

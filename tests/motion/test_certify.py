@@ -72,6 +72,19 @@ def test_motion_bounds_grow_towards_the_shoulder_and_vanish_for_distal_joints(sc
     assert motion_bounds(checker) is motion_bounds(checker)
 
 
+def test_motion_bounds_do_not_depend_on_where_the_robot_is_when_they_are_measured(scene):
+    first = scene.checker()
+    first.set_configuration(scene.ready_q)
+    at_ready = motion_bounds(first).radius
+    elsewhere = scene.checker()
+    turned = np.array(scene.ready_q, dtype=float)
+    turned[0] += 0.9  # the arm turned about its first joint: its links' world AABBs change size
+    with elsewhere.preserved_state():
+        elsewhere.set_configuration(turned)
+        assert np.array_equal(motion_bounds(elsewhere).radius, at_ready)
+        assert np.allclose(elsewhere.configuration(), turned)  # measuring leaves the robot where it was
+
+
 def test_clearance_is_a_counted_check_and_agrees_with_validity(scene):
     checker = scene.checker()
     before = checker.checks
