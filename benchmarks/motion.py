@@ -53,7 +53,7 @@ from benchmarks._motion_peer import DEFAULT_PEER_MAX_TIME_S, PEER_NAME, PeerPlan
 from benchmarks._motion_queries import QUERY_SETS, build_queries  # noqa: E402
 from benchmarks._motion_validate import PathJudge, path_length_rad  # noqa: E402
 from benchmarks._motion_world import World, display_shelf, front_items, park_in_front, side_grasp  # noqa: E402,F401
-from planners.motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker, motion_bounds, planner_names  # noqa: E402
+from planners.motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker, planner_names  # noqa: E402
 from planners.motion.arm import COLLISION_MODELS, DEFAULT_COLLISION_MODEL  # noqa: E402
 
 SUMMARY_FIELDS = ("success_validated", "success_claimed", "median_s", "p95_s", "path_rad", "checks_per_s")
@@ -135,12 +135,6 @@ class OurPlanner:
         if obstacles not in self._checkers:
             robot = self.robot
             checker = CollisionChecker(robot.client, robot.body, robot.arm_joints, obstacles=list(obstacles))
-            # certification's per-checker motion bounds are measured at the configuration the
-            # checker holds when first asked (links' world boxes turn with them): fixing it at
-            # ready keeps a query's check count independent of the queries run before it
-            with checker.preserved_state():
-                checker.set_configuration(robot.ready_configuration)
-                motion_bounds(checker)
             self._checkers[obstacles] = checker
         return self._checkers[obstacles]
 
