@@ -1,15 +1,16 @@
-"""The sphere collision model: a conservative, vectorised filter in front of the exact checker.
+"""The sphere collision model: a conservative, compiled filter in front of the exact checker.
 
 ``SphereChecker`` wraps a ``CollisionChecker`` (the same robot, planned joints, obstacles,
 held object, margins and self-collision pairs) and answers ``is_valid(q)`` from spheres:
 the robot's links as stored sphere sets (``planners.motion.spheres_build``; every point of
 a link's collision geometry lies inside its spheres), the held object as the cells of its
-bounding boxes, the static bodies as boxes and cylinders (``planners.motion.primitives``),
-forward kinematics in numpy (``planners.motion.kinematics``). Because the spheres contain
-the robot, "free" from the spheres is free for PyBullet too; "colliding" may be a false
-alarm (the spheres bulge out of the links by millimetres to centimetres), so such a
-configuration is asked of the exact checker. ``is_valid`` therefore gives the exact
-checker's answers, faster where the robot is clear of everything.
+bounding boxes, the static bodies as boxes and cylinders (``planners.motion.primitives``).
+One compiled call per configuration (``planners.motion.sphere_kernel``) does the forward
+kinematics and the tests; where spheres touch, the link's convex hull is tried against
+the primitive (or the other link's hull) with separating axes before an alarm is raised.
+Because spheres and hulls contain the robot, "free" is free for PyBullet too; an alarm may
+be false, so it is settled by PyBullet for the alarmed link and body (or link pair) only.
+``is_valid`` therefore gives the exact checker's answers, faster.
 
 What stays exact: links no planned joint moves (the mobile base, ``panda_link0``) are
 checked against the obstacles once per ``refresh()`` with PyBullet, and their boxes are
@@ -28,30 +29,19 @@ from typing import Sequence
 import numpy as np
 import pybullet as p
 
-from planners.motion.collision import CollisionChecker
-from planners.motion.kinematics import JointChain
-from planners.motion.collision import _box, _overlap
-from planners.motion.primitives import Primitives, body_primitives, shape_primitive, signed_distance
+from planners.motion import sphere_kernel as kernel
 from planners.motion.certify import motion_bounds
-from planners.motion.pair_tables import pair_table, stack_tables
+from planners.motion.collision import CollisionChecker, _box, _overlap
+from planners.motion.kinematics import JointChain
+from planners.motion.pair_tables import pair_table
+from planners.motion.primitives import Primitives, body_primitives, signed_distance
+from planners.motion.sphere_layout import GroupArrays, box_cells, held_group, link_group, pack, table_arrays
 from planners.motion.spheres_build import link_name, robot_name, spheres_for
 
-NEVER = -1e9  # threshold of a pair that is never checked
-HELD_CELLS = 3  # the held object's box is cut into cells of at most 1/3 of its largest extent
+__all__ = ["SphereChecker", "box_cells", "PAD_M"]
 
-
-def _transform(matrix: np.ndarray, points: np.ndarray) -> np.ndarray:
-    return points @ matrix[:3, :3].T + matrix[:3, 3]
-
-
-def box_cells(half: np.ndarray, cells: int = HELD_CELLS) -> np.ndarray:
-    """Spheres (k, 4) circumscribing the cells of a box of half extents ``half`` (its centre at 0)."""
-    size = float(np.max(2 * half)) / cells
-    counts = np.maximum(1, np.ceil(2 * half / size).astype(int))
-    step = 2 * half / counts
-    axes = [-half[i] + step[i] * (np.arange(counts[i]) + 0.5) for i in range(3)]
-    centres = np.array(np.meshgrid(*axes, indexing="ij")).reshape(3, -1).T
-    return np.column_stack([centres, np.full(len(centres), float(np.linalg.norm(step / 2)))])
+NEVER = 2 * kernel.NEVER  # threshold of a pair that is never checked
+PAD_M = 0.004  # hull tests: beyond PyBullet's collision margins (1 mm per convex shape)
 
 
 def _joint_limits(client: int, body: int, joints) -> tuple[np.ndarray, np.ndarray]:
@@ -79,62 +69,29 @@ class SphereChecker:
         self.refresh()
 
     # ------------------------------------------------------------ set-up
-    def _link_spheres(self, link: int) -> np.ndarray:
-        entry = self.data["links"][link_name(self.client, self.body, link)]
-        spheres = np.asarray(entry["spheres"], float)
-        frame_from_link = self.chain.frame_from_link[link]
-        return np.column_stack([_transform(frame_from_link, spheres[:, :3]), spheres[:, 3]])
-
-    def _held_spheres(self) -> np.ndarray:
-        """The held object's shapes as cell spheres, in the frame of the link holding it."""
-        held = self.exact.held
-        link_from_object = held.link_from_object.matrix()
-        frame_from_object = self.chain.frame_from_link[held.link] @ link_from_object
-        rows = []
-        object_pose = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))  # shapes in the object's (base inertial) frame
-        for shape in p.getCollisionShapeData(held.body, -1, physicsClientId=self.client):
-            rotation, centre, half, _ = shape_primitive(shape, object_pose)
-            cells = box_cells(half)
-            object_points = cells[:, :3] @ rotation.T + centre
-            rows.append(np.column_stack([_transform(frame_from_object, object_points), cells[:, 3]]))
-        return np.vstack(rows)
-
     def _build_groups(self) -> None:
-        """One group per moving link (and the held object): spheres padded to a common count."""
+        """One group per moving link (and the held object), laid out for the kernel."""
         self.groups: list = list(self.moving)
-        sets = [self._link_spheres(link) for link in self.moving]
-        frames = [self.chain.frame_of[link] for link in self.moving]
+        groups = [link_group(self.client, self.body, self.chain, link,
+                             np.asarray(self.data["links"][link_name(self.client, self.body, link)]["spheres"], float))
+                  for link in self.moving]
         if self.exact.held is not None:
             self.groups.append(None)  # the held object
-            sets.append(self._held_spheres())
-            frames.append(self.chain.frame_of[self.exact.held.link])
-        width = max(len(s) for s in sets)
-        self.local = np.zeros((len(sets), width, 3))
-        self.radius = np.full((len(sets), width), NEVER)  # padding: a sphere that reaches nothing
-        self.bound_centre = np.zeros((len(sets), 3))
-        self.bound_radius = np.zeros(len(sets))
-        for g, spheres in enumerate(sets):
-            self.local[g, : len(spheres)] = spheres[:, :3]
-            self.local[g, len(spheres):] = spheres[0, :3]
-            self.radius[g, : len(spheres)] = spheres[:, 3]
-            centre = (spheres[:, :3].min(axis=0) + spheres[:, :3].max(axis=0)) / 2
-            self.bound_centre[g] = centre
-            self.bound_radius[g] = float(np.max(np.linalg.norm(spheres[:, :3] - centre, axis=1) + spheres[:, 3]))
-        self.group_frame = np.array(frames, int)
+            groups.append(held_group(self.client, self.chain, self.exact.held))
+        self.layout = GroupArrays(groups)
+        self.bound_centre, self.bound_radius = self.layout.bound_centre, self.layout.bound_radius
 
     def _build_self_pairs(self) -> None:
         """Robot-robot and held-robot pairs the exact checker checks, as sphere pairs, or (a
         pair that only one or two planned joints move apart) as an exact distance table."""
         exact = self.exact
         checked = {tuple(sorted(pair)) for pair in exact.self_pairs}
-        touch = exact._held_touch
         spheres, tables = [], []
         for a in range(len(self.groups)):
             for b in range(a + 1, len(self.groups)):
                 la, lb = self.groups[a], self.groups[b]
                 if la is None or lb is None:
-                    link = lb if la is None else la
-                    if link not in touch:
+                    if (lb if la is None else la) not in exact._held_touch:
                         spheres.append((a, b, exact.margin))
                 elif tuple(sorted((la, lb))) in checked:
                     table = self._table(la, lb)
@@ -142,11 +99,12 @@ class SphereChecker:
                         spheres.append((a, b, 0.0))
                     elif np.min(table.bound) < 0.0:  # a table that never drops below 0 proves the pair apart
                         tables.append((la, lb, table))
-        self.pair_a = np.array([a for a, _, _ in spheres], int)
-        self.pair_b = np.array([b for _, b, _ in spheres], int)
+        self.pair_a = np.array([a for a, _, _ in spheres], np.int64)
+        self.pair_b = np.array([b for _, b, _ in spheres], np.int64)
         self.pair_threshold = np.array([t for _, _, t in spheres], float)
         self.tables = tables
-        self._stacked = stack_tables([table for _, _, table in tables]) if tables else []
+        self._table_arrays = table_arrays([(self.groups.index(la), self.groups.index(lb), table)
+                                           for la, lb, table in tables])
         self.pair_links = [(self.groups[a], self.groups[b], t) for a, b, t in spheres]
         self.pair_links += [(la, lb, 0.0) for la, lb, _ in tables]
 
@@ -197,20 +155,43 @@ class SphereChecker:
             own = own.concat(body_primitives(self.client, self.body, [link], owner=("link", link)))
         obstacles = obstacles.subset(self._within_reach(obstacles))
         self.primitives = obstacles.concat(own)
-        self._reach_sum = self.bound_radius[:, None] + self.primitives.radius()[None, :]
+        self.threshold = self._thresholds(len(obstacles), own)
+        self.blocked = self._fixed_links_blocked()
+        self._arguments = self._kernel_arguments()
+
+    def _thresholds(self, obstacle_count: int, own: Primitives) -> np.ndarray:
+        """(G, P) distances below which group g and primitive k collide (``NEVER``: not checked)."""
+        exact = self.exact
         checked = {tuple(sorted(pair)) for pair in exact.self_pairs}
         threshold = np.full((len(self.groups), len(self.primitives)), NEVER)
         for g, link in enumerate(self.groups):
-            threshold[g, : len(obstacles)] = exact.held_margin if link is None else exact.margin
+            threshold[g, :obstacle_count] = exact.held_margin if link is None else exact.margin
             for k, owner in enumerate(own.owner):
                 other = owner[1]
                 if link is None:
-                    ok = other not in exact._held_touch
-                    threshold[g, len(obstacles) + k] = exact.margin if ok else NEVER
+                    threshold[g, obstacle_count + k] = exact.margin if other not in exact._held_touch else NEVER
                 elif tuple(sorted((link, other))) in checked:
-                    threshold[g, len(obstacles) + k] = 0.0
-        self.threshold = threshold
-        self.blocked = self._fixed_links_blocked()
+                    threshold[g, obstacle_count + k] = 0.0
+        return threshold
+
+    def _kernel_arguments(self) -> tuple[np.ndarray, np.ndarray]:
+        """The kernel's two buffers (``sphere_kernel.SLOTS_F``/``SLOTS_I``), scratch included."""
+        chain, prims, groups = self.chain, self.primitives, len(self.groups)
+        layout = self.layout
+        arrays = {
+            "parent": chain.parent_frame, "from_joint": chain.parent_from_joint[:, :3, :], "axes": chain.axes,
+            "prismatic": chain.prismatic, "prim_rotation": prims.rotation, "prim_centre": prims.centre,
+            "prim_half": prims.half, "prim_cylinder": prims.cylinder, "prim_radius": prims.radius(),
+            "threshold": self.threshold, "pair_a": self.pair_a, "pair_b": self.pair_b,
+            "pair_threshold": self.pair_threshold, "params": np.array([PAD_M]),
+            "frames": np.zeros((len(self.joints), 3, 4)), "centres": np.zeros_like(layout.local),
+            "bounds": np.zeros((groups, 3)), "points": np.zeros((layout.hull_vertices.shape[1], 3)),
+            "work": np.zeros(48), "placed": np.zeros(groups), **layout.arrays(), **self._table_arrays,
+        }
+        self._out = np.zeros(groups * len(prims) + len(self.pair_links), np.uint8)
+        self._obstacle = self._out[: groups * len(prims)].reshape(groups, len(prims))
+        self._pairs = self._out[groups * len(prims):]
+        return pack(arrays, kernel.SLOTS_F, kernel.SLOTS_I)
 
     def _within_reach(self, prims: Primitives) -> np.ndarray:
         """(P,) bool: primitives the moving links (and held object) can come near. With only
@@ -238,50 +219,20 @@ class SphereChecker:
         return False
 
     # ------------------------------------------------------------ checks
-    def sphere_centres(self, q) -> tuple[np.ndarray, np.ndarray]:
-        """World centres (N, G, K, 3) of every group's spheres and (N, G, 3) of their bounds."""
-        frames = self.chain.poses(q)[:, self.group_frame]  # (N, G, 4, 4)
-        rotation, translation = frames[..., :3, :3], frames[..., :3, 3]
-        transposed = rotation.swapaxes(-1, -2)
-        centres = self.local @ transposed + translation[:, :, None, :]  # G small matmuls, not G*K
-        bounds = (self.bound_centre[:, None, :] @ transposed)[:, :, 0, :] + translation
-        return centres, bounds
+    def alarm_count(self, q) -> int:
+        """The sphere test of one configuration: the number of alarms (0 proves it free);
+        the alarms are left in ``self._obstacle`` (G, P) and ``self._pairs``."""
+        return kernel.check_configuration(np.asarray(q, float), *self._arguments, self._out)
 
     def alarms(self, q) -> tuple[np.ndarray, np.ndarray]:
         """Sphere alarms at configurations ``q`` (N, F): (N,) bool "may touch an obstacle" and
         (N, pairs) bool "this robot-robot (or held-robot) pair may touch". No alarm is a proof
         of freedom; an alarm may be false (the spheres are larger than the links)."""
-        q = np.atleast_2d(np.asarray(q, float))
-        obstacle = np.full(len(q), bool(self.blocked))
-        pairs = np.zeros((len(q), len(self.pair_links)), bool)
-        for positions, stacked in self._stacked:
-            pairs[:, len(self.pair_a) + np.asarray(positions)] = stacked.lower_bounds(q) < 0.0
-        centres, bounds = self.sphere_centres(q)
-        prims = self.primitives
-        if len(prims) and not self.blocked:
-            # 1: link bounds against the primitives' bounding spheres; 2: against the primitives
-            gap = np.linalg.norm(bounds[:, :, None, :] - prims.centre, axis=3) - self._reach_sum
-            n, g, k = np.nonzero(gap < self.threshold)
-            if len(n):
-                near = signed_distance(bounds[n, g], prims.rotation[k], prims.centre[k], prims.half[k], prims.cylinder[k])
-                close = near - self.bound_radius[g] < self.threshold[g, k]
-                n, g, k = n[close], g[close], k[close]
-            if len(n):
-                d = signed_distance(centres[n, g], prims.rotation[k][:, None], prims.centre[k][:, None],
-                                    prims.half[k][:, None], prims.cylinder[k][:, None])
-                touching = (d - self.radius[g] < self.threshold[g, k][:, None]).any(axis=1)
-                obstacle[n[touching]] = True
-        if len(self.pair_a):
-            a, b = self.pair_a, self.pair_b
-            gap = np.linalg.norm(bounds[:, a] - bounds[:, b], axis=2) - self.bound_radius[a] - self.bound_radius[b]
-            n, k = np.nonzero(gap < self.pair_threshold)
-            if len(n):
-                ga, gb = a[k], b[k]
-                d = np.linalg.norm(centres[n, ga][:, :, None, :] - centres[n, gb][:, None, :, :], axis=3)
-                d = d - self.radius[ga][:, :, None] - self.radius[gb][:, None, :]
-                touching = (d < self.pair_threshold[k][:, None, None]).any(axis=(1, 2))
-                pairs[n[touching], k[touching]] = True
-        return obstacle, pairs
+        q = np.ascontiguousarray(np.atleast_2d(np.asarray(q, float)))
+        obstacle = np.zeros(len(q), np.uint8)
+        pairs = np.zeros((len(q), len(self.pair_links)), np.uint8)
+        kernel.check_many(q, *self._arguments, self._out, obstacle, pairs)
+        return obstacle.astype(bool) | bool(self.blocked), pairs.astype(bool)
 
     def spheres_collide(self, q) -> np.ndarray:
         """(N,) bool: any sphere alarm at configurations ``q`` (False proves the configuration free)."""
@@ -290,49 +241,53 @@ class SphereChecker:
 
     def is_valid(self, q: Sequence[float]) -> bool:
         """The exact checker's answer at ``q``: from the spheres when they clear it; else from
-        PyBullet, for the whole robot (an obstacle alarm) or for the alarmed pairs only."""
-        self.stats.checks += 1
+        PyBullet, for the alarmed links, bodies and pairs only."""
         began = time.perf_counter()
-        obstacle, pairs = self.alarms(q)
+        alarmed = self.alarm_count(q)
         self.sphere_seconds += time.perf_counter() - began
-        return self._settle(q, obstacle[0], pairs[0])
+        if self.blocked:
+            return self.exact.is_valid(q)  # counts its check itself
+        self.stats.checks += 1
+        return not alarmed or self._settle(q)
 
     def states_valid(self, configurations: np.ndarray, budget=None) -> bool:
-        """Are all ``configurations`` (N, F) valid (the exact checker's answers)? One vectorised
-        sphere test for all, then a walk in the given order that asks PyBullet where the
-        spheres raised an alarm and stops at the first invalid one. Each state walked is one
-        check and passes ``budget`` (a ``CheckBudget``) like a single check would."""
-        configurations = np.atleast_2d(np.asarray(configurations, float))
-        began = time.perf_counter()
-        obstacle, pairs = self.alarms(configurations)
-        alarm = obstacle | pairs.any(axis=1)
-        self.sphere_seconds += time.perf_counter() - began
-        for row, q in enumerate(configurations):
-            if budget is None:
-                self.stats.checks += 1
-                valid = not alarm[row] or self._settle(q, obstacle[row], pairs[row])
-            else:
-                valid = budget.check(lambda: self._count(not alarm[row] or self._settle(q, obstacle[row], pairs[row])))
+        """Are all ``configurations`` (N, F) valid (the exact checker's answers)? Walked in the
+        given order, stopping at the first invalid one. Each state walked is one check and
+        passes ``budget`` (a ``CheckBudget``) like a single check would."""
+        for q in np.atleast_2d(np.asarray(configurations, float)):
+            valid = self.is_valid(q) if budget is None else budget.check(lambda: self.is_valid(q))
             if not valid:
                 return False
         return True
 
-    def _count(self, valid: bool) -> bool:
-        self.stats.checks += 1
-        return valid
-
-    def _settle(self, q, obstacle_alarm: bool, pair_alarms: np.ndarray) -> bool:
-        """PyBullet's answer where the spheres raised an alarm (no alarm: free)."""
-        if obstacle_alarm:
-            self.fallbacks += 1
-            self.stats.checks -= 1  # the exact checker counts this configuration itself
-            return self.exact.is_valid(q)
-        alarmed = np.flatnonzero(pair_alarms)
-        if not len(alarmed):
-            return True
+    def _settle(self, q) -> bool:
+        """PyBullet's answer for the alarms ``alarm_count(q)`` left (the others are proven apart)."""
         self.fallbacks += 1
         self.exact.set_configuration(q)
-        return not any(self._pair_touching(k) for k in alarmed)
+        owners = self.primitives.owner
+        asked = set()
+        for g, k in zip(*np.nonzero(self._obstacle)):
+            target = (int(g), owners[k])
+            if target not in asked:
+                asked.add(target)
+                if self._group_touching(self.groups[g], owners[k]):
+                    return False
+        return not any(self._pair_touching(int(k)) for k in np.flatnonzero(self._pairs))
+
+    def _group_touching(self, link, owner) -> bool:
+        """PyBullet's answer for one group (a link, or the held object: None) and one owner of
+        primitives (an obstacle body, or ("link", L) a robot link no planned joint moves)."""
+        exact, client = self.exact, self.client
+        if isinstance(owner, tuple):
+            other = owner[1]
+            if link is None:
+                return bool(p.getClosestPoints(exact.held.body, self.body, exact.margin, linkIndexB=other,
+                                               physicsClientId=client))
+            return bool(p.getClosestPoints(self.body, self.body, 0.0, linkIndexA=link, linkIndexB=other,
+                                           physicsClientId=client))
+        if link is None:
+            return bool(p.getClosestPoints(exact.held.body, owner, exact.held_margin, physicsClientId=client))
+        return bool(p.getClosestPoints(self.body, owner, exact.margin, linkIndexA=link, physicsClientId=client))
 
     def _pair_touching(self, k: int) -> bool:
         """PyBullet's answer for one checked pair at the current configuration (the exact checker's distances)."""
