@@ -199,7 +199,7 @@ def _hulls_apart(floats, ints, a, b, gap):
 
 
 @njit(cache=True)
-def _obstacle_alarms(floats, ints, out) -> int:
+def _obstacle_alarms(floats, ints, out, stop) -> int:
     frames, group_frame = _view(floats, ints, FRAMES), _view(ints, ints, GROUP_FRAME)
     local, radius, counts = _view(floats, ints, LOCAL), _view(floats, ints, RADIUS), _view(ints, ints, SPHERE_COUNT)
     bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
@@ -217,7 +217,6 @@ def _obstacle_alarms(floats, ints, out) -> int:
         bx, by, bz = bounds[3 * g], bounds[3 * g + 1], bounds[3 * g + 2]
         frame = frames[12 * group_frame[g]:12 * group_frame[g] + 12]
         for k in range(primitives):
-            out[g * primitives + k] = 0
             limit = threshold[g * primitives + k]
             if limit <= NEVER:
                 continue
@@ -244,6 +243,8 @@ def _obstacle_alarms(floats, ints, out) -> int:
                                                          cyl, limit + pad, work):
                 out[g * primitives + k] = 1
                 alarms += 1
+                if stop:
+                    return alarms
     return alarms
 
 
@@ -286,13 +287,12 @@ def _spheres_touch(floats, ints, a, b, limit) -> bool:
 
 
 @njit(cache=True)
-def _pair_alarms(floats, ints, q, out, start) -> int:
+def _pair_alarms(floats, ints, q, out, start, stop) -> int:
     bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
     pair_a, pair_b, pair_threshold = _view(ints, ints, PAIR_A), _view(ints, ints, PAIR_B), _view(floats, ints, PAIR_THRESHOLD)
     pad = _view(floats, ints, PARAMS)[0]
     alarms = 0
     for s in range(pair_a.shape[0]):
-        out[start + s] = 0
         a, b, limit = pair_a[s], pair_b[s], pair_threshold[s]
         dx, dy, dz = bounds[3 * a] - bounds[3 * b], bounds[3 * a + 1] - bounds[3 * b + 1], bounds[3 * a + 2] - bounds[3 * b + 2]
         reach = bound_radius[a] + bound_radius[b] + limit
@@ -301,11 +301,13 @@ def _pair_alarms(floats, ints, q, out, start) -> int:
         if _spheres_touch(floats, ints, a, b, limit) and not _hulls_apart(floats, ints, a, b, limit + pad):
             out[start + s] = 1
             alarms += 1
-    return alarms + _table_alarms(floats, ints, q, out, start + pair_a.shape[0])
+            if stop:
+                return alarms
+    return alarms + _table_alarms(floats, ints, q, out, start + pair_a.shape[0], stop)
 
 
 @njit(cache=True)
-def _table_alarms(floats, ints, q, out, start) -> int:
+def _table_alarms(floats, ints, q, out, start, stop) -> int:
     """Exact distance tables (lower bounds on a joint grid); a negative cell is tried with the hulls."""
     columns, shape = _view(ints, ints, TABLE_COLUMNS), _view(ints, ints, TABLE_SHAPE)
     offset, values = _view(ints, ints, TABLE_OFFSET), _view(floats, ints, TABLE_VALUES)
@@ -324,14 +326,19 @@ def _table_alarms(floats, ints, q, out, start) -> int:
             flat += index * stride
             stride *= shape[2 * t + axis]
         hit = values[offset[t] + flat] < 0.0 and not _hulls_apart(floats, ints, groups[2 * t], groups[2 * t + 1], pad)
-        out[start + t] = 1 if hit else 0
-        alarms += 1 if hit else 0
+        if hit:
+            out[start + t] = 1
+            alarms += 1
+            if stop:
+                return alarms
     return alarms
 
 
 @njit(cache=True)
-def check_configuration(q, floats, ints, out) -> int:
-    """The sphere test of one configuration ``q``; returns the number of alarms (0: free)."""
+def check_configuration(q, floats, ints, out, stop) -> int:
+    """The sphere test of one configuration ``q``; returns the number of alarms (0: free).
+    ``stop``: return at the first alarm (the rest of ``out`` stays 0)."""
+    out[:] = 0
     frames, work = _view(floats, ints, FRAMES), _view(floats, ints, WORK)
     forward_kinematics(q, _view(ints, ints, PARENT), _view(floats, ints, FROM_JOINT), _view(floats, ints, AXES),
                        _view(ints, ints, PRISMATIC), frames, work)
@@ -342,7 +349,10 @@ def check_configuration(q, floats, ints, out) -> int:
         f = 12 * group_frame[g]
         _apply(frames[f:f + 12], centre[3 * g], centre[3 * g + 1], centre[3 * g + 2], bounds[3 * g:3 * g + 3])
     start = group_frame.shape[0] * _view(floats, ints, PRIM_RADIUS).shape[0]
-    return _obstacle_alarms(floats, ints, out) + _pair_alarms(floats, ints, q, out, start)
+    alarms = _obstacle_alarms(floats, ints, out, stop)
+    if stop and alarms:
+        return alarms
+    return alarms + _pair_alarms(floats, ints, q, out, start, stop)
 
 
 @njit(cache=True)
@@ -350,6 +360,6 @@ def check_many(configurations, floats, ints, out, obstacle_any, pairs):
     """``check_configuration`` for each row: ``obstacle_any`` (N,) and ``pairs`` (N, S + T) alarms."""
     start = out.shape[0] - pairs.shape[1]
     for n in range(configurations.shape[0]):
-        check_configuration(configurations[n], floats, ints, out)
+        check_configuration(configurations[n], floats, ints, out, False)
         obstacle_any[n] = 1 if out[:start].any() else 0
         pairs[n] = out[start:]

@@ -219,10 +219,11 @@ class SphereChecker:
         return False
 
     # ------------------------------------------------------------ checks
-    def alarm_count(self, q) -> int:
+    def alarm_count(self, q, *, first_only: bool = False) -> int:
         """The sphere test of one configuration: the number of alarms (0 proves it free);
-        the alarms are left in ``self._obstacle`` (G, P) and ``self._pairs``."""
-        return kernel.check_configuration(np.asarray(q, float), *self._arguments, self._out)
+        the alarms are left in ``self._obstacle`` (G, P) and ``self._pairs``. ``first_only``:
+        stop at the first alarm (then only it is left)."""
+        return kernel.check_configuration(np.asarray(q, float), *self._arguments, self._out, first_only)
 
     def alarms(self, q) -> tuple[np.ndarray, np.ndarray]:
         """Sphere alarms at configurations ``q`` (N, F): (N,) bool "may touch an obstacle" and
@@ -242,13 +243,23 @@ class SphereChecker:
     def is_valid(self, q: Sequence[float]) -> bool:
         """The exact checker's answer at ``q``: from the spheres when they clear it; else from
         PyBullet, for the alarmed links, bodies and pairs only."""
-        began = time.perf_counter()
-        alarmed = self.alarm_count(q)
-        self.sphere_seconds += time.perf_counter() - began
         if self.blocked:
             return self.exact.is_valid(q)  # counts its check itself
         self.stats.checks += 1
-        return not alarmed or self._settle(q)
+        began = time.perf_counter()
+        alarmed = self.alarm_count(q, first_only=True)
+        self.sphere_seconds += time.perf_counter() - began
+        if not alarmed:
+            return True
+        # most alarms are true collisions: PyBullet on the first one usually decides; a false
+        # first alarm needs all alarms (the test again, in full) before the configuration is free
+        self.fallbacks += 1
+        self.exact.set_configuration(q)
+        asked = self._asked()
+        if self._touching(asked):
+            return False
+        self.alarm_count(q)
+        return not self._touching(self._asked() - asked)
 
     def states_valid(self, configurations: np.ndarray, budget=None) -> bool:
         """Are all ``configurations`` (N, F) valid (the exact checker's answers)? Walked in the
@@ -260,19 +271,23 @@ class SphereChecker:
                 return False
         return True
 
-    def _settle(self, q) -> bool:
-        """PyBullet's answer for the alarms ``alarm_count(q)`` left (the others are proven apart)."""
-        self.fallbacks += 1
-        self.exact.set_configuration(q)
+    def _asked(self) -> set:
+        """The questions for PyBullet the alarms of the last test raise: ("body", group, owner)
+        per alarmed group and owner of primitives, ("pair", k) per alarmed pair."""
         owners = self.primitives.owner
-        asked = set()
-        for g, k in zip(*np.nonzero(self._obstacle)):
-            target = (int(g), owners[k])
-            if target not in asked:
-                asked.add(target)
-                if self._group_touching(self.groups[g], owners[k]):
-                    return False
-        return not any(self._pair_touching(int(k)) for k in np.flatnonzero(self._pairs))
+        questions = {("body", int(g), owners[k]) for g, k in zip(*np.nonzero(self._obstacle))}
+        return questions | {("pair", int(k)) for k in np.flatnonzero(self._pairs)}
+
+    def _touching(self, questions: set) -> bool:
+        """Does PyBullet say any of ``questions`` touches (the robot at the configuration tested)?"""
+        for question in questions:
+            if question[0] == "pair":
+                touching = self._pair_touching(question[1])
+            else:
+                touching = self._group_touching(self.groups[question[1]], question[2])
+            if touching:
+                return True
+        return False
 
     def _group_touching(self, link, owner) -> bool:
         """PyBullet's answer for one group (a link, or the held object: None) and one owner of
