@@ -5,8 +5,8 @@ it), the whole scene as obstacles. Configurations: half uniform in the joint lim
 around side pregrasps of the display's front items (seeded). Printed per model: the median
 and mean microseconds of one ``is_valid`` call (the sphere model's includes its PyBullet
 fallbacks; the calls of both models interleaved, so both see the same machine load), the
-sphere test alone per call and per configuration when vectorised over 10, 30, 100 or all
-samples, the
+sphere test alone per call (``alarm_count``: one compiled call, as ``is_valid`` makes it) and
+per configuration when given 10, 30, 100 or all samples at once (``alarms``), the
 false-alarm rate (spheres say "may collide", PyBullet says free) and how many colliding
 configurations the spheres missed (must be 0).
 
@@ -16,6 +16,7 @@ configurations the spheres missed (must be 0).
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import statistics
 import sys
@@ -87,6 +88,7 @@ def main(argv=None) -> int:
         spheres = SphereChecker(exact)
         setup_s = time.perf_counter() - began
         qs = samples(world, exact, args.samples)
+        spheres.spheres_collide(qs[:10])  # the compiled code: loaded from numba's cache (or compiled) once
         began = time.perf_counter()
         alarm = spheres.spheres_collide(qs)
         batch_us = (time.perf_counter() - began) / len(qs) * 1e6
@@ -94,7 +96,9 @@ def main(argv=None) -> int:
             collides = np.array([not exact.is_valid(q) for q in qs])
             timed = qs[: args.calls]
             fallbacks = spheres.fallbacks
-            exact_us, sphere_us, alarm_us = per_call_us([exact.is_valid, spheres.is_valid, spheres.alarms], timed)
+            first_alarm = functools.partial(spheres.alarm_count, first_only=True)  # as is_valid asks it
+            exact_us, sphere_us, alarm_us, first_us = per_call_us(
+                [exact.is_valid, spheres.is_valid, spheres.alarm_count, first_alarm], timed)
             fallback_share = (spheres.fallbacks - fallbacks) / len(timed)
             chunk_us = {size: chunked_us(spheres, qs, size) for size in (10, 30, 100)}
     finally:
@@ -111,6 +115,8 @@ def main(argv=None) -> int:
         "spheres_mean_us": statistics.fmean(sphere_us),
         "spheres_fallback_share": fallback_share,
         "sphere_test_median_us": statistics.median(alarm_us),
+        "sphere_test_mean_us": statistics.fmean(alarm_us),
+        "sphere_test_first_alarm_median_us": statistics.median(first_us),
         "spheres_chunk_us_per_config": chunk_us,
         "spheres_batch_us_per_config": batch_us,
         "spheres_setup_s": setup_s,
@@ -123,7 +129,8 @@ def main(argv=None) -> int:
     print(f"exact   is_valid: median {result['exact_median_us']:.1f} us, mean {result['exact_mean_us']:.1f} us")
     print(f"spheres is_valid: median {result['spheres_median_us']:.1f} us, mean {result['spheres_mean_us']:.1f} us "
           f"({result['spheres_fallback_share']:.1%} asked PyBullet)")
-    print(f"sphere test alone (no PyBullet): median {result['sphere_test_median_us']:.1f} us per call; vectorised "
+    print(f"sphere test alone (no PyBullet): median {result['sphere_test_median_us']:.1f} us per call "
+          f"({result['sphere_test_first_alarm_median_us']:.1f} us stopping at the first alarm); "
           + ", ".join(f"{size} at once {us:.1f} us" for size, us in chunk_us.items()) + " per configuration")
     print(f"spheres vectorised over all samples: {result['spheres_batch_us_per_config']:.2f} us per configuration")
     print(f"false alarms {result['false_alarm_rate']:.1%} of free configurations; missed collisions {result['missed']}")

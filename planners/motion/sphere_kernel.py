@@ -23,17 +23,45 @@ call with 40 arrays would cost more than the test itself. ``SLOTS_F``/``SLOTS_I`
 arrays; the first ``4 * (len(SLOTS_F) + len(SLOTS_I))`` ints are their (offset, shape)
 headers. Scratch arrays live in the buffers too: the hot path allocates nothing.
 Results go to ``out`` (uint8): ``G * P`` obstacle alarms (group g may touch primitive k),
-then one per checked pair (sphere pairs, then tables). Compiled code is cached on disk
-(``cache=True``: next to this module, or numba's user cache directory when the package is
-read-only; ``NUMBA_CACHE_DIR`` overrides both).
+then one per checked pair (sphere pairs, then tables). Compiled code (~30 s to compile on this machine) is cached
+on disk: in ``NUMBA_CACHE_DIR`` when it is set, else in ``~/.cache/knowplan/numba`` (or the
+temporary directory when the home is not writable), never next to an installed, perhaps
+read-only package; with no writable place at all it is compiled in each process.
 """
 
 from __future__ import annotations
 
+import functools
 import math
+import os
+import tempfile
+from pathlib import Path
 
-import numpy as np
+import numba.core.config
 from numba import njit
+
+
+def _cache_directory() -> str | None:
+    """A writable directory for numba's cache (see the module docstring), or None."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return os.environ["NUMBA_CACHE_DIR"]
+    for place in (Path.home() / ".cache" / "knowplan" / "numba",
+                  Path(tempfile.gettempdir()) / f"knowplan-numba-{os.getuid() if hasattr(os, 'getuid') else 0}"):
+        try:
+            place.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            continue
+        if os.access(place, os.W_OK):
+            return str(place)
+    return None
+
+
+CACHE_DIRECTORY = _cache_directory()
+if CACHE_DIRECTORY is not None:
+    numba.core.config.CACHE_DIR = CACHE_DIRECTORY  # read by numba's locator at each decoration below
+
+
+compiled = functools.partial(njit, cache=CACHE_DIRECTORY is not None)  # njit, cached where the cache can go
 
 NEVER = -1e9  # a threshold at or below this marks a pair that is never checked
 
@@ -50,19 +78,19 @@ SCRATCH = ("frames", "centres", "bounds", "points", "work", "placed")
  TABLE_SHAPE, TABLE_OFFSET, TABLE_GROUPS, PLACED) = range(len(SLOTS_F), len(SLOTS_F) + len(SLOTS_I))
 
 
-@njit(cache=True)
+@compiled
 def _view(buffer, ints, slot):
     """The flat (1-D) view of a slot: slicing is free, numba's reshape is not (~0.25 us)."""
     h = 4 * slot
     return buffer[ints[h]:ints[h] + ints[h + 1] * ints[h + 2] * ints[h + 3]]
 
 
-@njit(cache=True)
+@compiled
 def _width(ints, slot, axis):
     return ints[4 * slot + 1 + axis]
 
 
-@njit(cache=True)
+@compiled
 def forward_kinematics(q, parent_frame, from_joint, axes, prismatic, frames, work):
     """World poses of the planned joints' child frames at ``q``, flat (F, 3, 4) into ``frames``:
     frame[k] = frame[parent(k)] @ parent_from_joint[k] @ motion_k(q_k) (Rodrigues or a shift)."""
@@ -87,7 +115,7 @@ def forward_kinematics(q, parent_frame, from_joint, axes, prismatic, frames, wor
             _compose(frames[12 * parent:12 * parent + 12], local, frames[12 * k:12 * k + 12])
 
 
-@njit(cache=True)
+@compiled
 def _compose(a, b, out):
     """out = a @ b for 3x4 rigid transforms stored flat (row-major)."""
     for i in range(3):
@@ -98,13 +126,13 @@ def _compose(a, b, out):
             out[4 * i + j] = acc
 
 
-@njit(cache=True)
+@compiled
 def _apply(frame, x, y, z, out):
     for i in range(3):
         out[i] = frame[4 * i] * x + frame[4 * i + 1] * y + frame[4 * i + 2] * z + frame[4 * i + 3]
 
 
-@njit(cache=True)
+@compiled
 def signed_distance(px, py, pz, rotation, centre, half, cylinder):
     """Signed distance from a point to a box (or a cylinder along its local z); < 0 inside.
     ``rotation``: world_from_primitive, flat 3x3 (row-major)."""
@@ -121,7 +149,7 @@ def signed_distance(px, py, pz, rotation, centre, half, cylinder):
     return outside + min(max(q0, max(q1, q2)), 0.0)
 
 
-@njit(cache=True)
+@compiled
 def _relative(rotation, origin, frame, mat, off):
     """mat (flat 3x3), off: x_into = mat @ x_frame + off, into the frame of axes ``rotation``
     (flat 3x3, columns the axes, row stride ``4`` when it is a 3x4 frame) at ``origin``."""
@@ -136,7 +164,7 @@ def _relative(rotation, origin, frame, mat, off):
             off[i] += rotation[stride * j + i] * (frame[4 * j + 3] - origin[j])
 
 
-@njit(cache=True)
+@compiled
 def _hull_clear_of_primitive(frame, vertices, count, planes, plane_count, rotation, centre, half, cylinder, gap, work):
     """Does a separating axis keep the hull (at ``frame``) ``gap`` away from the primitive?"""
     mat, off = work[24:33], work[33:36]
@@ -162,7 +190,7 @@ def _hull_clear_of_primitive(frame, vertices, count, planes, plane_count, rotati
     return False
 
 
-@njit(cache=True)
+@compiled
 def _planes_separate(frame_a, planes_a, plane_count_a, frame_b, vertices_b, count_b, gap, points, work):
     """Does a face plane of hull A (at ``frame_a``) have all of hull B's vertices ``gap`` beyond it?"""
     mat, off = work[24:33], work[33:36]
@@ -183,7 +211,7 @@ def _planes_separate(frame_a, planes_a, plane_count_a, frame_b, vertices_b, coun
     return False
 
 
-@njit(cache=True)
+@compiled
 def _hulls_apart(floats, ints, a, b, gap):
     """Do the face planes of two groups' hulls separate them by ``gap``?"""
     frames, group_frame = _view(floats, ints, FRAMES), _view(ints, ints, GROUP_FRAME)
@@ -198,7 +226,7 @@ def _hulls_apart(floats, ints, a, b, gap):
                                 counts[a], gap, points, work))
 
 
-@njit(cache=True)
+@compiled
 def _obstacle_alarms(floats, ints, out, stop) -> int:
     frames, group_frame = _view(floats, ints, FRAMES), _view(ints, ints, GROUP_FRAME)
     local, radius, counts = _view(floats, ints, LOCAL), _view(floats, ints, RADIUS), _view(ints, ints, SPHERE_COUNT)
@@ -248,7 +276,7 @@ def _obstacle_alarms(floats, ints, out, stop) -> int:
     return alarms
 
 
-@njit(cache=True)
+@compiled
 def _place(floats, ints, g):
     """World centres of group g's spheres, once per configuration."""
     placed = _view(ints, ints, PLACED)
@@ -264,7 +292,7 @@ def _place(floats, ints, g):
     placed[g] = 1
 
 
-@njit(cache=True)
+@compiled
 def _spheres_touch(floats, ints, a, b, limit) -> bool:
     radius, counts = _view(floats, ints, RADIUS), _view(ints, ints, SPHERE_COUNT)
     bounds, bound_radius, centres = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS), _view(floats, ints, CENTRES)
@@ -286,7 +314,7 @@ def _spheres_touch(floats, ints, a, b, limit) -> bool:
     return False
 
 
-@njit(cache=True)
+@compiled
 def _pair_alarms(floats, ints, q, out, start, stop) -> int:
     bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
     pair_a, pair_b, pair_threshold = _view(ints, ints, PAIR_A), _view(ints, ints, PAIR_B), _view(floats, ints, PAIR_THRESHOLD)
@@ -306,7 +334,7 @@ def _pair_alarms(floats, ints, q, out, start, stop) -> int:
     return alarms + _table_alarms(floats, ints, q, out, start + pair_a.shape[0], stop)
 
 
-@njit(cache=True)
+@compiled
 def _table_alarms(floats, ints, q, out, start, stop) -> int:
     """Exact distance tables (lower bounds on a joint grid); a negative cell is tried with the hulls."""
     columns, shape = _view(ints, ints, TABLE_COLUMNS), _view(ints, ints, TABLE_SHAPE)
@@ -334,7 +362,7 @@ def _table_alarms(floats, ints, q, out, start, stop) -> int:
     return alarms
 
 
-@njit(cache=True)
+@compiled
 def check_configuration(q, floats, ints, out, stop) -> int:
     """The sphere test of one configuration ``q``; returns the number of alarms (0: free).
     ``stop``: return at the first alarm (the rest of ``out`` stays 0)."""
@@ -355,7 +383,7 @@ def check_configuration(q, floats, ints, out, stop) -> int:
     return alarms + _pair_alarms(floats, ints, q, out, start, stop)
 
 
-@njit(cache=True)
+@compiled
 def check_many(configurations, floats, ints, out, obstacle_any, pairs):
     """``check_configuration`` for each row: ``obstacle_any`` (N,) and ``pairs`` (N, S + T) alarms."""
     start = out.shape[0] - pairs.shape[1]
