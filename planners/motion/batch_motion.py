@@ -1,11 +1,11 @@
-"""OMPL motion checks through the sphere model, one vectorised call per motion.
+"""OMPL motion checks through the sphere model, one Python call per motion.
 
 OMPL's ``DiscreteMotionValidator`` asks the validity checker state by state along a motion,
-one Python call each. The sphere model is cheap per configuration only when it is given
-many at once, so ``SphereMotionValidator`` checks the same states (``validSegmentCount``
-pieces, the end state included, the start assumed valid like OMPL does) in one
-sphere test; then it walks them in OMPL's order (``discrete_order``), asking PyBullet
-where the spheres raised an alarm, and stops at the first invalid one. Each state walked
+one call from C++ into Python each (a few microseconds, as much as the compiled sphere
+test itself). ``SphereMotionValidator`` computes the same states (``validSegmentCount``
+pieces, the end state included, the start assumed valid like OMPL does) in numpy and
+walks them in OMPL's order (``discrete_order``) through the sphere model's ``is_valid``
+(PyBullet only where the spheres raise an alarm), stopping at the first invalid one. Each state walked
 counts as one validity check and passes the query's ``CheckBudget`` like a single check,
 so a query makes the same decisions and counts the same checks as with the exact checker
 alone (``tests/motion/test_spheres.py`` compares the paths).
@@ -30,7 +30,7 @@ BATCH_PLANNERS = frozenset({"RRTConnect", "RRT", "PRM", "PRMstar", "RRTstar", "E
 
 
 class SphereMotionValidator(ob.MotionValidator):
-    """``checkMotion(s1, s2)`` with one vectorised sphere test for all states of the motion."""
+    """``checkMotion(s1, s2)``: the states of the motion checked in OMPL's order in one Python call."""
 
     def __init__(self, info: ob.SpaceInformation, spheres, budget, dimension: int):
         super().__init__(info)

@@ -15,7 +15,7 @@ import pybullet as p
 from scipy.spatial import ConvexHull
 
 from planners.motion.primitives import shape_primitive
-from planners.motion.spheres_build import link_shapes
+from planners.motion.spheres_build import link_name, link_shapes, robot_name, shape_signature
 
 HELD_CELLS = 3  # the held object's box is cut into cells of at most 1/3 of its largest extent
 _BOX_CORNERS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
@@ -45,19 +45,38 @@ def hull_of(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass
 class Group:
-    """One moving group: ``spheres`` (k, 4) and hull ``points`` in the frame ``frame``."""
+    """One moving group in the frame ``frame``: ``spheres`` (k, 4), hull ``vertices`` (V, 3) and
+    ``planes`` (H, 4)."""
 
     frame: int
     spheres: np.ndarray
-    points: np.ndarray
+    vertices: np.ndarray
+    planes: np.ndarray
+
+
+_LINK_HULLS: dict = {}  # (robot, link name, shape signature) -> hull in the link frame (reading meshes is slow)
+
+
+def link_hull(client: int, body: int, link: int) -> tuple[np.ndarray, np.ndarray]:
+    """The hull (vertices, planes) of all of a link's collision shapes, in its URDF link frame."""
+    key = (robot_name(client, body), link_name(client, body, link), repr(shape_signature(client, body, link)))
+    if key not in _LINK_HULLS:
+        _LINK_HULLS[key] = hull_of(np.vstack(link_shapes(client, body, link)))
+    return _LINK_HULLS[key]
+
+
+def _moved_planes(matrix: np.ndarray, planes: np.ndarray) -> np.ndarray:
+    normals = planes[:, :3] @ matrix[:3, :3].T
+    return np.column_stack([normals, planes[:, 3] - normals @ matrix[:3, 3]])
 
 
 def link_group(client: int, body: int, chain, link: int, spheres: np.ndarray) -> Group:
-    """A link's stored spheres (link frame) and hull points, moved into its chain frame."""
+    """A link's stored spheres and its hull (link frame), moved into its chain frame."""
     frame_from_link = chain.frame_from_link[link]
-    points = np.vstack(link_shapes(client, body, link))
+    vertices, planes = link_hull(client, body, link)
     moved = np.column_stack([transform(frame_from_link, spheres[:, :3]), spheres[:, 3]])
-    return Group(chain.frame_of[link], moved, transform(frame_from_link, points))
+    return Group(chain.frame_of[link], moved, transform(frame_from_link, vertices),
+                 _moved_planes(frame_from_link, planes))
 
 
 def held_group(client: int, chain, held) -> Group:
@@ -71,7 +90,7 @@ def held_group(client: int, chain, held) -> Group:
         spheres.append(np.column_stack([transform(frame_from_object, cells[:, :3] @ rotation.T + centre),
                                         cells[:, 3]]))
         corners.append(transform(frame_from_object, (_BOX_CORNERS * half) @ rotation.T + centre))
-    return Group(chain.frame_of[held.link], np.vstack(spheres), np.vstack(corners))
+    return Group(chain.frame_of[held.link], np.vstack(spheres), *hull_of(np.vstack(corners)))
 
 
 class GroupArrays:
@@ -80,7 +99,7 @@ class GroupArrays:
     ``hull_planes`` (G, H, 4), ``plane_count``, ``group_frame``."""
 
     def __init__(self, groups: list[Group]):
-        hulls = [hull_of(g.points) for g in groups]
+        hulls = [(g.vertices, g.planes) for g in groups]
         count = len(groups)
         width = max(len(g.spheres) for g in groups)
         self.group_frame = np.array([g.frame for g in groups], np.int64)

@@ -4,6 +4,7 @@ numpy kinematics equal to PyBullet's, and planning with it returns only certifie
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pybullet as p
@@ -76,7 +77,24 @@ def test_the_sphere_model_is_conservative_on_10000_samples_near_the_shelf(checke
     missed = np.flatnonzero(collides & ~alarm)
     assert not len(missed), f"{len(missed)} colliding configurations the spheres call free, e.g. {samples[missed[0]]}"
     free = ~collides
-    assert (alarm & free).sum() < free.sum()  # the spheres clear some free configurations
+    # the hulls behind the spheres settle most alarms: few free configurations are left to PyBullet
+    assert (alarm & free).sum() < 0.15 * free.sum(), f"false alarms on {(alarm & free).mean():.1%} of the samples"
+
+
+def test_the_first_alarm_test_agrees_with_the_full_test(checkers, samples):
+    _, spheres = checkers
+    for q in samples[::50]:
+        full = spheres.alarm_count(q)
+        first = spheres.alarm_count(q, first_only=True)
+        assert (first > 0) == (full > 0) and first <= 1
+
+
+def test_compiled_code_is_not_cached_inside_the_package():
+    from planners.motion import sphere_kernel
+
+    package = Path(sphere_kernel.__file__).resolve().parent
+    if sphere_kernel.CACHE_DIRECTORY is not None:  # None: no writable place, compiled per process
+        assert package not in Path(sphere_kernel.CACHE_DIRECTORY).resolve().parents
 
 
 def test_is_valid_gives_the_exact_answers_and_counts_its_work(checkers, samples):
