@@ -6,7 +6,8 @@ around side pregrasps of the display's front items (seeded). Printed per model: 
 and mean microseconds of one ``is_valid`` call (the sphere model's includes its PyBullet
 fallbacks; the calls of both models interleaved, so both see the same machine load), the
 sphere test alone per call (``alarm_count``: one compiled call, as ``is_valid`` makes it) and
-per configuration when given 10, 30, 100 or all samples at once (``alarms``), the
+per configuration when given 10, 30, 100 or all samples at once (``alarms``), the mean
+CPU time of each call (the thread's own: a loaded machine's waits for a core left out), the
 false-alarm rate (spheres say "may collide", PyBullet says free) and how many colliding
 configurations the spheres missed (must be 0).
 
@@ -62,6 +63,15 @@ def per_call_us(checks, configurations) -> list[list[float]]:
     return times
 
 
+def cpu_us(check, configurations) -> float:
+    """Mean CPU microseconds (this thread's, so not the time waited for a core on a loaded
+    machine) of ``check`` per configuration."""
+    began = time.thread_time()
+    for q in configurations:
+        check(q)
+    return (time.thread_time() - began) / len(configurations) * 1e6
+
+
 def chunked_us(spheres, configurations, size: int) -> float:
     """Microseconds per configuration of the vectorised sphere test on chunks of ``size``
     (a motion of OMPL's is ~10-60 states)."""
@@ -101,6 +111,9 @@ def main(argv=None) -> int:
                 [exact.is_valid, spheres.is_valid, spheres.alarm_count, first_alarm], timed)
             fallback_share = (spheres.fallbacks - fallbacks) / len(timed)
             chunk_us = {size: chunked_us(spheres, qs, size) for size in (10, 30, 100)}
+            cpu = {name: cpu_us(check, timed) for name, check in
+                   (("exact", exact.is_valid), ("spheres", spheres.is_valid), ("sphere_test", spheres.alarm_count),
+                    ("sphere_test_first_alarm", first_alarm))}
     finally:
         world.close()
     free = ~collides
@@ -118,6 +131,7 @@ def main(argv=None) -> int:
         "sphere_test_mean_us": statistics.fmean(alarm_us),
         "sphere_test_first_alarm_median_us": statistics.median(first_us),
         "spheres_chunk_us_per_config": chunk_us,
+        "cpu_mean_us": cpu,
         "spheres_batch_us_per_config": batch_us,
         "spheres_setup_s": setup_s,
         "spheres": int(sum(len(e["spheres"]) for e in spheres.data["links"].values())),
@@ -132,6 +146,7 @@ def main(argv=None) -> int:
     print(f"sphere test alone (no PyBullet): median {result['sphere_test_median_us']:.1f} us per call "
           f"({result['sphere_test_first_alarm_median_us']:.1f} us stopping at the first alarm); "
           + ", ".join(f"{size} at once {us:.1f} us" for size, us in chunk_us.items()) + " per configuration")
+    print("mean CPU time per call: " + ", ".join(f"{name} {us:.1f} us" for name, us in cpu.items()))
     print(f"spheres vectorised over all samples: {result['spheres_batch_us_per_config']:.2f} us per configuration")
     print(f"false alarms {result['false_alarm_rate']:.1%} of free configurations; missed collisions {result['missed']}")
     return 0

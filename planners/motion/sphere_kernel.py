@@ -199,12 +199,15 @@ def _planes_separate(frame_a, planes_a, plane_count_a, frame_b, vertices_b, coun
         x, y, z = vertices_b[3 * v], vertices_b[3 * v + 1], vertices_b[3 * v + 2]
         for i in range(3):
             points[3 * v + i] = mat[3 * i] * x + mat[3 * i + 1] * y + mat[3 * i + 2] * z + off[i]
+    witness = 0  # the last vertex found on the inside of a plane: when the hulls meet, it is inside most
     for h in range(plane_count_a):
         nx, ny, nz, d = planes_a[4 * h], planes_a[4 * h + 1], planes_a[4 * h + 2], planes_a[4 * h + 3]
+        if nx * points[3 * witness] + ny * points[3 * witness + 1] + nz * points[3 * witness + 2] + d < gap:
+            continue
         separated = True
         for v in range(count_b):
             if nx * points[3 * v] + ny * points[3 * v + 1] + nz * points[3 * v + 2] + d < gap:
-                separated = False
+                separated, witness = False, v
                 break
         if separated:
             return True
