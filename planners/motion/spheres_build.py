@@ -221,16 +221,22 @@ def _fresh(data: dict, client: int, body: int) -> bool:
     return True
 
 
+_BUILT: dict = {}  # data built in this process, by data file (when the file could not be written)
+
+
 def spheres_for(client: int, body: int, *, directory: Path = DATA_DIR) -> dict:
-    """The stored sphere data of ``body``'s URDF; built and written when missing or stale."""
+    """The stored sphere data of ``body``'s URDF; built and written when missing or stale
+    (kept for the process when the data directory is read-only, as in an installed package)."""
     path = data_path(robot_name(client, body), directory)
-    if path.is_file():
-        data = json.loads(path.read_text())
+    for data in ([json.loads(path.read_text())] if path.is_file() else []) + ([_BUILT[path]] if path in _BUILT else []):
         if _fresh(data, client, body):
             return data
-    data = build(client, body)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(data, indent=1) + "\n")
+    data = _BUILT[path] = build(client, body)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(data, indent=1) + "\n")
+    except OSError:
+        pass  # a read-only install: the data lives in this process only
     return data
 
 
