@@ -98,7 +98,8 @@ def main(argv=None) -> int:
         spheres = SphereChecker(exact)
         setup_s = time.perf_counter() - began
         qs = samples(world, exact, args.samples)
-        spheres.spheres_collide(qs[:10])  # the compiled code: loaded from numba's cache (or compiled) once
+        with exact.preserved_state():  # the compiled code of each entry point: loaded from numba's cache (or compiled)
+            spheres.spheres_collide(qs[:10]), spheres.alarm_count(qs[0]), spheres.is_valid(qs[0])
         began = time.perf_counter()
         alarm = spheres.spheres_collide(qs)
         batch_us = (time.perf_counter() - began) / len(qs) * 1e6
