@@ -34,9 +34,9 @@ from planners.motion.results import MotionResult, MotionStatus
 
 #: Validity checking during planning: "spheres" (``SphereChecker``: the sphere model in
 #: front of PyBullet, the same answers) or "exact" (PyBullet only). Certification is exact
-#: either way. See benchmarks/README.md (issue 13, item 3) for the measurement behind the default.
+#: either way. The default is "spheres": faster with the same answers (benchmarks/README.md, issue 13, item 3).
 COLLISION_MODELS = ("spheres", "exact")
-DEFAULT_COLLISION_MODEL = "exact"
+DEFAULT_COLLISION_MODEL = "spheres"
 
 #: OMPL geometric planners we know how to drive, in order of preference. BiTRRT, TRRT
 #: and EST are not exposed by the ompl 2.0.1 PyPI bindings; they register if a later
