@@ -67,13 +67,14 @@ NEVER = -1e9  # a threshold at or below this marks a pair that is never checked
 
 SLOTS_F = ("from_joint", "axes", "local", "radius", "bound_centre", "bound_radius", "hull_vertices", "hull_planes",
            "prim_rotation", "prim_centre", "prim_half", "prim_radius", "threshold", "pair_threshold",
-           "table_lower", "table_step", "table_values", "params", "frames", "centres", "bounds", "points", "work")
+           "table_lower", "table_step", "table_values", "params", "limits", "frames", "centres", "bounds", "points",
+           "work")
 SLOTS_I = ("parent", "prismatic", "group_frame", "sphere_count", "hull_count", "plane_count", "prim_cylinder",
            "pair_a", "pair_b", "table_columns", "table_shape", "table_offset", "table_groups", "placed")
 SCRATCH = ("frames", "centres", "bounds", "points", "work", "placed")
 (FROM_JOINT, AXES, LOCAL, RADIUS, BOUND_CENTRE, BOUND_RADIUS, HULL_VERTICES, HULL_PLANES, PRIM_ROTATION, PRIM_CENTRE,
- PRIM_HALF, PRIM_RADIUS, THRESHOLD, PAIR_THRESHOLD, TABLE_LOWER, TABLE_STEP, TABLE_VALUES, PARAMS, FRAMES, CENTRES,
- BOUNDS, POINTS, WORK) = range(len(SLOTS_F))
+ PRIM_HALF, PRIM_RADIUS, THRESHOLD, PAIR_THRESHOLD, TABLE_LOWER, TABLE_STEP, TABLE_VALUES, PARAMS, LIMITS, FRAMES,
+ CENTRES, BOUNDS, POINTS, WORK) = range(len(SLOTS_F))
 (PARENT, PRISMATIC, GROUP_FRAME, SPHERE_COUNT, HULL_COUNT, PLANE_COUNT, PRIM_CYLINDER, PAIR_A, PAIR_B, TABLE_COLUMNS,
  TABLE_SHAPE, TABLE_OFFSET, TABLE_GROUPS, PLACED) = range(len(SLOTS_F), len(SLOTS_F) + len(SLOTS_I))
 
@@ -367,9 +368,15 @@ def _table_alarms(floats, ints, q, out, start, stop) -> int:
 
 @compiled
 def check_configuration(q, floats, ints, out, stop) -> int:
-    """The sphere test of one configuration ``q``; returns the number of alarms (0: free).
-    ``stop``: return at the first alarm (the rest of ``out`` stays 0)."""
+    """The sphere test of one configuration ``q``; returns the number of alarms (0: free), or
+    -1 when ``q`` is outside the joint limits (the distance tables, and the pairs they prove
+    apart, hold only within them). ``stop``: return at the first alarm (the rest of ``out`` stays 0)."""
     out[:] = 0
+    limits = _view(floats, ints, LIMITS)  # (2, F): lower, then upper
+    joints = q.shape[0]
+    for k in range(joints):
+        if q[k] < limits[k] - 1e-9 or q[k] > limits[joints + k] + 1e-9:
+            return -1
     frames, work = _view(floats, ints, FRAMES), _view(floats, ints, WORK)
     forward_kinematics(q, _view(ints, ints, PARENT), _view(floats, ints, FROM_JOINT), _view(floats, ints, AXES),
                        _view(ints, ints, PRISMATIC), frames, work)
@@ -391,6 +398,6 @@ def check_many(configurations, floats, ints, out, obstacle_any, pairs):
     """``check_configuration`` for each row: ``obstacle_any`` (N,) and ``pairs`` (N, S + T) alarms."""
     start = out.shape[0] - pairs.shape[1]
     for n in range(configurations.shape[0]):
-        check_configuration(configurations[n], floats, ints, out, False)
-        obstacle_any[n] = 1 if out[:start].any() else 0
+        outside = check_configuration(configurations[n], floats, ints, out, False) < 0
+        obstacle_any[n] = 1 if outside or out[:start].any() else 0
         pairs[n] = out[start:]

@@ -183,7 +183,7 @@ class SphereChecker:
             "prismatic": chain.prismatic, "prim_rotation": prims.rotation, "prim_centre": prims.centre,
             "prim_half": prims.half, "prim_cylinder": prims.cylinder, "prim_radius": prims.radius(),
             "threshold": self.threshold, "pair_a": self.pair_a, "pair_b": self.pair_b,
-            "pair_threshold": self.pair_threshold, "params": np.array([PAD_M]),
+            "pair_threshold": self.pair_threshold, "params": np.array([PAD_M]), "limits": np.vstack(self.limits),
             "frames": np.zeros((len(self.joints), 3, 4)), "centres": np.zeros_like(layout.local),
             "bounds": np.zeros((groups, 3)), "points": np.zeros((layout.hull_vertices.shape[1], 3)),
             "work": np.zeros(48), "placed": np.zeros(groups), **layout.arrays(), **self._table_arrays,
@@ -220,9 +220,9 @@ class SphereChecker:
 
     # ------------------------------------------------------------ checks
     def alarm_count(self, q, *, first_only: bool = False) -> int:
-        """The sphere test of one configuration: the number of alarms (0 proves it free);
-        the alarms are left in ``self._obstacle`` (G, P) and ``self._pairs``. ``first_only``:
-        stop at the first alarm (then only it is left)."""
+        """The sphere test of one configuration: the number of alarms (0 proves it free, -1:
+        outside the joint limits, not tested); the alarms are left in ``self._obstacle`` (G, P)
+        and ``self._pairs``. ``first_only``: stop at the first alarm (then only it is left)."""
         return kernel.check_configuration(np.asarray(q, float), *self._arguments, self._out, first_only)
 
     def alarms(self, q) -> tuple[np.ndarray, np.ndarray]:
@@ -243,12 +243,12 @@ class SphereChecker:
     def is_valid(self, q: Sequence[float]) -> bool:
         """The exact checker's answer at ``q``: from the spheres when they clear it; else from
         PyBullet, for the alarmed links, bodies and pairs only."""
-        if self.blocked:
+        began = time.perf_counter()
+        alarmed = 0 if self.blocked else self.alarm_count(q, first_only=True)
+        self.sphere_seconds += time.perf_counter() - began
+        if self.blocked or alarmed < 0:  # every q collides, or q is outside the joint limits
             return self.exact.is_valid(q)  # counts its check itself
         self.stats.checks += 1
-        began = time.perf_counter()
-        alarmed = self.alarm_count(q, first_only=True)
-        self.sphere_seconds += time.perf_counter() - began
         if not alarmed:
             return True
         # most alarms are true collisions: PyBullet on the first one usually decides; a false

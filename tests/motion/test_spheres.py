@@ -218,3 +218,17 @@ def test_an_unknown_collision_model_is_a_named_error(checkers):
     exact, _ = checkers
     with pytest.raises(DomainError, match="collision_model"):
         ArmMotionPlanner(exact, collision_model="capsules")
+
+
+def test_configurations_outside_the_joint_limits_get_the_exact_answers(grocery, checkers):
+    """The distance tables (and the pairs they prove apart) hold only within the joint limits:
+    outside them the sphere model raises an alarm and asks PyBullet."""
+    exact, spheres = checkers
+    lower, upper = grocery.robot.arm_limits()
+    rng = np.random.default_rng(17)
+    configurations = rng.uniform(np.asarray(lower) - 1.0, np.asarray(upper) + 1.0, (200, 7))
+    outside = np.any((configurations < lower) | (configurations > upper), axis=1)
+    assert outside.sum() > 50
+    assert spheres.spheres_collide(configurations[outside]).all()
+    with exact.preserved_state():
+        assert [spheres.is_valid(q) for q in configurations] == [exact.is_valid(q) for q in configurations]
