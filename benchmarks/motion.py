@@ -200,6 +200,11 @@ def _p95(values):
     return ordered[min(len(ordered) - 1, math.ceil(0.95 * len(ordered)) - 1)]
 
 
+def path_rad(path) -> float:
+    """Joint-space length of a path (rad, L2 over the joints, summed over its edges)."""
+    return float(sum(np.linalg.norm(np.asarray(b) - np.asarray(a)) for a, b in zip(path, path[1:])))
+
+
 def fine_valid(checker, path, step_rad: float = 0.005) -> bool:
     """The independent judge: every state of ``path``'s edges, at most ``step_rad`` apart in
     every joint, is free (the checker's own margins, no certificate trusted)."""
@@ -215,7 +220,7 @@ def run(planner_key: str, goals_by_item, ready, reps: int, progress, *, direct: 
         max_checks: int = DEFAULT_MAX_CHECKS, collision_model: str = DEFAULT_COLLISION_MODEL) -> dict:
     """Success, time and validity checks of ready -> pregrasp -> grasp (one query = both segments)."""
     name = substitute(planner_key)
-    times, query_checks, solved, validated = [], [], 0, 0
+    times, query_checks, lengths, solved, validated = [], [], [], 0, 0
     for item_id, (pre, grasp, full, near) in goals_by_item.items():
         for rep in range(reps):
             seed = 1000 * rep + zlib.crc32(item_id.encode()) % 997
@@ -226,6 +231,8 @@ def run(planner_key: str, goals_by_item, ready, reps: int, progress, *, direct: 
             times.append(first.planning_time_s + (second.planning_time_s if second else 0.0))
             query_checks.append(first.validity_checks + (second.validity_checks if second else 0))
             solved += bool(second and second.solved)
+            if second and second.solved:
+                lengths.append(path_rad(first.path) + path_rad(second.path))
             validated += bool(second and second.solved and fine_valid(full, first.path) and fine_valid(near, second.path))
             progress.update(1)
     seconds = sum(times)
@@ -237,6 +244,7 @@ def run(planner_key: str, goals_by_item, ready, reps: int, progress, *, direct: 
         "median_checks": statistics.median(query_checks),
         "p95_checks": _p95(query_checks),
         "max_checks": max_checks,
+        "path_rad": statistics.median(lengths) if lengths else None,  # median joint-space length of solved queries
         "checks_per_s": sum(query_checks) / seconds if seconds else 0.0,
         "planner": name,
         "collision_model": collision_model,
@@ -302,7 +310,7 @@ def main(argv=None) -> int:
     for key, r in public.items():
         label = key if r["planner"] == key else f"{key} (absent; ran {r['planner']})"
         print(f"{label:32s} success {r['success']:.2f} (validated {r['success_validated']:.2f})  median {r['median_s']:.3f} s  p95 {r['p95_s']:.3f} s  "
-              f"median {r['median_checks']:.0f} checks  p95 {r['p95_checks']:.0f} checks  "
+              f"median {r['median_checks']:.0f} checks  path {r['path_rad'] or 0:.2f} rad  p95 {r['p95_checks']:.0f} checks  "
               f"{r['checks_per_s']:.0f} checks/s  (budget {r['max_checks']} checks per call)")
     return 0
 

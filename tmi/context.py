@@ -13,6 +13,7 @@
 from __future__ import annotations
 
 import time
+import zlib
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -119,6 +120,13 @@ class ActionRun:
             self._try_of_queries, self._queries = self.tries, 0
         self._queries += 1
         entropy = [self.seed & 0xFFFFFFFF, self.index, self.tries, self._queries]
+        return int(np.random.SeedSequence(entropy).generate_state(1)[0] & 0x7FFFFFFF)
+
+    def side_seed(self, purpose: str) -> int:
+        """A seed for an alternative query (``purpose`` names it) that leaves the seeds of
+        the try's next queries as they would be without it: a fallback that finds
+        nothing then changes nothing after it."""
+        entropy = [self.seed & 0xFFFFFFFF, self.index, self.tries, self._queries, zlib.crc32(purpose.encode())]
         return int(np.random.SeedSequence(entropy).generate_state(1)[0] & 0x7FFFFFFF)
 
     # ------------------------------------------------------------ records

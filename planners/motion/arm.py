@@ -31,6 +31,8 @@ from planners.motion.collision import CollisionChecker
 from planners.motion.batch_motion import BATCH_PLANNERS, SphereMotionValidator
 from planners.motion.spheres import SphereChecker
 from planners.motion.results import MotionResult, MotionStatus
+from planners.motion.simplify import (RANGE_FRACTION, SIMPLIFY_MAX_CHECKS, SIMPLIFY_PASSES, set_planner_range,
+                                      simplify_path)
 
 #: Validity checking during planning: "spheres" (``SphereChecker``: the sphere model in
 #: front of PyBullet, the same answers) or "exact" (PyBullet only). Certification is exact
@@ -75,6 +77,13 @@ def seed_ompl(seed: int) -> None:
         ou.setLogLevel(level)
 
 
+def _count(name: str, value) -> int:
+    """``value`` as a whole number >= 1 (a count of passes or checks), else ValueError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or int(value) != value or value < 1:
+        raise ValueError(f"{name}: expected a whole number >= 1, got {value!r}")
+    return int(value)
+
+
 def _state_space(lower: np.ndarray, upper: np.ndarray) -> ob.RealVectorStateSpace:
     space = ob.RealVectorStateSpace(len(lower))
     bounds = ob.RealVectorBounds(len(lower))
@@ -102,10 +111,16 @@ class ArmMotionPlanner:
     planner: an OMPL geometric planner name (``planner_names()``).
     max_checks: validity checks per query (start, goal, direct segment and planner;
         ``DEFAULT_MAX_CHECKS`` says how the default was measured against the paper's 0.5 s). When they are spent without an exact
-        solution the status is BUDGET_EXHAUSTED. The shortcut of a found path is bounded
-        on its own (``shortcut``) and its checks are counted in ``validity_checks`` too.
+        solution the status is BUDGET_EXHAUSTED. The simplification of a found path is
+        bounded on its own (``simplify_checks``) and its checks are counted in
+        ``validity_checks`` too.
     safety_time_s: wall-clock safety net per query (status TIMEOUT); far above normal use.
-    simplify: shortcut the path (``shortcut``: deterministic, bounded cost).
+    simplify: shorten the path (``planners.motion.simplify.simplify_path``: shortcut passes
+        until one gains under 1 %, at most ``simplify_passes`` passes (1: the single pass
+        of before) and ``simplify_checks`` validity checks; deterministic under the seed).
+    range_fraction: the planner's range is this fraction of the start-goal distance
+        (bounded, ``planners.motion.simplify.planner_range``); None: OMPL's default
+        (a fifth of the space's extent).
     resolution: collision-checking step along motions, as a fraction of the space's
         extent (OMPL's ``setStateValidityCheckingResolution``).
     interpolation_step: the returned path has at most this joint-space distance (rad)
@@ -145,6 +160,9 @@ class ArmMotionPlanner:
         try_direct: bool = True,
         certify_margin_m: float = 0.0,
         collision_model: str = DEFAULT_COLLISION_MODEL,
+        simplify_passes: int = SIMPLIFY_PASSES,
+        simplify_checks: int = SIMPLIFY_MAX_CHECKS,
+        range_fraction: float | None = RANGE_FRACTION,
     ):
         if collision_model not in COLLISION_MODELS:
             raise DomainError(f"collision_model: expected one of {', '.join(COLLISION_MODELS)}, got {collision_model!r}")
@@ -159,6 +177,12 @@ class ArmMotionPlanner:
         self.checker = checker
         self.validity = checker  # what OMPL asks; ``plan`` sets it per query from ``collision_model``
         self.simplify = simplify
+        self.simplify_passes, self.simplify_checks = (_count(name, value) for name, value in
+                                                      (("simplify_passes", simplify_passes),
+                                                       ("simplify_checks", simplify_checks)))
+        if range_fraction is not None and not range_fraction > 0:
+            raise ValueError(f"range_fraction: expected a fraction > 0 or None, got {range_fraction!r}")
+        self.range_fraction = range_fraction
         self.seed = int(seed)
         self.resolution = float(resolution)
         self.interpolation_step = float(interpolation_step)
@@ -228,13 +252,9 @@ class ArmMotionPlanner:
             if not setup.haveExactSolutionPath() or status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
                 break
             path = setup.getSolutionPath()
-            vertices = [self._vertices(path, start, goal)]
-            if self.simplify:
-                budget.active = False  # the shortcut is bounded by its own step counts
-                shortcut(info, path)
-                budget.active = True
-                vertices.insert(0, self._vertices(path, start, goal))
-            for candidate in vertices:  # shortcut first; the planner's own edges are shorter
+            raw = self._vertices(path, start, goal)
+            vertices = self._simplified(info, path, start, goal, budget) + [raw] if self.simplify else [raw]
+            for candidate in vertices:  # shortest first; the planner's own edges are shorter
                 certificate = certify_path(self.checker, candidate, margin_m=self.certify_margin_m,
                                            max_checks=budget.left())
                 if certificate.certified:
@@ -246,6 +266,18 @@ class ArmMotionPlanner:
             info.setup()
             setup.clear()
         return self._failure(budget.failure(), checks0, began)
+
+    def _simplified(self, info, path, start, goal, budget: CheckBudget) -> list[list[np.ndarray]]:
+        """``path`` shortened to convergence, then as after the first pass when that differs
+        (certified in that order: a refused edge of the short one need not lose the pass)."""
+        first: list[list[np.ndarray]] = []
+        with budget.separately(self.simplify_checks) as own:  # its own count of checks
+            simplify_path(info, path, own, passes=self.simplify_passes,
+                          on_pass=lambda k, p: first.append(self._vertices(p, start, goal)) if k == 1 else None)
+        final = self._vertices(path, start, goal)
+        if first and (len(first[0]) != len(final) or not np.array_equal(np.array(first[0]), np.array(final))):
+            return [final, first[0]]
+        return [final]
 
     def _solved(self, vertices, goal, checks0: int, began: float, min_clearance_m: float) -> MotionResult:
         return MotionResult(
@@ -269,7 +301,9 @@ class ArmMotionPlanner:
         objective = ob.PathLengthOptimizationObjective(info)
         objective.setCostThreshold(ob.Cost(math.inf))  # optimizing planners stop at the first solution
         setup.setOptimizationObjective(objective)
-        setup.setPlanner(self.planner_class(info))
+        planner = self.planner_class(info)
+        set_planner_range(planner, info, float(np.linalg.norm(goal - start)), self.range_fraction)
+        setup.setPlanner(planner)
         return setup, space
 
     @staticmethod
@@ -278,21 +312,6 @@ class ArmMotionPlanner:
         vertices = [np.array([s[i] for i in range(n)]) for s in path.getStates()]
         vertices[0], vertices[-1] = start.copy(), goal.copy()
         return vertices
-
-
-def shortcut(info: ob.SpaceInformation, path) -> None:
-    """Cheap, deterministic simplification: random vertex shortcuts, then close-vertex collapse.
-
-    ``simplifyMax`` (and time-bounded ``simplify``) cost 3-6x the planning time here and
-    the latter is not reproducible; a single shortcut pass removes most of RRT's detours.
-    Deterministic: the simplifier's RNG is created after ``seed_ompl``. Bounded: each of
-    the three passes tries at most as many shortcuts as the path has vertices (OMPL's
-    default ``maxSteps``), each one motion check of at most the path's length.
-    """
-    simplifier = og.PathSimplifier(info)
-    simplifier.reduceVertices(path)
-    simplifier.collapseCloseVertices(path)
-    simplifier.reduceVertices(path)
 
 
 def interpolate(vertices: Sequence[np.ndarray], step: float) -> list[np.ndarray]:

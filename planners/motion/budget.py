@@ -15,7 +15,8 @@ The wall clock remains only as a safety net (``safety_time_s``), far above norma
 from __future__ import annotations
 
 import time
-from typing import Callable
+from contextlib import contextmanager
+from typing import Callable, Iterator
 
 import ompl.base as ob
 
@@ -74,6 +75,7 @@ class CheckBudget:
         self._began = time.perf_counter()
         self._condition = ob.timedPlannerTerminationCondition(self.safety_time_s)
         self.active = True  # False: checks pass through uncounted against the budget (after the solve)
+        self._delegate: CheckBudget | None = None  # judges the checks instead, in ``separately``
 
     @property
     def used(self) -> int:
@@ -90,6 +92,8 @@ class CheckBudget:
     def check(self, valid: Callable[[], bool]) -> bool:
         """``valid()``, unless the budget is spent (then False when ``refuse``); fires the
         termination condition once the budget is spent."""
+        if self._delegate is not None:
+            return self._delegate.check(valid)
         if not self.active:
             return valid()
         if self.spent():
@@ -100,6 +104,19 @@ class CheckBudget:
         if self.spent():
             self._condition.terminate()
         return result
+
+    @contextmanager
+    def separately(self, max_checks: int) -> Iterator[CheckBudget]:
+        """A budget of its own for the checks run inside (``max_checks``, refused past it),
+        which then do not count against this one: the simplification of a found path is
+        bounded on its own and leaves the query its checks for certification."""
+        own = CheckBudget(self._count, max_checks=max_checks, safety_time_s=self.safety_time_s, refuse=True)
+        self._delegate = own
+        try:
+            yield own
+        finally:
+            self._delegate = None
+            self._first += own.used
 
     def condition(self) -> ob.PlannerTerminationCondition:
         """OMPL's termination condition for this query: the safety net, fired early by ``check``."""

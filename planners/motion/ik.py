@@ -8,10 +8,17 @@ joints alone (PyBullet Jacobian) closes the remaining error. Every answer is ver
 with forward kinematics against the tolerances and the limits: an unreachable pose
 returns ``None``, never an exception, because "out of reach" is an ordinary outcome the
 TMI turns into a MoveBase.
+
+Of the valid solutions the one nearest a reference (the current or pregrasp
+configuration) is returned: a far one (a wrist flip away) makes the joint-space motion
+long and slow to plan. ``solve_approach`` picks a pregrasp from which the grasp is near,
+since the pregrasp nearest the reference can sit on a joint limit with its grasp on
+another branch.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
@@ -22,6 +29,15 @@ from kb.geometry import Pose, rotation_from_quaternion
 from planners.motion.arm import ArmMotionPlanner
 from planners.motion.collision import CollisionChecker
 from planners.motion.results import MotionResult, MotionStatus
+
+#: a solution within this of the reference on every joint is on its branch (rad)
+NEAR_RAD = math.pi / 2
+#: seeds perturbed around the reference before the others (none by default: a
+#: straight hand line steps from its previous waypoint), and by how much (rad)
+RESTARTS = 0
+RESTART_RAD = 0.15
+#: seeds tried after the first valid but far solution, for a nearer one
+SPARE_SEEDS = 3
 
 
 def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
@@ -182,6 +198,16 @@ class InverseKinematics:
         random = [rng.uniform(self.lower, self.upper) for _ in range(count)]
         return [np.clip(current, self.lower, self.upper), self.ready_q.copy(), *random]
 
+    def _current(self) -> np.ndarray:
+        return np.asarray([s[0] for s in p.getJointStates(self.body, self.joints, physicsClientId=self.client)])
+
+    def restart_seeds(self, reference: np.ndarray, count: int, radius: float) -> list[np.ndarray]:
+        """``count`` seeds within ``radius`` rad of ``reference`` (every joint), drawn
+        deterministically from the reference alone: the same query gives the same seeds."""
+        rng = np.random.default_rng(0)
+        return [np.clip(reference + rng.uniform(-radius, radius, reference.shape), self.lower, self.upper)
+                for _ in range(count)]
+
     def solve(
         self,
         ee_pose: Pose,
@@ -192,8 +218,24 @@ class InverseKinematics:
         position_tolerance: float = 0.005,
         orientation_tolerance: float = 0.05,
         collision_free: bool = False,
+        reference: Sequence[float] | None = None,
+        near_rad: float = NEAR_RAD,
+        restarts: int = RESTARTS,
+        restart_rad: float = RESTART_RAD,
+        spare_seeds: int = SPARE_SEEDS,
     ) -> np.ndarray | None:
         """A joint vector placing ``ee_link`` at ``ee_pose`` within tolerances and limits, or None.
+
+        The answer is the valid solution nearest ``reference`` (default: the first seed,
+        else the current configuration): the reference itself is tried first, then
+        ``restarts`` seeds perturbed by up to ``restart_rad`` around it, then the other
+        seeds. The first valid solution within ``near_rad`` of the reference on every
+        joint ends the search (it is on the reference's branch: no wrist flip) and beats
+        any farther one, however small its L2 distance; otherwise up to ``spare_seeds``
+        more seeds are tried after the first valid solution and the valid solution with
+        the smallest joint-space distance (L2, every joint counting alike) is returned. The work is bounded by the seeds: at most two refinements of
+        ``max_iterations`` steps per seed, and a collision check only for a solution
+        nearer than the best so far.
 
         With ``collision_free=True`` (needs ``checker``) solutions in collision are
         skipped; ``self.report.colliding_bodies`` then says what every reachable solution
@@ -205,25 +247,89 @@ class InverseKinematics:
         rng = rng if rng is not None else np.random.default_rng(0)
         candidates = [np.asarray(s, float) for s in seeds] if seeds is not None else self.seeds(rng, random_seeds)
         self.report = IKReport()
-        saved = np.asarray([s[0] for s in p.getJointStates(self.body, self.joints, physicsClientId=self.client)])
+        saved = self._current()
+        if reference is None:
+            reference = candidates[0] if candidates else saved
+        reference = np.clip(np.asarray(reference, float), self.lower, self.upper)
+        ordered = [reference, *self.restart_seeds(reference, restarts, restart_rad)]
+        ordered += [s for s in candidates if np.max(np.abs(np.clip(s, self.lower, self.upper) - reference)) > 1e-9]
+        best, best_key, found_at = None, (True, np.inf), None
         try:
-            for q in (q for seed in candidates
-                      for q in self._from_seed(seed, ee_pose, position_tolerance, orientation_tolerance)):
-                if np.any(q < self.lower) or np.any(q > self.upper):
-                    continue
-                self.report.reachable += 1
-                if collision_free:
-                    hits = self.checker.colliding_bodies(q)
-                    if hits:
-                        self.report.colliding_bodies |= hits
-                        self.report.solution_hits.append(frozenset(hits))
+            for k, seed in enumerate(ordered):
+                if found_at is not None and k > found_at + spare_seeds:
+                    break
+                for q in self._from_seed(seed, ee_pose, position_tolerance, orientation_tolerance):
+                    if np.any(q < self.lower) or np.any(q > self.upper):
                         continue
-                return q
-            return None
+                    self.report.reachable += 1
+                    near = bool(np.max(np.abs(q - reference)) <= near_rad)
+                    key = (not near, float(np.linalg.norm(q - reference)))  # a near one beats any far one
+                    if key >= best_key:  # no better than a valid one: no need to check it
+                        continue
+                    if collision_free:
+                        hits = self.checker.colliding_bodies(q)
+                        if hits:
+                            self.report.colliding_bodies |= hits
+                            self.report.solution_hits.append(frozenset(hits))
+                            continue
+                    best, best_key = q, key
+                    found_at = k if found_at is None else found_at
+                    if near:
+                        return best
+            return best
         finally:
             self._set(saved)
             if self.checker is not None and self.checker.held is not None:
                 self.checker.set_configuration(saved)
+
+    def solve_approach(
+        self,
+        first: Pose,
+        second: Pose,
+        *,
+        seeds: Iterable[Sequence[float]] | None = None,
+        rng: np.random.Generator | None = None,
+        random_seeds: int = 8,
+        second_checker: CollisionChecker | None = None,
+        near_rad: float = NEAR_RAD,
+        collision_free: bool = True,
+        restarts: int = 4,
+    ) -> tuple[np.ndarray, np.ndarray] | None:
+        """(q_first, q_second) for a move ``first`` -> ``second`` (a pregrasp, then the
+        grasp) that stays on one IK branch, or None.
+
+        A pregrasp solution nearest the reference can sit against a joint limit, and the
+        grasp a few centimetres further then lies on another branch (a wrist flip away).
+        So ``first`` is solved from each seed in turn (the first ones: the current and
+        ready configurations) and ``second`` with that solution as the reference; the
+        first pair within ``near_rad`` (every joint) is returned, else the closest pair.
+        ``second_checker`` (default: this solver's) judges ``second``, where the target
+        may be touched. Work: per seed one solve of ``first`` from it alone, and one of
+        ``second`` from its solution. ``self.report`` is the last solve's.
+        """
+        rng = rng if rng is not None else np.random.default_rng(0)
+        candidates = [np.asarray(s, float) for s in seeds] if seeds is not None else self.seeds(rng, random_seeds)
+        checker, best, best_gap, firsts = self.checker, None, np.inf, []
+        try:
+            for seed in candidates:
+                self.checker = checker
+                q1 = self.solve(first, seeds=[seed], restarts=0, collision_free=collision_free)
+                if q1 is None or any(np.max(np.abs(q1 - other)) <= 1e-3 for other in firsts):
+                    continue
+                firsts.append(q1)
+                self.checker = second_checker if second_checker is not None else checker
+                q2 = self.solve(second, seeds=[q1], collision_free=collision_free, near_rad=near_rad,
+                                restarts=restarts)
+                if q2 is None:
+                    continue
+                gap = float(np.max(np.abs(q2 - q1)))
+                if gap < best_gap:
+                    best, best_gap = (q1, q2), gap
+                if gap <= near_rad:
+                    break
+        finally:
+            self.checker = checker
+        return best
 
 
 def plan_to_pose(

@@ -26,6 +26,17 @@ from planners.motion.results import MotionResult, MotionStatus
 
 __all__ = ["ArmPlanning", "IKAnswer"]
 
+#: seeds perturbed around the reference of a goal IK query (``InverseKinematics.solve``);
+#: none: with 4 a tabletop pick chose another grasp configuration and the box slipped
+IK_RESTARTS = 0
+#: seeds tried past the first valid far solution: none, for the same reason (a release
+#: then dropped the box beside the basket); ``ik_approach`` is the way to a near pair
+IK_SPARE_SEEDS = 0
+#: the TMI keeps OMPL's default planner range for now: with the range from the query
+#: (``planners.motion.simplify``) tests/e2e/test_scenarios.py's occluded-target order
+#: released coffee_can_1 21 cm from its slot (another carry path; cause not yet found)
+TMI_RANGE_FRACTION = None
+
 
 @dataclass
 class IKAnswer:
@@ -109,23 +120,55 @@ class ArmPlanning:
         return tuple(names)
 
     # ------------------------------------------------------------ queries
-    def ik(self, pose: Pose, checker: CollisionChecker, *, seeds: Iterable | None = None, seed: int = 0) -> IKAnswer:
-        """A collision-free IK solution of ``pose``, or why there is none. ``seeds`` are
-        tried first, then ready, the current configuration and random ones drawn from
-        ``seed`` (so the answer does not depend on the queries before it)."""
-        rng = np.random.default_rng(seed)
-        solver = InverseKinematics(
+    def _solver(self, checker: CollisionChecker) -> InverseKinematics:
+        return InverseKinematics(
             self.robot.client, self.robot.body, self.robot.arm_joints, self.robot.ee_link, self.limits,
             ready_q=self.robot.ready_configuration, checker=checker,
         )
+
+    def _ik_seeds(self, seeds: Iterable | None, seed: int) -> list[np.ndarray]:
+        """``seeds``, then the ready and current configurations, then random ones from ``seed``."""
+        rng = np.random.default_rng(seed)
         extra = [rng.uniform(*self.limits) for _ in range(self.ik_random_seeds)]
         candidates = [np.asarray(s, float) for s in (seeds or [])]
         candidates += [np.asarray(self.robot.ready_configuration, float), np.asarray(self.robot.arm_configuration())]
-        candidates += extra
+        return candidates + extra
+
+    def ik(self, pose: Pose, checker: CollisionChecker, *, seeds: Iterable | None = None, seed: int = 0) -> IKAnswer:
+        """A collision-free IK solution of ``pose``, or why there is none.
+
+        The solution nearest the first of ``seeds`` (else the current configuration) is
+        preferred (``InverseKinematics.solve``): it is tried first, then the ready and current configurations and random seeds drawn from
+        ``seed`` (so the answer does not depend on the queries before it)."""
+        solver = self._solver(checker)
+        candidates = self._ik_seeds(seeds, seed)
         with checker.preserved_state():
             checker.refresh()
-            q = solver.solve(pose, seeds=candidates, collision_free=True)
-        report = solver.report
+            reference = candidates[0] if seeds else np.asarray(self.robot.arm_configuration())
+            q = solver.solve(pose, seeds=candidates, reference=reference, collision_free=True,
+                             restarts=IK_RESTARTS, spare_seeds=IK_SPARE_SEEDS)
+        return self._answer(q, solver.report)
+
+    def ik_approach(self, first: Pose, second: Pose, checker: CollisionChecker, second_checker: CollisionChecker,
+                    *, seeds: Iterable | None = None, seed: int = 0) -> tuple[IKAnswer, IKAnswer]:
+        """IK answers for a move ``first`` -> ``second`` (pregrasp, grasp) on one IK branch:
+        a pregrasp from which the grasp is a short joint move, not a wrist flip away
+        (``InverseKinematics.solve_approach``). Seeds as in ``ik``. When no pair exists,
+        the answers say why (the pregrasp's, or the grasp's from the pregrasp)."""
+        solver = self._solver(checker)
+        candidates = self._ik_seeds(seeds, seed)
+        with checker.preserved_state(), second_checker.preserved_state():
+            checker.refresh()
+            second_checker.refresh()
+            pair = solver.solve_approach(first, second, seeds=candidates, second_checker=second_checker)
+        if pair is not None:
+            return IKAnswer(pair[0], 1), IKAnswer(pair[1], 1)
+        first_answer = self.ik(first, checker, seeds=seeds, seed=seed)
+        if first_answer.q is None:
+            return first_answer, IKAnswer(None)
+        return first_answer, self.ik(second, second_checker, seeds=[first_answer.q], seed=seed)
+
+    def _answer(self, q, report) -> IKAnswer:
         bodies = frozenset(report.colliding_bodies)
         return IKAnswer(q, report.reachable, self.names(bodies), bodies, tuple(report.solution_hits))
 
@@ -147,7 +190,8 @@ class ArmPlanning:
         seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only)."""
         planner = ArmMotionPlanner(checker, planner=self.planner_name, max_checks=max_checks, seed=seed,
                                    safety_time_s=safety_time_s, limits=self.limits,
-                                   certify_margin_m=self.certify_margin_m, collision_model=self.collision_model)
+                                   certify_margin_m=self.certify_margin_m, collision_model=self.collision_model,
+                                   range_fraction=TMI_RANGE_FRACTION)
         return planner.plan(start, goal)
 
     def cartesian(self, start_q, goal: Pose, checker: CollisionChecker, *, step: float = 0.01) -> MotionResult:

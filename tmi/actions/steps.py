@@ -202,6 +202,7 @@ def plan_steps(ctx: TmiContext, memory: TmiMemory, spec, attempt: Try, goals: di
     """IK for every goal of a try and a motion plan between consecutive goals (nothing moves)."""
     began = time.perf_counter()
     yaw, q, previous_goal, plans = attempt.yaw, arm_q(ctx), None, {}
+    reached = None  # the last step that went to an IK goal: (step, its start, its checker)
     try:
         for step in spec.steps_with("arm_plan"):
             if run.exhausted():  # the action's work budget bounds every try
@@ -210,12 +211,18 @@ def plan_steps(ctx: TmiContext, memory: TmiMemory, spec, attempt: Try, goals: di
             if step.near and step.goal != "ready":
                 # the short cautious motion into clutter: a straight line of the hand
                 result = ctx.motion.cartesian(q, goals[step.goal], checker)
+                if result.status is MotionStatus.NO_IK and reached is not None and not step.held:
+                    retried = _on_one_branch(ctx, reached, step, goals, checker, q, run)
+                    if retried is not None:
+                        run.charge(result.validity_checks)  # the refused approach was work too
+                        plans[reached[0].name], q, result = retried
                 goal_q = result.path[-1] if result.solved else None
             else:
                 goal_q, answer = _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run)
                 if goal_q is None:
                     return _ik_failure(ctx, step, goals, answer, yaw, item, run)
                 result = ctx.motion.plan(q, goal_q, checker, max_checks=run.query_checks(), seed=run.query_seed())
+            reached = (step, q, checker) if not step.near and step.goal != "ready" else None
             hit = ctx.motion.hit_names(result.colliding_at_goal)
             run.motion(step.name, result, yaw_deg=math.degrees(yaw), **({"colliding": hit} if hit else {}))
             if not result.solved:
@@ -231,6 +238,30 @@ def plan_steps(ctx: TmiContext, memory: TmiMemory, spec, attempt: Try, goals: di
         return fl.TryRecord(yaw, "ok")
     finally:
         run.add("motion", time.perf_counter() - began)
+
+
+def _on_one_branch(ctx, reached, step, goals, checker, q, run: ActionRun):
+    """(the motion to a new pregrasp, that pregrasp, the straight approach from it) when the
+    straight approach from the pregrasp IK gave cannot be followed (the hand line crosses a
+    joint limit or a wrist flip: NO_IK), from a pregrasp on the grasp's IK branch
+    (``ArmPlanning.ik_approach``); None when there is none. The first pregrasp is kept
+    whenever its approach works: it is the one nearest the arm, and what executes then is
+    what executed before."""
+    previous, start, previous_checker = reached
+    before = previous_checker.checks + checker.checks
+    pre, grasp = ctx.motion.ik_approach(goals[previous.goal], goals[step.goal], previous_checker, checker,
+                                        seeds=[start], seed=run.side_seed("approach ik"))
+    run.charge(previous_checker.checks + checker.checks - before)
+    if pre.q is None or grasp.q is None or np.allclose(pre.q, q, atol=1e-6):
+        return None
+    motion = ctx.motion.plan(start, pre.q, previous_checker, max_checks=run.query_checks(),
+                             seed=run.side_seed("approach pregrasp"))
+    approach = ctx.motion.cartesian(pre.q, goals[step.goal], checker) if motion.solved else None
+    if approach is None or not approach.solved:
+        run.charge(motion.validity_checks + (approach.validity_checks if approach is not None else 0))
+        return None
+    run.motion(previous.name, motion, on_one_branch=True)
+    return motion, pre.q, approach
 
 
 def _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run):

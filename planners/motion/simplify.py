@@ -1,0 +1,89 @@
+"""Shorter arm paths: shortcutting to convergence within a count of checks, and a planner
+``range`` from the query's scale.
+
+One shortcut pass leaves RRT's paths ~15 % longer than a smoothed peer's (issue 13). Passes
+of random shortcuts (OMPL's ``partialShortcutPath``), vertex reduction and close-vertex
+collapse are repeated until a pass shortens the path by no more than ``MIN_GAIN`` of its
+length, at most ``SIMPLIFY_PASSES`` passes and ``SIMPLIFY_MAX_CHECKS`` validity checks
+(a ``CheckBudget`` of its own: past it a check is refused, which only leaves a shortcut
+untaken). Never seconds: OMPL's time-bounded ``simplify`` is not reproducible, while a
+count is, under the seed (the simplifier's RNG is created after ``seed_ompl``). Every
+operation keeps or shortens the path (a shortcut is taken only when it is shorter, and
+removing a vertex cannot lengthen a polyline), so each pass is no longer than the last.
+
+The simplifier's checks are OMPL's discrete motion checks: they only propose; the caller
+certifies the result (``planners.motion.certify``) before it returns it.
+
+>>> planner_range(0.49, default=2.68), planner_range(20.0, default=2.68), planner_range(0.0, default=2.68)
+(0.245, 2.68, 0.1)
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import ompl.base as ob
+import ompl.geometric as og
+
+from planners.motion.budget import CheckBudget
+
+__all__ = ["MIN_GAIN", "RANGE_FRACTION", "RANGE_MIN_RAD", "SIMPLIFY_MAX_CHECKS", "SIMPLIFY_PASSES",
+           "planner_range", "simplify_path"]
+
+#: A pass that shortens the path by no more than this fraction of its length ends the loop.
+MIN_GAIN = 0.01
+#: Passes at most (the first is the single pass planning used before: reduce, collapse, reduce).
+SIMPLIFY_PASSES = 8
+#: Validity checks the simplification of one found path may spend (its own budget).
+SIMPLIFY_MAX_CHECKS = 2000
+#: The planner's range (its longest extension, rad) is this fraction of the start-goal
+#: distance, at least ``RANGE_MIN_RAD`` and at most OMPL's default (a fifth of the space's
+#: extent, 2.68 rad for the Panda): a 0.49 rad move inside a shelf then extends 0.25 rad
+#: at a time instead of jumping across the shelf with 2.68 rad steps.
+RANGE_FRACTION = 0.5
+RANGE_MIN_RAD = 0.1
+
+
+def planner_range(distance: float, *, default: float, fraction: float = RANGE_FRACTION,
+                  minimum: float = RANGE_MIN_RAD) -> float:
+    """The planner range of a query whose start and goal are ``distance`` rad apart."""
+    return round(min(float(default), max(float(minimum), float(fraction) * float(distance))), 12)
+
+
+def set_planner_range(planner, info: ob.SpaceInformation, distance: float, fraction: float | None) -> None:
+    """Give ``planner`` the range of a query ``distance`` rad long (planners without a range,
+    e.g. PRM, and ``fraction=None`` keep OMPL's default)."""
+    if fraction is None or not hasattr(planner, "setRange"):
+        return
+    default = 0.2 * info.getMaximumExtent()  # OMPL's configurePlannerRange
+    planner.setRange(planner_range(distance, default=default, fraction=fraction))
+
+
+def simplify_path(info: ob.SpaceInformation, path: og.PathGeometric, budget: CheckBudget, *,
+                  passes: int = SIMPLIFY_PASSES, min_gain: float = MIN_GAIN,
+                  on_pass: Callable[[int, og.PathGeometric], None] | None = None) -> int:
+    """Shorten ``path`` in place, pass after pass, until a pass gains at most ``min_gain``
+    of the length, ``passes`` passes ran or ``budget`` is spent; the number of passes run.
+
+    The validity checks must go through ``budget`` (it refuses those past its count).
+    ``on_pass(k, path)`` sees the path after each pass (the caller keeps the first one).
+    """
+    simplifier = og.PathSimplifier(info)
+    simplifier.reduceVertices(path)
+    simplifier.collapseCloseVertices(path)
+    simplifier.reduceVertices(path)
+    done, length = 1, path.length()
+    if on_pass is not None:
+        on_pass(done, path)
+    while done < passes and not budget.spent():
+        simplifier.partialShortcutPath(path)
+        simplifier.reduceVertices(path)
+        simplifier.collapseCloseVertices(path)
+        done += 1
+        shorter = path.length()
+        if on_pass is not None:
+            on_pass(done, path)
+        if length - shorter <= min_gain * length:
+            break
+        length = shorter
+    return done
