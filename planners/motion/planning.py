@@ -19,7 +19,7 @@ import numpy as np
 from kb.geometry import Pose
 from planners.motion.arm import DEFAULT_COLLISION_MODEL, ArmMotionPlanner
 from planners.motion.budget import DEFAULT_SAFETY_TIME_S
-from planners.motion.certify import certify_edge
+from planners.motion.certify import EPS_M, certify_edge
 from planners.motion.collision import CollisionChecker, HeldObject
 from planners.motion.ik import InverseKinematics
 from planners.motion.results import MotionResult, MotionStatus
@@ -36,6 +36,13 @@ IK_SPARE_SEEDS = 0
 #: (``planners.motion.simplify``) tests/e2e/test_scenarios.py's occluded-target order
 #: released coffee_can_1 21 cm from its slot (another carry path; cause not yet found)
 TMI_RANGE_FRACTION = None
+#: clearance (m) a free-space path keeps from obstacles where its start and goal allow: the
+#: arm follows a path under position control and lags it by up to ~0.04 rad, so a path
+#: certified with nothing to spare (0.6 mm past a released carton) was touched in execution
+#: (7 % of 30 seeded plans of that query with 0 mm, none with 5 mm; ``_keeping_clearance``)
+PATH_MARGIN_M = 0.005
+#: below this the relaxed margin is not worth a checker of its own (m)
+MIN_PATH_MARGIN_M = 0.0005
 
 
 @dataclass
@@ -55,9 +62,13 @@ class ArmPlanning:
     """
 
     def __init__(self, robot, scene, *, planner: str = "RRTConnect", ik_random_seeds: int = 6,
-                 certify_margin_m: float = 0.0, collision_model: str = DEFAULT_COLLISION_MODEL):
+                 certify_margin_m: float = 0.0, collision_model: str = DEFAULT_COLLISION_MODEL,
+                 path_margin_m: float = PATH_MARGIN_M):
         self.collision_model = collision_model  # validity checks while planning (certification is exact)
         self.certify_margin_m = float(certify_margin_m)  # clearance every returned edge is proven to keep
+        if not path_margin_m >= 0:
+            raise ValueError(f"path_margin_m: expected a distance >= 0, got {path_margin_m!r}")
+        self.path_margin_m = float(path_margin_m)  # what ``plan``'s paths keep where their ends allow
         self.robot = robot
         self.scene = scene
         self.planner_name = planner
@@ -187,12 +198,40 @@ class ArmPlanning:
     def plan(self, start, goal, checker: CollisionChecker, *, max_checks: int, seed: int,
              safety_time_s: float = DEFAULT_SAFETY_TIME_S) -> MotionResult:
         """An OMPL path between two configurations within ``max_checks`` validity checks,
-        seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only)."""
+        seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only).
+
+        The path keeps ``path_margin_m`` from every obstacle, planned and certified with
+        that margin, or the obstacle clearance of its start or goal when one is nearer (an
+        open hand next to the item it just let go may leave it; ``_keeping_clearance``)."""
+        checker = self._keeping_clearance(checker, start, goal)
         planner = ArmMotionPlanner(checker, planner=self.planner_name, max_checks=max_checks, seed=seed,
                                    safety_time_s=safety_time_s, limits=self.limits,
                                    certify_margin_m=self.certify_margin_m, collision_model=self.collision_model,
                                    range_fraction=TMI_RANGE_FRACTION)
         return planner.plan(start, goal)
+
+    def _keeping_clearance(self, checker: CollisionChecker, start, goal) -> CollisionChecker:
+        """``checker`` with the margin a free-space path keeps: ``path_margin_m``, relaxed to
+        the obstacle clearance of ``start`` and ``goal`` (so neither becomes invalid), never
+        below ``checker``'s own. The copy shares the check count and is kept on ``checker``
+        for the next query with the same margin (its sphere model is built once)."""
+        if self.path_margin_m <= checker.margin:
+            return checker
+        with checker.preserved_state():
+            nearest = min(_obstacle_clearance(checker, q, self.path_margin_m) for q in (start, goal))
+        margin = min(self.path_margin_m, nearest - 2 * EPS_M)
+        if margin < max(MIN_PATH_MARGIN_M, checker.margin + EPS_M):
+            return checker
+        margin = round(margin, 4) if margin < self.path_margin_m else self.path_margin_m
+        copies = checker.__dict__.setdefault("_margin_copies", {})
+        if margin not in copies:
+            copy = CollisionChecker(checker.client, checker.body, checker.joints, obstacles=checker.obstacles,
+                                    self_collision=bool(checker.self_pairs), held=checker.held,
+                                    ignore_pairs=checker._ignored, margin=margin,
+                                    held_margin=max(checker.held_margin, margin))
+            copy.stats = checker.stats  # the caller counts the query's checks on its checker
+            copies[margin] = copy
+        return copies[margin]  # the planner refreshes its obstacle boxes per query
 
     def cartesian(self, start_q, goal: Pose, checker: CollisionChecker, *, step: float = 0.01) -> MotionResult:
         """A straight end-effector line from the pose at ``start_q`` to ``goal`` (orientation
@@ -248,3 +287,11 @@ class ArmPlanning:
 
     def reach_to(self, point) -> float:
         return float(np.linalg.norm(np.asarray(point, float) - self.shoulder()))
+
+
+def _obstacle_clearance(checker: CollisionChecker, q, cap: float) -> float:
+    """The smallest distance at ``q`` between the robot (or the held object) and an obstacle,
+    capped at ``cap`` (self pairs do not count: no margin applies to them); one check."""
+    report = checker.clearance(q, cap)
+    distances = [d for d, _ in report.links.values()] + ([report.held[0]] if report.held is not None else [])
+    return min([cap, *distances])
