@@ -41,9 +41,10 @@ TMI_RANGE_FRACTION = None
 #: certified with nothing to spare (0.6 mm past a released carton) was touched in execution
 #: (7 % of 30 seeded plans of that query with 0 mm, none with 5 mm; ``_keeping_clearance``)
 PATH_MARGIN_M = 0.005
-#: the share of a query's checks planning with the margin may spend before the rest plan
-#: without it (a back-row pick between two boards found no path keeping 5 mm)
-MARGIN_SHARE = 0.5
+#: the share of a query's checks planning with the margin may spend before it is planned
+#: again without it (a back-row pick between two boards found no path keeping 5 mm; with
+#: half the checks a ready -> pregrasp in front of the display found none either)
+MARGIN_SHARE = 1.0
 #: below this the relaxed margin is not worth a checker of its own (m)
 MIN_PATH_MARGIN_M = 0.0005
 
@@ -206,17 +207,16 @@ class ArmPlanning:
         The path keeps ``path_margin_m`` from every obstacle, planned and certified with
         that margin, or the obstacle clearance of its start or goal when one is nearer (an
         open hand next to the item it just let go may leave it; ``_keeping_clearance``).
-        Where no such path is found within ``MARGIN_SHARE`` of the checks (a deep reach
-        between two boards), the rest of them plan without the margin: the margin is kept
-        where it can be, the query's work stays bounded by ``max_checks``."""
+        Where no such path is found within ``MARGIN_SHARE * max_checks`` (a deep reach
+        between two boards), the query is planned again without the margin, with its whole
+        budget (the path it would have had without one; the checks of both count)."""
         kept = self._keeping_clearance(checker, start, goal)
         if kept is checker:
             return self._plan_with(checker, start, goal, max_checks, seed, safety_time_s)
         first = self._plan_with(kept, start, goal, max(1, int(max_checks * MARGIN_SHARE)), seed, safety_time_s)
         if first.solved or first.status in (MotionStatus.START_IN_COLLISION, MotionStatus.GOAL_IN_COLLISION):
             return first
-        result = self._plan_with(checker, start, goal, max(1, max_checks - first.validity_checks), seed,
-                                 safety_time_s)
+        result = self._plan_with(checker, start, goal, max_checks, seed, safety_time_s)
         result.validity_checks += first.validity_checks
         result.planning_time_s += first.planning_time_s
         return result
