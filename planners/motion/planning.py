@@ -19,12 +19,34 @@ import numpy as np
 from kb.geometry import Pose
 from planners.motion.arm import DEFAULT_COLLISION_MODEL, ArmMotionPlanner
 from planners.motion.budget import DEFAULT_SAFETY_TIME_S
-from planners.motion.certify import certify_edge
+from planners.motion.certify import EPS_M, certify_edge
 from planners.motion.collision import CollisionChecker, HeldObject
 from planners.motion.ik import InverseKinematics
 from planners.motion.results import MotionResult, MotionStatus
 
 __all__ = ["ArmPlanning", "IKAnswer"]
+
+#: seeds perturbed around the reference of a goal IK query (``InverseKinematics.solve``);
+#: none: with 4 a tabletop pick chose another grasp configuration and the box slipped
+IK_RESTARTS = 0
+#: seeds tried past the first valid far solution: none, for the same reason (a release
+#: then dropped the box beside the basket); ``ik_approach`` is the way to a near pair
+IK_SPARE_SEEDS = 0
+#: the TMI keeps OMPL's default planner range for now: with the range from the query
+#: (``planners.motion.simplify``) tests/e2e/test_scenarios.py's occluded-target order
+#: released coffee_can_1 21 cm from its slot (another carry path; cause not yet found)
+TMI_RANGE_FRACTION = None
+#: clearance (m) a free-space path keeps from obstacles where its start and goal allow: the
+#: arm follows a path under position control and lags it by up to ~0.04 rad, so a path
+#: certified with nothing to spare (0.6 mm past a released carton) was touched in execution
+#: (7 % of 30 seeded plans of that query with 0 mm, none with 5 mm; ``_keeping_clearance``)
+PATH_MARGIN_M = 0.005
+#: the share of a query's checks planning with the margin may spend before it is planned
+#: again without it (a back-row pick between two boards found no path keeping 5 mm; with
+#: half the checks a ready -> pregrasp in front of the display found none either)
+MARGIN_SHARE = 1.0
+#: below this the relaxed margin is not worth a checker of its own (m)
+MIN_PATH_MARGIN_M = 0.0005
 
 
 @dataclass
@@ -44,9 +66,13 @@ class ArmPlanning:
     """
 
     def __init__(self, robot, scene, *, planner: str = "RRTConnect", ik_random_seeds: int = 6,
-                 certify_margin_m: float = 0.0, collision_model: str = DEFAULT_COLLISION_MODEL):
+                 certify_margin_m: float = 0.0, collision_model: str = DEFAULT_COLLISION_MODEL,
+                 path_margin_m: float = PATH_MARGIN_M):
         self.collision_model = collision_model  # validity checks while planning (certification is exact)
         self.certify_margin_m = float(certify_margin_m)  # clearance every returned edge is proven to keep
+        if not path_margin_m >= 0:
+            raise ValueError(f"path_margin_m: expected a distance >= 0, got {path_margin_m!r}")
+        self.path_margin_m = float(path_margin_m)  # what ``plan``'s paths keep where their ends allow
         self.robot = robot
         self.scene = scene
         self.planner_name = planner
@@ -109,23 +135,55 @@ class ArmPlanning:
         return tuple(names)
 
     # ------------------------------------------------------------ queries
-    def ik(self, pose: Pose, checker: CollisionChecker, *, seeds: Iterable | None = None, seed: int = 0) -> IKAnswer:
-        """A collision-free IK solution of ``pose``, or why there is none. ``seeds`` are
-        tried first, then ready, the current configuration and random ones drawn from
-        ``seed`` (so the answer does not depend on the queries before it)."""
-        rng = np.random.default_rng(seed)
-        solver = InverseKinematics(
+    def _solver(self, checker: CollisionChecker) -> InverseKinematics:
+        return InverseKinematics(
             self.robot.client, self.robot.body, self.robot.arm_joints, self.robot.ee_link, self.limits,
             ready_q=self.robot.ready_configuration, checker=checker,
         )
+
+    def _ik_seeds(self, seeds: Iterable | None, seed: int) -> list[np.ndarray]:
+        """``seeds``, then the ready and current configurations, then random ones from ``seed``."""
+        rng = np.random.default_rng(seed)
         extra = [rng.uniform(*self.limits) for _ in range(self.ik_random_seeds)]
         candidates = [np.asarray(s, float) for s in (seeds or [])]
         candidates += [np.asarray(self.robot.ready_configuration, float), np.asarray(self.robot.arm_configuration())]
-        candidates += extra
+        return candidates + extra
+
+    def ik(self, pose: Pose, checker: CollisionChecker, *, seeds: Iterable | None = None, seed: int = 0) -> IKAnswer:
+        """A collision-free IK solution of ``pose``, or why there is none.
+
+        The solution nearest the first of ``seeds`` (else the current configuration) is
+        preferred (``InverseKinematics.solve``): it is tried first, then the ready and current configurations and random seeds drawn from
+        ``seed`` (so the answer does not depend on the queries before it)."""
+        solver = self._solver(checker)
+        candidates = self._ik_seeds(seeds, seed)
         with checker.preserved_state():
             checker.refresh()
-            q = solver.solve(pose, seeds=candidates, collision_free=True)
-        report = solver.report
+            reference = candidates[0] if seeds else np.asarray(self.robot.arm_configuration())
+            q = solver.solve(pose, seeds=candidates, reference=reference, collision_free=True,
+                             restarts=IK_RESTARTS, spare_seeds=IK_SPARE_SEEDS)
+        return self._answer(q, solver.report)
+
+    def ik_approach(self, first: Pose, second: Pose, checker: CollisionChecker, second_checker: CollisionChecker,
+                    *, seeds: Iterable | None = None, seed: int = 0) -> tuple[IKAnswer, IKAnswer]:
+        """IK answers for a move ``first`` -> ``second`` (pregrasp, grasp) on one IK branch:
+        a pregrasp from which the grasp is a short joint move, not a wrist flip away
+        (``InverseKinematics.solve_approach``). Seeds as in ``ik``. When no pair exists,
+        the answers say why (the pregrasp's, or the grasp's from the pregrasp)."""
+        solver = self._solver(checker)
+        candidates = self._ik_seeds(seeds, seed)
+        with checker.preserved_state(), second_checker.preserved_state():
+            checker.refresh()
+            second_checker.refresh()
+            pair = solver.solve_approach(first, second, seeds=candidates, second_checker=second_checker)
+        if pair is not None:
+            return IKAnswer(pair[0], 1), IKAnswer(pair[1], 1)
+        first_answer = self.ik(first, checker, seeds=seeds, seed=seed)
+        if first_answer.q is None:
+            return first_answer, IKAnswer(None)
+        return first_answer, self.ik(second, second_checker, seeds=[first_answer.q], seed=seed)
+
+    def _answer(self, q, report) -> IKAnswer:
         bodies = frozenset(report.colliding_bodies)
         return IKAnswer(q, report.reachable, self.names(bodies), bodies, tuple(report.solution_hits))
 
@@ -144,11 +202,54 @@ class ArmPlanning:
     def plan(self, start, goal, checker: CollisionChecker, *, max_checks: int, seed: int,
              safety_time_s: float = DEFAULT_SAFETY_TIME_S) -> MotionResult:
         """An OMPL path between two configurations within ``max_checks`` validity checks,
-        seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only)."""
+        seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only).
+
+        The path keeps ``path_margin_m`` from every obstacle, planned and certified with
+        that margin, or the obstacle clearance of its start or goal when one is nearer (an
+        open hand next to the item it just let go may leave it; ``_keeping_clearance``).
+        Where no such path is found within ``MARGIN_SHARE * max_checks`` (a deep reach
+        between two boards), the query is planned again without the margin, with its whole
+        budget (the path it would have had without one; the checks of both count)."""
+        kept = self._keeping_clearance(checker, start, goal)
+        if kept is checker:
+            return self._plan_with(checker, start, goal, max_checks, seed, safety_time_s)
+        first = self._plan_with(kept, start, goal, max(1, int(max_checks * MARGIN_SHARE)), seed, safety_time_s)
+        if first.solved or first.status in (MotionStatus.START_IN_COLLISION, MotionStatus.GOAL_IN_COLLISION):
+            return first
+        result = self._plan_with(checker, start, goal, max_checks, seed, safety_time_s)
+        result.validity_checks += first.validity_checks
+        result.planning_time_s += first.planning_time_s
+        return result
+
+    def _plan_with(self, checker, start, goal, max_checks: int, seed: int, safety_time_s: float) -> MotionResult:
         planner = ArmMotionPlanner(checker, planner=self.planner_name, max_checks=max_checks, seed=seed,
                                    safety_time_s=safety_time_s, limits=self.limits,
-                                   certify_margin_m=self.certify_margin_m, collision_model=self.collision_model)
+                                   certify_margin_m=self.certify_margin_m, collision_model=self.collision_model,
+                                   range_fraction=TMI_RANGE_FRACTION)
         return planner.plan(start, goal)
+
+    def _keeping_clearance(self, checker: CollisionChecker, start, goal) -> CollisionChecker:
+        """``checker`` with the margin a free-space path keeps: ``path_margin_m``, relaxed to
+        the obstacle clearance of ``start`` and ``goal`` (so neither becomes invalid), never
+        below ``checker``'s own. The copy shares the check count and is kept on ``checker``
+        for the next query with the same margin (its sphere model is built once)."""
+        if self.path_margin_m <= checker.margin:
+            return checker
+        with checker.preserved_state():
+            nearest = min(_obstacle_clearance(checker, q, self.path_margin_m) for q in (start, goal))
+        margin = min(self.path_margin_m, nearest - 2 * EPS_M)
+        if margin < max(MIN_PATH_MARGIN_M, checker.margin + EPS_M):
+            return checker
+        margin = round(margin, 4) if margin < self.path_margin_m else self.path_margin_m
+        copies = checker.__dict__.setdefault("_margin_copies", {})
+        if margin not in copies:
+            copy = CollisionChecker(checker.client, checker.body, checker.joints, obstacles=checker.obstacles,
+                                    self_collision=bool(checker.self_pairs), held=checker.held,
+                                    ignore_pairs=checker._ignored, margin=margin,
+                                    held_margin=max(checker.held_margin, margin))
+            copy.stats = checker.stats  # the caller counts the query's checks on its checker
+            copies[margin] = copy
+        return copies[margin]  # the planner refreshes its obstacle boxes per query
 
     def cartesian(self, start_q, goal: Pose, checker: CollisionChecker, *, step: float = 0.01) -> MotionResult:
         """A straight end-effector line from the pose at ``start_q`` to ``goal`` (orientation
@@ -204,3 +305,11 @@ class ArmPlanning:
 
     def reach_to(self, point) -> float:
         return float(np.linalg.norm(np.asarray(point, float) - self.shoulder()))
+
+
+def _obstacle_clearance(checker: CollisionChecker, q, cap: float) -> float:
+    """The smallest distance at ``q`` between the robot (or the held object) and an obstacle,
+    capped at ``cap`` (self pairs do not count: no margin applies to them); one check."""
+    report = checker.clearance(q, cap)
+    distances = [d for d, _ in report.links.values()] + ([report.held[0]] if report.held is not None else [])
+    return min([cap, *distances])
