@@ -12,6 +12,7 @@ import pybullet as p
 import pybullet_data
 import pytest
 
+from kb.geometry import Pose
 from planners.motion import CollisionChecker, InverseKinematics, joint_limits
 
 READY_Q = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
@@ -79,3 +80,17 @@ def side_pose():
         matrix[:3, :3], matrix[:3, 3] = rotation, np.asarray(centre) + np.array([back, 0.0, 0.0])
         return Pose.from_matrix(matrix)
     return pose
+
+
+def side_grasp(world, item_id: str, shelf: str, back: float = 0.10) -> tuple[Pose, Pose]:
+    """(pregrasp, grasp) of an item on ``shelf`` from its ground-truth pose: gripper z into
+    the shelf (its -x), fingers across; the pregrasp ``back`` m out."""
+    yaw = world.scene.furniture_by_id(shelf).pose.yaw
+    approach = np.array([-np.cos(yaw), -np.sin(yaw), 0.0])
+    closing = np.array([-np.sin(yaw), np.cos(yaw), 0.0])
+    grasp = np.eye(4)
+    grasp[:3, :3] = np.column_stack([np.cross(closing, approach), closing, approach])
+    grasp[:3, 3] = world.ground_truth_pose(item_id).position
+    pregrasp = grasp.copy()
+    pregrasp[:3, 3] -= back * approach
+    return Pose.from_matrix(pregrasp), Pose.from_matrix(grasp)

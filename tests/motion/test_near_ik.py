@@ -11,9 +11,9 @@ import pytest
 from kb.geometry import Pose
 from planners.motion import ArmPlanning, CollisionChecker, InverseKinematics
 from sim import SimWorld, load_scene
+from tests.motion.conftest import side_grasp
 
 SHELF = "display_1"
-PREGRASP_BACK_M = 0.10
 NEAR_RAD = 1.5  # pregrasp -> grasp, max over joints (measured: <= 0.47 rad on every front item)
 
 
@@ -34,19 +34,6 @@ def _front_items(scene) -> list[str]:
 
 
 FRONT = _front_items(load_scene("grocery"))
-
-
-def _side_grasp(world, item_id) -> tuple[Pose, Pose]:
-    """(pregrasp, grasp): gripper z into the shelf (its -x), fingers across; pregrasp 10 cm back."""
-    yaw = world.scene.furniture_by_id(SHELF).pose.yaw
-    approach = np.array([-math.cos(yaw), -math.sin(yaw), 0.0])
-    closing = np.array([-math.sin(yaw), math.cos(yaw), 0.0])
-    grasp = np.eye(4)
-    grasp[:3, :3] = np.column_stack([np.cross(closing, approach), closing, approach])
-    grasp[:3, 3] = world.ground_truth_pose(item_id).position
-    pregrasp = grasp.copy()
-    pregrasp[:3, 3] -= PREGRASP_BACK_M * approach
-    return Pose.from_matrix(pregrasp), Pose.from_matrix(grasp)
 
 
 def _solver(world, item_id):
@@ -78,7 +65,7 @@ def _assert_near(q_from, q_to):
 
 @pytest.mark.parametrize("item_id", FRONT)
 def test_grasp_from_its_pregrasp_is_a_short_move_on_one_branch(world, item_id):
-    pre_pose, grasp_pose = _side_grasp(world, item_id)
+    pre_pose, grasp_pose = side_grasp(world, item_id, SHELF)
     ik, full, near = _solver(world, item_id)
     pair = ik.solve_approach(pre_pose, grasp_pose, seeds=_seeds(world, 0), second_checker=near)
     assert pair is not None
@@ -98,7 +85,7 @@ def test_grasp_from_its_pregrasp_is_a_short_move_on_one_branch(world, item_id):
 
 @pytest.mark.parametrize("item_id", FRONT)
 def test_solve_returns_the_solution_nearest_the_reference_even_after_random_seeds(world, item_id):
-    pre_pose, grasp_pose = _side_grasp(world, item_id)
+    pre_pose, grasp_pose = side_grasp(world, item_id, SHELF)
     ik, full, near = _solver(world, item_id)
     pre, _ = ik.solve_approach(pre_pose, grasp_pose, seeds=_seeds(world, 0), second_checker=near)
     ik.checker = near
@@ -115,7 +102,7 @@ def test_solve_returns_the_solution_nearest_the_reference_even_after_random_seed
 def test_juice_bottle_pregrasp_nearest_ready_has_no_near_grasp_but_the_approach_pair_does(world):
     """The measured case: the pregrasp IK nearest ready sits on joint 6's upper limit, so the
     grasp 10 cm further in is on another branch (3+ rad away); solving the pair avoids it."""
-    pre_pose, grasp_pose = _side_grasp(world, "juice_bottle_1")
+    pre_pose, grasp_pose = side_grasp(world, "juice_bottle_1", SHELF)
     ik, full, near = _solver(world, "juice_bottle_1")
     pre = ik.solve(pre_pose, seeds=_seeds(world, 0), collision_free=True)
     ik.checker = near
@@ -131,7 +118,7 @@ def test_juice_bottle_pregrasp_nearest_ready_has_no_near_grasp_but_the_approach_
 
 def test_arm_planning_ik_approach_gives_a_near_pair_and_ik_prefers_its_first_seed(world):
     motion = ArmPlanning(world.robot, world)
-    pre_pose, grasp_pose = _side_grasp(world, "juice_bottle_1")
+    pre_pose, grasp_pose = side_grasp(world, "juice_bottle_1", SHELF)
     full = motion.checker()
     near = motion.checker(exclude=["juice_bottle_1"])
     pre, grasp = motion.ik_approach(pre_pose, grasp_pose, full, near, seed=3)

@@ -9,10 +9,10 @@ import math
 import numpy as np
 import pytest
 
-from kb.geometry import Pose
 from planners.motion import ArmMotionPlanner, ArmPlanning, CheckBudget, CollisionChecker, InverseKinematics
 from planners.motion.simplify import RANGE_FRACTION, RANGE_MIN_RAD, planner_range
 from sim import SimWorld
+from tests.motion.conftest import side_grasp
 
 SHELF = "display_1"
 NEAR_RAD = 1.5  # pregrasp -> grasp, max over joints (tests/motion/test_near_ik.py's bound)
@@ -33,19 +33,6 @@ def _fine_collisions(checker, path, step_rad=0.005) -> int:
     return bad
 
 
-def _side_grasp(world, item_id, back=0.10) -> tuple[Pose, Pose]:
-    """(pregrasp, grasp): gripper z into the shelf (its -x), fingers across; pregrasp ``back`` m out."""
-    yaw = world.scene.furniture_by_id(SHELF).pose.yaw
-    approach = np.array([-math.cos(yaw), -math.sin(yaw), 0.0])
-    closing = np.array([-math.sin(yaw), math.cos(yaw), 0.0])
-    grasp = np.eye(4)
-    grasp[:3, :3] = np.column_stack([np.cross(closing, approach), closing, approach])
-    grasp[:3, 3] = world.ground_truth_pose(item_id).position
-    pregrasp = grasp.copy()
-    pregrasp[:3, 3] -= back * approach
-    return Pose.from_matrix(pregrasp), Pose.from_matrix(grasp)
-
-
 @pytest.fixture(scope="module")
 def grocery():
     """The world, and two queries OMPL must solve: ready -> coffee_can_1's pregrasp, and its
@@ -62,7 +49,7 @@ def grocery():
                                 obstacles=[b for b in obstacles if b != world.body_of("coffee_can_1")])
         ik = InverseKinematics(world.client, robot.body, robot.arm_joints, robot.ee_link, robot.arm_limits(),
                                ready_q=robot.ready_configuration, checker=full)
-        pre_pose, grasp_pose = _side_grasp(world, "coffee_can_1")
+        pre_pose, grasp_pose = side_grasp(world, "coffee_can_1", SHELF)
         ready = np.asarray(robot.ready_configuration, float)
         with full.preserved_state(), near.preserved_state():
             rng = np.random.default_rng(0)
@@ -148,7 +135,7 @@ def test_ik_picks_the_near_grasp_of_juice_bottle_1(grocery):
     """The measured case of issue 13: its grasp was a wrist flip (6.82 rad) from its pregrasp."""
     world, _ = grocery
     motion = ArmPlanning(world.robot, world)
-    pre_pose, grasp_pose = _side_grasp(world, "juice_bottle_1")
+    pre_pose, grasp_pose = side_grasp(world, "juice_bottle_1", SHELF)
     pre, grasp = motion.ik_approach(pre_pose, grasp_pose, motion.checker(),
                                     motion.checker(exclude=["juice_bottle_1"]), seed=0)
     assert pre.q is not None and grasp.q is not None
