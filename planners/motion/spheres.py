@@ -67,6 +67,15 @@ class SphereChecker:
         self.limits = _joint_limits(self.client, self.body, self.joints)
         self._pose_key = None
         self.refresh()
+        self._compile()
+
+    def _compile(self) -> None:
+        """Compile (or load from the cache) both kernel entry points now, while the model is
+        set up: a first compile takes ~30 s, and inside a query it counted against the
+        query's wall-clock safety net (with a cold cache a test's first query timed out)."""
+        q = self.exact.configuration()
+        self.alarm_count(q, first_only=True)
+        self.alarms(q)
 
     # ------------------------------------------------------------ set-up
     def _build_groups(self) -> None:
