@@ -94,3 +94,11 @@ def side_grasp(world, item_id: str, shelf: str, back: float = 0.10) -> tuple[Pos
     pregrasp = grasp.copy()
     pregrasp[:3, 3] -= back * approach
     return Pose.from_matrix(pregrasp), Pose.from_matrix(grasp)
+
+
+def park_in_front(world, shelf: str, gap: float = 0.5) -> None:
+    """The mobile base ``gap`` m in front of ``shelf`` facing it, the arm at ready."""
+    furniture = world.scene.furniture_by_id(shelf)
+    x, y, _ = furniture.world_from_furniture().transform_point((furniture.size[0] / 2 + gap, 0.0, 0.0))
+    world.robot.set_base_pose(x, y, furniture.pose.yaw + np.pi)
+    world.robot.set_arm_configuration(world.robot.ready_configuration)

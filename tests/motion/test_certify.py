@@ -11,6 +11,7 @@ import pytest
 from kb.geometry import Pose
 from planners.motion import ArmMotionPlanner, CollisionChecker, InverseKinematics, MotionStatus, planner_names
 from planners.motion.certify import certify_edge, certify_path, clearance, motion_bounds
+from tests.motion.conftest import park_in_front
 from sim import SimWorld
 
 
@@ -169,10 +170,7 @@ def grocery(side_pose):
     the free back slot at y 0.36: the hand reaches between the front row's neighbours)."""
     with SimWorld("grocery") as world:
         robot = world.robot
-        display = world.scene.furniture_by_id("display_1")
-        x, y, _ = display.world_from_furniture().transform_point((display.size[0] / 2 + 0.5, 0.0, 0.0))
-        robot.set_base_pose(x, y, display.pose.yaw + math.pi)
-        robot.set_arm_configuration(robot.ready_configuration)
+        park_in_front(world, "display_1")
         obstacles = world.obstacle_bodies()
         target = world.body_of("coffee_can_1")
         full = CollisionChecker(world.client, robot.body, robot.arm_joints, obstacles=obstacles)

@@ -11,7 +11,7 @@ import pytest
 from kb.geometry import Pose
 from planners.motion import ArmPlanning, CollisionChecker, InverseKinematics
 from sim import SimWorld, load_scene
-from tests.motion.conftest import side_grasp
+from tests.motion.conftest import park_in_front, side_grasp
 
 SHELF = "display_1"
 NEAR_RAD = 1.5  # pregrasp -> grasp, max over joints (measured: <= 0.47 rad on every front item)
@@ -20,10 +20,7 @@ NEAR_RAD = 1.5  # pregrasp -> grasp, max over joints (measured: <= 0.47 rad on e
 @pytest.fixture(scope="module")
 def world():
     with SimWorld("grocery") as built:
-        display = built.scene.furniture_by_id(SHELF)
-        x, y, _ = display.world_from_furniture().transform_point((display.size[0] / 2 + 0.5, 0.0, 0.0))
-        built.robot.set_base_pose(x, y, display.pose.yaw + math.pi)
-        built.robot.set_arm_configuration(built.robot.ready_configuration)
+        park_in_front(built, SHELF)
         yield built
 
 

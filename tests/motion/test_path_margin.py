@@ -12,6 +12,7 @@ import pytest
 from planners.motion import ArmPlanning, CollisionChecker, InverseKinematics
 from planners.motion.certify import EPS_M
 from planners.motion.planning import PATH_MARGIN_M, _obstacle_clearance
+from tests.motion.conftest import park_in_front
 from sim import SimWorld
 
 SHELF = "display_1"
@@ -35,9 +36,7 @@ def front(side_pose):
     """The world, its full checker, ready and the IK solution of coffee_can_1's pregrasp."""
     with SimWorld("grocery") as world:
         robot = world.robot
-        display = world.scene.furniture_by_id(SHELF)
-        x, y, _ = display.world_from_furniture().transform_point((display.size[0] / 2 + 0.5, 0.0, 0.0))
-        robot.set_base_pose(x, y, display.pose.yaw + math.pi)
+        park_in_front(world, SHELF)
         ready = np.asarray(robot.ready_configuration, float)
         robot.set_arm_configuration(ready)
         full = CollisionChecker(world.client, robot.body, robot.arm_joints, obstacles=world.obstacle_bodies())

@@ -12,7 +12,7 @@ import pytest
 from planners.motion import ArmMotionPlanner, ArmPlanning, CheckBudget, CollisionChecker, InverseKinematics
 from planners.motion.simplify import RANGE_FRACTION, RANGE_MIN_RAD, planner_range
 from sim import SimWorld
-from tests.motion.conftest import side_grasp
+from tests.motion.conftest import park_in_front, side_grasp
 
 SHELF = "display_1"
 NEAR_RAD = 1.5  # pregrasp -> grasp, max over joints (tests/motion/test_near_ik.py's bound)
@@ -39,10 +39,7 @@ def grocery():
     pregrasp -> grasp (0.1 m into the shelf), the straight segment not tried."""
     with SimWorld("grocery") as world:
         robot = world.robot
-        display = world.scene.furniture_by_id(SHELF)
-        x, y, _ = display.world_from_furniture().transform_point((display.size[0] / 2 + 0.5, 0.0, 0.0))
-        robot.set_base_pose(x, y, display.pose.yaw + math.pi)
-        robot.set_arm_configuration(robot.ready_configuration)
+        park_in_front(world, SHELF)
         obstacles = world.obstacle_bodies()
         full = CollisionChecker(world.client, robot.body, robot.arm_joints, obstacles=obstacles)
         near = CollisionChecker(world.client, robot.body, robot.arm_joints,

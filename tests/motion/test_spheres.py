@@ -18,6 +18,7 @@ from planners.motion.kinematics import JointChain
 from planners.motion.primitives import body_primitives, signed_distance
 from planners.motion.spheres import SphereChecker, box_cells
 from planners.motion.spheres_build import link_name, link_shapes, spheres_for
+from tests.motion.conftest import park_in_front
 from sim import SimWorld
 
 SAMPLES = 10_000
@@ -27,11 +28,7 @@ SAMPLES = 10_000
 def grocery():
     """The mobile Panda parked 0.5 m in front of grocery.yaml's display, as test_certify places it."""
     with SimWorld("grocery") as world:
-        robot = world.robot
-        display = world.scene.furniture_by_id("display_1")
-        x, y, _ = display.world_from_furniture().transform_point((display.size[0] / 2 + 0.5, 0.0, 0.0))
-        robot.set_base_pose(x, y, display.pose.yaw + math.pi)
-        robot.set_arm_configuration(robot.ready_configuration)
+        park_in_front(world, "display_1")
         yield world
 
 
