@@ -44,25 +44,9 @@ from kb.world import (
 
 #: Predicates computed by the rules (name -> arity); each also holds when told.
 COMPUTED_PREDICATES: dict[str, int] = {
-    "instance_of": 2,
-    "on_physical": 2,
-    "on_level": 3,
-    "in_front_of": 2,
-    "behind": 2,
-    "left_of": 2,
-    "right_of": 2,
-    "near": 2,
-    "inside": 2,
-    "occludes": 2,
-    "empty_slot": 3,
-    "empty_hand": 1,
-    "open_hand": 1,
-    "close_hand": 1,
-    "grasped_by": 2,
-    "robot_at": 2,
-    "located": 1,
-    "believed_at": 2,
-    "may_hide": 2,
+    "instance_of": 2, "on_physical": 2, "on_level": 3, "in_front_of": 2, "behind": 2, "left_of": 2,
+    "right_of": 2, "near": 2, "inside": 2, "occludes": 2, "empty_slot": 3, "empty_hand": 1, "open_hand": 1,
+    "close_hand": 1, "grasped_by": 2, "robot_at": 2, "located": 1, "believed_at": 2, "may_hide": 2,
 }
 #: Predicates that hold only when told (other packages may declare more).
 TOLD_PREDICATES: dict[str, int] = {"not_found": 2, "unreachable_from": 2, "has_role": 2}
@@ -324,14 +308,13 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
                 self._op("forget", obj)
 
     def remove_item(self, id: str) -> None:
-        """``id`` left the world (a customer took it away): the KB forgets it entirely, so
-        no rule, plan, order or restock sees it again. A held item cannot leave."""
+        """``id`` left the world (a customer took it): every fact naming it goes. Not a held item."""
         with self._lock:
             individual = self._individual(id, "item")
-            if not self.ontology.is_subclass(individual.cls, "Item"):
-                raise SceneError(f"remove_item({id!r}): a {individual.cls} is not an item")
-            if any(state.holding == id for state in self._hands.values()):
-                raise SceneError(f"remove_item({id!r}): the robot holds it")
+            held = any(state.holding == id for state in self._hands.values())
+            if held or not self.ontology.is_subclass(individual.cls, "Item"):
+                raise SceneError(f"remove_item({id!r}): " + ("the robot holds it" if held else
+                                                            f"a {individual.cls} is not an item"))
             self._op("remove", id, [Compound("/", (name, arity)) for name, arity in self._told.items()])
             del self._individuals[id]
             self._beliefs.pop(id, None)

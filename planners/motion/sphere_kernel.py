@@ -22,11 +22,8 @@ numba checks the type of every argument at each call (~0.4 us an array here), so
 call with 40 arrays would cost more than the test itself. ``SLOTS_F``/``SLOTS_I`` name the
 arrays; the first ``4 * (len(SLOTS_F) + len(SLOTS_I))`` ints are their (offset, shape)
 headers. Scratch arrays live in the buffers too: the hot path allocates nothing.
-Results go to ``out`` (uint8): ``G * P`` obstacle alarms (group g may touch primitive k),
-then one per checked pair (sphere pairs, then tables). Compiled code (~30 s to compile on this machine) is cached
-on disk: in ``NUMBA_CACHE_DIR`` when it is set, else in ``~/.cache/knowplan/numba`` (or the
-temporary directory when the home is not writable), never next to an installed, perhaps
-read-only package; with no writable place at all it is compiled in each process.
+Results go to ``out`` (uint8): ``G * P`` obstacle alarms, then one per checked pair.
+Compiled code (~30 s) is cached in NUMBA_CACHE_DIR, ~/.cache/knowplan/numba or the temp dir.
 """
 
 from __future__ import annotations
