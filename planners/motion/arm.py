@@ -29,6 +29,7 @@ from planners.motion.certify import certify_edge, certify_path
 from planners.motion.budget import DEFAULT_MAX_CHECKS, DEFAULT_SAFETY_TIME_S, CheckBudget, validated
 from planners.motion.collision import CollisionChecker
 from planners.motion.batch_motion import BATCH_PLANNERS, SphereMotionValidator
+from planners.motion.sphere_bounds import sphere_bounds
 from planners.motion.spheres import SphereChecker
 from planners.motion.results import MotionResult, MotionStatus
 from planners.motion.simplify import (RANGE_FRACTION, SIMPLIFY_MAX_CHECKS, SIMPLIFY_PASSES, set_planner_range,
@@ -222,6 +223,10 @@ class ArmMotionPlanner:
             spheres.refresh()
         return spheres
 
+    def _bounds(self):
+        """Certification's cheaper lower bounds: the sphere model's, when it is in use."""
+        return sphere_bounds(self.validity) if isinstance(self.validity, SphereChecker) else None
+
     def _failure(self, status: MotionStatus, checks0: int, began: float, colliding=()) -> MotionResult:
         return MotionResult(
             status, planning_time_s=time.perf_counter() - began, validity_checks=self.checker.checks - checks0,
@@ -243,7 +248,8 @@ class ArmMotionPlanner:
         info = setup.getSpaceInformation()
         info.setup()
         if self.try_direct and info.checkMotion(_to_state(space, start), _to_state(space, goal)):
-            edge = certify_edge(self.checker, start, goal, margin_m=self.certify_margin_m, max_checks=budget.left())
+            edge = certify_edge(self.checker, start, goal, margin_m=self.certify_margin_m, max_checks=budget.left(),
+                                bounds=self._bounds())
             if edge.certified:  # e.g. pregrasp -> grasp
                 return self._solved([start, goal], goal, checks0, began, edge.min_clearance_m)
         resolution = self.resolution
@@ -256,7 +262,7 @@ class ArmMotionPlanner:
             vertices = self._simplified(info, path, start, goal, budget) + [raw] if self.simplify else [raw]
             for candidate in vertices:  # shortest first; the planner's own edges are shorter
                 certificate = certify_path(self.checker, candidate, margin_m=self.certify_margin_m,
-                                           max_checks=budget.left())
+                                           max_checks=budget.left(), bounds=self._bounds())
                 if certificate.certified:
                     return self._solved(candidate, goal, checks0, began, certificate.min_clearance_m)
             # an edge grazed between the discrete checks: plan again (OMPL's RNG goes on from

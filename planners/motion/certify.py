@@ -39,6 +39,9 @@ EPS_M = 1e-4
 CAP_M = 0.1
 #: Advancement steps per edge before it is refused (each step is one check).
 MAX_STEPS = 3000
+#: With cheaper lower bounds (``certify_edge``'s ``bounds``), the slack below which a body's
+#: or pair's distance is measured by PyBullet instead (a sphere bound is up to ~3 cm short).
+BOUND_SLACK_M = 0.004
 
 HELD = None  # the key of the held object among the bodies of ``MotionBounds``
 
@@ -161,26 +164,22 @@ class CertifiedEdge:
 
 def certify_edge(checker: CollisionChecker, qa: Sequence[float], qb: Sequence[float], *, margin_m: float = 0.0,
                  max_checks: int | None = None, cap_m: float = CAP_M, eps_m: float = EPS_M,
-                 max_steps: int = MAX_STEPS) -> CertifiedEdge:
+                 max_steps: int = MAX_STEPS, bounds=None) -> CertifiedEdge:
     """Prove the straight segment ``qa -> qb`` keeps ``margin_m`` from every obstacle (and
     the checked self pairs apart) by conservative advancement; ``max_checks`` bounds the
-    checks it may spend (then ``reason`` is "budget")."""
+    checks it may spend (then ``reason`` is "budget").
+
+    ``bounds``: cheaper lower bounds of ``checker``'s distances (``sphere_bounds.SphereBounds``);
+    a step is taken on them, except that a body or pair whose bound leaves less than
+    ``BOUND_SLACK_M`` of slack is measured by PyBullet, so an edge is refused (and its
+    blocking obstacles named) on PyBullet's distances only."""
     qa, qb = np.asarray(qa, float), np.asarray(qb, float)
-    bounds = motion_bounds(checker)
-    dq = np.abs(qb - qa)
-    link_margin = max(float(margin_m), checker.margin)
-    held_margin = max(float(margin_m), checker.held_margin)
-    cap = max(link_margin, held_margin) + cap_m
-    rates = bounds.radius @ dq
-    pair_rates = {pair: float(bounds.pair_radius(*pair) @ dq) for pair in checker.self_pairs}
-    held_rates = {}
-    if checker.held is not None:
-        held_rates = {link: float(bounds.pair_radius(HELD, link) @ dq) for link in checker.links
-                      if link not in checker._held_touch and link in bounds.keys}
+    motion = _EdgeMotion(checker, np.abs(qb - qa), margin_m, cap_m, eps_m)
     result = CertifiedEdge(False, 0)
-    if not np.any(dq > 0):
+    if not np.any(motion.dq > 0):
         result.certified = True
         return result
+    sphere = motion.bound_rates(bounds) if bounds is not None else None
     t = 0.0
     while True:
         if max_checks is not None and result.checks >= max_checks:
@@ -190,24 +189,95 @@ def certify_edge(checker: CollisionChecker, qa: Sequence[float], qb: Sequence[fl
             result.reason, result.stuck_at = "steps", qa + t * (qb - qa)
             return result
         q = qa + t * (qb - qa)
-        report = checker.clearance(q, cap)
+        found = bounds.step(q, *sphere, motion.cap, eps_m, BOUND_SLACK_M) if sphere is not None else None
+        if found is None:  # no bounds here: PyBullet's distances of everything
+            if sphere is not None:
+                result.checks += 1  # the bounds were asked all the same
+                if max_checks is not None and result.checks >= max_checks:
+                    continue  # the budget ends the edge above
+            report = checker.clearance(q, motion.cap)
+            step, stuck = motion.advance(report)
+            found = (step, stuck, report.minimum)
         result.checks += 1
-        result.min_clearance_m = min(result.min_clearance_m, report.minimum)
+        step, stuck, nearest = found
+        if stuck:
+            result.min_clearance_m = min(result.min_clearance_m, nearest)
+            result.reason, result.stuck_at, result.blocking = "clearance", q, frozenset(stuck - {None})
+            return result
+        result.min_clearance_m = min(result.min_clearance_m, nearest)
+        t += step
+        if t >= 1.0:
+            result.certified = True
+            return result
+
+
+def _pair_radii(checker: CollisionChecker, bounds: MotionBounds) -> tuple[list, np.ndarray, list, np.ndarray]:
+    """The checked self pairs and their relative-motion bounds (pairs, joints), and the same
+    for the held object against the links it may not touch; once per checker."""
+    cached = getattr(checker, "_pair_radii", None)
+    if cached is None or cached[0] is not bounds:
+        pairs = list(checker.self_pairs)
+        held_links = [] if checker.held is None else [link for link in checker.links
+                                                      if link not in checker._held_touch and link in bounds.keys]
+        width = len(bounds.radius[0]) if len(bounds.radius) else 0
+        matrix = np.array([bounds.pair_radius(*pair) for pair in pairs]).reshape(len(pairs), width)
+        held = np.array([bounds.pair_radius(HELD, link) for link in held_links]).reshape(len(held_links), width)
+        cached = checker._pair_radii = (bounds, pairs, matrix, held_links, held)
+    return cached[1:]
+
+
+class _EdgeMotion:
+    """How fast each body and pair may approach along one edge, and the step a clearance report allows."""
+
+    def __init__(self, checker: CollisionChecker, dq: np.ndarray, margin_m: float, cap_m: float, eps_m: float):
+        bounds = motion_bounds(checker)
+        self.checker, self.dq, self.keys, self.eps_m = checker, dq, bounds.keys, eps_m
+        self.link_margin = max(float(margin_m), checker.margin)
+        self.held_margin = max(float(margin_m), checker.held_margin)
+        self.cap = max(self.link_margin, self.held_margin) + cap_m
+        self.rates = bounds.radius @ dq
+        pairs, pair_radius, held_links, held_radius = _pair_radii(checker, bounds)
+        self.pair_rates = dict(zip(pairs, (pair_radius @ dq).tolist()))
+        self.held_rates = dict(zip(held_links, (held_radius @ dq).tolist()))
+
+    def bound_rates(self, bounds) -> tuple[np.ndarray, np.ndarray] | None:
+        """(rates, margins) of ``bounds``' targets for this edge, or None when its bounds do not apply."""
+        targets = bounds.targets()
+        checker = self.checker
+        if targets is None or max(self.link_margin, self.held_margin) > max(checker.margin, checker.held_margin):
+            return None  # the sphere model leaves out what is farther than the checker's margins
+        rates, margins = np.zeros(len(targets)), np.zeros(len(targets))
+        for t, (kind, key) in enumerate(targets):
+            if kind == "links":
+                rates[t], margins[t] = self.rates[self.keys.index(key)], self.link_margin
+            elif kind == "held":
+                rates[t], margins[t] = self.rates[self.keys.index(HELD)], self.held_margin
+            elif kind == "pairs":
+                rates[t] = self.pair_rates.get(key, 0.0)
+            else:
+                rates[t] = self.held_rates.get(key, 0.0)
+        return rates, margins
+
+    def advance(self, report) -> tuple[float, set]:
+        """(the fraction of the edge the report proves free, the obstacles (the robot's id:
+        itself) within ``eps_m`` beyond their margin)."""
+        cap, eps_m = self.cap, self.eps_m
         step, stuck = np.inf, set()
-        for row, key in enumerate(bounds.keys):
-            rate = rates[row]
+        for row, key in enumerate(self.keys):
+            rate = self.rates[row]
             if rate <= 0:
                 continue
             if key is HELD:
                 distance, obstacle = report.held if report.held is not None else (cap, None)
-                slack = distance - held_margin
+                slack = distance - self.held_margin
             else:
                 distance, obstacle = report.links.get(key, (cap, None))
-                slack = distance - link_margin
+                slack = distance - self.link_margin
             if slack <= eps_m:
                 stuck.add(obstacle)
             step = min(step, slack / rate)
-        for pairs, rate_of, body in ((report.pairs, pair_rates, checker.body), (report.held_links, held_rates, checker.body)):
+        body = self.checker.body
+        for pairs, rate_of in ((report.pairs, self.pair_rates), (report.held_links, self.held_rates)):
             for pair, rate in rate_of.items():
                 if rate <= 0:
                     continue
@@ -215,13 +285,7 @@ def certify_edge(checker: CollisionChecker, qa: Sequence[float], qb: Sequence[fl
                 if slack <= eps_m:
                     stuck.add(body)
                 step = min(step, slack / rate)
-        if stuck:
-            result.reason, result.stuck_at, result.blocking = "clearance", q, frozenset(stuck - {None})
-            return result
-        t += step
-        if t >= 1.0:
-            result.certified = True
-            return result
+        return step, stuck
 
 
 @dataclass

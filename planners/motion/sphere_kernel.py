@@ -23,42 +23,14 @@ call with 40 arrays would cost more than the test itself. ``SLOTS_F``/``SLOTS_I`
 arrays; the first ``4 * (len(SLOTS_F) + len(SLOTS_I))`` ints are their (offset, shape)
 headers. Scratch arrays live in the buffers too: the hot path allocates nothing.
 Results go to ``out`` (uint8): ``G * P`` obstacle alarms, then one per checked pair.
-Compiled code (~30 s) is cached in NUMBA_CACHE_DIR, ~/.cache/knowplan/numba or the temp dir.
+Compiled code (~30 s) is cached (``planners.motion.numba_cache``).
 """
 
 from __future__ import annotations
 
-import functools
 import math
-import os
-import tempfile
-from pathlib import Path
 
-import numba.core.config
-from numba import njit
-
-
-def _cache_directory() -> str | None:
-    """A writable directory for numba's cache (see the module docstring), or None."""
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        return os.environ["NUMBA_CACHE_DIR"]
-    for place in (Path.home() / ".cache" / "knowplan" / "numba",
-                  Path(tempfile.gettempdir()) / f"knowplan-numba-{os.getuid() if hasattr(os, 'getuid') else 0}"):
-        try:
-            place.mkdir(parents=True, exist_ok=True)
-        except OSError:
-            continue
-        if os.access(place, os.W_OK):
-            return str(place)
-    return None
-
-
-CACHE_DIRECTORY = _cache_directory()
-if CACHE_DIRECTORY is not None:
-    numba.core.config.CACHE_DIR = CACHE_DIRECTORY  # read by numba's locator at each decoration below
-
-
-compiled = functools.partial(njit, cache=CACHE_DIRECTORY is not None)  # njit, cached where the cache can go
+from planners.motion.numba_cache import compiled
 
 NEVER = -1e9  # a threshold at or below this marks a pair that is never checked
 
@@ -163,17 +135,25 @@ def _relative(rotation, origin, frame, mat, off):
 
 
 @compiled
-def _hull_clear_of_primitive(frame, vertices, count, planes, plane_count, rotation, centre, half, cylinder, gap, work):
-    """Does a separating axis keep the hull (at ``frame``) ``gap`` away from the primitive?"""
+def hull_gap_to_primitive(frame, vertices, count, planes, plane_count, rotation, centre, half, cylinder, floor, stop,
+                          work) -> float:
+    """The widest gap a separating axis shows between the hull (at ``frame``) and the primitive
+    (a lower bound of their distance): the primitive's face normals (a cylinder's x/y extent
+    is its radius too) and the hull's face normals. Only gaps above ``floor`` are looked for
+    (-1e9 when there is none); returns as soon as one reaches ``stop``."""
     mat, off = work[24:33], work[33:36]
     _relative(rotation, centre, frame, mat, off)
-    for i in range(3):  # the primitive's face normals (a cylinder's x/y extent is its radius too)
+    best = -1e9
+    for i in range(3):
         lo, hi = 1e9, -1e9
         for v in range(count):
             w = mat[3 * i] * vertices[3 * v] + mat[3 * i + 1] * vertices[3 * v + 1] + mat[3 * i + 2] * vertices[3 * v + 2]
             lo, hi = min(lo, w + off[i]), max(hi, w + off[i])
-        if lo - half[i] >= gap or -half[i] - hi >= gap:
-            return True
+        gap = max(lo - half[i], -half[i] - hi)
+        if gap >= floor and gap > best:
+            best = gap
+            if best >= stop:
+                return best
     for h in range(plane_count):  # the hull's face normals, in the primitive's frame
         nx, ny, nz = planes[4 * h], planes[4 * h + 1], planes[4 * h + 2]
         px = mat[0] * nx + mat[1] * ny + mat[2] * nz
@@ -183,61 +163,75 @@ def _hull_clear_of_primitive(frame, vertices, count, planes, plane_count, rotati
             support = abs(pz) * half[2] + math.sqrt(px * px + py * py) * half[0]
         else:
             support = abs(px) * half[0] + abs(py) * half[1] + abs(pz) * half[2]
-        if planes[4 * h + 3] - support - (px * off[0] + py * off[1] + pz * off[2]) >= gap:
-            return True
-    return False
+        gap = planes[4 * h + 3] - support - (px * off[0] + py * off[1] + pz * off[2])
+        if gap >= floor and gap > best:
+            best = gap
+            if best >= stop:
+                return best
+    return best
 
 
 @compiled
-def _planes_separate(frame_a, planes_a, plane_count_a, frame_b, vertices_b, count_b, gap, points, work):
-    """Does a face plane of hull A (at ``frame_a``) have all of hull B's vertices ``gap`` beyond it?"""
+def planes_gap(frame_a, planes_a, plane_count_a, frame_b, vertices_b, count_b, floor, stop, points, work) -> float:
+    """The widest gap between a face plane of hull A (at ``frame_a``) and all of hull B's
+    vertices (a lower bound of the hulls' distance), looked for above ``floor`` only (-1e9
+    when there is none); returns as soon as one reaches ``stop``."""
     mat, off = work[24:33], work[33:36]
     _relative(frame_a, frame_a[3::4], frame_b, mat, off)
     for v in range(count_b):
         x, y, z = vertices_b[3 * v], vertices_b[3 * v + 1], vertices_b[3 * v + 2]
         for i in range(3):
             points[3 * v + i] = mat[3 * i] * x + mat[3 * i + 1] * y + mat[3 * i + 2] * z + off[i]
-    witness = 0  # the last vertex found on the inside of a plane: when the hulls meet, it is inside most
+    witness = 0  # the last vertex found nearest a plane: when the hulls meet, it is inside most
+    best = -1e9
     for h in range(plane_count_a):
         nx, ny, nz, d = planes_a[4 * h], planes_a[4 * h + 1], planes_a[4 * h + 2], planes_a[4 * h + 3]
-        if nx * points[3 * witness] + ny * points[3 * witness + 1] + nz * points[3 * witness + 2] + d < gap:
+        needed = max(floor, best)
+        if nx * points[3 * witness] + ny * points[3 * witness + 1] + nz * points[3 * witness + 2] + d < needed:
             continue
-        separated = True
+        gap = 1e9
         for v in range(count_b):
-            if nx * points[3 * v] + ny * points[3 * v + 1] + nz * points[3 * v + 2] + d < gap:
-                separated, witness = False, v
-                break
-        if separated:
-            return True
-    return False
+            value = nx * points[3 * v] + ny * points[3 * v + 1] + nz * points[3 * v + 2] + d
+            if value < gap:
+                gap = value
+                if gap < needed:
+                    witness = v
+                    break
+        if gap >= needed:
+            best = gap
+            if best >= stop:
+                return best
+    return best
 
 
 @compiled
-def _hulls_apart(floats, ints, a, b, gap):
-    """Do the face planes of two groups' hulls separate them by ``gap``?"""
+def hulls_gap(floats, ints, a, b, floor, stop) -> float:
+    """``planes_gap`` both ways between two groups' hulls: the wider gap (a lower bound of their distance)."""
     frames, group_frame = _view(floats, ints, FRAMES), _view(ints, ints, GROUP_FRAME)
     vertices, planes = _view(floats, ints, HULL_VERTICES), _view(floats, ints, HULL_PLANES)
     counts, plane_counts = _view(ints, ints, HULL_COUNT), _view(ints, ints, PLANE_COUNT)
     points, work = _view(floats, ints, POINTS), _view(floats, ints, WORK)
     vw, hw = 3 * _width(ints, HULL_VERTICES, 1), 4 * _width(ints, HULL_PLANES, 1)
     fa, fb = frames[12 * group_frame[a]:12 * group_frame[a] + 12], frames[12 * group_frame[b]:12 * group_frame[b] + 12]
-    return (_planes_separate(fa, planes[hw * a:hw * (a + 1)], plane_counts[a], fb, vertices[vw * b:vw * (b + 1)],
-                             counts[b], gap, points, work)
-            or _planes_separate(fb, planes[hw * b:hw * (b + 1)], plane_counts[b], fa, vertices[vw * a:vw * (a + 1)],
-                                counts[a], gap, points, work))
+    gap = planes_gap(fa, planes[hw * a:hw * (a + 1)], plane_counts[a], fb, vertices[vw * b:vw * (b + 1)], counts[b],
+                     floor, stop, points, work)
+    if gap >= stop:
+        return gap
+    return max(gap, planes_gap(fb, planes[hw * b:hw * (b + 1)], plane_counts[b], fa, vertices[vw * a:vw * (a + 1)],
+                               counts[a], max(floor, gap), stop, points, work))
 
 
 @compiled
 def _obstacle_alarms(floats, ints, out, stop) -> int:
     frames, group_frame = _view(floats, ints, FRAMES), _view(ints, ints, GROUP_FRAME)
-    local, radius, counts = _view(floats, ints, LOCAL), _view(floats, ints, RADIUS), _view(ints, ints, SPHERE_COUNT)
+    radius, counts = _view(floats, ints, RADIUS), _view(ints, ints, SPHERE_COUNT)
     bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
     vertices, planes = _view(floats, ints, HULL_VERTICES), _view(floats, ints, HULL_PLANES)
     hull_count, plane_count = _view(ints, ints, HULL_COUNT), _view(ints, ints, PLANE_COUNT)
     rotation, centre = _view(floats, ints, PRIM_ROTATION), _view(floats, ints, PRIM_CENTRE)
     half, prim_radius = _view(floats, ints, PRIM_HALF), _view(floats, ints, PRIM_RADIUS)
     cylinder, threshold = _view(ints, ints, PRIM_CYLINDER), _view(floats, ints, THRESHOLD)
-    centres, placed, work = _view(floats, ints, CENTRES), _view(ints, ints, PLACED), _view(floats, ints, WORK)
+    centres, work = _view(floats, ints, CENTRES), _view(floats, ints, WORK)
     pad = _view(floats, ints, PARAMS)[0]
     kw, vw, hw = _width(ints, LOCAL, 1), 3 * _width(ints, HULL_VERTICES, 1), 4 * _width(ints, HULL_PLANES, 1)
     groups, primitives = group_frame.shape[0], prim_radius.shape[0]
@@ -256,20 +250,16 @@ def _obstacle_alarms(floats, ints, out, stop) -> int:
             rot, cen, hal, cyl = rotation[9 * k:9 * k + 9], centre[3 * k:3 * k + 3], half[3 * k:3 * k + 3], cylinder[k] != 0
             if signed_distance(bx, by, bz, rot, cen, hal, cyl) - bound_radius[g] >= limit:
                 continue
-            if not placed[g]:
-                for s in range(counts[g]):
-                    o = 3 * (g * kw + s)
-                    _apply(frame, local[o], local[o + 1], local[o + 2], centres[o:o + 3])
-                placed[g] = 1
+            place(floats, ints, g)
             touching = False
             for s in range(counts[g]):
                 o = 3 * (g * kw + s)
                 if signed_distance(centres[o], centres[o + 1], centres[o + 2], rot, cen, hal, cyl) - radius[g * kw + s] < limit:
                     touching = True
                     break
-            if touching and not _hull_clear_of_primitive(frame, vertices[vw * g:vw * (g + 1)], hull_count[g],
-                                                         planes[hw * g:hw * (g + 1)], plane_count[g], rot, cen, hal,
-                                                         cyl, limit + pad, work):
+            if touching and hull_gap_to_primitive(frame, vertices[vw * g:vw * (g + 1)], hull_count[g],
+                                                  planes[hw * g:hw * (g + 1)], plane_count[g], rot, cen, hal, cyl,
+                                                  limit + pad, limit + pad, work) < limit + pad:
                 out[g * primitives + k] = 1
                 alarms += 1
                 if stop:
@@ -278,7 +268,7 @@ def _obstacle_alarms(floats, ints, out, stop) -> int:
 
 
 @compiled
-def _place(floats, ints, g):
+def place(floats, ints, g):
     """World centres of group g's spheres, once per configuration."""
     placed = _view(ints, ints, PLACED)
     if placed[g]:
@@ -298,8 +288,8 @@ def _spheres_touch(floats, ints, a, b, limit) -> bool:
     radius, counts = _view(floats, ints, RADIUS), _view(ints, ints, SPHERE_COUNT)
     bounds, bound_radius, centres = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS), _view(floats, ints, CENTRES)
     kw = _width(ints, LOCAL, 1)
-    _place(floats, ints, a)
-    _place(floats, ints, b)
+    place(floats, ints, a)
+    place(floats, ints, b)
     for i in range(counts[a]):  # sphere i of a against b's bound, then against b's spheres
         oa = 3 * (a * kw + i)
         reach = radius[a * kw + i] + bound_radius[b] + limit
@@ -327,12 +317,26 @@ def _pair_alarms(floats, ints, q, out, start, stop) -> int:
         reach = bound_radius[a] + bound_radius[b] + limit
         if reach <= 0.0 or dx * dx + dy * dy + dz * dz >= reach * reach:
             continue
-        if _spheres_touch(floats, ints, a, b, limit) and not _hulls_apart(floats, ints, a, b, limit + pad):
+        if _spheres_touch(floats, ints, a, b, limit) and hulls_gap(floats, ints, a, b, limit + pad, limit + pad) < limit + pad:
             out[start + s] = 1
             alarms += 1
             if stop:
                 return alarms
     return alarms + _table_alarms(floats, ints, q, out, start + pair_a.shape[0], stop)
+
+
+@compiled
+def table_value(q, t, columns, shape, offset, values, lower, step) -> float:
+    """Table ``t``'s lower bound of its pair's distance at ``q`` (the cell ``q`` rounds to)."""
+    flat, stride = 0, 1
+    for axis in range(1, -1, -1):
+        column = columns[2 * t + axis]
+        if column < 0:
+            continue
+        index = min(max(int(round((q[column] - lower[2 * t + axis]) / step[2 * t + axis])), 0), shape[2 * t + axis] - 1)
+        flat += index * stride
+        stride *= shape[2 * t + axis]
+    return values[offset[t] + flat]
 
 
 @compiled
@@ -345,16 +349,8 @@ def _table_alarms(floats, ints, q, out, start, stop) -> int:
     pad = _view(floats, ints, PARAMS)[0]
     alarms = 0
     for t in range(offset.shape[0]):
-        flat, stride = 0, 1
-        for axis in range(1, -1, -1):
-            column = columns[2 * t + axis]
-            if column < 0:
-                continue
-            index = int(round((q[column] - lower[2 * t + axis]) / step[2 * t + axis]))
-            index = min(max(index, 0), shape[2 * t + axis] - 1)
-            flat += index * stride
-            stride *= shape[2 * t + axis]
-        hit = values[offset[t] + flat] < 0.0 and not _hulls_apart(floats, ints, groups[2 * t], groups[2 * t + 1], pad)
+        hit = (table_value(q, t, columns, shape, offset, values, lower, step) < 0.0
+               and hulls_gap(floats, ints, groups[2 * t], groups[2 * t + 1], pad, pad) < pad)
         if hit:
             out[start + t] = 1
             alarms += 1
@@ -364,16 +360,14 @@ def _table_alarms(floats, ints, q, out, start, stop) -> int:
 
 
 @compiled
-def check_configuration(q, floats, ints, out, stop) -> int:
-    """The sphere test of one configuration ``q``; returns the number of alarms (0: free), or
-    -1 when ``q`` is outside the joint limits (the distance tables, and the pairs they prove
-    apart, hold only within them). ``stop``: return at the first alarm (the rest of ``out`` stays 0)."""
-    out[:] = 0
+def prepare(q, floats, ints) -> bool:
+    """Forward kinematics at ``q`` and each group's bounding-sphere centre; no sphere placed
+    yet (``_place`` does it on demand). False when ``q`` is outside the joint limits."""
     limits = _view(floats, ints, LIMITS)  # (2, F): lower, then upper
     joints = q.shape[0]
     for k in range(joints):
         if q[k] < limits[k] - 1e-9 or q[k] > limits[joints + k] + 1e-9:
-            return -1
+            return False
     frames, work = _view(floats, ints, FRAMES), _view(floats, ints, WORK)
     forward_kinematics(q, _view(ints, ints, PARENT), _view(floats, ints, FROM_JOINT), _view(floats, ints, AXES),
                        _view(ints, ints, PRISMATIC), frames, work)
@@ -383,7 +377,18 @@ def check_configuration(q, floats, ints, out, stop) -> int:
         placed[g] = 0
         f = 12 * group_frame[g]
         _apply(frames[f:f + 12], centre[3 * g], centre[3 * g + 1], centre[3 * g + 2], bounds[3 * g:3 * g + 3])
-    start = group_frame.shape[0] * _view(floats, ints, PRIM_RADIUS).shape[0]
+    return True
+
+
+@compiled
+def check_configuration(q, floats, ints, out, stop) -> int:
+    """The sphere test of one configuration ``q``; returns the number of alarms (0: free), or
+    -1 when ``q`` is outside the joint limits (the distance tables, and the pairs they prove
+    apart, hold only within them). ``stop``: return at the first alarm (the rest of ``out`` stays 0)."""
+    out[:] = 0
+    if not prepare(q, floats, ints):
+        return -1
+    start = _view(ints, ints, GROUP_FRAME).shape[0] * _view(floats, ints, PRIM_RADIUS).shape[0]
     alarms = _obstacle_alarms(floats, ints, out, stop)
     if stop and alarms:
         return alarms

@@ -87,11 +87,11 @@ def test_the_first_alarm_test_agrees_with_the_full_test(checkers, samples):
 
 
 def test_compiled_code_is_not_cached_inside_the_package():
-    from planners.motion import sphere_kernel
+    from planners.motion import numba_cache, sphere_kernel
 
     package = Path(sphere_kernel.__file__).resolve().parent
-    if sphere_kernel.CACHE_DIRECTORY is not None:  # None: no writable place, compiled per process
-        assert package not in Path(sphere_kernel.CACHE_DIRECTORY).resolve().parents
+    if numba_cache.CACHE_DIRECTORY is not None:  # None: no writable place, compiled per process
+        assert package not in Path(numba_cache.CACHE_DIRECTORY).resolve().parents
 
 
 def test_is_valid_gives_the_exact_answers_and_counts_its_work(checkers, samples):
@@ -206,9 +206,10 @@ def test_planning_with_spheres_returns_certified_paths_that_pass_the_fine_check(
             for a, b in zip(result.path, result.path[1:]):
                 count = max(1, int(math.ceil(np.max(np.abs(b - a)) / 0.005)))
                 assert all(checker.is_valid(a + (b - a) * (k / count)) for k in range(count + 1))
-        # the same validity answers in the same order: the same seeded path and check count
+        # the same validity answers in the same order: the same seeded path (the check counts
+        # differ by certification: with spheres it advances on their bounds, in other steps)
         assert np.array_equal(np.array(result.path), np.array(runs["exact"].path))
-        assert result.validity_checks == runs["exact"].validity_checks
+        assert runs["exact"].certified
 
 
 def test_an_unknown_collision_model_is_a_named_error(checkers):

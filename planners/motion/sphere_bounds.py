@@ -1,0 +1,320 @@
+"""Lower bounds of the clearance report, from the sphere model (issue 13: certification cost).
+
+Certification (``planners.motion.certify``) advances along an edge by the clearance at
+each step; a clearance query to PyBullet (the whole robot against every obstacle within
+10 cm, and every self pair) costs 1.5-3 ms, and it made 80-90 % of a front query's time.
+Any *lower bound* of each distance is as good a certificate, only with shorter steps: a
+step bounded by a smaller slack is still proven. The sphere model gives such bounds in
+one compiled call (tens of microseconds): every point of a link's collision geometry lies
+in its spheres (``spheres_build``), the held object in its box cells, the obstacles in
+their primitives (``primitives``), so the distance between two sets of spheres, or from
+spheres to a primitive, is at most the distance between what they hold; a wrist pair's
+distance table is a lower bound in each of its cells (``pair_tables``). ``PAD_M`` more is
+taken off for PyBullet's own shape margins.
+
+What it cannot give: an exact distance where spheres bulge close to an obstacle. There
+certification asks PyBullet (``certify_edge``'s ``bounds``), so an edge is never refused
+on a sphere bound, and the blocking obstacles it reports are PyBullet's.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+
+from planners.motion import sphere_kernel as kernel
+from planners.motion.numba_cache import compiled
+from planners.motion.sphere_kernel import (BOUND_RADIUS, BOUNDS, CENTRES, FRAMES, GROUP_FRAME, HULL_COUNT, HULL_PLANES, HULL_VERTICES, LOCAL, PLANE_COUNT, WORK, PAIR_A, PAIR_B,
+                                           PRIM_CENTRE, PRIM_CYLINDER, PRIM_HALF, PRIM_RADIUS, PRIM_ROTATION, RADIUS,
+                                           SPHERE_COUNT, TABLE_COLUMNS, TABLE_LOWER, TABLE_OFFSET, TABLE_SHAPE,
+                                           TABLE_STEP, TABLE_VALUES, _view, _width, place, prepare,
+                                           signed_distance)
+
+__all__ = ["PAD_M", "SphereBounds", "sphere_bounds"]
+
+PAD_M = 0.001  # taken off every sphere bound: PyBullet's shape margins (the spheres hold 2 mm more already)
+COARSE_M = 0.25  # a group whose bounding sphere is this far needs no finer bound
+HULL_BELOW_M = 0.03  # a sphere bound under this is tried with the hulls too (spheres bulge up to ~3 cm)
+HULL_PAD_M = 0.004  # taken off a hull bound: PyBullet's margins (1 mm per convex shape) and more
+FAR = 1e9  # the bound of a pair that is never checked
+
+
+@compiled
+def bounded_step(q, floats, ints, scratch, pad, coarse, near, starts, rows, rates, margins, distances, out) -> bool:
+    """Lower bounds of the targets' distances at ``q`` (a target: a body or pair of a report),
+    reduced to one advancement step. Target t's distance is the least bound of its rows
+    ``rows[starts[t]:starts[t + 1]]``: r >= 0 group ``r // P`` against primitive ``r % P``,
+    r < 0 pair ``-r - 1`` (the sphere pairs, then the tables). ``out``: the fraction of the
+    edge proven free (least ``(distance - margin) / rate`` of the targets that move), the
+    least slack ``distance - margin`` of those, the least distance of all; ``distances``: each
+    target's. Spheres are only tried for a target whose coarse bound could set the step or
+    leaves less than ``near`` slack (elsewhere its coarse bound stands: looser, still a
+    bound). False (nothing written) when ``q`` is outside the joint limits. ``scratch`` (one
+    float per row) is left holding each row's coarse bound."""
+    if not prepare(q, floats, ints):
+        return False
+    targets = starts.shape[0] - 1
+    nearest = np.empty(targets, np.int64)
+    rough_step = np.full(targets, FAR)
+    bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
+    centre, prim_radius = _view(floats, ints, PRIM_CENTRE), _view(floats, ints, PRIM_RADIUS)
+    primitives = prim_radius.shape[0]
+    for t in range(targets):  # bounding spheres first: cheap, and they order the fine work
+        nearest[t] = starts[t]
+        distance = FAR
+        for j in range(starts[t], starts[t + 1]):
+            row = rows[j]
+            if row >= 0:  # the bounding spheres of the group and the primitive, then the primitive itself
+                g, k = row // primitives, row % primitives
+                dx, dy, dz = bounds[3 * g] - centre[3 * k], bounds[3 * g + 1] - centre[3 * k + 1], bounds[3 * g + 2] - centre[3 * k + 2]
+                scratch[j] = (dx * dx + dy * dy + dz * dz) ** 0.5 - bound_radius[g] - prim_radius[k]
+                if scratch[j] < coarse:
+                    scratch[j] = max(scratch[j], _coarse_bound(floats, ints, row, q))
+            else:
+                scratch[j] = _coarse_bound(floats, ints, row, q)
+            if scratch[j] < scratch[nearest[t]]:
+                nearest[t] = j
+            distance = min(distance, scratch[j])
+        distances[t] = distance - pad
+        if rates[t] > 0.0:
+            rough_step[t] = (distances[t] - margins[t]) / rates[t]
+    step, least = FAR, FAR
+    for t in np.argsort(rough_step):  # the targets that may set the step first
+        if rates[t] <= 0.0:
+            continue
+        if rough_step[t] < step or distances[t] - margins[t] < near:  # else its bound cannot matter
+            distance = _fine_bound(floats, ints, rows[nearest[t]], scratch[nearest[t]], coarse, pad)
+            for j in range(starts[t], starts[t + 1]):
+                if j != nearest[t] and scratch[j] - pad < distance:  # else it cannot be the least
+                    distance = min(distance, _fine_bound(floats, ints, rows[j], scratch[j], coarse, pad))
+            distances[t] = distance
+        slack = distances[t] - margins[t]
+        least, step = min(least, slack), min(step, slack / rates[t])
+    out[0], out[1], out[2] = step, least, np.min(distances) if targets else FAR
+    return True
+
+
+@compiled
+def _coarse_bound(floats, ints, row, q) -> float:
+    """A first lower bound of one row: bounding sphere to primitive, bounding spheres of a
+    pair, or (a table pair) the table's value, which is final."""
+    bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
+    primitives = _view(floats, ints, PRIM_RADIUS).shape[0]
+    if row >= 0:
+        g, k = row // primitives, row % primitives
+        rotation, centre = _view(floats, ints, PRIM_ROTATION), _view(floats, ints, PRIM_CENTRE)
+        half, cylinder = _view(floats, ints, PRIM_HALF), _view(ints, ints, PRIM_CYLINDER)
+        return signed_distance(bounds[3 * g], bounds[3 * g + 1], bounds[3 * g + 2], rotation[9 * k:9 * k + 9],
+                               centre[3 * k:3 * k + 3], half[3 * k:3 * k + 3], cylinder[k] != 0) - bound_radius[g]
+    pair_a, pair_b = _view(ints, ints, PAIR_A), _view(ints, ints, PAIR_B)
+    s = -row - 1
+    if s < pair_a.shape[0]:
+        a, b = pair_a[s], pair_b[s]
+        dx, dy, dz = bounds[3 * a] - bounds[3 * b], bounds[3 * a + 1] - bounds[3 * b + 1], bounds[3 * a + 2] - bounds[3 * b + 2]
+        return (dx * dx + dy * dy + dz * dz) ** 0.5 - bound_radius[a] - bound_radius[b]
+    columns, shape, offset = _view(ints, ints, TABLE_COLUMNS), _view(ints, ints, TABLE_SHAPE), _view(ints, ints, TABLE_OFFSET)
+    values, lower, step = _view(floats, ints, TABLE_VALUES), _view(floats, ints, TABLE_LOWER), _view(floats, ints, TABLE_STEP)
+    return kernel.table_value(q, s - pair_a.shape[0], columns, shape, offset, values, lower, step)
+
+
+@compiled
+def _fine_bound(floats, ints, row, rough, coarse, pad) -> float:
+    """The row's bound from its spheres (``rough``: its coarse bound, kept where it is
+    ``coarse`` or more), less ``pad`` for PyBullet's shape margins, then, where that is under
+    ``HULL_BELOW_M``, from the hulls' separating axes (less ``HULL_PAD_M``) when wider; a
+    table's value as it is."""
+    pair_a, pair_b = _view(ints, ints, PAIR_A), _view(ints, ints, PAIR_B)
+    if row < 0 and -row - 1 >= pair_a.shape[0]:
+        return rough  # PyBullet's own distance at the cell, less the cell's slack
+    if rough >= coarse:
+        return rough - pad
+    if row < 0:
+        a, b = pair_a[-row - 1], pair_b[-row - 1]
+        bound = max(rough, _spheres_apart(floats, ints, a, b)) - pad
+        if bound >= HULL_BELOW_M:
+            return bound
+        return max(bound, kernel.hulls_gap(floats, ints, a, b, bound + HULL_PAD_M, FAR) - HULL_PAD_M)
+    primitives = _view(floats, ints, PRIM_RADIUS).shape[0]
+    g, k = row // primitives, row % primitives
+    rotation, centre = _view(floats, ints, PRIM_ROTATION), _view(floats, ints, PRIM_CENTRE)
+    half, cylinder = _view(floats, ints, PRIM_HALF), _view(ints, ints, PRIM_CYLINDER)
+    centres, radius = _view(floats, ints, CENTRES), _view(floats, ints, RADIUS)
+    counts, kw = _view(ints, ints, SPHERE_COUNT), _width(ints, LOCAL, 1)
+    rot, cen, hal, cyl = rotation[9 * k:9 * k + 9], centre[3 * k:3 * k + 3], half[3 * k:3 * k + 3], cylinder[k] != 0
+    place(floats, ints, g)
+    fine = FAR
+    for s in range(counts[g]):
+        o = 3 * (g * kw + s)
+        fine = min(fine, signed_distance(centres[o], centres[o + 1], centres[o + 2], rot, cen, hal, cyl)
+                   - radius[g * kw + s])
+    bound = max(rough, fine) - pad  # both are lower bounds
+    if bound >= HULL_BELOW_M:
+        return bound
+    frames, group_frame = _view(floats, ints, FRAMES), _view(ints, ints, GROUP_FRAME)
+    vertices, planes = _view(floats, ints, HULL_VERTICES), _view(floats, ints, HULL_PLANES)
+    vw, hw = 3 * _width(ints, HULL_VERTICES, 1), 4 * _width(ints, HULL_PLANES, 1)
+    gap = kernel.hull_gap_to_primitive(frames[12 * group_frame[g]:12 * group_frame[g] + 12], vertices[vw * g:vw * (g + 1)],
+                                       _view(ints, ints, HULL_COUNT)[g], planes[hw * g:hw * (g + 1)],
+                                       _view(ints, ints, PLANE_COUNT)[g], rot, cen, hal, cyl, bound + HULL_PAD_M, FAR,
+                                       _view(floats, ints, WORK))
+    return max(bound, gap - HULL_PAD_M)
+
+
+@compiled
+def _spheres_apart(floats, ints, a, b) -> float:
+    """The least distance between the spheres of groups ``a`` and ``b`` (a lower bound of theirs)."""
+    bounds, bound_radius, centres = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS), _view(floats, ints, CENTRES)
+    radius, counts, kw = _view(floats, ints, RADIUS), _view(ints, ints, SPHERE_COUNT), _width(ints, LOCAL, 1)
+    place(floats, ints, a)
+    place(floats, ints, b)
+    fine = FAR
+    for i in range(counts[a]):
+        oa = 3 * (a * kw + i)
+        ex, ey, ez = centres[oa] - bounds[3 * b], centres[oa + 1] - bounds[3 * b + 1], centres[oa + 2] - bounds[3 * b + 2]
+        if (ex * ex + ey * ey + ez * ez) ** 0.5 - radius[a * kw + i] - bound_radius[b] >= fine:
+            continue  # this sphere is farther from b's bound than the best pair found
+        for j in range(counts[b]):
+            ob = 3 * (b * kw + j)
+            ex, ey, ez = centres[oa] - centres[ob], centres[oa + 1] - centres[ob + 1], centres[oa + 2] - centres[ob + 2]
+            fine = min(fine, (ex * ex + ey * ey + ez * ez) ** 0.5 - radius[a * kw + i] - radius[b * kw + j])
+    return fine
+
+
+class SphereBounds:
+    """Lower bounds of the exact checker's clearance report, reduced to one advancement step.
+
+    ``targets()`` names what a report holds, as ``(kind, key)``: ("links", link), ("held",
+    None), ("pairs", (a, b)), ("held_links", link); ``step(q, rates, margins)`` bounds each
+    target's distance at ``q`` and returns (fraction of the edge proven free, least slack,
+    least distance) for the targets' ``rates`` (metres per unit of edge) and ``margins``.
+    A checked pair of moving links the model proved apart everywhere is not a target.
+
+    ``model``: a ``SphereChecker``; its layout is re-read after each ``refresh()``. ``targets()``
+    is None where no bound holds (the unmoving links touch an obstacle, or a checked pair has
+    no sphere counterpart), ``step`` None outside the joint limits: then ask PyBullet.
+    """
+
+    def __init__(self, model):
+        self.model = model
+        self.exact = model.exact
+        self._arguments = None
+        self._out = np.zeros(3)
+
+    def _read_layout(self) -> None:
+        """Which bounds make each target's distance (``self._keys``, ``self._starts``/``self._rows``)."""
+        model, exact = self.model, self.exact
+        self._arguments = model._arguments
+        groups, owners = model.groups, model.primitives.owner
+        count = len(owners)
+        targets: dict = {}
+        for g, link in enumerate(groups):
+            for k, owner in enumerate(owners):
+                if model.threshold[g, k] <= kernel.NEVER:
+                    continue
+                if not isinstance(owner, tuple):  # an obstacle body
+                    key = ("held", None) if link is None else ("links", link)
+                else:
+                    other = owner[1]
+                    key = ("held_links", other) if link is None else ("pairs", tuple(sorted((link, other))))
+                targets.setdefault(key, []).append(g * count + k)
+        for s, (a, b, _) in enumerate(model.pair_links):
+            key = ("held_links", b if a is None else a) if a is None or b is None else ("pairs", tuple(sorted((a, b))))
+            targets.setdefault(key, []).append(-s - 1)
+        self._keys = list(targets)
+        self._starts = np.cumsum([0] + [len(rows) for rows in targets.values()]).astype(np.int64)
+        self._rows = np.array([r for rows in targets.values() for r in rows], np.int64)
+        self._scratch = np.zeros(max(1, len(self._rows)))
+        self._distances = np.zeros(len(self._keys))
+        moving = set(model.moving)
+        # a checked pair of moving links with no bound was left out because its distance
+        # table never drops below 0 (``SphereChecker._build_self_pairs``): proven apart
+        proven_apart = [pair for pair in exact.self_pairs if ("pairs", pair) not in targets]
+        held_needed = [] if exact.held is None else [link for link in exact.links if link not in exact._held_touch]
+        self._complete = (all(set(pair) <= moving for pair in proven_apart)
+                          and all(("held_links", link) in targets for link in held_needed))
+        self._owners = owners
+
+    def targets(self) -> list[tuple] | None:
+        """The targets of ``step`` (in its order), or None when the model gives no bounds."""
+        if self.model.blocked:
+            return None
+        if self._arguments is not self.model._arguments:
+            self._read_layout()
+        return self._keys if self._complete else None
+
+    def distances(self, q) -> dict | None:
+        """{target: its finest lower bound at ``q``} (no PyBullet), or None (no bounds, or outside the limits)."""
+        keys = self.targets()
+        if keys is None:
+            return None
+        ones = np.ones(len(keys))
+        if not bounded_step(np.asarray(q, float), *self.model._arguments, self._scratch, PAD_M, COARSE_M, FAR,
+                            self._starts, self._rows, ones, np.zeros(len(keys)), self._distances, self._out):
+            return None
+        return dict(zip(keys, self._distances.tolist()))
+
+    def step(self, q, rates: np.ndarray, margins: np.ndarray, cap: float, eps: float, near: float):
+        """(fraction of the edge proven free, obstacles within ``eps`` beyond their margin (the
+        robot's id: itself), least distance) at ``q`` (one validity check), or None outside
+        the joint limits. Targets whose bound leaves less than ``near`` slack are measured by
+        PyBullet (capped at ``cap``), and the step and the stuck obstacles are theirs."""
+        model = self.model
+        model.stats.checks += 1
+        distances = self._distances
+        if not bounded_step(np.asarray(q, float), *model._arguments, self._scratch, PAD_M, COARSE_M, near,
+                            self._starts, self._rows, rates, margins, distances, self._out):
+            return None
+        step, least, minimum = self._out
+        if least >= near:
+            return float(step), set(), float(minimum)
+        slack = distances - margins
+        close = np.flatnonzero((rates > 0) & (slack < near))
+        self.exact.set_configuration(q)
+        stuck: set = set()
+        for t in close:
+            distances[t], nearest = self._measured(int(t), cap)
+            if distances[t] - margins[t] <= eps:
+                stuck.add(nearest)
+        moving = rates > 0
+        step = float(np.min((distances[moving] - margins[moving]) / rates[moving])) if moving.any() else np.inf
+        return step, stuck, float(np.min(distances)) if len(distances) else np.inf
+
+    def _measured(self, t: int, cap: float) -> tuple[float, object]:
+        """PyBullet's distance of target ``t`` (capped at ``cap``; the robot at the step's
+        configuration) and what is nearest: an obstacle id, or the robot's id for a pair."""
+        exact, client, body = self.exact, self.exact.client, self.exact.body
+        kind, key = self._keys[t]
+        rows = self._rows[self._starts[t]:self._starts[t + 1]]
+        rough = self._scratch[self._starts[t]:self._starts[t + 1]]
+        if kind in ("pairs", "held_links"):
+            a, b = (key if kind == "pairs" else (None, key))
+            points = (p.getClosestPoints(body, body, cap, linkIndexA=a, linkIndexB=b, physicsClientId=client)
+                      if a is not None else
+                      p.getClosestPoints(exact.held.body, body, cap, linkIndexB=b, physicsClientId=client))
+            return min([cap, *(point[8] for point in points)]), body
+        owners = self._owners
+        count = len(owners)
+        distance, nearest, asked = np.inf, None, set()
+        for row, bound in zip(rows, rough):
+            owner = owners[row % count]
+            if bound >= cap:
+                if bound < distance:  # not measured: farther than the cap already
+                    distance, nearest = bound, owner
+                continue
+            if owner in asked:
+                continue
+            asked.add(owner)
+            points = (p.getClosestPoints(exact.held.body, owner, cap, physicsClientId=client) if kind == "held" else
+                      p.getClosestPoints(body, owner, cap, linkIndexA=key, physicsClientId=client))
+            measured = min([cap, *(point[8] for point in points)])
+            if measured < distance:
+                distance, nearest = measured, owner
+        return distance, nearest
+
+
+def sphere_bounds(model) -> SphereBounds:
+    """The model's ``SphereBounds`` (made once per model)."""
+    bounds = getattr(model, "_bounds", None)
+    if bounds is None:
+        bounds = model._bounds = SphereBounds(model)
+    return bounds
