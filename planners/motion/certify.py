@@ -7,9 +7,16 @@ bounds the distance from joint ``j``'s axis to any point of that body, for every
 configuration, from the kinematic chain). So at a configuration with clearance ``d`` the
 segment may advance by the largest fraction whose bound stays below ``d - margin``: every
 configuration in that stretch is then at least ``margin`` away, with no fixed resolution.
-Advancement repeats until ``qb`` or until the clearance drops to ``margin + eps`` (the
-edge is refused, ``stuck_at`` says where). Each clearance query counts as one validity
-check in ``checker.checks``: certification is work, and it is counted like work.
+The stretch extends on both sides of the configuration, so the next one is probed a little
+beyond what is covered (``LOOKAHEAD``) and, when its stretch does not reach back, the gap
+is advanced into from its start. This repeats until ``qb`` or until the clearance drops to
+``margin + eps`` (the edge is refused, ``stuck_at`` says where). Each probe counts as one
+validity check in ``checker.checks``: certification is work, and it is counted like work.
+
+Distances: PyBullet's (``CollisionChecker.clearance``: 1.5-3 ms a query near the shelf),
+or, given ``bounds`` (``planners.motion.sphere_bounds``, what the planner passes with the
+sphere model), lower bounds from spheres and hulls in one compiled call, with PyBullet
+asked only for the bodies and pairs those leave within ``BOUND_SLACK_M`` of their margin.
 
 Margins: ``margin_m`` (``certify_margin_m`` of the planner, default 0.0: prove only that
 nothing penetrates) is the clearance the robot and the held object keep from obstacles
@@ -39,6 +46,8 @@ EPS_M = 1e-4
 CAP_M = 0.1
 #: Advancement steps per edge before it is refused (each step is one check).
 MAX_STEPS = 3000
+#: How far beyond the covered stretch the next probe goes, as a share of the last half-width.
+LOOKAHEAD = 0.7
 #: With cheaper lower bounds (``certify_edge``'s ``bounds``), the slack below which a body's
 #: or pair's distance is measured by PyBullet instead (a sphere bound is up to ~3 cm short).
 BOUND_SLACK_M = 0.004
@@ -180,35 +189,52 @@ def certify_edge(checker: CollisionChecker, qa: Sequence[float], qb: Sequence[fl
         result.certified = True
         return result
     sphere = motion.bound_rates(bounds) if bounds is not None else None
-    t = 0.0
-    while True:
-        if max_checks is not None and result.checks >= max_checks:
-            result.reason, result.stuck_at = "budget", qa + t * (qb - qa)
-            return result
-        if result.checks >= max_steps:
-            result.reason, result.stuck_at = "steps", qa + t * (qb - qa)
-            return result
+
+    def probe(t: float) -> float | None:
+        """The half-width (in fractions of the edge) of the stretch around ``t`` proven free, or
+        None when the edge ends here (refused at ``t``, or out of checks: ``result`` says)."""
         q = qa + t * (qb - qa)
+        if max_checks is not None and result.checks >= max_checks:
+            result.reason, result.stuck_at = "budget", q
+            return None
+        if result.checks >= max_steps:
+            result.reason, result.stuck_at = "steps", q
+            return None
         found = bounds.step(q, *sphere, motion.cap, eps_m, BOUND_SLACK_M) if sphere is not None else None
         if found is None:  # no bounds here: PyBullet's distances of everything
             if sphere is not None:
                 result.checks += 1  # the bounds were asked all the same
                 if max_checks is not None and result.checks >= max_checks:
-                    continue  # the budget ends the edge above
+                    result.reason, result.stuck_at = "budget", q
+                    return None
             report = checker.clearance(q, motion.cap)
-            step, stuck = motion.advance(report)
-            found = (step, stuck, report.minimum)
+            found = (*motion.advance(report), report.minimum)
         result.checks += 1
         step, stuck, nearest = found
-        if stuck:
-            result.min_clearance_m = min(result.min_clearance_m, nearest)
-            result.reason, result.stuck_at, result.blocking = "clearance", q, frozenset(stuck - {None})
-            return result
         result.min_clearance_m = min(result.min_clearance_m, nearest)
-        t += step
-        if t >= 1.0:
-            result.certified = True
+        if stuck:
+            result.reason, result.stuck_at, result.blocking = "clearance", q, frozenset(stuck - {None})
+            return None
+        return step
+
+    # The bound at t holds on both sides of t: probe a little beyond what is covered, where
+    # the next stretch should reach back to it (about half the probes where the clearance
+    # changes slowly); where it does not, advance into the gap from its start as usual.
+    covered, ahead = 0.0, 0.0
+    while covered < 1.0:
+        x = min(covered + ahead, 1.0)
+        radius = probe(x)
+        if radius is None:
             return result
+        reach, last = covered, radius
+        while reach < x - radius:
+            last = probe(reach)
+            if last is None:
+                return result
+            reach += last
+        covered, ahead = max(reach, x + radius), LOOKAHEAD * last
+    result.certified = True
+    return result
 
 
 def _pair_radii(checker: CollisionChecker, bounds: MotionBounds) -> tuple[list, np.ndarray, list, np.ndarray]:

@@ -24,11 +24,11 @@ import pybullet as p
 
 from planners.motion import sphere_kernel as kernel
 from planners.motion.numba_cache import compiled
-from planners.motion.sphere_kernel import (BOUND_RADIUS, BOUNDS, CENTRES, FRAMES, GROUP_FRAME, HULL_COUNT, HULL_PLANES, HULL_VERTICES, LOCAL, PLANE_COUNT, WORK, PAIR_A, PAIR_B,
-                                           PRIM_CENTRE, PRIM_CYLINDER, PRIM_HALF, PRIM_RADIUS, PRIM_ROTATION, RADIUS,
-                                           SPHERE_COUNT, TABLE_COLUMNS, TABLE_LOWER, TABLE_OFFSET, TABLE_SHAPE,
-                                           TABLE_STEP, TABLE_VALUES, _view, _width, place, prepare,
-                                           signed_distance)
+from planners.motion.sphere_kernel import (BOUND_RADIUS, BOUNDS, CENTRES, FRAMES, GROUP_FRAME, HULL_COUNT,
+                                           HULL_PLANES, HULL_VERTICES, LOCAL, PAIR_A, PAIR_B, PLANE_COUNT, PRIM_CENTRE,
+                                           PRIM_CYLINDER, PRIM_HALF, PRIM_RADIUS, PRIM_ROTATION, RADIUS, SPHERE_COUNT,
+                                           TABLE_COLUMNS, TABLE_LOWER, TABLE_OFFSET, TABLE_SHAPE, TABLE_STEP,
+                                           TABLE_VALUES, WORK, _view, _width, place, prepare, signed_distance)
 
 __all__ = ["PAD_M", "SphereBounds", "sphere_bounds"]
 
@@ -66,7 +66,8 @@ def bounded_step(q, floats, ints, scratch, pad, coarse, near, starts, rows, rate
             row = rows[j]
             if row >= 0:  # the bounding spheres of the group and the primitive, then the primitive itself
                 g, k = row // primitives, row % primitives
-                dx, dy, dz = bounds[3 * g] - centre[3 * k], bounds[3 * g + 1] - centre[3 * k + 1], bounds[3 * g + 2] - centre[3 * k + 2]
+                dx, dy = bounds[3 * g] - centre[3 * k], bounds[3 * g + 1] - centre[3 * k + 1]
+                dz = bounds[3 * g + 2] - centre[3 * k + 2]
                 scratch[j] = (dx * dx + dy * dy + dz * dz) ** 0.5 - bound_radius[g] - prim_radius[k]
                 if scratch[j] < coarse:
                     scratch[j] = max(scratch[j], _coarse_bound(floats, ints, row, q))

@@ -3,8 +3,7 @@
 One call does all the work of one configuration in machine code: forward kinematics of
 the planned joints, each moving group's spheres against the primitives near the arm
 (boxes and cylinders), the checked self-collision sphere pairs, and the exact distance
-tables of the wrist pairs. A numpy version of the same test paid ~100 numpy calls of
-4-9 us each per configuration; compiled, a configuration costs a few microseconds.
+tables of the wrist pairs (a numpy version paid ~100 numpy calls of 4-9 us each).
 
 Two levels, both conservative (an alarm may be false, a clearance never is):
 
@@ -137,10 +136,9 @@ def _relative(rotation, origin, frame, mat, off):
 @compiled
 def hull_gap_to_primitive(frame, vertices, count, planes, plane_count, rotation, centre, half, cylinder, floor, stop,
                           work) -> float:
-    """The widest gap a separating axis shows between the hull (at ``frame``) and the primitive
-    (a lower bound of their distance): the primitive's face normals (a cylinder's x/y extent
-    is its radius too) and the hull's face normals. Only gaps above ``floor`` are looked for
-    (-1e9 when there is none); returns as soon as one reaches ``stop``."""
+    """The widest gap (a lower bound of their distance) a separating axis shows between the hull
+    (at ``frame``) and the primitive: its face normals (a cylinder's x/y extent is its radius),
+    the hull's. Gaps above ``floor`` only (else -1e9); returns once one reaches ``stop``."""
     mat, off = work[24:33], work[33:36]
     _relative(rotation, centre, frame, mat, off)
     best = -1e9
@@ -150,10 +148,9 @@ def hull_gap_to_primitive(frame, vertices, count, planes, plane_count, rotation,
             w = mat[3 * i] * vertices[3 * v] + mat[3 * i + 1] * vertices[3 * v + 1] + mat[3 * i + 2] * vertices[3 * v + 2]
             lo, hi = min(lo, w + off[i]), max(hi, w + off[i])
         gap = max(lo - half[i], -half[i] - hi)
-        if gap >= floor and gap > best:
-            best = gap
-            if best >= stop:
-                return best
+        best = gap if gap >= floor and gap > best else best
+        if best >= stop:
+            return best
     for h in range(plane_count):  # the hull's face normals, in the primitive's frame
         nx, ny, nz = planes[4 * h], planes[4 * h + 1], planes[4 * h + 2]
         px = mat[0] * nx + mat[1] * ny + mat[2] * nz
@@ -164,18 +161,16 @@ def hull_gap_to_primitive(frame, vertices, count, planes, plane_count, rotation,
         else:
             support = abs(px) * half[0] + abs(py) * half[1] + abs(pz) * half[2]
         gap = planes[4 * h + 3] - support - (px * off[0] + py * off[1] + pz * off[2])
-        if gap >= floor and gap > best:
-            best = gap
-            if best >= stop:
-                return best
+        best = gap if gap >= floor and gap > best else best
+        if best >= stop:
+            return best
     return best
 
 
 @compiled
 def planes_gap(frame_a, planes_a, plane_count_a, frame_b, vertices_b, count_b, floor, stop, points, work) -> float:
-    """The widest gap between a face plane of hull A (at ``frame_a``) and all of hull B's
-    vertices (a lower bound of the hulls' distance), looked for above ``floor`` only (-1e9
-    when there is none); returns as soon as one reaches ``stop``."""
+    """The widest gap (a lower bound of the hulls' distance) between a face plane of hull A (at
+    ``frame_a``) and all of B's vertices. Above ``floor`` only (else -1e9); returns at ``stop``."""
     mat, off = work[24:33], work[33:36]
     _relative(frame_a, frame_a[3::4], frame_b, mat, off)
     for v in range(count_b):

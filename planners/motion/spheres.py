@@ -35,6 +35,7 @@ from planners.motion.collision import CollisionChecker, _box, _overlap
 from planners.motion.kinematics import JointChain
 from planners.motion.pair_tables import pair_table
 from planners.motion.primitives import Primitives, body_primitives, signed_distance
+from planners.motion.sphere_bounds import sphere_bounds
 from planners.motion.sphere_layout import GroupArrays, box_cells, held_group, link_group, pack, table_arrays
 from planners.motion.spheres_build import link_name, robot_name, spheres_for
 
@@ -70,12 +71,13 @@ class SphereChecker:
         self._compile()
 
     def _compile(self) -> None:
-        """Compile (or load from the cache) both kernel entry points now, while the model is
+        """Compile (or load from the cache) the kernel entry points now, while the model is
         set up: a first compile takes ~30 s, and inside a query it counted against the
         query's wall-clock safety net (with a cold cache a test's first query timed out)."""
         q = self.exact.configuration()
         self.alarm_count(q, first_only=True)
         self.alarms(q)
+        sphere_bounds(self).distances(q)  # certification's bounds
 
     # ------------------------------------------------------------ set-up
     def _build_groups(self) -> None:
