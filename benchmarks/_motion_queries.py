@@ -21,9 +21,10 @@ import numpy as np
 
 from benchmarks._motion_world import back_items, front_items, side_grasp
 from planners.motion import CollisionChecker, InverseKinematics
+from planners.motion.ik import NEAR_RAD
 
 QUERY_SETS = ("front", "deep", "cross")
-IK_RANDOM_SEEDS = 20
+IK_RANDOM_SEEDS = 60
 IK_ATTEMPTS = 3  # seeded IK rounds per item before it counts as without IK
 
 
@@ -76,14 +77,33 @@ class GoalSolver:
         return None
 
     def _grasp_once(self, item, around, near, rng):
+        """One seeded round: of the (pregrasp, grasp) pairs on one IK branch (the grasp a short
+        move from its pregrasp, ``InverseKinematics.solve_approach`` from each seed), the one
+        whose pregrasp is nearest ready (``nearest_pair``)."""
         pre_pose, grasp_pose = side_grasp(self.world.scene, item, self.world.true_pose(item.id))
-        pre = self._ik(self.checker(around), self.robot.ready_configuration).solve(
-            pre_pose, rng=rng, random_seeds=IK_RANDOM_SEEDS, collision_free=True)
-        if pre is None:
-            return None
-        seeds = [pre, *[rng.uniform(*self.limits) for _ in range(IK_RANDOM_SEEDS)]]
-        grasp = self._ik(self.checker(near), pre).solve(grasp_pose, seeds=seeds, collision_free=True)
-        return None if grasp is None else (np.asarray(pre, float), np.asarray(grasp, float))
+        ik = self._ik(self.checker(around), self.robot.ready_configuration)
+        pairs = [ik.solve_approach(pre_pose, grasp_pose, seeds=[seed], second_checker=self.checker(near))
+                 for seed in ik.seeds(rng, IK_RANDOM_SEEDS)]
+        pair = nearest_pair([pair for pair in pairs if pair is not None], ik.ready_q)
+        return None if pair is None else (np.asarray(pair[0], float), np.asarray(pair[1], float))
+
+
+def nearest_pair(pairs, ready, near_rad: float = NEAR_RAD):
+    """The (pregrasp, grasp) pair to plan for, or None without pairs: of the pairs whose grasp
+    is within ``near_rad`` of its pregrasp on every joint (no wrist flip), the one with the
+    pregrasp nearest ``ready`` (joint-space distance); without such pairs the one with the
+    shortest pregrasp -> grasp move.
+
+    Why not the first pair found: the pregrasp nearest ready can have its grasp only a wrist
+    flip away (a 7 rad move inside the shelf), and of the branches with a near grasp the first
+    found can sit a whole shoulder flip farther from ready than another, behind the board edge
+    the other reaches in a straight line (benchmarks/README.md, deep set).
+    """
+    ready = np.asarray(ready, float)
+    near = [pair for pair in pairs if np.max(np.abs(pair[1] - pair[0])) <= near_rad]
+    if near:
+        return min(near, key=lambda pair: float(np.linalg.norm(pair[0] - ready)))
+    return min(pairs, key=lambda pair: float(np.max(np.abs(pair[1] - pair[0]))), default=None)
 
 
 def _without(obstacles: tuple[int, ...], *bodies: int) -> tuple[int, ...]:

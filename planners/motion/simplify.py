@@ -14,8 +14,8 @@ removing a vertex cannot lengthen a polyline), so each pass is no longer than th
 The simplifier's checks are OMPL's discrete motion checks: they only propose; the caller
 certifies the result (``planners.motion.certify``) before it returns it.
 
->>> planner_range(0.49, default=2.68), planner_range(20.0, default=2.68), planner_range(0.0, default=2.68)
-(0.245, 2.68, 0.1)
+>>> planner_range(0.49, default=2.68), planner_range(4.5, default=2.68), planner_range(0.0, default=2.68)
+(0.245, 0.5, 0.1)
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ import ompl.geometric as og
 
 from planners.motion.budget import CheckBudget
 
-__all__ = ["MIN_GAIN", "RANGE_FRACTION", "RANGE_MIN_RAD", "SIMPLIFY_MAX_CHECKS", "SIMPLIFY_PASSES",
+__all__ = ["MIN_GAIN", "RANGE_FRACTION", "RANGE_MAX_RAD", "RANGE_MIN_RAD", "SIMPLIFY_MAX_CHECKS", "SIMPLIFY_PASSES",
            "planner_range", "simplify_path"]
 
 #: A pass that shortens the path by no more than this fraction of its length ends the loop.
@@ -37,17 +37,28 @@ SIMPLIFY_PASSES = 8
 #: Validity checks the simplification of one found path may spend (its own budget).
 SIMPLIFY_MAX_CHECKS = 2000
 #: The planner's range (its longest extension, rad) is this fraction of the start-goal
-#: distance, at least ``RANGE_MIN_RAD`` and at most OMPL's default (a fifth of the space's
-#: extent, 2.68 rad for the Panda): a 0.49 rad move inside a shelf then extends 0.25 rad
-#: at a time instead of jumping across the shelf with 2.68 rad steps.
+#: distance, at least ``RANGE_MIN_RAD`` and at most ``RANGE_MAX_RAD`` (and OMPL's default,
+#: a fifth of the space's extent, 2.68 rad for the Panda): a 0.49 rad move inside a shelf
+#: then extends 0.25 rad at a time instead of jumping across the shelf with 2.68 rad steps.
 RANGE_FRACTION = 0.5
 RANGE_MIN_RAD = 0.1
+#: Why a cap below OMPL's default: a goal inside a shelf cell (a back-row pregrasp) is left
+#: through a passage a few centimetres wide. RRTConnect's connect step keeps every extension
+#: that is free and drops one that is not as a whole, so with 2.25 rad steps (half of a
+#: 4.5 rad ready -> pregrasp) nearly every step out of the cell hits a board and the goal
+#: tree never leaves it; with 0.5 rad steps it creeps to the opening. In free space a short
+#: step costs no extra checks (a motion is checked at the same resolution either way).
+#: Measured on the deep set (benchmarks/README.md): 2.25 rad steps spend the 4,000-check
+#: budget on a third of the ready -> pregrasp moves, 0.5 rad solve them all.
+RANGE_MAX_RAD = 0.5
 
 
 def planner_range(distance: float, *, default: float, fraction: float = RANGE_FRACTION,
-                  minimum: float = RANGE_MIN_RAD) -> float:
-    """The planner range of a query whose start and goal are ``distance`` rad apart."""
-    return round(min(float(default), max(float(minimum), float(fraction) * float(distance))), 12)
+                  minimum: float = RANGE_MIN_RAD, maximum: float | None = None) -> float:
+    """The planner range of a query whose start and goal are ``distance`` rad apart
+    (``maximum``: ``RANGE_MAX_RAD``)."""
+    maximum = RANGE_MAX_RAD if maximum is None else maximum
+    return round(min(float(default), float(maximum), max(float(minimum), float(fraction) * float(distance))), 12)
 
 
 def set_planner_range(planner, info: ob.SpaceInformation, distance: float, fraction: float | None) -> None:
