@@ -257,6 +257,8 @@ class ArmMotionPlanner:
             for candidate in vertices:  # shortest first; the planner's own edges are shorter
                 certificate = certify_path(self.checker, candidate, margin_m=self.certify_margin_m,
                                            max_checks=budget.left())
+                if certificate.reason == "clearance":
+                    candidate, certificate = self._repaired(candidate, certificate, budget, resolution / 4.0)
                 if certificate.certified:
                     return self._solved(candidate, goal, checks0, began, certificate.min_clearance_m)
             # an edge grazed between the discrete checks: plan again (OMPL's RNG goes on from
@@ -266,6 +268,35 @@ class ArmMotionPlanner:
             info.setup()
             setup.clear()
         return self._failure(budget.failure(), checks0, began)
+
+    def _repaired(self, vertices, refused, budget: CheckBudget, resolution: float):
+        """(vertices, certificate) with the refused edge replanned alone, or as given.
+
+        An edge refused by certification mostly grazes an obstacle between two discrete
+        checks, near one end; planning the whole query again (4x finer) throws away the
+        certified edges before it and the search that found them. Here OMPL plans only from
+        the refused edge's start to its end, with checks ``resolution`` apart, and the
+        certificate goes on from that edge: the edges before it are certified already."""
+        k = refused.edge
+        a, b = vertices[k], vertices[k + 1]
+        kept = getattr(self, "_motion_validator", None)  # alive with the main setup
+        try:
+            setup, _ = self._setup(a, b, budget)
+            self._repair_kept = (getattr(self, "_motion_validator", None), setup)  # the setup dies first
+            setup.getSpaceInformation().setStateValidityCheckingResolution(resolution)
+            setup.getSpaceInformation().setup()
+            status = setup.solve(budget.condition())
+            if not setup.haveExactSolutionPath() or status.getStatus() != ob.PlannerStatus.EXACT_SOLUTION:
+                return vertices, refused
+            tail = self._vertices(setup.getSolutionPath(), a, b) + list(vertices[k + 2:])
+        finally:
+            self._motion_validator = kept
+        certificate = certify_path(self.checker, tail, margin_m=self.certify_margin_m, max_checks=budget.left())
+        if not certificate.certified:
+            return vertices, refused
+        before = min((edge.min_clearance_m for edge in refused.edges[:k]), default=float("inf"))
+        certificate.min_clearance_m = min(certificate.min_clearance_m, before)
+        return list(vertices[:k]) + tail, certificate
 
     def _simplified(self, info, path, start, goal, budget: CheckBudget) -> list[list[np.ndarray]]:
         """``path`` shortened to convergence, then as after the first pass when that differs

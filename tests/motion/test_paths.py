@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from planners.motion import ArmMotionPlanner, ArmPlanning, CheckBudget, CollisionChecker, InverseKinematics
-from planners.motion.simplify import RANGE_FRACTION, RANGE_MIN_RAD, planner_range
+from planners.motion.simplify import RANGE_FRACTION, RANGE_MAX_RAD, RANGE_MIN_RAD, planner_range
 from sim import SimWorld
 from tests.motion.conftest import park_in_front, side_grasp
 
@@ -108,14 +108,15 @@ def test_the_planner_range_follows_the_query(grocery):
         setup, _ = planner._setup(start, goal, budget)
         default = 0.2 * setup.getSpaceInformation().getMaximumExtent()
         distance = float(np.linalg.norm(goal - start))
-        expected = min(default, max(RANGE_MIN_RAD, RANGE_FRACTION * distance))
+        expected = min(default, RANGE_MAX_RAD, max(RANGE_MIN_RAD, RANGE_FRACTION * distance))
         assert setup.getPlanner().getRange() == pytest.approx(expected)
         if name == "approach":  # a short move inside the shelf: short steps, not OMPL's 2.68 rad
             assert setup.getPlanner().getRange() < 0.5 * default
         off, _ = ArmMotionPlanner(checker, seed=0, range_fraction=None)._setup(start, goal, budget)
         assert off.getPlanner().getRange() == 0.0  # OMPL configures its default at setup
     assert planner_range(0.49, default=default) == pytest.approx(0.245)
-    assert planner_range(100.0, default=default) == pytest.approx(default)
+    assert planner_range(100.0, default=default) == pytest.approx(RANGE_MAX_RAD)  # narrow shelf passages
+    assert planner_range(100.0, default=default, maximum=100.0) == pytest.approx(default)
     assert planner_range(0.0, default=default) == RANGE_MIN_RAD
 
 
