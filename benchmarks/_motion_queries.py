@@ -24,6 +24,9 @@ from planners.motion import CollisionChecker, InverseKinematics
 from planners.motion.ik import NEAR_RAD
 
 QUERY_SETS = ("front", "deep", "cross")
+#: Random IK seeds per round (besides the current and ready configurations). 60, not 20: a
+#: branch with a near grasp and a pregrasp reachable from ready can be rare (1 seed in 50
+#: for one back-row item), and 20 seeds missed it.
 IK_RANDOM_SEEDS = 60
 IK_ATTEMPTS = 3  # seeded IK rounds per item before it counts as without IK
 
@@ -97,7 +100,7 @@ def nearest_pair(pairs, ready, near_rad: float = NEAR_RAD):
     Why not the first pair found: the pregrasp nearest ready can have its grasp only a wrist
     flip away (a 7 rad move inside the shelf), and of the branches with a near grasp the first
     found can sit a whole shoulder flip farther from ready than another, behind the board edge
-    the other reaches in a straight line (benchmarks/README.md, deep set).
+    the other reaches in a straight line (measured on the deep set: 5.86 rad against 4.89).
     """
     ready = np.asarray(ready, float)
     near = [pair for pair in pairs if np.max(np.abs(pair[1] - pair[0])) <= near_rad]

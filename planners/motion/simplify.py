@@ -48,8 +48,9 @@ RANGE_MIN_RAD = 0.1
 #: 4.5 rad ready -> pregrasp) nearly every step out of the cell hits a board and the goal
 #: tree never leaves it; with 0.5 rad steps it creeps to the opening. In free space a short
 #: step costs no extra checks (a motion is checked at the same resolution either way).
-#: Measured on the deep set (benchmarks/README.md): 2.25 rad steps spend the 4,000-check
-#: budget on a third of the ready -> pregrasp moves, 0.5 rad solve them all.
+#: Measured (benchmarks/motion.py --sets deep, 4 back-row items x 3 seeds): with 2.25 rad
+#: steps 3 of the 12 ready -> pregrasp moves spend the 4,000-check budget, with 0.5 rad none
+#: (front and cross stay at 1.000 validated).
 RANGE_MAX_RAD = 0.5
 
 
