@@ -1,0 +1,73 @@
+"""A path whose edge certification refuses is repaired there, not planned again from scratch
+(``ArmMotionPlanner._repaired``): the certified edges before it stay, OMPL plans only the
+refused edge (finer checks), and the result is certified; on the real mobile Panda in front
+of grocery.yaml's display_1 (ready -> coffee_can_1's pregrasp, whose straight line hits the shelf)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from planners.motion import ArmMotionPlanner, CheckBudget, CollisionChecker, InverseKinematics
+from planners.motion.arm import seed_ompl
+from planners.motion.certify import certify_path
+from sim import SimWorld
+from tests.motion.conftest import park_in_front, side_grasp
+
+SHELF = "display_1"
+
+
+@pytest.fixture(scope="module")
+def reach():
+    """(checker, ready, coffee_can_1's pregrasp), as in tests/motion/test_paths.py."""
+    with SimWorld("grocery") as world:
+        robot = world.robot
+        park_in_front(world, SHELF)
+        obstacles = world.obstacle_bodies()
+        full = CollisionChecker(world.client, robot.body, robot.arm_joints, obstacles=obstacles)
+        near = CollisionChecker(world.client, robot.body, robot.arm_joints,
+                                obstacles=[b for b in obstacles if b != world.body_of("coffee_can_1")])
+        ik = InverseKinematics(world.client, robot.body, robot.arm_joints, robot.ee_link, robot.arm_limits(),
+                               ready_q=robot.ready_configuration, checker=full)
+        pre_pose, grasp_pose = side_grasp(world, "coffee_can_1", SHELF)
+        ready = np.asarray(robot.ready_configuration, float)
+        with full.preserved_state(), near.preserved_state():
+            rng = np.random.default_rng(0)
+            seeds = [ready, *[rng.uniform(*robot.arm_limits()) for _ in range(20)]]
+            pair = ik.solve_approach(pre_pose, grasp_pose, seeds=seeds, second_checker=near)
+        assert pair is not None, "test set-up: no IK pair for coffee_can_1"
+        robot.set_arm_configuration(ready)
+        yield full, ready, pair[0]
+
+
+def _colliding_states(checker, vertices, step_rad=0.005) -> int:
+    bad = 0
+    with checker.preserved_state():
+        for a, b in zip(vertices, vertices[1:]):
+            count = max(1, int(math.ceil(np.max(np.abs(b - a)) / step_rad)))
+            bad += sum(not checker.is_valid(a + (b - a) * (k / count)) for k in range(1, count + 1))
+    return bad
+
+
+def test_a_refused_edge_is_replanned_alone_and_the_edges_before_it_kept(reach):
+    checker, start, goal = reach
+    mid = start + 0.1 * (goal - start)
+    vertices = [start, mid, goal]
+    refused = certify_path(checker, vertices)
+    assert not refused.certified and refused.edge == 1 and refused.reason == "clearance"
+    planner = ArmMotionPlanner(checker, seed=0)
+    with checker.preserved_state():
+        checker.refresh()
+        planner.validity = planner._validity_checker()
+        seed_ompl(0)
+        budget = CheckBudget(lambda: checker.checks, max_checks=4000, safety_time_s=30.0)
+        repaired, certificate = planner._repaired(vertices, refused, budget, planner.resolution / 4.0)
+    assert certificate.certified and certificate.min_clearance_m >= 0.0
+    assert len(repaired) > 3  # the refused edge became a detour
+    for kept, expected in zip(repaired[:2], (start, mid)):  # the certified edge before it is kept
+        np.testing.assert_array_equal(kept, expected)
+    np.testing.assert_array_equal(repaired[-1], goal)
+    assert certify_path(checker, repaired).certified
+    assert _colliding_states(checker, repaired) == 0
