@@ -133,7 +133,9 @@ class ArmMotionPlanner:
         is certified (``planners.motion.certify``: conservative advancement, no fixed
         resolution) to keep this clearance (metres) from the obstacles; 0.0 proves no
         penetration, a positive margin demands that clearance everywhere. A refused edge
-        sends the query back to OMPL (cleared, finer discrete checks) within the budget.
+        is first replanned alone (``_repaired``: OMPL from its start to its end, 4x finer
+        discrete checks); failing that the query goes back to OMPL (cleared, finer
+        discrete checks) within the budget.
     collision_model: the validity checks OMPL makes ("spheres": a ``SphereChecker`` in front
         of ``checker``, whole motions at once for ``BATCH_PLANNERS``; "exact": ``checker``
         alone); the answers are the same, certification always uses ``checker``.

@@ -43,14 +43,15 @@ SIMPLIFY_MAX_CHECKS = 2000
 RANGE_FRACTION = 0.5
 RANGE_MIN_RAD = 0.1
 #: Why a cap below OMPL's default: a goal inside a shelf cell (a back-row pregrasp) is left
-#: through a passage a few centimetres wide. RRTConnect's connect step keeps every extension
-#: that is free and drops one that is not as a whole, so with 2.25 rad steps (half of a
-#: 4.5 rad ready -> pregrasp) nearly every step out of the cell hits a board and the goal
-#: tree never leaves it; with 0.5 rad steps it creeps to the opening. In free space a short
-#: step costs no extra checks (a motion is checked at the same resolution either way).
-#: Measured (benchmarks/motion.py --sets deep, 4 back-row items x 3 seeds): with 2.25 rad
-#: steps 3 of the 12 ready -> pregrasp moves spend the 4,000-check budget, with 0.5 rad none
-#: (front and cross stay at 1.000 validated).
+#: only through the gap between the boards. RRTConnect keeps an extension only when all of it
+#: is free, so with 2.25 rad steps (half of a 4.5 rad ready -> pregrasp) nearly every step out
+#: of the cell hits a board; with 0.5 rad steps the goal tree creeps to the opening. In free
+#: space short steps cost hardly more checks (a motion is checked at the same resolution,
+#: one more end state per step). Measured (benchmarks/motion.py --sets deep, 4 back-row items
+#: x 3 seeds): with 2.2 rad steps 3 of the 12 ready -> pregrasp moves spent the 4,000-check
+#: budget, each with a goal tree of the goal alone (every step out of the cell refused) and a
+#: start tree of 95-105 states; with 0.5 rad none did (goal trees of 6-17 states), and front
+#: and cross stayed at 1.000 validated.
 RANGE_MAX_RAD = 0.5
 
 
