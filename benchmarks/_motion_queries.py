@@ -4,8 +4,8 @@ A query is a short sequence of straight-to-plan segments (start, goal, obstacle 
 it succeeds when every segment does. Goals come from IK of side grasps at the items' true
 poses, solved once (seeded) before any planner runs, so every planner, ours and the peer,
 gets the same start and goal configurations: a pregrasp and grasp on one IK branch (no
-wrist flip between them), the pregrasp nearest ready (``nearest_pair``), as the robot's
-``ArmPlanning.ik_approach`` would choose them.
+wrist flip between them, as the robot's ``ArmPlanning.ik_approach`` asks), and of such
+pairs the one with the pregrasp nearest ready (``nearest_pair``).
 
 - front: ready -> pregrasp -> grasp of each front-row item. While the gripper closes in
   (pregrasp -> grasp) the target is not an obstacle (MoveIt's pick pipeline allows the same).
