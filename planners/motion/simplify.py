@@ -27,7 +27,7 @@ import ompl.geometric as og
 
 from planners.motion.budget import CheckBudget
 
-__all__ = ["MIN_GAIN", "RANGE_FRACTION", "RANGE_MAX_RAD", "RANGE_MIN_RAD", "SIMPLIFY_MAX_CHECKS", "SIMPLIFY_PASSES",
+__all__ = ["GOAL_TREE_PLANNERS", "MIN_GAIN", "RANGE_FRACTION", "RANGE_MAX_RAD", "RANGE_MIN_RAD", "SIMPLIFY_MAX_CHECKS", "SIMPLIFY_PASSES",
            "planner_range", "simplify_path"]
 
 #: A pass that shortens the path by no more than this fraction of its length ends the loop.
@@ -53,6 +53,12 @@ RANGE_MIN_RAD = 0.1
 #: start tree of 95-105 states; with 0.5 rad none did (goal trees of 6-17 states), and front
 #: and cross stayed at 1.000 validated.
 RANGE_MAX_RAD = 0.5
+#: The planners the cap applies to: those growing a tree from the goal as well as from the
+#: start (OMPL's bidirectional ones). A single-tree planner (RRT, KPIECE1, RRT*) reaches a
+#: goal only by steps from the start, one per iteration, so short steps multiply its
+#: iterations instead of freeing a goal tree: RRT on the front set fell from 0.815 to 0.593
+#: validated with the cap, while BKPIECE1 on the deep set rose from 0.667 to 1.000.
+GOAL_TREE_PLANNERS = frozenset({"RRTConnect", "BKPIECE1", "LBKPIECE1", "BiTRRT", "BiEST"})
 
 
 def planner_range(distance: float, *, default: float, fraction: float = RANGE_FRACTION,
@@ -64,12 +70,14 @@ def planner_range(distance: float, *, default: float, fraction: float = RANGE_FR
 
 
 def set_planner_range(planner, info: ob.SpaceInformation, distance: float, fraction: float | None) -> None:
-    """Give ``planner`` the range of a query ``distance`` rad long (planners without a range,
-    e.g. PRM, and ``fraction=None`` keep OMPL's default)."""
+    """Give ``planner`` the range of a query ``distance`` rad long, capped at ``RANGE_MAX_RAD``
+    for ``GOAL_TREE_PLANNERS`` (planners without a range, e.g. PRM, and ``fraction=None``
+    keep OMPL's default)."""
     if fraction is None or not hasattr(planner, "setRange"):
         return
     default = 0.2 * info.getMaximumExtent()  # OMPL's configurePlannerRange
-    planner.setRange(planner_range(distance, default=default, fraction=fraction))
+    maximum = RANGE_MAX_RAD if planner.getName() in GOAL_TREE_PLANNERS else default
+    planner.setRange(planner_range(distance, default=default, fraction=fraction, maximum=maximum))
 
 
 def simplify_path(info: ob.SpaceInformation, path: og.PathGeometric, budget: CheckBudget, *,

@@ -114,6 +114,11 @@ def test_the_planner_range_follows_the_query(grocery):
             assert setup.getPlanner().getRange() < 0.5 * default
         off, _ = ArmMotionPlanner(checker, seed=0, range_fraction=None)._setup(start, goal, budget)
         assert off.getPlanner().getRange() == 0.0  # OMPL configures its default at setup
+        single, _ = ArmMotionPlanner(checker, seed=0, planner="RRT")._setup(start, goal, budget)
+        uncapped = min(default, max(RANGE_MIN_RAD, RANGE_FRACTION * distance))  # no goal tree: no cap
+        assert single.getPlanner().getRange() == pytest.approx(uncapped)
+        if name == "reach":
+            assert uncapped > RANGE_MAX_RAD >= setup.getPlanner().getRange()
     assert planner_range(0.49, default=default) == pytest.approx(0.245)
     assert planner_range(100.0, default=default) == pytest.approx(RANGE_MAX_RAD)  # narrow shelf passages
     assert planner_range(100.0, default=default, maximum=100.0) == pytest.approx(default)
