@@ -57,7 +57,8 @@ RANGE_MAX_RAD = 0.5
 #: start (OMPL's bidirectional ones). A single-tree planner (RRT, KPIECE1, RRT*) reaches a
 #: goal only by steps from the start, one per iteration, so short steps multiply its
 #: iterations instead of freeing a goal tree: RRT on the front set fell from 0.815 to 0.593
-#: validated with the cap, while BKPIECE1 on the deep set rose from 0.667 to 1.000.
+#: validated with the cap (0.778 without it), while BKPIECE1 on the deep set rose from 0.667
+#: to 1.000 with it.
 GOAL_TREE_PLANNERS = frozenset({"RRTConnect", "BKPIECE1", "LBKPIECE1", "BiTRRT", "BiEST"})
 
 
