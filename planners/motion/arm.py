@@ -297,6 +297,7 @@ class ArmMotionPlanner:
         path, k, clearances = list(vertices), refused.edge, [e.min_clearance_m for e in refused.edges[:refused.edge]]
         for _ in range(REPAIR_ROUNDS):
             detour = self._edge_path(path[k], path[k + 1], budget, resolution)
+            self._repair_kept = None  # its setup, then its validator (a tuple drops its last item first)
             if detour is None:
                 break
             path = path[:k] + detour + path[k + 2:]
