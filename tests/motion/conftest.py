@@ -102,3 +102,28 @@ def park_in_front(world, shelf: str, gap: float = 0.5) -> None:
     x, y, _ = furniture.world_from_furniture().transform_point((furniture.size[0] / 2 + gap, 0.0, 0.0))
     world.robot.set_base_pose(x, y, furniture.pose.yaw + np.pi)
     world.robot.set_arm_configuration(world.robot.ready_configuration)
+
+
+def approach_queries(world, item_id: str, shelf: str):
+    """(full, near, ready, pregrasp, grasp) for ``item_id`` on ``shelf``, the robot parked in
+    front: ``full`` checks every obstacle, ``near`` all but the item; the IK pair is seeded
+    (ready, then 20 random seeds) and the arm is left at ready."""
+    from planners.motion import CollisionChecker, InverseKinematics
+
+    robot = world.robot
+    park_in_front(world, shelf)
+    obstacles = world.obstacle_bodies()
+    full = CollisionChecker(world.client, robot.body, robot.arm_joints, obstacles=obstacles)
+    near = CollisionChecker(world.client, robot.body, robot.arm_joints,
+                            obstacles=[b for b in obstacles if b != world.body_of(item_id)])
+    ik = InverseKinematics(world.client, robot.body, robot.arm_joints, robot.ee_link, robot.arm_limits(),
+                           ready_q=robot.ready_configuration, checker=full)
+    pre_pose, grasp_pose = side_grasp(world, item_id, shelf)
+    ready = np.asarray(robot.ready_configuration, float)
+    with full.preserved_state(), near.preserved_state():
+        rng = np.random.default_rng(0)
+        seeds = [ready, *[rng.uniform(*robot.arm_limits()) for _ in range(20)]]
+        pair = ik.solve_approach(pre_pose, grasp_pose, seeds=seeds, second_checker=near)
+    assert pair is not None, f"test set-up: no IK pair for {item_id}"
+    robot.set_arm_configuration(ready)
+    return full, near, ready, pair[0], pair[1]

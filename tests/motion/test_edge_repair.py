@@ -10,11 +10,11 @@ import math
 import numpy as np
 import pytest
 
-from planners.motion import ArmMotionPlanner, CheckBudget, CollisionChecker, InverseKinematics
+from planners.motion import ArmMotionPlanner, CheckBudget
 from planners.motion.arm import seed_ompl
 from planners.motion.certify import certify_path
 from sim import SimWorld
-from tests.motion.conftest import park_in_front, side_grasp
+from tests.motion.conftest import approach_queries
 
 SHELF = "display_1"
 
@@ -23,23 +23,8 @@ SHELF = "display_1"
 def reach():
     """(checker, ready, coffee_can_1's pregrasp), as in tests/motion/test_paths.py."""
     with SimWorld("grocery") as world:
-        robot = world.robot
-        park_in_front(world, SHELF)
-        obstacles = world.obstacle_bodies()
-        full = CollisionChecker(world.client, robot.body, robot.arm_joints, obstacles=obstacles)
-        near = CollisionChecker(world.client, robot.body, robot.arm_joints,
-                                obstacles=[b for b in obstacles if b != world.body_of("coffee_can_1")])
-        ik = InverseKinematics(world.client, robot.body, robot.arm_joints, robot.ee_link, robot.arm_limits(),
-                               ready_q=robot.ready_configuration, checker=full)
-        pre_pose, grasp_pose = side_grasp(world, "coffee_can_1", SHELF)
-        ready = np.asarray(robot.ready_configuration, float)
-        with full.preserved_state(), near.preserved_state():
-            rng = np.random.default_rng(0)
-            seeds = [ready, *[rng.uniform(*robot.arm_limits()) for _ in range(20)]]
-            pair = ik.solve_approach(pre_pose, grasp_pose, seeds=seeds, second_checker=near)
-        assert pair is not None, "test set-up: no IK pair for coffee_can_1"
-        robot.set_arm_configuration(ready)
-        yield full, ready, pair[0]
+        full, _, ready, pre, _ = approach_queries(world, "coffee_can_1", SHELF)
+        yield full, ready, pre
 
 
 def _colliding_states(checker, vertices, step_rad=0.005) -> int:

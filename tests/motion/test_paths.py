@@ -9,10 +9,10 @@ import math
 import numpy as np
 import pytest
 
-from planners.motion import ArmMotionPlanner, ArmPlanning, CheckBudget, CollisionChecker, InverseKinematics
+from planners.motion import ArmMotionPlanner, ArmPlanning, CheckBudget
 from planners.motion.simplify import RANGE_FRACTION, RANGE_MAX_RAD, RANGE_MIN_RAD, planner_range
 from sim import SimWorld
-from tests.motion.conftest import park_in_front, side_grasp
+from tests.motion.conftest import approach_queries, side_grasp
 
 SHELF = "display_1"
 NEAR_RAD = 1.5  # pregrasp -> grasp, max over joints (tests/motion/test_near_ik.py's bound)
@@ -38,23 +38,8 @@ def grocery():
     """The world, and two queries OMPL must solve: ready -> coffee_can_1's pregrasp, and its
     pregrasp -> grasp (0.1 m into the shelf), the straight segment not tried."""
     with SimWorld("grocery") as world:
-        robot = world.robot
-        park_in_front(world, SHELF)
-        obstacles = world.obstacle_bodies()
-        full = CollisionChecker(world.client, robot.body, robot.arm_joints, obstacles=obstacles)
-        near = CollisionChecker(world.client, robot.body, robot.arm_joints,
-                                obstacles=[b for b in obstacles if b != world.body_of("coffee_can_1")])
-        ik = InverseKinematics(world.client, robot.body, robot.arm_joints, robot.ee_link, robot.arm_limits(),
-                               ready_q=robot.ready_configuration, checker=full)
-        pre_pose, grasp_pose = side_grasp(world, "coffee_can_1", SHELF)
-        ready = np.asarray(robot.ready_configuration, float)
-        with full.preserved_state(), near.preserved_state():
-            rng = np.random.default_rng(0)
-            seeds = [ready, *[rng.uniform(*robot.arm_limits()) for _ in range(20)]]
-            pair = ik.solve_approach(pre_pose, grasp_pose, seeds=seeds, second_checker=near)
-        assert pair is not None, "test set-up: no IK pair for coffee_can_1"
-        robot.set_arm_configuration(ready)
-        yield world, {"reach": (full, ready, pair[0]), "approach": (near, pair[0], pair[1])}
+        full, near, ready, pre, grasp = approach_queries(world, "coffee_can_1", SHELF)
+        yield world, {"reach": (full, ready, pre), "approach": (near, pre, grasp)}
 
 
 def _plan(queries, name, seed, **options):
