@@ -185,10 +185,11 @@ class SphereBounds:
     """Lower bounds of the exact checker's clearance report, reduced to one advancement step.
 
     ``targets()`` names what a report holds, as ``(kind, key)``: ("links", link), ("held",
-    None), ("pairs", (a, b)), ("held_links", link); ``step(q, rates, margins)`` bounds each
-    target's distance at ``q`` and returns (fraction of the edge proven free, least slack,
-    least distance) for the targets' ``rates`` (metres per unit of edge) and ``margins``.
-    A checked pair of moving links the model proved apart everywhere is not a target.
+    None), ("pairs", (a, b)), ("held_links", link); ``step(q, rates, margins, ...)`` bounds
+    each target's distance at ``q`` (PyBullet measuring the near ones) and returns (fraction
+    of the edge proven free, stuck obstacles, least distance) for the targets' ``rates``
+    (metres per unit of edge) and ``margins``. A checked pair of moving links the model
+    proved apart everywhere is not a target.
 
     ``model``: a ``SphereChecker``; its layout is re-read after each ``refresh()``. ``targets()``
     is None where no bound holds (the unmoving links touch an obstacle, or a checked pair has
