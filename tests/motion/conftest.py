@@ -5,6 +5,7 @@ Each module gets its own DIRECT client so tests cannot disturb one another's wor
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -104,20 +105,41 @@ def park_in_front(world, shelf: str, gap: float = 0.5) -> None:
     world.robot.set_arm_configuration(world.robot.ready_configuration)
 
 
-def approach_queries(world, item_id: str, shelf: str):
-    """(full, near, ready, pregrasp, grasp) for ``item_id`` on ``shelf``, the robot parked in
-    front: ``full`` checks every obstacle, ``near`` all but the item; the IK pair is seeded
-    (ready, then 20 random seeds) and the arm is left at ready."""
-    from planners.motion import CollisionChecker, InverseKinematics
+def fine_states(path, step_rad=0.005):
+    """Every state of ``path``'s straight edges at most ``step_rad`` apart in every joint."""
+    for a, b in zip(path, path[1:]):
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        count = max(1, int(math.ceil(np.max(np.abs(b - a)) / step_rad)))
+        for k in range(count + 1):
+            yield a + (b - a) * (k / count)
 
+
+def fine_check(checker, path, step_rad=0.005) -> list[np.ndarray]:
+    """The independent judge: the states of ``path`` (0.005 rad apart) the checker finds colliding."""
+    with checker.preserved_state():
+        return [q for q in fine_states(path, step_rad) if not checker.is_valid(q)]
+
+
+def item_checkers(world, item_id: str):
+    """(ik, full, near) for ``item_id``: ``full`` checks every obstacle, ``near`` all but the
+    item, and ``ik`` (seeded at ready) keeps ``full`` free."""
     robot = world.robot
-    park_in_front(world, shelf)
     obstacles = world.obstacle_bodies()
     full = CollisionChecker(world.client, robot.body, robot.arm_joints, obstacles=obstacles)
     near = CollisionChecker(world.client, robot.body, robot.arm_joints,
                             obstacles=[b for b in obstacles if b != world.body_of(item_id)])
     ik = InverseKinematics(world.client, robot.body, robot.arm_joints, robot.ee_link, robot.arm_limits(),
                            ready_q=robot.ready_configuration, checker=full)
+    return ik, full, near
+
+
+def approach_queries(world, item_id: str, shelf: str):
+    """(full, near, ready, pregrasp, grasp) for ``item_id`` on ``shelf``, the robot parked in
+    front (``item_checkers``); the IK pair is seeded (ready, then 20 random seeds) and the arm
+    is left at ready."""
+    robot = world.robot
+    park_in_front(world, shelf)
+    ik, full, near = item_checkers(world, item_id)
     pre_pose, grasp_pose = side_grasp(world, item_id, shelf)
     ready = np.asarray(robot.ready_configuration, float)
     with full.preserved_state(), near.preserved_state():

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pybullet as p
@@ -11,23 +10,8 @@ import pytest
 from kb.geometry import Pose
 from planners.motion import ArmMotionPlanner, CollisionChecker, InverseKinematics, MotionStatus, planner_names
 from planners.motion.certify import certify_edge, certify_path, clearance, motion_bounds
-from tests.motion.conftest import park_in_front
+from tests.motion.conftest import fine_check, fine_states, park_in_front
 from sim import SimWorld
-
-
-def fine_states(path, step_rad=0.005):
-    """Every state of ``path``'s straight edges at most ``step_rad`` apart in every joint."""
-    for a, b in zip(path, path[1:]):
-        a, b = np.asarray(a, float), np.asarray(b, float)
-        count = max(1, int(math.ceil(np.max(np.abs(b - a)) / step_rad)))
-        for k in range(count + 1):
-            yield a + (b - a) * (k / count)
-
-
-def fine_check(checker, path, step_rad=0.005) -> list[np.ndarray]:
-    """The independent judge: the states of ``path`` (0.005 rad apart) the checker finds colliding."""
-    with checker.preserved_state():
-        return [q for q in fine_states(path, step_rad) if not checker.is_valid(q)]
 
 
 @pytest.fixture(scope="module")

@@ -5,7 +5,6 @@ of grocery.yaml's display_1 (ready -> coffee_can_1's pregrasp, whose straight li
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
@@ -14,7 +13,7 @@ from planners.motion import ArmMotionPlanner, CheckBudget
 from planners.motion.arm import seed_ompl
 from planners.motion.certify import certify_path
 from sim import SimWorld
-from tests.motion.conftest import approach_queries
+from tests.motion.conftest import approach_queries, fine_check
 
 SHELF = "display_1"
 
@@ -25,15 +24,6 @@ def reach():
     with SimWorld("grocery") as world:
         full, _, ready, pre, _ = approach_queries(world, "coffee_can_1", SHELF)
         yield full, ready, pre
-
-
-def _colliding_states(checker, vertices, step_rad=0.005) -> int:
-    bad = 0
-    with checker.preserved_state():
-        for a, b in zip(vertices, vertices[1:]):
-            count = max(1, int(math.ceil(np.max(np.abs(b - a)) / step_rad)))
-            bad += sum(not checker.is_valid(a + (b - a) * (k / count)) for k in range(1, count + 1))
-    return bad
 
 
 def test_a_refused_edge_is_replanned_alone_and_the_edges_before_it_kept(reach):
@@ -55,4 +45,4 @@ def test_a_refused_edge_is_replanned_alone_and_the_edges_before_it_kept(reach):
         np.testing.assert_array_equal(kept, expected)
     np.testing.assert_array_equal(repaired[-1], goal)
     assert certify_path(checker, repaired).certified
-    assert _colliding_states(checker, repaired) == 0
+    assert not fine_check(checker, repaired)

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from kb.geometry import Pose
-from planners.motion import ArmPlanning, CollisionChecker, InverseKinematics
+from planners.motion import ArmPlanning
 from sim import SimWorld, load_scene
-from tests.motion.conftest import park_in_front, side_grasp
+from tests.motion.conftest import item_checkers, park_in_front, side_grasp
 
 SHELF = "display_1"
 NEAR_RAD = 1.5  # pregrasp -> grasp, max over joints (measured: <= 0.47 rad on every front item)
@@ -33,17 +33,6 @@ def _front_items(scene) -> list[str]:
 FRONT = _front_items(load_scene("grocery"))
 
 
-def _solver(world, item_id):
-    robot = world.robot
-    obstacles = world.obstacle_bodies()
-    full = CollisionChecker(world.client, robot.body, robot.arm_joints, obstacles=obstacles)
-    near = CollisionChecker(world.client, robot.body, robot.arm_joints,
-                            obstacles=[b for b in obstacles if b != world.body_of(item_id)])
-    ik = InverseKinematics(world.client, robot.body, robot.arm_joints, robot.ee_link, robot.arm_limits(),
-                           ready_q=robot.ready_configuration, checker=full)
-    return ik, full, near
-
-
 def _seeds(world, seed: int, count: int = 20) -> list[np.ndarray]:
     rng = np.random.default_rng(seed)
     limits = world.robot.arm_limits()
@@ -63,7 +52,7 @@ def _assert_near(q_from, q_to):
 @pytest.mark.parametrize("item_id", FRONT)
 def test_grasp_from_its_pregrasp_is_a_short_move_on_one_branch(world, item_id):
     pre_pose, grasp_pose = side_grasp(world, item_id, SHELF)
-    ik, full, near = _solver(world, item_id)
+    ik, full, near = item_checkers(world, item_id)
     pair = ik.solve_approach(pre_pose, grasp_pose, seeds=_seeds(world, 0), second_checker=near)
     assert pair is not None
     np.testing.assert_allclose(world.robot.arm_configuration(), world.robot.ready_configuration, atol=1e-9)
@@ -83,7 +72,7 @@ def test_grasp_from_its_pregrasp_is_a_short_move_on_one_branch(world, item_id):
 @pytest.mark.parametrize("item_id", FRONT)
 def test_solve_returns_the_solution_nearest_the_reference_even_after_random_seeds(world, item_id):
     pre_pose, grasp_pose = side_grasp(world, item_id, SHELF)
-    ik, full, near = _solver(world, item_id)
+    ik, full, near = item_checkers(world, item_id)
     pre, _ = ik.solve_approach(pre_pose, grasp_pose, seeds=_seeds(world, 0), second_checker=near)
     ik.checker = near
     # random seeds first: the first valid solution found is far; the reference still wins
@@ -100,7 +89,7 @@ def test_juice_bottle_pregrasp_nearest_ready_has_no_near_grasp_but_the_approach_
     """The measured case: the pregrasp IK nearest ready sits on joint 6's upper limit, so the
     grasp 10 cm further in is on another branch (3+ rad away); solving the pair avoids it."""
     pre_pose, grasp_pose = side_grasp(world, "juice_bottle_1", SHELF)
-    ik, full, near = _solver(world, "juice_bottle_1")
+    ik, full, near = item_checkers(world, "juice_bottle_1")
     pre = ik.solve(pre_pose, seeds=_seeds(world, 0), collision_free=True)
     ik.checker = near
     grasp = ik.solve(grasp_pose, seeds=[pre, *_seeds(world, 0)[1:]], collision_free=True)

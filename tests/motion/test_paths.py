@@ -4,7 +4,6 @@ mobile Panda in front of grocery.yaml's display_1."""
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
@@ -12,7 +11,7 @@ import pytest
 from planners.motion import ArmMotionPlanner, ArmPlanning, CheckBudget
 from planners.motion.simplify import RANGE_FRACTION, RANGE_MAX_RAD, RANGE_MIN_RAD, planner_range
 from sim import SimWorld
-from tests.motion.conftest import approach_queries, side_grasp
+from tests.motion.conftest import approach_queries, fine_check, side_grasp
 
 SHELF = "display_1"
 NEAR_RAD = 1.5  # pregrasp -> grasp, max over joints (tests/motion/test_near_ik.py's bound)
@@ -21,16 +20,6 @@ SEEDS = range(4)
 
 def _length(path) -> float:
     return float(sum(np.linalg.norm(np.subtract(b, a)) for a, b in zip(path, path[1:])))
-
-
-def _fine_collisions(checker, path, step_rad=0.005) -> int:
-    """The independent judge: states of ``path`` (0.005 rad apart) the checker finds colliding."""
-    bad = 0
-    with checker.preserved_state():
-        for a, b in zip(path, path[1:]):
-            count = max(1, int(math.ceil(np.max(np.abs(b - a)) / step_rad)))
-            bad += sum(not checker.is_valid(a + (b - a) * (k / count)) for k in range(1, count + 1))
-    return bad
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +47,7 @@ def test_converged_paths_are_no_longer_than_one_pass_and_certified(grocery, name
         assert single.solved and converged.solved, (seed, single.status, converged.status)
         assert converged.certified and converged.min_clearance_m >= 0.0
         assert _length(converged.path) <= _length(single.path) + 1e-9, seed
-        assert _fine_collisions(queries[name][0], converged.path) == 0, f"seed {seed}: a certified path collides"
+        assert not fine_check(queries[name][0], converged.path), f"seed {seed}: a certified path collides"
         gains.append(_length(single.path) - _length(converged.path))
     if name == "reach":  # a long move: further passes do shorten it (a 0.1 m approach may be straight already)
         assert max(gains) > 0.01, gains

@@ -12,8 +12,8 @@ from planners.motion import CollisionChecker, HeldObject, InverseKinematics
 from planners.motion.certify import certify_edge
 from planners.motion.sphere_bounds import sphere_bounds
 from planners.motion.spheres import SphereChecker
-from tests.motion.conftest import park_in_front
-from tests.motion.test_certify import fine_check, graze  # noqa: F401  (graze: a fixture)
+from tests.motion.conftest import fine_check, park_in_front
+from tests.motion.test_certify import graze  # noqa: F401  (a fixture)
 from sim import SimWorld
 
 CAP_M = 0.3
