@@ -243,11 +243,11 @@ class ArmMotionPlanner:
     def _plan(self, start: np.ndarray, goal: np.ndarray) -> MotionResult:
         began, checks0 = time.perf_counter(), self.checker.checks
         budget = CheckBudget(lambda: self.checker.checks, max_checks=self.max_checks, safety_time_s=self.safety_time_s)
-        if not self._within_limits(start) or not self.checker.is_valid(start):
+        if not self._within_limits(start) or not self.validity.is_valid(start):  # the exact answer either way
             return self._failure(MotionStatus.START_IN_COLLISION, checks0, began)
         if not self._within_limits(goal):
             return self._failure(MotionStatus.GOAL_IN_COLLISION, checks0, began)
-        colliding = self.checker.colliding_bodies(goal)
+        colliding = self.validity.colliding_bodies(goal)
         if colliding:
             return self._failure(MotionStatus.GOAL_IN_COLLISION, checks0, began, colliding)
         seed_ompl(self.seed)  # before any OMPL object with an RNG (sampler, planner, simplifier) exists

@@ -105,6 +105,22 @@ class CheckBudget:
             self._condition.terminate()
         return result
 
+    def runs_at_most(self, wanted: int) -> int:
+        """How many of ``wanted`` checks in a row ``check`` would run before refusing one:
+        a batch of checks runs that many, then calls ``settle``."""
+        if self._delegate is not None:
+            return self._delegate.runs_at_most(wanted)
+        if not self.active or not self.refuse:
+            return wanted
+        return min(wanted, self.left())
+
+    def settle(self) -> None:
+        """After a batch of checks: fire the termination condition as ``check`` would have."""
+        if self._delegate is not None:
+            self._delegate.settle()
+        elif self.active and self.spent():
+            self._condition.terminate()
+
     @contextmanager
     def separately(self, max_checks: int) -> Iterator[CheckBudget]:
         """A budget of its own for the checks run inside (``max_checks``, refused past it),

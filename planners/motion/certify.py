@@ -188,7 +188,7 @@ def certify_edge(checker: CollisionChecker, qa: Sequence[float], qb: Sequence[fl
     if not np.any(motion.dq > 0):
         result.certified = True
         return result
-    sphere = motion.bound_rates(bounds) if bounds is not None else None
+    sphere = motion.bound_rates(bounds, qb - qa) if bounds is not None else None
 
     def probe(t: float) -> float | None:
         """The half-width (in fractions of the edge) of the stretch around ``t`` proven free, or
@@ -262,27 +262,30 @@ class _EdgeMotion:
         self.held_margin = max(float(margin_m), checker.held_margin)
         self.cap = max(self.link_margin, self.held_margin) + cap_m
         self.rates = bounds.radius @ dq
+        self.turns = bounds.moved @ dq  # per body: the joint motion that moves it (W of ``motion_speed``)
         pairs, pair_radius, held_links, held_radius = _pair_radii(checker, bounds)
         self.pair_rates = dict(zip(pairs, (pair_radius @ dq).tolist()))
         self.held_rates = dict(zip(held_links, (held_radius @ dq).tolist()))
 
-    def bound_rates(self, bounds) -> tuple[np.ndarray, np.ndarray] | None:
-        """(rates, margins) of ``bounds``' targets for this edge, or None when its bounds do not apply."""
+    def bound_rates(self, bounds, dq: np.ndarray) -> tuple[np.ndarray, ...] | None:
+        """(rates, margins, accels, dq) of ``bounds``' targets for this edge ``dq`` (signed), or
+        None when its bounds do not apply; ``accels``: how fast a body's speed may change
+        along the edge (``motion_speed``: 3 W R, W the motion of the joints that move it)."""
         targets = bounds.targets()
         checker = self.checker
         if targets is None or max(self.link_margin, self.held_margin) > max(checker.margin, checker.held_margin):
             return None  # the sphere model leaves out what is farther than the checker's margins
-        rates, margins = np.zeros(len(targets)), np.zeros(len(targets))
+        rates, margins, accels = np.zeros(len(targets)), np.zeros(len(targets)), np.zeros(len(targets))
         for t, (kind, key) in enumerate(targets):
-            if kind == "links":
-                rates[t], margins[t] = self.rates[self.keys.index(key)], self.link_margin
-            elif kind == "held":
-                rates[t], margins[t] = self.rates[self.keys.index(HELD)], self.held_margin
+            if kind in ("links", "held"):
+                row = self.keys.index(HELD if kind == "held" else key)
+                rates[t], margins[t] = self.rates[row], self.held_margin if kind == "held" else self.link_margin
+                accels[t] = 3.0 * self.turns[row] * self.rates[row]
             elif kind == "pairs":
                 rates[t] = self.pair_rates.get(key, 0.0)
             else:
                 rates[t] = self.held_rates.get(key, 0.0)
-        return rates, margins
+        return rates, margins, accels, np.ascontiguousarray(dq, float)
 
     def advance(self, report) -> tuple[float, set]:
         """(the fraction of the edge the report proves free, the obstacles (the robot's id:

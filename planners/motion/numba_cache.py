@@ -3,12 +3,14 @@
 Compiling the sphere kernels takes ~30 s; cached, a process loads them in well under a
 second. The cache goes to NUMBA_CACHE_DIR, else ~/.cache/knowplan/numba, else a per-user
 directory under the temp dir: never into the package (it may be read-only, and compiled
-files there would be shipped).
+files there would be shipped); there, in a directory per version of the kernel sources
+(``_kernel_digest``).
 """
 
 from __future__ import annotations
 
 import functools
+import hashlib
 import os
 import tempfile
 from pathlib import Path
@@ -32,8 +34,22 @@ def _cache_directory() -> str | None:
     return None
 
 
+def _kernel_digest() -> str:
+    """A digest of every module here that compiles kernels. numba re-validates a cached
+    function against its own file only; a kernel that calls into another module (or reads
+    its slot constants) would load stale machine code after that module changed (seen: a
+    segfault), so the cache lives in a directory per version of all the kernel sources."""
+    digest = hashlib.sha256()
+    for source in sorted(Path(__file__).parent.glob("*.py")):
+        text = source.read_bytes()
+        if b"@compiled" in text:
+            digest.update(source.name.encode() + b"\0" + text)
+    return digest.hexdigest()[:16]
+
+
 CACHE_DIRECTORY = _cache_directory()
 if CACHE_DIRECTORY is not None:
+    CACHE_DIRECTORY = os.path.join(CACHE_DIRECTORY, _kernel_digest())
     numba.core.config.CACHE_DIR = CACHE_DIRECTORY  # read by numba's locator at each decoration below
 
 

@@ -5,10 +5,10 @@ each other by design (the Panda's wrist: ``panda_link5`` and ``panda_link7``) th
 in nearly every configuration, and a sphere test would raise a false alarm every time.
 But such a pair's relative pose depends only on the planned joints between them (one or
 two), so PyBullet's distance can be tabulated once on a grid over those joints. The table
-is made conservative with the Lipschitz bound of the pair (``certify.motion_bounds``: no
+is read conservatively with the Lipschitz bound of the pair (``certify.motion_bounds``: no
 point of one link moves relative to the other by more than ``sum_j radius_j * |dq_j|``):
-the stored value of a cell is the distance at its grid point minus the largest change
-within half a grid step, so it is a lower bound of the distance anywhere in the cell.
+between grid points the distance is at least a grid point's distance less that motion
+(``table_lookup.table_value``; ``PairTable.bound``: less half a cell's motion, anywhere in the cell).
 
 Tables depend on the unplanned joints too (the fingers' opening), so they are kept per
 robot, pair and unplanned state, in memory for the process.
@@ -28,10 +28,16 @@ _CACHE: dict = {}
 
 
 class PairTable:
-    """Lower bounds of the signed distance of a link pair on a grid over ``columns`` (planned joint columns)."""
+    """The signed distance of a link pair on a grid over ``columns`` (planned joint columns):
+    ``values`` at the grid points (capped at ``CAP_M``), ``rates`` (metres per radian of each
+    column: how fast the pair may approach), and ``bound``, a lower bound anywhere in each
+    grid point's cell (its value less half a cell's motion)."""
 
-    def __init__(self, columns: np.ndarray, lower: np.ndarray, step: np.ndarray, bound: np.ndarray):
-        self.columns, self.lower, self.step, self.bound = columns, lower, step, bound
+    def __init__(self, columns: np.ndarray, lower: np.ndarray, step: np.ndarray, values: np.ndarray,
+                 rates: np.ndarray):
+        self.columns, self.lower, self.step, self.values = columns, lower, step, values
+        self.rates = np.asarray(rates, float)
+        self.bound = values - float(np.sum(self.rates * step / 2))
 
     def lower_bound(self, q: np.ndarray) -> np.ndarray:
         """(N,) lower bounds of the pair's distance at configurations ``q`` (N, F)."""
@@ -73,7 +79,6 @@ def build_table(checker, link_a: int, link_b: int, columns: list[int], rates: np
     steps = STEPS[len(columns)]
     grids = [np.linspace(lower[c], upper[c], steps) for c in columns]
     step = np.array([g[1] - g[0] for g in grids])
-    slack = float(np.sum(rates[columns] * step / 2))
     body, client = checker.body, checker.client
     values = np.empty([steps] * len(columns))
     q = np.array(q_ref, float)
@@ -83,8 +88,8 @@ def build_table(checker, link_a: int, link_b: int, columns: list[int], rates: np
         checker.set_configuration(q)
         points = p.getClosestPoints(body, body, CAP_M, linkIndexA=link_a, linkIndexB=link_b, physicsClientId=client)
         values[index] = min([pt[8] for pt in points] + [CAP_M])
-    bound = values - slack  # a capped value is a lower bound too: the distance there is >= CAP_M
-    return PairTable(np.array(columns), np.array([g[0] for g in grids]), step, bound)
+    # a capped value is a lower bound too: the distance there is >= CAP_M
+    return PairTable(np.array(columns), np.array([g[0] for g in grids]), step, values, rates[columns])
 
 
 def pair_table(checker, key: tuple, *args) -> PairTable:

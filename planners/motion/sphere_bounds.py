@@ -23,12 +23,14 @@ import numpy as np
 import pybullet as p
 
 from planners.motion import sphere_kernel as kernel
+from planners.motion.motion_speed import body_speeds, least_stretch, stretch
 from planners.motion.numba_cache import compiled
+from planners.motion.table_lookup import table_value
 from planners.motion.sphere_kernel import (BOUND_RADIUS, BOUNDS, CENTRES, FRAMES, GROUP_FRAME, HULL_COUNT,
                                            HULL_PLANES, HULL_VERTICES, LOCAL, PAIR_A, PAIR_B, PLANE_COUNT, PRIM_CENTRE,
                                            PRIM_CYLINDER, PRIM_HALF, PRIM_RADIUS, PRIM_ROTATION, RADIUS, SPHERE_COUNT,
                                            TABLE_COLUMNS, TABLE_LOWER, TABLE_OFFSET, TABLE_SHAPE, TABLE_STEP,
-                                           TABLE_VALUES, WORK, _view, _width, place, prepare, signed_distance)
+                                           TABLE_RATE, TABLE_VALUES, WORK, _view, _width, place, prepare, signed_distance)
 
 __all__ = ["PAD_M", "SphereBounds", "sphere_bounds"]
 
@@ -37,10 +39,12 @@ COARSE_M = 0.25  # a group whose bounding sphere is this far needs no finer boun
 HULL_BELOW_M = 0.03  # a sphere bound under this is tried with the hulls too (spheres bulge up to ~3 cm)
 HULL_PAD_M = 0.004  # taken off a hull bound: PyBullet's margins (1 mm per convex shape) and more
 FAR = 1e9  # the bound of a pair that is never checked
+LAYOUTS_KEPT = 32  # layouts (obstacles near the arm, held object) remembered by a ``SphereBounds``
 
 
 @compiled
-def bounded_step(q, floats, ints, scratch, pad, coarse, near, starts, rows, rates, margins, distances, out) -> bool:
+def bounded_step(q, floats, ints, scratch, pad, coarse, near, starts, rows, rates, margins, distances, out,
+                 nearest, rough_step, dq, target_group, accels, speeds) -> bool:
     """Lower bounds of the targets' distances at ``q`` (a target: a body or pair of a report),
     reduced to one advancement step. Target t's distance is the least bound of its rows
     ``rows[starts[t]:starts[t + 1]]``: r >= 0 group ``r // P`` against primitive ``r % P``,
@@ -50,35 +54,18 @@ def bounded_step(q, floats, ints, scratch, pad, coarse, near, starts, rows, rate
     target's. Spheres are only tried for a target whose coarse bound could set the step or
     leaves less than ``near`` slack (elsewhere its coarse bound stands: looser, still a
     bound). False (nothing written) when ``q`` is outside the joint limits. ``scratch`` (one
-    float per row) is left holding each row's coarse bound."""
+    float per row) is left holding each row's coarse bound; ``nearest`` and ``rough_step``
+    (one per target) are scratch too. A step is ``motion_speed.stretch`` of a target's slack:
+    ``speeds`` is left holding each target's speed at ``q`` along the edge ``dq``
+    (``body_speeds`` of ``target_group``), ``accels`` bounds how fast those change."""
     if not prepare(q, floats, ints):
         return False
     targets = starts.shape[0] - 1
-    nearest = np.empty(targets, np.int64)
-    rough_step = np.full(targets, FAR)
-    bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
-    centre, prim_radius = _view(floats, ints, PRIM_CENTRE), _view(floats, ints, PRIM_RADIUS)
-    primitives = prim_radius.shape[0]
-    for t in range(targets):  # bounding spheres first: cheap, and they order the fine work
-        nearest[t] = starts[t]
-        distance = FAR
-        for j in range(starts[t], starts[t + 1]):
-            row = rows[j]
-            if row >= 0:  # the bounding spheres of the group and the primitive, then the primitive itself
-                g, k = row // primitives, row % primitives
-                dx, dy = bounds[3 * g] - centre[3 * k], bounds[3 * g + 1] - centre[3 * k + 1]
-                dz = bounds[3 * g + 2] - centre[3 * k + 2]
-                scratch[j] = (dx * dx + dy * dy + dz * dz) ** 0.5 - bound_radius[g] - prim_radius[k]
-                if scratch[j] < coarse:
-                    scratch[j] = max(scratch[j], _coarse_bound(floats, ints, row, q))
-            else:
-                scratch[j] = _coarse_bound(floats, ints, row, q)
-            if scratch[j] < scratch[nearest[t]]:
-                nearest[t] = j
-            distance = min(distance, scratch[j])
-        distances[t] = distance - pad
-        if rates[t] > 0.0:
-            rough_step[t] = (distances[t] - margins[t]) / rates[t]
+    _coarse_rows(q, floats, ints, coarse, starts, rows, scratch, nearest, distances)
+    body_speeds(dq, floats, ints, target_group, speeds)
+    for t in range(targets):
+        distances[t] -= pad
+        rough_step[t] = stretch(distances[t] - margins[t], rates[t], speeds[t], accels[t]) if rates[t] > 0.0 else FAR
     step, least = FAR, FAR
     for t in np.argsort(rough_step):  # the targets that may set the step first
         if rates[t] <= 0.0:
@@ -90,32 +77,64 @@ def bounded_step(q, floats, ints, scratch, pad, coarse, near, starts, rows, rate
                     distance = min(distance, _fine_bound(floats, ints, rows[j], scratch[j], coarse, pad))
             distances[t] = distance
         slack = distances[t] - margins[t]
-        least, step = min(least, slack), min(step, slack / rates[t])
+        least, step = min(least, slack), min(step, stretch(slack, rates[t], speeds[t], accels[t]))
     out[0], out[1], out[2] = step, least, np.min(distances) if targets else FAR
     return True
 
 
 @compiled
-def _coarse_bound(floats, ints, row, q) -> float:
-    """A first lower bound of one row: bounding sphere to primitive, bounding spheres of a
-    pair, or (a table pair) the table's value, which is final."""
+def _coarse_rows(q, floats, ints, coarse, starts, rows, scratch, nearest, distances):
+    """Each row's first lower bound into ``scratch`` (bounding spheres; where those are under
+    ``coarse``, the bounding sphere against the primitive itself; a table's value, which is
+    final), each target's least into ``distances`` and its row into ``nearest``. The arrays
+    are viewed once here: a view costs ~0.1 us, as much as a row's bound."""
     bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
-    primitives = _view(floats, ints, PRIM_RADIUS).shape[0]
-    if row >= 0:
-        g, k = row // primitives, row % primitives
-        rotation, centre = _view(floats, ints, PRIM_ROTATION), _view(floats, ints, PRIM_CENTRE)
-        half, cylinder = _view(floats, ints, PRIM_HALF), _view(ints, ints, PRIM_CYLINDER)
-        return signed_distance(bounds[3 * g], bounds[3 * g + 1], bounds[3 * g + 2], rotation[9 * k:9 * k + 9],
-                               centre[3 * k:3 * k + 3], half[3 * k:3 * k + 3], cylinder[k] != 0) - bound_radius[g]
+    centre, prim_radius = _view(floats, ints, PRIM_CENTRE), _view(floats, ints, PRIM_RADIUS)
+    rotation, half, cylinder = _view(floats, ints, PRIM_ROTATION), _view(floats, ints, PRIM_HALF), _view(ints, ints, PRIM_CYLINDER)
     pair_a, pair_b = _view(ints, ints, PAIR_A), _view(ints, ints, PAIR_B)
-    s = -row - 1
-    if s < pair_a.shape[0]:
-        a, b = pair_a[s], pair_b[s]
-        dx, dy, dz = bounds[3 * a] - bounds[3 * b], bounds[3 * a + 1] - bounds[3 * b + 1], bounds[3 * a + 2] - bounds[3 * b + 2]
-        return (dx * dx + dy * dy + dz * dz) ** 0.5 - bound_radius[a] - bound_radius[b]
     columns, shape, offset = _view(ints, ints, TABLE_COLUMNS), _view(ints, ints, TABLE_SHAPE), _view(ints, ints, TABLE_OFFSET)
     values, lower, step = _view(floats, ints, TABLE_VALUES), _view(floats, ints, TABLE_LOWER), _view(floats, ints, TABLE_STEP)
-    return kernel.table_value(q, s - pair_a.shape[0], columns, shape, offset, values, lower, step)
+    rate = _view(floats, ints, TABLE_RATE)
+    primitives, sphere_pairs = prim_radius.shape[0], pair_a.shape[0]
+    for t in range(starts.shape[0] - 1):  # bounding spheres first: cheap, and they order the fine work
+        nearest[t] = starts[t]
+        distance = FAR
+        for j in range(starts[t], starts[t + 1]):
+            row = rows[j]
+            if row >= 0:  # the bounding spheres of the group and the primitive, then the primitive itself
+                g, k = row // primitives, row % primitives
+                dx, dy, dz = bounds[3 * g] - centre[3 * k], bounds[3 * g + 1] - centre[3 * k + 1], bounds[3 * g + 2] - centre[3 * k + 2]
+                bound = (dx * dx + dy * dy + dz * dz) ** 0.5 - bound_radius[g] - prim_radius[k]
+                if bound < coarse:
+                    bound = max(bound, _box_distance(dx, dy, dz, rotation, half, k, cylinder[k] != 0) - bound_radius[g])
+            elif -row - 1 < sphere_pairs:  # the bounding spheres of a pair
+                a, b = pair_a[-row - 1], pair_b[-row - 1]
+                dx, dy, dz = bounds[3 * a] - bounds[3 * b], bounds[3 * a + 1] - bounds[3 * b + 1], bounds[3 * a + 2] - bounds[3 * b + 2]
+                bound = (dx * dx + dy * dy + dz * dz) ** 0.5 - bound_radius[a] - bound_radius[b]
+            else:
+                bound = table_value(q, -row - 1 - sphere_pairs, columns, shape, offset, values, lower, step, rate)
+            scratch[j] = bound
+            if bound < scratch[nearest[t]]:
+                nearest[t] = j
+            distance = min(distance, bound)
+        distances[t] = distance
+
+
+@compiled
+def _box_distance(dx, dy, dz, rotation, half, k, cylinder) -> float:
+    """``sphere_kernel.signed_distance`` of primitive ``k`` for the offset (dx, dy, dz) from its
+    centre, read in place (slices of the arrays would cost more than the arithmetic)."""
+    r = 9 * k
+    lx = dx * rotation[r] + dy * rotation[r + 3] + dz * rotation[r + 6]
+    ly = dx * rotation[r + 1] + dy * rotation[r + 4] + dz * rotation[r + 7]
+    lz = dx * rotation[r + 2] + dy * rotation[r + 5] + dz * rotation[r + 8]
+    if cylinder:
+        q0, q1 = (lx * lx + ly * ly) ** 0.5 - half[3 * k], -1e9
+    else:
+        q0, q1 = abs(lx) - half[3 * k], abs(ly) - half[3 * k + 1]
+    q2 = abs(lz) - half[3 * k + 2]
+    outside = (max(q0, 0.0) ** 2 + max(q1, 0.0) ** 2 + max(q2, 0.0) ** 2) ** 0.5
+    return outside + min(max(q0, max(q1, q2)), 0.0)
 
 
 @compiled
@@ -201,11 +220,33 @@ class SphereBounds:
         self.exact = model.exact
         self._arguments = None
         self._out = np.zeros(3)
+        self._layouts: dict = {}
 
     def _read_layout(self) -> None:
-        """Which bounds make each target's distance (``self._keys``, ``self._starts``/``self._rows``)."""
+        """Which bounds make each target's distance (``self._keys``, ``self._starts``/``self._rows``).
+
+        Each query's ``refresh()`` lays the model out again, mostly as before: a layout seen
+        already is taken from ``self._layouts`` (reading one took ~2 ms a query)."""
         model, exact = self.model, self.exact
         self._arguments = model._arguments
+        key = (tuple(model.groups), tuple(model.primitives.owner), model.threshold.tobytes(), tuple(model.pair_links),
+               tuple(exact.self_pairs), exact._held_touch, None if exact.held is None else exact.held.body,
+               tuple(exact.links), tuple(model.moving))
+        layout = self._layouts.get(key)
+        if layout is None:
+            if len(self._layouts) >= LAYOUTS_KEPT:
+                self._layouts.clear()
+            self._lay_out()
+            layout = self._layouts[key] = (self._keys, self._starts, self._rows, self._complete, self._owners,
+                                           self._target_group)
+        self._keys, self._starts, self._rows, self._complete, self._owners, self._target_group = layout
+        self._scratch = np.zeros(max(1, len(self._rows)))
+        count = len(self._keys)
+        self._distances, self._nearest, self._rough = np.zeros(count), np.zeros(count, np.int64), np.zeros(count)
+        self._speeds = np.zeros(count)
+
+    def _lay_out(self) -> None:
+        model, exact = self.model, self.exact
         groups, owners = model.groups, model.primitives.owner
         count = len(owners)
         targets: dict = {}
@@ -225,8 +266,9 @@ class SphereBounds:
         self._keys = list(targets)
         self._starts = np.cumsum([0] + [len(rows) for rows in targets.values()]).astype(np.int64)
         self._rows = np.array([r for rows in targets.values() for r in rows], np.int64)
-        self._scratch = np.zeros(max(1, len(self._rows)))
-        self._distances = np.zeros(len(self._keys))
+        group_of = {("links", link): g for g, link in enumerate(groups) if link is not None}
+        group_of.update({("held", None): g for g, link in enumerate(groups) if link is None})
+        self._target_group = np.array([group_of.get(key, -1) for key in self._keys], np.int64)
         moving = set(model.moving)
         # a checked pair of moving links with no bound was left out because its distance
         # table never drops below 0 (``SphereChecker._build_self_pairs``): proven apart
@@ -249,22 +291,26 @@ class SphereBounds:
         keys = self.targets()
         if keys is None:
             return None
-        ones = np.ones(len(keys))
+        ones, zeros = np.ones(len(keys)), np.zeros(len(keys))
         if not bounded_step(np.asarray(q, float), *self.model._arguments, self._scratch, PAD_M, COARSE_M, FAR,
-                            self._starts, self._rows, ones, np.zeros(len(keys)), self._distances, self._out):
+                            self._starts, self._rows, ones, zeros, self._distances, self._out, self._nearest,
+                            self._rough, np.zeros(len(self.model.joints)), self._target_group, zeros, self._speeds):
             return None
         return dict(zip(keys, self._distances.tolist()))
 
-    def step(self, q, rates: np.ndarray, margins: np.ndarray, cap: float, eps: float, near: float):
-        """(fraction of the edge proven free, obstacles within ``eps`` beyond their margin (the
-        robot's id: itself), least distance) at ``q`` (one validity check), or None outside
-        the joint limits. Targets whose bound leaves less than ``near`` slack are measured by
-        PyBullet (capped at ``cap``), and the step and the stuck obstacles are theirs."""
+    def step(self, q, rates: np.ndarray, margins: np.ndarray, accels: np.ndarray, dq: np.ndarray, cap: float,
+             eps: float, near: float):
+        """(fraction of the edge ``dq`` proven free either side of ``q``, obstacles within ``eps``
+        beyond their margin (the robot's id: itself), least distance) at ``q`` (one validity
+        check), or None outside the joint limits. Targets whose bound leaves less than
+        ``near`` slack are measured by PyBullet (capped at ``cap``), and the step and the
+        stuck obstacles are theirs. ``rates``/``accels``: ``motion_speed.stretch``'s per target."""
         model = self.model
         model.stats.checks += 1
         distances = self._distances
         if not bounded_step(np.asarray(q, float), *model._arguments, self._scratch, PAD_M, COARSE_M, near,
-                            self._starts, self._rows, rates, margins, distances, self._out):
+                            self._starts, self._rows, rates, margins, distances, self._out, self._nearest,
+                            self._rough, dq, self._target_group, accels, self._speeds):
             return None
         step, least, minimum = self._out
         if least >= near:
@@ -277,9 +323,8 @@ class SphereBounds:
             distances[t], nearest = self._measured(int(t), cap)
             if distances[t] - margins[t] <= eps:
                 stuck.add(nearest)
-        moving = rates > 0
-        step = float(np.min((distances[moving] - margins[moving]) / rates[moving])) if moving.any() else np.inf
-        return step, stuck, float(np.min(distances)) if len(distances) else np.inf
+        step = least_stretch(distances, margins, rates, self._speeds, accels)
+        return (step if step < FAR else np.inf), stuck, float(np.min(distances)) if len(distances) else np.inf
 
     def _measured(self, t: int, cap: float) -> tuple[float, object]:
         """PyBullet's distance of target ``t`` (capped at ``cap``; the robot at the step's

@@ -30,18 +30,19 @@ from __future__ import annotations
 import math
 
 from planners.motion.numba_cache import compiled
+from planners.motion.table_lookup import table_value
 
 NEVER = -1e9  # a threshold at or below this marks a pair that is never checked
 
 SLOTS_F = ("from_joint", "axes", "local", "radius", "bound_centre", "bound_radius", "hull_vertices", "hull_planes",
            "prim_rotation", "prim_centre", "prim_half", "prim_radius", "threshold", "pair_threshold",
-           "table_lower", "table_step", "table_values", "params", "limits", "frames", "centres", "bounds", "points",
+           "table_lower", "table_step", "table_values", "table_rate", "params", "limits", "frames", "centres", "bounds", "points",
            "work")
 SLOTS_I = ("parent", "prismatic", "group_frame", "sphere_count", "hull_count", "plane_count", "prim_cylinder",
            "pair_a", "pair_b", "table_columns", "table_shape", "table_offset", "table_groups", "placed")
 SCRATCH = ("frames", "centres", "bounds", "points", "work", "placed")
 (FROM_JOINT, AXES, LOCAL, RADIUS, BOUND_CENTRE, BOUND_RADIUS, HULL_VERTICES, HULL_PLANES, PRIM_ROTATION, PRIM_CENTRE,
- PRIM_HALF, PRIM_RADIUS, THRESHOLD, PAIR_THRESHOLD, TABLE_LOWER, TABLE_STEP, TABLE_VALUES, PARAMS, LIMITS, FRAMES,
+ PRIM_HALF, PRIM_RADIUS, THRESHOLD, PAIR_THRESHOLD, TABLE_LOWER, TABLE_STEP, TABLE_VALUES, TABLE_RATE, PARAMS, LIMITS, FRAMES,
  CENTRES, BOUNDS, POINTS, WORK) = range(len(SLOTS_F))
 (PARENT, PRISMATIC, GROUP_FRAME, SPHERE_COUNT, HULL_COUNT, PLANE_COUNT, PRIM_CYLINDER, PAIR_A, PAIR_B, TABLE_COLUMNS,
  TABLE_SHAPE, TABLE_OFFSET, TABLE_GROUPS, PLACED) = range(len(SLOTS_F), len(SLOTS_F) + len(SLOTS_I))
@@ -321,30 +322,16 @@ def _pair_alarms(floats, ints, q, out, start, stop) -> int:
 
 
 @compiled
-def table_value(q, t, columns, shape, offset, values, lower, step) -> float:
-    """Table ``t``'s lower bound of its pair's distance at ``q`` (the cell ``q`` rounds to)."""
-    flat, stride = 0, 1
-    for axis in range(1, -1, -1):
-        column = columns[2 * t + axis]
-        if column < 0:
-            continue
-        index = min(max(int(round((q[column] - lower[2 * t + axis]) / step[2 * t + axis])), 0), shape[2 * t + axis] - 1)
-        flat += index * stride
-        stride *= shape[2 * t + axis]
-    return values[offset[t] + flat]
-
-
-@compiled
 def _table_alarms(floats, ints, q, out, start, stop) -> int:
     """Exact distance tables (lower bounds on a joint grid); a negative cell is tried with the hulls."""
     columns, shape = _view(ints, ints, TABLE_COLUMNS), _view(ints, ints, TABLE_SHAPE)
     offset, values = _view(ints, ints, TABLE_OFFSET), _view(floats, ints, TABLE_VALUES)
-    lower, step = _view(floats, ints, TABLE_LOWER), _view(floats, ints, TABLE_STEP)
+    lower, step, rate = _view(floats, ints, TABLE_LOWER), _view(floats, ints, TABLE_STEP), _view(floats, ints, TABLE_RATE)
     groups = _view(ints, ints, TABLE_GROUPS)  # the pair's two groups
     pad = _view(floats, ints, PARAMS)[0]
     alarms = 0
     for t in range(offset.shape[0]):
-        hit = (table_value(q, t, columns, shape, offset, values, lower, step) < 0.0
+        hit = (table_value(q, t, columns, shape, offset, values, lower, step, rate) < 0.0
                and hulls_gap(floats, ints, groups[2 * t], groups[2 * t + 1], pad, pad) < pad)
         if hit:
             out[start + t] = 1
@@ -388,13 +375,3 @@ def check_configuration(q, floats, ints, out, stop) -> int:
     if stop and alarms:
         return alarms
     return alarms + _pair_alarms(floats, ints, q, out, start, stop)
-
-
-@compiled
-def check_many(configurations, floats, ints, out, obstacle_any, pairs):
-    """``check_configuration`` for each row: ``obstacle_any`` (N,) and ``pairs`` (N, S + T) alarms."""
-    start = out.shape[0] - pairs.shape[1]
-    for n in range(configurations.shape[0]):
-        outside = check_configuration(configurations[n], floats, ints, out, False) < 0
-        obstacle_any[n] = 1 if outside or out[:start].any() else 0
-        pairs[n] = out[start:]

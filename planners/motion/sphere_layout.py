@@ -130,22 +130,24 @@ class GroupArrays:
 
 def table_arrays(tables: list[tuple[int, int, object]]) -> dict:
     """Distance tables ``(group_a, group_b, PairTable)`` flattened for the kernel: columns
-    (T, 2) (-1: unused), lower (T, 2), step (T, 2), shape (T, 2), offset (T,), values (flat),
-    groups (T, 2)."""
+    (T, 2) (-1: unused), lower (T, 2), step (T, 2), rate (T, 2: metres per grid step), shape
+    (T, 2), offset (T,), values (flat: PyBullet's distances at the grid points), groups (T, 2)."""
     count = len(tables)
     columns = np.full((count, 2), -1, np.int64)
-    lower, step = np.zeros((count, 2)), np.ones((count, 2))
+    lower, step, rate = np.zeros((count, 2)), np.ones((count, 2)), np.zeros((count, 2))
     shape, offset = np.ones((count, 2), np.int64), np.zeros(count, np.int64)
     values, start = [], 0
     for t, (_, _, table) in enumerate(tables):
         n = len(table.columns)
         columns[t, :n], lower[t, :n], step[t, :n] = table.columns, table.lower, table.step
-        shape[t, :n] = table.bound.shape
+        rate[t, :n] = table.rates * table.step
+        shape[t, :n] = table.values.shape
         offset[t] = start
-        values.append(np.ascontiguousarray(table.bound, float).ravel())
-        start += table.bound.size
-    return {"table_columns": columns, "table_lower": lower, "table_step": step, "table_shape": shape,
-            "table_offset": offset, "table_values": np.concatenate(values) if values else np.zeros(1),
+        values.append(np.ascontiguousarray(table.values, float).ravel())
+        start += table.values.size
+    return {"table_columns": columns, "table_lower": lower, "table_step": step, "table_rate": rate,
+            "table_shape": shape, "table_offset": offset,
+            "table_values": np.concatenate(values) if values else np.zeros(1),
             "table_groups": np.array([(a, b) for a, b, _ in tables], np.int64).reshape(count, 2)}
 
 

@@ -23,7 +23,6 @@ whichever model answers it, so a query counts the same checks as with the exact 
 
 from __future__ import annotations
 
-import time
 from typing import Sequence
 
 import numpy as np
@@ -37,6 +36,7 @@ from planners.motion.pair_tables import pair_table
 from planners.motion.primitives import Primitives, body_primitives, signed_distance
 from planners.motion.sphere_bounds import sphere_bounds
 from planners.motion.sphere_layout import GroupArrays, box_cells, held_group, link_group, pack, table_arrays
+from planners.motion.sphere_walk import check_many, first_alarm
 from planners.motion.spheres_build import link_name, robot_name, spheres_for
 
 __all__ = ["SphereChecker", "box_cells", "PAD_M"]
@@ -63,7 +63,6 @@ class SphereChecker:
         self.client, self.body, self.joints = exact.client, exact.body, exact.joints
         self.stats = exact.stats  # one count for both models: budgets see every check
         self.fallbacks = 0  # configurations the spheres could not clear (asked of PyBullet)
-        self.sphere_seconds = 0.0
         self.data = data if data is not None else spheres_for(self.client, self.body)
         self.limits = _joint_limits(self.client, self.body, self.joints)
         self._pose_key = None
@@ -77,6 +76,7 @@ class SphereChecker:
         q = self.exact.configuration()
         self.alarm_count(q, first_only=True)
         self.alarms(q)
+        first_alarm(np.atleast_2d(np.asarray(q, float)), 0, 1, *self._arguments, self._out)  # a motion's walk
         sphere_bounds(self).distances(q)  # certification's bounds
 
     # ------------------------------------------------------------ set-up
@@ -243,7 +243,7 @@ class SphereChecker:
         q = np.ascontiguousarray(np.atleast_2d(np.asarray(q, float)))
         obstacle = np.zeros(len(q), np.uint8)
         pairs = np.zeros((len(q), len(self.pair_links)), np.uint8)
-        kernel.check_many(q, *self._arguments, self._out, obstacle, pairs)
+        check_many(q, *self._arguments, self._out, obstacle, pairs)
         return obstacle.astype(bool) | bool(self.blocked), pairs.astype(bool)
 
     def spheres_collide(self, q) -> np.ndarray:
@@ -254,9 +254,7 @@ class SphereChecker:
     def is_valid(self, q: Sequence[float]) -> bool:
         """The exact checker's answer at ``q``: from the spheres when they clear it; else from
         PyBullet, for the alarmed links, bodies and pairs only."""
-        began = time.perf_counter()
         alarmed = 0 if self.blocked else self.alarm_count(q, first_only=True)
-        self.sphere_seconds += time.perf_counter() - began
         if self.blocked or alarmed < 0:  # every q collides, or q is outside the joint limits
             return self.exact.is_valid(q)  # counts its check itself
         self.stats.checks += 1
@@ -272,15 +270,33 @@ class SphereChecker:
         self.alarm_count(q)
         return not self._touching(self._asked() - asked)
 
+    def colliding_bodies(self, q: Sequence[float]) -> set[int]:
+        """The exact checker's ``colliding_bodies(q)``: none when the spheres clear ``q`` (one
+        check, no PyBullet), else PyBullet's."""
+        if self.blocked or self.alarm_count(q, first_only=True) != 0:
+            return self.exact.colliding_bodies(q)  # counts its check itself
+        self.stats.checks += 1
+        return set()
+
     def states_valid(self, configurations: np.ndarray, budget=None) -> bool:
         """Are all ``configurations`` (N, F) valid (the exact checker's answers)? Walked in the
         given order, stopping at the first invalid one. Each state walked is one check and
-        passes ``budget`` (a ``CheckBudget``) like a single check would."""
-        for q in np.atleast_2d(np.asarray(configurations, float)):
-            valid = self.is_valid(q) if budget is None else budget.check(lambda: self.is_valid(q))
-            if not valid:
-                return False
-        return True
+        passes ``budget`` (a ``CheckBudget``) like a single check would: the states the
+        budget would refuse are not walked, and the first of them makes the answer False.
+        The states the spheres clear are walked in one compiled call (``first_alarm``)."""
+        configurations = np.ascontiguousarray(np.atleast_2d(np.asarray(configurations, float)))
+        total = len(configurations)
+        allowed = total if budget is None else budget.runs_at_most(total)
+        n = 0
+        while n < allowed:
+            first = n if self.blocked else first_alarm(configurations, n, allowed, *self._arguments, self._out)
+            self.stats.checks += first - n
+            if first < allowed and not self.is_valid(configurations[first]):
+                break
+            n = first + 1
+        if budget is not None:
+            budget.settle()
+        return n >= total
 
     def _asked(self) -> set:
         """The questions for PyBullet the alarms of the last test raise: ("body", group, owner)
