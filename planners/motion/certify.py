@@ -74,6 +74,10 @@ class MotionBounds:
         only_a, only_b = self.moved[i] & ~self.moved[j], self.moved[j] & ~self.moved[i]
         return self.radius[i] * only_a + self.radius[j] * only_b
 
+    def pair_moved(self, a, b) -> np.ndarray:
+        """The joints that move one of two bodies and not the other."""
+        return self.moved[self.row(a)] ^ self.moved[self.row(b)]
+
 
 @contextlib.contextmanager
 def _canonical_pose(client: int, body: int, infos: dict):
@@ -237,18 +241,25 @@ def certify_edge(checker: CollisionChecker, qa: Sequence[float], qb: Sequence[fl
     return result
 
 
-def _pair_radii(checker: CollisionChecker, bounds: MotionBounds) -> tuple[list, np.ndarray, list, np.ndarray]:
-    """The checked self pairs and their relative-motion bounds (pairs, joints), and the same
-    for the held object against the links it may not touch; once per checker."""
+def _pair_radii(checker: CollisionChecker, bounds: MotionBounds) -> tuple:
+    """The checked self pairs, their relative-motion bounds (pairs, joints) and the joints
+    between them (pairs, joints), and the same for the held object against the links it may
+    not touch; once per checker."""
     cached = getattr(checker, "_pair_radii", None)
     if cached is None or cached[0] is not bounds:
         pairs = list(checker.self_pairs)
         held_links = [] if checker.held is None else [link for link in checker.links
                                                       if link not in checker._held_touch and link in bounds.keys]
         width = len(bounds.radius[0]) if len(bounds.radius) else 0
-        matrix = np.array([bounds.pair_radius(*pair) for pair in pairs]).reshape(len(pairs), width)
-        held = np.array([bounds.pair_radius(HELD, link) for link in held_links]).reshape(len(held_links), width)
-        cached = checker._pair_radii = (bounds, pairs, matrix, held_links, held)
+
+        def stacked(rows: list) -> np.ndarray:
+            return np.array(rows, float).reshape(len(rows), width)
+
+        cached = checker._pair_radii = (
+            bounds, pairs, stacked([bounds.pair_radius(*pair) for pair in pairs]),
+            stacked([bounds.pair_moved(*pair) for pair in pairs]), held_links,
+            stacked([bounds.pair_radius(HELD, link) for link in held_links]),
+            stacked([bounds.pair_moved(HELD, link) for link in held_links]))
     return cached[1:]
 
 
@@ -263,9 +274,11 @@ class _EdgeMotion:
         self.cap = max(self.link_margin, self.held_margin) + cap_m
         self.rates = bounds.radius @ dq
         self.turns = bounds.moved @ dq  # per body: the joint motion that moves it (W of ``motion_speed``)
-        pairs, pair_radius, held_links, held_radius = _pair_radii(checker, bounds)
+        pairs, pair_radius, pair_moved, held_links, held_radius, held_moved = _pair_radii(checker, bounds)
         self.pair_rates = dict(zip(pairs, (pair_radius @ dq).tolist()))
         self.held_rates = dict(zip(held_links, (held_radius @ dq).tolist()))
+        self.pair_turns = dict(zip(pairs, (pair_moved @ dq).tolist()))
+        self.held_turns = dict(zip(held_links, (held_moved @ dq).tolist()))
 
     def bound_rates(self, bounds, dq: np.ndarray) -> tuple[np.ndarray, ...] | None:
         """(rates, margins, accels, dq) of ``bounds``' targets for this edge ``dq`` (signed), or
@@ -281,10 +294,11 @@ class _EdgeMotion:
                 row = self.keys.index(HELD if kind == "held" else key)
                 rates[t], margins[t] = self.rates[row], self.held_margin if kind == "held" else self.link_margin
                 accels[t] = 3.0 * self.turns[row] * self.rates[row]
-            elif kind == "pairs":
-                rates[t] = self.pair_rates.get(key, 0.0)
-            else:
-                rates[t] = self.held_rates.get(key, 0.0)
+            else:  # a pair: the joints between its bodies (``motion_speed``: W and R of the pair)
+                rate_of, turns_of = (self.pair_rates, self.pair_turns) if kind == "pairs" else (self.held_rates,
+                                                                                             self.held_turns)
+                rates[t] = rate_of.get(key, 0.0)
+                accels[t] = 3.0 * turns_of.get(key, 0.0) * rates[t]
         return rates, margins, accels, np.ascontiguousarray(dq, float)
 
     def advance(self, report) -> tuple[float, set]:

@@ -15,8 +15,9 @@ Along the edge the speed changes by at most ``A = 3 W R`` per unit of edge (``W 
 + a_j x (dP/dt - do_j/dt)] with |da_j/dt| <= W, |P - o_j| <= L_j and |dP/dt - do_j/dt| <=
 W L_j + R). So within ``u`` of the probe no point moves more than ``V u + A u^2 / 2``, and
 also no more than ``R u``: a stretch is free when either stays below the slack, and the
-longer of the two stretches is taken (``stretch``). Bodies moved by a prismatic joint and
-pairs of bodies keep the Lipschitz rate alone (``speed`` < 0).
+longer of the two stretches is taken (``stretch``). A pair of bodies is the same seen
+from the upstream one: only the joints between them count (``target_stop``). Bodies moved
+by a prismatic joint keep the Lipschitz rate alone (``speed`` < 0).
 """
 
 from __future__ import annotations
@@ -32,10 +33,11 @@ FAR = 1e9
 
 
 @compiled
-def body_speeds(dq, floats, ints, target_group, speeds):
+def body_speeds(dq, floats, ints, target_group, target_stop, speeds):
     """``speeds[t]``: the fastest any point of target ``t``'s group ``target_group[t]`` moves
-    per unit of the edge ``dq`` at the configuration ``sphere_kernel.prepare`` last placed;
-    -1 for a target with no group (a pair) or one a prismatic joint moves."""
+    per unit of the edge ``dq`` at the configuration ``sphere_kernel.prepare`` last placed,
+    by the joints from its frame up to (not including) frame ``target_stop[t]`` (-1: all;
+    a pair: the upstream body's frame); -1 for no group, or one a prismatic joint moves."""
     frames, parent, axes = _view(floats, ints, FRAMES), _view(ints, ints, PARENT), _view(floats, ints, AXES)
     prismatic, group_frame = _view(ints, ints, PRISMATIC), _view(ints, ints, GROUP_FRAME)
     bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
@@ -46,8 +48,8 @@ def body_speeds(dq, floats, ints, target_group, speeds):
             continue
         cx, cy, cz = bounds[3 * g], bounds[3 * g + 1], bounds[3 * g + 2]
         vx = vy = vz = wx = wy = wz = 0.0
-        f, revolute = group_frame[g], True
-        while f >= 0:
+        f, stop, revolute = group_frame[g], target_stop[t], True
+        while f >= 0 and f != stop:
             if prismatic[f]:
                 revolute = False
                 break

@@ -44,7 +44,7 @@ LAYOUTS_KEPT = 32  # layouts (obstacles near the arm, held object) remembered by
 
 @compiled
 def bounded_step(q, floats, ints, scratch, pad, coarse, near, starts, rows, rates, margins, distances, out,
-                 nearest, rough_step, dq, target_group, accels, speeds) -> bool:
+                 nearest, rough_step, dq, target_group, target_stop, accels, speeds) -> bool:
     """Lower bounds of the targets' distances at ``q`` (a target: a body or pair of a report),
     reduced to one advancement step. Target t's distance is the least bound of its rows
     ``rows[starts[t]:starts[t + 1]]``: r >= 0 group ``r // P`` against primitive ``r % P``,
@@ -57,12 +57,12 @@ def bounded_step(q, floats, ints, scratch, pad, coarse, near, starts, rows, rate
     float per row) is left holding each row's coarse bound; ``nearest`` and ``rough_step``
     (one per target) are scratch too. A step is ``motion_speed.stretch`` of a target's slack:
     ``speeds`` is left holding each target's speed at ``q`` along the edge ``dq``
-    (``body_speeds`` of ``target_group``), ``accels`` bounds how fast those change."""
+    (``body_speeds`` of ``target_group``/``target_stop``), ``accels`` bounds how fast those change."""
     if not prepare(q, floats, ints):
         return False
     targets = starts.shape[0] - 1
     _coarse_rows(q, floats, ints, coarse, starts, rows, scratch, nearest, distances)
-    body_speeds(dq, floats, ints, target_group, speeds)
+    body_speeds(dq, floats, ints, target_group, target_stop, speeds)
     for t in range(targets):
         distances[t] -= pad
         rough_step[t] = stretch(distances[t] - margins[t], rates[t], speeds[t], accels[t]) if rates[t] > 0.0 else FAR
@@ -238,8 +238,9 @@ class SphereBounds:
                 self._layouts.clear()
             self._lay_out()
             layout = self._layouts[key] = (self._keys, self._starts, self._rows, self._complete, self._owners,
-                                           self._target_group)
-        self._keys, self._starts, self._rows, self._complete, self._owners, self._target_group = layout
+                                           self._target_group, self._target_stop)
+        (self._keys, self._starts, self._rows, self._complete, self._owners, self._target_group,
+         self._target_stop) = layout
         self._scratch = np.zeros(max(1, len(self._rows)))
         count = len(self._keys)
         self._distances, self._nearest, self._rough = np.zeros(count), np.zeros(count, np.int64), np.zeros(count)
@@ -266,9 +267,9 @@ class SphereBounds:
         self._keys = list(targets)
         self._starts = np.cumsum([0] + [len(rows) for rows in targets.values()]).astype(np.int64)
         self._rows = np.array([r for rows in targets.values() for r in rows], np.int64)
-        group_of = {("links", link): g for g, link in enumerate(groups) if link is not None}
-        group_of.update({("held", None): g for g, link in enumerate(groups) if link is None})
-        self._target_group = np.array([group_of.get(key, -1) for key in self._keys], np.int64)
+        speed_of = [self._speed_key(kind, key) for kind, key in self._keys]
+        self._target_group = np.array([g for g, _ in speed_of], np.int64).reshape(len(self._keys))
+        self._target_stop = np.array([stop for _, stop in speed_of], np.int64).reshape(len(self._keys))
         moving = set(model.moving)
         # a checked pair of moving links with no bound was left out because its distance
         # table never drops below 0 (``SphereChecker._build_self_pairs``): proven apart
@@ -277,6 +278,31 @@ class SphereBounds:
         self._complete = (all(set(pair) <= moving for pair in proven_apart)
                           and all(("held_links", link) in targets for link in held_needed))
         self._owners = owners
+
+    def _speed_key(self, kind: str, key) -> tuple[int, int]:
+        """(group, stop frame) whose speed bounds target (kind, key) (``motion_speed.body_speeds``),
+        or (-1, -1): a body is its group with every joint; a pair, the downstream body's
+        group with the joints below the upstream body's frame (none when neither is upstream)."""
+        model = self.model
+        frame_of = model.chain.frame_of
+        parent = model.chain.parent_frame
+        if kind in ("links", "held"):
+            return model.groups.index(key), -1
+        a, b = key if kind == "pairs" else (key, None)  # the held object is downstream of every link
+        held_link = None if model.exact.held is None else model.exact.held.link
+        frame_a, frame_b = (frame_of[held_link] if link is None else frame_of[link] for link in (a, b))
+
+        def above(upper: int, lower: int) -> bool:  # is frame ``upper`` on the chain from ``lower`` up?
+            while lower >= 0:
+                if lower == upper:
+                    return True
+                lower = parent[lower]
+            return upper == -1
+
+        for low, frame_low, frame_high in ((b, frame_b, frame_a), (a, frame_a, frame_b)):
+            if low in model.groups and above(frame_high, frame_low):
+                return model.groups.index(low), frame_high
+        return -1, -1
 
     def targets(self) -> list[tuple] | None:
         """The targets of ``step`` (in its order), or None when the model gives no bounds."""
@@ -294,7 +320,8 @@ class SphereBounds:
         ones, zeros = np.ones(len(keys)), np.zeros(len(keys))
         if not bounded_step(np.asarray(q, float), *self.model._arguments, self._scratch, PAD_M, COARSE_M, FAR,
                             self._starts, self._rows, ones, zeros, self._distances, self._out, self._nearest,
-                            self._rough, np.zeros(len(self.model.joints)), self._target_group, zeros, self._speeds):
+                            self._rough, np.zeros(len(self.model.joints)), self._target_group, self._target_stop, zeros,
+                            self._speeds):
             return None
         return dict(zip(keys, self._distances.tolist()))
 
@@ -310,7 +337,7 @@ class SphereBounds:
         distances = self._distances
         if not bounded_step(np.asarray(q, float), *model._arguments, self._scratch, PAD_M, COARSE_M, near,
                             self._starts, self._rows, rates, margins, distances, self._out, self._nearest,
-                            self._rough, dq, self._target_group, accels, self._speeds):
+                            self._rough, dq, self._target_group, self._target_stop, accels, self._speeds):
             return None
         step, least, minimum = self._out
         if least >= near:
