@@ -287,16 +287,15 @@ class SphereChecker:
         configurations = np.ascontiguousarray(np.atleast_2d(np.asarray(configurations, float)))
         total = len(configurations)
         allowed = total if budget is None else budget.runs_at_most(total)
-        n = 0
-        while n < allowed:
+        valid, n = True, 0
+        while valid and n < allowed:
             first = n if self.blocked else first_alarm(configurations, n, allowed, *self._arguments, self._out)
-            self.stats.checks += first - n
-            if first < allowed and not self.is_valid(configurations[first]):
-                break
-            n = first + 1
+            self.stats.checks += first - n  # the states the spheres cleared
+            valid = first == allowed or self.is_valid(configurations[first])
+            n = min(first + 1, allowed)
         if budget is not None:
             budget.settle()
-        return n >= total
+        return valid and allowed == total  # a state the budget refused is not valid
 
     def _asked(self) -> set:
         """The questions for PyBullet the alarms of the last test raise: ("body", group, owner)

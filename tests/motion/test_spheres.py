@@ -230,3 +230,20 @@ def test_configurations_outside_the_joint_limits_get_the_exact_answers(grocery, 
     assert spheres.spheres_collide(configurations[outside]).all()
     with exact.preserved_state():
         assert [spheres.is_valid(q) for q in configurations] == [exact.is_valid(q) for q in configurations]
+
+
+def test_a_walk_of_states_stops_where_the_budget_does(checkers, samples):
+    """``states_valid`` walks the states the spheres clear in one call: a state past the
+    budget is refused (False) even when every state before it is clear, and the walk
+    spends exactly the checks the budget allows."""
+    from planners.motion.budget import CheckBudget
+
+    exact, spheres = checkers
+    clear = np.array([q for q in samples[:2000] if spheres.alarm_count(q, first_only=True) == 0][:5])
+    assert len(clear) == 5, "test set-up: too few configurations the spheres clear"
+    with exact.preserved_state():
+        for max_checks, expected in ((4, False), (5, True), (1, False)):
+            budget = CheckBudget(lambda: exact.checks, max_checks=max_checks, safety_time_s=30.0)
+            assert spheres.states_valid(clear, budget) is expected, max_checks
+            assert budget.used == min(max_checks, len(clear))
+        assert spheres.states_valid(clear) is True
