@@ -40,7 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from kb.errors import BackendError
+from core.errors import BackendError
 
 PEER_NAME = "pybullet-planning"
 DEFAULT_PEER_MAX_TIME_S = 5.0

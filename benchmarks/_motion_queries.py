@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from benchmarks._motion_world import back_items, front_items, side_grasp
-from planners.motion import CollisionChecker, InverseKinematics
-from planners.motion.ik import NEAR_RAD
+from motion import CollisionChecker, InverseKinematics
+from motion.arm.ik import NEAR_RAD
 
 QUERY_SETS = ("front", "deep", "cross")
 #: Random IK seeds per round (besides the current and ready configurations). 60, not 20: a

@@ -1,6 +1,6 @@
 """The judge of ``benchmarks/motion.py``: one validator for every returned path, from every planner.
 
-It trusts no certificate and shares no code with the planners (``planners/motion``): each
+It trusts no certificate and shares no code with the planners (``motion``): each
 edge of a path is cut into states no more than ``step_rad`` apart in any joint, and at every
 state the whole robot body is tested against each obstacle, and each self-collision pair
 against each other, with PyBullet's ``getClosestPoints`` at distance 0 (touching counts as a

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from kb.geometry import Pose
+from core.geometry import Pose
 
 SCENE = "grocery"
 PREGRASP_BACK = 0.10
@@ -43,7 +43,7 @@ class World:
 
 def display_shelf(scene):
     """The first furniture with the ``display`` role (declared, or its class's default)."""
-    from sim.scene_classes import scene_roles
+    from sim.scene.classes import scene_roles
 
     return scene.furniture_by_id(scene_roles(scene, required=("display",))["display"][0])
 

@@ -29,8 +29,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from benchmarks.motion import World, front_items, park_in_front, side_grasp  # noqa: E402
-from planners.motion import CollisionChecker, InverseKinematics  # noqa: E402
-from planners.motion.spheres import SphereChecker  # noqa: E402
+from motion import CollisionChecker, InverseKinematics  # noqa: E402
+from motion.spheres.checker import SphereChecker  # noqa: E402
 
 
 def samples(world: World, exact: CollisionChecker, count: int, seed: int = 13) -> np.ndarray:

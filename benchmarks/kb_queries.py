@@ -24,7 +24,7 @@ import numpy as np
 import psutil
 
 from kb import KnowledgeBase
-from kb.geometry import Pose
+from core.geometry import Pose
 
 PAPER_MS = {"type": 12.0, "empty_hand": 39.3, "open_hand": 32.8, "close_hand": 34.0,
             "on_physical": 15.9, "grasped_by": 57.0, "all_six": 191.0}

@@ -53,8 +53,8 @@ from benchmarks._motion_peer import DEFAULT_PEER_MAX_TIME_S, PEER_NAME, PeerPlan
 from benchmarks._motion_queries import QUERY_SETS, build_queries  # noqa: E402
 from benchmarks._motion_validate import PathJudge, path_length_rad  # noqa: E402
 from benchmarks._motion_world import World, display_shelf, front_items, park_in_front, side_grasp  # noqa: E402,F401
-from planners.motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker, planner_names  # noqa: E402
-from planners.motion.arm import COLLISION_MODELS, DEFAULT_COLLISION_MODEL  # noqa: E402
+from motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker, planner_names  # noqa: E402
+from motion.arm.planner import COLLISION_MODELS, DEFAULT_COLLISION_MODEL  # noqa: E402
 
 SUMMARY_FIELDS = ("success_validated", "success_claimed", "median_s", "p95_s", "path_rad", "checks_per_s")
 

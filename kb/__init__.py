@@ -1,11 +1,10 @@
 """kb: the Knowledge Manager (ontology, world model, Prolog rules, query processor).
 
-Also holds the shared basics every package builds on: ``kb.errors``, ``kb.registry``,
-``kb.geometry`` and ``kb.paths``.
+What every layer shares (errors, registry, geometry, paths) is in ``core``.
 """
 
-from kb.errors import QueryError
-from kb.geometry import Pose
+from core.errors import QueryError
+from core.geometry import Pose
 from kb.export import GRAPH_RELATIONS
 from kb.knowledge_base import COMPUTED_PREDICATES, TOLD_PREDICATES, KnowledgeBase
 from kb.query_args import Const

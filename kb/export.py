@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Iterable
 
-from kb.errors import QueryError
+from core.errors import QueryError
 from kb.prolog import Var
 from kb.world import pose_to_dict
 

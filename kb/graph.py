@@ -137,7 +137,7 @@ def _python_value(term: Any) -> Any:
 
 def sparql_rows(graph: rdflib.Graph, query: str) -> list[dict[str, Any]]:
     """SELECT rows as dicts (kp: IRIs shortened to local names); ASK as [{"ask": bool}]."""
-    from kb.errors import QueryError
+    from core.errors import QueryError
 
     prefixes = "PREFIX kp: <http://knowplan.org/ontology#>\nPREFIX rdfs: <http://www.w3.org/2000/01/rdf-schema#>\n"
     try:

@@ -1,7 +1,7 @@
 """The Knowledge Manager: ontology + world model + Prolog rules + query processor.
 
 >>> from kb import KnowledgeBase
->>> from kb.geometry import Pose
+>>> from core.geometry import Pose
 >>> kb = KnowledgeBase(loader="rdflib")
 >>> kb.add_furniture("display_1", "Shelf", pose=Pose.from_xyz_yaw(2, 0, 0, 0), size=(0.4, 1.0, 1.4), levels=[0.45, 0.85])
 >>> kb.add_item("coffee_can_1", "CoffeeCan", size=(0.07, 0.07, 0.12), believed_at="display_1")
@@ -22,8 +22,8 @@ import re
 from pathlib import Path
 from typing import Any, Sequence
 
-from kb.errors import QueryError, SceneError, shown
-from kb.geometry import Pose
+from core.errors import QueryError, SceneError, shown
+from core.geometry import Pose
 from kb.ontology import FURNITURE_ROLES, Ontology, OntologyExtension, load_ontology
 from kb.export import KnowledgeExport
 from kb.lookups import KnowledgeLookups

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from kb.errors import QueryError
-from kb.geometry import Pose
+from core.errors import QueryError
+from core.geometry import Pose
 
 
 class KnowledgeLookups:

@@ -1,6 +1,6 @@
 """The conceptual layer: the OWL ontology, loaded by a backend chosen by name.
 
-Two loaders sit in ``ONTOLOGY_LOADERS`` (kb.registry): ``owlready2`` (class
+Two loaders sit in ``ONTOLOGY_LOADERS`` (core.registry): ``owlready2`` (class
 hierarchy from owlready2, optional HermiT consistency check) and ``rdflib``
 (class hierarchy from the RDFS triples). Both give an ``Ontology``: the class
 names, the subclass closure the Prolog rules use for ``instance_of/2``, and an
@@ -19,9 +19,9 @@ from typing import Mapping, Sequence
 import rdflib
 from rdflib.namespace import OWL, RDF, RDFS
 
-from kb.errors import BackendError, KnowplanError
-from kb.paths import ONTOLOGY_DIR
-from kb.registry import Registry
+from core.errors import BackendError, OntologyError
+from core.paths import ONTOLOGY_DIR
+from core.registry import Registry
 
 DEFAULT_ONTOLOGY = ONTOLOGY_DIR / "knowplan.ttl"
 NAMESPACE = "http://knowplan.org/ontology#"
@@ -29,10 +29,6 @@ KP = rdflib.Namespace(NAMESPACE)
 #: What a furniture may be for (scene ``roles:``; ``kp:furnitureRole`` on a class).
 FURNITURE_ROLES = ("home", "display", "storage")
 CLASS_NAME = re.compile(r"^[A-Z][A-Za-z0-9]*$")
-
-
-class OntologyError(KnowplanError, ValueError):
-    """The ontology file is missing, unreadable or inconsistent."""
 
 
 @dataclass

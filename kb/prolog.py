@@ -27,8 +27,8 @@ from typing import Any, Sequence
 import pyswip  # noqa: F401  (importing pyswip initialises the engine)
 from pyswip import core as _core
 
-from kb.errors import QueryError, shown
-from kb.paths import RULES_DIR
+from core.errors import QueryError, shown
+from core.paths import RULES_DIR
 
 _lib = _core._lib
 

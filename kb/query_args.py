@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from kb.errors import QueryError, shown
+from core.errors import QueryError, shown
 from kb.prolog import Var, utf8
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from kb.errors import QueryError, shown
+from core.errors import QueryError, shown
 from kb.prolog import Compound, utf8
 
 #: Inference budget of one query. The heaviest query of the test and engine suites

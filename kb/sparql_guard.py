@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from kb.errors import QueryError, shown
+from core.errors import QueryError, shown
 
 #: Prefixes added to a query that does not declare ``kp:`` (as ``kb.graph.sparql_rows`` does).
 SPARQL_PREFIXES = "PREFIX kp: <http://knowplan.org/ontology#>\nPREFIX rdfs: <http://www.w3.org/2000/01/rdf-schema#>\n"

@@ -11,8 +11,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
-from kb.errors import SceneError
-from kb.geometry import Pose
+from core.errors import SceneError
+from core.geometry import Pose
 
 
 @dataclass(frozen=True)
@@ -100,7 +100,7 @@ def check_size(value: Any, what: str) -> tuple[float, float, float]:
 
 def check_pose(value: Any, what: str) -> Pose:
     if not isinstance(value, Pose):
-        raise SceneError(f"{what}: expected a kb.geometry.Pose, got {type(value).__name__}")
+        raise SceneError(f"{what}: expected a core.geometry.Pose, got {type(value).__name__}")
     if not all(math.isfinite(v) for v in value.position):
         raise SceneError(f"{what}: pose position must be finite, got {value.position}")
     return value

@@ -12,7 +12,7 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-from kb.errors import (
+from core.errors import (
     BackendError,
     DomainError,
     FaultConfigError,

@@ -25,8 +25,8 @@ from typing import TYPE_CHECKING, Any, Callable
 
 import yaml
 
-from kb.errors import DomainError, KnowplanError, shown
-from kb.paths import REPO_ROOT
+from core.errors import DomainError, KnowplanError, shown
+from core.paths import REPO_ROOT
 from tab.simulated_user import SimulatedUser, UserResponse
 
 if TYPE_CHECKING:
@@ -206,7 +206,7 @@ def run_command(engine: "Engine", text: str, *, user: SimulatedUser | None = Non
                 on_step: Callable[[dict[str, Any]], None] | None = None) -> CommandResult:
     """Serve a spoken command on ``engine`` into one report (``engine.report``)."""
     if bank is None:
-        from knowplan.cli_tab import open_default_bank
+        from knowplan.cli.bank import open_default_bank
         bank = open_default_bank()
     engine._open_run(text if isinstance(text, str) else shown(text))
     command = _CommandRun(engine, text, user, bank, on_step)

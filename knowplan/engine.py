@@ -12,11 +12,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Callable
 
-from kb.errors import DomainError, FaultConfigError, KnowplanError, OptionError, PlanNotFound, shown
+from core.errors import DomainError, FaultConfigError, KnowplanError, OptionError, PlanNotFound, shown
 from kb.knowledge_base import KnowledgeBase
 from planners.actions import Action, Outcome
 from planners.manager import GoalReport, TaskManager
-from planners.motion import ArmPlanning
+from motion import ArmPlanning
 from planners.task import TaskPlanner
 from sim import FaultConfig, Scene, SimWorld, load_scene, scene_roles
 from sim.perception import Perception
@@ -25,7 +25,7 @@ from tmi.params import TmiParams
 
 from knowplan.options import check_engine_options, check_path
 from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
-from knowplan.report_io import check_report_path, check_snapshot_dir
+from knowplan.report.files import check_report_path, check_snapshot_dir
 
 DOMAIN_OF_ROBOT = {"mobile_panda": "fulfillment", "fixed_panda": "tabletop"}
 

@@ -1,7 +1,7 @@
 """Checks of the Engine's and the CLI's options, run before anything is built.
 
 Building a world takes seconds; a wrong option must fail at once, naming the option, the
-value (``kb.errors.shown``) and what was expected. Bad values raise ``OptionError`` (a
+value (``core.errors.shown``) and what was expected. Bad values raise ``OptionError`` (a
 ``ValueError``); an unknown backend name raises ``BackendError`` listing the known ones.
 
 Rules:
@@ -19,7 +19,7 @@ import numbers
 from pathlib import Path
 from typing import Any, Iterable
 
-from kb.errors import BackendError, OptionError, shown
+from core.errors import BackendError, OptionError, shown
 from planners.goals import check_priority  # noqa: F401 (re-exported: one rule for Engine and manager)
 
 SEED_MAX = 2**32 - 1
@@ -78,7 +78,7 @@ def check_path(value: Any, option: str) -> Path | None:
 def check_engine_options(*, scene: Any, planner: Any, motion: Any, mode: Any, seed: Any, gui: Any,
                          on_action: Any) -> int:
     """Every Engine option that needs no world; returns the seed as an int."""
-    from planners.motion import PLANNERS as MOTION_PLANNERS
+    from motion import PLANNERS as MOTION_PLANNERS
     from planners.task import installed_engines
 
     check_scene(scene)

@@ -22,7 +22,7 @@ from typing import Any
 
 import yaml
 
-from kb.errors import DomainError, shown
+from core.errors import DomainError, shown
 
 NAME_PATTERN = re.compile(r"[a-z][a-z0-9_-]*\Z")
 MAX_GOAL_CHARS = 100_000  # ~4,000 atoms; a longer "goal" is not one a user typed

@@ -7,7 +7,7 @@ import numbers
 from dataclasses import dataclass, field
 from typing import Any
 
-from kb.errors import OptionError, shown
+from core.errors import OptionError, shown
 
 from planners.actions import Action, Outcome
 from planners.task import Plan

@@ -10,8 +10,8 @@ Every plan starts from ``planners.state.symbolic_state(kb)``. When an action fai
 the cause is written into the KB (``not_found``, ``occludes``, ``unreachable_from``,
 a forgotten pose) and the goal is replanned from the updated state. Which facts each
 cause tells for each action role (move, find, pick, release, relocate) is data: the
-``recovery.yaml`` beside the PDDL domain (``planners.recovery``), carried out by
-``planners.reactions.Reactor``; nothing here names an action. An item not found
+``recovery.yaml`` beside the PDDL domain (``planners.reactions.table``), carried out by
+``planners.reactions.reactor.Reactor``; nothing here names an action. An item not found
 anywhere it may be is looked for behind the items that may hide it (KB ``may_hide``):
 each is moved aside once (told ``moved_for``), the stale ``not_found`` is retracted and
 the item is looked for again, at most ``max_uncover`` times; then the give-up rule.
@@ -26,8 +26,8 @@ the approachable targets, and the goal is replanned or given up with the reason.
 Both kinds of told facts last for the goal only.
 
 An attempt (action, cause, blamed objects, base location) that failed twice while nothing
-was moved is not replanned a third time (``planners.attempts``): an order of a class takes
-another instance, any other goal is given up at once with the cause (``planners.giving_up``).
+was moved is not replanned a third time (``planners.reactions.attempts``): an order of a class takes
+another instance, any other goal is given up at once with the cause (``planners.reactions.giving_up``).
 An item too wide for the gripper is known from its size before any try, and is never
 planned to be moved.
 """
@@ -39,14 +39,14 @@ import time
 from dataclasses import dataclass
 from typing import Any, Callable
 
-from kb.errors import DomainError, OptionError, PlanNotFound, shown
+from core.errors import DomainError, OptionError, PlanNotFound, shown
 from planners.actions import Action, Executor, Outcome
-from planners.attempts import AttemptLog
-from planners.giving_up import GivingUp
+from planners.reactions.attempts import AttemptLog
+from planners.reactions.giving_up import GivingUp
 from planners.goal_check import check_goal_text
 from planners.goals import ORDER_PRIORITY, REPLENISH_PRIORITY, Goal, GoalReport, GoalStatus, check_priority
-from planners.reactions import Reactor
-from planners.recovery import FIND, MOVE, Reaction, load_recovery
+from planners.reactions.reactor import Reactor
+from planners.reactions.table import FIND, MOVE, Reaction, load_recovery
 from planners.state import MAX_UNCOVER, storage_places, symbolic_state
 from planners.task import Plan, SymbolicState, TaskPlanner, check_name, parse_goal
 
@@ -335,7 +335,7 @@ class TaskManager(GivingUp):
         """Write why an action failed into the KB so the next plan differs (DESIGN step 5).
 
         What is told for each action role and cause is the domain's recovery.yaml
-        (``planners.recovery``), carried out by ``planners.reactions.Reactor``.
+        (``planners.reactions.table``), carried out by ``planners.reactions.reactor.Reactor``.
         """
         return self.reactor.failed(outcome, self._wanted())
 

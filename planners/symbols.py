@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from kb.errors import DomainError
+from core.errors import DomainError
 
 OBJECT_PREFIX = "obj_"
 

@@ -26,8 +26,8 @@ from typing import Any, Iterable
 
 import yaml
 
-from kb.errors import BackendError, DomainError, PlanNotFound
-from kb.paths import PDDL_DIR
+from core.errors import BackendError, DomainError, PlanNotFound
+from core.paths import PDDL_DIR
 from planners.actions import Action
 from planners.goal_check import NAME_PATTERN, check_name, contradiction, parse_goal  # noqa: F401 (re-exported)
 from planners.symbols import check_domain_names, from_symbol, to_symbol

@@ -6,7 +6,7 @@ from sim.perception import Detection, Perception
 from sim.robots import ROBOT_MODELS, Robot
 from sim.furniture import FURNITURE_BUILDERS
 from sim.scene import Furniture, Item, Scene, available_scenes, load_scene
-from sim.scene_classes import scene_roles
+from sim.scene.classes import scene_roles
 from sim.world import SimWorld
 
 __all__ = [

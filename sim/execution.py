@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pybullet as p
 
-from kb.execution import ExecutionStatus  # re-exported: sim.execution.ExecutionStatus
-from kb.geometry import Pose
+from core.status import ExecutionStatus  # re-exported: sim.execution.ExecutionStatus
+from core.geometry import Pose
 
 ARM_STEP_RAD = 0.03       # interpolation step of arm paths
 BASE_STEP_M = 0.05        # interpolation step of base paths

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from kb.errors import FaultConfigError, shown
+from core.errors import FaultConfigError, shown
 
 SLIP_PHASES = ("lift", "transport")
 #: the keys of one ``contact_stop`` entry, with their defaults (None: required)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Callable, Iterable
 
-from kb.errors import SceneError
+from core.errors import SceneError
 
 if TYPE_CHECKING:
     from sim.scene import Furniture

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-from kb.geometry import Pose
+from core.geometry import Pose
 
 PARKED = (0.0, 0.0, -50.0)   # where occluders wait while an object is rendered alone
 MIN_PIXELS = 12

@@ -24,8 +24,8 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from kb.errors import SceneError
-from kb.geometry import Pose, quaternion_from_rotation
+from core.errors import SceneError
+from core.geometry import Pose, quaternion_from_rotation
 
 ROBOTS_DIR = Path(__file__).resolve().parent / "robots"
 PANDA_URDF = Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf"

@@ -16,8 +16,8 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from kb.errors import FaultConfigError, SceneError
-from kb.geometry import Pose, quaternion_from_yaw
+from core.errors import FaultConfigError, SceneError
+from core.geometry import Pose, quaternion_from_yaw
 from sim import execution
 from sim.faults import FaultConfig, FaultInjector
 from sim.furniture import furniture_boxes

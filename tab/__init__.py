@@ -20,7 +20,7 @@ installs them); the first call loads the parser's dictionary and WordNet's index
 
 from tab.bank import Retrieval, TestActionBank
 from tab.classify import UNCLASSIFIED, Classification, Clues, classify
-from tab.errors import CommandError, GroundingError, LanguageDataError, LanguageToolMissing
+from core.errors import CommandError, GroundingError, LanguageDataError, LanguageToolMissing
 from tab.ground import Candidate, Grounding, goal_for, ground
 from tab.simulated_user import SimulatedUser, UserResponse
 

@@ -21,9 +21,9 @@ import math
 import unicodedata
 from dataclasses import dataclass, field
 
-from kb.errors import shown
+from core.errors import shown
 from tab import wordnet
-from tab.errors import CommandError
+from core.errors import CommandError
 from tab.lexicon import ClassifierParams, VerbTable, classifier_params, verb_table
 from tab.parse import Parse, VerbPhrase, nouns, of_phrases, parse, particle_indices, verbs
 

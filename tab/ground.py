@@ -30,7 +30,7 @@ from rdflib.namespace import RDFS
 from kb.ontology import FURNITURE_ROLES
 from tab import wordnet
 from tab.classify import Classification
-from tab.errors import GroundingError
+from core.errors import GroundingError
 from tab.lexicon import classifier_params, noun_synonyms
 
 EXACT, HEAD, WORD = 3, 2, 1

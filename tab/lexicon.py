@@ -9,7 +9,7 @@ from typing import Any
 
 import yaml
 
-from tab.errors import LanguageDataError
+from core.errors import LanguageDataError
 
 DATA_DIR = Path(__file__).resolve().parent / "data"
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from sqlalchemy import and_, delete, select, update
 from sqlalchemy.orm import Session, aliased
 
-from tab.bank_schema import ClueWord, Task, TaskClue, TaskTestAction
+from tab.bank.schema import ClueWord, Task, TaskClue, TaskTestAction
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from tab import wordnet
-from tab.errors import LanguageToolMissing
+from core.errors import LanguageToolMissing
 from tab.lexicon import classifier_params
 
 LINKGRAMMAR_DIR = Path("/usr/lib/python3/dist-packages/linkgrammar")

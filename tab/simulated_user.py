@@ -14,7 +14,7 @@ import random
 from dataclasses import dataclass
 from typing import Callable, Iterable
 
-from kb.errors import OptionError, shown
+from core.errors import OptionError, shown
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from tab.errors import LanguageDataError, LanguageToolMissing
+from core.errors import LanguageDataError, LanguageToolMissing
 from tab.lexicon import DATA_DIR
 
 WORDNET_DIR = Path("/usr/share/wordnet")

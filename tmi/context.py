@@ -19,7 +19,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from kb.geometry import Pose
+from core.geometry import Pose
 from planners.actions import Action, Cause, Outcome
 
 from tmi.grasps import GripperModel

@@ -18,7 +18,7 @@ import math
 import time
 from typing import Callable
 
-from kb.errors import DomainError
+from core.errors import DomainError
 from planners.actions import Action, Outcome
 
 from tmi import grasps as gr
@@ -50,7 +50,7 @@ class TaskMotionExecutor:
         scene (``name_of``/``body_of``) and base executor unless ``scene`` /
         ``base_executor`` are given (``sim.SimWorld`` is all three).
     motion: the motion planning (``tmi.interfaces.MotionPlanning``;
-        ``planners.motion.ArmPlanning`` over the simulator's robot fits).
+        ``motion.ArmPlanning`` over the simulator's robot fits).
     params: the tunables and work budgets (``TmiParams``).
     seed: the episode seed every motion and IK query's seed is derived from.
     clock: the time stamped on KB events (pass the simulator's clock so KB events and

@@ -16,7 +16,7 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Iterable
 
-from kb.errors import DomainError
+from core.errors import DomainError
 from planners.actions import Cause
 
 __all__ = [

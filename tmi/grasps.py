@@ -18,8 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from kb.errors import DomainError
-from kb.geometry import Pose, quaternion_from_rotation, rotation_from_quaternion, wrap_angle
+from core.errors import DomainError
+from core.geometry import Pose, quaternion_from_rotation, rotation_from_quaternion, wrap_angle
 
 __all__ = [
     "GripperModel",

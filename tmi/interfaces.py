@@ -4,7 +4,7 @@ are opaque keys that only the planning scene and the motion planning interpret, 
 real robot driver (and another planner) can stand in without touching ``tmi``.
 
 ``sim.Robot``, ``sim.Perception`` and ``sim.SimWorld`` satisfy the robot, perception,
-executor and scene protocols structurally; ``planners.motion.ArmPlanning`` provides
+executor and scene protocols structurally; ``motion.ArmPlanning`` provides
 ``MotionPlanning``.
 """
 
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any, ContextManager, Hashable, Iterable, Protocol, Sequence, runtime_checkable
 
-from kb.geometry import Pose
+from core.geometry import Pose
 
 __all__ = [
     "RobotBody", "Detection", "Perception", "ArmExecutor", "BaseExecutor", "PlanningScene",
@@ -61,7 +61,7 @@ class Perception(Protocol):
 
 
 class ExecutionReport(Protocol):
-    """What an execution call returns: ``status`` is a ``kb.execution.ExecutionStatus``."""
+    """What an execution call returns: ``status`` is a ``core.status.ExecutionStatus``."""
 
     status: Any
     contacts: tuple[str, ...]

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from kb.errors import BackendError, QueryError
-from kb.geometry import Pose
+from core.errors import BackendError, QueryError
+from core.geometry import Pose
 
 __all__ = ["KbView", "REQUIRED_KB_METHODS"]
 

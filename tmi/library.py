@@ -13,7 +13,7 @@ from pathlib import Path
 
 import yaml
 
-from kb.errors import DomainError
+from core.errors import DomainError
 
 __all__ = ["PRIMITIVES", "GOALS", "StepSpec", "ActionSpec", "ActionLibrary", "load_library", "DEFAULT_LIBRARY"]
 

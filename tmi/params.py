@@ -20,15 +20,10 @@ from typing import Any, Mapping
 
 import yaml
 
-from kb.errors import DomainError, OptionError, shown
-from planners.motion import DEFAULT_BASE_MAX_CHECKS, DEFAULT_MAX_CHECKS
+from core.errors import DomainError, OptionError, TmiParamsError, shown
+from motion import DEFAULT_BASE_MAX_CHECKS, DEFAULT_MAX_CHECKS
 
 __all__ = ["TmiParams", "TmiParamsError"]
-
-
-class TmiParamsError(OptionError, DomainError):
-    """A TMI parameter is unknown or has a bad value (names it); an ``OptionError`` of the
-    Engine's ``tmi_params`` and, as before, a ``DomainError``."""
 
 
 #: budgets and counts that must be at least 1 (0 would fail every action at once);

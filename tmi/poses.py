@@ -23,8 +23,8 @@ from typing import Any, Iterable, Protocol
 
 import numpy as np
 
-from kb.errors import DomainError, QueryError
-from kb.geometry import Pose, wrap_angle
+from core.errors import DomainError, QueryError
+from core.geometry import Pose, wrap_angle
 
 __all__ = [
     "BasePoseModel",

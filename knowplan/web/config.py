@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from kb.errors import OptionError, shown
+from core.errors import OptionError, shown
 from knowplan.options import check_seed
 
 DEFAULT_HOST, DEFAULT_PORT = "127.0.0.1", 8000

@@ -17,14 +17,10 @@ import threading
 import wave
 from pathlib import Path
 
-from kb.errors import KnowplanError, OptionError
+from core.errors import OptionError, SpeechError
 
 ESPEAK = "espeak-ng"
 MAX_SENTENCE_CHARS = 1000
-
-
-class SpeechError(KnowplanError, RuntimeError):
-    """espeak-ng is missing or failed on a sentence (names the sentence and the reason)."""
 
 
 def spoken_text(sentence: str) -> str:

@@ -29,7 +29,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from kb.errors import KnowplanError
+from core.errors import KnowplanError
 
 from knowplan.web.config import ServeConfig
 from knowplan.web.speech import Speech, SpeechError

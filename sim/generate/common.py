@@ -15,11 +15,11 @@ from typing import Any
 import numpy as np
 import yaml
 
-from kb.errors import KnowplanError
+from core.errors import GeneratorError
 from kb.ontology import Ontology, OntologyExtension
-from kb.paths import DOMAINS_DIR
+from core.paths import DOMAINS_DIR
 from sim.scene import Scene, scene_from_dict
-from sim.scene_classes import extended_ontology
+from sim.scene.classes import extended_ontology
 
 WORDS_FILE = DOMAINS_DIR / "generator" / "words.yaml"
 
@@ -38,10 +38,6 @@ DEPTH_M = {"box": (0.05, 0.16), "cylinder": None}  # a cylinder's depth is its d
 HEIGHT_M = (0.08, 0.24)
 #: too wide for the gripper from every side (min horizontal extent >= 0.085 m)
 TOO_WIDE_M = (0.085, 0.10)
-
-
-class GeneratorError(KnowplanError, ValueError):
-    """Generator options that no world satisfies (names the option and what was expected)."""
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim.generate.common import GeneratorError
-from sim.scene_checks import rectangles_overlap
+from sim.scene.checks import rectangles_overlap
 
 #: free depth in front of each front face (the base stands there)
 AISLE_M = 1.6

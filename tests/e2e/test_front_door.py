@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 import knowplan
-from kb.errors import BackendError, DomainError, QueryError, SceneError
-from kb.paths import REPO_ROOT
+from core.errors import BackendError, DomainError, QueryError, SceneError
+from core.paths import REPO_ROOT
 from knowplan.cli import main, parse_query
 from knowplan.report import ExecutionReport
 

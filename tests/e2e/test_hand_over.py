@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from kb.errors import DomainError
+from core.errors import DomainError
 from knowplan import Engine
 
 

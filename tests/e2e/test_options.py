@@ -12,7 +12,7 @@ import re
 
 import pytest
 
-from kb.errors import BackendError, DomainError, FaultConfigError, KnowplanError, OptionError, ReportError
+from core.errors import BackendError, DomainError, FaultConfigError, KnowplanError, OptionError, ReportError
 from knowplan.cli import main
 from knowplan.engine import Engine
 from tmi.params import TmiParams

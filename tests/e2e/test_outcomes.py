@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from kb.errors import DomainError
+from core.errors import DomainError
 from knowplan.cli import main
 from knowplan.report import ExecutionReport
 

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from kb.errors import ReportError
+from core.errors import ReportError
 from knowplan.report import ActionRecord, ExecutionReport, FailureRecord, ReportWarning
 from planners.actions import Action, Cause, Outcome
 

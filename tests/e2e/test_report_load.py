@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from kb.errors import ReportError
+from core.errors import ReportError
 from knowplan.report import (
     ActionRecord,
     ExecutionReport,
@@ -21,8 +21,8 @@ from knowplan.report import (
     check_report_path,
     check_snapshot_dir,
 )
-from knowplan.report_io import MAX_LINE_BYTES
-from knowplan.report_records import GOAL_STATUSES, RUN_STATUSES, ActionLine, FailureLine
+from knowplan.report.files import MAX_LINE_BYTES
+from knowplan.report.records import GOAL_STATUSES, RUN_STATUSES, ActionLine, FailureLine
 from planners.actions import Action, Cause, Outcome
 from planners.goals import GoalStatus
 

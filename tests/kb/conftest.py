@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from kb import KnowledgeBase, ONTOLOGY_LOADERS
-from kb.geometry import Pose
+from core.geometry import Pose
 
 CAN = (0.07, 0.07, 0.12)
 LEVELS = [0.45, 0.85, 1.25]

@@ -6,8 +6,8 @@ import threading
 import pytest
 
 from kb import Const, KnowledgeBase, QueryError, Var
-from kb.errors import SceneError
-from kb.geometry import Pose
+from core.errors import SceneError
+from core.geometry import Pose
 
 from .conftest import CAN, answers, put, shelf
 

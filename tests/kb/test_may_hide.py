@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from kb import KnowledgeBase
-from kb.geometry import Pose
+from core.geometry import Pose
 
 CAN = (0.07, 0.07, 0.12)
 BOX = (0.05, 0.15, 0.2)  # broad side to the front (local y)

@@ -3,7 +3,7 @@
 import nbformat
 from nbclient import NotebookClient
 
-from kb.paths import REPO_ROOT
+from core.paths import REPO_ROOT
 
 NOTEBOOK = REPO_ROOT / "notebooks" / "ontology_queries.ipynb"
 

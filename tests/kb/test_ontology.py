@@ -3,7 +3,7 @@
 import pytest
 
 from kb import ONTOLOGY_LOADERS, OntologyError, load_ontology
-from kb.errors import BackendError
+from core.errors import BackendError
 
 REQUIRED = ["TemporalThing", "Event", "VisualObjectPerception", "Grasping", "Releasing", "BaseMotion",
             "TimeInterval", "TimePoint", "SpatialThing", "Robot", "Hand", "Furniture", "Shelf", "Counter",

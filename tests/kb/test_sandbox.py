@@ -6,7 +6,7 @@ import re
 import pytest
 
 from kb import QueryError
-from kb.geometry import Pose
+from core.geometry import Pose
 
 from .conftest import answers, put, shelf
 

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from kb.geometry import Pose
+from core.geometry import Pose
 
 from .conftest import CAN, answers, put, shelf
 

@@ -13,8 +13,8 @@ import pybullet as p
 import pybullet_data
 import pytest
 
-from kb.geometry import Pose
-from planners.motion import CollisionChecker, InverseKinematics, joint_limits
+from core.geometry import Pose
+from motion import CollisionChecker, InverseKinematics, joint_limits
 
 READY_Q = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
 ARM_JOINTS = list(range(7))
@@ -73,7 +73,7 @@ def scene():
 def side_pose():
     """``side_pose(centre, back)``: a horizontal side grasp of an item at ``centre`` on a
     display of yaw 0 (gripper z along world -x), ``back`` metres out from it."""
-    from kb.geometry import Pose
+    from core.geometry import Pose
 
     def pose(centre, back):
         rotation = np.array([[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])

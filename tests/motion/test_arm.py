@@ -8,9 +8,9 @@ import sys
 import numpy as np
 import pytest
 
-from kb.errors import BackendError
-from kb.geometry import Pose
-from planners.motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, BasePlanner, HeldObject, MotionStatus, planner_names
+from core.errors import BackendError
+from core.geometry import Pose
+from motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, BasePlanner, HeldObject, MotionStatus, planner_names
 
 import pybullet as p
 

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from kb.errors import BackendError, DomainError
-from planners.motion import BasePlanner, Footprint, MotionStatus
+from core.errors import BackendError, DomainError
+from motion import BasePlanner, Footprint, MotionStatus
 
 TABLE = Footprint(0.0, 0.0, math.radians(20), 1.0, 2.0, body=42)
 

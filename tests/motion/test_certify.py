@@ -7,9 +7,9 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from kb.geometry import Pose
-from planners.motion import ArmMotionPlanner, CollisionChecker, InverseKinematics, MotionStatus, planner_names
-from planners.motion.certify import certify_edge, certify_path, clearance, motion_bounds
+from core.geometry import Pose
+from motion import ArmMotionPlanner, CollisionChecker, InverseKinematics, MotionStatus, planner_names
+from motion.certify import certify_edge, certify_path, clearance, motion_bounds
 from tests.motion.conftest import fine_check, fine_states, park_in_front
 from sim import SimWorld
 

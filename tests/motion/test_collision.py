@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pybullet as p
 
-from kb.geometry import Pose
-from planners.motion import HeldObject
+from core.geometry import Pose
+from motion import HeldObject
 
 
 def _q_at(scene, position, orientation=None):

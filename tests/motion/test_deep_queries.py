@@ -12,8 +12,8 @@ from benchmarks._motion_queries import GoalSolver, Segment, _without, nearest_pa
 from benchmarks._motion_validate import PathJudge
 from benchmarks._motion_world import World, back_items, park_in_front
 from benchmarks.motion import query_seed
-from planners.motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker
-from planners.motion.ik import NEAR_RAD
+from motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker
+from motion.arm.ik import NEAR_RAD
 
 REPS = 3  # the benchmark's seeds (benchmarks/motion.py --reps 3)
 
@@ -67,7 +67,7 @@ def test_nearest_pair_prefers_a_near_grasp_then_the_pregrasp_nearest_ready():
 
 def test_every_deep_reach_is_solved_certified_and_judged_free_within_the_default_budget(deep):
     """ready -> a back-row pregrasp leaves the shelf cell through a narrow passage: with
-    2.25 rad planner steps a third of these ran out of the 4,000 checks (planners.motion.simplify.RANGE_MAX_RAD)."""
+    2.25 rad planner steps a third of these ran out of the 4,000 checks (motion.arm.simplify.RANGE_MAX_RAD)."""
     world, _, queries = deep
     robot = world.robot
     judge = PathJudge(robot.client, robot.body, robot.arm_joints)

@@ -9,9 +9,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from planners.motion import ArmMotionPlanner, CheckBudget
-from planners.motion.arm import seed_ompl
-from planners.motion.certify import certify_path
+from motion import ArmMotionPlanner, CheckBudget
+from motion.arm.planner import seed_ompl
+from motion.certify import certify_path
 from sim import SimWorld
 from tests.motion.conftest import approach_queries, fine_check
 

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from kb.geometry import Pose
-from planners.motion import (ArmMotionPlanner, BasePlanner, CollisionChecker, Footprint, InverseKinematics,
+from core.geometry import Pose
+from motion import (ArmMotionPlanner, BasePlanner, CollisionChecker, Footprint, InverseKinematics,
                              MotionStatus, plan_to_pose)
 from sim import SimWorld
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from kb.geometry import Pose, rotation_from_quaternion
-from planners.motion import ArmMotionPlanner, MotionStatus, plan_to_pose
+from core.geometry import Pose, rotation_from_quaternion
+from motion import ArmMotionPlanner, MotionStatus, plan_to_pose
 
 
 def test_reachable_pose_is_met_within_tolerance_and_limits(scene):

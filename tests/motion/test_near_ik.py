@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from kb.geometry import Pose
-from planners.motion import ArmPlanning
+from core.geometry import Pose
+from motion import ArmPlanning
 from sim import SimWorld, load_scene
 from tests.motion.conftest import item_checkers, park_in_front, side_grasp
 

@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from planners.motion import ArmPlanning, CollisionChecker, InverseKinematics
-from planners.motion.certify import EPS_M
-from planners.motion.planning import PATH_MARGIN_M, _obstacle_clearance
+from motion import ArmPlanning, CollisionChecker, InverseKinematics
+from motion.certify import EPS_M
+from motion.arm.planning import PATH_MARGIN_M, _obstacle_clearance
 from tests.motion.conftest import park_in_front
 from sim import SimWorld
 
@@ -102,7 +102,7 @@ def test_a_negative_margin_is_rejected(front):
 
 def test_without_a_path_keeping_the_margin_the_rest_of_the_checks_plan_without_it(front, monkeypatch):
     """The margin's share spent (here: one check), the query is planned again without it."""
-    import planners.motion.planning as planning
+    import motion.arm.planning as planning
 
     world, full, ready, pregrasp = front
     monkeypatch.setattr(planning, "MARGIN_SHARE", 1e-9)

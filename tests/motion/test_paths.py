@@ -8,8 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from planners.motion import ArmMotionPlanner, ArmPlanning, CheckBudget
-from planners.motion.simplify import RANGE_FRACTION, RANGE_MAX_RAD, RANGE_MIN_RAD, planner_range
+from motion import ArmMotionPlanner, ArmPlanning, CheckBudget
+from motion.arm.simplify import RANGE_FRACTION, RANGE_MAX_RAD, RANGE_MIN_RAD, planner_range
 from sim import SimWorld
 from tests.motion.conftest import approach_queries, fine_check, side_grasp
 

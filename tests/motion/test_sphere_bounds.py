@@ -7,11 +7,11 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from kb.geometry import Pose
-from planners.motion import CollisionChecker, HeldObject, InverseKinematics
-from planners.motion.certify import certify_edge
-from planners.motion.sphere_bounds import sphere_bounds
-from planners.motion.spheres import SphereChecker
+from core.geometry import Pose
+from motion import CollisionChecker, HeldObject, InverseKinematics
+from motion.certify import certify_edge
+from motion.spheres.bounds import sphere_bounds
+from motion.spheres.checker import SphereChecker
 from tests.motion.conftest import fine_check, park_in_front
 from tests.motion.test_certify import graze  # noqa: F401  (a fixture)
 from sim import SimWorld

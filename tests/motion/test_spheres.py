@@ -11,13 +11,13 @@ import pybullet as p
 import pytest
 from scipy.spatial import ConvexHull
 
-from kb.errors import DomainError
-from kb.geometry import Pose
-from planners.motion import ArmMotionPlanner, CollisionChecker, InverseKinematics
-from planners.motion.kinematics import JointChain
-from planners.motion.primitives import body_primitives, signed_distance
-from planners.motion.spheres import SphereChecker, box_cells
-from planners.motion.spheres_build import link_name, link_shapes, spheres_for
+from core.errors import DomainError
+from core.geometry import Pose
+from motion import ArmMotionPlanner, CollisionChecker, InverseKinematics
+from motion.kinematics import JointChain
+from motion.spheres.primitives import body_primitives, signed_distance
+from motion.spheres.checker import SphereChecker, box_cells
+from motion.spheres.build import link_name, link_shapes, spheres_for
 from tests.motion.conftest import park_in_front
 from sim import SimWorld
 
@@ -87,7 +87,7 @@ def test_the_first_alarm_test_agrees_with_the_full_test(checkers, samples):
 
 
 def test_compiled_code_is_not_cached_inside_the_package():
-    from planners.motion import numba_cache, sphere_kernel
+    from motion import numba_cache, sphere_kernel
 
     package = Path(sphere_kernel.__file__).resolve().parent
     if numba_cache.CACHE_DIRECTORY is not None:  # None: no writable place, compiled per process
@@ -162,7 +162,7 @@ def test_primitives_and_distances_agree_with_pybullet(grocery):
 
 
 def test_held_object_spheres_follow_the_hand(grocery):
-    from planners.motion import HeldObject
+    from motion import HeldObject
 
     robot = grocery.robot
     item = grocery.body_of("soup_can_1")
@@ -236,7 +236,7 @@ def test_a_walk_of_states_stops_where_the_budget_does(checkers, samples):
     """``states_valid`` walks the states the spheres clear in one call: a state past the
     budget is refused (False) even when every state before it is clear, and the walk
     spends exactly the checks the budget allows."""
-    from planners.motion.budget import CheckBudget
+    from motion.budget import CheckBudget
 
     exact, spheres = checkers
     clear = np.array([q for q in samples[:2000] if spheres.alarm_count(q, first_only=True) == 0][:5])

@@ -117,12 +117,12 @@ QUERIES = [
     _code("raw_consult", "engine", "kb.ask_raw(\"consult('/etc/hostname')\")", "QueryError", "consult"),
     _code("raw_format_file", "engine", "kb.ask_raw(\"format(atom(A), '~w', [x]), tmp_file(x, F)\")", "QueryError", "tmp_file"),
     _code("declare_call_then_shell", "engine",
-          "from kb.errors import QueryError\ntry:\n    kb.declare_told('call', 1)\nexcept QueryError:\n    pass\n"
+          "from core.errors import QueryError\ntry:\n    kb.declare_told('call', 1)\nexcept QueryError:\n    pass\n"
           "assert 'call' not in kb.known_predicates(), 'call/1 registered by a failed declaration'\n"
           "kb.ask_raw(\"call(shell('touch pwned'))\")", "QueryError", "shell"),
     _code("declare_retract", "engine", "kb.declare_told('retract', 1)", "QueryError", "retract"),
     _code("declare_halt_then_ask", "engine",
-          "from kb.errors import QueryError\ntry:\n    kb.declare_told('halt', 0)\nexcept QueryError:\n    pass\n"
+          "from core.errors import QueryError\ntry:\n    kb.declare_told('halt', 0)\nexcept QueryError:\n    pass\n"
           "kb.ask('halt')", "QueryError", "halt"),
     _code("declare_assertz", "engine", "kb.declare_told('assertz', 1)", "QueryError", "assertz"),
     _code("declare_bad_name", "engine", "kb.declare_told('Bad Name', 1)", "QueryError", "bad name"),
@@ -131,7 +131,7 @@ QUERIES = [
     _code("raw_runaway", "engine", "kb.ask_raw('between(1, inf, X), fail')", "QueryError", "exceeded"),
     _code("raw_runaway_length", "engine", "kb.ask_raw('length(L, N), fail')", "QueryError", "exceeded"),
     _code("raw_runaway_lock_released", "engine",
-          "from kb.errors import QueryError\ntry:\n    kb.ask_raw('between(1, inf, X), fail', inference_limit=100000)\n"
+          "from core.errors import QueryError\ntry:\n    kb.ask_raw('between(1, inf, X), fail', inference_limit=100000)\n"
           "except QueryError:\n    pass\nassert kb.ask('instance_of', 'X', 'CoffeeCan'), 'KB unusable after a bounded query'",
           "ok", ""),
     _code("raw_deep", "engine", "kb.ask_raw('(' * 5000 + 'true' + ')' * 5000)", "QueryError", "ask_raw"),

@@ -31,7 +31,7 @@ from bad_inputs import CASES, Case
 HERE = Path(__file__).resolve().parent
 REPO_ROOT = HERE.parents[1]
 WORKER = HERE / "worker.py"
-MAX_MESSAGE_CHARS = 5000  # a sane message: values are cut (kb.errors.shown), problems capped
+MAX_MESSAGE_CHARS = 5000  # a sane message: values are cut (core.errors.shown), problems capped
 CASE_TIMEOUT_S = 60.0  # a safety net per case (the slowest builds an Engine: ~10 s)
 SETUP_TIMEOUT_S = 120.0  # building a group's setup (an Engine) before the first case
 SOLO_GROUPS = ("cli", "run")  # each case of these in a process of its own (a run changes the world)

@@ -48,7 +48,7 @@ def grocery_text() -> str:
 def grocery_dict() -> dict[str, Any]:
     """The shipped grocery scene as a dict, to be spoilt by one field per case (read as the
     scene loader reads it: YAML 1.2 booleans, so the key ``on`` stays a string)."""
-    from sim.scene_yaml import parse_scene_yaml
+    from sim.scene.reader import parse_scene_yaml
 
     return parse_scene_yaml(grocery_text())
 
@@ -79,7 +79,7 @@ def _write(path: Path, data: str | bytes) -> Path:
 
 
 def run_case(code: str, namespace: dict[str, Any]) -> dict[str, Any]:
-    from kb.errors import KnowplanError
+    from core.errors import KnowplanError
 
     scope = dict(namespace)
     try:

@@ -5,7 +5,7 @@ configurations are rejected naming the field."""
 import numpy as np
 import pytest
 
-from kb.errors import FaultConfigError, KnowplanError
+from core.errors import FaultConfigError, KnowplanError
 from sim.execution import ExecutionStatus
 from sim.faults import FaultConfig
 from sim.world import SimWorld

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
-from planners.motion.planning import ArmPlanning
+from motion.arm.planning import ArmPlanning
 from sim import SimWorld, load_scene
 from sim.generate import (
     CAUSES, SHIPPED_IDS, SITUATIONS, TABLETOP_SITUATIONS, GeneratorError, generate_store, generate_tabletop,

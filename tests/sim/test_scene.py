@@ -5,10 +5,10 @@ import copy
 import pytest
 import yaml
 
-from kb.errors import SceneError
+from core.errors import SceneError
 from sim.scene import load_scene
-from sim.scene_yaml import parse_scene_yaml
-from kb.paths import SCENES_DIR
+from sim.scene.reader import parse_scene_yaml
+from core.paths import SCENES_DIR
 
 
 def test_grocery_layout_matches_the_paper_store():

@@ -2,7 +2,7 @@
 
 import pytest
 
-from kb.errors import SceneError
+from core.errors import SceneError
 from knowplan.engine import knowledge_from_scene
 from sim import SimWorld, scene_roles
 from sim.scene import scene_from_dict

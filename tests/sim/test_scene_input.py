@@ -7,12 +7,12 @@ import re
 import pytest
 import yaml
 
-from kb.errors import SceneError
-from kb.paths import SCENES_DIR
+from core.errors import SceneError
+from core.paths import SCENES_DIR
 from sim.generate.big import many_item_scene
 from sim.scene import MAX_ITEMS, load_scene, scene_from_dict
-from sim.scene_fields import MAX_MAGNITUDE
-from sim.scene_yaml import MAX_DEPTH, MAX_FILE_BYTES, MAX_NODES, parse_scene_yaml
+from sim.scene.fields import MAX_MAGNITUDE
+from sim.scene.reader import MAX_DEPTH, MAX_FILE_BYTES, MAX_NODES, parse_scene_yaml
 
 BASE = """\
 name: t

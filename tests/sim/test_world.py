@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from planners.motion import InverseKinematics
+from motion import InverseKinematics
 from sim.execution import ExecutionStatus, unexpected_contacts
 from sim.faults import FaultConfig
 from sim.world import SimWorld
 
-from kb.geometry import Pose, quaternion_from_rotation
+from core.geometry import Pose, quaternion_from_rotation
 
 
 def side_grasp_orientation(approach):
@@ -25,7 +25,7 @@ def pose_at(point, approach):
 def solve_ik(robot, pose, *, seeds=()):
     """Arm configuration putting the robot's ``ee_link`` at ``pose`` (base fixed), or None.
 
-    The planner's solver (``planners.motion.InverseKinematics``) on the robot's arm, tried
+    The planner's solver (``motion.InverseKinematics``) on the robot's arm, tried
     from the given seeds first (so a pregrasp leads to the grasp next to it), then the
     current and ready configurations and seeded random ones; 3 mm / 0.03 rad.
     """

@@ -10,7 +10,7 @@ import pytest
 from sqlalchemy import create_engine, inspect, text
 
 from tab.bank import TestActionBank
-from tab.errors_db import (AmbiguousTask, TabDatabaseCorrupt, TabDatabaseError, TabDatabaseMissing, TabInputError,
+from core.errors import (AmbiguousTask, TabDatabaseCorrupt, TabDatabaseError, TabDatabaseMissing, TabInputError,
                            TaskNotFound)
 
 # Figures 4.14-4.17 as printed: index, name, lft, rgt.

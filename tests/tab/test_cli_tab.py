@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from knowplan.cli import main
-from knowplan.cli_tab import default_database
+from knowplan.cli.bank import default_database
 
 
 @pytest.fixture

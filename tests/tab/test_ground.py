@@ -105,7 +105,7 @@ def test_a_label_of_the_ontology_names_its_class():
     from rdflib.namespace import RDFS
 
     from kb import KnowledgeBase
-    from kb.geometry import Pose
+    from core.geometry import Pose
 
     kb = KnowledgeBase(loader="rdflib")
     try:

@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from tab.bank import TestActionBank
-from tab.errors_db import TabInputError
+from core.errors import TabInputError
 
 CATEGORIES = ("move", "pass", "feed", "support")
 OPERATIONS = st.lists(st.tuples(st.sampled_from(["teach", "teach", "move", "bad_move", "delete"]),

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import pytest
 
 from kb import KnowledgeBase
-from kb.geometry import Pose
+from core.geometry import Pose
 from planners.actions import Action, Cause, Outcome
 from planners.task import TaskPlanner
 

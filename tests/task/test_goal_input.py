@@ -6,7 +6,7 @@ import re
 
 import pytest
 
-from kb.errors import DomainError, KnowplanError, PlanNotFound
+from core.errors import DomainError, KnowplanError, PlanNotFound
 from planners.goal_check import MAX_GOAL_CHARS, MAX_GOAL_DEPTH, contradiction, parse_goal
 from planners.task import SymbolicState, TaskPlanner, load_domain
 

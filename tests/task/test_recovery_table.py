@@ -11,12 +11,12 @@ from pathlib import Path
 import pytest
 import yaml
 
-from kb.errors import DomainError
-from kb.paths import PDDL_DIR
+from core.errors import DomainError
+from core.paths import PDDL_DIR
 from planners.actions import Cause
 from planners.manager import GoalStatus, TaskManager
-from planners.reactions import Reactor
-from planners.recovery import STEPS, load_recovery
+from planners.reactions.reactor import Reactor
+from planners.reactions.table import STEPS, load_recovery
 from planners.task import TaskPlanner, load_domain, plan_names
 
 from .conftest import HAND, SIZES, ScriptedExecutor, Spot, class_of_id, make_kb, world_pose

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from kb.errors import DomainError
+from core.errors import DomainError
 from planners.actions import Action
 from planners.symbols import OBJECT_PREFIX, domain_names, from_symbol, to_symbol
 from planners.task import SymbolicState, TaskPlanner, annotated, load_domain, merge_moves, relevant_part

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from kb.paths import PDDL_DIR
+from core.paths import PDDL_DIR
 from knowplan.engine import Engine
 
 GROCERY = PDDL_DIR.parent / "scenes" / "grocery.yaml"

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from kb.errors import BackendError, DomainError, PlanNotFound
+from core.errors import BackendError, DomainError, PlanNotFound
 from planners.task import SymbolicState, TaskPlanner, load_domain, plan_names
 
 

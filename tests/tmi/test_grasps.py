@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from kb.geometry import Pose, rotation_from_quaternion
+from core.geometry import Pose, rotation_from_quaternion
 from tmi.grasps import (
     GripperModel,
     closing_width,

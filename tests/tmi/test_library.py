@@ -4,7 +4,7 @@ import textwrap
 
 import pytest
 
-from kb.errors import DomainError
+from core.errors import DomainError
 from planners.actions import Action
 from tmi.actions.move_base import MoveBase
 from tmi.executor import load_handler

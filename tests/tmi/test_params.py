@@ -6,7 +6,7 @@ import dataclasses
 
 import pytest
 
-from kb.errors import BackendError, DomainError
+from core.errors import BackendError, DomainError
 from knowplan.engine import Engine
 from planners.actions import Action
 from tmi.context import ActionRun

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 import knowplan
-from kb.geometry import Pose
+from core.geometry import Pose
 from planners.actions import Action
 from sim import load_scene
 from sim.faults import FaultConfig

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from kb.geometry import Pose
+from core.geometry import Pose
 from kb.knowledge_base import KnowledgeBase
 from tmi import poses as ps
 

@@ -9,7 +9,7 @@ import copy
 
 import pytest
 
-from kb.geometry import Pose
+from core.geometry import Pose
 from knowplan.engine import tmi_for_world
 from planners.actions import Cause
 from sim import FaultConfig

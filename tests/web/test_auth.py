@@ -8,7 +8,7 @@ import sys
 import httpx
 import pytest
 
-from kb.errors import OptionError
+from core.errors import OptionError
 from knowplan.web.config import check_serve_options
 
 from tests.web.conftest import start_server, wait_ready

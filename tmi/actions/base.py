@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import ClassVar
 
-from kb.errors import DomainError
+from core.errors import DomainError
 from planners.actions import Outcome
 
 from tmi.context import ActionRun, TmiContext, TmiMemory

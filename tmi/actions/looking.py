@@ -11,8 +11,8 @@ import time
 
 import numpy as np
 
-from kb.errors import SceneError
-from kb.geometry import Pose
+from core.errors import SceneError
+from core.geometry import Pose
 
 from tmi.context import ActionRun, TmiContext
 

@@ -10,13 +10,13 @@ import time
 
 import numpy as np
 
-from kb.execution import ExecutionStatus
-from kb.geometry import Pose, wrap_angle
+from core.status import ExecutionStatus
+from core.geometry import Pose, wrap_angle
 from planners.actions import Cause, Outcome
-from planners.motion import BasePlanner, Footprint
+from motion import BasePlanner, Footprint
 
 from tmi import poses as ps
-from tmi import recovery as rc
+from tmi import make_safe as rc
 from tmi.actions import steps as st
 from tmi.actions.base import ActionHandler
 from tmi.context import ActionRun, TmiContext, TmiMemory

@@ -11,12 +11,12 @@ import time
 
 import numpy as np
 
-from kb.geometry import Pose, wrap_angle
+from core.geometry import Pose, wrap_angle
 from planners.actions import Cause, Outcome
 
 from tmi import failures as fl
 from tmi import poses as ps
-from tmi import recovery as rc
+from tmi import make_safe as rc
 from tmi.actions import steps as st
 from tmi.actions.base import ActionHandler
 from tmi.actions.looking import look

@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from kb.execution import ExecutionStatus
-from kb.geometry import Pose, quaternion_from_rotation
-from planners.motion import MotionStatus
+from core.status import ExecutionStatus
+from core.geometry import Pose, quaternion_from_rotation
+from motion import MotionStatus
 
 from tmi import failures as fl
 from tmi import poses as ps

@@ -1,5 +1,5 @@
 # What the Task Manager does when an action of this domain succeeds or fails
-# (planners/recovery.py loads and checks this file; planners/reactions.py carries it out).
+# (planners/reactions/table.py loads and checks this file; planners/reactions/reactor.py carries it out).
 #
 # actions: PDDL action name -> its role:
 #   kind:   move | find | pick | release | relocate (or a kind of your own with its

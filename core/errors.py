@@ -1,0 +1,134 @@
+"""The one exception root of knowplan.
+
+Every error knowplan raises on purpose is defined here, under ``KnowplanError``. Bad input
+(``SceneError``, ``QueryError``, ``DomainError``, ``CommandError``, ...) is kept apart from
+"no solution" (``Unsolvable``: ``PlanNotFound``, ``MotionInfeasible``) and from "not found"
+(``TaskNotFound``), as networkx keeps ``NetworkXError`` apart from ``NetworkXUnfeasible``.
+It lives in ``core``, the bottom layer, so every package may import it.
+"""
+
+from __future__ import annotations
+
+
+class KnowplanError(Exception):
+    """Root of every error knowplan raises on purpose."""
+
+
+class SceneError(KnowplanError, ValueError):
+    """A scene file or scene description is malformed (names file, field and expectation)."""
+
+
+class FaultConfigError(KnowplanError, ValueError):
+    """A fault-injection configuration (``sim.FaultConfig``) is malformed (names the field)."""
+
+
+class QueryError(KnowplanError, ValueError):
+    """A knowledge-base query is malformed, names an unknown predicate, or Prolog raised."""
+
+
+class DomainError(KnowplanError, ValueError):
+    """A PDDL domain, problem or goal is malformed or names unknown symbols."""
+
+
+class ReportError(KnowplanError, ValueError):
+    """An execution report file cannot be read or written (names the file, line or path)."""
+
+
+class OptionError(KnowplanError, ValueError):
+    """An Engine, CLI or goal option (seed, priority, limit, ...) has a bad value (names it)."""
+
+
+class BackendError(KnowplanError, LookupError):
+    """A backend (planner, motion planner, loader, simulator) name is unknown or unusable."""
+
+
+class Unsolvable(KnowplanError):
+    """Root of the "no solution exists (within the limits)" errors."""
+
+
+class PlanNotFound(Unsolvable):
+    """The task planner found no plan; ``status`` carries the planner's own verdict."""
+
+    def __init__(self, message: str, *, status: str = "UNSOLVABLE", why: str = ""):
+        super().__init__(message)
+        self.status = status
+        self.why = why  # what makes it unsolvable, when known before planning (a contradiction)
+
+
+class MotionInfeasible(Unsolvable):
+    """No collision-free motion was found within the limits."""
+
+
+class OntologyError(KnowplanError, ValueError):
+    """The ontology file is missing, unreadable or inconsistent."""
+
+
+class GeneratorError(KnowplanError, ValueError):
+    """Generator options that no world satisfies (names the option and what was expected)."""
+
+
+class TmiParamsError(OptionError, DomainError):
+    """A TMI parameter is unknown or has a bad value (names it); an ``OptionError`` of the
+    Engine's ``tmi_params`` and, as before, a ``DomainError``."""
+
+
+class SpeechError(KnowplanError, RuntimeError):
+    """espeak-ng is missing or failed on a sentence (names the sentence and the reason)."""
+
+
+# The spoken-command layer (Test Action Bank). A malformed command (not text, empty, longer
+# than the cap, characters a spoken sentence does not hold) raises ``CommandError``; a
+# well-formed sentence the classifier cannot use is not an error but an ``unclassified`` result.
+
+class CommandError(KnowplanError, ValueError):
+    """A command text is malformed (names the value and what was expected)."""
+
+
+class LanguageToolMissing(KnowplanError, RuntimeError):
+    """The Link Grammar parser or the WordNet files are not installed (names the Debian package)."""
+
+
+class LanguageDataError(KnowplanError, ValueError):
+    """A data file of ``tab/data/`` is malformed (names the file, field and expectation)."""
+
+
+class GroundingError(KnowplanError, ValueError):
+    """A grounding cannot give a goal: ambiguous, an unknown noun, or a category without an object."""
+
+
+class TabDatabaseError(KnowplanError, ValueError):
+    """The TAB database cannot be used as it is (names the file or URL; ``--init`` recreates it)."""
+
+
+class TabDatabaseMissing(TabDatabaseError):
+    """The TAB database file does not exist."""
+
+
+class TabDatabaseCorrupt(TabDatabaseError):
+    """The file is not an SQLite database, or holds other tables than a TAB's."""
+
+
+class TabInputError(KnowplanError, ValueError):
+    """A task name, clue, category or tree operation is malformed (names the field and value)."""
+
+
+class TaskNotFound(KnowplanError, LookupError):
+    """No task (or test action) of that name or index; lists near candidates when it can."""
+
+
+class AmbiguousTask(TaskNotFound):
+    """A task name found in several trees: give its category or its index."""
+
+
+MESSAGE_VALUE_CHARS = 80  # a value quoted in an error message is cut to this many characters
+
+
+def shown(value: object, limit: int = MESSAGE_VALUE_CHARS) -> str:
+    """``repr(value)`` cut to ``limit`` characters, for error messages: a 40-million-character
+    value (a YAML anchor bomb, a 10,000-character command) must not become the message."""
+    try:
+        text = repr(value)
+    except Exception:  # a broken __repr__ must not hide the real error
+        text = f"<{type(value).__name__}>"
+    text = text.encode("utf-8", "backslashreplace").decode("utf-8")  # lone surrogates print
+    return text if len(text) <= limit else f"{text[:limit - 15]}... ({len(text)} chars)"

@@ -1,0 +1,120 @@
+"""How a goal ends when its options run out: another instance, or giving up with the cause.
+
+A mixin of ``planners.manager.TaskManager`` (it reads the manager's KB, planner, recovery
+table and attempt log). An attempt that failed twice under unchanged conditions
+(``planners.reactions.attempts``) or an item the gripper cannot hold ends the current option: an
+order of a class takes another instance; any other goal is given up at once and the robot
+goes home empty-handed. No plan at all (``PlanNotFound``) gives up with where the item was
+looked for.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from core.errors import DomainError, PlanNotFound
+from planners.actions import Cause, Outcome
+from planners.reactions.attempts import Attempt
+from planners.goals import Goal, GoalReport, GoalStatus
+from planners.reactions.table import MOVE
+from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, told_answers
+from planners.task import SymbolicState, parse_goal
+
+if TYPE_CHECKING:
+    from planners.manager import _Running
+
+
+class GivingUp:
+    """The ways a goal's options end (mixed into ``TaskManager``)."""
+
+    def _exhausted(self, outcome: Outcome, base: str) -> Attempt | None:
+        """The failed attempt when it failed as often as the log allows under unchanged
+        conditions (base motions have their own detours in recovery.yaml)."""
+        role = self.recovery.role(outcome.action)
+        if role is not None and role.kind == MOVE:
+            return None
+        return self.attempts.failed(outcome, base)
+
+    def _base_location(self) -> str:
+        near = [a["I"] for a in told_answers(self.kb, BASE_NEAR, self.robot, "I")]
+        at = near or sorted(a["F"] for a in self.kb.ask("robot_at", self.robot, "F"))
+        return ", ".join(at) or "the aisle"
+
+    def _other_option(self, entry: _Running, reason: str) -> bool:
+        """The goal's way is exhausted: an order of a class takes another instance (False: go on),
+        else the goal is given up at once with ``reason`` and the robot goes home (True)."""
+        goal, report = entry.goal, entry.report
+        if goal.cls and goal.item and goal.to:
+            goal.dropped.append(goal.item)
+            try:
+                item = self._resolve(goal.cls, goal.to, exclude=set(goal.dropped))
+            except DomainError:
+                item = None
+            if item is not None:
+                report.reason = f"{goal.item}: {reason}; ordered {item} instead"
+                goal.item, goal.formula = item, f"(on {item} {goal.to})"
+                entry.remaining = None
+                self.attempts.world_changed()
+                return False
+        report.reason, report.status = reason, GoalStatus.GAVE_UP
+        self._return_home(report)
+        return True
+
+    def _grip_problem_of_goal(self, goal: Goal, state: SymbolicState) -> str | None:
+        """Why an item the goal must move cannot be held at all (known before the first try)."""
+        for name in self._unheld_goal_items(goal, state, pending_only=True):
+            problem = self.grip_problem(name)
+            if problem:
+                return f"{problem} ({Cause.NO_GRASP.name}: no grasp fits, not tried)"
+        return None
+
+    def _unheld_goal_items(self, goal: Goal, state: SymbolicState, *, pending_only: bool = False) -> list[str]:
+        """Items the goal formula names that are not in the hand (in atoms not yet true, with
+        ``pending_only``)."""
+        try:
+            atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
+        except DomainError:
+            return []
+        return [name for atom in atoms if not (pending_only and atom in state.facts) for name in atom[1:]
+                if state.objects.get(name) == "item" and not state.holds("holding", name)]
+
+    def _give_up(self, entry: _Running, state: SymbolicState, error: PlanNotFound) -> None:
+        """No plan: the item is nowhere left to look -> back home, empty-handed, say why."""
+        report, item = entry.report, entry.goal.item or self._sought_item(entry.goal, state)
+        searched = sorted(a["F"] for a in self.kb.ask("not_found", item, "F")) if item else []
+        if item and searched:
+            report.reason = f"{item} not found at {', '.join(searched)}"
+            moved = sorted(a["X"] for a in self.kb.ask(MOVED_FOR, "X", item))
+            if moved:
+                report.reason += f" (also looked behind {', '.join(moved)})"
+        else:
+            report.reason = f"no plan for {entry.goal.formula}: {error.status}" + (f" ({error.why})" if error.why else "")
+            blocked = sorted(a["T"] for a in self.kb.ask(BASE_BLOCKED, self.robot, "T"))
+            if blocked:
+                report.reason += f" (the base cannot reach {', '.join(blocked)})"
+        report.status = GoalStatus.GAVE_UP if searched else GoalStatus.FAILED
+        self._return_home(report)
+        return None
+
+    def _sought_item(self, goal: Goal, state: SymbolicState) -> str | None:
+        """The first item a goal formula names that is neither held nor located (searched for)."""
+        located = {f[1] for f in state.facts if f[0] == "on"}
+        return next((name for name in self._unheld_goal_items(goal, state) if name not in located), None)
+
+    def _return_home(self, report: GoalReport) -> None:
+        """Plan and run `(robot_at robot home) (hand_empty robot)`; failures are only recorded."""
+        formula = f"(and (robot_at {self.robot} {self.home}) (hand_empty {self.robot}))"
+        for _ in range(self.max_replans + 1):
+            try:
+                plan = self.planner.plan(self._state(report), formula)
+            except PlanNotFound:
+                report.reason += "; could not return home"
+                return
+            if not plan.actions:
+                return
+            for action in plan.actions:
+                outcome = self._execute(action, report)
+                if not outcome.success:
+                    report.failures.append(outcome)
+                    self._record_failure(outcome)
+                    break

@@ -1,0 +1,199 @@
+"""The steps of ``recovery.yaml`` carried out on the KB: failure causes become told facts.
+
+``Reactor`` keeps what the steps remember during one goal (how often each base target
+was blocked, the detours taken instead) and applies the reaction ``RecoveryTable`` gives
+for an action's success or failure. Each step ``x`` of ``planners.reactions.table.STEPS`` is
+the method ``_x``; it reads the action's arguments by role (item, place, robot, ...).
+Told facts about releases and base targets last for the goal only (``goal_done``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from planners.actions import Action, Outcome
+from planners.reactions.table import MOVE, SUCCESS, ActionRole, Reaction, RecoveryTable
+from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, NO_RELEASE
+
+BASE_BLOCKED_TRIES = 2  # BASE_BLOCKED on one base target this often: approach it another way
+TOLD = (BASE_NEAR, MOVED_FOR, NO_RELEASE, BASE_BLOCKED, "not_found", "unreachable_from", "occludes")
+
+
+@dataclass
+class _Context:
+    """One action with its role and outcome, as the steps see it."""
+
+    action: Action
+    role: ActionRole
+    outcome: Outcome | None
+    wanted: str | None  # the current goal's item
+
+    def __getattr__(self, name: str) -> str | None:  # ctx.item, ctx.place, ctx.robot, ...
+        if name in ("robot", "item", "place", "target", "beneficiary"):
+            return self.role.value(self.action, name)
+        raise AttributeError(name)
+
+
+class Reactor:
+    """Applies a domain's recovery table to the KB; see ``planners.manager.TaskManager``."""
+
+    def __init__(self, kb: Any, table: RecoveryTable):
+        self.kb, self.table = kb, table
+        self._base_failures: dict[str, int] = {}  # base target -> BASE_BLOCKED count (this goal)
+        self._detour: dict[str, str] = {}  # blocked base target -> the target stood at instead
+        self._detoured: str | None = None  # the symbolic target of the last detoured move
+        for name in TOLD:
+            try:
+                self.kb.declare_told(name, 2)
+            except Exception:  # already declared / computed by a rule that accepts told facts
+                pass
+
+    def before(self, action: Action) -> Action:
+        """The action to execute: a move to a blocked base target goes to its detour instead."""
+        role = self.table.role(action)
+        if role is None or role.kind != MOVE:
+            return action
+        target = role.value(action, "target")
+        self._detoured = target if target in self._detour else None
+        return role.with_value(action, "target", self._detour[target]) if self._detoured else action
+
+    def succeeded(self, action: Action, wanted: str | None = None) -> None:
+        self._run(action, None, wanted, self.table.reaction(action, SUCCESS))
+
+    def failed(self, outcome: Outcome, wanted: str | None = None) -> Reaction:
+        """Tell the KB why ``outcome.action`` failed (DESIGN step 5); returns the reaction."""
+        reaction = self.table.reaction(outcome.action, outcome.cause)
+        self._run(outcome.action, outcome, wanted, reaction)
+        return reaction
+
+    def goal_done(self) -> None:
+        """Forget what was told about releases and base targets for the finished goal."""
+        for name in (NO_RELEASE, BASE_BLOCKED):
+            try:
+                self.kb.retract(name, "A", "B")
+            except Exception:
+                pass
+        self._base_failures.clear()
+        self._detour.clear()
+        self._detoured = None
+
+    def _run(self, action: Action, outcome: Outcome | None, wanted: str | None, reaction: Reaction) -> None:
+        role = self.table.role(action)
+        if role is None:
+            return
+        ctx = _Context(action, role, outcome, wanted)
+        held = outcome is not None and ctx.item is not None and self._holds(ctx.item)
+        for step in reaction.steps(held):
+            getattr(self, f"_{step}")(ctx)
+
+    # -- the steps ---------------------------------------------------------------------
+
+    def _not_found(self, ctx: _Context) -> None:
+        self.kb.tell("not_found", ctx.item, ctx.place)
+
+    def _occludes(self, ctx: _Context) -> None:
+        for blocker in ctx.outcome.objects if ctx.outcome else ():
+            if blocker != ctx.item:
+                self.kb.tell("occludes", blocker, ctx.item)
+
+    def _unreachable_from(self, ctx: _Context) -> None:
+        self.kb.tell("unreachable_from", ctx.item, ctx.place)
+
+    def _forget_pose(self, ctx: _Context) -> None:
+        if not self._holds(ctx.item):
+            self.kb.forget_pose(ctx.item)
+
+    def _forget_base_near(self, ctx: _Context) -> None:
+        for answer in self.kb.ask(BASE_NEAR, ctx.robot, "I"):
+            self.kb.retract(BASE_NEAR, ctx.robot, answer["I"])
+
+    def _no_release(self, ctx: _Context) -> None:
+        """Still in the hand: not from here onto there; the next plan sets it down elsewhere."""
+        self.kb.tell(NO_RELEASE, self.base_target(ctx.robot), ctx.place)
+
+    def _moved_for_hidden(self, ctx: _Context) -> None:
+        """A pick that cannot work of an item moved to look behind it counts as tried."""
+        self._tried(ctx.item, [a["T"] for a in self.kb.ask("may_hide", ctx.item, "T")])
+
+    def _moved_for_beneficiary(self, ctx: _Context) -> None:
+        """A failed move aside for a not-found item counts as tried: the next plan tries another."""
+        self._tried(ctx.item, [ctx.beneficiary])
+
+    def _tried(self, item: str, hidden: list[str]) -> None:
+        for target in hidden:
+            if target != item and not self.kb.ask("located", target) and self.kb.ask("not_found", target, "F"):
+                self.kb.tell(MOVED_FOR, item, target)
+
+    def _base_blocked(self, ctx: _Context) -> None:
+        """BASE_BLOCKED on the target driven to: once more unchanged (base slip), then from the
+        other target of the pair item / furniture front, then never again."""
+        robot, target = ctx.robot, ctx.target
+        self._base_failures[target] = self._base_failures.get(target, 0) + 1
+        if self._base_failures[target] < BASE_BLOCKED_TRIES:
+            return
+        detoured = [t for t, alt in self._detour.items() if alt == target]
+        if detoured:  # the detour is blocked too
+            for symbolic in detoured:
+                self.kb.tell(BASE_BLOCKED, robot, symbolic)
+                self._detour.pop(symbolic)
+            self.kb.tell(BASE_BLOCKED, robot, target)
+            return
+        alternative = self._alternative_target(target, ctx.wanted)
+        if alternative and self._base_failures.get(alternative, 0) < BASE_BLOCKED_TRIES:
+            self._detour[target] = alternative
+        else:
+            self.kb.tell(BASE_BLOCKED, robot, target)
+
+    def _detour_unreachable(self, ctx: _Context) -> None:
+        if self._detoured:  # the detour does not reach either
+            self.kb.tell(BASE_BLOCKED, ctx.robot, self._detoured)
+            self._detour.pop(self._detoured, None)
+
+    def _base_near(self, ctx: _Context) -> None:
+        """Keep the told base_near(robot, item) fact in step with the base."""
+        self._forget_base_near(ctx)
+        if ctx.target in set(self.kb.individuals(cls="Item")):
+            self.kb.tell(BASE_NEAR, ctx.robot, ctx.target)
+
+    def _released(self, ctx: _Context) -> None:
+        """A released item stands where the geometry says: told occlusions by it are stale,
+        and so are the failed releases of the hand (they were about the held item)."""
+        for name, args in (("occludes", (ctx.item, "T")), (NO_RELEASE, ("T", "F"))):
+            try:
+                self.kb.retract(name, *args)
+            except Exception:  # nothing told: the occlusion was computed from geometry
+                pass
+
+    def _uncovered(self, ctx: _Context) -> None:
+        """The item was moved aside while the beneficiary is not found at the place: it may be
+        visible now, so not_found is stale (look again); each item is moved once per beneficiary."""
+        hidden, place = ctx.beneficiary, ctx.place
+        if self.kb.ask("located", hidden) or not self.kb.ask("not_found", hidden, place):
+            return
+        self.kb.tell(MOVED_FOR, ctx.item, hidden)
+        self.kb.retract("not_found", hidden, place)
+
+    # -- KB views ----------------------------------------------------------------------
+
+    def base_target(self, robot: str) -> str:
+        """The symbolic base target the robot stands at: close to an item, or a furniture front."""
+        near = [a["I"] for a in self.kb.ask(BASE_NEAR, robot, "I")]
+        if near:
+            return near[0]
+        at = sorted(a["F"] for a in self.kb.ask("robot_at", robot, "F"))
+        return at[0] if at else f"{robot}_start"
+
+    def _alternative_target(self, target: str, wanted: str | None) -> str | None:
+        """An item's furniture front, or a furniture's located item (the goal's item first)."""
+        places = set(self.kb.individuals(cls="Furniture"))
+        located = {a["I"] for a in self.kb.ask("located", "I")}
+        if target not in places:
+            on = sorted(a["F"] for a in self.kb.ask("on_physical", target, "F") if a["F"] in places)
+            return on[0] if on else None
+        items = sorted((a["I"] for a in self.kb.ask("on_physical", "I", target) if a["I"] in located),
+                       key=lambda i: (i != wanted, i))
+        return items[0] if items else None
+
+    def _holds(self, item: str) -> bool:
+        return bool(self.kb.ask("grasped_by", item, "H"))
