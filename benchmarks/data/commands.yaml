@@ -1,6 +1,6 @@
 # Labelled spoken commands for benchmarks/commands.py (issue 15).
 #
-# category: what a person means, by the thesis's four task categories (seeds/000, chapter 3):
+# category: what a person means, by the thesis's four task categories (the Test Action Bank thesis, chapter 3):
 #   pass (bring/hand an object to the user), move (help the user move an object, or move
 #   one somewhere), feed (help the user eat or drink), support (support the user by the
 #   arm: stand, sit, walk), or unclassified (no meaningful verb, not a task of the four,

@@ -1,4 +1,4 @@
-# The Test Action Bank of the thesis (seeds/000_56da4b5ac2cdd49c.txt, chapter 4).
+# The Test Action Bank of the Test Action Bank thesis (chapter 4).
 #
 # categories: Figure 4.13 (TaskID, TaskNm, verb) plus the prefix of the task indices of
 #   each tree (Figures 4.14-4.17: 2.1 support, 2.2 pass, 2.3 move, 2.4 feed).

@@ -1,4 +1,4 @@
-# Table 3.1 of the thesis (seeds/000_56da4b5ac2cdd49c.txt, section 3.2.2): each verb's
+# Table 3.1 of the Test Action Bank thesis (section 3.2.2): each verb's
 # collocation feature vector over the 12 nouns of eq. 3.1 (1 = the verb collocates with
 # the noun: "move the bed", "pass me a cup"). The classifier compares a command's verb
 # vector with the vectors of the four category keywords by cosine similarity (eq. 3.2).

@@ -1,5 +1,5 @@
 """The Test Action Bank on a real SQLite file: the thesis's trees, test actions and retrievals
-(seeds/000, chapter 4), taught tasks, bad input, injection text and corrupt files."""
+(the Test Action Bank thesis, chapter 4), taught tasks, bad input, injection text and corrupt files."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
-"""The verb-based task classifier against the thesis (seeds/000_56da4b5ac2cdd49c.txt,
-chapters 3 and 5): Table 3.1, the similarities of Figure 3.6, the category of each of its
+"""The verb-based task classifier against the Test Action Bank thesis (chapters 3
+and 5): Table 3.1, the similarities of Figure 3.6, the category of each of its
 example commands, the WordNet mapping of verbs the table lacks, and bad input.
 
 Real Link Grammar (Debian link-grammar) and real WordNet (Debian wordnet-base) throughout.
