@@ -31,7 +31,7 @@ serve: setup
 	$(VENV)/bin/knowplan serve grocery --hand-over
 
 # the side-by-side motion benchmark's peer (pybullet-planning) is the optional `peers` extra;
-# benchmarks/_*.py are helper modules, not benchmarks
+# benchmarks/*.py are scripts; the code they share with the tests is the evaluation package
 PEERS  := $(VENV)/.peers-installed
 
 $(PEERS): $(STAMP)

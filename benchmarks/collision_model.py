@@ -20,17 +20,13 @@ import argparse
 import functools
 import json
 import statistics
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from benchmarks.motion import World, front_items, park_in_front, side_grasp  # noqa: E402
-from motion import CollisionChecker, InverseKinematics  # noqa: E402
-from motion.spheres.checker import SphereChecker  # noqa: E402
+from evaluation.motion.world import World, front_items, park_in_front, side_grasp
+from motion import CollisionChecker, InverseKinematics
+from motion.spheres.checker import SphereChecker
 
 
 def samples(world: World, exact: CollisionChecker, count: int, seed: int = 13) -> np.ndarray:

@@ -5,8 +5,9 @@ written phrasings, synonyms, polite forms, commands without a verb, distractors)
 classifier's accuracy per category and overall, the grounding accuracy on a KB built from
 ``domains/scenes/grocery.yaml`` (the class of the best candidates, or "ambiguous" / "unknown"),
 and the classification latency (median / p95 over every command, after one warm-up call that
-loads the parser's dictionary and WordNet). ``retrieval_ms`` comes from
-``benchmarks/tab_retrieval.py`` (the Test Action Bank's backward retrieval) when that file exists.
+loads the parser's dictionary and WordNet). ``retrieval_ms`` is the Test Action Bank's
+backward retrieval, measured as ``benchmarks/tab_retrieval.py`` measures it
+(``evaluation/tab_retrieval.py``).
 
     python benchmarks/commands.py            # table, and every miss
     python benchmarks/commands.py --json     # one JSON object
@@ -15,21 +16,18 @@ loads the parser's dictionary and WordNet). ``retrieval_ms`` comes from
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import json
 import statistics
-import sys
 import time
 from collections import Counter
 from pathlib import Path
 
 import yaml
 
+from evaluation.tab_retrieval import retrieval_ms
+from tab import CommandError, classify, ground
+
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
-
-from tab import CommandError, classify, ground  # noqa: E402
-
 COMMANDS = HERE / "data" / "commands.yaml"
 REPEATS = 5  # each command is classified this many times for the latency figures
 
@@ -63,16 +61,6 @@ def grounded_as(grounding) -> str:
 def p95(values: list[float]) -> float:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, int(round(0.95 * (len(ordered) - 1))))]
-
-
-def retrieval_figures():
-    path = HERE / "tab_retrieval.py"
-    if not path.is_file():
-        return None
-    spec = importlib.util.spec_from_file_location("tab_retrieval", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.retrieval_ms()
 
 
 def run(commands: list[dict], kb) -> dict:
@@ -125,7 +113,7 @@ def main() -> None:
         figures = run(load_commands(args.commands), kb)
     finally:
         kb.close()
-    figures["retrieval_ms"] = retrieval_figures()
+    figures["retrieval_ms"] = retrieval_ms()
     if args.json:
         print(json.dumps({k: figures[k] for k in ("accuracy", "per_category", "grounding_accuracy", "classify_ms",
                                                   "retrieval_ms", "commands", "grounded_commands")}))

@@ -22,17 +22,14 @@ import resource
 import statistics
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from knowplan.engine import Engine  # noqa: E402
-from knowplan.report import COMPONENTS  # noqa: E402
-from sim import load_scene  # noqa: E402
-from tmi.grasps import GripperModel  # noqa: E402
+from knowplan.engine import Engine
+from knowplan.report import COMPONENTS
+from sim import load_scene
+from tmi.grasps import GripperModel
 
 FAULTS = {"pose_noise_m": 0.01, "grasp_slip_probability": 0.1, "base_slip_max_m": 0.05}
 DISPLAY, COUNTER = "display_1", "counter_1"

@@ -23,14 +23,11 @@ import statistics
 import sys
 import time
 import traceback
-from pathlib import Path
 
 from tqdm import tqdm
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from knowplan.engine import Engine  # noqa: E402
-from sim.generate import CAUSES, SITUATIONS, generate_store, generate_tabletop  # noqa: E402
+from knowplan.engine import Engine
+from sim.generate import CAUSES, SITUATIONS, generate_store, generate_tabletop
 
 #: words a report's goal reason or failure message uses for each cause
 CAUSE_WORDS = {"NO_GRASP": ("no_grasp", "too wide", "no side grasp fits", "does not fit the opening"),

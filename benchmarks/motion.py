@@ -1,14 +1,14 @@
 """Side-by-side arm motion benchmark on grocery.yaml (issue 13 item 4; the paper's footnote 4).
 
 The mobile Panda stands parked in front of the scene's display shelf. Three query sets
-(``benchmarks/_motion_queries.py``): *front* (ready -> pregrasp -> grasp of each front-row
+(``evaluation/motion/queries.py``): *front* (ready -> pregrasp -> grasp of each front-row
 item), *deep* (the same for each back-row item, its front item taken away) and *cross*
 (pregrasp -> pregrasp between boards). Start and goal configurations are solved once
 (seeded) and given to every planner: each registered knowplan planner (``planner_names()``,
 through ``ArmMotionPlanner``) and the peer, pybullet-planning's ``plan_joint_motion``
-(birrt + smoothing, ``benchmarks/_motion_peer.py``) on the same PyBullet bodies, obstacles
+(birrt + smoothing, ``evaluation/motion/peer.py``) on the same PyBullet bodies, obstacles
 and seeds. Every returned path, of every planner, is re-checked by one judge
-(``benchmarks/_motion_validate.py``: 0.005 rad steps, whole body and self-collision pairs,
+(``evaluation/motion/judge.py``: 0.005 rad steps, whole body and self-collision pairs,
 ``getClosestPoints`` at distance 0).
 
 Limits: our planners stop on a budget of validity checks per planner call
@@ -38,74 +38,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
-import statistics
 import sys
-import zlib
-from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from benchmarks._motion_peer import DEFAULT_PEER_MAX_TIME_S, PEER_NAME, PeerPlanner, peer_status, peer_version  # noqa: E402
-from benchmarks._motion_queries import QUERY_SETS, build_queries  # noqa: E402
-from benchmarks._motion_validate import PathJudge, path_length_rad  # noqa: E402
-from benchmarks._motion_world import World, display_shelf, front_items, park_in_front, side_grasp  # noqa: E402,F401
-from motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker, planner_names  # noqa: E402
-from motion.arm.planner import COLLISION_MODELS, DEFAULT_COLLISION_MODEL  # noqa: E402
-
-SUMMARY_FIELDS = ("success_validated", "success_claimed", "median_s", "p95_s", "path_rad", "checks_per_s")
-
-
-@dataclass
-class Outcome:
-    """One query planned once: did every segment return a path, did the judge pass them all."""
-
-    key: str  # "query name #rep"
-    claimed: bool
-    validated: bool
-    seconds: float
-    checks: int
-    length_rad: float
-
-
-def query_seed(name: str, rep: int) -> int:
-    return 1000 * rep + zlib.crc32(name.encode()) % 997
-
-
-def _p95(values):
-    ordered = sorted(values)
-    return ordered[min(len(ordered) - 1, math.ceil(0.95 * len(ordered)) - 1)]
-
-
-def summary(outcomes: list[Outcome]) -> dict:
-    """The per-(planner, set) figures; ``path_rad`` is None when no path validated."""
-    if not outcomes:
-        return {key: None for key in SUMMARY_FIELDS} | {"queries": 0}
-    seconds = [o.seconds for o in outcomes]
-    checks = [o.checks for o in outcomes]
-    lengths = [o.length_rad for o in outcomes if o.validated]
-    return {
-        "success_validated": sum(o.validated for o in outcomes) / len(outcomes),
-        "success_claimed": sum(o.claimed for o in outcomes) / len(outcomes),
-        "median_s": statistics.median(seconds),
-        "p95_s": _p95(seconds),
-        "path_rad": statistics.median(lengths) if lengths else None,
-        "checks_per_s": sum(checks) / sum(seconds) if sum(seconds) else 0.0,
-        "queries": len(outcomes),
-        "median_checks": statistics.median(checks),
-        "p95_checks": _p95(checks),
-        "not_validated": [o.key for o in outcomes if not o.validated],
-    }
-
-
-def path_ratio(ours: list[Outcome], peer: list[Outcome]) -> float | None:
-    """Median of our path length over the peer's, over the queries (and seeds) both got validated."""
-    theirs = {o.key: o.length_rad for o in peer if o.validated and o.length_rad > 0}
-    ratios = [o.length_rad / theirs[o.key] for o in ours if o.validated and o.key in theirs]
-    return statistics.median(ratios) if ratios else None
+from evaluation.motion.judge import PathJudge, path_length_rad
+from evaluation.motion.outcomes import Outcome, path_ratio, query_seed, summary
+from evaluation.motion.peer import DEFAULT_PEER_MAX_TIME_S, PEER_NAME, PeerPlanner, peer_status, peer_version
+from evaluation.motion.queries import QUERY_SETS, build_queries
+from evaluation.motion.world import World, display_shelf, front_items, park_in_front
+from motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker, planner_names
+from motion.arm.planner import COLLISION_MODELS, DEFAULT_COLLISION_MODEL
 
 
 def run_query(plan_segment, query, rep: int, judge: PathJudge) -> Outcome:

@@ -1,12 +1,12 @@
-"""Bad inputs (issue 12): the table of ``tests/robustness/bad_inputs.py``, and big scenes.
+"""Bad inputs (issue 12): the table of ``evaluation/robustness/bad_inputs.py``, and big scenes.
 
-Runs every case in child processes under time-outs (``tests/robustness/isolated.py``) and
+Runs every case in child processes under time-outs (``evaluation/robustness/isolated.py``) and
 counts the outcomes: ``named_error`` (a ``KnowplanError`` subclass, or the CLI's one line),
 ``ok`` (a legitimate input answered correctly), ``raw_exception``, ``hang``, ``crash`` and
 ``wrong_answer``; ``as_expected`` counts the cases whose error type and message fragment are
 the expected ones. Then times ``load_scene`` on generated scenes of 1,000 and 10,000 items.
 
-    PYTHONPATH=$PWD .venv/bin/python benchmarks/robustness.py [--jobs 2] [--json] [--no-cases]
+    .venv/bin/python benchmarks/robustness.py [--jobs 2] [--json] [--no-cases]
 """
 
 from __future__ import annotations
@@ -14,20 +14,16 @@ from __future__ import annotations
 import argparse
 import collections
 import json
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(REPO_ROOT), str(REPO_ROOT / "tests" / "robustness")]
+import yaml
 
-import yaml  # noqa: E402
-
-from bad_inputs import CASES  # noqa: E402
-from isolated import problem_of, run_cases  # noqa: E402
-from sim.generate.big import many_item_scene  # noqa: E402
-from sim.scene import load_scene  # noqa: E402
+from evaluation.robustness.bad_inputs import CASES
+from evaluation.robustness.isolated import problem_of, run_cases
+from sim.generate.big import many_item_scene
+from sim.scene import load_scene
 
 OUTCOMES = ("named_error", "ok", "raw_exception", "hang", "crash", "wrong_answer")
 SCENE_SIZES = (1_000, 10_000)

@@ -15,13 +15,10 @@ import json
 import multiprocessing as mp
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from planners.task import SymbolicState, TaskPlanner  # noqa: E402
+from planners.task import SymbolicState, TaskPlanner
 
 SIZES = (10, 30, 100, 300)
 ENGINES = ("fast-downward", "pyperplan")

@@ -1,4 +1,6 @@
-"""The judge of ``benchmarks/motion.py``: one validator for every returned path, from every planner.
+"""The path judge: one validator for every returned arm path, from every planner.
+
+The oracle of ``benchmarks/motion.py`` and of the motion tests.
 
 It trusts no certificate and shares no code with the planners (``motion``): each
 edge of a path is cut into states no more than ``step_rad`` apart in any joint, and at every

@@ -1,4 +1,4 @@
-"""The peer of ``benchmarks/motion.py``: pybullet-planning's ``plan_joint_motion`` (birrt + smoothing).
+"""The peer planner of the arm-motion benchmark: pybullet-planning's ``plan_joint_motion`` (birrt + smoothing).
 
 caelan's pybullet-planning (PyPI ``pybullet-planning``, the optional ``peers`` extra that
 ``make bench`` installs) plans in the same process on the same PyBullet bodies. What its

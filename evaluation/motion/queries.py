@@ -1,4 +1,4 @@
-"""The query sets of ``benchmarks/motion.py``: front, deep and cross, on the scene's display shelf.
+"""The arm-motion query sets: front, deep and cross, on the scene's display shelf.
 
 A query is a short sequence of straight-to-plan segments (start, goal, obstacle bodies);
 it succeeds when every segment does. Goals come from IK of side grasps at the items' true
@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from benchmarks._motion_world import back_items, front_items, side_grasp
+from evaluation.motion.world import back_items, front_items, side_grasp
 from motion import CollisionChecker, InverseKinematics
 from motion.arm.ik import NEAR_RAD
 

@@ -1,10 +1,9 @@
-"""The world of the motion benchmarks: grocery.yaml in PyBullet, the base parked at the display.
+"""The world of the arm-motion benchmarks and tests: grocery.yaml in PyBullet, the base parked at the display.
 
 Everything about the world is read from the scene: the shelf is the furniture with the
 ``display`` role, its front row the items with the largest front offset on each board, its
-back row the items standing behind a front item on the same board. A helper module of
-``benchmarks/motion.py`` and ``benchmarks/collision_model.py`` (the leading ``_`` keeps it
-out of ``knowplan bench`` and ``make bench``).
+back row the items standing behind a front item on the same board. Used by
+``benchmarks/motion.py``, ``benchmarks/collision_model.py`` and the motion tests.
 """
 
 from __future__ import annotations

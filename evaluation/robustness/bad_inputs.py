@@ -1,4 +1,4 @@
-"""The table of bad inputs (issue 12): what a hostile or careless user gives knowplan.
+"""The table of bad inputs: what a hostile or careless user gives knowplan, and the error each must get.
 
 Each case is Python code run in a child process (``worker.py``) with its group's setup, or
 ``knowplan`` command-line arguments (group ``cli``). ``expect`` is the error class the input
@@ -317,7 +317,7 @@ CLI = [
     _cli("cli_mode_unknown", ("plan", "grocery", GOAL, "--mode", "fast"), "usage", "mode"),
 ]
 
-# Spoken commands and the Test Action Bank (issue 15): nothing of the text reaches SQL or Prolog.
+# Spoken commands and the Test Action Bank: nothing of the text reaches SQL or Prolog.
 _BANK = "from tab.bank import TestActionBank\n"
 INJECTION = "'); DROP TABLE tasks; --"
 COMMANDS = [

@@ -1,8 +1,9 @@
 """Run bad-input cases in child processes, so a hang or a crash is a result, not a stuck CI.
 
-Cases of one *group* share a child (``worker.py GROUP``): it builds the group's setup once
-(an Engine, a scratch folder, ...), then runs the cases it is given one by one and writes
-one JSON line per case. The parent waits for each line with a per-case time-out:
+Cases of one *group* share a child (``python -m evaluation.robustness.worker GROUP``): it
+builds the group's setup once (an Engine, a scratch folder, ...), then runs the cases it is
+given one by one and writes one JSON line per case. The parent waits for each line with a
+per-case time-out:
 
 - no line in time: the case is a ``hang``; the child is killed, the rest of the group runs
   in a fresh child;
@@ -11,7 +12,7 @@ one JSON line per case. The parent waits for each line with a per-case time-out:
   (any other exception), ``ok`` (no error; the case's check passed) or ``wrong_answer``.
 
 CLI cases (group ``cli``) run the ``knowplan`` command itself, one process each.
-``benchmarks/robustness.py`` and ``tests/robustness/test_bad_inputs.py`` both run this table.
+``benchmarks/robustness.py`` and ``tests/robustness/test_bad_inputs.py`` both run the table this way.
 """
 
 from __future__ import annotations
@@ -26,11 +27,10 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from bad_inputs import CASES, Case
+from evaluation.robustness.bad_inputs import CASES, Case
 
-HERE = Path(__file__).resolve().parent
-REPO_ROOT = HERE.parents[1]
-WORKER = HERE / "worker.py"
+REPO_ROOT = Path(__file__).resolve().parents[2]
+WORKER = "evaluation.robustness.worker"
 MAX_MESSAGE_CHARS = 5000  # a sane message: values are cut (core.errors.shown), problems capped
 CASE_TIMEOUT_S = 60.0  # a safety net per case (the slowest builds an Engine: ~10 s)
 SETUP_TIMEOUT_S = 120.0  # building a group's setup (an Engine) before the first case
@@ -80,8 +80,10 @@ def _run_batch(batch: list[Case], scratch: Path, timeout_s: float) -> list[Resul
 
 
 def _child_env() -> dict[str, str]:
+    """The parent's environment, with this checkout first on the child's path (the child runs
+    in a scratch folder, and must import the same code as the parent)."""
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(REPO_ROOT), str(HERE), env.get("PYTHONPATH", "")])
+    env["PYTHONPATH"] = os.pathsep.join([str(REPO_ROOT), env.get("PYTHONPATH", "")])
     env["PYTHONHASHSEED"] = "0"
     return env
 
@@ -89,7 +91,7 @@ def _child_env() -> dict[str, str]:
 def _run_in_child(cases: list[Case], scratch: Path, timeout_s: float) -> list[Result]:
     """One child for as many of ``cases`` as it gets through; stops at the first hang or crash."""
     folder = Path(tempfile.mkdtemp(prefix=cases[0].group + "_", dir=scratch))
-    child = subprocess.Popen([sys.executable, str(WORKER), cases[0].group, str(folder), *[c.id for c in cases]],
+    child = subprocess.Popen([sys.executable, "-m", WORKER, cases[0].group, str(folder), *[c.id for c in cases]],
                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, cwd=folder, env=_child_env(),
                              text=True)
     results: list[Result] = []
@@ -125,7 +127,7 @@ def _next_line(child: subprocess.Popen, selector: selectors.BaseSelector, timeou
 def _run_cli(case: Case, scratch: Path, timeout_s: float) -> Result:
     """``knowplan ARGS``: must exit 2 with one line ``knowplan: Error: message`` (no traceback)."""
     folder = Path(tempfile.mkdtemp(prefix="cli_", dir=scratch))
-    from worker import prepare_files  # the same scratch files as the Python cases
+    from evaluation.robustness.worker import prepare_files  # the same scratch files as the Python cases
 
     argv = [arg.format(**prepare_files(folder)) for arg in case.argv]
     try:

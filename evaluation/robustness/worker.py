@@ -1,4 +1,4 @@
-"""Child process of ``isolated.py``: ``worker.py GROUP FOLDER CASE_ID...``.
+"""The child process of ``isolated.py``: ``python -m evaluation.robustness.worker GROUP FOLDER CASE_ID...``.
 
 Builds the group's setup once, runs each case's code and prints one JSON line per case
 (``isolated.Result`` fields). Warnings are not errors: a report that loads with skipped
@@ -16,7 +16,7 @@ from typing import Any
 
 import yaml
 
-from bad_inputs import CASES_BY_ID
+from evaluation.robustness.bad_inputs import CASES_BY_ID
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 MESSAGE_CHARS = 20_000  # what the parent receives of a message (the test checks the real length)

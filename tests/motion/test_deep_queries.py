@@ -8,10 +8,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from benchmarks._motion_queries import GoalSolver, Segment, _without, nearest_pair
-from benchmarks._motion_validate import PathJudge
-from benchmarks._motion_world import World, back_items, park_in_front
-from benchmarks.motion import query_seed
+from evaluation.motion.judge import PathJudge
+from evaluation.motion.outcomes import query_seed
+from evaluation.motion.queries import GoalSolver, Segment, _without, nearest_pair
+from evaluation.motion.world import World, back_items, park_in_front
 from motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker
 from motion.arm.ik import NEAR_RAD
 
@@ -21,7 +21,7 @@ REPS = 3  # the benchmark's seeds (benchmarks/motion.py --reps 3)
 @pytest.fixture(scope="module")
 def deep():
     """The world and, per back-row item with IK, (name, ready -> pregrasp, pregrasp -> grasp),
-    built as ``benchmarks/_motion_queries.build_queries`` builds them."""
+    built as ``evaluation.motion.queries.build_queries`` builds them."""
     world = World()
     try:
         robot = world.robot

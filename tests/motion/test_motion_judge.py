@@ -1,4 +1,4 @@
-"""The benchmark's judge (benchmarks/_motion_validate.py) catches an edge that grazes a board
+"""The benchmark's judge (evaluation/motion/judge.py) catches an edge that grazes a board
 between its free endpoints, and passes a free edge."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from benchmarks._motion_validate import PathJudge, path_length_rad
+from evaluation.motion.judge import PathJudge, path_length_rad
 
 PENETRATION_M = 0.002
 SWING_RAD = 0.3  # joint 0 swings the hand along an arc: only its middle reaches the board

@@ -1,5 +1,5 @@
 """The motion benchmark's query sets come from the scene (nothing by id), and its summary
-counts what the judge passed (benchmarks/_motion_queries.py, benchmarks/motion.py)."""
+counts what the judge passed (evaluation/motion/queries.py, evaluation/motion/outcomes.py)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import sim
-from benchmarks._motion_queries import cross_queries
-from benchmarks._motion_world import back_items, display_shelf, front_items
-from benchmarks.motion import Outcome, path_ratio, summary
+from evaluation.motion.outcomes import Outcome, path_ratio, summary
+from evaluation.motion.queries import cross_queries
+from evaluation.motion.world import back_items, display_shelf, front_items
 
 
 @pytest.fixture(scope="module")

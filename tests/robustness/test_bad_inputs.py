@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import pytest
 
-from bad_inputs import CASES, Case
-from isolated import problem_of, run_cases
+from evaluation.robustness.bad_inputs import CASES, Case
+from evaluation.robustness.isolated import problem_of, run_cases
 
 
 @pytest.fixture(scope="module")
