@@ -1,6 +1,6 @@
 """Validity-check cost of the sphere model against the exact PyBullet checker (issue 13, item 3).
 
-grocery.yaml, the mobile Panda parked in front of display_1 (as benchmarks/motion.py parks
+grocery.yaml, the mobile Panda parked in front of display_1 (as benchmarks/arm_motion.py parks
 it), the whole scene as obstacles. Configurations: half uniform in the joint limits, half
 around side pregrasps of the display's front items (seeded). Printed per model: the median
 and mean microseconds of one ``is_valid`` call (the sphere model's includes its PyBullet

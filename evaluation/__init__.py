@@ -1,7 +1,7 @@
 """Code the benchmarks (``benchmarks/*.py``) and the tests share, so neither imports the other.
 
 - ``evaluation.motion``: the arm-motion world, query sets, peer planner, path judge and
-  per-query outcomes of ``benchmarks/motion.py`` and ``benchmarks/collision_model.py``; the
+  per-query outcomes of ``benchmarks/arm_motion.py`` and ``benchmarks/collision_model.py``; the
   judge is the oracle of ``tests/motion``.
 - ``evaluation.robustness``: the table of bad inputs and the runner that plays each in a
   child process, for ``benchmarks/robustness.py`` and ``tests/robustness``.

@@ -1,6 +1,6 @@
 """The path judge: one validator for every returned arm path, from every planner.
 
-The oracle of ``benchmarks/motion.py`` and of the motion tests.
+The oracle of ``benchmarks/arm_motion.py`` and of the motion tests.
 
 It trusts no certificate and shares no code with the planners (``motion``): each
 edge of a path is cut into states no more than ``step_rad`` apart in any joint, and at every

@@ -2,7 +2,7 @@
 
 A query's ``Outcome`` says whether every segment returned a path (claimed) and whether the
 judge passed them all (validated); ``summary`` turns a list of them into the per-(planner,
-set) figures of ``benchmarks/motion.py``; ``path_ratio`` compares two planners' lengths on
+set) figures of ``benchmarks/arm_motion.py``; ``path_ratio`` compares two planners' lengths on
 the queries both got validated. ``query_seed`` is the seed every planner gets for a query's
 repetition, so a query is reproduced from its name and repetition.
 """

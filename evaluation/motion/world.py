@@ -3,7 +3,7 @@
 Everything about the world is read from the scene: the shelf is the furniture with the
 ``display`` role, its front row the items with the largest front offset on each board, its
 back row the items standing behind a front item on the same board. Used by
-``benchmarks/motion.py``, ``benchmarks/collision_model.py`` and the motion tests.
+``benchmarks/arm_motion.py``, ``benchmarks/collision_model.py`` and the motion tests.
 """
 
 from __future__ import annotations

@@ -15,7 +15,7 @@ from evaluation.motion.world import World, back_items, park_in_front
 from motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker
 from motion.arm.ik import NEAR_RAD
 
-REPS = 3  # the benchmark's seeds (benchmarks/motion.py --reps 3)
+REPS = 3  # the benchmark's seeds (benchmarks/arm_motion.py --reps 3)
 
 
 @pytest.fixture(scope="module")

@@ -29,9 +29,12 @@ By default each of our queries first checks the straight joint-space segment
 (certification stays exact). Without the ``peers`` extra installed the peer's rows are left
 out and the output says so.
 
-    python benchmarks/motion.py [--reps 3] [--json] [--plot FILE] [--no-direct] [--max-checks N]
+    python benchmarks/arm_motion.py [--reps 3] [--json] [--plot FILE] [--no-direct] [--max-checks N]
         [--collision-model spheres|exact] [--planners RRTConnect,PRM] [--sets front,deep,cross]
         [--cross N] [--peer-max-time-s S] [--no-peer]
+
+(Not named ``motion.py``: a script's own folder comes first on ``sys.path``, so that name
+would hide the ``motion`` package from every script in ``benchmarks/``.)
 """
 
 from __future__ import annotations
