@@ -1,6 +1,6 @@
 """Validity-check cost of the sphere model against the exact PyBullet checker (issue 13, item 3).
 
-grocery.yaml, the mobile Panda parked in front of display_1 (as benchmarks/motion.py parks
+grocery.yaml, the mobile Panda parked in front of display_1 (as benchmarks/arm_motion.py parks
 it), the whole scene as obstacles. Configurations: half uniform in the joint limits, half
 around side pregrasps of the display's front items (seeded). Printed per model: the median
 and mean microseconds of one ``is_valid`` call (the sphere model's includes its PyBullet
@@ -20,17 +20,13 @@ import argparse
 import functools
 import json
 import statistics
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from benchmarks.motion import World, front_items, park_in_front, side_grasp  # noqa: E402
-from motion import CollisionChecker, InverseKinematics  # noqa: E402
-from motion.spheres.checker import SphereChecker  # noqa: E402
+from evaluation.motion.world import World, front_items, park_in_front, side_grasp
+from motion import CollisionChecker, InverseKinematics
+from motion.spheres.checker import SphereChecker
 
 
 def samples(world: World, exact: CollisionChecker, count: int, seed: int = 13) -> np.ndarray:
