@@ -1,4 +1,4 @@
-"""Side-by-side arm motion benchmark on grocery.yaml (issue 13 item 4; the paper's footnote 4).
+"""Side-by-side arm motion benchmark on grocery.yaml (the paper's footnote 4).
 
 The mobile Panda stands parked in front of the scene's display shelf. Three query sets
 (``evaluation/motion/queries.py``): *front* (ready -> pregrasp -> grasp of each front-row

@@ -1,4 +1,4 @@
-"""Validity-check cost of the sphere model against the exact PyBullet checker (issue 13, item 3).
+"""Validity-check cost of the sphere model against the exact PyBullet checker.
 
 grocery.yaml, the mobile Panda parked in front of display_1 (as benchmarks/arm_motion.py parks
 it), the whole scene as obstacles. Configurations: half uniform in the joint limits, half

@@ -1,4 +1,4 @@
-"""Spoken commands to task categories and grounded items (issue 15).
+"""Spoken commands to task categories and grounded items.
 
 Over the labelled commands of ``benchmarks/data/commands.yaml`` (the thesis's examples and
 written phrasings, synonyms, polite forms, commands without a verb, distractors): the

@@ -1,4 +1,4 @@
-"""End-to-end fulfillment with faults on (issue 6): 50 seeded episodes of a random order.
+"""End-to-end fulfillment with faults on: 50 seeded episodes of a random order.
 
 Each episode builds the grocery store anew from its seed, orders one item from the
 display to the counter (one target in three is an occluded one; only items the gripper

@@ -1,4 +1,4 @@
-"""Orders on generated worlds nobody tuned for (issue 11): N seeded stores (or tabletops).
+"""Orders on generated worlds nobody tuned for: N seeded stores (or tabletops).
 
 Each world comes from ``sim.generate`` with its orders' ground truth (situation,
 achievable, cause). Every order runs in a fresh ``Engine(scene, seed=world_seed)`` as

@@ -1,4 +1,4 @@
-"""Bad inputs (issue 12): the table of ``evaluation/robustness/bad_inputs.py``, and big scenes.
+"""Bad inputs: the table of ``evaluation/robustness/bad_inputs.py``, and big scenes.
 
 Runs every case in child processes under time-outs (``evaluation/robustness/isolated.py``) and
 counts the outcomes: ``named_error`` (a ``KnowplanError`` subclass, or the CLI's one line),

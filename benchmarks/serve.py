@@ -1,4 +1,4 @@
-"""The web front end under load (issue 14): 20 orders from 4 concurrent clients.
+"""The web front end under load: 20 orders from 4 concurrent clients.
 
 Starts ``knowplan serve`` (a child process, speech on) on a free port with a fresh data
 folder. One listener follows ``GET /events`` and fetches each announced sentence, as the

@@ -6,7 +6,7 @@ The thesis's TAB (``init=True``) in a temporary SQLite file is grown with genera
 tasks in the "pass" tree (random recursive forests under random existing tasks, seeded), each
 with a clue word of its own; at each size the median milliseconds of ``retrieve`` over the
 same mix of queries (generated clues of random taught tasks and the thesis's "hamburger") is
-printed (``evaluation/tab_retrieval.py``). Target: <= 5 ms at 100,000 tasks (issue 15).
+printed (``evaluation/tab_retrieval.py``). Target: <= 5 ms at 100,000 tasks.
 """
 
 from __future__ import annotations

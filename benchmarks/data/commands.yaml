@@ -1,4 +1,4 @@
-# Labelled spoken commands for benchmarks/commands.py (issue 15).
+# Labelled spoken commands for benchmarks/commands.py.
 #
 # category: what a person means, by the thesis's four task categories (the Test Action Bank thesis, chapter 3):
 #   pass (bring/hand an object to the user), move (help the user move an object, or move

@@ -1,4 +1,4 @@
-"""A store nobody tuned for: renamed furniture, a declared class, two displays (issue 11)."""
+"""A store nobody tuned for: renamed furniture, a declared class, two displays."""
 
 from pathlib import Path
 

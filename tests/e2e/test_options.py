@@ -1,4 +1,4 @@
-"""Bad options and goals fail up front, naming the option and what was expected (issue 12).
+"""Bad options and goals fail up front, naming the option and what was expected.
 
 An Engine option is checked before the scene is even loaded: each case below passes a
 scene that does not exist, so getting the option's error (not a SceneError) shows the

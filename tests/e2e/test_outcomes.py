@@ -1,4 +1,4 @@
-"""Honest outcomes (issue 11): the requested goal decides the exit code, restocking the
+"""Honest outcomes: the requested goal decides the exit code, restocking the
 idle robot does afterwards is reported apart, and a run an error ends still ends its
 report with a summary record naming the error."""
 

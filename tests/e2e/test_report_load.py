@@ -1,4 +1,4 @@
-"""Report files read back (issue 12): every intact record of a damaged file is kept, bad
+"""Report files read back: every intact record of a damaged file is kept, bad
 lines are skipped and named, a file that is no report is a ReportError naming it; and a
 report that cannot be written fails before the run, or once, cleanly, in the middle."""
 

@@ -1,4 +1,4 @@
-"""A seeded run is reproducible (issue 10): every limit counts work, not seconds, and each
+"""A seeded run is reproducible: every limit counts work, not seconds, and each
 motion and IK query's seed comes from (episode seed, action index, try, query), so the
 same episode gives the same actions, causes and poses on an idle and on a busy machine.
 """

@@ -1,4 +1,4 @@
-"""Scene ids equal to PDDL names end to end (issue 11, item 5): the order is delivered."""
+"""Scene ids equal to PDDL names end to end: the order is delivered."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The world generators (issue 11): valid, reproducible scenes whose ground truth the
+"""The world generators: valid, reproducible scenes whose ground truth the
 simulator agrees with (PyBullet poses, the gripper, collision-free IK from the front)."""
 
 from __future__ import annotations

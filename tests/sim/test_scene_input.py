@@ -1,4 +1,4 @@
-"""Hostile and broken scene input (issue 12): every case is a SceneError naming the file, the
+"""Hostile and broken scene input: every case is a SceneError naming the file, the
 field and what was expected; never a raw exception, a hang or a message of megabytes."""
 
 import math

@@ -1,4 +1,4 @@
-"""Scene ids that equal PDDL names (issue 11, item 5): planning keeps working.
+"""Scene ids that equal PDDL names: planning keeps working.
 
 Objects are called like the domain's own types, predicates and actions and like PDDL
 keywords; the plans must name exactly those ids (``planners.symbols`` maps them to

@@ -1,4 +1,4 @@
-"""Scenario 2 end to end in PyBullet: an item not where it is believed (issue 6)."""
+"""Scenario 2 end to end in PyBullet: an item not where it is believed."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-# A store nobody tuned for (issue 11): no shipped id, a declared item class, two displays,
+# A store nobody tuned for: no shipped id, a declared item class, two displays,
 # roles from the scene and the ontology (the single Counter is the home).
 name: renamed_store
 description: >

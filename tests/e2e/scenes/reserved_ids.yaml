@@ -1,5 +1,5 @@
-# A small store whose items are called like the fulfillment domain's own names (issue 11,
-# item 5): `item` (a type), `on` (a predicate) and `movebase` (an action). Written for
+# A small store whose items are called like the fulfillment domain's own names:
+# `item` (a type), `on` (a predicate) and `movebase` (an action). Written for
 # tests/e2e/test_reserved_ids.py; geometry as in domains/scenes/grocery.yaml.
 # Format: domains/scenes/README.md.
 name: reserved_ids
