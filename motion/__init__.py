@@ -15,6 +15,7 @@ from motion.certify import CertifiedEdge, CertifiedPath, certify_edge, certify_p
 from motion.collision import Clearance, CollisionChecker, HeldObject
 from motion.arm.ik import InverseKinematics, IKReport, plan_to_pose
 from motion.arm.planning import ArmPlanning, IKAnswer
+from motion.params import MotionParams
 from motion.results import MotionResult, MotionStatus
 from motion.spheres.checker import SphereChecker
 
@@ -22,6 +23,6 @@ __all__ = [
     "ArmMotionPlanner", "ArmPlanning", "BasePlanner", "CANDIDATE_PLANNERS", "CertifiedEdge", "CertifiedPath",
     "CheckBudget", "Clearance", "CollisionChecker", "certify_edge", "certify_path", "motion_bounds",
     "DEFAULT_BASE_MAX_CHECKS", "DEFAULT_MAX_CHECKS", "DEFAULT_SAFETY_TIME_S", "Footprint", "HeldObject", "IKAnswer",
-    "IKReport", "InverseKinematics", "MotionResult", "MotionStatus", "PLANNERS", "joint_limits", "plan_to_pose",
+    "IKReport", "InverseKinematics", "MotionParams", "MotionResult", "MotionStatus", "PLANNERS", "joint_limits", "plan_to_pose",
     "planner_names", "seed_ompl", "SphereChecker",
 ]

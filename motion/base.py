@@ -21,8 +21,9 @@ import ompl.base as ob
 import ompl.geometric as og
 
 from core.geometry import wrap_angle
-from motion.arm.planner import PLANNERS, seed_ompl
-from motion.budget import DEFAULT_SAFETY_TIME_S, CheckBudget, validated
+from motion.budget import CheckBudget, validated
+from motion.params import DEFAULT, MotionParams
+from motion.registry import PLANNERS, seed_ompl
 from motion.results import MotionResult, MotionStatus
 
 
@@ -46,17 +47,10 @@ class Footprint:
         return math.hypot(ox, oy)
 
 
-#: Validity checks per global base query (a check is a few footprint distances; with
-#: OMPL's work ~45 us each). Measured on grocery.yaml (the start and the three furniture
-#: fronts, every ordered pair, seeds 0-2): planning used 194-619 checks (median ~380).
-#: 20000 is ~30x the hardest of them and about what the old 0.5-1 s limit allowed.
-DEFAULT_BASE_MAX_CHECKS = 20000
-
-#: Checks the simplification of a found base path may spend (OMPL's ``simplify`` under a
-#: check-count condition: deterministic, unlike its time-bounded form). On the same
-#: queries ``simplifyMax`` (unbounded) used 1800 (median) to 6600 checks; 10000 lets it
-#: finish there, so paths match the former ``simplifyMax`` ones.
-DEFAULT_BASE_SIMPLIFY_CHECKS = 10000
+#: the defaults of ``MotionParams.base_max_checks_per_query`` and ``base_simplify_max_checks``
+#: (how they were measured is said there), kept under the names other packages import
+DEFAULT_BASE_MAX_CHECKS = DEFAULT.base_max_checks_per_query
+DEFAULT_BASE_SIMPLIFY_CHECKS = DEFAULT.base_simplify_max_checks
 
 
 class BasePlanner:
@@ -68,10 +62,13 @@ class BasePlanner:
     robot_radius: metres kept between the base centre and every footprint (global mode).
     bounds: (xmin, xmax, ymin, ymax) of the floor.
     max_checks: validity checks per global query; spent without an exact solution, the
-        status is BUDGET_EXHAUSTED.
-    simplify_checks: validity checks the simplification of a found path may spend.
-    safety_time_s: wall-clock safety net per query (status TIMEOUT); far above normal use.
+        status is BUDGET_EXHAUSTED (None: ``params.base_max_checks_per_query``).
+    simplify_checks: validity checks the simplification of a found path may spend
+        (None: ``params.base_simplify_max_checks``).
+    safety_time_s: wall-clock safety net per query (status TIMEOUT); far above normal use
+        (None: ``params.safety_time_s_per_query``).
     seed: seeds OMPL's RNG before each query.
+    params: the motion tunables (``MotionParams``) the options left at None come from.
     """
 
     def __init__(
@@ -80,12 +77,13 @@ class BasePlanner:
         robot_radius: float,
         bounds: tuple[float, float, float, float],
         *,
-        max_checks: int = DEFAULT_BASE_MAX_CHECKS,
-        simplify_checks: int = DEFAULT_BASE_SIMPLIFY_CHECKS,
-        safety_time_s: float = DEFAULT_SAFETY_TIME_S,
+        max_checks: int | None = None,
+        simplify_checks: int | None = None,
+        safety_time_s: float | None = None,
         seed: int = 0,
         planner: str = "RRTConnect",
         interpolation_step: float = 0.05,
+        params: MotionParams = DEFAULT,
     ):
         self.footprints = [f if isinstance(f, Footprint) else Footprint(*f) for f in footprints]
         if robot_radius < 0:
@@ -95,6 +93,9 @@ class BasePlanner:
             raise ValueError(f"bounds: expected (xmin < xmax, ymin < ymax), got {bounds}")
         self.robot_radius = float(robot_radius)
         self.bounds = tuple(float(b) for b in bounds)
+        max_checks = params.base_max_checks_per_query if max_checks is None else max_checks
+        simplify_checks = params.base_simplify_max_checks if simplify_checks is None else simplify_checks
+        safety_time_s = params.safety_time_s_per_query if safety_time_s is None else safety_time_s
         self.max_checks, self.safety_time_s = validated(max_checks, safety_time_s)
         self.simplify_checks, _ = validated(simplify_checks, safety_time_s)
         self.seed = int(seed)

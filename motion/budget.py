@@ -22,21 +22,13 @@ import ompl.base as ob
 
 from core.errors import DomainError
 
+from motion.params import DEFAULT
 from motion.results import MotionStatus
 
-#: Validity checks one arm query may spend (start, goal, direct segment, planner; the
-#: shortcut after a solution is bounded separately). Measured with benchmarks/motion.py
-#: (grocery.yaml, 9 display_1 front items x 20 seeds, ready -> pregrasp -> grasp; success
-#: RRTConnect / BKPIECE1): old 0.5 s limit 0.978 / 0.617 (on a shared, loaded machine);
-#: 2000 checks 0.994 / 0.761; 4000 checks 1.000 / 0.983; 8000 checks 1.000 / 1.000. The
-#: median query spends 210 / 1100 checks, p95 1287 / ~5000 (two segments). 4000 keeps
-#: both planners at or above their 0.5 s success with 2x headroom for RRTConnect (2000
-#: already matched it); a failing query costs ~4000 x 0.35 ms ~ 1.5 s instead of 0.5 s.
-DEFAULT_MAX_CHECKS = 4000
-
-#: Wall-clock safety net of one query: never reached in normal use (a full check budget
-#: takes ~1 s), it only stops a query that hangs on a stalled or overloaded machine.
-DEFAULT_SAFETY_TIME_S = 30.0
+#: the defaults of ``MotionParams.max_checks_per_query`` and ``safety_time_s_per_query``
+#: (how they were measured is said there), kept under the names other packages import
+DEFAULT_MAX_CHECKS = DEFAULT.max_checks_per_query
+DEFAULT_SAFETY_TIME_S = DEFAULT.safety_time_s_per_query
 
 
 def validated(max_checks: int, safety_time_s: float) -> tuple[int, float]:

@@ -8,7 +8,7 @@ configuration, from the kinematic chain). So at a configuration with clearance `
 segment may advance by the largest fraction whose bound stays below ``d - margin``: every
 configuration in that stretch is then at least ``margin`` away, with no fixed resolution.
 The stretch extends on both sides of the configuration, so the next one is probed a little
-beyond what is covered (``LOOKAHEAD``) and, when its stretch does not reach back, the gap
+beyond what is covered (``certify_lookahead_fraction``) and, when its stretch does not reach back, the gap
 is advanced into from its start. This repeats until ``qb`` or until the clearance drops to
 ``margin + eps`` (the edge is refused, ``stuck_at`` says where). Each probe counts as one
 validity check in ``checker.checks``: certification is work, and it is counted like work.
@@ -16,7 +16,8 @@ validity check in ``checker.checks``: certification is work, and it is counted l
 Distances: PyBullet's (``CollisionChecker.clearance``: 1.5-3 ms a query near the shelf),
 or, given ``bounds`` (``motion.spheres.bounds``, what the planner passes with the
 sphere model), lower bounds from spheres and hulls in one compiled call, with PyBullet
-asked only for the bodies and pairs those leave within ``BOUND_SLACK_M`` of their margin.
+asked only for the bodies and pairs those leave within ``certify_bound_slack_m`` of their margin.
+The tunables (``certify_*``) are ``motion.params.MotionParams``'s.
 
 Margins: ``margin_m`` (``certify_margin_m`` of the planner, default 0.0: prove only that
 nothing penetrates) is the clearance the robot and the held object keep from obstacles
@@ -35,22 +36,14 @@ import numpy as np
 import pybullet as p
 
 from motion.collision import CollisionChecker
+from motion.params import DEFAULT, MotionParams
 
 __all__ = ["CertifiedEdge", "CertifiedPath", "MotionBounds", "certify_edge", "certify_path", "clearance",
            "motion_bounds"]
 
-#: Clearance below which (beyond the margin) advancement stops: the edge is not certified.
-EPS_M = 1e-4
-#: How far beyond the margin distances are measured: larger allows longer steps in free
-#: space, at the cost of more narrow-phase queries per check.
-CAP_M = 0.1
-#: Advancement steps per edge before it is refused (each step is one check).
-MAX_STEPS = 3000
-#: How far beyond the covered stretch the next probe goes, as a share of the last half-width.
-LOOKAHEAD = 0.7
-#: With cheaper lower bounds (``certify_edge``'s ``bounds``), the slack below which a body's
-#: or pair's distance is measured by PyBullet instead (a sphere bound is up to ~3 cm short).
-BOUND_SLACK_M = 0.004
+#: the default of ``MotionParams.certify_eps_m`` (the clearance beyond the margin below which
+#: advancement stops: the edge is not certified), kept under the name other packages import
+EPS_M = DEFAULT.certify_eps_m
 
 HELD = None  # the key of the held object among the bodies of ``MotionBounds``
 
@@ -176,16 +169,21 @@ class CertifiedEdge:
 
 
 def certify_edge(checker: CollisionChecker, qa: Sequence[float], qb: Sequence[float], *, margin_m: float = 0.0,
-                 max_checks: int | None = None, cap_m: float = CAP_M, eps_m: float = EPS_M,
-                 max_steps: int = MAX_STEPS, bounds=None) -> CertifiedEdge:
+                 max_checks: int | None = None, cap_m: float | None = None, eps_m: float | None = None,
+                 max_steps: int | None = None, bounds=None, params: MotionParams = DEFAULT) -> CertifiedEdge:
     """Prove the straight segment ``qa -> qb`` keeps ``margin_m`` from every obstacle (and
     the checked self pairs apart) by conservative advancement; ``max_checks`` bounds the
-    checks it may spend (then ``reason`` is "budget").
+    checks it may spend (then ``reason`` is "budget"). ``cap_m``, ``eps_m`` and ``max_steps``
+    left at None are ``params.certify_cap_m``, ``certify_eps_m`` and ``certify_max_steps``.
 
     ``bounds``: cheaper lower bounds of ``checker``'s distances (``sphere_bounds.SphereBounds``);
     a step is taken on them, except that a body or pair whose bound leaves less than
-    ``BOUND_SLACK_M`` of slack is measured by PyBullet, so an edge is refused (and its
+    ``params.certify_bound_slack_m`` of slack is measured by PyBullet, so an edge is refused (and its
     blocking obstacles named) on PyBullet's distances only."""
+    cap_m = params.certify_cap_m if cap_m is None else cap_m
+    eps_m = params.certify_eps_m if eps_m is None else eps_m
+    max_steps = params.certify_max_steps if max_steps is None else max_steps
+    slack_m, lookahead = params.certify_bound_slack_m, params.certify_lookahead_fraction
     qa, qb = np.asarray(qa, float), np.asarray(qb, float)
     motion = _EdgeMotion(checker, np.abs(qb - qa), margin_m, cap_m, eps_m)
     result = CertifiedEdge(False, 0)
@@ -204,7 +202,7 @@ def certify_edge(checker: CollisionChecker, qa: Sequence[float], qb: Sequence[fl
         if result.checks >= max_steps:
             result.reason, result.stuck_at = "steps", q
             return None
-        found = bounds.step(q, *sphere, motion.cap, eps_m, BOUND_SLACK_M) if sphere is not None else None
+        found = bounds.step(q, *sphere, motion.cap, eps_m, slack_m) if sphere is not None else None
         if found is None:  # no bounds here: PyBullet's distances of everything
             if sphere is not None:
                 result.checks += 1  # the bounds were asked all the same
@@ -236,7 +234,7 @@ def certify_edge(checker: CollisionChecker, qa: Sequence[float], qb: Sequence[fl
             if last is None:
                 return result
             reach += last
-        covered, ahead = max(reach, x + radius), LOOKAHEAD * last
+        covered, ahead = max(reach, x + radius), lookahead * last
     result.certified = True
     return result
 

@@ -79,8 +79,8 @@ class CollisionStats:
     seconds: float = 0.0
 
 
-def _overlap(a: AABB, b: AABB) -> bool:
-    """Plain-float comparisons: numpy's per-call overhead would dominate the check."""
+def aabbs_overlap(a: AABB, b: AABB) -> bool:
+    """Do boxes ``a`` and ``b`` overlap (touching counts)? Plain-float comparisons: numpy's per-call overhead would dominate the check."""
     return a[0] <= b[3] and b[0] <= a[3] and a[1] <= b[4] and b[1] <= a[4] and a[2] <= b[5] and b[2] <= a[5]
 
 
@@ -92,7 +92,8 @@ def _union(boxes: Iterable[AABB]) -> AABB:
     )
 
 
-def _box(lo, hi, margin: float) -> AABB:
+def grown_aabb(lo, hi, margin: float) -> AABB:
+    """The box from corner ``lo`` to corner ``hi`` grown by ``margin`` on every side."""
     return (lo[0] - margin, lo[1] - margin, lo[2] - margin, hi[0] + margin, hi[1] + margin, hi[2] + margin)
 
 
@@ -206,7 +207,7 @@ class CollisionChecker:
 
     def _body_aabb(self, body: int) -> AABB:
         count = p.getNumJoints(body, physicsClientId=self.client)
-        return _union(_box(*p.getAABB(body, link, physicsClientId=self.client), self.margin) for link in range(-1, count))
+        return _union(grown_aabb(*p.getAABB(body, link, physicsClientId=self.client), self.margin) for link in range(-1, count))
 
     def refresh(self) -> None:
         """Re-read the obstacles' bounding boxes (call after obstacles moved)."""
@@ -250,7 +251,7 @@ class CollisionChecker:
     # ----------------------------------------------------------------- checks
     def _link_boxes(self, body: int, links: Iterable[int]) -> dict[int, AABB]:
         client, margin = self.client, self.margin
-        return {link: _box(*p.getAABB(body, link, physicsClientId=client), margin) for link in links}
+        return {link: grown_aabb(*p.getAABB(body, link, physicsClientId=client), margin) for link in links}
 
     def _touching(self, body_a: int, body_b: int, link_a: int | None = None, link_b: int | None = None,
                   distance: float | None = None) -> bool:
@@ -270,12 +271,12 @@ class CollisionChecker:
         boxes = self._link_boxes(self.body, self.links)
         robot_box = _union(boxes.values())
         for obstacle, box in self._obstacle_boxes.items():
-            if _overlap(robot_box, box) and self._touching(self.body, obstacle):
+            if aabbs_overlap(robot_box, box) and self._touching(self.body, obstacle):
                 hits.add(obstacle)
                 if first_only:
                     return hits
         for a, b in self.self_pairs:
-            if _overlap(boxes[a], boxes[b]) and self._touching(self.body, self.body, a, b, distance=0.0):
+            if aabbs_overlap(boxes[a], boxes[b]) and self._touching(self.body, self.body, a, b, distance=0.0):
                 hits.add(self.body)
                 if first_only:
                     return hits
@@ -289,14 +290,14 @@ class CollisionChecker:
         extra = self.held_margin - self.margin    # the obstacle boxes already carry ``margin``
         held_box = self._body_aabb(self.held.body)
         if extra > 0:
-            held_box = _box(held_box[:3], held_box[3:], extra)
+            held_box = grown_aabb(held_box[:3], held_box[3:], extra)
         for obstacle, box in self._obstacle_boxes.items():
-            if _overlap(held_box, box) and self._touching(self.held.body, obstacle, distance=self.held_margin):
+            if aabbs_overlap(held_box, box) and self._touching(self.held.body, obstacle, distance=self.held_margin):
                 hits.add(obstacle)
                 if first_only:
                     return hits
         for link, box in robot_boxes.items():
-            if link in self._held_touch or not _overlap(held_box, box):
+            if link in self._held_touch or not aabbs_overlap(held_box, box):
                 continue
             if self._touching(self.held.body, self.body, None, link):
                 hits.add(self.body)
@@ -315,31 +316,31 @@ class CollisionChecker:
         cap = float(cap)
         report = Clearance(cap)
         client, grow = self.client, cap - self.margin  # the cached obstacle boxes carry ``margin``
-        boxes = {link: _box(*p.getAABB(self.body, link, physicsClientId=client), cap) for link in self.links}
+        boxes = {link: grown_aabb(*p.getAABB(self.body, link, physicsClientId=client), cap) for link in self.links}
         robot_box = _union(boxes.values())
         held_box = None
         if self.held is not None:
             held_box = self._body_aabb(self.held.body)
-            held_box = _box(held_box[:3], held_box[3:], max(grow, 0.0))
+            held_box = grown_aabb(held_box[:3], held_box[3:], max(grow, 0.0))
         for obstacle, box in self._obstacle_boxes.items():
-            box = _box(box[:3], box[3:], max(grow, 0.0))
-            if _overlap(robot_box, box):
+            box = grown_aabb(box[:3], box[3:], max(grow, 0.0))
+            if aabbs_overlap(robot_box, box):
                 for point in p.getClosestPoints(self.body, obstacle, cap, physicsClientId=client):
                     link, distance = point[3], point[8]
                     if link not in report.links or distance < report.links[link][0]:
                         report.links[link] = (distance, obstacle)
-            if held_box is not None and _overlap(held_box, box):
+            if held_box is not None and aabbs_overlap(held_box, box):
                 for point in p.getClosestPoints(self.held.body, obstacle, cap, physicsClientId=client):
                     if report.held is None or point[8] < report.held[0]:
                         report.held = (point[8], obstacle)
         for a, b in self.self_pairs:
-            if _overlap(boxes[a], boxes[b]):
+            if aabbs_overlap(boxes[a], boxes[b]):
                 points = p.getClosestPoints(self.body, self.body, cap, linkIndexA=a, linkIndexB=b, physicsClientId=client)
                 if points:
                     report.pairs[(a, b)] = min(point[8] for point in points)
         if held_box is not None:
             for link, box in boxes.items():
-                if link in self._held_touch or not _overlap(held_box, box):
+                if link in self._held_touch or not aabbs_overlap(held_box, box):
                     continue
                 points = p.getClosestPoints(self.held.body, self.body, cap, linkIndexB=link, physicsClientId=client)
                 if points:

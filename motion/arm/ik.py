@@ -18,7 +18,6 @@ another branch.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
@@ -28,16 +27,12 @@ import pybullet as p
 from core.geometry import Pose, rotation_from_quaternion
 from motion.arm.planner import ArmMotionPlanner
 from motion.collision import CollisionChecker
+from motion.params import DEFAULT, MotionParams
 from motion.results import MotionResult, MotionStatus
 
-#: a solution within this of the reference on every joint is on its branch (rad)
-NEAR_RAD = math.pi / 2
-#: seeds perturbed around the reference before the others (none by default: a
-#: straight hand line steps from its previous waypoint), and by how much (rad)
-RESTARTS = 0
-RESTART_RAD = 0.15
-#: seeds tried after the first valid but far solution, for a nearer one
-SPARE_SEEDS = 3
+#: the default of ``MotionParams.ik_near_rad``: a solution within this of the reference on
+#: every joint is on its branch (rad); kept under the name other packages import
+NEAR_RAD = DEFAULT.ik_near_rad
 
 
 def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
@@ -76,6 +71,7 @@ class InverseKinematics:
     limits: (lower, upper) of ``joints``.
     ready_q: a comfortable configuration used as a seed and as the null-space rest pose.
     checker: needed for ``collision_free=True`` (the planner's checker).
+    params: the motion tunables (``MotionParams``) the ``solve`` options left at None come from.
     """
 
     def __init__(
@@ -89,7 +85,9 @@ class InverseKinematics:
         ready_q: Sequence[float] | None = None,
         checker: CollisionChecker | None = None,
         max_iterations: int = 200,
+        params: MotionParams = DEFAULT,
     ):
+        self.params = params
         self.client, self.body, self.ee_link = int(client), int(body), int(ee_link)
         self.joints = [int(j) for j in joints]
         self.lower, self.upper = (np.asarray(v, float) for v in limits)
@@ -219,10 +217,10 @@ class InverseKinematics:
         orientation_tolerance: float = 0.05,
         collision_free: bool = False,
         reference: Sequence[float] | None = None,
-        near_rad: float = NEAR_RAD,
-        restarts: int = RESTARTS,
-        restart_rad: float = RESTART_RAD,
-        spare_seeds: int = SPARE_SEEDS,
+        near_rad: float | None = None,
+        restarts: int | None = None,
+        restart_rad: float | None = None,
+        spare_seeds: int | None = None,
     ) -> np.ndarray | None:
         """A joint vector placing ``ee_link`` at ``ee_pose`` within tolerances and limits, or None.
 
@@ -240,8 +238,14 @@ class InverseKinematics:
         With ``collision_free=True`` (needs ``checker``) solutions in collision are
         skipped; ``self.report.colliding_bodies`` then says what every reachable solution
         hit, which is how a blocked grasp is told apart from an unreachable one.
-        The robot's joint state is restored on return.
+        The robot's joint state is restored on return. ``near_rad``, ``restarts``,
+        ``restart_rad`` and ``spare_seeds`` left at None are ``params.ik_*``.
         """
+        params = self.params
+        near_rad = params.ik_near_rad if near_rad is None else near_rad
+        restarts = params.ik_restarts if restarts is None else restarts
+        restart_rad = params.ik_restart_rad if restart_rad is None else restart_rad
+        spare_seeds = params.ik_spare_seeds if spare_seeds is None else spare_seeds
         if collision_free and self.checker is None:
             raise ValueError("solve(collision_free=True): expected the InverseKinematics to be given a checker")
         rng = rng if rng is not None else np.random.default_rng(0)
@@ -291,7 +295,7 @@ class InverseKinematics:
         rng: np.random.Generator | None = None,
         random_seeds: int = 8,
         second_checker: CollisionChecker | None = None,
-        near_rad: float = NEAR_RAD,
+        near_rad: float | None = None,
         collision_free: bool = True,
         restarts: int = 4,
     ) -> tuple[np.ndarray, np.ndarray] | None:
@@ -305,8 +309,10 @@ class InverseKinematics:
         first pair within ``near_rad`` (every joint) is returned, else the closest pair.
         ``second_checker`` (default: this solver's) judges ``second``, where the target
         may be touched. Work: per seed one solve of ``first`` from it alone, and one of
-        ``second`` from its solution. ``self.report`` is the last solve's.
+        ``second`` from its solution. ``self.report`` is the last solve's. ``near_rad``
+        left at None is ``params.ik_near_rad``.
         """
+        near_rad = self.params.ik_near_rad if near_rad is None else near_rad
         rng = rng if rng is not None else np.random.default_rng(0)
         candidates = [np.asarray(s, float) for s in seeds] if seeds is not None else self.seeds(rng, random_seeds)
         checker, best, best_gap, firsts = self.checker, None, np.inf, []

@@ -1,15 +1,15 @@
 """Joint-space arm motion planning with OMPL (the paper's AM, section III.B.5).
 
-The planner is an OMPL geometric planner chosen by name through ``PLANNERS`` (a
-``core.registry.Registry``); only planners present in the installed bindings are
-registered, so the known names in an error are the usable ones. The validity checker
-is a ``CollisionChecker`` (PyBullet), called from OMPL through a Python callable. OMPL's
+The planner is an OMPL geometric planner chosen by name through ``PLANNERS``
+(``motion.registry``; re-exported here). The validity checker is a ``CollisionChecker``
+(PyBullet), called from OMPL through a Python callable. OMPL's
 discrete motion checks only propose a path: it is returned (SOLVED) only once every
 straight edge between its vertices is certified (``motion.certify``).
 
-A query stops on a budget of validity checks (``max_checks``, see
-``motion.budget``), never on seconds, so a seeded query returns the same path
-on a busy machine; the wall clock (``safety_time_s``) is only a safety net.
+A query stops on a budget of validity checks (``max_checks``, see ``motion.budget``),
+never on seconds, so a seeded query returns the same path on a busy machine; the wall
+clock (``safety_time_s``) is only a safety net. Every tunable's default is in
+``motion.params.MotionParams``.
 """
 
 from __future__ import annotations
@@ -21,65 +21,28 @@ from typing import Sequence
 import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
-import ompl.util as ou
 
 from core.errors import DomainError
-from core.registry import Registry
-from motion.certify import certify_edge, certify_path
-from motion.budget import DEFAULT_MAX_CHECKS, DEFAULT_SAFETY_TIME_S, CheckBudget, validated
-from motion.collision import CollisionChecker
 from motion.arm.batch_motion import BATCH_PLANNERS, SphereMotionValidator
+from motion.arm.simplify import set_planner_range, simplify_path
+from motion.budget import CheckBudget, validated
+from motion.certify import certify_edge, certify_path
+from motion.collision import CollisionChecker
+from motion.params import DEFAULT, FROM_PARAMS, MotionParams
+from motion.registry import CANDIDATE_PLANNERS, PLANNERS, planner_names, seed_ompl
+from motion.results import MotionResult, MotionStatus
 from motion.spheres.bounds import sphere_bounds
 from motion.spheres.checker import SphereChecker
-from motion.results import MotionResult, MotionStatus
-from motion.arm.simplify import (RANGE_FRACTION, SIMPLIFY_MAX_CHECKS, SIMPLIFY_PASSES, set_planner_range,
-                                      simplify_path)
+
+__all__ = ["ArmMotionPlanner", "CANDIDATE_PLANNERS", "COLLISION_MODELS", "DEFAULT_COLLISION_MODEL", "PLANNERS",
+           "interpolate", "joint_limits", "planner_names", "seed_ompl"]
 
 #: Validity checking during planning: "spheres" (``SphereChecker``: the sphere model in
 #: front of PyBullet, the same answers) or "exact" (PyBullet only). Certification is exact
-#: either way. The default is "spheres": faster with the same answers (benchmarks/README.md, issue 13, item 3).
+#: either way. The default is "spheres": faster with the same answers
+#: (benchmarks/collision_model.py measures both).
 COLLISION_MODELS = ("spheres", "exact")
 DEFAULT_COLLISION_MODEL = "spheres"
-
-#: Times a refused stretch of a found path is replanned alone before the query restarts
-#: (``ArmMotionPlanner._repaired``); each round's discrete checks are 4x finer.
-REPAIR_ROUNDS = 3
-
-#: OMPL geometric planners we know how to drive, in order of preference. BiTRRT, TRRT
-#: and EST are not exposed by the ompl 2.0.1 PyPI bindings; they register if a later
-#: build has them. Left out on purpose: FMT and BFMT (a fixed batch of 1000 samples
-#: fails even easy 7-DOF queries and overruns the budget) and AORRTC (in 2.0.1 it
-#: reports "zero-length path" on a direct connection and can abort the interpreter).
-CANDIDATE_PLANNERS = (
-    "RRTConnect", "BiTRRT", "TRRT", "RRT", "PRM", "PRMstar", "KPIECE1", "BKPIECE1", "LBKPIECE1",
-    "EST", "BiEST", "RRTstar", "InformedRRTstar", "SORRTstar", "BITstar",
-)
-
-PLANNERS = Registry("motion planner", default_preference=["RRTConnect"])
-for _name in CANDIDATE_PLANNERS:
-    if hasattr(og, _name):
-        PLANNERS.register(_name, f"ompl.geometric:{_name}")
-
-ou.setLogLevel(ou.LOG_WARN)
-
-
-def planner_names() -> list[str]:
-    """Names of the OMPL planners usable in this installation."""
-    return PLANNERS.names()
-
-
-def seed_ompl(seed: int) -> None:
-    """Seed OMPL's global RNG so the next planner/sampler draws are reproducible.
-
-    OMPL complains (but obeys) when re-seeded after its first draw, and ignores 0, so
-    the message is silenced and the seed shifted by one.
-    """
-    level = ou.getLogLevel()
-    ou.setLogLevel(ou.LOG_NONE)
-    try:
-        ou.RNG.setSeed(int(seed) % (2**31 - 2) + 1)
-    finally:
-        ou.setLogLevel(level)
 
 
 def _count(name: str, value) -> int:
@@ -114,18 +77,20 @@ class ArmMotionPlanner:
     checker: validity of configurations (robot, obstacles, held object).
     limits: (lower, upper) joint limits; default: read from the URDF through PyBullet.
     planner: an OMPL geometric planner name (``planner_names()``).
-    max_checks: validity checks per query (start, goal, direct segment and planner;
-        ``DEFAULT_MAX_CHECKS`` says how the default was measured against the paper's 0.5 s). When they are spent without an exact
-        solution the status is BUDGET_EXHAUSTED. The simplification of a found path is
+    max_checks: validity checks per query (start, goal, direct segment and planner; None:
+        ``params.max_checks_per_query``, where it says how it was measured). When they are
+        spent without an exact solution the status is BUDGET_EXHAUSTED. The simplification of a found path is
         bounded on its own (``simplify_checks``) and its checks are counted in
         ``validity_checks`` too.
-    safety_time_s: wall-clock safety net per query (status TIMEOUT); far above normal use.
+    safety_time_s: wall-clock safety net per query (status TIMEOUT); far above normal use
+        (None: ``params.safety_time_s_per_query``).
     simplify: shorten the path (``motion.arm.simplify.simplify_path``: shortcut passes
         until one gains under 1 %, at most ``simplify_passes`` passes (1: the single pass
-        of before) and ``simplify_checks`` validity checks; deterministic under the seed).
+        of before) and ``simplify_checks`` validity checks; deterministic under the seed;
+        None: ``params.simplify_passes`` / ``params.simplify_max_checks``).
     range_fraction: the planner's range is this fraction of the start-goal distance
         (bounded, ``motion.arm.simplify.planner_range``); None: OMPL's default
-        (a fifth of the space's extent).
+        (a fifth of the space's extent); left out: ``params.range_fraction``.
     resolution: collision-checking step along motions, as a fraction of the space's
         extent (OMPL's ``setStateValidityCheckingResolution``).
     interpolation_step: the returned path has at most this joint-space distance (rad)
@@ -145,6 +110,8 @@ class ArmMotionPlanner:
     collision_model: the validity checks OMPL makes ("spheres": a ``SphereChecker`` in front
         of ``checker``, whole motions at once for ``BATCH_PLANNERS``; "exact": ``checker``
         alone); the answers are the same, certification always uses ``checker``.
+    params: the motion tunables (``MotionParams``): the options left at None (or, for
+        ``range_fraction``, left out) and the rest (repair rounds, certification, spheres).
 
     Raises
     ------
@@ -158,8 +125,8 @@ class ArmMotionPlanner:
         checker: CollisionChecker,
         *,
         planner: str = "RRTConnect",
-        max_checks: int = DEFAULT_MAX_CHECKS,
-        safety_time_s: float = DEFAULT_SAFETY_TIME_S,
+        max_checks: int | None = None,
+        safety_time_s: float | None = None,
         simplify: bool = True,
         seed: int = 0,
         limits: tuple[Sequence[float], Sequence[float]] | None = None,
@@ -168,10 +135,17 @@ class ArmMotionPlanner:
         try_direct: bool = True,
         certify_margin_m: float = 0.0,
         collision_model: str = DEFAULT_COLLISION_MODEL,
-        simplify_passes: int = SIMPLIFY_PASSES,
-        simplify_checks: int = SIMPLIFY_MAX_CHECKS,
-        range_fraction: float | None = RANGE_FRACTION,
+        simplify_passes: int | None = None,
+        simplify_checks: int | None = None,
+        range_fraction: float | None = FROM_PARAMS,
+        params: MotionParams = DEFAULT,
     ):
+        self.params = params
+        max_checks = params.max_checks_per_query if max_checks is None else max_checks
+        safety_time_s = params.safety_time_s_per_query if safety_time_s is None else safety_time_s
+        simplify_passes = params.simplify_passes if simplify_passes is None else simplify_passes
+        simplify_checks = params.simplify_max_checks if simplify_checks is None else simplify_checks
+        range_fraction = params.range_fraction if range_fraction is FROM_PARAMS else range_fraction
         if collision_model not in COLLISION_MODELS:
             raise DomainError(f"collision_model: expected one of {', '.join(COLLISION_MODELS)}, got {collision_model!r}")
         self.collision_model = collision_model
@@ -225,7 +199,7 @@ class ArmMotionPlanner:
             return self.checker
         spheres = getattr(self.checker, "_sphere_model", None)
         if spheres is None:
-            spheres = self.checker._sphere_model = SphereChecker(self.checker)
+            spheres = self.checker._sphere_model = SphereChecker(self.checker, params=self.params)
         else:
             spheres.refresh()
         return spheres
@@ -256,7 +230,7 @@ class ArmMotionPlanner:
         info.setup()
         if self.try_direct and info.checkMotion(_to_state(space, start), _to_state(space, goal)):
             edge = certify_edge(self.checker, start, goal, margin_m=self.certify_margin_m, max_checks=budget.left(),
-                                bounds=self._bounds())
+                                bounds=self._bounds(), params=self.params)
             if edge.certified:  # e.g. pregrasp -> grasp
                 return self._solved([start, goal], goal, checks0, began, edge.min_clearance_m)
         resolution = self.resolution
@@ -269,7 +243,7 @@ class ArmMotionPlanner:
             vertices = self._simplified(info, path, start, goal, budget) + [raw] if self.simplify else [raw]
             for candidate in vertices:  # shortest first; the planner's own edges are shorter
                 certificate = certify_path(self.checker, candidate, margin_m=self.certify_margin_m,
-                                           max_checks=budget.left(), bounds=self._bounds())
+                                           max_checks=budget.left(), bounds=self._bounds(), params=self.params)
                 if certificate.reason == "clearance":  # an edge grazes: replan that edge alone
                     candidate, certificate = self._repaired(candidate, certificate, budget, resolution / 4.0)
                 if certificate.certified:
@@ -290,19 +264,19 @@ class ArmMotionPlanner:
         and the search that found them. Here OMPL plans only from the refused edge's start
         to its end, with checks ``resolution`` apart, and the certificate goes on from that
         edge (the edges before it are certified already); a replanned stretch refused again
-        is replanned again, 4x finer, at most ``REPAIR_ROUNDS`` times. Measured: a front
+        is replanned again, 4x finer, at most ``params.repair_rounds`` times. Measured: a front
         reach (ready -> coffee_can_1's pregrasp, tests/motion/test_paths.py, seed 3) whose
         three paths were all refused spent 6,539 checks without a path when planned again,
         1,858 with its path repaired."""
         path, k, clearances = list(vertices), refused.edge, [e.min_clearance_m for e in refused.edges[:refused.edge]]
-        for _ in range(REPAIR_ROUNDS):
+        for _ in range(self.params.repair_rounds):
             detour = self._edge_path(path[k], path[k + 1], budget, resolution)
             self._repair_kept = None  # its setup, then its validator (a tuple drops its last item first)
             if detour is None:
                 break
             path = path[:k] + detour + path[k + 2:]
             tail = certify_path(self.checker, path[k:], margin_m=self.certify_margin_m, max_checks=budget.left(),
-                                bounds=self._bounds())
+                                bounds=self._bounds(), params=self.params)
             if tail.certified:
                 tail.min_clearance_m = min([tail.min_clearance_m, *clearances])
                 return path, tail
@@ -332,7 +306,7 @@ class ArmMotionPlanner:
         (certified in that order: a refused edge of the short one need not lose the pass)."""
         first: list[list[np.ndarray]] = []
         with budget.separately(self.simplify_checks) as own:  # its own count of checks
-            simplify_path(info, path, own, passes=self.simplify_passes,
+            simplify_path(info, path, own, passes=self.simplify_passes, min_gain=self.params.simplify_min_gain_fraction,
                           on_pass=lambda k, p: first.append(self._vertices(p, start, goal)) if k == 1 else None)
         final = self._vertices(path, start, goal)
         if first and (len(first[0]) != len(final) or not np.array_equal(np.array(first[0]), np.array(final))):
@@ -362,7 +336,7 @@ class ArmMotionPlanner:
         objective.setCostThreshold(ob.Cost(math.inf))  # optimizing planners stop at the first solution
         setup.setOptimizationObjective(objective)
         planner = self.planner_class(info)
-        set_planner_range(planner, info, float(np.linalg.norm(goal - start)), self.range_fraction)
+        set_planner_range(planner, info, float(np.linalg.norm(goal - start)), self.range_fraction, params=self.params)
         setup.setPlanner(planner)
         return setup, space
 

@@ -18,36 +18,17 @@ import numpy as np
 
 from core.geometry import Pose
 from motion.arm.planner import DEFAULT_COLLISION_MODEL, ArmMotionPlanner
-from motion.budget import DEFAULT_SAFETY_TIME_S
-from motion.certify import EPS_M, certify_edge
-from motion.collision import CollisionChecker, HeldObject
 from motion.arm.ik import InverseKinematics
+from motion.certify import certify_edge
+from motion.collision import CollisionChecker, HeldObject
+from motion.params import DEFAULT, MotionParams
 from motion.results import MotionResult, MotionStatus
 
 __all__ = ["ArmPlanning", "IKAnswer"]
 
-#: seeds perturbed around the reference of a goal IK query (``InverseKinematics.solve``);
-#: none: with 4 a tabletop pick chose another grasp configuration and the box slipped
-IK_RESTARTS = 0
-#: seeds tried past the first valid far solution: none, for the same reason (a release
-#: then dropped the box beside the basket); ``ik_approach`` is the way to a near pair
-IK_SPARE_SEEDS = 0
-#: the TMI keeps OMPL's default planner range for now: with the range from the query
-#: (``motion.arm.simplify``) tests/e2e/test_scenarios.py's occluded-target order
-#: released coffee_can_1 21 cm from its slot (another carry path; cause not yet found)
-TMI_RANGE_FRACTION = None
-#: clearance (m) a free-space path keeps from obstacles where its start and goal allow: the
-#: arm follows a path under position control and lags it by up to ~0.04 rad, so a path
-#: certified with nothing to spare (0.6 mm past a released carton) was touched in execution
-#: (7 % of 30 seeded plans of that query with 0 mm, none with 5 mm; ``_keeping_clearance``)
-PATH_MARGIN_M = 0.005
-#: the share of a query's checks planning with the margin may spend before it is planned
-#: again without it (a back-row pick between two boards found no path keeping 5 mm; with
-#: half the checks a ready -> pregrasp in front of the display found none either)
-MARGIN_SHARE = 1.0
-#: below this the relaxed margin is not worth a checker of its own (m)
-MIN_PATH_MARGIN_M = 0.0005
-
+#: the default of ``MotionParams.path_margin_m`` (why it is 5 mm is said there), kept under
+#: the name other packages import
+PATH_MARGIN_M = DEFAULT.path_margin_m
 
 @dataclass
 class IKAnswer:
@@ -63,11 +44,18 @@ class IKAnswer:
 class ArmPlanning:
     """IK and joint-space planning for ``robot`` (a ``sim.Robot``: PyBullet client, body,
     joints, links) among ``scene``'s bodies (``obstacle_bodies``/``name_of``/``body_of``).
+
+    ``params`` (``MotionParams``) gives the tunables: the IK restarts and spare seeds of a
+    goal query (``tmi_ik_*``), the planner range (``tmi_range_fraction``), the path margin
+    (``path_margin_m`` when ``path_margin_m`` is None, ``margin_check_fraction``,
+    ``min_path_margin_m``), and what the planners and certification read.
     """
 
     def __init__(self, robot, scene, *, planner: str = "RRTConnect", ik_random_seeds: int = 6,
                  certify_margin_m: float = 0.0, collision_model: str = DEFAULT_COLLISION_MODEL,
-                 path_margin_m: float = PATH_MARGIN_M):
+                 path_margin_m: float | None = None, params: MotionParams = DEFAULT):
+        self.params = params
+        path_margin_m = params.path_margin_m if path_margin_m is None else path_margin_m
         self.collision_model = collision_model  # validity checks while planning (certification is exact)
         self.certify_margin_m = float(certify_margin_m)  # clearance every returned edge is proven to keep
         if not path_margin_m >= 0:
@@ -138,7 +126,7 @@ class ArmPlanning:
     def _solver(self, checker: CollisionChecker) -> InverseKinematics:
         return InverseKinematics(
             self.robot.client, self.robot.body, self.robot.arm_joints, self.robot.ee_link, self.limits,
-            ready_q=self.robot.ready_configuration, checker=checker,
+            ready_q=self.robot.ready_configuration, checker=checker, params=self.params,
         )
 
     def _ik_seeds(self, seeds: Iterable | None, seed: int) -> list[np.ndarray]:
@@ -161,7 +149,7 @@ class ArmPlanning:
             checker.refresh()
             reference = candidates[0] if seeds else np.asarray(self.robot.arm_configuration())
             q = solver.solve(pose, seeds=candidates, reference=reference, collision_free=True,
-                             restarts=IK_RESTARTS, spare_seeds=IK_SPARE_SEEDS)
+                             restarts=self.params.tmi_ik_restarts, spare_seeds=self.params.tmi_ik_spare_seeds)
         return self._answer(q, solver.report)
 
     def ik_approach(self, first: Pose, second: Pose, checker: CollisionChecker, second_checker: CollisionChecker,
@@ -200,20 +188,22 @@ class ArmPlanning:
         return tuple(names)
 
     def plan(self, start, goal, checker: CollisionChecker, *, max_checks: int, seed: int,
-             safety_time_s: float = DEFAULT_SAFETY_TIME_S) -> MotionResult:
+             safety_time_s: float | None = None) -> MotionResult:
         """An OMPL path between two configurations within ``max_checks`` validity checks,
-        seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only).
+        seeded with ``seed`` (``safety_time_s``: the wall-clock safety net only; None:
+        ``params.safety_time_s_per_query``).
 
         The path keeps ``path_margin_m`` from every obstacle, planned and certified with
         that margin, or the obstacle clearance of its start or goal when one is nearer (an
         open hand next to the item it just let go may leave it; ``_keeping_clearance``).
-        Where no such path is found within ``MARGIN_SHARE * max_checks`` (a deep reach
+        Where no such path is found within ``margin_check_fraction * max_checks`` (a deep reach
         between two boards), the query is planned again without the margin, with its whole
         budget (the path it would have had without one; the checks of both count)."""
+        safety_time_s = self.params.safety_time_s_per_query if safety_time_s is None else safety_time_s
         kept = self._keeping_clearance(checker, start, goal)
         if kept is checker:
             return self._plan_with(checker, start, goal, max_checks, seed, safety_time_s)
-        first = self._plan_with(kept, start, goal, max(1, int(max_checks * MARGIN_SHARE)), seed, safety_time_s)
+        first = self._plan_with(kept, start, goal, max(1, int(max_checks * self.params.margin_check_fraction)), seed, safety_time_s)
         if first.solved or first.status in (MotionStatus.START_IN_COLLISION, MotionStatus.GOAL_IN_COLLISION):
             return first
         result = self._plan_with(checker, start, goal, max_checks, seed, safety_time_s)
@@ -225,7 +215,7 @@ class ArmPlanning:
         planner = ArmMotionPlanner(checker, planner=self.planner_name, max_checks=max_checks, seed=seed,
                                    safety_time_s=safety_time_s, limits=self.limits,
                                    certify_margin_m=self.certify_margin_m, collision_model=self.collision_model,
-                                   range_fraction=TMI_RANGE_FRACTION)
+                                   range_fraction=self.params.tmi_range_fraction, params=self.params)
         return planner.plan(start, goal)
 
     def _keeping_clearance(self, checker: CollisionChecker, start, goal) -> CollisionChecker:
@@ -237,8 +227,9 @@ class ArmPlanning:
             return checker
         with checker.preserved_state():
             nearest = min(_obstacle_clearance(checker, q, self.path_margin_m) for q in (start, goal))
-        margin = min(self.path_margin_m, nearest - 2 * EPS_M)
-        if margin < max(MIN_PATH_MARGIN_M, checker.margin + EPS_M):
+        eps_m = self.params.certify_eps_m
+        margin = min(self.path_margin_m, nearest - 2 * eps_m)
+        if margin < max(self.params.min_path_margin_m, checker.margin + eps_m):
             return checker
         margin = round(margin, 4) if margin < self.path_margin_m else self.path_margin_m
         copies = checker.__dict__.setdefault("_margin_copies", {})
@@ -263,10 +254,7 @@ class ArmPlanning:
         between two waypoints cannot be certified collision-free (``certify_edge``).
         """
         began, checks0 = time.perf_counter(), checker.checks
-        solver = InverseKinematics(
-            self.robot.client, self.robot.body, self.robot.arm_joints, self.robot.ee_link, self.limits,
-            ready_q=self.robot.ready_configuration, checker=checker,
-        )
+        solver = self._solver(checker)
         q = np.asarray(start_q, float)
         with checker.preserved_state():
             checker.refresh()
@@ -289,7 +277,7 @@ class ArmPlanning:
                 hits = checker.colliding_bodies(nxt)
                 if hits:
                     return failure(MotionStatus.GOAL_IN_COLLISION if k == count else MotionStatus.PATH_IN_COLLISION, hits)
-                edge = certify_edge(checker, q, nxt, margin_m=self.certify_margin_m)
+                edge = certify_edge(checker, q, nxt, margin_m=self.certify_margin_m, params=self.params)
                 if not edge.certified:
                     return failure(MotionStatus.PATH_IN_COLLISION, edge.blocking)
                 nearest = min(nearest, edge.min_clearance_m)

@@ -1,7 +1,7 @@
 """Shorter arm paths: shortcutting to convergence within a count of checks, and a planner
 ``range`` from the query's scale.
 
-One shortcut pass leaves RRT's paths ~15 % longer than a smoothed peer's (issue 13). Passes
+One shortcut pass leaves RRT's paths ~15 % longer than a smoothed peer's. Passes
 of random shortcuts (OMPL's ``partialShortcutPath``), vertex reduction and close-vertex
 collapse are repeated until a pass shortens the path by no more than ``MIN_GAIN`` of its
 length, at most ``SIMPLIFY_PASSES`` passes and ``SIMPLIFY_MAX_CHECKS`` validity checks
@@ -26,22 +26,23 @@ import ompl.base as ob
 import ompl.geometric as og
 
 from motion.budget import CheckBudget
+from motion.params import DEFAULT, MotionParams
 
 __all__ = ["GOAL_TREE_PLANNERS", "MIN_GAIN", "RANGE_FRACTION", "RANGE_MAX_RAD", "RANGE_MIN_RAD", "SIMPLIFY_MAX_CHECKS", "SIMPLIFY_PASSES",
            "planner_range", "simplify_path"]
 
-#: A pass that shortens the path by no more than this fraction of its length ends the loop.
-MIN_GAIN = 0.01
-#: Passes at most (the first is the single pass planning used before: reduce, collapse, reduce).
-SIMPLIFY_PASSES = 8
-#: Validity checks the simplification of one found path may spend (its own budget).
-SIMPLIFY_MAX_CHECKS = 2000
-#: The planner's range (its longest extension, rad) is this fraction of the start-goal
+#: The defaults (``MotionParams``): a pass that shortens the path by no more than ``MIN_GAIN``
+#: of its length ends the loop; at most ``SIMPLIFY_PASSES`` passes (the first is the single
+#: pass planning used before: reduce, collapse, reduce) and ``SIMPLIFY_MAX_CHECKS`` checks.
+MIN_GAIN = DEFAULT.simplify_min_gain_fraction
+SIMPLIFY_PASSES = DEFAULT.simplify_passes
+SIMPLIFY_MAX_CHECKS = DEFAULT.simplify_max_checks
+#: The planner's range (its longest extension, rad) is ``RANGE_FRACTION`` of the start-goal
 #: distance, at least ``RANGE_MIN_RAD`` and at most ``RANGE_MAX_RAD`` (and OMPL's default,
 #: a fifth of the space's extent, 2.68 rad for the Panda): a 0.49 rad move inside a shelf
 #: then extends 0.25 rad at a time instead of jumping across the shelf with 2.68 rad steps.
-RANGE_FRACTION = 0.5
-RANGE_MIN_RAD = 0.1
+RANGE_FRACTION = DEFAULT.range_fraction
+RANGE_MIN_RAD = DEFAULT.range_min_rad
 #: Why a cap below OMPL's default: a goal inside a shelf cell (a back-row pregrasp) is left
 #: only through the gap between the boards. RRTConnect keeps an extension only when all of it
 #: is free, so with 2.25 rad steps (half of a 4.5 rad ready -> pregrasp) nearly every step out
@@ -52,7 +53,7 @@ RANGE_MIN_RAD = 0.1
 #: budget, each with a goal tree of the goal alone (every step out of the cell refused) and a
 #: start tree of 95-105 states; with 0.5 rad none did (goal trees of 6-17 states), and front
 #: and cross stayed at 1.000 validated.
-RANGE_MAX_RAD = 0.5
+RANGE_MAX_RAD = DEFAULT.range_max_rad
 #: The planners the cap applies to: those growing a tree from the goal as well as from the
 #: start (OMPL's bidirectional ones). A single-tree planner (RRT, KPIECE1, RRT*) reaches a
 #: goal only by steps from the start, one per iteration, so short steps multiply its
@@ -70,15 +71,17 @@ def planner_range(distance: float, *, default: float, fraction: float = RANGE_FR
     return round(min(float(default), float(maximum), max(float(minimum), float(fraction) * float(distance))), 12)
 
 
-def set_planner_range(planner, info: ob.SpaceInformation, distance: float, fraction: float | None) -> None:
-    """Give ``planner`` the range of a query ``distance`` rad long, capped at ``RANGE_MAX_RAD``
-    for ``GOAL_TREE_PLANNERS`` (planners without a range, e.g. PRM, and ``fraction=None``
-    keep OMPL's default)."""
+def set_planner_range(planner, info: ob.SpaceInformation, distance: float, fraction: float | None, *,
+                      params: MotionParams = DEFAULT) -> None:
+    """Give ``planner`` the range of a query ``distance`` rad long, at least
+    ``params.range_min_rad`` and capped at ``params.range_max_rad`` for ``GOAL_TREE_PLANNERS``
+    (planners without a range, e.g. PRM, and ``fraction=None`` keep OMPL's default)."""
     if fraction is None or not hasattr(planner, "setRange"):
         return
     default = 0.2 * info.getMaximumExtent()  # OMPL's configurePlannerRange
-    maximum = RANGE_MAX_RAD if planner.getName() in GOAL_TREE_PLANNERS else default
-    planner.setRange(planner_range(distance, default=default, fraction=fraction, maximum=maximum))
+    maximum = params.range_max_rad if planner.getName() in GOAL_TREE_PLANNERS else default
+    planner.setRange(planner_range(distance, default=default, fraction=fraction, minimum=params.range_min_rad,
+                                   maximum=maximum))
 
 
 def simplify_path(info: ob.SpaceInformation, path: og.PathGeometric, budget: CheckBudget, *,

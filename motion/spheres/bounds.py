@@ -1,4 +1,4 @@
-"""Lower bounds of the clearance report, from the sphere model (issue 13: certification cost).
+"""Lower bounds of the clearance report, from the sphere model: cheaper steps for certification.
 
 Certification (``motion.certify``) advances along an edge by the clearance at
 each step; a clearance query to PyBullet (the whole robot against every obstacle within
@@ -9,8 +9,8 @@ one compiled call (tens of microseconds): every point of a link's collision geom
 in its spheres (``spheres_build``), the held object in its box cells, the obstacles in
 their primitives (``primitives``), so the distance between two sets of spheres, or from
 spheres to a primitive, is at most the distance between what they hold; a wrist pair's
-distance table is a lower bound in each of its cells (``pair_tables``). ``PAD_M`` more is
-taken off for PyBullet's own shape margins.
+distance table is a lower bound in each of its cells (``pair_tables``).
+``MotionParams.sphere_bound_pad_m`` more is taken off for PyBullet's own shape margins.
 
 What it cannot give: an exact distance where spheres bulge close to an obstacle. There
 certification asks PyBullet (``certify_edge``'s ``bounds``), so an edge is never refused
@@ -24,22 +24,22 @@ import pybullet as p
 
 from motion.spheres import kernel
 from motion.spheres.speed import body_speeds, least_stretch, stretch
+from motion.params import DEFAULT
 from motion.spheres.numba_cache import compiled
 from motion.spheres.table_lookup import table_value
 from motion.spheres.kernel import (BOUND_RADIUS, BOUNDS, CENTRES, FRAMES, GROUP_FRAME, HULL_COUNT,
                                            HULL_PLANES, HULL_VERTICES, LOCAL, PAIR_A, PAIR_B, PLANE_COUNT, PRIM_CENTRE,
                                            PRIM_CYLINDER, PRIM_HALF, PRIM_RADIUS, PRIM_ROTATION, RADIUS, SPHERE_COUNT,
                                            TABLE_COLUMNS, TABLE_LOWER, TABLE_OFFSET, TABLE_SHAPE, TABLE_STEP,
-                                           TABLE_RATE, TABLE_VALUES, WORK, _view, _width, place, prepare, signed_distance)
+                                           TABLE_RATE, TABLE_VALUES, WORK, slot_view, slot_width, place, prepare, signed_distance)
 
-__all__ = ["PAD_M", "SphereBounds", "sphere_bounds"]
+__all__ = ["SphereBounds", "sphere_bounds"]
 
-PAD_M = 0.001  # taken off every sphere bound: PyBullet's shape margins (the spheres hold 2 mm more already)
-COARSE_M = 0.25  # a group whose bounding sphere is this far needs no finer bound
+# Read inside the compiled kernels below, where numba freezes globals at compile time: they
+# stay module constants (not ``MotionParams``) so that moving them changes no compilation.
 HULL_BELOW_M = 0.03  # a sphere bound under this is tried with the hulls too (spheres bulge up to ~3 cm)
 HULL_PAD_M = 0.004  # taken off a hull bound: PyBullet's margins (1 mm per convex shape) and more
 FAR = 1e9  # the bound of a pair that is never checked
-LAYOUTS_KEPT = 32  # layouts (obstacles near the arm, held object) remembered by a ``SphereBounds``
 
 
 @compiled
@@ -88,13 +88,13 @@ def _coarse_rows(q, floats, ints, coarse, starts, rows, scratch, nearest, distan
     ``coarse``, the bounding sphere against the primitive itself; a table's value, which is
     final), each target's least into ``distances`` and its row into ``nearest``. The arrays
     are viewed once here: a view costs ~0.1 us, as much as a row's bound."""
-    bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
-    centre, prim_radius = _view(floats, ints, PRIM_CENTRE), _view(floats, ints, PRIM_RADIUS)
-    rotation, half, cylinder = _view(floats, ints, PRIM_ROTATION), _view(floats, ints, PRIM_HALF), _view(ints, ints, PRIM_CYLINDER)
-    pair_a, pair_b = _view(ints, ints, PAIR_A), _view(ints, ints, PAIR_B)
-    columns, shape, offset = _view(ints, ints, TABLE_COLUMNS), _view(ints, ints, TABLE_SHAPE), _view(ints, ints, TABLE_OFFSET)
-    values, lower, step = _view(floats, ints, TABLE_VALUES), _view(floats, ints, TABLE_LOWER), _view(floats, ints, TABLE_STEP)
-    rate = _view(floats, ints, TABLE_RATE)
+    bounds, bound_radius = slot_view(floats, ints, BOUNDS), slot_view(floats, ints, BOUND_RADIUS)
+    centre, prim_radius = slot_view(floats, ints, PRIM_CENTRE), slot_view(floats, ints, PRIM_RADIUS)
+    rotation, half, cylinder = slot_view(floats, ints, PRIM_ROTATION), slot_view(floats, ints, PRIM_HALF), slot_view(ints, ints, PRIM_CYLINDER)
+    pair_a, pair_b = slot_view(ints, ints, PAIR_A), slot_view(ints, ints, PAIR_B)
+    columns, shape, offset = slot_view(ints, ints, TABLE_COLUMNS), slot_view(ints, ints, TABLE_SHAPE), slot_view(ints, ints, TABLE_OFFSET)
+    values, lower, step = slot_view(floats, ints, TABLE_VALUES), slot_view(floats, ints, TABLE_LOWER), slot_view(floats, ints, TABLE_STEP)
+    rate = slot_view(floats, ints, TABLE_RATE)
     primitives, sphere_pairs = prim_radius.shape[0], pair_a.shape[0]
     for t in range(starts.shape[0] - 1):  # bounding spheres first: cheap, and they order the fine work
         nearest[t] = starts[t]
@@ -143,7 +143,7 @@ def _fine_bound(floats, ints, row, rough, coarse, pad) -> float:
     ``coarse`` or more), less ``pad`` for PyBullet's shape margins, then, where that is under
     ``HULL_BELOW_M``, from the hulls' separating axes (less ``HULL_PAD_M``) when wider; a
     table's value as it is."""
-    pair_a, pair_b = _view(ints, ints, PAIR_A), _view(ints, ints, PAIR_B)
+    pair_a, pair_b = slot_view(ints, ints, PAIR_A), slot_view(ints, ints, PAIR_B)
     if row < 0 and -row - 1 >= pair_a.shape[0]:
         return rough  # PyBullet's own distance at the cell, less the cell's slack
     if rough >= coarse:
@@ -154,12 +154,12 @@ def _fine_bound(floats, ints, row, rough, coarse, pad) -> float:
         if bound >= HULL_BELOW_M:
             return bound
         return max(bound, kernel.hulls_gap(floats, ints, a, b, bound + HULL_PAD_M, FAR) - HULL_PAD_M)
-    primitives = _view(floats, ints, PRIM_RADIUS).shape[0]
+    primitives = slot_view(floats, ints, PRIM_RADIUS).shape[0]
     g, k = row // primitives, row % primitives
-    rotation, centre = _view(floats, ints, PRIM_ROTATION), _view(floats, ints, PRIM_CENTRE)
-    half, cylinder = _view(floats, ints, PRIM_HALF), _view(ints, ints, PRIM_CYLINDER)
-    centres, radius = _view(floats, ints, CENTRES), _view(floats, ints, RADIUS)
-    counts, kw = _view(ints, ints, SPHERE_COUNT), _width(ints, LOCAL, 1)
+    rotation, centre = slot_view(floats, ints, PRIM_ROTATION), slot_view(floats, ints, PRIM_CENTRE)
+    half, cylinder = slot_view(floats, ints, PRIM_HALF), slot_view(ints, ints, PRIM_CYLINDER)
+    centres, radius = slot_view(floats, ints, CENTRES), slot_view(floats, ints, RADIUS)
+    counts, kw = slot_view(ints, ints, SPHERE_COUNT), slot_width(ints, LOCAL, 1)
     rot, cen, hal, cyl = rotation[9 * k:9 * k + 9], centre[3 * k:3 * k + 3], half[3 * k:3 * k + 3], cylinder[k] != 0
     place(floats, ints, g)
     fine = FAR
@@ -170,21 +170,21 @@ def _fine_bound(floats, ints, row, rough, coarse, pad) -> float:
     bound = max(rough, fine) - pad  # both are lower bounds
     if bound >= HULL_BELOW_M:
         return bound
-    frames, group_frame = _view(floats, ints, FRAMES), _view(ints, ints, GROUP_FRAME)
-    vertices, planes = _view(floats, ints, HULL_VERTICES), _view(floats, ints, HULL_PLANES)
-    vw, hw = 3 * _width(ints, HULL_VERTICES, 1), 4 * _width(ints, HULL_PLANES, 1)
+    frames, group_frame = slot_view(floats, ints, FRAMES), slot_view(ints, ints, GROUP_FRAME)
+    vertices, planes = slot_view(floats, ints, HULL_VERTICES), slot_view(floats, ints, HULL_PLANES)
+    vw, hw = 3 * slot_width(ints, HULL_VERTICES, 1), 4 * slot_width(ints, HULL_PLANES, 1)
     gap = kernel.hull_gap_to_primitive(frames[12 * group_frame[g]:12 * group_frame[g] + 12], vertices[vw * g:vw * (g + 1)],
-                                       _view(ints, ints, HULL_COUNT)[g], planes[hw * g:hw * (g + 1)],
-                                       _view(ints, ints, PLANE_COUNT)[g], rot, cen, hal, cyl, bound + HULL_PAD_M, FAR,
-                                       _view(floats, ints, WORK))
+                                       slot_view(ints, ints, HULL_COUNT)[g], planes[hw * g:hw * (g + 1)],
+                                       slot_view(ints, ints, PLANE_COUNT)[g], rot, cen, hal, cyl, bound + HULL_PAD_M, FAR,
+                                       slot_view(floats, ints, WORK))
     return max(bound, gap - HULL_PAD_M)
 
 
 @compiled
 def _spheres_apart(floats, ints, a, b) -> float:
     """The least distance between the spheres of groups ``a`` and ``b`` (a lower bound of theirs)."""
-    bounds, bound_radius, centres = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS), _view(floats, ints, CENTRES)
-    radius, counts, kw = _view(floats, ints, RADIUS), _view(ints, ints, SPHERE_COUNT), _width(ints, LOCAL, 1)
+    bounds, bound_radius, centres = slot_view(floats, ints, BOUNDS), slot_view(floats, ints, BOUND_RADIUS), slot_view(floats, ints, CENTRES)
+    radius, counts, kw = slot_view(floats, ints, RADIUS), slot_view(ints, ints, SPHERE_COUNT), slot_width(ints, LOCAL, 1)
     place(floats, ints, a)
     place(floats, ints, b)
     fine = FAR
@@ -213,10 +213,12 @@ class SphereBounds:
     ``model``: a ``SphereChecker``; its layout is re-read after each ``refresh()``. ``targets()``
     is None where no bound holds (the unmoving links touch an obstacle, or a checked pair has
     no sphere counterpart), ``step`` None outside the joint limits: then ask PyBullet.
+    The pads and the layouts kept are the model's ``params`` (``MotionParams.sphere_*``).
     """
 
     def __init__(self, model):
         self.model = model
+        self.params = getattr(model, "params", DEFAULT)
         self.exact = model.exact
         self._arguments = None
         self._out = np.zeros(3)
@@ -234,7 +236,7 @@ class SphereBounds:
                tuple(exact.links), tuple(model.moving))
         layout = self._layouts.get(key)
         if layout is None:
-            if len(self._layouts) >= LAYOUTS_KEPT:
+            if len(self._layouts) >= self.params.sphere_layouts_kept:
                 self._layouts.clear()
             self._lay_out()
             layout = self._layouts[key] = (self._keys, self._starts, self._rows, self._complete, self._owners,
@@ -318,7 +320,9 @@ class SphereBounds:
         if keys is None:
             return None
         ones, zeros = np.ones(len(keys)), np.zeros(len(keys))
-        if not bounded_step(np.asarray(q, float), *self.model._arguments, self._scratch, PAD_M, COARSE_M, FAR,
+        params = self.params
+        if not bounded_step(np.asarray(q, float), *self.model._arguments, self._scratch, params.sphere_bound_pad_m,
+                            params.sphere_coarse_m, FAR,
                             self._starts, self._rows, ones, zeros, self._distances, self._out, self._nearest,
                             self._rough, np.zeros(len(self.model.joints)), self._target_group, self._target_stop, zeros,
                             self._speeds):
@@ -335,7 +339,9 @@ class SphereBounds:
         model = self.model
         model.stats.checks += 1
         distances = self._distances
-        if not bounded_step(np.asarray(q, float), *model._arguments, self._scratch, PAD_M, COARSE_M, near,
+        params = self.params
+        if not bounded_step(np.asarray(q, float), *model._arguments, self._scratch, params.sphere_bound_pad_m,
+                            params.sphere_coarse_m, near,
                             self._starts, self._rows, rates, margins, distances, self._out, self._nearest,
                             self._rough, dq, self._target_group, self._target_stop, accels, self._speeds):
             return None

@@ -1,4 +1,4 @@
-"""Sphere approximations of a robot's links, generated from its collision geometry (issue 13, item 3).
+"""Sphere approximations of a robot's links, generated from its collision geometry (the sphere model's data).
 
 Conservative by construction: each link's collision geometry (as PyBullet loads it: a
 mesh becomes the convex hull of its vertices; a cylinder is covered by a circumscribed

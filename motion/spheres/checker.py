@@ -30,8 +30,9 @@ import pybullet as p
 
 from motion.spheres import kernel
 from motion.certify import motion_bounds
-from motion.collision import CollisionChecker, _box, _overlap
+from motion.collision import CollisionChecker, aabbs_overlap, grown_aabb
 from motion.kinematics import JointChain
+from motion.params import DEFAULT, MotionParams
 from motion.spheres.pair_tables import pair_table
 from motion.spheres.primitives import Primitives, body_primitives, signed_distance
 from motion.spheres.bounds import sphere_bounds
@@ -39,10 +40,9 @@ from motion.spheres.layout import GroupArrays, box_cells, held_group, link_group
 from motion.spheres.walk import check_many, first_alarm
 from motion.spheres.build import link_name, robot_name, spheres_for
 
-__all__ = ["SphereChecker", "box_cells", "PAD_M"]
+__all__ = ["SphereChecker", "box_cells"]
 
 NEVER = 2 * kernel.NEVER  # threshold of a pair that is never checked
-PAD_M = 0.004  # hull tests: beyond PyBullet's collision margins (1 mm per convex shape)
 
 
 def _joint_limits(client: int, body: int, joints) -> tuple[np.ndarray, np.ndarray]:
@@ -56,10 +56,12 @@ class SphereChecker:
     ``exact``: the ``CollisionChecker`` this model stands in front of (it supplies the
     robot, joints, obstacles, held object, margins, self pairs and the shared check count).
     ``data``: sphere data (``spheres_for``); default: the stored data of the robot's URDF.
+    ``params``: the motion tunables (``MotionParams.sphere_*``, ``held_cells_per_extent``).
     """
 
-    def __init__(self, exact: CollisionChecker, *, data: dict | None = None):
+    def __init__(self, exact: CollisionChecker, *, data: dict | None = None, params: MotionParams = DEFAULT):
         self.exact = exact
+        self.params = params
         self.client, self.body, self.joints = exact.client, exact.body, exact.joints
         self.stats = exact.stats  # one count for both models: budgets see every check
         self.fallbacks = 0  # configurations the spheres could not clear (asked of PyBullet)
@@ -88,7 +90,7 @@ class SphereChecker:
                   for link in self.moving]
         if self.exact.held is not None:
             self.groups.append(None)  # the held object
-            groups.append(held_group(self.client, self.chain, self.exact.held))
+            groups.append(held_group(self.client, self.chain, self.exact.held, cells=self.params.held_cells_per_extent))
         self.layout = GroupArrays(groups)
         self.bound_centre, self.bound_radius = self.layout.bound_centre, self.layout.bound_radius
 
@@ -194,7 +196,7 @@ class SphereChecker:
             "prismatic": chain.prismatic, "prim_rotation": prims.rotation, "prim_centre": prims.centre,
             "prim_half": prims.half, "prim_cylinder": prims.cylinder, "prim_radius": prims.radius(),
             "threshold": self.threshold, "pair_a": self.pair_a, "pair_b": self.pair_b,
-            "pair_threshold": self.pair_threshold, "params": np.array([PAD_M]), "limits": np.vstack(self.limits),
+            "pair_threshold": self.pair_threshold, "params": np.array([self.params.sphere_hull_pad_m]), "limits": np.vstack(self.limits),
             "frames": np.zeros((len(self.joints), 3, 4)), "centres": np.zeros_like(layout.local),
             "bounds": np.zeros((groups, 3)), "points": np.zeros((layout.hull_vertices.shape[1], 3)),
             "work": np.zeros(48), "placed": np.zeros(groups), **layout.arrays(), **self._table_arrays,
@@ -222,9 +224,9 @@ class SphereChecker:
         """Do the links no planned joint moves touch an obstacle (then every q collides)?"""
         margin = self.exact.margin
         for link in self.fixed:
-            box = _box(*p.getAABB(self.body, link, physicsClientId=self.client), margin)
+            box = grown_aabb(*p.getAABB(self.body, link, physicsClientId=self.client), margin)
             for obstacle, obstacle_box in self.exact._obstacle_boxes.items():
-                if _overlap(box, obstacle_box) and p.getClosestPoints(
+                if aabbs_overlap(box, obstacle_box) and p.getClosestPoints(
                         self.body, obstacle, margin, linkIndexA=link, physicsClientId=self.client):
                     return True
         return False

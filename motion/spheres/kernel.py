@@ -1,4 +1,4 @@
-"""The sphere model's per-configuration test, compiled with numba (issue 13, item 3).
+"""The sphere model's per-configuration test, compiled with numba: the planner's validity check.
 
 One call does all the work of one configuration in machine code: forward kinematics of
 the planned joints, each moving group's spheres against the primitives near the arm
@@ -49,14 +49,15 @@ SCRATCH = ("frames", "centres", "bounds", "points", "work", "placed")
 
 
 @compiled
-def _view(buffer, ints, slot):
+def slot_view(buffer, ints, slot):
     """The flat (1-D) view of a slot: slicing is free, numba's reshape is not (~0.25 us)."""
     h = 4 * slot
     return buffer[ints[h]:ints[h] + ints[h + 1] * ints[h + 2] * ints[h + 3]]
 
 
 @compiled
-def _width(ints, slot, axis):
+def slot_width(ints, slot, axis):
+    """The length of a slot's array along ``axis`` (from its header)."""
     return ints[4 * slot + 1 + axis]
 
 
@@ -203,11 +204,11 @@ def planes_gap(frame_a, planes_a, plane_count_a, frame_b, vertices_b, count_b, f
 @compiled
 def hulls_gap(floats, ints, a, b, floor, stop) -> float:
     """``planes_gap`` both ways between two groups' hulls: the wider gap (a lower bound of their distance)."""
-    frames, group_frame = _view(floats, ints, FRAMES), _view(ints, ints, GROUP_FRAME)
-    vertices, planes = _view(floats, ints, HULL_VERTICES), _view(floats, ints, HULL_PLANES)
-    counts, plane_counts = _view(ints, ints, HULL_COUNT), _view(ints, ints, PLANE_COUNT)
-    points, work = _view(floats, ints, POINTS), _view(floats, ints, WORK)
-    vw, hw = 3 * _width(ints, HULL_VERTICES, 1), 4 * _width(ints, HULL_PLANES, 1)
+    frames, group_frame = slot_view(floats, ints, FRAMES), slot_view(ints, ints, GROUP_FRAME)
+    vertices, planes = slot_view(floats, ints, HULL_VERTICES), slot_view(floats, ints, HULL_PLANES)
+    counts, plane_counts = slot_view(ints, ints, HULL_COUNT), slot_view(ints, ints, PLANE_COUNT)
+    points, work = slot_view(floats, ints, POINTS), slot_view(floats, ints, WORK)
+    vw, hw = 3 * slot_width(ints, HULL_VERTICES, 1), 4 * slot_width(ints, HULL_PLANES, 1)
     fa, fb = frames[12 * group_frame[a]:12 * group_frame[a] + 12], frames[12 * group_frame[b]:12 * group_frame[b] + 12]
     gap = planes_gap(fa, planes[hw * a:hw * (a + 1)], plane_counts[a], fb, vertices[vw * b:vw * (b + 1)], counts[b],
                      floor, stop, points, work)
@@ -219,17 +220,17 @@ def hulls_gap(floats, ints, a, b, floor, stop) -> float:
 
 @compiled
 def _obstacle_alarms(floats, ints, out, stop) -> int:
-    frames, group_frame = _view(floats, ints, FRAMES), _view(ints, ints, GROUP_FRAME)
-    radius, counts = _view(floats, ints, RADIUS), _view(ints, ints, SPHERE_COUNT)
-    bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
-    vertices, planes = _view(floats, ints, HULL_VERTICES), _view(floats, ints, HULL_PLANES)
-    hull_count, plane_count = _view(ints, ints, HULL_COUNT), _view(ints, ints, PLANE_COUNT)
-    rotation, centre = _view(floats, ints, PRIM_ROTATION), _view(floats, ints, PRIM_CENTRE)
-    half, prim_radius = _view(floats, ints, PRIM_HALF), _view(floats, ints, PRIM_RADIUS)
-    cylinder, threshold = _view(ints, ints, PRIM_CYLINDER), _view(floats, ints, THRESHOLD)
-    centres, work = _view(floats, ints, CENTRES), _view(floats, ints, WORK)
-    pad = _view(floats, ints, PARAMS)[0]
-    kw, vw, hw = _width(ints, LOCAL, 1), 3 * _width(ints, HULL_VERTICES, 1), 4 * _width(ints, HULL_PLANES, 1)
+    frames, group_frame = slot_view(floats, ints, FRAMES), slot_view(ints, ints, GROUP_FRAME)
+    radius, counts = slot_view(floats, ints, RADIUS), slot_view(ints, ints, SPHERE_COUNT)
+    bounds, bound_radius = slot_view(floats, ints, BOUNDS), slot_view(floats, ints, BOUND_RADIUS)
+    vertices, planes = slot_view(floats, ints, HULL_VERTICES), slot_view(floats, ints, HULL_PLANES)
+    hull_count, plane_count = slot_view(ints, ints, HULL_COUNT), slot_view(ints, ints, PLANE_COUNT)
+    rotation, centre = slot_view(floats, ints, PRIM_ROTATION), slot_view(floats, ints, PRIM_CENTRE)
+    half, prim_radius = slot_view(floats, ints, PRIM_HALF), slot_view(floats, ints, PRIM_RADIUS)
+    cylinder, threshold = slot_view(ints, ints, PRIM_CYLINDER), slot_view(floats, ints, THRESHOLD)
+    centres, work = slot_view(floats, ints, CENTRES), slot_view(floats, ints, WORK)
+    pad = slot_view(floats, ints, PARAMS)[0]
+    kw, vw, hw = slot_width(ints, LOCAL, 1), 3 * slot_width(ints, HULL_VERTICES, 1), 4 * slot_width(ints, HULL_PLANES, 1)
     groups, primitives = group_frame.shape[0], prim_radius.shape[0]
     alarms = 0
     for g in range(groups):
@@ -266,12 +267,12 @@ def _obstacle_alarms(floats, ints, out, stop) -> int:
 @compiled
 def place(floats, ints, g):
     """World centres of group g's spheres, once per configuration."""
-    placed = _view(ints, ints, PLACED)
+    placed = slot_view(ints, ints, PLACED)
     if placed[g]:
         return
-    frames, group_frame = _view(floats, ints, FRAMES), _view(ints, ints, GROUP_FRAME)
-    local, centres, counts = _view(floats, ints, LOCAL), _view(floats, ints, CENTRES), _view(ints, ints, SPHERE_COUNT)
-    kw = _width(ints, LOCAL, 1)
+    frames, group_frame = slot_view(floats, ints, FRAMES), slot_view(ints, ints, GROUP_FRAME)
+    local, centres, counts = slot_view(floats, ints, LOCAL), slot_view(floats, ints, CENTRES), slot_view(ints, ints, SPHERE_COUNT)
+    kw = slot_width(ints, LOCAL, 1)
     frame = frames[12 * group_frame[g]:12 * group_frame[g] + 12]
     for s in range(counts[g]):
         o = 3 * (g * kw + s)
@@ -281,9 +282,9 @@ def place(floats, ints, g):
 
 @compiled
 def _spheres_touch(floats, ints, a, b, limit) -> bool:
-    radius, counts = _view(floats, ints, RADIUS), _view(ints, ints, SPHERE_COUNT)
-    bounds, bound_radius, centres = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS), _view(floats, ints, CENTRES)
-    kw = _width(ints, LOCAL, 1)
+    radius, counts = slot_view(floats, ints, RADIUS), slot_view(ints, ints, SPHERE_COUNT)
+    bounds, bound_radius, centres = slot_view(floats, ints, BOUNDS), slot_view(floats, ints, BOUND_RADIUS), slot_view(floats, ints, CENTRES)
+    kw = slot_width(ints, LOCAL, 1)
     place(floats, ints, a)
     place(floats, ints, b)
     for i in range(counts[a]):  # sphere i of a against b's bound, then against b's spheres
@@ -303,9 +304,9 @@ def _spheres_touch(floats, ints, a, b, limit) -> bool:
 
 @compiled
 def _pair_alarms(floats, ints, q, out, start, stop) -> int:
-    bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
-    pair_a, pair_b, pair_threshold = _view(ints, ints, PAIR_A), _view(ints, ints, PAIR_B), _view(floats, ints, PAIR_THRESHOLD)
-    pad = _view(floats, ints, PARAMS)[0]
+    bounds, bound_radius = slot_view(floats, ints, BOUNDS), slot_view(floats, ints, BOUND_RADIUS)
+    pair_a, pair_b, pair_threshold = slot_view(ints, ints, PAIR_A), slot_view(ints, ints, PAIR_B), slot_view(floats, ints, PAIR_THRESHOLD)
+    pad = slot_view(floats, ints, PARAMS)[0]
     alarms = 0
     for s in range(pair_a.shape[0]):
         a, b, limit = pair_a[s], pair_b[s], pair_threshold[s]
@@ -324,11 +325,11 @@ def _pair_alarms(floats, ints, q, out, start, stop) -> int:
 @compiled
 def _table_alarms(floats, ints, q, out, start, stop) -> int:
     """Exact distance tables (lower bounds on a joint grid); a negative cell is tried with the hulls."""
-    columns, shape = _view(ints, ints, TABLE_COLUMNS), _view(ints, ints, TABLE_SHAPE)
-    offset, values = _view(ints, ints, TABLE_OFFSET), _view(floats, ints, TABLE_VALUES)
-    lower, step, rate = _view(floats, ints, TABLE_LOWER), _view(floats, ints, TABLE_STEP), _view(floats, ints, TABLE_RATE)
-    groups = _view(ints, ints, TABLE_GROUPS)  # the pair's two groups
-    pad = _view(floats, ints, PARAMS)[0]
+    columns, shape = slot_view(ints, ints, TABLE_COLUMNS), slot_view(ints, ints, TABLE_SHAPE)
+    offset, values = slot_view(ints, ints, TABLE_OFFSET), slot_view(floats, ints, TABLE_VALUES)
+    lower, step, rate = slot_view(floats, ints, TABLE_LOWER), slot_view(floats, ints, TABLE_STEP), slot_view(floats, ints, TABLE_RATE)
+    groups = slot_view(ints, ints, TABLE_GROUPS)  # the pair's two groups
+    pad = slot_view(floats, ints, PARAMS)[0]
     alarms = 0
     for t in range(offset.shape[0]):
         hit = (table_value(q, t, columns, shape, offset, values, lower, step, rate) < 0.0
@@ -345,16 +346,16 @@ def _table_alarms(floats, ints, q, out, start, stop) -> int:
 def prepare(q, floats, ints) -> bool:
     """Forward kinematics at ``q`` and each group's bounding-sphere centre; no sphere placed
     yet (``_place`` does it on demand). False when ``q`` is outside the joint limits."""
-    limits = _view(floats, ints, LIMITS)  # (2, F): lower, then upper
+    limits = slot_view(floats, ints, LIMITS)  # (2, F): lower, then upper
     joints = q.shape[0]
     for k in range(joints):
         if q[k] < limits[k] - 1e-9 or q[k] > limits[joints + k] + 1e-9:
             return False
-    frames, work = _view(floats, ints, FRAMES), _view(floats, ints, WORK)
-    forward_kinematics(q, _view(ints, ints, PARENT), _view(floats, ints, FROM_JOINT), _view(floats, ints, AXES),
-                       _view(ints, ints, PRISMATIC), frames, work)
-    group_frame, centre = _view(ints, ints, GROUP_FRAME), _view(floats, ints, BOUND_CENTRE)
-    bounds, placed = _view(floats, ints, BOUNDS), _view(ints, ints, PLACED)
+    frames, work = slot_view(floats, ints, FRAMES), slot_view(floats, ints, WORK)
+    forward_kinematics(q, slot_view(ints, ints, PARENT), slot_view(floats, ints, FROM_JOINT), slot_view(floats, ints, AXES),
+                       slot_view(ints, ints, PRISMATIC), frames, work)
+    group_frame, centre = slot_view(ints, ints, GROUP_FRAME), slot_view(floats, ints, BOUND_CENTRE)
+    bounds, placed = slot_view(floats, ints, BOUNDS), slot_view(ints, ints, PLACED)
     for g in range(group_frame.shape[0]):
         placed[g] = 0
         f = 12 * group_frame[g]
@@ -370,7 +371,7 @@ def check_configuration(q, floats, ints, out, stop) -> int:
     out[:] = 0
     if not prepare(q, floats, ints):
         return -1
-    start = _view(ints, ints, GROUP_FRAME).shape[0] * _view(floats, ints, PRIM_RADIUS).shape[0]
+    start = slot_view(ints, ints, GROUP_FRAME).shape[0] * slot_view(floats, ints, PRIM_RADIUS).shape[0]
     alarms = _obstacle_alarms(floats, ints, out, stop)
     if stop and alarms:
         return alarms

@@ -14,10 +14,13 @@ import numpy as np
 import pybullet as p
 from scipy.spatial import ConvexHull
 
+from motion.params import DEFAULT
 from motion.spheres.primitives import shape_primitive
 from motion.spheres.build import link_name, link_shapes, robot_name, shape_signature
 
-HELD_CELLS = 3  # the held object's box is cut into cells of at most 1/3 of its largest extent
+#: the default of ``MotionParams.held_cells_per_extent``: the held object's box is cut into
+#: cells of at most 1/3 of its largest extent
+HELD_CELLS = DEFAULT.held_cells_per_extent
 _BOX_CORNERS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
 
 
@@ -79,16 +82,16 @@ def link_group(client: int, body: int, chain, link: int, spheres: np.ndarray) ->
                  _moved_planes(frame_from_link, planes))
 
 
-def held_group(client: int, chain, held) -> Group:
-    """The held object's shapes as boxes: cell spheres and box corners, in the holding link's frame."""
+def held_group(client: int, chain, held, *, cells: int = HELD_CELLS) -> Group:
+    """The held object's shapes as boxes: cell spheres (``box_cells``) and box corners, in the holding link's frame."""
     frame_from_object = chain.frame_from_link[held.link] @ held.link_from_object.matrix()
     spheres, corners = [], []
     object_pose = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))  # shapes in the object's (base inertial) frame
     for shape in p.getCollisionShapeData(held.body, -1, physicsClientId=client):
         rotation, centre, half, _ = shape_primitive(shape, object_pose)
-        cells = box_cells(half)
-        spheres.append(np.column_stack([transform(frame_from_object, cells[:, :3] @ rotation.T + centre),
-                                        cells[:, 3]]))
+        balls = box_cells(half, cells)
+        spheres.append(np.column_stack([transform(frame_from_object, balls[:, :3] @ rotation.T + centre),
+                                        balls[:, 3]]))
         corners.append(transform(frame_from_object, (_BOX_CORNERS * half) @ rotation.T + centre))
     return Group(chain.frame_of[held.link], np.vstack(spheres), *hull_of(np.vstack(corners)))
 

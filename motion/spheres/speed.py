@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 
 from motion.spheres.numba_cache import compiled
-from motion.spheres.kernel import AXES, BOUND_RADIUS, BOUNDS, FRAMES, GROUP_FRAME, PARENT, PRISMATIC, _view
+from motion.spheres.kernel import AXES, BOUND_RADIUS, BOUNDS, FRAMES, GROUP_FRAME, PARENT, PRISMATIC, slot_view
 
 __all__ = ["body_speeds", "least_stretch", "stretch"]
 
@@ -38,9 +38,9 @@ def body_speeds(dq, floats, ints, target_group, target_stop, speeds):
     per unit of the edge ``dq`` at the configuration ``sphere_kernel.prepare`` last placed,
     by the joints from its frame up to (not including) frame ``target_stop[t]`` (-1: all;
     a pair: the upstream body's frame); -1 for no group, or one a prismatic joint moves."""
-    frames, parent, axes = _view(floats, ints, FRAMES), _view(ints, ints, PARENT), _view(floats, ints, AXES)
-    prismatic, group_frame = _view(ints, ints, PRISMATIC), _view(ints, ints, GROUP_FRAME)
-    bounds, bound_radius = _view(floats, ints, BOUNDS), _view(floats, ints, BOUND_RADIUS)
+    frames, parent, axes = slot_view(floats, ints, FRAMES), slot_view(ints, ints, PARENT), slot_view(floats, ints, AXES)
+    prismatic, group_frame = slot_view(ints, ints, PRISMATIC), slot_view(ints, ints, GROUP_FRAME)
+    bounds, bound_radius = slot_view(floats, ints, BOUNDS), slot_view(floats, ints, BOUND_RADIUS)
     for t in range(target_group.shape[0]):
         g = target_group[t]
         speeds[t] = -1.0

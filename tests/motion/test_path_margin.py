@@ -102,11 +102,10 @@ def test_a_negative_margin_is_rejected(front):
 
 def test_without_a_path_keeping_the_margin_the_rest_of_the_checks_plan_without_it(front, monkeypatch):
     """The margin's share spent (here: one check), the query is planned again without it."""
-    import motion.arm.planning as planning
+    from motion.params import MotionParams
 
     world, full, ready, pregrasp = front
-    monkeypatch.setattr(planning, "MARGIN_SHARE", 1e-9)
-    motion = ArmPlanning(world.robot, world)
+    motion = ArmPlanning(world.robot, world, params=MotionParams(margin_check_fraction=1e-9))
     result = motion.plan(ready, pregrasp, full, max_checks=MAX_CHECKS, seed=0)
     assert result.solved and result.certified, result.status
     assert 1 < result.validity_checks <= MAX_CHECKS + 1

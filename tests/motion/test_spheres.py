@@ -87,7 +87,7 @@ def test_the_first_alarm_test_agrees_with_the_full_test(checkers, samples):
 
 
 def test_compiled_code_is_not_cached_inside_the_package():
-    from motion import numba_cache, sphere_kernel
+    from motion.spheres import kernel as sphere_kernel, numba_cache
 
     package = Path(sphere_kernel.__file__).resolve().parent
     if numba_cache.CACHE_DIRECTORY is not None:  # None: no writable place, compiled per process
