@@ -38,6 +38,6 @@ __all__ = [
     "ArmMotionPlanner", "ArmPlanning", "BasePlanner", "CANDIDATE_PLANNERS", "CertifiedEdge", "CertifiedPath",
     "CheckBudget", "Clearance", "CollisionChecker", "certify_edge", "certify_path", "motion_bounds",
     "DEFAULT_BASE_MAX_CHECKS", "DEFAULT_MAX_CHECKS", "DEFAULT_SAFETY_TIME_S", "Footprint", "HeldObject", "IKAnswer",
-    "IKReport", "InverseKinematics", "MotionParams", "MotionResult", "MotionStatus", "PLANNERS", "joint_limits", "plan_to_pose",
-    "planner_names", "seed_ompl", "SphereChecker",
+    "IKReport", "InverseKinematics", "MotionParams", "MotionResult", "MotionStatus", "PLANNERS", "joint_limits",
+    "plan_to_pose", "planner_names", "seed_ompl", "SphereChecker",
 ]

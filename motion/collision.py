@@ -80,7 +80,8 @@ class CollisionStats:
 
 
 def aabbs_overlap(a: AABB, b: AABB) -> bool:
-    """Do boxes ``a`` and ``b`` overlap (touching counts)? Plain-float comparisons: numpy's per-call overhead would dominate the check."""
+    """Do boxes ``a`` and ``b`` overlap (touching counts)? Plain-float comparisons: numpy's
+    per-call overhead would dominate the check."""
     return a[0] <= b[3] and b[0] <= a[3] and a[1] <= b[4] and b[1] <= a[4] and a[2] <= b[5] and b[2] <= a[5]
 
 

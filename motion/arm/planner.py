@@ -79,9 +79,9 @@ class ArmMotionPlanner:
     planner: an OMPL geometric planner name (``planner_names()``).
     max_checks: validity checks per query (start, goal, direct segment and planner; None:
         ``params.max_checks_per_query``, where it says how it was measured). When they are
-        spent without an exact solution the status is BUDGET_EXHAUSTED. The simplification of a found path is
-        bounded on its own (``simplify_checks``) and its checks are counted in
-        ``validity_checks`` too.
+        spent without an exact solution the status is BUDGET_EXHAUSTED. The simplification
+        of a found path is bounded on its own (``simplify_checks``) and its checks are
+        counted in ``validity_checks`` too.
     safety_time_s: wall-clock safety net per query (status TIMEOUT); far above normal use
         (None: ``params.safety_time_s_per_query``).
     simplify: shorten the path (``motion.arm.simplify.simplify_path``: shortcut passes

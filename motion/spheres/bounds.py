@@ -36,7 +36,7 @@ from motion.spheres.kernel import (BOUND_RADIUS, BOUNDS, CENTRES, FRAMES, GROUP_
 __all__ = ["SphereBounds", "sphere_bounds"]
 
 # Read inside the compiled kernels below, where numba freezes globals at compile time: they
-# stay module constants (not ``MotionParams``) so that moving them changes no compilation.
+# stay module constants, not ``MotionParams`` fields, so the kernels compile as they are.
 HULL_BELOW_M = 0.03  # a sphere bound under this is tried with the hulls too (spheres bulge up to ~3 cm)
 HULL_PAD_M = 0.004  # taken off a hull bound: PyBullet's margins (1 mm per convex shape) and more
 FAR = 1e9  # the bound of a pair that is never checked
