@@ -8,16 +8,16 @@ configuration, from the kinematic chain). So at a configuration with clearance `
 segment may advance by the largest fraction whose bound stays below ``d - margin``: every
 configuration in that stretch is then at least ``margin`` away, with no fixed resolution.
 The stretch extends on both sides of the configuration, so the next one is probed a little
-beyond what is covered (``certify_lookahead_fraction``) and, when its stretch does not reach back, the gap
-is advanced into from its start. This repeats until ``qb`` or until the clearance drops to
-``margin + eps`` (the edge is refused, ``stuck_at`` says where). Each probe counts as one
+beyond what is covered (``certify_lookahead_fraction``) and, when its stretch does not
+reach back, the gap is advanced into from its start. This repeats until ``qb`` or until
+the clearance drops to ``margin + eps`` (the edge is refused, ``stuck_at`` says where). Each probe counts as one
 validity check in ``checker.checks``: certification is work, and it is counted like work.
 
 Distances: PyBullet's (``CollisionChecker.clearance``: 1.5-3 ms a query near the shelf),
 or, given ``bounds`` (``motion.spheres.bounds``, what the planner passes with the
 sphere model), lower bounds from spheres and hulls in one compiled call, with PyBullet
-asked only for the bodies and pairs those leave within ``certify_bound_slack_m`` of their margin.
-The tunables (``certify_*``) are ``motion.params.MotionParams``'s.
+asked only for the bodies and pairs those leave within ``certify_bound_slack_m`` of their
+margin. The tunables (``certify_*``) are fields of ``motion.params.MotionParams``.
 
 Margins: ``margin_m`` (``certify_margin_m`` of the planner, default 0.0: prove only that
 nothing penetrates) is the clearance the robot and the held object keep from obstacles
@@ -178,8 +178,8 @@ def certify_edge(checker: CollisionChecker, qa: Sequence[float], qb: Sequence[fl
 
     ``bounds``: cheaper lower bounds of ``checker``'s distances (``sphere_bounds.SphereBounds``);
     a step is taken on them, except that a body or pair whose bound leaves less than
-    ``params.certify_bound_slack_m`` of slack is measured by PyBullet, so an edge is refused (and its
-    blocking obstacles named) on PyBullet's distances only."""
+    ``params.certify_bound_slack_m`` of slack is measured by PyBullet, so an edge is refused
+    (and its blocking obstacles named) on PyBullet's distances only."""
     cap_m = params.certify_cap_m if cap_m is None else cap_m
     eps_m = params.certify_eps_m if eps_m is None else eps_m
     max_steps = params.certify_max_steps if max_steps is None else max_steps

@@ -3,10 +3,11 @@
 ``MotionParams`` is frozen; ``MotionParams.from_mapping`` / ``from_yaml`` override the
 documented defaults, and an unknown name, a value of the wrong kind or one out of range
 raises ``OptionError`` naming it. ``ArmMotionPlanner``, ``ArmPlanning``, ``BasePlanner``,
-``InverseKinematics`` and ``SphereChecker`` take one as ``params=``; a keyword option of
-theirs left at None takes its value from it. ``DEFAULT`` holds the defaults, which the
-module-level names other packages import (``DEFAULT_MAX_CHECKS``, ``NEAR_RAD``, ...) are
-defined from.
+``InverseKinematics``, ``SphereChecker`` and ``certify_edge``/``certify_path`` take one as
+``params=``; a keyword option of theirs left at None (``range_fraction``, where None means
+OMPL's default: left out, ``FROM_PARAMS``) takes its value from it. ``DEFAULT`` holds the
+defaults, which the module-level names other packages import (``DEFAULT_MAX_CHECKS``,
+``NEAR_RAD``, ...) are defined from.
 
 Limits count work, not seconds (CONVENTIONS 15): a query stops after
 ``max_checks_per_query`` validity checks; ``safety_time_s_per_query`` only guards against a
@@ -58,11 +59,14 @@ class MotionParams:
     """The motion planner's tunables. Defaults are the values the benchmarks were measured with."""
 
     # --- work budgets (validity checks of the collision checker; ``motion.budget``)
-    #: one arm query: start, goal, direct segment, planner, certification. Measured with
-    #: benchmarks/motion.py (grocery.yaml, 9 display_1 front items x 20 seeds, ready ->
-    #: pregrasp -> grasp; success RRTConnect / BKPIECE1): 2000 checks 0.994 / 0.761; 4000
-    #: checks 1.000 / 0.983; 8000 checks 1.000 / 1.000. The median query spends 210 / 1100
-    #: checks, p95 1287 / ~5000; a failing query costs ~4000 x 0.35 ms ~ 1.5 s.
+    #: one arm query: start, goal, direct segment, planner, certification (the shortcut after
+    #: a solution is bounded separately). Measured with benchmarks/motion.py (grocery.yaml,
+    #: 9 display_1 front items x 20 seeds, ready -> pregrasp -> grasp; success RRTConnect /
+    #: BKPIECE1): a 0.5 s limit 0.978 / 0.617 (on a shared, loaded machine); 2000 checks
+    #: 0.994 / 0.761; 4000 checks 1.000 / 0.983; 8000 checks 1.000 / 1.000. The median query
+    #: spends 210 / 1100 checks, p95 1287 / ~5000 (two segments). 4000 keeps both planners at
+    #: or above their 0.5 s success with 2x headroom for RRTConnect; a failing query costs
+    #: ~4000 x 0.35 ms ~ 1.5 s.
     max_checks_per_query: int = 4000
     #: wall-clock safety net of one query: never reached in normal use (a full check budget
     #: takes ~1 s), it only stops a query that hangs on a stalled or overloaded machine
@@ -112,12 +116,14 @@ class MotionParams:
     min_path_margin_m: float = 0.0005      # a relaxed margin below this gets no checker of its own
     # --- certification by conservative advancement (``motion.certify``)
     certify_eps_m: float = 1e-4            # clearance beyond the margin below which an edge is refused
-    certify_cap_m: float = 0.1             # distances measured up to this beyond the margin (longer steps)
+    #: distances are measured up to this beyond the margin: larger allows longer steps in free
+    #: space, at the cost of more narrow-phase queries per check
+    certify_cap_m: float = 0.1
     certify_max_steps: int = 3000          # advancement steps (checks) per edge before it is refused
     certify_lookahead_fraction: float = 0.7  # the next probe beyond the covered stretch, of the last half-width
-    certify_bound_slack_m: float = 0.004   # a sphere bound leaving less slack is measured by PyBullet
+    certify_bound_slack_m: float = 0.004   # a sphere bound (up to ~3 cm short) leaving less slack: ask PyBullet
     # --- the sphere model (``motion.spheres``)
-    sphere_bound_pad_m: float = 0.001      # taken off every sphere bound: PyBullet's shape margins
+    sphere_bound_pad_m: float = 0.001      # off every sphere bound: PyBullet's shape margins (spheres hold 2 mm more)
     sphere_coarse_m: float = 0.25          # a group whose bounding sphere is this far needs no finer bound
     sphere_layouts_kept: int = 32          # layouts (obstacles near the arm, held object) a ``SphereBounds`` keeps
     sphere_hull_pad_m: float = 0.004       # hull tests: beyond PyBullet's margins (1 mm per convex shape)
