@@ -47,10 +47,9 @@ class Footprint:
         return math.hypot(ox, oy)
 
 
-#: the defaults of ``MotionParams.base_max_checks_per_query`` and ``base_simplify_max_checks``
-#: (how they were measured is said there), kept under the names other packages import
+#: the default of ``MotionParams.base_max_checks_per_query`` (how it was measured is said
+#: there), kept under the name other packages import
 DEFAULT_BASE_MAX_CHECKS = DEFAULT.base_max_checks_per_query
-DEFAULT_BASE_SIMPLIFY_CHECKS = DEFAULT.base_simplify_max_checks
 
 
 class BasePlanner:

@@ -219,6 +219,7 @@ class SphereBounds:
     def __init__(self, model):
         self.model = model
         self.params = getattr(model, "params", DEFAULT)
+        self._pads = (self.params.sphere_bound_pad_m, self.params.sphere_coarse_m)  # bounded_step's pad, coarse
         self.exact = model.exact
         self._arguments = None
         self._out = np.zeros(3)
@@ -320,9 +321,7 @@ class SphereBounds:
         if keys is None:
             return None
         ones, zeros = np.ones(len(keys)), np.zeros(len(keys))
-        params = self.params
-        if not bounded_step(np.asarray(q, float), *self.model._arguments, self._scratch, params.sphere_bound_pad_m,
-                            params.sphere_coarse_m, FAR,
+        if not bounded_step(np.asarray(q, float), *self.model._arguments, self._scratch, *self._pads, FAR,
                             self._starts, self._rows, ones, zeros, self._distances, self._out, self._nearest,
                             self._rough, np.zeros(len(self.model.joints)), self._target_group, self._target_stop, zeros,
                             self._speeds):
@@ -339,9 +338,7 @@ class SphereBounds:
         model = self.model
         model.stats.checks += 1
         distances = self._distances
-        params = self.params
-        if not bounded_step(np.asarray(q, float), *model._arguments, self._scratch, params.sphere_bound_pad_m,
-                            params.sphere_coarse_m, near,
+        if not bounded_step(np.asarray(q, float), *model._arguments, self._scratch, *self._pads, near,
                             self._starts, self._rows, rates, margins, distances, self._out, self._nearest,
                             self._rough, dq, self._target_group, self._target_stop, accels, self._speeds):
             return None
