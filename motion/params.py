@@ -60,7 +60,7 @@ class MotionParams:
 
     # --- work budgets (validity checks of the collision checker; ``motion.budget``)
     #: one arm query: start, goal, direct segment, planner, certification (the shortcut after
-    #: a solution is bounded separately). Measured with benchmarks/motion.py (grocery.yaml,
+    #: a solution is bounded separately). Measured with benchmarks/arm_motion.py (grocery.yaml,
     #: 9 display_1 front items x 20 seeds, ready -> pregrasp -> grasp; success RRTConnect /
     #: BKPIECE1): a 0.5 s limit 0.978 / 0.617 (on a shared, loaded machine); 2000 checks
     #: 0.994 / 0.761; 4000 checks 1.000 / 0.983; 8000 checks 1.000 / 1.000. The median query

@@ -48,7 +48,7 @@ RANGE_MIN_RAD = DEFAULT.range_min_rad
 #: is free, so with 2.25 rad steps (half of a 4.5 rad ready -> pregrasp) nearly every step out
 #: of the cell hits a board; with 0.5 rad steps the goal tree creeps to the opening. In free
 #: space short steps cost hardly more checks (a motion is checked at the same resolution,
-#: one more end state per step). Measured (benchmarks/motion.py --sets deep, 4 back-row items
+#: one more end state per step). Measured (benchmarks/arm_motion.py --sets deep, 4 back-row items
 #: x 3 seeds): with 2.2 rad steps 3 of the 12 ready -> pregrasp moves spent the 4,000-check
 #: budget, each with a goal tree of the goal alone (every step out of the cell refused) and a
 #: start tree of 95-105 states; with 0.5 rad none did (goal trees of 6-17 states), and front
