@@ -1,29 +1,47 @@
 """The KB seen whole: relation pairs, the knowledge graph, SPARQL, a JSON snapshot.
 
-A mixin of ``kb.knowledge_base.KnowledgeBase`` (reads its individuals, beliefs, hands and
-told predicates under its lock).
+A part of ``kb.knowledge_base.KnowledgeBase``: it reads the KB's ``WorldState`` under its
+lock and asks the KB's relations through the ``ask`` it is given; the KB delegates its
+export methods here.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
 from core.errors import QueryError
+from kb.ontology import Ontology
 from kb.prolog import Var
-from kb.world import pose_to_dict
+from kb.world import WorldState, pose_to_dict
 
 #: Relations drawn as edges of the knowledge graph.
 GRAPH_RELATIONS = ("on_physical", "grasped_by", "inside", "in_front_of", "occludes", "robot_at")
 
 
 class KnowledgeExport:
-    """Views of the whole KB for graphs, queries over RDF and execution reports."""
+    """Views of the whole KB for graphs, queries over RDF and execution reports.
+
+    Parameters
+    ----------
+    state:
+        The KB's world model (read only here).
+    ontology:
+        The KB's ontology (its triples go into the RDF graph).
+    ask:
+        The KB's ``ask(predicate, *args)``, which answers the relations.
+    """
+
+    def __init__(self, state: WorldState, ontology: Ontology, ask: Callable[..., list[dict[str, Any]]]):
+        self.state = state
+        self.ontology = ontology
+        self.ask = ask
+        self._rdf_cache: tuple[int, Any] | None = None  # (state version, rdflib graph)
 
     def relations(self, names: Iterable[str] = GRAPH_RELATIONS) -> dict[str, list[tuple[str, str]]]:
         """Current pairs of each binary relation (computed + told)."""
         result: dict[str, list[tuple[str, str]]] = {}
-        with self._lock:
+        with self.state.lock:
             for name in names:
                 rows = self.ask(name, Var("A"), Var("B"))
                 result[name] = sorted({(row["A"], row["B"]) for row in rows})
@@ -33,7 +51,8 @@ class KnowledgeExport:
         """The knowledge graph (Figure 15) as a networkx MultiDiGraph; see ``kb.graph``."""
         from kb.graph import knowledge_graph
 
-        return knowledge_graph(self, relations=relations, include_classes=include_classes)
+        with self.state.lock:
+            return knowledge_graph(self.ontology, self.state, self.relations(relations), include_classes=include_classes)
 
     def graph_html(self, path: str | Path, **options: Any) -> Path:
         """Write the knowledge graph as an interactive vis-network HTML page (pyvis)."""
@@ -46,13 +65,14 @@ class KnowledgeExport:
 
         The query stays local: SERVICE and FROM / FROM NAMED (which make rdflib fetch remote
         data) are refused with QueryError unless ``allow_service=True``; see ``kb.sparql_guard``."""
-        from kb.graph import rdf_graph, sparql_rows
+        from kb.graph import PROPERTY_OF, rdf_graph, sparql_rows
         from kb.sparql_guard import check_sparql
 
         check_sparql(query, allow_service=allow_service)
-        with self._lock:
-            if self._rdf_cache is None or self._rdf_cache[0] != self._version:
-                self._rdf_cache = (self._version, rdf_graph(self))
+        with self.state.lock:
+            version = self.state.version
+            if self._rdf_cache is None or self._rdf_cache[0] != version:
+                self._rdf_cache = (version, rdf_graph(self.ontology, self.state, self.relations(PROPERTY_OF)))
             graph = self._rdf_cache[1]
         try:
             return sparql_rows(graph, query)
@@ -63,15 +83,16 @@ class KnowledgeExport:
 
     def snapshot(self) -> dict[str, Any]:
         """JSON-able view of the current beliefs and relations (for execution reports)."""
-        with self._lock:
+        state = self.state
+        with state.lock:
             objects = {}
-            for individual in self._individuals.values():
+            for individual in state.individuals.values():
                 entry: dict[str, Any] = {"class": individual.cls}
                 if individual.pose is not None:
                     entry.update(pose=pose_to_dict(individual.pose), size=list(individual.size or ()),
                                  levels=list(individual.levels))
-                elif individual.id in self._beliefs:
-                    belief = self._beliefs[individual.id]
+                elif individual.id in state.beliefs:
+                    belief = state.beliefs[individual.id]
                     entry.update(pose=pose_to_dict(belief.pose), size=list(belief.size),
                                  confidence=belief.confidence, time=belief.time)
                 elif individual.size is not None:
@@ -79,12 +100,12 @@ class KnowledgeExport:
                 if individual.stocked_at is not None:
                     entry["stocked_at"] = individual.stocked_at
                 objects[individual.id] = entry
-            for robot, (pose, stamp) in self._robot_base.items():
+            for robot, (pose, stamp) in state.robot_base.items():
                 objects[robot].update(pose=pose_to_dict(pose), time=stamp)
-            hands = {hand: {"closed": s.closed, "opening": s.opening, "holding": s.holding} for hand, s in self._hands.items()}
+            hands = {hand: {"closed": s.closed, "opening": s.opening, "holding": s.holding} for hand, s in state.hands.items()}
             relations = {name: [list(pair) for pair in pairs] for name, pairs in self.relations().items()}
             relations["believed_at"] = sorted([row["O"], row["F"]] for row in self.ask("believed_at", "O", "F"))
-            for name, arity in sorted(self._told.items()):
+            for name, arity in sorted(state.told.items()):
                 rows = self.ask(name, *[Var(f"A{i}") for i in range(arity)])
                 relations[name] = [[row[f"A{i}"] for i in range(arity)] for row in rows]
-            return {"time": self._clock, "objects": objects, "hands": hands, "relations": relations}
+            return {"time": state.clock, "objects": objects, "hands": hands, "relations": relations}

@@ -17,7 +17,11 @@ from rdflib.namespace import RDF, XSD
 from kb.ontology import KP
 
 if TYPE_CHECKING:
-    from kb.knowledge_base import KnowledgeBase
+    from kb.ontology import Ontology
+    from kb.world import WorldState
+
+#: Binary relation name -> its current pairs, as ``KnowledgeBase.relations`` answers them.
+Relations = dict[str, list[tuple[str, str]]]
 
 #: Prolog predicate -> ontology property (for RDF and edge labels like the paper's).
 PROPERTY_OF = {
@@ -35,33 +39,36 @@ PROPERTY_OF = {
 _COLOURS = {"Furniture": "#8fbc8f", "Item": "#f4a460", "Robot": "#87ceeb", "Hand": "#87ceeb"}
 
 
-def _kind(kb: "KnowledgeBase", cls: str) -> str:
+def _kind(ontology: "Ontology", cls: str) -> str:
     for kind in _COLOURS:
-        if kb.ontology.is_subclass(cls, kind):
+        if ontology.is_subclass(cls, kind):
             return kind
     return "SpatialThing"
 
 
-def knowledge_graph(kb: "KnowledgeBase", *, relations: Iterable[str], include_classes: bool = False) -> nx.MultiDiGraph:
-    """Individuals as nodes (attributes: cls, kind, located), relations as keyed edges."""
+def knowledge_graph(ontology: "Ontology", state: "WorldState", relations: Relations, *,
+                    include_classes: bool = False) -> nx.MultiDiGraph:
+    """Individuals as nodes (attributes: cls, kind, located), ``relations`` as keyed edges.
+    The caller holds ``state.lock``."""
     graph = nx.MultiDiGraph()
-    with kb._lock:
-        for id in kb.individuals("SpatialThing"):
-            cls = kb.class_of(id)
-            graph.add_node(id, cls=cls, kind=_kind(kb, cls), located=kb.pose_of(id) is not None)
-            if include_classes:
-                graph.add_node(cls, kind="class")
-                graph.add_edge(id, cls, key="instance_of", label="type")
-        for hand in kb.individuals("Hand"):
-            robot = kb._individuals[hand].robot
-            if robot is not None:
-                graph.add_edge(robot, hand, key="has_hand", label="hasHand")
-        for name, pairs in kb.relations(relations).items():
-            for a, b in pairs:
-                for node in (a, b):
-                    if node not in graph:
-                        graph.add_node(node, cls=None, kind="unknown", located=False)
-                graph.add_edge(a, b, key=name, label=PROPERTY_OF.get(name, name))
+    individuals = list(state.individuals.values())
+    for individual in individuals:
+        if not ontology.is_subclass(individual.cls, "SpatialThing"):
+            continue
+        cls = individual.cls
+        graph.add_node(individual.id, cls=cls, kind=_kind(ontology, cls), located=state.pose_of(individual.id) is not None)
+        if include_classes:
+            graph.add_node(cls, kind="class")
+            graph.add_edge(individual.id, cls, key="instance_of", label="type")
+    for hand in individuals:
+        if ontology.is_subclass(hand.cls, "Hand") and hand.robot is not None:
+            graph.add_edge(hand.robot, hand.id, key="has_hand", label="hasHand")
+    for name, pairs in relations.items():
+        for a, b in pairs:
+            for node in (a, b):
+                if node not in graph:
+                    graph.add_node(node, cls=None, kind="unknown", located=False)
+            graph.add_edge(a, b, key=name, label=PROPERTY_OF.get(name, name))
     return graph
 
 
@@ -81,18 +88,19 @@ def graph_html(graph: nx.MultiDiGraph, path: str | Path) -> Path:
     return path
 
 
-def rdf_graph(kb: "KnowledgeBase") -> rdflib.Graph:
+def rdf_graph(ontology: "Ontology", state: "WorldState", relations: Relations) -> rdflib.Graph:
     """Ontology triples + individuals (type, dimensions, mass, levels), perception events
-    (VisualObjectPerception with objectActedOn, eventOccursAt -> Pose, startTime) and relations."""
+    (VisualObjectPerception with objectActedOn, eventOccursAt -> Pose, startTime) and the
+    ``relations`` that have an ontology property (``PROPERTY_OF``). The caller holds ``state.lock``."""
     graph = rdflib.Graph()
     graph.bind("kp", KP)
-    for triple in kb.ontology.graph:
+    for triple in ontology.graph:
         graph.add(triple)
 
     def literal(value: float) -> rdflib.Literal:
         return rdflib.Literal(float(value), datatype=XSD.double)
 
-    for id, individual in kb._individuals.items():
+    for id, individual in state.individuals.items():
         node = KP[id]
         graph.add((node, RDF.type, KP[individual.cls]))
         if individual.size is not None:
@@ -118,7 +126,9 @@ def rdf_graph(kb: "KnowledgeBase") -> rdflib.Graph:
                     graph.add((pose_node, KP[prop], literal(value)))
                 graph.add((pose_node, KP.yaw, literal(event.pose.yaw)))
                 graph.add((event_node, KP.eventOccursAt, pose_node))
-    for name, pairs in kb.relations(PROPERTY_OF).items():
+    for name, pairs in relations.items():
+        if name not in PROPERTY_OF:
+            continue
         for a, b in pairs:
             graph.add((KP[a], KP[PROPERTY_OF[name]], KP[b]))
     return graph

@@ -18,9 +18,10 @@ in ``kb/rules/*.pl`` at query time from the latest beliefs. Argument conversion 
 
 from __future__ import annotations
 
+import functools
 import re
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from core.errors import QueryError, SceneError, shown
 from core.geometry import Pose
@@ -35,6 +36,7 @@ from kb.world import (
     Event,
     HandState,
     Individual,
+    WorldState,
     check_id,
     check_levels,
     check_pose,
@@ -54,8 +56,21 @@ TOLD_PREDICATES: dict[str, int] = {"not_found": 2, "unreachable_from": 2, "has_r
 _NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
 
 
-class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
+def _delegate(part: str, method: Callable) -> Callable:
+    """A KnowledgeBase method calling ``method`` on its part ``self.<part>`` (same name, signature, docstring)."""
+    @functools.wraps(method)
+    def delegated(self, *args, **kwargs):
+        return method(getattr(self, part), *args, **kwargs)
+    delegated.__qualname__ = f"KnowledgeBase.{method.__name__}"
+    return delegated
+
+
+class KnowledgeBase:
     """One knowledge base: its ontology, world model and Prolog module.
+
+    It composes parts that share its ``kb.world.WorldState``: ``kb.lookups.KnowledgeLookups``
+    (direct look-ups), ``kb.export.KnowledgeExport`` (graph, SPARQL, snapshot) and
+    ``kb.raw_query.RawQueries`` (query budgets, ``ask_raw``); their methods are its methods.
 
     Parameters
     ----------
@@ -72,34 +87,29 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
     def __init__(self, ontology: str | Path | None = None, *, loader: str = "owlready2", reasoner: bool = False,
                  extension: OntologyExtension | None = None, inference_limit: int | None = None,
                  time_limit_s: float | None = None):
-        self._limits = check_limits(inference_limit, time_limit_s, "KnowledgeBase")
+        limits = check_limits(inference_limit, time_limit_s, "KnowledgeBase")
         self.ontology: Ontology = load_ontology(ontology, loader=loader, reasoner=reasoner, extension=extension)
         self._engine = PrologEngine.get()
-        self._lock = self._engine.lock
         self.module = self._engine.new_module()
-        self._individuals: dict[str, Individual] = {}
-        self._beliefs: dict[str, Belief] = {}
-        self._hands: dict[str, HandState] = {}
-        self._robot_base: dict[str, tuple[Pose, float]] = {}
-        self._told: dict[str, int] = dict(TOLD_PREDICATES)
-        self._clock = 0.0
-        self._rdf_cache: tuple[int, Any] | None = None
-        self._version = 0
+        self._state = WorldState(self._engine.lock, TOLD_PREDICATES)
+        self._lookups = KnowledgeLookups(self._state, self.ontology)
+        self._export = KnowledgeExport(self._state, self.ontology, self.ask)
+        self._queries = RawQueries(self._engine, self.module, limits, self.known_predicates)
         pairs = [Compound("-", pair) for pair in self.ontology.closure_pairs()]
         self._engine.run(self.module, Compound("isa", (pairs,)))
 
     # ------------------------------------------------------------ plumbing
     def _op(self, name: str, *args: Any) -> None:
-        self._version += 1
+        self._state.version += 1
         self._engine.run(self.module, Compound(name, args))
 
     def _ops(self, ops: Sequence[Compound]) -> None:
-        self._version += 1
+        self._state.version += 1
         self._engine.run_many(self.module, ops)
 
     def _tick(self, time: float | None, what: str) -> float:
-        value = self._clock if time is None else check_time(time, what)
-        self._clock = max(self._clock, value)
+        value = self._state.clock if time is None else check_time(time, what)
+        self._state.clock = max(self._state.clock, value)
         return value
 
     def _check_class(self, cls: str, base: str, what: str) -> str:
@@ -109,20 +119,13 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
             raise SceneError(f"{what}: class {cls!r} is not a {base}; expected one of {', '.join(self.ontology.subclasses(base))}")
         return cls
 
-    def _individual(self, id: str, what: str = "individual") -> Individual:
-        individual = self._individuals.get(id)
-        if individual is None:
-            known = ", ".join(list(self._individuals)[:20])
-            raise QueryError(f"Unknown {what} {id!r}; known: {known}{' ...' if len(self._individuals) > 20 else ''}")
-        return individual
-
     def _register(self, individual: Individual) -> None:
         self._op("individual", individual.id, individual.cls)  # first: an id Prolog refuses is not kept
-        self._individuals[individual.id] = individual
+        self._state.individuals[individual.id] = individual
 
     def close(self) -> None:
         """Drop this KB's facts from Prolog (the module itself stays, empty)."""
-        with self._lock:
+        with self._state.lock:
             self._op("clear")
 
     def __enter__(self) -> "KnowledgeBase":
@@ -146,7 +149,7 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
         check_pose(pose, what)
         size = check_size(size, f"{what}: size")
         level_list = check_levels(levels, size[2], what) if levels else (size[2],)
-        with self._lock:
+        with self._state.lock:
             self._register(Individual(id, cls, size=size, pose=pose, levels=level_list))
             x, y, _ = pose.position
             self._op("furniture", id, x, y, pose.yaw, size[0], size[1], size[2], list(level_list))
@@ -167,9 +170,9 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
         check_id(id, "item id")
         self._check_class(cls, "Item", what)
         size_tuple = check_size(size, f"{what}: size") if size is not None else None
-        with self._lock:
+        with self._state.lock:
             if believed_at is not None:
-                self._individual(believed_at, "furniture")
+                self._state.individual(believed_at, "furniture")
             self._register(Individual(id, cls, size=size_tuple, mass=None if mass is None else float(mass),
                                       stocked_at=believed_at))
             if believed_at is not None:
@@ -182,48 +185,30 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
         """A robot with one hand; the hand starts open and empty."""
         check_id(id, "robot id")
         check_id(hand, "hand id")
-        with self._lock:
+        with self._state.lock:
             self._register(Individual(id, "Robot", hand=hand))
             self._register(Individual(hand, "Hand", robot=id))
-            self._hands[hand] = HandState(time=float(time))
+            self._state.hands[hand] = HandState(time=float(time))
             self._ops([Compound("hand", (hand, id)), Compound("hand_state", (hand, "open", 0.0))])
             if base_pose is not None:
                 self.set_robot_base(base_pose, time, robot=id)
 
     # -------------------------------------------------------------- events
-    def _only_robot(self, robot: str | None) -> str:
-        if robot is not None:
-            self._individual(robot, "robot")
-            return robot
-        robots = [i.id for i in self._individuals.values() if i.cls == "Robot"]
-        if len(robots) != 1:
-            raise QueryError(f"Name the robot: expected exactly one robot in the KB, found {robots}")
-        return robots[0]
-
-    def _only_hand(self, hand: str | None) -> str:
-        if hand is not None:
-            if hand not in self._hands:
-                raise QueryError(f"Unknown hand {hand!r}; known: {', '.join(self._hands)}")
-            return hand
-        if len(self._hands) != 1:
-            raise QueryError(f"Name the hand: expected exactly one hand in the KB, found {list(self._hands)}")
-        return next(iter(self._hands))
-
     def set_robot_base(self, pose: Pose, time: float | None = None, *, robot: str | None = None) -> None:
         """Odometry: the robot base is at ``pose`` (a BaseMotion event)."""
         check_pose(pose, "robot base")
-        with self._lock:
-            robot = self._only_robot(robot)
+        with self._state.lock:
+            robot = self._state.only_robot(robot)
             stamp = self._tick(time, "set_robot_base: time")
-            self._robot_base[robot] = (pose, stamp)
-            self._individuals[robot].events.append(Event("BaseMotion", robot, stamp, pose=pose))
+            self._state.robot_base[robot] = (pose, stamp)
+            self._state.individuals[robot].events.append(Event("BaseMotion", robot, stamp, pose=pose))
             self._op("robot_base", robot, pose.position[0], pose.position[1], pose.yaw)
 
     def set_hand(self, closed: bool, opening: float = 0.0, time: float | None = None, *, hand: str | None = None) -> None:
         """Gripper joint state: closed or open, and the finger opening (m)."""
-        with self._lock:
-            hand = self._only_hand(hand)
-            state = self._hands[hand]
+        with self._state.lock:
+            hand = self._state.only_hand(hand)
+            state = self._state.hands[hand]
             state.closed, state.opening = bool(closed), float(opening)
             state.time = self._tick(time, "set_hand: time")
             self._op("hand_state", hand, "closed" if closed else "open", float(opening))
@@ -237,8 +222,8 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
         what = f"perception of {id!r}"
         check_id(id, "perceived id")
         check_pose(pose, what)
-        with self._lock:
-            individual = self._individuals.get(id)
+        with self._state.lock:
+            individual = self._state.individuals.get(id)
             if individual is None:
                 if cls is None:
                     raise SceneError(f"{what}: unknown object, so its class is needed")
@@ -258,71 +243,71 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
             stamp = self._tick(time, f"{what}: time")
             event = Event("VisualObjectPerception", id, stamp, pose=pose, size=size_tuple, confidence=float(confidence))
             individual.events.append(event)
-            current = self._beliefs.get(id)
+            current = self._state.beliefs.get(id)
             if current is None or stamp >= current.time:
                 self._set_belief(id, Belief(pose, size_tuple, float(confidence), stamp))
 
     def _set_belief(self, id: str, belief: Belief) -> None:
-        self._beliefs[id] = belief
+        self._state.beliefs[id] = belief
         x, y, z = belief.pose.position
         self._op("pose", id, x, y, z, belief.pose.yaw, *belief.size)
 
     def forget_pose(self, id: str, time: float | None = None) -> None:
         """The pose belief of ``id`` is stale (e.g. a pick failed): ``located(id)`` stops holding."""
-        with self._lock:
-            individual = self._individual(id, "object")
+        with self._state.lock:
+            individual = self._state.individual(id, "object")
             stamp = self._tick(time, f"forget_pose({id!r}): time")
             individual.events.append(Event("BeliefRetraction", id, stamp))
-            self._beliefs.pop(id, None)
+            self._state.beliefs.pop(id, None)
             self._op("forget", id)
 
     def grasped(self, obj: str, hand: str | None = None, time: float | None = None) -> None:
         """A Grasping event: ``obj`` is now held by ``hand`` (and rests on nothing)."""
-        with self._lock:
-            individual = self._individual(obj, "object")
-            hand = self._only_hand(hand)
+        with self._state.lock:
+            individual = self._state.individual(obj, "object")
+            hand = self._state.only_hand(hand)
             stamp = self._tick(time, f"grasped({obj!r}): time")
-            self._hands[hand].holding = obj
+            self._state.hands[hand].holding = obj
             individual.events.append(Event("Grasping", obj, stamp, hand=hand))
             self._op("grasp", obj, hand)
 
     def released(self, obj: str, hand: str | None = None, time: float | None = None, *, pose: Pose | None = None) -> None:
         """A Releasing event. With ``pose`` the object is believed there (e.g. the release pose);
         without it the old pose belief is dropped until the object is perceived again."""
-        with self._lock:
-            individual = self._individual(obj, "object")
-            hand = self._only_hand(hand)
+        with self._state.lock:
+            individual = self._state.individual(obj, "object")
+            hand = self._state.only_hand(hand)
             stamp = self._tick(time, f"released({obj!r}): time")
-            if self._hands[hand].holding == obj:
-                self._hands[hand].holding = None
+            if self._state.hands[hand].holding == obj:
+                self._state.hands[hand].holding = None
             individual.events.append(Event("Releasing", obj, stamp, pose=pose, hand=hand))
             self._op("release", obj, hand)
             if pose is not None:
                 check_pose(pose, f"released({obj!r})")
-                size = self._beliefs[obj].size if obj in self._beliefs else individual.size
+                size = self._state.beliefs[obj].size if obj in self._state.beliefs else individual.size
                 if size is None:
                     raise SceneError(f"released({obj!r}): pose given but the object's size is unknown")
                 self._set_belief(obj, Belief(pose, size, 1.0, stamp))
             else:
-                self._beliefs.pop(obj, None)
+                self._state.beliefs.pop(obj, None)
                 self._op("forget", obj)
 
     def remove_item(self, id: str) -> None:
         """``id`` left the world (a customer took it): every fact naming it goes. Not a held item."""
-        with self._lock:
-            individual = self._individual(id, "item")
-            held = any(state.holding == id for state in self._hands.values())
+        with self._state.lock:
+            individual = self._state.individual(id, "item")
+            held = any(state.holding == id for state in self._state.hands.values())
             if held or not self.ontology.is_subclass(individual.cls, "Item"):
                 raise SceneError(f"remove_item({id!r}): " + ("the robot holds it" if held else
                                                             f"a {individual.cls} is not an item"))
-            self._op("remove", id, [Compound("/", (name, arity)) for name, arity in self._told.items()])
-            del self._individuals[id]
-            self._beliefs.pop(id, None)
+            self._op("remove", id, [Compound("/", (name, arity)) for name, arity in self._state.told.items()])
+            del self._state.individuals[id]
+            self._state.beliefs.pop(id, None)
 
     # ------------------------------------------------------------- queries
     def known_predicates(self) -> dict[str, int]:
         """Every predicate ask() accepts, name -> arity."""
-        return {**COMPUTED_PREDICATES, **self._told}
+        return {**COMPUTED_PREDICATES, **self._state.told}
 
     def _check_predicate(self, predicate: str, arity: int) -> None:
         known = self.known_predicates()
@@ -349,7 +334,7 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
         if predicate == "instance_of" and isinstance(args[1], str) and not isinstance(args[1], Var) \
                 and args[1] in self.ontology.parents:
             converted[1] = str(args[1])  # a class name in the class position is the class, not a variable
-        limits = self._query_limits(inference_limit, time_limit_s, f"ask({predicate})")
+        limits = self._queries.query_limits(inference_limit, time_limit_s, f"ask({predicate})")
         return self._engine.ask(self.module, predicate, converted, limits)
 
     def holds(self, predicate: str, *args: Any) -> bool:
@@ -361,16 +346,16 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
         in addition to what the rules compute."""
         self._check_predicate(predicate, len(args))
         goal = Compound(predicate, tuple(fact_arg(arg, predicate) for arg in args))
-        with self._lock:
-            self._op("tell_fact" if predicate in self._told else "tell_computed", goal)
+        with self._state.lock:
+            self._op("tell_fact" if predicate in self._state.told else "tell_computed", goal)
 
     def retract(self, predicate: str, *args: Any) -> None:
         """Remove told facts matching ``predicate(args...)`` (``Var`` / capitalised strings match anything).
         Computed relations cannot be retracted: change the world model instead."""
         self._check_predicate(predicate, len(args))
         goal = Compound(predicate, tuple(query_arg(arg) for arg in args))
-        with self._lock:
-            self._op("retract_fact" if predicate in self._told else "retract_computed", goal)
+        with self._state.lock:
+            self._op("retract_fact" if predicate in self._state.told else "retract_computed", goal)
 
     def declare_told(self, predicate: str, arity: int) -> None:
         """Let other packages tell and ask a new predicate, e.g. ``declare_told("unreachable_from", 2)``."""
@@ -380,8 +365,26 @@ class KnowledgeBase(KnowledgeLookups, KnowledgeExport, RawQueries):
             raise QueryError(f"declare_told({predicate!r}): arity must be an int in 0..8, got {arity!r}")
         if predicate in COMPUTED_PREDICATES and COMPUTED_PREDICATES[predicate] != arity or predicate in {"told", "pose"}:
             raise QueryError(f"declare_told: {predicate}/{arity} clashes with a computed predicate")
-        if predicate in COMPUTED_PREDICATES or self._told.get(predicate) == arity:
+        if predicate in COMPUTED_PREDICATES or self._state.told.get(predicate) == arity:
             return
-        with self._lock:  # Prolog refuses built-in, library and project names: then nothing is registered
+        with self._state.lock:  # Prolog refuses built-in, library and project names: then nothing is registered
             self._op("declare", predicate, arity)
-            self._told[predicate] = arity
+            self._state.told[predicate] = arity
+
+    # --------------------------------------------------- methods of the parts
+    pose_of = _delegate("_lookups", KnowledgeLookups.pose_of)
+    size_of = _delegate("_lookups", KnowledgeLookups.size_of)
+    a_priori_size_of = _delegate("_lookups", KnowledgeLookups.a_priori_size_of)
+    mass_of = _delegate("_lookups", KnowledgeLookups.mass_of)
+    class_of = _delegate("_lookups", KnowledgeLookups.class_of)
+    furniture_info = _delegate("_lookups", KnowledgeLookups.furniture_info)
+    individuals = _delegate("_lookups", KnowledgeLookups.individuals)
+    events = _delegate("_lookups", KnowledgeLookups.events)
+    belief = _delegate("_lookups", KnowledgeLookups.belief)
+    hand_state = _delegate("_lookups", KnowledgeLookups.hand_state)
+    relations = _delegate("_export", KnowledgeExport.relations)
+    graph = _delegate("_export", KnowledgeExport.graph)
+    graph_html = _delegate("_export", KnowledgeExport.graph_html)
+    sparql = _delegate("_export", KnowledgeExport.sparql)
+    snapshot = _delegate("_export", KnowledgeExport.snapshot)
+    ask_raw = _delegate("_queries", RawQueries.ask_raw)

@@ -1,7 +1,7 @@
 """Direct look-ups of the world model (no Prolog): poses, sizes, classes, events, hands.
 
-A mixin of ``kb.knowledge_base.KnowledgeBase``: it reads the KB's individuals, beliefs,
-robot bases and hands under the KB's lock.
+A part of ``kb.knowledge_base.KnowledgeBase``: it reads the KB's ``WorldState`` under its
+lock and the ontology (for class filters); the KB delegates its look-up methods here.
 """
 
 from __future__ import annotations
@@ -10,46 +10,55 @@ from typing import Any
 
 from core.errors import QueryError
 from core.geometry import Pose
+from kb.ontology import Ontology
+from kb.world import WorldState
 
 
 class KnowledgeLookups:
-    """What the world model holds about one individual, read directly."""
+    """What the world model holds about one individual, read directly.
+
+    Parameters
+    ----------
+    state:
+        The KB's world model (read only here).
+    ontology:
+        The KB's ontology, for ``individuals(cls)``.
+    """
+
+    def __init__(self, state: WorldState, ontology: Ontology):
+        self.state = state
+        self.ontology = ontology
 
     def pose_of(self, id: str) -> Pose | None:
         """The believed pose (items), the a-priori pose (furniture), the base pose (robots); None if unknown."""
-        with self._lock:
-            individual = self._individual(id)
-            if id in self._beliefs:
-                return self._beliefs[id].pose
-            if individual.pose is not None:
-                return individual.pose
-            if id in self._robot_base:
-                return self._robot_base[id][0]
-            return None
+        with self.state.lock:
+            return self.state.pose_of(id)
 
     def size_of(self, id: str) -> tuple[float, float, float]:
         """The believed size (latest perception) or the a-priori size."""
-        with self._lock:
-            individual = self._individual(id)
-            if id in self._beliefs:
-                return self._beliefs[id].size
+        with self.state.lock:
+            individual = self.state.individual(id)
+            if id in self.state.beliefs:
+                return self.state.beliefs[id].size
             if individual.size is None:
                 raise QueryError(f"The size of {id!r} is unknown (not given a priori, never perceived)")
             return individual.size
 
     def a_priori_size_of(self, id: str) -> tuple[float, float, float] | None:
         """The size the scene gave before any perception (noise-free), None if not given."""
-        return self._individual(id).size
+        return self.state.individual(id).size
 
     def mass_of(self, id: str) -> float | None:
-        return self._individual(id).mass
+        """The a-priori mass (kg), None if not given."""
+        return self.state.individual(id).mass
 
     def class_of(self, id: str) -> str:
-        return self._individual(id).cls
+        """The ontology class of ``id``."""
+        return self.state.individual(id).cls
 
     def furniture_info(self, id: str) -> dict[str, Any]:
         """``{"pose": Pose, "size": (depth, width, height), "levels": [z, ...], "class": str}``."""
-        individual = self._individual(id, "furniture")
+        individual = self.state.individual(id, "furniture")
         if individual.pose is None:
             raise QueryError(f"{id!r} is a {individual.cls}, not furniture")
         return {"pose": individual.pose, "size": individual.size, "levels": list(individual.levels), "class": individual.cls}
@@ -58,23 +67,24 @@ class KnowledgeLookups:
         """Ids of the individuals whose class is ``cls`` or a subclass of it, in insertion order."""
         if cls not in self.ontology.parents:
             raise QueryError(f"Unknown class {cls!r}; known: {', '.join(self.ontology.classes)}")
-        with self._lock:
-            return [i.id for i in self._individuals.values() if self.ontology.is_subclass(i.cls, cls)]
+        with self.state.lock:
+            return [i.id for i in self.state.individuals.values() if self.ontology.is_subclass(i.cls, cls)]
 
     def events(self, id: str) -> list[dict[str, Any]]:
         """The history of ``id``: perceptions, grasps, releases, base motions, belief retractions."""
-        with self._lock:
-            return [event.to_dict() for event in self._individual(id).events]
+        with self.state.lock:
+            return [event.to_dict() for event in self.state.individual(id).events]
 
     def belief(self, id: str) -> dict[str, Any] | None:
         """The current belief of ``id`` (pose, size, confidence, time) or None."""
-        with self._lock:
-            belief = self._beliefs.get(id)
+        with self.state.lock:
+            belief = self.state.beliefs.get(id)
             if belief is None:
                 return None
             return {"pose": belief.pose, "size": belief.size, "confidence": belief.confidence, "time": belief.time}
 
     def hand_state(self, hand: str | None = None) -> dict[str, Any]:
-        with self._lock:
-            state = self._hands[self._only_hand(hand)]
+        """``{"closed", "opening", "time", "holding"}`` of ``hand`` (default: the one hand)."""
+        with self.state.lock:
+            state = self.state.hands[self.state.only_hand(hand)]
             return {"closed": state.closed, "opening": state.opening, "time": state.time, "holding": state.holding}

@@ -16,10 +16,10 @@ the KB's own predicates; see ``rules/raw_query.pl``.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Callable
 
 from core.errors import QueryError, shown
-from kb.prolog import Compound, utf8
+from kb.prolog import Compound, PrologEngine, utf8
 
 #: Inference budget of one query. The heaviest query of the test and engine suites
 #: (the spatial rules over a shipped scene) stays far below it; a runaway query hits
@@ -46,13 +46,28 @@ def check_limits(inference_limit: Any, time_limit_s: Any, what: str) -> tuple[in
 
 
 class RawQueries:
-    """Mixin of ``KnowledgeBase``: query budgets and ``ask_raw``."""
+    """A part of ``KnowledgeBase``: the budget of every query and ``ask_raw``.
 
-    _limits: tuple[int, float] = (QUERY_INFERENCE_LIMIT, QUERY_TIME_LIMIT_S)
+    Parameters
+    ----------
+    engine, module:
+        The shared Prolog engine and the KB's module in it.
+    limits:
+        The KB's default ``(inferences, seconds)`` per query (from ``check_limits``).
+    known_predicates:
+        The KB's ``known_predicates()``: what a raw goal may call besides safe builtins.
+    """
 
-    def _query_limits(self, inference_limit: int | None, time_limit_s: float | None, what: str) -> Compound:
+    def __init__(self, engine: PrologEngine, module: str, limits: tuple[int, float],
+                 known_predicates: Callable[[], dict[str, int]]):
+        self.engine = engine
+        self.module = module
+        self.limits = limits
+        self.known_predicates = known_predicates
+
+    def query_limits(self, inference_limit: int | None, time_limit_s: float | None, what: str) -> Compound:
         """``limits(Inferences, Seconds)`` for one call: the given ones, else the KB's defaults."""
-        default_inferences, default_seconds = self._limits
+        default_inferences, default_seconds = self.limits
         limits = check_limits(default_inferences if inference_limit is None else inference_limit,
                               default_seconds if time_limit_s is None else time_limit_s, what)
         return Compound("limits", limits)
@@ -79,6 +94,6 @@ class RawQueries:
             raise QueryError(f"ask_raw: the goal text has {len(goal)} characters; at most "
                              f"{RAW_QUERY_MAX_CHARS} (RAW_QUERY_MAX_CHARS) are accepted")
         utf8(goal, "ask_raw: goal text")
-        limits = self._query_limits(inference_limit, time_limit_s, "ask_raw")
+        limits = self.query_limits(inference_limit, time_limit_s, "ask_raw")
         known = [Compound("/", (name, arity)) for name, arity in sorted(self.known_predicates().items())]
-        return self._engine.ask_text(self.module, goal, known, limits)
+        return self.engine.ask_text(self.module, goal, known, limits)

@@ -1,17 +1,18 @@
 """The world model: individuals, a-priori facts and timestamped events (Figure 6b).
 
-Pure Python bookkeeping; ``KnowledgeBase`` mirrors every change into its Prolog
-module. The latest perception of an object is its belief (what the rules see);
-every event stays in the history.
+Pure Python bookkeeping, held by one ``WorldState`` per KB; ``KnowledgeBase`` mirrors
+every change into its Prolog module. The latest perception of an object is its belief
+(what the rules see); every event stays in the history.
 """
 
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
-from core.errors import SceneError
+from core.errors import QueryError, SceneError
 from core.geometry import Pose
 
 
@@ -72,6 +73,80 @@ class HandState:
     opening: float = 0.0
     time: float = 0.0
     holding: str | None = None
+
+
+class WorldState:
+    """The Python side of one KB, shared by its parts (``KnowledgeBase``, ``KnowledgeLookups``,
+    ``KnowledgeExport``): read or change it only while holding ``lock``.
+
+    Attributes
+    ----------
+    lock:
+        The process-wide Prolog lock (re-entrant): the state and its Prolog mirror change together.
+    individuals:
+        id -> ``Individual`` (a-priori knowledge and event history), in insertion order.
+    beliefs:
+        id -> ``Belief``: the latest pose belief of each located object.
+    robot_base:
+        robot id -> (base pose, time) from odometry.
+    hands:
+        hand id -> ``HandState``.
+    told:
+        name -> arity of the predicates that hold only when told (``TOLD_PREDICATES`` and declared ones).
+    clock:
+        The latest event time seen, in seconds (events without a time happen at it).
+    version:
+        Bumped by every change mirrored into Prolog, so a cache of a view can tell it is stale.
+    """
+
+    def __init__(self, lock: threading.RLock, told: dict[str, int]):
+        self.lock = lock
+        self.individuals: dict[str, Individual] = {}
+        self.beliefs: dict[str, Belief] = {}
+        self.robot_base: dict[str, tuple[Pose, float]] = {}
+        self.hands: dict[str, HandState] = {}
+        self.told: dict[str, int] = dict(told)
+        self.clock = 0.0
+        self.version = 0
+
+    def individual(self, id: str, what: str = "individual") -> Individual:
+        """The individual ``id``; QueryError naming the known ids if there is none."""
+        individual = self.individuals.get(id)
+        if individual is None:
+            known = ", ".join(list(self.individuals)[:20])
+            raise QueryError(f"Unknown {what} {id!r}; known: {known}{' ...' if len(self.individuals) > 20 else ''}")
+        return individual
+
+    def only_robot(self, robot: str | None) -> str:
+        """``robot`` if known; without a name, the one robot (QueryError unless exactly one)."""
+        if robot is not None:
+            self.individual(robot, "robot")
+            return robot
+        robots = [i.id for i in self.individuals.values() if i.cls == "Robot"]
+        if len(robots) != 1:
+            raise QueryError(f"Name the robot: expected exactly one robot in the KB, found {robots}")
+        return robots[0]
+
+    def only_hand(self, hand: str | None) -> str:
+        """``hand`` if known; without a name, the one hand (QueryError unless exactly one)."""
+        if hand is not None:
+            if hand not in self.hands:
+                raise QueryError(f"Unknown hand {hand!r}; known: {', '.join(self.hands)}")
+            return hand
+        if len(self.hands) != 1:
+            raise QueryError(f"Name the hand: expected exactly one hand in the KB, found {list(self.hands)}")
+        return next(iter(self.hands))
+
+    def pose_of(self, id: str) -> Pose | None:
+        """The believed pose (items), the a-priori pose (furniture), the base pose (robots); None if unknown."""
+        individual = self.individual(id)
+        if id in self.beliefs:
+            return self.beliefs[id].pose
+        if individual.pose is not None:
+            return individual.pose
+        if id in self.robot_base:
+            return self.robot_base[id][0]
+        return None
 
 
 def pose_to_dict(pose: Pose) -> dict[str, Any]:
