@@ -16,7 +16,8 @@
         current module, some flags, global variables) are refused anywhere in
         the goal, so ask_raw never changes the world model: updates go only
         through tell/retract.
-    Output the goal writes (format/2) goes to a null stream.
+    Output the goal writes (format/2) goes to a null stream. An answer binding a
+    variable to a cyclic term (X = f(X)) is refused before it is written out.
 */
 
 :- use_module(library(sandbox)).
@@ -51,7 +52,16 @@ kp_ask_text_(M, Text, Known, Limits, Out) :-
     kp_check_query(Goal, M, Known),
     exclude([Name=_]>>sub_atom(Name, 0, 1, _, '_'), Bindings, Named),
     kp_bounded(Limits, kp_silent(findall(Named, M:Goal, Rows))),
+    kp_check_acyclic(Rows),
     with_output_to(string(Out), kp_json_rows(Rows)).
+
+%% kp_check_acyclic(+Rows): throws kp_raw(cyclic(Name)) when an answer binds Name to a cyclic
+%% term (X = f(X)): written out it never ends, so kp_json/1 would run until the stack is full.
+kp_check_acyclic(Rows) :-
+    (   member(Row, Rows), member(Name=Value, Row), \+ acyclic_term(Value)
+    ->  throw(kp_raw(cyclic(Name)))
+    ;   true
+    ).
 
 %% kp_silent(:Goal): what Goal writes to the current output goes to a null stream (kept nowhere).
 kp_silent(Goal) :-
@@ -128,6 +138,8 @@ kp_raw_error_text(E, Known, Out) :-
 kp_raw_message(kp_raw(empty), _, "the text holds no goal").
 kp_raw_message(kp_raw(trailing), _,
                "text after the first full stop is not allowed (ask one goal; join goals with ',')").
+kp_raw_message(kp_raw(cyclic(Name)), _, Text) :-
+    format(string(Text), "the answer binds ~w to a cyclic term (like X = f(X)), which has no finite form to return", [Name]).
 kp_raw_message(kp_raw(variable_goal), _, "a goal is a variable (call(G) with G unknown before running is not allowed)").
 kp_raw_message(kp_unsafe(PI), _, Text) :- kp_unsafe_text(PI, Text).
 kp_raw_message(kp_qualified(PI), _, Text) :-

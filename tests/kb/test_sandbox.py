@@ -154,3 +154,18 @@ def test_text_after_the_first_full_stop_is_refused(kb):
 def test_a_huge_output_is_not_kept(kb):
     # the wall-clock safety net is far away: this checks memory, and a loaded machine is slow
     assert kb.ask_raw("format('~*c', [5000000, 0'x]), not(fail)", time_limit_s=300) == [{}]
+
+
+@pytest.mark.parametrize("goal, name", [
+    ("X = f(X)", "X"),
+    ("A = 1, X = [a|X]", "X"),
+    ("_Hidden = f(_Hidden), Y = g(_Hidden)", "Y"),   # cyclic below a reported variable
+])
+def test_a_cyclic_answer_is_refused_by_name(kb, goal, name):
+    # written out, a cyclic term never ends: it used to fill the 1 GB Prolog stack (about 10 s)
+    scene(kb)
+    with pytest.raises(QueryError, match=rf"ask_raw: the answer binds {name} to a cyclic term"):
+        kb.ask_raw(goal)
+    assert kb.ask_raw("X = f(Y, Y), Y = a") == [{"X": {"functor": "f", "args": ["a", "a"]}, "Y": "a"}]
+    assert kb.ask_raw("_Hidden = f(_Hidden), X = 1") == [{"X": 1}]   # an unreported cycle is no answer
+    assert_intact(kb)
