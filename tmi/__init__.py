@@ -6,8 +6,6 @@
 """
 
 from tmi.failures import (
-    MAX_TRIES,
-    YAW_STEP_DEG,
     Diagnosis,
     TryRecord,
     classify_motion_failures,
@@ -51,7 +49,12 @@ __all__ = [
 
 def __getattr__(name):
     """``TaskMotionExecutor`` and ``TmiParams`` import OMPL (the motion budgets' defaults)
-    and PyBullet: load them on first use only."""
+    and PyBullet: load them on first use only (and ``YAW_STEP_DEG``, ``MAX_TRIES``, which
+    ``tmi.failures`` reads from ``TmiParams``)."""
+    if name in ("YAW_STEP_DEG", "MAX_TRIES"):
+        from tmi import failures
+
+        return getattr(failures, name)
     if name == "TaskMotionExecutor":
         from tmi.executor import TaskMotionExecutor
 

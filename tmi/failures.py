@@ -1,8 +1,9 @@
 """Failure handling (paper III.B.4 (D), IV.C.4): adjust the goal, then explain the failure.
 
 (i) When motion planning fails for a grasp, the approach yaw is varied about the initial
-orientation in steps of 8 degrees, alternating sides (0, +8, -8, +16, -16, ...), at most
-11 tries (-40..40 degrees), within the action's work budget (``TmiParams``).
+orientation in steps of ``TmiParams.yaw_step_deg``, alternating sides (by default 0, +8, -8,
++16, -16, ... degrees), at most ``TmiParams.max_yaw_tries`` tries (by default 11: -40..40
+degrees), within the action's work budget.
 (ii) When every try fails, the failures are classified into a ``Cause`` the task planner
 can act on: ``OUT_OF_REACH`` (insert a MoveBase), ``BLOCKED_BY`` with the names of the
 objects in the way (relocate them), ``NO_GRASP``, ``NOT_FOUND``, and at execution time
@@ -31,22 +32,43 @@ __all__ = [
     "release_ok",
 ]
 
-YAW_STEP_DEG = 8.0
-MAX_TRIES = 11
+#: module constant -> the ``TmiParams`` field it reads (the one source of the defaults)
+_DEFAULTS = {"YAW_STEP_DEG": "yaw_step_deg", "MAX_TRIES": "max_yaw_tries"}
+
+
+def _default(name: str):
+    """A default of ``TmiParams``, read on first use: tmi.params imports OMPL (the motion
+    budgets), and ``import tmi`` stays light."""
+    from tmi.params import TmiParams
+
+    return getattr(TmiParams, name)
+
+
+def __getattr__(name: str):
+    """``YAW_STEP_DEG`` and ``MAX_TRIES``: the defaults of ``TmiParams.yaw_step_deg`` and ``max_yaw_tries``."""
+    if name in _DEFAULTS:
+        return _default(_DEFAULTS[name])
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def yaw_schedule(
     initial: float = 0.0,
     *,
-    step: float = math.radians(YAW_STEP_DEG),
-    max_tries: int = MAX_TRIES,
+    step: float | None = None,
+    max_tries: int | None = None,
     limit: float | None = None,
 ) -> list[float]:
     """Approach yaws to try, in order: initial, initial+step, initial-step, +2 step, ...
 
-    ``limit`` (radians) drops offsets whose magnitude exceeds it, e.g. where a box's chord
-    no longer fits the gripper; with the defaults the offsets span -40..40 degrees.
+    ``step`` (radians) and ``max_tries`` default to ``TmiParams.yaw_step_deg`` and
+    ``TmiParams.max_yaw_tries``. ``limit`` (radians) drops offsets whose magnitude exceeds
+    it, e.g. where a box's chord no longer fits the gripper; with the defaults the offsets
+    span -40..40 degrees.
     """
+    if step is None:
+        step = math.radians(_default("yaw_step_deg"))
+    if max_tries is None:
+        max_tries = _default("max_yaw_tries")
     if max_tries < 1:
         raise DomainError(f"expected max_tries >= 1, got {max_tries}")
     offsets = [0.0]

@@ -3,7 +3,9 @@
 import math
 
 
+import tmi
 from planners.actions import Cause
+from tmi import failures
 from tmi.params import TmiParams
 from tmi.failures import TryRecord, classify_motion_failures, gripper_holds, release_ok, yaw_schedule
 
@@ -11,6 +13,13 @@ from tmi.failures import TryRecord, classify_motion_failures, gripper_holds, rel
 def test_schedule_alternates_in_8_degree_steps_up_to_40():
     degrees = [round(math.degrees(y)) for y in yaw_schedule(0.0)]
     assert degrees == [0, 8, -8, 16, -16, 24, -24, 32, -32, 40, -40]
+
+
+def test_the_schedule_defaults_are_read_from_tmi_params():
+    params = TmiParams()
+    assert yaw_schedule(0.3) == yaw_schedule(0.3, step=params.yaw_step_rad, max_tries=params.max_yaw_tries)
+    assert failures.YAW_STEP_DEG == tmi.YAW_STEP_DEG == params.yaw_step_deg
+    assert failures.MAX_TRIES == tmi.MAX_TRIES == params.max_yaw_tries
 
 
 def test_schedule_is_centred_on_the_initial_orientation_and_limited():

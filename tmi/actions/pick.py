@@ -11,7 +11,6 @@ straight (Cartesian) approach enters the shelf.
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import replace
 
 import numpy as np
@@ -59,7 +58,6 @@ class PickObject(ActionHandler):
         """Grasps from the believed cuboid, then the yaw tries; a failure Outcome or the
         plan (pose, size, shape, grasp, try)."""
         ctx = self.ctx
-        began = time.perf_counter()
         pose = ctx.kb.pose(item)
         if pose is None:
             return run.failed(Cause.NOT_FOUND, f"PickObject: the KB believes no pose of {item}; FindObj first")
@@ -67,7 +65,6 @@ class PickObject(ActionHandler):
         shape = self._shape_of(item)
         shoulder = ctx.motion.shoulder()
         grasps = gr.synthesize_grasps(pose, size, shoulder[:2], ctx.gripper, shape=shape, object_id=item)
-        run.add("tmi", time.perf_counter() - began)
         if not grasps:
             return run.failed(Cause.NO_GRASP, grasps.reason)
         support = place or ps.support_of(ctx.kb.kb, item) or ""

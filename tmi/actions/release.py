@@ -35,7 +35,6 @@ class ReleaseObject(ActionHandler):
     def _perform(self, spec: ActionSpec, args: dict, run: ActionRun) -> Outcome:
         ctx, memory = self.ctx, self.memory
         item, place = args["item"], args["place"]
-        began = time.perf_counter()
         held = memory.held
         if held is None or held.item != item:
             if st.in_hand(ctx) != item:  # the KB may still believe it held: it is not
@@ -47,7 +46,6 @@ class ReleaseObject(ActionHandler):
         furniture = ps.furniture_of(ctx.kb.kb, place)
         container = st.is_container(ctx, place)
         slots = release_points(ctx, held, furniture, container=container, keep_clear=args.get("beneficiary", ""))
-        run.add("tmi", time.perf_counter() - began)
         if not slots:
             return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: no empty slot for {item} on {place}")
         shoulder = ctx.motion.shoulder()
