@@ -38,6 +38,7 @@ import math
 from collections import defaultdict
 from typing import Any
 
+from core.errors import QueryError
 from planners.task import SymbolicState
 
 BASE_NEAR = "base_near"  # told by the TaskManager: robot's base stands close to an item
@@ -59,7 +60,7 @@ def _instances(kb: Any, cls: str) -> set[str]:
     """
     try:
         return set(kb.individuals(cls=cls))
-    except Exception:  # the ontology has no such class
+    except QueryError:  # "Unknown class": the ontology has no such class
         return set()
 
 
@@ -98,7 +99,7 @@ def told_answers(kb: Any, predicate: str, *args: str) -> list[dict[str, str]]:
     """Answers of a predicate only the Task Manager tells; none if never declared."""
     try:
         return _ask(kb, predicate, *args)
-    except Exception:
+    except QueryError:  # "Unknown predicate": no Task Manager declared it
         return []
 
 
@@ -252,10 +253,7 @@ def _hider(kb: Any, state: SymbolicState, item: str, places: list[str], ruled_ou
     """
     if max_uncover <= 0:
         return None
-    try:
-        moved = {a["X"] for a in _ask(kb, MOVED_FOR, "X", item)}
-    except Exception:  # never told (no Task Manager declared it): nothing moved yet
-        moved = set()
+    moved = {a["X"] for a in told_answers(kb, MOVED_FOR, "X", item)}  # never declared: nothing moved yet
     if len(moved) >= max_uncover:
         return None
     for answer in _ask(kb, "may_hide", "X", item):

@@ -43,11 +43,8 @@ class Reactor:
         self._base_failures: dict[str, int] = {}  # base target -> BASE_BLOCKED count (this goal)
         self._detour: dict[str, str] = {}  # blocked base target -> the target stood at instead
         self._detoured: str | None = None  # the symbolic target of the last detoured move
-        for name in TOLD:
-            try:
-                self.kb.declare_told(name, 2)
-            except Exception:  # already declared / computed by a rule that accepts told facts
-                pass
+        for name in TOLD:  # declared already, or computed (occludes): declare_told does nothing
+            self.kb.declare_told(name, 2)
 
     def before(self, action: Action) -> Action:
         """The action to execute: a move to a blocked base target goes to its detour instead."""
@@ -69,11 +66,8 @@ class Reactor:
 
     def goal_done(self) -> None:
         """Forget what was told about releases and base targets for the finished goal."""
-        for name in (NO_RELEASE, BASE_BLOCKED):
-            try:
-                self.kb.retract(name, "A", "B")
-            except Exception:
-                pass
+        for name in (NO_RELEASE, BASE_BLOCKED):  # declared in __init__; nothing told is no error
+            self.kb.retract(name, "A", "B")
         self._base_failures.clear()
         self._detour.clear()
         self._detoured = None
@@ -160,10 +154,7 @@ class Reactor:
         """A released item stands where the geometry says: told occlusions by it are stale,
         and so are the failed releases of the hand (they were about the held item)."""
         for name, args in (("occludes", (ctx.item, "T")), (NO_RELEASE, ("T", "F"))):
-            try:
-                self.kb.retract(name, *args)
-            except Exception:  # nothing told: the occlusion was computed from geometry
-                pass
+            self.kb.retract(name, *args)  # nothing told (the occlusion was computed) is no error
 
     def _uncovered(self, ctx: _Context) -> None:
         """The item was moved aside while the beneficiary is not found at the place: it may be
