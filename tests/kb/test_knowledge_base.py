@@ -1,5 +1,6 @@
 """Query processor, world model, safety and threads of the KnowledgeBase."""
 
+import inspect
 import json
 import threading
 
@@ -265,3 +266,11 @@ def test_a_held_item_or_a_furniture_cannot_be_removed(kb):
     with pytest.raises(SceneError, match="is not an item"):
         kb.remove_item("counter_1")
     assert kb.ask("grasped_by", "coffee_can_1", "H") == [{"H": "hand_1"}]
+
+
+def test_the_methods_of_the_parts_are_the_kbs_with_signature_and_docstring(kb):
+    assert str(inspect.signature(kb.hand_state)) == "(hand: 'str | None' = None) -> 'dict[str, Any]'"
+    assert "allow_service" in str(inspect.signature(kb.sparql))
+    assert "inference_limit" in str(inspect.signature(kb.ask_raw))
+    for name in ("pose_of", "individuals", "relations", "graph", "snapshot", "ask_raw"):
+        assert getattr(KnowledgeBase, name).__doc__ and getattr(KnowledgeBase, name).__name__ == name
