@@ -192,8 +192,8 @@ class _CommandRun:
     def serve(self, formula: str, posted: Any = None) -> tuple[str, str, str]:
         """Plan and execute one goal to its end: ``(formula, status, reason)``."""
         goal = posted or self.engine.manager.post_goal(formula)
-        self.engine._note_requested(goal)
-        goal_reports, status, message = self.engine._serve(until_idle=False)
+        self.engine.note_requested(goal)
+        goal_reports, status, message = self.engine.serve_queue(until_idle=False)
         mine = [r for r in goal_reports if r.goal.seq == goal.seq]
         if status != "SUCCESS" and not mine:
             return formula, status, message
@@ -206,18 +206,18 @@ def run_command(engine: "Engine", text: str, *, user: SimulatedUser | None = Non
                 on_step: Callable[[dict[str, Any]], None] | None = None) -> CommandResult:
     """Serve a spoken command on ``engine`` into one report (``engine.report``)."""
     if bank is None:
-        from knowplan.cli.bank import open_default_bank
+        from knowplan.tab_database import open_default_bank
         bank = open_default_bank()
-    engine._open_run(text if isinstance(text, str) else shown(text))
+    engine.start_run(text if isinstance(text, str) else shown(text))
     command = _CommandRun(engine, text, user, bank, on_step)
     try:
         result = command.run()
     except KnowplanError as error:
         result = command.unresolved(f"{type(error).__name__}: {error}")
     except BaseException as error:
-        engine._abort(error, [])
+        engine.abort_run(error)
         raise
-    engine._close_run(result.status, result.reason)
+    engine.finish_run(result.status, result.reason)
     result.report = engine.report
     return result
 

@@ -10,7 +10,7 @@ never handed to the KB: the robot perceives them.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 from core.errors import DomainError, FaultConfigError, KnowplanError, OptionError, PlanNotFound, shown
 from kb.knowledge_base import KnowledgeBase
@@ -122,7 +122,7 @@ class Engine:
         satisfies (an item on two places) is queued and fails UNSOLVABLE before any action.
         """
         queued = self.manager.post_goal(goal, priority, kind=kind, name=name)
-        self._note_requested(queued)
+        self.note_requested(queued)
         return queued
 
     @property
@@ -134,7 +134,7 @@ class Engine:
         """Order an item of ``item_class`` (an ontology class) delivered to ``to``."""
         options = {} if priority is None else {"priority": priority}
         queued = self.manager.order(item_class, to=to, **options)
-        self._note_requested(queued)
+        self.note_requested(queued)
         return queued
 
     def hand_over(self, item: str) -> None:
@@ -158,8 +158,10 @@ class Engine:
         from knowplan.commands import run_command
         return run_command(self, text, user=user, bank=bank, on_step=on_step)
 
-    def _note_requested(self, goal) -> None:
-        """Remember a goal the user posted: the report's outcome is about these."""
+    def note_requested(self, goal) -> None:
+        """Count ``goal`` (a ``planners.goals.Goal`` queued on ``self.manager``) as the user's:
+        the run's ``success`` and status are about these goals, and the next ``run`` is
+        titled with their formulas. ``post_goal`` and ``order`` do it for their goals."""
         self._posted.append(goal.formula)
         self._requested.add(goal.seq)
 
@@ -208,26 +210,32 @@ class Engine:
         that cannot be written raises ``ReportError`` before the first action (the goals stay
         queued); one that fails mid-run raises it after the action whose record failed.
         """
-        self._open_run(" ".join(self._posted))
-        goal_reports, status, message = self._serve(until_idle)
+        self.start_run(" ".join(self._posted))
+        goal_reports, status, message = self.serve_queue(until_idle=until_idle)
         if status == "SUCCESS":
             status, message = self._requested_status(goal_reports)
-        self._close_run(status, message)
-        return self.report
+        return self.finish_run(status, message)
 
-    # A run in three steps, so that a spoken command (``knowplan.commands``) can serve several
-    # goals one after another (its test actions, then the accepted goal) into one report.
-    def _open_run(self, title: str) -> None:
-        """A new report for the run (streamed to ``report_path``); raises ReportError before any action."""
+    # -- a run in steps: ``run`` is start_run, serve_queue, finish_run. A spoken command
+    # (``knowplan.commands``) serves several goals one after another (its test actions, then
+    # the accepted goal) into one report, so it takes the steps one by one.
+    def start_run(self, title: str) -> ExecutionReport:
+        """Begin a run: ``self.report`` becomes a new report titled ``title`` (its ``goal``),
+        saved to ``report_path`` at once so that every later record streams there. Goals noted
+        before (``note_requested``) no longer title the next ``run``. Raises ReportError, before
+        any action, when the report file cannot be written."""
         self.report = ExecutionReport(goal=title, scene=self.scene.name, seed=self.seed)
         if self.report_path:
             self.report.save(self.report_path)
         self._posted = []
+        return self.report
 
-    def _serve(self, until_idle: bool) -> tuple[list[GoalReport], str, str]:
-        """Serve the queue; each finished goal is recorded. ``(goal reports, status, message)``:
-        status PLAN_NOT_FOUND when planning failed, else SUCCESS (the goals' own outcome is in
-        their reports). Any other error closes the report (``_abort``) and propagates."""
+    def serve_queue(self, *, until_idle: bool) -> tuple[list[GoalReport], str, str]:
+        """Serve the queued goals into the open report, one goal record each, and return
+        ``(goal reports of this call, status, message)``. Status is PLAN_NOT_FOUND (message:
+        why) when planning failed, else SUCCESS: whether the goals were achieved is in their
+        reports. ``until_idle`` also serves the restocking the idle manager posts. Any other
+        error closes the report as ``abort_run`` does and propagates."""
         first = len(self.manager.reports)  # the manager's reports before this run are not this run's
         status, message = "SUCCESS", ""
         try:
@@ -235,15 +243,18 @@ class Engine:
         except PlanNotFound as error:
             goal_reports, status, message = self.manager.reports[first:], "PLAN_NOT_FOUND", str(error)
         except BaseException as error:
-            self._abort(error, self.manager.reports[first:])
+            self.abort_run(error, self.manager.reports[first:])
             raise
         for goal_report in goal_reports:
             self._record_goal(goal_report)
         return goal_reports, status, message
 
-    def _close_run(self, status: str, message: str) -> None:
+    def finish_run(self, status: str, message: str = "") -> ExecutionReport:
+        """End the run: the report's summary record with ``status`` (the run succeeded when it
+        is "SUCCESS"), ``message`` and the KB's final state. Returns ``self.report``."""
         self.report.finish(success=status == "SUCCESS", status=status, message=message,
                            final_state=self._final_state())
+        return self.report
 
     def _requested_status(self, goal_reports: list[GoalReport]) -> tuple[str, str]:
         """SUCCESS when every requested goal was achieved; else the first failed one's
@@ -258,9 +269,11 @@ class Engine:
                             + [f"{goal.formula}: not finished" for goal in unfinished])
         return (failed[0].status.name if failed else "UNFINISHED"), message
 
-    def _abort(self, error: BaseException, finished: list[GoalReport]) -> None:
-        """Close the report of a run an error ended: the goals finished so far, the goal
-        that was running (status INTERRUPTED or ABORTED), and the summary naming the error."""
+    def abort_run(self, error: BaseException, finished: Sequence[GoalReport] = ()) -> ExecutionReport:
+        """End a run that ``error`` cut short: a goal record for each of ``finished`` (goal
+        reports not yet recorded) and for the goal that was running, then the summary record,
+        status INTERRUPTED for a KeyboardInterrupt, else ABORTED, naming the error. The caller
+        re-raises ``error``. Returns ``self.report``."""
         if isinstance(error, KeyboardInterrupt):
             status, message = "INTERRUPTED", "interrupted by the user"
         else:
@@ -274,6 +287,7 @@ class Engine:
         except Exception as failure:  # the error may have left the KB unreadable: still write the summary
             final_state = {"error": f"{type(failure).__name__}: {failure}"}
         self.report.finish(success=False, status=status, message=message, final_state=final_state)
+        return self.report
 
     def _record_goal(self, goal_report: GoalReport, *, status: str | None = None, reason: str | None = None) -> None:
         """One goal record; ``status``/``reason`` override the manager's for a goal an error cut short."""

@@ -15,16 +15,8 @@ the database (its taught tasks are lost). A missing or corrupt file is one error
 from __future__ import annotations
 
 import argparse
-import os
-from pathlib import Path
 
-DB_VARIABLE = "KNOWPLAN_TAB_DB"
-
-
-def default_database() -> Path:
-    """``$XDG_DATA_HOME/knowplan/tab.sqlite``, ``~/.local/share/knowplan/tab.sqlite`` without it."""
-    data_home = os.environ.get("XDG_DATA_HOME") or str(Path.home() / ".local" / "share")
-    return Path(data_home) / "knowplan" / "tab.sqlite"
+from knowplan.tab_database import DB_VARIABLE, default_database, open_default_bank
 
 
 def add_tab_parser(subparsers) -> argparse.ArgumentParser:
@@ -63,16 +55,6 @@ def add_tab_parser(subparsers) -> argparse.ArgumentParser:
 def open_bank(arguments):
     """The bank of ``--db`` / ``$KNOWPLAN_TAB_DB`` / the default file (seeded when absent)."""
     return open_default_bank(arguments.db, init=arguments.init)
-
-
-def open_default_bank(db: str | Path | None = None, *, init: bool = False):
-    """The bank at ``db``, else ``$KNOWPLAN_TAB_DB``, else the default file (seeded when absent)."""
-    from tab.bank import TestActionBank
-
-    named = db or os.environ.get(DB_VARIABLE)
-    location = named or default_database()
-    first_use = named is None and not Path(location).exists()
-    return TestActionBank(location, init=init or first_use)
 
 
 def _run_teach(arguments) -> int:

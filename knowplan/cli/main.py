@@ -30,8 +30,9 @@ import sys
 import traceback
 from pathlib import Path
 
-from core.errors import BackendError, KnowplanError, shown
+from core.errors import BackendError, KnowplanError, OptionError, shown
 from core.paths import REPO_ROOT
+from knowplan.cli.arguments import check_text_arguments, seed_argument
 from knowplan.cli.bank import add_tab_parser
 from knowplan.quiet_import import import_pybullet_quietly
 
@@ -44,6 +45,12 @@ BENCHMARK_NAME = re.compile(r"[a-z][a-z0-9_]*\Z")
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        check_text_arguments(argv)  # an undecodable byte: one line, before argparse or pyswip sees it
+    except OptionError as error:
+        _explain(f"{type(error).__name__}: {error}", "--debug" in argv)
+        return EXIT_BAD_INPUT
     parser = _parser()
     arguments = parser.parse_args(argv)
     if arguments.handler is not _run_serve:  # the web process never loads the physics (its worker child does)
@@ -138,23 +145,12 @@ def _engine(arguments, scene: str):
         planner=arguments.planner,
         motion=arguments.motion,
         mode=arguments.mode,
-        seed=_seed(arguments.seed),
+        seed=seed_argument(arguments.seed),
         gui=arguments.gui,
         report_path=arguments.report,
         snapshots=arguments.snapshots,
         on_action=_print_progress,
     )
-
-
-def _seed(text: str) -> int:
-    """``--seed`` as an int in 0..2**32-1; OptionError naming ``--seed`` otherwise."""
-    from knowplan.options import check_seed
-
-    try:
-        value = int(text, 10)
-    except ValueError:
-        value = text
-    return check_seed(value, "--seed")
 
 
 def _print_progress(record) -> None:
@@ -207,7 +203,7 @@ def _run_backends(arguments) -> int:
 def _run_serve(arguments) -> int:
     from knowplan.web import serve
 
-    return serve(scene=arguments.scene, host=arguments.host, port=_port(arguments.port), seed=_seed(arguments.seed),
+    return serve(scene=arguments.scene, host=arguments.host, port=_port(arguments.port), seed=seed_argument(arguments.seed),
                  token=arguments.token, data_dir=arguments.data, mute=arguments.mute, hand_over=arguments.hand_over)
 
 

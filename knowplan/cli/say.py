@@ -26,12 +26,12 @@ def add_say_parser(commands: Any, add_run_options: Callable, engine_of: Callable
 
 
 def _run_say(arguments, engine_of: Callable) -> int:
-    from knowplan.cli import _seed
-    from knowplan.cli.bank import open_default_bank
+    from knowplan.cli.arguments import seed_argument
+    from knowplan.tab_database import open_default_bank
     from tab.simulated_user import SimulatedUser
 
     bank = open_default_bank(arguments.db)
-    user = SimulatedUser(arguments.wants, seed=_seed(arguments.user_seed)) if arguments.wants else None
+    user = SimulatedUser(arguments.wants, seed=seed_argument(arguments.user_seed, "--user-seed")) if arguments.wants else None
     with engine_of(arguments, arguments.scene) as engine:
         # the steps print as they happen, between the engine's progress lines of the actions
         result = engine.command(arguments.text, user=user, bank=bank,
