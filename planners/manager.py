@@ -52,7 +52,10 @@ from planners.task import Plan, SymbolicState, TaskPlanner, check_name, parse_go
 
 
 @dataclass
-class _Running:
+class RunningGoal:
+    """A goal the manager holds, queued or running (``TaskManager.queue``, ``.current``):
+    its report so far and, while it runs, the actions its current plan has left."""
+
     goal: Goal
     report: GoalReport
     remaining: list[Action] | None = None
@@ -111,8 +114,8 @@ class TaskManager(GivingUp):
         # why the gripper cannot hold an item at all (its a-priori size), None if it can
         self.grip_problem = grip_problem or (lambda item: None)
         self.attempts = AttemptLog()
-        self.queue: list[_Running] = []
-        self.current: _Running | None = None
+        self.queue: list[RunningGoal] = []
+        self.current: RunningGoal | None = None
         self.reports: list[GoalReport] = []
         self._seq = itertools.count()
 
@@ -135,7 +138,7 @@ class TaskManager(GivingUp):
         parse_goal(goal.formula, self.planner.domain, self._state().objects)  # reject bad goals now
         goal.seq = next(self._seq)
         goal.name = goal.name or f"{goal.kind}_{goal.seq}"
-        entry = _Running(goal, GoalReport(goal))
+        entry = RunningGoal(goal, GoalReport(goal))
         self.queue.append(entry)
         self.queue.sort(key=lambda e: (-e.goal.priority, e.goal.seq))
         return goal
@@ -198,7 +201,7 @@ class TaskManager(GivingUp):
         """The items a queued or running goal is about."""
         return {e.goal.item for e in self._entries() if e.goal.item}
 
-    def _entries(self) -> list[_Running]:
+    def _entries(self) -> list[RunningGoal]:
         return self.queue + ([self.current] if self.current else [])
 
     # -- the executive -----------------------------------------------------------------
@@ -238,7 +241,7 @@ class TaskManager(GivingUp):
             self.queue.sort(key=lambda e: (-e.goal.priority, e.goal.seq))
             self.current = None
 
-    def _step(self, entry: _Running) -> bool:
+    def _step(self, entry: RunningGoal) -> bool:
         """Plan if needed, then execute one action. Returns True when the goal is finished."""
         report = entry.report
         if not entry.remaining:
@@ -297,7 +300,7 @@ class TaskManager(GivingUp):
             report.timings["kb"] += time.perf_counter() - started
         return state
 
-    def _plan(self, entry: _Running) -> Plan | None:
+    def _plan(self, entry: RunningGoal) -> Plan | None:
         """A plan for the goal from the KB state; on PlanNotFound apply the give-up rules.
 
         An item the gripper cannot hold is not tried: another instance, or give up now.

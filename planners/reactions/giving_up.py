@@ -21,7 +21,7 @@ from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, told_answers
 from planners.task import SymbolicState, parse_goal
 
 if TYPE_CHECKING:
-    from planners.manager import _Running
+    from planners.manager import RunningGoal
 
 
 class GivingUp:
@@ -40,7 +40,7 @@ class GivingUp:
         at = near or sorted(a["F"] for a in self.kb.ask("robot_at", self.robot, "F"))
         return ", ".join(at) or "the aisle"
 
-    def _other_option(self, entry: _Running, reason: str) -> bool:
+    def _other_option(self, entry: RunningGoal, reason: str) -> bool:
         """The goal's way is exhausted: an order of a class takes another instance (False: go on),
         else the goal is given up at once with ``reason`` and the robot goes home (True)."""
         goal, report = entry.goal, entry.report
@@ -78,7 +78,7 @@ class GivingUp:
         return [name for atom in atoms if not (pending_only and atom in state.facts) for name in atom[1:]
                 if state.objects.get(name) == "item" and not state.holds("holding", name)]
 
-    def _give_up(self, entry: _Running, state: SymbolicState, error: PlanNotFound) -> None:
+    def _give_up(self, entry: RunningGoal, state: SymbolicState, error: PlanNotFound) -> None:
         """No plan: the item is nowhere left to look -> back home, empty-handed, say why."""
         report, item = entry.report, entry.goal.item or self._sought_item(entry.goal, state)
         searched = sorted(a["F"] for a in self.kb.ask("not_found", item, "F")) if item else []

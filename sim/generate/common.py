@@ -204,17 +204,19 @@ class Catalogue:
         rng = self.rng
         shape = str(rng.choice(["box", "cylinder"]))
         width_range = TOO_WIDE_M if too_wide else WIDTH_M
-        h = _round(rng.uniform(*height))
+        h = rounded(rng.uniform(*height))
         if shape == "cylinder":
-            d = _round(rng.uniform(*width_range))
+            d = rounded(rng.uniform(*width_range))
             size = (d, d, h)
         else:
             low, high = (TOO_WIDE_M[0], TOO_WIDE_M[1]) if too_wide else (DEPTH_M["box"][0], self.max_depth_m)
-            size = (_round(rng.uniform(low, max(low, high))), _round(rng.uniform(*width_range)), h)
-        mass = _round(rng.uniform(0.1, 0.6), 2)
-        colour = tuple(_round(v, 2) for v in rng.uniform(0.1, 0.95, 3))
+            size = (rounded(rng.uniform(low, max(low, high))), rounded(rng.uniform(*width_range)), h)
+        mass = rounded(rng.uniform(0.1, 0.6), 2)
+        colour = tuple(rounded(v, 2) for v in rng.uniform(0.1, 0.95, 3))
         return ItemKind(cls, shape, size, mass, colour)
 
 
-def _round(value: float, digits: int = 3) -> float:
+def rounded(value: float, digits: int = 3) -> float:
+    """``value`` as a float rounded to ``digits`` decimals: generated scenes hold short numbers
+    (a numpy float or 0.30000000000000004 would not read back as written)."""
     return float(round(float(value), digits))

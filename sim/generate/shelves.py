@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sim.generate.common import TOO_WIDE_M, GeneratorError, _round
+from sim.generate.common import TOO_WIDE_M, GeneratorError, rounded
 
 ROWS = {"front": 0.09, "back": -0.09}
 DEPTH_M = 0.4
@@ -60,7 +60,7 @@ class ShelfPlan:
     def headroom(self, level: int) -> float:
         """The tallest item the level takes with room to lift it."""
         ceiling = self.levels[level + 1] if level + 1 < len(self.levels) else self.entry["size"][2]
-        return _round(ceiling - BOARD_M - self.levels[level] - LIFT_ROOM_M)
+        return rounded(ceiling - BOARD_M - self.levels[level] - LIFT_ROOM_M)
 
     def put(self, level: int, row: str, slot: int, entry: dict) -> dict:
         self.items[(level, row, slot)] = entry
@@ -94,10 +94,10 @@ def shelf_levels(rng: np.random.Generator, *, low_first: bool = False) -> list[f
 
 def make_shelf(rng: np.random.Generator, shelf_id: str, cls: str, role: str, *, low_first: bool = False) -> ShelfPlan:
     """A shelf entry (without its pose) and its slots."""
-    width = _round(rng.uniform(*WIDTH_M), 2)
+    width = rounded(rng.uniform(*WIDTH_M), 2)
     levels = shelf_levels(rng, low_first=low_first)
-    height = _round(levels[-1] + TOP_ABOVE_M, 2)
-    colour = [_round(v, 2) for v in rng.uniform(0.5, 0.9, 3)]
+    height = rounded(levels[-1] + TOP_ABOVE_M, 2)
+    colour = [rounded(v, 2) for v in rng.uniform(0.5, 0.9, 3)]
     entry = {"id": shelf_id, "cls": cls, "roles": [role], "pose": None, "size": [DEPTH_M, width, height],
              "levels": levels, "board": BOARD_M, "colour": colour}
     return ShelfPlan(entry, slot_positions(rng, width))
@@ -109,4 +109,4 @@ def slot_positions(rng: np.random.Generator, width: float) -> list[float]:
     gap = float(rng.uniform(*SLOT_GAP_M))
     reach = width / 2 - BOARD_M - TOO_WIDE_M[1] / 2 - 0.005
     count = int(np.floor(2 * reach / gap)) + 1
-    return [_round((k - (count - 1) / 2) * gap) for k in range(count)]
+    return [rounded((k - (count - 1) / 2) * gap) for k in range(count)]

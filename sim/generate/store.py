@@ -24,8 +24,8 @@ from typing import Callable
 import numpy as np
 
 from sim.generate.common import (
-    CAUSES, HEIGHT_M, SITUATIONS, Catalogue, GeneratedWorld, GeneratorError, Names, Order, _round, base_ontology,
-    build_world, declared_class, item_leaf_classes, make_rng,
+    CAUSES, HEIGHT_M, SITUATIONS, Catalogue, GeneratedWorld, GeneratorError, Names, Order, base_ontology,
+    build_world, declared_class, item_leaf_classes, make_rng, rounded,
 )
 from sim.generate.layout import place_all
 from sim.generate.shelves import BOARD_M, DEPTH_M, LOW_LEVEL_M, ShelfPlan, make_shelf
@@ -144,7 +144,7 @@ def _unreachable(store: _Store) -> Order | None:
     shelf.blocked |= {(0, "front", s) for s in (slot - 1, slot, slot + 1)}
     item = store.place(shelf, 0, "back", slot, kind)
     # against the back board rather than in the back row: a grasp there is deeper still
-    shelf.items[(0, "back", slot)]["placement"]["offset"][0] = _round(-(DEPTH_M / 2 - BOARD_M) + kind.size[0] / 2
+    shelf.items[(0, "back", slot)]["placement"]["offset"][0] = rounded(-(DEPTH_M / 2 - BOARD_M) + kind.size[0] / 2
                                                                       + 0.005)
     return Order(item, "unreachable", False, CAUSES["unreachable"])
 
@@ -215,10 +215,10 @@ def _classes_for(role: str, base: str) -> list[str]:
 
 def _home(rng: np.random.Generator, names: Names) -> dict:
     classes = _classes_for("home", "Counter")
-    height = _round(rng.uniform(0.72, 0.90), 2)
+    height = rounded(rng.uniform(0.72, 0.90), 2)
     return {"id": names.furniture("home"), "cls": str(rng.choice(classes)), "roles": ["home"], "pose": None,
-            "size": [_round(rng.uniform(0.5, 0.7), 2), _round(rng.uniform(0.9, 1.4), 2), height],
-            "levels": [height], "colour": [_round(v, 2) for v in rng.uniform(0.3, 0.7, 3)]}
+            "size": [rounded(rng.uniform(0.5, 0.7), 2), rounded(rng.uniform(0.9, 1.4), 2), height],
+            "levels": [height], "colour": [rounded(v, 2) for v in rng.uniform(0.3, 0.7, 3)]}
 
 
 def _shelves(rng, names, displays, storages, *, need_two: bool, low_first: bool) -> list[ShelfPlan]:
@@ -256,7 +256,7 @@ def _scene_data(seed: int, home: dict, shelves: list[ShelfPlan], classes: dict, 
     depth = home["size"][0]
     c, s = np.cos(home_spot.yaw), np.sin(home_spot.yaw)
     standoff = depth / 2 + START_STANDOFF_M
-    base = {"x": _round(home_spot.x + c * standoff), "y": _round(home_spot.y + s * standoff),
+    base = {"x": rounded(home_spot.x + c * standoff), "y": rounded(home_spot.y + s * standoff),
             "yaw": round(float(np.arctan2(-s, -c)), 7)}
     items = [entry for shelf in shelves for _, entry in sorted(shelf.items.items(), key=lambda kv: kv[0])]
     data = {

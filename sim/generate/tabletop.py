@@ -20,8 +20,8 @@ import math
 import numpy as np
 
 from sim.generate.common import (
-    CAUSES, Catalogue, GeneratedWorld, GeneratorError, Names, Order, _round, base_ontology, build_world,
-    declared_class, item_leaf_classes, make_rng,
+    CAUSES, Catalogue, GeneratedWorld, GeneratorError, Names, Order, base_ontology, build_world,
+    declared_class, item_leaf_classes, make_rng, rounded,
 )
 
 TABLETOP_SITUATIONS = ("plain", "occluded", "too_wide")
@@ -52,8 +52,8 @@ def generate_tabletop(seed: int, *, items: tuple[int, int] = (5, 10), orders: tu
     chosen = [str(s) for s in rng.choice(list(situations), int(rng.integers(orders[0], orders[1] + 1)),
                                          replace=False)]
     table, basket = _table(rng, names), _basket(rng, names)
-    basket["pose"]["x"] = _round(rng.uniform(0.04, 0.08), 2)
-    table["pose"]["x"] = _round(basket["pose"]["x"] + rng.uniform(0.48, 0.52), 2)
+    basket["pose"]["x"] = rounded(rng.uniform(0.04, 0.08), 2)
+    table["pose"]["x"] = rounded(basket["pose"]["x"] + rng.uniform(0.48, 0.52), 2)
     slots = _slots(rng, table["size"][1])
     classes = {}
     if rng.random() < declared_class_probability:
@@ -80,11 +80,11 @@ def _check_options(items, orders, situations) -> None:
 def _table(rng, names: Names) -> dict:
     ontology = base_ontology()
     classes = [c for c in ontology.subclasses("Table") if not ontology.default_roles(c)]
-    height = _round(rng.uniform(0.70, 0.75), 2)
+    height = rounded(rng.uniform(0.70, 0.75), 2)
     return {"id": names.furniture("table"), "cls": str(rng.choice(classes)),
-            "pose": {"x": 0.0, "y": _round(rng.uniform(-0.04, 0.04), 2), "yaw": round(math.pi, 7)},
-            "size": [TABLE_DEPTH_M, _round(rng.uniform(0.8, 1.0), 2), height], "levels": [height], "board": 0.03,
-            "colour": [_round(v, 2) for v in rng.uniform(0.4, 0.8, 3)]}
+            "pose": {"x": 0.0, "y": rounded(rng.uniform(-0.04, 0.04), 2), "yaw": round(math.pi, 7)},
+            "size": [TABLE_DEPTH_M, rounded(rng.uniform(0.8, 1.0), 2), height], "levels": [height], "board": 0.03,
+            "colour": [rounded(v, 2) for v in rng.uniform(0.4, 0.8, 3)]}
 
 
 def _basket(rng, names: Names) -> dict:
@@ -94,16 +94,16 @@ def _basket(rng, names: Names) -> dict:
     classes = [c for c in ontology.subclasses("Basket") if ontology.default_roles(c) <= {"home"}]
     side = 1.0 if rng.random() < 0.5 else -1.0
     return {"id": names.furniture("basket"), "cls": str(rng.choice(classes)), "roles": ["home"],
-            "pose": {"x": 0.0, "y": _round(side * rng.uniform(0.45, 0.50), 2), "yaw": round(-side * math.pi / 2, 7)},
+            "pose": {"x": 0.0, "y": rounded(side * rng.uniform(0.45, 0.50), 2), "yaw": round(-side * math.pi / 2, 7)},
             "size": [0.3, 0.44, 0.55], "levels": [0.50], "board": 0.015,
-            "colour": [_round(v, 2) for v in rng.uniform(0.2, 0.6, 3)]}
+            "colour": [rounded(v, 2) for v in rng.uniform(0.2, 0.6, 3)]}
 
 
 def _slots(rng, width: float) -> list[float]:
     gap = float(rng.uniform(*SLOT_GAP_M))
     reach = width / 2 - 0.06
     count = int(np.floor(2 * reach / gap)) + 1
-    return [_round((k - (count - 1) / 2) * gap) for k in range(count)]
+    return [rounded((k - (count - 1) / 2) * gap) for k in range(count)]
 
 
 def _entry(names, kind, table, row, slot_y) -> dict:

@@ -94,7 +94,9 @@ def _colour(value: Any) -> list[float]:
 Colour = Annotated[list[float], BeforeValidator(_colour)]
 
 
-def _check_id(value: str) -> str:
+def check_id(value: str) -> str:
+    """``value`` when it is a snake_case id of at most ``MAX_ID_CHARS`` characters (the scene
+    models' id validators), else ValueError naming the value and what was expected."""
     if len(value) > MAX_ID_CHARS or not ID_PATTERN.fullmatch(value):
         raise ValueError(f"expected a snake_case id like 'coffee_can_1' (at most {MAX_ID_CHARS} characters), "
                          f"got {shown(value)}")

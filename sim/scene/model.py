@@ -20,8 +20,8 @@ from kb.ontology import FURNITURE_ROLES, OntologyExtension
 from core.paths import SCENES_DIR
 from sim.scene.checks import TOLERANCE, semantic_problems
 from sim.scene.classes import class_problems, scene_ontology
-from sim.scene.fields import ID_PATTERN, MAX_MAGNITUDE, Colour, Integer, Number, Size3, Vec2, Vec3, _check_id  # noqa: F401
-from sim.scene.reader import _SceneLoader, read_scene_yaml, scene_message
+from sim.scene.fields import ID_PATTERN, MAX_MAGNITUDE, Colour, Integer, Number, Size3, Vec2, Vec3, check_id  # noqa: F401
+from sim.scene.reader import read_scene_yaml, scene_message
 
 ROBOT_MODELS = ("mobile_panda", "fixed_panda")
 #: most items / furniture in one scene (loading and checking are near-linear; this bounds the work)
@@ -72,7 +72,7 @@ class Furniture(Strict):
     @field_validator("id")
     @classmethod
     def _snake_id(cls, value: str) -> str:
-        return _check_id(value)
+        return check_id(value)
 
     _kind: str = PrivateAttr("")
 
@@ -156,7 +156,7 @@ class Item(Strict):
     @field_validator("id")
     @classmethod
     def _snake_id(cls, value: str) -> str:
-        return _check_id(value)
+        return check_id(value)
 
     @model_validator(mode="after")
     def _one_location(self) -> "Item":
@@ -186,7 +186,7 @@ class RobotSpec(Strict):
     @field_validator("id")
     @classmethod
     def _snake_id(cls, value: str) -> str:
-        return _check_id(value)
+        return check_id(value)
 
     @field_validator("model")
     @classmethod
@@ -274,9 +274,6 @@ def known_ids(entries: list, limit: int = 20) -> str:
 
 
 # ------------------------------------------------------------------ loading
-_Yaml12Loader = _SceneLoader  # the scene loader: YAML 1.2 booleans, bounded depth and expansion
-
-
 def available_scenes() -> list[str]:
     return sorted(path.stem for path in SCENES_DIR.glob("*.yaml"))
 
