@@ -27,72 +27,13 @@ from pathlib import Path
 from typing import Any, IO
 
 from core.errors import ReportError
+from knowplan.report.action_records import ActionRecord, FailureRecord, jsonable
 from knowplan.report.files import ReportWarning, check_report_path, check_snapshot_dir, read_records
-from planners.actions import Outcome
 
 __all__ = ["ActionRecord", "ExecutionReport", "FailureRecord", "ReportWarning", "check_report_path",
            "check_snapshot_dir"]
 
 COMPONENTS = ("kb", "task", "tmi", "motion", "execution")
-
-
-@dataclass
-class ActionRecord:
-    """One executed action with its motions and outcome."""
-
-    index: int
-    goal: str
-    action: str
-    name: str
-    args: list[str]
-    annotation: str
-    success: bool
-    cause: str | None = None
-    objects: list[str] = field(default_factory=list)
-    message: str = ""
-    tries: int = 0
-    checks: int = 0  # validity checks the action's motion queries spent
-    motions: list[dict[str, Any]] = field(default_factory=list)
-    timings: dict[str, float] = field(default_factory=dict)
-
-    def fingerprint(self) -> list:
-        """What a seeded run must reproduce exactly: the action, its verdict and cause, and
-        each motion's kind, status and validity checks (never seconds)."""
-        motions = [[m.get("kind"), m.get("status"), m.get("checks", 0)] for m in self.motions]
-        return [self.action, self.success, self.cause, list(self.objects), self.tries, self.checks, motions]
-
-    @staticmethod
-    def from_outcome(index: int, goal: str, outcome: Outcome) -> "ActionRecord":
-        action = outcome.action
-        return ActionRecord(
-            index=index,
-            goal=goal,
-            action=str(action),
-            name=action.name,
-            args=list(action.args),
-            annotation=action.annotation,
-            success=outcome.success,
-            cause=outcome.cause.name if outcome.cause else None,
-            objects=list(outcome.objects),
-            message=outcome.message,
-            tries=outcome.tries,
-            checks=outcome.checks,
-            motions=[_jsonable(motion) for motion in outcome.motions],
-            timings=dict(outcome.timings),
-        )
-
-
-@dataclass
-class FailureRecord:
-    """A failed action, its cause, and the replan it caused (None if it ended the goal)."""
-
-    action_index: int
-    goal: str
-    action: str
-    cause: str | None
-    objects: list[str]
-    message: str
-    replan: int | None = None
 
 
 @dataclass
@@ -288,7 +229,7 @@ class ExecutionReport:
         (``finish``, ``close``) does not fail again and the lines written stay intact."""
         if self._sink is None:
             return
-        line = json.dumps({"type": kind, **_jsonable(payload)}) + "\n"
+        line = json.dumps({"type": kind, **jsonable(payload)}) + "\n"
         try:
             self._sink.write(line)
             self._sink.flush()
@@ -334,20 +275,3 @@ def _outcome_of(goals: list[dict[str, Any]]) -> dict[str, Any]:
 def _goal_line(goal: dict[str, Any]) -> str:
     return (f"  goal {goal['formula']} ({goal['kind']}, priority {goal['priority']}): {goal['status']}"
             + (f" - {goal['reason']}" if goal.get("reason") else ""))
-
-
-def _jsonable(value: Any) -> Any:
-    """Turn numpy arrays, tuples, enums and dataclasses into plain JSON values."""
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if hasattr(value, "tolist"):
-        return value.tolist()
-    if hasattr(value, "name") and hasattr(value, "value") and type(value).__module__ != "builtins":
-        return value.name
-    if hasattr(value, "__dataclass_fields__"):
-        return _jsonable(asdict(value))
-    if isinstance(value, float) and value != value:  # NaN is not JSON
-        return None
-    return value

@@ -9,11 +9,13 @@ from a record instead of loading as a half-filled one.
 
 from __future__ import annotations
 
-from typing import Any, Literal
+import dataclasses
+from typing import Any, Literal, get_type_hints
 
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model
 
 from core.errors import shown
+from knowplan.report.action_records import ActionRecord, FailureRecord
 
 # What ``Engine`` writes as a goal's status: a ``planners.goals.GoalStatus`` name, or the run's
 # status for the goal an error cut short (spelled out: importing planners.goals loads the planners).
@@ -51,35 +53,27 @@ class GoalRecord(_Record):
     actions: list[str] = []
 
 
-class ActionLine(_Record):
-    """The fields of ``knowplan.report.ActionRecord``."""
+def line_model(record: type, *, overrides: dict[str, Any] | None = None) -> type[_Record]:
+    """The strict model of a report line holding the dataclass ``record``: its fields in their
+    order, with their types and defaults, so the two cannot drift apart. ``overrides``: field
+    name -> the type a line may hold instead (a NaN float is written as null)."""
+    overrides = overrides or {}
+    hints = get_type_hints(record)
+    spec: dict[str, Any] = {}
+    for item in dataclasses.fields(record):
+        if item.default is not dataclasses.MISSING:
+            default = item.default
+        elif item.default_factory is not dataclasses.MISSING:
+            default = Field(default_factory=item.default_factory)
+        else:
+            default = ...  # required
+        spec[item.name] = (overrides.get(item.name, hints[item.name]), default)
+    return create_model(f"{record.__name__.removesuffix('Record')}Line", __base__=_Record,
+                        __doc__=f"The fields of ``knowplan.report.{record.__name__}``.", __module__=__name__, **spec)
 
-    index: int
-    goal: str
-    action: str
-    name: str
-    args: list[str]
-    annotation: str
-    success: bool
-    cause: str | None = None
-    objects: list[str] = []
-    message: str = ""
-    tries: int = 0
-    checks: int = 0
-    motions: list[dict[str, Any]] = []
-    timings: dict[str, float | None] = {}  # a NaN is written as null
 
-
-class FailureLine(_Record):
-    """The fields of ``knowplan.report.FailureRecord``."""
-
-    action_index: int
-    goal: str
-    action: str
-    cause: str | None
-    objects: list[str]
-    message: str
-    replan: int | None = None
+ActionLine = line_model(ActionRecord, overrides={"timings": dict[str, float | None]})
+FailureLine = line_model(FailureRecord)
 
 
 class ReplanRecord(_Record):

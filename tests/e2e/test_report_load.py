@@ -7,8 +7,9 @@ from __future__ import annotations
 import json
 import os
 import warnings
-from dataclasses import fields
+from dataclasses import MISSING, asdict, dataclass, field, fields
 from pathlib import Path
+from typing import get_type_hints
 
 import pytest
 
@@ -22,7 +23,9 @@ from knowplan.report import (
     check_snapshot_dir,
 )
 from knowplan.report.files import MAX_LINE_BYTES
-from knowplan.report.records import GOAL_STATUSES, RUN_STATUSES, ActionLine, FailureLine
+from knowplan.report.records import (
+    GOAL_STATUSES, RUN_STATUSES, ActionLine, BadRecord, FailureLine, line_model, parse_record,
+)
 from planners.actions import Action, Cause, Outcome
 from planners.goals import GoalStatus
 
@@ -218,6 +221,54 @@ def test_the_line_models_match_the_records_and_the_statuses_the_engine_writes():
     assert list(ActionLine.model_fields) == [f.name for f in fields(ActionRecord)]
     assert list(FailureLine.model_fields) == [f.name for f in fields(FailureRecord)]
     assert set(GoalStatus.__members__) <= set(GOAL_STATUSES) & set(RUN_STATUSES)
+
+
+@pytest.mark.parametrize("record, model, loosened", [(ActionRecord, ActionLine, {"timings"}),
+                                                     (FailureRecord, FailureLine, set())])
+def test_each_line_model_field_has_its_records_type_and_default(record, model, loosened):
+    hints = get_type_hints(record)
+    for item in fields(record):
+        line_field = model.model_fields[item.name]
+        if item.name not in loosened:  # timings: a NaN is written as null, so a line may hold None
+            assert line_field.annotation == hints[item.name], item.name
+        required = item.default is MISSING and item.default_factory is MISSING
+        assert line_field.is_required() == required, item.name
+        if not required:
+            default = item.default if item.default is not MISSING else item.default_factory()
+            assert line_field.get_default(call_default_factory=True) == default, item.name
+
+
+def test_a_field_added_to_a_record_is_checked_and_read_back_with_its_default():
+    @dataclass
+    class Probe:
+        index: int
+        tags: list[str] = field(default_factory=list)
+
+    Line = line_model(Probe)
+    assert Line.model_validate({"index": 1}).model_dump() == asdict(Probe(1))
+    assert Line.model_validate({"index": 1, "tags": ["a"]}).model_dump() == asdict(Probe(1, ["a"]))
+    for bad in ({"index": "1"}, {"index": 1, "colour": "red"}, {"tags": []}):  # strict, no extra, required
+        with pytest.raises(ValueError):
+            Line.model_validate(bad)
+
+
+def test_an_action_line_is_written_exactly_as_before(tmp_path):
+    report = ExecutionReport(goal=GOAL, scene="grocery", seed=3)
+    report.save(tmp_path / "run.jsonl")
+    record = ActionRecord.from_outcome(0, GOAL, _outcome("PickObject", False, Cause.BLOCKED_BY))
+    report.add_action(record)
+    report.close()
+    line = (tmp_path / "run.jsonl").read_text().splitlines()[1]
+    assert line == (
+        '{"type": "action", "index": 0, "goal": "(on coffee_can_1 counter_1)", '
+        '"action": "PickObject(robot_1, coffee_can_1, display_1)", "name": "PickObject", '
+        '"args": ["robot_1", "coffee_can_1", "display_1"], "annotation": "I am doing PickObject", '
+        '"success": false, "cause": "BLOCKED_BY", "objects": ["cookie_box_2"], "message": "", "tries": 0, '
+        '"checks": 0, "motions": [{"kind": "approach", "status": "SOLVED", "checks": 12}], '
+        '"timings": {"motion": 0.1}}')
+    assert ActionRecord(**parse_record(json.loads(line))[1]) == record
+    with pytest.raises(BadRecord, match="tries"):
+        parse_record({**json.loads(line), "tries": "0"})
 
 
 # -- round trip ---------------------------------------------------------------------------
