@@ -63,7 +63,7 @@ class OrderStore:
         self._db.execute("PRAGMA synchronous=FULL")  # an accepted order survives a kill
         self._db.executescript(_SCHEMA)
         self._writes = 0  # this connection's commits; PRAGMA data_version counts the other process's
-        self._encoded: tuple[tuple[int, int], bytes] | None = None  # (versions, JSON of all())
+        self._encoded: tuple[tuple[int, int], bytes] | None = None  # (versions, JSON of _all())
 
     def close(self) -> None:
         with self._lock:
@@ -107,17 +107,13 @@ class OrderStore:
         row = self._db.execute(f"{_SELECT} WHERE id = ?", (order_id,)).fetchone()
         return _as_dict(row) if row else None
 
-    def all(self) -> list[dict[str, Any]]:
-        """Every order, highest priority first, then by arrival (the order they are served in)."""
-        with self._lock:
-            return self._all()
-
     def _all(self) -> list[dict[str, Any]]:
+        """Every order, highest priority first, then by arrival (the order they are served in)."""
         return [_as_dict(row) for row in self._db.execute(f"{_SELECT} ORDER BY priority DESC, id")]
 
     def all_json(self) -> bytes:
-        """``all()`` as JSON, encoded again only when an order changed (here or in the
-        worker's process: SQLite's data_version tells)."""
+        """Every order (``_all``) as JSON, encoded again only when an order changed (here or in
+        the worker's process: SQLite's data_version tells)."""
         with self._lock:
             versions = (self._db.execute("PRAGMA data_version").fetchone()[0], self._writes)
             if self._encoded is None or self._encoded[0] != versions:
@@ -156,10 +152,6 @@ class OrderStore:
         with self._write() as now:
             self._db.execute("UPDATE orders SET status = ?, cause = ?, finished = ? WHERE id = ? AND status = ?",
                              (status, cause, None if status == "interrupted" else now, order_id, "running"))
-
-    def queued_count(self) -> int:
-        with self._lock:
-            return self._db.execute("SELECT COUNT(*) FROM orders WHERE status IN (?, ?)", QUEUED).fetchone()[0]
 
 
 def _as_dict(row: tuple) -> dict[str, Any]:
