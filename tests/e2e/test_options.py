@@ -8,11 +8,15 @@ world was never built. The goal cases share one real Engine on the grocery scene
 from __future__ import annotations
 
 import math
+import os
 import re
+import subprocess
+import sys
 
 import pytest
 
 from core.errors import BackendError, DomainError, FaultConfigError, KnowplanError, OptionError, ReportError
+from core.paths import REPO_ROOT
 from knowplan.cli import main
 from knowplan.engine import Engine
 from tmi.params import TmiParams
@@ -156,6 +160,41 @@ def test_the_cli_prints_one_line_and_exits_2_on_bad_input(capsys, argv, message)
     assert "Traceback" not in err
     assert err.startswith("knowplan: ")
     assert re.search(message, err), err
+
+
+@pytest.mark.parametrize(("argv", "named"), [
+    (["query", "grocery", "--no-survey", os.fsdecode(b"on_physical(X, \xff)")], r"argument 4 b'on_physical\(X, \\xff\)'"),
+    (["plan", "grocery", os.fsdecode(b"(on caf\xe9 counter_1)")], r"argument 3 b'\(on caf\\xe9 counter_1\)': .*0xe9 at offset 7 "),
+    (["say", "grocery", os.fsdecode(b"bring me a \xff")], "argument 3 "),
+    (["tab", "path", os.fsdecode(b"\xff")], "argument 3 "),
+    (["plan", "grocery", ORDER, "--report", os.fsdecode(b"\xff.jsonl")], r"argument 5 b'\\xff.jsonl' \(after '--report'\)"),
+    ([os.fsdecode(b"\xff")], "argument 1 "),  # before argparse: no usage text either
+])
+def test_an_argument_that_is_not_utf8_is_one_line_naming_it(capsys, argv, named):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    assert re.search(f"^knowplan: OptionError: {named}", err) and "expected UTF-8 text" in err, err
+
+
+def test_the_real_command_line_with_an_invalid_byte_prints_one_line(tmp_path):
+    for text in (b"please bring me a \xff", b"caf\xe9"):
+        command = [sys.executable, "-m", "knowplan.cli", "say", "grocery", os.fsdecode(text)]
+        done = subprocess.run(command, cwd=REPO_ROOT, capture_output=True, timeout=300,
+                              env={**os.environ, "KNOWPLAN_TAB_DB": str(tmp_path / "tab.sqlite")})
+        err = done.stderr.decode("utf-8", "replace")
+        assert done.returncode == 2, err
+        assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+        assert err.startswith("knowplan: OptionError: argument 3 ") and "expected UTF-8 text" in err, err
+        assert done.stdout == b""
+
+
+def test_a_bad_user_seed_is_named(capsys, tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path))  # the default bank, seeded on first use
+    monkeypatch.delenv("KNOWPLAN_TAB_DB", raising=False)
+    assert main(["say", "grocery", "bring me a can", "--wants", "CoffeeCan", "--user-seed", "x"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("knowplan: OptionError: --user-seed: expected an integer") and "'x'" in err, err
 
 
 def test_debug_prints_the_traceback_too(capsys):

@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import pytest
 
+from core.errors import TabDatabaseMissing
+from core.paths import REPO_ROOT
 from knowplan.cli import main
-from knowplan.cli.bank import default_database
+from knowplan.tab_database import default_database, open_default_bank
 
 
 @pytest.fixture
@@ -94,3 +99,17 @@ def test_the_default_database_is_seeded_on_first_use_and_the_variable_names_anot
     monkeypatch.setenv("KNOWPLAN_TAB_DB", str(tmp_path / "named.sqlite"))
     code, _, err = run(capsys, "tab", "list")
     assert code == 2 and "named.sqlite: no such file" in err  # a named file is created only with --init
+
+
+def test_the_library_finds_the_default_bank_by_the_same_rule_without_its_cli(tmp_path, monkeypatch):
+    monkeypatch.delenv("KNOWPLAN_TAB_DB", raising=False)
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "data"))
+    with open_default_bank() as bank:  # what Engine.command opens when given no bank
+        assert bank.path("salad")[-1] == "salad" and default_database().is_file()
+    monkeypatch.setenv("KNOWPLAN_TAB_DB", str(tmp_path / "named.sqlite"))
+    with pytest.raises(TabDatabaseMissing, match="named.sqlite: no such file"):
+        open_default_bank()
+    loaded = subprocess.run([sys.executable, "-c", "import sys, knowplan.commands, knowplan.engine, knowplan.tab_database; "
+                             "print(sorted(m for m in sys.modules if m.startswith('knowplan.cli')))"],
+                            cwd=REPO_ROOT, capture_output=True, text=True, timeout=120, check=True)
+    assert loaded.stdout.strip() == "[]", "the library imports no module of its command line"
