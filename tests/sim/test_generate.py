@@ -15,6 +15,7 @@ from sim import SimWorld, load_scene
 from sim.generate import (
     CAUSES, SHIPPED_IDS, SITUATIONS, TABLETOP_SITUATIONS, GeneratorError, generate_store, generate_tabletop,
 )
+from sim.generate.common import rounded
 from tmi import grasps as gr
 from tmi import poses as ps
 from tmi.grasps import GripperModel
@@ -177,3 +178,9 @@ def test_reachability_agrees_with_collision_free_ik(kind, situation, count, reac
         with SimWorld(w.scene, seed=w.seed) as sim:
             # unreachable: not even with every other item out of the way
             assert collision_free_grasp_ik(sim, order.item, ignore_items=not reachable) == reachable, (w.seed, order)
+
+
+def test_rounded_numbers_are_short_plain_floats():
+    value = rounded(np.float64(0.1) + np.float64(0.2))
+    assert value == 0.3 and type(value) is float and repr(value) == "0.3"
+    assert rounded(1.23456, 2) == 1.23 and rounded(2) == 2.0

@@ -11,7 +11,7 @@ from core.errors import SceneError
 from core.paths import SCENES_DIR
 from sim.generate.big import many_item_scene
 from sim.scene import MAX_ITEMS, load_scene, scene_from_dict
-from sim.scene.fields import MAX_MAGNITUDE
+from sim.scene.fields import MAX_ID_CHARS, MAX_MAGNITUDE, check_id
 from sim.scene.reader import MAX_DEPTH, MAX_FILE_BYTES, MAX_NODES, parse_scene_yaml
 
 BASE = """\
@@ -334,3 +334,10 @@ def test_many_tiny_items_in_one_cell_are_swept_not_paired():
     data["items"][-1]["pose"] = {"x": 0.0, "y": -0.9 + 0.005, "z": 0.65}  # inside box_0, far bigger than a grain
     with pytest.raises(SceneError, match=r"items\[3060\]: grain_2999 overlaps box_0 \(items\[1\]\)"):
         scene_from_dict(data, source="grains.yaml")
+
+
+def test_check_id_takes_snake_case_ids_and_names_what_it_refuses():
+    assert check_id("coffee_can_1") == "coffee_can_1"
+    for bad in ("CoffeeCan", "coffee can", "1can", "a" * (MAX_ID_CHARS + 1)):
+        with pytest.raises(ValueError, match="expected a snake_case id"):
+            check_id(bad)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from planners.actions import Cause
-from planners.manager import ORDER_PRIORITY, GoalStatus, TaskManager
+from planners.manager import ORDER_PRIORITY, GoalStatus, RunningGoal, TaskManager
 from planners.task import plan_names
 
 from .conftest import ScriptedExecutor, Spot, make_kb
@@ -32,6 +32,22 @@ def test_figure_17a_plan_without_failure(planner, mode):
     assert kb.ask("on_physical", "coffee_can_1", "counter_1") == [{}]
     assert len(report.plans) == (1 if mode == "offline" else len(FIG_17A))
     assert report.replans == 0
+
+
+def test_the_goals_held_are_running_goals_with_their_report_and_plan_left(planner):
+    kb, executor = _world({"coffee_can_1": Spot("display_1", 1, 0.0)})
+    manager = TaskManager(kb, executor, planner=planner)
+    goal = manager.order("CoffeeCan", to="counter_1")
+    [queued] = manager.queue
+    assert isinstance(queued, RunningGoal) and queued.goal is goal and queued.report.goal is goal
+    assert queued.remaining is None and manager.current is None  # not planned yet
+    seen = []
+    executor.on_action = lambda _, action, outcome: seen.append((manager.current.goal, manager.current.remaining))
+    [report] = manager.run()
+    assert report is queued.report and report.status is GoalStatus.ACHIEVED
+    assert len(seen) == len(FIG_17A) and all(held is goal for held, _ in seen), "the running goal is the one queued"
+    assert all(isinstance(left, list) for _, left in seen), "while it runs, the plan it has left is known"
+    assert manager.current is None and manager.queue == []
 
 
 @pytest.mark.parametrize("cause", [Cause.GRASP_LOST, Cause.MOTION_FAILED])
