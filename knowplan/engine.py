@@ -216,14 +216,12 @@ class Engine:
             status, message = self._requested_status(goal_reports)
         return self.finish_run(status, message)
 
-    # -- a run in steps: ``run`` is start_run, serve_queue, finish_run. A spoken command
-    # (``knowplan.commands``) serves several goals one after another (its test actions, then
-    # the accepted goal) into one report, so it takes the steps one by one.
+    # -- a run in steps (``run`` is start_run, serve_queue, finish_run): a spoken command serves
+    # several goals (its test actions, then the accepted goal) into one report (knowplan.commands)
     def start_run(self, title: str) -> ExecutionReport:
-        """Begin a run: ``self.report`` becomes a new report titled ``title`` (its ``goal``),
-        saved to ``report_path`` at once so that every later record streams there. Goals noted
-        before (``note_requested``) no longer title the next ``run``. Raises ReportError, before
-        any action, when the report file cannot be written."""
+        """Begin a run: ``self.report`` becomes a new report titled ``title`` (its ``goal``), saved
+        to ``report_path`` at once so that later records stream there; goals noted before no longer
+        title the next ``run``. ReportError, before any action, if the file cannot be written."""
         self.report = ExecutionReport(goal=title, scene=self.scene.name, seed=self.seed)
         if self.report_path:
             self.report.save(self.report_path)
