@@ -7,9 +7,10 @@
 
 The database is ``--db FILE`` (a path or a SQLAlchemy URL), else ``$KNOWPLAN_TAB_DB``, else
 ``$XDG_DATA_HOME/knowplan/tab.sqlite`` (``~/.local/share/knowplan/tab.sqlite``), by the rule of
-``knowplan.tab_database`` that ``Engine.command`` uses too. The default file is created and seeded with the thesis's TAB on first use, when it is absent; a file named
-by ``--db`` or ``$KNOWPLAN_TAB_DB`` must exist unless ``--init`` is given. ``--init`` recreates
-the database (its taught tasks are lost). A missing or corrupt file is one error line, exit 2.
+``knowplan.tab_database`` that ``Engine.command`` uses too. The default file is created and
+seeded with the thesis's TAB on first use, when it is absent; a file named by ``--db`` or
+``$KNOWPLAN_TAB_DB`` must exist unless ``--init`` is given. ``--init`` recreates the database
+(its taught tasks are lost). A missing or corrupt file is one error line, exit 2.
 """
 
 from __future__ import annotations
