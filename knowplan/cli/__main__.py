@@ -1,4 +1,5 @@
-"""``python -m knowplan.cli``: the ``knowplan`` command (the robustness table runs it so)."""
+"""``python -m knowplan.cli``: the ``knowplan`` command without the installed script (the
+tests run the real command line in a subprocess this way)."""
 
 import sys
 
