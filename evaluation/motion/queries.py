@@ -111,7 +111,7 @@ def nearest_pair(pairs, ready, near_rad: float = NEAR_RAD):
     return min(pairs, key=lambda pair: float(np.max(np.abs(pair[1] - pair[0]))), default=None)
 
 
-def _without(obstacles: tuple[int, ...], *bodies: int) -> tuple[int, ...]:
+def without_bodies(obstacles: tuple[int, ...], *bodies: int) -> tuple[int, ...]:
     return tuple(b for b in obstacles if b not in bodies)
 
 
@@ -128,7 +128,7 @@ def build_queries(world, ready, *, cross_count: int, seed: int = 0):
     missing = {kind: [] for kind in QUERY_SETS}
     pregrasps = {}
     for k, item in enumerate(front_items(world.scene)):
-        near = _without(everything, bodies[item.id])
+        near = without_bodies(everything, bodies[item.id])
         goal = solver.grasp(item, everything, near, seed + k)
         if goal is None:
             missing["front"].append(item.id)
@@ -136,8 +136,8 @@ def build_queries(world, ready, *, cross_count: int, seed: int = 0):
         pregrasps[item.id] = (item.placement.level, goal[0])
         queries["front"].append(_pick(item.id, "front", ready, *goal, everything, near))
     for k, (item, occluder) in enumerate(back_items(world.scene)):
-        around = _without(everything, bodies[occluder.id])
-        near = _without(around, bodies[item.id])
+        around = without_bodies(everything, bodies[occluder.id])
+        near = without_bodies(around, bodies[item.id])
         goal = solver.grasp(item, around, near, seed + 100 + k)
         if goal is None:
             missing["deep"].append(item.id)

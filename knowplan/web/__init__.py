@@ -1,4 +1,4 @@
-"""The web front end (issue 14): orders from a page, the live plan, the knowledge graph, speech.
+"""The web front end: orders from a page, the live plan, the knowledge graph, speech.
 
 One Engine runs in a worker child process (``knowplan.web.child``, ``knowplan.web.worker``),
 so planning never holds the web process's GIL; the FastAPI app

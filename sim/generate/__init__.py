@@ -1,4 +1,4 @@
-"""World generators (issue 11): random stores and tabletops nobody tuned for, each with
+"""World generators: random stores and tabletops nobody tuned for, each with
 orders set up in known situations and their ground truth.
 
     >>> from sim.generate import generate_store

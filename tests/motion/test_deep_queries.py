@@ -1,6 +1,6 @@
 """The benchmark's deep set (a back-row grasp, its front item taken away): goals on one IK
-branch nearest ready, and ready -> pregrasp solved inside the default budget (issue 13, deep
-at 0.583 validated). On the real mobile Panda in front of grocery.yaml's display shelf; the
+branch nearest ready, and ready -> pregrasp solved inside the default budget (before these, the deep set
+validated 0.583). On the real mobile Panda in front of grocery.yaml's display shelf; the
 items come from the scene (``back_items``), none is named here."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import pytest
 
 from evaluation.motion.judge import PathJudge
 from evaluation.motion.outcomes import query_seed
-from evaluation.motion.queries import GoalSolver, Segment, _without, nearest_pair
+from evaluation.motion.queries import GoalSolver, Segment, without_bodies, nearest_pair
 from evaluation.motion.world import World, back_items, park_in_front
 from motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker
 from motion.arm.ik import NEAR_RAD
@@ -32,8 +32,8 @@ def deep():
         everything = tuple(sorted(bodies.values()))
         queries = []
         for k, (item, occluder) in enumerate(back_items(world.scene)):
-            around = _without(everything, bodies[occluder.id])
-            near = _without(around, bodies[item.id])
+            around = without_bodies(everything, bodies[occluder.id])
+            near = without_bodies(around, bodies[item.id])
             goal = solver.grasp(item, around, near, 100 + k)  # the benchmark's seed (build_queries, seed 0)
             if goal is not None:
                 name = f"{item.id} (behind {occluder.id}, removed)"

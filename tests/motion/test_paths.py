@@ -1,4 +1,4 @@
-"""Better arm paths (issue 13, item 2): shortcutting to convergence within a count of checks,
+"""Better arm paths: shortcutting to convergence within a count of checks,
 a planner range from the query's scale, IK that prefers the near solution; on the real
 mobile Panda in front of grocery.yaml's display_1."""
 
@@ -109,7 +109,7 @@ def test_bad_simplification_options_are_rejected(grocery):
 
 
 def test_ik_picks_the_near_grasp_of_juice_bottle_1(grocery):
-    """The measured case of issue 13: its grasp was a wrist flip (6.82 rad) from its pregrasp."""
+    """A measured case of the benchmark: its grasp was a wrist flip (6.82 rad) from its pregrasp."""
     world, _ = grocery
     motion = ArmPlanning(world.robot, world)
     pre_pose, grasp_pose = side_grasp(world, "juice_bottle_1", SHELF)
