@@ -120,6 +120,7 @@ class KnowledgeBase:
         return cls
 
     def _register(self, individual: Individual) -> None:
+        self._state.check_new_ids(individual.cls, individual.id)
         self._op("individual", individual.id, individual.cls)  # first: an id Prolog refuses is not kept
         self._state.individuals[individual.id] = individual
 
@@ -186,6 +187,7 @@ class KnowledgeBase:
         check_id(id, "robot id")
         check_id(hand, "hand id")
         with self._state.lock:
+            self._state.check_new_ids("Robot", id, hand)
             self._register(Individual(id, "Robot", hand=hand))
             self._register(Individual(hand, "Hand", robot=id))
             self._state.hands[hand] = HandState(time=float(time))
@@ -230,6 +232,8 @@ class KnowledgeBase:
                 self._check_class(cls, "Item", what)
                 individual = Individual(id, cls, size=None)
                 self._register(individual)
+            elif not self.ontology.is_subclass(individual.cls, "Item"):
+                raise SceneError(f"{what}: {id!r} is a {individual.cls}, not an item; only items are perceived")
             elif cls is not None and cls != individual.cls:
                 self._check_class(cls, "Item", what)
                 individual.cls = cls

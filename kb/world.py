@@ -117,6 +117,16 @@ class WorldState:
             raise QueryError(f"Unknown {what} {id!r}; known: {known}{' ...' if len(self.individuals) > 20 else ''}")
         return individual
 
+    def check_new_ids(self, cls: str, *ids: str) -> None:
+        """SceneError unless every id is unused (and they differ): ids are one namespace
+        (robots, hands, furniture, items), and a second individual of an id would silently
+        replace the first one's facts."""
+        for index, id in enumerate(ids):
+            existing = self.individuals.get(id)
+            if existing is not None or id in ids[:index]:
+                used = existing.cls if existing is not None else cls
+                raise SceneError(f"id {id!r} is already used by a {used}; expected a new id for the {cls}")
+
     def only_robot(self, robot: str | None) -> str:
         """``robot`` if known; without a name, the one robot (QueryError unless exactly one)."""
         if robot is not None:

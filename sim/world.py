@@ -23,6 +23,7 @@ from sim.faults import FaultConfig, FaultInjector
 from sim.furniture import furniture_boxes
 from sim.robots import Robot
 from sim.scene import Furniture, Item, Scene, load_scene
+from sim.scene.checks import FLOOR_ID
 
 TIME_STEP = 1.0 / 240.0
 ITEM_FRICTION = 0.9
@@ -100,13 +101,14 @@ class SimWorld:
     # ------------------------------------------------------------- building
     def _build(self) -> None:
         floor = p.loadURDF(str(Path(pybullet_data.getDataPath()) / "plane.urdf"), physicsClientId=self.client)
-        self._register("floor", floor, "Floor")
+        self._register(FLOOR_ID, floor, "Floor")
         for furniture in self.scene.furniture:
             self._register(furniture.id, self._build_furniture(furniture), furniture.cls, tuple(furniture.size))
         for item in self.scene.items:
             self._register(item.id, self._build_item(item), item.cls, tuple(item.size))
         spec = self.scene.robot
-        self.robot = Robot(self.client, spec.model, base=(spec.base.x, spec.base.y, spec.base.yaw), robot_id=spec.id)
+        self.robot = Robot(self.client, spec.model, base=(spec.base.x, spec.base.y, spec.base.yaw), robot_id=spec.id,
+                           hand_id=spec.hand)
         self._register(spec.id, self.robot.body, "Robot")
         self.settle(0.25)
 

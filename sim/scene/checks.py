@@ -56,9 +56,20 @@ def _declared_role_problems(scene: "Scene") -> list[str]:
     return []
 
 
+#: the id the simulated world gives its ground plane
+FLOOR_ID = "floor"
+#: ids the simulated world gives bodies of its own: a scene id may not take one
+WORLD_IDS = {FLOOR_ID: "the world's floor"}
+
+
 def _duplicate_ids(scene: "Scene") -> list[str]:
-    seen: dict[str, str] = {scene.robot.id: "robot.id"}
+    """Every id in one namespace: the robot, its hand, the world's own bodies, furniture, items."""
+    seen: dict[str, str] = dict(WORLD_IDS)
     problems = []
+    for path, identifier in (("robot.id", scene.robot.id), ("robot.hand", scene.robot.hand)):
+        if identifier in seen:
+            problems.append(f"{path}: duplicate id {shown(identifier)} (already used by {seen[identifier]})")
+        seen.setdefault(identifier, path)
     entries = [(f"furniture[{i}].id", f.id) for i, f in enumerate(scene.furniture)]
     entries += [(f"items[{i}].id", item.id) for i, item in enumerate(scene.items)]
     for path, identifier in entries:

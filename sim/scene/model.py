@@ -181,9 +181,12 @@ class Item(Strict):
 class RobotSpec(Strict):
     model: str
     id: str = "robot_1"
+    #: the id of the robot's hand in the KB (``grasped_by(Item, Hand)``): one namespace with
+    #: the scene's ids, so the scene checks refuse an item or furniture of the same name
+    hand: str = "hand_1"
     base: Pose2D
 
-    @field_validator("id")
+    @field_validator("id", "hand")
     @classmethod
     def _snake_id(cls, value: str) -> str:
         return check_id(value)
