@@ -6,7 +6,7 @@ achievable, cause). Every order runs in a fresh ``Engine(scene, seed=world_seed)
 achievable order succeeds when the report says so; an unachievable one is "clean" when
 it did not succeed and the report names the right cause (``right_cause``).
 
-    PYTHONPATH=$PWD .venv/bin/python benchmarks/generated.py [--worlds 100] [--seed 0] [--jobs J]
+    .venv/bin/python benchmarks/generated.py [--worlds 100] [--seed 0] [--jobs J]
         [--tabletop] [--json]
 
 ``--jobs J`` runs worlds in J processes; results are ordered by world, so the output
@@ -26,6 +26,7 @@ import traceback
 
 from tqdm import tqdm
 
+from evaluation import displacement
 from knowplan.engine import Engine
 from sim.generate import CAUSES, SITUATIONS, generate_store, generate_tabletop
 
@@ -51,8 +52,11 @@ def run_order(world, order) -> dict:
     row = {"world": world.seed, "item": order.item, "situation": order.situation, "achievable": order.achievable}
     try:
         with Engine(world.scene, seed=world.seed) as engine:
+            before = displacement.item_positions(engine.world)
             engine.post_goal(f"(on {order.item} {world.home})")
             report = engine.run(until_idle=False)
+            others = displacement.displaced_mm(before, displacement.item_positions(engine.world), order.item)
+            goal_mm = displacement.goal_offset_mm(engine.world, engine.kb, order.item) if report.success else None
     except Exception as error:  # noqa: BLE001 - an engine crash is a result here
         row.update(ok=False, success=False, digest="crash", reason=f"crash: {type(error).__name__}: {error}",
                    traceback=traceback.format_exc(limit=8), wall_s=time.perf_counter() - started)
@@ -60,7 +64,8 @@ def run_order(world, order) -> dict:
     ok = report.success if order.achievable else (not report.success and right_cause(order.situation, report))
     reasons = [g.get("reason") for g in report.goals if g.get("reason")]
     row.update(ok=bool(ok), success=report.success, digest=report.digest(), status=report.status,
-               reason="; ".join(reasons) or report.message, wall_s=time.perf_counter() - started)
+               reason="; ".join(reasons) or report.message, wall_s=time.perf_counter() - started,
+               others_displaced_mm=others, goal_offset_mm=goal_mm)
     return row
 
 
@@ -96,6 +101,8 @@ def summarise(rows: list[dict], worlds: int) -> dict:
         "unachievable_clean": _rate(unachievable),
         "median_s_to_give_up": statistics.median(give_up) if give_up else None,
         "by_situation": {s: _rate([r for r in rows if r["situation"] == s]) for s in SITUATIONS},
+        "displaced_mm": displacement.summary([mm for r in rows for mm in r.get("others_displaced_mm", [])],
+                                             [r.get("goal_offset_mm") for r in rows]),
         "digest": hashlib.sha256(" ".join(r["digest"] for r in rows).encode()).hexdigest()[:16],
     }
 
@@ -112,6 +119,7 @@ def print_table(summary: dict, rows: list[dict]) -> None:
     for situation, rate in summary["by_situation"].items():
         count = sum(r["situation"] == situation for r in rows)
         print(f"  {situation:<14} {show(rate)} ({count} orders)")
+    print(f"displaced mm         {summary['displaced_mm']}")
     print(f"digest               {summary['digest']}")
     for r in rows:
         print(f"  world {r['world']:>3} {r['item']:<20} {r['situation']:<13} {'ok' if r['ok'] else 'FAILED':<6} "
