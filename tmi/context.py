@@ -71,6 +71,8 @@ class TmiMemory:
     held: HeldState | None = None
     look_attempts: dict[tuple[str, str], int] = field(default_factory=dict)  # (item, place) -> viewpoints used
     pick_failures: dict[str, int] = field(default_factory=dict)  # failed picks per item (shift the base)
+    #: (item, place) -> the slot points of its failed releases there (the next try takes another)
+    release_failures: dict[tuple[str, str], list] = field(default_factory=dict)
     ik_failures: dict[tuple, Any] = field(default_factory=dict)  # IK verdicts that need no second query
     world_signature: tuple = ()  # the believed item poses the IK verdicts were found in
     actions_run: int = 0  # index of the next action (part of every query's seed)

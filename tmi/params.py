@@ -32,7 +32,7 @@ POSITIVE_INTEGERS = ("max_yaw_tries", "max_checks_per_query", "min_checks_per_qu
                      "max_checks_per_action", "look_frames", "find_viewpoints", "release_slots",
                      "local_approach_attempts", "staging_steps")
 #: limits and steps that must be above 0
-POSITIVE_NUMBERS = ("safety_time_s_per_action", "yaw_step_deg", "staging_step_m")
+POSITIVE_NUMBERS = ("safety_time_s_per_action", "yaw_step_deg", "staging_step_m", "release_tolerance_m")
 
 
 @dataclass(frozen=True)
@@ -75,7 +75,22 @@ class TmiParams:
     retreat_m: float = 0.10                # the open hand backs (over a basket: rises) this far
     prerelease_min_m: float = 0.10
     prerelease_max_m: float = 0.30
-    release_slots: int = 3                 # empty slots tried per release
+    release_slots: int = 6                 # empty slots (drop points) tried per release
+    #: a released item perceived farther than this (horizontally) from where it was set
+    #: was moved by the hand: RELEASE_FAILED (three fused frames of 1 cm pose noise stay
+    #: well inside it; the 4 cm drag of a hand backing out level does not)
+    release_tolerance_m: float = 0.03
+    #: after opening on an open top, the fingers rise until their lowest point is this far
+    #: above the item's top before the hand backs out (rising, they slide along its sides;
+    #: backing out level at their height, they dragged it off a counter's edge)
+    release_clear_m: float = 0.02
+    #: the open hand as a slot is checked against its neighbours (the Panda hand): half
+    #: thickness of a finger, and the hand body behind the palm (half width across the
+    #: fingers, length along the approach, half thickness)
+    finger_half_width_m: float = 0.01
+    hand_half_width_m: float = 0.105
+    hand_length_m: float = 0.065
+    hand_half_thickness_m: float = 0.035
     release_reach_margin_m: float = 0.10   # slots this far inside the arm's reach come first
     #: where the hand carries an object the folded arm cannot take: (x, y, z) in the base frame
     carry_points_m: tuple[tuple[float, float, float], ...] = (

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Iterable, Protocol
+from typing import Any, Callable, Iterable, Protocol
 
 import numpy as np
 
@@ -36,6 +36,8 @@ __all__ = [
     "viewpoint",
     "choose_slot",
     "drop_points",
+    "HandShape",
+    "boxes_hit",
     "local_xy",
     "KnowledgeBase",
 ]
@@ -233,11 +235,15 @@ def choose_slot(
     *,
     level_z: float | None = None,
     prefer_xy=None,
+    fits: Callable[[np.ndarray], bool] | None = None,
 ) -> list[np.ndarray]:
-    """Order empty-slot centres: on the wanted level, near the front, near ``prefer_xy``.
+    """Order empty-slot centres: where the hand fits, on the wanted level, near the front,
+    near ``prefer_xy``.
 
-    The KB's ``empty_slot/3`` has already kept the slot clear of neighbours; this only
-    ranks, so the arm reaches in shallow and straight.
+    The KB's ``empty_slot/3`` has already kept the slot's footprint clear of neighbours;
+    the hand around the item reaches beyond it (a tall neighbour beside the slot stands
+    where the palm goes): ``fits(point)`` says whether it fits, and slots where it does
+    not come last (still tried when nothing else is left: the yaw variation may fit).
     """
     points = [np.asarray(c, float) for c in candidates]
     if level_z is not None:
@@ -250,7 +256,49 @@ def choose_slot(
         side = 0.0 if prefer_xy is None else float(np.linalg.norm(p[:2] - np.asarray(prefer_xy)[:2]))
         return depth + 0.5 * side
 
-    return sorted(points, key=cost)
+    blocked = {id(p): fits is not None and not fits(p) for p in points}
+    return sorted(points, key=lambda p: (blocked[id(p)], cost(p)))
+
+
+@dataclass(frozen=True)
+class HandShape:
+    """The open hand, as slots and drop points are checked against their neighbours: two
+    fingers ``opening`` apart reaching ``finger_depth`` from the tips (the end-effector
+    frame) back to the palm, and the hand body behind the palm. Hand frame: z along the
+    approach, y across the fingers."""
+
+    opening: float
+    finger_depth: float
+    finger_half_width: float
+    half_width: float
+    length: float
+    half_thickness: float
+
+    def points(self, world_from_ee: Pose) -> np.ndarray:
+        """World points sampling the fingers' and the hand body's volume (spacing below 5 cm)."""
+        local = []
+        finger_y = 0.5 * self.opening + self.finger_half_width
+        for y in (-finger_y, finger_y):
+            for z in np.linspace(-self.finger_depth, 0.0, 4):
+                local += [(x, y, z) for x in (-self.finger_half_width, self.finger_half_width)]
+        for y in np.linspace(-self.half_width, self.half_width, 5):
+            for z in np.linspace(-self.finger_depth - self.length, -self.finger_depth, 3):
+                local += [(x, y, z) for x in (-self.half_thickness, 0.0, self.half_thickness)]
+        matrix = world_from_ee.matrix()
+        return np.asarray(local) @ matrix[:3, :3].T + matrix[:3, 3]
+
+
+def boxes_hit(points: np.ndarray, boxes: Iterable[tuple[Pose, Any]], margin: float = 0.0) -> list[int]:
+    """Indices of the ``boxes`` (centre pose, full size) that one of ``points`` lies in,
+    each box grown by ``margin``."""
+    hit = []
+    for index, (pose, size) in enumerate(boxes):
+        matrix = pose.matrix()
+        local = (np.asarray(points) - matrix[:3, 3]) @ matrix[:3, :3]
+        half = 0.5 * np.asarray(size, float) + margin
+        if np.any(np.all(np.abs(local) <= half, axis=1)):
+            hit.append(index)
+    return hit
 
 
 def drop_points(
@@ -262,6 +310,7 @@ def drop_points(
     occupied: Iterable = (),
     prefer_xy=None,
     step: float = 0.04,
+    fits: Callable[[np.ndarray], bool] | None = None,
 ) -> list[np.ndarray]:
     """Where to let go of an item over a container: world points (x, y, z) in the footprint.
 
@@ -270,8 +319,9 @@ def drop_points(
     ``clearance``. ``occupied`` are the items already inside as (x, y, top z, radius):
     points whose footprint overlaps one come last, raised above its top. The point is
     where the item's bottom is let go (as an ``empty_slot/3`` answer is the surface
-    point). Best first: clear of the items inside, then nearest ``prefer_xy`` (the arm's
-    shoulder: a short reach; the basket fills from its near end), then the centre.
+    point). Best first: clear of the items inside and where the hand fits (``fits(point)``:
+    the fingers and the palm clear of what stands up inside), then nearest ``prefer_xy``
+    (the arm's shoulder: a short reach; the basket fills from its near end), then the centre.
     """
     depth, width, height = furniture.size
     sx, sy = float(item_size[0]), float(item_size[1])
@@ -290,5 +340,6 @@ def drop_points(
                     z, blocked = max(z, float(o[2])), 1
             point = np.array([xy[0], xy[1], z + clearance])
             reach = 0.0 if prefer_xy is None else float(np.linalg.norm(xy - np.asarray(prefer_xy)[:2]))
-            scored.append(((blocked, round(reach, 3), round(math.hypot(lx, ly), 3)), point))
+            unfit = int(fits is not None and not fits(point))
+            scored.append(((blocked, unfit, round(reach, 3), round(math.hypot(lx, ly), 3)), point))
     return [point for _, point in sorted(scored, key=lambda pair: pair[0])]

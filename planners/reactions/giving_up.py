@@ -102,8 +102,15 @@ class GivingUp:
         return next((name for name in self._unheld_goal_items(goal, state) if name not in located), None)
 
     def _return_home(self, report: GoalReport) -> None:
-        """Plan and run `(robot_at robot home) (hand_empty robot)`; failures are only recorded."""
+        """Plan and run `(robot_at robot home) (hand_empty robot)`; failures are only recorded.
+
+        The way home never repeats an action that already failed (base moves aside): in
+        the goal since the world last changed (the attempt log), or on this way home. The
+        planner would choose the same release again from the same state (a fixed-base arm
+        repeated one failing release up to the replan limit); the robot stops where it is
+        instead, and the reason says which action it would have repeated."""
         formula = f"(and (robot_at {self.robot} {self.home}) (hand_empty {self.robot}))"
+        failed = {attempt.action for attempt in self.attempts.counts}
         for _ in range(self.max_replans + 1):
             try:
                 plan = self.planner.plan(self._state(report), formula)
@@ -113,8 +120,17 @@ class GivingUp:
             if not plan.actions:
                 return
             for action in plan.actions:
+                if str(action) in failed and not self._is_move(action):
+                    report.reason += f"; could not return home: {action} failed already"
+                    return
                 outcome = self._execute(action, report)
                 if not outcome.success:
                     report.failures.append(outcome)
                     self._record_failure(outcome)
+                    failed.add(str(action))
                     break
+
+    def _is_move(self, action) -> bool:
+        """A base move may end otherwise the next time (a slip, a detour): it may be repeated."""
+        role = self.recovery.role(action)
+        return role is not None and role.kind == MOVE

@@ -1,17 +1,27 @@
 """ReleaseObject / ReleaseAside (paper IV.C.4): put the held item down in an empty slot
 (or drop it into a basket), mirroring the pick: the yaw loop over up to
-``release_slots`` slots, every motion planned first, then execution and a look that
-checks the item rests where it was let go.
+``release_slots`` slots (where the open hand fits first; the slots of this item's failed
+releases there last), every motion planned first, then execution and a look that checks
+the item rests where it was set (within ``release_tolerance_m``).
+
+The hand lowers the item until its bottom is ``release_drop_m`` above the surface and
+opens; then the open hand leaves without touching it: on an open top it rises until the
+fingers are ``release_clear_m`` above the item's top (from the item's height, where it
+was held and the fingers' length), then backs out level along the approach; under a
+board it backs out along the approach line until the fingertips are clear of the item's
+near side. After the hand opened, that way out is planned again around the item where it
+really stands.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
-from core.geometry import Pose, wrap_angle
+from core.geometry import Pose
 from planners.actions import Cause, Outcome
 
 from tmi import failures as fl
@@ -20,11 +30,11 @@ from tmi import make_safe as rc
 from tmi.actions import steps as st
 from tmi.actions.base import ActionHandler
 from tmi.actions.looking import look
-from tmi.actions.slots import release_points
+from tmi.actions.slots import item_goal, release_points
 from tmi.context import ActionRun, HeldState, TmiContext
 from tmi.library import ActionSpec
 
-__all__ = ["ReleaseObject", "prerelease_distance"]
+__all__ = ["ReleaseObject", "prerelease_distance", "retreat_goals", "rise_to_clear"]
 
 
 class ReleaseObject(ActionHandler):
@@ -45,15 +55,18 @@ class ReleaseObject(ActionHandler):
             return rc.grasp_lost(ctx, memory, item, run, "before releasing it", action="ReleaseObject")
         furniture = ps.furniture_of(ctx.kb.kb, place)
         container = st.is_container(ctx, place)
-        slots = release_points(ctx, held, furniture, container=container, keep_clear=args.get("beneficiary", ""))
+        slots = release_points(ctx, held, furniture, container=container, keep_clear=args.get("beneficiary", ""),
+                               failed=memory.release_failures.get((item, place), ()))
         if not slots:
             return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: no empty slot for {item} on {place}")
         shoulder = ctx.motion.shoulder()
         world_from_ee = ctx.robot.ee_pose()
         tries: list[fl.TryRecord] = []
         max_tries = ctx.params.max_yaw_tries if spec.yaw_variation else 1
+        tried = []
         for slot in slots[:ctx.params.release_slots]:
             heading = math.atan2(slot[1] - shoulder[1], slot[0] - shoulder[0])
+            tried.append(slot)
             for yaw in fl.yaw_schedule(heading, step=ctx.params.yaw_step_rad, max_tries=max_tries):
                 if run.tries and run.exhausted():
                     break
@@ -61,40 +74,58 @@ class ReleaseObject(ActionHandler):
                 attempt = self._plan_try(spec, item, place, furniture, container, slot, yaw, world_from_ee, run)
                 tries.append(attempt.record)
                 if attempt.record.stage == "ok":
-                    return self._execute(spec, item, place, container, attempt, run)
+                    outcome = self._execute(spec, item, place, container, attempt, run)
+                    self._remember(item, place, tried, outcome.success)
+                    return outcome
+        self._remember(item, place, tried, False)
         diagnosis = fl.classify_motion_failures(item, tries, timed_out=run.exhausted())
         return run.failed(diagnosis.cause, f"ReleaseObject: {diagnosis.message}", diagnosis.objects)
+
+    def _remember(self, item: str, place: str, slots, success: bool) -> None:
+        """The slots of a failed release of ``item`` on ``place`` go last the next time (the
+        way home after a give-up, a retry after a replan); a release that worked forgets them."""
+        key = (item, place)
+        if success:
+            self.memory.release_failures.pop(key, None)
+            return
+        self.memory.release_failures.setdefault(key, []).extend(np.asarray(s, float).copy() for s in slots)
 
     # ------------------------------------------------------------ planning
     def _plan_try(self, spec, item, place, furniture, container, slot, yaw, world_from_ee: Pose, run) -> st.Try:
         """The item at the slot with the hand approaching along ``yaw``; mirrors the pick."""
         ctx, held = self.ctx, self.memory.held
         attempt = st.Try(yaw=yaw)
-        item_goal = _item_goal(ctx, held, slot, yaw, world_from_ee)
-        release = item_goal.compose(held.ee_from_item.inverse())
+        goal = item_goal(ctx, held, slot, yaw, world_from_ee)
+        release = goal.compose(held.ee_from_item.inverse())
         gad = np.array([math.cos(yaw), math.sin(yaw), 0.0])
-        back = prerelease_distance(ctx, held, None if container else furniture, item_goal, gad)
+        back = prerelease_distance(ctx, held, None if container else furniture, goal, gad)
         position = np.asarray(release.position)
         prerelease = position - back * gad + ctx.params.release_above_m * st.WORLD_Z
-        # the open hand backs out: under a board the way it came in (back and up toward the
-        # prerelease: a palm resting on the item's top edge, backed out level, dragged a
-        # carton out of its slot); on an open top level (rising there, the finger pads
-        # lifted a can)
-        retreat = position - ctx.params.retreat_m * gad
-        if not container and st.board_above(furniture, float(item_goal.position[2]) - 0.5 * held.size[2]):
-            retreat = position + ctx.params.retreat_m * (prerelease - position) / np.linalg.norm(prerelease - position)
-        goals = {
-            "prerelease": Pose(tuple(prerelease), release.orientation),
-            "release": release,
-            "retreat": Pose(tuple(retreat), release.orientation),
-        }
-        if container:  # dropped: the open hand rises off the falling item first
-            goals["retreat"] = Pose(tuple(position + ctx.params.retreat_m * st.WORLD_Z), release.orientation)
-        held_model = ctx.motion.held(item, release, item_goal)
+        retreat, back_out = retreat_goals(ctx, held, None if container else furniture, goal, release, gad,
+                                          prerelease)
+        goals = {"prerelease": Pose(tuple(prerelease), release.orientation), "release": release, "retreat": retreat}
+        held_model = ctx.motion.held(item, release, goal)
         attempt.record = st.plan_steps(ctx, self.memory, spec, attempt, goals, item=item, support=place,
                                        held=held_model, run=run)
-        attempt.goals["item_goal"] = item_goal
+        attempt.goals["item_goal"] = goal
+        if back_out is not None and attempt.record.stage == "ok":
+            attempt.goals["retreat_back"] = back_out
+            self._plan_back_out(item, attempt, back_out, run)
         return attempt
+
+    def _plan_back_out(self, item: str, attempt: st.Try, back_out: Pose, run: ActionRun) -> None:
+        """The level back-out after the rise, appended to the planned retreat (none found:
+        the fold starts from the top of the rise, where the fingers are clear already)."""
+        ctx = self.ctx
+        rise = attempt.plans.get("retreat")
+        if rise is None or not rise.solved:
+            return
+        checker = ctx.motion.checker(exclude=[item, *self.memory.held_ids()])
+        more = ctx.motion.cartesian(rise.path[-1], back_out, checker)
+        run.charge(more.validity_checks)
+        if more.solved:
+            attempt.plans["retreat"] = replace(rise, path=list(rise.path) + list(more.path[1:]),
+                                               validity_checks=rise.validity_checks + more.validity_checks)
 
     # ------------------------------------------------------------ execution
     def _execute(self, spec, item, place, container: bool, attempt: st.Try, run: ActionRun) -> Outcome:
@@ -144,15 +175,32 @@ class ReleaseObject(ActionHandler):
         ctx = self.ctx
         began = time.perf_counter()
         q = st.arm_q(ctx)
-        checker = ctx.motion.checker(exclude=[item] if step.near else [])
         if step.near:
-            result = ctx.motion.cartesian(q, attempt.goals[step.goal], checker)
+            result = self._way_out(item, attempt, step, q, run)
         else:  # a step to a planned configuration (the library's steps after the release)
+            checker = ctx.motion.checker()
             result = ctx.motion.plan(q, attempt.plans[step.name].path[-1], checker, max_checks=run.query_checks(),
                                      seed=run.query_seed())
         run.add("motion", time.perf_counter() - began)
         run.motion(f"{step.name}_replanned", result)
         return result.path if result.solved else None
+
+    def _way_out(self, item: str, attempt: st.Try, step, q, run: ActionRun):
+        """The open hand's straight way out (the rise, then the level back-out), checked
+        against the released item where it stands: the fingers must clear it. When the
+        hand is too close to it for the check (an open finger a hair from its side), the
+        same lines without it."""
+        ctx = self.ctx
+        waypoints = [attempt.goals[step.goal]] + ([attempt.goals["retreat_back"]] if "retreat_back" in attempt.goals
+                                                  and step.goal == "retreat" else [])
+        result = None
+        for exclude in ([], [item]):
+            if result is not None:
+                run.charge(result.validity_checks)   # the refused way was work too
+            result = _lines(ctx, q, waypoints, ctx.motion.checker(exclude=exclude))
+            if result.solved:
+                break
+        return result
 
     def _check(self, item, place, container: bool, intended: Pose, run: ActionRun) -> Outcome:
         """Perceive the slot again: the item must rest where it was released (dropped
@@ -168,7 +216,8 @@ class ReleaseObject(ActionHandler):
         expected = np.asarray(intended.position) - np.array([0.0, 0.0, ctx.params.release_drop_m])
         seen = look(ctx, expected, run)
         observed = ctx.kb.pose(item) if item in seen else None
-        if observed is None or not fl.release_ok(expected, observed.position):
+        if observed is None or not fl.release_ok(expected, observed.position,
+                                                 tolerance_xy=ctx.params.release_tolerance_m):
             return self._not_there(item, seen, run, f"expected at {np.round(expected, 3).tolist()} on {place},")
         return run.ok(f"released {item} on {place}")
 
@@ -181,17 +230,62 @@ class ReleaseObject(ActionHandler):
         return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: {item} {expectation} {where}", (item,))
 
 
-def _item_goal(ctx: TmiContext, held: HeldState, slot, yaw: float, world_from_ee: Pose) -> Pose:
-    """The item's pose at the slot: upright as it stood when picked, turned about the
-    vertical so that the hand approaches along ``yaw``; the hand-item relation stays the
-    grasp's. ``empty_slot/3`` answers the surface point: the centre is half its height up."""
-    item_at_pick = held.picked_at or world_from_ee.compose(held.ee_from_item)
-    ee_at_pick = item_at_pick.compose(held.ee_from_item.inverse())
-    z_axis = ee_at_pick.matrix()[:3, 2]
-    turn = Pose.from_xyz_yaw(0.0, 0.0, 0.0, wrap_angle(yaw - math.atan2(z_axis[1], z_axis[0])))
-    rotated = turn.compose(Pose((0, 0, 0), item_at_pick.orientation))
-    centre_z = float(slot[2]) + 0.5 * held.size[2] + ctx.params.release_drop_m
-    return Pose((float(slot[0]), float(slot[1]), centre_z), rotated.orientation)
+def _lines(ctx: TmiContext, q, waypoints, checker):
+    """Straight hand lines through ``waypoints`` from ``q``, as one motion result: the
+    first segment that fails is the answer; only its first segment must be found."""
+    result = None
+    for index, waypoint in enumerate(waypoints):
+        start = q if result is None else result.path[-1]
+        segment = ctx.motion.cartesian(start, waypoint, checker)
+        if not segment.solved:
+            return segment if result is None else result
+        result = segment if result is None else replace(
+            result, path=list(result.path) + list(segment.path[1:]),
+            validity_checks=result.validity_checks + segment.validity_checks)
+    return result
+
+
+def rise_to_clear(ctx: TmiContext, held: HeldState, goal: Pose, release: Pose) -> float:
+    """How far the open hand at ``release`` rises for its fingers to be ``release_clear_m``
+    above the top of the item let go there (it drops ``release_drop_m`` first): from the
+    item's height and the fingers' reach back from the tips to the palm."""
+    matrix = release.matrix()
+    tips_z = float(matrix[2, 3])
+    palm_z = tips_z - ctx.gripper.finger_depth * float(matrix[2, 2])
+    lowest = min(tips_z, palm_z) - ctx.params.finger_half_width_m
+    item_top = float(goal.position[2]) + 0.5 * held.size[2] - ctx.params.release_drop_m
+    return max(0.0, item_top + ctx.params.release_clear_m - lowest)
+
+
+def retreat_goals(ctx: TmiContext, held: HeldState, furniture: ps.Furniture | None, goal: Pose, release: Pose,
+                  gad: np.ndarray, prerelease) -> tuple[Pose, Pose | None]:
+    """(retreat, back-out): where the open hand goes after letting the item go at
+    ``release`` (the item at ``goal``, the level approach ``gad``), without touching it.
+
+    - ``furniture`` None (a basket): straight up, clear of the item and at least ``retreat_m``.
+    - under a board: back along the approach line toward the prerelease (a palm on the
+      item's top edge, backed out level, dragged a carton out of its slot) until the
+      fingertips are clear of the item's near side, at least ``retreat_m``.
+    - an open top (a counter): up until the fingers clear the item's top, then back
+      ``retreat_m`` level along the approach (backed out level at once, the fingers
+      dragged an item off a counter's front edge)."""
+    params = ctx.params
+    position = np.asarray(release.position, float)
+    rise = rise_to_clear(ctx, held, goal, release)
+    if furniture is None:
+        return Pose(tuple(position + max(params.retreat_m, rise) * st.WORLD_Z), release.orientation), None
+    if st.board_above(furniture, float(goal.position[2]) - 0.5 * held.size[2]):
+        direction = np.asarray(prerelease, float) - position
+        direction /= np.linalg.norm(direction)
+        level = max(float(-direction[:2] @ gad[:2]), 0.1)      # the level part of each metre back
+        # the item's half extent along the approach, from its axes (a box turned in its slot)
+        half = 0.5 * float(np.abs(goal.matrix()[:3, :3].T @ gad) @ np.asarray(held.size, float))
+        tips_in = float((position - np.asarray(goal.position))[:2] @ gad[:2]) + half
+        distance = max(params.retreat_m, (tips_in + params.release_clear_m) / level)
+        return Pose(tuple(position + distance * direction), release.orientation), None
+    up = position + rise * st.WORLD_Z
+    return (Pose(tuple(up), release.orientation),
+            Pose(tuple(up - params.retreat_m * gad), release.orientation))
 
 
 def prerelease_distance(ctx: TmiContext, held: HeldState, furniture: ps.Furniture | None, item_goal: Pose,

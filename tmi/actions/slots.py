@@ -1,31 +1,57 @@
 """Where a held item can be put: empty slots on a surface (the KB's ``empty_slot/3``) and
-drop points over a basket, reachable ones first; a relocation keeps the corridor in front
-of the item it makes room for clear.
+drop points over a basket, where the open hand fits between the neighbours first, then
+reachable ones; the points of releases of the item there that failed come last; a
+relocation keeps the corridor in front of the item it makes room for clear.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Callable, Iterable
 
 import numpy as np
 
+from core.geometry import Pose, wrap_angle
 from tmi import poses as ps
 from tmi.context import HeldState, TmiContext
 
-__all__ = ["release_points", "empty_slots", "drop_points"]
+#: the hand's sample points are up to 5 cm apart: neighbours grown by this catch a corner
+#: that would fall between them
+SAMPLE_MARGIN_M = 0.01
+
+__all__ = ["release_points", "empty_slots", "drop_points", "item_goal", "hand_shape", "hand_fits", "tried_last"]
 
 
 def release_points(ctx: TmiContext, held: HeldState, furniture: ps.Furniture, *, container: bool,
-                   keep_clear: str = "") -> list[np.ndarray]:
-    """Surface points to let the item go at: a basket's drop points or a surface's slots."""
+                   keep_clear: str = "", failed: Iterable = ()) -> list[np.ndarray]:
+    """Surface points to let the item go at: a basket's drop points or a surface's slots;
+    ``failed`` are the points of this item's failed releases here (tried last)."""
+    fits = hand_fits(ctx, held, furniture)
     if container:  # a basket: drop it in from just above the rim
-        return drop_points(ctx, held, furniture)
-    slots = empty_slots(ctx, held, furniture)
-    return _outside_corridor(ctx, held, furniture, slots, keep_clear) if keep_clear else slots
+        points = drop_points(ctx, held, furniture, fits=fits)
+    else:
+        points = empty_slots(ctx, held, furniture, fits=fits)
+        if keep_clear:
+            points = _outside_corridor(ctx, held, furniture, points, keep_clear)
+    return tried_last(points, failed, 0.5 * math.hypot(*held.size[:2]))
 
 
-def empty_slots(ctx: TmiContext, held: HeldState, furniture: ps.Furniture) -> list[np.ndarray]:
-    """Empty slots for the held item on ``furniture``, reachable ones first."""
+def tried_last(points: list[np.ndarray], failed: Iterable, radius: float) -> list[np.ndarray]:
+    """``points`` with those within ``radius`` (horizontally) of a ``failed`` one moved to
+    the end, in their order: the next try after a failed release takes another slot."""
+    failed = [np.asarray(f, float)[:2] for f in failed]
+    if not failed:
+        return list(points)
+
+    def tried(point) -> bool:
+        return any(float(np.linalg.norm(np.asarray(point)[:2] - f)) < radius for f in failed)
+
+    return [p for p in points if not tried(p)] + [p for p in points if tried(p)]
+
+
+def empty_slots(ctx: TmiContext, held: HeldState, furniture: ps.Furniture,
+                fits: Callable[[np.ndarray], bool] | None = None) -> list[np.ndarray]:
+    """Empty slots for the held item on ``furniture``: where the hand fits, reachable ones first."""
     # the slot must take the item at any approach yaw: ask for its footprint's diagonal square
     sx, sy, sz = held.size
     diagonal = math.hypot(sx, sy) if held.shape == "box" else max(sx, sy)
@@ -33,7 +59,7 @@ def empty_slots(ctx: TmiContext, held: HeldState, furniture: ps.Furniture) -> li
     points = [np.asarray(a["P"], float) for a in answers if "P" in a]
     reach = ctx.max_reach - ctx.params.release_reach_margin_m
     reachable = [p for p in points if ctx.motion.reach_to(p) <= reach]
-    return ps.choose_slot(furniture, reachable or points, prefer_xy=ctx.motion.shoulder())
+    return ps.choose_slot(furniture, reachable or points, prefer_xy=ctx.motion.shoulder(), fits=fits)
 
 
 def _outside_corridor(ctx: TmiContext, held: HeldState, furniture: ps.Furniture, slots, keep_clear: str):
@@ -54,10 +80,11 @@ def _outside_corridor(ctx: TmiContext, held: HeldState, furniture: ps.Furniture,
     return [p for p in slots if not in_corridor(p)]
 
 
-def drop_points(ctx: TmiContext, held: HeldState, furniture: ps.Furniture) -> list[np.ndarray]:
+def drop_points(ctx: TmiContext, held: HeldState, furniture: ps.Furniture,
+                fits: Callable[[np.ndarray], bool] | None = None) -> list[np.ndarray]:
     """Points over the basket's inside, just above its rim (and above what lies in it),
-    away from the items believed in it; each is taken as the point where the item's
-    bottom is let go (as a slot's surface point)."""
+    away from the items believed in it, where the hand fits; each is taken as the point
+    where the item's bottom is let go (as a slot's surface point)."""
     occupied = []
     for answer in ctx.kb.ask("inside", "A", furniture.id):
         other = answer.get("A")
@@ -65,4 +92,47 @@ def drop_points(ctx: TmiContext, held: HeldState, furniture: ps.Furniture) -> li
         if pose is not None and size is not None:
             occupied.append((pose.position[0], pose.position[1], pose.position[2] + 0.5 * size[2],
                              0.5 * math.hypot(size[0], size[1])))
-    return ps.drop_points(furniture, held.size, occupied=occupied, prefer_xy=ctx.motion.shoulder())
+    return ps.drop_points(furniture, held.size, occupied=occupied, prefer_xy=ctx.motion.shoulder(), fits=fits)
+
+
+def item_goal(ctx: TmiContext, held: HeldState, slot, yaw: float, world_from_ee: Pose) -> Pose:
+    """The item's pose at the slot: upright as it stood when picked, turned about the
+    vertical so that the hand approaches along ``yaw``; the hand-item relation stays the
+    grasp's. ``empty_slot/3`` answers the surface point: the centre is half its height up."""
+    item_at_pick = held.picked_at or world_from_ee.compose(held.ee_from_item)
+    ee_at_pick = item_at_pick.compose(held.ee_from_item.inverse())
+    z_axis = ee_at_pick.matrix()[:3, 2]
+    turn = Pose.from_xyz_yaw(0.0, 0.0, 0.0, wrap_angle(yaw - math.atan2(z_axis[1], z_axis[0])))
+    rotated = turn.compose(Pose((0, 0, 0), item_at_pick.orientation))
+    centre_z = float(slot[2]) + 0.5 * held.size[2] + ctx.params.release_drop_m
+    return Pose((float(slot[0]), float(slot[1]), centre_z), rotated.orientation)
+
+
+def hand_shape(ctx: TmiContext) -> ps.HandShape:
+    """The open hand of this robot: the gripper's opening and fingers, the params' hand body."""
+    params = ctx.params
+    return ps.HandShape(opening=float(ctx.robot.max_opening), finger_depth=ctx.gripper.finger_depth,
+                        finger_half_width=params.finger_half_width_m, half_width=params.hand_half_width_m,
+                        length=params.hand_length_m, half_thickness=params.hand_half_thickness_m)
+
+
+def hand_fits(ctx: TmiContext, held: HeldState, furniture: ps.Furniture) -> Callable[[np.ndarray], bool]:
+    """Whether the open hand, releasing the item at a point with the approach straight from
+    the shoulder (the first yaw a release tries), clears the items the KB believes on or in
+    ``furniture``: the footprint check of ``empty_slot/3`` does not see the palm and the
+    fingers around the item, which a tall neighbour beside the slot stands in."""
+    names = sorted({a.get("A") for predicate in ("on_physical", "inside")
+                    for a in ctx.kb.ask(predicate, "A", furniture.id)} - {None, held.item})
+    boxes = [(ctx.kb.pose(n), ctx.kb.size(n)) for n in names]
+    boxes = [(pose, size) for pose, size in boxes if pose is not None and size is not None]
+    if not boxes:
+        return lambda point: True
+    shape, shoulder, world_from_ee = hand_shape(ctx), ctx.motion.shoulder(), ctx.robot.ee_pose()
+    to_ee = held.ee_from_item.inverse()
+
+    def fits(point) -> bool:
+        yaw = math.atan2(point[1] - shoulder[1], point[0] - shoulder[0])
+        release = item_goal(ctx, held, point, yaw, world_from_ee).compose(to_ee)
+        return not ps.boxes_hit(shape.points(release), boxes, margin=SAMPLE_MARGIN_M)
+
+    return fits
