@@ -10,6 +10,8 @@ import numpy as np
 import pybullet as p
 import pytest
 
+from core.errors import DomainError
+from core.geometry import Pose, quaternion_from_rotation
 from planners.actions import Cause
 from planners.goals import GoalStatus
 from planners.manager import TaskManager
@@ -20,6 +22,7 @@ from tests.tmi.recovery_world import act, assert_held, kinds, status_of
 from tests.tmi.test_release_recovery import COUNTER, furnished, holding_rig
 from tmi import poses as ps
 from tmi.actions.slots import empty_slots, hand_fits, release_points
+from tmi.params import TmiParams
 
 CAN_HALF_HEIGHT = 0.06
 BASKET = {"id": "basket_1", "cls": "Basket", "pose": {"x": 1.0, "y": 1.0, "yaw": -1.5707963},
@@ -125,3 +128,24 @@ def test_the_way_home_after_a_give_up_does_not_repeat_the_failed_release():
     assert report.reason.endswith("; could not return home: ReleaseObject(robot_1, coffee_can_1, counter_1) "
                                   "failed already")
     assert kb.ask("grasped_by", "coffee_can_1", "H") == [{"H": "hand_1"}]    # still held: not let go anywhere
+
+
+def test_the_open_hands_points_hit_a_tall_box_by_the_fingers_or_the_palm_and_no_other():
+    hand = ps.HandShape(opening=0.08, finger_depth=0.045, finger_half_width=0.01, half_width=0.105, length=0.065,
+                        half_thickness=0.035)
+    # the tips at (0, 0, 1), approaching along world -x, the fingers across world y: the
+    # fingers at y = +-0.05 over x 0 .. 0.045, the hand body over x 0.045 .. 0.11, |y| <= 0.105
+    toward_minus_x = np.column_stack([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+    points = hand.points(Pose((0.0, 0.0, 1.0), quaternion_from_rotation(toward_minus_x)))
+    by_tips = (Pose.from_xyz_yaw(-0.02, 0.075, 1.0, 0.0), (0.06, 0.06, 0.3))   # where a finger opens
+    ahead = (Pose.from_xyz_yaw(-0.06, 0.0, 1.0, 0.0), (0.04, 0.04, 0.3))      # beyond the fingertips
+    by_palm = (Pose.from_xyz_yaw(0.09, 0.09, 1.0, 0.0), (0.04, 0.04, 0.3))    # where the hand body is
+    short = (Pose.from_xyz_yaw(0.02, 0.08, 0.85, 0.0), (0.06, 0.06, 0.1))     # below the hand
+    assert ps.boxes_hit(points, [by_tips, ahead, by_palm, short]) == [0, 2]
+    assert ps.boxes_hit(points, [ahead], margin=0.05) == [0]                   # grown to the fingertips
+
+
+def test_the_release_tolerance_must_be_above_zero():
+    assert TmiParams().release_tolerance_m == 0.03
+    with pytest.raises(DomainError, match="release_tolerance_m: expected a number > 0, got 0"):
+        TmiParams.from_mapping({"release_tolerance_m": 0})

@@ -231,10 +231,11 @@ class ReleaseObject(ActionHandler):
 
 
 def _lines(ctx: TmiContext, q, waypoints, checker):
-    """Straight hand lines through ``waypoints`` from ``q``, as one motion result: the
-    first segment that fails is the answer; only its first segment must be found."""
+    """Straight hand lines through ``waypoints`` from ``q``, as one motion result. The
+    first line must be found (its failure is the answer); a later one that is not found
+    leaves the lines before it (the fold then starts where they end)."""
     result = None
-    for index, waypoint in enumerate(waypoints):
+    for waypoint in waypoints:
         start = q if result is None else result.path[-1]
         segment = ctx.motion.cartesian(start, waypoint, checker)
         if not segment.solved:
