@@ -6,6 +6,8 @@ the release that failed (the Task Manager on the real KB and planner)."""
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pybullet as p
 import pytest
@@ -18,13 +20,12 @@ from planners.manager import TaskManager
 from planners.task import TaskPlanner
 from sim import FaultConfig
 from tests.task.conftest import ScriptedExecutor, Spot, make_kb
-from tests.tmi.recovery_world import act, assert_held, kinds, status_of
+from tests.tmi.recovery_world import act, assert_held, kinds, scene, status_of
 from tests.tmi.test_release_recovery import COUNTER, furnished, holding_rig
 from tmi import poses as ps
 from tmi.actions.slots import empty_slots, hand_fits, release_points
 from tmi.params import TmiParams
 
-CAN_HALF_HEIGHT = 0.06
 BASKET = {"id": "basket_1", "cls": "Basket", "pose": {"x": 1.0, "y": 1.0, "yaw": -1.5707963},
           "size": [0.3, 0.44, 0.55], "levels": [0.5], "board": 0.015}
 
@@ -53,22 +54,37 @@ def hand_to_item_m(rig, item) -> float:
     return min((pt[8] for pt in points), default=0.05)
 
 
-def test_a_can_set_down_at_the_counters_front_edge_stays_where_it_was_set(rig_factory):
-    rig = at_counter(rig_factory, furnished(COUNTER))
+def test_a_can_set_down_at_the_counters_front_edge_stays_where_the_hand_let_it_go(rig_factory):
+    # a short can (7 cm) taken from deep in the shelf: backed out level right after opening,
+    # the fingers dragged it 1.3 cm toward the counter's edge; rising off it first, they do not
+    short = {"id": "soda_can_1", "cls": "SodaCan", "shape": "cylinder", "size": [0.066, 0.066, 0.07], "mass": 0.3,
+             "placement": {"on": "shelf_1", "level": 1, "offset": [-0.05, 0.0]}}
+    spec = scene([short])
+    spec["furniture"].append(copy.deepcopy(COUNTER))
+    rig = at_counter(rig_factory, spec)
     furniture, slots = slots_now(rig)
-    slot = slots[0]
     # the front-most slot: the can's centre 5 cm inside the front edge (its margin and radius)
-    edge_cm = 100.0 * (furniture.front_x - ps.local_xy(furniture, slot)[0])
+    edge_cm = 100.0 * (furniture.front_x - ps.local_xy(furniture, slots[0])[0])
     assert edge_cm == pytest.approx(5.3, abs=0.2)
+    let_go = []
+    opens = rig.world.open_gripper
+
+    def open_and_note(**options):   # the simulator's own release; then where the can stands
+        result = opens(**options)
+        let_go.append(np.asarray(rig.world.ground_truth_pose("soda_can_1").position))
+        return result
+
+    rig.world.open_gripper = open_and_note
     outcome = rig.tmi.execute(act("ReleaseObject", "soda_can_1", "counter_1"))
     assert outcome.success, f"{outcome.cause} {outcome.message}"
-    # the hand rose off the can and backed out around it where it stands
-    assert status_of(outcome, "retreat_replanned") == ["SOLVED"]
-    assert moved_cm(rig, "soda_can_1", slot) < 1.0                       # where it was set
+    assert status_of(outcome, "retreat_replanned") == ["SOLVED"]   # up off the can, then back, around it
+    [released] = let_go
+    assert moved_cm(rig, "soda_can_1", released) < 1.0          # the way out did not move it
+    assert moved_cm(rig, "soda_can_1", slots[0]) < 2.0          # and it stands at its slot
     truth = rig.world.ground_truth_pose("soda_can_1").position
-    assert truth[2] == pytest.approx(0.75 + CAN_HALF_HEIGHT, abs=0.005)  # standing on the counter
+    assert truth[2] == pytest.approx(0.75 + 0.035, abs=0.005)   # upright on the counter
     assert rig.kb.ask("on_physical", "soda_can_1", "counter_1") == [{}]
-    assert hand_to_item_m(rig, "soda_can_1") >= 0.05                     # the hand ends clear of it
+    assert hand_to_item_m(rig, "soda_can_1") >= 0.05             # the hand ends clear of it
     assert max(abs(rig.robot.arm_configuration() - rig.robot.ready_configuration)) < 0.05
 
 
