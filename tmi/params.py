@@ -77,12 +77,12 @@ class TmiParams:
     prerelease_max_m: float = 0.30
     release_slots: int = 6                 # empty slots (drop points) tried per release
     #: a released item perceived farther than this (horizontally) from where it was set
-    #: was moved by the hand: RELEASE_FAILED (three fused frames of 1 cm pose noise stay
-    #: well inside it; the 4 cm drag of a hand backing out level does not)
+    #: was moved (by the hand, or it sat elsewhere in the hand than believed): RELEASE_FAILED
+    #: (three fused frames of 1 cm pose noise stay well inside it; a drag of centimetres not)
     release_tolerance_m: float = 0.03
     #: after opening on an open top, the fingers rise until their lowest point is this far
     #: above the item's top before the hand backs out (rising, they slide along its sides;
-    #: backing out level at their height, they dragged it off a counter's edge)
+    #: backing out level at once, they dragged a short can 1.3 cm toward a counter's edge)
     release_clear_m: float = 0.02
     #: the open hand as a slot is checked against its neighbours (the Panda hand): half
     #: thickness of a finger, and the hand body behind the palm (half width across the
