@@ -6,7 +6,8 @@
 - Viewpoints for FindObj: the base pose first, then others shifted sideways and back
   ("change the base pose to look again").
 - Release pose: an empty slot from ``empty_slot/3`` on the destination surface, with
-  clearance from its neighbours, preferring the front and the robot's reach. Into a
+  clearance from its neighbours, where the open hand fits (``HandShape``, ``boxes_hit``),
+  preferring the front and the robot's reach. Into a
   container (a Basket) the item is dropped instead: held just above the rim over the
   inside of the footprint (``drop_points``), so the hand never reaches down past a wall.
 - Intermediate poses lie along the approach direction (see ``tmi.grasps``) so the long
