@@ -98,7 +98,8 @@ class Engine:
                                      shape_of=shapes.get, params=params)
             self.domain = DOMAIN_OF_ROBOT.get(self.scene.robot.model, "fulfillment")
             self.manager = TaskManager(self.kb, _Recorder(self), planner=TaskPlanner(self.domain, engine=planner),
-                                       mode=mode, robot=self.scene.robot.id, grip_problem=self.tmi.grip_problem)
+                                       mode=mode, robot=self.scene.robot.id, grip_problem=self.tmi.grip_problem,
+                                       max_uncover=params.max_hider_removals)
         except BaseException:
             if self.kb is not None:
                 self.kb.close()

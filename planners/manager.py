@@ -40,14 +40,14 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from core.errors import DomainError, OptionError, PlanNotFound, shown
-from planners.actions import Action, Executor, Outcome
-from planners.reactions.attempts import AttemptLog
+from planners.actions import Action, Cause, Executor, Outcome
+from planners.reactions.attempts import Attempt, AttemptLog
 from planners.reactions.giving_up import GivingUp
 from planners.goal_check import check_goal_text
 from planners.goals import ORDER_PRIORITY, REPLENISH_PRIORITY, Goal, GoalReport, GoalStatus, check_priority
-from planners.reactions.reactor import Reactor
+from planners.reactions.reactor import BASE_BLOCKED_TRIES, Reactor
 from planners.reactions.table import FIND, MOVE, Reaction, load_recovery
-from planners.state import MAX_UNCOVER, storage_places, symbolic_state
+from planners.state import DEFAULT_MAX_UNCOVER, storage_places, symbolic_state
 from planners.task import Plan, SymbolicState, TaskPlanner, check_name, parse_goal
 
 
@@ -94,7 +94,7 @@ class TaskManager(GivingUp):
         max_replans: int = 8,
         robot: str = "robot_1",
         home: str | None = None,
-        max_uncover: int = MAX_UNCOVER,
+        max_uncover: int = DEFAULT_MAX_UNCOVER,
         grip_problem: Callable[[str], str | None] | None = None,
     ):
         if mode not in ("offline", "online"):
@@ -262,7 +262,9 @@ class TaskManager(GivingUp):
         action = entry.remaining.pop(0)
         outcome = self._execute(action, report)
         if outcome.success:
-            if self.mode == "online":
+            if self.mode == "online" or (self._kind(action) == FIND and self._goal_holds(entry.goal)):
+                # a look changes beliefs, not the world: the item may have been where it is
+                # wanted all along, and the rest of the plan would carry it there again
                 entry.remaining = None
             return False
         report.failures.append(outcome)
@@ -273,14 +275,33 @@ class TaskManager(GivingUp):
             report.status = GoalStatus.FAILED
             report.reason = f"no recovery from {outcome.cause.name if outcome.cause else 'failure'} at {outcome.action}"
             return True
-        exhausted = self._exhausted(outcome, base)
+        exhausted = self._exhausted(outcome, base) or self._exhausted_move(outcome, base)
         if exhausted is not None:
             role = self.recovery.role(outcome.action)
-            return self._other_option(entry, exhausted.describe(self.attempts.limit, role.kind if role else ""))
+            return self._other_option(entry, exhausted.describe(self.attempts.counts[exhausted], role.kind if role else ""))
         if self._over_replan_limit(report):
             report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"
             return True
         return False
+
+    def _goal_holds(self, goal: Goal) -> bool:
+        """Whether every atom of the goal holds in the KB's state now."""
+        state = self._state()
+        atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
+        return all(atom in state.facts for atom in atoms)
+
+    def _kind(self, action: Action) -> str | None:
+        role = self.recovery.role(action)
+        return role.kind if role else None
+
+    def _exhausted_move(self, outcome: Outcome, base: str) -> Attempt | None:
+        """Base moves count in the attempt log too: the same failing MoveBase replanned from
+        the same spot stops like any other attempt. BASE_BLOCKED first runs the reactor's own
+        escalation (a retry, then the detour), so it counts once past those tries."""
+        if self._kind(outcome.action) != MOVE:
+            return None
+        allowed = BASE_BLOCKED_TRIES + 1 if outcome.cause is Cause.BASE_BLOCKED else None
+        return self.attempts.failed(outcome, base, limit=allowed)
 
     def _over_replan_limit(self, report: GoalReport) -> bool:
         """Count one replan; past the limit the goal has FAILED (the caller says why)."""

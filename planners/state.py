@@ -10,8 +10,10 @@ Mapping (KB -> PDDL):
 - ``robot_at(R, F)`` -> ``(robot_at R F)``; told ``base_near(R, I)`` -> ``(robot_at R I)`` instead
   (the base stands close to item I, "moved closer to the target")
 - ``empty_hand(H)`` -> ``(hand_empty R)``; ``grasped_by(I, H)`` -> ``(holding I)``
-- ``located(I)`` and ``on_physical(I, F)`` -> ``(on I F)``, ``(can_approach I)`` (the base may go
-  close to it); every furniture -> ``(can_approach F)``
+- ``located(I)`` and ``on_physical(I, F)`` -> ``(on I F)``, ``(located I F)`` (seen there: what a
+  pick needs; FindObj makes only this true, never ``on``), ``(can_approach I)`` (the base may go
+  close to it); every furniture -> ``(can_approach F)``; every furniture and item minus told
+  ``base_blocked(R, T)`` (unless the base stands there) -> ``(approach_open T)``
 - ``believed_at(I, F)`` minus told ``not_found(I, F)`` -> ``(candidate I F)``; when every
   believed place is ruled out (or there is none), the next furniture in search order is the
   candidate: where other instances of the class are stocked, then the storage (IV.D.1); then
@@ -20,16 +22,19 @@ Mapping (KB -> PDDL):
 - still nowhere to look, "the item could be occluded by other objects": the first
   ``may_hide(X, I)`` (KB rule) at a ruled-out place, X not yet moved for I (told
   ``moved_for(X, I)``), at most ``max_uncover`` removals per item -> ``(candidate I F)``
-  with X first in the way of I: the plan moves X aside, then looks again (FindObj
+  with X first in the way of I (``may_hide`` ranks them along the line of sight from where the
+  robot looks): the plan moves X aside, then looks again (FindObj
   needs ``(next_in_way I I)``); the Task Manager retracts ``not_found(I, F)`` once X is moved
 - ``occludes(O, I)`` -> occlusion chain ``(next_in_way O I)``, ``(then_in_way O next I)``;
   no occluder -> ``(next_in_way I I)`` (clear)
 - an occlusion whose occluder O is located on another furniture than the item is stale
   (O was carried away): O is no longer in the way
 - ``empty_slot(F, L, S)`` -> ``(has_space F)``; a Basket B beside F -> ``(clear_into F B)``
-- where a held item can be set down: ``(release_from F F)`` for every furniture (from its
-  front), ``(release_from O F)`` for a held O with F where the items it occludes are (or
-  ``believed_at(O, F)``), minus told ``no_release(T, F)`` (a release from T onto F failed)
+- where a held item O can be set down aside: ``(release_from O F)`` with F where the items it
+  occludes are (or ``believed_at(O, F)``) only while the base stands close to O (told
+  ``base_near``: a held item cannot be approached), minus told ``no_release(T, F)`` (a release
+  from T onto F failed); none of those left: ``(release_from F F)`` for every furniture (from its
+  front). A pick in the plan adds ``(release_from O F)`` itself (PDDL effect)
 """
 
 from __future__ import annotations
@@ -45,7 +50,9 @@ BASE_NEAR = "base_near"  # told by the TaskManager: robot's base stands close to
 MOVED_FOR = "moved_for"  # told by the TaskManager: moved_for(X, I), X was moved aside to look for I
 NO_RELEASE = "no_release"  # told by the TaskManager: no_release(T, F), releasing from base target T onto F failed
 BASE_BLOCKED = "base_blocked"  # told by the TaskManager: base_blocked(R, T), the base cannot reach target T
-MAX_UNCOVER = 2  # removals of items that may hide a not-found item, per item
+#: removals of items that may hide a not-found item, per item, unless the caller says (the
+#: Engine passes the TMI's ``TmiParams.max_hider_removals``)
+DEFAULT_MAX_UNCOVER = 3
 SLOT_SIZE = (0.1, 0.1, 0.2)  # footprint asked of empty_slot/3: fits the grocery items
 
 
@@ -70,7 +77,7 @@ def storage_places(kb: Any) -> list[str]:
 
 
 def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
-                   max_uncover: int = MAX_UNCOVER, unholdable: frozenset[str] | set[str] = frozenset()) -> SymbolicState:
+                   max_uncover: int = DEFAULT_MAX_UNCOVER, unholdable: frozenset[str] | set[str] = frozenset()) -> SymbolicState:
     """Fill a SymbolicState for ``robot`` from KB queries (see the module docstring).
 
     ``mobile``: the robot moves its base (MoveBase), so it stands at one place at a
@@ -91,7 +98,7 @@ def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
     _occlusion_facts(kb, state, items, hidden_by, unholdable)
     _space_facts(kb, state, places)
     _release_facts(kb, state, places, items)
-    _blocked_targets(kb, state, robot)
+    _blocked_targets(kb, state, robot, places, items)
     return state
 
 
@@ -115,34 +122,47 @@ def _shares_place(state: SymbolicState, occluder: str, where: set[str]) -> bool:
 
 
 def _release_facts(kb: Any, state: SymbolicState, places: list[str], items: list[str]) -> None:
-    """Where an occluder may be set down: back on its own furniture (Figure 19a).
+    """Where a held occluder may be set down: back on its own furniture (Figure 19a).
 
-    Only when every release there has failed for an item in the hand may it go onto any
-    other furniture's front (storage, counter): otherwise the planner, which has no
-    action costs, would as gladly carry an occluder to the counter.
+    From close to the held item only while the base stands there: the item is in the hand,
+    so no move can bring the base close to it again, and a release "from the item itself"
+    that the base cannot stand at is no option. Only when no such release is left (or the
+    base is elsewhere) may it go onto any furniture's front (storage, counter): otherwise
+    the planner, which has no action costs, would as gladly carry an occluder to the counter.
+    Items not held need nothing here: a pick in the plan adds ``(release_from O F)`` itself.
     """
     failed = {(a["T"], a["F"]) for a in told_answers(kb, NO_RELEASE, "T", "F")}
+    robots = state.of_type("robot")
     stranded = False
     for item in items:
-        held = state.holds("holding", item)
-        origins = {a["F"] for a in _ask(kb, "believed_at", item, "F")} if held else set()
+        if not state.holds("holding", item):
+            continue
+        near = any(state.holds("robot_at", robot, item) for robot in robots)
+        origins = {a["F"] for a in _ask(kb, "believed_at", item, "F")}
         for answer in _ask(kb, "occludes", item, "T"):
-            origins |= _places_of(state, answer["T"])
-        viable = [place for place in sorted(origins & set(places)) if (item, place) not in failed]
+            if answer["T"] != item:
+                origins |= _places_of(state, answer["T"])
+        viable = [place for place in sorted(origins & set(places)) if (item, place) not in failed] if near else []
         for place in viable:
             state.add("release_from", item, place)
-        stranded |= held and not viable
+        stranded |= not viable
     if stranded:
         for place in places:
             if (place, place) not in failed:
                 state.add("release_from", place, place)
 
 
-def _blocked_targets(kb: Any, state: SymbolicState, robot: str) -> None:
-    """A base target told ``base_blocked`` cannot be approached (unless the base is there)."""
-    for answer in told_answers(kb, BASE_BLOCKED, robot, "T"):
-        target = answer["T"]
-        if not state.holds("robot_at", robot, target):
+def _blocked_targets(kb: Any, state: SymbolicState, robot: str, places: list[str], items: list[str]) -> None:
+    """Every base target is open unless told ``base_blocked`` (and the base is not there).
+
+    ``approach_open`` is a fact of its own because a look (FindObj) makes ``can_approach``
+    of the item it sees true again: a blocked target stays closed whatever is seen.
+    """
+    blocked = {a["T"] for a in told_answers(kb, BASE_BLOCKED, robot, "T")}
+    for target in places + items:
+        if target not in blocked or state.holds("robot_at", robot, target):
+            state.add("approach_open", target)
+        else:
             state.facts.discard(("can_approach", target))
 
 
@@ -167,7 +187,7 @@ def _robot_facts(kb: Any, state: SymbolicState, robot: str, places: list[str], i
 
 
 def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[str],
-                max_uncover: int = MAX_UNCOVER, unholdable: frozenset[str] | set[str] = frozenset()) -> dict[str, str]:
+                max_uncover: int = DEFAULT_MAX_UNCOVER, unholdable: frozenset[str] | set[str] = frozenset()) -> dict[str, str]:
     """on / can_approach / candidate facts; returns {item: the item that may hide it}."""
     located = {a["I"] for a in _ask(kb, "located", "I")}
     for place in places:
@@ -175,6 +195,7 @@ def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[st
     for answer in _ask(kb, "on_physical", "I", "F"):
         if answer["I"] in located and answer["I"] in items and answer["F"] in places:
             state.add("on", answer["I"], answer["F"])
+            state.add("located", answer["I"], answer["F"])
             state.add("can_approach", answer["I"])
     believed: dict[str, set[str]] = defaultdict(set)
     for answer in _ask(kb, "believed_at", "I", "F"):

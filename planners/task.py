@@ -309,8 +309,9 @@ def merge_moves(actions: list[Action], domain: Domain) -> list[Action]:
     """Fold consecutive base moves ``MoveBase(r, a, b), MoveBase(r, b, c)`` into ``MoveBase(r, a, c)``.
 
     Why: satisficing engines (Fast Downward's lama-first) sometimes route the base through
-    a third place. In these domains MoveBase needs only ``(robot_at r from)`` and
-    ``(can_approach to)`` and changes nothing else, so the folded plan reaches the same state;
+    a third place. In these domains MoveBase needs only ``(robot_at r from)``,
+    ``(can_approach to)`` and ``(approach_open to)`` and changes nothing else, so the folded
+    plan reaches the same state;
     a move back to where the base already stood is dropped.
     """
     move = next((a for a in domain.problem.actions if a.name.lower() == "movebase"), None)

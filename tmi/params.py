@@ -52,6 +52,7 @@ class TmiParams:
     look_frames: int = 3                   # camera frames fused per look
     grasp_look_frames: int = 8             # frames fused by the close look right before a grasp
     find_viewpoints: int = 3               # viewpoints FindObj tries per action
+    max_hider_removals: int = 3            # items moved aside to look behind, per item not found
     look_above_level_m: float = 0.08       # an empty guess looks this far above a shelf level
     # --- grasping
     fingers_closed_m: float = 0.0025       # an opening below this holds nothing

@@ -300,9 +300,13 @@ slot_free(LX, LY, SX, SY, Obstacles) :-
 %% items standing wholly in front of it cover, seen from the front, over at least
 %% 1 - hide_visible of T's width, and X is one of those items.  Perception detects an
 %% object when hide_visible of it shows (sim/perception.py), so such a position is
-%% one T may stand at unseen.  Answers come best first, without repeats: the items
-%% whose removal alone uncovers a hidden position (essential), most such positions
-%% first; when no single item is essential, every covering item, most positions first.
+%% one T may stand at unseen.  Answers come best first, without repeats, ranked along
+%% the line of sight from the viewpoint the robot looks from (sight_rank/3): the item
+%% the line passes through first (the one directly between the viewpoint and where T
+%% is believed), the one nearest the viewpoint among those; then the others by how far
+%% they stand off that line.  Every item covering a hidden position is ranked, also
+%% one that shares the cover with another (a row behind a row): its removal is what
+%% uncovers the spot after the front one's.
 %%
 %%   hide_visible 0.3    share of T's width that must show for a detection
 %%   hide_height  0.5    an item lower than this share of T's height hides nothing
@@ -330,23 +334,39 @@ hiders(T, Xs) :-
     believed_place(T, F),
     item_size(T, SX, SY, SZ),
     H is min(SX, SY) / 2,
-    findall(Cs, hidden_position(F, H, SZ, Cs), Hidden),
-    Hidden \== [],
-    findall(X, ( member(Cs, Hidden), essential_caster(Cs, H, X) ), Essential),
-    (   Essential \== []
-    ->  Pool = Essential
-    ;   findall(X, ( member(Cs, Hidden), member(c(X, _, _), Cs) ), Pool)
-    ),
-    msort(Pool, Sorted),
-    clumped_pairs(Sorted, Counts),
-    findall(N1-X, ( member(X-N, Counts), N1 is -N ), Keyed),
-    keysort(Keyed, Ranked),
-    findall(X, member(_-X, Ranked), Xs).
+    findall(X, ( hidden_position(F, H, SZ, Cs), member(c(X, _, _), Cs) ), Pool0),
+    sort(Pool0, Pool),
+    Pool \== [],
+    sight_rank(F, Pool, Xs).
 
-clumped_pairs([], []).
-clumped_pairs([X|Xs], [X-N|Rest]) :- clump_count(Xs, X, 1, N, Tail), clumped_pairs(Tail, Rest).
-clump_count([Y|Ys], X, N0, N, Tail) :- Y == X, !, N1 is N0 + 1, clump_count(Ys, X, N1, N, Tail).
-clump_count(Tail, _, N, N, Tail).
+%% sight_rank(+F, +Items, -Ranked): Items by the line of sight from the viewpoint on F
+%% (viewpoint/5): how far each footprint stands off the line (0 when the line passes
+%% through it), then how far along the line (nearest the viewpoint first), then the id.
+sight_rank(F, Items, Ranked) :-
+    viewpoint(F, VX, VY, DX, DY),
+    findall(k(Off, Along, X),
+            ( member(X, Items),
+              local_box(X, F, CX, CY, CEX, CEY),
+              RX is CX - VX, RY is CY - VY,
+              Along is RX * DX + RY * DY,
+              Perp is abs(RX * DY - RY * DX),
+              Half is abs(DY) * CEX + abs(DX) * CEY,
+              Off is max(0.0, Perp - Half) ),
+            Keys),
+    msort(Keys, Sorted),
+    findall(X, member(k(_, _, X), Sorted), Ranked).
+
+%% viewpoint(+F, -VX, -VY, -DX, -DY): where the robot looks at F from, in F's frame, and
+%% the direction it looks in: its base and heading when it stands at F (it looked from
+%% there), else straight on from the middle of F's front (FindObj's first viewpoint).
+viewpoint(F, VX, VY, DX, DY) :-
+    robot_at(R, F), robot_base(R, X, Y, Yaw), !,
+    furniture(F, FX, FY, FYaw, C, S, _, _, _),
+    to_local(C, S, FX, FY, X, Y, VX, VY),
+    DX is cos(Yaw - FYaw), DY is sin(Yaw - FYaw).
+viewpoint(F, VX, 0.0, -1.0, 0.0) :-
+    furniture(F, _, _, _, _, _, Depth, _, _),
+    VX is Depth / 2.
 
 %% hidden_position(+F, +H, +SZ, -Cs): a free centre (local PX, PY) on a level of F for a
 %% footprint of half side H and height SZ, covered enough from the front; Cs lists the
@@ -379,13 +399,6 @@ hidden_position(F, H, SZ, Cs) :-
     Cs \== [],
     covered_length(Cs, Len),
     Len >= (1 - V) * 2 * H.
-
-%% essential_caster(+Cs, +H, -X): without X the others leave the position visible.
-essential_caster(Cs, H, X) :-
-    hide_visible(V),
-    select(c(X, _, _), Cs, Rest),
-    covered_length(Rest, Len),
-    Len < (1 - V) * 2 * H.
 
 %% covered_length(+Cs, -Len): length of the union of the intervals of Cs.
 covered_length(Cs, Len) :-

@@ -7,7 +7,9 @@ re-approached) while nothing in the world moved means the option is exhausted: t
 Task Manager then takes another one (another instance of an ordered class) or gives up
 with the cause at once, instead of replanning the same action until the replan limit.
 Anything moved by the robot (a pick, release or relocation that succeeded) changes the
-conditions, and every option is open again.
+conditions, and every option is open again. Base moves count like every other action (a
+move the planner repeats from the same spot ends too); a base move or a look that succeeds
+moves nothing, so it opens nothing again.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ NEEDS = {
     Cause.NOT_FOUND: "another place or viewpoint",
     Cause.RELEASE_FAILED: "another release slot",
     Cause.MOTION_FAILED: "another base pose or a changed scene",
+    Cause.BASE_BLOCKED: "a free way for the base",
 }
 
 
@@ -68,13 +71,16 @@ class AttemptLog:
     limit: int = 2
     counts: Counter = field(default_factory=Counter)
 
-    def failed(self, outcome: Outcome, base: str) -> Attempt | None:
-        """Record a failure; the attempt when it is exhausted (retrying it cannot differ)."""
+    def failed(self, outcome: Outcome, base: str, *, limit: int | None = None) -> Attempt | None:
+        """Record a failure; the attempt when it is exhausted (retrying it cannot differ).
+
+        ``limit``: this attempt's own count instead of the log's (a failure with a recovery
+        of its own that takes more tries, such as a blocked base target's detour)."""
         if outcome.cause in BY_CHANCE:
             return None
         attempt = Attempt.of(outcome, base)
         self.counts[attempt] += 1
-        return attempt if self.counts[attempt] >= self.limit else None
+        return attempt if self.counts[attempt] >= (self.limit if limit is None else limit) else None
 
     def world_changed(self) -> None:
         """Something was moved: every attempt may end otherwise now."""

@@ -4,7 +4,10 @@
 was blocked, the detours taken instead) and applies the reaction ``RecoveryTable`` gives
 for an action's success or failure. Each step ``x`` of ``planners.reactions.table.STEPS`` is
 the method ``_x``; it reads the action's arguments by role (item, place, robot, ...).
-Told facts about releases and base targets last for the goal only (``goal_done``).
+Told facts about releases and base targets last for the goal only (``goal_done``); every
+told fact the table's ``lifecycle`` names also ends when an item it is about was moved or
+seen elsewhere (``planners.reactions.lifecycle.Ledger``): before an action's reaction tells
+what its outcome showed, what the action moved and what it saw retract the older facts.
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from planners.actions import Action, Outcome
+from planners.reactions.lifecycle import Ledger
 from planners.reactions.table import MOVE, SUCCESS, ActionRole, Reaction, RecoveryTable
 from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, NO_RELEASE
 
@@ -43,6 +47,7 @@ class Reactor:
         self._base_failures: dict[str, int] = {}  # base target -> BASE_BLOCKED count (this goal)
         self._detour: dict[str, str] = {}  # blocked base target -> the target stood at instead
         self._detoured: str | None = None  # the symbolic target of the last detoured move
+        self.ledger = Ledger(kb, table.lifecycle)  # what retracts the facts told here
         for name in TOLD:  # declared already, or computed (occludes): declare_told does nothing
             self.kb.declare_told(name, 2)
 
@@ -67,13 +72,17 @@ class Reactor:
     def goal_done(self) -> None:
         """Forget what was told about releases and base targets for the finished goal."""
         for name in (NO_RELEASE, BASE_BLOCKED):  # declared in __init__; nothing told is no error
-            self.kb.retract(name, "A", "B")
+            self.ledger.retract(name, "A", "B")
         self._base_failures.clear()
         self._detour.clear()
         self._detoured = None
 
     def _run(self, action: Action, outcome: Outcome | None, wanted: str | None, reaction: Reaction) -> None:
         role = self.table.role(action)
+        # what the action moved and saw ends the older facts before its own are told
+        if role is not None and role.value(action, "item") and self.table.lifecycle.moves(role.kind, outcome):
+            self.ledger.moved(role.value(action, "item"))
+        self.ledger.sweep()
         if role is None:
             return
         ctx = _Context(action, role, outcome, wanted)
@@ -81,18 +90,22 @@ class Reactor:
         for step in reaction.steps(held):
             getattr(self, f"_{step}")(ctx)
 
+    def _tell(self, name: str, *args: str) -> None:
+        self.kb.tell(name, *args)
+        self.ledger.told(name, args)
+
     # -- the steps ---------------------------------------------------------------------
 
     def _not_found(self, ctx: _Context) -> None:
-        self.kb.tell("not_found", ctx.item, ctx.place)
+        self._tell("not_found", ctx.item, ctx.place)
 
     def _occludes(self, ctx: _Context) -> None:
         for blocker in ctx.outcome.objects if ctx.outcome else ():
             if blocker != ctx.item:
-                self.kb.tell("occludes", blocker, ctx.item)
+                self._tell("occludes", blocker, ctx.item)
 
     def _unreachable_from(self, ctx: _Context) -> None:
-        self.kb.tell("unreachable_from", ctx.item, ctx.place)
+        self._tell("unreachable_from", ctx.item, ctx.place)
 
     def _forget_pose(self, ctx: _Context) -> None:
         if not self._holds(ctx.item):
@@ -104,7 +117,7 @@ class Reactor:
 
     def _no_release(self, ctx: _Context) -> None:
         """Still in the hand: not from here onto there; the next plan sets it down elsewhere."""
-        self.kb.tell(NO_RELEASE, self.base_target(ctx.robot), ctx.place)
+        self._tell(NO_RELEASE, self.base_target(ctx.robot), ctx.place)
 
     def _moved_for_hidden(self, ctx: _Context) -> None:
         """A pick that cannot work of an item moved to look behind it counts as tried."""
@@ -117,7 +130,7 @@ class Reactor:
     def _tried(self, item: str, hidden: list[str]) -> None:
         for target in hidden:
             if target != item and not self.kb.ask("located", target) and self.kb.ask("not_found", target, "F"):
-                self.kb.tell(MOVED_FOR, item, target)
+                self._tell(MOVED_FOR, item, target)
 
     def _base_blocked(self, ctx: _Context) -> None:
         """BASE_BLOCKED on the target driven to: once more unchanged (base slip), then from the
@@ -129,19 +142,19 @@ class Reactor:
         detoured = [t for t, alt in self._detour.items() if alt == target]
         if detoured:  # the detour is blocked too
             for symbolic in detoured:
-                self.kb.tell(BASE_BLOCKED, robot, symbolic)
+                self._tell(BASE_BLOCKED, robot, symbolic)
                 self._detour.pop(symbolic)
-            self.kb.tell(BASE_BLOCKED, robot, target)
+            self._tell(BASE_BLOCKED, robot, target)
             return
         alternative = self._alternative_target(target, ctx.wanted)
         if alternative and self._base_failures.get(alternative, 0) < BASE_BLOCKED_TRIES:
             self._detour[target] = alternative
         else:
-            self.kb.tell(BASE_BLOCKED, robot, target)
+            self._tell(BASE_BLOCKED, robot, target)
 
     def _detour_unreachable(self, ctx: _Context) -> None:
         if self._detoured:  # the detour does not reach either
-            self.kb.tell(BASE_BLOCKED, ctx.robot, self._detoured)
+            self._tell(BASE_BLOCKED, ctx.robot, self._detoured)
             self._detour.pop(self._detoured, None)
 
     def _base_near(self, ctx: _Context) -> None:
@@ -154,7 +167,7 @@ class Reactor:
         """A released item stands where the geometry says: told occlusions by it are stale,
         and so are the failed releases of the hand (they were about the held item)."""
         for name, args in (("occludes", (ctx.item, "T")), (NO_RELEASE, ("T", "F"))):
-            self.kb.retract(name, *args)  # nothing told (the occlusion was computed) is no error
+            self.ledger.retract(name, *args)  # nothing told (the occlusion was computed) is no error
 
     def _uncovered(self, ctx: _Context) -> None:
         """The item was moved aside while the beneficiary is not found at the place: it may be
@@ -162,8 +175,8 @@ class Reactor:
         hidden, place = ctx.beneficiary, ctx.place
         if self.kb.ask("located", hidden) or not self.kb.ask("not_found", hidden, place):
             return
-        self.kb.tell(MOVED_FOR, ctx.item, hidden)
-        self.kb.retract("not_found", hidden, place)
+        self._tell(MOVED_FOR, ctx.item, hidden)
+        self.ledger.retract("not_found", hidden, place)
 
     # -- KB views ----------------------------------------------------------------------
 

@@ -3,7 +3,8 @@
 The file gives every action a role (its kind, and which PDDL parameter is the item, the
 place, the base target, ...) and, per kind and failure cause, the reaction: which facts
 are told to the KB (steps named in ``STEPS``, carried out by ``planners.reactions.reactor``) and
-whether the goal is replanned. The format is described at the top of
+whether the goal is replanned; its ``lifecycle`` says what retracts each told fact
+(``planners.reactions.lifecycle``). The format is described at the top of
 ``domains/pddl/fulfillment/recovery.yaml``. Adding an action to a domain takes a PDDL
 operator and an entry here (and in ``annotations.yaml`` for its sentence), no Python.
 
@@ -26,6 +27,7 @@ import yaml
 
 from core.errors import DomainError
 from planners.actions import Action, Cause
+from planners.reactions.lifecycle import Lifecycle, parse_lifecycle
 
 FILE_NAME = "recovery.yaml"
 MOVE = "move"  # the kind of the base motion: detours apply to it; no move = fixed-base arm
@@ -98,6 +100,7 @@ class RecoveryTable:
     path: Path | None
     roles: dict[str, ActionRole] = field(default_factory=dict)  # executive name -> role
     reactions: dict[str, dict[Any, Reaction]] = field(default_factory=dict)  # kind -> Cause|"success"|"default"
+    lifecycle: Lifecycle = field(default_factory=Lifecycle)  # what retracts each told fact
 
     @property
     def mobile(self) -> bool:
@@ -137,7 +140,7 @@ def load_recovery(domain: Any) -> RecoveryTable:
 def parse_recovery(data: Any, domain: Any, path: Path) -> RecoveryTable:
     """Check the loaded YAML ``data`` against ``domain`` and build the table."""
     data = {} if data is None else data
-    _mapping(data, path, "top level", {"actions", "reactions"})
+    _mapping(data, path, "top level", {"actions", "reactions", "lifecycle"})
     roles = _roles(data.get("actions") or {}, domain, path)
     kinds = {role.kind for role in roles.values()}
     reactions = {}
@@ -158,7 +161,12 @@ def parse_recovery(data: Any, domain: Any, path: Path) -> RecoveryTable:
             if reaction.when_held is not None and "item" not in role.params:
                 raise DomainError(f"{path}: reactions.{role.kind}.{_when_name(when)}.when_held: expected only for actions "
                                   f"with an item; actions.{role.pddl}.params has none")
-    return RecoveryTable(path, roles, reactions)
+    lifecycle = parse_lifecycle(data.get("lifecycle"), path)
+    for kind in lifecycle.moves_item:
+        if kind not in kinds:
+            raise DomainError(f"{path}: lifecycle.moves_item.{kind}: no action has kind {kind!r}; "
+                              f"kinds: {', '.join(sorted(kinds))}")
+    return RecoveryTable(path, roles, reactions, lifecycle)
 
 
 def _mapping(value: Any, path: Path, where: str, keys: set[str] | None = None) -> None:

@@ -21,8 +21,12 @@
     (hand_empty ?r - robot)
     ; ?i is held (single-hand robot)
     (holding ?i - item)
-    ; ?i stands on ?p and its pose is believed current (KB on_physical + located)
+    ; ?i stands on ?p and its pose is believed current (KB on_physical + located): the
+    ; goals' predicate, made true only by setting the item down (or true at the start)
     (on ?i - item ?p - place)
+    ; ?i was seen at ?p (its pose is believed current): what looking achieves, what a
+    ; pick needs; distinct from on, so looking never achieves a goal
+    (located ?i - item ?p - place)
     ; ?i may be found at ?p (KB believed_at, minus told not_found) -> FindObj
     (candidate ?i - item ?p - place)
     ; occlusion chain: ?x is the first object in the way of ?i; (next_in_way ?i ?i) = ?i is clear
@@ -35,34 +39,38 @@
     (release_from ?t - target ?p - place)
     ; the base can go to ?t: any furniture front, or close to an item whose pose is known
     (can_approach ?t - target)
+    ; the base is not known to be unable to reach ?t (minus told base_blocked(robot, ?t))
+    (approach_open ?t - target)
     ; ?p has an empty slot to release an item on (KB empty_slot)
     (has_space ?p - place))
 
   ; Move the base from one target to another (place front or close to an item).
   (:action MoveBase
     :parameters (?r - robot ?from - target ?to - target)
-    :precondition (and (robot_at ?r ?from) (can_approach ?to))
+    :precondition (and (robot_at ?r ?from) (can_approach ?to) (approach_open ?to))
     :effect (and (robot_at ?r ?to) (not (robot_at ?r ?from))))
 
-  ; Look for an item at a furniture it may be on; afterwards its pose is known.
-  ; Nothing may be in its way: an item that may hide it is moved aside first.
+  ; Look for an item at a furniture it may be on; afterwards its pose is known (seen
+  ; there: located, not on: looking achieves no goal). Nothing may be in its way: an
+  ; item that may hide it is moved aside first. The base may then go close to it,
+  ; unless that was told blocked (approach_open).
   (:action FindObj
     :parameters (?r - robot ?i - item ?p - place)
     :precondition (and (robot_at ?r ?p) (candidate ?i ?p) (next_in_way ?i ?i))
-    :effect (and (on ?i ?p) (can_approach ?i)))
+    :effect (and (located ?i ?p) (can_approach ?i)))
 
   ; Pick a located, unoccluded item with the base close to it.
   (:action PickObject
     :parameters (?r - robot ?i - item ?p - place)
-    :precondition (and (robot_at ?r ?i) (on ?i ?p) (hand_empty ?r) (next_in_way ?i ?i))
+    :precondition (and (robot_at ?r ?i) (located ?i ?p) (hand_empty ?r) (next_in_way ?i ?i))
     :effect (and (holding ?i) (release_from ?i ?p)
-                 (not (on ?i ?p)) (not (hand_empty ?r))))
+                 (not (on ?i ?p)) (not (located ?i ?p)) (not (hand_empty ?r))))
 
   ; Release the held item on a furniture the base stands at.
   (:action ReleaseObject
     :parameters (?r - robot ?i - item ?p - place)
     :precondition (and (robot_at ?r ?p) (holding ?i) (has_space ?p))
-    :effect (and (on ?i ?p) (hand_empty ?r) (not (holding ?i))))
+    :effect (and (on ?i ?p) (located ?i ?p) (hand_empty ?r) (not (holding ?i))))
 
   ; Move an occluder out of the way of ?i: release it on ?p, an empty slot of the
   ; furniture it came from (base still close to it, the usual relocation, IV.D.1)
@@ -72,6 +80,6 @@
     :parameters (?r - robot ?o - item ?t - target ?p - place ?i - item ?next - item)
     :precondition (and (robot_at ?r ?t) (release_from ?t ?p) (holding ?o) (has_space ?p)
                        (next_in_way ?o ?i) (then_in_way ?o ?next ?i))
-    :effect (and (on ?o ?p) (hand_empty ?r) (next_in_way ?next ?i)
+    :effect (and (on ?o ?p) (located ?o ?p) (hand_empty ?r) (next_in_way ?next ?i)
                  (not (holding ?o)) (not (next_in_way ?o ?i))))
 )

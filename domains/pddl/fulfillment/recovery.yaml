@@ -31,6 +31,20 @@
 #     base_near (robot, target)     keep base_near(robot, item) in step with the base
 #     released (item)               retract occludes(item, _) and no_release(_, _): stale
 #     uncovered (item, beneficiary, place)  retract not_found(beneficiary, place), tell moved_for
+# lifecycle: what retracts each told fact (planners/reactions/lifecycle.py). After every
+#   action, before its reaction tells anything new, the events it brought end older facts:
+#   moves_item: kind -> outcomes (success, a cause, or default: any failure) after which the
+#               action's item stands elsewhere than before: the robot moved it
+#   moved_m:    a newer perception this far (metres) from the pose believed when the fact was
+#               told: the item is somewhere else (closer is perception noise)
+#   facts: told fact ->
+#     args:            a role name for each argument (in order), used below
+#     retracted_by:    event -> the arguments it watches:
+#                        moved      the robot moved that item (moves_item)
+#                        displaced  a perception newer than the fact puts it elsewhere (moved_m)
+#                        seen       any perception of it newer than the fact
+#     kept_while_held: arguments whose item keeps the fact while in the hand
+#   A fact not listed lasts until a step retracts it (released, uncovered) or the goal ends.
 actions:
   MoveBase:      {kind: move, params: {robot: r, target: to}}
   FindObj:       {kind: find, params: {robot: r, item: i, place: p}}
@@ -72,3 +86,24 @@ reactions:
     GRASP_LOST: [moved_for_beneficiary, forget_pose, forget_base_near]
     RELEASE_FAILED: {tell: [moved_for_beneficiary, forget_pose], when_held: [moved_for_beneficiary, no_release]}
     default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, no_release]}
+
+lifecycle:
+  moved_m: 0.03
+  moves_item:
+    pick: [success, GRASP_LOST]         # taken off its furniture, or knocked while slipping
+    release: [success, default]         # set down, or let go somewhere (a held one stays kept)
+    relocate: [success, default]        # moved aside, or fell over on the way
+  facts:
+    occludes:          # told from BLOCKED_BY: O is in the way of T
+      args: [occluder, target]
+      retracted_by: {moved: [occluder, target], displaced: [occluder, target]}
+      kept_while_held: [occluder]       # being carried aside: still what the plan clears away
+    unreachable_from:  # the arm did not reach I from the front of F
+      args: [item, place]
+      retracted_by: {moved: [item], displaced: [item]}
+    not_found:         # I was looked for at F and not seen
+      args: [item, place]
+      retracted_by: {seen: [item]}
+    base_blocked:      # the base cannot get to T (an item's pose is the target)
+      args: [robot, target]
+      retracted_by: {moved: [target], displaced: [target]}

@@ -10,6 +10,8 @@
     (hand_empty ?r - robot)
     (holding ?i - item)
     (on ?i - item ?p - place)
+    ; ?i was seen at ?p: what looking achieves and a pick needs (never the goal's on)
+    (located ?i - item ?p - place)
     (candidate ?i - item ?p - place)
     (next_in_way ?x - item ?i - item)
     (then_in_way ?o - item ?next - item ?i - item)
@@ -18,27 +20,28 @@
     ; ?dest is where objects cleared off ?p go (the basket beside the table)
     (clear_into ?p - place ?dest - place))
 
-  ; Look for an item (nothing that may hide it left in its way); afterwards its pose is known.
+  ; Look for an item (nothing that may hide it left in its way); afterwards its pose is
+  ; known: it is located there, which achieves no goal (see fulfillment).
   (:action FindObj
     :parameters (?r - robot ?i - item ?p - place)
     :precondition (and (robot_at ?r ?p) (candidate ?i ?p) (next_in_way ?i ?i))
-    :effect (on ?i ?p))
+    :effect (located ?i ?p))
 
   (:action PickObject
     :parameters (?r - robot ?i - item ?p - place)
-    :precondition (and (robot_at ?r ?p) (on ?i ?p) (hand_empty ?r) (next_in_way ?i ?i))
-    :effect (and (holding ?i) (picked_from ?i ?p) (not (on ?i ?p)) (not (hand_empty ?r))))
+    :precondition (and (robot_at ?r ?p) (located ?i ?p) (hand_empty ?r) (next_in_way ?i ?i))
+    :effect (and (holding ?i) (picked_from ?i ?p) (not (on ?i ?p)) (not (located ?i ?p)) (not (hand_empty ?r))))
 
   (:action ReleaseObject
     :parameters (?r - robot ?i - item ?p - place)
     :precondition (and (robot_at ?r ?p) (holding ?i) (has_space ?p))
-    :effect (and (on ?i ?p) (hand_empty ?r) (not (holding ?i))))
+    :effect (and (on ?i ?p) (located ?i ?p) (hand_empty ?r) (not (holding ?i))))
 
   ; Drop an object that is in the way of ?i into the basket.
   (:action ReleaseAside
     :parameters (?r - robot ?o - item ?p - place ?dest - place ?i - item ?next - item)
     :precondition (and (holding ?o) (picked_from ?o ?p) (clear_into ?p ?dest)
                        (next_in_way ?o ?i) (then_in_way ?o ?next ?i))
-    :effect (and (on ?o ?dest) (hand_empty ?r) (next_in_way ?next ?i)
+    :effect (and (on ?o ?dest) (located ?o ?dest) (hand_empty ?r) (next_in_way ?next ?i)
                  (not (holding ?o)) (not (next_in_way ?o ?i))))
 )

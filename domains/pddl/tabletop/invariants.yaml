@@ -1,5 +1,5 @@
 # What holds in every real state but the PDDL actions do not enforce (they are relaxed:
-# FindObj adds (on ?i ?p) without deleting the item's other places). A goal that breaks
+# FindObj adds (located ?i ?p) without deleting the item's other places). A goal that breaks
 # one is unsatisfiable: planners.goal_check.contradiction refuses it before any action.
 single_valued:       # predicate -> how many leading arguments fix the others
   "on": 1            # an item stands on one place at a time

@@ -35,3 +35,21 @@ reactions:
     GRASP_LOST: [moved_for_beneficiary, forget_pose, forget_base_near]
     RELEASE_FAILED: {tell: [moved_for_beneficiary, forget_pose], when_held: [moved_for_beneficiary, no_release]}
     default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, no_release]}
+
+lifecycle:  # as ../fulfillment/recovery.yaml
+  moved_m: 0.03
+  moves_item:
+    pick: [success, GRASP_LOST]
+    release: [success, default]
+    relocate: [success, default]
+  facts:
+    occludes:
+      args: [occluder, target]
+      retracted_by: {moved: [occluder, target], displaced: [occluder, target]}
+      kept_while_held: [occluder]
+    unreachable_from:
+      args: [item, place]
+      retracted_by: {moved: [item], displaced: [item]}
+    not_found:
+      args: [item, place]
+      retracted_by: {seen: [item]}
