@@ -13,8 +13,10 @@ is data, the ``lifecycle`` part of ``recovery.yaml`` (its format is described th
   where it was believed when the fact was told (a neighbour's grasp pushed it, it fell over);
 - ``seen``: any perception of the item newer than the fact.
 
-``kept_while_held`` names arguments whose item, while in the hand, keeps the fact: an
-occluder being carried aside is still what the plan clears out of the way.
+``kept_while_held`` names arguments whose item, while in the hand, is not ended by its own
+``moved``: an occluder being carried aside is still what the plan clears out of the way
+(its release ends the fact). Events of the other arguments still apply; and a held item's
+perception is of the hand, so it never ends a fact by ``displaced`` or ``seen``.
 ``Ledger`` remembers, per told fact, the beliefs of its items at the tell.
 """
 
@@ -139,22 +141,24 @@ class Ledger:
             del self.stamps[key]
 
     def moved(self, item: str) -> None:
-        """The robot moved ``item``: every fact watching it for ``moved`` ends (told by anyone)."""
+        """The robot moved ``item``: every fact watching it for ``moved`` ends (told by anyone),
+        except where it is an argument kept while held and is in the hand."""
+        held = self._held(item)
         for life in self.lifecycle.facts.values():
             for position in life.retracted_by.get("moved", ()):
+                if held and position in life.kept_while_held:
+                    continue
                 pattern = [f"A{k}" for k in range(len(life.args))]
                 pattern[position] = item
                 for answer in self.kb.ask(life.name, *pattern):
-                    args = tuple(answer.get(p, p) for p in pattern)
-                    if not self._kept(life, args):
-                        self.retract(life.name, *args)  # a computed answer: nothing told, nothing retracted
+                    # a computed answer: nothing told, nothing retracted
+                    self.retract(life.name, *(answer.get(p, p) for p in pattern))
 
     def sweep(self) -> None:
-        """End the facts whose items were perceived since (``seen``) or elsewhere (``displaced``)."""
+        """End the facts whose items were perceived since (``seen``) or elsewhere (``displaced``);
+        a held item's perception is of the hand, not of where it stands: it ends nothing."""
         for (name, args), stamps in list(self.stamps.items()):
             life = self.lifecycle.facts[name]
-            if self._kept(life, args):
-                continue
             for event in ("seen", "displaced"):
                 if any(self._perceived_since(args[p], stamps.get(p), moved=event == "displaced")
                        for p in life.retracted_by.get(event, ())):
@@ -166,12 +170,12 @@ class Ledger:
         for key in [k for k in self.stamps if k[0] == name]:
             del self.stamps[key]
 
-    def _kept(self, life: FactLife, args: tuple[str, ...]) -> bool:
-        return any(self.kb.ask("grasped_by", args[p], "H") for p in life.kept_while_held)
+    def _held(self, item: str) -> bool:
+        return bool(self.kb.ask("grasped_by", item, "H"))
 
     def _perceived_since(self, item: str, stamp: tuple[float, tuple[float, ...]] | None, *, moved: bool) -> bool:
         now = self._belief(item)
-        if now is None or self.kb.ask("grasped_by", item, "H"):
+        if now is None or self._held(item):
             return False  # not seen, or in the hand: its pose says nothing about where it stands
         if stamp is None:
             return True  # told while it was not located: any sighting is news

@@ -50,6 +50,8 @@ class Reactor:
         self.ledger = Ledger(kb, table.lifecycle)  # what retracts the facts told here
         for name in TOLD:  # declared already, or computed (occludes): declare_told does nothing
             self.kb.declare_told(name, 2)
+        for name, life in table.lifecycle.facts.items():  # a fact of the domain's own
+            self.kb.declare_told(name, len(life.args))
 
     def before(self, action: Action) -> Action:
         """The action to execute: a move to a blocked base target goes to its detour instead."""

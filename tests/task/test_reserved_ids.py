@@ -42,6 +42,7 @@ def _state(domain: str) -> SymbolicState:
     for place in ("place", "target"):
         state.add_object(place, "place")
         state.add("can_approach", place)
+        state.add("approach_open", place)
         state.add("has_space", place)
     state.add("hand_empty", "robot")
     if domain == "fulfillment":  # in the aisle: the state's start target, as planners.state adds it
@@ -55,7 +56,9 @@ def _state(domain: str) -> SymbolicState:
     for item in ["item"] + others:
         state.add_object(item, "item")
         state.add("on", item, "place")
+        state.add("located", item, "place")
         state.add("can_approach", item)
+        state.add("approach_open", item)
         state.add("release_from", item, "place")
         if item != "item":
             state.add("next_in_way", item, item)

@@ -15,12 +15,15 @@ def _state(*, located: bool = False, occluders: tuple[str, ...] = ()) -> Symboli
         state.add_object(place, "place")
         state.add("has_space", place)
         state.add("can_approach", place)
+        state.add("approach_open", place)
     state.add("robot_at", "robot_1", "counter_1")
     state.add("hand_empty", "robot_1")
     for item in ("coffee_can_1",) + occluders:
         state.add_object(item, "item")
+        state.add("approach_open", item)
     if located:
         state.add("on", "coffee_can_1", "display_1")
+        state.add("located", "coffee_can_1", "display_1")
         state.add("can_approach", "coffee_can_1")
     else:
         state.add("candidate", "coffee_can_1", "display_1")
@@ -30,6 +33,7 @@ def _state(*, located: bool = False, occluders: tuple[str, ...] = ()) -> Symboli
         state.add("then_in_way", before, after, "coffee_can_1")
     for occluder in occluders:
         state.add("on", occluder, "display_1")
+        state.add("located", occluder, "display_1")
         state.add("can_approach", occluder)
         state.add("next_in_way", occluder, occluder)
     return state
@@ -141,6 +145,7 @@ def test_pruning_keeps_the_item_the_base_stands_at(planner):
     for place in ("counter_1", "display_1"):
         state.add_object(place, "place")
         state.add("can_approach", place)
+        state.add("approach_open", place)
     state.add_object("soup_can_1", "item")
     state.add("robot_at", "robot_1", "soup_can_1")
     state.add("hand_empty", "robot_1")

@@ -43,7 +43,8 @@
 #                        moved      the robot moved that item (moves_item)
 #                        displaced  a perception newer than the fact puts it elsewhere (moved_m)
 #                        seen       any perception of it newer than the fact
-#     kept_while_held: arguments whose item keeps the fact while in the hand
+#     kept_while_held: arguments whose own `moved` does not end the fact while their item is
+#                      in the hand (a held item's perceptions never end a fact)
 #   A fact not listed lasts until a step retracts it (released, uncovered) or the goal ends.
 actions:
   MoveBase:      {kind: move, params: {robot: r, target: to}}
