@@ -25,9 +25,15 @@ furniture front; when that fails too it is told ``base_blocked(robot, target)``,
 the approachable targets, and the goal is replanned or given up with the reason.
 Both kinds of told facts last for the goal only.
 
+Every told fact the domain's ``lifecycle`` names also ends when the world shows it stale: an
+item it is about was moved by the robot or seen elsewhere (``planners.reactions.lifecycle``).
+
 An attempt (action, cause, blamed objects, base location) that failed twice while nothing
-was moved is not replanned a third time (``planners.reactions.attempts``): an order of a class takes
+was moved is not replanned a third time (``planners.reactions.attempts``), base moves
+included: an order of a class takes
 another instance, any other goal is given up at once with the cause (``planners.reactions.giving_up``).
+Looking achieves no goal (FindObj makes an item located, never ``on``); after a look the
+goal is checked again, so an item seen where it is wanted is not carried there.
 An item too wide for the gripper is known from its size before any try, and is never
 planned to be moved.
 """

@@ -203,10 +203,10 @@ def _domain_copy(tmp_path: Path, name: str = "fulfillment", *, pddl=None, annota
 LOCATE = {  # FindObj renamed, its parameters renamed and reordered: place, item, robot
     "(:action FindObj\n    :parameters (?r - robot ?i - item ?p - place)\n"
     "    :precondition (and (robot_at ?r ?p) (candidate ?i ?p) (next_in_way ?i ?i))\n"
-    "    :effect (and (on ?i ?p) (can_approach ?i)))":
+    "    :effect (and (located ?i ?p) (can_approach ?i)))":
     "(:action LocateItem\n    :parameters (?where - place ?thing - item ?who - robot)\n"
     "    :precondition (and (robot_at ?who ?where) (candidate ?thing ?where) (next_in_way ?thing ?thing))\n"
-    "    :effect (and (on ?thing ?where) (can_approach ?thing)))"}
+    "    :effect (and (located ?thing ?where) (can_approach ?thing)))"}
 
 
 def _locate_note(notes):
