@@ -165,11 +165,6 @@ class Ledger:
                     self.retract(name, *args)
                     break
 
-    def forget(self, name: str) -> None:
-        """Every stamp of ``name`` (its facts were retracted wholesale)."""
-        for key in [k for k in self.stamps if k[0] == name]:
-            del self.stamps[key]
-
     def _held(self, item: str) -> bool:
         return bool(self.kb.ask("grasped_by", item, "H"))
 

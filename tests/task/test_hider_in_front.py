@@ -3,7 +3,10 @@ number of removals is the caller's (real KB, real planners)."""
 
 from __future__ import annotations
 
+from planners.reactions.reactor import Reactor
+from planners.reactions.table import load_recovery
 from planners.state import symbolic_state
+from planners.task import load_domain
 
 from .conftest import SIZES, Spot, make_kb, world_pose
 
@@ -19,6 +22,7 @@ def _kb():
         kb.perceive(item, None, world_pose(spot, size), size, time=1.0)
     for place in ("display_1", "storage_1"):  # looked for where it is likely: not seen
         kb.tell("not_found", "coffee_can_1", place)
+    Reactor(kb, load_recovery(load_domain("fulfillment")))  # declares what the Task Manager tells
     return kb
 
 
@@ -35,7 +39,6 @@ def test_the_plans_first_relocation_is_the_item_on_the_line_of_sight(planner):
 
 def test_the_removal_limit_is_the_callers():
     kb = _kb()
-    kb.declare_told("moved_for", 2)
     kb.tell("moved_for", "snack_can_1", "coffee_can_1")
     state = symbolic_state(kb, max_uncover=2)
     assert ("next_in_way", "snack_can_2", "coffee_can_1") in state.facts  # the next one along the line

@@ -9,8 +9,10 @@ import pytest
 from core.errors import PlanNotFound
 from planners.actions import Cause
 from planners.manager import GoalStatus, TaskManager
+from planners.reactions.reactor import Reactor
+from planners.reactions.table import load_recovery
 from planners.state import symbolic_state
-from planners.task import plan_names
+from planners.task import load_domain, plan_names
 
 from .conftest import HAND, SIZES, ScriptedExecutor, Spot, make_kb, world_pose
 
@@ -20,9 +22,15 @@ def _see(kb, item: str, spot: Spot, time: float = 1.0) -> None:
     kb.perceive(item, cls, world_pose(spot, SIZES[cls]), SIZES[cls], time=time)
 
 
+def _declared(kb):
+    """``kb`` with the facts the Task Manager tells declared (as its Reactor does)."""
+    Reactor(kb, load_recovery(load_domain("fulfillment")))
+    return kb
+
+
 def test_a_look_does_not_satisfy_an_on_goal(planner):
     """Believed on the counter, not seen yet: after FindObj the plan still picks and releases."""
-    kb = make_kb({"coffee_can_1": "counter_1"})
+    kb = _declared(make_kb({"coffee_can_1": "counter_1"}))
     state = symbolic_state(kb)
     assert ("candidate", "coffee_can_1", "counter_1") in state.facts
     plan = planner.plan(state, "(on coffee_can_1 counter_1)")
@@ -70,7 +78,7 @@ def _held_occluder_kb():
     _see(kb, "cookie_box_2", Spot("display_1", 1, 0.0, x=0.08))
     kb.grasped("cookie_box_2", HAND, time=2.0)
     kb.tell("occludes", "cookie_box_2", "coffee_can_1")  # the computed one needs the box on the shelf
-    return kb
+    return _declared(kb)
 
 
 def test_a_held_occluder_away_from_its_spot_may_be_set_down_at_any_furniture_front(planner):
@@ -89,7 +97,6 @@ def test_a_held_occluder_away_from_its_spot_may_be_set_down_at_any_furniture_fro
 
 def test_a_held_occluder_with_the_base_close_to_it_goes_back_where_it_came_from(planner):
     kb = _held_occluder_kb()
-    TaskManager(kb, ScriptedExecutor(kb, {}), planner=planner)  # declares base_near
     kb.tell("base_near", "robot_1", "cookie_box_2")
     state = symbolic_state(kb)
     assert {f for f in state.facts if f[0] == "release_from"} == {("release_from", "cookie_box_2", "display_1")}
