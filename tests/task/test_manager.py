@@ -92,8 +92,9 @@ def test_item_missing_at_display_is_fetched_from_storage(planner):
     assert report.status is GoalStatus.ACHIEVED
     finds = [str(a) for a in report.actions if a.name == "FindObj"]
     assert finds == ["FindObj(robot_1, coffee_can_1, display_1)", "FindObj(robot_1, coffee_can_1, storage_1)"]
-    assert kb.ask("not_found", "coffee_can_1", "display_1") == [{}]
     assert report.failures[0].cause is Cause.NOT_FOUND
+    # not_found(coffee_can_1, display_1) was told, then ended when the can was seen (recovery.yaml lifecycle)
+    assert kb.ask("not_found", "coffee_can_1", "F") == []
 
 
 def test_give_up_returns_to_counter_empty_handed(planner):
@@ -175,15 +176,24 @@ def test_a_failed_restock_is_not_posted_again_when_idle():
 
 class _SeenAbove(ScriptedExecutor):
     """The camera sees the item 10 cm above where it stands (resting on something the KB
-    does not know): finding it never makes the goal hold, although no action fails."""
+    does not know): finding and setting it down never make the goal hold, although no
+    action fails."""
 
     def _perceive_all(self, place):
         seen = super()._perceive_all(place)
         for item in seen:
-            pose = self.kb.pose_of(item)
-            above = type(pose)((pose.position[0], pose.position[1], pose.position[2] + 0.10), pose.orientation)
-            self.kb.perceive(item, "CoffeeCan", above, self.kb.size_of(item), time=self.tick())
+            self._lift(item)
         return seen
+
+    def _ReleaseObject(self, action, robot, item, place):
+        outcome = super()._ReleaseObject(action, robot, item, place)
+        self._lift(item)
+        return outcome
+
+    def _lift(self, item):
+        pose = self.kb.pose_of(item)
+        above = type(pose)((pose.position[0], pose.position[1], pose.position[2] + 0.10), pose.orientation)
+        self.kb.perceive(item, "CoffeeCan", above, self.kb.size_of(item), time=self.tick())
 
 
 def test_a_plan_that_runs_through_without_reaching_the_goal_counts_as_a_replan(planner):
