@@ -102,6 +102,13 @@ def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
     return state
 
 
+def start_target(robot: str) -> str:
+    """The symbolic target of a base standing at no furniture and near no item. The hyphen
+    keeps it out of the scene's namespace (scene ids are snake_case), so an item may be
+    called ``robot_1_start`` without becoming the robot's own position."""
+    return f"{robot}-start"
+
+
 def told_answers(kb: Any, predicate: str, *args: str) -> list[dict[str, str]]:
     """Answers of a predicate only the Task Manager tells; none if never declared."""
     try:
@@ -176,7 +183,7 @@ def _robot_facts(kb: Any, state: SymbolicState, robot: str, places: list[str], i
         for place in at[:1] if mobile else at:
             state.add("robot_at", robot, place)
         if not at:  # in the aisle, at no furniture: a start pose the base can leave from
-            start = f"{robot}_start"
+            start = start_target(robot)
             state.add_object(start, "target")
             state.add("robot_at", robot, start)
     held = [a["I"] for a in _ask(kb, "grasped_by", "I", "H") if a["I"] in items]

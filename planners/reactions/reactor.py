@@ -18,7 +18,7 @@ from typing import Any
 from planners.actions import Action, Outcome
 from planners.reactions.lifecycle import Ledger
 from planners.reactions.table import MOVE, SUCCESS, ActionRole, Reaction, RecoveryTable
-from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, NO_RELEASE
+from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, NO_RELEASE, start_target
 
 BASE_BLOCKED_TRIES = 2  # BASE_BLOCKED on one base target this often: approach it another way
 TOLD = (BASE_NEAR, MOVED_FOR, NO_RELEASE, BASE_BLOCKED, "not_found", "unreachable_from", "occludes")
@@ -188,7 +188,7 @@ class Reactor:
         if near:
             return near[0]
         at = sorted(a["F"] for a in self.kb.ask("robot_at", robot, "F"))
-        return at[0] if at else f"{robot}_start"
+        return at[0] if at else start_target(robot)
 
     def _alternative_target(self, target: str, wanted: str | None) -> str | None:
         """An item's furniture front, or a furniture's located item (the goal's item first)."""

@@ -10,9 +10,15 @@ from __future__ import annotations
 import pytest
 
 from core.errors import DomainError
+from core.geometry import Pose
 from planners.actions import Action
+from planners.reactions.reactor import Reactor
+from planners.reactions.table import load_recovery
+from planners.state import start_target, symbolic_state
 from planners.symbols import OBJECT_PREFIX, domain_names, from_symbol, to_symbol
 from planners.task import SymbolicState, TaskPlanner, annotated, load_domain, merge_moves, relevant_part
+
+from .conftest import make_kb
 
 DOMAINS = ["fulfillment", "tabletop"]
 KEYWORDS = ["and", "not", "or", "either", "object", "objects", "define", "domain", "problem", "forall", "exists"]
@@ -193,3 +199,19 @@ def test_a_domain_naming_something_with_the_prefix_is_refused(tmp_path):
 def test_ids_that_are_not_pddl_symbols_are_still_refused(name):
     with pytest.raises(DomainError, match="PDDL symbol"):
         SymbolicState().add_object(name, "item")
+
+
+def test_an_item_named_like_the_start_target_is_not_the_robot_s_position(planner):
+    """The base in the aisle stands at a target of its own name, which no scene id can take
+    (scene ids are snake_case, the start target has a hyphen)."""
+    kb = make_kb({"coffee_can_1": "display_1"})
+    kb.add_item("robot_1_start", "CoffeeCan", size=(0.07, 0.07, 0.12), mass=0.3, believed_at="display_1")
+    kb.set_robot_base(Pose.from_xyz_yaw(2.0, 1.5, 0.0, 0.0), 1.0)  # in the aisle, at no furniture
+    Reactor(kb, load_recovery(load_domain("fulfillment")))  # declares what the Task Manager tells
+    state = symbolic_state(kb, "robot_1")
+    assert start_target("robot_1") == "robot_1-start"
+    assert ("robot_at", "robot_1", "robot_1-start") in state.facts
+    assert state.objects["robot_1_start"] == "item" and state.objects["robot_1-start"] == "target"
+    plan = planner.plan(state, "(on robot_1_start counter_1)")
+    assert [a.name for a in plan.actions][:2] == ["MoveBase", "FindObj"]
+    assert plan.actions[0].args[:2] == ("robot_1", "robot_1-start")
