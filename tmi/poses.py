@@ -37,6 +37,7 @@ __all__ = [
     "choose_slot",
     "drop_points",
     "local_xy",
+    "support_of",
     "KnowledgeBase",
 ]
 
@@ -53,6 +54,10 @@ class KnowledgeBase(Protocol):
     def furniture_info(self, individual: str) -> dict: ...
 
     def ask(self, predicate: str, *args) -> list[dict[str, Any]]: ...
+
+    def events(self, individual: str) -> list[dict[str, Any]]: ...
+
+    def individuals(self, cls: str = "SpatialThing") -> list[str]: ...
 
 
 @dataclass(frozen=True)
@@ -196,21 +201,64 @@ def _is_furniture(kb: KnowledgeBase, individual: str) -> bool:
 
 def support_of(kb: KnowledgeBase, item: str) -> str | None:
     """The furniture an item is believed to stand on (``on_physical``, transitively), else
-    where it is believed stocked (``believed_at``: an item not perceived yet)."""
+    where it is believed to be (``believed_at``: last seen there, or stocked there), unless
+    the item's latest pose (a perception, or where it was let go) lies off that furniture:
+    then the furniture under that pose, or None (the item is not where it was believed)."""
     seen = {item}
     current = item
     for _ in range(4):
         answers = kb.ask("on_physical", current, "S")
         supports = [a["S"] for a in answers if a.get("S") not in seen]
         if not supports:
-            stocked = [a["F"] for a in kb.ask("believed_at", item, "F")] if current == item else []
-            return stocked[0] if stocked else None
+            return _believed_place(kb, item) if current == item else None
         for s in supports:
             if _is_furniture(kb, s):
                 return s
         current = supports[0]
         seen.add(current)
     return None
+
+
+def _believed_place(kb: KnowledgeBase, item: str) -> str | None:
+    """``believed_at`` unless the item's latest pose contradicts it (see ``support_of``)."""
+    believed = [a["F"] for a in kb.ask("believed_at", item, "F")]
+    position = _latest_position(kb, item)
+    if position is None:
+        return believed[0] if believed else None
+    if believed and _is_furniture(kb, believed[0]) and _over(furniture_of(kb, believed[0]), position):
+        return believed[0]
+    return _furniture_under(kb, position)
+
+
+def _furniture_under(kb: KnowledgeBase, position) -> str | None:
+    """The furniture with a level nearest below a world point over its footprint, if any."""
+    best = None
+    for individual in kb.individuals("Furniture"):
+        furniture = furniture_of(kb, individual)
+        levels = [z for z in furniture.levels or (furniture.size[2],) if z <= position[2]]
+        if levels and _over(furniture, position):
+            candidate = (float(position[2]) - max(levels), individual)
+            best = candidate if best is None else min(best, candidate)
+    return None if best is None else best[1]
+
+
+def _latest_position(kb: KnowledgeBase, item: str):
+    """The world position of the item's latest pose event (a perception, or a release with a
+    pose), or None when it has none or was grasped since (it went where the hand took it)."""
+    position = None
+    # by time, ties in the order they were told (a perception may be told late)
+    for event in sorted(kb.events(item), key=lambda e: float(e.get("time", 0.0))):
+        if event.get("type") == "Grasping":
+            position = None
+        elif "pose" in event:
+            position = np.asarray(event["pose"]["position"], float)
+    return position
+
+
+def _over(furniture: Furniture, position) -> bool:
+    """Whether a world point lies over the furniture's footprint."""
+    local = local_xy(furniture, position)
+    return abs(local[0]) <= 0.5 * furniture.size[0] and abs(local[1]) <= 0.5 * furniture.size[1]
 
 
 def viewpoint(

@@ -8,6 +8,10 @@
     Thresholds (metres):
       z_tol          0.02  bottom of an item within this of a support surface (a
                            furniture level or the top of another item) = contact
+      support_tol    0.05  an item nothing carries within z_tol stands on the nearest
+                           level within this of its bottom, over whose footprint it
+                           is: how far perception may place an item whose bottom it
+                           does not see (hidden by a board edge, the robot's hand)
       overlap_eps    1e-6  footprints must overlap by more than this on both axes:
                            boxes that only touch at a boundary are not "on"
       dir_tol        0.01  in_front_of/left_of allow this much interpenetration
@@ -25,6 +29,7 @@
 */
 
 z_tol(0.02).
+support_tol(0.05).
 overlap_eps(1.0e-6).
 dir_tol(0.01).
 near_dist(0.25).
@@ -78,8 +83,14 @@ on_level(A, F, I) :-
 free_item(A) :- pose(A, _, _, _, _, _, _, _, _, _), \+ held(A).
 held(A) :- grasped_by(A, _), !.
 
-%% rests_on_level(+A, ?F, ?I): A's bottom touches level I of F and the footprints overlap.
-rests_on_level(A, F, I) :-
+%% rests_on_level(+A, ?F, ?I): A's bottom touches level I of F and the footprints
+%% overlap; or nothing carries A within z_tol and I is the nearest level of those within
+%% support_tol of A's bottom over whose footprint A stands (near_level/3).
+rests_on_level(A, F, I) :- touches_level(A, F, I).
+rests_on_level(A, F, I) :- loose_item(A), near_level(A, F, I).
+
+%% touches_level(+A, ?F, ?I): A's bottom is within z_tol of level I of F, footprints overlap.
+touches_level(A, F, I) :-
     pose(A, X, Y, Z, Yaw, SX, SY, SZ, _, _),
     Bottom is Z - SZ / 2,
     z_tol(T), Band0 is floor(Bottom / T),
@@ -87,6 +98,24 @@ rests_on_level(A, F, I) :-
     level_band(Band, F, I, LZ),
     abs(Bottom - LZ) =< T,
     footprint_on_furniture(X, Y, Yaw, SX, SY, F).
+
+%% loose_item(+A): no level and no item carries A within z_tol.
+loose_item(A) :- \+ touches_level(A, _, _), \+ rests_on_item(A, _).
+
+%% near_level(+A, -F, -I): the level nearest A's bottom within support_tol (ties: the
+%% lower level, then by name) over whose footprint A stands.
+near_level(A, F, I) :-
+    pose(A, X, Y, Z, Yaw, SX, SY, SZ, _, _),
+    Bottom is Z - SZ / 2,
+    support_tol(Tol), z_tol(T), Band0 is floor(Bottom / T), N is ceiling(Tol / T),
+    findall(Dist-l(LZ, F0, I0),
+            ( between(-N, N, D), Band is Band0 + D,
+              level_band(Band, F0, I0, LZ),
+              Dist is abs(Bottom - LZ), Dist =< Tol,
+              footprint_on_furniture(X, Y, Yaw, SX, SY, F0) ),
+            Near),
+    msort(Near, [_-l(_, F1, I1)|_]),
+    F = F1, I = I1.
 
 %% rests_on_item(+A, ?B): A's bottom touches B's top and their world footprints overlap.
 rests_on_item(A, B) :-
@@ -100,7 +129,8 @@ rests_on_item(A, B) :-
     overlap_1d(X, EX, XB, EXB), overlap_1d(Y, EY, YB, EYB),
     \+ held(B).
 
-%% items_on_level(+F, +I, -A): the free items resting directly on level I of F.
+%% items_on_level(+F, +I, -A): the free items resting directly on level I of F
+%% (touching it, or loose and nearest to it: rests_on_level/3).
 items_on_level(F, I, A) :-
     level(F, I, LZ),
     z_tol(T), Band0 is floor(LZ / T),
@@ -110,6 +140,14 @@ items_on_level(F, I, A) :-
     abs(Z - SZ / 2 - LZ) =< T,
     footprint_on_furniture(X, Y, Yaw, SX, SY, F),
     \+ held(A).
+items_on_level(F, I, A) :-
+    level(F, I, LZ),
+    support_tol(Tol), z_tol(T), Band0 is floor(LZ / T), N is ceiling(Tol / T) + 1,
+    between(-N, N, D), Band is Band0 + D,
+    bottom_band(Band, A),
+    \+ held(A),
+    loose_item(A),
+    near_level(A, F, I).
 
 %% items_on_item(+B, -A): the free items resting directly on item B.
 items_on_item(B, A) :-
