@@ -35,6 +35,10 @@ UPRIGHT_SLACK_M = 0.02
 LYING_MARGIN_M = 0.01
 #: an end of the outline with at most this share of its columns hidden is seen whole
 WHOLE_END_SHARE = 0.2
+#: an end of the outline seen (not hidden) in at least this share of its columns is seen
+SEEN_END_SHARE = 0.15
+#: a horizontal axis within about 30 degrees of the image's rows runs across the image
+LATERAL_COS = 0.85
 
 
 @dataclass(frozen=True)
@@ -49,6 +53,8 @@ class Cut:
     top: float = 0.0
     bottom: float = 0.0
     bottom_hard: float = 0.0
+    left: float = 0.0         # shares of the outline's rows whose left / right end is hidden
+    right: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -139,8 +145,30 @@ def cut_ends(points: np.ndarray, mask: np.ndarray, eye, *, step: float = 0.01, r
         below = hides(r_bottom + 1, r_bottom, c)
         bottom += bool(below)
         bottom_hard += below == "hard"
+    left, right = _side_cuts(distance, mask, robot, step)
     n = len(columns)
-    return Cut(top / n, bottom / n, bottom_hard / n)
+    return Cut(top / n, bottom / n, bottom_hard / n, left, right)
+
+
+def _side_cuts(distance: np.ndarray, mask: np.ndarray, robot: np.ndarray, step: float) -> tuple[float, float]:
+    """Shares of the mask's rows whose leftmost (rightmost) pixel borders something in front."""
+    rows, cols = np.nonzero(mask)
+    w = mask.shape[1]
+    left = right = 0
+    image_rows = np.unique(rows)
+    for r in image_rows:
+        in_row = cols[rows == r]
+        for c, c_next in ((int(in_row.min()), int(in_row.min()) - 1), (int(in_row.max()), int(in_row.max()) + 1)):
+            if c_next < 0 or c_next >= w:
+                hidden = True
+            else:
+                nearer = distance[r, c_next] < distance[r, c]
+                hidden = bool(robot[r, c_next] and nearer) or distance[r, c_next] < distance[r, c] - step
+            if hidden and c_next < c:
+                left += 1
+            elif hidden:
+                right += 1
+    return left / len(image_rows), right / len(image_rows)
 
 
 def _excess(seen: float, dim: float) -> float:
@@ -183,20 +211,42 @@ def _vertical_centre(low: float, high: float, height: float, eye_z: float, cut: 
         return low + height / 2          # the top is hidden (a board above, the hand): extend up
     if cut.bottom > 0.5 > cut.top:
         return high - height / 2         # the bottom is hidden: extend down
-    if cut.top > 0.5 and cut.bottom_hard < 0.5:
-        # the top is hidden and the bottom borders only the surface it may stand on
-        # (seen at a grazing angle): the bottom is what the camera sees
+    if cut.top > 0.5 and cut.bottom_hard <= 1.0 - SEEN_END_SHARE:
+        # the top is hidden, and in some columns the bottom borders nothing in front or only
+        # the surface it may stand on (seen at a grazing angle): the seen bottom is the bottom
         return low + height / 2
+    if cut.bottom > 0.5 and cut.top <= 1.0 - SEEN_END_SHARE:
+        return high - height / 2         # likewise a top seen in some columns
     return low + height / 2 if eye_z <= (low + high) / 2 else high - height / 2
 
 
-def fit_item(points: np.ndarray, eye, known_size=None, cut=Cut()) -> CuboidFit:
+def _horizontal_centre(direction: np.ndarray, low: float, high: float, dim: float, eye_coord: float,
+                       cut: Cut, right) -> float:
+    """Centre along a horizontal axis (world ``direction``) of a box seen shorter than ``dim``.
+
+    An axis that runs across the image (within ``LATERAL_COS`` of the image's right,
+    ``right``) whose left or right end alone is hidden is anchored on the seen end;
+    otherwise the box is extended away from the eye (the near face is the one seen)."""
+    if right is not None:
+        along = float(np.dot(direction, np.asarray(right, float)[:2]))
+        hidden_high = (cut.right > 0.5 > cut.left) if along > 0 else (cut.left > 0.5 > cut.right)
+        hidden_low = (cut.left > 0.5 > cut.right) if along > 0 else (cut.right > 0.5 > cut.left)
+        if abs(along) >= LATERAL_COS and hidden_high:
+            return low + dim / 2
+        if abs(along) >= LATERAL_COS and hidden_low:
+            return high - dim / 2
+    return low + dim / 2 if eye_coord <= (low + high) / 2 else high - dim / 2
+
+
+def fit_item(points: np.ndarray, eye, known_size=None, cut=Cut(), *, right=None) -> CuboidFit:
     """Bounding cuboid of a point cloud: PCA yaw, extents, the face it rests on, completion.
 
-    ``cut`` (``cut_ends``, or a (top, bottom) pair): the shares of the outline's top and
-    bottom hidden by something in front. A vertical extent seen short is completed from
-    the end that is seen (an item under a shelf board shows its bottom, not its top),
-    else away from the eye; a horizontal one away from the eye (the near face is seen)."""
+    ``cut`` (``cut_ends``, or a (top, bottom) pair): the shares of the outline's ends
+    hidden by something in front. A vertical extent seen short is completed from the end
+    that is seen (an item under a shelf board shows its bottom, not its top), else away
+    from the eye; a horizontal one likewise when it runs across the image (``right``:
+    the world direction of the image's right), else away from the eye (the near face is
+    seen)."""
     cut = as_cut(cut)
     xy = points[:, :2]
     yaw = refine_yaw(xy, principal_yaw(xy))
@@ -226,17 +276,17 @@ def fit_item(points: np.ndarray, eye, known_size=None, cut=Cut()) -> CuboidFit:
                 centre[axis] = (low[axis] + high[axis]) / 2
             elif axis == 2:
                 centre[axis] = _vertical_centre(low[2], high[2], dims[2], eye_local[2], cut)
-            elif eye_local[axis] <= (low[axis] + high[axis]) / 2:
-                centre[axis] = low[axis] + dims[axis] / 2      # seen the low face: extend to high
             else:
-                centre[axis] = high[axis] - dims[axis] / 2
+                centre[axis] = _horizontal_centre(axes[axis], low[axis], high[axis], dims[axis], eye_local[axis],
+                                                  cut, right)
     world_xy = axes.T @ centre[:2]
     yaw = (yaw + math.pi / 2) % math.pi - math.pi / 2    # a cuboid is symmetric under a half turn
     pose = Pose.from_xyz_yaw(float(world_xy[0]), float(world_xy[1]), float(centre[2]), yaw)
     return CuboidFit(pose, tuple(float(v) for v in size), up_axis)
 
 
-def fit_cuboid(points: np.ndarray, eye, known_size=None, cut=(0.0, 0.0)) -> tuple[Pose, tuple[float, float, float]]:
+def fit_cuboid(points: np.ndarray, eye, known_size=None, cut=(0.0, 0.0), *, right=None
+               ) -> tuple[Pose, tuple[float, float, float]]:
     """``fit_item``'s (pose, size)."""
-    fit = fit_item(points, eye, known_size, cut)
+    fit = fit_item(points, eye, known_size, cut, right=right)
     return fit.pose, fit.size

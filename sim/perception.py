@@ -92,7 +92,9 @@ class Perception:
         view, projection = robot.camera_matrices(self.width, self.height)
         depth, segmentation = self._render(view, projection)
         points = self._world_points(depth, view, projection)
-        eye = np.asarray(robot.camera_pose().position)
+        camera = robot.camera_pose()
+        eye = np.asarray(camera.position)
+        right = -camera.matrix()[:3, 1]                # the camera frame's y axis is the image's left
         own = segmentation == robot.body               # the robot's own links hide what is behind them
         support = np.isin(segmentation, self._support_bodies())
         detections = []
@@ -109,7 +111,7 @@ class Perception:
                 continue
             cls = self.world.class_of(name)
             fit = fit_item(points[mask], eye, self.known_sizes.get(cls),
-                           cut=cut_ends(points, mask, eye, robot=own, support=support))
+                           cut=cut_ends(points, mask, eye, robot=own, support=support), right=right)
             for _ in range(max(1, int(frames))):
                 detections.append(Detection(name, cls, self._noisy(fit.pose), fit.size, round(fraction, 3),
                                             round(min(1.0, fraction), 3), self.world.time, fit.up_axis))

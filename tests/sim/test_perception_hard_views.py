@@ -13,10 +13,10 @@ import pytest
 from knowplan.engine import knowledge_from_scene
 from sim.perception import Perception
 from sim.world import SimWorld
-from tmi.poses import support_of
+from tmi.poses import BasePoseModel, base_pose_for_point, furniture_of, support_of
 
 TABLE_TOP = 0.72       # tabletop_clutter: table_1's level
-AWAY = (4.0, 4.0)      # where the items a test does not look at are put (on the floor, out of view)
+AWAY = (4.0, 4.0, -5.0)   # where the items a test does not look at are put (under the floor, out of view)
 
 
 @pytest.fixture
@@ -33,7 +33,7 @@ def _only(world, keep):
     """Every item but ``keep`` moved out of view, so nothing but the robot can hide it."""
     for index, name in enumerate(sorted(world.item_ids())):
         if name != keep:
-            p.resetBasePositionAndOrientation(world.body_of(name), (AWAY[0] + 0.3 * index, AWAY[1], 0.2),
+            p.resetBasePositionAndOrientation(world.body_of(name), (AWAY[0] + 0.3 * index, AWAY[1], AWAY[2]),
                                               (0, 0, 0, 1), physicsClientId=world.client)
 
 
@@ -47,39 +47,78 @@ def _believed_support(world, detection):
         kb.close()
 
 
-def _hand_at(world, point) -> None:
-    """Put the hand (fingers down) at a world point with the arm's own inverse kinematics."""
-    robot = world.robot
-    movable = [j for j in range(p.getNumJoints(robot.body, physicsClientId=world.client))
-               if p.getJointInfo(robot.body, j, physicsClientId=world.client)[2] != p.JOINT_FIXED]
-    down = p.getQuaternionFromEuler((math.pi, 0.0, 0.0))
-    for _ in range(4):   # a few rounds from the last answer: PyBullet's IK is local
-        q = p.calculateInverseKinematics(robot.body, robot.ee_link, list(point), down, maxNumIterations=200,
-                                         physicsClientId=world.client)
-        by_joint = dict(zip(movable, q))
-        robot.set_arm_configuration([by_joint[j] for j in robot.arm_joints])
+def _hand_at(world, point, iterations: int = 300) -> None:
+    """Put the grasp centre at a world point, fingers down and closed: damped least squares
+    on the arm's joints only (the base stays where it is), from the current configuration."""
+    robot, client = world.robot, world.client
+    movable = [j for j in range(p.getNumJoints(robot.body, physicsClientId=client))
+               if p.getJointInfo(robot.body, j, physicsClientId=client)[2] != p.JOINT_FIXED]
+    columns = [movable.index(j) for j in robot.arm_joints]
+    lower, upper = robot.arm_limits()
+    down = np.diag([1.0, -1.0, -1.0])                      # the approach (z) straight down
+    robot.set_gripper(0.0)
+    q = robot.arm_configuration()
+    for _ in range(iterations):
+        ee = robot.ee_pose()
+        rotation = ee.matrix()[:3, :3]
+        error = np.concatenate([np.asarray(point) - ee.position, 0.5 * _rotation_error(down, rotation)])
+        positions = [s[0] for s in p.getJointStates(robot.body, movable, physicsClientId=client)]
+        linear, angular = p.calculateJacobian(robot.body, robot.ee_link, (0, 0, 0), positions,
+                                              [0.0] * len(movable), [0.0] * len(movable), physicsClientId=client)
+        jacobian = np.vstack([np.asarray(linear)[:, columns], np.asarray(angular)[:, columns]])
+        step = jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + 1e-3 * np.eye(6), error)
+        q = np.clip(q + step, lower, upper)
+        robot.set_arm_configuration(q)
+
+
+def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """The small rotation (axis times angle, world frame) from ``current`` to ``target``."""
+    delta = target @ current.T
+    return 0.5 * np.array([delta[2, 1] - delta[1, 2], delta[0, 2] - delta[2, 0], delta[1, 0] - delta[0, 1]])
 
 
 # ------------------------------------------------------------------- the robot's own hand
 
-@pytest.mark.parametrize("item_id, share", [("cereal_box_1", 0.55), ("milk_carton_1", 0.5)])
-def test_item_behind_the_robots_fingers_is_fitted_on_its_furniture(tabletop, item_id, share):
-    """The hand hangs between the camera and the item's top: the item is seen partly hidden,
-    its centre stays within 1.5 cm of the truth in z, and the KB puts it on the table."""
-    world = tabletop
-    _only(world, item_id)
+def _hand_in_view(world, item_id, share, height):
+    """The hand on the camera's line of sight to a point of the item (``height``: of its half
+    height above its centre), ``share`` of the way from the camera."""
     truth = world.ground_truth_pose(item_id)
-    top = np.array(truth.position) + [0.0, 0.0, 0.5 * world.size_of(item_id)[2]]
-    eye = np.asarray(world.robot.camera_pose().position)
     world.robot.point_camera_at(truth.position)
-    _hand_at(world, eye + share * (top - eye))
-    seen = {d.id: d for d in _perception(world).perceive(truth.position)}
-    assert item_id in seen
-    detection = seen[item_id]
-    assert detection.visible_fraction < 0.9            # the robot's links count as occluders
+    eye = np.asarray(world.robot.camera_pose().position)
+    point = np.array(truth.position) + [0.0, 0.0, height * 0.5 * world.size_of(item_id)[2]]
+    _hand_at(world, eye + share * (point - eye))
+
+
+@pytest.mark.parametrize("item_id, share, height", [("juice_bottle_1", 0.75, 0.3), ("coffee_can_1", 0.6, 0.9)])
+def test_item_behind_the_robots_hand_in_a_store_is_fitted_on_its_shelf(item_id, share, height):
+    """Standing at the display, the hand covers the item's top and the arm the foot of some
+    of its columns: the robot counts as an occluder and the box is anchored on the bottom
+    that shows (it used to be stretched down from the hidden top, 2 cm low, onto no board)."""
+    with SimWorld("grocery", seed=0) as world:
+        kb = knowledge_from_scene(world.scene, world.robot, loader="rdflib")
+        truth = world.ground_truth_pose(item_id)
+        furniture = world.scene.item_by_id(item_id).placement.on
+        base = base_pose_for_point(furniture_of(kb, furniture), truth.position, BasePoseModel(robot_radius=0.36))
+        kb.close()
+        world.robot.set_base_pose(base.position[0], base.position[1], base.yaw)
+        _hand_in_view(world, item_id, share, height)
+        detection = {d.id: d for d in _perception(world).perceive(truth.position)}[item_id]
+        assert detection.visible_fraction < 0.8            # the robot's links hide part of it
+        assert abs(detection.pose.position[2] - truth.position[2]) < 0.015
+        on, support = _believed_support(world, detection)
+        assert on == [furniture] and support == furniture
+
+
+def test_item_under_the_hand_on_a_table_is_fitted_on_it(tabletop):
+    """The hand hangs in front of the top of a tall box on the table."""
+    _only(tabletop, "cereal_box_1")
+    truth = tabletop.ground_truth_pose("cereal_box_1")
+    _hand_in_view(tabletop, "cereal_box_1", 0.7, 0.5)
+    detection = {d.id: d for d in _perception(tabletop).perceive(truth.position)}["cereal_box_1"]
+    assert detection.visible_fraction < 0.9
     assert abs(detection.pose.position[2] - truth.position[2]) < 0.015
     assert detection.up_axis == 2
-    on, support = _believed_support(world, detection)
+    on, support = _believed_support(tabletop, detection)
     assert on == ["table_1"] and support == "table_1"
 
 
