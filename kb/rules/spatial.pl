@@ -107,9 +107,9 @@ loose_item(A) :- \+ touches_level(A, _, _), \+ rests_on_item(A, _).
 near_level(A, F, I) :-
     pose(A, X, Y, Z, Yaw, SX, SY, SZ, _, _),
     Bottom is Z - SZ / 2,
-    support_tol(Tol), z_tol(T), Band0 is floor(Bottom / T), N is ceiling(Tol / T),
+    support_tol(Tol), z_tol(T), Band0 is floor(Bottom / T), N is ceiling(Tol / T), Lo is -N,
     findall(Dist-l(LZ, F0, I0),
-            ( between(-N, N, D), Band is Band0 + D,
+            ( between(Lo, N, D), Band is Band0 + D,
               level_band(Band, F0, I0, LZ),
               Dist is abs(Bottom - LZ), Dist =< Tol,
               footprint_on_furniture(X, Y, Yaw, SX, SY, F0) ),
@@ -142,8 +142,8 @@ items_on_level(F, I, A) :-
     \+ held(A).
 items_on_level(F, I, A) :-
     level(F, I, LZ),
-    support_tol(Tol), z_tol(T), Band0 is floor(LZ / T), N is ceiling(Tol / T) + 1,
-    between(-N, N, D), Band is Band0 + D,
+    support_tol(Tol), z_tol(T), Band0 is floor(LZ / T), N is ceiling(Tol / T) + 1, Lo is -N,
+    between(Lo, N, D), Band is Band0 + D,
     bottom_band(Band, A),
     \+ held(A),
     loose_item(A),

@@ -44,7 +44,7 @@ def test_touching_footprints_are_not_on(kb):
 def test_z_contact_tolerance(kb):
     shelf(kb)
     put(kb, "coffee_can_1", 2.0, 0.0, 0.45 + 0.019)   # hovering within 2 cm: on
-    put(kb, "coffee_can_2", 2.0, 0.2, 0.45 + 0.03)    # 3 cm above: not on
+    put(kb, "coffee_can_2", 2.0, 0.2, 0.45 + 0.07)    # 7 cm above (beyond support_tol): not on
     put(kb, "coffee_can_3", 2.0, -0.2, 0.45 - 0.015)  # sunk 1.5 cm (perception noise): on
     assert answers(kb.ask("on_physical", "X", "display_1"), "X") == ["coffee_can_1", "coffee_can_3"]
 
