@@ -55,6 +55,9 @@ class Cut:
     bottom_hard: float = 0.0
     left: float = 0.0         # shares of the outline's rows whose left / right end is hidden
     right: float = 0.0
+    #: the highest point of the possible supports that border the bottom in front (a board's
+    #: top or front edge), or None: where the item stands when the board hides its foot
+    support_z: float | None = None
 
 
 @dataclass(frozen=True)
@@ -137,6 +140,7 @@ def cut_ends(points: np.ndarray, mask: np.ndarray, eye, *, step: float = 0.01, r
         return ""
 
     top = bottom = bottom_hard = 0
+    support_z = None
     columns = np.unique(cols)
     for c in columns:
         in_column = rows[cols == c]
@@ -145,9 +149,12 @@ def cut_ends(points: np.ndarray, mask: np.ndarray, eye, *, step: float = 0.01, r
         below = hides(r_bottom + 1, r_bottom, c)
         bottom += bool(below)
         bottom_hard += below == "hard"
+        if below == "soft":
+            z = float(points[r_bottom + 1, c, 2])
+            support_z = z if support_z is None else max(support_z, z)
     left, right = _side_cuts(distance, mask, robot, step)
     n = len(columns)
-    return Cut(top / n, bottom / n, bottom_hard / n, left, right)
+    return Cut(top / n, bottom / n, bottom_hard / n, left, right, support_z)
 
 
 def _side_cuts(distance: np.ndarray, mask: np.ndarray, robot: np.ndarray, step: float) -> tuple[float, float]:
@@ -213,8 +220,10 @@ def _vertical_centre(low: float, high: float, height: float, eye_z: float, cut: 
         return high - height / 2         # the bottom is hidden: extend down
     if cut.top > 0.5 and cut.bottom_hard <= 1.0 - SEEN_END_SHARE:
         # the top is hidden, and in some columns the bottom borders nothing in front or only
-        # the surface it may stand on (seen at a grazing angle): the seen bottom is the bottom
-        return low + height / 2
+        # the surface it may stand on: it stands on that surface (a board edge in front of
+        # its foot hides the lowest part of it) or at the bottom that is seen
+        bottom = low if cut.support_z is None or cut.bottom <= 0.5 else min(low, cut.support_z)
+        return bottom + height / 2
     if cut.bottom > 0.5 and cut.top <= 1.0 - SEEN_END_SHARE:
         return high - height / 2         # likewise a top seen in some columns
     return low + height / 2 if eye_z <= (low + high) / 2 else high - height / 2
