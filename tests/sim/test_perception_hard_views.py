@@ -109,6 +109,27 @@ def test_item_behind_the_robots_hand_in_a_store_is_fitted_on_its_shelf(item_id, 
         assert on == [furniture] and support == furniture
 
 
+def test_item_whose_foot_a_board_edge_hides_under_the_hand_stands_on_the_board():
+    """The head camera (1.13 m) looks up at the top board (1.15 m): its front edge hides the
+    foot of an item in the back row while the hand hides the top. The box stands on the
+    highest board point bordering its bottom (it used to rise 1.3 cm off the board)."""
+    with SimWorld("grocery", seed=0) as world:
+        body = world.body_of("chips_tube_1")
+        x, y, z = world.ground_truth_pose("chips_tube_1").position
+        p.resetBasePositionAndOrientation(body, (x - 0.18, y, z), (0, 0, 0, 1), physicsClientId=world.client)
+        truth = world.ground_truth_pose("chips_tube_1")                       # the free back slot of level 2
+        kb = knowledge_from_scene(world.scene, world.robot, loader="rdflib")
+        base = base_pose_for_point(furniture_of(kb, "display_1"), truth.position, BasePoseModel(robot_radius=0.36))
+        kb.close()
+        world.robot.set_base_pose(base.position[0], base.position[1], base.yaw)
+        _hand_in_view(world, "chips_tube_1", 0.75, 0.3)
+        detection = {d.id: d for d in _perception(world).perceive(truth.position)}["chips_tube_1"]
+        assert detection.visible_fraction < 0.8
+        assert abs(detection.pose.position[2] - truth.position[2]) < 0.005
+        on, support = _believed_support(world, detection)
+        assert on == ["display_1"] and support == "display_1"
+
+
 def test_item_under_the_hand_on_a_table_is_fitted_on_it(tabletop):
     """The hand hangs in front of the top of a tall box on the table."""
     _only(tabletop, "cereal_box_1")
