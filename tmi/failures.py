@@ -5,9 +5,11 @@ orientation in steps of ``TmiParams.yaw_step_deg``, alternating sides (by defaul
 +16, -16, ... degrees), at most ``TmiParams.max_yaw_tries`` tries (by default 11: -40..40
 degrees), within the action's work budget.
 (ii) When every try fails, the failures are classified into a ``Cause`` the task planner
-can act on: ``OUT_OF_REACH`` (insert a MoveBase), ``BLOCKED_BY`` with the names of the
-objects in the way (relocate them), ``NO_GRASP``, ``NOT_FOUND``, and at execution time
-``GRASP_LOST`` / ``RELEASE_FAILED``.
+can act on: ``OUT_OF_REACH`` (insert a MoveBase) only where a reach check said so (the
+goal beyond the arm's reach, or no IK solution of the goals before planning),
+``BLOCKED_BY`` with the names of the objects in the way of the whole motion, not only its
+goal (relocate them), ``NO_GRASP``, ``NOT_FOUND``, and at execution time ``GRASP_LOST`` /
+``RELEASE_FAILED``.
 """
 
 from __future__ import annotations

@@ -217,7 +217,8 @@ def plan_steps(ctx: TmiContext, memory: TmiMemory, spec, attempt: Try, goals: di
         for step in spec.steps_with("arm_plan"):
             if run.exhausted():  # the action's work budget bounds every try
                 return fl.TryRecord(yaw, "plan", step.name, MotionStatus.BUDGET_EXHAUSTED.name, (), 0.0, ctx.max_reach)
-            checker = _checker_for(ctx, memory, step, q, item=item, support=support, held=held)
+            known = answers.get(step.name)  # the reach pre-check's (IK answer, checker) of this step
+            checker = known[1] if known else _checker_for(ctx, memory, step, q, item=item, support=support, held=held)
             if step.near and step.goal != "ready":
                 # the short cautious motion into clutter: a straight line of the hand
                 result = ctx.motion.cartesian(q, goals[step.goal], checker)
@@ -229,7 +230,7 @@ def plan_steps(ctx: TmiContext, memory: TmiMemory, spec, attempt: Try, goals: di
                 goal_q = result.path[-1] if result.solved else None
             else:
                 goal_q, answer = _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run,
-                                                     known=answers.get(step.name))
+                                                     known=known[0] if known else None)
                 if goal_q is None:
                     return _ik_failure(ctx, step, goals, answer, yaw, item, run)
                 result = ctx.motion.plan(q, goal_q, checker, max_checks=run.query_checks(), seed=run.query_seed())
@@ -253,8 +254,8 @@ def reach_precheck(ctx: TmiContext, memory: TmiMemory, spec, goals: dict, q, *, 
     hand line that follows it (the grasp, the release) from there, before any planner
     query: an unreachable goal costs IK iterations and a few checks, not a planner budget.
 
-    Returns (the failure record naming the check, or None; the IK answers of the steps
-    whose planning may use them: the first goal's is the very query planning would make)."""
+    Returns (the failure record naming the check, or None; step name -> (IK answer, checker)
+    of the first step: the very query its planning would make)."""
     arm_steps = spec.steps_with("arm_plan")
     if len(arm_steps) < 2 or arm_steps[0].near or arm_steps[0].goal in ("ready", "") or not arm_steps[1].near \
             or arm_steps[1].goal in ("ready", "") or arm_steps[0].goal not in goals or arm_steps[1].goal not in goals:
@@ -270,7 +271,7 @@ def reach_precheck(ctx: TmiContext, memory: TmiMemory, spec, goals: dict, q, *, 
     run.charge(line_checker.checks - before)
     if line_answer.q is None:
         return _ik_failure(ctx, line, goals, line_answer, yaw, item, run, check=f"reach pre-check ({line.goal})"), {}
-    return None, {first.name: answer}
+    return None, {first.name: (answer, checker)}
 
 
 def _motion_failure(ctx, step, result, goals, checker, start_q, goal_q, *, yaw: float, item: str,
