@@ -182,7 +182,8 @@ def _unreachable(tries: list[TryRecord]) -> str:
     """Why no try reached its goals, naming the checks that said so (every try is ``ik`` or
     ``ik_collision``): IK found nothing, or only solutions that hit fixed things (the
     furniture's boards, the robot itself); no relocation helps, another base pose may."""
-    checks = ", ".join(sorted({t.check or f"IK of {t.motion or 'a goal'}" for t in tries}))
+    named = (t.check or f"IK of {t.motion or 'a goal'}" for t in tries)
+    checks = ", ".join(sorted({check for joined in named for check in joined.split(", ")}))
     if any(t.stage == "ik_collision" for t in tries):
         return (f"{checks}: every arm configuration reaching it hits the furniture or the robot from this "
                 f"base pose ({len(tries)} approach yaws)")

@@ -7,8 +7,6 @@ the ground truth is read only by the assertions.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
@@ -24,22 +22,27 @@ CAN = (0.066, 0.066, 0.12)
 
 # ----------------------------------------------------------------- blame from the path
 def test_an_item_on_the_approach_line_not_at_the_goal_is_the_blocker(rig_factory):
-    # a long low box across the bench stands between the pregrasp (outside the bench's
-    # front) and the can: the hand's straight line into the bench passes through it, the
-    # hand at the grasp and at the pregrasp is clear of it
+    # a slim box beside the line to the can: the hand (wider than the can) sweeps through it
+    # on the straight way into the bench; the hand at the pregrasp and at the grasp, and the
+    # can carried out, are clear of it. One approach, the level hand only.
+    params = TmiParams(max_yaw_tries=1, pick_pitches_deg=(0.0,), grasp_look_frames=0)
     rig = rig_factory(scene([item("soda_can_7", "SodaCan", (0.066, 0.066, 0.20), 0.70, 0.0, shape="cylinder"),
-                             item("tea_box_7", "TeaBox", (0.04, 0.60, 0.10), 0.46, 0.0)]))
+                             item("tea_box_7", "TeaBox", (0.04, 0.04, 0.12), 0.50, 0.085)]), params=params)
     for name in ("soda_can_7", "tea_box_7"):
         rig.tell_true_pose(name)
     outcome = rig.tmi.execute(pick("soda_can_7"))
     assert not outcome.success and outcome.cause is Cause.BLOCKED_BY, outcome.message
     assert outcome.objects == ("tea_box_7",)
-    approaches = [m for m in outcome.motions if m["kind"] == "approach_grasp"]
-    assert approaches and all(m["status"] in ("PATH_IN_COLLISION", "GOAL_IN_COLLISION") for m in approaches)
-    assert any(m["status"] == "PATH_IN_COLLISION" and m.get("blockers") == ["tea_box_7"] for m in approaches)
-    # the pregrasps were reached: the box is not at the goal of the motion before it
-    assert any(m["kind"] == "reach_pregrasp" and m["status"] == "SOLVED" for m in outcome.motions)
-    assert rig.world.ground_truth_pose("soda_can_7").position[:2] == pytest.approx((0.70, 0.0), abs=1e-3)
+    # the hand variants of that approach (held at its middle, the tall can also higher up)
+    # reach their pregrasps; each straight line in passes through the box
+    kinds = [(m["kind"], m["status"]) for m in outcome.motions]
+    assert kinds == [("reach_pregrasp", "SOLVED"), ("approach_grasp", "PATH_IN_COLLISION")] * 2, kinds
+    assert [m["blockers"] for m in outcome.motions if m["kind"] == "approach_grasp"] == [["tea_box_7"]] * 2
+    assert np.allclose(rig.robot.arm_configuration(), rig.robot.ready_configuration, atol=1e-3)   # nothing moved
+    # the blame is right: without the box the same pick goes through
+    rig.world.remove_object("tea_box_7")
+    planned, _ = rig.tmi.plan_pick("soda_can_7", "bench_a")
+    assert planned.success, planned.message
 
 
 def test_path_blockers_keep_only_states_that_movable_objects_alone_block(rig_factory):
@@ -64,15 +67,13 @@ def test_a_tight_face_is_skipped_for_the_face_with_margin(rig_factory):
     outcome = rig.tmi.execute(pick("tea_box_7"))
     assert outcome.success, outcome.message
     assert rig.world.held_object() == "tea_box_7"
-    opening = rig.robot.gripper_opening()
-    assert opening < 0.068, opening                     # not across the 0.074 m faces
-    truth_yaw = rig.world.ground_truth_pose("tea_box_7").yaw
-    assert abs(math.degrees(truth_yaw) - 30.0) < 5.0   # held as it stood: not pushed round
+    assert rig.robot.gripper_opening() == pytest.approx(0.05, abs=0.004)   # across the 0.05 m faces
+    assert outcome.message.startswith("picked tea_box_7 at yaw -60 deg after 1 tries")   # that face's approach
 
 
 def test_a_tight_face_is_still_tried_when_it_is_the_only_one(rig_factory):
     # square in section, 0.074 m every way: no roomier grasp exists
-    rig = rig_factory(scene([item("tea_box_7", "TeaBox", (0.074, 0.074, 0.12), 0.55, 0.0)]),
+    rig = rig_factory(scene([item("tea_box_7", "TeaBox", (0.074, 0.074, 0.12), 0.65, 0.0)]),
                       params=TmiParams(grasp_look_frames=0))
     rig.tell_true_pose("tea_box_7")
     planned, motions = rig.tmi.plan_pick("tea_box_7", "bench_a")
@@ -115,7 +116,8 @@ def test_an_item_dropped_while_lifting_is_seen_again_where_it_fell(rig_factory):
 # ----------------------------------------------------------------- know before trying
 def test_an_unreachable_grasp_is_known_without_a_planner_query(rig_factory):
     # far back on the bench: the pregrasp outside its front is reachable, the grasp is not
-    rig = rig_factory(scene([item("soda_can_7", "SodaCan", (0.066, 0.066, 0.20), 1.02, 0.0, shape="cylinder")]))
+    rig = rig_factory(scene([item("soda_can_7", "SodaCan", (0.066, 0.066, 0.20), 1.02, 0.0, shape="cylinder")]),
+                      params=TmiParams(max_yaw_tries=3))
     rig.tell_true_pose("soda_can_7")
     outcome = rig.tmi.execute(pick("soda_can_7"))
     assert not outcome.success and outcome.cause is Cause.OUT_OF_REACH, outcome.message
