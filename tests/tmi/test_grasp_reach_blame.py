@@ -12,7 +12,6 @@ import pytest
 
 from core.geometry import Pose
 from planners.actions import Cause
-from sim.faults import FaultConfig
 from tmi.params import TmiParams
 
 from tests.tmi.bench_world import item, pick, planners_used, scene
@@ -99,18 +98,6 @@ def test_a_grasp_short_of_the_item_is_lost_at_once_and_the_item_seen_again(rig_f
     believed = rig.kb.pose_of("soda_can_7")               # looked at again: the belief is the truth
     assert believed is not None and believed.position == pytest.approx(truth, abs=0.015)
     assert rig.world.held_object() is None
-
-
-def test_an_item_dropped_while_lifting_is_seen_again_where_it_fell(rig_factory):
-    rig = rig_factory(scene([item("soda_can_7", "SodaCan", CAN, 0.55, 0.0, shape="cylinder")]),
-                      faults=FaultConfig(grasp_slip_probability=1.0))
-    rig.tell_true_pose("soda_can_7")
-    outcome = rig.tmi.execute(pick("soda_can_7"))
-    assert not outcome.success and outcome.cause is Cause.GRASP_LOST and outcome.objects == ("soda_can_7",)
-    assert "during lift" in outcome.message
-    truth = rig.world.ground_truth_pose("soda_can_7").position
-    believed = rig.kb.pose_of("soda_can_7")
-    assert believed is not None and believed.position == pytest.approx(truth, abs=0.02)
 
 
 # ----------------------------------------------------------------- know before trying

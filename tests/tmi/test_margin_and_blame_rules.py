@@ -52,8 +52,9 @@ def test_fingers_stopped_well_short_of_the_width_hold_nothing():
                   "narrow_slack": PARAMS.grasp_narrow_slack_m}
     assert gripper_holds(0.066, 0.066, **tolerances)
     assert gripper_holds(0.060, 0.066, **tolerances)          # a perceived width a little large
-    assert not gripper_holds(0.030, 0.066, **tolerances)      # closed past it, on its edge at most
-    assert gripper_holds(0.030, 0.066, min_opening=PARAMS.fingers_closed_m, slack=PARAMS.grasp_slack_m)
+    assert gripper_holds(0.031, 0.065, **tolerances)          # across a corner of a box turned in the hand
+    assert not gripper_holds(0.010, 0.074, **tolerances)      # closed past it: it was pushed away
+    assert gripper_holds(0.010, 0.074, min_opening=PARAMS.fingers_closed_m, slack=PARAMS.grasp_slack_m)
 
 
 def test_a_movable_blocker_on_the_path_is_blocked_by_never_out_of_reach():

@@ -207,8 +207,6 @@ class PickObject(ActionHandler):
                         and failure.cause in (Cause.BLOCKED_BY, Cause.MOTION_FAILED) and st.holds(ctx, item, grasp.width):
                     return self._stuck_on_way_out(item, support, grasp, attempt, failure, run)
                 if failure is not None:
-                    if failure.cause is Cause.GRASP_LOST:  # dropped: where is it now? (before any next move)
-                        look(ctx, np.asarray(pose.position), run)
                     return failure
             elif step.primitive == "gripper_close":
                 st.gripper(ctx, run, opening=False)
