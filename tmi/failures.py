@@ -202,18 +202,15 @@ def best_approach_blockers(target: str, tries: Iterable[TryRecord]) -> tuple[str
     return min(sets, key=len) if sets else ()
 
 
-def gripper_holds(opening: float, expected_width: float, *, min_opening: float, slack: float,
-                  narrow_slack: float | None = None) -> bool:
+def gripper_holds(opening: float, expected_width: float, *, min_opening: float, slack: float) -> bool:
     """Whether the finger opening says something is held (the paper reads the joint values).
 
     Fingers that closed fully (below ``min_opening``, ``TmiParams.fingers_closed_m``) hold
-    nothing; fingers stopped within ``slack`` of the object's width hold it. With
-    ``narrow_slack`` (``TmiParams.grasp_narrow_slack_m``), fingers stopped more than that
-    short of the width closed past the object or on its edge only (it was pushed or
-    tilted): not held either.
+    nothing; fingers stopped within ``slack`` of the object's width hold it. No lower bound
+    near the width: fingers that hold a box turned in the hand across a corner, or a can
+    off its axis, stop well short of the width (0.031 m on a 0.065 m box, 0.015 m on a can)
+    and do hold it.
     """
-    if narrow_slack is not None and opening < expected_width - narrow_slack:
-        return False
     return opening > min_opening and opening <= expected_width + slack
 
 

@@ -56,10 +56,6 @@ class TmiParams:
     # --- grasping
     fingers_closed_m: float = 0.0025       # an opening below this holds nothing
     grasp_slack_m: float = 0.03            # fingers stopped this much wider than the item still hold it
-    #: fingers stopped this much narrower than the item's perceived width closed past it (it
-    #: was pushed away or tilted out): the grasp is lost at once. Wide: a box turned in the
-    #: hand is held across a corner well short of its width (0.031 m on a 0.065 m face)
-    grasp_narrow_slack_m: float = 0.05
     grasp_width_noise_m: float = 0.003     # a perceived width may be this much short of the truth
     #: free play (both sides together) between the open fingers and the item's perceived width
     #: plus its noise under which a grasp is tried only after every roomier one failed

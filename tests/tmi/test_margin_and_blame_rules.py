@@ -10,7 +10,7 @@ import pytest
 from core.geometry import Pose
 from planners.actions import Cause
 from tmi.actions.steps import merge_records
-from tmi.failures import TryRecord, classify_motion_failures, gripper_holds
+from tmi.failures import TryRecord, classify_motion_failures
 from tmi.grasps import GripperModel, clearance, synthesize_grasps
 from tmi.params import TmiParams
 
@@ -45,16 +45,6 @@ def test_clearance_shrinks_as_the_hand_turns_across_a_box():
     grasp = _grasps((0.05, 0.074, 0.12), 30.0).best
     turned = [clearance(grasp, GRIPPER, math.radians(d)) for d in (0, 20, 40)]
     assert turned[0] == pytest.approx(0.03) and turned[0] > turned[1] > turned[2]
-
-
-def test_fingers_stopped_well_short_of_the_width_hold_nothing():
-    tolerances = {"min_opening": PARAMS.fingers_closed_m, "slack": PARAMS.grasp_slack_m,
-                  "narrow_slack": PARAMS.grasp_narrow_slack_m}
-    assert gripper_holds(0.066, 0.066, **tolerances)
-    assert gripper_holds(0.060, 0.066, **tolerances)          # a perceived width a little large
-    assert gripper_holds(0.031, 0.065, **tolerances)          # across a corner of a box turned in the hand
-    assert not gripper_holds(0.010, 0.074, **tolerances)      # closed past it: it was pushed away
-    assert gripper_holds(0.010, 0.074, min_opening=PARAMS.fingers_closed_m, slack=PARAMS.grasp_slack_m)
 
 
 def test_a_movable_blocker_on_the_path_is_blocked_by_never_out_of_reach():

@@ -112,8 +112,7 @@ def in_hand(ctx: TmiContext) -> str | None:
 def holds(ctx: TmiContext, item: str, width: float) -> bool:
     """The paper reads the gripper's joint values; the executor also says what it holds."""
     opening = float(ctx.robot.gripper_opening())
-    if not fl.gripper_holds(opening, width, min_opening=ctx.params.fingers_closed_m, slack=ctx.params.grasp_slack_m,
-                            narrow_slack=ctx.params.grasp_narrow_slack_m):
+    if not fl.gripper_holds(opening, width, min_opening=ctx.params.fingers_closed_m, slack=ctx.params.grasp_slack_m):
         return False
     return in_hand(ctx) == item
 
