@@ -69,9 +69,13 @@ def test_a_straight_line_that_cannot_be_followed_is_not_out_of_reach():
     assert diagnosis.cause is Cause.MOTION_FAILED and "line: 1" in diagnosis.message
 
 
-def test_a_yaw_keeps_the_fewest_blockers_of_its_hand_variants():
-    records = [TryRecord(0.0, "plan", "approach_grasp", "PATH_IN_COLLISION", ("tea_box_1", "soda_can_2")),
-               TryRecord(0.0, "ik_collision", "reach_pregrasp", "GOAL_IN_COLLISION", (), check="reach pre-check"),
+def test_a_yaw_names_blockers_only_when_every_colliding_hand_variant_names_some():
+    blocked = [TryRecord(0.0, "plan", "approach_grasp", "PATH_IN_COLLISION", ("tea_box_1", "soda_can_2")),
+               TryRecord(0.0, "line", "approach_grasp", "NO_IK"),
                TryRecord(0.0, "plan", "approach_grasp", "PATH_IN_COLLISION", ("tea_box_1",))]
-    merged = merge_records(0.0, records)
-    assert merged.stage == "plan" and merged.blockers == ("tea_box_1",)
+    merged = merge_records(0.0, blocked)
+    assert merged.stage == "plan" and merged.blockers == ("tea_box_1", "soda_can_2")
+    # one variant's grasp hits the shelf alone: moving the items would not free it
+    shelf = TryRecord(0.0, "ik_collision", "approach_grasp", "GOAL_IN_COLLISION", (), check="reach pre-check (grasp)")
+    assert merge_records(0.0, blocked + [shelf]).blockers == ()
+    assert merge_records(0.0, [shelf]).check == "reach pre-check (grasp)"

@@ -374,16 +374,18 @@ def _ik_failure(ctx, step, goals, answer, yaw: float, item: str, run: ActionRun,
 
 def merge_records(yaw: float, records: list) -> fl.TryRecord:
     """One record for a yaw from its hand variants: the most informative failure (a plan
-    failure over a line that cannot be followed over an IK collision over no IK); the
-    blockers of the variant that the fewest movable objects block (moving them frees that
-    variant, whatever the others met: a variant that hits only furniture cannot be helped
-    by relocating, the one the item stands in front of can)."""
+    failure over a line that cannot be followed over an IK collision over no IK), blockers
+    only when every colliding variant names some (a variant that hits only furniture cannot
+    be helped by relocating: an item it also grazes is no reason to move it)."""
     if not records:
         return fl.TryRecord(yaw, "ik", status="NO_IK")
     rank = {"plan": 0, "line": 1, "ik_collision": 2, "ik": 3}
     best = min(records, key=lambda r: rank.get(r.stage, 4))
-    named = [r.blockers for r in records if r.blockers]
-    blockers = min(named, key=len) if named else ()
+    colliding = [r for r in records if r.stage in ("ik_collision", "plan")]
+    blockers: list[str] = []
+    if colliding and all(r.blockers for r in colliding):
+        for r in colliding:
+            blockers += [b for b in r.blockers if b not in blockers]
     checks = ", ".join(dict.fromkeys(r.check for r in records if r.check))
     return fl.TryRecord(yaw, best.stage, best.motion, best.status, tuple(blockers), best.reach, best.max_reach,
                         best.message, check=checks if best.stage in ("ik", "ik_collision") else best.check)
