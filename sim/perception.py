@@ -106,8 +106,14 @@ class Perception:
             count = int(mask.sum())
             if count < MIN_PIXELS:
                 continue
-            fraction = min(1.0, count / max(count, self._unoccluded_pixels(body, view, projection)))
-            if fraction < self.min_visible_fraction:
+            alone = self._unoccluded_mask(body, view, projection)
+            fraction = min(1.0, count / max(count, int(alone.sum())))
+            # the threshold is about what the world hides: pixels only the robot's own links
+            # cover count as seen, since the fit is anchored on the end the camera sees (a
+            # robot cut) and the robot can move its hand, while "not seen" would be told as
+            # "not there" and send it searching elsewhere
+            own_hidden = int((alone & own & ~mask).sum())
+            if min(1.0, (count + own_hidden) / max(count, int(alone.sum()))) < self.min_visible_fraction:
                 continue
             cls = self.world.class_of(name)
             fit = fit_item(points[mask], eye, self.known_sizes.get(cls),
@@ -129,8 +135,8 @@ class Perception:
         shape = (self.height, self.width)
         return np.asarray(depth, float).reshape(shape), np.asarray(segmentation).reshape(shape)
 
-    def _unoccluded_pixels(self, body: int, view, projection) -> int:
-        """Pixels of ``body`` with every other body, the robot included, parked out of sight.
+    def _unoccluded_mask(self, body: int, view, projection) -> np.ndarray:
+        """The pixels of ``body`` with every other body, the robot included, parked out of sight.
 
         The view was computed before, so parking the robot does not move the camera."""
         client = self.world.client
@@ -144,7 +150,7 @@ class Perception:
         finally:
             for b, (position, orientation) in saved.items():
                 p.resetBasePositionAndOrientation(b, position, orientation, physicsClientId=client)
-        return int((segmentation == body).sum())
+        return segmentation == body
 
     def _world_points(self, depth, view, projection) -> np.ndarray:
         """Back-project every pixel through the inverse view-projection matrix."""
