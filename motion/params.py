@@ -33,13 +33,13 @@ and paths (``DATA_DIR``, ``CACHE_DIRECTORY``).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Mapping
 
-import yaml
 
 from core.errors import OptionError, shown
+from core.params import read_overrides, with_overrides
 
 __all__ = ["DEFAULT", "FROM_PARAMS", "MotionParams"]
 
@@ -158,41 +158,14 @@ class MotionParams:
     @classmethod
     def from_mapping(cls, overrides: Mapping[str, Any] | None, *, source: str = "motion params") -> "MotionParams":
         """The defaults with ``overrides`` applied; an unknown name raises ``OptionError`` listing the known ones."""
-        if not overrides:
-            return cls()
-        if not isinstance(overrides, Mapping):
-            raise OptionError(f"{source}: expected a mapping of parameter -> value, got {shown(overrides)}")
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(overrides) - known)
-        if unknown:
-            raise OptionError(f"{source}: unknown motion parameters {unknown}; known: {', '.join(sorted(known))}")
-        default = cls()
-        values = {name: _like(name, getattr(default, name), value, f"{source}: {name}")
-                  for name, value in overrides.items()}
-        return replace(default, **values)
+        return with_overrides(cls, overrides, source=source, what="motion parameters", error=OptionError,
+                              optional=OPTIONAL)
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> "MotionParams":
         """Overrides read from a YAML mapping file."""
-        path = Path(path)
-        try:
-            data = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as error:
-            raise OptionError(f"{path}: cannot read motion parameters: {error}") from None
-        return cls.from_mapping(data or {}, source=str(path))
-
-
-def _like(name: str, default, value, where: str):
-    """``value`` as the kind of ``default`` (an integer stays an integer)."""
-    if value is None and name in OPTIONAL:
-        return None
-    if isinstance(default, int) and not isinstance(default, bool):
-        if not isinstance(value, int) or isinstance(value, bool):
-            raise OptionError(f"{where}: expected an integer, got {shown(value)}")
-        return value
-    if not isinstance(value, (int, float)) or isinstance(value, bool):
-        raise OptionError(f"{where}: expected a number, got {shown(value)}")
-    return float(value)
+        return read_overrides(path, what="motion parameters", error=OptionError,
+                              build=lambda data, source: cls.from_mapping(data, source=source))
 
 
 class _FromParams:

@@ -14,13 +14,13 @@ so a seeded run is the same on an idle and on a busy machine; the wall-clock
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Mapping
 
-import yaml
 
 from core.errors import DomainError, OptionError, TmiParamsError, shown
+from core.params import read_overrides, with_overrides
 from motion import DEFAULT_BASE_MAX_CHECKS, DEFAULT_MAX_CHECKS
 
 __all__ = ["TmiParams", "TmiParamsError"]
@@ -139,46 +139,16 @@ class TmiParams:
     @classmethod
     def from_mapping(cls, overrides: Mapping[str, Any] | None, *, source: str = "tmi params") -> "TmiParams":
         """The defaults with ``overrides`` applied; an unknown name raises ``TmiParamsError``."""
-        if not overrides:
-            return cls()
-        if not isinstance(overrides, Mapping):
-            raise TmiParamsError(f"{source}: expected a mapping of parameter -> value, got {shown(overrides)}")
-        known = {f.name: f for f in fields(cls)}
-        unknown = sorted(set(overrides) - set(known))
-        if unknown:
-            raise TmiParamsError(f"{source}: unknown TMI parameters {unknown}; known: {', '.join(sorted(known))}")
-        default = cls()
-        values = {name: _like(getattr(default, name), value, f"{source}: {name}") for name, value in overrides.items()}
-        return replace(default, **values)
+        return with_overrides(cls, overrides, source=source, what="TMI parameters", error=TmiParamsError)
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> "TmiParams":
         """Overrides read from a YAML mapping file."""
-        path = Path(path)
-        try:
-            data = yaml.safe_load(path.read_text())
-        except (OSError, yaml.YAMLError) as error:
-            raise TmiParamsError(f"{path}: cannot read TMI parameters: {error}") from None
-        return cls.from_mapping(data or {}, source=str(path))
+        return read_overrides(path, what="TMI parameters", error=TmiParamsError,
+                              build=lambda data, source: cls.from_mapping(data, source=source))
 
 
 def _flatten(value) -> list:
     if isinstance(value, (tuple, list)):
         return [v for item in value for v in _flatten(item)]
     return [value]
-
-
-def _like(default, value, where: str):
-    """``value`` in the shape of ``default`` (tuples of tuples stay tuples)."""
-    if isinstance(default, tuple):
-        if not isinstance(value, (list, tuple)):
-            raise TmiParamsError(f"{where}: expected a list like {list(default)!r}, got {shown(value)}")
-        inner = default[0] if default else 0.0
-        return tuple(_like(inner, v, where) for v in value)
-    if isinstance(default, int) and not isinstance(default, bool):
-        if not isinstance(value, int) or isinstance(value, bool):
-            raise TmiParamsError(f"{where}: expected an integer, got {shown(value)}")
-        return value
-    if not isinstance(value, (int, float)) or isinstance(value, bool):
-        raise TmiParamsError(f"{where}: expected a number, got {shown(value)}")
-    return float(value)
