@@ -43,13 +43,12 @@ import argparse
 import json
 import sys
 
-import numpy as np
 
 from evaluation.motion.judge import PathJudge, path_length_rad
 from evaluation.motion.outcomes import Outcome, path_ratio, query_seed, summary
 from evaluation.motion.peer import DEFAULT_PEER_MAX_TIME_S, PEER_NAME, PeerPlanner, peer_status, peer_version
 from evaluation.motion.queries import QUERY_SETS, build_queries
-from evaluation.motion.world import World, display_shelf, front_items, park_in_front
+from evaluation.motion.world import World, display_shelf, front_items, ready_in_front
 from motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker, planner_names
 from motion.arm.planner import COLLISION_MODELS, DEFAULT_COLLISION_MODEL
 
@@ -172,9 +171,7 @@ def main(argv=None) -> int:
     world = World()
     try:
         robot = world.robot
-        park_in_front(world.scene, robot)
-        robot.set_arm_configuration(robot.ready_configuration)
-        ready = np.asarray(robot.ready_configuration, float)
+        ready = ready_in_front(world)
         cross = args.cross if args.cross is not None else len(front_items(world.scene))
         queries, missing = build_queries(world, ready, cross_count=cross)
         queries = {kind: queries[kind] for kind in sets}

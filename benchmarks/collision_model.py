@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from evaluation.motion.world import World, front_items, park_in_front, side_grasp
+from evaluation.motion.world import World, front_items, ready_in_front, side_grasp
 from motion import CollisionChecker, InverseKinematics
 from motion.spheres.checker import SphereChecker
 
@@ -87,8 +87,7 @@ def main(argv=None) -> int:
     world = World()
     try:
         robot = world.robot
-        park_in_front(world.scene, robot)
-        robot.set_arm_configuration(robot.ready_configuration)
+        ready_in_front(world)
         exact = CollisionChecker(robot.client, robot.body, robot.arm_joints, obstacles=list(world.bodies.values()))
         began = time.perf_counter()
         spheres = SphereChecker(exact)

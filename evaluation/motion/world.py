@@ -56,6 +56,15 @@ def park_in_front(scene, robot) -> None:
     robot.set_base_pose(x, y, shelf.pose.yaw + math.pi)
 
 
+def ready_in_front(world) -> np.ndarray:
+    """The benchmark's starting state: ``world``'s robot parked in front of the display, its
+    arm at the ready configuration, which is returned."""
+    robot = world.robot
+    park_in_front(world.scene, robot)
+    robot.set_arm_configuration(robot.ready_configuration)
+    return np.asarray(robot.ready_configuration, float)
+
+
 def side_grasp(scene, item, centre: Pose) -> tuple[Pose, Pose]:
     """(pregrasp, grasp) poses of the grasp centre at ``centre``: gripper z along the shelf's -x, fingers across y."""
     shelf = scene.furniture_by_id(item.placement.on)

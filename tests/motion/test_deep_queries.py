@@ -11,7 +11,7 @@ import pytest
 from evaluation.motion.judge import PathJudge
 from evaluation.motion.outcomes import query_seed
 from evaluation.motion.queries import GoalSolver, Segment, without_bodies, nearest_pair
-from evaluation.motion.world import World, back_items, park_in_front
+from evaluation.motion.world import World, back_items, ready_in_front
 from motion import DEFAULT_MAX_CHECKS, ArmMotionPlanner, CollisionChecker
 from motion.arm.ik import NEAR_RAD
 
@@ -24,10 +24,7 @@ def deep():
     built as ``evaluation.motion.queries.build_queries`` builds them."""
     world = World()
     try:
-        robot = world.robot
-        park_in_front(world.scene, robot)
-        robot.set_arm_configuration(robot.ready_configuration)
-        ready = np.asarray(robot.ready_configuration, float)
+        ready = ready_in_front(world)
         solver, bodies = GoalSolver(world), world.bodies
         everything = tuple(sorted(bodies.values()))
         queries = []
