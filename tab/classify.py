@@ -18,11 +18,12 @@ Nothing of the text reaches Prolog, SQL or a shell from here.
 from __future__ import annotations
 
 import math
+import re
 import unicodedata
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from core.errors import shown
-from tab import wordnet
+from tab import spelling, stages, wordnet
 from core.errors import CommandError
 from tab.lexicon import ClassifierParams, VerbTable, classifier_params, verb_table
 from tab.parse import Parse, VerbPhrase, nouns, of_phrases, parse, particle_indices, verbs
@@ -53,6 +54,7 @@ class Classification:
     reason: str = ""
     mapped_from: str | None = None  # the command's own verb, when WordNet mapped it to ``verb``
     ambiguous_between: tuple[str, ...] = ()  # categories within the margin of the best, when more than one
+    steps: tuple[str, ...] = ()  # the named stages that decided, in order ("table: ...", "desire: ...")
 
     @property
     def classified(self) -> bool:
@@ -122,18 +124,86 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
         return Classification(command, UNCLASSIFIED, None, clues,
                               reason=f"not English: {len(unknown)} of {len(words)} words unknown to the parser's "
                                      f"English dictionary ({', '.join(unknown[:5])})")
-    chosen = _useful_verb(verbs(parsed), carriers(parsed), table, params)
+    parsed, clues, slips = _respelled(parsed, unknown, params)
+    result = _classified(command, parsed, clues, table, params)
+    if slips:
+        steps = (f"spelling: {slips} (one typing slip away: the likeliest word, tab/spelling.py)", *result.steps)
+        result = replace(result, steps=steps, reason="; ".join(steps))
+    return result
+
+
+def _respelled(parsed: Parse, unknown: list[str], params: ClassifierParams) -> tuple[Parse, Clues, str]:
+    """The command parsed again with its unknown words respelled (``tab.spelling``), its clues,
+    and what was respelled ("'brign' as 'bring'"); the parse as it was when nothing is."""
+    fixes = {word: fixed for word in unknown if (fixed := spelling.correction(word))}
+    if fixes:
+        text = parsed.text
+        for word, fixed in fixes.items():
+            text = re.sub(rf"\b{re.escape(word)}\b", fixed, text)
+        again = parse(text)
+        if again.words:
+            return again, clues_of(again, params), ", ".join(f"{w!r} as {f!r}" for w, f in fixes.items())
+    return parsed, clues_of(parsed, params), ""
+
+
+def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, params: ClassifierParams) -> Classification:
+    """The stages on a parsed command (module docstring)."""
+    found, carrying = verbs(parsed), carriers(parsed)
+    chosen = _table_verb(found, carrying, table, params)
+    if chosen is None:
+        staged = stages.desire(parsed, found, carrying, table)
+        if staged is not None:
+            return _staged(command, clues, staged, table)
+        chosen = _mapped_verb(parsed, found, carrying, table, params)
     if isinstance(chosen, str):
-        return Classification(command, UNCLASSIFIED, None, clues, reason=chosen)
-    verb, mapped_from, how = chosen
+        carried = [v.index for v in found if v.lemma in params.carrier_verbs or v.index in carrying]
+        staged = stages.help_frame(parsed, carried, table)
+        if staged is not None:
+            return _staged(command, clues, staged, table)
+        return Classification(command, UNCLASSIFIED, None, clues, reason=f"rejected: {chosen}",
+                              steps=(f"rejected: {chosen}",))
+    verb, mapped_from, steps, phrase = chosen
     scores = similarities(verb, table)
     best = max(scores.values())
     if best <= 0.0:
-        return Classification(command, UNCLASSIFIED, verb, clues, scores, mapped_from=mapped_from,
-                              reason=f"the verb {verb!r} is like no category (all similarities 0)")
+        why = f"rejected: the verb {verb!r} is like no category (all similarities 0)"
+        return Classification(command, UNCLASSIFIED, verb, clues, scores, mapped_from=mapped_from, reason=why,
+                              steps=(*steps, why))
     ranked = sorted(scores, key=lambda c: (-scores[c], list(table.categories).index(c)))
-    return Classification(command, ranked[0], verb, clues, scores, reason=how, mapped_from=mapped_from,
-                          ambiguous_between=close_categories(scores, params.ambiguity_margin))
+    category, ambiguous = ranked[0], close_categories(scores, params.ambiguity_margin)
+    if mapped_from is not None and category in ("pass", "move") and "hypernym" in steps[-1] \
+            and not stages.has_noun(parsed):
+        why = (f"rejected: {mapped_from!r} reaches {verb!r} only through hypernyms, and the command names "
+               f"nothing to {category}")
+        return Classification(command, UNCLASSIFIED, None, clues, scores, mapped_from=mapped_from, reason="; ".join(
+            (*steps, why)), steps=(*steps, why))
+    if mapped_from is not None and category != "support" and (path := stages.path_to_support(parsed, phrase, table)):
+        steps = (*steps, path)
+        return Classification(command, "support", verb, clues, scores, reason="; ".join(steps),
+                              mapped_from=mapped_from, steps=steps)
+    if mapped_from is not None:
+        category, more = stages.after_mapping(parsed, phrase, category, verb, table, scores)
+        steps = (*steps, *more)
+        ambiguous = ambiguous if not more else ()
+    return Classification(command, category, verb, clues, scores, reason="; ".join(steps), mapped_from=mapped_from,
+                          ambiguous_between=ambiguous, steps=tuple(steps))
+
+
+def _staged(command: str, clues: Clues, staged: stages.Staged, table: VerbTable) -> Classification:
+    """A classification a later stage decided; its verb is the table verb WordNet maps the
+    command's verb to when that verb is of the same category ("want" -> need), else the keyword."""
+    verb = table.categories[staged.category]
+    if staged.mapped_from:
+        params = classifier_params()
+        mapping = wordnet.nearest_sense(staged.mapped_from, tuple(sorted(table.senses.items())),
+                                        max_depth=params.wordnet_max_depth, max_synsets=params.wordnet_max_synsets,
+                                        dominant_fraction=stages.sense_params().dominant_fraction)
+        if mapping is not None:
+            scores = similarities(mapping.known, table)
+            if max(scores, key=lambda c: (scores[c], -list(table.categories).index(c))) == staged.category:
+                verb = mapping.known
+    return Classification(command, staged.category, verb, clues, similarities(verb, table),
+                          reason="; ".join(staged.steps), mapped_from=staged.mapped_from, steps=staged.steps)
 
 
 def close_categories(scores: dict[str, float], margin: float) -> tuple[str, ...]:
@@ -155,31 +225,71 @@ def carriers(parsed: Parse) -> set[int]:
     return out
 
 
-def _useful_verb(found: list[VerbPhrase], carrying: set[int], table: VerbTable, params: ClassifierParams):
-    """(table verb, original verb or None, how) for the first useful verb; a reason string if none.
+def _candidates(found: list[VerbPhrase], carrying: set[int], params: ClassifierParams) -> list[VerbPhrase]:
+    """The content verbs: not light, not carrying another verb; a carrier with a particle that
+    WordNet has as one verb ("go down", "get up") is a verb of its own."""
+    out = []
+    for verb in found:
+        if verb.lemma in params.light_verbs and not verb.particle:
+            continue
+        if (verb.lemma in params.carrier_verbs or verb.index in carrying) and not verb.particle:
+            continue
+        out.append(verb)
+    return out
 
-    Pass 1: a verb (phrasal first, then its head) that is in the table. Pass 2: the first
-    verb WordNet maps to a table verb. Carrier verbs (listed, or governing an infinitive)
-    and light verbs are skipped."""
-    content = [v for v in found if v.lemma not in params.light_verbs]
-    candidates = [v for v in content if v.lemma not in params.carrier_verbs and v.index not in carrying]
-    for verb in candidates:
-        for form in (verb.phrasal, verb.lemma):
+
+def _table_verb(found: list[VerbPhrase], carrying: set[int], table: VerbTable, params: ClassifierParams):
+    """Stage "table" (the thesis's): (table verb, None, steps, phrase) for the first content verb
+    in Table 3.1, the phrasal verb first ("sit down" as a unit, then "sit"); else None."""
+    for verb in _candidates(found, carrying, params):
+        for form in (verb.phrasal, verb.lemma, _compound_head(verb.lemma)):
             if form in table.vectors:
-                return form, None, f"the verb {form!r} is in Table 3.1"
-    senses = tuple(sorted(table.senses.items()))
+                head = (f" (the head of the compound {verb.lemma!r})",) if form != verb.lemma and "-" in verb.lemma else ("",)
+                return form, None, (f"table: the verb {form!r} is in Table 3.1{head[0]}",), verb
+    return None
+
+
+def _compound_head(lemma: str) -> str | None:
+    """English compounds are right-headed: "spoon-feed" is a way to feed."""
+    return lemma.rsplit("-", 1)[-1] if "-" in lemma else None
+
+
+def _mapped_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: VerbTable,
+                 params: ClassifierParams):
+    """Stages "phrasal" and "wordnet": the first content verb WordNet maps to a table verb from
+    its dominant senses (a phrasal verb as one WordNet unit first: get_up, lie_down), with the
+    self-motion senses when the verb moves the user's body; a reason string when none does."""
+    sense = stages.sense_params()
+    candidates = _candidates(found, carrying, params)
+    base = tuple(sorted(table.senses.items()))
     for verb in candidates:
+        senses = base + tuple(sorted(sense.self_motion.items())) if stages.motion_allowed(parsed, verb, table) else base
         for form in (verb.phrasal, verb.lemma):
-            if not form:
-                continue
-            mapping = wordnet.nearest_known_verb(form, senses, max_depth=params.wordnet_max_depth,
-                                                 max_synsets=params.wordnet_max_synsets)
+            if not form or (form == verb.lemma and verb.phrasal and wordnet.is_verb(verb.phrasal)):
+                continue  # a phrasal verb WordNet knows is read as one unit, never as its head alone
+            mapping = wordnet.nearest_sense(form, senses, max_depth=params.wordnet_max_depth,
+                                            max_synsets=params.wordnet_max_synsets,
+                                            dominant_fraction=sense.dominant_fraction)
             if mapping is not None:
                 step = "a synonym" if mapping.depth == 0 else f"{mapping.depth} hypernym step(s)"
-                return mapping.known, form, (f"the verb {form!r} is not in Table 3.1; WordNet maps it to "
-                                             f"{mapping.known!r} ({step}, synset {mapping.synset})")
+                unit = [f"phrasal: {form!r} is one WordNet verb ({form.replace(' ', '_')})"] if form == verb.phrasal else []
+                own = ", ".join(sorted(k for k, v in table.senses.items() if v == mapping.known))
+                motion = (f" (self-motion, as {mapping.known!r} ({own}): the user's body moves)"
+                          if mapping.synset in sense.self_motion else "")
+                return mapping.known, form, (*unit, f"wordnet: the verb {form!r} is not in Table 3.1; WordNet maps "
+                                             f"it to {mapping.known!r} ({step}, synset {mapping.synset}){motion}"), verb
+    motion = tuple(sorted(sense.self_motion.items()))
+    for verb in found:  # no content verb: a carrier that is itself a self-motion ("I'd like to go upstairs")
+        if verb in candidates or verb.lemma in params.light_verbs or not stages.motion_allowed(parsed, verb, table):
+            continue
+        mapping = wordnet.nearest_sense(verb.lemma, motion, max_depth=0, max_synsets=params.wordnet_max_synsets,
+                                        dominant_fraction=sense.dominant_fraction)
+        if mapping is not None and mapping.synset in {s for s, _ in _dominant_names(verb.lemma, sense)}:
+            return mapping.known, verb.lemma, (f"wordnet: no other verb; {verb.lemma!r} itself is a self-motion "
+                                               f"({mapping.synset}, its dominant sense), as {mapping.known!r}",), verb
     if not found:
         return "no verb in the command"
+    content = [v for v in found if v.lemma not in params.light_verbs]
     if not content:
         return (f"no usable verb: only {', '.join(repr(v.lemma) for v in found)}, which name no task "
                 f"(light_verbs in tab/data/classifier.yaml)")
@@ -188,7 +298,11 @@ def _useful_verb(found: list[VerbPhrase], carrying: set[int], table: VerbTable, 
                 f"(carrier_verbs in tab/data/classifier.yaml)")
     names = ", ".join(repr(v.phrasal or v.lemma) for v in candidates)
     return (f"no usable verb: {names} not in Table 3.1, and WordNet reaches no sense of a table verb within "
-            f"{params.wordnet_max_depth} hypernym levels")
+            f"{params.wordnet_max_depth} hypernym levels of its dominant senses (far from every table verb)")
+
+
+def _dominant_names(lemma: str, sense: stages.SenseParams) -> list[tuple[str, str]]:
+    return [(s.name(), lemma) for s in wordnet.dominant_senses(lemma, "v", sense.dominant_fraction)]
 
 
 def clues_of(parsed: Parse, params: ClassifierParams | None = None) -> Clues:

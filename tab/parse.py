@@ -209,9 +209,13 @@ def verbs(parsed: Parse) -> list[VerbPhrase]:
     """The verbs in sentence order, each with its particle (a ``K`` link, or a particle word
     right after it that WordNet knows as a phrasal verb with it: "pick up")."""
     particles = classifier_params().particles
-    out = []
+    out: list[VerbPhrase] = []
     for word in parsed.words:
         if word.pos != "verb":
+            continue
+        if word.text.lower() in particles and _particle_of_previous(parsed, word, out):
+            # "go down the stairs", "help me up": the parser may tag the particle a verb
+            # ("down.v": to drink down); it belongs to the verb before it
             continue
         particle = None
         for other in parsed.linked(word.index, "K"):
@@ -223,6 +227,19 @@ def verbs(parsed: Parse) -> list[VerbPhrase]:
                 particle = parsed.words[nxt].text.lower()
         out.append(VerbPhrase(word.index, word.lemma, particle))
     return out
+
+
+def _particle_of_previous(parsed: Parse, word: Word, found: list[VerbPhrase]) -> bool:
+    """True when ``word`` (a particle tagged verb) follows a verb of ``found`` at most one word
+    (its object pronoun: "help me up") away; the pair becomes that verb's phrasal verb when
+    WordNet has it as one unit ("go down" -> go_down)."""
+    if not found or word.index - found[-1].index > 2:
+        return False
+    previous = found[-1]
+    particle = word.text.lower()
+    if previous.particle is None and word.index - previous.index == 1 and wordnet.is_verb(f"{previous.lemma} {particle}"):
+        found[-1] = VerbPhrase(previous.index, previous.lemma, particle)
+    return True
 
 
 def particle_indices(parsed: Parse) -> set[int]:
@@ -276,3 +293,12 @@ def of_phrases(parsed: Parse) -> list[tuple[str, str]]:
                 if other > right and other in heads:
                     out.append((heads[left], heads[other]))
     return out
+
+
+@lru_cache(maxsize=8192)
+def known_to_parser(word: str) -> bool:
+    """Whether the parser's English dictionary has ``word`` (spelled so, in lower case)."""
+    lg = _linkgrammar()
+    dictionary, _, _ = _dictionary()
+    with _lock:
+        return lg.Clinkgrammar.dictionary_lookup_list(dictionary._obj, word.lower()) is not None

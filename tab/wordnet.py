@@ -139,3 +139,90 @@ def nearest_known_verb(verb: str, senses: tuple[tuple[str, str], ...], *, max_de
                     seen.add(parent.name())
                     queue.append((parent, depth + 1))
     return None
+
+
+def _dominant(synsets: list, word: str, fraction: float) -> list:
+    """The senses of ``word`` whose tagged-corpus frequency (SemCor counts of its lemma in the
+    synset) is at least ``fraction`` of its most frequent sense's; all of them, in WordNet's
+    order, when the corpus tagged none (no evidence to set any sense aside: "mug")."""
+    key = word.replace(" ", "_").lower()
+    counts = [sum(lem.count() for lem in s.lemmas() if lem.name().lower() == key) for s in synsets]
+    top = max(counts, default=0)
+    if top == 0:
+        return list(synsets)
+    return [s for s, c in zip(synsets, counts) if c >= fraction * top]
+
+
+@lru_cache(maxsize=4096)
+def nearest_sense(verb: str, senses: tuple[tuple[str, str], ...], *, max_depth: int, max_synsets: int,
+                  dominant_fraction: float) -> VerbMapping | None:
+    """Like ``nearest_known_verb``, with the rejection by sense distance: a synonym (``verb`` a
+    lemma of one of ``senses``) counts in any of its senses, but hypernym steps start only from
+    its dominant senses (``_dominant``), so a rare sense ("turn": "cause to rotate", 8 of 230
+    tagged uses) cannot carry a verb to a table verb its usual meaning is far from."""
+    known = dict(senses)
+    wn = reader()
+    start = wn.synsets(verb.replace(" ", "_"), "v")
+    for synset in start:
+        if synset.name() in known:
+            return VerbMapping(verb, known[synset.name()], 0, synset.name())
+    queue = deque((synset, 0) for synset in _dominant(start, verb, dominant_fraction))
+    seen = {synset.name() for synset, _ in queue}
+    visited = 0
+    while queue and visited < max_synsets:
+        synset, depth = queue.popleft()
+        visited += 1
+        if synset.name() in known:
+            return VerbMapping(verb, known[synset.name()], depth, synset.name())
+        if depth < max_depth:
+            for parent in synset.hypernyms():
+                if parent.name() not in seen:
+                    seen.add(parent.name())
+                    queue.append((parent, depth + 1))
+    return None
+
+
+@lru_cache(maxsize=4096)
+def has_sense_within(verb: str, targets: frozenset[str], *, max_depth: int, dominant_fraction: float) -> str | None:
+    """The first synset of ``targets`` that a dominant sense of ``verb`` is, or reaches within
+    ``max_depth`` hypernym steps (desire.v.01 for "want", "like" through wish.v.02); else None."""
+    wn = reader()
+    start = wn.synsets(verb.replace(" ", "_"), "v")
+    frontier = _dominant(start, verb, dominant_fraction)
+    for _ in range(max_depth + 1):
+        for synset in frontier:
+            if synset.name() in targets:
+                return synset.name()
+        frontier = [parent for synset in frontier for parent in synset.hypernyms()]
+    return None
+
+
+@lru_cache(maxsize=4096)
+def noun_anchors(noun: str, anchors: tuple[tuple[str, str], ...], *, dominant_fraction: float) -> tuple[str, str] | None:
+    """(anchor synset, its label) for the first dominant sense of ``noun`` (most frequent first)
+    whose hypernym closure holds one of ``anchors`` (synset -> label), the most specific anchor
+    of that sense first; None when no dominant sense reaches one. "mug" -> drinking_vessel.n.01,
+    "breakfast" -> nutriment.n.01, "sofa" -> seat.n.03."""
+    wn = reader()
+    table = dict(anchors)
+    synsets = wn.synsets(noun.replace(" ", "_"), "n")
+    for synset in _dominant(synsets, noun, dominant_fraction):
+        # breadth-first up the hypernyms (instance hypernyms too): the nearest anchor wins
+        frontier, seen = [synset], {synset.name()}
+        while frontier:
+            for candidate in frontier:
+                if candidate.name() in table:
+                    return candidate.name(), table[candidate.name()]
+            nxt = []
+            for candidate in frontier:
+                for parent in candidate.hypernyms() + candidate.instance_hypernyms():
+                    if parent.name() not in seen:
+                        seen.add(parent.name())
+                        nxt.append(parent)
+            frontier = nxt
+    return None
+
+
+def dominant_senses(word: str, pos: str, fraction: float) -> list:
+    """The dominant synsets of ``word`` (see ``_dominant``)."""
+    return _dominant(reader().synsets(word.replace(" ", "_"), pos), word, fraction)

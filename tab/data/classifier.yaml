@@ -46,7 +46,7 @@ light_verbs: [be, do, have, seem, become]
 
 # Particles that make a phrasal verb with the verb they follow ("take up", "put down",
 # "pick up"); the phrasal verb is looked up first, then its head verb.
-particles: [up, down, back, over, out, off, away, in, on, around]
+particles: [up, down, back, over, out, "off", away, in, "on", around]  # quoted: YAML reads bare on/off as booleans
 
 # Words that are never clue nouns (pronouns the parser may tag as nouns, fillers).
 not_clues: [me, us, you, him, her, them, it, i, we, my, your, our, his, their, its, mine, yours, please, something, thing, things, one, bit]

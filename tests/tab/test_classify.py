@@ -120,8 +120,10 @@ def test_a_verb_wordnet_cannot_map_is_unclassified_not_guessed():
 
 def test_wordnet_maps_to_the_sense_of_a_table_verb_not_to_its_spelling():
     # "rise": its hypernym travel.v.01 has the lemma "move", but not the sense "cause to move"
-    # (move.v.02) of "move this bed": no guess; "step" reaches walk.v.01, "push" move.v.02 itself
-    assert classify("help me rise from the chair").category == UNCLASSIFIED
+    # (move.v.02) of "move this bed": never move; since the self-motion stage (issue 31) its
+    # sense "rise to one's feet" (change_posture.v.01) makes it the support task it is
+    rise = classify("help me rise from the chair")
+    assert rise.category == "support" and "move.v.02" not in rise.reason and "self-motion" in rise.reason
     step = classify("help me step forward")
     assert (step.category, step.verb) == ("support", "walk") and "walk.v.01" in step.reason
     push = classify("help me push the sofa")

@@ -1,0 +1,59 @@
+# The WordNet senses of the classifier's later stages (tab/stages.py), after the Table 3.1
+# cosine of the thesis (tab/classify.py). Synset names are WordNet 3.0 (Debian wordnet-base).
+# General English, nothing about one scene or one benchmark set.
+
+# Rejection by sense distance: a verb the table lacks reaches a table verb through hypernyms
+# only from its dominant senses, those tagged at least this fraction as often as its most
+# frequent sense (WordNet's SemCor counts). Synonyms (the verb a lemma of a table sense) count
+# in any sense.
+dominant_sense_fraction: 0.2
+
+# Self-motion: the user's own body moves (the support task, section 3.1.2: walk, stand up,
+# sit down, go upstairs). A verb used without an object (or whose object is a place the body
+# moves on: "climb the stairs") that reaches one of these senses is the table verb given.
+self_motion_senses:
+  travel.v.01: walk            # change location: go down, climb, step
+  change_posture.v.01: stand   # get up, lie down, sit up
+  move.v.03: walk              # move so as to change position: get out (of the chair)
+
+# A desire or permission construction around an object ("I'd like a mug", "may I have the
+# soup", "can I get a coffee can", "I'll have the tea"): the speaker is the verb's subject and
+# the verb has a dominant sense that is, or is within desire_max_depth steps below, one of
+# desire_senses; or one of acquire_senses under a modal (may, can, could, will). The speaker
+# asks to be given the object: pass, or feed when the object is food or drink (Table 3.1's
+# need/feed columns).
+desire_senses: [desire.v.01, like.v.05]
+# ... these only under a modal: "I would like the mug", "I'd love a drink", "may I have the
+# soup", "can I get a can" ask; "I like dogs", "I have a cup" state.
+acquire_senses: [like.v.02, like.v.03, love.v.01, love.v.02, get.v.01, have.v.01, receive.v.01, obtain.v.01]
+desire_max_depth: 0
+
+# The speaker, as subject, object or recipient: a closed class of English pronouns.
+speaker_words: [i, we, me, us]
+# Words after "help me" that send the user somewhere (the user's body moves: support).
+path_words: [up, down, into, onto, "off", out, to, from, across, through, upstairs, downstairs, over]
+# Prepositions that give the object a destination ("put the mug on the shelf"): the object is
+# moved to a place, so its own column does not make the command a hand-over.
+destination_words: ["on", "in", onto, into, to, at, inside, under, beside, behind, onto]
+# The preposition of "help me with X": the object X says the category.
+with_words: [with]
+# Modals and auxiliaries that make "I have" / "I get" a request ("may I have", "I'll have").
+request_modals: [may, can, could, will, would, "'ll", "'d", shall, might]
+
+# The object noun's column of Table 3.1 (eq. 3.1's nouns): WordNet synsets whose hyponyms
+# collocate like that noun ("mug" like "cup", "breakfast" like "soup", "chair" like "sit").
+# The nearest anchor above the noun's most frequent sense wins; the column's categories
+# (the table's 1s in that column) are the categories the object allows.
+noun_anchors:
+  cup: [cup.n.01, drinking_vessel.n.01, tableware.n.01]
+  beer: [beer.n.01, beverage.n.01, alcohol.n.01, helping.n.01]
+  tool: [tool.n.01, implement.n.01]
+  bed: [bed.n.01, furniture.n.01]
+  fridge: [refrigerator.n.01, home_appliance.n.01]
+  box: [box.n.01, container.n.01]
+  soup: [soup.n.01, dish.n.02, nutriment.n.01, food.n.01]
+  water: [water.n.06]
+  apple: [apple.n.01, edible_fruit.n.01, produce.n.01, food.n.02]
+  sit: [seat.n.03]
+  stand: [floor.n.01, floor.n.04]
+  walk: [stairs.n.01, stairway.n.01, step.n.04]
