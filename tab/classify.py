@@ -110,7 +110,7 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
     params, table = params or classifier_params(), table or verb_table()
     command = check_command(text, params)
     # the parser's dictionary knows words in lower case or capitalised, not shouted
-    parsed = parse(command.lower() if command.isupper() else command)
+    parsed = parse(_informal_spelled_out(command.lower() if command.isupper() else command, params))
     clues = clues_of(parsed, params)
     words = [w for w in parsed.words if any(c.isalpha() for c in w.text)]
     unknown = [w.text for w in words if not w.known]
@@ -132,6 +132,13 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
     return result
 
 
+def _informal_spelled_out(text: str, params: ClassifierParams) -> str:
+    """ "I wanna get up" -> "I want to get up" (``informal_spellings`` in tab/data/classifier.yaml)."""
+    for informal, words in params.informal_spellings.items():
+        text = re.sub(rf"\b{re.escape(informal)}\b", words, text, flags=re.IGNORECASE)
+    return text
+
+
 def _respelled(parsed: Parse, unknown: list[str], params: ClassifierParams) -> tuple[Parse, Clues, str]:
     """The command parsed again with its unknown words respelled (``tab.spelling``), its clues,
     and what was respelled ("'brign' as 'bring'"); the parse as it was when nothing is."""
@@ -149,11 +156,16 @@ def _respelled(parsed: Parse, unknown: list[str], params: ClassifierParams) -> t
 def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, params: ClassifierParams) -> Classification:
     """The stages on a parsed command (module docstring)."""
     found, carrying = verbs(parsed), carriers(parsed)
+    staged = stages.desire(parsed, found, carrying, table)
+    if staged is not None:
+        return _staged(command, clues, staged, table)
     chosen = _table_verb(found, carrying, table, params)
+    if chosen is not None and (moved := stages.speaker_moved(parsed, chosen[3], chosen[0], table)):
+        verb = chosen[0]
+        steps = (*chosen[2], moved)
+        return Classification(command, "support", verb, clues, similarities(verb, table), reason="; ".join(steps),
+                              steps=steps)
     if chosen is None:
-        staged = stages.desire(parsed, found, carrying, table)
-        if staged is not None:
-            return _staged(command, clues, staged, table)
         chosen = _mapped_verb(parsed, found, carrying, table, params)
     if isinstance(chosen, str):
         carried = [v.index for v in found if v.lemma in params.carrier_verbs or v.index in carrying]
@@ -193,7 +205,12 @@ def _staged(command: str, clues: Clues, staged: stages.Staged, table: VerbTable)
     """A classification a later stage decided; its verb is the table verb WordNet maps the
     command's verb to when that verb is of the same category ("want" -> need), else the keyword."""
     verb = table.categories[staged.category]
-    if staged.mapped_from:
+    if staged.mapped_from in table.vectors:  # a table verb ("I need some water"): kept when its row agrees
+        scores = similarities(staged.mapped_from, table)
+        if max(scores, key=lambda c: (scores[c], -list(table.categories).index(c))) == staged.category:
+            return Classification(command, staged.category, staged.mapped_from, clues, scores,
+                                  reason="; ".join(staged.steps), steps=staged.steps)
+    elif staged.mapped_from:
         params = classifier_params()
         mapping = wordnet.nearest_sense(staged.mapped_from, tuple(sorted(table.senses.items())),
                                         max_depth=params.wordnet_max_depth, max_synsets=params.wordnet_max_synsets,

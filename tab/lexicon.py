@@ -83,6 +83,7 @@ class ClassifierParams:
     object_categories: frozenset[str]
     item_root: str
     furniture_root: str
+    informal_spellings: dict[str, str] = field(default_factory=dict)
 
 
 @lru_cache(maxsize=1)
@@ -105,6 +106,7 @@ def classifier_params() -> ClassifierParams:
             object_categories=frozenset(data["object_categories"]),
             item_root=str(data["item_root"]),
             furniture_root=str(data["furniture_root"]),
+            informal_spellings={str(k).lower(): str(v) for k, v in (data.get("informal_spellings") or {}).items()},
         )
     except (KeyError, TypeError, ValueError) as exc:
         raise LanguageDataError(f"{DATA_DIR / 'classifier.yaml'}: missing or malformed field: {exc}") from exc

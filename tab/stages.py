@@ -216,6 +216,19 @@ def desire(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: Ve
     return None
 
 
+def speaker_moved(parsed: Parse, verb: VerbPhrase, table_verb: str, table: VerbTable) -> str | None:
+    """A verb of the move row whose direct object is the speaker ("take me to the bathroom"):
+    the user's body is what moves, the support task; the step text, else None."""
+    keyword = table.categories.get("move")
+    if keyword is None or table.vectors.get(table_verb) != table.vectors[keyword]:
+        return None
+    speaker = sense_params().speaker
+    for left, label, right in parsed.links:
+        if left == verb.index and label.startswith("O") and parsed.words[right].text.lower() in speaker:
+            return f"object: the speaker is what {verb.lemma!r} moves (the user's body); support"
+    return None
+
+
 def motion_allowed(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> bool:
     """The verb may move the user's body: no object, or an object the support task allows ("the stairs")."""
     obj = object_of(parsed, verb.index)

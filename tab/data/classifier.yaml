@@ -58,3 +58,13 @@ object_categories: [pass, move, feed]
 # The ontology classes under which grounding looks for the command's object and place.
 item_root: Item
 furniture_root: Furniture
+
+# Spoken contractions written as heard, read as their words before parsing (the parser's
+# dictionary has none of them): "I wanna get up", "gimme the mug".
+informal_spellings:
+  wanna: want to
+  gonna: going to
+  gotta: have to
+  gimme: give me
+  lemme: let me
+  gotcha: got you

@@ -21,8 +21,9 @@ self_motion_senses:
 # the verb has a dominant sense that is, or is within desire_max_depth steps below, one of
 # desire_senses; or one of acquire_senses under a modal (may, can, could, will). The speaker
 # asks to be given the object: pass, or feed when the object is food or drink (Table 3.1's
-# need/feed columns).
-desire_senses: [desire.v.01, like.v.05]
+# need/feed columns). The stage comes before the table's: "I need the tea box" asks for a box,
+# though Table 3.1 files "need" under feed ("I need some water": the water's column gives feed).
+desire_senses: [desire.v.01, like.v.05, want.v.02]  # want.v.02: "have need of" ("I need the tea box")
 # ... these only under a modal: "I would like the mug", "I'd love a drink", "may I have the
 # soup", "can I get a can" ask; "I like dogs", "I have a cup" state.
 acquire_senses: [like.v.02, like.v.03, love.v.01, love.v.02, get.v.01, have.v.01, receive.v.01, obtain.v.01]

@@ -133,3 +133,23 @@ def test_long_and_polite_commands_keep_the_verb_of_the_table():
 def test_bad_input_is_still_refused_with_the_same_errors():
     with pytest.raises(CommandError, match="not expected in a spoken sentence"):
         classify("I'd like the mug; DROP TABLE tasks")
+
+
+def test_needing_an_object_asks_for_it_and_food_keeps_the_table_s_feed():
+    box = classify("I need the cookie box")
+    assert box.category == "pass" and box.steps[0].startswith("desire")
+    water = classify("I really need a glass of juice")  # the glass -> "cup": pass; juice is not asked by it
+    assert water.category == "pass"
+    soup = classify("we need some porridge")
+    assert (soup.category, soup.verb, soup.mapped_from) == ("feed", "need", None)  # Table 3.1's own need row
+
+
+def test_a_move_verb_whose_object_is_the_speaker_moves_the_user():
+    result = classify("please take me to the kitchen")
+    assert result.category == "support" and result.steps[-1].startswith("object: the speaker")
+
+
+@pytest.mark.parametrize("command,category", [("gimme the tea box", "pass"), ("I wanna sit down", "support"),
+                                              ("lemme stand up", "support")])
+def test_spoken_contractions_are_read_as_their_words(command, category):
+    assert classify(command).category == category
