@@ -9,6 +9,9 @@ loads the parser's dictionary and WordNet). ``retrieval_ms`` is the Test Action 
 backward retrieval, measured as ``benchmarks/tab_retrieval.py`` measures it
 (``evaluation/tab_retrieval.py``).
 
+The frozen second set (``data/commands_frozen_2026-12-25.yaml``, written blind to the classifier)
+is classified in every run too (``frozen`` in the JSON; never edited after results were seen).
+
     python benchmarks/commands.py            # table, and every miss
     python benchmarks/commands.py --json     # one JSON object
 """
@@ -29,6 +32,9 @@ from tab import CommandError, classify, ground
 
 HERE = Path(__file__).resolve().parent
 COMMANDS = HERE / "data" / "commands.yaml"
+# The second labelled set, written blind to the classifier and to commands.yaml, frozen on its
+# date: reported in every run, never edited after results were seen (issue 31).
+FROZEN = HERE / "data" / "commands_frozen_2026-12-25.yaml"
 REPEATS = 5  # each command is classified this many times for the latency figures
 
 
@@ -61,6 +67,18 @@ def grounded_as(grounding) -> str:
 def p95(values: list[float]) -> float:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, int(round(0.95 * (len(ordered) - 1))))]
+
+
+def by_kind(commands: list[dict], misses: list[tuple]) -> dict[str, float]:
+    """Accuracy per ``kind`` (the phrasing style an entry exercises), where the set gives kinds."""
+    missed = Counter(text for text, *_ in misses)
+    total, right = Counter(), Counter()
+    for command in commands:
+        kind = command.get("kind")
+        if kind:
+            total[kind] += 1
+            right[kind] += 0 if missed[command["text"]] else 1
+    return {k: round(right[k] / n, 4) for k, n in sorted(total.items())}
 
 
 def run(commands: list[dict], kb) -> dict:
@@ -107,6 +125,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--commands", type=Path, default=COMMANDS, help="labelled commands (YAML)")
+    parser.add_argument("--frozen", type=Path, default=FROZEN, help="the frozen second set (YAML), reported too")
     args = parser.parse_args()
     kb = grocery_kb()
     try:
@@ -114,9 +133,14 @@ def main() -> None:
     finally:
         kb.close()
     figures["retrieval_ms"] = retrieval_ms()
+    frozen_commands = load_commands(args.frozen)
+    frozen = run(frozen_commands, None)
+    figures["frozen"] = {"commands": frozen["commands"], "accuracy": frozen["accuracy"],
+                         "per_category": frozen["per_category"], "per_kind": by_kind(frozen_commands, frozen["misses"]),
+                         "file": args.frozen.name}
     if args.json:
         print(json.dumps({k: figures[k] for k in ("accuracy", "per_category", "grounding_accuracy", "classify_ms",
-                                                  "retrieval_ms", "commands", "grounded_commands")}))
+                                                  "retrieval_ms", "commands", "grounded_commands", "frozen")}))
         return
     print(f"{figures['commands']} labelled commands ({args.commands})")
     for category, accuracy in figures["per_category"].items():
@@ -130,6 +154,13 @@ def main() -> None:
         print(f"  miss: {text!r}: expected {expected}, got {got} ({reason})")
     for text, expected, got in figures["grounding_misses"]:
         print(f"  grounding miss: {text!r}: expected {expected}, got {got}")
+    print(f"frozen set ({args.frozen.name}): {frozen['commands']} commands, accuracy {frozen['accuracy']:.3f}")
+    for category, accuracy in frozen["per_category"].items():
+        print(f"  {category:<13} accuracy {accuracy:.3f}")
+    for kind, accuracy in figures["frozen"]["per_kind"].items():
+        print(f"  kind {kind:<18} accuracy {accuracy:.3f}")
+    for text, expected, got, reason in frozen["misses"]:
+        print(f"  frozen miss: {text!r}: expected {expected}, got {got} ({reason})")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,185 @@
+# Frozen labelled spoken commands, written 2026-12-25 blind to the classifier (tab/) and to commands.yaml.
+# Never edit after results have been seen; a new set gets a new file and date.
+# category: pass | move | feed | support | unclassified (the Test Action Bank thesis's four tasks + reject)
+# kind: the phrasing style this entry exercises
+frozen: 2026-12-25
+commands:
+  # --- pass: bring / hand / fetch an object to the user ---
+  - {text: "I'd like a cup of coffee, please.", category: pass, kind: desire}
+  - {text: "Bring me my reading glasses.", category: pass, kind: plain}
+  - {text: "Get me the remote control.", category: pass, kind: plain}
+  - {text: "Hand me that newspaper on the table.", category: pass, kind: plain}
+  - {text: "Pass me the scissors.", category: pass, kind: plain}
+  - {text: "Give me the red pen.", category: pass, kind: plain}
+  - {text: "Go and get my handbag from the hall.", category: pass, kind: plain}
+  - {text: "Bring the post over here, please.", category: pass, kind: plain}
+  - {text: "I want my phone.", category: pass, kind: desire}
+  - {text: "May I have the salt?", category: pass, kind: desire}
+  - {text: "Can I get a blanket? I'm a bit cold.", category: pass, kind: desire}
+  - {text: "I could use a pen right now.", category: pass, kind: desire}
+  - {text: "I need my inhaler, quick.", category: pass, kind: desire}
+  - {text: "I'd love a glass of orange juice.", category: pass, kind: desire}
+  - {text: "Would you mind passing me the tissues?", category: pass, kind: polite}
+  - {text: "Could you please bring me a cushion, if it's no trouble?", category: pass, kind: polite}
+  - {text: "Would it be possible for you to get me my cardigan?", category: pass, kind: polite}
+  - {text: "Could I trouble you for a spare pillow?", category: pass, kind: polite}
+  - {text: "Fetch my slippers from the bedroom.", category: pass, kind: unusual_verb}
+  - {text: "Grab me a towel from the bathroom.", category: pass, kind: unusual_verb}
+  - {text: "Snag me a pack of AA batteries off that shelf, would you.", category: pass, kind: unusual_verb}
+  - {text: "Chuck the keys over, will you?", category: pass, kind: unusual_verb}
+  - {text: "Any chance you could dig out my umbrella for me?", category: pass, kind: unusual_verb}
+  - {text: "Hand over the TV guide.", category: pass, kind: phrasal}
+  - {text: "I dropped my walking stick, can you pick it up and give it back to me?", category: pass, kind: phrasal}
+  - {text: "Water please.", category: pass, kind: fragment}
+  - {text: "My pills, please.", category: pass, kind: fragment}
+  - {text: "the blue mug please", category: pass, kind: fragment}
+  - {text: "A box of tissues over here.", category: pass, kind: fragment}
+  - {text: "brign me the newspapr", category: pass, kind: typo}
+  - {text: "can u get me my charger", category: pass, kind: typo}
+  - {text: "could you pass me teh biscuits", category: pass, kind: typo}
+  - {text: "So I was sitting here and I realised I left my book in the kitchen, on the counter next to the kettle I think, could you go and get it for me?", category: pass, kind: long}
+  - {text: "Hi there, sorry to bother you, I'm looking for a jar of honey but it's right up on the top shelf and I can't reach, could you fetch one down for me?", category: pass, kind: long}
+
+  # --- move: move an object somewhere, or help the user move it ---
+  - {text: "Push the chair against the wall.", category: move, kind: plain}
+  - {text: "Put the box on the top shelf.", category: move, kind: plain}
+  - {text: "Carry this bag upstairs for me.", category: move, kind: plain}
+  - {text: "Take the cup to the kitchen.", category: move, kind: plain}
+  - {text: "Move the table closer to the window.", category: move, kind: plain}
+  - {text: "Help me move the sofa.", category: move, kind: plain}
+  - {text: "Help me carry the shopping in from the car.", category: move, kind: plain}
+  - {text: "Put the milk back in the fridge.", category: move, kind: plain}
+  - {text: "I'd like the plant moved to the windowsill.", category: move, kind: desire}
+  - {text: "I want these boxes stacked in the garage.", category: move, kind: desire}
+  - {text: "Can I get you to move my wheelchair over by the bed?", category: move, kind: desire}
+  - {text: "Would you mind putting the dishes away in the cupboard?", category: move, kind: polite}
+  - {text: "Could you kindly take the rubbish out to the bin?", category: move, kind: polite}
+  - {text: "Would you be able to help me lift this suitcase onto the bed?", category: move, kind: polite}
+  - {text: "Move the ladder out of the way, would you?", category: move, kind: polite}
+  - {text: "Shift the bookcase a bit to the left.", category: move, kind: unusual_verb}
+  - {text: "Lug these shopping bags into the kitchen.", category: move, kind: unusual_verb}
+  - {text: "Haul the bins out to the kerb.", category: move, kind: unusual_verb}
+  - {text: "Can you shove the armchair over by the fireplace?", category: move, kind: unusual_verb}
+  - {text: "Drag the rug back to where it was.", category: move, kind: unusual_verb}
+  - {text: "Slide the coffee table out of the way.", category: move, kind: unusual_verb}
+  - {text: "Put down the laundry basket by the washing machine.", category: move, kind: phrasal}
+  - {text: "Pick up the toys off the floor and put them in the box.", category: move, kind: phrasal}
+  - {text: "Set the vase down on the dining table.", category: move, kind: phrasal}
+  - {text: "Hang my coat up on the hook by the door.", category: move, kind: phrasal}
+  - {text: "Take this parcel down to the front door.", category: move, kind: phrasal}
+  - {text: "The sofa needs to go against the other wall.", category: move, kind: object_cue}
+  - {text: "That heavy box in the hall belongs in the garage.", category: move, kind: object_cue}
+  - {text: "the suitcase, up to the attic", category: move, kind: fragment}
+  - {text: "boxes to the garage please", category: move, kind: fragment}
+  - {text: "this chair, over by the wall", category: move, kind: fragment}
+  - {text: "puhs the trolley to aisle five", category: move, kind: typo}
+  - {text: "put the books bak on the shelf", category: move, kind: typo}
+  - {text: "can you help me moev the bed", category: move, kind: typo}
+  - {text: "Right, so the delivery man left all these parcels in the hallway and I can barely get past, could you carry them through to the spare room and stack them by the wardrobe?", category: move, kind: long}
+
+  # --- feed: help the user eat or drink ---
+  - {text: "Feed me.", category: feed, kind: plain}
+  - {text: "Help me eat my lunch.", category: feed, kind: plain}
+  - {text: "Help me drink my tea.", category: feed, kind: plain}
+  - {text: "Can you feed me some porridge?", category: feed, kind: plain}
+  - {text: "Help me sip my water through the straw.", category: feed, kind: plain}
+  - {text: "Feed me the mashed potatoes, slowly.", category: feed, kind: plain}
+  - {text: "Cut up my food and feed it to me.", category: feed, kind: plain}
+  - {text: "I'd like you to feed me my dinner.", category: feed, kind: desire}
+  - {text: "I want some help eating.", category: feed, kind: desire}
+  - {text: "Can I get some help with my drink?", category: feed, kind: desire}
+  - {text: "I could use some help eating this.", category: feed, kind: desire}
+  - {text: "Would you mind helping me drink this?", category: feed, kind: polite}
+  - {text: "Could you please hold the cup to my lips so I can have a sip?", category: feed, kind: polite}
+  - {text: "Would you be so kind as to help me with my soup?", category: feed, kind: polite}
+  - {text: "Spoon me some of that yoghurt.", category: feed, kind: unusual_verb}
+  - {text: "Tip the glass for me so I can drink.", category: feed, kind: unusual_verb}
+  - {text: "Help me finish off my cereal.", category: feed, kind: phrasal}
+  - {text: "Bring the spoon up to my mouth.", category: feed, kind: phrasal}
+  - {text: "Help me get this smoothie down.", category: feed, kind: phrasal}
+  - {text: "Give me a spoonful of soup.", category: feed, kind: object_cue}
+  - {text: "I'm hungry, help me with my breakfast.", category: feed, kind: object_cue}
+  - {text: "Could you help me with my meal?", category: feed, kind: object_cue}
+  - {text: "I need a hand with my dinner.", category: feed, kind: object_cue}
+  - {text: "Give me a bite of the apple.", category: feed, kind: object_cue}
+  - {text: "Give me a drink of water, I can't lift the glass.", category: feed, kind: object_cue}
+  - {text: "another spoonful please", category: feed, kind: fragment}
+  - {text: "a sip of water", category: feed, kind: fragment}
+  - {text: "breakfast time, help me", category: feed, kind: fragment}
+  - {text: "help me eat my sandwhich", category: feed, kind: typo}
+  - {text: "fed me pls", category: feed, kind: typo}
+  - {text: "i cant hold the spoon can u feed me", category: feed, kind: typo}
+  - {text: "My hands are shaking too much today to hold the fork properly, so would you mind feeding me the rest of the pasta, a little at a time?", category: feed, kind: long}
+  - {text: "I'm not very hungry but the nurse says I have to eat something, so could you help me get a few bites of the toast down?", category: feed, kind: long}
+
+  # --- support: support the user bodily (stand, sit, walk, lie down, stairs, bed/chair) ---
+  - {text: "Help me stand up.", category: support, kind: plain}
+  - {text: "Walk me to the bathroom.", category: support, kind: plain}
+  - {text: "Give me your arm, I want to walk to the kitchen.", category: support, kind: plain}
+  - {text: "Take my arm and help me along the corridor.", category: support, kind: plain}
+  - {text: "Help me sit down.", category: support, kind: phrasal}
+  - {text: "Help me get up.", category: support, kind: phrasal}
+  - {text: "Help me lie down on the sofa.", category: support, kind: phrasal}
+  - {text: "Help me get down the steps to the garden.", category: support, kind: phrasal}
+  - {text: "I want to lie down.", category: support, kind: desire}
+  - {text: "I'd like to sit up in bed.", category: support, kind: desire}
+  - {text: "I'd like to get into bed now.", category: support, kind: desire}
+  - {text: "Can I lean on you while I walk?", category: support, kind: desire}
+  - {text: "I want to get out of the bath.", category: support, kind: desire}
+  - {text: "Would you mind steadying me while I stand?", category: support, kind: polite}
+  - {text: "Could you please help me to my feet?", category: support, kind: polite}
+  - {text: "Would you be so kind as to walk with me to the front door?", category: support, kind: polite}
+  - {text: "Hoist me up, would you?", category: support, kind: unusual_verb}
+  - {text: "Steady me, I'm wobbly.", category: support, kind: unusual_verb}
+  - {text: "Prop me up, I'm slipping down the chair.", category: support, kind: unusual_verb}
+  - {text: "Haul me up off this sofa.", category: support, kind: unusual_verb}
+  - {text: "Lower me into the chair gently.", category: support, kind: unusual_verb}
+  - {text: "Help me get out of bed.", category: support, kind: object_cue}
+  - {text: "Help me out of the chair.", category: support, kind: object_cue}
+  - {text: "I need to go down the stairs.", category: support, kind: object_cue}
+  - {text: "Help me up the stairs.", category: support, kind: object_cue}
+  - {text: "I've fallen, help me up off the floor.", category: support, kind: object_cue}
+  - {text: "the stairs...", category: support, kind: fragment}
+  - {text: "your arm please, I want to stand", category: support, kind: fragment}
+  - {text: "out of this chair", category: support, kind: fragment}
+  - {text: "hlep me stand up", category: support, kind: typo}
+  - {text: "i want to sit donw", category: support, kind: typo}
+  - {text: "can u help me walk to the loo", category: support, kind: typo}
+  - {text: "My legs are really stiff this morning and I've been sitting in this armchair for hours, could you give me a hand getting up and then maybe walk with me round the garden for a bit?", category: support, kind: long}
+  - {text: "I'm going to bed soon, so once I've brushed my teeth could you help me get from the wheelchair onto the bed and lie down?", category: support, kind: long}
+
+  # --- unclassified: none of the four tasks ---
+  - {text: "Turn off the lights.", category: unclassified, kind: distractor}
+  - {text: "What time is it?", category: unclassified, kind: distractor}
+  - {text: "What's the weather like today?", category: unclassified, kind: distractor}
+  - {text: "Tell me a joke.", category: unclassified, kind: distractor}
+  - {text: "Open the window, please.", category: unclassified, kind: distractor}
+  - {text: "Switch the telly on.", category: unclassified, kind: distractor}
+  - {text: "Call my daughter.", category: unclassified, kind: distractor}
+  - {text: "Set an alarm for seven.", category: unclassified, kind: distractor}
+  - {text: "Play some music.", category: unclassified, kind: distractor}
+  - {text: "Vacuum the living room.", category: unclassified, kind: distractor}
+  - {text: "Wash the dishes.", category: unclassified, kind: distractor}
+  - {text: "Water the plants.", category: unclassified, kind: distractor}
+  - {text: "Where did I leave my glasses?", category: unclassified, kind: distractor}
+  - {text: "Is it going to rain tomorrow?", category: unclassified, kind: distractor}
+  - {text: "I had a chair just like that when I was little.", category: unclassified, kind: distractor}
+  - {text: "My grandson is coming up the stairs later.", category: unclassified, kind: distractor}
+  - {text: "What's for breakfast tomorrow?", category: unclassified, kind: distractor}
+  - {text: "How much is this jacket?", category: unclassified, kind: distractor}
+  - {text: "Which aisle is the bread in?", category: unclassified, kind: distractor}
+  - {text: "purple elephant sandwich seventeen", category: unclassified, kind: distractor}
+  - {text: "How are you today?", category: unclassified, kind: plain}
+  - {text: "Good morning!", category: unclassified, kind: plain}
+  - {text: "Thank you, that's all for now.", category: unclassified, kind: polite}
+  - {text: "Could you remind me to ring the doctor at three?", category: unclassified, kind: polite}
+  - {text: "Would you mind locking the front door?", category: unclassified, kind: polite}
+  - {text: "Never mind.", category: unclassified, kind: fragment}
+  - {text: "Hmm, um, hang on.", category: unclassified, kind: fragment}
+  - {text: "teh wifi isnt working again", category: unclassified, kind: typo}
+  - {text: "whats the capital of france", category: unclassified, kind: typo}
+  - {text: "So my sister rang this morning and she was telling me all about her holiday in Spain, the hotel was lovely apparently but the food was awful, anyway, what do you think I should get her for her birthday?", category: unclassified, kind: long}
+  - {text: "Hola, ¿cómo estás?", category: unclassified, kind: non_english}
+  - {text: "Bring mir bitte ein Glas Wasser.", category: unclassified, kind: non_english}
+  - {text: "Aide-moi à me lever, s'il te plaît.", category: unclassified, kind: non_english}
+  - {text: "今日は何曜日ですか", category: unclassified, kind: non_english}
