@@ -75,6 +75,7 @@ class CommandResult:
     goal: str | None = None
     responses: list[UserResponse] = field(default_factory=list)
     report: "ExecutionReport | None" = None
+    questions: int = 0  # questions the robot asked back (tab.dialogue)
 
     @property
     def success(self) -> bool:
@@ -116,12 +117,67 @@ class _CommandRun:
         self.record("grounded", candidates=[c.instance for c in grounding.candidates], classes=classes,
                     target=grounding.place, reason=grounding.reason)
         if not classes:
-            return self.unresolved(f"nothing in the store is meant: {grounding.reason}")
+            return self.unresolved(f"nothing in the store is meant: {grounding.reason}{self.nearest(grounding)}")
         if grounding.place is None:
             return self.unresolved(grounding.place_why)
         if len(classes) == 1:
             return self.deliver_class(classes[0], grounding.place)
+        if callable(getattr(self.user, "answer", None)):
+            return self.ask_back(classes, grounding.place)
         return self.ask_user(classes, grounding.place, list(retrieval.test_actions))
+
+    # -- asking back (tab.dialogue) ------------------------------------------------------
+    def say(self, text: str) -> None:
+        """A sentence the robot says (spoken by the page's speech path, printed by the CLI)."""
+        self.record("say", text=text)
+
+    def nearest(self, grounding: Any) -> str:
+        """What the store has of the nearest kind to an unknown noun, said and returned as a clause."""
+        from tab.dialogue import nearest_kinds
+        from tab.ground import words_of
+
+        if not grounding.unknown_nouns:
+            return ""
+        kb = self.engine.kb
+        labels = {kb.class_of(i): words_of(kb.class_of(i)) for i in kb.individuals("Item")}
+        noun = grounding.unknown_nouns[0]
+        kinds = nearest_kinds(noun, labels)
+        if not kinds:
+            return ""
+        listed = _listed([f"the {labels[c]}" for c in kinds])
+        self.say(f"There is no {noun} here. Of the nearest kind the store has {listed}.")
+        return f"; of the nearest kind the store has {', '.join(kinds)}"
+
+    def ask_back(self, classes: list[str], target: str) -> CommandResult:
+        """Ask which class is meant; re-ask an answer that fits none at most ``max_reasks`` times."""
+        from tab.dialogue import Option, dialogue_params, question, resolve
+
+        options = [Option(cls, _words(cls), self.colour_of(cls, target)) for cls in classes]
+        asked, why = question(options), ""
+        for attempt in range(1 + dialogue_params().max_reasks):
+            self.result.questions += 1
+            self.record("question", text=asked, options=[o.cls for o in options], attempt=attempt + 1)
+            self.say(asked)
+            answer = self.user.answer(asked, options)
+            index, why = resolve(answer, options)
+            self.record("answer", text=answer if isinstance(answer, str) else shown(answer),
+                        chosen=options[index].cls if index is not None else None, reason=why)
+            if index is not None:
+                return self.deliver_class(options[index].cls, target)
+            asked = f"Sorry, {why}. {question(options)}"
+        return self.unresolved(f"no answer fit the question after {self.result.questions} questions "
+                               f"({', '.join(classes)}): {why}")
+
+    def colour_of(self, cls: str, target: str) -> str | None:
+        """The colour name of the instance of ``cls`` an order would take, where the scene gives one."""
+        from tab.dialogue import colour_name
+
+        try:
+            item = self.engine.manager.free_instance(cls, target)
+        except KnowplanError:
+            return None
+        rgb = next((getattr(i, "colour", None) for i in self.engine.scene.items if i.id == item), None)
+        return colour_name(rgb)
 
     # -- the outcomes -------------------------------------------------------------------
     def unresolved(self, reason: str) -> CommandResult:
@@ -220,6 +276,16 @@ def run_command(engine: "Engine", text: str, *, user: SimulatedUser | None = Non
     engine.finish_run(result.status, result.reason)
     result.report = engine.report
     return result
+
+
+def _words(cls: str) -> str:
+    from tab.ground import words_of
+
+    return words_of(cls)
+
+
+def _listed(names: list[str]) -> str:
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
 
 
 def _key(name: str) -> str:

@@ -19,6 +19,13 @@ def add_say_parser(commands: Any, add_run_options: Callable, engine_of: Callable
     say.add_argument("--wants", help="a simulated user who wants this item class or instance answers the robot's "
                                      "test actions when the command is ambiguous")
     say.add_argument("--user-seed", default="0", help="seed of the simulated user's answers")
+    say.add_argument("--answer", action="append", default=[], metavar="TEXT",
+                     help="the answer to the robot's question when it asks back (repeat for a re-ask)")
+    say.add_argument("--answer-style", choices=("name", "ordinal", "colour", "mixed"), default="name",
+                     help="how the --wants user names what it wants when asked (default: name)")
+    say.add_argument("--test-actions", action="store_true",
+                     help="with --wants: resolve an ambiguous command by test actions shown to the user "
+                          "(the thesis's chapter 5) instead of asking back")
     say.add_argument("--db", help="the Test Action Bank database, a file or SQLAlchemy URL (default: as `knowplan tab`)")
     add_run_options(say)
     say.set_defaults(handler=lambda arguments: _run_say(arguments, engine_of))
@@ -30,9 +37,19 @@ def _run_say(arguments, engine_of: Callable) -> int:
     from knowplan.tab_database import open_default_bank
     from tab.simulated_user import SimulatedUser
 
+    from tab.dialogue import GivenAnswers, ScriptedUser
+
     bank = open_default_bank(arguments.db)
-    user = SimulatedUser(arguments.wants, seed=seed_argument(arguments.user_seed, "--user-seed")) if arguments.wants else None
+    seed = seed_argument(arguments.user_seed, "--user-seed")
+    user = None
     with engine_of(arguments, arguments.scene) as engine:
+        if arguments.answer:
+            user = GivenAnswers(arguments.answer)
+        elif arguments.wants and arguments.test_actions:
+            user = SimulatedUser(arguments.wants, seed=seed)
+        elif arguments.wants:
+            user = ScriptedUser(arguments.wants, seed=seed, style=arguments.answer_style,
+                                classes_of=engine.kb.ontology.ancestors)
         # the steps print as they happen, between the engine's progress lines of the actions
         result = engine.command(arguments.text, user=user, bank=bank,
                                 on_step=lambda step: print(describe_step(step), flush=True))
@@ -60,6 +77,12 @@ def describe_step(step: dict[str, Any]) -> str:
         return f"test action: {step['action']} {step['candidate']}: {step['status']}" + (f" ({step['reason']})" if step.get("reason") else "")
     if kind == "response":
         return f"user:        {step['candidate']}: {step['said']}"
+    if kind == "question":
+        return f"question:    {step['text']}"
+    if kind == "answer":
+        return f"answer:      {step['text']!r} -> {step.get('chosen') or 'fits none'} ({step['reason']})"
+    if kind == "say":
+        return f"says:        {step['text']}"
     if kind == "goal":
         return f"goal:        {step['goal']}: {step['status']}" + (f" ({step['reason']})" if step.get("reason") else "")
     return f"unresolved:  {step.get('reason', '')}"
