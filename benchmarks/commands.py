@@ -9,6 +9,10 @@ loads the parser's dictionary and WordNet). ``retrieval_ms`` is the Test Action 
 backward retrieval, measured as ``benchmarks/tab_retrieval.py`` measures it
 (``evaluation/tab_retrieval.py``).
 
+``dialogue``: on the ambiguous commands, a seeded scripted user who wants each class offered
+answers the robot's question (by name, ordinal, colour, mixed): the share resolved to the
+class wanted and the mean number of questions.
+
 The frozen second set (``data/commands_frozen_2026-12-25.yaml``, written blind to the classifier)
 is classified in every run too (``frozen`` in the JSON; never edited after results were seen).
 
@@ -121,15 +125,52 @@ def run(commands: list[dict], kb) -> dict:
     }
 
 
+def dialogue(commands: list[dict], kb, scene) -> dict:
+    """The ask-back dialogue on the ambiguous commands (``grounded: ambiguous``): for each, a
+    scripted user wanting each class offered in turn, answering in each style (name, ordinal,
+    colour, mixed; seeded), is asked until an answer resolves or the re-asks run out. Resolved:
+    the class chosen is the one wanted. Read on the KB (grounding, question, answer): the
+    delivery itself is the engine's (tests/e2e/test_command_dialogue.py)."""
+    from tab.dialogue import Option, ScriptedUser, colour_name, dialogue_params, question, resolve
+    from tab.ground import words_of
+
+    colours = {item.id: item.colour for item in scene.items}
+    runs = resolved = asked = 0
+    for command in commands:
+        if command.get("grounded") != "ambiguous":
+            continue
+        grounding = ground(classify(command["text"]), kb)
+        classes = list(dict.fromkeys(kb.class_of(c.instance) for c in grounding.candidates))
+        first = {cls: sorted(kb.individuals(cls=cls))[0] for cls in classes}
+        options = [Option(cls, words_of(cls), colour_name(colours.get(first[cls]))) for cls in classes]
+        for wanted in classes:
+            for seed, style in enumerate(ScriptedUser.STYLES):
+                user = ScriptedUser(wanted, seed=seed, style=style)
+                chosen, text = None, question(options)
+                for _ in range(1 + dialogue_params().max_reasks):
+                    asked += 1
+                    chosen, why = resolve(user.answer(text, options), options)
+                    if chosen is not None:
+                        break
+                    text = f"Sorry, {why}. {question(options)}"
+                runs += 1
+                resolved += chosen is not None and options[chosen].cls == wanted
+    return {"resolved": round(resolved / runs, 4) if runs else None,
+            "questions_mean": round(asked / runs, 3) if runs else None, "dialogues": runs}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--commands", type=Path, default=COMMANDS, help="labelled commands (YAML)")
     parser.add_argument("--frozen", type=Path, default=FROZEN, help="the frozen second set (YAML), reported too")
     args = parser.parse_args()
+    from sim import load_scene
+
     kb = grocery_kb()
     try:
         figures = run(load_commands(args.commands), kb)
+        figures["dialogue"] = dialogue(load_commands(args.commands), kb, load_scene("grocery"))
     finally:
         kb.close()
     figures["retrieval_ms"] = retrieval_ms()
@@ -140,7 +181,7 @@ def main() -> None:
                          "file": args.frozen.name}
     if args.json:
         print(json.dumps({k: figures[k] for k in ("accuracy", "per_category", "grounding_accuracy", "classify_ms",
-                                                  "retrieval_ms", "commands", "grounded_commands", "frozen")}))
+                                                  "retrieval_ms", "commands", "grounded_commands", "frozen", "dialogue")}))
         return
     print(f"{figures['commands']} labelled commands ({args.commands})")
     for category, accuracy in figures["per_category"].items():
@@ -154,6 +195,9 @@ def main() -> None:
         print(f"  miss: {text!r}: expected {expected}, got {got} ({reason})")
     for text, expected, got in figures["grounding_misses"]:
         print(f"  grounding miss: {text!r}: expected {expected}, got {got}")
+    talk = figures["dialogue"]
+    print(f"dialogue: {talk['dialogues']} ambiguous dialogues with a scripted user, resolved {talk['resolved']}, "
+          f"questions mean {talk['questions_mean']}  (targets >= 0.95, <= 1.5)")
     print(f"frozen set ({args.frozen.name}): {frozen['commands']} commands, accuracy {frozen['accuracy']:.3f}")
     for category, accuracy in frozen["per_category"].items():
         print(f"  {category:<13} accuracy {accuracy:.3f}")
