@@ -9,6 +9,8 @@
     GET    /speech/{action} the WAV of an announced action's sentence (its number or its text)
     GET    /snapshots/{action}/{view}  the PNG of the robot camera or the overview after an action
     GET    /events          Server-Sent Events: one per published change
+    POST   /command         the command box: classify, retrieve, ground; order or ask back (command_box.py)
+    POST   /command/answer  the answer to the robot's question
 
 Handlers never wait on planning: the Engine runs in a child process (``knowplan.web.child``);
 they read the store (SQLite) and the board the worker publishes. Safety: no CORS middleware (a page of another origin cannot read the API, nor
@@ -35,6 +37,7 @@ from knowplan.web.events import Board, event_stream
 from knowplan.web.speech import Speech, SpeechError
 from knowplan.web.store import OrderStore
 from knowplan.web.child import WorkerProcess
+from knowplan.web.command_box import add_command_routes
 
 STATIC = Path(__file__).parent / "static"
 LOOPBACK_NAMES = ["127.0.0.1", "localhost", "[::1]", "::1"]
@@ -94,6 +97,7 @@ def create_app(config: ServeConfig) -> FastAPI:
     _add_guards(app, config, services.board)
     _add_order_routes(app, services)
     _add_view_routes(app, services)
+    add_command_routes(app, services)
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
     return app
 
