@@ -39,6 +39,7 @@ class ServeConfig:
     speech_wait_s: float = 2.0  # how long the robot waits for the page to fetch a sentence
     images: bool = True  # the robot camera's image and an overview snapshot after each action
     hand_over: bool = False  # a customer takes each served item from the home place (it leaves world and KB)
+    restock: bool = False  # idle between orders, the robot restocks its displays (worker.py, issue 31)
 
 
 def is_loopback(host: str) -> bool:
@@ -54,7 +55,7 @@ def is_loopback(host: str) -> bool:
 def check_serve_options(*, scene: Any = "grocery", host: Any = DEFAULT_HOST, port: Any = DEFAULT_PORT,
                         seed: Any = 0, token: Any = None, data_dir: Any = DEFAULT_DATA_DIR,
                         mute: Any = False, speech_wait_s: Any = 2.0, images: Any = True,
-                        hand_over: Any = False) -> ServeConfig:
+                        hand_over: Any = False, restock: Any = False) -> ServeConfig:
     """A ``ServeConfig``, or ``OptionError`` naming the option, its value and what was expected.
 
     A host other than loopback without a token is refused: the server does not start.
@@ -74,11 +75,11 @@ def check_serve_options(*, scene: Any = "grocery", host: Any = DEFAULT_HOST, por
     data_path = Path(data_dir)
     if data_path.exists() and not data_path.is_dir():
         raise OptionError(f"--data {data_path}: exists and is not a folder")
-    for option, value in (("--mute", mute), ("images", images), ("--hand-over", hand_over)):
+    for option, value in (("--mute", mute), ("images", images), ("--hand-over", hand_over), ("--restock", restock)):
         if not isinstance(value, bool):
             raise OptionError(f"{option}: expected a boolean, got {shown(value)}")
     if isinstance(speech_wait_s, bool) or not isinstance(speech_wait_s, numbers.Real) or not 0 <= speech_wait_s <= 60:
         raise OptionError(f"speech_wait_s: expected seconds in 0..60, got {shown(speech_wait_s)}")
     return ServeConfig(scene=scene, host=host, port=int(port), seed=check_seed(seed, "--seed"), token=token,
                        data_dir=data_path, mute=mute, speech_wait_s=float(speech_wait_s), images=images,
-                       hand_over=hand_over)
+                       hand_over=hand_over, restock=restock)

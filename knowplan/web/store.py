@@ -128,14 +128,17 @@ class OrderStore:
                 ("cancelled", now, order_id, *QUEUED))
             return cursor.rowcount == 1, self._get(order_id)
 
-    def claim_next(self) -> dict[str, Any] | None:
+    def claim_next(self, above: int | None = None) -> dict[str, Any] | None:
         """The next queued order (priority, then arrival), marked ``running``; None if none.
+        With ``above``, only an order of a strictly higher priority (one that preempts).
 
         One write transaction picks and marks it, so a DELETE cannot cancel it half-way and
         an order stored meanwhile (by the web process) is either seen or created later."""
         with self._write() as now:
+            floor = -1 if above is None else above
             row = self._db.execute(
-                f"{_SELECT} WHERE status IN (?, ?) ORDER BY priority DESC, id LIMIT 1", QUEUED).fetchone()
+                f"{_SELECT} WHERE status IN (?, ?) AND priority > ? ORDER BY priority DESC, id LIMIT 1",
+                (*QUEUED, floor)).fetchone()
             if row is None:
                 return None
             cursor = self._db.execute(
@@ -146,6 +149,11 @@ class OrderStore:
     def note_goal(self, order_id: int, goal: str, item: str) -> None:
         with self._write():
             self._db.execute("UPDATE orders SET goal = ?, item = ? WHERE id = ?", (goal, item, order_id))
+
+    def note_cause(self, order_id: int, cause: str) -> None:
+        """What happens to a running order (e.g. preempted by another), shown in its row."""
+        with self._write():
+            self._db.execute("UPDATE orders SET cause = ? WHERE id = ? AND status = ?", (cause, order_id, "running"))
 
     def finish(self, order_id: int, status: str, cause: str = "") -> None:
         """A running order ends: ``served``, ``failed`` (with its cause) or ``interrupted``."""

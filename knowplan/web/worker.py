@@ -6,9 +6,12 @@ slow answer. The loop talks to the web process only through the ``board`` it is 
 (a ``ChildBoard``: every publish, sentence and "fetched?" goes over multiprocessing
 queues) and the SQLite store (its own connection).
 
-It builds the Engine, publishes the catalogue, then serves the order queue of the store
-one order at a time, highest priority first (FIFO among equals): an order is posted to
-the Engine only at its turn (``engine.order(cls)`` for a class, ``engine.post_goal("(on
+It builds the Engine, publishes the catalogue, then serves the order queue of the store,
+highest priority first (FIFO among equals). An order of a higher priority than the running
+goal is posted at the next action boundary, and the Task Manager preempts the running goal
+for it (it resumes after, replanned), as ``Engine.run`` does; idle between orders, the robot
+restocks its displays (the replenishment rule; events ``restock``, ``restocked``, ``preempted``).
+An order is posted to the Engine only at its turn (``engine.order(cls)`` for a class, ``engine.post_goal("(on
 ITEM HOME)")`` for an instance), so cancelling a waiting order never has to reach into
 the Task Manager's queue. Before each action it synthesises the action's sentence and
 announces it (event ``speak``), and when a page listens it waits until the page fetched
@@ -57,6 +60,9 @@ class Worker:
         self._parent = os.getppid()  # an orphan (the web process was killed) claims nothing more
         self._count = 0  # actions announced since the server started
         self._order: dict[str, Any] | None = None
+        self._running: dict[int, tuple[dict[str, Any], Any]] = {}  # goal seq -> (order, goal) of this run
+        self._restocks = 0
+        self._notes: dict[int, str] = {}  # order id -> what happened to it while it ran ("preempted by ...")
         self._failures: list[dict[str, Any]] = []
         self.engine = None
 
@@ -82,14 +88,17 @@ class Worker:
             while not self._stopping():
                 order = self.store.claim_next()
                 if order is None:
-                    self._wake.wait(IDLE_POLL_S)
-                    self._wake.clear()
+                    if not self._restock(engine):
+                        self._wake.wait(IDLE_POLL_S)
+                        self._wake.clear()
                     continue
                 try:
                     self._serve(engine, order)
-                except Exception as error:  # a bug must not stop the queue: the order fails, named
+                except Exception as error:  # a bug must not stop the queue: the orders fail, named
                     traceback.print_exc()
-                    self.store.finish(order["id"], "failed", f"internal error: {type(error).__name__}: {error}")
+                    for running, _ in [(order, None), *self._running.values()]:
+                        self.store.finish(running["id"], "failed", f"internal error: {type(error).__name__}: {error}")
+                    self._running = {}
         except _Stopping:
             pass
         finally:
@@ -97,6 +106,37 @@ class Worker:
             engine.close()
 
     def _serve(self, engine, order: dict[str, Any]) -> None:
+        """Serve ``order``, and every order of a higher priority that arrives while it runs: each
+        is posted to the Engine at an action boundary (``_before_action``) and its Task Manager
+        preempts the running goal, as ``Engine.run`` does for posted goals."""
+        self._running = {}
+        if not self._start(engine, order):
+            return
+        engine.report_path = self.reports_dir / f"{order['id']:06d}_{order['attempts']}.jsonl"
+        self._run_engine(engine)
+
+    def _run_engine(self, engine) -> None:
+        try:
+            engine.run(until_idle=False)
+        except _Stopping:
+            for running, _ in self._running.values():
+                self._finish(running, "interrupted", "the server stopped while this order ran; re-queued")
+            self._running = {}
+            raise
+        except Exception as error:  # the run ended on an error: its orders failed with it
+            self._forget_running(engine)
+            detail = f"{type(error).__name__}: {error}"
+            if not isinstance(error, KnowplanError):
+                traceback.print_exc()
+                detail = f"internal error: {detail}"
+            for running, _ in self._running.values():
+                self._finish(running, "failed", detail)
+            self._running = {}
+            return
+        self._settle(engine)
+
+    def _start(self, engine, order: dict[str, Any]) -> bool:
+        """Post ``order``'s goal to the Engine; False (the order failed, named) when it cannot be."""
         self._order = order
         self.board.publish("order", {"id": order["id"], "status": "running"}, status="working", order=order,
                            plan=[], speaking=None)
@@ -104,30 +144,66 @@ class Worker:
             goal = self._post(engine, order)
         except KnowplanError as error:  # e.g. no instance of the class left: fails at once, honestly
             self._finish(order, "failed", f"{type(error).__name__}: {error}")
-            return
+            return False
         self.store.note_goal(order["id"], goal.formula, goal.item or order["target"])
-        engine.report_path = self.reports_dir / f"{order['id']:06d}_{order['attempts']}.jsonl"
-        try:
-            engine.run(until_idle=False)
-        except _Stopping:
-            self._finish(order, "interrupted", "the server stopped while this order ran; re-queued")
-            raise
-        except Exception as error:  # the run ended on an error: the order failed with it
-            self._forget_running(engine)
-            detail = f"{type(error).__name__}: {error}"
-            if not isinstance(error, KnowplanError):
-                traceback.print_exc()
-                detail = f"internal error: {detail}"
-            self._finish(order, "failed", detail)
+        self._running[goal.seq] = (order, goal)
+        return True
+
+    def _settle(self, engine) -> None:
+        """Each order of the run finishes with its goal's report (in the order they finished)."""
+        reports = {r.goal.seq: r for r in engine.manager.reports}
+        for seq, (order, goal) in sorted(self._running.items(),
+                                         key=lambda kv: engine.manager.reports.index(reports[kv[0]])
+                                         if kv[0] in reports else len(reports)):
+            report = reports.get(seq)
+            if report is not None and report.success:
+                self._finish(order, "served", self._notes.pop(order["id"], ""))
+                if self.config.hand_over:
+                    self._hand_over(engine, goal.item or order["target"])
+            else:
+                why = (report.reason or report.status.name) if report is not None else "the goal did not finish"
+                self._finish(order, "failed", f"{report.status.name if report else 'UNFINISHED'}: {why}")
+        self._running = {}
+
+    def _restock(self, engine) -> bool:
+        """Idle between orders: restock the displays (the Task Manager's replenishment rule);
+        an order that arrives meanwhile preempts it at the next action boundary. False when
+        nothing is due."""
+        if not self.config.restock:
+            return False
+        posted = engine.manager.check_replenishment()
+        if not posted:
+            return False
+        self._restocks += 1
+        goals = [g.formula for g in posted]
+        self.board.publish("restock", {"goals": goals}, status="restocking", restocking=goals, order=None)
+        self._running = {}
+        engine.report_path = self.reports_dir / f"restock_{self._restocks:06d}.jsonl"
+        self._run_engine(engine)
+        done = [{"goal": r.goal.formula, "status": r.status.name} for r in engine.manager.reports
+                if r.goal.formula in goals]
+        self.board.publish("restocked", {"goals": done}, status="idle", restocking=[], restocked=done[-20:],
+                           catalogue=catalogue(engine.kb), graph=graph_view(engine.kb))
+        return True
+
+    def _preempt_by_waiting(self) -> None:
+        """At an action boundary: a waiting order of a higher priority than the running goal is
+        posted now; the Task Manager switches to it after this action (and resumes the other)."""
+        current = self.engine.manager.current
+        if current is None:
             return
-        report = next((r for r in reversed(engine.manager.reports) if r.goal.seq == goal.seq), None)
-        if report is not None and report.success:
-            self._finish(order, "served", "")
-            if self.config.hand_over:
-                self._hand_over(engine, goal.item or order["target"])
-        else:
-            why = (report.reason or report.status.name) if report is not None else "the goal did not finish"
-            self._finish(order, "failed", f"{report.status.name if report else 'UNFINISHED'}: {why}")
+        newer = self.store.claim_next(above=current.goal.priority)
+        if newer is None:
+            return
+        running = next((order for seq, (order, _) in self._running.items() if seq == current.goal.seq), None)
+        what = f"order #{running['id']}" if running else f"restocking ({current.goal.formula})"
+        if running:
+            note = f"preempted by order #{newer['id']} (priority {newer['priority']})"
+            self._notes[running["id"]] = note
+            self.store.note_cause(running["id"], note)
+        self.board.publish("preempted", {"running": what, "by": newer["id"], "priority": newer["priority"]},
+                           preempted={"running": what, "by": newer["id"]})
+        self._start(self.engine, newer)
 
     def _hand_over(self, engine, item: str) -> None:
         """The customer takes the served item: it leaves the world and the KB, so the
@@ -163,6 +239,7 @@ class Worker:
         """Speak, then act: the sentence is synthesised and announced before the action runs."""
         if self._stopping():
             raise _Stopping()
+        self._preempt_by_waiting()
         self._count += 1
         key = str(self._count)
         audio = None

@@ -165,6 +165,16 @@ async function speak(event) {
 let refreshing = null;
 let again = false;
 
+// restocking the displays when idle, and the last preemption of a running goal (worker.py)
+function renderUpkeep(state) {
+  const restocking = state.restocking || [];
+  $("#restocking").textContent = restocking.length ? `restocking: ${restocking.join(", ")}` : "";
+  const done = state.restocked || [];
+  $("#restocked").replaceChildren(...done.map((r) => element("li", `${r.goal}: ${r.status}`)));
+  const p = state.preempted;
+  $("#preempted").textContent = p ? `${p.running} was preempted by order #${p.by}` : "";
+}
+
 async function refresh() {
   if (refreshing) { again = true; return refreshing; }
   refreshing = (async () => {
@@ -181,6 +191,7 @@ async function refresh() {
       renderPlan(state);
       renderGraph(state.graph);
       renderImages(state.last_action);
+      renderUpkeep(state);
       document.body.dataset.version = state.version;
     } while (again);
   })().finally(() => { refreshing = null; });
