@@ -132,3 +132,20 @@ def shown(value: object, limit: int = MESSAGE_VALUE_CHARS) -> str:
         text = f"<{type(value).__name__}>"
     text = text.encode("utf-8", "backslashreplace").decode("utf-8")  # lone surrogates print
     return text if len(text) <= limit else f"{text[:limit - 15]}... ({len(text)} chars)"
+
+
+# ---- point-cloud perception and learning from demonstrations (perception/, learn/)
+class PerceptionError(KnowplanError, ValueError):
+    """A point cloud the pipeline cannot use: empty, all support plane, no object in it."""
+
+
+class DemonstrationError(KnowplanError, ValueError):
+    """A demonstration that shows no single change: nothing moved, or unrelated things did."""
+
+
+class RuleFileError(KnowplanError, ValueError):
+    """A learned-task file that cannot be read: missing, not JSON, or a field of the wrong kind."""
+
+
+class TaskGroundingError(Unsolvable):
+    """A learned task whose roles no objects of the scene can fill; names the missing feature."""

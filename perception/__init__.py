@@ -1,0 +1,23 @@
+"""Point-cloud perception (seeds 003 and 001): depth images -> clouds -> objects -> features -> relations.
+
+Public API::
+
+    points = clouds_from_views(views, bounds=workspace)   # DepthView: depth + view/projection
+    cloud = preprocess(points, params)                    # outliers, voxels, normals, RANSAC plane
+    objects = segment(cloud, params)                      # Entity per DBSCAN cluster
+    features = recognise_features(objects, recognisers, params)
+    relations = recognise_relations(features, recognisers, params)
+
+It never imports the simulator: any camera that hands out a ``DepthView`` will do.
+"""
+
+from perception.cloud import Cloud, DepthView, cloud_from_view, clouds_from_views, preprocess
+from perception.entity import BBox, Entity
+from perception.params import PerceptionParams
+from perception.pipeline import recognise_features, recognise_relations
+from perception.registry import FEATURES, RELATIONS, Recognisers
+from perception.segment import clusters, object_entity, segment
+
+__all__ = ["BBox", "Cloud", "DepthView", "Entity", "FEATURES", "PerceptionParams", "RELATIONS", "Recognisers",
+           "cloud_from_view", "clouds_from_views", "clusters", "object_entity", "preprocess",
+           "recognise_features", "recognise_relations", "segment"]

@@ -1,0 +1,128 @@
+"""Depth images -> world point clouds, and the pre-processing of section 3.3.
+
+A ``DepthView`` is what a camera hands out: the OpenGL depth buffer (values in [0, 1],
+1 = nothing seen) with the view and projection matrices it was rendered with
+(column-major, PyBullet's and OpenGL's layout). Any camera that can say where it looked
+from and how it projects provides one; this package never asks a simulator.
+
+``preprocess`` is the paper's pipeline: statistical outlier removal, voxel down-sampling,
+normals, and RANSAC removal of the support plane (the largest horizontal plane), with
+everything on or below it. Each step is Open3D's; RANSAC is seeded.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import open3d as o3d
+
+from core.errors import PerceptionError
+from perception.params import PerceptionParams
+
+BACKGROUND_DEPTH = 1.0 - 1e-6   # depth-buffer values at or above this saw nothing
+
+
+@dataclass(frozen=True)
+class DepthView:
+    """One camera image: depth buffer (h, w) and the matrices it was rendered with."""
+
+    depth: np.ndarray
+    view: tuple
+    projection: tuple
+
+
+@dataclass
+class Cloud:
+    """A pre-processed cloud: points, their normals, the support plane (a, b, c, d) removed."""
+
+    points: np.ndarray
+    normals: np.ndarray
+    plane: tuple[float, float, float, float] | None
+    counts: dict = field(default_factory=dict)
+
+
+def cloud_from_view(view: DepthView) -> np.ndarray:
+    """World points of every pixel that saw something (back-projection through the inverse
+    view-projection matrix)."""
+    depth = np.asarray(view.depth, float)
+    if depth.ndim != 2:
+        raise PerceptionError(f"depth image: expected a 2-D array, got shape {depth.shape}")
+    h, w = depth.shape
+    u = (2.0 * (np.arange(w) + 0.5) / w) - 1.0
+    v = 1.0 - (2.0 * (np.arange(h) + 0.5) / h)
+    uu, vv = np.meshgrid(u, v)
+    seen = np.isfinite(depth) & (depth < BACKGROUND_DEPTH)
+    ndc = np.stack([uu[seen], vv[seen], 2.0 * depth[seen] - 1.0, np.ones(int(seen.sum()))], axis=-1)
+    matrix = np.asarray(view.projection, float).reshape(4, 4).T @ np.asarray(view.view, float).reshape(4, 4).T
+    world = ndc @ np.linalg.inv(matrix).T
+    return world[:, :3] / world[:, 3:4]
+
+
+def clouds_from_views(views, *, bounds=None) -> np.ndarray:
+    """One cloud of all ``views`` (several viewpoints fill each other's hidden faces),
+    cropped to ``bounds`` ((x0, y0, z0), (x1, y1, z1)) when given: the workspace."""
+    parts = [cloud_from_view(view) for view in views]
+    points = np.concatenate(parts) if parts else np.zeros((0, 3))
+    if bounds is not None:
+        low, high = np.asarray(bounds[0], float), np.asarray(bounds[1], float)
+        points = points[np.all((points >= low) & (points <= high), axis=1)]
+    return points
+
+
+def to_open3d(points: np.ndarray, normals: np.ndarray | None = None) -> o3d.geometry.PointCloud:
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(np.asarray(points, float)))
+    if normals is not None:
+        cloud.normals = o3d.utility.Vector3dVector(np.asarray(normals, float))
+    return cloud
+
+
+def preprocess(points: np.ndarray, params: PerceptionParams = PerceptionParams(), *,
+               remove_plane: bool = True) -> Cloud:
+    """Outlier removal, down-sampling, normals, support-plane removal (section 3.3).
+
+    Raises ``PerceptionError`` for an empty cloud and for one that is all support plane."""
+    points = np.asarray(points, float).reshape(-1, 3)
+    points = points[np.all(np.isfinite(points), axis=1)]
+    if len(points) == 0:
+        raise PerceptionError("point cloud: empty (the cameras saw nothing in the workspace)")
+    counts = {"raw": int(len(points))}
+    cloud = to_open3d(points).voxel_down_sample(params.voxel_m)
+    counts["downsampled"] = len(cloud.points)
+    if len(cloud.points) > params.outlier_neighbours:
+        cloud, _ = cloud.remove_statistical_outlier(params.outlier_neighbours, params.outlier_std_ratio)
+    counts["inliers"] = len(cloud.points)
+    cloud.estimate_normals(o3d.geometry.KDTreeSearchParamHybrid(radius=params.normal_radius_m,
+                                                                max_nn=params.normal_max_nn))
+    points, normals = np.asarray(cloud.points), np.asarray(cloud.normals)
+    plane = None
+    if remove_plane:
+        plane, keep = _support_plane(cloud, params)
+        points, normals = points[keep], normals[keep]
+    counts["objects"] = int(len(points))
+    if len(points) == 0:
+        raise PerceptionError(f"point cloud: all support plane ({counts['inliers']} points on or below "
+                              f"the plane, none above it)")
+    return Cloud(points, normals, plane, counts)
+
+
+def _support_plane(cloud: o3d.geometry.PointCloud, params: PerceptionParams):
+    """The largest horizontal RANSAC plane and the mask of the points above it.
+
+    A vertical plane found first (a wall, a big box side) is set aside and the search goes on."""
+    o3d.utility.random.seed(params.seed)
+    points = np.asarray(cloud.points)
+    remaining = np.arange(len(points))
+    for _ in range(3):
+        if len(remaining) < 3:
+            break
+        model, inliers = to_open3d(points[remaining]).segment_plane(params.plane_distance_m, 3,
+                                                                    params.plane_iterations)
+        a, b, c, d = (float(v) for v in model)
+        if abs(c) >= params.plane_min_up:
+            if c < 0:
+                a, b, c, d = -a, -b, -c, -d
+            height = points @ np.array([a, b, c]) + d
+            return (a, b, c, d), height > params.above_plane_m
+        remaining = np.delete(remaining, inliers)
+    return None, np.ones(len(points), bool)
