@@ -149,3 +149,17 @@ class RuleFileError(KnowplanError, ValueError):
 
 class TaskGroundingError(Unsolvable):
     """A learned task whose roles no objects of the scene can fill; names the missing feature."""
+
+
+# ---- the shape classifier (perception/classify, seed 001)
+class ClassifierModelError(KnowplanError, ValueError):
+    """A classifier model file that cannot be used: missing, unreadable, or not a knowplan
+    shape-classifier model; names the file and says how to make one (``knowplan train-classifier``)."""
+
+
+class UnknownClassesError(KnowplanError, ValueError):
+    """A scene with item classes the classifier model was not trained on; lists them."""
+
+
+class ClassifierTrainingError(KnowplanError, ValueError):
+    """Training images that cannot train the shape classifier: a class with too few samples."""

@@ -12,6 +12,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
+from core.detections import UNKNOWN_CLASS
 from core.errors import DomainError, FaultConfigError, KnowplanError, OptionError, PlanNotFound, shown
 from kb.knowledge_base import KnowledgeBase
 from planners.actions import Action, Outcome
@@ -23,7 +24,7 @@ from sim.perception import Perception
 from tmi.executor import TaskMotionExecutor
 from tmi.params import TmiParams
 
-from knowplan.options import check_engine_options, check_path
+from knowplan.options import check_detector, check_engine_options, check_path
 from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
 from knowplan.report.files import check_report_path, check_snapshot_dir
 
@@ -68,6 +69,9 @@ class Engine:
     on_action: called with each ``ActionRecord`` as soon as the action has run.
     tmi_params: the TMI's tunables and work budgets: a ``TmiParams``, a dict of overrides
         of its defaults, or a YAML file of them (per scene or robot).
+    detector: "oracle" (the simulator's segmentation names each detection) or "svm" (the
+        shape classifier names its class, the KB's beliefs its instance; seed 001);
+        classifier: the model file for "svm" (default the shipped one).
 
     Raises, before the world is built (``knowplan.options``): ``OptionError`` for a bad
     option (seed not an integer in 0..2**32-1, mode, gui, ...), ``BackendError`` for an
@@ -80,10 +84,12 @@ class Engine:
                  mode: str = "offline", seed: int = 0, faults: FaultConfig | dict | None = None, gui: bool = False,
                  report_path: str | Path | None = None, snapshots: str | Path | None = None,
                  on_action: Callable[[ActionRecord], None] | None = None,
-                 tmi_params: TmiParams | dict | str | Path | None = None):
+                 tmi_params: TmiParams | dict | str | Path | None = None, detector: str = "oracle",
+                 classifier: str | Path | None = None):
         # every option is checked before the world is built (seconds): a bad one fails at once
         self.seed = check_engine_options(scene=scene, planner=planner, motion=motion, mode=mode, seed=seed,
                                          gui=gui, on_action=on_action)
+        check_detector(detector)
         fault_config, params = _fault_config(faults, self.seed), _tmi_params(tmi_params)
         self.report_path = check_report_path(path) if (path := check_path(report_path, "report_path")) else None
         self.snapshots = check_snapshot_dir(path) if (path := check_path(snapshots, "snapshots")) else None
@@ -92,7 +98,8 @@ class Engine:
         self.kb = None
         try:
             self.kb = knowledge_from_scene(self.scene, self.world.robot, required_roles=("home",))
-            self.perception = Perception(self.world, seed=self.seed, known_sizes=_class_sizes(self.scene))
+            self.perception = Perception(self.world, seed=self.seed, known_sizes=_class_sizes(self.scene),
+                                         detector=detector, beliefs=self.kb, classifier=check_path(classifier, "classifier"))
             shapes = {item.id: item.shape for item in self.scene.items}
             self.tmi = tmi_for_world(self.world, self.kb, self.perception, motion=motion, seed=self.seed,
                                      shape_of=shapes.get, params=params)
@@ -188,6 +195,8 @@ class Engine:
             x, y, _ = info["pose"].position
             for level in info["levels"]:
                 for detection in self.perception.perceive((x, y, level + 0.05)):
+                    if detection.cls == UNKNOWN_CLASS:   # not classified: nothing to tell the KB
+                        continue
                     self.kb.perceive(detection.id, detection.cls, detection.pose, detection.size,
                                      detection.confidence, detection.time)
 

@@ -75,6 +75,13 @@ def check_path(value: Any, option: str) -> Path | None:
     raise OptionError(f"{option}: expected a file path (str or Path) or None, got {type(value).__name__} {shown(value)}")
 
 
+def check_detector(value: Any) -> str:
+    """The perception detector: "oracle" (ground truth) or "svm" (the shape classifier)."""
+    from sim.perception import DETECTORS
+
+    return check_choice(value, "detector", DETECTORS)
+
+
 def check_engine_options(*, scene: Any, planner: Any, motion: Any, mode: Any, seed: Any, gui: Any,
                          on_action: Any) -> int:
     """Every Engine option that needs no world; returns the seed as an int."""

@@ -23,6 +23,11 @@ the pixels the robot covers, and its hidden end is not taken for a face.
 Objects whose visible fraction (visible pixels / pixels of the object rendered with
 nothing in front of it, the robot included) is below ``min_visible_fraction`` are not
 detected: that is how occlusion hides the back row of a shelf.
+
+That is ``detector="oracle"``, the ground truth. ``detector="svm"`` (``sim.svm_detector``)
+segments the depth image instead, classifies each segment with the shape classifier
+(seed 001) and takes the instance from the KB's beliefs (``beliefs``); a detection below
+the classifier's confidence threshold comes back as class ``unknown``.
 """
 
 from __future__ import annotations
@@ -32,10 +37,13 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
+from core.detections import UNKNOWN_CLASS
 from core.geometry import Pose
 from sim.cuboid_fit import Cut, cut_ends, fit_cuboid, fit_item, principal_yaw, refine_yaw
 
-__all__ = ["Detection", "Perception", "Cut", "cut_ends", "fit_cuboid", "fit_item", "principal_yaw", "refine_yaw"]
+DETECTORS = ("oracle", "svm")
+
+__all__ = ["DETECTORS", "Detection", "Perception", "Cut", "cut_ends", "fit_cuboid", "fit_item", "principal_yaw", "refine_yaw"]
 
 PARKED = (0.0, 0.0, -50.0)   # where occluders wait while an object is rendered alone
 MIN_PIXELS = 12
@@ -65,11 +73,15 @@ class Perception:
     Parameters: ``min_visible_fraction`` (occlusion threshold), ``noise_m`` /
     ``noise_rad`` (Gaussian sigma on position / yaw; when both are 0 the world's
     ``FaultConfig.pose_noise_*`` is used), ``seed`` (noise generator),
-    ``known_sizes`` (class -> (sx, sy, sz)), ``width``/``height`` of the image.
+    ``known_sizes`` (class -> (sx, sy, sz)), ``width``/``height`` of the image;
+    ``detector`` ("oracle" or "svm"), and for "svm" the KB as ``beliefs``, a
+    ``classifier`` (a ``ShapeClassifier`` or a model path; default the shipped model) and
+    its ``confidence_threshold`` (default the model's).
     """
 
     def __init__(self, world, *, min_visible_fraction: float = 0.3, noise_m: float = 0.0, noise_rad: float = 0.0,
-                 seed: int = 0, known_sizes: dict | None = None, width: int = 320, height: int = 240):
+                 seed: int = 0, known_sizes: dict | None = None, width: int = 320, height: int = 240,
+                 detector: str = "oracle", beliefs=None, classifier=None, confidence_threshold: float | None = None):
         self.world = world
         self.min_visible_fraction = min_visible_fraction
         self.noise_m = noise_m or world.faults.pose_noise_m
@@ -77,6 +89,8 @@ class Perception:
         self.rng = np.random.default_rng(seed)
         self.known_sizes = dict(known_sizes or {})
         self.width, self.height = width, height
+        self.detector = detector
+        self.svm = _svm_detector(world, beliefs, classifier, confidence_threshold) if detector == "svm" else None
 
     # ------------------------------------------------------------------ api
     def perceive(self, target_point=None, *, frames: int = 1, only=None) -> list[Detection]:
@@ -90,6 +104,8 @@ class Perception:
         if target_point is not None:
             robot.point_camera_at(target_point)
         view, projection = robot.camera_matrices(self.width, self.height)
+        if self.svm is not None:
+            return self._perceive_svm(view, projection, frames, only)
         depth, segmentation = self._render(view, projection)
         points = self._world_points(depth, view, projection)
         camera = robot.camera_pose()
@@ -121,6 +137,20 @@ class Perception:
             for _ in range(max(1, int(frames))):
                 detections.append(Detection(name, cls, self._noisy(fit.pose), fit.size, round(fraction, 3),
                                             round(min(1.0, fraction), 3), self.world.time, fit.up_axis))
+        return detections
+
+    def _perceive_svm(self, view, projection, frames: int, only) -> list[Detection]:
+        """The "svm" detector's detections (classes from the classifier, ids from the KB)."""
+        camera = self.world.robot.camera_pose()
+        found = self.svm.detect(view, projection, self.width, self.height, np.asarray(camera.position),
+                                -camera.matrix()[:3, 1], self.known_sizes)
+        detections = []
+        for name, cls, fit, visible, confidence in found:
+            if only is not None and name not in only and cls != UNKNOWN_CLASS:
+                continue
+            for _ in range(max(1, int(frames))):
+                detections.append(Detection(name, cls, self._noisy(fit.pose), fit.size, visible, confidence,
+                                            self.world.time, fit.up_axis))
         return detections
 
     def _support_bodies(self) -> list[int]:
@@ -169,3 +199,15 @@ class Perception:
         x, y, z = np.asarray(pose.position) + self.rng.normal(0.0, self.noise_m, 3) * (self.noise_m > 0)
         yaw = pose.yaw + (self.rng.normal(0.0, self.noise_rad) if self.noise_rad > 0 else 0.0)
         return Pose.from_xyz_yaw(x, y, z, yaw)
+
+
+def _svm_detector(world, beliefs, classifier, threshold):
+    """The "svm" detector over the KB ``beliefs`` (a model path or None: loaded from file)."""
+    from perception.classify.model import ShapeClassifier, load_classifier
+    from sim.svm_detector import SvmDetector
+
+    if beliefs is None:
+        from core.errors import OptionError
+        raise OptionError("detector 'svm': expected the KB as beliefs= (instances come from its a-priori knowledge)")
+    model = classifier if isinstance(classifier, ShapeClassifier) else load_classifier(classifier)
+    return SvmDetector(world, model, beliefs, threshold=threshold)

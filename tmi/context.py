@@ -91,6 +91,7 @@ class ActionRun:
         self.params = params
         self.motions: list[dict[str, Any]] = []
         self.tries = 0
+        self.relooks = 0              # closer looks at unknown detections (tmi.actions.looking)
         self.checks_used = 0
         self.timings = {"tmi": 0.0, "motion": 0.0, "execution": 0.0, "perception": 0.0}
         self.started = time.perf_counter()

@@ -54,6 +54,7 @@ class TmiParams:
     find_viewpoints: int = 3               # viewpoints FindObj tries per action
     max_hider_removals: int = 3            # items moved aside to look behind, per item not found
     look_above_level_m: float = 0.08       # an empty guess looks this far above a shelf level
+    unknown_relooks: int = 1               # closer looks at what the detector could not name, per look
     # --- grasping
     fingers_closed_m: float = 0.0025       # an opening below this holds nothing
     grasp_slack_m: float = 0.03            # fingers stopped this much wider than the item still hold it

@@ -6,6 +6,7 @@
     knowplan say SCENE "please bring me a coffee can" [--wants CLASS]   a spoken command
     knowplan bench NAME [--json]
     knowplan backends                     the names each pluggable part accepts
+    knowplan train-classifier [SCENE]     re-train the shape classifier (knowplan/cli/train_classifier.py)
     knowplan tab teach/list/path/retrieve taught tasks of the Test Action Bank (knowplan/cli/bank.py)
     knowplan serve [SCENE] [--host 127.0.0.1] [--port 8000] [--seed N] [--token T] [--data DIR] [--mute]
                                           [--hand-over]
@@ -34,6 +35,7 @@ from core.errors import BackendError, KnowplanError, OptionError, shown
 from core.paths import REPO_ROOT
 from knowplan.cli.arguments import check_text_arguments, seed_argument
 from knowplan.cli.bank import add_tab_parser
+from knowplan.cli.train_classifier import add_train_classifier_parser
 from knowplan.quiet_import import import_pybullet_quietly
 
 BENCHMARKS_DIR = REPO_ROOT / "benchmarks"
@@ -111,6 +113,7 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("rest", nargs=argparse.REMAINDER, help="arguments passed to the benchmark (e.g. --json)")
     bench.set_defaults(handler=_run_bench)
     add_tab_parser(commands)  # knowplan tab teach/list/path/retrieve (knowplan/cli/bank.py)
+    add_train_classifier_parser(commands)  # knowplan train-classifier (knowplan/cli/train_classifier.py)
     serve = commands.add_parser("serve", help="the web front end: orders, live plan, knowledge graph, speech")
     serve.add_argument("scene", nargs="?", default="grocery")
     serve.add_argument("--host", default="127.0.0.1", help="bind address; other than loopback needs --token")

@@ -46,7 +46,8 @@ class FindObj(ActionHandler):
                 return run.ok(f"{item} seen on {place} from view {attempt + view}")
         memory.look_attempts[key] = attempt + ctx.params.find_viewpoints
         ctx.kb.forget_pose(item, ctx.clock())
-        return run.failed(Cause.NOT_FOUND, f"FindObj: {item} not seen on {place} from {run.tries} viewpoints")
+        unknown = f" ({run.relooks} closer looks at what was not recognised)" if run.relooks else ""
+        return run.failed(Cause.NOT_FOUND, f"FindObj: {item} not seen on {place} from {run.tries} viewpoints{unknown}")
 
     def _view(self, spec: ActionSpec, furniture: ps.Furniture, item: str, view: int, run: ActionRun) -> bool:
         """One viewpoint's steps; whether the item was seen."""

@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 
+from core.detections import UNKNOWN_CLASS
 from core.errors import SceneError
 from core.geometry import Pose
 
@@ -28,6 +29,7 @@ def look(ctx: TmiContext, point, run: ActionRun, *, frames: int | None = None, o
     ctx.robot.point_camera_at(point)
     frames = ctx.params.look_frames if frames is None else int(frames)
     detections = ctx.perception.perceive(point, frames=frames, only=only)
+    detections = relook_unknown(ctx, detections, run, frames=frames, only=only)
     run.add("perception", time.perf_counter() - began)
     by_id: dict[str, list] = {}
     for d in detections:
@@ -42,6 +44,26 @@ def look(ctx: TmiContext, point, run: ActionRun, *, frames: int | None = None, o
             continue
         seen.add(name)
     return seen
+
+
+def relook_unknown(ctx: TmiContext, detections: list, run: ActionRun, *, frames: int, only=None) -> list:
+    """What the detector could not name (class ``unknown``) is looked at again, closer: the
+    camera centred on it, more frames (``unknown_relooks`` times at most). Named objects
+    of the first look are kept; an object still unknown is left out, and a search goes on
+    from its next viewpoint (FindObj: look from elsewhere)."""
+    unknown = [d for d in detections if d.cls == UNKNOWN_CLASS]
+    named = [d for d in detections if d.cls != UNKNOWN_CLASS]
+    for _ in range(ctx.params.unknown_relooks):
+        if not unknown or (only is not None and set(only) <= {d.id for d in named}):
+            break   # nothing unrecognised, or everything asked for was recognised
+        run.relooks += 1
+        target = np.asarray(unknown[0].pose.position)
+        ctx.robot.point_camera_at(target)
+        again = ctx.perception.perceive(target, frames=max(frames, ctx.params.grasp_look_frames), only=only)
+        known = {d.id for d in named}
+        named += [d for d in again if d.cls != UNKNOWN_CLASS and d.id not in known]
+        unknown = [d for d in again if d.cls == UNKNOWN_CLASS]
+    return named
 
 
 def look_closely(ctx: TmiContext, item: str, run: ActionRun) -> bool:

@@ -1,0 +1,127 @@
+"""Shape classification (seed 001): held-out accuracy and fulfillment with the SVM detector.
+
+Held-out images are rendered from seeds the shipped model was not trained on (training
+uses seed 0; here ``--seed``, default 1000): new arrangements, poses, lighting, noise and
+occluders. Accuracy is the paper's classification rate (the most likely class, right or
+wrong); ``unknown_share`` is the share the detector would report as unknown at the model's
+confidence threshold, ``confident_accuracy`` the accuracy of the rest. Then the
+fulfillment benchmark's episodes (same seeds, same targets, same faults) run with
+``detector="svm"`` and with ``detector="oracle"``.
+
+    .venv/bin/python benchmarks/classify.py [--renders 60] [--episodes 10] [--json] [--plot FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).parent))
+from fulfillment import COUNTER, FAULTS, choose_target, occluded_and_clear  # noqa: E402
+
+from knowplan.engine import Engine  # noqa: E402
+from perception.classify.model import UNKNOWN, load_classifier  # noqa: E402
+from sim import load_scene  # noqa: E402
+from sim.classify_training import class_specs, labelled_samples  # noqa: E402
+
+
+def held_out(model, renders: int, seed: int) -> dict:
+    specs = class_specs(load_scene(model.info.get("scene", "grocery")))
+    vectors, labels = labelled_samples(renders, specs, seed=seed)
+    truth = [specs[i].cls for i in labels]
+    ranked = model.predict(vectors, threshold=0.0)
+    gated = model.predict(vectors)
+    classes = list(model.classes)
+    confusion = np.zeros((len(classes), len(classes)), int)
+    for t, p in zip(truth, ranked):
+        confusion[classes.index(t), classes.index(p.cls)] += 1
+    per_class = {c: round(float(confusion[i, i] / confusion[i].sum()), 4) if confusion[i].sum() else None
+                 for i, c in enumerate(classes)}
+    confident = [(t, p.cls) for t, p in zip(truth, gated) if p.cls != UNKNOWN]
+    return {"samples": len(truth), "accuracy": round(float(np.mean([t == p.cls for t, p in zip(truth, ranked)])), 4),
+            "per_class": per_class, "classes": classes, "confusion": confusion.tolist(),
+            "unknown_share": round(1.0 - len(confident) / max(1, len(truth)), 4),
+            "confident_accuracy": round(float(np.mean([t == p for t, p in confident])), 4) if confident else None}
+
+
+def fulfillment(episodes: int, first_seed: int, detector: str) -> dict:
+    scene = load_scene("grocery")
+    occluded, clear = occluded_and_clear(scene)
+    results = []
+    for seed in range(first_seed, first_seed + episodes):
+        target = choose_target(np.random.default_rng(seed), occluded, clear)
+        started = time.perf_counter()
+        with Engine("grocery", seed=seed, faults=FAULTS, detector=detector) as engine:
+            engine.post_goal(f"(on {target} {COUNTER})")
+            report = engine.run(until_idle=False)
+        results.append({"seed": seed, "target": target, "success": report.success, "status": report.status,
+                        "wall_s": round(time.perf_counter() - started, 1)})
+        print(f"  {detector} seed {seed} {target}: {report.status}", file=sys.stderr)
+    return {"success": sum(r["success"] for r in results) / max(1, len(results)), "episodes": results}
+
+
+def plot(confusion, classes, path: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axis = plt.subplots(figsize=(7, 6))
+    axis.imshow(np.asarray(confusion), cmap="Blues")
+    axis.set_xticks(range(len(classes)), classes, rotation=60, ha="right", fontsize=8)
+    axis.set_yticks(range(len(classes)), classes, fontsize=8)
+    for (i, j), value in np.ndenumerate(np.asarray(confusion)):
+        if value:
+            axis.text(j, i, str(value), ha="center", va="center", fontsize=7)
+    axis.set_xlabel("predicted")
+    axis.set_ylabel("true")
+    axis.set_title("Shape classifier on held-out renders")
+    figure.tight_layout()
+    figure.savefig(path)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--renders", type=int, default=60, help="held-out images")
+    parser.add_argument("--seed", type=int, default=1000, help="seed of the held-out renders")
+    parser.add_argument("--episodes", type=int, default=10, help="fulfillment episodes per detector (0: none)")
+    parser.add_argument("--first-episode", type=int, default=0)
+    parser.add_argument("--model", help="model file (default the shipped one)")
+    parser.add_argument("--json", action="store_true")
+    parser.add_argument("--plot", help="save the confusion matrix as an image")
+    arguments = parser.parse_args(argv)
+
+    model = load_classifier(arguments.model)
+    summary = held_out(model, arguments.renders, arguments.seed)
+    summary.update(features=list(model.features), kernel=model.kernel,
+                   training={k: v for k, v in model.info.items() if k != "class_specs"})
+    if arguments.episodes > 0:
+        svm = fulfillment(arguments.episodes, arguments.first_episode, "svm")
+        oracle = fulfillment(arguments.episodes, arguments.first_episode, "oracle")
+        summary.update(fulfillment_svm_success=svm["success"], fulfillment_oracle_success=oracle["success"],
+                       fulfillment_episodes={"svm": svm["episodes"], "oracle": oracle["episodes"]})
+    if arguments.plot:
+        plot(summary["confusion"], summary["classes"], arguments.plot)
+    if arguments.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    print(f"held-out samples    {summary['samples']} ({arguments.renders} renders, seed {arguments.seed})")
+    print(f"accuracy            {summary['accuracy']:.4f}")
+    print(f"unknown share       {summary['unknown_share']:.4f} (confident accuracy {summary['confident_accuracy']})")
+    for cls, value in summary["per_class"].items():
+        print(f"  {cls:<14} {value}")
+    print(f"features            {', '.join(summary['features'])}")
+    print(f"kernel              {summary['kernel']}")
+    if arguments.episodes > 0:
+        print(f"fulfillment svm     {summary['fulfillment_svm_success']:.2f} ({arguments.episodes} episodes)")
+        print(f"fulfillment oracle  {summary['fulfillment_oracle_success']:.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

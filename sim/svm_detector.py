@@ -1,0 +1,124 @@
+"""The ``detector="svm"`` path of ``sim.Perception``: what the camera sees, classified.
+
+The simulator's segmentation ids are not used to find or name objects. The RGB-D image is
+segmented (``perception.classify.segment_image``: structure planes out, depth-connected
+regions), each segment's shape features go to the shape classifier, and the class comes
+from it; a prediction below the confidence threshold is reported as class ``unknown``
+(id ``unknown_<n>``), never guessed. Which *instance* of the class a segment is comes from
+the KB's beliefs (``beliefs``: any object with ``individuals(cls)``, ``pose_of(id)``,
+``ask("believed_at", id, "F")`` and ``furniture_info(id)``, as ``kb.KnowledgeBase`` has):
+first the instances believed near where the segment is, then the ones whose pose is not
+known yet and that are believed on the furniture the segment is on. A segment no instance
+fits is reported unknown: the KB believes no object of that class there.
+
+The robot's self filter is the one thing taken from the renderer's mask: the pixels of
+its own links and of what it holds (a real robot knows them from its model and joint
+state, not from a detector).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+
+from perception.classify.model import UNKNOWN, ShapeClassifier
+from perception.classify.params import SegmentParams
+from perception.classify.segments import segment_image
+from perception.shape_features import segment_features
+from sim.cuboid_fit import cut_ends, fit_item
+
+#: a segment this close (m) to an instance's believed position is that instance
+ASSIGN_GATE_M = 0.12
+#: an instance not seen yet is one on its furniture: the detection within this of its footprint
+FOOTPRINT_MARGIN_M = 0.1
+
+
+class SvmDetector:
+    """Classifies the segments of the robot's camera image and names them from the KB."""
+
+    def __init__(self, world, classifier: ShapeClassifier, beliefs, *, threshold: float | None = None,
+                 params: SegmentParams = SegmentParams()):
+        self.world, self.classifier, self.beliefs = world, classifier, beliefs
+        self.threshold = classifier.threshold if threshold is None else float(threshold)
+        self.params = params
+        classifier.check_classes({item.cls for item in world.scene.items}, scene=f"scene {world.scene.name}")
+
+    def observe(self, view, projection, width: int, height: int):
+        """(segments with their predictions, the per-pixel points, own-pixel and structure masks)."""
+        _, _, rgb, depth, seg = p.getCameraImage(width, height, view, projection, renderer=p.ER_TINY_RENDERER,
+                                                 physicsClientId=self.world.client)
+        shape = (height, width)
+        seg = np.asarray(seg).reshape(shape)
+        own = seg == self.world.robot.body
+        if self.world.grasped is not None:
+            own |= seg == self.world.body_of(self.world.grasped)
+        image = segment_image(np.asarray(rgb, np.uint8).reshape(height, width, 4), np.asarray(depth, float).reshape(shape),
+                              view, projection, exclude=own, params=self.params)
+        vectors = [segment_features(s.mask, s.points, s.rgb, s.metres_per_pixel, s.support_z) for s in image.segments]
+        predictions = self.classifier.predict(np.array(vectors), threshold=self.threshold) if vectors else []
+        return list(zip(image.segments, predictions)), image, own
+
+    def detect(self, view, projection, width: int, height: int, eye, right, known_sizes: dict):
+        """[(id, cls, fit, visible share, confidence)] of the segments in view."""
+        found, image, own = self.observe(view, projection, width, height)
+        fits = []
+        for segment, prediction in found:
+            size = known_sizes.get(prediction.cls) if prediction.cls != UNKNOWN else None
+            fit = fit_item(segment.points, eye, size,
+                           cut=cut_ends(image.points, segment.mask, eye, robot=own, support=image.structure), right=right)
+            fits.append((segment, prediction, fit))
+        names = self._instances([(pr.cls, np.asarray(fit.pose.position)) for _, pr, fit in fits])
+        out = []
+        for (segment, prediction, fit), name in zip(fits, names):
+            cls = prediction.cls if name is not None else UNKNOWN
+            if name is None:
+                name = f"{UNKNOWN}_{len(out)}"
+            size = known_sizes.get(cls)
+            face = max(size[0], size[1]) * size[2] if size else None
+            area = float(segment.mask.sum()) * segment.metres_per_pixel ** 2
+            visible = min(1.0, area / face) if face else 1.0
+            out.append((name, cls, fit, round(visible, 3), prediction.confidence))
+        return out
+
+    def _instances(self, detections: list[tuple[str, np.ndarray]]) -> list[str | None]:
+        """The KB instance of each (class, position), or None (unknown class, no instance left)."""
+        names: list[str | None] = [None] * len(detections)
+        taken: set[str] = set()
+        by_class: dict[str, list[int]] = {}
+        for index, (cls, _) in enumerate(detections):
+            if cls != UNKNOWN:
+                by_class.setdefault(cls, []).append(index)
+        for cls, indices in sorted(by_class.items()):
+            instances = [i for i in self.beliefs.individuals(cls) if i != self.world.grasped]
+            poses = {i: self.beliefs.pose_of(i) for i in instances}
+            pairs = sorted((float(np.linalg.norm(detections[d][1] - np.asarray(poses[i].position))), d, i)
+                           for d in indices for i in instances if poses[i] is not None)
+            for distance, d, i in pairs:   # nearest belief first
+                if distance <= ASSIGN_GATE_M and names[d] is None and i not in taken:
+                    names[d], _ = i, taken.add(i)
+            unposed = [i for i in instances if poses[i] is None and i not in taken]
+            for d in indices:            # the rest: instances not seen yet, believed on the furniture it is on
+                if names[d] is None:
+                    here = [i for i in unposed if self._believed_here(i, detections[d][1])]
+                    if here:
+                        names[d] = here[0]
+                        unposed.remove(here[0])
+                        taken.add(here[0])
+        return names
+
+    def _believed_here(self, instance: str, position: np.ndarray) -> bool:
+        """Whether ``position`` is over the footprint of the furniture ``instance`` is believed
+        on (within ``FOOTPRINT_MARGIN_M``); an instance believed nowhere may be anywhere."""
+        rows = self.beliefs.ask("believed_at", instance, "F")
+        if not rows:
+            return True
+        info = self.beliefs.furniture_info(rows[0]["F"])
+        local = _local(info["pose"], position)
+        depth, width = info["size"][0], info["size"][1]
+        return abs(local[0]) <= depth / 2 + FOOTPRINT_MARGIN_M and abs(local[1]) <= width / 2 + FOOTPRINT_MARGIN_M
+
+
+def _local(pose, position) -> np.ndarray:
+    """``position`` in the frame of ``pose`` (a furniture's footprint centre and yaw)."""
+    matrix = pose.matrix()
+    return matrix[:3, :3].T @ (np.asarray(position, float) - matrix[:3, 3])
