@@ -49,6 +49,15 @@ def held_out(model, renders: int, seed: int) -> dict:
             "confident_accuracy": round(float(np.mean([t == p for t, p in confident])), 4) if confident else None}
 
 
+def pca_explained(model, components: int = 4) -> float:
+    """Share of the variance of the model's (standardised) chosen features that the first
+    ``components`` principal components explain (the paper: 4 components, 99.3 %)."""
+    samples = np.asarray(model.samples, float)
+    scaled = (samples - samples.mean(axis=0)) / np.maximum(samples.std(axis=0), 1e-12)
+    values = np.sort(np.linalg.eigvalsh(np.cov(scaled, rowvar=False)))[::-1]
+    return round(float(values[:components].sum() / values.sum()), 4)
+
+
 def fulfillment(episodes: int, first_seed: int, detector: str) -> dict:
     scene = load_scene("grocery")
     occluded, clear = occluded_and_clear(scene)
@@ -98,7 +107,8 @@ def main(argv: list[str] | None = None) -> int:
 
     model = load_classifier(arguments.model)
     summary = held_out(model, arguments.renders, arguments.seed)
-    summary.update(features=list(model.features), kernel=model.kernel,
+    summary.update(features=list(model.features), kernel=model.kernel, threshold=model.threshold,
+                   pca_4_explained=pca_explained(model),
                    training={k: v for k, v in model.info.items() if k != "class_specs"})
     if arguments.episodes > 0:
         svm = fulfillment(arguments.episodes, arguments.first_episode, "svm")
@@ -116,7 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     for cls, value in summary["per_class"].items():
         print(f"  {cls:<14} {value}")
     print(f"features            {', '.join(summary['features'])}")
-    print(f"kernel              {summary['kernel']}")
+    print(f"kernel              {summary['kernel']} (unknown below confidence {summary['threshold']})")
+    print(f"PCA, 4 components   {summary['pca_4_explained']:.4f} of the chosen features' variance")
     if arguments.episodes > 0:
         print(f"fulfillment svm     {summary['fulfillment_svm_success']:.2f} ({arguments.episodes} episodes)")
         print(f"fulfillment oracle  {summary['fulfillment_oracle_success']:.2f}")

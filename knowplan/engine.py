@@ -99,7 +99,8 @@ class Engine:
         try:
             self.kb = knowledge_from_scene(self.scene, self.world.robot, required_roles=("home",))
             self.perception = Perception(self.world, seed=self.seed, known_sizes=_class_sizes(self.scene),
-                                         detector=detector, beliefs=self.kb, classifier=check_path(classifier, "classifier"))
+                                         detector=detector, beliefs=self.kb,
+                                         classifier=check_path(classifier, "classifier"))
             shapes = {item.id: item.shape for item in self.scene.items}
             self.tmi = tmi_for_world(self.world, self.kb, self.perception, motion=motion, seed=self.seed,
                                      shape_of=shapes.get, params=params)

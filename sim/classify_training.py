@@ -199,7 +199,7 @@ def check_samples(labels: np.ndarray, specs: list[ClassSpec], *, scene: str, ren
                                       f"class (render more: --renders, now {renders})")
 
 
-def train_classifier(scene: Scene | str = "grocery", *, renders: int = 300, seed: int = 0, max_subsets: int = 40,
+def train_classifier(scene: Scene | str = "grocery", *, renders: int = 400, seed: int = 0, max_subsets: int = 40,
                      out: str | Path = DEFAULT_MODEL, threshold: float | None = None,
                      unknown_share: float = 0.05) -> ShapeClassifier:
     """Render ``renders`` training images of ``scene``'s classes, select features and kernel,

@@ -43,7 +43,8 @@ from sim.cuboid_fit import Cut, cut_ends, fit_cuboid, fit_item, principal_yaw, r
 
 DETECTORS = ("oracle", "svm")
 
-__all__ = ["DETECTORS", "Detection", "Perception", "Cut", "cut_ends", "fit_cuboid", "fit_item", "principal_yaw", "refine_yaw"]
+__all__ = ["DETECTORS", "Detection", "Perception", "Cut", "cut_ends", "fit_cuboid", "fit_item", "principal_yaw",
+           "refine_yaw"]
 
 PARKED = (0.0, 0.0, -50.0)   # where occluders wait while an object is rendered alone
 MIN_PIXELS = 12
@@ -89,6 +90,9 @@ class Perception:
         self.rng = np.random.default_rng(seed)
         self.known_sizes = dict(known_sizes or {})
         self.width, self.height = width, height
+        if detector not in DETECTORS:
+            from core.errors import OptionError
+            raise OptionError(f"detector: unknown {detector!r}; expected one of {', '.join(DETECTORS)}")
         self.detector = detector
         self.svm = _svm_detector(world, beliefs, classifier, confidence_threshold) if detector == "svm" else None
 

@@ -52,8 +52,9 @@ class SvmDetector:
         own = seg == self.world.robot.body
         if self.world.grasped is not None:
             own |= seg == self.world.body_of(self.world.grasped)
-        image = segment_image(np.asarray(rgb, np.uint8).reshape(height, width, 4), np.asarray(depth, float).reshape(shape),
-                              view, projection, exclude=own, params=self.params)
+        image = segment_image(np.asarray(rgb, np.uint8).reshape(height, width, 4),
+                              np.asarray(depth, float).reshape(shape), view, projection, exclude=own,
+                              params=self.params)
         vectors = [segment_features(s.mask, s.points, s.rgb, s.metres_per_pixel, s.support_z) for s in image.segments]
         predictions = self.classifier.predict(np.array(vectors), threshold=self.threshold) if vectors else []
         return list(zip(image.segments, predictions)), image, own
@@ -64,8 +65,8 @@ class SvmDetector:
         fits = []
         for segment, prediction in found:
             size = known_sizes.get(prediction.cls) if prediction.cls != UNKNOWN else None
-            fit = fit_item(segment.points, eye, size,
-                           cut=cut_ends(image.points, segment.mask, eye, robot=own, support=image.structure), right=right)
+            cut = cut_ends(image.points, segment.mask, eye, robot=own, support=image.structure)
+            fit = fit_item(segment.points, eye, size, cut=cut, right=right)
             fits.append((segment, prediction, fit))
         names = self._instances([(pr.cls, np.asarray(fit.pose.position)) for _, pr, fit in fits])
         out = []

@@ -1,7 +1,7 @@
 """``knowplan train-classifier``: render a training set of a scene's classes, choose the
 shape features and kernel by cross-validation, write the model file (seed 001).
 
-    knowplan train-classifier [SCENE] [--renders 300] [--seed 0] [--subsets 40] [--out FILE]
+    knowplan train-classifier [SCENE] [--renders 400] [--seed 0] [--subsets 40] [--out FILE]
 
 Without ``--out`` the shipped model (``perception/classify/data/shape_classifier.npz``)
 is replaced. It records the scene's classes, so a scene with other classes is refused
@@ -20,7 +20,8 @@ def add_train_classifier_parser(subparsers) -> argparse.ArgumentParser:
     """Register ``train-classifier`` on the ``knowplan`` parser's subparsers."""
     train = subparsers.add_parser("train-classifier", help="re-train the shape classifier on a scene's classes")
     train.add_argument("scene", nargs="?", default="grocery")
-    train.add_argument("--renders", type=int, default=300, help="training images rendered (default 300)")
+    train.add_argument("--renders", type=int, default=400,
+                       help="training images rendered (default 400: the shipped model)")
     train.add_argument("--seed", type=int, default=0)
     train.add_argument("--subsets", type=int, default=40, help="feature subsets tried by cross-validation")
     train.add_argument("--threshold", type=float, default=None,

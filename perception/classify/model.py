@@ -130,8 +130,9 @@ def load_classifier(path: str | Path | None = None) -> ShapeClassifier:
 
 def _from_header(path: Path, header, arrays) -> ShapeClassifier:
     if not isinstance(header, dict) or header.get("format") != FORMAT:
+        found = header.get("format") if isinstance(header, dict) else header
         raise ClassifierModelError(f"classifier model {path}: not a knowplan shape-classifier model "
-                                   f"(format {header.get('format') if isinstance(header, dict) else header!r}); {RETRAIN}")
+                                   f"(format {found!r}); {RETRAIN}")
     if header.get("version") != FORMAT_VERSION:
         raise ClassifierModelError(f"classifier model {path}: format version {header.get('version')!r}, this "
                                    f"knowplan reads version {FORMAT_VERSION}; {RETRAIN}")
