@@ -132,3 +132,19 @@ def shown(value: object, limit: int = MESSAGE_VALUE_CHARS) -> str:
         text = f"<{type(value).__name__}>"
     text = text.encode("utf-8", "backslashreplace").decode("utf-8")  # lone surrogates print
     return text if len(text) <= limit else f"{text[:limit - 15]}... ({len(text)} chars)"
+
+
+# Learned skills (``skills/``, seed 001): bad learner parameters, a policy file that cannot be
+# used, an advisor that cannot be built. An advisor's bad answer is not an error: it is logged
+# and the robot stays autonomous for that step.
+
+class SkillError(KnowplanError, ValueError):
+    """A learned-skill input is malformed (names the field or file, the value, what was expected)."""
+
+
+class LearnerParamsError(SkillError, OptionError):
+    """A ``skills.LearnerParams`` value is out of its range or of the wrong kind (names it)."""
+
+
+class PolicyFileError(SkillError):
+    """A policy file is missing, corrupt, or learned for another scene or task (names the file)."""
