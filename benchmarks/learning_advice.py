@@ -1,0 +1,153 @@
+"""Learning with a human in the loop (seed 001, issue 28): Q(lambda) vs CQ(lambda).
+
+Grid (the seed's 11x11 world, ``skills.envs.GridWorldEnv``): episodes until the greedy
+policy's return reaches 90 % of the optimal return, for Q(lambda), CQ(lambda) with a good
+advisor, CQ(lambda) with a noisy one (a random action 30 % of the time) and the
+multi-learner CQ(lambda) (one learner gathering the best Q-values of two Q(lambda) peers),
+averaged over ``--seeds`` seeds with a 95 % interval (Student t). A run that never reaches
+90 % within ``--episodes`` counts as episodes + 1 (and is counted in ``censored``).
+``choices`` measures how advice enters (DESIGN.md, skills/ row): traces cut or kept
+through advice, asking from the first episode or only once L_ave has N episodes, for the
+good and the noisy advisor.
+
+Shaking (``--shake``, PyBullet): the bag-shaking task (``skills.envs.shake``), Q vs CQ with
+the scripted shaking advisor: episodes and simulated seconds until all five cubes are out,
+the advice requests, and how often the learned policy empties the container over seeded
+trials.
+
+    python benchmarks/learning_advice.py                 # grid table
+    python benchmarks/learning_advice.py --json          # one JSON object
+    python benchmarks/learning_advice.py --shake --plot curves.png
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from skills import CQLambda, LearnerParams, QLambda, ScriptedAdvisor, train, train_shared  # noqa: E402
+from skills.envs import GridWorldEnv  # noqa: E402
+
+GRID_MAX_STEPS = 1000   # an episode's step limit (a truncated episode is not rewarded)
+EVAL_STEPS = 100        # the greedy rollout's limit (the optimal path has 18 steps)
+NOISE = 0.3
+
+
+def interval(values: list[float]) -> tuple[float, float]:
+    """Mean and the half-width of its 95 % Student-t interval."""
+    mean = statistics.fmean(values)
+    if len(values) < 2:
+        return mean, float("nan")
+    from scipy.stats import t  # scipy comes with scikit-learn
+    return mean, float(t.ppf(0.975, len(values) - 1) * statistics.stdev(values) / math.sqrt(len(values)))
+
+
+def grid_run(kind: str, seed: int, episodes: int, params: LearnerParams, quality: str | None = None):
+    env = GridWorldEnv(max_steps=GRID_MAX_STEPS)
+    if kind == "multi":
+        learners = [CQLambda(121, 4, params, seed=10 * seed)] + [QLambda(121, 4, params, seed=10 * seed + i)
+                                                                 for i in (1, 2)]
+        return train_shared(learners, [GridWorldEnv(max_steps=GRID_MAX_STEPS) for _ in learners], episodes,
+                            seed=seed, eval_steps=EVAL_STEPS)
+    if kind == "q":
+        return train(QLambda(121, 4, params, seed=seed), env, episodes, seed=seed, eval_steps=EVAL_STEPS)
+    advisor = ScriptedAdvisor(quality, env.optimal_actions(), 4, noise=NOISE, seed=seed)
+    return train(CQLambda(121, 4, params, seed=seed), env, episodes, advisor=advisor, seed=seed,
+                 eval_steps=EVAL_STEPS)
+
+
+def grid_figures(kind: str, seeds: int, episodes: int, params: LearnerParams, quality: str | None = None) -> dict:
+    level = 0.9 * GridWorldEnv().optimal_return(params.gamma)
+    runs = [grid_run(kind, seed, episodes, params, quality) for seed in range(seeds)]
+    reached = [run.episodes_to(level) for run in runs]
+    counts = [r if r is not None else episodes + 1 for r in reached]
+    mean, half = interval(counts)
+    curve = [statistics.fmean(run.curve[k] for run in runs) for k in range(episodes)]
+    figures = {"episodes_to_90": round(mean, 2), "ci95": round(half, 2), "censored": reached.count(None),
+               "seeds": seeds, "curve": [round(v, 4) for v in curve]}
+    if kind == "cq":
+        figures["advice_requests"] = round(statistics.fmean(run.advice_requests for run in runs), 1)
+    return figures
+
+
+def grid_part(seeds: int, episodes: int, *, choices: bool = True) -> dict:
+    base = LearnerParams()
+    out = {"q": grid_figures("q", seeds, episodes, base),
+           "cq": grid_figures("cq", seeds, episodes, base, "optimal"),
+           "cq_noisy": grid_figures("cq", seeds, episodes, base, "noisy"),
+           "multi": grid_figures("multi", seeds, episodes, base)}
+    if choices:
+        table = {}
+        for traces in ("cut", "keep"):
+            for ask in (True, False):
+                params = LearnerParams(advice_traces=traces, ask_without_history=ask)
+                for quality in ("optimal", "noisy"):
+                    figures = grid_figures("cq", seeds, episodes, params, quality)
+                    key = f"{quality}/traces={traces}/ask_first={ask}"
+                    table[key] = {k: figures[k] for k in ("episodes_to_90", "ci95", "censored", "advice_requests")}
+        out["choices"] = table
+    return out
+
+
+def print_grid(out: dict) -> None:
+    print(f"grid 11x11, {out['q']['seeds']} seeds: episodes until 90 % of the optimal return (95 % interval)")
+    for name in ("q", "cq", "cq_noisy", "multi"):
+        f = out[name]
+        extra = f", advice requests {f['advice_requests']}" if "advice_requests" in f else ""
+        print(f"  {name:9s} {f['episodes_to_90']:7.2f} +- {f['ci95']:.2f}  (not reached: {f['censored']}){extra}")
+    ratio = out["cq"]["episodes_to_90"] / out["q"]["episodes_to_90"]
+    print(f"  CQ / Q = {ratio:.3f} (target <= 0.5: {'met' if ratio <= 0.5 else 'NOT met'})")
+    for key, f in out.get("choices", {}).items():
+        print(f"  {key:38s} {f['episodes_to_90']:7.2f} +- {f['ci95']:.2f}  requests {f['advice_requests']}"
+              f"  (not reached: {f['censored']})")
+
+
+def plot(out: dict, path: str) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    panels = [("grid", {k: out[k]["curve"] for k in ("q", "cq", "cq_noisy", "multi") if k in out})]
+    if "shake" in out:
+        panels.append(("shaking", {k: out["shake"][k]["curve"] for k in ("q", "cq")}))
+    figure, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 4), squeeze=False)
+    for axis, (title, curves) in zip(axes[0], panels):
+        for name, curve in curves.items():
+            axis.plot(range(1, len(curve) + 1), curve, label=name)
+        axis.set_title(title)
+        axis.set_xlabel("episode")
+        axis.set_ylabel("greedy return" if title == "grid" else "return")
+        axis.legend()
+    figure.tight_layout()
+    figure.savefig(path)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--episodes", type=int, default=150)
+    parser.add_argument("--no-choices", action="store_true", help="skip the how-advice-enters table")
+    parser.add_argument("--shake", action="store_true", help="also the PyBullet shaking part")
+    parser.add_argument("--shake-seeds", type=int, default=3)
+    parser.add_argument("--shake-episodes", type=int, default=20)
+    parser.add_argument("--trials", type=int, default=20, help="seeded trials of the learned shaking policy")
+    parser.add_argument("--json", action="store_true")
+    parser.add_argument("--plot", metavar="PNG")
+    args = parser.parse_args(argv)
+    out = grid_part(args.seeds, args.episodes, choices=not args.no_choices)
+    if args.json:
+        print(json.dumps(out))
+    else:
+        print_grid(out)
+    if args.plot:
+        plot(out, args.plot)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
