@@ -31,7 +31,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from skills import CQLambda, LearnerParams, QLambda, ScriptedAdvisor, train, train_shared  # noqa: E402
+from skills import (CQLambda, LearnerParams, QLambda, ScriptedAdvisor, run_episode, train,  # noqa: E402
+                    train_shared)
 from skills.envs import GridWorldEnv  # noqa: E402
 
 GRID_MAX_STEPS = 1000   # an episode's step limit (a truncated episode is not rewarded)
@@ -95,6 +96,83 @@ def grid_part(seeds: int, episodes: int, *, choices: bool = True) -> dict:
     return out
 
 
+def shake_learning(kind: str, env, seed: int, episodes: int, eval_every: int) -> dict:
+    """One learner on the shaking task: the first episode after which its greedy policy
+    empties the container, and the simulated seconds of learning until then."""
+    from skills.shake_params import expert_actions
+    params = LearnerParams()
+    learner = (CQLambda if kind == "cq" else QLambda)(env.observation_space.n, env.action_space.n, params, seed=seed)
+    advisor = ScriptedAdvisor("optimal", expert_actions(), env.action_space.n, seed=seed) if kind == "cq" else None
+    curve, sim_s, reached, requests = [], 0.0, None, 0
+    for k in range(episodes):
+        result = run_episode(learner, env, advisor=advisor, seed=seed * 1000 + k, episode=k)
+        requests += result.requests
+        sim_s += float(result.info.get("sim_time_s", 0.0))
+        curve.append(result.total_reward)
+        if reached is None and (k + 1) % eval_every == 0 and greedy_empties(learner, env, seed=seed * 1000 + k):
+            reached = {"episodes": k + 1, "sim_s": round(sim_s, 2)}
+            break
+    return {"reached": reached, "curve": curve, "advice_requests": requests, "learner": learner}
+
+
+def greedy_empties(learner, env, *, seed: int) -> bool:
+    """Whether the learner's greedy policy empties the container (one episode)."""
+    state, _ = env.reset(seed=seed)
+    for _ in range(env.params.max_moves):
+        state, _, terminated, truncated, info = env.step(learner.best_action(int(state)))
+        if terminated or truncated:
+            return bool(info["success"])
+    return False
+
+
+def shake_part(seeds: int, episodes: int, trials: int, eval_every: int = 1) -> dict:
+    from skills.envs.shake import ShakeEnv
+    env = ShakeEnv()
+    out = {}
+    try:
+        for kind in ("q", "cq"):
+            runs = [shake_learning(kind, env, seed, episodes, eval_every) for seed in range(seeds)]
+            counts = [r["reached"]["episodes"] if r["reached"] else episodes + 1 for r in runs]
+            mean, half = interval(counts)
+            length = max(len(r["curve"]) for r in runs)
+            curve = [statistics.fmean(r["curve"][k] if k < len(r["curve"]) else r["curve"][-1] for r in runs)
+                     for k in range(length)]
+            sim = [r["reached"]["sim_s"] for r in runs if r["reached"]]
+            out[kind] = {"episodes_to_empty": round(mean, 2), "ci95": round(half, 2),
+                         "censored": sum(r["reached"] is None for r in runs), "seeds": seeds,
+                         "sim_s_to_empty": round(statistics.fmean(sim), 2) if sim else None,
+                         "advice_requests": round(statistics.fmean(r["advice_requests"] for r in runs), 1),
+                         "curve": [round(v, 3) for v in curve]}
+            if kind == "cq":
+                learner = runs[0]["learner"]
+        emptied, times = 0, []
+        for trial in range(trials):                     # the learned CQ policy on unseen seeds
+            state, _ = env.reset(seed=10_000 + trial)
+            for _ in range(env.params.max_moves):
+                state, _, terminated, truncated, info = env.step(learner.best_action(int(state)))
+                if terminated or truncated:
+                    break
+            if info["success"]:
+                emptied += 1
+                times.append(info["sim_time_s"])
+        out["trials"] = trials
+        out["empty_rate"] = emptied / trials
+        out["time_to_empty_s"] = round(statistics.fmean(times), 3) if times else None
+    finally:
+        env.close()
+    return out
+
+
+def print_shake(out: dict) -> None:
+    print(f"shaking (PyBullet), {out['q']['seeds']} seeds: episodes until the greedy policy empties the container")
+    for name in ("q", "cq"):
+        f = out[name]
+        print(f"  {name:3s} {f['episodes_to_empty']:6.2f} +- {f['ci95']:.2f} (not reached: {f['censored']}), "
+              f"simulated s of learning {f['sim_s_to_empty']}, advice requests {f['advice_requests']}")
+    print(f"  learned CQ policy: emptied {out['empty_rate']:.2f} of {out['trials']} seeded trials "
+          f"(target >= 0.95), {out['time_to_empty_s']} simulated s to empty")
+
+
 def print_grid(out: dict) -> None:
     print(f"grid 11x11, {out['q']['seeds']} seeds: episodes until 90 % of the optimal return (95 % interval)")
     for name in ("q", "cq", "cq_noisy", "multi"):
@@ -112,7 +190,7 @@ def plot(out: dict, path: str) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    panels = [("grid", {k: out[k]["curve"] for k in ("q", "cq", "cq_noisy", "multi") if k in out})]
+    panels = [("grid", {k: out[k]["curve"] for k in ("q", "cq", "cq_noisy", "multi") if k in out})] if "q" in out else []
     if "shake" in out:
         panels.append(("shaking", {k: out["shake"][k]["curve"] for k in ("q", "cq")}))
     figure, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 4), squeeze=False)
@@ -129,7 +207,7 @@ def plot(out: dict, path: str) -> None:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", type=int, default=20)
+    parser.add_argument("--seeds", type=int, default=20, help="grid seeds (0: skip the grid)")
     parser.add_argument("--episodes", type=int, default=150)
     parser.add_argument("--no-choices", action="store_true", help="skip the how-advice-enters table")
     parser.add_argument("--shake", action="store_true", help="also the PyBullet shaking part")
@@ -139,11 +217,16 @@ def main(argv=None) -> int:
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", metavar="PNG")
     args = parser.parse_args(argv)
-    out = grid_part(args.seeds, args.episodes, choices=not args.no_choices)
+    out = grid_part(args.seeds, args.episodes, choices=not args.no_choices) if args.seeds > 0 else {}
+    if args.shake:
+        out["shake"] = shake_part(args.shake_seeds, args.shake_episodes, args.trials)
     if args.json:
         print(json.dumps(out))
     else:
-        print_grid(out)
+        if "q" in out:
+            print_grid(out)
+        if "shake" in out:
+            print_shake(out["shake"])
     if args.plot:
         plot(out, args.plot)
     return 0

@@ -47,11 +47,11 @@ class ScriptedAdvisor:
             raise SkillError(f"ScriptedAdvisor.quality: expected one of {list(QUALITIES)}, got {shown(quality)}")
         if isinstance(noise, bool) or not isinstance(noise, (int, float)) or not 0.0 <= noise <= 1.0:
             raise SkillError(f"ScriptedAdvisor.noise: expected a probability in [0, 1], got {shown(noise)}")
-        if isinstance(n_actions, bool) or not isinstance(n_actions, int) or n_actions < 2:
+        if isinstance(n_actions, bool) or not isinstance(n_actions, (int, np.integer)) or n_actions < 2:
             raise SkillError(f"ScriptedAdvisor.n_actions: expected an integer >= 2, got {shown(n_actions)}")
         self.quality = quality
         self.expert = [int(a) for a in expert]
-        self.n_actions = n_actions
+        self.n_actions = int(n_actions)
         self.noise = float(noise)
         self.rng = np.random.default_rng(seed)
         self.expert_policy = expert_policy
