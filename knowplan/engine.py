@@ -24,6 +24,7 @@ from tmi.executor import TaskMotionExecutor
 from tmi.params import TmiParams
 
 from knowplan.options import check_engine_options, check_path
+from knowplan.skills_wiring import skill_runner_for
 from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
 from knowplan.report.files import check_report_path, check_snapshot_dir
 
@@ -46,11 +47,12 @@ def knowledge_from_scene(scene, robot, *, loader: str = "owlready2", required_ro
 
 def tmi_for_world(world: SimWorld, kb, perception, *, motion: str = "RRTConnect", seed: int = 0,
                   shape_of: Callable[[str], str] | None = None, params: TmiParams | None = None,
-                  library=None) -> TaskMotionExecutor:
+                  library=None, skills=None) -> TaskMotionExecutor:
     """The TMI over a simulated world: OMPL motion planning in the world's PyBullet client,
     the world as executor and planning scene, its clock on the KB's events."""
     return TaskMotionExecutor(kb, world.robot, perception, world, motion=ArmPlanning(world.robot, world, planner=motion),
-                              seed=seed, clock=lambda: world.time, shape_of=shape_of, params=params, library=library)
+                              seed=seed, clock=lambda: world.time, shape_of=shape_of, params=params, library=library,
+                              skills=skills)
 
 
 class Engine:
@@ -94,8 +96,9 @@ class Engine:
             self.kb = knowledge_from_scene(self.scene, self.world.robot, required_roles=("home",))
             self.perception = Perception(self.world, seed=self.seed, known_sizes=_class_sizes(self.scene))
             shapes = {item.id: item.shape for item in self.scene.items}
+            skills = skill_runner_for(scene, self.scene, self.world)    # a learned skill's policy file, if any
             self.tmi = tmi_for_world(self.world, self.kb, self.perception, motion=motion, seed=self.seed,
-                                     shape_of=shapes.get, params=params)
+                                     shape_of=shapes.get, params=params, skills=skills)
             self.domain = DOMAIN_OF_ROBOT.get(self.scene.robot.model, "fulfillment")
             self.manager = TaskManager(self.kb, _Recorder(self), planner=TaskPlanner(self.domain, engine=planner),
                                        mode=mode, robot=self.scene.robot.id, grip_problem=self.tmi.grip_problem,

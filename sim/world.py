@@ -186,6 +186,19 @@ class SimWorld:
         del self._names[body], self._classes[name]
         self._sizes.pop(name, None)
 
+    def replace_body(self, name: str, body: int) -> None:
+        """From now on the movable object ``name`` is ``body`` (built by another package: a learned
+        skill's open container stands in the scene file as a box of its size); the body that
+        stood for it is removed from the world."""
+        if name not in self.item_ids():
+            raise SceneError(f"replace_body: {name!r} is not a movable object; known: {', '.join(sorted(self.item_ids()))}")
+        if self.grasped == name:
+            raise SceneError(f"replace_body: the robot holds {name!r}")
+        old = self._bodies[name]
+        p.removeBody(old, physicsClientId=self.client)
+        del self._names[old]
+        self._bodies[name], self._names[body] = body, name
+
     def obstacle_bodies(self, exclude=()) -> list[int]:
         """Every body except the robot and the named ones (e.g. the held object)."""
         skip = {self.robot.body} | {self.body_of(name) if isinstance(name, str) else name for name in exclude}

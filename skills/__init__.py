@@ -6,11 +6,11 @@ The learning core (``params``, ``learners``, ``advisors``, ``training``, ``envs.
 ``policy``) imports no simulator; ``skills.envs.shake`` and ``skills.shaking`` use ``sim``.
 """
 
-from skills.advisors import Advisor, LimitedAdvisor, ScriptedAdvisor, check_advice
+from skills.advisors import Advisor, ConsoleAdvisor, LimitedAdvisor, ScriptedAdvisor, check_advice
 from skills.learners import AUTONOMOUS, SEMI_AUTONOMOUS, CQLambda, QLambda, gather
 from skills.params import LearnerParams
 from skills.training import EpisodeResult, TrainingRun, greedy_return, run_episode, train, train_shared
 
-__all__ = ["AUTONOMOUS", "SEMI_AUTONOMOUS", "Advisor", "CQLambda", "EpisodeResult", "LearnerParams",
+__all__ = ["AUTONOMOUS", "SEMI_AUTONOMOUS", "Advisor", "ConsoleAdvisor", "CQLambda", "EpisodeResult", "LearnerParams",
            "LimitedAdvisor", "QLambda", "ScriptedAdvisor", "TrainingRun", "check_advice", "gather",
            "greedy_return", "run_episode", "train", "train_shared"]

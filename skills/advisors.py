@@ -108,6 +108,33 @@ class LimitedAdvisor:
             return None
 
 
+class ConsoleAdvisor:
+    """A person at the console: shown the state, they type an action (its name or index) or a
+    policy (names separated by commas); an empty line is no answer. Wrap it in a
+    ``LimitedAdvisor`` so a person who does not answer leaves the robot autonomous."""
+
+    def __init__(self, state_names, action_names, *, read=input, write=print):
+        self.state_names, self.action_names = list(state_names), list(action_names)
+        self.read, self.write = read, write
+
+    def suggest(self, state: int):
+        self.write(f"the robot asks for advice in state {self.state_names[state]} ({state}); actions: "
+                   f"{', '.join(self.action_names)}")
+        text = self.read("advice (an action, a policy a,b,c, or empty): ").strip()
+        if not text:
+            return None
+        answer = []
+        for word in (w.strip() for w in text.split(",")):
+            if word.isdigit():
+                answer.append(int(word))
+            elif word in self.action_names:
+                answer.append(self.action_names.index(word))
+            else:
+                log.warning("advice %s names no action: ignored", shown(word))
+                return None
+        return answer
+
+
 def check_advice(answer, n_actions: int) -> list[int] | None:
     """The advisor's answer as a list of valid actions, or None (logged) when it names an
     action that does not exist or is not an action at all."""

@@ -35,7 +35,7 @@ class ShakeParams:
     cube_size_m: float = 0.025
     cube_mass_kg: float = 0.02
     cube_friction: float = 0.5
-    container_inner_m: tuple = (0.10, 0.10, 0.10)   # inner width, depth, height of the open box
+    container_inner_m: tuple = (0.10, 0.06, 0.10)   # inner x, y, z (z: the opening axis) of the open box
     container_wall_m: float = 0.005
     container_mass_kg: float = 0.3
     handle_length_m: float = 0.08           # the bar under the container's bottom the hand holds

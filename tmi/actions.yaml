@@ -72,3 +72,15 @@ ReleaseAside:
   params:
     - [robot, item, place, beneficiary, next]
     - [robot, item, from, place, beneficiary, next]
+
+# Shake a container's contents out with a learned skill (seed 001, skills/): the handler
+# asks the skill runner (tmi.interfaces.SkillRunner, wired by knowplan) to grasp and lift
+# the container, run the learned policy and count what came out by looking.
+ShakeOut:
+  handler: tmi.actions.shake_out:ShakeOut
+  params: [robot, item, place]
+  yaw_variation: false
+  steps:
+    - {name: grasp_and_lift, primitive: skill}
+    - {name: shake, primitive: skill}
+    - {name: verify_empty, primitive: perceive}

@@ -62,6 +62,7 @@ class TmiContext:
     shape_of: Callable[[str], str]
     max_reach: float
     seed: int = 0
+    skills: Any = None  # a tmi.interfaces.SkillRunner (learned skills, e.g. ShakeOut), or None
 
 
 @dataclass

@@ -56,6 +56,8 @@ class TaskMotionExecutor:
     clock: the time stamped on KB events (pass the simulator's clock so KB events and
         detections share one time line; default ``time.time``).
     shape_of: item id -> ``"box"`` or ``"cylinder"`` (the a-priori shape).
+    skills: the runner of learned skills (``tmi.interfaces.SkillRunner``) the ShakeOut
+        handler uses; None: no learned skill is available (ShakeOut fails, saying so).
 
     Raises
     ------
@@ -67,7 +69,7 @@ class TaskMotionExecutor:
                  scene=None, params: TmiParams | None = None, seed: int = 0, library: ActionLibrary | None = None,
                  gripper: gr.GripperModel | None = None, base_model: ps.BasePoseModel | None = None,
                  clock: Callable[[], float] | None = None, shape_of: Callable[[str], str] | None = None,
-                 max_reach: float = PANDA_REACH_M):
+                 max_reach: float = PANDA_REACH_M, skills=None):
         library = library or load_library()
         self.ctx = TmiContext(
             kb=KbView(kb), robot=robot, perception=perception, arm_executor=arm_executor,
@@ -77,6 +79,7 @@ class TaskMotionExecutor:
             base_model=base_model or ps.BasePoseModel(arm_offset=_arm_offset(robot, motion),
                                                       robot_radius=float(robot.radius)),
             shape_of=shape_of or (lambda item: "box"), max_reach=float(max_reach), seed=int(seed),
+            skills=skills,
         )
         self.memory = TmiMemory()
         self._handlers = {name: load_handler(library[name])(self.ctx, self.memory) for name in library.names()}

@@ -150,3 +150,30 @@ class MotionPlanning(Protocol):
     def shoulder(self): ...
 
     def reach_to(self, point) -> float: ...
+
+
+# --- learned skills (seed 001; ``skills/`` provides a runner, ``knowplan`` wires it) ----------
+
+class SkillResult(Protocol):
+    """What a learned skill did: ``success`` (its check held, e.g. the container seen empty),
+    ``phase`` (the step that decided it: ``grasp_and_lift``, ``shake``, ``verify_empty``),
+    ``contents`` / ``contents_out`` (what the container held, what was seen out),
+    ``moves``, ``sim_time_s`` and a ``message``."""
+
+    success: bool
+    phase: str
+    contents: int
+    contents_out: int
+    moves: int
+    sim_time_s: float
+    message: str
+
+
+@runtime_checkable
+class SkillRunner(Protocol):
+    """Runs a learned skill on the robot: ``skills()`` names the ones it has, ``run(skill,
+    item, place, seed=)`` performs one on ``item`` standing on ``place``."""
+
+    def skills(self) -> tuple[str, ...]: ...
+
+    def run(self, skill: str, item: str, place: str, *, seed: int) -> SkillResult: ...

@@ -101,3 +101,9 @@ class KbView:
 
     def set_robot_base(self, pose: Pose, time: float) -> None:
         self.kb.set_robot_base(pose, time)
+
+    def tell_fact(self, predicate: str, *args: str) -> None:
+        """Tell a fact the TMI observed that no rule computes (declared on first use), e.g.
+        ``emptied(bag_1)`` after ShakeOut saw the container empty."""
+        self.kb.declare_told(predicate, len(args))
+        self.kb.tell(predicate, *args)

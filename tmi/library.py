@@ -31,6 +31,7 @@ PRIMITIVES = frozenset(
         "gripper_open",
         "check_grasp",
         "check_release",
+        "skill",  # a learned skill run by the wired skill runner (tmi.interfaces.SkillRunner)
     }
 )
 #: the goal poses tmi.poses / tmi.grasps know how to compute

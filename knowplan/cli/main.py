@@ -9,6 +9,7 @@
     knowplan tab teach/list/path/retrieve taught tasks of the Test Action Bank (knowplan/cli/bank.py)
     knowplan serve [SCENE] [--host 127.0.0.1] [--port 8000] [--seed N] [--token T] [--data DIR] [--mute]
                                           [--hand-over]
+    knowplan learn-skill shake SCENE | grid   learn a skill with human advice (knowplan/cli/learn_skill.py)
 
 Exit codes: 0 done; 1 not achieved; 2 bad input or an error that ended the run (one line
 ``knowplan: DomainError: ...``; a ``--report`` file still ends with its summary record,
@@ -111,6 +112,8 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("rest", nargs=argparse.REMAINDER, help="arguments passed to the benchmark (e.g. --json)")
     bench.set_defaults(handler=_run_bench)
     add_tab_parser(commands)  # knowplan tab teach/list/path/retrieve (knowplan/cli/bank.py)
+    from knowplan.cli.learn_skill import add_learn_skill_parser
+    add_learn_skill_parser(commands)  # knowplan learn-skill shake/grid (knowplan/cli/learn_skill.py)
     serve = commands.add_parser("serve", help="the web front end: orders, live plan, knowledge graph, speech")
     serve.add_argument("scene", nargs="?", default="grocery")
     serve.add_argument("--host", default="127.0.0.1", help="bind address; other than loopback needs --token")

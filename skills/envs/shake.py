@@ -32,12 +32,14 @@ from skills.shaking import TIME_STEP, ShakeRig, world_points
 
 class ShakeEnv(gym.Env):
     """Shaking a container empty; ``scene``: the tabletop scene (a clear table in front of a
-    fixed Panda, default ``tabletop_shake``); ``params``: ``ShakeParams`` or a mapping."""
+    fixed Panda, default ``tabletop_shake``); ``params``: ``ShakeParams`` or a mapping;
+    ``container``: the scene item that stands for the container (a box in the scene file),
+    taken out of this world since the env builds the real one in the hand."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, scene="tabletop_shake", *, params: ShakeParams | dict | None = None,
-                 render_mode: str | None = None):
+                 render_mode: str | None = None, container: str | None = None):
         self.params = params if isinstance(params, ShakeParams) else ShakeParams.from_mapping(params)
         self.render_mode = render_mode
         self.observation_space = spaces.Discrete(len(STATES))
@@ -45,6 +47,8 @@ class ShakeEnv(gym.Env):
         self.world = SimWorld(scene)
         self.client = self.world.client
         try:
+            if container is not None:
+                self.world.remove_object(container)
             self.rig = ShakeRig(self.world, self.params)
         except BaseException:
             self.world.close()

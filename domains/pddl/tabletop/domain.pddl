@@ -18,7 +18,9 @@
     (picked_from ?i - item ?p - place)
     (has_space ?p - place)
     ; ?dest is where objects cleared off ?p go (the basket beside the table)
-    (clear_into ?p - place ?dest - place))
+    (clear_into ?p - place ?dest - place)
+    ; ?i's contents are out: shaken out and seen out (the learned ShakeOut skill, seed 001)
+    (emptied ?i - item))
 
   ; Look for an item (nothing that may hide it left in its way); afterwards its pose is
   ; known: it is located there, which achieves no goal (see fulfillment).
@@ -44,4 +46,12 @@
                        (next_in_way ?o ?i) (then_in_way ?o ?next ?i))
     :effect (and (on ?o ?dest) (located ?o ?dest) (hand_empty ?r) (next_in_way ?next ?i)
                  (not (holding ?o)) (not (next_in_way ?o ?i))))
+
+  ; Grasp a container standing on ?p, lift it over ?p, shake its contents out with the
+  ; learned shaking policy and look that they are all out (seed 001). The hand is empty
+  ; again only when the container is put down, so the skill keeps it lifted.
+  (:action ShakeOut
+    :parameters (?r - robot ?c - item ?p - place)
+    :precondition (and (robot_at ?r ?p) (candidate ?c ?p) (hand_empty ?r))
+    :effect (and (emptied ?c) (holding ?c) (not (hand_empty ?r)) (not (on ?c ?p))))
 )
