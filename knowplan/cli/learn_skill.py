@@ -1,6 +1,6 @@
 """``knowplan learn-skill``: learn a skill with a human in the loop (seed 001).
 
-    knowplan learn-skill shake SCENE [--advisor scripted|console|none] [--quality optimal|noisy|wrong|silent]
+    knowplan learn-skill shake SCENE [--advisor scripted|console|web|none] [--port 8010] [--quality optimal|noisy|wrong|silent]
                                      [--episodes N] [--seed S] [--container ITEM] [--out FILE] [--plot curve.png]
     knowplan learn-skill grid [--learners 3] [--advisor ...] [--episodes N] [--plot curve.png]
 
@@ -21,7 +21,7 @@ from typing import Any
 
 from core.errors import OptionError, SkillError, shown
 
-ADVISORS = ("scripted", "console", "none")
+ADVISORS = ("scripted", "console", "web", "none")
 
 
 def add_learn_skill_parser(commands: Any) -> argparse.ArgumentParser:
@@ -30,7 +30,8 @@ def add_learn_skill_parser(commands: Any) -> argparse.ArgumentParser:
     learn.add_argument("scene", nargs="?", help="shake: the scene (a tabletop with the container item)")
     learn.add_argument("--advisor", default="scripted", help=f"one of {', '.join(ADVISORS)} (none: Q(lambda))")
     learn.add_argument("--quality", default="optimal", help="the scripted advisor: optimal, noisy, wrong or silent")
-    learn.add_argument("--advice-limit-s", default="60", help="seconds a console advisor has to answer")
+    learn.add_argument("--advice-limit-s", default="60", help="seconds a console or web advisor has to answer")
+    learn.add_argument("--port", default="8010", help="web: the advice page's port on 127.0.0.1")
     learn.add_argument("--episodes", default="20", help="learning episodes (an integer >= 1)")
     learn.add_argument("--learners", default="1", help="grid: learners sharing knowledge (>= 1)")
     learn.add_argument("--seed", default="0", help="an integer in 0..2**32-1")
@@ -55,13 +56,29 @@ def _advisor(arguments, expert, state_names, action_names):
         raise OptionError(f"--advisor: expected one of {', '.join(ADVISORS)}, got {shown(arguments.advisor)}")
     if arguments.advisor == "none":
         return None
-    if arguments.advisor == "console":
+    if arguments.advisor in ("console", "web"):
         try:
             limit = float(arguments.advice_limit_s)
         except ValueError:
             raise OptionError(f"--advice-limit-s: expected a number of seconds, got {shown(arguments.advice_limit_s)}") from None
+        if not limit > 0:
+            raise OptionError(f"--advice-limit-s: expected a positive number of seconds, got {shown(arguments.advice_limit_s)}")
+        if arguments.advisor == "web":
+            return _web_advisor(arguments, state_names, action_names, limit)
         return LimitedAdvisor(ConsoleAdvisor(state_names, action_names), limit)
     return ScriptedAdvisor(arguments.quality, expert, len(action_names), seed=arguments.seed_value)
+
+
+def _web_advisor(arguments, state_names, action_names, limit: float):
+    from knowplan.web.advice import AdviceServer, WebAdvisor
+    if not str(arguments.port).isdigit() or not 0 < int(arguments.port) < 65536:
+        raise OptionError(f"--port: expected a port in 1..65535, got {shown(arguments.port)}")
+    advisor = WebAdvisor(state_names, action_names, limit_s=limit)
+    arguments.advice_server = AdviceServer(advisor, port=int(arguments.port))
+    arguments.advice_server.start()
+    arguments.advice_server.wait_started()
+    print(f"advice page: {arguments.advice_server.url} (a question expires after {limit:g} s)", flush=True)
+    return advisor
 
 
 def _learner(arguments, n_states: int, n_actions: int, advised: bool, seed: int):
@@ -98,11 +115,16 @@ def run_learn_skill(arguments) -> int:
     from knowplan.cli.arguments import seed_argument
     arguments.seed_value = seed_argument(arguments.seed)
     episodes = _count(arguments.episodes, "--episodes")
-    if arguments.task == "grid":
-        return _learn_grid(arguments, episodes, _count(arguments.learners, "--learners"))
-    if not arguments.scene:
-        raise OptionError("learn-skill shake: expected a SCENE (e.g. tabletop_shake)")
-    return _learn_shake(arguments, episodes)
+    arguments.advice_server = None
+    try:
+        if arguments.task == "grid":
+            return _learn_grid(arguments, episodes, _count(arguments.learners, "--learners"))
+        if not arguments.scene:
+            raise OptionError("learn-skill shake: expected a SCENE (e.g. tabletop_shake)")
+        return _learn_shake(arguments, episodes)
+    finally:
+        if arguments.advice_server is not None:
+            arguments.advice_server.stop()
 
 
 def _learn_grid(arguments, episodes: int, learners: int) -> int:
@@ -163,6 +185,8 @@ def _learn_shake(arguments, episodes: int) -> int:
         learner = _learner(arguments, len(STATE_NAMES), len(names), advisor is not None, arguments.seed_value)
         results = []
         for k in range(episodes):
+            if hasattr(advisor, "show_policy"):
+                advisor.show_policy(learner.policy())       # the advice page shows what the robot would do
             results.append(run_episode(learner, env, advisor=advisor, seed=arguments.seed_value + k, episode=k))
             _print_episode(results[-1], episodes)
         state, _ = env.reset(seed=arguments.seed_value + episodes)
