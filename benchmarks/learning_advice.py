@@ -163,6 +163,22 @@ def shake_part(seeds: int, episodes: int, trials: int, eval_every: int = 1) -> d
     return out
 
 
+def engine_trials(trials: int, scene: str = "tabletop_shake") -> dict:
+    """``(emptied bag_1)`` through the Engine (plan, ShakeOut with the policy file beside the
+    scene) on ``trials`` seeds: how often it succeeds, and the skill's simulated seconds."""
+    from knowplan.engine import Engine
+    done, seconds = 0, []
+    for seed in range(trials):
+        with Engine(scene, seed=seed) as engine:
+            engine.post_goal("(emptied bag_1)")
+            report = engine.run()
+            motions = [m for a in report.actions for m in a.motions if m.get("kind") == "skill"]
+        done += int(report.success)
+        seconds += [m["time_s"] for m in motions if m["status"] == "SUCCEEDED"]
+    return {"trials": trials, "success_rate": done / trials,
+            "skill_sim_s": round(statistics.fmean(seconds), 3) if seconds else None}
+
+
 def print_shake(out: dict) -> None:
     print(f"shaking (PyBullet), {out['q']['seeds']} seeds: episodes until the greedy policy empties the container")
     for name in ("q", "cq"):
@@ -214,19 +230,27 @@ def main(argv=None) -> int:
     parser.add_argument("--shake-seeds", type=int, default=3)
     parser.add_argument("--shake-episodes", type=int, default=20)
     parser.add_argument("--trials", type=int, default=20, help="seeded trials of the learned shaking policy")
+    parser.add_argument("--engine-trials", type=int, default=0,
+                        help="also (emptied bag_1) through the Engine on this many seeds (uses the policy file)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", metavar="PNG")
     args = parser.parse_args(argv)
     out = grid_part(args.seeds, args.episodes, choices=not args.no_choices) if args.seeds > 0 else {}
     if args.shake:
         out["shake"] = shake_part(args.shake_seeds, args.shake_episodes, args.trials)
+    if args.engine_trials:
+        out.setdefault("shake", {})["engine"] = engine_trials(args.engine_trials)
     if args.json:
         print(json.dumps(out))
     else:
         if "q" in out:
             print_grid(out)
-        if "shake" in out:
+        if "q" in out.get("shake", {}):
             print_shake(out["shake"])
+        if "engine" in out.get("shake", {}):
+            e = out["shake"]["engine"]
+            print(f"engine: (emptied bag_1) achieved in {e['success_rate']:.2f} of {e['trials']} seeds, "
+                  f"the skill {e['skill_sim_s']} simulated s")
     if args.plot:
         plot(out, args.plot)
     return 0

@@ -95,3 +95,12 @@ def test_sharing_with_two_peers_converges_sooner_than_alone():
         learners = [QLambda(121, 4, seed=10 * seed + i) for i in range(3)]
         return train_shared(learners, [grid() for _ in learners], EPISODES, seed=seed, eval_steps=100)
     assert mean_episodes(shared) < mean_episodes(alone)
+
+
+def test_the_same_seed_gives_the_same_curve():
+    def curve(seed):
+        env = grid()
+        advisor = ScriptedAdvisor("noisy", env.optimal_actions(), 4, seed=seed)
+        return train(CQLambda(121, 4, seed=seed), env, 8, advisor=advisor, seed=seed, eval_steps=100).curve
+    assert curve(5) == curve(5)
+    assert curve(5) != curve(6) or curve(6) != curve(7)
