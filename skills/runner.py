@@ -38,6 +38,7 @@ class ShakeResult:
     moves: int
     sim_time_s: float
     message: str = ""
+    held: bool = True        # the hand still holds the container (False: put back where it stood)
 
 
 class ShakeRunner:
@@ -73,6 +74,7 @@ class ShakeRunner:
             return ShakeResult(False, "grasp_and_lift", contents, 0, 0, 0.0,
                                f"the learned skill shakes {self.container_id}, not {item}")
         steps = 0
+        standing = rig.pose
         rig.grasp()
         lifted = Pose(tuple(np.asarray(rig.pose.position) + (0.0, 0.0, LIFT_M)), rig.pose.orientation)
         steps += rig.transfer(lifted, LIFT_S)
@@ -91,5 +93,15 @@ class ShakeRunner:
         if out >= contents:
             return ShakeResult(True, "verify_empty", contents, out, moves, seconds,
                                f"seen empty ({lifted_out} out while lifting, the rest shaken out)")
-        return ShakeResult(False, "verify_empty", contents, out, moves, seconds,
-                           f"{contents - out} still inside after the learned policy's {moves} moves")
+        steps += self._put_down(standing)
+        return ShakeResult(False, "verify_empty", contents, out, moves, steps * TIME_STEP,
+                           f"{contents - out} still inside after the learned policy's {moves} moves; "
+                           f"put it back on {place}", held=False)
+
+    def _put_down(self, standing: Pose) -> int:
+        """Back over where it stood, upright again, down, and let go of the handle."""
+        rig = self.rig
+        above = Pose(tuple(np.asarray(standing.position) + (0.0, 0.0, LIFT_M)), standing.orientation)
+        steps = rig.transfer(above, TURN_S) + rig.transfer(standing, LIFT_S)
+        rig.release()
+        return steps + rig.wait(SETTLE_S)

@@ -150,6 +150,13 @@ class ShakeRig:
         self.world.robot.set_gripper(self.params.handle_width_m)
         self.place(self.pose)
 
+    def release(self) -> None:
+        """Open the hand: the container stands on its own again."""
+        if self.constraint is not None:
+            p.removeConstraint(self.constraint, physicsClientId=self.client)
+            self.constraint = None
+        self.world.robot.set_gripper(self.world.robot.max_opening)
+
     def place(self, pose: Pose) -> None:
         """Move the grip's target to ``pose`` (the container's) and the arm's hand to the handle."""
         self.pose = pose

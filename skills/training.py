@@ -144,19 +144,23 @@ def _check_episodes(episodes) -> int:
 
 
 def train(learner: QLambda, env, episodes: int, *, advisor=None, seed: int = 0, eval_env=None,
-          max_steps: int = 10_000, eval_steps: int = 1_000) -> TrainingRun:
+          max_steps: int = 10_000, eval_steps: int = 1_000, until: float | None = None) -> TrainingRun:
     """``episodes`` learning episodes (episode k reset with seed ``seed + k``), the greedy
-    return after each measured on ``eval_env`` (default: ``env``)."""
+    return after each measured on ``eval_env`` (default: ``env``); ``until``: stop once the
+    greedy return reaches it."""
     episodes = _check_episodes(episodes)
     results, curve = [], []
     for k in range(episodes):
         results.append(run_episode(learner, env, advisor=advisor, seed=seed + k, episode=k, max_steps=max_steps))
         curve.append(greedy_return(learner, eval_env or env, seed=seed + k, max_steps=eval_steps))
+        if until is not None and curve[-1] >= until - 1e-12:
+            break
     return TrainingRun(results, curve)
 
 
 def train_shared(learners, envs, episodes: int, *, gatherer: int = 0, seed: int = 0, advisor=None,
-                 eval_env=None, max_steps: int = 10_000, eval_steps: int = 1_000) -> TrainingRun:
+                 eval_env=None, max_steps: int = 10_000, eval_steps: int = 1_000,
+                 until: float | None = None) -> TrainingRun:
     """Multi-learner CQ(lambda): every learner runs one episode in its own env per round;
     every ``share_every_episodes`` rounds the gatherer takes its peers' best Q-values
     (``learners.gather``). Returns the gatherer's run (the others' are not recorded)."""
@@ -178,4 +182,6 @@ def train_shared(learners, envs, episodes: int, *, gatherer: int = 0, seed: int 
         if (k + 1) % lead.params.share_every_episodes == 0:
             gather(lead, peers)
         curve.append(greedy_return(lead, eval_env or envs[gatherer], seed=seed + k, max_steps=eval_steps))
+        if until is not None and curve[-1] >= until - 1e-12:
+            break
     return TrainingRun(results, curve)

@@ -158,7 +158,8 @@ class SkillResult(Protocol):
     """What a learned skill did: ``success`` (its check held, e.g. the container seen empty),
     ``phase`` (the step that decided it: ``grasp_and_lift``, ``shake``, ``verify_empty``),
     ``contents`` / ``contents_out`` (what the container held, what was seen out),
-    ``moves``, ``sim_time_s`` and a ``message``."""
+    ``moves``, ``sim_time_s``, a ``message``, and ``held``: whether the hand still holds the
+    item (a skill that failed puts it back)."""
 
     success: bool
     phase: str
@@ -167,6 +168,7 @@ class SkillResult(Protocol):
     moves: int
     sim_time_s: float
     message: str
+    held: bool
 
 
 @runtime_checkable

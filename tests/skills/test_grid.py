@@ -64,13 +64,14 @@ def advised(quality):
     def make_run(seed):
         env = grid()
         advisor = ScriptedAdvisor(quality, env.optimal_actions(), 4, seed=seed)
-        return train(CQLambda(121, 4, seed=seed), env, EPISODES, advisor=advisor, seed=seed, eval_steps=100)
+        return train(CQLambda(121, 4, seed=seed), env, EPISODES, advisor=advisor, seed=seed, eval_steps=100,
+                     until=LEVEL)
     return make_run
 
 
 @functools.lru_cache(maxsize=None)
 def alone(seed):
-    return train(QLambda(121, 4, seed=seed), grid(), EPISODES, seed=seed, eval_steps=100)
+    return train(QLambda(121, 4, seed=seed), grid(), EPISODES, seed=seed, eval_steps=100, until=LEVEL)
 
 
 def test_good_advice_needs_fewer_episodes_and_wrong_advice_still_converges():
@@ -93,7 +94,8 @@ def test_silent_advisor_leaves_it_autonomous():
 def test_sharing_with_two_peers_converges_sooner_than_alone():
     def shared(seed):
         learners = [QLambda(121, 4, seed=10 * seed + i) for i in range(3)]
-        return train_shared(learners, [grid() for _ in learners], EPISODES, seed=seed, eval_steps=100)
+        return train_shared(learners, [grid() for _ in learners], EPISODES, seed=seed, eval_steps=100,
+                            until=LEVEL)
     assert mean_episodes(shared) < mean_episodes(alone)
 
 

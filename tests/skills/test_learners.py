@@ -168,3 +168,28 @@ def test_paper_defaults():
     p = LearnerParams()
     assert (p.alpha, p.gamma, p.lam, p.window_episodes) == (0.95, 0.99, 0.5, 2)
     assert np.all(QLambda(5, 4).q == 0)
+
+
+def test_console_and_limited_advisors():
+    import threading
+
+    from skills import ConsoleAdvisor, LimitedAdvisor
+    lines = iter(["b, 0", "", "jump"])
+    console = ConsoleAdvisor(["s0", "s1"], ["a", "b"], read=lambda prompt: next(lines), write=lambda text: None)
+    assert console.suggest(1) == [1, 0]
+    assert console.suggest(1) is None                                  # an empty line: no answer
+    assert console.suggest(1) is None                                  # names no action: ignored
+
+    release = threading.Event()
+
+    class Slow:
+        def suggest(self, state):
+            release.wait(5)
+            return 1
+
+    limited = LimitedAdvisor(Slow(), 0.2)
+    assert limited.suggest(0) is None and limited.late == 1            # no answer in time: autonomous
+    assert limited.suggest(0) is None and limited.late == 2            # still pending: not asked again
+    release.set()
+    with pytest.raises(KnowplanError, match="limit_s"):
+        LimitedAdvisor(Slow(), 0)

@@ -13,6 +13,7 @@ from core.paths import REPO_ROOT
 from knowplan.cli.main import main
 from knowplan.engine import Engine
 from knowplan.skills_wiring import skill_runner_for
+from planners.state import told_answers
 from sim import load_scene
 from skills import QLambda
 from skills.policy import load_policy, policy_from_learner, policy_path, save_policy
@@ -98,3 +99,32 @@ def test_learn_skill_grid_and_bad_options(capsys):
     assert main(["learn-skill", "shake"]) == 2
     err = capsys.readouterr().err
     assert "--episodes: expected an integer >= 1, got '0'" in err and "--advisor: expected one of" in err
+
+
+def test_policy_naming_an_unknown_container_is_refused(tmp_path):
+    scene_copy = tmp_path / "tabletop_shake.yaml"
+    shutil.copy(SCENE, scene_copy)
+    save_policy(policy_from_learner(QLambda(19, 38), skill="shake", scene="tabletop_shake", states=["s"] * 19,
+                                    action_names=["a"] * 38, task={"container": "cup_9"}),
+                policy_path(scene_copy, "shake"))
+    with pytest.raises(PolicyFileError, match="task.container 'cup_9' is not an item of the scene; items: bag_1"):
+        skill_runner_for(scene_copy, load_scene(scene_copy), world=None)
+
+
+def test_a_policy_that_does_not_shake_leaves_cubes_inside_and_shake_out_says_so(tmp_path):
+    scene_copy = tmp_path / "tabletop_shake.yaml"
+    shutil.copy(SCENE, scene_copy)
+    good = load_policy(policy_path(SCENE, "shake"))
+    still = QLambda(19, 38)                                # every greedy action: stay at the centre, slowly
+    save_policy(policy_from_learner(still, skill="shake", scene="tabletop_shake", states=good.states,
+                                    action_names=good.action_names, task=good.task), policy_path(scene_copy, "shake"))
+    with Engine(scene_copy) as engine:
+        engine.post_goal("(emptied bag_1)")
+        report = engine.run()
+        assert not report.success and told_answers(engine.kb, "emptied", "X") == []
+        assert not (engine.kb.hand_state() or {}).get("holding")   # put back: the hand is free
+    first = report.actions[0]
+    assert first.action.startswith("ShakeOut") and not first.success
+    assert "0 of 5 seen out after 8 moves" in first.message and "5 still inside" in first.message
+    assert "put it back on table_1" in first.message
+    assert {record.action for record in report.actions} == {"ShakeOut(robot_1, bag_1, table_1)"}

@@ -42,9 +42,10 @@ class ShakeOut(ActionHandler):
                             "contents": int(result.contents)})
         if result.phase == "grasp_and_lift" and not result.success:
             return run.failed(Cause.MOTION_FAILED, f"ShakeOut({item}): {result.message}")
-        tell_held(self.ctx, item)                  # the skill keeps the container lifted in the hand
-        size = self.ctx.kb.a_priori_size(item) or (0.0, 0.0, 0.0)
-        self.memory.held = HeldState(item, Pose((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)), tuple(size))
+        if getattr(result, "held", True):          # the skill keeps the container lifted in the hand
+            tell_held(self.ctx, item)
+            size = self.ctx.kb.a_priori_size(item) or (0.0, 0.0, 0.0)
+            self.memory.held = HeldState(item, Pose((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)), tuple(size))
         if not result.success:
             return run.failed(Cause.MOTION_FAILED, f"ShakeOut({item}): {result.contents_out} of {result.contents} "
                                                    f"seen out after {result.moves} moves: {result.message}")
