@@ -167,16 +167,18 @@ def engine_trials(trials: int, scene: str = "tabletop_shake") -> dict:
     """``(emptied bag_1)`` through the Engine (plan, ShakeOut with the policy file beside the
     scene) on ``trials`` seeds: how often it succeeds, and the skill's simulated seconds."""
     from knowplan.engine import Engine
-    done, seconds = 0, []
+    done, seconds, failed = 0, [], {}
     for seed in range(trials):
         with Engine(scene, seed=seed) as engine:
             engine.post_goal("(emptied bag_1)")
             report = engine.run()
             motions = [m for a in report.actions for m in a.motions if m.get("kind") == "skill"]
         done += int(report.success)
+        if not report.success:
+            failed[seed] = [a.message for a in report.actions] or [report.message]
         seconds += [m["time_s"] for m in motions if m["status"] == "SUCCEEDED"]
-    return {"trials": trials, "success_rate": done / trials,
-            "skill_sim_s": round(statistics.fmean(seconds), 3) if seconds else None}
+    return {"trials": trials, "success_rate": done / trials, "failed": failed,
+            "shake_outs": sum(1 for _ in seconds), "skill_sim_s": round(statistics.fmean(seconds), 3) if seconds else None}
 
 
 def print_shake(out: dict) -> None:
