@@ -88,7 +88,7 @@ class ShakeRunner:
             state, moves = target, moves + 1
             out = max(out, rig.count_out())
         steps += rig.wait(SETTLE_S)
-        out = max(out, rig.count_out())             # verify: look once more after the cubes came to rest
+        out = max(out, rig.count_out(verify=True))  # verify: look from both viewpoints once the cubes are at rest
         seconds = steps * TIME_STEP
         if out >= contents:
             return ShakeResult(True, "verify_empty", contents, out, moves, seconds,

@@ -52,6 +52,7 @@ class ShakeParams:
     jitter_m: float = 0.01                  # seeded displacement of the cubes at reset
     camera_eye_m: tuple = (0.80, -0.60, 1.60)      # the workspace camera that counts the cubes (world)
     camera_target_m: tuple = (0.62, 0.0, 0.72)
+    verify_eye_m: tuple = (0.80, 0.60, 1.60)       # the second viewpoint of the verifying look
     camera_fov_deg: float = 60.0
     image_width: int = 160
     image_height: int = 120

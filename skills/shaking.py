@@ -210,23 +210,32 @@ class ShakeRig:
         return steps + self.wait(prm.dwell_s)
 
     # ----------------------------------------------------------- perception
-    def count_out(self) -> int:
-        """Cubes the workspace camera sees lying on the collection area (depth + segmentation).
+    def count_out(self, *, verify: bool = False) -> int:
+        """Cubes the workspace camera sees lying on the collection area; ``verify``: look from
+        the second viewpoint too (``verify_eye_m``, the held container may hide a cube under
+        it from the first) and count a cube seen in either."""
+        seen = self.seen_out(self.params.camera_eye_m)
+        if verify:
+            seen |= self.seen_out(self.params.verify_eye_m)
+        return len(seen)
+
+    def seen_out(self, eye) -> set[int]:
+        """The cubes one camera at ``eye`` sees lying on the collection area (depth + segmentation).
 
         The camera is mounted over the workspace (as in the seed's setup), not on the robot:
         the held container would hide the landing area from the robot's bracket camera."""
         prm = self.params
         pose, half_depth, half_width, top = self.area
-        view = p.computeViewMatrix(list(prm.camera_eye_m), list(prm.camera_target_m), [0, 0, 1],
-                                   physicsClientId=self.client)
+        view = p.computeViewMatrix(list(eye), list(prm.camera_target_m), [0, 0, 1], physicsClientId=self.client)
         projection = p.computeProjectionMatrixFOV(prm.camera_fov_deg, prm.image_width / prm.image_height, 0.05, 6.0,
                                                   physicsClientId=self.client)
-        _, _, _, depth, segmentation = p.getCameraImage(prm.image_width, prm.image_height, view, projection,
+        width, height = prm.image_width, prm.image_height
+        _, _, _, depth, segmentation = p.getCameraImage(width, height, view, projection,
                                                         renderer=p.ER_TINY_RENDERER, physicsClientId=self.client)
-        shape = (prm.image_height, prm.image_width)
+        shape = (height, width)
         depth, segmentation = np.asarray(depth, float).reshape(shape), np.asarray(segmentation).reshape(shape)
         points = world_points(depth, view, projection)
-        seen = 0
+        seen = set()
         for cube in self.cubes:
             mask = segmentation == cube
             if int(mask.sum()) < prm.min_pixels:
@@ -235,7 +244,7 @@ class ShakeRig:
             local = pose.inverse().transform_point(centre)
             on_area = abs(local[0]) <= half_depth and abs(local[1]) <= half_width
             if on_area and top - 0.01 <= centre[2] <= top + prm.on_table_m:
-                seen += 1
+                seen.add(cube)
         return seen
 
 
