@@ -128,3 +128,23 @@ def test_a_policy_that_does_not_shake_leaves_cubes_inside_and_shake_out_says_so(
     assert "0 of 5 seen out after 8 moves" in first.message and "5 still inside" in first.message
     assert "put it back on table_1" in first.message
     assert {record.action for record in report.actions} == {"ShakeOut(robot_1, bag_1, table_1)"}
+
+
+def test_the_planner_takes_shake_out_only_to_empty_a_container():
+    from planners.task import SymbolicState, TaskPlanner
+    state = SymbolicState()
+    state.add_object("robot_1", "robot")
+    for place in ("table_1", "basket_1"):
+        state.add_object(place, "place")
+        state.add("has_space", place)
+    state.add("robot_at", "robot_1", "table_1")
+    state.add("robot_at", "robot_1", "basket_1")
+    state.add("hand_empty", "robot_1")
+    for item in ("bag_1", "cup_1"):
+        state.add_object(item, "item")
+        state.add("candidate", item, "table_1")
+        state.add("next_in_way", item, item)
+    planner = TaskPlanner("tabletop")
+    assert [str(a) for a in planner.plan(state, "(emptied bag_1)").actions] == ["ShakeOut(robot_1, bag_1, table_1)"]
+    taken = [a.name for a in planner.plan(state, "(on cup_1 basket_1)").actions]
+    assert "ShakeOut" not in taken and taken == ["FindObj", "PickObject", "ReleaseObject"]

@@ -48,10 +48,11 @@
                  (not (holding ?o)) (not (next_in_way ?o ?i))))
 
   ; Grasp a container standing on ?p, lift it over ?p, shake its contents out with the
-  ; learned shaking policy and look that they are all out (seed 001). The hand is empty
-  ; again only when the container is put down, so the skill keeps it lifted.
+  ; learned shaking policy and look that they are all out (seed 001). The skill keeps it
+  ; lifted (the KB is told it is held), but the operator does not say (holding ?c): a
+  ; planner must never take ShakeOut for a cheap pick of an item it wants elsewhere.
   (:action ShakeOut
     :parameters (?r - robot ?c - item ?p - place)
     :precondition (and (robot_at ?r ?p) (candidate ?c ?p) (hand_empty ?r))
-    :effect (and (emptied ?c) (holding ?c) (not (hand_empty ?r)) (not (on ?c ?p))))
+    :effect (and (emptied ?c) (not (hand_empty ?r))))
 )
