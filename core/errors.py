@@ -163,3 +163,17 @@ class UnknownClassesError(KnowplanError, ValueError):
 
 class ClassifierTrainingError(KnowplanError, ValueError):
     """Training images that cannot train the shape classifier: a class with too few samples."""
+# Learned skills (``skills/``, seed 001): bad learner parameters, a policy file that cannot be
+# used, an advisor that cannot be built. An advisor's bad answer is not an error: it is logged
+# and the robot stays autonomous for that step.
+
+class SkillError(KnowplanError, ValueError):
+    """A learned-skill input is malformed (names the field or file, the value, what was expected)."""
+
+
+class LearnerParamsError(SkillError, OptionError):
+    """A ``skills.LearnerParams`` value is out of its range or of the wrong kind (names it)."""
+
+
+class PolicyFileError(SkillError):
+    """A policy file is missing, corrupt, or learned for another scene or task (names the file)."""
