@@ -18,6 +18,15 @@ class SceneError(KnowplanError, ValueError):
     """A scene file or scene description is malformed (names file, field and expectation)."""
 
 
+class BatteryConfigError(SceneError):
+    """A scene's ``robot.battery`` block is malformed: a negative drain, a threshold above the
+    capacity, ... (names the file, the field, the value and what was expected)."""
+
+
+class DockConfigError(SceneError):
+    """A dock in a scene is malformed: no fiducial marker, a marker off its front face, ..."""
+
+
 class FaultConfigError(KnowplanError, ValueError):
     """A fault-injection configuration (``sim.FaultConfig``) is malformed (names the field)."""
 

@@ -24,6 +24,7 @@ from tmi.executor import TaskMotionExecutor
 from tmi.params import TmiParams
 
 from knowplan.options import check_engine_options, check_path
+from knowplan.power import wire_power
 from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
 from knowplan.report.files import check_report_path, check_snapshot_dir
 
@@ -112,6 +113,7 @@ class Engine:
         self.action_hooks: list[Callable[[ActionRecord], None]] = []
         # called with each Action just before it runs (the web front end speaks its annotation)
         self.before_action_hooks: list[Callable[[Action], None]] = []
+        self.power = wire_power(self)  # battery and docks (knowplan.power); None when the scene has neither
 
     # -- goals ---------------------------------------------------------------------------
     def post_goal(self, goal: str, priority: int | None = None, *, kind: str = "order", name: str = ""):

@@ -124,6 +124,9 @@ class TaskManager(GivingUp):
         self.current: RunningGoal | None = None
         self.reports: list[GoalReport] = []
         self._seq = itertools.count()
+        # rules that post goals of their own (planners.recharge.RechargeRule): ``check(manager)``
+        # between actions, ``before_start(manager, goal)`` -> a goal to serve first, or None
+        self.rules: list[Any] = []
 
     # -- goals -------------------------------------------------------------------------
 
@@ -217,22 +220,45 @@ class TaskManager(GivingUp):
         finished: list[GoalReport] = []
         for _ in range(max_steps):
             if self.current is None:
+                self._check_rules()
                 if not self.queue and until_idle:
                     self.check_replenishment()
                 if not self.queue:
                     break
-                self.current = self.queue.pop(0)
+                self.current = self._first_of(self.queue.pop(0))
                 self.current.report.status = GoalStatus.RUNNING
                 self.attempts.world_changed()  # what failed for another goal may not fail for this one
             done = self._step(self.current)
             if done:
                 self._goal_done()
+                for rule in self.rules:
+                    rule.finished(self.current.report)
                 finished.append(self.current.report)
                 self.reports.append(self.current.report)
                 self.current = None
             else:
+                self._check_rules()  # between actions: a rule's goal may preempt this one
                 self._maybe_preempt()
         return finished
+
+    def _check_rules(self) -> None:
+        for rule in self.rules:
+            rule.check(self)
+
+    def _first_of(self, entry: RunningGoal) -> RunningGoal:
+        """``entry``, or the goal a rule serves before it (a recharge before a trip the battery
+        cannot finish); ``entry`` then waits in the queue."""
+        for rule in self.rules:
+            first = rule.before_start(self, entry.goal)
+            if first is not None:
+                if not any(e.goal is first for e in self.queue):  # else a queued goal the rule promoted
+                    self.post_goal(first)
+                self.queue.append(entry)
+                self.queue.sort(key=lambda e: (-e.goal.priority, e.goal.seq))
+                chosen = next(e for e in self.queue if e.goal is first)
+                self.queue.remove(chosen)
+                return chosen
+        return entry
 
     def _goal_done(self) -> None:
         """Forget what was told about releases and base targets for the finished goal."""

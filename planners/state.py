@@ -29,6 +29,7 @@ Mapping (KB -> PDDL):
   no occluder -> ``(next_in_way I I)`` (clear)
 - an occlusion whose occluder O is located on another furniture than the item is stale
   (O was carried away): O is no longer in the way
+- furniture of the ontology class ``Dock`` -> ``(dock_at D)``; told ``docked(R, D)`` -> ``(docked R D)``
 - ``empty_slot(F, L, S)`` -> ``(has_space F)``; a Basket B beside F -> ``(clear_into F B)``
 - where a held item O can be set down aside: ``(release_from O F)`` with F where the items it
   occludes are (or ``believed_at(O, F)``) only while the base stands close to O (told
@@ -50,6 +51,8 @@ BASE_NEAR = "base_near"  # told by the TaskManager: robot's base stands close to
 MOVED_FOR = "moved_for"  # told by the TaskManager: moved_for(X, I), X was moved aside to look for I
 NO_RELEASE = "no_release"  # told by the TaskManager: no_release(T, F), releasing from base target T onto F failed
 BASE_BLOCKED = "base_blocked"  # told by the TaskManager: base_blocked(R, T), the base cannot reach target T
+DOCKED = "docked"  # told by the Dock action: docked(R, D), the charging contacts of D touch R's
+DOCK_CLASS = "Dock"  # the ontology class of charging stations (ontology/knowplan.ttl)
 #: removals of items that may hide a not-found item, per item, unless the caller says (the
 #: Engine passes the TMI's ``TmiParams.max_hider_removals``)
 DEFAULT_MAX_UNCOVER = 3
@@ -99,7 +102,19 @@ def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
     _space_facts(kb, state, places)
     _release_facts(kb, state, places, items)
     _blocked_targets(kb, state, robot, places, items)
+    _dock_facts(kb, state, robot)
     return state
+
+
+def _dock_facts(kb: Any, state: SymbolicState, robot: str) -> None:
+    """``(dock_at D)`` for each furniture of the ontology class ``Dock``; ``(docked R D)`` while the
+    KB holds the Dock action's told ``docked(R, D)`` (the power wiring retracts it once the base
+    leaves the dock)."""
+    for dock in sorted(_instances(kb, DOCK_CLASS)):
+        state.add("dock_at", dock)
+        state.facts.discard(("has_space", dock))  # a charging panel is no support to set items down on
+    for answer in told_answers(kb, DOCKED, robot, "D"):
+        state.add("docked", robot, answer["D"])
 
 
 def start_target(robot: str) -> str:

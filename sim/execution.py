@@ -318,8 +318,11 @@ def follow_base_path(world, path, *, allowed_contacts=(), phase: str = "") -> Ex
     lingering = set(_overlaps(world, obstacles))
     stop = world.injector.contact_stop(phase)       # faults: a stop on contact at this phase
     stop_at = min(stop["after_waypoints"], len(waypoints)) - 1 if stop else None
+    previous = robot.base_configuration()
     for index, (x, y, yaw) in enumerate(waypoints):
         robot.set_base_pose(x, y, yaw)
+        world.note_base_travel(float(np.hypot(x - previous[0], y - previous[1])))  # the battery's odometry
+        previous = (x, y)
         _carry_held(world)
         hits, lingering = _beyond_lingering(_overlaps(world, obstacles), lingering, index)
         injected = {}

@@ -63,9 +63,16 @@ def basket_boxes(furniture: "Furniture") -> list[Box]:
     return boxes
 
 
+def dock_boxes(furniture: "Furniture") -> list[Box]:
+    """A solid panel of its full size (its charging contacts and marker: ``sim.dock``)."""
+    depth, width, height = furniture.size
+    return [((0.0, 0.0, height / 2), (depth, width, height))]
+
+
 #: Ontology class -> the function that builds its boxes.
 FURNITURE_BUILDERS: dict[str, Callable[["Furniture"], list[Box]]] = {
     "Shelf": shelf_boxes, "Counter": counter_boxes, "Table": table_boxes, "Basket": basket_boxes,
+    "Dock": dock_boxes,
 }
 
 

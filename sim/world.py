@@ -8,6 +8,7 @@ for tests and benchmarks only; the planner learns poses through ``sim.perception
 
 from __future__ import annotations
 
+import math
 import struct
 import zlib
 from pathlib import Path
@@ -17,8 +18,11 @@ import pybullet as p
 import pybullet_data
 
 from core.errors import FaultConfigError, SceneError
+from core.status import ExecutionStatus
 from core.geometry import Pose, quaternion_from_yaw
+from sim import dock as docking
 from sim import execution
+from sim.battery import Battery
 from sim.faults import FaultConfig, FaultInjector
 from sim.furniture import furniture_boxes
 from sim.robots import Robot
@@ -56,6 +60,12 @@ class SimWorld:
         self.hand_from_object: Pose | None = None
         self.grasp_z = 0.0            # the held object's height when it was grasped
         self.slip_pending = False     # this grasp fails during the lift (faults)
+        spec = self.scene.robot.battery
+        self.battery: Battery | None = Battery.from_spec(spec) if spec is not None else None
+        self.charging = False         # a dock's contacts are charging the battery (sim.dock.charge)
+        self.dock_contacts: dict[str, int] = {}  # dock id -> its charging contacts' body
+        self.time_step = TIME_STEP
+        self._marker_camera = None
         p.setGravity(0, 0, -9.81, physicsClientId=self.client)
         p.setTimeStep(TIME_STEP, physicsClientId=self.client)
         self._build()
@@ -93,6 +103,21 @@ class SimWorld:
         for _ in range(count):
             p.stepSimulation(physicsClientId=self.client)
         self.steps += count
+        if self.battery is not None:  # idle drain, or charging at a dock, as simulated time passes
+            (self.battery.charge if self.charging else self.battery.idle)(count * TIME_STEP)
+
+    def advance_clock(self, seconds: float) -> None:
+        """Let ``seconds`` of simulated time pass without stepping physics: only while nothing
+        moves (the robot charging at a dock, sim.dock.charge); the battery charges or idles."""
+        count = max(1, int(math.ceil(seconds / TIME_STEP)))
+        self.steps += count
+        if self.battery is not None:
+            (self.battery.charge if self.charging else self.battery.idle)(count * TIME_STEP)
+
+    def note_base_travel(self, metres: float) -> None:
+        """The base moved ``metres`` (sim.execution, sim.dock): the battery pays for it."""
+        if self.battery is not None:
+            self.battery.drive(metres)
 
     def settle(self, seconds: float = 0.5) -> None:
         """Let physics run so loose objects come to rest."""
@@ -104,6 +129,10 @@ class SimWorld:
         self._register(FLOOR_ID, floor, "Floor")
         for furniture in self.scene.furniture:
             self._register(furniture.id, self._build_furniture(furniture), furniture.cls, tuple(furniture.size))
+            if furniture.kind == docking.DOCK_KIND:
+                contacts = docking.build_dock(self, furniture)
+                self.dock_contacts[furniture.id] = contacts
+                self._register(docking.contacts_name(furniture.id), contacts, "ChargingContacts")
         for item in self.scene.items:
             self._register(item.id, self._build_item(item), item.cls, tuple(item.size))
         spec = self.scene.robot
@@ -220,10 +249,43 @@ class SimWorld:
 
     # ------------------------------------------------------------ execution
     def follow_arm_path(self, path, *, held=None, allowed_contacts=(), phase: str = ""):
-        return execution.follow_arm_path(self, path, held=held, allowed_contacts=allowed_contacts, phase=phase)
+        if self.battery is not None and self.battery.ran_flat:
+            return execution.ExecutionResult(ExecutionStatus.INVALID, "arm", message="the battery is flat")
+        result = execution.follow_arm_path(self, path, held=held, allowed_contacts=allowed_contacts, phase=phase)
+        if self.battery is not None:
+            self.battery.arm(result.duration_s)
+        return result
 
     def follow_base_path(self, path, *, allowed_contacts=(), phase: str = ""):
+        if self.battery is not None and self.battery.ran_flat:
+            return execution.ExecutionResult(ExecutionStatus.INVALID, "base", message="the battery is flat")
         return execution.follow_base_path(self, path, allowed_contacts=allowed_contacts, phase=phase)
+
+    # ----------------------------------------------------- docking (tmi.interfaces.DockingBase)
+    def drive_base(self, velocity, *, duration_s: float):
+        """Drive the base at (vx, vy, wz) in its own frame for ``duration_s`` (sim.dock)."""
+        return docking.drive_base(self, velocity, duration_s)
+
+    def charging_contact(self) -> str | None:
+        """The dock whose charging contacts touch the robot's contact plate, if any."""
+        return docking.charging_contact(self)
+
+    def charge(self, *, until_fraction: float, max_s: float) -> float:
+        """Charge at the touching dock up to ``until_fraction`` of the capacity (at most ``max_s``
+        simulated seconds); returns the level (Wh)."""
+        return docking.charge(self, until_fraction, max_s)
+
+    def battery_level(self) -> float | None:
+        """The battery's level (Wh), None without a battery."""
+        return None if self.battery is None else self.battery.level_wh
+
+    def observe_marker(self, marker_id: int, size_m: float, dictionary: str = "4x4_50"):
+        """Render the robot's camera and find the ArUco marker (sim.fiducial): its pose in the
+        base frame, or None when it is not in view."""
+        if self._marker_camera is None:
+            from sim.fiducial import MarkerCamera  # OpenCV only for worlds that look for markers
+            self._marker_camera = MarkerCamera(self, width=400, height=300)
+        return self._marker_camera.observe(marker_id, size_m, dictionary)
 
     def close_gripper(self):
         return execution.close_gripper(self)

@@ -72,3 +72,13 @@ ReleaseAside:
   params:
     - [robot, item, place, beneficiary, next]
     - [robot, item, from, place, beneficiary, next]
+
+# Dock at a charging station (seed 001): servo the base from the camera's view of the dock's
+# ArUco marker to its charging contacts, then charge (tmi/actions/dock.py).
+Dock:
+  handler: tmi.actions.dock:Dock
+  params: [robot, place]
+  yaw_variation: false
+  steps:
+    - {name: servo_to_contacts, primitive: dock_servo}
+    - {name: charge, primitive: charge}

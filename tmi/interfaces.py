@@ -16,7 +16,7 @@ from core.geometry import Pose
 
 __all__ = [
     "RobotBody", "Detection", "Perception", "ArmExecutor", "BaseExecutor", "PlanningScene",
-    "CollisionCheck", "IKVerdict", "MotionPlanning",
+    "CollisionCheck", "IKVerdict", "MotionPlanning", "MarkerSensor", "DockingBase",
 ]
 
 
@@ -150,3 +150,30 @@ class MotionPlanning(Protocol):
     def shoulder(self): ...
 
     def reach_to(self, point) -> float: ...
+
+
+@runtime_checkable
+class MarkerSensor(Protocol):
+    """The camera as a fiducial sensor: renders an image, finds the ArUco marker in it and
+    returns its pose from the corners and the intrinsics (``base_from_marker``: z out of the
+    marker's face; ``pixels``: its side in the image), or None when it is not in view."""
+
+    def observe_marker(self, marker_id: int, size_m: float, dictionary: str = "4x4_50") -> Any: ...
+
+
+@runtime_checkable
+class DockingBase(Protocol):
+    """The base under velocity commands, its charging contacts and its battery (the Dock action).
+
+    ``drive_base`` moves at (vx, vy, wz) in the base frame for ``duration_s`` and stops at the
+    first contact (an ``ExecutionReport`` naming it); ``charging_contact`` is the contact switch
+    (the dock whose contacts touch the robot's, or None); ``charge`` charges while they touch, up
+    to ``until_fraction`` of the capacity or ``max_s`` seconds, and returns the level (Wh)."""
+
+    def drive_base(self, velocity, *, duration_s: float) -> ExecutionReport: ...
+
+    def charging_contact(self) -> str | None: ...
+
+    def charge(self, *, until_fraction: float, max_s: float) -> float: ...
+
+    def battery_level(self) -> float | None: ...

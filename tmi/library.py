@@ -31,6 +31,8 @@ PRIMITIVES = frozenset(
         "gripper_open",
         "check_grasp",
         "check_release",
+        "dock_servo",
+        "charge",
     }
 )
 #: the goal poses tmi.poses / tmi.grasps know how to compute

@@ -14,13 +14,14 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
-from core.errors import SceneError, shown
+from core.errors import BatteryConfigError, DockConfigError, SceneError, shown
 from core.geometry import Pose
 from kb.ontology import FURNITURE_ROLES, OntologyExtension
 from core.paths import SCENES_DIR
 from sim.scene.checks import TOLERANCE, semantic_problems
 from sim.scene.classes import class_problems, scene_ontology
 from sim.scene.fields import ID_PATTERN, MAX_MAGNITUDE, Colour, Integer, Number, Size3, Vec2, Vec3, check_id  # noqa: F401
+from sim.scene.power import BatterySpec, MarkerSpec, dock_problems, scene_battery_problems
 from sim.scene.reader import read_scene_yaml, scene_message
 
 ROBOT_MODELS = ("mobile_panda", "fixed_panda")
@@ -68,6 +69,8 @@ class Furniture(Strict):
     levels: list[Number] = Field(description="world z of the support surfaces, lowest first")
     board: Number = Field(0.02, gt=0, description="board (and side/back/wall) thickness")
     colour: Colour = [0.75, 0.6, 0.45, 1.0]
+    #: a dock's fiducial (``sim.scene.power``): required on a dock, refused elsewhere
+    marker: MarkerSpec | None = None
 
     @field_validator("id")
     @classmethod
@@ -185,6 +188,8 @@ class RobotSpec(Strict):
     #: the scene's ids, so the scene checks refuse an item or furniture of the same name
     hand: str = "hand_1"
     base: Pose2D
+    #: the mobile robot's battery (``sim.scene.power``); none: it never runs down
+    battery: BatterySpec | None = None
 
     @field_validator("id", "hand")
     @classmethod
@@ -337,6 +342,9 @@ def scene_from_dict(data: Any, *, source: str = "<memory>", base_dir: str | Path
     problems = class_problems(scene, scene_ontology(scene)) or semantic_problems(scene)
     if problems:
         raise SceneError(scene_message(source, problems))
+    for check, error in ((scene_battery_problems, BatteryConfigError), (dock_problems, DockConfigError)):
+        if problems := check(scene):
+            raise error(scene_message(source, problems))
     return scene
 
 

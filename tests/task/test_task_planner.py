@@ -132,7 +132,7 @@ def test_unknown_domain_lists_known():
 
 def test_annotations_cover_every_action():
     domain = load_domain("fulfillment")
-    assert {n["action"] for n in domain.annotations.values()} == {"MoveBase", "FindObj", "PickObject", "ReleaseObject", "ReleaseAside"}
+    assert {n["action"] for n in domain.annotations.values()} == {"MoveBase", "FindObj", "PickObject", "ReleaseObject", "ReleaseAside", "Dock"}
     assert all(n["say"] for n in domain.annotations.values())
 
 

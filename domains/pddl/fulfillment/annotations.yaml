@@ -14,3 +14,5 @@ ReleaseObject:
 ReleaseAside:
   say: "I am moving {o} aside on {p} because it is in the way of {i}"
   args: [r, o, p, i, next]  # the base target ?t stays symbolic (the TMI releases from where the base is)
+Dock:
+  say: "I am docking at {d} to recharge"

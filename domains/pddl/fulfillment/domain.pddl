@@ -42,7 +42,11 @@
     ; the base is not known to be unable to reach ?t (minus told base_blocked(robot, ?t))
     (approach_open ?t - target)
     ; ?p has an empty slot to release an item on (KB empty_slot)
-    (has_space ?p - place))
+    (has_space ?p - place)
+    ; ?d is a docking station (KB: a furniture of the ontology class Dock)
+    (dock_at ?d - place)
+    ; the charging contacts of ?d touch those of ?r (KB told docked: the Dock action's contact switch)
+    (docked ?r - robot ?d - place))
 
   ; Move the base from one target to another (place front or close to an item).
   (:action MoveBase
@@ -82,4 +86,11 @@
                        (next_in_way ?o ?i) (then_in_way ?o ?next ?i))
     :effect (and (on ?o ?p) (located ?o ?p) (hand_empty ?r) (next_in_way ?next ?i)
                  (not (holding ?o)) (not (next_in_way ?o ?i))))
+
+  ; Dock at a charging station the base stands at (seed 001): servo from its fiducial
+  ; marker to the charging contacts, then charge (tmi/actions/dock.py).
+  (:action Dock
+    :parameters (?r - robot ?d - place)
+    :precondition (and (robot_at ?r ?d) (dock_at ?d))
+    :effect (docked ?r ?d))
 )

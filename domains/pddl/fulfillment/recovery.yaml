@@ -52,6 +52,7 @@ actions:
   PickObject:    {kind: pick, params: {robot: r, item: i, place: p}}
   ReleaseObject: {kind: release, params: {robot: r, item: i, place: p}}
   ReleaseAside:  {kind: relocate, params: {robot: r, item: o, place: p, beneficiary: i}}
+  Dock:          {kind: dock, params: {robot: r, place: d}}
 
 reactions:
   move:
@@ -87,6 +88,8 @@ reactions:
     GRASP_LOST: [moved_for_beneficiary, forget_pose, forget_base_near]
     RELEASE_FAILED: {tell: [moved_for_beneficiary, forget_pose], when_held: [moved_for_beneficiary, no_release]}
     default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, no_release]}
+  dock:         # a failed docking is tried again from a new plan (MoveBase to the dock first)
+    default: [forget_base_near]
 
 lifecycle:
   moved_m: 0.03
