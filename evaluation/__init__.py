@@ -5,6 +5,8 @@
   judge is the oracle of ``tests/motion``.
 - ``evaluation.robustness``: the table of bad inputs and the runner that plays each in a
   child process, for ``benchmarks/robustness.py`` and ``tests/robustness``.
+- ``evaluation.docking``: seeded docking trials (entry angle, distance, heading) for
+  ``benchmarks/docking.py`` and ``tests/tmi/test_dock.py``.
 - ``evaluation.tab_retrieval``: the Test Action Bank's retrieval latency, for
   ``benchmarks/tab_retrieval.py`` and ``benchmarks/commands.py``.
 """

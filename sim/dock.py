@@ -125,6 +125,8 @@ def charge(world, until_fraction: float, max_s: float) -> float:
     if battery is None or charging_contact(world) is None:
         return 0.0 if battery is None else battery.level_wh
     until_wh = min(float(until_fraction), 1.0) * battery.capacity_wh
+    if battery.level_wh >= until_wh:
+        return battery.level_wh
     world.charging = True
     try:
         # the robot stands still against the contacts and nothing else moves: after one simulated

@@ -27,9 +27,10 @@ robot:
   model: mobile_panda
   id: robot_1
   base: {x: 1.5, y: 1.6, yaw: 1.5707963}      # at the counter, facing it
-  # Wh and Wh per metre / arm second / idle second; about 6 Wh an order, so a full battery
-  # serves a dozen orders or so before the recharge rule sends the robot to the dock
-  battery: {capacity_wh: 100, recharge_below_wh: 30, drain_wh_per_m: 0.8, drain_wh_per_arm_s: 0.05,
+  # Wh and Wh per metre / arm second / idle second; an order from the display to the counter
+  # takes about 2.5 Wh, so a full battery serves about ten before the recharge rule (below 12 Wh)
+  # sends the robot to the dock
+  battery: {capacity_wh: 40, recharge_below_wh: 12, drain_wh_per_m: 0.8, drain_wh_per_arm_s: 0.05,
             idle_wh_per_s: 0.005, charge_wh_per_s: 1.0}
 
 cameras:

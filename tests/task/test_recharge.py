@@ -31,7 +31,7 @@ def test_the_recharge_priority_lies_between_restocking_and_orders():
 def test_a_low_battery_preempts_restocking():
     with Engine("grocery_dock", seed=0) as engine:
         manager = engine.manager
-        _drain_before_first_action(engine, 25.0)  # below recharge_below_wh: 30
+        _drain_before_first_action(engine, 10.0)  # below recharge_below_wh: 12
         manager.run(until_idle=True, max_steps=4)  # restock: a move; recharge: MoveBase, Dock, achieved
         recharge = manager.reports[0]
         assert recharge.goal.kind == RECHARGE_KIND and recharge.status is GoalStatus.ACHIEVED
@@ -46,7 +46,7 @@ def test_a_low_battery_does_not_preempt_a_running_order():
     with Engine("grocery_dock", seed=0) as engine:
         manager = engine.manager
         engine.order("CoffeeCan")
-        _drain_before_first_action(engine, 25.0)
+        _drain_before_first_action(engine, 10.0)
         manager.run(until_idle=False, max_steps=2)
         assert manager.current is not None and manager.current.goal.kind == "order"
         assert manager.current.report.preempted == 0
@@ -55,16 +55,16 @@ def test_a_low_battery_does_not_preempt_a_running_order():
 
 
 def test_a_robot_that_would_run_flat_on_an_order_recharges_first():
-    """4 Wh is above the threshold of a scene that says 2 Wh, and below what the order takes (the
-    drive to the display, the counter and on to the dock, and the arm): the robot docks first."""
+    """3 Wh is above a threshold of 1 Wh, and below what the order takes (the drive to the display
+    and the counter, and the arm: about 4 Wh): the robot docks first (the dock is 1.5 m away)."""
     with Engine("grocery_dock", seed=0) as engine:
         world, rule = engine.world, engine.power.rule
-        world.battery.level_wh = 4.0
+        world.battery.level_wh = 3.0
         engine.kb.retract("recharge_below", ROBOT, "W")
-        engine.kb.tell("recharge_below", ROBOT, 2.0)
+        engine.kb.tell("recharge_below", ROBOT, 1.0)
         engine.power.tell_level()
         goal = engine.order("CoffeeCan")
-        assert rule.estimate_wh(goal) > 4.0
+        assert rule.estimate_wh(goal) > 3.0
         report = engine.run(until_idle=False)
         assert report.success
         kinds = [r.goal.kind for r in engine.manager.reports]
@@ -73,5 +73,5 @@ def test_a_robot_that_would_run_flat_on_an_order_recharges_first():
         assert first == ["MoveBase", "Dock"]
         assert not world.battery.ran_flat
         used = world.battery.capacity_wh * 0.95 - world.battery.level_wh
-        assert used > 4.0  # the order alone took more than the battery held before the recharge
+        assert used > 3.0  # the order alone took more than the battery held before the recharge
         assert engine.kb.ask("battery_level", ROBOT, "L", "T")[0]["L"] == pytest.approx(world.battery.level_wh)

@@ -3,31 +3,19 @@ real simulator, camera rendering, OpenCV detector and Task Manager (issue 29, pa
 
 from __future__ import annotations
 
-import math
-
 import pytest
 
+from evaluation.docking import start_at_entry
 from knowplan.engine import Engine
 from planners.actions import Action, Cause
 
 ROBOT, DOCK = "robot_1", "dock_1"
 
 
-def _start(engine: Engine, angle_deg: float, distance_m: float, heading_rad: float = 0.0) -> None:
-    """Put the base ``distance_m`` from the dock's face on a ray ``angle_deg`` off its normal, facing
-    the dock (plus ``heading_rad``); the KB is told the base pose (odometry)."""
-    dock = engine.scene.furniture_by_id(DOCK)
-    front = dock.world_from_furniture()
-    a = math.radians(angle_deg)
-    x, y, _ = front.transform_point((dock.size[0] / 2 + distance_m * math.cos(a), distance_m * math.sin(a), 0.0))
-    engine.world.robot.set_base_pose(x, y, front.yaw + math.pi - a + heading_rad)
-    engine.kb.set_robot_base(engine.world.robot.base_pose(), engine.world.time)
-
-
 def test_docks_from_a_40_degree_entry_angle_and_charges():
     with Engine("docking", seed=0) as engine:
         world = engine.world
-        _start(engine, 40.0, 1.6, heading_rad=0.3)
+        start_at_entry(engine, DOCK, 40.0, 1.6, heading_rad=0.3)
         world.battery.level_wh = 40.0
         before = world.time
         outcome = engine.tmi.execute(Action("Dock", (ROBOT, DOCK)))
