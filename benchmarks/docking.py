@@ -37,9 +37,13 @@ COUNTER, DISPLAY = "counter_1", "display_1"
 
 def docking_starts(starts: int, seed: int) -> dict:
     trials = []
+    if starts <= 0:
+        return {"starts": 0, "success": None, "mean_s": None, "max_entry_deg": None, "failed": []}
     with Engine("docking", seed=seed) as engine:
         for index in range(starts):
             trials.append(docking_trial(engine, ROBOT, DOCK, np.random.default_rng(seed * 100_003 + index)))
+            _progress(f"start {index}: {trials[-1]['success']} {trials[-1]['sim_s']:.2f} s "
+                      f"(entry {trials[-1]['entry_deg']:.0f} deg, {trials[-1]['distance_m']:.2f} m)")
     docked = [t for t in trials if t["success"]]
     return {
         "starts": starts,
@@ -62,6 +66,8 @@ def long_run(orders: int, seed: int) -> dict:
             engine.post_goal(f"(on {item} {to})", kind="order", name=f"order_{index}")
             engine.run(until_idle=False)
             served += int(any(r.goal.name == f"order_{index}" and r.success for r in engine.manager.reports))
+            _progress(f"order {index}: served {served}, battery {engine.world.battery.level_wh:.1f} Wh, "
+                      f"flat {engine.world.battery.ran_flat}")
         reports = engine.manager.reports
         battery = engine.world.battery
         return {
@@ -72,6 +78,10 @@ def long_run(orders: int, seed: int) -> dict:
             "driven_m": battery.travelled_m, "charged_wh": battery.charged_wh,
             "sim_s": engine.world.time, "wall_s": time.perf_counter() - started,
         }
+
+
+def _progress(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -17,6 +17,8 @@ def test_docks_from_a_40_degree_entry_angle_and_charges():
         world = engine.world
         start_at_entry(engine, DOCK, 40.0, 1.6, heading_rad=0.3)
         world.battery.level_wh = 40.0
+        refused = engine.tmi.execute(Action("Dock", (ROBOT, "counter_1")))  # no marker: not a dock
+        assert not refused.success and refused.cause is Cause.NOT_FOUND and "dock_marker" in refused.message
         before = world.time
         outcome = engine.tmi.execute(Action("Dock", (ROBOT, DOCK)))
         assert outcome.success, outcome.message
