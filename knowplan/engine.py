@@ -26,6 +26,7 @@ from tmi.params import TmiParams
 
 from knowplan.options import check_detector, check_engine_options, check_path
 from knowplan.skills_wiring import skill_runner_for
+from knowplan.power import wire_power
 from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
 from knowplan.report.files import check_report_path, check_snapshot_dir
 
@@ -123,6 +124,7 @@ class Engine:
         self.action_hooks: list[Callable[[ActionRecord], None]] = []
         # called with each Action just before it runs (the web front end speaks its annotation)
         self.before_action_hooks: list[Callable[[Action], None]] = []
+        self.power = wire_power(self)  # battery and docks (knowplan.power); None when the scene has neither
 
     # -- goals ---------------------------------------------------------------------------
     def post_goal(self, goal: str, priority: int | None = None, *, kind: str = "order", name: str = ""):

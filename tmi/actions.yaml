@@ -84,3 +84,13 @@ ShakeOut:
     - {name: grasp_and_lift, primitive: skill}
     - {name: shake, primitive: skill}
     - {name: verify_empty, primitive: perceive}
+
+# Dock at a charging station (seed 001): servo the base from the camera's view of the dock's
+# ArUco marker to its charging contacts, then charge (tmi/actions/dock.py).
+Dock:
+  handler: tmi.actions.dock:Dock
+  params: [robot, place]
+  yaw_variation: false
+  steps:
+    - {name: servo_to_contacts, primitive: dock_servo}
+    - {name: charge, primitive: charge}

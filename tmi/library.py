@@ -32,6 +32,8 @@ PRIMITIVES = frozenset(
         "check_grasp",
         "check_release",
         "skill",  # a learned skill run by the wired skill runner (tmi.interfaces.SkillRunner)
+        "dock_servo",
+        "charge",
     }
 )
 #: the goal poses tmi.poses / tmi.grasps know how to compute
