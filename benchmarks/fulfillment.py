@@ -7,6 +7,7 @@ stack: perception, KB, task planning, TMI, OMPL, PyBullet. Faults: pose noise si
 1 cm, grasp slip probability 0.1, base slip up to 5 cm.
 
     .venv/bin/python benchmarks/fulfillment.py [--episodes 50] [--json] [--plot FILE]
+        [--ray auto|HOST:PORT] [--cpus N] [--out FILE.jsonl | --resume FILE.jsonl]
 
 Every episode prints a digest of its actions and causes (``ExecutionReport.digest``); the
 first ``--check-repeat`` episodes (default 5) are run a second time and ``reproducible``
@@ -21,62 +22,14 @@ import json
 import resource
 import statistics
 import sys
-import time
 
 import numpy as np
-from tqdm import tqdm
 
-from knowplan.engine import Engine
+from evaluation.fulfillment import (COUNTER, DISPLAY, FAULTS, choose_target, fulfillment_episode,  # noqa: F401
+                                    occluded_and_clear, run_episode, too_wide)
+from knowplan.episodes import add_runner_arguments, report_crashed, run_episodes, runner_options
 from knowplan.report import COMPONENTS
 from sim import load_scene
-from tmi.grasps import GripperModel
-
-FAULTS = {"pose_noise_m": 0.01, "grasp_slip_probability": 0.1, "base_slip_max_m": 0.05}
-DISPLAY, COUNTER = "display_1", "counter_1"
-
-
-def too_wide(scene, gripper: GripperModel | None = None) -> list[str]:
-    """Display items the gripper cannot close on from any side (an order of one ends NO_GRASP)."""
-    gripper = gripper or GripperModel()
-    return [item.id for item in scene.items
-            if item.placement and item.placement.on == DISPLAY and not gripper.fits(min(item.size[:2]))]
-
-
-def occluded_and_clear(scene) -> tuple[list[str], list[str]]:
-    """Orderable display items (not too wide for the gripper) split by whether another item
-    stands in front of them (scene geometry)."""
-    excluded = set(too_wide(scene))
-    items = [item for item in scene.items if item.placement and item.placement.on == DISPLAY]
-    occluded, clear = [], []
-    for item in items:
-        in_front = [
-            other for other in items
-            if other is not item and other.placement.level == item.placement.level
-            and other.placement.offset[0] > item.placement.offset[0]
-            and abs(other.placement.offset[1] - item.placement.offset[1]) < (other.size[1] + item.size[1]) / 2
-        ]
-        if item.id not in excluded:
-            (occluded if in_front else clear).append(item.id)
-    return occluded, clear
-
-
-def choose_target(rng: np.random.Generator, occluded: list[str], clear: list[str]) -> str:
-    pool = occluded if occluded and rng.random() < 1.0 / 3.0 else clear
-    return str(rng.choice(sorted(pool)))
-
-
-def run_episode(seed: int, target: str) -> dict:
-    started = time.perf_counter()
-    with Engine("grocery", seed=seed, faults=FAULTS) as engine:
-        engine.post_goal(f"(on {target} {COUNTER})")
-        report = engine.run(until_idle=False)
-    return {
-        "seed": seed, "target": target, "success": report.success, "status": report.status,
-        "message": report.message,
-        "replans": len(report.replans), "actions": len(report.actions), "digest": report.digest(),
-        "wall_s": time.perf_counter() - started, "components": dict(report.timings),
-    }
-
 
 def summarise(episodes: list[dict], not_ordered: list[str], repeats: list[dict]) -> dict:
     digests = {e["seed"]: e["digest"] for e in episodes}
@@ -125,17 +78,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--plot", help="save a plot of time per component per episode")
     parser.add_argument("--check-repeat", type=int, default=5,
                         help="run this many first episodes twice and compare their digests (0: off)")
+    add_runner_arguments(parser)
     arguments = parser.parse_args(argv)
 
     scene = load_scene("grocery")
     occluded, clear = occluded_and_clear(scene)
-    episodes = []
-    for seed in tqdm(range(arguments.seed, arguments.seed + arguments.episodes), desc="episodes", file=sys.stderr):
-        target = choose_target(np.random.default_rng(seed), occluded, clear)
-        episodes.append(run_episode(seed, target))
-    repeats = [run_episode(e["seed"], e["target"]) for e in
-               tqdm(episodes[:arguments.check_repeat], desc="repeat", file=sys.stderr)]
+    tasks = [{"seed": seed, "target": choose_target(np.random.default_rng(seed), occluded, clear)}
+             for seed in range(arguments.seed, arguments.seed + arguments.episodes)]
+    run = run_episodes(fulfillment_episode, tasks, **runner_options(arguments))
+    episodes = run.rows
+    # the repeats run where the episodes ran, under other keys (a repeat is not resumed)
+    again = [{"seed": e["seed"], "target": e["target"]} for e in episodes[:arguments.check_repeat]]
+    repeats = run_episodes(fulfillment_episode, again, ray=arguments.ray, num_cpus=arguments.cpus,
+                           desc="repeat").rows if again else []
+    report_crashed(run)
     summary = summarise(episodes, too_wide(scene), repeats)
+    summary["crashed"] = [entry["key"] for entry in run.crashed]
     if arguments.plot:
         plot(episodes, arguments.plot)
     if arguments.json:

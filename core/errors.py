@@ -120,6 +120,27 @@ class AmbiguousTask(TaskNotFound):
     """A task name found in several trees: give its category or its index."""
 
 
+# -- scale-out: the episode runner (knowplan/episodes.py) and the shared store (kb/store.py)
+class RunnerError(KnowplanError, ValueError):
+    """An episode run is misconfigured: a ``--resume`` file that does not match the run, a bad option."""
+
+
+class RayUnavailable(KnowplanError, ConnectionError):
+    """The Ray cluster address does not answer (names the address)."""
+
+
+class StoreError(KnowplanError):
+    """Root of the shared world-model store's errors (names the store's URL or path)."""
+
+
+class StoreUnavailable(StoreError, ConnectionError):
+    """The store's URL or path cannot be reached or opened."""
+
+
+class StoreMismatch(StoreError, ValueError):
+    """The store was written by another format version or ontology than this KB's."""
+
+
 MESSAGE_VALUE_CHARS = 80  # a value quoted in an error message is cut to this many characters
 
 
