@@ -6,11 +6,12 @@ achievable, cause). Every order runs in a fresh ``Engine(scene, seed=world_seed)
 achievable order succeeds when the report says so; an unachievable one is "clean" when
 it did not succeed and the report names the right cause (``right_cause``).
 
-    .venv/bin/python benchmarks/generated.py [--worlds 100] [--seed 0] [--jobs J]
-        [--tabletop] [--json]
+    .venv/bin/python benchmarks/generated.py [--worlds 100] [--seed 0] [--tabletop] [--json]
+        [--ray auto|HOST:PORT] [--cpus N] [--out FILE.jsonl | --resume FILE.jsonl]
 
-``--jobs J`` runs worlds in J processes; results are ordered by world, so the output
-(the digest included) is the same whatever J.
+A world is one episode of ``knowplan.episodes``: ``--ray auto`` runs worlds as Ray tasks
+on every core; results are ordered by world, so the output (the digest included) is the
+same wherever they ran.
 """
 
 from __future__ import annotations
@@ -18,16 +19,14 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
-import multiprocessing
 import statistics
 import sys
 import time
 import traceback
 
-from tqdm import tqdm
-
 from evaluation import displacement
 from knowplan.engine import Engine
+from knowplan.episodes import add_runner_arguments, report_crashed, run_episodes, runner_options
 from sim.generate import CAUSES, SITUATIONS, generate_store, generate_tabletop
 
 #: words a report's goal reason or failure message uses for each cause
@@ -75,15 +74,19 @@ def run_world(task: tuple[int, bool]) -> list[dict]:
     return [run_order(world, order) for order in world.orders]
 
 
-def run_all(seeds: list[int], *, tabletop: bool, jobs: int) -> list[dict]:
-    """Every world's orders, ordered by world whatever ``jobs`` is."""
-    tasks = [(seed, tabletop) for seed in seeds]
-    if jobs <= 1:
-        results = [run_world(t) for t in tqdm(tasks, desc="worlds", file=sys.stderr)]
-    else:
-        with multiprocessing.get_context("spawn").Pool(jobs) as pool:
-            results = list(tqdm(pool.imap(run_world, tasks), total=len(tasks), desc="worlds", file=sys.stderr))
-    return [row for rows in results for row in rows]
+def world_episode(task: dict) -> dict:
+    """The episode runner's function: every order of world ``task["seed"]``."""
+    rows = run_world((int(task["seed"]), bool(task["tabletop"])))
+    return {"seed": task["seed"], "rows": rows, "success": all(r["ok"] for r in rows)}
+
+
+def run_all(seeds: list[int], *, tabletop: bool, **runner) -> list[dict]:
+    """Every world's orders, ordered by world wherever they ran (``runner``: the keyword
+    options of ``knowplan.episodes.run_episodes``: ``ray``, ``out``, ``resume``, ...)."""
+    run = run_episodes(world_episode, [{"seed": seed, "tabletop": tabletop} for seed in seeds], desc="worlds",
+                       **runner)
+    report_crashed(run)
+    return [row for world in run.rows for row in world["rows"]]
 
 
 def _rate(rows: list[dict]) -> float | None:
@@ -133,12 +136,12 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--worlds", type=int, default=100)
     parser.add_argument("--seed", type=int, default=0, help="seed of the first world")
-    parser.add_argument("--jobs", type=int, default=1, help="run worlds in this many processes")
     parser.add_argument("--tabletop", action="store_true", help="generate tabletops instead of stores")
     parser.add_argument("--json", action="store_true")
+    add_runner_arguments(parser)
     arguments = parser.parse_args(argv)
     seeds = list(range(arguments.seed, arguments.seed + arguments.worlds))
-    rows = run_all(seeds, tabletop=arguments.tabletop, jobs=arguments.jobs)
+    rows = run_all(seeds, tabletop=arguments.tabletop, **runner_options(arguments))
     summary = summarise(rows, len(seeds))
     for r in rows:
         if r["digest"] == "crash":

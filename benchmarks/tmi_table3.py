@@ -20,6 +20,7 @@ and the motion planner, not perception).
 Usage::
 
     python benchmarks/tmi_table3.py [--instances N] [--json] [--plot FILE] [--seed S]
+        [--ray auto|HOST:PORT] [--cpus N] [--out FILE.jsonl | --resume FILE.jsonl]
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ import time
 
 import numpy as np
 
+from knowplan.episodes import add_runner_arguments, report_crashed, run_episodes, runner_options
 
 SHELF = {"id": "shelf_1", "cls": "Shelf", "pose": {"x": 0.0, "y": 0.0, "yaw": 0.0}, "size": [0.4, 0.8, 1.25],
          "levels": [0.3, 0.8], "board": 0.02, "colour": [0.8, 0.75, 0.65]}
@@ -162,6 +164,12 @@ def run_instance(items: list[dict], target: str, *, seed: int, planner: str = "R
         world.close()
 
 
+def table3_episode(task: dict) -> dict:
+    """The episode runner's function: one instance, its row and seed kept with its result."""
+    result = run_instance(task["items"], task["target"], seed=task["seed"], planner=task["planner"])
+    return {"seed": task["seed"], "group": task["group"], "row": task["row"], **result}
+
+
 def instances(total: int, seed: int):
     """(set, row, items, target, seed) for ``total`` instances split 4:3 like 200:150."""
     set1_arrangements = max(1, round(total * 200 / 350 / 4))
@@ -228,16 +236,18 @@ def main(argv=None) -> int:
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     parser.add_argument("--plot", metavar="FILE", help="write a bar chart of the rows")
     parser.add_argument("--verbose", action="store_true", help="print every failure to stderr")
+    add_runner_arguments(parser)
     args = parser.parse_args(argv)
-    from tqdm import tqdm
-
-    work = list(instances(args.instances, args.seed))
+    tasks = [{"seed": seed, "group": group, "row": row, "items": items, "target": target, "planner": args.planner}
+             for group, row, items, target, seed in instances(args.instances, args.seed)]
+    run = run_episodes(table3_episode, tasks, desc="table3", **runner_options(args))
+    report_crashed(run)
     results: dict = {}
-    for group, row, items, target, seed in tqdm(work, file=sys.stderr, desc="table3", unit="inst"):
-        result = run_instance(items, target, seed=seed, planner=args.planner)
-        results.setdefault((group, row), []).append(result)
+    for result in run.rows:
+        results.setdefault((result["group"], result["row"]), []).append(result)
         if args.verbose and not result["success"]:
-            print(f"{group}/{row} seed {seed}: {result['cause']} {result['message']}", file=sys.stderr)
+            print(f"{result['group']}/{result['row']} seed {result['seed']}: {result['cause']} {result['message']}",
+                  file=sys.stderr)
     table = summarise(results)
     if args.plot:
         plot(table, args.plot)

@@ -141,6 +141,10 @@ class StoreMismatch(StoreError, ValueError):
     """The store was written by another format version or ontology than this KB's."""
 
 
+class ItemClaimed(DomainError):
+    """A goal names an item another robot sharing the store has claimed (names item and robot)."""
+
+
 MESSAGE_VALUE_CHARS = 80  # a value quoted in an error message is cut to this many characters
 
 

@@ -203,7 +203,7 @@ class KnowledgeBase:
             robot = self._state.only_robot(robot)
             stamp = self._tick(time, "set_robot_base: time")
             self._state.robot_base[robot] = (pose, stamp)
-            self._state.individuals[robot].events.append(Event("BaseMotion", robot, stamp, pose=pose))
+            self._state.record(self._state.individuals[robot], Event("BaseMotion", robot, stamp, pose=pose))
             self._op("robot_base", robot, pose.position[0], pose.position[1], pose.yaw)
 
     def set_hand(self, closed: bool, opening: float = 0.0, time: float | None = None, *, hand: str | None = None) -> None:
@@ -246,7 +246,7 @@ class KnowledgeBase:
                 size_tuple = check_size(size, f"{what}: size")
             stamp = self._tick(time, f"{what}: time")
             event = Event("VisualObjectPerception", id, stamp, pose=pose, size=size_tuple, confidence=float(confidence))
-            individual.events.append(event)
+            self._state.record(individual, event)
             current = self._state.beliefs.get(id)
             if current is None or stamp >= current.time:
                 self._set_belief(id, Belief(pose, size_tuple, float(confidence), stamp))
@@ -261,7 +261,7 @@ class KnowledgeBase:
         with self._state.lock:
             individual = self._state.individual(id, "object")
             stamp = self._tick(time, f"forget_pose({id!r}): time")
-            individual.events.append(Event("BeliefRetraction", id, stamp))
+            self._state.record(individual, Event("BeliefRetraction", id, stamp))
             self._state.beliefs.pop(id, None)
             self._op("forget", id)
 
@@ -272,7 +272,7 @@ class KnowledgeBase:
             hand = self._state.only_hand(hand)
             stamp = self._tick(time, f"grasped({obj!r}): time")
             self._state.hands[hand].holding = obj
-            individual.events.append(Event("Grasping", obj, stamp, hand=hand))
+            self._state.record(individual, Event("Grasping", obj, stamp, hand=hand))
             self._op("grasp", obj, hand)
 
     def released(self, obj: str, hand: str | None = None, time: float | None = None, *, pose: Pose | None = None) -> None:
@@ -284,7 +284,7 @@ class KnowledgeBase:
             stamp = self._tick(time, f"released({obj!r}): time")
             if self._state.hands[hand].holding == obj:
                 self._state.hands[hand].holding = None
-            individual.events.append(Event("Releasing", obj, stamp, pose=pose, hand=hand))
+            self._state.record(individual, Event("Releasing", obj, stamp, pose=pose, hand=hand))
             self._op("release", obj, hand)
             if pose is not None:
                 check_pose(pose, f"released({obj!r})")

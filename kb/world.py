@@ -97,6 +97,8 @@ class WorldState:
         The latest event time seen, in seconds (events without a time happen at it).
     version:
         Bumped by every change mirrored into Prolog, so a cache of a view can tell it is stale.
+    listeners:
+        Callables told of every recorded event (``record``), e.g. ``kb.store.WorldStore``.
     """
 
     def __init__(self, lock: threading.RLock, told: dict[str, int]):
@@ -108,6 +110,14 @@ class WorldState:
         self.told: dict[str, int] = dict(told)
         self.clock = 0.0
         self.version = 0
+        #: called with (individual, event) after each event is recorded (kb.store mirrors them)
+        self.listeners: list = []
+
+    def record(self, individual: "Individual", event: Event) -> None:
+        """Append ``event`` to ``individual``'s history and tell the listeners."""
+        individual.events.append(event)
+        for listener in list(self.listeners):
+            listener(individual, event)
 
     def individual(self, id: str, what: str = "individual") -> Individual:
         """The individual ``id``; QueryError naming the known ids if there is none."""

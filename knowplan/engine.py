@@ -14,6 +14,7 @@ from typing import Any, Callable, Sequence
 
 from core.errors import DomainError, FaultConfigError, KnowplanError, OptionError, PlanNotFound, shown
 from kb.knowledge_base import KnowledgeBase
+from knowplan import shared_world
 from planners.actions import Action, Outcome
 from planners.manager import GoalReport, TaskManager
 from motion import ArmPlanning
@@ -68,19 +69,22 @@ class Engine:
     on_action: called with each ``ActionRecord`` as soon as the action has run.
     tmi_params: the TMI's tunables and work budgets: a ``TmiParams``, a dict of overrides
         of its defaults, or a YAML file of them (per scene or robot).
+    store: the shared world-model store (``kb.store``: a directory or an http:// SPARQL
+        endpoint) this Engine mirrors its KB into and resumes from (``knowplan.shared_world``).
 
     Raises, before the world is built (``knowplan.options``): ``OptionError`` for a bad
     option (seed not an integer in 0..2**32-1, mode, gui, ...), ``BackendError`` for an
     unknown planner or motion name (listing the known ones), ``FaultConfigError`` /
     ``TmiParamsError`` naming the field, ``ReportError`` for a report or snapshot path
-    that cannot be written; then ``SceneError`` for a missing or malformed scene.
+    that cannot be written; then ``SceneError`` for a missing or malformed scene;
+    ``StoreUnavailable`` / ``StoreMismatch`` for a store that does not answer or does not fit.
     """
 
     def __init__(self, scene: str | Path = "grocery", *, planner: str = "fast-downward", motion: str = "RRTConnect",
                  mode: str = "offline", seed: int = 0, faults: FaultConfig | dict | None = None, gui: bool = False,
                  report_path: str | Path | None = None, snapshots: str | Path | None = None,
                  on_action: Callable[[ActionRecord], None] | None = None,
-                 tmi_params: TmiParams | dict | str | Path | None = None):
+                 tmi_params: TmiParams | dict | str | Path | None = None, store: str | Path | None = None):
         # every option is checked before the world is built (seconds): a bad one fails at once
         self.seed = check_engine_options(scene=scene, planner=planner, motion=motion, mode=mode, seed=seed,
                                          gui=gui, on_action=on_action)
@@ -88,6 +92,8 @@ class Engine:
         self.report_path = check_report_path(path) if (path := check_path(report_path, "report_path")) else None
         self.snapshots = check_snapshot_dir(path) if (path := check_path(snapshots, "snapshots")) else None
         self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
+        # the shared store (kb.store) answers before anything is built on it, or the Engine does not start
+        self.store = shared_world.open_store(store) if store is not None else None
         self.world = SimWorld(self.scene, gui=gui, seed=self.seed, faults=fault_config)
         self.kb = None
         try:
@@ -101,6 +107,8 @@ class Engine:
                                        mode=mode, robot=self.scene.robot.id, grip_problem=self.tmi.grip_problem,
                                        max_uncover=params.max_hider_removals)
         except BaseException:
+            if self.store is not None:
+                self.store.close()
             if self.kb is not None:
                 self.kb.close()
             self.world.close()
@@ -112,6 +120,8 @@ class Engine:
         self.action_hooks: list[Callable[[ActionRecord], None]] = []
         # called with each Action just before it runs (the web front end speaks its annotation)
         self.before_action_hooks: list[Callable[[Action], None]] = []
+        if self.store is not None:
+            shared_world.link_or_close(self)
 
     # -- goals ---------------------------------------------------------------------------
     def post_goal(self, goal: str, priority: int | None = None, *, kind: str = "order", name: str = ""):
@@ -122,6 +132,8 @@ class Engine:
         objects or objects of the wrong type; OptionError for a bad priority. A goal no state
         satisfies (an item on two places) is queued and fails UNSOLVABLE before any action.
         """
+        if self.store is not None:
+            shared_world.claim_items(self, goal)  # ItemClaimed when another robot has one of them
         queued = self.manager.post_goal(goal, priority, kind=kind, name=name)
         self.note_requested(queued)
         return queued
@@ -302,7 +314,7 @@ class Engine:
 
     def _final_state(self) -> dict[str, Any]:
         try:
-            return self.kb.snapshot()
+            return {**self.kb.snapshot(), **shared_world.store_state(self.store)}
         except KnowplanError as error:
             return {"error": str(error)}
 
@@ -328,6 +340,8 @@ class Engine:
     # -- lifetime ------------------------------------------------------------------------
     def close(self) -> None:
         self.report.close()
+        if self.store is not None:
+            self.store.close()
         self.kb.close()
         self.world.close()
 

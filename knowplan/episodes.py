@@ -128,6 +128,10 @@ def start_ray(address: str, num_cpus: int | None = None) -> bool:
     if address == "auto":
         # a local Ray's workers are children of this process and inherit its environment;
         # PYTHONPATH is named too so a source checkout (not pip-installed) is importable
+        # Ray's raylet starts workers at niceness 15 unless told: on a shared machine they
+        # would then yield to everything else, and a Ray run would not be compared fairly
+        # with a serial one (niceness 0)
+        os.environ.setdefault("RAY_worker_niceness", "0")
         options.update(num_cpus=num_cpus or os.cpu_count(), include_dashboard=False,
                        object_store_memory=LOCAL_OBJECT_STORE_BYTES)
         if path:
