@@ -36,6 +36,10 @@ if TYPE_CHECKING:
     from kb.knowledge_base import KnowledgeBase
 
 
+#: at most this many new events are asked for by their feed keys; more are read by one scan
+FEED_BATCH = 500
+
+
 class WorldStore:
     """One store, by URL; see the module docstring. Attach at most one KB."""
 
@@ -52,7 +56,7 @@ class WorldStore:
         self._known: set[str] = set()          # event IRIs in the store or written by us
         self._seq = 0
         self._watermarks: dict[str, int] = {}  # source -> highest seq read
-        self._pending: list[str] = []          # INSERT DATA bodies the endpoint did not take yet
+        self._pending: list[str] = []          # updates the endpoint did not take yet, in order
         self._replaying = False
         self.gaps: list[dict[str, Any]] = []
         self.written = 0
@@ -106,19 +110,21 @@ class WorldStore:
             return
         self._known.add(node)
         self._seq += 1
-        self._write(rdf.event_triples(node, fields, self._seq))
+        self._write(rdf.event_triples(node, fields, self._seq), self._seq)
 
-    def _write(self, body: str) -> None:
-        """INSERT DATA ``body``; while the endpoint does not answer, keep it (and the gap)."""
+    def _write(self, body: str, seq: int | None = None) -> None:
+        """INSERT DATA ``body`` (and move this source's counter to ``seq``, in the same
+        request); while the endpoint does not answer, keep it (and the gap)."""
         if not body:
             return
-        self._pending.append(body)
+        text = rdf.PREFIXES + "INSERT DATA {\n" + body + "\n}"
+        self._pending.append(text if seq is None else text + " ;\n" + rdf.counter_update(self.source, seq))
         self._flush()
 
     def _flush(self) -> bool:
         try:
             while self._pending:
-                self._backend.update(rdf.PREFIXES + "INSERT DATA {\n" + self._pending[0] + "\n}")
+                self._backend.update(self._pending[0])
                 self._pending.pop(0)
                 self.written += 1
         except StoreUnavailable as error:
@@ -151,28 +157,31 @@ class WorldStore:
         """Apply every stored event not yet known, in time order; ``initial``: the IRIs of
         the KB's own events (already applied, so not replayed)."""
         known = (initial or set()) | self._known
-        sources = self._backend.query(rdf.PREFIXES + "SELECT ?src (MAX(?n) AS ?m) WHERE { ?e kpw:source ?src ; kpw:seq ?n } GROUP BY ?src")
-        fresh = [(row["src"], int(row["m"])) for row in sources if int(row["m"]) > self._watermarks.get(row["src"], 0)]
-        if not fresh:
+        counters = {str(row["src"]): int(row["n"]) for row in self._backend.query(rdf.COUNTERS_QUERY)}
+        ranges = [(source, self._watermarks.get(source, 0) + 1, last) for source, last in sorted(counters.items())
+                  if last > self._watermarks.get(source, 0)]
+        if not ranges:
             return 0
-        filters = " || ".join(f"(?src = {rdf.string(src)} && ?seq > {self._watermarks.get(src, 0)})" for src, _ in fresh)
-        rows = self._backend.query(rdf.EVENTS_QUERY % f"FILTER({filters})")
+        fresh = sum(last - first + 1 for _, first, last in ranges)
+        # a first read (or a long absence) scans the store once; a sync asks for its new keys
+        where = rdf.feed_keys(ranges) if fresh <= FEED_BATCH else rdf.EVERY_EVENT
+        rows = rdf.event_rows(self._backend.query(rdf.EVENTS_QUERY % where))
         applied = 0
         self._replaying = True
         try:
             for row in rows:
+                source, seq = str(row["src"]), int(row["seq"])
+                self._watermarks[source] = max(self._watermarks.get(source, 0), seq)
+                if source == self.source:
+                    self._seq = max(self._seq, seq)
                 if row["e"] in known:
                     self._known.add(row["e"])
                     continue
-                event, cls, source = rdf.row_event(row)
+                event, cls, _ = rdf.row_event(row)
                 self._known.add(row["e"])
                 applied += self._apply(event, cls, source)
         finally:
             self._replaying = False
-        for src, highest in fresh:
-            self._watermarks[src] = highest
-            if src == self.source:
-                self._seq = max(self._seq, highest)
         return applied
 
     def _apply(self, event: Event, cls: str | None, source: str) -> int:

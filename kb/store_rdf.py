@@ -173,7 +173,8 @@ def event_iri(fields: dict[str, Any]) -> str:
 def event_triples(node: str, fields: dict[str, Any], seq: int) -> str:
     """Turtle-like triples (for INSERT DATA) of one event in the ontology's vocabulary."""
     lines = [f"<{node}> rdf:type {iri(fields['type'])} ; kp:objectActedOn {iri(fields['object'])} ; "
-             f"kp:startTime {double(fields['time'])} ; kpw:source {string(fields['source'])} ; kpw:seq {int(seq)} ."]
+             f"kp:startTime {double(fields['time'])} ; kpw:source {string(fields['source'])} ; kpw:seq {int(seq)} .",
+             f"{seq_iri(fields['source'], seq)} kpw:event <{node}> ."]
     if fields.get("cls"):
         lines.append(f"<{node}> kpw:objectClass {iri(fields['cls'])} .")
     if fields.get("confidence") is not None:
@@ -205,15 +206,60 @@ def individual_triples(individual: Individual) -> str:
     return "\n".join(lines)
 
 
+#: every triple of the chosen events and of their poses: (?e, subject, predicate, object).
+#: Asked this way (not one row an event with OPTIONALs, which Oxigraph evaluates over the
+#: whole store) a sync costs the new events' look-ups, whatever the store's size.
 EVENTS_QUERY = PREFIXES + """
-SELECT ?e ?kind ?obj ?t ?src ?seq ?cls ?conf ?hand ?sx ?sy ?sz ?x ?y ?z ?q WHERE {
-  ?e kpw:source ?src ; kpw:seq ?seq ; rdf:type ?kind ; kp:objectActedOn ?obj ; kp:startTime ?t .
-  %s
-  OPTIONAL { ?e kpw:objectClass ?cls } OPTIONAL { ?e kp:confidence ?conf } OPTIONAL { ?e kpw:hand ?hand }
-  OPTIONAL { ?e kp:depthOfObject ?sx ; kp:widthOfObject ?sy ; kp:heightOfObject ?sz }
-  OPTIONAL { ?e kp:eventOccursAt ?p . ?p kp:x ?x ; kp:y ?y ; kp:z ?z ; kp:quaternion ?q }
-} ORDER BY ?t ?src ?seq
-"""
+SELECT ?e ?s ?p ?o WHERE { %s
+  { ?e ?p ?o BIND(?e AS ?s) } UNION { ?e kp:eventOccursAt ?s . ?s ?p ?o }
+}"""
+#: the EVENTS_QUERY restriction of a first read: every event
+EVERY_EVENT = "?e kpw:seq ?any ."
+_FIELD = {f"{KPW}source": "src", f"{KPW}seq": "seq", f"{KPW}objectClass": "cls", f"{KPW}hand": "hand",
+          f"{KP}objectActedOn": "obj", f"{KP}startTime": "t", f"{KP}confidence": "conf",
+          f"{KP}depthOfObject": "sx", f"{KP}widthOfObject": "sy", f"{KP}heightOfObject": "sz",
+          f"{KP}x": "x", f"{KP}y": "y", f"{KP}z": "z", f"{KP}quaternion": "q",
+          "http://www.w3.org/1999/02/22-rdf-syntax-ns#type": "kind"}
+
+
+def event_rows(triples: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """EVENTS_QUERY answers -> one dict an event (``e``, ``kind``, ``obj``, ``t``, ``src``,
+    ``seq``, ...), in time order (ties: source, then its sequence)."""
+    events: dict[str, dict[str, Any]] = {}
+    for triple in triples:
+        row = events.setdefault(triple["e"], {"e": triple["e"]})
+        field = _FIELD.get(triple["p"])
+        if field is not None and not (field == "kind" and triple["s"] != triple["e"]):
+            row[field] = triple["o"]
+    complete = [row for row in events.values() if {"kind", "obj", "t", "src", "seq"} <= row.keys()]
+    return sorted(complete, key=lambda row: (float(row["t"]), str(row["src"]), int(row["seq"])))
+
+
+def source_iri(source: str) -> str:
+    return f"<urn:knowplan:source:{quote(source, safe='')}>"
+
+
+def seq_iri(source: str, seq: int) -> str:
+    """The change-feed key of a source's ``seq``-th event: a reader that knows how far it
+    read asks for exactly the keys after that (indexed look-ups, not a scan of the store)."""
+    return f"<urn:knowplan:seq:{quote(source, safe='')}:{int(seq)}>"
+
+
+def counter_update(source: str, seq: int) -> str:
+    """The update (run in the same request as the event's insert) that moves a source's
+    highest sequence number to ``seq``."""
+    node = source_iri(source)
+    return (f"DELETE WHERE {{ {node} kpw:lastSeq ?old }} ;\n"
+            f"INSERT DATA {{ {node} kpw:lastSeq {int(seq)} ; kpw:sourceName {string(source)} }}")
+
+
+COUNTERS_QUERY = PREFIXES + "SELECT ?src ?n WHERE { ?s kpw:lastSeq ?n ; kpw:sourceName ?src }"
+
+
+def feed_keys(ranges: list[tuple[str, int, int]]) -> str:
+    """The EVENTS_QUERY restriction to the events (source, first..last) of the feed."""
+    keys = " ".join(seq_iri(source, n) for source, first, last in ranges for n in range(first, last + 1))
+    return f"VALUES ?k {{ {keys} }} ?k kpw:event ?e ."
 
 
 def row_event(row: dict[str, Any]) -> tuple[Event, str | None, str]:
