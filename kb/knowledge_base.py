@@ -95,6 +95,7 @@ class KnowledgeBase:
         self._lookups = KnowledgeLookups(self._state, self.ontology)
         self._export = KnowledgeExport(self._state, self.ontology, self.ask)
         self._queries = RawQueries(self._engine, self.module, limits, self.known_predicates)
+        self.store = None  # the shared store mirroring this KB (kb.store.WorldStore.attach)
         pairs = [Compound("-", pair) for pair in self.ontology.closure_pairs()]
         self._engine.run(self.module, Compound("isa", (pairs,)))
 
@@ -389,6 +390,15 @@ class KnowledgeBase:
     relations = _delegate("_export", KnowledgeExport.relations)
     graph = _delegate("_export", KnowledgeExport.graph)
     graph_html = _delegate("_export", KnowledgeExport.graph_html)
-    sparql = _delegate("_export", KnowledgeExport.sparql)
+
+    def sparql(self, query: str, *, allow_service: bool = False, on_store: bool = False) -> list[dict[str, Any]]:
+        """``KnowledgeExport.sparql`` on this KB's graph; ``on_store``: on the shared store
+        attached to it (``kb.store.WorldStore``: every robot's events)."""
+        if not on_store:
+            return self._export.sparql(query, allow_service=allow_service)
+        if self.store is None:
+            raise QueryError("sparql(on_store=True): no store is attached to this KB (Engine(store=URL))")
+        return self.store.sparql(query, allow_service=allow_service)
+
     snapshot = _delegate("_export", KnowledgeExport.snapshot)
     ask_raw = _delegate("_queries", RawQueries.ask_raw)

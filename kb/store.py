@@ -96,6 +96,7 @@ class WorldStore:
             for individual, event in before:  # what the KB knew before attaching and the store lacks
                 self._mirror(individual, event)
             state.listeners.append(self._mirror)
+        kb.store = self
         return replayed
 
     def _fields(self, individual: Individual, event: Event) -> dict[str, Any]:
@@ -258,6 +259,8 @@ class WorldStore:
             listeners = self.kb._state.listeners  # noqa: SLF001
             if self._mirror in listeners:
                 listeners.remove(self._mirror)
+            if self.kb.store is self:
+                self.kb.store = None
         self._backend.close()
 
     def __enter__(self) -> "WorldStore":

@@ -50,6 +50,7 @@ def test_events_are_mirrored_and_replayed_once(store_url):
     kb.grasped("coffee_can_1", "hand_1", 7.0)
     rows = store.sparql("SELECT ?t WHERE { ?e a kp:Grasping ; kp:objectActedOn kp:coffee_can_1 ; kp:startTime ?t }")
     assert rows == [{"t": 7.0}]
+    assert kb.sparql("SELECT ?t WHERE { ?e a kp:Grasping ; kp:startTime ?t }", on_store=True) == rows
     assert store.count_events() == 7  # the base at time 0, five perceptions, the grasp
     store.close()
     kb.close()
