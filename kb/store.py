@@ -244,6 +244,25 @@ class WorldStore:
         return [{name: rdf.local(value) if isinstance(value, str) else value for name, value in row.items()}
                 for row in rows]
 
+    def robots(self) -> list[dict[str, Any]]:
+        """Every source's latest base pose (by time) and the items it has claimed: what the
+        web page shows of all the robots sharing the store."""
+        rows = self._backend.query(rdf.PREFIXES + """
+SELECT ?src ?robot ?t ?x ?y ?yaw WHERE {
+  ?e rdf:type kp:BaseMotion ; kpw:source ?src ; kp:objectActedOn ?robot ; kp:startTime ?t ; kp:eventOccursAt ?p .
+  ?p kp:x ?x ; kp:y ?y ; kp:yaw ?yaw .
+  FILTER NOT EXISTS { ?later rdf:type kp:BaseMotion ; kpw:source ?src ; kp:startTime ?u . FILTER(?u > ?t) }
+} ORDER BY ?src""")
+        claims = self._backend.query(rdf.PREFIXES + "SELECT ?item ?src WHERE { ?item kpw:claimedBy ?src } ORDER BY ?item")
+        robots: dict[str, dict[str, Any]] = {}
+        for row in rows:
+            robots[str(row["src"])] = {"source": str(row["src"]), "robot": rdf.local(row["robot"]), "time": row["t"],
+                                       "x": row["x"], "y": row["y"], "yaw": row["yaw"], "claims": []}
+        for row in claims:
+            robots.setdefault(str(row["src"]), {"source": str(row["src"]), "claims": []})["claims"].append(
+                rdf.local(row["item"]))
+        return list(robots.values())
+
     def count_events(self, source: str | None = None) -> int:
         where = f"?e kpw:source {rdf.string(source)} ." if source else "?e kpw:source ?s ."
         rows = self._backend.query(rdf.PREFIXES + f"SELECT (COUNT(DISTINCT ?e) AS ?n) WHERE {{ {where} }}")

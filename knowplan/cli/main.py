@@ -121,6 +121,8 @@ def _parser() -> argparse.ArgumentParser:
     serve.add_argument("--mute", action="store_true", help="no spoken annotations")
     serve.add_argument("--hand-over", action="store_true",
                        help="a customer takes each served item from the counter (it leaves the world and the KB)")
+    serve.add_argument("--store", help="share the world model through this store: a directory or an http:// "
+                                       "SPARQL endpoint (the page then shows every robot in it)")
     serve.set_defaults(handler=_run_serve)
     for command in (demo, plan, query, say, backends, bench, serve):  # --debug after the command works too
         command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
@@ -204,7 +206,8 @@ def _run_serve(arguments) -> int:
     from knowplan.web import serve
 
     return serve(scene=arguments.scene, host=arguments.host, port=_port(arguments.port), seed=seed_argument(arguments.seed),
-                 token=arguments.token, data_dir=arguments.data, mute=arguments.mute, hand_over=arguments.hand_over)
+                 token=arguments.token, data_dir=arguments.data, mute=arguments.mute, hand_over=arguments.hand_over,
+                 store=arguments.store)
 
 
 def _port(text: str):

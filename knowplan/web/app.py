@@ -69,10 +69,13 @@ class Services:
         self.board = Board(data / "server.log")
         self.speech = Speech(data / "speech", mute=config.mute)
         self.worker = WorkerProcess(config, self.board)
+        self.shared = None  # the shared world-model store, opened on the first GET /robots
         self.stopping = False
 
     def close(self) -> None:
         self.stopping = True
+        if self.shared is not None:
+            self.shared.close()
         self.worker.stop()
         self.store.close()
         self.board.close()
@@ -156,6 +159,27 @@ def _add_order_routes(app: FastAPI, services: Services) -> None:
         return row
 
 
+def _store_robots(services: Services) -> list[dict[str, Any]]:
+    """The robots of the shared store, read by this process over its SPARQL endpoint (an
+    embedded store is open in the worker alone: 409)."""
+    url = services.config.store
+    if url is None:
+        return []
+    if not url.startswith(("http://", "https://")):
+        raise HTTPException(409, f"store {url} is embedded (the worker's); serve it as a SPARQL endpoint "
+                                 "(oxigraph serve) for the page to read every robot")
+    from core.errors import StoreError
+    from kb.store import open_store
+
+    try:
+        if services.shared is None:
+            services.shared = open_store(url)
+        return services.shared.robots()
+    except StoreError as error:
+        services.shared = None
+        raise HTTPException(503, str(error)) from None
+
+
 def _add_view_routes(app: FastAPI, services: Services) -> None:
     store, board, worker, speech = services.store, services.board, services.worker, services.speech
 
@@ -177,6 +201,10 @@ def _add_view_routes(app: FastAPI, services: Services) -> None:
     def get_graph() -> Response:
         graph = board.state_json("graph")
         return Response(graph if graph != b"null" else b'{"nodes":[],"edges":[]}', media_type="application/json")
+
+    @app.get("/robots", summary="Every robot in the shared store (--store): latest base pose, claimed items")
+    def get_robots() -> dict[str, Any]:
+        return {"store": services.config.store, "robots": _store_robots(services)}
 
     @app.get("/report", summary="The execution reports of the run so far (JSON Lines)")
     def get_report() -> Response:

@@ -39,6 +39,7 @@ class ServeConfig:
     speech_wait_s: float = 2.0  # how long the robot waits for the page to fetch a sentence
     images: bool = True  # the robot camera's image and an overview snapshot after each action
     hand_over: bool = False  # a customer takes each served item from the home place (it leaves world and KB)
+    store: str | None = None  # the shared world-model store the worker's Engine mirrors into (kb.store)
 
 
 def is_loopback(host: str) -> bool:
@@ -54,7 +55,7 @@ def is_loopback(host: str) -> bool:
 def check_serve_options(*, scene: Any = "grocery", host: Any = DEFAULT_HOST, port: Any = DEFAULT_PORT,
                         seed: Any = 0, token: Any = None, data_dir: Any = DEFAULT_DATA_DIR,
                         mute: Any = False, speech_wait_s: Any = 2.0, images: Any = True,
-                        hand_over: Any = False) -> ServeConfig:
+                        hand_over: Any = False, store: Any = None) -> ServeConfig:
     """A ``ServeConfig``, or ``OptionError`` naming the option, its value and what was expected.
 
     A host other than loopback without a token is refused: the server does not start.
@@ -79,6 +80,8 @@ def check_serve_options(*, scene: Any = "grocery", host: Any = DEFAULT_HOST, por
             raise OptionError(f"{option}: expected a boolean, got {shown(value)}")
     if isinstance(speech_wait_s, bool) or not isinstance(speech_wait_s, numbers.Real) or not 0 <= speech_wait_s <= 60:
         raise OptionError(f"speech_wait_s: expected seconds in 0..60, got {shown(speech_wait_s)}")
+    if store is not None and (not isinstance(store, str) or not store.strip()):
+        raise OptionError(f"--store: expected a store directory or an http:// SPARQL endpoint URL, got {shown(store)}")
     return ServeConfig(scene=scene, host=host, port=int(port), seed=check_seed(seed, "--seed"), token=token,
                        data_dir=data_path, mute=mute, speech_wait_s=float(speech_wait_s), images=images,
-                       hand_over=hand_over)
+                       hand_over=hand_over, store=store)

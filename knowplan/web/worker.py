@@ -67,7 +67,7 @@ class Worker:
         from knowplan.engine import Engine
 
         try:
-            engine = Engine(self.config.scene, seed=self.config.seed)
+            engine = Engine(self.config.scene, seed=self.config.seed, store=self.config.store)
         except Exception as error:  # a bad scene: the page and GET /state say why
             self.board.publish("error", {"message": f"{type(error).__name__}: {error}"}, status="error",
                                error=f"{type(error).__name__}: {error}")

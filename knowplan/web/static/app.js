@@ -161,6 +161,19 @@ async function speak(event) {
   }
 }
 
+// -- the robots sharing the store (knowplan serve --store URL) --------------------------
+async function renderRobots() {
+  const response = await api("/robots");
+  if (!response.ok) return;
+  const shared = await response.json();
+  $("#robots-panel").hidden = !shared.store;
+  $("#robots-store").textContent = shared.store || "";
+  $("#robots").replaceChildren(...shared.robots.map((robot) => element("li",
+    `${robot.source}: ` + (robot.x === undefined ? "no base pose yet" :
+      `at (${robot.x.toFixed(2)}, ${robot.y.toFixed(2)}) yaw ${robot.yaw.toFixed(2)}, t ${robot.time.toFixed(1)} s`) +
+    (robot.claims.length ? `; claimed ${robot.claims.join(", ")}` : ""))));
+}
+
 // -- state ------------------------------------------------------------------------------
 let refreshing = null;
 let again = false;
@@ -181,6 +194,7 @@ async function refresh() {
       renderPlan(state);
       renderGraph(state.graph);
       renderImages(state.last_action);
+      renderRobots();
       document.body.dataset.version = state.version;
     } while (again);
   })().finally(() => { refreshing = null; });
