@@ -104,3 +104,45 @@ def test_an_address_that_does_not_answer():
         run_episodes(square, [{"seed": 0}], ray=f"127.0.0.1:{port}", progress=False)
     with pytest.raises(RayUnavailable, match="expected 'auto'"):
         run_episodes(square, [{"seed": 0}], ray="nowhere", progress=False)
+
+
+KILLED_RUN = """
+import sys, time
+from knowplan.episodes import run_episodes
+
+def slow_square(task):
+    if task["seed"] >= 3:
+        time.sleep(60)  # the run is killed while this episode runs
+    return {"seed": task["seed"], "value": task["seed"] ** 2, "success": True}
+
+run_episodes(slow_square, [{"seed": s} for s in range(6)], out=sys.argv[1], progress=False)
+"""
+
+
+def test_resume_after_a_killed_run(tmp_path):
+    import signal
+    import subprocess
+    import time
+
+    out = tmp_path / "run.jsonl"
+    process = subprocess.Popen([sys.executable, "-c", KILLED_RUN, str(out)], env=dict(os.environ))
+    try:
+        deadline = time.monotonic() + 120  # a safety net on a loaded machine
+        while (not out.exists() or len(out.read_text().splitlines()) < 3) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        process.send_signal(signal.SIGKILL)
+        process.wait()
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert [json.loads(line)["key"] for line in out.read_text().splitlines()] == [0, 1, 2]
+    seen = []
+
+    def counting(task):
+        seen.append(task["seed"])
+        return square(task)
+
+    run = run_episodes(counting, [{"seed": s} for s in range(6)], resume=out, progress=False)
+    assert seen == [3, 4, 5] and run.resumed == 3 and [row["value"] for row in run.rows] == [0, 1, 4, 9, 16, 25]
+    assert len(out.read_text().splitlines()) == 6
