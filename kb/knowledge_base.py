@@ -306,6 +306,7 @@ class KnowledgeBase:
                 raise SceneError(f"remove_item({id!r}): " + ("the robot holds it" if held else
                                                             f"a {individual.cls} is not an item"))
             self._op("remove", id, [Compound("/", (name, arity)) for name, arity in self._state.told.items()])
+            self._state.record(individual, Event("HandOver", id, self._state.clock))  # the shared store hears it
             del self._state.individuals[id]
             self._state.beliefs.pop(id, None)
 

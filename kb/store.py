@@ -13,7 +13,7 @@ another format version, is an error at once, before anything is built on it.
   store holds into the KB, in time order: a restarted Engine resumes the world model, and
   no event is written twice (an event's IRI is a hash of its content and source);
 - mirrors every event the KB records from then on (perception, belief retraction, grasp,
-  release, base motion) in the ontology's vocabulary (``kp:objectActedOn``,
+  release, base motion, hand-over) in the ontology's vocabulary (``kp:objectActedOn``,
   ``kp:startTime``, ``kp:eventOccursAt`` -> ``kp:Pose``, as ``kb.graph.rdf_graph``).
 
 ``sync()`` reads what other sources wrote since the last sync. Conflicting beliefs are
@@ -202,6 +202,9 @@ class WorldStore:
                 kb.released(obj, event.hand, time, pose=event.pose)
             elif kind == "Releasing" and event.pose is not None:
                 kb.perceive(obj, cls, event.pose, None, 1.0, time)
+            elif kind == "HandOver":
+                if obj in kb._state.individuals:  # noqa: SLF001
+                    kb.remove_item(obj)
             elif kind == "BaseMotion" and own:
                 kb.set_robot_base(event.pose, time, robot=obj)
             else:

@@ -61,8 +61,16 @@ def test_events_are_mirrored_and_replayed_once(store_url):
     assert [e["type"] for e in again.events("coffee_can_1")] == ["VisualObjectPerception"] * 5 + ["Grasping"]
     assert again.hand_state("hand_1")["holding"] == "coffee_can_1"
     assert again.belief("coffee_can_1")["pose"] == Pose.from_xyz_yaw(0.1, 0.05, 0.86, 0.2)
+    again.released("coffee_can_1", "hand_1", 8.0, pose=Pose.from_xyz_yaw(1.0, 2.0, 0.8))
+    again.remove_item("coffee_can_1")  # a customer took it
     store.close()
     again.close()
+    third = small_kb()
+    store = open_store(store_url)
+    store.attach(third, source="robot_1")
+    assert "coffee_can_1" not in third.individuals("Item") and store.count_events() == 9
+    store.close()
+    third.close()
 
 
 def test_ids_and_text_are_escaped(tmp_path):
