@@ -97,6 +97,16 @@ def read_finished(path: Path, tasks_by_key: dict[str, dict], key: str) -> dict[s
     return finished
 
 
+def _drop_cut_line(path: Path) -> None:
+    """Cut a file back to its last whole line: a run killed mid-write leaves half a record,
+    and the records appended after it must start on a line of their own."""
+    if not path.exists():
+        return
+    data = path.read_bytes()
+    if data and not data.endswith(b"\n"):
+        path.write_bytes(data[:data.rfind(b"\n") + 1])
+
+
 def _serial(function: Callable, tasks: Sequence[dict]) -> Iterator[tuple[int, dict | None, str | None]]:
     for index, task in enumerate(tasks):
         yield index, function(task), None
@@ -212,6 +222,8 @@ def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key
         raise RunnerError(f"--resume {resume} and --out {out}: a resumed run appends to the file it resumes")
     path = Path(resume if resume is not None else out) if (resume or out) else None
     finished = read_finished(path, by_key, key) if resume is not None else {}
+    if resume is not None:
+        _drop_cut_line(path)
     if path is not None and resume is None:
         path.write_text("")  # a new run starts a new file; --resume appends
     todo = [task for task in tasks if key_text(task[key]) not in finished]

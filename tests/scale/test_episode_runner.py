@@ -62,7 +62,6 @@ def test_resume_runs_only_the_missing_seeds(tmp_path):
     resumed_tasks = [{"seed": s, "stop": 99} for s in range(5)]
     with pytest.raises(RunnerError, match="another run"):  # the same seeds under other options
         run_episodes(stop_after, resumed_tasks, resume=out, progress=False)
-    out.write_text("".join(line + "\n" for line in out.read_text().splitlines()[:3]))
     seen = []
 
     def counting(task):
@@ -74,6 +73,7 @@ def test_resume_runs_only_the_missing_seeds(tmp_path):
     assert [row["value"] for row in run.rows] == [0, 1, 4, 9, 16]
     fresh = run_episodes(square, tasks, progress=False)
     assert fresh.rows == run.rows
+    assert [json.loads(line)["key"] for line in out.read_text().splitlines()] == [0, 1, 2, 3, 4]
 
 
 def test_duplicate_keys_are_refused():
