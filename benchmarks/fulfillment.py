@@ -27,7 +27,7 @@ import numpy as np
 
 from evaluation.fulfillment import (COUNTER, DISPLAY, FAULTS, choose_target, fulfillment_episode,  # noqa: F401
                                     occluded_and_clear, run_episode, too_wide)
-from knowplan.episodes import add_runner_arguments, report_crashed, run_episodes, runner_options
+from knowplan.episodes import add_runner_arguments, main_of, report_crashed, run_episodes, runner_options
 from knowplan.report import COMPONENTS
 from sim import load_scene
 
@@ -118,4 +118,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main_of(main))

@@ -26,7 +26,7 @@ import traceback
 
 from evaluation import displacement
 from knowplan.engine import Engine
-from knowplan.episodes import add_runner_arguments, report_crashed, run_episodes, runner_options
+from knowplan.episodes import add_runner_arguments, main_of, report_crashed, run_episodes, runner_options
 from sim.generate import CAUSES, SITUATIONS, generate_store, generate_tabletop
 
 #: words a report's goal reason or failure message uses for each cause
@@ -154,4 +154,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main_of(main))

@@ -34,7 +34,7 @@ from evaluation.fulfillment import fulfillment_episode
 from evaluation.oxigraph_server import OxigraphServer
 from kb.knowledge_base import KnowledgeBase
 from kb.store import open_store
-from knowplan.episodes import run_episodes, start_ray
+from knowplan.episodes import main_of, run_episodes, start_ray
 
 
 def wilson(successes: int, n: int, z: float = 1.959964) -> list[float]:
@@ -153,4 +153,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main_of(main))

@@ -33,7 +33,7 @@ import time
 
 import numpy as np
 
-from knowplan.episodes import add_runner_arguments, report_crashed, run_episodes, runner_options
+from knowplan.episodes import add_runner_arguments, main_of, report_crashed, run_episodes, runner_options
 
 SHELF = {"id": "shelf_1", "cls": "Shelf", "pose": {"x": 0.0, "y": 0.0, "yaw": 0.0}, "size": [0.4, 0.8, 1.25],
          "levels": [0.3, 0.8], "board": 0.02, "colour": [0.8, 0.75, 0.65]}
@@ -259,4 +259,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main_of(main))

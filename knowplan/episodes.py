@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterator, Sequence
 
-from core.errors import RayUnavailable, RunnerError, shown
+from core.errors import KnowplanError, RayUnavailable, RunnerError, shown
 
 #: memory of the object store of a local Ray this runner starts: episode rows are small,
 #: and the default (30 % of RAM) would take /dev/shm from everyone on a shared machine
@@ -209,6 +209,8 @@ def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key
     RayUnavailable: the Ray address does not answer.
     """
     started = time.perf_counter()
+    if ray is not None and ray != "auto":
+        _check_address(ray)  # before any file is touched or bar drawn
     tasks = [_through_json(task, f"task {index}") for index, task in enumerate(tasks)]
     by_key: dict[str, dict] = {}
     for task in tasks:
@@ -294,3 +296,13 @@ def report_crashed(run: EpisodeRun, key: str = "seed") -> None:
         print(f"crashed: {key} {entry['key']}: {entry['error']}", file=sys.stderr)
     if run.crashed:
         print(f"{len(run.crashed)} episode(s) crashed twice and were recorded as crashed", file=sys.stderr)
+
+
+def main_of(main: Callable[[], int]) -> int:
+    """Run a benchmark's ``main``; a ``KnowplanError`` (a Ray address that does not answer,
+    a resume file of another run, a store that does not answer) is one line on stderr, exit 2."""
+    try:
+        return main()
+    except KnowplanError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
