@@ -15,6 +15,7 @@ from typing import Any, Callable, Sequence
 from core.detections import UNKNOWN_CLASS
 from core.errors import DomainError, FaultConfigError, KnowplanError, OptionError, PlanNotFound, shown
 from kb.knowledge_base import KnowledgeBase
+from knowplan import shared_world
 from planners.actions import Action, Outcome
 from planners.manager import GoalReport, TaskManager
 from motion import ArmPlanning
@@ -75,12 +76,15 @@ class Engine:
     detector: "oracle" (the simulator's segmentation names each detection) or "svm" (the
         shape classifier names its class, the KB's beliefs its instance; seed 001);
         classifier: the model file for "svm" (default the shipped one).
+    store: the shared world-model store (``kb.store``: a directory or an http:// SPARQL
+        endpoint) this Engine mirrors its KB into and resumes from (``knowplan.shared_world``).
 
     Raises, before the world is built (``knowplan.options``): ``OptionError`` for a bad
     option (seed not an integer in 0..2**32-1, mode, gui, ...), ``BackendError`` for an
     unknown planner or motion name (listing the known ones), ``FaultConfigError`` /
     ``TmiParamsError`` naming the field, ``ReportError`` for a report or snapshot path
-    that cannot be written; then ``SceneError`` for a missing or malformed scene.
+    that cannot be written; then ``SceneError`` for a missing or malformed scene;
+    ``StoreUnavailable`` / ``StoreMismatch`` for a store that does not answer or does not fit.
     """
 
     def __init__(self, scene: str | Path = "grocery", *, planner: str = "fast-downward", motion: str = "RRTConnect",
@@ -88,7 +92,7 @@ class Engine:
                  report_path: str | Path | None = None, snapshots: str | Path | None = None,
                  on_action: Callable[[ActionRecord], None] | None = None,
                  tmi_params: TmiParams | dict | str | Path | None = None, detector: str = "oracle",
-                 classifier: str | Path | None = None):
+                 classifier: str | Path | None = None, store: str | Path | None = None):
         # every option is checked before the world is built (seconds): a bad one fails at once
         self.seed = check_engine_options(scene=scene, planner=planner, motion=motion, mode=mode, seed=seed,
                                          gui=gui, on_action=on_action)
@@ -97,6 +101,8 @@ class Engine:
         self.report_path = check_report_path(path) if (path := check_path(report_path, "report_path")) else None
         self.snapshots = check_snapshot_dir(path) if (path := check_path(snapshots, "snapshots")) else None
         self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
+        # the shared store (kb.store) answers before anything is built on it, or the Engine does not start
+        self.store = shared_world.open_store(store) if store is not None else None
         self.world = SimWorld(self.scene, gui=gui, seed=self.seed, faults=fault_config)
         self.kb = None
         try:
@@ -113,6 +119,8 @@ class Engine:
                                        mode=mode, robot=self.scene.robot.id, grip_problem=self.tmi.grip_problem,
                                        max_uncover=params.max_hider_removals)
         except BaseException:
+            if self.store is not None:
+                self.store.close()
             if self.kb is not None:
                 self.kb.close()
             self.world.close()
@@ -125,6 +133,8 @@ class Engine:
         # called with each Action just before it runs (the web front end speaks its annotation)
         self.before_action_hooks: list[Callable[[Action], None]] = []
         self.power = wire_power(self)  # battery and docks (knowplan.power); None when the scene has neither
+        if self.store is not None:
+            shared_world.link_or_close(self)
 
     # -- goals ---------------------------------------------------------------------------
     def post_goal(self, goal: str, priority: int | None = None, *, kind: str = "order", name: str = ""):
@@ -135,6 +145,8 @@ class Engine:
         objects or objects of the wrong type; OptionError for a bad priority. A goal no state
         satisfies (an item on two places) is queued and fails UNSOLVABLE before any action.
         """
+        if self.store is not None:
+            shared_world.claim_items(self, goal)  # ItemClaimed when another robot has one of them
         queued = self.manager.post_goal(goal, priority, kind=kind, name=name)
         self.note_requested(queued)
         return queued
@@ -317,7 +329,7 @@ class Engine:
 
     def _final_state(self) -> dict[str, Any]:
         try:
-            return self.kb.snapshot()
+            return {**self.kb.snapshot(), **shared_world.store_state(self.store)}
         except KnowplanError as error:
             return {"error": str(error)}
 
@@ -343,6 +355,8 @@ class Engine:
     # -- lifetime ------------------------------------------------------------------------
     def close(self) -> None:
         self.report.close()
+        if self.store is not None:
+            self.store.close()
         self.kb.close()
         self.world.close()
 

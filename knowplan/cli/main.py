@@ -129,6 +129,8 @@ def _parser() -> argparse.ArgumentParser:
                        help="a customer takes each served item from the counter (it leaves the world and the KB)")
     serve.add_argument("--restock", action="store_true",
                        help="idle between orders, the robot restocks its displays (an order preempts it)")
+    serve.add_argument("--store", help="share the world model through this store: a directory or an http:// "
+                                       "SPARQL endpoint (the page then shows every robot in it)")
     serve.set_defaults(handler=_run_serve)
     for command in (demo, plan, query, say, backends, bench, serve):  # --debug after the command works too
         command.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
@@ -213,7 +215,8 @@ def _run_serve(arguments) -> int:
 
     return serve(scene=arguments.scene, host=arguments.host, port=_port(arguments.port), seed=seed_argument(arguments.seed),
                  token=arguments.token, data_dir=arguments.data, mute=arguments.mute, hand_over=arguments.hand_over,
-                 restock=arguments.restock)
+                 restock=arguments.restock,
+                 store=arguments.store)
 
 
 def _port(text: str):
