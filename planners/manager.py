@@ -120,6 +120,7 @@ class TaskManager(GivingUp):
         # why the gripper cannot hold an item at all (its a-priori size), None if it can
         self.grip_problem = grip_problem or (lambda item: None)
         self.attempts = AttemptLog()
+        self.unmovable_why: dict[str, str] = {}  # item told unmovable -> the exhausted attempt
         self.queue: list[RunningGoal] = []
         self.current: RunningGoal | None = None
         self.reports: list[GoalReport] = []
@@ -282,9 +283,10 @@ class TaskManager(GivingUp):
             report.reason = f"no recovery from {outcome.cause.name if outcome.cause else 'failure'} at {outcome.action}"
             return True
         exhausted = self._exhausted(outcome, base) or self._exhausted_move(outcome, base)
-        if exhausted is not None:
+        if exhausted is not None and not self._skip_unmovable(entry, outcome, exhausted):
             role = self.recovery.role(outcome.action)
-            return self._other_option(entry, exhausted.describe(self.attempts.counts[exhausted], role.kind if role else ""))
+            reason = exhausted.describe(self.attempts.counts[exhausted], role.kind if role else "")
+            return self._other_option(entry, reason + self._unmovable_note())
         if self._over_replan_limit(report):
             report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"
             return True
@@ -320,7 +322,7 @@ class TaskManager(GivingUp):
     def _state(self, report: GoalReport | None = None) -> SymbolicState:
         started = time.perf_counter()
         items = self.kb.individuals(cls="Item")
-        unholdable = {item for item in items if self.grip_problem(item)}
+        unholdable = {item for item in items if self.grip_problem(item)} | self.attempts.unmovable
         state = symbolic_state(self.kb, self.robot, mobile=self.mobile, max_uncover=self.max_uncover,
                                unholdable=unholdable)
         if report is not None:

@@ -25,6 +25,8 @@ Mapping (KB -> PDDL):
   with X first in the way of I (``may_hide`` ranks them along the line of sight from where the
   robot looks): the plan moves X aside, then looks again (FindObj
   needs ``(next_in_way I I)``); the Task Manager retracts ``not_found(I, F)`` once X is moved
+- told ``unmovable(X, R)`` (R tried to move X out of the way and could not): X is never a hider
+  to move nor in an occlusion chain, like an item the gripper cannot hold
 - ``occludes(O, I)`` -> occlusion chain ``(next_in_way O I)``, ``(then_in_way O next I)``;
   no occluder -> ``(next_in_way I I)`` (clear)
 - an occlusion whose occluder O is located on another furniture than the item is stale
@@ -50,6 +52,9 @@ BASE_NEAR = "base_near"  # told by the TaskManager: robot's base stands close to
 MOVED_FOR = "moved_for"  # told by the TaskManager: moved_for(X, I), X was moved aside to look for I
 NO_RELEASE = "no_release"  # told by the TaskManager: no_release(T, F), releasing from base target T onto F failed
 BASE_BLOCKED = "base_blocked"  # told by the TaskManager: base_blocked(R, T), the base cannot reach target T
+#: told by the TaskManager: unmovable(X, R), robot R tried to move X (an item in the way of or
+#: possibly hiding the goal's item) and could not, from where its base stands
+UNMOVABLE = "unmovable"
 #: removals of items that may hide a not-found item, per item, unless the caller says (the
 #: Engine passes the TMI's ``TmiParams.max_hider_removals``)
 DEFAULT_MAX_UNCOVER = 3
@@ -83,9 +88,13 @@ def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
     ``mobile``: the robot moves its base (MoveBase), so it stands at one place at a
     time; a fixed-base arm is at every furniture it reaches (a table and its basket).
     ``max_uncover``: how many items that may hide a not-found item are moved, per item.
-    ``unholdable``: items the gripper cannot hold (too wide): never relocated out of the way.
+    ``unholdable``: items the gripper cannot hold (too wide): never relocated out of the way;
+    nor are the items told ``unmovable(X, robot)``.
     """
     state = SymbolicState()
+    # an item this robot could not move out of the way is skipped like one it cannot hold:
+    # another hider, another place, another approach (the lifecycle retracts it)
+    unholdable = set(unholdable) | {a["X"] for a in told_answers(kb, UNMOVABLE, "X", robot)}
     places = sorted(kb.individuals(cls="Furniture"))
     items = sorted(kb.individuals(cls="Item"))
     state.add_object(robot, "robot", kb.class_of(robot) or "Robot")

@@ -70,6 +70,10 @@ class AttemptLog:
 
     limit: int = 2
     counts: Counter = field(default_factory=Counter)
+    #: items an exhausted attempt could not move out of the way (the told ``unmovable`` fact
+    #: may be retracted sooner, when the base moves on to the next hider; under unchanged
+    #: conditions the robot does not go back to one of these)
+    unmovable: set[str] = field(default_factory=set)
 
     def failed(self, outcome: Outcome, base: str, *, limit: int | None = None) -> Attempt | None:
         """Record a failure; the attempt when it is exhausted (retrying it cannot differ).
@@ -85,3 +89,4 @@ class AttemptLog:
     def world_changed(self) -> None:
         """Something was moved: every attempt may end otherwise now."""
         self.counts.clear()
+        self.unmovable.clear()

@@ -4,8 +4,11 @@ A mixin of ``planners.manager.TaskManager`` (it reads the manager's KB, planner,
 table and attempt log). An attempt that failed twice under unchanged conditions
 (``planners.reactions.attempts``) or an item the gripper cannot hold ends the current option: an
 order of a class takes another instance; any other goal is given up at once and the robot
-goes home empty-handed. No plan at all (``PlanNotFound``) gives up with where the item was
-looked for.
+goes home empty-handed. An exhausted attempt on an item the goal does not name (moved only
+because it is in the way of the goal's item or may hide it) ends only that item's option: it
+is told ``unmovable`` and the search goes on (other hiders, other places, another approach).
+No plan at all (``PlanNotFound``) gives up with where the item was looked for and what could
+not be moved.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from planners.actions import Cause, Outcome
 from planners.reactions.attempts import Attempt
 from planners.goals import Goal, GoalReport, GoalStatus
 from planners.reactions.table import MOVE
-from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, told_answers
+from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, UNMOVABLE, told_answers
 from planners.task import SymbolicState, parse_goal
 
 if TYPE_CHECKING:
@@ -34,6 +37,38 @@ class GivingUp:
         if role is not None and role.kind == MOVE:
             return None
         return self.attempts.failed(outcome, base)
+
+    def _skip_unmovable(self, entry: RunningGoal, outcome: Outcome, attempt: Attempt) -> bool:
+        """An exhausted attempt on an item the goal does not name: that item is in the way or
+        may hide the goal's item, and other ways to look or reach remain; it is told
+        ``unmovable`` (the next plans skip it) and the goal goes on (True)."""
+        role = self.recovery.role(outcome.action)
+        item = role.value(outcome.action, "item") if role is not None and role.kind != MOVE else None
+        if item is None or item in self._goal_items(entry.goal):
+            return False
+        self.reactor.unmovable(item, self.robot)
+        self.attempts.unmovable.add(item)
+        cause = attempt.cause.name if attempt.cause else "failure"
+        self.unmovable_why[item] = f"{attempt.action} failed {self.attempts.counts[attempt]} times with {cause}"
+        return True
+
+    def _goal_items(self, goal: Goal) -> set[str]:
+        """Every item the goal names (its formula, the ordered item)."""
+        state = self._state()
+        try:
+            atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
+        except DomainError:
+            atoms = []
+        named = {name for atom in atoms for name in atom[1:] if state.objects.get(name) == "item"}
+        return named | ({goal.item} if goal.item else set())
+
+    def _unmovable_note(self) -> str:
+        """What a give-up reason adds about the items the robot could not move out of the way."""
+        items = sorted({a["X"] for a in told_answers(self.kb, UNMOVABLE, "X", self.robot)} | self.attempts.unmovable)
+        if not items:
+            return ""
+        why = "; ".join(f"{item}: {self.unmovable_why[item]}" if item in self.unmovable_why else item for item in items)
+        return f" (could not be moved out of the way: {why})"
 
     def _base_location(self) -> str:
         near = [a["I"] for a in told_answers(self.kb, BASE_NEAR, self.robot, "I")]
@@ -87,11 +122,13 @@ class GivingUp:
             moved = sorted(a["X"] for a in self.kb.ask(MOVED_FOR, "X", item))
             if moved:
                 report.reason += f" (also looked behind {', '.join(moved)})"
+            report.reason += self._unmovable_note()
         else:
             report.reason = f"no plan for {entry.goal.formula}: {error.status}" + (f" ({error.why})" if error.why else "")
             blocked = sorted(a["T"] for a in self.kb.ask(BASE_BLOCKED, self.robot, "T"))
             if blocked:
                 report.reason += f" (the base cannot reach {', '.join(blocked)})"
+            report.reason += self._unmovable_note()
         report.status = GoalStatus.GAVE_UP if searched else GoalStatus.FAILED
         self._return_home(report)
         return None

@@ -10,7 +10,9 @@ is data, the ``lifecycle`` part of ``recovery.yaml`` (its format is described th
 - ``moved``: the robot moved the item (an action whose kind and outcome ``moves_item`` lists:
   a pick that took it, a release or relocation that set it down or let it fall);
 - ``displaced``: a perception newer than the fact puts the item more than ``moved_m`` from
-  where it was believed when the fact was told (a neighbour's grasp pushed it, it fell over);
+  where it was believed when the fact was told, or last seen if its pose was forgotten then
+  (a neighbour's grasp pushed it, it fell over); for the robot, its base pose (odometry):
+  the base stands elsewhere, the arm sees and reaches from another viewpoint;
 - ``seen``: any perception of the item newer than the fact.
 
 ``kept_while_held`` names arguments whose item, while in the hand, is not ended by its own
@@ -132,7 +134,7 @@ class Ledger:
         if life is None:
             return
         watched = {p for event in ("displaced", "seen") for p in life.retracted_by.get(event, ())}
-        self.stamps[(name, tuple(args))] = {p: self._belief(args[p]) for p in sorted(watched)}
+        self.stamps[(name, tuple(args))] = {p: self._belief(args[p], last_known=True) for p in sorted(watched)}
 
     def retract(self, name: str, *pattern: str) -> None:
         """Retract told facts matching ``pattern`` (capitalised: any value) and forget their stamps."""
@@ -173,16 +175,23 @@ class Ledger:
         if now is None or self._held(item):
             return False  # not seen, or in the hand: its pose says nothing about where it stands
         if stamp is None:
-            return True  # told while it was not located: any sighting is news
+            return True  # told before it was ever seen: any sighting is news
         if now[0] <= stamp[0]:
             return False
         return not moved or math.dist(now[1], stamp[1]) > self.lifecycle.moved_m
 
-    def _belief(self, name: str) -> tuple[float, tuple[float, ...]] | None:
+    def _belief(self, name: str, *, last_known: bool = False) -> tuple[float, tuple[float, ...]] | None:
+        """(time, position) of the current belief of ``name``: a perceived item's pose, the
+        robot's base pose; ``last_known``: for an item whose pose was forgotten (a failed pick
+        forgets it), where it was last seen (a stamp to tell "seen elsewhere" from "seen again")."""
         belief = self.kb.belief(name)  # None for what is never perceived (a place, a robot)
-        if belief is None:
-            return None
-        return float(belief["time"]), tuple(float(v) for v in belief["pose"].position)
+        if belief is not None:
+            return float(belief["time"]), tuple(float(v) for v in belief["pose"].position)
+        kinds = ("BaseMotion", "VisualObjectPerception", "Releasing") if last_known else ("BaseMotion",)
+        for event in reversed(self.kb.events(name)):
+            if event["type"] in kinds and "pose" in event:
+                return float(event["time"]), tuple(float(v) for v in event["pose"]["position"])
+        return None
 
 
 def _matches(args: tuple[str, ...], pattern: tuple[str, ...]) -> bool:

@@ -18,10 +18,10 @@ from typing import Any
 from planners.actions import Action, Outcome
 from planners.reactions.lifecycle import Ledger
 from planners.reactions.table import MOVE, SUCCESS, ActionRole, Reaction, RecoveryTable
-from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, NO_RELEASE, start_target
+from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, NO_RELEASE, UNMOVABLE, start_target
 
 BASE_BLOCKED_TRIES = 2  # BASE_BLOCKED on one base target this often: approach it another way
-TOLD = (BASE_NEAR, MOVED_FOR, NO_RELEASE, BASE_BLOCKED, "not_found", "unreachable_from", "occludes")
+TOLD = (BASE_NEAR, MOVED_FOR, NO_RELEASE, BASE_BLOCKED, UNMOVABLE, "not_found", "unreachable_from", "occludes")
 
 
 @dataclass
@@ -91,6 +91,12 @@ class Reactor:
         held = outcome is not None and ctx.item is not None and self._holds(ctx.item)
         for step in reaction.steps(held):
             getattr(self, f"_{step}")(ctx)
+
+    def unmovable(self, item: str, robot: str) -> None:
+        """``robot`` could not move ``item`` out of the way (its tries are exhausted): the next
+        plans skip it; the table's lifecycle says what retracts it (the item seen elsewhere,
+        the base standing elsewhere)."""
+        self._tell(UNMOVABLE, item, robot)
 
     def _tell(self, name: str, *args: str) -> None:
         self.kb.tell(name, *args)

@@ -42,10 +42,14 @@
 #     retracted_by:    event -> the arguments it watches:
 #                        moved      the robot moved that item (moves_item)
 #                        displaced  a perception newer than the fact puts it elsewhere (moved_m)
+#                                   than believed (or last seen) at the tell; the robot: its base
 #                        seen       any perception of it newer than the fact
 #     kept_while_held: arguments whose own `moved` does not end the fact while their item is
 #                      in the hand (a held item's perceptions never end a fact)
 #   A fact not listed lasts until a step retracts it (released, uncovered) or the goal ends.
+#   unmovable(X, R) is told by the Task Manager, not a step: an action on an item the goal does
+#   not name (moved only because it is in the way of or may hide the goal's item) exhausted
+#   its tries (planners/reactions/attempts.py); the plans skip X until this retracts it.
 actions:
   MoveBase:      {kind: move, params: {robot: r, target: to}}
   FindObj:       {kind: find, params: {robot: r, item: i, place: p}}
@@ -108,3 +112,6 @@ lifecycle:
     base_blocked:      # the base cannot get to T (an item's pose is the target)
       args: [robot, target]
       retracted_by: {moved: [target], displaced: [target]}
+    unmovable:         # R tried to move X out of the way (a hider, an occluder) and could not
+      args: [item, robot]
+      retracted_by: {moved: [item], displaced: [item, robot]}  # seen elsewhere; the base elsewhere

@@ -53,3 +53,6 @@ lifecycle:  # as ../fulfillment/recovery.yaml
     not_found:
       args: [item, place]
       retracted_by: {seen: [item]}
+    unmovable:
+      args: [item, robot]
+      retracted_by: {moved: [item], displaced: [item, robot]}
