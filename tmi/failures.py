@@ -5,9 +5,11 @@ orientation in steps of ``TmiParams.yaw_step_deg``, alternating sides (by defaul
 +16, -16, ... degrees), at most ``TmiParams.max_yaw_tries`` tries (by default 11: -40..40
 degrees), within the action's work budget.
 (ii) When every try fails, the failures are classified into a ``Cause`` the task planner
-can act on: ``OUT_OF_REACH`` (insert a MoveBase), ``BLOCKED_BY`` with the names of the
-objects in the way (relocate them), ``NO_GRASP``, ``NOT_FOUND``, and at execution time
-``GRASP_LOST`` / ``RELEASE_FAILED``.
+can act on: ``OUT_OF_REACH`` (insert a MoveBase) only where a reach check said so (the
+goal beyond the arm's reach, or no IK solution of the goals before planning),
+``BLOCKED_BY`` with the names of the objects in the way of the whole motion, not only its
+goal (relocate them), ``NO_GRASP``, ``NOT_FOUND``, and at execution time ``GRASP_LOST`` /
+``RELEASE_FAILED``.
 """
 
 from __future__ import annotations
@@ -93,8 +95,13 @@ class TryRecord:
     """What one try (one approach yaw) of a pick or release ended with.
 
     ``stage`` names where it failed: ``ik`` (no IK solution for a goal), ``ik_collision``
-    (every IK solution collides), ``plan`` (the motion planner failed) or ``ok``.
-    ``blockers`` are KB ids of the movable objects found in collision at the goal;
+    (every IK solution collides), ``line`` (the straight hand line to a reachable goal
+    cannot be followed: a joint limit or a wrist flip on the way), ``plan`` (the motion
+    planner failed, or the path collides) or ``ok``. ``check`` names the check that found
+    an ``ik`` / ``ik_collision`` goal unreachable (``reach pre-check (grasp)``: the cheap
+    IK + collision check of the goals before any motion is planned).
+    ``blockers`` are KB ids of the movable objects in the way: at the goal, or at any
+    state of the path (the swept hand and held item) when only movable objects stand there;
     ``reach`` is the distance from the arm base to the goal and ``max_reach`` the arm's.
     """
 
@@ -106,6 +113,7 @@ class TryRecord:
     reach: float = 0.0
     max_reach: float = math.inf
     message: str = ""
+    check: str = ""
 
 
 @dataclass(frozen=True)
@@ -126,14 +134,17 @@ def classify_motion_failures(
 ) -> Diagnosis:
     """Explain why every try failed, in the terms of the paper's section III.B.4 (D).
 
+    - IK solutions, or any state of the approach's path, collide with named movable
+      objects -> BLOCKED_BY the fewest of them that block one approach
+      (``best_approach_blockers``), else the KB's occluders of the target (relocate them
+      first). A failure with a movable blocker is never out of reach.
     - The goal lies beyond the arm's reach from this base pose and IK found nothing
       -> OUT_OF_REACH (the planner inserts a MoveBase).
-    - IK solutions or the approach collide with named movable objects -> BLOCKED_BY the
-      fewest of them that block one approach (``best_approach_blockers``), else the KB's
-      occluders of the target (relocate them first).
-    - IK fails although the goal is within reach -> OUT_OF_REACH as well (the arm's
-      workspace is not a ball; from another base pose it may be reachable).
-    - Otherwise MOTION_FAILED.
+    - The reach checks (IK + collision of the goals, before any motion is planned) found
+      no goal of any try reachable -> OUT_OF_REACH as well (the arm's workspace is not a
+      ball; from another base pose it may be reachable); the message names the checks.
+    - Otherwise MOTION_FAILED (a planner that found no path, a straight line that cannot
+      be followed).
     """
     tries = list(tries)
     occluders = tuple(o for o in occluders if o != target)
@@ -141,41 +152,42 @@ def classify_motion_failures(
         if occluders:
             return Diagnosis(Cause.BLOCKED_BY, occluders, f"{target}: blocked by {', '.join(occluders)}")
         return Diagnosis(Cause.MOTION_FAILED, (), f"{target}: no try was made (time limit)")
-    beyond = [t for t in tries if t.stage == "ik" and t.reach > t.max_reach]
-    if len(beyond) == len(tries):
-        t = beyond[0]
-        return Diagnosis(
-            Cause.OUT_OF_REACH,
-            (),
-            f"{target}: goal {t.reach:.2f} m from the arm base, beyond its reach of {t.max_reach:.2f} m",
-        )
     names = best_approach_blockers(target, tries)
     if names or (occluders and any(t.stage in ("ik_collision", "plan") for t in tries)):
+        # something movable stands in the way of some approach: relocating it is the remedy,
+        # whatever the other approaches met (never "out of reach")
         names = names or occluders
         return Diagnosis(
             Cause.BLOCKED_BY,
             names,
             f"{target}: the best of {len(tries)} approaches collides with {', '.join(names)}",
         )
-    if all(t.stage in ("ik", "ik_collision") for t in tries):
-        # IK found nothing, or only solutions that hit fixed things (the furniture's boards,
-        # the robot itself): no relocation helps, another base pose may
-        if any(t.stage == "ik_collision" for t in tries):
-            return Diagnosis(
-                Cause.OUT_OF_REACH,
-                (),
-                f"{target}: every arm configuration reaching it hits the furniture or the robot from this "
-                f"base pose ({len(tries)} approach yaws)",
-            )
+    beyond = [t for t in tries if t.stage == "ik" and t.reach > t.max_reach]
+    if len(beyond) == len(tries):
+        t = beyond[0]
         return Diagnosis(
             Cause.OUT_OF_REACH,
             (),
-            f"{target}: no IK solution for any of {len(tries)} approach yaws from this base pose",
+            f"{target}: reach check: goal {t.reach:.2f} m from the arm base, beyond its reach of {t.max_reach:.2f} m",
         )
+    if all(t.stage in ("ik", "ik_collision") for t in tries):
+        return Diagnosis(Cause.OUT_OF_REACH, (), f"{target}: {_unreachable(tries)}")
     stages = Counter(t.stage for t in tries)
     detail = ", ".join(f"{k}: {v}" for k, v in sorted(stages.items()))
     suffix = " before the work budget ran out" if timed_out else ""
     return Diagnosis(Cause.MOTION_FAILED, (), f"{target}: no motion found in {len(tries)} tries{suffix} ({detail})")
+
+
+def _unreachable(tries: list[TryRecord]) -> str:
+    """Why no try reached its goals, naming the checks that said so (every try is ``ik`` or
+    ``ik_collision``): IK found nothing, or only solutions that hit fixed things (the
+    furniture's boards, the robot itself); no relocation helps, another base pose may."""
+    named = (t.check or f"IK of {t.motion or 'a goal'}" for t in tries)
+    checks = ", ".join(sorted({check for joined in named for check in joined.split(", ")}))
+    if any(t.stage == "ik_collision" for t in tries):
+        return (f"{checks}: every arm configuration reaching it hits the furniture or the robot from this "
+                f"base pose ({len(tries)} approach yaws)")
+    return f"{checks}: no IK solution for any of {len(tries)} approach yaws from this base pose"
 
 
 def best_approach_blockers(target: str, tries: Iterable[TryRecord]) -> tuple[str, ...]:
@@ -194,7 +206,10 @@ def gripper_holds(opening: float, expected_width: float, *, min_opening: float, 
     """Whether the finger opening says something is held (the paper reads the joint values).
 
     Fingers that closed fully (below ``min_opening``, ``TmiParams.fingers_closed_m``) hold
-    nothing; fingers stopped within ``slack`` of the object's width hold it.
+    nothing; fingers stopped within ``slack`` of the object's width hold it. No lower bound
+    near the width: fingers that hold a box turned in the hand across a corner, or a can
+    off its axis, stop well short of the width (0.031 m on a 0.065 m box, 0.015 m on a can)
+    and do hold it.
     """
     return opening > min_opening and opening <= expected_width + slack
 

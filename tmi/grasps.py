@@ -14,24 +14,15 @@ fingers slide along the hand's y axis).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from core.errors import DomainError
 from core.geometry import Pose, quaternion_from_rotation, rotation_from_quaternion, wrap_angle
 
-__all__ = [
-    "GripperModel",
-    "Grasp",
-    "GraspSet",
-    "synthesize_grasps",
-    "grasp_pose",
-    "pregrasp_pose",
-    "postgrasp_pose",
-    "closing_width",
-    "yaw_limit",
-]
+__all__ = ["GripperModel", "Grasp", "GraspSet", "synthesize_grasps", "grasp_pose", "pregrasp_pose", "postgrasp_pose",
+           "closing_width", "clearance", "yaw_limit"]
 
 _Z = np.array([0.0, 0.0, 1.0])
 
@@ -80,6 +71,7 @@ class Grasp:
     depth: float = 0.0  # object extent along the GAD (for the chord at a yaw offset)
     yaw_range: float = math.inf
     face: str = ""  # which face the hand enters through: "+x", "-x", "+y", "-y", "side"
+    clearance: float = math.inf  # free play of the open fingers about the item (``clearance``)
 
 
 @dataclass(frozen=True)
@@ -94,6 +86,20 @@ class GraspSet:
 
     def __bool__(self) -> bool:
         return bool(self.grasps)
+
+    def split(self, min_clearance: float) -> tuple["GraspSet", "GraspSet"]:
+        """(the grasps with at least ``min_clearance`` of free play, the tighter ones), each
+        best first and centred on its own best approach: the tight ones are for when no
+        roomier grasp can be made."""
+        roomy = tuple(g for g in self.grasps if g.clearance >= min_clearance)
+        tight = tuple(g for g in self.grasps if g.clearance < min_clearance)
+
+        def subset(grasps):
+            initial = self.initial_yaw if grasps and grasps[0] is self.best else (
+                grasps[0].approach_yaw if grasps else self.initial_yaw)
+            return GraspSet(grasps, "" if grasps else self.reason, initial, self.object_size, self.meta)
+
+        return subset(roomy), subset(tight)
 
     def __len__(self) -> int:
         return len(self.grasps)
@@ -132,6 +138,14 @@ def closing_width(grasp: Grasp, yaw_offset: float = 0.0, gripper: GripperModel |
     return grasp.width * abs(math.cos(yaw_offset)) + enclosed * abs(math.sin(yaw_offset))
 
 
+def clearance(grasp: Grasp, gripper: GripperModel, yaw_offset: float = 0.0, *, width_noise: float = 0.0) -> float:
+    """The free play (both sides together, metres) between the open fingers and the item:
+    the opening minus the chord they must clear at ``yaw_offset`` (``closing_width``) and
+    ``width_noise``, how much wider than perceived the item may be. Fingers with little of
+    it brush the item on the way in and push it away, or close on its edge."""
+    return gripper.max_opening - closing_width(grasp, yaw_offset, gripper) - width_noise
+
+
 def yaw_limit(width: float, depth: float, gripper: GripperModel) -> float:
     """Largest |yaw offset| (up to 90 degrees) at which the box still fits the opening."""
     usable = gripper.max_opening - 2.0 * gripper.margin
@@ -164,6 +178,8 @@ def synthesize_grasps(
     shape: str = "box",
     allowed_yaw_range: tuple[float, float] | None = None,
     object_id: str = "object",
+    width_noise: float = 0.0,
+    min_clearance: float = 0.0,
 ) -> GraspSet:
     """Side grasps for an upright cuboid (or cylinder), seen from ``robot_xy``, best first.
 
@@ -175,6 +191,10 @@ def synthesize_grasps(
     shape: ``"box"`` (four faces) or ``"cylinder"`` (any horizontal approach, width = sx).
     allowed_yaw_range: (low, high) world yaws of the GAD the hand may take, e.g. for an
         object with limited reachable directions; its centre is the initial orientation.
+    width_noise: how much wider than perceived the object may be (metres); each grasp's
+        ``clearance`` is the opening minus its width and this.
+    min_clearance: grasps with less clearance come after every roomier one (a 0.074 m
+        face in a 0.08 m opening after the object's 0.05 m face, however better aligned).
 
     Returns
     -------
@@ -192,8 +212,21 @@ def synthesize_grasps(
     view = _unit(np.array([to_object[0], to_object[1], 0.0]))
     view_yaw = math.atan2(view[1], view[0])
     if shape == "cylinder":
-        return _cylinder_grasps(centre, size, view, view_yaw, gripper, allowed_yaw_range, object_id)
-    return _box_grasps(cuboid_pose, centre, size, view, gripper, allowed_yaw_range, object_id)
+        grasps = _cylinder_grasps(centre, size, view, view_yaw, gripper, allowed_yaw_range, object_id)
+    else:
+        grasps = _box_grasps(cuboid_pose, centre, size, view, gripper, allowed_yaw_range, object_id)
+    return _with_clearance(grasps, gripper, width_noise, min_clearance)
+
+
+def _with_clearance(grasps: GraspSet, gripper: GripperModel, width_noise: float, min_clearance: float) -> GraspSet:
+    """The grasps with their clearance, the roomy ones (at least ``min_clearance``) first,
+    each group by score; the initial yaw follows the best roomy grasp when it is first."""
+    scored = [replace(g, clearance=clearance(g, gripper, width_noise=width_noise)) for g in grasps]
+    ordered = sorted(scored, key=lambda g: (g.clearance < min_clearance, -g.score))
+    initial = grasps.initial_yaw
+    if ordered and ordered[0].face != grasps.grasps[0].face and initial == grasps.grasps[0].approach_yaw:
+        initial = ordered[0].approach_yaw  # centred on the best grasp, as before (not on an allowed range)
+    return GraspSet(tuple(ordered), grasps.reason, initial, grasps.object_size, grasps.meta)
 
 
 def _gcp(centre: np.ndarray, gad: np.ndarray, depth: float, gripper: GripperModel) -> np.ndarray:

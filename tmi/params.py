@@ -32,7 +32,8 @@ POSITIVE_INTEGERS = ("max_yaw_tries", "max_checks_per_query", "min_checks_per_qu
                      "max_checks_per_action", "look_frames", "find_viewpoints", "release_slots",
                      "local_approach_attempts", "staging_steps")
 #: limits and steps that must be above 0
-POSITIVE_NUMBERS = ("safety_time_s_per_action", "yaw_step_deg", "staging_step_m", "release_tolerance_m")
+POSITIVE_NUMBERS = ("safety_time_s_per_action", "yaw_step_deg", "staging_step_m", "release_tolerance_m",
+                    "blame_step_rad")
 
 
 @dataclass(frozen=True)
@@ -57,6 +58,13 @@ class TmiParams:
     # --- grasping
     fingers_closed_m: float = 0.0025       # an opening below this holds nothing
     grasp_slack_m: float = 0.03            # fingers stopped this much wider than the item still hold it
+    grasp_width_noise_m: float = 0.003     # a perceived width may be this much short of the truth
+    #: free play (both sides together) between the open fingers and the item's perceived width
+    #: plus its noise under which a grasp is tried only after every roomier one failed
+    min_grasp_clearance_m: float = 0.008
+    #: a failed motion's blame: the straight joint line between its ends is checked every
+    #: this many radians (the largest joint step) for what stands in the way
+    blame_step_rad: float = 0.05
     pick_pitches_deg: tuple[float, ...] = (0.0, 30.0, 40.0)  # level hand first, then tilted down
     tall_item_m: float = 0.18              # items this tall are also tried grasped higher up
     tall_raise_fraction: float = 0.2       # ... this fraction of their height above the centre

@@ -187,6 +187,58 @@ class ArmPlanning:
                 names += [n for n in hit_names if n not in names]
         return tuple(names)
 
+    def path_blockers(self, hits: Iterable[Iterable[int]], movable, ignore=(), *, every: bool = False) -> tuple[str, ...]:
+        """KB ids of the movable objects that states of a path collide with (``hits``: the
+        bodies per state, from ``line_hits`` or ``joint_line_hits``).
+
+        ``every`` False: only states that hit movable objects alone count (not the robot
+        itself, furniture or an ``ignore``d id): a path the planner might have bent around
+        them. ``every`` True: every movable object any state hits (the path is the one that
+        would run, e.g. a straight hand line: whatever it passes through must be moved)."""
+        names: list[str] = []
+        for bodies in hits:
+            found = [n for n in self.names(bodies) if n not in ignore]
+            movables = [n for n in found if movable(n)]
+            if not every and (self.robot.body in bodies or len(movables) < len(found)
+                              or len(self.names(bodies)) > len(found)):
+                continue
+            names += [n for n in movables if n not in names]
+        return tuple(names)
+
+    def line_hits(self, start_q, goal: Pose, checker: CollisionChecker, *, step: float = 0.01) -> list[frozenset[int]]:
+        """The bodies each waypoint of the straight hand line from ``start_q`` to ``goal``
+        collides with (the arm, the hand and the held object; one validity check each).
+
+        Unlike ``cartesian`` it does not stop at the first collision: what the whole line
+        sweeps through is what stands in the approach's way, not only its first contact. A
+        waypoint without an IK solution near the previous one is left out."""
+        solver = self._solver(checker)
+        q = np.asarray(start_q, float)
+        hits: list[frozenset[int]] = []
+        with checker.preserved_state():
+            checker.refresh()
+            a, b = np.asarray(solver.forward(q).position), np.asarray(goal.position)
+            count = max(1, int(math.ceil(np.linalg.norm(b - a) / step)))
+            for k in range(1, count + 1):
+                waypoint = Pose(tuple(a + (b - a) * (k / count)), goal.orientation)
+                nxt = solver.solve(waypoint, seeds=[q], position_tolerance=0.003, orientation_tolerance=0.03)
+                if nxt is None or np.max(np.abs(nxt - q)) > 0.35:
+                    continue
+                q = nxt
+                hits.append(frozenset(checker.colliding_bodies(q)))
+        return hits
+
+    def joint_line_hits(self, start_q, goal_q, checker: CollisionChecker, *, step_rad: float) -> list[frozenset[int]]:
+        """The bodies each state of the straight joint-space line ``start_q`` -> ``goal_q``
+        collides with, one state every ``step_rad`` of the largest joint motion (one validity
+        check each): where a planner found no path, what stands between its ends."""
+        start, goal = np.asarray(start_q, float), np.asarray(goal_q, float)
+        count = max(1, int(math.ceil(float(np.max(np.abs(goal - start))) / step_rad)))
+        with checker.preserved_state():
+            checker.refresh()
+            return [frozenset(checker.colliding_bodies(start + (goal - start) * (k / count)))
+                    for k in range(1, count)]
+
     def plan(self, start, goal, checker: CollisionChecker, *, max_checks: int, seed: int,
              safety_time_s: float | None = None) -> MotionResult:
         """An OMPL path between two configurations within ``max_checks`` validity checks,

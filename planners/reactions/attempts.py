@@ -46,10 +46,11 @@ class Attempt:
     cause: Cause | None
     objects: tuple[str, ...]
     base: str
+    why: str = field(default="", compare=False)  # the last failure's message (which check said so)
 
     @classmethod
     def of(cls, outcome: Outcome, base: str) -> "Attempt":
-        return cls(str(outcome.action), outcome.cause, tuple(sorted(outcome.objects)), base)
+        return cls(str(outcome.action), outcome.cause, tuple(sorted(outcome.objects)), base, outcome.message or "")
 
     def describe(self, times: int, kind: str = "") -> str:
         """Why the option is exhausted; ``kind`` (the action's role) lets an unblocked pick
@@ -60,7 +61,9 @@ class Attempt:
         text = (f"{self.action} failed {times} times with {cause}{blame} from {self.base} under unchanged "
                 f"conditions; a retry needs {needs}")
         if (kind, self.cause) in UNREACHABLE and not self.objects:
-            return f"out of the arm's reach (OUT_OF_REACH): {text}"
+            # the TMI's message names the reach check that found it unreachable
+            why = f" ({self.why})" if self.cause is Cause.OUT_OF_REACH and self.why else ""
+            return f"out of the arm's reach (OUT_OF_REACH): {text}{why}"
         return text
 
 

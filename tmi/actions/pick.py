@@ -64,20 +64,18 @@ class PickObject(ActionHandler):
         size = ctx.kb.size(item)
         shape = self._shape_of(item)
         shoulder = ctx.motion.shoulder()
-        grasps = gr.synthesize_grasps(pose, size, shoulder[:2], ctx.gripper, shape=shape, object_id=item)
+        grasps = gr.synthesize_grasps(pose, size, shoulder[:2], ctx.gripper, shape=shape, object_id=item,
+                                      width_noise=ctx.params.grasp_width_noise_m,
+                                      min_clearance=ctx.params.min_grasp_clearance_m)
         if not grasps:
             return run.failed(Cause.NO_GRASP, grasps.reason)
         support = place or ps.support_of(ctx.kb.kb, item) or ""
         self.memory.world_signature = self._world_signature()
         tries: list[fl.TryRecord] = []
         max_tries = ctx.params.max_yaw_tries if spec.yaw_variation else 1
-        for yaw in fl.yaw_schedule(grasps.initial_yaw, step=ctx.params.yaw_step_rad, max_tries=max_tries):
+        for grasp, offset in self._choices(grasps, shoulder, max_tries):
             if run.tries and run.exhausted():
                 break
-            choice = _grasp_for_yaw(grasps, yaw, shoulder)
-            if choice is None:
-                continue
-            grasp, offset = choice
             run.tries += 1
             attempt = self._plan_try(spec, item, support, pose, grasp, offset, run)
             tries.append(attempt.record)
@@ -86,6 +84,31 @@ class PickObject(ActionHandler):
         diagnosis = fl.classify_motion_failures(item, tries, occluders=self._occluders(item),
                                                 timed_out=run.exhausted())
         return run.failed(diagnosis.cause, f"PickObject: {diagnosis.message}", diagnosis.objects)
+
+    def _choices(self, grasps: gr.GraspSet, shoulder, max_tries: int) -> list[tuple[gr.Grasp, float]]:
+        """(grasp, yaw offset) of each try, in order: the yaw schedule over the grasps with
+        margin (``TmiParams.min_grasp_clearance_m``), then over the tight ones; a turn of the
+        hand that leaves less than the margin (the chord across the fingers grows) waits
+        with the tight ones. A tight grasp is tried only when no roomier one can be made:
+        fingers with a millimetre to spare push the item away or close on its edge."""
+        params = self.ctx.params
+        roomy, tight = [], []
+        for group in grasps.split(params.min_grasp_clearance_m):
+            if not group:
+                continue
+            for yaw in fl.yaw_schedule(group.initial_yaw, step=params.yaw_step_rad, max_tries=max_tries):
+                choice = _grasp_for_yaw(group, yaw, shoulder)
+                if choice is None:
+                    continue
+                play = gr.clearance(choice[0], self.ctx.gripper, choice[1], width_noise=params.grasp_width_noise_m)
+                (roomy if play >= params.min_grasp_clearance_m else tight).append(choice)
+        ordered, seen = [], set()
+        for grasp, offset in roomy + tight:
+            key = (grasp.face, round(grasp.approach_yaw + offset, 4))
+            if key not in seen:
+                seen.add(key)
+                ordered.append((grasp, offset))
+        return ordered
 
     def _shape_of(self, item: str) -> str:
         shape = self.ctx.shape_of(item)
@@ -130,7 +153,7 @@ class PickObject(ActionHandler):
                 if record.stage == "ok":
                     attempt.record = record
                     return attempt
-                if record.stage in ("ik", "ik_collision"):
+                if record.stage in ("ik", "ik_collision", "line"):
                     memory.ik_failures[key] = record
                 if record.stage == "plan":
                     break  # the goals are fine, the motion is not: the other turn will not help

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import time
+from functools import partial
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -22,7 +23,8 @@ from tmi.context import ActionRun, TmiContext, TmiMemory
 __all__ = [
     "WORLD_Z", "Try", "NoMotion", "arm_q", "at_ready", "follow", "follow_kwargs", "gripper", "held_object_model", "holds",
     "in_hand", "movable", "is_container", "board_above", "tell_base", "tell_held", "plan_steps",
-    "carry_configuration", "merge_records", "hand_forward", "succeeded", "furniture",
+    "carry_configuration", "merge_records", "hand_forward", "succeeded", "furniture", "reach_precheck",
+    "path_blockers",
 ]
 
 WORLD_Z = np.array([0.0, 0.0, 1.0])
@@ -199,15 +201,23 @@ def _checker_for(ctx: TmiContext, memory: TmiMemory, step, q, *, item: str, supp
 
 def plan_steps(ctx: TmiContext, memory: TmiMemory, spec, attempt: Try, goals: dict, *, item: str, support: str,
                held, run: ActionRun) -> fl.TryRecord:
-    """IK for every goal of a try and a motion plan between consecutive goals (nothing moves)."""
+    """IK for every goal of a try and a motion plan between consecutive goals (nothing moves).
+
+    The reach pre-check comes first (``reach_precheck``): a try whose pregrasp or grasp
+    has no IK solution from this base pose is known without a planner query."""
     began = time.perf_counter()
     yaw, q, previous_goal, plans = attempt.yaw, arm_q(ctx), None, {}
     reached = None  # the last step that went to an IK goal: (step, its start, its checker)
     try:
+        failed, answers = reach_precheck(ctx, memory, spec, goals, q, item=item, support=support, held=held,
+                                         yaw=yaw, run=run)
+        if failed is not None:
+            return failed
         for step in spec.steps_with("arm_plan"):
             if run.exhausted():  # the action's work budget bounds every try
                 return fl.TryRecord(yaw, "plan", step.name, MotionStatus.BUDGET_EXHAUSTED.name, (), 0.0, ctx.max_reach)
-            checker = _checker_for(ctx, memory, step, q, item=item, support=support, held=held)
+            known = answers.get(step.name)  # the reach pre-check's (IK answer, checker) of this step
+            checker = known[1] if known else _checker_for(ctx, memory, step, q, item=item, support=support, held=held)
             if step.near and step.goal != "ready":
                 # the short cautious motion into clutter: a straight line of the hand
                 result = ctx.motion.cartesian(q, goals[step.goal], checker)
@@ -218,19 +228,15 @@ def plan_steps(ctx: TmiContext, memory: TmiMemory, spec, attempt: Try, goals: di
                         plans[reached[0].name], q, result = retried
                 goal_q = result.path[-1] if result.solved else None
             else:
-                goal_q, answer = _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run)
+                goal_q, answer = _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run,
+                                                     known=known[0] if known else None)
                 if goal_q is None:
                     return _ik_failure(ctx, step, goals, answer, yaw, item, run)
                 result = ctx.motion.plan(q, goal_q, checker, max_checks=run.query_checks(), seed=run.query_seed())
-            reached = (step, q, checker) if not step.near and step.goal != "ready" else None
-            hit = ctx.motion.hit_names(result.colliding_at_goal)
-            run.motion(step.name, result, yaw_deg=math.degrees(yaw), **({"colliding": hit} if hit else {}))
             if not result.solved:
-                blockers = tuple(n for n in ctx.motion.names(result.colliding_at_goal) if movable(ctx, n) and n != item)
-                stage = "ik" if result.status is MotionStatus.NO_IK else "plan"
-                point = goals[step.goal].position if step.goal in goals else ctx.robot.ee_pose().position
-                return fl.TryRecord(yaw, stage, step.name, result.status.name, blockers,
-                                    ctx.motion.reach_to(point), ctx.max_reach)
+                return _motion_failure(ctx, step, result, goals, checker, q, goal_q, yaw=yaw, item=item, run=run)
+            reached = (step, q, checker) if not step.near and step.goal != "ready" else None
+            run.motion(step.name, result, yaw_deg=math.degrees(yaw))
             plans[step.name] = result
             previous_goal = q = goal_q
         attempt.goals = {**goals, "support": support}
@@ -238,6 +244,80 @@ def plan_steps(ctx: TmiContext, memory: TmiMemory, spec, attempt: Try, goals: di
         return fl.TryRecord(yaw, "ok")
     finally:
         run.add("motion", time.perf_counter() - began)
+
+
+def reach_precheck(ctx: TmiContext, memory: TmiMemory, spec, goals: dict, q, *, item: str, support: str, held,
+                   yaw: float, run: ActionRun) -> tuple[fl.TryRecord | None, dict]:
+    """Know before trying: IK with collisions of the first free-space goal of a try (the
+    pregrasp, the prerelease) from the arm's configuration, and of the goal of the straight
+    hand line that follows it (the grasp, the release) from there, before any planner
+    query: an unreachable goal costs IK iterations and a few checks, not a planner budget.
+
+    Returns (the failure record naming the check, or None; step name -> (IK answer, checker)
+    of the first step: the very query its planning would make)."""
+    arm_steps = spec.steps_with("arm_plan")
+    if len(arm_steps) < 2 or arm_steps[0].near or arm_steps[0].goal in ("ready", "") or not arm_steps[1].near \
+            or arm_steps[1].goal in ("ready", "") or arm_steps[0].goal not in goals or arm_steps[1].goal not in goals:
+        return None, {}
+    first, line = arm_steps[0], arm_steps[1]
+    checker = _checker_for(ctx, memory, first, q, item=item, support=support, held=held)
+    answer = _ik(ctx, goals[first.goal], checker, run, seeds=[q])
+    if answer.q is None:
+        return _ik_failure(ctx, first, goals, answer, yaw, item, run, check=f"reach pre-check ({first.goal})"), {}
+    line_checker = _checker_for(ctx, memory, line, answer.q, item=item, support=support, held=held)
+    before = line_checker.checks
+    line_answer = ctx.motion.ik(goals[line.goal], line_checker, seeds=[answer.q], seed=run.side_seed("reach pre-check"))
+    run.charge(line_checker.checks - before)
+    if line_answer.q is None:
+        return _ik_failure(ctx, line, goals, line_answer, yaw, item, run, check=f"reach pre-check ({line.goal})"), {}
+    return None, {first.name: (answer, checker)}
+
+
+def _motion_failure(ctx, step, result, goals, checker, start_q, goal_q, *, yaw: float, item: str,
+                    run: ActionRun) -> fl.TryRecord:
+    """The record of a step whose motion was not found, with what stands in its way
+    (``path_blockers``); a straight line that cannot be followed (NO_IK: its goal passed the
+    reach pre-check) is a ``line`` failure, never "out of reach"."""
+    blockers, hits = path_blockers(ctx, step, result, goals, checker, start_q, goal_q, item=item, run=run)
+    hit = ctx.motion.hit_names(result.colliding_at_goal) or hits
+    run.motion(step.name, result, yaw_deg=math.degrees(yaw), **({"colliding": hit} if hit else {}),
+               **({"blockers": list(blockers)} if blockers else {}))
+    stage = "line" if result.status is MotionStatus.NO_IK else "plan"
+    point = goals[step.goal].position if step.goal in goals else ctx.robot.ee_pose().position
+    return fl.TryRecord(yaw, stage, step.name, result.status.name, blockers, ctx.motion.reach_to(point), ctx.max_reach)
+
+
+#: planner outcomes whose blame is the straight joint line between the step's ends
+_NO_PATH = (MotionStatus.BUDGET_EXHAUSTED, MotionStatus.TIMEOUT, MotionStatus.PATH_IN_COLLISION)
+
+
+def path_blockers(ctx: TmiContext, step, result, goals: dict, checker, start_q, goal_q, *, item: str,
+                  run: ActionRun) -> tuple[tuple[str, ...], list[str]]:
+    """Blame from the whole motion: (the movable objects in the way of a failed step, the
+    names of everything its states hit).
+
+    A straight hand line that collides (into clutter, with the held item) is swept whole:
+    every movable object any of its waypoints hits must go for it to run. A planner that
+    found no path between two free ends is blamed on the straight joint line between them,
+    only where states of it hit movable objects alone (a board in the way says nothing
+    about the item beside it). A goal in collision names what it hits, as before."""
+    movable_ = partial(movable, ctx)
+    line = step.near and step.goal in goals and step.goal != "ready"
+    hits: list = []
+    if line and result.status in (MotionStatus.PATH_IN_COLLISION, MotionStatus.GOAL_IN_COLLISION):
+        before = checker.checks
+        hits = ctx.motion.line_hits(start_q, goals[step.goal], checker)
+        run.charge(checker.checks - before)
+        blockers = ctx.motion.path_blockers(hits, movable_, ignore=(item,), every=True)
+    elif not line and goal_q is not None and result.status in _NO_PATH:
+        before = checker.checks
+        hits = ctx.motion.joint_line_hits(start_q, goal_q, checker, step_rad=ctx.params.blame_step_rad)
+        run.charge(checker.checks - before)
+        blockers = ctx.motion.path_blockers(hits, movable_, ignore=(item,))
+    else:
+        blockers = tuple(n for n in ctx.motion.names(result.colliding_at_goal) if movable(ctx, n) and n != item)
+    names = sorted({name for bodies in hits for name in ctx.motion.hit_names(bodies)})
+    return blockers, names
 
 
 def _on_one_branch(ctx, reached, step, goals, checker, q, run: ActionRun):
@@ -264,42 +344,48 @@ def _on_one_branch(ctx, reached, step, goals, checker, q, run: ActionRun):
     return motion, pre.q, approach
 
 
-def _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run):
-    """The configuration an arm step ends in: ready (or the carry pose), else by IK;
-    with the IK answer, which says why there is none."""
+def _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run, *, known=None):
+    """The configuration an arm step ends in: ready (or the carry pose), else by IK (the
+    reach pre-check's answer ``known`` when it asked the same query); with the IK answer,
+    which says why there is none."""
     if step.goal == "ready":
         ready = np.asarray(ctx.robot.ready_configuration, float)
         goal = carry_configuration(ctx, checker, q, ready, run) if step.held and held is not None else ready
         return goal, None
+    if known is not None and previous_goal is None:
+        return known.q, known
     seeds = [q] + ([previous_goal] if previous_goal is not None else [])
     answer = _ik(ctx, goals[step.goal], checker, run, seeds=seeds)
     return answer.q, answer
 
 
-def _ik_failure(ctx, step, goals, answer, yaw: float, item: str, run: ActionRun) -> fl.TryRecord:
+def _ik_failure(ctx, step, goals, answer, yaw: float, item: str, run: ActionRun, *, check: str = "") -> fl.TryRecord:
     """The record of a try whose goal has no IK solution: unreachable, or every solution
-    collides (then the movable bodies it hits are the blockers)."""
+    collides (then the movable bodies it hits are the blockers); ``check`` names the check
+    that found it (``reach pre-check (grasp)``), else the IK of the step's goal."""
     stage = "ik_collision" if answer.reachable else "ik"
     status = MotionStatus.NO_IK if stage == "ik" else MotionStatus.GOAL_IN_COLLISION
     blockers = ctx.motion.movable_blockers(answer, lambda n: movable(ctx, n), ignore=(item,))
-    run.motion(step.name, NoMotion(status), yaw_deg=math.degrees(yaw), blockers=list(blockers))
+    check = check or f"IK of the {step.goal}"
+    run.motion(step.name, NoMotion(status), yaw_deg=math.degrees(yaw), blockers=list(blockers), check=check)
     return fl.TryRecord(yaw, stage, step.name, status.name, blockers,
-                        ctx.motion.reach_to(goals[step.goal].position), ctx.max_reach)
+                        ctx.motion.reach_to(goals[step.goal].position), ctx.max_reach, check=check)
 
 
 def merge_records(yaw: float, records: list) -> fl.TryRecord:
     """One record for a yaw from its hand variants: the most informative failure (a plan
-    failure over an IK collision over no IK), blockers only when every colliding variant
-    names some (a variant that hits only furniture cannot be helped by relocating)."""
+    failure over a line that cannot be followed over an IK collision over no IK), blockers
+    only when every colliding variant names some (a variant that hits only furniture cannot
+    be helped by relocating: an item it also grazes is no reason to move it)."""
     if not records:
         return fl.TryRecord(yaw, "ik", status="NO_IK")
-    rank = {"plan": 0, "ik_collision": 1, "ik": 2}
-    best = min(records, key=lambda r: rank.get(r.stage, 3))
+    rank = {"plan": 0, "line": 1, "ik_collision": 2, "ik": 3}
+    best = min(records, key=lambda r: rank.get(r.stage, 4))
     colliding = [r for r in records if r.stage in ("ik_collision", "plan")]
-    blockers = ()
+    blockers: list[str] = []
     if colliding and all(r.blockers for r in colliding):
-        names = []
         for r in colliding:
-            names += [b for b in r.blockers if b not in names]
-        blockers = tuple(names)
-    return fl.TryRecord(yaw, best.stage, best.motion, best.status, blockers, best.reach, best.max_reach, best.message)
+            blockers += [b for b in r.blockers if b not in blockers]
+    checks = ", ".join(dict.fromkeys(r.check for r in records if r.check))
+    return fl.TryRecord(yaw, best.stage, best.motion, best.status, tuple(blockers), best.reach, best.max_reach,
+                        best.message, check=checks if best.stage in ("ik", "ik_collision") else best.check)
