@@ -195,9 +195,10 @@ def best_approach_blockers(target: str, tries: Iterable[TryRecord]) -> tuple[str
 
     Not the union over every approach yaw: an item 25 cm to the side that a wide
     approach grazes is no reason to move it when a straight approach is blocked by one.
-    Ties go to the earlier try (closer to the preferred approach).
+    Ties go to the earlier try (closer to the preferred approach); a try's own order is kept
+    (its hand variants' blockers, the one blocking the most variants first).
     """
-    sets = [tuple(sorted(set(t.blockers) - {target})) for t in tries]
+    sets = [tuple(b for b in dict.fromkeys(t.blockers) if b != target) for t in tries]
     sets = [blockers for blockers in sets if blockers]
     return min(sets, key=len) if sets else ()
 

@@ -69,13 +69,17 @@ def test_a_straight_line_that_cannot_be_followed_is_not_out_of_reach():
     assert diagnosis.cause is Cause.MOTION_FAILED and "line: 1" in diagnosis.message
 
 
-def test_a_yaw_names_blockers_only_when_every_colliding_hand_variant_names_some():
-    blocked = [TryRecord(0.0, "plan", "approach_grasp", "PATH_IN_COLLISION", ("tea_box_1", "soda_can_2")),
+def test_a_yaw_names_every_blocker_any_hand_variant_meets_most_blocking_first():
+    blocked = [TryRecord(0.0, "plan", "approach_grasp", "PATH_IN_COLLISION", ("soda_can_2", "tea_box_1")),
                TryRecord(0.0, "line", "approach_grasp", "NO_IK"),
                TryRecord(0.0, "plan", "approach_grasp", "PATH_IN_COLLISION", ("tea_box_1",))]
     merged = merge_records(0.0, blocked)
     assert merged.stage == "plan" and merged.blockers == ("tea_box_1", "soda_can_2")
-    # one variant's grasp hits the shelf alone: moving the items would not free it
+    # one variant's grasp hits the shelf alone: the others' blockers are still reported (with
+    # them moved, those variants may pass), and the failure is blocked, never out of reach
     shelf = TryRecord(0.0, "ik_collision", "approach_grasp", "GOAL_IN_COLLISION", (), check="reach pre-check (grasp)")
-    assert merge_records(0.0, blocked + [shelf]).blockers == ()
+    merged = merge_records(0.0, [shelf] + blocked)
+    assert merged.blockers == ("tea_box_1", "soda_can_2")
+    diagnosis = classify_motion_failures("juice_bottle_1", [merged, TryRecord(0.14, "ik", "reach_pregrasp", "NO_IK")])
+    assert diagnosis.cause is Cause.BLOCKED_BY and diagnosis.objects == ("tea_box_1", "soda_can_2")
     assert merge_records(0.0, [shelf]).check == "reach pre-check (grasp)"

@@ -5,6 +5,7 @@ and planning one try's motions (IK for every goal, a motion between consecutive 
 from __future__ import annotations
 
 import math
+from collections import Counter
 import time
 from functools import partial
 from dataclasses import dataclass, field
@@ -374,18 +375,23 @@ def _ik_failure(ctx, step, goals, answer, yaw: float, item: str, run: ActionRun,
 
 def merge_records(yaw: float, records: list) -> fl.TryRecord:
     """One record for a yaw from its hand variants: the most informative failure (a plan
-    failure over a line that cannot be followed over an IK collision over no IK), blockers
-    only when every colliding variant names some (a variant that hits only furniture cannot
-    be helped by relocating: an item it also grazes is no reason to move it)."""
+    failure over a line that cannot be followed over an IK collision over no IK) and every
+    movable object any variant collides with, those blocking the most variants first (ties:
+    the earlier variant). A variant that meets only furniture does not clear the others'
+    blockers: with them moved, that approach's other variants may pass, and a failure with a
+    blocker is never "out of reach" (the rule that every colliding variant must name one
+    dropped the tea box in the way of a level hand because a tilted hand grazed the board)."""
     if not records:
         return fl.TryRecord(yaw, "ik", status="NO_IK")
     rank = {"plan": 0, "line": 1, "ik_collision": 2, "ik": 3}
     best = min(records, key=lambda r: rank.get(r.stage, 4))
-    colliding = [r for r in records if r.stage in ("ik_collision", "plan")]
-    blockers: list[str] = []
-    if colliding and all(r.blockers for r in colliding):
-        for r in colliding:
-            blockers += [b for b in r.blockers if b not in blockers]
+    counts: Counter = Counter()
+    first: dict[str, int] = {}
+    for index, record in enumerate(records):
+        for blocker in dict.fromkeys(record.blockers):
+            counts[blocker] += 1
+            first.setdefault(blocker, index)
+    blockers = tuple(sorted(counts, key=lambda b: (-counts[b], first[b])))
     checks = ", ".join(dict.fromkeys(r.check for r in records if r.check))
-    return fl.TryRecord(yaw, best.stage, best.motion, best.status, tuple(blockers), best.reach, best.max_reach,
+    return fl.TryRecord(yaw, best.stage, best.motion, best.status, blockers, best.reach, best.max_reach,
                         best.message, check=checks if best.stage in ("ik", "ik_collision") else best.check)
