@@ -324,10 +324,28 @@ class TaskManager(GivingUp):
         items = self.kb.individuals(cls="Item")
         unholdable = {item for item in items if self.grip_problem(item)} | self.attempts.unmovable
         state = symbolic_state(self.kb, self.robot, mobile=self.mobile, max_uncover=self.max_uncover,
-                               unholdable=unholdable)
+                               unholdable=unholdable, reserved=self._reserved())
         if report is not None:
             report.timings["kb"] += time.perf_counter() - started
         return state
+
+    def _reserved(self) -> dict[str, int]:
+        """Place -> how many items the current goal still sets down there (``on`` atoms of its
+        formula not yet believed): room that items set aside must leave free."""
+        if self.current is None:
+            return {}
+        objects = {name: "item" for name in self.kb.individuals(cls="Item")}
+        objects.update({name: "place" for name in self.kb.individuals(cls="Furniture")})
+        objects[self.robot] = "robot"
+        try:
+            atoms = parse_goal(self.current.goal.formula, self.planner.domain, objects)
+        except DomainError:
+            return {}
+        reserved: dict[str, int] = {}
+        for atom in atoms:
+            if atom[0] == "on" and len(atom) == 3 and not self.kb.ask("on_physical", atom[1], atom[2]):
+                reserved[atom[2]] = reserved.get(atom[2], 0) + 1
+        return reserved
 
     def _plan(self, entry: RunningGoal) -> Plan | None:
         """A plan for the goal from the KB state; on PlanNotFound apply the give-up rules.

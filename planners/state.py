@@ -31,7 +31,9 @@ Mapping (KB -> PDDL):
   no occluder -> ``(next_in_way I I)`` (clear)
 - an occlusion whose occluder O is located on another furniture than the item is stale
   (O was carried away): O is no longer in the way
-- ``empty_slot(F, L, S)`` -> ``(has_space F)``; a Basket B beside F -> ``(clear_into F B)``
+- ``empty_slot(F, L, S)`` -> ``(has_space F)``; a Basket B beside F with free room (``free_capacity``,
+  greedy non-overlapping empty slots) beyond what the goal still delivers into it ->
+  ``(clear_into F B)``; no such basket: F itself, any free spot of it -> ``(clear_into F F)``
 - where a held item O can be set down aside: ``(release_from O F)`` with F where the items it
   occludes are (or ``believed_at(O, F)``) only while the base stands close to O (told
   ``base_near``: a held item cannot be approached), minus told ``no_release(T, F)`` (a release
@@ -82,7 +84,8 @@ def storage_places(kb: Any) -> list[str]:
 
 
 def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
-                   max_uncover: int = DEFAULT_MAX_UNCOVER, unholdable: frozenset[str] | set[str] = frozenset()) -> SymbolicState:
+                   max_uncover: int = DEFAULT_MAX_UNCOVER, unholdable: frozenset[str] | set[str] = frozenset(),
+                   reserved: dict[str, int] | None = None) -> SymbolicState:
     """Fill a SymbolicState for ``robot`` from KB queries (see the module docstring).
 
     ``mobile``: the robot moves its base (MoveBase), so it stands at one place at a
@@ -90,6 +93,8 @@ def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
     ``max_uncover``: how many items that may hide a not-found item are moved, per item.
     ``unholdable``: items the gripper cannot hold (too wide): never relocated out of the way;
     nor are the items told ``unmovable(X, robot)``.
+    ``reserved``: place -> how many items the goal still sets down there (its room is kept for
+    them: items in the way are set aside elsewhere).
     """
     state = SymbolicState()
     # an item this robot could not move out of the way is skipped like one it cannot hold:
@@ -105,7 +110,7 @@ def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
     _robot_facts(kb, state, robot, places, items, mobile)
     hidden_by = _item_facts(kb, state, places, items, max_uncover, unholdable)
     _occlusion_facts(kb, state, items, hidden_by, unholdable)
-    _space_facts(kb, state, places)
+    _space_facts(kb, state, places, reserved)
     _release_facts(kb, state, places, items)
     _blocked_targets(kb, state, robot, places, items)
     return state
@@ -331,11 +336,37 @@ def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str], hidden_by:
             state.add("then_in_way", before, after, item)
 
 
-def _space_facts(kb: Any, state: SymbolicState, places: list[str]) -> None:
+def _space_facts(kb: Any, state: SymbolicState, places: list[str], reserved: dict[str, int] | None = None) -> None:
+    """``has_space`` where an empty slot is; ``clear_into P D``: where the items in the way on
+    P are set aside. A basket beside P while it has room beyond what the goal still delivers
+    into it (``reserved``: place -> goal items not yet set down there); else P itself (any
+    free spot of the same furniture, with room beyond its own reserve): an item moved only
+    because it is in the way never takes the room the delivery needs."""
+    reserved = reserved or {}
     baskets = sorted(_instances(kb, "Basket") & set(places))
+    free = {place: free_capacity(kb, place) for place in places}
     for place in places:
-        if _ask(kb, "empty_slot", place, list(SLOT_SIZE), "S"):
+        if free[place]:
             state.add("has_space", place)
-        for basket in baskets:
-            if basket != place:
-                state.add("clear_into", place, basket)
+    for place in places:
+        aside = [b for b in baskets if b != place and free[b] > reserved.get(b, 0)]
+        if not aside and free[place] > reserved.get(place, 0):
+            aside = [place]
+        for dest in aside:
+            state.add("clear_into", place, dest)
+
+
+def free_capacity(kb: Any, place: str, size: tuple[float, float, float] = SLOT_SIZE) -> int:
+    """How many items of ``size`` fit on ``place`` at once: the KB's empty slots (``empty_slot/3``,
+    the believed items' footprints kept clear), taken greedily so that no two overlap."""
+    answers = [a["S"] for a in _ask(kb, "empty_slot", place, list(size), "S") if "S" in a]
+    pose = kb.pose_of(place)
+    yaw = pose.yaw if pose is not None else 0.0
+    c, s = math.cos(yaw), math.sin(yaw)
+    taken: list[tuple[float, float, float]] = []
+    for x, y, z in answers:
+        local = (c * x + s * y, -s * x + c * y, z)
+        if all(abs(local[2] - t[2]) > 1e-3 or abs(local[0] - t[0]) >= size[0] or abs(local[1] - t[1]) >= size[1]
+               for t in taken):
+            taken.append(local)
+    return len(taken)

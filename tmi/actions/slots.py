@@ -64,18 +64,24 @@ def empty_slots(ctx: TmiContext, held: HeldState, furniture: ps.Furniture,
 
 def _outside_corridor(ctx: TmiContext, held: HeldState, furniture: ps.Furniture, slots, keep_clear: str):
     """The slots not in the corridor in front of ``keep_clear`` (the item a relocation
-    makes room for: putting the occluder there would block it again)."""
+    makes room for: putting the occluder there would block it again). Not seen yet (the held
+    item was moved because it may hide it), it may stand anywhere behind where the held
+    item stood: the whole line of sight through that spot, front and back, is kept clear."""
     beneficiary = ctx.kb.pose(keep_clear)
-    if beneficiary is None:
-        return slots
-    b = ps.local_xy(furniture, beneficiary.position)
-    b_size = ctx.kb.size(keep_clear) or (0.08, 0.08, 0.1)
-    b_floor = beneficiary.position[2] - 0.5 * b_size[2]
+    unseen = beneficiary is None
+    if unseen:
+        if held.picked_at is None:
+            return slots
+        anchor, b_size = held.picked_at, held.size
+    else:
+        anchor, b_size = beneficiary, ctx.kb.size(keep_clear) or (0.08, 0.08, 0.1)
+    b = ps.local_xy(furniture, anchor.position)
+    b_floor = anchor.position[2] - 0.5 * b_size[2]
     half = 0.5 * max(b_size[:2]) + 0.5 * math.hypot(*held.size[:2]) + 0.04
 
     def in_corridor(point) -> bool:
         local = ps.local_xy(furniture, point)
-        return abs(point[2] - b_floor) < 0.05 and abs(local[1] - b[1]) < half and local[0] > b[0] - half
+        return abs(point[2] - b_floor) < 0.05 and abs(local[1] - b[1]) < half and (unseen or local[0] > b[0] - half)
 
     return [p for p in slots if not in_corridor(p)]
 
