@@ -334,15 +334,8 @@ class TaskManager(GivingUp):
         formula not yet believed): room that items set aside must leave free."""
         if self.current is None:
             return {}
-        objects = {name: "item" for name in self.kb.individuals(cls="Item")}
-        objects.update({name: "place" for name in self.kb.individuals(cls="Furniture")})
-        objects[self.robot] = "robot"
-        try:
-            atoms = parse_goal(self.current.goal.formula, self.planner.domain, objects)
-        except DomainError:
-            return {}
         reserved: dict[str, int] = {}
-        for atom in atoms:
+        for atom in self._goal_atoms(self.current.goal):
             if atom[0] == "on" and len(atom) == 3 and not self.kb.ask("on_physical", atom[1], atom[2]):
                 reserved[atom[2]] = reserved.get(atom[2], 0) + 1
         return reserved

@@ -52,14 +52,21 @@ class GivingUp:
         self.unmovable_why[item] = f"{attempt.action} failed {self.attempts.counts[attempt]} times with {cause}"
         return True
 
+    def _goal_atoms(self, goal: Goal) -> list[tuple[str, ...]]:
+        """The goal formula's atoms over the KB's individuals (none for a formula that no
+        longer parses: an item the KB forgot)."""
+        objects = {name: "item" for name in self.kb.individuals(cls="Item")}
+        objects.update({name: "place" for name in self.kb.individuals(cls="Furniture")})
+        objects[self.robot] = "robot"
+        try:
+            return parse_goal(goal.formula, self.planner.domain, objects)
+        except DomainError:
+            return []
+
     def _goal_items(self, goal: Goal) -> set[str]:
         """Every item the goal names (its formula, the ordered item)."""
-        state = self._state()
-        try:
-            atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
-        except DomainError:
-            atoms = []
-        named = {name for atom in atoms for name in atom[1:] if state.objects.get(name) == "item"}
+        items = set(self.kb.individuals(cls="Item"))
+        named = {name for atom in self._goal_atoms(goal) for name in atom[1:] if name in items}
         return named | ({goal.item} if goal.item else set())
 
     def _unmovable_note(self) -> str:
