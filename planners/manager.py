@@ -120,6 +120,7 @@ class TaskManager(GivingUp):
         # why the gripper cannot hold an item at all (its a-priori size), None if it can
         self.grip_problem = grip_problem or (lambda item: None)
         self.attempts = AttemptLog()
+        self.unmovable_why: dict[str, str] = {}  # item told unmovable -> the exhausted attempt
         self.queue: list[RunningGoal] = []
         self.current: RunningGoal | None = None
         self.reports: list[GoalReport] = []
@@ -308,9 +309,10 @@ class TaskManager(GivingUp):
             report.reason = f"no recovery from {outcome.cause.name if outcome.cause else 'failure'} at {outcome.action}"
             return True
         exhausted = self._exhausted(outcome, base) or self._exhausted_move(outcome, base)
-        if exhausted is not None:
+        if exhausted is not None and not self._skip_unmovable(entry, outcome, exhausted):
             role = self.recovery.role(outcome.action)
-            return self._other_option(entry, exhausted.describe(self.attempts.counts[exhausted], role.kind if role else ""))
+            reason = exhausted.describe(self.attempts.counts[exhausted], role.kind if role else "")
+            return self._other_option(entry, reason + self._unmovable_note())
         if self._over_replan_limit(report):
             report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"
             return True
@@ -346,12 +348,23 @@ class TaskManager(GivingUp):
     def _state(self, report: GoalReport | None = None) -> SymbolicState:
         started = time.perf_counter()
         items = self.kb.individuals(cls="Item")
-        unholdable = {item for item in items if self.grip_problem(item)}
+        unholdable = {item for item in items if self.grip_problem(item)} | self.attempts.unmovable
         state = symbolic_state(self.kb, self.robot, mobile=self.mobile, max_uncover=self.max_uncover,
-                               unholdable=unholdable)
+                               unholdable=unholdable, reserved=self._reserved())
         if report is not None:
             report.timings["kb"] += time.perf_counter() - started
         return state
+
+    def _reserved(self) -> dict[str, int]:
+        """Place -> how many items the current goal still sets down there (``on`` atoms of its
+        formula not yet believed): room that items set aside must leave free."""
+        if self.current is None:
+            return {}
+        reserved: dict[str, int] = {}
+        for atom in self._goal_atoms(self.current.goal):
+            if atom[0] == "on" and len(atom) == 3 and not self.kb.ask("on_physical", atom[1], atom[2]):
+                reserved[atom[2]] = reserved.get(atom[2], 0) + 1
+        return reserved
 
     def _plan(self, entry: RunningGoal) -> Plan | None:
         """A plan for the goal from the KB state; on PlanNotFound apply the give-up rules.

@@ -46,10 +46,11 @@ class Attempt:
     cause: Cause | None
     objects: tuple[str, ...]
     base: str
+    why: str = field(default="", compare=False)  # the last failure's message (which check said so)
 
     @classmethod
     def of(cls, outcome: Outcome, base: str) -> "Attempt":
-        return cls(str(outcome.action), outcome.cause, tuple(sorted(outcome.objects)), base)
+        return cls(str(outcome.action), outcome.cause, tuple(sorted(outcome.objects)), base, outcome.message or "")
 
     def describe(self, times: int, kind: str = "") -> str:
         """Why the option is exhausted; ``kind`` (the action's role) lets an unblocked pick
@@ -60,7 +61,9 @@ class Attempt:
         text = (f"{self.action} failed {times} times with {cause}{blame} from {self.base} under unchanged "
                 f"conditions; a retry needs {needs}")
         if (kind, self.cause) in UNREACHABLE and not self.objects:
-            return f"out of the arm's reach (OUT_OF_REACH): {text}"
+            # the TMI's message names the reach check that found it unreachable
+            why = f" ({self.why})" if self.cause is Cause.OUT_OF_REACH and self.why else ""
+            return f"out of the arm's reach (OUT_OF_REACH): {text}{why}"
         return text
 
 
@@ -70,6 +73,10 @@ class AttemptLog:
 
     limit: int = 2
     counts: Counter = field(default_factory=Counter)
+    #: items an exhausted attempt could not move out of the way (the told ``unmovable`` fact
+    #: may be retracted sooner, when the base moves on to the next hider; under unchanged
+    #: conditions the robot does not go back to one of these)
+    unmovable: set[str] = field(default_factory=set)
 
     def failed(self, outcome: Outcome, base: str, *, limit: int | None = None) -> Attempt | None:
         """Record a failure; the attempt when it is exhausted (retrying it cannot differ).
@@ -85,3 +92,4 @@ class AttemptLog:
     def world_changed(self) -> None:
         """Something was moved: every attempt may end otherwise now."""
         self.counts.clear()
+        self.unmovable.clear()
