@@ -15,9 +15,9 @@ from perception.cloud import Cloud, DepthView, cloud_from_view, clouds_from_view
 from perception.entity import BBox, Entity
 from perception.params import PerceptionParams
 from perception.pipeline import recognise_features, recognise_relations
-from perception.registry import FEATURES, RELATIONS, Recognisers
+from perception.registry import CONVERSES, FEATURES, RELATIONS, VERTICAL, Recognisers
 from perception.segment import clusters, object_entity, segment
 
-__all__ = ["BBox", "Cloud", "DepthView", "Entity", "FEATURES", "PerceptionParams", "RELATIONS", "Recognisers",
+__all__ = ["CONVERSES", "VERTICAL", "BBox", "Cloud", "DepthView", "Entity", "FEATURES", "PerceptionParams", "RELATIONS", "Recognisers",
            "cloud_from_view", "clouds_from_views", "clusters", "object_entity", "preprocess",
            "recognise_features", "recognise_relations", "segment"]

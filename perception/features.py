@@ -3,7 +3,7 @@
 A recogniser is ``f(obj: Entity, params) -> list[Entity]``, registered by name in
 ``perception.registry``. Geometry only: no class, id or world knowledge.
 
-- ``mass_center``: the centre of the object's box (the points are its visible surface).
+- ``mass_center``: the centroid of the object's surface points (down-sampled evenly).
 - ``surface``: an upward face at the object's top, large and filled enough to stand on.
 - ``base``: the object's bottom, its footprint at its lowest points.
 - ``hole``: an aperture, closed or nearly (the paper's functional hole): empty cells of
@@ -28,7 +28,9 @@ def _feature(kind: str, obj: Entity, n: int, bbox: BBox, points: np.ndarray, **a
 
 
 def mass_center(obj: Entity, params: PerceptionParams) -> list[Entity]:
-    centre = obj.bbox.center
+    """The centroid of the object's (voxel-evened) surface points: a frame or a hanger is as
+    heavy as its bars, wherever its box's middle is."""
+    centre = obj.points.mean(axis=0)
     return [_feature("mass_center", obj, 0, BBox(centre, obj.bbox.rotation, np.zeros(3)), centre[None, :])]
 
 

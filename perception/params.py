@@ -53,7 +53,6 @@ class PerceptionParams:
     # ---- relations (section 3.7)
     relation_margin_m: float = 0.01        # above/below: vertical gap; xy slack of the footprint test
     min_extent_m: float = 0.01             # a feature's box is at least this thick for overlap tests
-    inside_overlap: float = 0.5            # inside: per-axis overlap over the smaller extent
     touch_m: float = 0.012                 # touching: closest points within this
 
     @classmethod

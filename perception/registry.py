@@ -20,6 +20,11 @@ for _name in ("mass_center", "surface", "base", "hole", "peg"):
 RELATIONS = Registry("relation recogniser")
 for _name in ("below", "above", "inside", "touching"):
     RELATIONS.register(_name, f"perception.relations:{_name}")
+#: relation -> the relation that says the same with subject and object swapped
+#: (``touching`` is its own); a new relation with a converse adds itself here
+CONVERSES = {"below": "above", "above": "below", "touching": "touching"}
+#: relations that order features by height: (relation, the subject is higher)
+VERTICAL = {"above": True, "below": False}
 
 
 @dataclass(frozen=True)

@@ -4,8 +4,8 @@ They compare positions and boxes (and, for ``touching``, the points):
 
 - ``below(a, b)``: a's centre is under b's box (within its footprint) and lower than its bottom.
 - ``above(a, b)``: a's centre is over b's box (within its footprint) and higher than its top.
-- ``inside(a, b)``: the boxes interpenetrate along each of b's axes by at least
-  ``inside_overlap`` of the thinner one, and a is the smaller: a peg through a hole.
+- ``inside(a, b)``: a's centre lies within b's cross-section and a meets b along b's
+  thinnest axis: a peg through a hole.
 - ``touching(a, b)``: their closest points are within ``touch_m``.
 """
 
@@ -36,15 +36,22 @@ def above(a: Entity, b: Entity, params: PerceptionParams) -> bool:
 
 
 def inside(a: Entity, b: Entity, params: PerceptionParams) -> bool:
+    """a's centre lies within b's cross-section (b's two larger axes) and a's box meets b's
+    along b's thinnest axis: a peg through a hole, or a thing within a box."""
     floor = params.min_extent_m
-    a_ext, b_ext = np.maximum(a.bbox.extents, floor), np.maximum(b.bbox.extents, floor)
-    if np.prod(a_ext) >= np.prod(b_ext):
+    if b.bbox.extents.min() < floor:     # a flat feature (a surface, a base, a point) holds nothing
         return False
+    a_ext, b_ext = np.maximum(a.bbox.extents, floor), b.bbox.extents
+    centre = b.bbox.local(a.center[None, :])[0]
     corners = b.bbox.local(_corners(a.center, a.bbox.rotation, a_ext))
-    a_low, a_high = corners.min(axis=0), corners.max(axis=0)
-    overlap = np.minimum(a_high, b_ext / 2) - np.maximum(a_low, -b_ext / 2)
-    thinner = np.minimum(a_high - a_low, b_ext)
-    return bool(np.all(overlap >= params.inside_overlap * thinner))
+    thin = int(np.argmin(b_ext))
+    for axis in range(3):
+        if axis == thin:
+            if corners[:, axis].max() < -b_ext[axis] / 2 or corners[:, axis].min() > b_ext[axis] / 2:
+                return False
+        elif abs(centre[axis]) > b_ext[axis] / 2:
+            return False
+    return True
 
 
 def _corners(centre, rotation, extents) -> np.ndarray:

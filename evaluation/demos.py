@@ -1,0 +1,178 @@
+"""A scripted teacher: tabletop demonstrations of stacking and hanging, seeded.
+
+The teacher builds a SimWorld (a fixed Panda at a table, cameras around it), renders the
+"before" views, moves one object with its own hand (``sim.compound.set_pose``: not the
+robot, and nothing the learner can read), lets physics settle, and renders the "after"
+views. The learner receives only the two lists of depth images and the workspace bounds
+(``Views``), never an id or a pose.
+
+Objects are drawn from the catalogues below by seed; a benchmark draws demonstrations
+and test scenes from disjoint shape parameters (``split``) so the robot executes on
+objects it never saw.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from core.geometry import Pose, quaternion_from_yaw
+from evaluation import clouds as C
+from sim.compound import add_compound, set_pose
+from sim.depth import depth_views, workspace_bounds
+from sim.scene.model import scene_from_dict
+from sim.world import SimWorld
+
+TABLE_TOP_M = 0.72
+TABLE_X = 0.55
+LOOK_POINTS = ((0.5, -0.15, 0.75), (0.5, 0.15, 0.75))
+
+
+@dataclass
+class Views:
+    """What the learner gets of one demonstration: before / after depth images, the workspace."""
+
+    before: list
+    after: list
+    bounds: tuple
+
+
+def table_scene(items=(), *, name: str = "demo_table") -> dict:
+    """A scene dict: fixed Panda, table_1 in front, four cameras around the table."""
+    cameras = {}
+    for n, (dx, dy) in enumerate(((0.9, 0.0), (0.0, 0.9), (0.0, -0.9), (0.65, 0.65))):
+        cameras[f"cam_{n}"] = {"eye": [TABLE_X + dx, dy, TABLE_TOP_M + 0.6], "target": [TABLE_X, 0.0, TABLE_TOP_M + 0.05],
+                               "fov": 50, "width": 320, "height": 240}
+    cameras["cam_robot_side"] = {"eye": [-0.2, 0.0, TABLE_TOP_M + 0.55], "target": [TABLE_X, 0.0, TABLE_TOP_M],
+                                 "fov": 50, "width": 320, "height": 240}
+    return {"name": name, "robot": {"model": "fixed_panda", "id": "robot_1", "base": {"x": 0.0, "y": 0.0, "yaw": 0.0}},
+            "cameras": cameras,
+            "furniture": [{"id": "table_1", "cls": "Table", "pose": {"x": TABLE_X, "y": 0.0, "yaw": math.pi},
+                           "size": [0.5, 0.9, TABLE_TOP_M], "levels": [TABLE_TOP_M], "board": 0.03}],
+            "items": list(items)}
+
+
+def capture(world: SimWorld, seed: int) -> list:
+    return depth_views(world, look_points=LOOK_POINTS, seed=seed)
+
+
+def bounds_of(world: SimWorld):
+    return workspace_bounds(world.scene.furniture_by_id("table_1"), height_m=0.5)
+
+
+# ------------------------------------------------------------------ stacking
+BOTTOMS = {"train": ((0.13, 0.2), (0.05, 0.1)), "test": ((0.15, 0.24), (0.04, 0.09))}
+TOP_KINDS = {"train": ("mug", "box"), "test": ("can", "box")}
+
+
+def _top_object(kind: str, rng) -> tuple[list, float]:
+    """(boxes of the shape, its footprint's larger side) for a stacking top."""
+    if kind == "mug":
+        d = float(rng.uniform(0.065, 0.085))
+        return C.mug(diameter=d, height=float(rng.uniform(0.08, 0.1))), d + 0.045
+    if kind == "can":
+        d = float(rng.uniform(0.06, 0.075))
+        return [((0.0, 0.0, 0.06), (d, d, 0.12))], d
+    s = float(rng.uniform(0.05, 0.08))
+    return C.solid_box(s, float(rng.uniform(0.05, 0.08)), float(rng.uniform(0.06, 0.11))), s
+
+
+def stacking_demo(seed: int, *, split: str = "train", move: str = "stack") -> Views:
+    """One demonstration: a top object is put on a box. ``move``: ``stack``; ``none`` (nothing
+    changes) and ``two`` (a second, unrelated object moves too) make bad demonstrations."""
+    rng = np.random.default_rng(seed)
+    (side_lo, side_hi), (h_lo, h_hi) = BOTTOMS[split]
+    bottom = C.solid_box(float(rng.uniform(side_lo, side_hi)), float(rng.uniform(side_lo, side_hi) * 0.8),
+                         float(rng.uniform(h_lo, h_hi)))
+    top, _ = _top_object(str(rng.choice(TOP_KINDS[split])), rng)
+    world = SimWorld(scene_from_dict(table_scene()), seed=seed)
+    try:
+        bottom_pose = Pose.from_xyz_yaw(TABLE_X + rng.uniform(-0.05, 0.05), -0.16 + rng.uniform(-0.04, 0.04),
+                                        TABLE_TOP_M + 0.001, rng.uniform(-0.6, 0.6))
+        add_compound(world, "thing_a", "Box", bottom, mass=0.5, pose=bottom_pose, colour=(0.8, 0.6, 0.3, 1))
+        add_compound(world, "thing_b", "Mug", top, mass=0.2, colour=(0.3, 0.5, 0.8, 1),
+                     pose=Pose.from_xyz_yaw(TABLE_X + rng.uniform(-0.05, 0.05), 0.17 + rng.uniform(-0.03, 0.03),
+                                            TABLE_TOP_M + 0.001, rng.uniform(-math.pi, math.pi)))
+        if move == "two":
+            add_compound(world, "thing_c", "Box", C.solid_box(0.05, 0.05, 0.08), mass=0.2,
+                         pose=Pose.from_xyz_yaw(TABLE_X + 0.15, 0.3, TABLE_TOP_M + 0.001), colour=(0.2, 0.7, 0.2, 1))
+        world.settle(0.3)
+        before = capture(world, seed)
+        if move in ("stack", "two"):
+            bottom_height = bottom[0][1][2]
+            offset = rng.uniform(-0.2, 0.2, 2) * np.array(bottom[0][1][:2]) / 2
+            on_top = bottom_pose.compose(Pose.from_xyz_yaw(offset[0], offset[1], bottom_height + 0.002, 0.0))
+            x, y, z = on_top.position
+            set_pose(world, "thing_b", Pose.from_xyz_yaw(x, y, z, rng.uniform(-math.pi, math.pi)))
+        if move == "two":
+            set_pose(world, "thing_c", Pose.from_xyz_yaw(TABLE_X - 0.12, 0.32, TABLE_TOP_M + 0.001, 0.5))
+        world.settle(0.5)
+        return Views(before, capture(world, seed + 1), bounds_of(world))
+    finally:
+        world.close()
+
+
+# ------------------------------------------------------------------- hanging
+PEG_LENGTH_M = 0.1
+PEG_Z_M = 0.26
+PEG_WIDTH_M = 0.012
+
+
+def _hang_item(kind: str, rng) -> tuple[list, list[tuple[float, float]]]:
+    """(boxes, hang points): each hang point is the (x, z) of an aperture's inner top, item frame;
+    apertures lie in the item's x-z plane, so a peg passes along the item's y axis."""
+    bar = 0.012
+    if kind == "ring":
+        outer = float(rng.uniform(0.08, 0.12))
+        return C.square_ring(outer=outer, bar=bar, thickness=0.02), [(0.0, outer - bar)]
+    if kind == "hanger":
+        width, height = float(rng.uniform(0.14, 0.18)), float(rng.uniform(0.07, 0.09))
+        return C.hanger_frame(width=width, height=height, bar=bar, thickness=0.02), [(0.0, height + 0.05 - bar), (0.0, height - bar)]
+    d, h = 0.08, float(rng.uniform(0.085, 0.1))
+    return C.mug(diameter=d, height=h), [(d / 2 + (0.045 - 0.01) / 2, h - 0.02 - 0.005)]
+
+
+def hanging_demo(seed: int, *, kinds=("ring", "hanger")) -> Views:
+    """One demonstration: an item lying on the table is hung by an aperture on a peg of a rail."""
+    rng = np.random.default_rng(seed)
+    kind = str(kinds[seed % len(kinds)])
+    boxes, hang_points = _hang_item(kind, rng)
+    pegs = int(rng.integers(2, 4))
+    rail = C.peg_rail(width=0.3, height=0.3, pegs=pegs, peg_length=PEG_LENGTH_M, peg_z=PEG_Z_M)
+    world = SimWorld(scene_from_dict(table_scene()), seed=seed)
+    try:
+        rail_yaw = math.pi + float(rng.uniform(-0.35, 0.35))
+        rail_pose = Pose.from_xyz_yaw(TABLE_X + 0.12, -0.12 + rng.uniform(-0.03, 0.03), TABLE_TOP_M, rail_yaw)
+        add_compound(world, "thing_a", "Box", rail, mass=0.0, pose=rail_pose, colour=(0.5, 0.35, 0.2, 1))
+        lying = Pose((TABLE_X - 0.05 + rng.uniform(-0.03, 0.03), 0.25, TABLE_TOP_M + 0.008),
+                     tuple(_quaternion_lying(float(rng.uniform(-math.pi, math.pi)))))
+        add_compound(world, "thing_b", "Mug", boxes, mass=0.15, pose=lying, colour=(0.3, 0.5, 0.8, 1))
+        world.settle(0.3)
+        before = capture(world, seed)
+        peg_y = (int(rng.integers(0, pegs)) - (pegs - 1) / 2) * 0.3 / pegs
+        hx, hz = hang_points[int(rng.integers(0, len(hang_points)))]
+        along = 0.01 + float(rng.uniform(0.045, 0.055))
+        contact = rail_pose.compose(Pose.from_xyz_yaw(along, peg_y, PEG_Z_M + PEG_WIDTH_M / 2, 0.0))
+        item_yaw = rail_yaw + math.pi / 2          # the item's y axis along the peg
+        origin = Pose.from_xyz_yaw(*contact.position, item_yaw).compose(Pose.from_xyz_yaw(-hx, 0.0, -hz + 0.001, 0.0))
+        set_pose(world, "thing_b", origin)
+        for _ in range(3):              # the teacher steadies the swinging item, then lets go
+            world.settle(0.7)
+            set_pose(world, "thing_b", world.ground_truth_pose("thing_b"))
+        world.settle(0.5)
+        return Views(before, capture(world, seed + 1), bounds_of(world))
+    finally:
+        world.close()
+
+
+def _quaternion_lying(yaw: float):
+    """An item frame turned to lie flat (its x-z plane on the table), then yawed."""
+    half = math.pi / 4
+    roll = np.array([math.sin(half), 0.0, 0.0, math.cos(half)])   # +90 degrees about x
+    z = np.array(quaternion_from_yaw(yaw))
+    x1, y1, z1, w1 = z
+    x2, y2, z2, w2 = roll
+    return (w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2, w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2, w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2)

@@ -1,0 +1,122 @@
+"""A demonstration's two clouds -> the same objects before and after, and what moved.
+
+The before scene is segmented into objects (DBSCAN: they stand apart). In the after scene
+an object that did not move is found again in place: most of its before-points have an
+after-point within ``static_match_m`` (the camera stays put, as in the paper's section 3.5),
+and it claims the after-points near its own. What no still object claims is clustered; those
+clusters are the moved objects, matched to the objects missing from their places by shape
+(sorted principal extents), so a stacked or hung object is separated from its support
+although the two touch.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+from scipy.spatial import cKDTree
+
+from core.errors import DemonstrationError, PerceptionError
+from perception import Entity, PerceptionParams, clusters, object_entity, preprocess, segment
+from perception.cloud import Cloud
+from perception.entity import principal_rotation
+
+
+@dataclass
+class Tracked:
+    """The objects before and after (same ids), the ids that moved, stage seconds."""
+
+    before: list[Entity]
+    after: list[Entity]
+    moved: list[str]
+    seconds: dict = field(default_factory=dict)
+    name: str = "demonstration"
+
+
+def shape_of(points: np.ndarray) -> np.ndarray:
+    """Extents along the principal axes, largest first: the same however the object is turned."""
+    local = (points - points.mean(axis=0)) @ principal_rotation(points)
+    return np.sort(np.ptp(local, axis=0))[::-1]
+
+
+def track(before_points: np.ndarray, after_points: np.ndarray, params: PerceptionParams = PerceptionParams(),
+          *, what: str = "demonstration") -> Tracked:
+    """Objects of both scenes with one id each; raises ``PerceptionError`` / ``DemonstrationError``."""
+    start = time.perf_counter()
+    before_cloud = _preprocess(before_points, params, f"{what}: before")
+    after_cloud = _preprocess(after_points, params, f"{what}: after")
+    pre = time.perf_counter() - start
+    start = time.perf_counter()
+    before = segment(before_cloud, params)
+    if not before:
+        raise PerceptionError(f"{what}: before: no object above the support plane")
+    after_tree = cKDTree(after_cloud.points)
+    owner = np.full(len(after_cloud.points), -1)
+    still = []
+    for index, obj in enumerate(before):
+        distance, _ = after_tree.query(obj.points, k=1, distance_upper_bound=params.static_match_m)
+        if np.isfinite(distance).mean() >= params.static_fraction:
+            still.append(index)
+    for index in still:
+        distance, _ = cKDTree(before[index].points).query(after_cloud.points, k=1,
+                                                           distance_upper_bound=params.static_match_m)
+        owner[(owner < 0) & np.isfinite(distance)] = index
+    # an object found again in place keeps what the before scene saw of it: the moved object
+    # now hides part of it (the box top under the can), which is not a change of its shape
+    after = {before[i].id: before[i] for i in still}
+    missing = [i for i in range(len(before)) if i not in still]
+    rest = np.flatnonzero(owner < 0)
+    groups = [rest[g] for g in clusters(after_cloud.points[rest], params)]
+    moved = _match_moved(before, missing, after_cloud, groups, what)
+    after.update({before[i].id: _part(after_cloud, _mask(len(owner), group), before[i].id) for i, group in moved})
+    seconds = {"preprocessing": pre, "objects": time.perf_counter() - start}
+    return Tracked(before, [after[o.id] for o in before], [before[i].id for i, _ in moved], seconds, what)
+
+
+def _preprocess(points, params, what) -> Cloud:
+    try:
+        return preprocess(points, params)
+    except PerceptionError as error:
+        raise PerceptionError(f"{what}: {error}") from None
+
+
+def _mask(size: int, index: np.ndarray) -> np.ndarray:
+    mask = np.zeros(size, bool)
+    mask[index] = True
+    return mask
+
+
+def _part(cloud: Cloud, mask: np.ndarray, id: str) -> Entity:
+    return object_entity(cloud.points[mask], cloud.normals[mask], id)
+
+
+def _match_moved(before, missing, after_cloud, groups, what) -> list[tuple[int, np.ndarray]]:
+    """Pair each object missing from its place with a cluster of unclaimed after-points, by shape.
+
+    Clusters left over when every missing object has one are fragments of what moved (a face
+    the cameras saw apart from the rest) and join the nearest moved object."""
+    if not missing and not groups:
+        return []
+    if groups and not missing:
+        raise DemonstrationError(f"{what}: {len(groups)} object(s) appeared in the after scene that were not "
+                                 f"there before; a demonstration moves objects already on the table")
+    if missing and not groups:
+        raise DemonstrationError(f"{what}: {len(missing)} object(s) left the workspace; a demonstration keeps "
+                                 f"every object in view")
+    cost = np.array([[np.linalg.norm(shape_of(before[i].points) - shape_of(after_cloud.points[g])) for g in groups]
+                     for i in missing])
+    rows, cols = linear_sum_assignment(cost)
+    paired = {missing[r]: groups[c] for r, c in zip(rows, cols)}
+    lost = [before[i].id for i in missing if i not in paired]
+    if lost:
+        raise DemonstrationError(f"{what}: {len(lost)} object(s) left their place and were not seen again; "
+                                 f"a demonstration keeps every object in view")
+    for c, group in enumerate(groups):
+        if c in cols:
+            continue
+        centre = after_cloud.points[group].mean(axis=0)
+        nearest = min(paired, key=lambda i: np.linalg.norm(after_cloud.points[paired[i]].mean(axis=0) - centre))
+        paired[nearest] = np.concatenate([paired[nearest], group])
+    return sorted(paired.items())
