@@ -176,3 +176,30 @@ def _quaternion_lying(yaw: float):
     x2, y2, z2, w2 = roll
     return (w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2, w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
             w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2, w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2)
+
+
+# ------------------------------------------------------- scenes to do a task in
+def stack_scene(seed: int, *, split: str = "test", top_wider: bool = False) -> dict:
+    """A new table (a scene dict the Engine loads) with a cylinder can and a box of the ``split``'s
+    sizes, apart; ``top_wider``: the can is wider than the box's top (to be refused)."""
+    rng = np.random.default_rng(10_000 + seed)
+    (side_lo, side_hi), (h_lo, h_hi) = BOTTOMS[split]
+    sx, sy = float(rng.uniform(side_lo, side_hi)), float(rng.uniform(side_lo, side_hi) * 0.8)
+    if top_wider:
+        sx, sy = 0.07, 0.06
+    d = 0.09 if top_wider else float(rng.uniform(0.06, 0.072))
+    box = {"id": "box_1", "cls": "CerealBox", "shape": "box", "size": [round(sx, 3), round(sy, 3),
+                                                                       round(float(rng.uniform(h_lo, h_hi)), 3)],
+           "mass": 0.5, "colour": [0.8, 0.6, 0.3, 1.0],
+           "placement": {"on": "table_1", "offset": [round(float(rng.uniform(-0.04, 0.04)), 3),
+                                                     round(0.15 + float(rng.uniform(-0.03, 0.03)), 3)],
+                         "yaw": round(float(rng.uniform(-0.5, 0.5)), 3)}}
+    can = {"id": "can_1", "cls": "SodaCan", "shape": "cylinder", "size": [round(d, 3), round(d, 3), 0.12],
+           "mass": 0.3, "colour": [0.7, 0.1, 0.1, 1.0],
+           "placement": {"on": "table_1", "offset": [round(float(rng.uniform(0.0, 0.08)), 3),
+                                                     round(-0.14 + float(rng.uniform(-0.03, 0.03)), 3)]}}
+    scene = table_scene([box, can], name=f"stack_{split}_{seed}")
+    scene["furniture"].append({"id": "basket_1", "cls": "Basket", "roles": ["home"],
+                               "pose": {"x": 0.08, "y": -0.47, "yaw": math.pi / 2}, "size": [0.3, 0.44, 0.55],
+                               "levels": [0.5], "board": 0.015})
+    return scene

@@ -204,6 +204,9 @@ def _item_facts(kb: Any, state: SymbolicState, places: list[str], items: list[st
             state.add("on", answer["I"], answer["F"])
             state.add("located", answer["I"], answer["F"])
             state.add("can_approach", answer["I"])
+        # an item seen standing on another item (learned stacking tasks: on_item in tabletop)
+        if answer["I"] in located and answer["I"] in items and answer["F"] in items and answer["F"] in located:
+            state.add("on_item", answer["I"], answer["F"])
     believed: dict[str, set[str]] = defaultdict(set)
     for answer in _ask(kb, "believed_at", "I", "F"):
         if answer["I"] in items and answer["F"] in places:

@@ -72,3 +72,10 @@ ReleaseAside:
   params:
     - [robot, item, place, beneficiary, next]
     - [robot, item, from, place, beneficiary, next]
+
+# Put the held item on top of another item (learned tasks, learn/): ReleaseObject's steps,
+# the release pose over the support item's top (tmi/actions/place_on.py).
+PlaceOn:
+  <<: *release
+  handler: tmi.actions.place_on:PlaceOn
+  params: [robot, item, onto, place]

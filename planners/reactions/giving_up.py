@@ -75,7 +75,8 @@ class GivingUp:
             atoms = parse_goal(goal.formula, self.planner.domain, state.objects)
         except DomainError:
             return []
-        return [name for atom in atoms if not (pending_only and atom in state.facts) for name in atom[1:]
+        # an atom's first argument is what it moves: (on_item can box) moves the can, not the box
+        return [name for atom in atoms if not (pending_only and atom in state.facts) for name in atom[1:2]
                 if state.objects.get(name) == "item" and not state.holds("holding", name)]
 
     def _give_up(self, entry: RunningGoal, state: SymbolicState, error: PlanNotFound) -> None:

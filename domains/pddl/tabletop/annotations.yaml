@@ -7,3 +7,5 @@ ReleaseObject:
   say: "I am putting {i} on {p}"
 ReleaseAside:
   say: "I am putting {o} into {dest} because it is in the way of {i}"
+PlaceOn:
+  say: "I am putting {i} on top of {b}"

@@ -18,7 +18,9 @@
     (picked_from ?i - item ?p - place)
     (has_space ?p - place)
     ; ?dest is where objects cleared off ?p go (the basket beside the table)
-    (clear_into ?p - place ?dest - place))
+    (clear_into ?p - place ?dest - place)
+    ; learned tasks (learn/, seed 003): ?i stands on top of the item ?b
+    (on_item ?i - item ?b - item))
 
   ; Look for an item (nothing that may hide it left in its way); afterwards its pose is
   ; known: it is located there, which achieves no goal (see fulfillment).
@@ -44,4 +46,11 @@
                        (next_in_way ?o ?i) (then_in_way ?o ?next ?i))
     :effect (and (on ?o ?dest) (located ?o ?dest) (hand_empty ?r) (next_in_way ?next ?i)
                  (not (holding ?o)) (not (next_in_way ?o ?i))))
+
+  ; Put the held item on top of another item that was seen on ?p (a learned stacking
+  ; task's goal, learn/goals.yaml); the release pose comes from the learned relations.
+  (:action PlaceOn
+    :parameters (?r - robot ?i - item ?b - item ?p - place)
+    :precondition (and (robot_at ?r ?p) (holding ?i) (located ?b ?p))
+    :effect (and (on_item ?i ?b) (hand_empty ?r) (not (holding ?i))))
 )
