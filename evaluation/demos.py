@@ -13,6 +13,7 @@ objects it never saw.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -43,9 +44,10 @@ def table_scene(items=(), *, name: str = "demo_table") -> dict:
     """A scene dict: fixed Panda, table_1 in front, four cameras around the table."""
     cameras = {}
     for n, (dx, dy) in enumerate(((0.9, 0.0), (0.0, 0.9), (0.0, -0.9), (0.65, 0.65))):
-        cameras[f"cam_{n}"] = {"eye": [TABLE_X + dx, dy, TABLE_TOP_M + 0.6], "target": [TABLE_X, 0.0, TABLE_TOP_M + 0.05],
+        cameras[f"cam_{n}"] = {"eye": [round(TABLE_X + dx, 3), dy, round(TABLE_TOP_M + 0.6, 3)],
+                               "target": [TABLE_X, 0.0, round(TABLE_TOP_M + 0.05, 3)],
                                "fov": 50, "width": 320, "height": 240}
-    cameras["cam_robot_side"] = {"eye": [-0.2, 0.0, TABLE_TOP_M + 0.55], "target": [TABLE_X, 0.0, TABLE_TOP_M],
+    cameras["cam_robot_side"] = {"eye": [-0.2, 0.0, round(TABLE_TOP_M + 0.55, 3)], "target": [TABLE_X, 0.0, TABLE_TOP_M],
                                  "fov": 50, "width": 320, "height": 240}
     return {"name": name, "robot": {"model": "fixed_panda", "id": "robot_1", "base": {"x": 0.0, "y": 0.0, "yaw": 0.0}},
             "cameras": cameras,
@@ -79,14 +81,16 @@ def _top_object(kind: str, rng) -> tuple[list, float]:
     return C.solid_box(s, float(rng.uniform(0.05, 0.08)), float(rng.uniform(0.06, 0.11))), s
 
 
-def stacking_demo(seed: int, *, split: str = "train", move: str = "stack") -> Views:
+def stacking_demo(seed: int, *, split: str = "train", move: str = "stack", top: str | None = None) -> Views:
     """One demonstration: a top object is put on a box. ``move``: ``stack``; ``none`` (nothing
-    changes) and ``two`` (a second, unrelated object moves too) make bad demonstrations."""
+    changes) and ``two`` (a second, unrelated object moves too) make bad demonstrations.
+    ``top``: the top object's kind (``mug``, ``can``, ``box``; default drawn from the split's)."""
     rng = np.random.default_rng(seed)
     (side_lo, side_hi), (h_lo, h_hi) = BOTTOMS[split]
     bottom = C.solid_box(float(rng.uniform(side_lo, side_hi)), float(rng.uniform(side_lo, side_hi) * 0.8),
                          float(rng.uniform(h_lo, h_hi)))
-    top, _ = _top_object(str(rng.choice(TOP_KINDS[split])), rng)
+    kind = str(rng.choice(TOP_KINDS[split]))
+    top, _ = _top_object(top or kind, rng)
     world = SimWorld(scene_from_dict(table_scene()), seed=seed)
     try:
         bottom_pose = Pose.from_xyz_yaw(TABLE_X + rng.uniform(-0.05, 0.05), -0.16 + rng.uniform(-0.04, 0.04),
@@ -203,3 +207,14 @@ def stack_scene(seed: int, *, split: str = "test", top_wider: bool = False) -> d
                                "pose": {"x": 0.08, "y": -0.47, "yaw": math.pi / 2}, "size": [0.3, 0.44, 0.55],
                                "levels": [0.5], "board": 0.015})
     return scene
+
+
+@functools.lru_cache(maxsize=16)
+def cached_demonstration(task: str, seed: int, top: str | None = None):
+    """A learner's ``Tracked`` demonstration (clouds pre-processed, objects found), kept for the
+    process: tests of several files share the same seeded demonstrations."""
+    from learn import Demonstration
+    from learn.observe import track
+    views = stacking_demo(seed, top=top) if task == "stack" else hanging_demo(seed)
+    demo = Demonstration.from_views(views, name=f"{task} {seed}")
+    return track(demo.before, demo.after, what=demo.name)

@@ -326,6 +326,25 @@ class Engine:
         return record
 
     # -- lifetime ------------------------------------------------------------------------
+    # -- learned tasks (learn/, seed 003; knowplan/learning.py) ---------------------------
+    def learn(self, name: str, demonstrations, *, min_support: int | None = None, recognisers=None,
+              on_demo=None, save: bool = True):
+        """Learn ``name`` from (before, after) scene files, tell this KB (``learned_task/1``,
+        ``learned_rule/6``) and, with ``save``, write it to ``knowplan.learning.task_file(name)``."""
+        from knowplan.learning import learn_from_scenes, remember, save_task
+        task = learn_from_scenes(name, demonstrations, min_support=min_support, recognisers=recognisers,
+                                 on_demo=on_demo, seed=self.seed)
+        remember(self.kb, task)
+        if save:
+            save_task(task)
+        return task
+
+    def do(self, task):
+        """Ground a learned task (a ``learn.LearnedTask`` or its name: from this KB, else its file)
+        in this scene, plan and execute its goal, and check the rules by looking again."""
+        from knowplan.learning import do_task, find_task
+        return do_task(self, task if hasattr(task, "rules") else find_task(task, self.kb))
+
     def close(self) -> None:
         self.report.close()
         self.kb.close()

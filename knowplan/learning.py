@@ -42,6 +42,15 @@ def task_file(name: str) -> Path:
     return learned_dir() / f"{name}.json"
 
 
+def save_task(task: LearnedTask) -> Path:
+    path = task_file(task.name)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        return task.save(path)
+    except OSError as error:
+        raise RuleFileError(f"{path}: cannot write the learned task: {error.strerror or error}") from None
+
+
 def support_of(scene, robot) -> object:
     """The furniture the robot works on: the nearest one with a support level that is not a container."""
     base = np.asarray(robot.base_pose().position[:2])
@@ -153,4 +162,4 @@ def identify(engine, centres: dict[str, np.ndarray], *, max_distance_m: float = 
 
 
 __all__ = ["DoReport", "cloud_of_world", "demonstration_from_scenes", "do_task", "find_task", "learn_from_scenes",
-           "learned_dir", "remember", "task_file"]
+           "learned_dir", "remember", "save_task", "task_file"]

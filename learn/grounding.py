@@ -82,7 +82,8 @@ def ground(task: LearnedTask, scene: SceneGraph, *, templates: list[GoalTemplate
            params: PerceptionParams = PerceptionParams()) -> Grounding:
     """The pair of objects that fills the roles best (most room to spare), or ``TaskGroundingError``
     naming the feature no object has, or why every pair that has them was refused."""
-    template = template_for(task, goal_templates() if templates is None else templates)
+    if not task.rules:
+        raise TaskGroundingError(f"task {task.name!r} has no rules to ground ({task.why or 'learned nothing'})")
     needs = {role: task.features(role) for role in (MOVED, REFERENCE)}
     having = {role: [o.id for o in scene.objects if needs[role] <= {f.type for f in scene.features_of(o.id)}]
               for role in needs}
@@ -93,6 +94,7 @@ def ground(task: LearnedTask, scene: SceneGraph, *, templates: list[GoalTemplate
             what = missing or sorted(needs[role])
             raise TaskGroundingError(f"task {task.name!r}: no object in the scene has "
                                      f"{' and '.join(what)} (needed for {role}); objects seen: {len(scene.objects)}")
+    template = template_for(task, goal_templates() if templates is None else templates)
     refused, choices = [], []
     for moved in having[MOVED]:
         for reference in having[REFERENCE]:

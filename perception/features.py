@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import open3d as o3d
 from scipy import ndimage
+from scipy.spatial import ConvexHull, QhullError
 
 from perception.cloud import to_open3d
 from perception.entity import BBox, Entity, principal_rotation
@@ -47,9 +48,13 @@ def surface(obj: Entity, params: PerceptionParams) -> list[Entity]:
     box = BBox.fit(patch, obj.bbox.rotation)
     if min(box.extents[:2]) < params.surface_min_side_m:
         return []
-    cells = np.floor(box.local(patch)[:, :2] / params.voxel_m).astype(int)
-    area_cells = np.prod(np.maximum(1, np.ceil(box.extents[:2] / params.voxel_m)))
-    fill = len({tuple(c) for c in cells}) / area_cells
+    # how much of the patch's outline the points cover: a mug's rim is a ring, a lid is full
+    cells = np.floor(patch[:, :2] / params.voxel_m).astype(int)
+    try:
+        outline = ConvexHull(patch[:, :2]).volume          # the 2-D hull's area
+    except QhullError:                                    # all points on a line: no area
+        return []
+    fill = min(1.0, len({tuple(c) for c in cells}) * params.voxel_m ** 2 / max(outline, 1e-9))
     if fill < params.surface_min_fill:
         return []
     centre = box.center.copy()

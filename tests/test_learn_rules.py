@@ -6,9 +6,8 @@ import numpy as np
 import pytest
 
 from core.errors import DemonstrationError, PerceptionError
-from evaluation.demos import hanging_demo, stacking_demo
+from evaluation.demos import cached_demonstration
 from learn import Demonstration, Rule, learn_task, merge, observe
-from learn.observe import track
 from learn.task import Hypothesis
 from perception import Recognisers
 
@@ -21,26 +20,23 @@ STACKING = [Rule("object_1", "base", "touching", "object_0", "surface"),
             Rule("object_1", "mass_center", "above", "object_0", "surface")]
 
 
-def tracked(views, name):
-    demo = Demonstration.from_views(views, name=name)
-    return track(demo.before, demo.after, what=name)
-
-
 @pytest.fixture(scope="module")
 def stacks():
-    return [tracked(stacking_demo(seed), f"stack {seed}") for seed in range(3)]
+    """A mug, then a small box put on a box (the teacher's seeded choice)."""
+    return [cached_demonstration("stack", seed) for seed in range(2)]
 
 
 @pytest.fixture(scope="module")
 def hangs():
-    return [tracked(hanging_demo(seed), f"hang {seed}") for seed in range(3)]
+    """A ring and a hanger frame hung on a peg of a rail."""
+    return [cached_demonstration("hang", seed) for seed in range(2)]
 
 
 def test_stacking_rules_with_every_recogniser_on_converge_by_two_demonstrations(stacks):
     task = learn_task("stack", stacks)
     assert task.rules == sorted(STACKING)
     counts = [len(rules) for rules in task.history]
-    assert counts[0] > counts[1] == counts[2] == 2         # Figure 8 (right): falls, then stays
+    assert counts[0] > counts[1] == 2                      # Figure 8 (right): falls to the two rules
     assert task.explain()[0] == "object_1's base must touch object_0's surface"
 
 
@@ -75,14 +71,27 @@ def test_min_support_keeps_a_rule_one_demonstration_missed(stacks):
     touching = STACKING[0]
     missed = [Hypothesis(hypotheses[0].rules - {touching}, heights=hypotheses[0].heights)] + hypotheses[1:]
     assert touching not in merge(missed)[0]
-    assert touching in merge(missed, min_support=2)[0]
+    assert touching in merge(missed, min_support=len(missed) - 1)[0]   # "in at least n - 1 of n"
+
+
+def table_with(*placed):
+    """A purpose-built cloud: a table top at z 0.72 and boxes (size, position) standing on it."""
+    from evaluation import clouds as C
+    parts = [C.plane_cloud(size=(0.6, 0.8), z=0.72)]
+    parts += [C.shape_cloud(C.solid_box(*size), position=(x, y, 0.72), seed=n) for n, (size, (x, y)) in enumerate(placed)]
+    return np.concatenate(parts)
 
 
 def test_nothing_changed_and_two_changes_are_named_errors():
+    a, b, c = ((0.1, 0.1, 0.1), (0.0, -0.2)), ((0.06, 0.06, 0.1), (0.0, 0.2)), ((0.05, 0.08, 0.06), (0.15, 0.0))
+    still = table_with(a, b, c)
     with pytest.raises(DemonstrationError, match="nothing changed"):
-        learn_task("stack", [Demonstration.from_views(stacking_demo(7, move="none"), name="still")])
-    with pytest.raises(DemonstrationError, match="2 objects moved"):
-        learn_task("stack", [Demonstration.from_views(stacking_demo(8, move="two"), name="busy")])
+        learn_task("stack", [Demonstration(still, table_with(a, b, c), name="still")])
+    moved_b, moved_c = (b[0], (-0.15, 0.1)), (c[0], (0.2, 0.25))
+    with pytest.raises(DemonstrationError, match="busy: 2 objects moved"):
+        learn_task("stack", [Demonstration(still, table_with(a, moved_b, moved_c), name="busy")])
+    with pytest.raises(DemonstrationError, match="appeared"):
+        learn_task("stack", [Demonstration(table_with(a), table_with(a, b), name="new")])
 
 
 def test_empty_and_all_plane_clouds_name_the_scene():

@@ -7,6 +7,7 @@
     knowplan bench NAME [--json]
     knowplan backends                     the names each pluggable part accepts
     knowplan tab teach/list/path/retrieve taught tasks of the Test Action Bank (knowplan/cli/bank.py)
+    knowplan learn NAME --demo BEFORE AFTER [...] / knowplan do NAME SCENE   learned tasks (cli/learning.py)
     knowplan serve [SCENE] [--host 127.0.0.1] [--port 8000] [--seed N] [--token T] [--data DIR] [--mute]
                                           [--hand-over]
 
@@ -111,6 +112,8 @@ def _parser() -> argparse.ArgumentParser:
     bench.add_argument("rest", nargs=argparse.REMAINDER, help="arguments passed to the benchmark (e.g. --json)")
     bench.set_defaults(handler=_run_bench)
     add_tab_parser(commands)  # knowplan tab teach/list/path/retrieve (knowplan/cli/bank.py)
+    from knowplan.cli.learning import add_learning_parsers
+    add_learning_parsers(commands)  # knowplan learn / do: learned tasks (knowplan/cli/learning.py)
     serve = commands.add_parser("serve", help="the web front end: orders, live plan, knowledge graph, speech")
     serve.add_argument("scene", nargs="?", default="grocery")
     serve.add_argument("--host", default="127.0.0.1", help="bind address; other than loopback needs --token")
