@@ -19,7 +19,8 @@ from learn.scene import SceneGraph, describe
 from learn.task import Hypothesis, hypothesis, merge
 from perception import PerceptionParams, Recognisers, clouds_from_views
 
-#: the recognisers the paper used for each kind of task (section 4.2: irrelevant ones off)
+#: every recogniser on (the paper's Discussion); the paper's experiments switched the ones
+#: irrelevant to a task off (sections 4.1, 4.2): pass ``Recognisers.named([...])``
 DEFAULT_RECOGNISERS = Recognisers.all()
 
 

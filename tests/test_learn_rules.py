@@ -46,6 +46,10 @@ def test_the_moved_object_is_object_1_and_the_box_object_0(stacks):
     moved = obs.after.entity(obs.moved[0])
     other = next(o for o in obs.after.objects if o.id != moved.id)
     assert moved.center[2] > other.center[2]               # the top object moved onto the box
+    graph = obs.after.to_json()                            # what the notebook and the web view read
+    kinds = {node["type"] for node in graph["nodes"]}
+    assert {"object", "base", "surface", "mass_center"} <= kinds
+    assert {"has", "touching"} <= {link["relation"] for link in graph["links"]}
 
 
 def test_hanging_rules_are_table_3(hangs):
