@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import numpy as np  # noqa: E402
 
 from evaluation.demos import hanging_demo, stack_scene, stacking_demo  # noqa: E402
-from learn import Demonstration, learn_task  # noqa: E402
+from learn import Demonstration, learn_task, merge, observe  # noqa: E402
 from learn.observe import track  # noqa: E402
 from perception import (PerceptionParams, Recognisers, cloud_from_view, preprocess, recognise_features,  # noqa: E402
                         recognise_relations, segment)
@@ -69,8 +69,12 @@ def learn_curve(task: str, demos: int, params: PerceptionParams) -> dict:
     result = {}
     for label, recognisers in (("all", Recognisers.all()), ("paper", PAPER[task])):
         learned = learn_task(task, tracked, recognisers=recognisers, params=params)
+        hypotheses = [observe(t, recognisers, params).hypothesis for t in tracked]
+        # the shared relations alone, before the minimal reduction (the paper merges only)
+        raw = [len(merge(hypotheses[:n], minimal=False)[0]) for n in range(1, len(tracked) + 1)]
         result[label] = {"rules_by_demos": [len(h) for h in learned.history], "rules": learned.history[-1],
-                         "converged_at": converged_at(learned.history), "stage_s": learned.seconds}
+                         "shared_by_demos": raw, "converged_at": converged_at(learned.history),
+                         "stage_s": learned.seconds}
     # the tracking's pre-processing and object seconds were spent once, reported with "all"
     for stage in ("preprocessing", "objects"):
         result["paper"]["stage_s"][stage] = 0.0
@@ -101,7 +105,7 @@ def run_stacking(task, scenes: int) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--demos", type=int, default=6)
-    parser.add_argument("--scenes", type=int, default=20)
+    parser.add_argument("--scenes", type=int, default=20, help="new scenes to do stacking in (0: learning only)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", default=None, help="save the Figure 8 curves to this PNG")
     args = parser.parse_args(argv)
@@ -113,7 +117,9 @@ def main(argv=None) -> int:
     from learn import LearnedTask, Rule
     stack = LearnedTask("stack", [Rule(*r) for r in results["stack"]["paper"]["rules"]])
     print(f"doing stack in {args.scenes} new scenes", file=sys.stderr)
-    results["stack"].update(run_stacking(stack, args.scenes))
+    results["stack"].update(run_stacking(stack, args.scenes) if args.scenes > 0 else
+                            {"success": None, "scenes": 0, "grounding_and_checks_s": None,
+                             "planning_execution_s": None, "runs": []})
     results["stack"]["rules_match_paper"] = {tuple(r) for r in results["stack"]["paper"]["rules"]} == STACK_RULES
     results["hang"]["rules_match_table_3"] = {tuple(r) for r in results["hang"]["paper"]["rules"]} == TABLE_3
     results["hang_success"] = None        # hanging is learned, not executed (see the report)
@@ -123,13 +129,15 @@ def main(argv=None) -> int:
         for task in ("stack", "hang"):
             for label in ("all", "paper"):
                 r = results[task][label]
-                print(f"{task} ({label} recognisers): rules by demonstrations {r['rules_by_demos']}, converged at "
+                print(f"{task} ({label} recognisers): rules by demonstrations {r['rules_by_demos']} (shared before "
+                      f"the reduction {r['shared_by_demos']}), converged at "
                       f"{r['converged_at']}: " + "; ".join(" ".join(rule) for rule in r["rules"]))
             print(f"{task}: one view pre-processing + recognition {results[task]['one_view_s']:.3f} s; stages (s) " +
                   ", ".join(f"{k} {v:.2f}" for k, v in results[task]["all"]["stage_s"].items()))
         s = results["stack"]
-        print(f"stack in new scenes: success {s['success']:.2f} over {s['scenes']} scenes; grounding + checks "
-              f"{s['grounding_and_checks_s']} s, planning + execution {s['planning_execution_s']} s per scene")
+        if s["scenes"]:
+            print(f"stack in new scenes: success {s['success']:.2f} over {s['scenes']} scenes; grounding + checks "
+                  f"{s['grounding_and_checks_s']:.1f} s, planning + execution {s['planning_execution_s']:.1f} s per scene")
         for line in s["runs"]:
             print("  " + line)
         print(f"stack rules = the paper's: {s['rules_match_paper']}; hang rules = Table 3: "
