@@ -4,7 +4,8 @@ by looking again (the learned rules re-recognised in a new cloud)."""
 
 from evaluation.demos import cached_demonstration, stack_scene
 from knowplan import Engine
-from learn import Rule, learn_task
+from planners.actions import Action, Cause
+from learn import Rule, learn_task, learned_tasks, remember
 from perception import Recognisers
 from sim.scene.model import scene_from_dict
 
@@ -18,7 +19,12 @@ def test_watch_twice_then_stack_a_can_on_another_box():
     assert task.rules == sorted([Rule("object_1", "base", "touching", "object_0", "surface"),
                                  Rule("object_1", "mass_center", "above", "object_0", "surface")])
     with Engine(scene_from_dict(stack_scene(1, split="test")), seed=1) as engine:
-        report = engine.do(task)
+        # PlaceOn with an empty hand fails at once with a cause, before any motion
+        refused = engine.tmi.execute(Action("PlaceOn", ("robot_1", "can_1", "box_1", "table_1")))
+        assert not refused.success and refused.cause is Cause.GRASP_LOST and refused.checks == 0
+        remember(engine.kb, task)
+        assert learned_tasks(engine.kb) == ["stack"]
+        report = engine.do("stack")                     # by name: the rules the KB holds
         can, box = engine.world.ground_truth_pose("can_1"), engine.world.ground_truth_pose("box_1")
         box_top = box.position[2] + engine.world.size_of("box_1")[2] / 2
     assert report.goal == "(on_item can_1 box_1)" and report.roles == {"object_0": "box_1", "object_1": "can_1"}
