@@ -113,3 +113,16 @@ def test_cli_bad_input_is_one_line(tmp_path, capsys, monkeypatch):
     (tmp_path / "stack.json").write_text("{broken")
     assert main(["do", "stack", "tabletop_clutter"]) == 2
     assert "not a learned-task file" in capsys.readouterr().err
+
+
+def test_cli_learns_from_scene_files_and_prints_the_rules_after_each_demonstration(tmp_path, capsys):
+    from core.paths import REPO_ROOT
+    demos = REPO_ROOT / "domains" / "scenes" / "demos"
+    out = tmp_path / "stack.json"
+    assert main(["learn", "stack", "--demo", str(demos / "stack_demo_1_before.yaml"),
+                 str(demos / "stack_demo_1_after.yaml"), "--rules", str(out)]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    assert printed[0] == "after demonstration 1: 2 rule(s)"
+    assert "  object_1 base touching object_0 surface" in printed
+    assert "object_1's base must touch object_0's surface" in printed and printed[-1] == f"saved {out}"
+    assert load(out).rules == STACK.rules
