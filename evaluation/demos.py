@@ -134,11 +134,13 @@ def _hang_item(kind: str, rng) -> tuple[list, list[tuple[float, float]]]:
     if kind == "hanger":
         width, height = float(rng.uniform(0.14, 0.18)), float(rng.uniform(0.07, 0.09))
         return C.hanger_frame(width=width, height=height, bar=bar, thickness=0.02), [(0.0, height + 0.05 - bar), (0.0, height - bar)]
-    d, h = 0.08, float(rng.uniform(0.085, 0.1))
-    return C.mug(diameter=d, height=h), [(d / 2 + (0.045 - 0.01) / 2, h - 0.02 - 0.005)]
+    # a large handle: the mug turns about the peg until its centre hangs below it, and a
+    # tight loop jams on the peg half way
+    d, h, handle = 0.08, float(rng.uniform(0.085, 0.1)), 0.075
+    return C.mug(diameter=d, height=h, handle=handle), [(d / 2 + (handle - 0.01) / 2, h - 0.02 - 0.005)]
 
 
-def hanging_demo(seed: int, *, kinds=("ring", "hanger")) -> Views:
+def hanging_demo(seed: int, *, kinds=("ring", "hanger", "mug")) -> Views:
     """One demonstration: an item lying on the table is hung by an aperture on a peg of a rail."""
     rng = np.random.default_rng(seed)
     kind = str(kinds[seed % len(kinds)])
