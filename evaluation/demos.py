@@ -132,7 +132,7 @@ def _hang_item(kind: str, rng) -> tuple[list, list[tuple[float, float]]]:
         outer = float(rng.uniform(0.08, 0.12))
         return C.square_ring(outer=outer, bar=bar, thickness=0.02), [(0.0, outer - bar)]
     if kind == "hanger":
-        width, height = float(rng.uniform(0.14, 0.18)), float(rng.uniform(0.07, 0.09))
+        width, height = float(rng.uniform(0.14, 0.18)), float(rng.uniform(0.11, 0.14))
         return C.hanger_frame(width=width, height=height, bar=bar, thickness=0.02), [(0.0, height + 0.05 - bar), (0.0, height - bar)]
     # a large handle: the mug turns about the peg until its centre hangs below it, and a
     # tight loop jams on the peg half way
