@@ -3,7 +3,7 @@
 A recogniser is ``f(obj: Entity, params) -> list[Entity]``, registered by name in
 ``perception.registry``. Geometry only: no class, id or world knowledge.
 
-- ``mass_center``: the centre of the object's box (the points are its visible surface).
+- ``mass_center``: the centroid of the object's surface points (down-sampled evenly).
 - ``surface``: an upward face at the object's top, large and filled enough to stand on.
 - ``base``: the object's bottom, its footprint at its lowest points.
 - ``hole``: an aperture, closed or nearly (the paper's functional hole): empty cells of
@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import open3d as o3d
 from scipy import ndimage
+from scipy.spatial import ConvexHull, QhullError
 
 from perception.cloud import to_open3d
 from perception.entity import BBox, Entity, principal_rotation
@@ -28,7 +29,9 @@ def _feature(kind: str, obj: Entity, n: int, bbox: BBox, points: np.ndarray, **a
 
 
 def mass_center(obj: Entity, params: PerceptionParams) -> list[Entity]:
-    centre = obj.bbox.center
+    """The centroid of the object's (voxel-evened) surface points: a frame or a hanger is as
+    heavy as its bars, wherever its box's middle is."""
+    centre = obj.points.mean(axis=0)
     return [_feature("mass_center", obj, 0, BBox(centre, obj.bbox.rotation, np.zeros(3)), centre[None, :])]
 
 
@@ -45,9 +48,13 @@ def surface(obj: Entity, params: PerceptionParams) -> list[Entity]:
     box = BBox.fit(patch, obj.bbox.rotation)
     if min(box.extents[:2]) < params.surface_min_side_m:
         return []
-    cells = np.floor(box.local(patch)[:, :2] / params.voxel_m).astype(int)
-    area_cells = np.prod(np.maximum(1, np.ceil(box.extents[:2] / params.voxel_m)))
-    fill = len({tuple(c) for c in cells}) / area_cells
+    # how much of the patch's outline the points cover: a mug's rim is a ring, a lid is full
+    cells = np.floor(patch[:, :2] / params.voxel_m).astype(int)
+    try:
+        outline = ConvexHull(patch[:, :2]).volume          # the 2-D hull's area
+    except QhullError:                                    # all points on a line: no area
+        return []
+    fill = min(1.0, len({tuple(c) for c in cells}) * params.voxel_m ** 2 / max(outline, 1e-9))
     if fill < params.surface_min_fill:
         return []
     centre = box.center.copy()

@@ -94,3 +94,10 @@ Dock:
   steps:
     - {name: servo_to_contacts, primitive: dock_servo}
     - {name: charge, primitive: charge}
+
+# Put the held item on top of another item (learned tasks, learn/): ReleaseObject's steps,
+# the release pose over the support item's top (tmi/actions/place_on.py).
+PlaceOn:
+  <<: *release
+  handler: tmi.actions.place_on:PlaceOn
+  params: [robot, item, onto, place]

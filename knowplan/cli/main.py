@@ -8,6 +8,7 @@
     knowplan backends                     the names each pluggable part accepts
     knowplan train-classifier [SCENE]     re-train the shape classifier (knowplan/cli/train_classifier.py)
     knowplan tab teach/list/path/retrieve taught tasks of the Test Action Bank (knowplan/cli/bank.py)
+    knowplan learn NAME --demo BEFORE AFTER [...] / knowplan do NAME SCENE   learned tasks (cli/learning.py)
     knowplan serve [SCENE] [--host 127.0.0.1] [--port 8000] [--seed N] [--token T] [--data DIR] [--mute]
                                           [--hand-over]
     knowplan learn-skill shake SCENE | grid   learn a skill with human advice (knowplan/cli/learn_skill.py)
@@ -117,6 +118,8 @@ def _parser() -> argparse.ArgumentParser:
     add_train_classifier_parser(commands)  # knowplan train-classifier (knowplan/cli/train_classifier.py)
     from knowplan.cli.learn_skill import add_learn_skill_parser
     add_learn_skill_parser(commands)  # knowplan learn-skill shake/grid (knowplan/cli/learn_skill.py)
+    from knowplan.cli.learning import add_learning_parsers
+    add_learning_parsers(commands)  # knowplan learn / do: learned tasks (knowplan/cli/learning.py)
     serve = commands.add_parser("serve", help="the web front end: orders, live plan, knowledge graph, speech")
     serve.add_argument("scene", nargs="?", default="grocery")
     serve.add_argument("--host", default="127.0.0.1", help="bind address; other than loopback needs --token")

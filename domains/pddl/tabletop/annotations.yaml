@@ -9,3 +9,5 @@ ReleaseAside:
   say: "I am putting {o} into {dest} because it is in the way of {i}"
 ShakeOut:
   say: "I am shaking the contents out of {c} over {p}"
+PlaceOn:
+  say: "I am putting {i} on top of {b}"

@@ -20,7 +20,9 @@
     ; ?dest is where objects cleared off ?p go (the basket beside the table)
     (clear_into ?p - place ?dest - place)
     ; ?i's contents are out: shaken out and seen out (the learned ShakeOut skill, seed 001)
-    (emptied ?i - item))
+    (emptied ?i - item)
+    ; learned tasks (learn/, seed 003): ?i stands on top of the item ?b
+    (on_item ?i - item ?b - item))
 
   ; Look for an item (nothing that may hide it left in its way); afterwards its pose is
   ; known: it is located there, which achieves no goal (see fulfillment).
@@ -55,4 +57,11 @@
     :parameters (?r - robot ?c - item ?p - place)
     :precondition (and (robot_at ?r ?p) (candidate ?c ?p) (hand_empty ?r))
     :effect (and (emptied ?c) (not (hand_empty ?r))))
+
+  ; Put the held item on top of another item that was seen on ?p (a learned stacking
+  ; task's goal, learn/goals.yaml); the release pose comes from the learned relations.
+  (:action PlaceOn
+    :parameters (?r - robot ?i - item ?b - item ?p - place)
+    :precondition (and (robot_at ?r ?p) (holding ?i) (located ?b ?p))
+    :effect (and (on_item ?i ?b) (hand_empty ?r) (not (holding ?i))))
 )
