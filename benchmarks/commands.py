@@ -48,7 +48,7 @@ def load_commands(path: Path = COMMANDS) -> list[dict]:
 
 def grocery_kb():
     """The grocery KB as the Engine builds it (a-priori knowledge only)."""
-    from knowplan.engine import knowledge_from_scene
+    from knowplan.assembly import knowledge_from_scene
     from sim import SimWorld, load_scene
 
     scene = load_scene("grocery")

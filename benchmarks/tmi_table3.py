@@ -137,7 +137,7 @@ def run_instance(items: list[dict], target: str, *, seed: int, planner: str = "R
     from sim import SimWorld
     from sim.scene import scene_from_dict
     from tmi import poses as ps
-    from knowplan.engine import tmi_for_world
+    from knowplan.assembly import tmi_for_world
 
     scene = scene_from_dict(scene_dict(items, (1.0, 0.0, math.pi)), source=f"table3[{seed}]")
     world = SimWorld(scene, seed=seed)

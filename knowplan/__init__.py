@@ -28,7 +28,7 @@ from core.errors import (
 _LAZY = {
     "Engine": "knowplan.engine",
     "plan_and_execute": "knowplan.engine",
-    "knowledge_from_scene": "knowplan.engine",
+    "knowledge_from_scene": "knowplan.assembly",
     "ExecutionReport": "knowplan.report",
     "ActionRecord": "knowplan.report",
     "FailureRecord": "knowplan.report",

@@ -13,18 +13,16 @@ from pathlib import Path
 from typing import Any, Callable, Sequence
 
 from core.detections import UNKNOWN_CLASS
-from core.errors import DomainError, FaultConfigError, KnowplanError, OptionError, PlanNotFound, shown
-from kb.knowledge_base import KnowledgeBase
+from core.errors import DomainError, KnowplanError, PlanNotFound, shown
 from knowplan import shared_world
 from planners.actions import Action, Outcome
 from planners.manager import GoalReport, TaskManager
-from motion import ArmPlanning
 from planners.task import TaskPlanner
-from sim import FaultConfig, Scene, SimWorld, load_scene, scene_roles
+from sim import FaultConfig, Scene, SimWorld, load_scene
 from sim.perception import Perception
-from tmi.executor import TaskMotionExecutor
 from tmi.params import TmiParams
 
+from knowplan.assembly import class_sizes, fault_config, knowledge_from_scene, tmi_for_world, tmi_params_from
 from knowplan.options import check_detector, check_engine_options, check_path
 from knowplan.skills_wiring import skill_runner_for
 from knowplan.power import wire_power
@@ -32,30 +30,6 @@ from knowplan.report import ActionRecord, ExecutionReport, FailureRecord
 from knowplan.report.files import check_report_path, check_snapshot_dir
 
 DOMAIN_OF_ROBOT = {"mobile_panda": "fulfillment", "fixed_panda": "tabletop"}
-
-
-def knowledge_from_scene(scene, robot, *, loader: str = "owlready2", required_roles: tuple[str, ...] = ()) -> KnowledgeBase:
-    """A KB holding only what the scene declares known a priori (no item poses): its ontology
-    extension, furniture with their roles (``sim.scene_roles``), items with their beliefs."""
-    roles = scene_roles(scene, required=required_roles)
-    kb = KnowledgeBase(loader=loader, extension=scene.ontology_extension())
-    for furniture in scene.furniture:
-        kb.add_furniture(furniture.id, furniture.cls, pose=furniture.world_from_furniture(), size=furniture.size,
-                         levels=furniture.levels, roles=[role for role, ids in roles.items() if furniture.id in ids])
-    for item in scene.items:
-        kb.add_item(item.id, item.cls, size=item.size, mass=item.mass, believed_at=item.believed_at)
-    kb.add_robot(scene.robot.id, hand=robot.hand_id, base_pose=robot.base_pose(), time=0.0)
-    return kb
-
-
-def tmi_for_world(world: SimWorld, kb, perception, *, motion: str = "RRTConnect", seed: int = 0,
-                  shape_of: Callable[[str], str] | None = None, params: TmiParams | None = None,
-                  library=None, skills=None) -> TaskMotionExecutor:
-    """The TMI over a simulated world: OMPL motion planning in the world's PyBullet client,
-    the world as executor and planning scene, its clock on the KB's events."""
-    return TaskMotionExecutor(kb, world.robot, perception, world, motion=ArmPlanning(world.robot, world, planner=motion),
-                              seed=seed, clock=lambda: world.time, shape_of=shape_of, params=params, library=library,
-                              skills=skills)
 
 
 class Engine:
@@ -97,17 +71,17 @@ class Engine:
         self.seed = check_engine_options(scene=scene, planner=planner, motion=motion, mode=mode, seed=seed,
                                          gui=gui, on_action=on_action)
         check_detector(detector)
-        fault_config, params = _fault_config(faults, self.seed), _tmi_params(tmi_params)
+        chosen_faults, params = fault_config(faults, self.seed), tmi_params_from(tmi_params)
         self.report_path = check_report_path(path) if (path := check_path(report_path, "report_path")) else None
         self.snapshots = check_snapshot_dir(path) if (path := check_path(snapshots, "snapshots")) else None
         self.scene = scene if isinstance(scene, Scene) else load_scene(scene)
         # the shared store (kb.store) answers before anything is built on it, or the Engine does not start
         self.store = shared_world.open_store(store) if store is not None else None
-        self.world = SimWorld(self.scene, gui=gui, seed=self.seed, faults=fault_config)
+        self.world = SimWorld(self.scene, gui=gui, seed=self.seed, faults=chosen_faults)
         self.kb = None
         try:
             self.kb = knowledge_from_scene(self.scene, self.world.robot, required_roles=("home",))
-            self.perception = Perception(self.world, seed=self.seed, known_sizes=_class_sizes(self.scene),
+            self.perception = Perception(self.world, seed=self.seed, known_sizes=class_sizes(self.scene),
                                          detector=detector, beliefs=self.kb,
                                          classifier=check_path(classifier, "classifier"))
             shapes = {item.id: item.shape for item in self.scene.items}
@@ -413,35 +387,3 @@ def plan_and_execute(goal: str, scene: str | Path = "grocery", *, planner: str =
                 report_path=report_path, snapshots=snapshots) as engine:
         engine.post_goal(goal)
         return engine.run(until_idle=False)
-
-
-def _fault_config(faults: FaultConfig | dict | None, seed: int) -> FaultConfig:
-    if faults is None:
-        return FaultConfig(seed=seed)
-    if isinstance(faults, FaultConfig):
-        return faults
-    fields = ", ".join(FaultConfig.__dataclass_fields__)
-    if not isinstance(faults, dict):
-        raise FaultConfigError(f"faults: expected a FaultConfig or a dict of its fields ({fields}), "
-                               f"got {type(faults).__name__} {shown(faults)}")
-    unknown = sorted(shown(key) for key in faults if key not in FaultConfig.__dataclass_fields__)
-    if unknown:
-        raise FaultConfigError(f"faults: unknown fields {', '.join(unknown)}; known: {fields}")
-    return FaultConfig(**{"seed": seed, **faults})
-
-
-def _tmi_params(params: TmiParams | dict | str | Path | None) -> TmiParams:
-    """The TMI's parameters: given, overrides of the defaults, or a YAML file of overrides."""
-    if params is None or isinstance(params, TmiParams):
-        return params or TmiParams()
-    if isinstance(params, dict):
-        return TmiParams.from_mapping(params, source="tmi_params")
-    if not isinstance(params, (str, Path)) or not str(params).strip():
-        raise OptionError(f"tmi_params: expected a TmiParams, a dict of overrides or a YAML file path, "
-                          f"got {type(params).__name__} {shown(params)}")
-    return TmiParams.from_yaml(params)
-
-
-def _class_sizes(scene) -> dict[str, tuple[float, float, float]]:
-    """The a-priori size of each item class (perception completes half-seen cuboids with it)."""
-    return {item.cls: tuple(item.size) for item in scene.items}

@@ -49,11 +49,12 @@ from core.errors import DomainError, OptionError, PlanNotFound, shown
 from planners.actions import Action, Cause, Executor, Outcome
 from planners.reactions.attempts import Attempt, AttemptLog
 from planners.reactions.giving_up import GivingUp
+from planners.replenish import Replenishing
 from planners.goal_check import check_goal_text
-from planners.goals import ORDER_PRIORITY, REPLENISH_PRIORITY, Goal, GoalReport, GoalStatus, check_priority
+from planners.goals import ORDER_PRIORITY, Goal, GoalReport, GoalStatus, check_priority
 from planners.reactions.reactor import BASE_BLOCKED_TRIES, Reactor
 from planners.reactions.table import FIND, MOVE, Reaction, load_recovery
-from planners.state import DEFAULT_MAX_UNCOVER, storage_places, symbolic_state
+from planners.state import DEFAULT_MAX_UNCOVER, symbolic_state
 from planners.task import Plan, SymbolicState, TaskPlanner, check_name, parse_goal
 
 
@@ -76,7 +77,7 @@ def _home_of(kb: Any) -> str:
     return homes[0]
 
 
-class TaskManager(GivingUp):
+class TaskManager(Replenishing, GivingUp):
     """Manages goals for one robot and drives an ``Executor`` through plans.
 
     Parameters: ``kb`` the KnowledgeBase; ``executor`` anything with ``execute(action)``;
@@ -179,33 +180,6 @@ class TaskManager(GivingUp):
             raise DomainError(f"No {cls} available to order (instances: {instances}; delivered/wanted: {sorted(wanted | delivered)})")
         located = {a["I"] for a in self.kb.ask("located", "I")}
         return sorted(free, key=lambda i: (i not in located, i))[0]
-
-    def check_replenishment(self) -> list[Goal]:
-        """Post a restock goal for each item class a storage has but a display lacks (KB roles)."""
-        storages = storage_places(self.kb)
-        state = self._state()
-        posted: list[Goal] = []
-        for display in self.kb.with_role("display"):
-            posted += self._restock(display, storages, state)
-        return posted
-
-    def _restock(self, display: str, storages: list[str], state: SymbolicState) -> list[Goal]:
-        on_display = {i for i in state.objects if state.holds("on", i, display) or state.holds("candidate", i, display)}
-        shown = {self.kb.class_of(i) for i in on_display}
-        wanted = {e.goal.item for e in self._entries()}
-        # A restock that failed once is not retried on its own: the rule would post it
-        # again at every idle moment and the robot would loop on the same failure.
-        failed = {r.goal.item for r in self.reports if r.goal.kind == "replenish" and not r.success}
-        posted: list[Goal] = []
-        for item in sorted(state.of_type("item")):
-            cls = self.kb.class_of(item)
-            in_storage = any(state.holds("on", item, s) or state.holds("candidate", item, s) for s in storages)
-            if cls in shown or not in_storage or item in wanted | failed:
-                continue
-            goal = Goal(f"(on {item} {display})", REPLENISH_PRIORITY, "replenish", f"replenish_{cls}", item=item, cls=cls)
-            posted.append(self.post_goal(goal))
-            shown.add(cls)
-        return posted
 
     def wanted_items(self) -> set[str]:
         """The items a queued or running goal is about."""

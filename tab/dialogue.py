@@ -69,7 +69,7 @@ def question(options: Sequence[Option]) -> str:
     return f"Which one: {listed}?"
 
 
-def _tokens(text: str) -> list[str]:
+def word_tokens(text: str) -> list[str]:
     cleaned = "".join(c.lower() if c.isalnum() or c == "'" else " " for c in text)
     return [wordnet.lemma(t, "n") for t in cleaned.split()]
 
@@ -82,12 +82,12 @@ def resolve(answer: str, options: Sequence[Option]) -> tuple[int | None, str]:
         text = check_command(answer)
     except CommandError as error:
         return None, f"{type(error).__name__}: {error}"
-    tokens = _tokens(text)
+    tokens = word_tokens(text)
     params = dialogue_params()
     # a class name, or words of it: the option with the most of its words said ("the soda can":
     # 2 words of the soda can, 1 of the soup can; "soda"); a tie tells none apart ("the can")
     said = set(tokens)
-    overlap = [len(set(_tokens(o.words)) & said) for o in options]
+    overlap = [len(set(word_tokens(o.words)) & said) for o in options]
     top = max(overlap, default=0)
     named = [i for i, n in enumerate(overlap) if n == top] if top else []
     if len(named) == 1:

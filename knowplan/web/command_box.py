@@ -48,13 +48,13 @@ def _catalogue_classes(board) -> list[str]:
 def _meant(nouns: tuple[str, ...], classes: list[str]) -> list[str]:
     """The catalogue classes the nouns name: all words of a noun in the class's words; the
     classes a noun names whole ("coffee can") before those it names by a word."""
-    from tab.dialogue import _tokens
+    from tab.dialogue import word_tokens
     from tab.ground import words_of
 
     for noun in nouns:
-        said = set(_tokens(noun))
-        exact = [c for c in classes if set(_tokens(words_of(c))) == said]
-        whole = [c for c in classes if said <= set(_tokens(words_of(c)))]
+        said = set(word_tokens(noun))
+        exact = [c for c in classes if set(word_tokens(words_of(c))) == said]
+        whole = [c for c in classes if said <= set(word_tokens(words_of(c)))]
         if exact or whole:
             return exact or whole
     return []

@@ -10,7 +10,7 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from knowplan.engine import knowledge_from_scene
+from knowplan.assembly import knowledge_from_scene
 from sim.perception import Perception
 from sim.world import SimWorld
 from tmi.poses import BasePoseModel, base_pose_for_point, furniture_of, support_of

@@ -3,7 +3,7 @@
 import pytest
 
 from core.errors import SceneError
-from knowplan.engine import knowledge_from_scene
+from knowplan.assembly import knowledge_from_scene
 from sim import SimWorld, scene_roles
 from sim.scene import scene_from_dict
 

@@ -1,7 +1,7 @@
 """Fixtures of the spoken-command tests: real KBs built from scene files (SWI-Prolog, rdflib).
 
 The KB of a scene holds what the scene declares known a priori, built as the Engine builds
-it (``knowplan.engine.knowledge_from_scene``); the PyBullet world is needed only for the
+it (``knowplan.assembly.knowledge_from_scene``); the PyBullet world is needed only for the
 robot's base and hand, and is closed once the KB is built.
 """
 
@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from knowplan.engine import knowledge_from_scene
+from knowplan.assembly import knowledge_from_scene
 from sim import SimWorld, load_scene
 
 E2E_SCENES = Path(__file__).resolve().parents[1] / "e2e" / "scenes"

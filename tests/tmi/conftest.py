@@ -9,11 +9,11 @@ from __future__ import annotations
 import pytest
 
 from kb.knowledge_base import KnowledgeBase
-from knowplan.engine import knowledge_from_scene
+from knowplan.assembly import knowledge_from_scene
 from sim import SimWorld, load_scene
 from sim.perception import Perception
 from sim.scene import scene_from_dict
-from knowplan.engine import tmi_for_world
+from knowplan.assembly import tmi_for_world
 
 
 def kb_from_scene(scene, robot) -> KnowledgeBase:

@@ -10,7 +10,7 @@ import copy
 import pytest
 
 from core.geometry import Pose
-from knowplan.engine import tmi_for_world
+from knowplan.assembly import tmi_for_world
 from planners.actions import Cause
 from sim import FaultConfig
 from sim.scene import scene_from_dict
