@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import open3d as o3d
 
+from core.camera import back_project
 from core.errors import PerceptionError
 from perception.params import PerceptionParams
 
@@ -43,21 +44,20 @@ class Cloud:
     counts: dict = field(default_factory=dict)
 
 
-def cloud_from_view(view: DepthView) -> np.ndarray:
-    """World points of every pixel that saw something (back-projection through the inverse
-    view-projection matrix)."""
-    depth = np.asarray(view.depth, float)
+def pixel_points(depth: np.ndarray, view, projection) -> np.ndarray:
+    """``back_project`` of a depth image given as any array; ``PerceptionError`` unless 2-D."""
+    depth = np.asarray(depth, float)
     if depth.ndim != 2:
         raise PerceptionError(f"depth image: expected a 2-D array, got shape {depth.shape}")
-    h, w = depth.shape
-    u = (2.0 * (np.arange(w) + 0.5) / w) - 1.0
-    v = 1.0 - (2.0 * (np.arange(h) + 0.5) / h)
-    uu, vv = np.meshgrid(u, v)
+    return back_project(depth, view, projection)
+
+
+def cloud_from_view(view: DepthView) -> np.ndarray:
+    """World points of every pixel that saw something (nearer than the far plane)."""
+    points = pixel_points(view.depth, view.view, view.projection)
+    depth = np.asarray(view.depth, float)
     seen = np.isfinite(depth) & (depth < BACKGROUND_DEPTH)
-    ndc = np.stack([uu[seen], vv[seen], 2.0 * depth[seen] - 1.0, np.ones(int(seen.sum()))], axis=-1)
-    matrix = np.asarray(view.projection, float).reshape(4, 4).T @ np.asarray(view.view, float).reshape(4, 4).T
-    world = ndc @ np.linalg.inv(matrix).T
-    return world[:, :3] / world[:, 3:4]
+    return points[seen]
 
 
 def clouds_from_views(views, *, bounds=None) -> np.ndarray:

@@ -39,6 +39,7 @@ import pybullet as p
 
 from core.detections import UNKNOWN_CLASS
 from core.geometry import Pose
+from core.camera import back_project
 from sim.cuboid_fit import Cut, cut_ends, fit_cuboid, fit_item, principal_yaw, refine_yaw
 
 DETECTORS = ("oracle", "svm")
@@ -111,7 +112,7 @@ class Perception:
         if self.svm is not None:
             return self._perceive_svm(view, projection, frames, only)
         depth, segmentation = self._render(view, projection)
-        points = self._world_points(depth, view, projection)
+        points = back_project(depth, view, projection)
         camera = robot.camera_pose()
         eye = np.asarray(camera.position)
         right = -camera.matrix()[:3, 1]                # the camera frame's y axis is the image's left
@@ -185,17 +186,6 @@ class Perception:
             for b, (position, orientation) in saved.items():
                 p.resetBasePositionAndOrientation(b, position, orientation, physicsClientId=client)
         return segmentation == body
-
-    def _world_points(self, depth, view, projection) -> np.ndarray:
-        """Back-project every pixel through the inverse view-projection matrix."""
-        h, w = depth.shape
-        u = (2.0 * (np.arange(w) + 0.5) / w) - 1.0
-        v = 1.0 - (2.0 * (np.arange(h) + 0.5) / h)
-        uu, vv = np.meshgrid(u, v)
-        ndc = np.stack([uu, vv, 2.0 * depth - 1.0, np.ones_like(depth)], axis=-1).reshape(-1, 4)
-        matrix = np.asarray(projection).reshape(4, 4).T @ np.asarray(view).reshape(4, 4).T
-        world = ndc @ np.linalg.inv(matrix).T
-        return (world[:, :3] / world[:, 3:4]).reshape(h, w, 3)
 
     def _noisy(self, pose: Pose) -> Pose:
         if self.noise_m <= 0 and self.noise_rad <= 0:

@@ -21,6 +21,7 @@ import pybullet as p
 
 from core.errors import SkillError
 from core.geometry import Pose
+from core.camera import back_project
 from skills.shake_params import STATES, ShakeParams
 
 TIME_STEP = 1.0 / 240.0
@@ -234,7 +235,7 @@ class ShakeRig:
                                                         renderer=p.ER_TINY_RENDERER, physicsClientId=self.client)
         shape = (height, width)
         depth, segmentation = np.asarray(depth, float).reshape(shape), np.asarray(segmentation).reshape(shape)
-        points = world_points(depth, view, projection)
+        points = back_project(depth, view, projection)
         seen = set()
         for cube in self.cubes:
             mask = segmentation == cube
@@ -248,13 +249,3 @@ class ShakeRig:
         return seen
 
 
-def world_points(depth: np.ndarray, view, projection) -> np.ndarray:
-    """Back-project every pixel of a depth image through the inverse view-projection matrix."""
-    h, w = depth.shape
-    u = (2.0 * (np.arange(w) + 0.5) / w) - 1.0
-    v = 1.0 - (2.0 * (np.arange(h) + 0.5) / h)
-    uu, vv = np.meshgrid(u, v)
-    ndc = np.stack([uu, vv, 2.0 * depth - 1.0, np.ones_like(depth)], axis=-1).reshape(-1, 4)
-    matrix = np.asarray(projection).reshape(4, 4).T @ np.asarray(view).reshape(4, 4).T
-    world = ndc @ np.linalg.inv(matrix).T
-    return (world[:, :3] / world[:, 3:4]).reshape(h, w, 3)

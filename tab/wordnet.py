@@ -115,18 +115,10 @@ class VerbMapping:
     synset: str
 
 
-@lru_cache(maxsize=4096)
-def nearest_known_verb(verb: str, senses: tuple[tuple[str, str], ...], *, max_depth: int,
-                       max_synsets: int) -> VerbMapping | None:
-    """Breadth-first from ``verb``'s synsets (most frequent sense first) up their hypernyms,
-    at most ``max_depth`` levels and ``max_synsets`` synsets: the first synset that is one of
-    ``senses`` (synset name -> known verb) gives the mapping (synonyms before hypernyms).
-    None when no sense is reached."""
-    known = dict(senses)
-    wn = reader()
-    start = wn.synsets(verb.replace(" ", "_"), "v")
-    queue = deque((synset, 0) for synset in start)
-    seen = {synset.name() for synset in start}
+def _up_hypernyms(verb: str, queue: deque, seen: set[str], known: dict[str, str], *, max_depth: int,
+                  max_synsets: int) -> VerbMapping | None:
+    """Breadth-first up the hypernyms of the (synset, depth) pairs in ``queue``: the first synset
+    in ``known`` gives the mapping; at most ``max_depth`` levels and ``max_synsets`` synsets."""
     visited = 0
     while queue and visited < max_synsets:
         synset, depth = queue.popleft()
@@ -139,6 +131,21 @@ def nearest_known_verb(verb: str, senses: tuple[tuple[str, str], ...], *, max_de
                     seen.add(parent.name())
                     queue.append((parent, depth + 1))
     return None
+
+
+@lru_cache(maxsize=4096)
+def nearest_known_verb(verb: str, senses: tuple[tuple[str, str], ...], *, max_depth: int,
+                       max_synsets: int) -> VerbMapping | None:
+    """Breadth-first from ``verb``'s synsets (most frequent sense first) up their hypernyms,
+    at most ``max_depth`` levels and ``max_synsets`` synsets: the first synset that is one of
+    ``senses`` (synset name -> known verb) gives the mapping (synonyms before hypernyms).
+    None when no sense is reached."""
+    known = dict(senses)
+    wn = reader()
+    start = wn.synsets(verb.replace(" ", "_"), "v")
+    queue = deque((synset, 0) for synset in start)
+    seen = {synset.name() for synset in start}
+    return _up_hypernyms(verb, queue, seen, known, max_depth=max_depth, max_synsets=max_synsets)
 
 
 def _dominant(synsets: list, word: str, fraction: float) -> list:
@@ -168,18 +175,7 @@ def nearest_sense(verb: str, senses: tuple[tuple[str, str], ...], *, max_depth: 
             return VerbMapping(verb, known[synset.name()], 0, synset.name())
     queue = deque((synset, 0) for synset in _dominant(start, verb, dominant_fraction))
     seen = {synset.name() for synset, _ in queue}
-    visited = 0
-    while queue and visited < max_synsets:
-        synset, depth = queue.popleft()
-        visited += 1
-        if synset.name() in known:
-            return VerbMapping(verb, known[synset.name()], depth, synset.name())
-        if depth < max_depth:
-            for parent in synset.hypernyms():
-                if parent.name() not in seen:
-                    seen.add(parent.name())
-                    queue.append((parent, depth + 1))
-    return None
+    return _up_hypernyms(verb, queue, seen, known, max_depth=max_depth, max_synsets=max_synsets)
 
 
 @lru_cache(maxsize=4096)

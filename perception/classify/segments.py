@@ -25,8 +25,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from core.errors import PerceptionError
 from perception.classify.params import SegmentParams
+from perception.cloud import pixel_points
 
 BACKGROUND_DEPTH = 1.0 - 1e-6   # depth-buffer values at or above this saw nothing
 
@@ -54,21 +54,6 @@ class ImageSegments:
     segments: list[Segment]
     points: np.ndarray          # (h, w, 3)
     structure: np.ndarray       # (h, w) bool: pixels on a structure plane
-
-
-def pixel_points(depth: np.ndarray, view, projection) -> np.ndarray:
-    """(h, w, 3) world points of every pixel (through the inverse view-projection matrix)."""
-    depth = np.asarray(depth, float)
-    if depth.ndim != 2:
-        raise PerceptionError(f"depth image: expected a 2-D array, got shape {depth.shape}")
-    h, w = depth.shape
-    u = (2.0 * (np.arange(w) + 0.5) / w) - 1.0
-    v = 1.0 - (2.0 * (np.arange(h) + 0.5) / h)
-    uu, vv = np.meshgrid(u, v)
-    ndc = np.stack([uu, vv, 2.0 * depth - 1.0, np.ones_like(depth)], axis=-1).reshape(-1, 4)
-    matrix = np.asarray(projection, float).reshape(4, 4).T @ np.asarray(view, float).reshape(4, 4).T
-    world = ndc @ np.linalg.inv(matrix).T
-    return (world[:, :3] / world[:, 3:4]).reshape(h, w, 3)
 
 
 def segment_image(rgb: np.ndarray, depth: np.ndarray, view, projection, *, exclude: np.ndarray | None = None,

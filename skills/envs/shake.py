@@ -27,7 +27,7 @@ from gymnasium import spaces
 from core.errors import SkillError
 from sim import SimWorld
 from skills.shake_params import STATE_NAMES, STATES, ShakeParams
-from skills.shaking import TIME_STEP, ShakeRig, world_points
+from skills.shaking import TIME_STEP, ShakeRig
 
 
 class ShakeEnv(gym.Env):
@@ -104,4 +104,4 @@ class ShakeEnv(gym.Env):
         self.world.close()
 
 
-__all__ = ["ShakeEnv", "world_points"]
+__all__ = ["ShakeEnv"]
