@@ -9,11 +9,9 @@
 >>> kb.ask("on_physical", "Top", "display_1")
 [{'Top': 'coffee_can_1'}]
 
-The Python side keeps the world model (individuals, a-priori facts, event
-history) and mirrors each change as facts into the KB's own Prolog module; the
-relations themselves (``on_physical``, ``occludes``, ...) are computed by the rules
-in ``kb/rules/*.pl`` at query time from the latest beliefs. Argument conversion is in
-``kb.query_args``, direct look-ups in ``kb.lookups``, graph/SPARQL/snapshot in ``kb.export``.
+Python keeps the world model (individuals, a-priori facts, events) and mirrors each change into
+the KB's Prolog module, whose rules (``kb/rules/*.pl``) compute the relations at query time.
+Arguments: ``kb.query_args``; look-ups: ``kb.lookups``; graph/SPARQL/snapshot: ``kb.export``.
 """
 
 from __future__ import annotations
@@ -331,8 +329,7 @@ class KnowledgeBase:
 
         In the class position of ``instance_of`` an ontology class name (``"Item"``) is the class;
         use ``Var("Item")`` for a variable there. Returns one dict per solution mapping each named
-        variable to its value,
-        e.g. ``kb.ask("on_physical", "Top", "display_1") -> [{"Top": "coffee_can_1"}]``;
+        variable to its value (``[{"Top": "coffee_can_1"}]`` for ``on_physical(Top, display_1)``);
         a ground query answers ``[{}]`` (true) or ``[]`` (false). The query runs within
         ``inference_limit`` / ``time_limit_s`` (default: the KB's; exceeding them is a QueryError)."""
         self._check_predicate(predicate, len(args))
@@ -395,11 +392,9 @@ class KnowledgeBase:
     def sparql(self, query: str, *, allow_service: bool = False, on_store: bool = False) -> list[dict[str, Any]]:
         """``KnowledgeExport.sparql`` on this KB's graph; ``on_store``: on the shared store
         attached to it (``kb.store.WorldStore``: every robot's events)."""
-        if not on_store:
-            return self._export.sparql(query, allow_service=allow_service)
-        if self.store is None:
+        if on_store and self.store is None:
             raise QueryError("sparql(on_store=True): no store is attached to this KB (Engine(store=URL))")
-        return self.store.sparql(query, allow_service=allow_service)
+        return (self.store if on_store else self._export).sparql(query, allow_service=allow_service)
 
     snapshot = _delegate("_export", KnowledgeExport.snapshot)
     ask_raw = _delegate("_queries", RawQueries.ask_raw)

@@ -212,14 +212,7 @@ def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key
     if ray is not None and ray != "auto":
         _check_address(ray)  # before any file is touched or bar drawn
     tasks = [_through_json(task, f"task {index}") for index, task in enumerate(tasks)]
-    by_key: dict[str, dict] = {}
-    for task in tasks:
-        if key not in task:
-            raise RunnerError(f"task {shown(task)}: expected a {key!r} field naming the episode")
-        index = key_text(task[key])
-        if index in by_key:
-            raise RunnerError(f"tasks: {key}={task[key]!r} appears twice; expected one task per {key}")
-        by_key[index] = task
+    by_key = _tasks_by_key(tasks, key)
     if resume is not None and out is not None and Path(out) != Path(resume):
         raise RunnerError(f"--resume {resume} and --out {out}: a resumed run appends to the file it resumes")
     path = Path(resume if resume is not None else out) if (resume or out) else None
@@ -263,6 +256,19 @@ def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key
     return EpisodeRun(rows=[rows[i] for i in order if i in rows], crashed=[crashed[i] for i in order if i in crashed],
                       resumed=len(finished), where="serial" if ray is None else f"ray:{ray}",
                       wall_s=time.perf_counter() - started)
+
+
+def _tasks_by_key(tasks: list[dict], key: str) -> dict[str, dict]:
+    """Each task under the text of its ``key`` field; ``RunnerError`` for a missing or repeated one."""
+    by_key: dict[str, dict] = {}
+    for task in tasks:
+        if key not in task:
+            raise RunnerError(f"task {shown(task)}: expected a {key!r} field naming the episode")
+        index = key_text(task[key])
+        if index in by_key:
+            raise RunnerError(f"tasks: {key}={task[key]!r} appears twice; expected one task per {key}")
+        by_key[index] = task
+    return by_key
 
 
 def _progress(total: int, initial: int, desc: str, enabled: bool):

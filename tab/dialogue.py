@@ -23,7 +23,7 @@ from typing import Callable, Sequence
 from core.errors import CommandError, LanguageDataError, OptionError, shown
 from tab import wordnet
 from tab.classify import check_command
-from tab.lexicon import DATA_DIR, _load
+from tab.lexicon import DATA_DIR, load_data
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ class DialogueParams:
 
 @lru_cache(maxsize=1)
 def dialogue_params() -> DialogueParams:
-    data = _load("dialogue.yaml")
+    data = load_data("dialogue.yaml")
     try:
         return DialogueParams(int(data["max_reasks"]), {str(k).lower(): int(v) for k, v in data["ordinals"].items()},
                               {str(k): tuple(float(x) for x in v) for k, v in data["colours"].items()},

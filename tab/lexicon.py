@@ -14,7 +14,8 @@ from core.errors import LanguageDataError
 DATA_DIR = Path(__file__).resolve().parent / "data"
 
 
-def _load(name: str) -> dict[str, Any]:
+def load_data(name: str) -> dict[str, Any]:
+    """A YAML mapping of the language data folder (`tab/data`); `LanguageDataError` if unreadable."""
     path = DATA_DIR / name
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
@@ -38,7 +39,7 @@ class VerbTable:
 
 @lru_cache(maxsize=1)
 def verb_table() -> VerbTable:
-    data = _load("verbs.yaml")
+    data = load_data("verbs.yaml")
     nouns = tuple(data.get("nouns") or ())
     printed = data.get("table_3_1") or {}
     extra = data.get("listed_in_text") or {}
@@ -88,7 +89,7 @@ class ClassifierParams:
 
 @lru_cache(maxsize=1)
 def classifier_params() -> ClassifierParams:
-    data = _load("classifier.yaml")
+    data = load_data("classifier.yaml")
     try:
         return ClassifierParams(
             max_command_chars=int(data["max_command_chars"]),
@@ -114,6 +115,6 @@ def classifier_params() -> ClassifierParams:
 
 @lru_cache(maxsize=1)
 def noun_synonyms() -> dict[str, tuple[str, ...]]:
-    data = _load("nouns.yaml")
+    data = load_data("nouns.yaml")
     return {str(word).lower(): tuple(str(s).lower() for s in alternatives)
             for word, alternatives in (data.get("synonyms") or {}).items()}

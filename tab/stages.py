@@ -26,7 +26,7 @@ from functools import lru_cache
 
 from core.errors import LanguageDataError
 from tab import wordnet
-from tab.lexicon import DATA_DIR, VerbTable, _load
+from tab.lexicon import DATA_DIR, VerbTable, load_data
 from tab.parse import Parse, VerbPhrase, nouns
 
 
@@ -49,7 +49,7 @@ class SenseParams:
 
 @lru_cache(maxsize=1)
 def sense_params() -> SenseParams:
-    data = _load("senses.yaml")
+    data = load_data("senses.yaml")
     try:
         anchors = tuple((str(s), str(noun)) for noun, synsets in data["noun_anchors"].items() for s in synsets)
         return SenseParams(float(data["dominant_sense_fraction"]),
