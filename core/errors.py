@@ -150,6 +150,10 @@ class StoreMismatch(StoreError, ValueError):
     """The store was written by another format version or ontology than this KB's."""
 
 
+class ClaimStuck(StoreError, RuntimeError):
+    """A claim waited its limit for another robot that is still choosing its ticket (names item, robot)."""
+
+
 class ItemClaimed(DomainError):
     """A goal names an item another robot sharing the store has claimed (names item and robot)."""
 

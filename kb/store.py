@@ -29,6 +29,7 @@ import os
 from typing import TYPE_CHECKING, Any
 
 from core.errors import KnowplanError, QueryError, StoreMismatch, StoreUnavailable
+from kb import store_claims as claims
 from kb import store_rdf as rdf
 from kb.world import Event, Individual
 
@@ -60,6 +61,7 @@ class WorldStore:
         self._replaying = False
         self.gaps: list[dict[str, Any]] = []
         self.written = 0
+        self.latest_time: float | None = None  # the latest event time read from the store
 
     # ------------------------------------------------------------ stamp
     def _ask_stamp(self) -> dict[str, Any]:
@@ -87,6 +89,7 @@ class WorldStore:
             raise QueryError(f"store {self.url}: source: expected a robot id, got {source!r}")
         self._check_ontology(kb)
         self.kb, self.source = kb, source
+        claims.clear_choosing(self._backend, source)  # a mark this source left when it was killed mid-claim
         state = kb._state  # noqa: SLF001 - the store is a part of the KB's package, like lookups and export
         with state.lock:
             body = "\n".join(rdf.individual_triples(individual) for individual in state.individuals.values())
@@ -172,6 +175,7 @@ class WorldStore:
         try:
             for row in rows:
                 source, seq = str(row["src"]), int(row["seq"])
+                self.latest_time = max(self.latest_time or 0.0, float(row["t"]))
                 self._watermarks[source] = max(self._watermarks.get(source, 0), seq)
                 if source == self.source:
                     self._seq = max(self._seq, seq)
@@ -216,21 +220,15 @@ class WorldStore:
 
     # ----------------------------------------------------------- claims
     def claim(self, item: str) -> str:
-        """Claim ``item`` for this source unless another source has; returns who holds it.
-
-        The insert is conditional (``FILTER NOT EXISTS``), and should two claims land at
-        once the smallest source id holds it, so every robot reads the same holder."""
+        """Claim ``item`` for this source unless another source holds it; returns who holds
+        it. Race-free however robots' requests interleave (``kb.store_claims``)."""
         if self.kb is None:
             raise QueryError(f"store {self.url}: claim before attach; attach a KB first")
-        node = rdf.iri(item)
-        self._backend.update(rdf.PREFIXES + f"INSERT {{ {node} kpw:claimedBy {rdf.string(self.source)} }} "
-                             f"WHERE {{ FILTER NOT EXISTS {{ {node} kpw:claimedBy ?other }} }}")
-        rows = self._backend.query(rdf.PREFIXES + f"SELECT ?who WHERE {{ {node} kpw:claimedBy ?who }}")
-        return min(str(row["who"]) for row in rows)
+        return claims.claim(self._backend, item, self.source, url=self.url)
 
     def release_claim(self, item: str) -> None:
         """Drop this source's claim of ``item`` (another robot may then claim it)."""
-        self._backend.update(rdf.PREFIXES + f"DELETE DATA {{ {rdf.iri(item)} kpw:claimedBy {rdf.string(self.source)} }}")
+        claims.release(self._backend, item, self.source)
 
     # ---------------------------------------------------------- queries
     def sparql(self, query: str, *, allow_service: bool = False) -> list[dict[str, Any]]:
@@ -256,14 +254,12 @@ SELECT ?src ?robot ?t ?x ?y ?yaw WHERE {
   ?p kp:x ?x ; kp:y ?y ; kp:yaw ?yaw .
   FILTER NOT EXISTS { ?later rdf:type kp:BaseMotion ; kpw:source ?src ; kp:startTime ?u . FILTER(?u > ?t) }
 } ORDER BY ?src""")
-        claims = self._backend.query(rdf.PREFIXES + "SELECT ?item ?src WHERE { ?item kpw:claimedBy ?src } ORDER BY ?item")
         robots: dict[str, dict[str, Any]] = {}
         for row in rows:
             robots[str(row["src"])] = {"source": str(row["src"]), "robot": rdf.local(row["robot"]), "time": row["t"],
                                        "x": row["x"], "y": row["y"], "yaw": row["yaw"], "claims": []}
-        for row in claims:
-            robots.setdefault(str(row["src"]), {"source": str(row["src"]), "claims": []})["claims"].append(
-                rdf.local(row["item"]))
+        for item, holder in claims.holders(self._backend).items():
+            robots.setdefault(holder, {"source": holder, "claims": []})["claims"].append(item)
         return list(robots.values())
 
     def count_events(self, source: str | None = None) -> int:

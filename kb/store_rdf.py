@@ -22,7 +22,7 @@ from kb.world import Event, Individual
 if TYPE_CHECKING:
     from kb.knowledge_base import KnowledgeBase
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: claims are tickets (kb.store_claims), not kpw:claimedBy
 KP = "http://knowplan.org/ontology#"
 KPW = "http://knowplan.org/world#"      # the store's own bookkeeping (source, sequence, stamp)
 STAMP = "urn:knowplan:store"

@@ -2,7 +2,8 @@
 world model.
 
 ``link(engine)`` attaches the Engine's KB to its store as the scene's robot id (replaying
-what the store holds: a restarted Engine resumes the world model) and syncs the KB with
+what the store holds: a restarted Engine resumes the world model, its clock running on
+after the store's latest event) and syncs the KB with
 what other robots wrote before each FindObj. ``claim_items(engine, goal)`` claims every
 item a goal names in the store before the goal is queued, so two robots never plan to
 pick the same item: the second is refused with ``ItemClaimed`` naming the robot that has
@@ -28,6 +29,9 @@ _TOKEN = re.compile(r"[^\s()]+")
 def link(engine: "Engine") -> int:
     """Attach ``engine.kb`` to ``engine.store``; returns how many stored events were replayed."""
     replayed = engine.store.attach(engine.kb, source=engine.scene.robot.id)
+    if engine.store.latest_time is not None:
+        # a restarted Engine's world starts at 0: its events must come after the store's last
+        engine.world.continue_clock_after(engine.store.latest_time)
 
     def sync_before(action) -> None:
         if action.name in SYNC_BEFORE:

@@ -50,6 +50,7 @@ class SimWorld:
         self.injector = FaultInjector(self.faults)
         self.rng = np.random.default_rng(seed)
         self.steps = 0
+        self.epoch = 0.0  # simulated seconds before this world was built (continue_clock_after)
         self.action_count = 0
         self._bodies: dict[str, int] = {}
         self._names: dict[int, str] = {}
@@ -96,8 +97,14 @@ class SimWorld:
 
     @property
     def time(self) -> float:
-        """Simulated seconds since the world was built."""
-        return self.steps * TIME_STEP
+        """Simulated seconds since the world was built, after ``epoch``."""
+        return self.epoch + self.steps * TIME_STEP
+
+    def continue_clock_after(self, seconds: float) -> None:
+        """Let this world's clock run on after ``seconds`` (one step later): a world rebuilt
+        on a shared store whose last event is at ``seconds`` stamps every new event later,
+        and conflicts are settled by time."""
+        self.epoch = max(self.epoch, float(seconds) + TIME_STEP - self.steps * TIME_STEP)
 
     def step(self, count: int = 1) -> None:
         for _ in range(count):

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+from core.detections import UNKNOWN_CLASS
 from core.errors import ItemClaimed, StoreUnavailable
 from core.geometry import Pose
 from evaluation.oxigraph_server import OxigraphServer, free_port
@@ -67,6 +68,18 @@ def test_two_engines_share_one_endpoint(tmp_path):
             assert answer(robot_b, do="order", item="tea_box_1") == {"ok": True}
             with pytest.raises(ItemClaimed, match="robot_2"):
                 robot_a.post_goal("(on tea_box_1 counter_1)")
+            # both sent for one item at the same moment: exactly one of them gets it
+            robot_b.stdin.write(json.dumps({"do": "order", "item": "soda_can_1"}) + "\n")
+            robot_b.stdin.flush()
+            try:
+                robot_a.post_goal("(on soda_can_1 counter_1)")
+                a_got_it = True
+            except ItemClaimed:
+                a_got_it = False
+            b_got_it = json.loads(robot_b.stdout.readline()) == {"ok": True}
+            assert a_got_it != b_got_it
+            assert {entry["source"]: entry["claims"] for entry in robot_a.store.robots()}[
+                "robot_1" if a_got_it else "robot_2"].count("soda_can_1") == 1
             # the endpoint dies: A keeps its local KB, re-syncs when it is back, the report has the gap
             server.stop()
             robot_a.kb.perceive("mug_1", None, Pose.from_xyz_yaw(0.1, -0.2, 0.5), None, 1.0, 12.0)
@@ -112,3 +125,15 @@ def test_a_killed_engine_is_resumed_from_the_store(tmp_path):
         assert len(events) == len(set(events))  # none twice
         assert set(stored) <= {(kind, id, time) for kind, id, time, _ in events}  # every one before the kill
         assert resumed.store.count_events() == len(events)
+        # the resumed robot looks at the display again: its clock ran on after the store's
+        # latest event (the world was rebuilt at 0), so the new beliefs are the later ones
+        latest = max(time for _, _, time, _ in events)
+        info = resumed.kb.furniture_info("display_1")
+        x, y, _ = info["pose"].position
+        seen = [d for d in resumed.perception.perceive((x, y, info["levels"][0] + 0.05)) if d.cls != UNKNOWN_CLASS]
+        for detection in seen:
+            resumed.kb.perceive(detection.id, detection.cls, detection.pose, detection.size, detection.confidence,
+                                detection.time)
+        assert seen and min(detection.time for detection in seen) > latest
+        assert all(resumed.kb.belief(detection.id)["time"] == detection.time for detection in seen)
+        assert resumed.store.count_events() == len(events) + len(seen)
