@@ -1,17 +1,20 @@
 """Scale-out: fulfillment episodes serially and on Ray, a long run, and the shared store.
 
 1. ``--episodes N`` fulfillment episodes (``evaluation.fulfillment``) serially in this
-   process, then on a local Ray with 1 and with 2 workers: wall seconds, speed-up of 2
-   workers over serial, and whether every episode's digest is the same in all three.
-2. ``--long N`` episodes (default 500) through the same runner (``--ray``, default a local
-   Ray with every core): success rate with its 95 % Wilson interval, crashed episodes.
+   process, then on a local Ray with 1 and with 2 workers: seconds of the episodes once the
+   process or workers are warm (``fulfillment.warm_up`` first, timed apart as ``warm_s``),
+   speed-up of 2 workers over serial, and whether every episode's digest is the same.
+2. ``--long N`` episodes (default 0: skipped, so ``make bench`` stays short) through the
+   same runner (``--ray``, default a local Ray with every core): success rate with its 95 %
+   Wilson interval, crashed episodes. ``--full`` is the issue's whole measurement in one
+   command: ``--episodes 8 --long 500`` (about an hour on an idle 2-core machine).
 3. The store (``kb.store``) on an ``oxigraph serve`` endpoint started here: events written
    per second by one KB, sync latency between two KBs attached to the endpoint (A perceives,
    B syncs; median and p95 of the time until B's KB has it), and the on-disk size of
    ``--store-episodes K`` fulfillment episodes, each mirrored into a store of its own.
 
-    .venv/bin/python benchmarks/scale.py [--episodes 4] [--long 500] [--store-episodes 3]
-        [--ray auto|HOST:PORT] [--json]
+    .venv/bin/python benchmarks/scale.py [--episodes 4] [--long 0] [--store-episodes 3]
+        [--ray auto|HOST:PORT] [--out FILE] [--full] [--json]
 
 On a cluster: start Ray there (``ray start --head`` on one node, ``ray start --address
 HEAD:6379`` on the others, knowplan installed on each) and pass ``--ray HEAD:6379``; the
@@ -23,6 +26,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import statistics
 import sys
 import tempfile
@@ -30,7 +34,7 @@ import time
 from pathlib import Path
 
 from core.geometry import Pose
-from evaluation.fulfillment import fulfillment_episode
+from evaluation.fulfillment import fulfillment_episode, warm_up
 from evaluation.oxigraph_server import OxigraphServer
 from kb.knowledge_base import KnowledgeBase
 from kb.store import open_store
@@ -48,21 +52,22 @@ def wilson(successes: int, n: int, z: float = 1.959964) -> list[float]:
 
 
 def compare(episodes: int, seed: int) -> dict:
-    """Serial, Ray with 1 worker, Ray with 2 workers: seconds and digests."""
+    """Serial, Ray with 1 worker, Ray with 2 workers: seconds of the episodes after the
+    warm-up (and of the warm-up), and the digests."""
     import ray
 
     tasks = [{"seed": s} for s in range(seed, seed + episodes)]
-    started = time.perf_counter()
-    serial = run_episodes(fulfillment_episode, tasks, desc="serial")
-    figures = {"serial_s": time.perf_counter() - started, "ray_s": {}}
+    serial = run_episodes(fulfillment_episode, tasks, desc="serial", warm_up=warm_up)
+    figures = {"serial_s": serial.wall_s - serial.warm_s, "ray_s": {}, "warm_s": {"serial": serial.warm_s}}
     digests = {"serial": [row["digest"] for row in serial.rows]}
     for workers in (1, 2):
         # each worker count on a Ray of its own size (its start-up is not counted)
         start_ray("auto", num_cpus=workers)
         try:
-            started = time.perf_counter()
-            run = run_episodes(fulfillment_episode, tasks, ray="auto", desc=f"ray x{workers}")
-            figures["ray_s"][str(workers)] = time.perf_counter() - started
+            run = run_episodes(fulfillment_episode, tasks, ray="auto", desc=f"ray x{workers}", warm_up=warm_up)
+            figures["ray_s"][str(workers)] = run.wall_s - run.warm_s
+            figures["warm_s"][f"ray{workers}"] = run.warm_s
+            figures.setdefault("workers_used", {})[str(workers)] = len({row.get("worker") for row in run.rows})
             digests[f"ray{workers}"] = [row["digest"] for row in run.rows] + [f"crashed {c['key']}" for c in run.crashed]
         finally:
             ray.shutdown()
@@ -128,15 +133,20 @@ def store_figures(events: int, syncs: int, store_episodes: int, scratch: Path) -
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=4, help="episodes of the serial / 1 / 2 worker comparison")
-    parser.add_argument("--long", type=int, default=500, help="episodes of the long run (0: skip)")
+    parser.add_argument("--long", type=int, default=0, help="episodes of the long run (default 0: skipped)")
     parser.add_argument("--ray", default="auto", help="where the long run runs: auto (local, every core) or HOST:PORT")
     parser.add_argument("--out", help="JSON Lines file of the long run (an existing one is resumed)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--events", type=int, default=500, help="perception events written for events_per_s")
     parser.add_argument("--syncs", type=int, default=100, help="A->B sync samples")
     parser.add_argument("--store-episodes", type=int, default=3)
+    parser.add_argument("--full", action="store_true",
+                        help="the issue's measurement: --episodes 8 --long 500 (about an hour on 2 idle cores)")
     parser.add_argument("--json", action="store_true")
     arguments = parser.parse_args(argv)
+    if arguments.full:
+        arguments.episodes, arguments.long = max(arguments.episodes, 8), 500
+    loads = {"start": os.getloadavg()[0]}  # on a shared machine the seconds are partly other work's
     figures = compare(arguments.episodes, arguments.seed) if arguments.episodes else {}
     if arguments.long:
         figures["episodes_long"] = long_run(arguments.long, arguments.seed, arguments.ray, arguments.out)
@@ -144,6 +154,7 @@ def main(argv: list[str] | None = None) -> int:
             figures["episodes_500"] = figures["episodes_long"]
     with tempfile.TemporaryDirectory(prefix="kp_scale_") as scratch:
         figures.update(store_figures(arguments.events, arguments.syncs, arguments.store_episodes, Path(scratch)))
+    figures["load_average"] = {**loads, "end": os.getloadavg()[0], "cores": os.cpu_count()}
     if arguments.json:
         print(json.dumps(figures, indent=2))
         return 0

@@ -8,6 +8,7 @@ serially or in a Ray worker: a task ``{"seed": s}`` (the target is drawn from th
 from __future__ import annotations
 
 import functools
+import os
 import time
 
 import numpy as np
@@ -75,6 +76,7 @@ def run_episode(seed: int, target: str, store: str | None = None) -> dict:
         "message": report.message,
         "replans": len(report.replans), "actions": len(report.actions), "digest": report.digest(),
         "wall_s": time.perf_counter() - started, "components": dict(report.timings),
+        "worker": os.getpid(),  # which process ran it: a Ray worker runs episode after episode, warm
         **({"store_writes": events} if store is not None else {}),
     }
 
@@ -83,3 +85,12 @@ def fulfillment_episode(task: dict) -> dict:
     """The runner's episode function: task ``{"seed": s}`` (``"target"``, ``"store"`` optional)."""
     seed = int(task["seed"])
     return run_episode(seed, task.get("target") or target_of(seed), task.get("store"))
+
+
+def warm_up() -> None:
+    """What a worker loads once before its episodes (the runner's ``warm_up``): the
+    planners' engine list, the parsed domain, the scene, SWI-Prolog and PyBullet, by building
+    one Engine and closing it. Episodes after it give the same digests (only read caches)."""
+    _pools()
+    Engine(SCENE, seed=0, faults=FAULTS).close()
+

@@ -55,6 +55,7 @@ class EpisodeRun:
     resumed: int = 0
     where: str = "serial"
     wall_s: float = 0.0
+    warm_s: float = 0.0  # of wall_s: before the first episode could start (Ray start-up, warm_up)
 
 
 def key_text(key: Any) -> str:
@@ -155,12 +156,32 @@ def start_ray(address: str, num_cpus: int | None = None) -> bool:
     return True
 
 
+def warm_workers(warm_up: Callable[[], Any]) -> int:
+    """Run ``warm_up`` once in each worker process of the running Ray: one task a CPU of the
+    cluster, submitted together while every CPU is free, so Ray leases a worker to each; it
+    reuses those processes for the episodes, which find the stack loaded. How many distinct
+    worker processes warmed."""
+    import ray
+
+    count = max(1, int(ray.cluster_resources().get("CPU", 1)))
+    return len(set(ray.get([ray.remote(num_cpus=1)(_warm).remote(warm_up) for _ in range(count)])))
+
+
+def _warm(warm_up: Callable[[], Any]) -> int:
+    warm_up()
+    return os.getpid()
+
+
 def _on_ray(function: Callable, tasks: Sequence[dict], address: str,
-            num_cpus: int | None) -> Iterator[tuple[int, dict | None, str | None]]:
+            num_cpus: int | None, warm_up: Callable[[], Any] | None,
+            ready: Callable[[], None]) -> Iterator[tuple[int, dict | None, str | None]]:
     import ray
 
     started = start_ray(address, num_cpus)
     try:
+        if warm_up is not None:
+            warm_workers(warm_up)
+        ready()
         # max_retries counts re-runs after the worker process died (not Python exceptions)
         remote = ray.remote(num_cpus=1, max_retries=1)(function)
         pending = {remote.remote(task): index for index, task in enumerate(tasks)}
@@ -185,7 +206,8 @@ def _on_ray(function: Callable, tasks: Sequence[dict], address: str,
 def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key: str = "seed",
                  ray: str | None = None, num_cpus: int | None = None, out: str | Path | None = None,
                  resume: str | Path | None = None, success: Callable[[dict], bool] | None = None,
-                 desc: str = "episodes", progress: bool = True) -> EpisodeRun:
+                 desc: str = "episodes", progress: bool = True,
+                 warm_up: Callable[[], Any] | None = None) -> EpisodeRun:
     """Run ``function`` on every task; see the module docstring.
 
     Parameters
@@ -202,6 +224,11 @@ def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key
         as finished (and is the file written to).
     success:
         row -> bool for the progress bar's running rate (default ``row["success"]``).
+    warm_up:
+        A top-level function run before the first episode in this process (serially) or
+        once in each Ray worker (``warm_workers``): what it loads stays loaded, so the
+        first episodes do not pay for it. ``EpisodeRun.warm_s``: the seconds before the
+        first episode could start (Ray's start-up, the warm-up).
 
     Raises
     ------
@@ -225,7 +252,16 @@ def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key
     rows: dict[str, dict] = {index: record["row"] for index, record in finished.items()}
     crashed: dict[str, dict] = {}
     judge = success or (lambda row: bool(row.get("success")))
-    results = _serial(function, todo) if ray is None else _on_ray(function, todo, ray, num_cpus)
+    warm = {"s": 0.0}
+
+    def ready() -> None:  # the first episode can start: what came before is warm_s
+        warm["s"] = time.perf_counter() - started
+
+    if ray is None:
+        if warm_up is not None:
+            warm_up()
+        ready()
+    results = _serial(function, todo) if ray is None else _on_ray(function, todo, ray, num_cpus, warm_up, ready)
     bar = _progress(len(tasks), len(finished), desc, progress)
     wins = sum(judge(row) for row in rows.values())
     handle = path.open("a", encoding="utf-8") if path is not None else None
@@ -255,7 +291,7 @@ def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key
     order = [key_text(task[key]) for task in tasks]
     return EpisodeRun(rows=[rows[i] for i in order if i in rows], crashed=[crashed[i] for i in order if i in crashed],
                       resumed=len(finished), where="serial" if ray is None else f"ray:{ray}",
-                      wall_s=time.perf_counter() - started)
+                      wall_s=time.perf_counter() - started, warm_s=warm["s"])
 
 
 def _tasks_by_key(tasks: list[dict], key: str) -> dict[str, dict]:

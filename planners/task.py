@@ -144,15 +144,39 @@ def _load_annotations(path: Path, problem: Any) -> dict[str, dict[str, Any]]:
     return result
 
 
+#: parsed domains by their files' (path, mtime, size): a process - a Ray worker running
+#: episode after episode - parses each domain once. Only read: a plan clones the problem
+#: before it adds objects (``TaskPlanner._problem``); an edited file is parsed again.
+_PARSED: dict[Path, tuple[tuple, Domain]] = {}
+
+
+def file_key(*paths: Path) -> tuple:
+    """What a cache of parsed files is keyed by: each path, its mtime and size (None: absent)."""
+    key = []
+    for path in paths:
+        stat = path.stat() if path.is_file() else None
+        key.append((str(path.resolve()), stat and stat.st_mtime_ns, stat and stat.st_size))
+    return tuple(key)
+
+
 def load_domain(name_or_path: str | Path) -> Domain:
-    """Parse a domain by name (``domains/pddl/<name>/domain.pddl``) or by file path.
+    """Parse a domain by name (``domains/pddl/<name>/domain.pddl``) or by file path (once
+    per process while its files are unchanged: ``_PARSED``).
 
     Raises DomainError naming the file (and line) when it does not parse.
     """
+    path = _domain_path(name_or_path)
+    key = file_key(path, path.parent / "annotations.yaml")
+    cached = _PARSED.get(path)
+    if cached is None or cached[0] != key:  # one entry a domain file: an edited one replaces it
+        cached = _PARSED[path] = (key, _parse_domain(path))
+    return cached[1]
+
+
+def _parse_domain(path: Path) -> Domain:
     from unified_planning.io import PDDLReader
 
     _quiet_up()
-    path = _domain_path(name_or_path)
     try:
         problem = PDDLReader().parse_problem(str(path))
     except Exception as error:  # the reader raises pyparsing and UP errors alike

@@ -146,3 +146,23 @@ def test_resume_after_a_killed_run(tmp_path):
     run = run_episodes(counting, [{"seed": s} for s in range(6)], resume=out, progress=False)
     assert seen == [3, 4, 5] and run.resumed == 3 and [row["value"] for row in run.rows] == [0, 1, 4, 9, 16, 25]
     assert len(out.read_text().splitlines()) == 6
+
+
+def mark_warm() -> None:
+    os.environ["KP_TEST_WARMED_PID"] = str(os.getpid())  # process state: what a warm-up loads stays
+
+
+def warm_square(task: dict) -> dict:
+    return {**square(task), "warm": os.environ.get("KP_TEST_WARMED_PID") == str(os.getpid()), "pid": os.getpid()}
+
+
+def test_every_episode_runs_warm_serially_and_on_ray(local_ray, monkeypatch):
+    monkeypatch.delenv("KP_TEST_WARMED_PID", raising=False)
+    tasks = [{"seed": seed} for seed in range(6)]
+    cold = run_episodes(warm_square, tasks, progress=False)
+    assert not any(row["warm"] for row in cold.rows)
+    serial = run_episodes(warm_square, tasks, progress=False, warm_up=mark_warm)
+    assert all(row["warm"] for row in serial.rows) and serial.warm_s <= serial.wall_s
+    on_ray = run_episodes(warm_square, tasks, ray="auto", progress=False, warm_up=mark_warm)
+    assert all(row["warm"] for row in on_ray.rows), on_ray.rows  # each worker warmed before its first episode
+    assert [row["value"] for row in on_ray.rows] == [row["value"] for row in cold.rows]
