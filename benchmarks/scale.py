@@ -7,7 +7,7 @@
 2. ``--long N`` episodes (default 0: skipped, so ``make bench`` stays short) through the
    same runner (``--ray``, default a local Ray with every core): success rate with its 95 %
    Wilson interval, crashed episodes. ``--full`` is the issue's whole measurement in one
-   command: ``--episodes 8 --long 500`` (about an hour on an idle 2-core machine).
+   command: ``--episodes 8 --long 500`` (1 to 2 hours on an idle 2-core machine).
 3. The store (``kb.store``) on an ``oxigraph serve`` endpoint started here: events written
    per second by one KB, sync latency between two KBs attached to the endpoint (A perceives,
    B syncs; median and p95 of the time until B's KB has it), and the on-disk size of
@@ -141,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--syncs", type=int, default=100, help="A->B sync samples")
     parser.add_argument("--store-episodes", type=int, default=3)
     parser.add_argument("--full", action="store_true",
-                        help="the issue's measurement: --episodes 8 --long 500 (about an hour on 2 idle cores)")
+                        help="the issue's measurement: --episodes 8 --long 500 (1 to 2 hours on 2 idle cores)")
     parser.add_argument("--json", action="store_true")
     arguments = parser.parse_args(argv)
     if arguments.full:
