@@ -204,7 +204,11 @@ def stack_scene(seed: int, *, split: str = "test", top_wider: bool = False) -> d
            "mass": 0.3, "colour": [0.7, 0.1, 0.1, 1.0],
            "placement": {"on": "table_1", "offset": [round(float(rng.uniform(0.0, 0.08)), 3),
                                                      round(-0.14 + float(rng.uniform(-0.03, 0.03)), 3)]}}
-    scene = table_scene([box, can], name=f"stack_{split}_{seed}")
+    return with_basket(table_scene([box, can], name=f"stack_{split}_{seed}"))
+
+
+def with_basket(scene: dict) -> dict:
+    """The scene with a basket beside the table (the Engine's scenes need a furniture of role home)."""
     scene["furniture"].append({"id": "basket_1", "cls": "Basket", "roles": ["home"],
                                "pose": {"x": 0.08, "y": -0.47, "yaw": math.pi / 2}, "size": [0.3, 0.44, 0.55],
                                "levels": [0.5], "board": 0.015})
@@ -220,3 +224,58 @@ def cached_demonstration(task: str, seed: int, top: str | None = None):
     views = stacking_demo(seed, top=top) if task == "stack" else hanging_demo(seed)
     demo = Demonstration.from_views(views, name=f"{task} {seed}")
     return track(demo.before, demo.after, what=demo.name)
+
+
+# ------------------------------------------------------- hanging in new scenes
+def centred(boxes) -> tuple[list, list[float], np.ndarray]:
+    """(boxes about their bounding cuboid's centre, its size, where that centre was): a scene
+    file's compound item is given about its cuboid's centre."""
+    low = np.min([np.asarray(c) - np.asarray(s) / 2 for c, s in boxes], axis=0)
+    high = np.max([np.asarray(c) + np.asarray(s) / 2 for c, s in boxes], axis=0)
+    middle = (low + high) / 2
+    return ([[[round(float(v), 5) for v in np.asarray(c) - middle], [round(float(v), 5) for v in s]] for c, s in boxes],
+            [round(float(v), 5) for v in high - low], middle)
+
+
+def loop_tag(block: float, height: float, loop_w: float, loop_h: float, *, bar: float = 0.01) -> list:
+    """A tag with a loop (a towel's or a bag's): a solid block to hold it by (``block`` wide
+    along x, 0.04 along y), a rectangular loop on its top (in the x-z plane) to hang it by. Not
+    among the teacher's items."""
+    half = loop_w / 2
+    top = height + loop_h
+    return [((0.0, 0.0, height / 2), (block, 0.04, height)),
+            ((0.0, 0.0, top - bar / 2), (loop_w, 0.02, bar)),
+            ((-half + bar / 2, 0.0, height + loop_h / 2), (bar, 0.02, loop_h)),
+            ((half - bar / 2, 0.0, height + loop_h / 2), (bar, 0.02, loop_h))]
+
+
+def hang_scene(seed: int) -> dict:
+    """A new table (a scene dict the Engine loads) with a peg rail and a tag with a loop standing
+    apart, its narrow side to the robot; the sizes and the rail's pose are drawn by seed."""
+    rng = np.random.default_rng(20_000 + seed)
+    pegs = int(rng.integers(2, 4))
+    # taller than the teacher's: a tag held by its block hangs with the hand well below the pegs
+    rail_boxes, rail_size, rail_middle = centred(C.peg_rail(width=0.3, height=0.4, pegs=pegs,
+                                                             peg_length=PEG_LENGTH_M, peg_z=0.36))
+    rail_yaw = math.pi + float(rng.uniform(-0.25, 0.25))
+    rail_origin = Pose.from_xyz_yaw(TABLE_X + 0.1, -0.13 + float(rng.uniform(-0.03, 0.03)), TABLE_TOP_M + 0.001,
+                                    rail_yaw)
+    rail_centre = rail_origin.compose(Pose.from_xyz_yaw(*rail_middle, 0.0))
+    block, height = float(rng.uniform(0.045, 0.055)), float(rng.uniform(0.2, 0.23))
+    loop_w, loop_h = float(rng.uniform(0.064, 0.07)), float(rng.uniform(0.065, 0.075))
+    tag_boxes, tag_size, _ = centred(loop_tag(block, height, loop_w, loop_h))
+    x, y, _ = rail_centre.position
+    rail = {"id": "rail_1", "cls": "PegRail", "shape": "compound", "size": rail_size, "boxes": rail_boxes, "mass": 4.0,
+            "colour": [0.5, 0.35, 0.2, 1.0],
+            # on the table (turned by pi): its frame's offset and yaw
+            "placement": {"on": "table_1", "offset": [round(TABLE_X - x, 4), round(-y, 4)],
+                          "yaw": round(rail_yaw - math.pi, 4)}}
+    tag = {"id": "tag_1", "cls": "LoopTag", "shape": "compound", "size": tag_size, "boxes": tag_boxes, "mass": 0.2,
+           "colour": [0.3, 0.5, 0.8, 1.0],
+           # the table is turned by pi: +x of its frame points to the robot
+           "placement": {"on": "table_1", "offset": [round(0.08 + float(rng.uniform(-0.02, 0.02)), 4),
+                                                     round(-0.16 + float(rng.uniform(-0.03, 0.03)), 4)],
+                         "yaw": round(-math.pi / 2 + float(rng.uniform(-0.2, 0.2)), 4)}}
+    scene = with_basket(table_scene([rail, tag], name=f"hang_{seed}"))
+    scene["classes"] = {"PegRail": {"parent": "Box"}, "LoopTag": {"parent": "Box"}}
+    return scene

@@ -11,13 +11,14 @@ then looks again: the run succeeds only if the learned rules hold in the new clo
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from core.errors import QueryError, RuleFileError, TaskGroundingError
+from core.errors import DemonstrationError, QueryError, RuleFileError, TaskGroundingError
 from learn import Demonstration, LearnedTask, learn_task, load, recall, remember
 from learn.grounding import Grounding, ground, rules_hold
 from learn.observe import track
@@ -25,6 +26,7 @@ from learn.scene import describe
 from perception import PerceptionParams, Recognisers, clouds_from_views, preprocess, segment
 from sim import SimWorld, load_scene
 from sim.depth import depth_views, workspace_bounds
+from tmi.actions.hang_on import SEEN_AT, SEEN_FEATURE
 
 LEARNED_VARIABLE = "KNOWPLAN_LEARNED_DIR"
 NON_SUPPORTS = {"Basket"}           # containers: things are dropped into them, not stood on them
@@ -125,8 +127,11 @@ def do_task(engine, task: LearnedTask, *, params: PerceptionParams = PerceptionP
     recognisers = recognisers_for(task) if task.rules else Recognisers.all()
     before = cloud_of_world(engine.world, seed=engine.seed)
     objects = segment(preprocess(before, params), params)
-    grounding = ground(task, describe(objects, recognisers, params), params=params)
-    ids = identify(engine, {o.id: o.center for o in objects if o.id in grounding.roles.values()})
+    scene = describe(objects, recognisers, params)
+    grounding = ground(task, scene, params=params)
+    seen = detections_of(engine, {o.id: o.center for o in objects if o.id in grounding.roles.values()})
+    ids = {name: detection.id for name, detection in seen.items()}
+    tell_features(engine.kb, scene, seen)
     goal = grounding.goal(ids)
     engine.post_goal(goal)
     execution = engine.run()
@@ -140,14 +145,47 @@ def do_task(engine, task: LearnedTask, *, params: PerceptionParams = PerceptionP
 
 
 def _check(task, grounding: Grounding, before, after, recognisers, params) -> dict[str, bool]:
-    tracked = track(before, after, params, what=f"{task.name}: the check")
+    try:
+        tracked = track(before, after, params, what=f"{task.name}: the check")
+    except DemonstrationError:
+        # an object left the table (a failed run took it home): no rule can hold between them
+        return {" ".join(rule.as_row()): False for rule in task.rules}
     scene = describe(tracked.after, recognisers, params)
     return {" ".join(rule.as_row()): rules_hold([rule], scene, grounding.roles, params) for rule in task.rules}
 
 
+def tell_features(kb, scene, seen: dict) -> None:
+    """Tell the KB what perception saw of the grounded objects, for the TMI handler that poses
+    the goal from their features (``tmi/actions/hang_on.py``): ``seen_at(Individual, X, Y, Z,
+    Yaw)``, the detection's pose, and ``seen_feature(Individual, Kind, X, Y, Z, Top, Yaw,
+    Extent)``, each feature's centre, top height, the yaw of its axis (a hole: its ``normal``;
+    else its box's first axis) and its extent along it, in the world. What was told of them
+    before goes."""
+    kb.declare_told(SEEN_FEATURE, 8)
+    kb.declare_told(SEEN_AT, 5)
+    for name, detection in seen.items():
+        kb.retract(SEEN_FEATURE, detection.id, "K", "X", "Y", "Z", "T", "W", "E")
+        kb.retract(SEEN_AT, detection.id, "X", "Y", "Z", "W")
+        kb.tell(SEEN_AT, detection.id, *(round(float(v), 5) for v in detection.pose.position),
+                round(float(detection.pose.yaw), 5))
+        for feature in scene.features_of(name):
+            box = feature.bbox
+            normal = feature.attributes.get("normal")
+            axis = int(np.argmax(np.abs(box.rotation.T @ np.asarray(normal, float)))) if normal is not None else 0
+            direction = box.rotation[:, axis]
+            kb.tell(SEEN_FEATURE, detection.id, feature.type, *(round(float(v), 5) for v in box.center),
+                    round(float(box.corners()[:, 2].max()), 5), round(math.atan2(direction[1], direction[0]), 5),
+                    round(float(box.extents[axis]), 5))
+
+
 def identify(engine, centres: dict[str, np.ndarray], *, max_distance_m: float = 0.06) -> dict[str, str]:
-    """KB ids of the cloud's objects: the robot's object detector (``sim.perception``) names what
-    it sees, each cloud object takes the detection nearest its centre."""
+    """KB ids of the cloud's objects (``detections_of``)."""
+    return {name: d.id for name, d in detections_of(engine, centres, max_distance_m=max_distance_m).items()}
+
+
+def detections_of(engine, centres: dict[str, np.ndarray], *, max_distance_m: float = 0.06) -> dict:
+    """The detections of the cloud's objects: the robot's object detector (``sim.perception``)
+    names what it sees, each cloud object takes the detection nearest its centre."""
     ids = {}
     for name, centre in centres.items():
         detections = engine.perception.perceive(tuple(centre))
@@ -157,7 +195,7 @@ def identify(engine, centres: dict[str, np.ndarray], *, max_distance_m: float = 
             raise TaskGroundingError(f"the object seen at {np.round(centre, 3).tolist()} is not one the "
                                      f"detector names (nearest detection "
                                      f"{'none' if best is None else best.id})")
-        ids[name] = best.id
+        ids[name] = best
     return ids
 
 

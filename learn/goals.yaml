@@ -8,3 +8,5 @@ goals:
   - rules: [[object_1, base, touching, object_0, surface]]
     goal: "(on_item {object_1} {object_0})"
     fits: [object_1, base, object_0, surface]
+  - rules: [[object_0, peg, inside, object_1, hole]]
+    goal: "(hung_on {object_1} {object_0})"

@@ -78,14 +78,17 @@ def base(obj: Entity, params: PerceptionParams) -> list[Entity]:
 def hole(obj: Entity, params: PerceptionParams) -> list[Entity]:
     """Apertures seen along each principal axis of the object; one per place (the larger kept)."""
     rotation = principal_rotation(obj.points)
-    found: list[tuple[float, BBox, np.ndarray]] = []
+    found: list[tuple[float, BBox, np.ndarray, int]] = []
     for axis in range(3):
-        found.extend(_holes_along(obj.points, rotation, axis, params))
-    kept: list[tuple[float, BBox, np.ndarray]] = []
-    for area, box, rim in sorted(found, key=lambda f: -f[0]):
-        if all(np.linalg.norm(box.center - other.center) > max(min(other.extents), 0.02) for _, other, _ in kept):
-            kept.append((area, box, rim))
-    return [_feature("hole", obj, n, box, rim, area_m2=round(area, 5)) for n, (area, box, rim) in enumerate(kept)]
+        found.extend((*hole, axis) for hole in _holes_along(obj.points, rotation, axis, params))
+    kept: list[tuple[float, BBox, np.ndarray, int]] = []
+    for area, box, rim, axis in sorted(found, key=lambda f: -f[0]):
+        if all(np.linalg.norm(box.center - other[1].center) > max(min(other[1].extents), 0.02) for other in kept):
+            kept.append((area, box, rim, axis))
+    # ``normal``: the axis the aperture was seen through (what passes through it goes along it)
+    return [_feature("hole", obj, n, box, rim, area_m2=round(area, 5),
+                     normal=[round(float(v), 4) for v in rotation[:, axis]])
+            for n, (area, box, rim, axis) in enumerate(kept)]
 
 
 def _holes_along(points: np.ndarray, rotation: np.ndarray, axis: int, params: PerceptionParams):

@@ -32,6 +32,7 @@ Mapping (KB -> PDDL):
 - an occlusion whose occluder O is located on another furniture than the item is stale
   (O was carried away): O is no longer in the way
 - told ``emptied(I)`` (the ShakeOut skill saw I empty) -> ``(emptied I)``
+- told ``hung_on(I, B)`` (HangOn saw I hang on B), I not held -> ``(hung_on I B)``
 - furniture of the ontology class ``Dock`` -> ``(dock_at D)``; told ``docked(R, D)`` -> ``(docked R D)``
 - ``empty_slot(F, L, S)`` -> ``(has_space F)``; a Basket B beside F with free room (``free_capacity``,
   greedy non-overlapping empty slots) beyond what the goal still delivers into it ->
@@ -57,6 +58,7 @@ MOVED_FOR = "moved_for"  # told by the TaskManager: moved_for(X, I), X was moved
 NO_RELEASE = "no_release"  # told by the TaskManager: no_release(T, F), releasing from base target T onto F failed
 BASE_BLOCKED = "base_blocked"  # told by the TaskManager: base_blocked(R, T), the base cannot reach target T
 EMPTIED = "emptied"  # told by the TMI's ShakeOut: emptied(I), I was seen empty -> (emptied I)
+HUNG_ON = "hung_on"  # told by the TMI's HangOn: hung_on(I, B), I was seen hanging on B -> (hung_on I B)
 DOCKED = "docked"  # told by the Dock action: docked(R, D), the charging contacts of D touch R's
 DOCK_CLASS = "Dock"  # the ontology class of charging stations (ontology/knowplan.ttl)
 #: told by the TaskManager: unmovable(X, R), robot R tried to move X (an item in the way of or
@@ -121,6 +123,9 @@ def symbolic_state(kb: Any, robot: str = "robot_1", *, mobile: bool = True,
     for answer in told_answers(kb, EMPTIED, "X"):   # told by the ShakeOut skill after looking
         if answer["X"] in items:
             state.add(EMPTIED, answer["X"])
+    for answer in told_answers(kb, HUNG_ON, "I", "B"):   # told by HangOn after it saw the item hang
+        if answer["I"] in items and answer["B"] in items and not state.holds("holding", answer["I"]):
+            state.add(HUNG_ON, answer["I"], answer["B"])
     _dock_facts(kb, state, robot)
     return state
 

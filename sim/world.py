@@ -165,12 +165,21 @@ class SimWorld:
 
     def _build_item(self, item: Item) -> int:
         pose = self.scene.item_world_pose(item)
-        return self.create_object(item.shape, item.size, item.mass, item.colour, pose)
+        return self.create_object(item.shape, item.size, item.mass, item.colour, pose, boxes=item.boxes)
 
-    def create_object(self, shape: str, size, mass: float, colour, pose: Pose) -> int:
-        """A box or upright cylinder body with the given full extents and mass."""
+    def create_object(self, shape: str, size, mass: float, colour, pose: Pose, *, boxes=None) -> int:
+        """A box or upright cylinder body with the given full extents and mass (a ``compound``:
+        its ``boxes``, (centre, size) each in the body's frame)."""
         sx, sy, sz = size
-        if shape == "box":
+        if shape == "compound":
+            half = [[float(v) / 2 for v in extent] for _, extent in boxes]
+            centres = [[float(v) for v in centre] for centre, _ in boxes]
+            collision = p.createCollisionShapeArray([p.GEOM_BOX] * len(boxes), halfExtents=half,
+                                                    collisionFramePositions=centres, physicsClientId=self.client)
+            visual = p.createVisualShapeArray([p.GEOM_BOX] * len(boxes), halfExtents=half,
+                                              visualFramePositions=centres, rgbaColors=[list(colour)] * len(boxes),
+                                              physicsClientId=self.client)
+        elif shape == "box":
             collision = p.createCollisionShape(p.GEOM_BOX, halfExtents=[sx / 2, sy / 2, sz / 2], physicsClientId=self.client)
             visual = p.createVisualShape(p.GEOM_BOX, halfExtents=[sx / 2, sy / 2, sz / 2], rgbaColor=colour,
                                          physicsClientId=self.client)

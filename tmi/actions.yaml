@@ -16,7 +16,7 @@
 #              arm_plan, gripper_close, gripper_open, check_grasp, check_release
 #   goal       the pose the step moves to (computed by tmi.poses / tmi.grasps):
 #              ready, pregrasp, grasp, lift, postgrasp, prerelease, release, retreat,
-#              base_goal, viewpoint
+#              base_goal, viewpoint, thread (HangOn: along the peg)
 #              (every arm_plan step of a try is planned before anything moves;
 #              execution follows once all of the try's motions are found)
 #   held       true when the hand carries the item (the collision checker includes it)
@@ -101,3 +101,20 @@ PlaceOn:
   <<: *release
   handler: tmi.actions.place_on:PlaceOn
   params: [robot, item, onto, place]
+
+# Hang the held item by its aperture on a peg of another item (learned tasks, learn/): in
+# front of the peg's tip with the aperture centred on it, along the peg in a straight
+# line, down until the aperture's top is just above the peg, open, back out along the peg
+# (tmi/actions/hang_on.py).
+HangOn:
+  handler: tmi.actions.hang_on:HangOn
+  params: [robot, item, onto, place]
+  yaw_variation: true
+  steps:
+    - {name: reach_prehang, primitive: arm_plan, goal: prerelease, held: true}
+    - {name: thread, primitive: arm_plan, goal: thread, held: true, near: true}
+    - {name: approach_release, primitive: arm_plan, goal: release, held: true, near: true}
+    - {name: open_gripper, primitive: gripper_open}
+    - {name: retreat, primitive: arm_plan, goal: retreat, near: true}
+    - {name: return_ready, primitive: arm_plan, goal: ready}
+    - {name: check_release, primitive: check_release}

@@ -38,7 +38,8 @@ PRIMITIVES = frozenset(
 )
 #: the goal poses tmi.poses / tmi.grasps know how to compute
 GOALS = frozenset(
-    {"ready", "pregrasp", "grasp", "lift", "postgrasp", "prerelease", "release", "retreat", "base_goal", "viewpoint"}
+    {"ready", "pregrasp", "grasp", "lift", "postgrasp", "prerelease", "release", "retreat", "base_goal", "viewpoint",
+     "thread"}   # thread: along a peg with the aperture around it (tmi/actions/hang_on.py)
 )
 _HANDLER = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
 _ACTION_FIELDS = frozenset({"params", "steps", "yaw_variation", "handler"})

@@ -144,12 +144,15 @@ class Placement(Strict):
 
 
 class Item(Strict):
-    """A graspable object: a box or an upright cylinder (size = diameter, diameter, height)."""
+    """A graspable object: a box or an upright cylinder (size = diameter, diameter, height), or a
+    ``compound`` of ``boxes`` ([centre, size] each, in the item's frame, whose origin is the
+    centre of their bounding cuboid ``size``: a peg rail, a tag with a loop to hang it by)."""
 
     id: str
     cls: str
-    shape: Literal["box", "cylinder"]
+    shape: Literal["box", "cylinder", "compound"]
     size: Size3
+    boxes: list[tuple[Vec3, Size3]] | None = None
     mass: Number = Field(gt=0)
     colour: Colour = [0.8, 0.2, 0.2, 1.0]
     placement: Placement | None = None
@@ -167,6 +170,10 @@ class Item(Strict):
             raise ValueError("expected exactly one of 'placement' (on a furniture level) or 'pose' (free)")
         if self.shape == "cylinder" and abs(self.size[0] - self.size[1]) > TOLERANCE:
             raise ValueError(f"size: a cylinder needs [diameter, diameter, height], got {self.size}")
+        if (self.shape == "compound") != (self.boxes is not None):
+            raise ValueError("boxes: expected for shape 'compound' (and only for it)")
+        if self.boxes is not None:
+            _check_compound(self.boxes, self.size)
         if "believed_at" not in self.model_fields_set and self.placement is not None:
             self.believed_at = self.placement.on
         return self
@@ -179,6 +186,20 @@ class Item(Strict):
         z = host.levels[placement.level] + self.size[2] / 2
         local = Pose.from_xyz_yaw(placement.offset[0], placement.offset[1], z, placement.yaw)
         return host.world_from_furniture().compose(local)
+
+
+def _check_compound(boxes, size) -> None:
+    """A compound's boxes must fill its bounding cuboid ``size``, centred on the item's origin."""
+    if not boxes:
+        raise ValueError("boxes: expected at least one [centre, size] box")
+    low = [min(c[i] - s[i] / 2 for c, s in boxes) for i in range(3)]
+    high = [max(c[i] + s[i] / 2 for c, s in boxes) for i in range(3)]
+    extent = [h - lo for h, lo in zip(high, low)]
+    if any(abs(e - s) > TOLERANCE for e, s in zip(extent, size)) or \
+            any(abs(h + lo) > TOLERANCE for h, lo in zip(high, low)):
+        raise ValueError(f"boxes: their bounding cuboid is {[round(e, 4) for e in extent]} centred at "
+                         f"{[round((h + lo) / 2, 4) for h, lo in zip(high, low)]}; expected size {[round(float(v), 4) for v in size]} "
+                         f"centred at the origin")
 
 
 class RobotSpec(Strict):

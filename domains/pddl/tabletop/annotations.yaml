@@ -11,3 +11,5 @@ ShakeOut:
   say: "I am shaking the contents out of {c} over {p}"
 PlaceOn:
   say: "I am putting {i} on top of {b}"
+HangOn:
+  say: "I am hanging {i} on {b}"

@@ -22,7 +22,9 @@
     ; ?i's contents are out: shaken out and seen out (the learned ShakeOut skill, seed 001)
     (emptied ?i - item)
     ; learned tasks (learn/, seed 003): ?i stands on top of the item ?b
-    (on_item ?i - item ?b - item))
+    (on_item ?i - item ?b - item)
+    ; learned tasks (learn/, seed 003): ?i hangs by an aperture on a peg of the item ?b
+    (hung_on ?i - item ?b - item))
 
   ; Look for an item (nothing that may hide it left in its way); afterwards its pose is
   ; known: it is located there, which achieves no goal (see fulfillment).
@@ -64,4 +66,11 @@
     :parameters (?r - robot ?i - item ?b - item ?p - place)
     :precondition (and (robot_at ?r ?p) (holding ?i) (located ?b ?p))
     :effect (and (on_item ?i ?b) (hand_empty ?r) (not (holding ?i))))
+
+  ; Hang the held item by its aperture on a peg of an item seen on ?p (a learned hanging
+  ; task's goal); the pose comes from the learned relations and the pegs perception saw.
+  (:action HangOn
+    :parameters (?r - robot ?i - item ?b - item ?p - place)
+    :precondition (and (robot_at ?r ?p) (holding ?i) (located ?b ?p))
+    :effect (and (hung_on ?i ?b) (hand_empty ?r) (not (holding ?i))))
 )
