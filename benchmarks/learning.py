@@ -6,8 +6,10 @@ random objects and poses) are merged one by one; the rules after each demonstrat
 Figure 8 curve, once with every recogniser on (the paper's Discussion) and once with the
 paper's recognisers for the task (sections 4.1 and 4.2). Then the stacking task learned
 from all N is done in ``--scenes`` new seeded tables with a can and a box of sizes the
-demonstrations never used (the "test" split), each checked by looking again. Hanging is
-learned, not executed (the report says so: ``hang_success`` is null).
+demonstrations never used (the "test" split), and the hanging task (Table 3's rules, learned
+with the paper's recognisers) in ``--scenes`` new seeded tables with a peg rail and a tag with
+a loop (``evaluation.demos.hang_scene``: an item the teacher never hung), each checked by
+looking again (``hang_success``).
 
     .venv/bin/python benchmarks/learning.py [--demos 6] [--scenes 20] [--json] [--plot FILE]
 """
@@ -24,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import numpy as np  # noqa: E402
 
-from evaluation.demos import hanging_demo, stack_scene, stacking_demo  # noqa: E402
+from evaluation.demos import hang_scene, hanging_demo, stack_scene, stacking_demo  # noqa: E402
 from learn import Demonstration, learn_task, merge, observe  # noqa: E402
 from learn.observe import track  # noqa: E402
 from perception import (PerceptionParams, Recognisers, cloud_from_view, preprocess, recognise_features,  # noqa: E402
@@ -83,12 +85,21 @@ def learn_curve(task: str, demos: int, params: PerceptionParams) -> dict:
 
 
 def run_stacking(task, scenes: int) -> dict:
+    return run_task(task, [stack_scene(seed, split="test") for seed in range(scenes)])
+
+
+def run_hanging(task, scenes: int) -> dict:
+    return run_task(task, [hang_scene(seed) for seed in range(scenes)])
+
+
+def run_task(task, scenes: list) -> dict:
+    """Do ``task`` in each new scene (seed = its index); success, seconds and one line per run."""
     from knowplan import Engine
     from knowplan.learning import do_task
     from sim.scene.model import scene_from_dict
     outcomes, grounding_s, execution_s, messages = [], [], [], []
-    for seed in range(scenes):
-        with Engine(scene_from_dict(stack_scene(seed, split="test")), seed=seed) as engine:
+    for seed, scene in enumerate(scenes):
+        with Engine(scene_from_dict(scene), seed=seed) as engine:
             start = time.perf_counter()
             report = do_task(engine, task)
             total = time.perf_counter() - start
@@ -97,7 +108,7 @@ def run_stacking(task, scenes: int) -> dict:
         grounding_s.append(total - execution_s[-1])
         messages.append(f"scene {seed}: {'ok' if report.success else 'FAILED'} {report.goal} "
                         f"{report.execution.status} {report.message}")
-    return {"success": float(np.mean(outcomes)) if outcomes else None, "scenes": scenes,
+    return {"success": float(np.mean(outcomes)) if outcomes else None, "scenes": len(scenes),
             "grounding_and_checks_s": float(np.mean(grounding_s)) if grounding_s else None,
             "planning_execution_s": float(np.mean(execution_s)) if execution_s else None, "runs": messages}
 
@@ -105,7 +116,7 @@ def run_stacking(task, scenes: int) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--demos", type=int, default=6)
-    parser.add_argument("--scenes", type=int, default=20, help="new scenes to do stacking in (0: learning only)")
+    parser.add_argument("--scenes", type=int, default=20, help="new scenes to do each task in (0: learning only)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", default=None, help="save the Figure 8 curves to this PNG")
     args = parser.parse_args(argv)
@@ -122,7 +133,12 @@ def main(argv=None) -> int:
                              "planning_execution_s": None, "runs": []})
     results["stack"]["rules_match_paper"] = {tuple(r) for r in results["stack"]["paper"]["rules"]} == STACK_RULES
     results["hang"]["rules_match_table_3"] = {tuple(r) for r in results["hang"]["paper"]["rules"]} == TABLE_3
-    results["hang_success"] = None        # hanging is learned, not executed (see the report)
+    hang = LearnedTask("hang", [Rule(*r) for r in results["hang"]["paper"]["rules"]])
+    print(f"doing hang in {args.scenes} new scenes", file=sys.stderr)
+    results["hang"].update(run_hanging(hang, args.scenes) if args.scenes > 0 and hang.rules else
+                           {"success": None, "scenes": 0, "grounding_and_checks_s": None,
+                            "planning_execution_s": None, "runs": []})
+    results["hang_success"] = results["hang"]["success"]
     if args.json:
         print(json.dumps(results, indent=1, default=float))
     else:
@@ -134,14 +150,16 @@ def main(argv=None) -> int:
                       f"{r['converged_at']}: " + "; ".join(" ".join(rule) for rule in r["rules"]))
             print(f"{task}: one view pre-processing + recognition {results[task]['one_view_s']:.3f} s; stages (s) " +
                   ", ".join(f"{k} {v:.2f}" for k, v in results[task]["all"]["stage_s"].items()))
-        s = results["stack"]
-        if s["scenes"]:
-            print(f"stack in new scenes: success {s['success']:.2f} over {s['scenes']} scenes; grounding + checks "
-                  f"{s['grounding_and_checks_s']:.1f} s, planning + execution {s['planning_execution_s']:.1f} s per scene")
-        for line in s["runs"]:
-            print("  " + line)
-        print(f"stack rules = the paper's: {s['rules_match_paper']}; hang rules = Table 3: "
-              f"{results['hang']['rules_match_table_3']}; hang execution: not built")
+        for task in ("stack", "hang"):
+            s = results[task]
+            if s["scenes"]:
+                print(f"{task} in new scenes: success {s['success']:.2f} over {s['scenes']} scenes; grounding + "
+                      f"checks {s['grounding_and_checks_s']:.1f} s, planning + execution "
+                      f"{s['planning_execution_s']:.1f} s per scene")
+            for line in s["runs"]:
+                print("  " + line)
+        print(f"stack rules = the paper's: {results['stack']['rules_match_paper']}; hang rules = Table 3: "
+              f"{results['hang']['rules_match_table_3']}")
     if args.plot:
         import matplotlib
         matplotlib.use("Agg")

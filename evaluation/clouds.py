@@ -91,11 +91,15 @@ def mug(diameter: float = 0.08, height: float = 0.09, wall: float = 0.008, handl
 
 
 def peg_rail(width: float = 0.36, height: float = 0.3, pegs: int = 3, peg_length: float = 0.08,
-             peg_z: float = 0.26) -> list[Box]:
-    """A board standing on a foot, with horizontal pegs sticking out along +x near its top."""
+             peg_z: float = 0.26, bottom: float | None = None) -> list[Box]:
+    """A board standing on a foot, with horizontal pegs sticking out along +x near its top;
+    ``bottom``: no foot, the board spans ``bottom``..``height`` (a strip mounted on a wall)."""
     board_t, foot_h, peg_w = 0.02, 0.015, 0.012
-    boxes: list[Box] = [((0.0, 0.0, foot_h / 2), (0.16, width, foot_h)),
-                        ((0.0, 0.0, foot_h + (height - foot_h) / 2), (board_t, width, height - foot_h))]
+    if bottom is None:
+        boxes: list[Box] = [((0.0, 0.0, foot_h / 2), (0.16, width, foot_h)),
+                            ((0.0, 0.0, foot_h + (height - foot_h) / 2), (board_t, width, height - foot_h))]
+    else:
+        boxes = [((0.0, 0.0, (bottom + height) / 2), (board_t, width, height - bottom))]
     for n in range(pegs):
         y = (n - (pegs - 1) / 2) * width / pegs
         boxes.append(((board_t / 2 + peg_length / 2, y, peg_z), (peg_length, peg_w, peg_w)))

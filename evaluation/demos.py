@@ -140,13 +140,20 @@ def _hang_item(kind: str, rng) -> tuple[list, list[tuple[float, float]]]:
     return C.mug(diameter=d, height=h, handle=handle), [(d / 2 + (handle - 0.01) / 2, h - 0.02 - 0.005)]
 
 
-def hanging_demo(seed: int, *, kinds=("ring", "hanger", "mug")) -> Views:
-    """One demonstration: an item lying on the table is hung by an aperture on a peg of a rail."""
+def hanging_demo(seed: int, *, kinds=("ring", "hanger", "mug"), mounts=("table", "wall")) -> Views:
+    """One demonstration: an item lying on the table is hung by an aperture on a peg of a rail.
+
+    The rail stands on the table (``table``) or is a short strip mounted on a wall above it
+    (``wall``: no foot, its bottom a little under the pegs), in turn by seed: on a strip the item
+    hangs lower than the rail's bottom, so "the item's base above the rail's base", true of every
+    standing rail, is shown not to be part of hanging."""
     rng = np.random.default_rng(seed)
     kind = str(kinds[seed % len(kinds)])
     boxes, hang_points = _hang_item(kind, rng)
     pegs = int(rng.integers(2, 4))
-    rail = C.peg_rail(width=0.3, height=0.3, pegs=pegs, peg_length=PEG_LENGTH_M, peg_z=PEG_Z_M)
+    bottom = PEG_Z_M - 0.04 if mounts[seed % len(mounts)] == "wall" else None
+    rail = C.peg_rail(width=0.3, height=PEG_Z_M + 0.04 if bottom is not None else 0.3, pegs=pegs,
+                      peg_length=PEG_LENGTH_M, peg_z=PEG_Z_M, bottom=bottom)
     world = SimWorld(scene_from_dict(table_scene()), seed=seed)
     try:
         rail_yaw = math.pi + float(rng.uniform(-0.35, 0.35))

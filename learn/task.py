@@ -98,13 +98,29 @@ def _heights(scene: SceneGraph, roles: dict[str, str], margin_m: float = 0.01):
                     yield role, high, low
 
 
+def _ends(rule: Rule) -> frozenset:
+    return frozenset({(rule.subject_role, rule.subject_feature), (rule.object_role, rule.object_feature)})
+
+
+def _rests_on(rule: Rule, rules) -> bool:
+    """``touching`` follows from one feature ``inside`` the other and one ``below`` / ``above`` it:
+    in a settled after scene a thing around another with its centre lower rests on it (a hole
+    around a peg, below it, hangs on it), so the contact says nothing the two do not."""
+    if rule.relation != "touching":
+        return False
+    ends = _ends(rule)
+    related = {other.relation for other in rules if other != rule and _ends(other) == ends}
+    return "inside" in related and bool(related & set(VERTICAL))
+
+
 def reduce(rules: list[Rule], heights: set) -> list[Rule]:
     """Drop the rules that others imply through an object's own feature heights (a minimal set).
 
     ``X above r.B`` follows from ``X above r.S`` when S stands above B in r, from ``X touching
     r.S`` likewise, and from ``X' above r.B`` when X stands above X' in its own object
-    (and the same downwards for ``below``)."""
-    kept = set(rules)
+    (and the same downwards for ``below``); ``X touching Y`` from ``inside`` and a vertical
+    relation between the same two features (``_rests_on``)."""
+    kept = {rule for rule in rules if not _rests_on(rule, rules)}
     for rule in sorted(rules):
         upward = VERTICAL.get(rule.relation)
         if upward is None:

@@ -68,9 +68,12 @@ def base(obj: Entity, params: PerceptionParams) -> list[Entity]:
     points = obj.points
     bottom = points[:, 2].min()
     lowest = points[points[:, 2] <= bottom + params.base_band_m]
-    centre = obj.bbox.center.copy()
+    # the lowest points' own footprint (along the object's axes), not the object's: a strip
+    # on a wall stands on its bottom edge, not under the pegs sticking out above it
+    box = BBox.fit(lowest, obj.bbox.rotation)
+    centre = box.center.copy()
     centre[2] = bottom
-    extents = np.array([obj.bbox.extents[0], obj.bbox.extents[1], 0.0])
+    extents = np.array([box.extents[0], box.extents[1], 0.0])
     return [_feature("base", obj, 0, BBox(centre, obj.bbox.rotation, extents), lowest,
                      area_m2=round(float(extents[0] * extents[1]), 5))]
 

@@ -34,7 +34,7 @@ class _Context:
     wanted: str | None  # the current goal's item
 
     def __getattr__(self, name: str) -> str | None:  # ctx.item, ctx.place, ctx.robot, ...
-        if name in ("robot", "item", "place", "target", "beneficiary"):
+        if name in ("robot", "item", "place", "target", "beneficiary", "onto"):
             return self.role.value(self.action, name)
         raise AttributeError(name)
 
@@ -118,6 +118,11 @@ class Reactor:
     def _forget_pose(self, ctx: _Context) -> None:
         if not self._holds(ctx.item):
             self.kb.forget_pose(ctx.item)
+
+    def _forget_onto(self, ctx: _Context) -> None:
+        """The item put on another was not seen where it was let go: where the other one is
+        is in doubt too (it may have been moved, or seen wrong); look at both again."""
+        self.kb.forget_pose(ctx.onto)
 
     def _forget_base_near(self, ctx: _Context) -> None:
         for answer in self.kb.ask(BASE_NEAR, ctx.robot, "I"):

@@ -33,7 +33,7 @@ FILE_NAME = "recovery.yaml"
 MOVE = "move"  # the kind of the base motion: detours apply to it; no move = fixed-base arm
 FIND = "find"  # the kind of looking for an item: it moves nothing
 SUCCESS, DEFAULT = "success", "default"  # reaction keys besides the causes
-ROLES = ("robot", "item", "place", "target", "beneficiary")
+ROLES = ("robot", "item", "place", "target", "beneficiary", "onto")  # onto: the item PlaceOn / HangOn put it on
 STEPS: dict[str, tuple[str, ...]] = {  # step -> the roles it reads (see recovery.yaml)
     "not_found": ("item", "place"),
     "occludes": ("item",),
@@ -48,6 +48,7 @@ STEPS: dict[str, tuple[str, ...]] = {  # step -> the roles it reads (see recover
     "base_near": ("robot", "target"),
     "released": ("item",),
     "uncovered": ("item", "beneficiary", "place"),
+    "forget_onto": ("onto",),
 }
 _KIND = re.compile(r"[a-z][a-z0-9_]*\Z")
 

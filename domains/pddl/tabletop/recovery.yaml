@@ -5,6 +5,9 @@ actions:
   ReleaseObject: {kind: release, params: {robot: r, item: i, place: p}}
   # place is the table the object came from (where the beneficiary was not found)
   ReleaseAside:  {kind: relocate, params: {robot: r, item: o, place: p, beneficiary: i}}
+  # learned tasks: the item ?i put on (or hung on) the item ?b that stands on ?p
+  PlaceOn:       {kind: place_on, params: {robot: r, item: i, place: p, onto: b}}
+  HangOn:        {kind: place_on, params: {robot: r, item: i, place: p, onto: b}}
 
 reactions:
   find:
@@ -35,6 +38,14 @@ reactions:
     GRASP_LOST: [moved_for_beneficiary, forget_pose, forget_base_near]
     RELEASE_FAILED: {tell: [moved_for_beneficiary, forget_pose], when_held: [moved_for_beneficiary, no_release]}
     default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, no_release]}
+  place_on:
+    success: [released]
+    # not where it was let go (it fell off, or the other item is not where it was believed):
+    # look for both again, then pick it up again
+    RELEASE_FAILED: {tell: [forget_pose, forget_onto], when_held: [forget_onto]}
+    NOT_FOUND: [forget_onto]
+    GRASP_LOST: [forget_pose, forget_base_near]
+    default: {tell: [forget_onto], when_held: [forget_onto]}
 
 lifecycle:  # as ../fulfillment/recovery.yaml
   moved_m: 0.03
@@ -42,6 +53,7 @@ lifecycle:  # as ../fulfillment/recovery.yaml
     pick: [success, GRASP_LOST]
     release: [success, default]
     relocate: [success, default]
+    place_on: [success, default]
   facts:
     occludes:
       args: [occluder, target]
