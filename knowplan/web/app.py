@@ -38,6 +38,7 @@ from knowplan.web.speech import Speech, SpeechError
 from knowplan.web.store import OrderStore
 from knowplan.web.child import WorkerProcess
 from knowplan.web.command_box import add_command_routes
+from knowplan.web.learned import add_learned_routes
 
 STATIC = Path(__file__).parent / "static"
 LOOPBACK_NAMES = ["127.0.0.1", "localhost", "[::1]", "::1"]
@@ -101,6 +102,7 @@ def create_app(config: ServeConfig) -> FastAPI:
     _add_order_routes(app, services)
     _add_view_routes(app, services)
     add_command_routes(app, services)
+    add_learned_routes(app)
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
     return app
 
