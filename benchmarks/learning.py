@@ -26,6 +26,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import numpy as np  # noqa: E402
 
+from core.errors import KnowplanError  # noqa: E402
+
 from evaluation.demos import hang_scene, hanging_demo, stack_scene, stacking_demo  # noqa: E402
 from learn import Demonstration, learn_task, merge, observe  # noqa: E402
 from learn.observe import track  # noqa: E402
@@ -101,7 +103,12 @@ def run_task(task, scenes: list) -> dict:
     for seed, scene in enumerate(scenes):
         with Engine(scene_from_dict(scene), seed=seed) as engine:
             start = time.perf_counter()
-            report = do_task(engine, task)
+            try:
+                report = do_task(engine, task)
+            except KnowplanError as error:       # not grounded: a failed scene, said why
+                outcomes.append(False)
+                messages.append(f"scene {seed}: FAILED {type(error).__name__}: {error}")
+                continue
             total = time.perf_counter() - start
         outcomes.append(report.success)
         execution_s.append(sum(a.timings.get(k, 0.0) for a in report.execution.actions for k in a.timings))

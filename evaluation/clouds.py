@@ -91,10 +91,10 @@ def mug(diameter: float = 0.08, height: float = 0.09, wall: float = 0.008, handl
 
 
 def peg_rail(width: float = 0.36, height: float = 0.3, pegs: int = 3, peg_length: float = 0.08,
-             peg_z: float = 0.26, bottom: float | None = None) -> list[Box]:
+             peg_z: float = 0.26, bottom: float | None = None, peg_w: float = 0.012) -> list[Box]:
     """A board standing on a foot, with horizontal pegs sticking out along +x near its top;
     ``bottom``: no foot, the board spans ``bottom``..``height`` (a strip mounted on a wall)."""
-    board_t, foot_h, peg_w = 0.02, 0.015, 0.012
+    board_t, foot_h = 0.02, 0.015
     if bottom is None:
         boxes: list[Box] = [((0.0, 0.0, foot_h / 2), (0.16, width, foot_h)),
                             ((0.0, 0.0, foot_h + (height - foot_h) / 2), (board_t, width, height - foot_h))]

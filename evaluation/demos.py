@@ -284,5 +284,10 @@ def hang_scene(seed: int) -> dict:
                                                      round(-0.16 + float(rng.uniform(-0.03, 0.03)), 4)],
                          "yaw": round(-math.pi / 2 + float(rng.uniform(-0.2, 0.2)), 4)}}
     scene = with_basket(table_scene([rail, tag], name=f"hang_{seed}"))
+    # a camera facing the rail at the pegs' height: the others look down at the table and see the
+    # board's front only edge-on, so a peg's root is too sparse to join it to the board
+    scene["cameras"]["cam_rail"] = {"eye": [0.05, round(y, 3), round(TABLE_TOP_M + 0.45, 3)],
+                                    "target": [round(x, 3), round(y, 3), round(TABLE_TOP_M + 0.3, 3)],
+                                    "fov": 50, "width": 320, "height": 240}
     scene["classes"] = {"PegRail": {"parent": "Box"}, "LoopTag": {"parent": "Box"}}
     return scene

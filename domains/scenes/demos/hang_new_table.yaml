@@ -36,6 +36,12 @@ cameras:
     fov: 50
     width: 320
     height: 240
+  cam_rail:
+    eye: [0.05, -0.162, 1.17]
+    target: [0.635, -0.162, 1.02]
+    fov: 50
+    width: 320
+    height: 240
 furniture:
 - id: table_1
   cls: Table
