@@ -24,7 +24,7 @@ def test_default_library_decomposes_the_four_actions():
 
 
 def test_unknown_action_lists_the_known_ones():
-    with pytest.raises(DomainError, match="known: Dock, FindObj, MoveBase"):
+    with pytest.raises(DomainError, match="known: Dock, FindObj, HangOn, MoveBase"):
         load_library()["Dance"]
 
 
