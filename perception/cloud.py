@@ -111,23 +111,36 @@ def preprocess(points: np.ndarray, params: PerceptionParams = PerceptionParams()
     return Cloud(points, normals, plane, counts)
 
 
+def ransac_planes(points: np.ndarray, *, distance_m: float, iterations: int, seed: int, max_planes: int,
+                  min_points: int = 3):
+    """Open3D RANSAC planes of ``points`` one after another, each among the points the earlier
+    ones left: yields ((a, b, c, d), indices of its inliers into ``points``). Stops after
+    ``max_planes``, or when fewer than ``min_points`` points or inliers are left. Seeded once,
+    so the sequence is the same for the same points. The support plane of ``preprocess`` and
+    the structure planes of ``perception.image`` are both found by it."""
+    o3d.utility.random.seed(seed)
+    points = np.asarray(points, float)
+    remaining = np.arange(len(points))
+    for _ in range(max_planes):
+        if len(remaining) < max(3, min_points):
+            return
+        model, inliers = to_open3d(points[remaining]).segment_plane(distance_m, 3, iterations)
+        if len(inliers) < min_points:
+            return
+        yield tuple(float(v) for v in model), remaining[np.asarray(inliers, int)]
+        remaining = np.delete(remaining, inliers)
+
+
 def _support_plane(cloud: o3d.geometry.PointCloud, params: PerceptionParams):
     """The largest horizontal RANSAC plane and the mask of the points above it.
 
     A vertical plane found first (a wall, a big box side) is set aside and the search goes on."""
-    o3d.utility.random.seed(params.seed)
     points = np.asarray(cloud.points)
-    remaining = np.arange(len(points))
-    for _ in range(3):
-        if len(remaining) < 3:
-            break
-        model, inliers = to_open3d(points[remaining]).segment_plane(params.plane_distance_m, 3,
-                                                                    params.plane_iterations)
-        a, b, c, d = (float(v) for v in model)
+    for (a, b, c, d), _ in ransac_planes(points, distance_m=params.plane_distance_m,
+                                         iterations=params.plane_iterations, seed=params.seed, max_planes=3):
         if abs(c) >= params.plane_min_up:
             if c < 0:
                 a, b, c, d = -a, -b, -c, -d
             height = points @ np.array([a, b, c]) + d
             return (a, b, c, d), height > params.above_plane_m
-        remaining = np.delete(remaining, inliers)
     return None, np.ones(len(points), bool)

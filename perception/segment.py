@@ -20,12 +20,17 @@ def object_entity(points: np.ndarray, normals: np.ndarray | None, id: str) -> En
                   None if normals is None else np.asarray(normals, float))
 
 
-def clusters(points: np.ndarray, params: PerceptionParams) -> list[np.ndarray]:
-    """Index arrays of the DBSCAN clusters of ``points`` with at least ``min_object_points``."""
+def dbscan(points: np.ndarray, eps_m: float, min_points: int) -> list[np.ndarray]:
+    """Index arrays of Open3D's DBSCAN clusters of ``points`` (noise left out), in label order."""
     if len(points) == 0:
         return []
-    labels = np.asarray(to_open3d(points).cluster_dbscan(params.cluster_eps_m, params.cluster_min_points))
-    found = [np.flatnonzero(labels == label) for label in range(int(labels.max()) + 1)] if len(labels) else []
+    labels = np.asarray(to_open3d(points).cluster_dbscan(eps_m, min_points))
+    return [np.flatnonzero(labels == label) for label in range(int(labels.max()) + 1)] if len(labels) else []
+
+
+def clusters(points: np.ndarray, params: PerceptionParams) -> list[np.ndarray]:
+    """Index arrays of the DBSCAN clusters of ``points`` with at least ``min_object_points``."""
+    found = dbscan(points, params.cluster_eps_m, params.cluster_min_points)
     return [index for index in found if len(index) >= params.min_object_points]
 
 

@@ -7,7 +7,9 @@ distance, so the mask features are measured in metres: ``metres_per_pixel`` (the
 footprint at the object's depth) scales lengths, its square scales the area; the ratios
 (extent, roundness, eccentricity, bounding-box ratio) need no scale. The cloud adds what
 a depth camera gives and a grey image does not: the extents of the PCA cuboid of the
-points, the object's height, and a colour histogram of its pixels.
+points, the object's height, a colour histogram of its pixels, and whether its surface is
+flat faces or curved (from the points' normals: a white carton and a white mug, a green
+tube and a green box look alike otherwise).
 
 Every feature has a name (``FEATURE_NAMES``) and belongs to a group (``FEATURE_GROUPS``):
 feature selection enumerates subsets of groups, so the 3 cuboid extents or the colour
@@ -20,6 +22,7 @@ import math
 
 import cv2
 import numpy as np
+import open3d as o3d
 
 from core.errors import PerceptionError
 
@@ -27,9 +30,13 @@ from core.errors import PerceptionError
 MASK_FEATURES = ("area", "bbox_ratio", "major_axis", "minor_axis", "eccentricity", "equivalent_diameter",
                  "extent", "roundness", "convex_perimeter", "perimeter")
 CLOUD_FEATURES = ("cuboid_0", "cuboid_1", "cuboid_2", "height")
+#: flat faces or a curved side, from the points' normals (``normal_features``)
+NORMAL_FEATURES = ("side_alignment", "oblique_share")
+#: the chromaticity of the mean colour: shading scales the channels alike, so their shares stay
+CHROMA_FEATURES = ("red_share", "green_share", "blue_share")
 HUE_BINS = 12
 COLOUR_FEATURES = tuple(f"hue_{i}" for i in range(HUE_BINS)) + ("grey_share", "saturation", "value")
-FEATURE_NAMES = MASK_FEATURES + CLOUD_FEATURES + COLOUR_FEATURES
+FEATURE_NAMES = MASK_FEATURES + CLOUD_FEATURES + COLOUR_FEATURES + NORMAL_FEATURES + CHROMA_FEATURES
 
 #: groups chosen together by the subset search: each mask feature alone, the cuboid, the colour
 FEATURE_GROUPS: dict[str, tuple[str, ...]] = {
@@ -37,10 +44,17 @@ FEATURE_GROUPS: dict[str, tuple[str, ...]] = {
     "cuboid": ("cuboid_0", "cuboid_1", "cuboid_2"),
     "height": ("height",),
     "colour": COLOUR_FEATURES,
+    "normals": NORMAL_FEATURES,
+    "chroma": CHROMA_FEATURES,
 }
 
 #: saturation below which a pixel counts as grey (its hue means nothing)
 GREY_SATURATION = 0.2
+#: normals from the neighbours within this radius (several pixels at the camera's range: depth noise averages out)
+NORMAL_RADIUS_M = 0.025
+NORMAL_MAX_NN = 40
+#: |normal . z| below this is a side point, between it and FLAT_UP_MIN an oblique one
+SIDE_UP_MAX, FLAT_UP_MIN = 0.3, 0.9
 
 
 def mask_features(mask: np.ndarray, metres_per_pixel: float = 1.0) -> dict[str, float]:
@@ -109,9 +123,37 @@ def cloud_features(points: np.ndarray, support_z: float | None = None) -> dict[s
             "height": max(0.0, height)}
 
 
+def normal_features(points: np.ndarray) -> dict[str, float]:
+    """Whether the points are on flat faces at right angles (a box) or on a curved side (a
+    cylinder), from their normals (Open3D, unoriented: only angles mod 180 degrees used).
+
+    ``side_alignment``: the mean resultant length of 4 x the azimuth of the side points'
+    normals; a box's side faces are 90 degrees apart, so 4 x their azimuths coincide (about
+    1), a standing cylinder's side normals turn through the half it shows (about 0).
+    ``oblique_share``: the share of normals neither vertical nor horizontal; a box resting
+    on a face has nearly none, a cylinder lying on its side many."""
+    points = np.asarray(points, float).reshape(-1, 3)
+    if len(points) < 3:
+        raise PerceptionError(f"object cloud: expected at least 3 points, got {len(points)}")
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points))
+    cloud.estimate_normals(o3d.geometry.KDTreeSearchParamHybrid(radius=NORMAL_RADIUS_M, max_nn=NORMAL_MAX_NN))
+    normals = np.asarray(cloud.normals).reshape(-1, 3)
+    up = np.abs(normals[:, 2])
+    side = normals[up < SIDE_UP_MAX]
+    if len(side):
+        azimuth = np.arctan2(side[:, 1], side[:, 0])
+        alignment = float(np.hypot(np.mean(np.cos(4 * azimuth)), np.mean(np.sin(4 * azimuth))))
+    else:
+        alignment = 1.0     # no side seen: nothing curved either
+    oblique = float(np.mean((up >= SIDE_UP_MAX) & (up < FLAT_UP_MIN))) if len(up) else 0.0
+    return {"side_alignment": alignment, "oblique_share": oblique}
+
+
 def colour_features(rgb: np.ndarray) -> dict[str, float]:
-    """A hue histogram of the coloured pixels (shares of all pixels), the grey share, and
-    the mean saturation and value; ``rgb``: (n, 3) values in 0..255."""
+    """A hue histogram of the coloured pixels (shares of all pixels), the grey share, the
+    mean saturation and value, and the chromaticity of the mean colour (a red and a darker,
+    less saturated red: a pixel's saturation is noisy in the shade, the mean's is not);
+    ``rgb``: (n, 3) values in 0..255."""
     rgb = np.asarray(rgb, np.uint8).reshape(-1, 1, 3)
     if len(rgb) == 0:
         raise PerceptionError("object pixels: expected at least one RGB pixel, got none")
@@ -121,6 +163,9 @@ def colour_features(rgb: np.ndarray) -> dict[str, float]:
     bins = np.minimum((hue[coloured] * HUE_BINS).astype(int), HUE_BINS - 1)
     histogram = np.bincount(bins, minlength=HUE_BINS) / len(hue)
     features = {f"hue_{i}": float(share) for i, share in enumerate(histogram)}
+    mean = rgb.reshape(-1, 3).astype(float).mean(axis=0)
+    red, green, blue = mean / max(float(mean.sum()), 1e-9)
+    features.update(red_share=float(red), green_share=float(green), blue_share=float(blue))
     features.update(grey_share=float(1.0 - coloured.mean()), saturation=float(saturation.mean()),
                     value=float(value.mean()))
     return features
@@ -139,5 +184,5 @@ def segment_features(mask: np.ndarray, points: np.ndarray, rgb: np.ndarray, metr
     """Every feature of ``FEATURE_NAMES`` for one segment: its mask, its world points and
     the RGB values of its pixels."""
     features = {**mask_features(mask, metres_per_pixel), **cloud_features(points, support_z),
-                **colour_features(rgb)}
+                **colour_features(rgb), **normal_features(points)}
     return feature_vector(features)

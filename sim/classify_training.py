@@ -6,7 +6,7 @@ the scene's classes (shape, size and colour as the scene file gives them, colour
 jittered) at random positions and yaws, some lying on their side, sometimes an occluder
 between the camera and an item, a camera at a random distance, height and bearing like
 the robot's head camera, random lighting, and noise on depth and colour. The image goes
-through the same segmentation as at run time (``perception.classify.segment_image``);
+through the same segmentation as at run time (``perception.image.segment_image``);
 a segment is labelled with the class of the item that covers most of its pixels (the
 renderer's segmentation is the ground truth here, and only here).
 
@@ -27,8 +27,8 @@ import pybullet_data
 from core.errors import ClassifierTrainingError
 from core.geometry import quaternion_from_yaw
 from perception.classify.model import DEFAULT_MODEL, ShapeClassifier
-from perception.classify.params import SegmentParams
-from perception.classify.segments import segment_image
+from perception.params import SegmentParams
+from perception.image import segment_image
 from perception.classify.select import confidence_threshold, select_model
 from perception.shape_features import FEATURE_NAMES, segment_features
 from sim.scene import Scene, load_scene
@@ -168,14 +168,15 @@ def _noisy_depth(buffer: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     return out
 
 
-def labelled_samples(renders: int, specs: list[ClassSpec], *, seed: int,
-                     params: SegmentParams = SegmentParams()) -> tuple[np.ndarray, np.ndarray]:
-    """Feature vectors and class indices (into ``specs``) of the segments of ``renders`` images."""
+def labelled_samples(renders: int, specs: list[ClassSpec], *, seed: int, params: SegmentParams = SegmentParams(),
+                     images: list | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Feature vectors and class indices (into ``specs``) of the segments of ``renders`` images;
+    ``images``, when given, gets the image number of each sample appended."""
     index = {spec.cls: i for i, spec in enumerate(specs)}
     vectors, labels = [], []
     rng = np.random.default_rng(seed)
     with Renderer(specs, params) as renderer:
-        for _ in range(renders):
+        for image in range(renders):
             bodies, eye, target = renderer.scene(rng)
             rgb, depth, seg, view, projection = renderer.render(eye, target, rng)
             for segment in segment_image(rgb, depth, view, projection, params=params).segments:
@@ -186,6 +187,8 @@ def labelled_samples(renders: int, specs: list[ClassSpec], *, seed: int,
                 vectors.append(segment_features(segment.mask, segment.points, segment.rgb, segment.metres_per_pixel,
                                                 segment.support_z))
                 labels.append(index[bodies[body]])
+                if images is not None:
+                    images.append(image)
     return np.array(vectors, float).reshape(-1, len(vectors[0]) if vectors else 0), np.array(labels, int)
 
 
@@ -208,16 +211,17 @@ def train_classifier(scene: Scene | str = "grocery", *, renders: int = 400, seed
     predictions (``perception.classify.select.confidence_threshold``)."""
     scene = scene if isinstance(scene, Scene) else load_scene(scene)
     specs = class_specs(scene)
-    vectors, labels = labelled_samples(renders, specs, seed=seed)
+    images: list[int] = []
+    vectors, labels = labelled_samples(renders, specs, seed=seed, images=images)
     check_samples(labels, specs, scene=scene.name, renders=renders)
-    selection = select_model(vectors, labels, max_subsets=max_subsets, seed=seed)
+    selection = select_model(vectors, labels, max_subsets=max_subsets, seed=seed, images=np.array(images))
     columns = [i for i, name in enumerate(FEATURE_NAMES) if name in selection.features]
     if threshold is None:
         threshold = confidence_threshold(vectors[:, columns], labels, selection.kernel, unknown_share=unknown_share,
                                          seed=seed)
     info = {"scene": scene.name, "renders": renders, "seed": seed, "samples": int(len(labels)),
             "cv_accuracy": selection.cv_accuracy, "best_poly_cv": selection.best_poly,
-            "best_rbf_cv": selection.best_rbf, "subsets_tried": len(selection.tried),
+            "best_rbf_cv": selection.best_rbf, "subsets_tried": len(selection.tried), "cv_folds": "3, grouped by image",
             "class_specs": {s.cls: {"shape": s.shape, "size": list(s.size)} for s in specs}}
     model = ShapeClassifier(tuple(s.cls for s in specs), selection.features, selection.kernel,
                             vectors[:, columns], labels, threshold, info)

@@ -95,7 +95,8 @@ class Perception:
             from core.errors import OptionError
             raise OptionError(f"detector: unknown {detector!r}; expected one of {', '.join(DETECTORS)}")
         self.detector = detector
-        self.svm = _svm_detector(world, beliefs, classifier, confidence_threshold) if detector == "svm" else None
+        self.svm = (_svm_detector(world, beliefs, classifier, confidence_threshold, min_visible_fraction)
+                    if detector == "svm" else None)
 
     # ------------------------------------------------------------------ api
     def perceive(self, target_point=None, *, frames: int = 1, only=None) -> list[Detection]:
@@ -195,7 +196,7 @@ class Perception:
         return Pose.from_xyz_yaw(x, y, z, yaw)
 
 
-def _svm_detector(world, beliefs, classifier, threshold):
+def _svm_detector(world, beliefs, classifier, threshold, min_visible):
     """The "svm" detector over the KB ``beliefs`` (a model path or None: loaded from file)."""
     from perception.classify.model import ShapeClassifier, load_classifier
     from sim.svm_detector import SvmDetector
@@ -204,4 +205,4 @@ def _svm_detector(world, beliefs, classifier, threshold):
         from core.errors import OptionError
         raise OptionError("detector 'svm': expected the KB as beliefs= (instances come from its a-priori knowledge)")
     model = classifier if isinstance(classifier, ShapeClassifier) else load_classifier(classifier)
-    return SvmDetector(world, model, beliefs, threshold=threshold)
+    return SvmDetector(world, model, beliefs, threshold=threshold, min_visible=min_visible)

@@ -1,7 +1,7 @@
 """The ``detector="svm"`` path of ``sim.Perception``: what the camera sees, classified.
 
 The simulator's segmentation ids are not used to find or name objects. The RGB-D image is
-segmented (``perception.classify.segment_image``: structure planes out, depth-connected
+segmented (``perception.image.segment_image``, the point-cloud pipeline: structure planes out, DBSCAN
 regions), each segment's shape features go to the shape classifier, and the class comes
 from it; a prediction below the confidence threshold is reported as class ``unknown``
 (id ``unknown_<n>``), never guessed. Which *instance* of the class a segment is comes from
@@ -11,6 +11,15 @@ first the instances believed near where the segment is, then the ones whose pose
 known yet and that are believed on the furniture the segment is on. A segment no instance
 fits is reported unknown: the KB believes no object of that class there.
 
+A segment that shows less than ``min_visible`` (the oracle's ``min_visible_fraction``) of
+the pixels its fitted cuboid would cover in this image (its class's size at the fitted
+pose, projected; what is out of the image or behind the robot's own links counts as seen,
+as for the oracle) is an object mostly hidden behind another: it is not reported, as the
+oracle does not report it. Its pose cannot be fitted from the sliver that shows (a box
+behind a box of its class showed only its top strip, was fitted 6 cm too deep, and every
+grasp of it was out of reach), and naming it would take an instance the KB believes
+elsewhere. Not seen, it is the search's business: the planner moves what is in front of it.
+
 The robot's self filter is the one thing taken from the renderer's mask: the pixels of
 its own links and of what it holds (a real robot knows them from its model and joint
 state, not from a detector).
@@ -18,12 +27,13 @@ state, not from a detector).
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 import pybullet as p
 
 from perception.classify.model import UNKNOWN, ShapeClassifier
-from perception.classify.params import SegmentParams
-from perception.classify.segments import segment_image
+from perception.params import SegmentParams
+from perception.image import segment_image
 from perception.shape_features import segment_features
 from sim.cuboid_fit import cut_ends, fit_item
 
@@ -37,9 +47,10 @@ class SvmDetector:
     """Classifies the segments of the robot's camera image and names them from the KB."""
 
     def __init__(self, world, classifier: ShapeClassifier, beliefs, *, threshold: float | None = None,
-                 params: SegmentParams = SegmentParams()):
+                 min_visible: float = 0.0, params: SegmentParams = SegmentParams()):
         self.world, self.classifier, self.beliefs = world, classifier, beliefs
         self.threshold = classifier.threshold if threshold is None else float(threshold)
+        self.min_visible = float(min_visible)
         self.params = params
         classifier.check_classes({item.cls for item in world.scene.items}, scene=f"scene {world.scene.name}")
 
@@ -67,17 +78,16 @@ class SvmDetector:
             size = known_sizes.get(prediction.cls) if prediction.cls != UNKNOWN else None
             cut = cut_ends(image.points, segment.mask, eye, robot=own, support=image.structure)
             fit = fit_item(segment.points, eye, size, cut=cut, right=right)
-            fits.append((segment, prediction, fit))
-        names = self._instances([(pr.cls, np.asarray(fit.pose.position)) for _, pr, fit in fits])
+            visible = visible_share(segment.mask, own, fit, view, projection) if size else 1.0
+            if visible < self.min_visible:
+                continue    # mostly hidden behind something: not seen (the module docstring)
+            fits.append((segment, prediction, fit, visible))
+        names = self._instances([(pr.cls, np.asarray(fit.pose.position)) for _, pr, fit, _ in fits])
         out = []
-        for (segment, prediction, fit), name in zip(fits, names):
+        for (segment, prediction, fit, visible), name in zip(fits, names):
             cls = prediction.cls if name is not None else UNKNOWN
             if name is None:
-                name = f"{UNKNOWN}_{len(out)}"
-            size = known_sizes.get(cls)
-            face = max(size[0], size[1]) * size[2] if size else None
-            area = float(segment.mask.sum()) * segment.metres_per_pixel ** 2
-            visible = min(1.0, area / face) if face else 1.0
+                name, visible = f"{UNKNOWN}_{len(out)}", 1.0
             out.append((name, cls, fit, round(visible, 3), prediction.confidence))
         return out
 
@@ -117,6 +127,29 @@ class SvmDetector:
         local = _local(info["pose"], position)
         depth, width = info["size"][0], info["size"][1]
         return abs(local[0]) <= depth / 2 + FOOTPRINT_MARGIN_M and abs(local[1]) <= width / 2 + FOOTPRINT_MARGIN_M
+
+
+def visible_share(mask: np.ndarray, own: np.ndarray, fit, view, projection) -> float:
+    """The share of the pixels the cuboid ``fit`` covers in the image (clipped to it) that
+    ``mask`` shows or the robot's own links (``own``) hide; 1 for a cuboid not in front of
+    the camera. (A cylinder's cuboid covers a little more than the cylinder: about 0.7 of
+    an unhidden can is seen, well above the oracle's 0.3.)"""
+    h, w = mask.shape
+    sx, sy, sz = (float(v) / 2 for v in fit.size)
+    corners = np.array([[x, y, z, 1.0] for x in (-sx, sx) for y in (-sy, sy) for z in (-sz, sz)])
+    clip = (np.asarray(projection, float).reshape(4, 4).T @ np.asarray(view, float).reshape(4, 4).T
+            @ fit.pose.matrix() @ corners.T).T
+    if np.any(clip[:, 3] <= 1e-6):
+        return 1.0
+    ndc = clip[:, :2] / clip[:, 3:4]
+    pixels = np.stack([(ndc[:, 0] + 1.0) * w / 2.0, (1.0 - ndc[:, 1]) * h / 2.0], axis=1)
+    covered = np.zeros((h, w), np.uint8)
+    cv2.fillConvexPoly(covered, cv2.convexHull(np.round(pixels).astype(np.int32)), 1)
+    covered = covered.astype(bool)
+    expected = int(covered.sum())
+    if expected == 0:
+        return 1.0
+    return float((covered & (mask | own)).sum()) / expected
 
 
 def _local(pose, position) -> np.ndarray:

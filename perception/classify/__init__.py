@@ -10,8 +10,8 @@ Nothing here imports the simulator; training images are rendered by ``sim.classi
 """
 
 from perception.classify.model import DEFAULT_MODEL, UNKNOWN, Prediction, ShapeClassifier, load_classifier
-from perception.classify.params import SegmentParams
-from perception.classify.segments import ImageSegments, Segment, segment_image
+from perception.params import SegmentParams
+from perception.image import ImageSegments, Segment, segment_image
 from perception.classify.select import Selection, select_model
 
 __all__ = ["DEFAULT_MODEL", "ImageSegments", "Prediction", "Segment", "SegmentParams", "Selection", "ShapeClassifier",

@@ -4,8 +4,11 @@ The paper enumerated every subset of its nine features and, for each, the polyno
 degree and RBF width, with 3-fold cross-validation. Here the features come in groups
 (``FEATURE_GROUPS``: each mask feature alone, the cuboid extents, the height, the colour
 histogram); the subsets tried are the full set, the paper's best four, every single
-group, and seeded random subsets up to ``max_subsets`` in all (a count, not seconds).
-Each is scored with a default RBF SVM; the best ``refine`` subsets then get a grid search
+group, and seeded random subsets up to ``max_subsets`` in all (a count, not seconds);
+then a hill climb from the best of them adds or drops one group at a time while that
+raises the score (at most ``climb`` more subsets: random subsets of 15 groups rarely hit
+the best, a neighbour of a good one often does). Each is scored with a default RBF SVM;
+the best ``refine`` subsets then get a grid search
 (``GridSearchCV``) over polynomial (K = (1 + g x.y)^d) and RBF kernels. The winner is the
 best mean CV accuracy, ties to the fewer features.
 """
@@ -16,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from sklearn.calibration import CalibratedClassifierCV
-from sklearn.model_selection import GridSearchCV, StratifiedKFold, cross_val_predict, cross_val_score
+from sklearn.model_selection import GridSearchCV, StratifiedGroupKFold, StratifiedKFold, cross_val_predict, cross_val_score
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.svm import SVC
@@ -68,16 +71,48 @@ def _pipeline(**svc) -> object:
     return make_pipeline(StandardScaler(), SVC(**svc))
 
 
+def _climb(score, scored: list, climb: int) -> None:
+    """Hill climb from the best of ``scored`` (appending to it): the best one-group change
+    (add or drop) while it raises the score, ``climb`` subsets scored at most."""
+    seen = {frozenset(groups) for groups, _ in scored}
+    best_groups, best_score = max(scored, key=lambda entry: (entry[1], -len(entry[0])))
+    budget = climb
+    while budget > 0:
+        current = set(best_groups)
+        neighbours = [current ^ {group} for group in FEATURE_GROUPS]
+        neighbours = [n for n in neighbours if n and frozenset(n) not in seen][:budget]
+        if not neighbours:
+            return
+        step = None
+        for neighbour in neighbours:
+            seen.add(frozenset(neighbour))
+            groups = tuple(g for g in FEATURE_GROUPS if g in neighbour)
+            entry = (groups, score(groups))
+            scored.append(entry)
+            if entry[1] > (step[1] if step else best_score):
+                step = entry
+        budget -= len(neighbours)
+        if step is None:
+            return
+        best_groups, best_score = step
+
+
 def select_model(vectors: np.ndarray, labels: np.ndarray, *, max_subsets: int = 40, refine: int = 4,
-                 folds: int = 3, seed: int = 0) -> Selection:
-    """Choose features and kernel for full feature vectors ``vectors`` (n, len(FEATURE_NAMES))."""
+                 folds: int = 3, seed: int = 0, climb: int = 60, images: np.ndarray | None = None) -> Selection:
+    """Choose features and kernel for full feature vectors ``vectors`` (n, len(FEATURE_NAMES)).
+
+    ``images``: the image each sample came from; the folds then keep an image's segments
+    together (they share its lighting, so split apart they flatter colour features)."""
     vectors, labels = np.asarray(vectors, float), np.asarray(labels, int)
-    cv = StratifiedKFold(n_splits=folds, shuffle=True, random_state=seed)
-    scored = []
-    for groups in candidate_subsets(max_subsets, seed):
-        index = [FEATURE_NAMES.index(name) for name in columns_of(groups)]
-        score = float(np.mean(cross_val_score(_pipeline(kernel="rbf", C=10.0), vectors[:, index], labels, cv=cv)))
-        scored.append((groups, round(score, 4)))
+    cv = _folds(labels, images, folds, seed)
+
+    def score(subset) -> float:
+        index = [FEATURE_NAMES.index(name) for name in columns_of(subset)]
+        return round(float(np.mean(cross_val_score(_pipeline(kernel="rbf", C=10.0), vectors[:, index], labels,
+                                                   cv=cv))), 4)
+
+    scored = [(groups, score(groups)) for groups in candidate_subsets(max_subsets, seed)]
+    _climb(score, scored, climb)
     ranked = sorted(scored, key=lambda entry: (-entry[1], len(columns_of(entry[0]))))
     best = None
     best_poly = best_rbf = 0.0
@@ -99,6 +134,14 @@ def select_model(vectors: np.ndarray, labels: np.ndarray, *, max_subsets: int = 
             best = (key, features, params)
     (score, _), features, params = best
     return Selection(features, params, score, round(best_poly, 4), round(best_rbf, 4), tuple(scored))
+
+
+def _folds(labels: np.ndarray, images, folds: int, seed: int) -> list:
+    """Stratified folds (train/test index pairs), grouped by image when ``images`` is given."""
+    if images is None:
+        return list(StratifiedKFold(n_splits=folds, shuffle=True, random_state=seed).split(labels, labels))
+    splitter = StratifiedGroupKFold(n_splits=folds, shuffle=True, random_state=seed)
+    return list(splitter.split(labels, labels, np.asarray(images)))
 
 
 def confidence_threshold(samples: np.ndarray, labels: np.ndarray, kernel: dict, *, unknown_share: float = 0.05,

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pybullet as p
 import pytest
 
 from core.detections import UNKNOWN_CLASS
@@ -66,6 +67,38 @@ def test_a_detection_below_the_confidence_threshold_is_unknown_never_guessed(eng
     finally:
         perception.svm.threshold = saved
     assert detections and all(d.cls == UNKNOWN_CLASS and d.id.startswith("unknown_") for d in detections)
+
+
+def test_an_item_showing_less_than_the_visible_share_of_its_fitted_cuboid_is_not_reported(engine):
+    world, perception = engine.world, engine.perception
+    face(world, "cereal_box_1", distance=1.3)    # the top level is in view from 1.3 m
+    target = world.ground_truth_pose("cereal_box_1").position
+    seen = {d.id: d for d in perception.perceive(target)}["cereal_box_1"]
+    # the front box, unhidden: most of its cuboid's projection shows
+    assert 0.4 < seen.visible_fraction <= 1.0
+    saved, perception.svm.min_visible = perception.svm.min_visible, seen.visible_fraction + 0.01
+    try:
+        hidden = {d.id for d in perception.perceive(target)}
+    finally:
+        perception.svm.min_visible = saved
+    assert "cereal_box_1" not in hidden
+
+
+def test_the_visible_share_counts_pixels_of_the_projected_cuboid_and_the_robot_hiding_it():
+    from core.geometry import Pose
+    from sim.cuboid_fit import CuboidFit
+    from sim.svm_detector import visible_share
+
+    view = p.computeViewMatrix([1.0, 0.0, 1.0], [0.0, 0.0, 1.0], [0, 0, 1])
+    projection = p.computeProjectionMatrixFOV(60.0, 320 / 240, 0.05, 6.0)
+    fit = CuboidFit(Pose.from_xyz_yaw(0.0, 0.0, 1.0, 0.0), (0.1, 0.2, 0.2))
+    full = np.ones((240, 320), bool)
+    assert visible_share(full, np.zeros_like(full), fit, view, projection) == pytest.approx(1.0)
+    half = full.copy()
+    half[:, 160:] = False
+    assert visible_share(half, np.zeros_like(full), fit, view, projection) == pytest.approx(0.5, abs=0.03)
+    # the pixels the robot's own links hide count as seen
+    assert visible_share(half, ~half, fit, view, projection) == pytest.approx(1.0)
 
 
 def test_find_obj_looks_closer_then_from_elsewhere_at_what_it_cannot_recognise(engine):
