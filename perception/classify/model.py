@@ -109,12 +109,26 @@ class ShapeClassifier:
         return path
 
 
+#: models loaded, by (file, modification time, size): loading fits the SVM and its Platt
+#: calibration again (about 2 s for 12 classes), and every Engine with detector="svm" loads one
+_LOADED: dict[tuple, ShapeClassifier] = {}
+
+
 def load_classifier(path: str | Path | None = None) -> ShapeClassifier:
     """The model in ``path`` (default: the shipped one). ``ClassifierModelError`` names a file
-    that is missing, unreadable or foreign."""
+    that is missing, unreadable or foreign. A file loaded before and not changed since gives
+    the same (read-only) model again."""
     path = Path(DEFAULT_MODEL if path is None else path)
     if not path.is_file():
         raise ClassifierModelError(f"classifier model {path}: no such file; {RETRAIN}")
+    stat = path.stat()
+    key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    if key not in _LOADED:
+        _LOADED[key] = _read(path)
+    return _LOADED[key]
+
+
+def _read(path: Path) -> ShapeClassifier:
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {key: data[key] for key in ("samples", "labels", "header")}

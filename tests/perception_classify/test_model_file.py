@@ -38,6 +38,18 @@ def test_a_saved_model_loads_and_predicts_the_same(tmp_path):
     assert [p.cls for p in loaded.predict(vectors)] == ["Ball", "Brick"]
 
 
+def test_a_file_loaded_again_unchanged_is_the_same_model_and_a_rewritten_one_is_read_again(tmp_path):
+    import os
+
+    path = small_model(threshold=0.6).save(tmp_path / "m.npz")
+    first = load_classifier(path)
+    assert load_classifier(path) is first
+    small_model(threshold=0.75).save(path)
+    os.utime(path, ns=(first_ns := path.stat().st_mtime_ns + 10**9, first_ns))   # a later write
+    again = load_classifier(path)
+    assert again is not first and again.threshold == 0.75
+
+
 def test_a_prediction_below_the_threshold_is_unknown_never_guessed():
     model = small_model()
     between = full_vector(area=1.5, extent=1.5)        # as far from one class as from the other
