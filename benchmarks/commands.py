@@ -14,7 +14,10 @@ answers the robot's question (by name, ordinal, colour, mixed): the share resolv
 class wanted and the mean number of questions.
 
 The frozen second set (``data/commands_frozen_2026-12-25.yaml``, written blind to the classifier)
-is classified in every run too (``frozen`` in the JSON; never edited after results were seen).
+is classified in every run too (``frozen`` in the JSON; never edited after results were seen);
+only its figures are printed, never a command of it, so nobody tunes the classifier to it.
+The development set (``data/commands_dev_2026-12-25.yaml``, written blind to the classifier
+as well, by another hand) is reported as ``dev``, with its misses: it is the one to work on.
 
     python benchmarks/commands.py            # table, and every miss
     python benchmarks/commands.py --json     # one JSON object
@@ -39,6 +42,7 @@ COMMANDS = HERE / "data" / "commands.yaml"
 # The second labelled set, written blind to the classifier and to commands.yaml, frozen on its
 # date: reported in every run, never edited after results were seen (issue 31).
 FROZEN = HERE / "data" / "commands_frozen_2026-12-25.yaml"
+DEV = HERE / "data" / "commands_dev_2026-12-25.yaml"
 REPEATS = 5  # each command is classified this many times for the latency figures
 
 
@@ -106,7 +110,7 @@ def run(commands: list[dict], kb) -> dict:
             correct[expected] += 1
         else:
             misses.append((command["text"], expected, got, result.reason if result else ""))
-        if "grounded" in command and result is not None:
+        if kb is not None and "grounded" in command and result is not None:
             grounded_total += 1
             found = grounded_as(ground(result, kb))
             if found == command["grounded"]:
@@ -164,6 +168,7 @@ def main() -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--commands", type=Path, default=COMMANDS, help="labelled commands (YAML)")
     parser.add_argument("--frozen", type=Path, default=FROZEN, help="the frozen second set (YAML), reported too")
+    parser.add_argument("--dev", type=Path, default=DEV, help="the development set (YAML), reported too")
     args = parser.parse_args()
     from sim import load_scene
 
@@ -174,14 +179,14 @@ def main() -> None:
     finally:
         kb.close()
     figures["retrieval_ms"] = retrieval_ms()
-    frozen_commands = load_commands(args.frozen)
-    frozen = run(frozen_commands, None)
-    figures["frozen"] = {"commands": frozen["commands"], "accuracy": frozen["accuracy"],
-                         "per_category": frozen["per_category"], "per_kind": by_kind(frozen_commands, frozen["misses"]),
-                         "file": args.frozen.name}
+    dev = second_set(args.dev)
+    figures["dev"] = {k: v for k, v in dev.items() if k != "misses"}
+    frozen = second_set(args.frozen)
+    figures["frozen"] = {k: v for k, v in frozen.items() if k != "misses"}  # its misses are never shown
     if args.json:
         print(json.dumps({k: figures[k] for k in ("accuracy", "per_category", "grounding_accuracy", "classify_ms",
-                                                  "retrieval_ms", "commands", "grounded_commands", "frozen", "dialogue")}))
+                                                  "retrieval_ms", "commands", "grounded_commands", "dev", "frozen",
+                                                  "dialogue")}))
         return
     print(f"{figures['commands']} labelled commands ({args.commands})")
     for category, accuracy in figures["per_category"].items():
@@ -198,13 +203,23 @@ def main() -> None:
     talk = figures["dialogue"]
     print(f"dialogue: {talk['dialogues']} ambiguous dialogues with a scripted user, resolved {talk['resolved']}, "
           f"questions mean {talk['questions_mean']}  (targets >= 0.95, <= 1.5)")
-    print(f"frozen set ({args.frozen.name}): {frozen['commands']} commands, accuracy {frozen['accuracy']:.3f}")
-    for category, accuracy in frozen["per_category"].items():
-        print(f"  {category:<13} accuracy {accuracy:.3f}")
-    for kind, accuracy in figures["frozen"]["per_kind"].items():
-        print(f"  kind {kind:<18} accuracy {accuracy:.3f}")
-    for text, expected, got, reason in frozen["misses"]:
-        print(f"  frozen miss: {text!r}: expected {expected}, got {got} ({reason})")
+    for name, figures_of in (("dev", dev), ("frozen", frozen)):
+        print(f"{name} set ({figures_of['file']}): {figures_of['commands']} commands, "
+              f"accuracy {figures_of['accuracy']:.3f}")
+        for category, accuracy in figures_of["per_category"].items():
+            print(f"  {category:<13} accuracy {accuracy:.3f}")
+        for kind, accuracy in figures_of["per_kind"].items():
+            print(f"  kind {kind:<18} accuracy {accuracy:.3f}")
+    for text, expected, got, reason in dev["misses"]:
+        print(f"  dev miss: {text!r}: expected {expected}, got {got} ({reason})")
+
+
+def second_set(path: Path) -> dict:
+    """A set classified without grounding: its figures, per category and kind, and its misses."""
+    commands = load_commands(path)
+    figures = run(commands, None)
+    return {"commands": figures["commands"], "accuracy": figures["accuracy"], "per_category": figures["per_category"],
+            "per_kind": by_kind(commands, figures["misses"]), "file": path.name, "misses": figures["misses"]}
 
 
 if __name__ == "__main__":

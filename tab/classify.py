@@ -23,7 +23,7 @@ import unicodedata
 from dataclasses import dataclass, field, replace
 
 from core.errors import shown
-from tab import spelling, stages, wordnet
+from tab import frames, spelling, stages, wordnet
 from core.errors import CommandError
 from tab.lexicon import ClassifierParams, VerbTable, classifier_params, verb_table
 from tab.parse import Parse, VerbPhrase, nouns, of_phrases, parse, particle_indices, verbs
@@ -133,7 +133,9 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
 
 
 def _informal_spelled_out(text: str, params: ClassifierParams) -> str:
-    """ "I wanna get up" -> "I want to get up" (``informal_spellings`` in tab/data/classifier.yaml)."""
+    """ "I wanna get up" -> "I want to get up" (``informal_spellings`` in tab/data/classifier.yaml);
+    the pronoun "i" typed in lower case as "I" (the parser's dictionary knows only the capital)."""
+    text = re.sub(r"\bi\b", "I", text)
     for informal, words in params.informal_spellings.items():
         text = re.sub(rf"\b{re.escape(informal)}\b", words, text, flags=re.IGNORECASE)
     return text
@@ -154,12 +156,28 @@ def _respelled(parsed: Parse, unknown: list[str], params: ClassifierParams) -> t
 
 
 def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, params: ClassifierParams) -> Classification:
-    """The stages on a parsed command (module docstring)."""
+    """The stages on a parsed command (module docstring; ``tab/stages.py``, ``tab/frames.py``)."""
     found, carrying = verbs(parsed), carriers(parsed)
+    if (said := stages.speech_act(parsed, found)) is not None:
+        return Classification(command, UNCLASSIFIED, None, clues, reason=f"rejected: {said}", steps=(said,))
+    if (mouth := frames.to_mouth(parsed)) is not None:
+        return _staged(command, clues, stages.Staged("feed", None, None, (mouth,)), table)
+    found = frames.without_negated(parsed, found)
+    carrying |= frames.carried_by_objects(parsed, found, frozenset(params.carrier_verbs))
+    result = _verb_stages(command, parsed, clues, table, params, found, carrying)
+    if not result.classified and (staged := frames.fragment(parsed, table, frozenset(params.not_clues))):
+        steps = (*result.steps, *staged.steps)
+        return replace(_staged(command, clues, staged, table), steps=steps, reason="; ".join(steps))
+    return result
+
+
+def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, params: ClassifierParams,
+                 found: list[VerbPhrase], carrying: set[int]) -> Classification:
+    """The stages on the command's verbs: desire, table, wordnet, arguments, frame."""
     staged = stages.desire(parsed, found, carrying, table)
     if staged is not None:
         return _staged(command, clues, staged, table)
-    chosen = _table_verb(found, carrying, table, params)
+    chosen = _table_verb(parsed, found, carrying, table, params)
     if chosen is not None and (moved := stages.speaker_moved(parsed, chosen[3], chosen[0], table)):
         verb = chosen[0]
         steps = (*chosen[2], moved)
@@ -169,9 +187,14 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
         chosen = _mapped_verb(parsed, found, carrying, table, params)
     if isinstance(chosen, str):
         carried = [v.index for v in found if v.lemma in params.carrier_verbs or v.index in carrying]
-        staged = stages.help_frame(parsed, carried, table)
+        staged = stages.help_frame(parsed, carried, table) or frames.help_with(parsed, table,
+                                                                              frozenset(params.carrier_verbs))
         if staged is not None:
             return _staged(command, clues, staged, table)
+        for verb in _candidates(found, carrying, params):
+            if (argued := frames.arguments(parsed, verb, table)) is not None:
+                return Classification(command, argued[0], None, clues, reason=f"{chosen}; {argued[1]}",
+                                      steps=(argued[1],), mapped_from=verb.phrasal or verb.lemma)
         return Classification(command, UNCLASSIFIED, None, clues, reason=f"rejected: {chosen}",
                               steps=(f"rejected: {chosen}",))
     verb, mapped_from, steps, phrase = chosen
@@ -197,6 +220,12 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
         category, more = stages.after_mapping(parsed, phrase, category, verb, table, scores)
         steps = (*steps, *more)
         ambiguous = ambiguous if not more else ()
+    if (checked := frames.object_check(parsed, phrase, category, params.object_categories)) is not None:
+        category, step = checked
+        steps, ambiguous = (*steps, step), ()
+        if category == UNCLASSIFIED:
+            return Classification(command, UNCLASSIFIED, None, clues, scores, reason="; ".join(steps),
+                                  mapped_from=mapped_from, steps=tuple(steps))
     return Classification(command, category, verb, clues, scores, reason="; ".join(steps), mapped_from=mapped_from,
                           ambiguous_between=ambiguous, steps=tuple(steps))
 
@@ -233,11 +262,17 @@ def close_categories(scores: dict[str, float], margin: float) -> tuple[str, ...]
 
 def carriers(parsed: Parse) -> set[int]:
     """Indices of the verbs that govern an infinitive verb (an ``I`` link to a later verb:
-    "could -I- help", "help -I- walk", "need -IV- stand"): they carry that verb's task."""
+    "could -I- help", "help -I- walk", "need -IV- stand"): they carry that verb's task. A verb
+    without an object whose "to"-infinitive the parser read as a purpose ("want -MVi- to -I-
+    lie": in order to, as it does before a full stop) carries it too: nothing else is its task."""
     out = set()
+    objects = {left for left, label, right in parsed.links if label.startswith("O") and left < right}
     for left, label, right in parsed.links:
         if label.startswith("I") and left < right and parsed.words[left].pos == "verb" \
                 and parsed.words[right].pos == "verb":
+            out.add(left)
+        elif label.startswith("MVi") and left < right and left not in objects and parsed.words[left].pos == "verb" \
+                and any(parsed.words[v].pos == "verb" for v in parsed.linked(right, "I") if v > right):
             out.add(left)
     return out
 
@@ -255,10 +290,18 @@ def _candidates(found: list[VerbPhrase], carrying: set[int], params: ClassifierP
     return out
 
 
-def _table_verb(found: list[VerbPhrase], carrying: set[int], table: VerbTable, params: ClassifierParams):
+def _table_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: VerbTable,
+                params: ClassifierParams):
     """Stage "table" (the thesis's): (table verb, None, steps, phrase) for the first content verb
     in Table 3.1, the phrasal verb first ("sit down" as a unit, then "sit"); else None."""
     for verb in _candidates(found, carrying, params):
+        if verb.phrasal and verb.phrasal not in table.vectors and wordnet.is_verb(verb.phrasal) \
+                and stages.object_of(parsed, verb.index) is None \
+                and not wordnet.shares_sense(verb.phrasal, frozenset(table.senses)):
+            # an intransitive phrasal verb WordNet has as one unit ("move on", "stand by") is not
+            # its head, unless it is a sense of a table verb ("sit down", "stand up"); with an
+            # object ("take the bin out") the particle only says where the object goes
+            continue
         for form in (verb.phrasal, verb.lemma, _compound_head(verb.lemma)):
             if form in table.vectors:
                 head = (f" (the head of the compound {verb.lemma!r})",) if form != verb.lemma and "-" in verb.lemma else ("",)

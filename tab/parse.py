@@ -225,6 +225,10 @@ def verbs(parsed: Parse) -> list[VerbPhrase]:
         if particle is None and nxt < len(parsed.words) and parsed.words[nxt].text.lower() in particles:
             if wordnet.is_verb(f"{word.lemma} {parsed.words[nxt].text.lower()}"):
                 particle = parsed.words[nxt].text.lower()
+        if particle is None and nxt + 1 < len(parsed.words) and nxt in parsed.linked(word.index, "O") \
+                and parsed.words[nxt + 1].text.lower() in particles \
+                and wordnet.is_verb(f"{word.lemma} {parsed.words[nxt + 1].text.lower()}"):
+            particle = parsed.words[nxt + 1].text.lower()  # the particle after a one-word object: "get me up"
         out.append(VerbPhrase(word.index, word.lemma, particle))
     return out
 

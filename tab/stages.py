@@ -15,6 +15,9 @@ Each reads the Link Grammar linkage and WordNet, never a list of example words:
 * **object** -- the object noun's column of Table 3.1 (eq. 3.1's nouns, reached through
   WordNet anchors in ``tab/data/senses.yaml``) names the categories it collocates with; a
   mapped verb's category the object does not allow gives way to the one it does.
+* **speech** -- a verb of communication or cognition (WordNet lexicographer file) governing
+  an infinitive whose doer is the speaker ("remind me to take my pills"): the robot is asked
+  to say something, the user to do the task; none of the four (unclassified).
 * **frame** -- no content verb, but "help me" with a path ("help me up the stairs", "into
   bed": support) or with an object ("help me with my meal": the object's category).
 """
@@ -45,6 +48,7 @@ class SenseParams:
     with_words: frozenset[str]
     request_modals: frozenset[str]
     anchors: tuple[tuple[str, str], ...]  # synset -> Table 3.1 noun
+    speech_lexnames: frozenset[str] = frozenset()
 
 
 @lru_cache(maxsize=1)
@@ -58,7 +62,8 @@ def sense_params() -> SenseParams:
                            int(data["desire_max_depth"]), frozenset(data["speaker_words"]),
                            frozenset(data["path_words"]), frozenset(data["destination_words"]),
                            frozenset(data["with_words"]),
-                           frozenset(str(m) for m in data["request_modals"]), anchors)
+                           frozenset(str(m) for m in data["request_modals"]), anchors,
+                           frozenset(str(n) for n in data["speech_act_lexnames"]))
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise LanguageDataError(f"{DATA_DIR / 'senses.yaml'}: missing or malformed field: {exc}") from exc
 
@@ -213,6 +218,28 @@ def desire(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: Ve
             f"desire: the speaker is the subject of {verb.lemma!r}, to which WordNet gives {how}, with the object {obj[1]!r}: "
             f"a request to be given it",
             f"object: {told}; {category}"))
+    return None
+
+
+def speech_act(parsed: Parse, found: list[VerbPhrase]) -> str | None:
+    """The speech stage (module docstring): the step text when a verb whose dominant senses are
+    all in ``speech_act_lexnames`` has the speaker as object and governs an infinitive
+    ("remind -O- me", "remind -I/TO- to -I- take"), else None."""
+    params = sense_params()
+    speaker = params.speaker
+    for verb in found:
+        told = [o for o in parsed.linked(verb.index, "O") if o > verb.index
+                and parsed.words[o].text.lower() in speaker]
+        done = [r for left, label, r in parsed.links if left == verb.index and label.startswith("I") and r > verb.index
+                and parsed.words[r].pos == "verb"]
+        if not told or not done:
+            continue
+        senses = wordnet.dominant_senses(verb.lemma, "v", params.dominant_fraction)
+        if senses and all(s.lexname() in params.speech_lexnames for s in senses):
+            files = ", ".join(sorted({s.lexname() for s in senses}))
+            return (f"speech: {verb.lemma!r} ({senses[0].name()}, {files}) has the speaker as object and governs "
+                    f"{parsed.words[done[0]].lemma!r}: the user is to do that, the robot only to "
+                    f"{verb.lemma}; none of the four tasks")
     return None
 
 

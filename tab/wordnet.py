@@ -222,3 +222,9 @@ def noun_anchors(noun: str, anchors: tuple[tuple[str, str], ...], *, dominant_fr
 def dominant_senses(word: str, pos: str, fraction: float) -> list:
     """The dominant synsets of ``word`` (see ``_dominant``)."""
     return _dominant(reader().synsets(word.replace(" ", "_"), pos), word, fraction)
+
+
+@lru_cache(maxsize=4096)
+def shares_sense(verb: str, senses: frozenset[str]) -> bool:
+    """Some synset of ``verb`` is one of ``senses`` (synset names): "sit down" is sit_down.v.01."""
+    return any(s.name() in senses for s in reader().synsets(verb.replace(" ", "_"), "v"))

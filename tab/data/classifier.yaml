@@ -25,8 +25,9 @@ wordnet_max_synsets: 200
 # A command's text is made of these characters only: letters of any script, digits,
 # white space and the punctuation of a written-down spoken sentence. Anything else
 # (brackets, semicolons, quotes other than the apostrophe, backslashes) raises
-# tab.errors.CommandError naming the character.
-allowed_punctuation: ".,?!'-"
+# tab.errors.CommandError naming the character. The inverted marks open a Spanish
+# question or exclamation ("¿Dónde está el baño?"): foreign text is unclassified, not refused.
+allowed_punctuation: ".,?!'-¿¡"
 
 # More than this fraction of words unknown to the parser's English dictionary: the
 # command is not English and stays unclassified.
@@ -46,7 +47,7 @@ light_verbs: [be, do, have, seem, become]
 
 # Particles that make a phrasal verb with the verb they follow ("take up", "put down",
 # "pick up"); the phrasal verb is looked up first, then its head verb.
-particles: [up, down, back, over, out, "off", away, in, "on", around]  # quoted: YAML reads bare on/off as booleans
+particles: [up, down, back, over, out, "off", away, in, "on", around, by, through]  # quoted: YAML reads bare on/off as booleans
 
 # Words that are never clue nouns (pronouns the parser may tag as nouns, fillers).
 not_clues: [me, us, you, him, her, them, it, i, we, my, your, our, his, their, its, mine, yours, please, something, thing, things, one, bit]
@@ -68,3 +69,7 @@ informal_spellings:
   gimme: give me
   lemme: let me
   gotcha: got you
+  # the text-message spellings of "please" and "you"
+  plz: please
+  pls: please
+  u: you

@@ -58,3 +58,34 @@ noun_anchors:
   sit: [seat.n.03]
   stand: [floor.n.01, floor.n.04]
   walk: [stairs.n.01, stairway.n.01, step.n.04]
+
+# Speech acts: a verb whose dominant senses all lie in these WordNet lexicographer files
+# ("remind", "tell", "warn", "teach") and that governs an infinitive with the speaker as its
+# object ("remind me to take my pills") asks the robot to say something; the speaker is to do
+# the infinitive's task, so the command is none of the four tasks (unclassified).
+speech_act_lexnames: [verb.communication, verb.cognition]
+
+# A portion taken by mouth ("a spoonful", "another sip", "one more bite"): what is handed
+# over so is fed, whatever the verb ("give me a spoonful of porridge": feed). WordNet synsets;
+# a noun with a dominant sense at or below one of them is a portion.
+feeding_portions: [spoon.n.02, mouthful.n.01, morsel.n.02, taste.n.05, swallow.n.01, swallow.n.02]
+# The speaker's mouth as a destination ("hold the cup to my lips"): the object goes to be
+# eaten or drunk, the feed task.
+feeding_destinations: [mouth.n.01, mouth.n.02, lip.n.01]
+# What can be passed, moved or fed is a physical thing: an object noun none of whose senses is
+# in these lexicographer files ("give me a minute", "take care", "some advice": time, act,
+# communication) names no object.
+physical_noun_lexnames: [noun.artifact, noun.food, noun.object, noun.substance, noun.plant, noun.animal,
+                         noun.body, noun.person, noun.possession]
+# Columns of Table 3.1 whose nouns are places the user's body moves along ("the stairs", "the
+# steps"): a self-motion verb may take one as its object ("climb the stairs"); a seat or a bed
+# is moved when it is the object ("scoot the ottoman over").
+traversed_columns: [walk]
+# A verb the table and its WordNet mapping do not reach, whose dominant senses are all in these
+# lexicographer files (physical actions: "snag", "toss", "hoist"), is read by its arguments:
+# the speaker as recipient -> pass; an object sent to a place -> move; the speaker lifted or
+# moved along a path -> support.
+physical_verb_lexnames: [verb.contact, verb.motion, verb.possession]
+# ... and a verb whose dominant senses are all in these (eating, drinking: "slurp", "munch")
+# with a food object, or none, is the feed task.
+consumption_verb_lexnames: [verb.consumption]

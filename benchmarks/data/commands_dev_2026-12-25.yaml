@@ -1,0 +1,207 @@
+# Development set of labelled spoken commands, written 2026-12-25 blind to the classifier and to the other labelled sets.
+# category: pass | move | feed | support | unclassified
+developed: 2026-12-25
+commands:
+  - {text: "Bring me a glass of water.", category: pass, kind: plain}
+  - {text: "hand me the remote", category: pass, kind: plain}
+  - {text: "Give me my glasses", category: pass, kind: plain}
+  - {text: "Bring me the newspaper from the porch.", category: pass, kind: plain}
+  - {text: "Pass me the salt, please", category: pass, kind: plain}
+  - {text: "BRING ME MY SWEATER", category: pass, kind: plain}
+  - {text: "Bring me the book called \"Emma\" from the shelf by the window", category: pass, kind: plain}
+  - {text: "Would you be so kind as to bring me a cup of tea, if it's not too much trouble?", category: pass, kind: polite}
+  - {text: "Excuse me, could you please hand me my reading glasses when you have a moment?", category: pass, kind: polite}
+  - {text: "If you don't mind, I would really appreciate it if you could bring me the blanket from the sofa.", category: pass, kind: polite}
+  - {text: "Sorry to bother you, but would you mind passing me the TV remote?", category: pass, kind: polite}
+  - {text: "I'd like a glass of orange juice.", category: pass, kind: desire}
+  - {text: "May I have my phone?", category: pass, kind: desire}
+  - {text: "Can I get a towel?", category: pass, kind: desire}
+  - {text: "Could I have the newspaper, please?", category: pass, kind: desire}
+  - {text: "I need my walking stick", category: pass, kind: desire}
+  - {text: "i want the blue pillow", category: pass, kind: desire}
+  - {text: "Hand over the scissors, please.", category: pass, kind: phrasal}
+  - {text: "Pick up my keys from the table and bring them here.", category: pass, kind: phrasal}
+  - {text: "Could you pass over the tissues?", category: pass, kind: phrasal}
+  - {text: "hand me over that book", category: pass, kind: phrasal}
+  - {text: "Grab me a bottle of water from the fridge.", category: pass, kind: unusual_verb}
+  - {text: "Snag me a cookie from the jar", category: pass, kind: unusual_verb}
+  - {text: "Toss me the TV remote!", category: pass, kind: unusual_verb}
+  - {text: "Fetch my cardigan from the bedroom.", category: pass, kind: unusual_verb}
+  - {text: "Go grab my handbag for me", category: pass, kind: unusual_verb}
+  - {text: "My glasses, I can't read the label without them", category: pass, kind: object_cue}
+  - {text: "The remote, please, it's over on the shelf out of my reach", category: pass, kind: object_cue}
+  - {text: "Tissues! quick, I'm going to sneeze", category: pass, kind: object_cue}
+  - {text: "A blanket, please.", category: pass, kind: fragment}
+  - {text: "my phone please", category: pass, kind: fragment}
+  - {text: "The newspaper?", category: pass, kind: fragment}
+  - {text: "Scissors, please!", category: pass, kind: fragment}
+  - {text: "brng me a glas of watr", category: pass, kind: typo}
+  - {text: "can u pass me teh remote", category: pass, kind: typo}
+  - {text: "giv me my fone plz", category: pass, kind: typo}
+  - {text: "So I was sitting here trying to do the crossword and I realised I left my pen in the kitchen on the counter next to the kettle, could you bring it to me?", category: pass, kind: long}
+  - {text: "You know, my daughter is coming later and I want to look at the photo album before she arrives, so would you bring me the album from the bottom shelf in the living room", category: pass, kind: long}
+  - {text: "Put the box on the shelf.", category: move, kind: plain}
+  - {text: "push the chair to the table", category: move, kind: plain}
+  - {text: "Carry this to the kitchen.", category: move, kind: plain}
+  - {text: "Move the lamp to the corner", category: move, kind: plain}
+  - {text: "Put the plant by the window.", category: move, kind: plain}
+  - {text: "Place the vase on the dining table", category: move, kind: plain}
+  - {text: "MOVE THE CHAIR OUT OF THE WAY", category: move, kind: plain}
+  - {text: "Could you please be a dear and put these books back on the bookcase when you get a chance?", category: move, kind: polite}
+  - {text: "Would you mind terribly helping me move this armchair closer to the fireplace?", category: move, kind: polite}
+  - {text: "If it's no trouble, could you kindly carry the laundry basket up to the bedroom?", category: move, kind: polite}
+  - {text: "I'm so sorry to ask, but would you be able to help me slide the table against the wall?", category: move, kind: polite}
+  - {text: "I want the sofa moved to the other wall.", category: move, kind: desire}
+  - {text: "I'd like the rug rolled up and put in the hallway.", category: move, kind: desire}
+  - {text: "I need these boxes stacked in the garage", category: move, kind: desire}
+  - {text: "Can I get some help moving the bed?", category: move, kind: desire}
+  - {text: "Take the cup away", category: move, kind: phrasal}
+  - {text: "Put away the dishes.", category: move, kind: phrasal}
+  - {text: "Pick up the toys off the floor and put them in the basket", category: move, kind: phrasal}
+  - {text: "Take the rubbish out", category: move, kind: phrasal}
+  - {text: "Clear away the plates from the table, please", category: move, kind: phrasal}
+  - {text: "hang up my coat in the closet", category: move, kind: phrasal}
+  - {text: "Shove the crate under the bed.", category: move, kind: unusual_verb}
+  - {text: "Lug these bags of groceries into the kitchen", category: move, kind: unusual_verb}
+  - {text: "Haul the suitcase up to the attic.", category: move, kind: unusual_verb}
+  - {text: "Scoot the ottoman over a bit to the left", category: move, kind: unusual_verb}
+  - {text: "Heave that sack of potatoes into the pantry!", category: move, kind: unusual_verb}
+  - {text: "Toss the old newspapers in the recycling bin", category: move, kind: unusual_verb}
+  - {text: "The laundry basket needs to go upstairs, can you help?", category: move, kind: object_cue}
+  - {text: "These dirty cups, to the sink please", category: move, kind: object_cue}
+  - {text: "The heavy box by the door belongs in the garage", category: move, kind: object_cue}
+  - {text: "Chair to the window, please.", category: move, kind: fragment}
+  - {text: "the boxes into the garage", category: move, kind: fragment}
+  - {text: "Plates in the dishwasher!", category: move, kind: fragment}
+  - {text: "pls put teh box on the shelff", category: move, kind: typo}
+  - {text: "mve the tabel closer to the couch", category: move, kind: typo}
+  - {text: "cn u cary this 2 the kitchn", category: move, kind: typo}
+  - {text: "My grandson is visiting this weekend and he always trips over things, so I was thinking it would be good if we pushed the coffee table over against the wall, could you help me with that?", category: move, kind: long}
+  - {text: "The hallway is so cluttered, what with the shoes and the umbrellas and that big box of old magazines, maybe you could carry the box down to the basement for me", category: move, kind: long}
+  - {text: "Feed me.", category: feed, kind: plain}
+  - {text: "Help me eat my soup.", category: feed, kind: plain}
+  - {text: "help me drink", category: feed, kind: plain}
+  - {text: "Feed me some of the yogurt", category: feed, kind: plain}
+  - {text: "Help me eat lunch", category: feed, kind: plain}
+  - {text: "Give me a spoonful of the porridge", category: feed, kind: plain}
+  - {text: "HELP ME EAT", category: feed, kind: plain}
+  - {text: "Would you be kind enough to help me eat my breakfast? My hands are shaking today.", category: feed, kind: polite}
+  - {text: "Could you please help me drink my tea, if you have a minute?", category: feed, kind: polite}
+  - {text: "I'm sorry to be a nuisance, but would you mind feeding me the rest of my dinner?", category: feed, kind: polite}
+  - {text: "If it's not too much bother, could you hold the cup to my lips while I take a few sips?", category: feed, kind: polite}
+  - {text: "I'm hungry, could you help me with my breakfast?", category: feed, kind: desire}
+  - {text: "I want you to feed me my dinner", category: feed, kind: desire}
+  - {text: "I'd like some help eating this sandwich.", category: feed, kind: desire}
+  - {text: "I need help drinking my juice", category: feed, kind: desire}
+  - {text: "Can I get some help with my soup? I can't lift the spoon.", category: feed, kind: desire}
+  - {text: "May I have a spoonful of the mashed potatoes? I can't manage the spoon myself.", category: feed, kind: desire}
+  - {text: "Spoon out some soup and feed it to me", category: feed, kind: phrasal}
+  - {text: "Help me finish up my porridge", category: feed, kind: phrasal}
+  - {text: "Could you help me drink up my milk?", category: feed, kind: phrasal}
+  - {text: "help me eat up my vegetables", category: feed, kind: phrasal}
+  - {text: "Spoon-feed me the applesauce.", category: feed, kind: unusual_verb}
+  - {text: "spoonfeed me please", category: feed, kind: unusual_verb}
+  - {text: "Hand-feed me these grapes", category: feed, kind: unusual_verb}
+  - {text: "Help me slurp my noodles, I can't hold the chopsticks", category: feed, kind: unusual_verb}
+  - {text: "Help me munch on these crackers, my hands won't cooperate", category: feed, kind: unusual_verb}
+  - {text: "My soup please, I can't hold the spoon.", category: feed, kind: object_cue}
+  - {text: "The straw, hold it to my mouth please", category: feed, kind: object_cue}
+  - {text: "My breakfast, I can't manage the fork today", category: feed, kind: object_cue}
+  - {text: "The cup to my lips, please", category: feed, kind: object_cue}
+  - {text: "Another spoonful, please.", category: feed, kind: fragment}
+  - {text: "Another sip, please", category: feed, kind: fragment}
+  - {text: "One more bite, please!", category: feed, kind: fragment}
+  - {text: "feeed me plz", category: feed, kind: typo}
+  - {text: "hlp me eat my soop", category: feed, kind: typo}
+  - {text: "can u help me drnk my coffe", category: feed, kind: typo}
+  - {text: "I've been sitting here looking at this lovely plate of pasta for ten minutes but my arthritis is so bad today that I can't grip the fork, so would you help me eat it before it goes cold?", category: feed, kind: long}
+  - {text: "The nurse said I have to drink more fluids, and I know, I know, but my hands are trembling so much that I spill everything, so could you help me drink this glass of water slowly", category: feed, kind: long}
+  - {text: "Help me stand.", category: support, kind: plain}
+  - {text: "help me walk to the bathroom", category: support, kind: plain}
+  - {text: "Help me to the sofa.", category: support, kind: plain}
+  - {text: "Support me while I walk", category: support, kind: plain}
+  - {text: "Help me climb the stairs", category: support, kind: plain}
+  - {text: "HOLD ME, I'M FALLING!", category: support, kind: plain}
+  - {text: "Steady me while I walk to the kitchen", category: support, kind: plain}
+  - {text: "Would you be so kind as to help me get out of bed? My back is stiff this morning.", category: support, kind: polite}
+  - {text: "Could you please give me your arm while I walk to the garden?", category: support, kind: polite}
+  - {text: "If you don't mind, could you help me into the armchair?", category: support, kind: polite}
+  - {text: "Sorry to trouble you, but would you mind helping me sit down on the bench?", category: support, kind: polite}
+  - {text: "I want to stand up.", category: support, kind: desire}
+  - {text: "I'd like to lie down now.", category: support, kind: desire}
+  - {text: "I need help getting out of bed", category: support, kind: desire}
+  - {text: "Can I get some help walking to the car?", category: support, kind: desire}
+  - {text: "Could I lean on you while I walk to the door?", category: support, kind: desire}
+  - {text: "Help me get up.", category: support, kind: phrasal}
+  - {text: "help me lie down", category: support, kind: phrasal}
+  - {text: "Help me sit up in bed", category: support, kind: phrasal}
+  - {text: "Help me step down from the curb", category: support, kind: phrasal}
+  - {text: "Help me stand up from the toilet", category: support, kind: phrasal}
+  - {text: "Help me go down the steps.", category: support, kind: phrasal}
+  - {text: "Get me up, please", category: support, kind: phrasal}
+  - {text: "Hoist me up out of this chair", category: support, kind: unusual_verb}
+  - {text: "Heave me onto my feet, will you", category: support, kind: unusual_verb}
+  - {text: "Help me scoot to the edge of the bed", category: support, kind: unusual_verb}
+  - {text: "Haul me up, I've slid down in the chair", category: support, kind: unusual_verb}
+  - {text: "Help me hobble over to the window", category: support, kind: unusual_verb}
+  - {text: "Help me with the stairs.", category: support, kind: object_cue}
+  - {text: "The bed, please, I'm exhausted and want to lie down", category: support, kind: object_cue}
+  - {text: "The steps to the garden, I can't do them alone", category: support, kind: object_cue}
+  - {text: "This chair is too low for me to get out of on my own", category: support, kind: object_cue}
+  - {text: "Up on my feet, please!", category: support, kind: fragment}
+  - {text: "Out of bed, please", category: support, kind: fragment}
+  - {text: "To the bathroom, slowly, with your arm", category: support, kind: fragment}
+  - {text: "hlp me stnd up", category: support, kind: typo}
+  - {text: "help me git out of bedd pls", category: support, kind: typo}
+  - {text: "can u help me wlak to teh kitchen", category: support, kind: typo}
+  - {text: "I've been sitting in this recliner all afternoon watching the cricket and now my legs have gone completely numb, so I'd really like you to help me stand and walk around the room a little", category: support, kind: long}
+  - {text: "The doctor keeps telling me to use the stairs for exercise but I get dizzy halfway up, so could you hold onto me while I climb them this evening?", category: support, kind: long}
+  - {text: "Hello!", category: unclassified, kind: plain}
+  - {text: "Good morning", category: unclassified, kind: plain}
+  - {text: "What time is it?", category: unclassified, kind: plain}
+  - {text: "Turn on the lights.", category: unclassified, kind: phrasal}
+  - {text: "Remind me to take my pills at eight", category: unclassified, kind: plain}
+  - {text: "Call my daughter.", category: unclassified, kind: plain}
+  - {text: "play some jazz", category: unclassified, kind: plain}
+  - {text: "What's the weather like today?", category: unclassified, kind: plain}
+  - {text: "WHAT'S ON TV TONIGHT?", category: unclassified, kind: plain}
+  - {text: "GOOD NIGHT", category: unclassified, kind: plain}
+  - {text: "Hola, ¿qué tal?", category: unclassified, kind: plain}
+  - {text: "Guten Morgen, wie geht es dir", category: unclassified, kind: plain}
+  - {text: "please", category: unclassified, kind: fragment}
+  - {text: "Please.", category: unclassified, kind: fragment}
+  - {text: "blorp fizzwick nandle", category: unclassified, kind: fragment}
+  - {text: "asdfgh jkl", category: unclassified, kind: typo}
+  - {text: "Thank you so much, that was lovely.", category: unclassified, kind: polite}
+  - {text: "Would you be so kind as to tell me what day it is today?", category: unclassified, kind: polite}
+  - {text: "I'd like to hear the news.", category: unclassified, kind: desire}
+  - {text: "I want to call my son", category: unclassified, kind: desire}
+  - {text: "Can I get a reminder for the dentist on Friday?", category: unclassified, kind: desire}
+  - {text: "Turn off the TV", category: unclassified, kind: phrasal}
+  - {text: "Switch on the radio", category: unclassified, kind: phrasal}
+  - {text: "turn up the volume", category: unclassified, kind: phrasal}
+  - {text: "Look up the bus times for tomorrow", category: unclassified, kind: phrasal}
+  - {text: "waht tiem is it", category: unclassified, kind: typo}
+  - {text: "tel me a joke", category: unclassified, kind: typo}
+  - {text: "I was just thinking about my late husband and the trips we used to take to the seaside, do you ever think about what the sea looks like?", category: unclassified, kind: long}
+  - {text: "My neighbour told me that the council is going to close the library on Tuesdays, which is a real shame because that's when the book club meets, isn't it silly?", category: unclassified, kind: long}
+  - {text: "Give me a minute.", category: unclassified, kind: distractor}
+  - {text: "How can we pass the time until lunch?", category: unclassified, kind: distractor}
+  - {text: "Move on to the news.", category: unclassified, kind: distractor}
+  - {text: "Take care!", category: unclassified, kind: distractor}
+  - {text: "Get me out of this contract with the phone company", category: unclassified, kind: distractor}
+  - {text: "Give me a break, that joke was terrible", category: unclassified, kind: distractor}
+  - {text: "Can you give me a hand with the crossword?", category: unclassified, kind: distractor}
+  - {text: "I have to hand it to you, you're very clever", category: unclassified, kind: distractor}
+  - {text: "let's move on to the next topic", category: unclassified, kind: distractor}
+  - {text: "That film really moved me", category: unclassified, kind: distractor}
+  - {text: "Don't let it get you down", category: unclassified, kind: distractor}
+  - {text: "I can't stand that noisy neighbour", category: unclassified, kind: distractor}
+  - {text: "Bring me up to date on the news", category: unclassified, kind: distractor}
+  - {text: "Give me some advice about my garden", category: unclassified, kind: distractor}
+  - {text: "I'm fed up with this rain", category: unclassified, kind: distractor}
+  - {text: "Pick up where we left off in the story", category: unclassified, kind: distractor}
+  - {text: "Walk me through how to use the new microwave", category: unclassified, kind: distractor}
+  - {text: "Put me through to the pharmacy", category: unclassified, kind: distractor}
+  - {text: "Hold on a second", category: unclassified, kind: distractor}
+  - {text: "Stand by, I'm thinking", category: unclassified, kind: distractor}

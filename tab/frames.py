@@ -1,0 +1,278 @@
+"""More stages of the classifier (``tab/classify.py``, after ``tab/stages.py``): who does what
+to which thing, read from the Link Grammar linkage and WordNet (issue 31, second round).
+
+* **negation** -- a verb under "not", "n't", "never" ("I can't hold the spoon", "I can't stand
+  that neighbour") says what the user cannot or does not want; it is never the task.
+* **help** -- "help" as a noun is a carrier like the verb ("I need help drinking my juice",
+  "can I get some help moving the bed"): the verb it carries (``Mg``) or the object of its
+  "with" ("some help with my soup") says the task, not the desire verb around it.
+* **complement** -- an object with a participle ("I want the sofa moved"): the participle is
+  the task, the desire verb carries it.
+* **portion** -- an object that is a portion taken by mouth ("a spoonful", "another sip"): feed.
+* **mouth** -- an object sent to the speaker's mouth or lips ("hold the cup to my lips"): feed.
+* **physical** -- the object of a pass, move or feed verb is a physical thing; "give me a
+  minute", "take care", "some advice" name none: rejected.
+* **arguments** -- a physical verb neither the table nor WordNet's mapping reaches ("snag",
+  "toss", "hoist") is read by its arguments (``physical_verb_lexnames`` in senses.yaml).
+* **fragment** -- no verb (or a verbless phrase before the first comma: "My glasses, I can't
+  read the label"): an elided request; a path first ("out of bed") is the user moving
+  (support); an object sent to a place ("the boxes into the garage") is move; an object alone
+  is asked for, as in the desire stage (pass, or feed when its column allows feed).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+from core.errors import LanguageDataError
+from tab import wordnet
+from tab.lexicon import DATA_DIR, VerbTable, load_data
+from tab.parse import Parse, VerbPhrase, nouns
+from tab.stages import Staged, column_categories, governors, object_columns, object_of, sense_params
+
+_NEGATIONS = ("not", "never", "n't", "cannot")  # English's closed class of verb negators
+
+
+@dataclass(frozen=True)
+class FrameParams:
+    portions: tuple[tuple[str, str], ...]
+    mouth: tuple[tuple[str, str], ...]
+    physical_lexnames_noun: frozenset[str]
+    traversed: frozenset[str]
+    physical_lexnames: frozenset[str]
+    consumption_lexnames: frozenset[str]
+
+
+@lru_cache(maxsize=1)
+def frame_params() -> FrameParams:
+    data = load_data("senses.yaml")
+    try:
+        return FrameParams(tuple((str(s), "portion") for s in data["feeding_portions"]),
+                           tuple((str(s), "mouth") for s in data["feeding_destinations"]),
+                           frozenset(data["physical_noun_lexnames"]), frozenset(data["traversed_columns"]),
+                           frozenset(data["physical_verb_lexnames"]), frozenset(data["consumption_verb_lexnames"]))
+    except (KeyError, TypeError) as exc:
+        raise LanguageDataError(f"{DATA_DIR / 'senses.yaml'}: missing or malformed field: {exc}") from exc
+
+
+def negated(parsed: Parse, index: int) -> bool:
+    """The verb at ``index``, or a modal governing it, is negated ("can't stand", "don't let")."""
+    for verb in governors(parsed, index):
+        text = parsed.words[verb].text.lower()
+        if text.endswith(_NEGATIONS) and text != "not" or any(
+                parsed.words[o].text.lower() in _NEGATIONS for o in parsed.linked(verb, "N")):
+            return True
+        if verb > 0 and parsed.words[verb - 1].text.lower() in _NEGATIONS:
+            return True
+    return False
+
+
+def carried_by_objects(parsed: Parse, found: list[VerbPhrase], carrier_verbs: frozenset[str]) -> set[int]:
+    """Indices of the verbs whose object carries another verb: the noun of a carrier verb
+    ("need -O- help -Mg- drinking") or an object with a participle ("want -O- sofa -Mv- moved")."""
+    out = set()
+    verb_at = {v.index for v in found}
+    for verb in found:
+        obj = object_of(parsed, verb.index)
+        if obj is None:
+            continue
+        head = obj[0]
+        carried = [v for v in parsed.linked(head, "Mv") + parsed.linked(head, "Mg") if v > head and v in verb_at]
+        helped = obj[1] in carrier_verbs and any(parsed.words[p].text.lower() in sense_params().with_words
+                                                 for p in parsed.linked(head, "M") if p > head)
+        if carried or helped:
+            out.add(verb.index)
+    return out
+
+
+def help_with(parsed: Parse, table: VerbTable, carrier_verbs: frozenset[str]) -> Staged | None:
+    """ "some help with my soup": the object of the "with" of a carrier noun says the category."""
+    heads = dict(nouns(parsed))
+    for index, lemma in heads.items():
+        if lemma not in carrier_verbs:
+            continue
+        for prep in parsed.linked(index, "M"):
+            if prep > index and parsed.words[prep].text.lower() in sense_params().with_words:
+                for obj in parsed.linked(prep, "J"):
+                    if obj in heads:
+                        allowed, why = object_columns(parsed, obj, heads[obj], table)
+                        shared = [c for c in ("feed", "move", "support") if c in allowed]
+                        if shared:
+                            return Staged(shared[0], None, None, (
+                                f"help: {lemma!r} with {heads[obj]!r}: a task done together with the user on it",
+                                f"object: {why}: it allows {', '.join(allowed)}; {shared[0]}"))
+    return None
+
+
+def portion(noun: str) -> str | None:
+    """The WordNet synset that makes ``noun`` a portion taken by mouth, else None."""
+    found = wordnet.noun_anchors(noun.split()[-1], frame_params().portions,
+                                 dominant_fraction=sense_params().dominant_fraction)
+    return found[0] if found else None
+
+
+def physical(noun: str, dominant: bool = False) -> bool:
+    """Some sense of ``noun`` (some dominant sense, with ``dominant``: a fragment has no verb to
+    say which) is a physical thing (``physical_noun_lexnames``); True too for a noun WordNet
+    lacks (a brand name: no evidence against it)."""
+    head = noun.split()[-1]
+    synsets = wordnet.reader().synsets(head.replace(" ", "_"), "n")
+    if dominant:
+        synsets = wordnet.dominant_senses(head, "n", sense_params().dominant_fraction)
+    return not synsets or any(s.lexname() in frame_params().physical_lexnames_noun for s in synsets)
+
+
+def to_mouth(parsed: Parse) -> str | None:
+    """The step text when a destination word sends something to the speaker's mouth or lips."""
+    heads = dict(nouns(parsed))
+    for position, word in enumerate(parsed.words):
+        if word.text.lower() not in sense_params().destination_words:
+            continue
+        for place in parsed.linked(position, "J"):
+            lemma = heads.get(place) or parsed.words[place].lemma
+            if wordnet.noun_anchors(lemma, frame_params().mouth, dominant_fraction=sense_params().dominant_fraction):
+                return f"mouth: something goes {word.text!r} the speaker's {lemma!r}, to be eaten or drunk; feed"
+    return None
+
+
+def traversed(noun: str, table: VerbTable) -> bool:
+    """``noun`` is a place of a column the body moves along ("stairs": walk)."""
+    _, why = column_categories(noun, table)
+    return any(f"{column!r}" in why for column in frame_params().traversed)
+
+
+def arguments(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> tuple[str, str] | None:
+    """(category, step) for a physical verb no stage mapped, read by its arguments; else None."""
+    from tab.stages import has_destination, has_recipient
+
+    senses = wordnet.dominant_senses(verb.phrasal or verb.lemma, "v", sense_params().dominant_fraction) \
+        or wordnet.dominant_senses(verb.lemma, "v", sense_params().dominant_fraction)
+    lexnames = {s.lexname() for s in senses}
+    obj = object_of(parsed, verb.index)
+    if senses and lexnames <= frame_params().consumption_lexnames and (
+            obj is None or "feed" in object_columns(parsed, obj[0], obj[1], table)[0]):
+        return "feed", f"arguments: {verb.phrasal or verb.lemma!r} is eating or drinking ({', '.join(lexnames)}); feed"
+    if not senses or not lexnames <= frame_params().physical_lexnames:
+        return None
+    what = f"{verb.phrasal or verb.lemma!r} is a physical action ({', '.join(sorted(lexnames))})"
+    speaker = sense_params().speaker
+    moved = [o for o in parsed.linked(verb.index, "O") if o > verb.index and parsed.words[o].text.lower() in speaker]
+    if has_recipient(parsed, verb.index) or (obj is None and moved and _next_is_object(parsed, verb.index)):
+        return "pass", f"arguments: {what} with the speaker as recipient; pass"
+    if moved and obj is None:
+        return "support", f"arguments: {what} on the speaker's body; support"
+    if obj is not None and physical(obj[1]):
+        if has_destination(parsed, verb.index) or verb.particle:
+            return "move", f"arguments: {what} sending {obj[1]!r} to a place; move"
+    return None
+
+
+def _next_is_object(parsed: Parse, index: int) -> bool:
+    """ "toss me the remote": a noun phrase right after the speaker (the parser may not link it)."""
+    following = [w for w in parsed.words[index + 2:] if w.pos not in ("punctuation",)]
+    return bool(following) and following[0].text.lower() in ("a", "an", "the", "some", "my", "your", "that", "this")
+
+
+_SEGMENT_ENDS = (",", "!", "?", ";", ".")
+
+
+def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Staged | None:
+    """The fragment stage (module docstring) on the words before the first comma, "!" or "?"
+    (all of them when there is none), when none of those is a verb but "please"; else None."""
+    words = list(parsed.words)
+    end = next((i for i, w in enumerate(words) if w.text in _SEGMENT_ENDS and i > 0), len(words))
+    segment = [w for w in words[:end] if w.pos != "punctuation" and w.lemma not in ("please",)]
+    if not segment or any(w.pos == "verb" and not _noun_like(w, not_clues) for w in segment):
+        return None
+    params = sense_params()
+    place_words = params.path_words | params.destination_words
+    first_path = next((i for i, w in enumerate(segment) if w.text.lower() in place_words), None)
+    things = [(i, wordnet.lemma(w.text, "n")) for i, w in enumerate(segment) if _noun_like(w, not_clues)
+              and w.text.lower() not in place_words]
+    before = [(i, lemma) for i, lemma in things if first_path is None or i < first_path]
+    said = " ".join(w.text for w in segment)
+    if first_path is not None and not before:
+        return Staged("support", None, None, (f"fragment: {said!r} names a path first and no object: the user is "
+                                              f"to go there; support",))
+    if not before or not all(portion(lemma) or physical(lemma, dominant=True) for _, lemma in before):
+        return None  # "hello robot", "thank you": a greeting or a thanks names no object asked for
+    run = [before[0]]  # the head of the first noun phrase: the last of its nouns ("the coffee can")
+    for index, lemma in before[1:]:
+        if index == run[-1][0] + 1:
+            run.append((index, lemma))
+    thing = run[-1][1]
+    if first_path is not None:
+        if traversed(thing, table):
+            return Staged("support", None, None, (f"fragment: {said!r}: {thing!r} is a place the body moves along; "
+                                                  f"support",))
+        after = [lemma for i, lemma in things if i > first_path]
+        if after and wordnet.noun_anchors(after[0], frame_params().mouth, dominant_fraction=params.dominant_fraction):
+            return Staged("feed", None, None, (f"fragment: {said!r} sends {thing!r} to the speaker's "
+                                               f"{after[0]!r}; feed",))
+        return Staged("move", None, None, (f"fragment: {said!r} sends {thing!r} to a place; move",))
+    return _asked_for(said, thing, table)
+
+
+def _asked_for(said: str, thing: str, table: VerbTable) -> Staged | None:
+    """An object alone: asked for as in the desire stage; a portion is fed; no physical thing: None."""
+    if (found := portion(thing)) is not None:
+        return Staged("feed", None, None, (f"fragment: {said!r} asks for {thing!r}, a portion taken by mouth "
+                                           f"(WordNet {found}); feed",))
+    if not physical(thing):
+        return None
+    allowed, why = column_categories(thing, table)
+    if traversed(thing, table):
+        return Staged("support", None, None, (f"fragment: {said!r}: {thing!r} is a place the body moves along; "
+                                              f"support",))
+    category = "feed" if "feed" in allowed else "pass"
+    told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
+    return Staged(category, None, None, (f"fragment: {said!r} asks to be given {thing!r} (a request without "
+                                         f"its verb)", f"object: {told}; {category}"))
+
+
+def _noun_like(word, not_clues: frozenset[str]) -> bool:
+    """A noun of the fragment: tagged so, or a word the parser left unlinked that WordNet has as
+    a noun (and not as a closed-class word: determiners, pronouns have no WordNet entry)."""
+    if word.lemma in not_clues or word.text.lower() in sense_params().speaker:
+        return False
+    if word.pos == "noun":
+        return True
+    if word.pos not in ("other", "verb"):
+        return False
+    wn = wordnet.reader()
+    noun, verb = wordnet.lemma(word.text, "n"), wordnet.lemma(word.text, "v")
+    as_noun = [lem.count() for s in wn.synsets(noun, "n") for lem in s.lemmas() if lem.name().lower() == noun]
+    as_verb = [lem.count() for s in wn.synsets(verb, "v") for lem in s.lemmas() if lem.name().lower() == verb]
+    if not as_noun or wn.synsets(word.text.lower(), "a"):
+        return False
+    # the parser may tag a fragment's first word a verb ("Plates in the dishwasher!"): the word
+    # is read as the part of speech WordNet's tagged corpus uses it as more often
+    return word.pos == "other" or sum(as_noun) > sum(as_verb)
+
+
+def without_negated(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
+    """The verbs with the negated ones set aside (negation stage): a negated verb with an object
+    ("I can't hold the spoon", "can't stand that neighbour") is dropped; one without ("I can't
+    get up") is tried last, as the body movement the user cannot make alone."""
+    kept = [v for v in found if not negated(parsed, v.index)]
+    last = [v for v in found if v not in kept and object_of(parsed, v.index) is None]
+    return kept + last
+
+
+def object_check(parsed: Parse, verb: VerbPhrase, category: str,
+                 object_categories: frozenset[str]) -> tuple[str, str] | None:
+    """The portion and physical stages on a verb's object: (new category, step), else None."""
+    obj = object_of(parsed, verb.index)
+    if obj is None:  # the parser may tag an object noun otherwise ("a minute.n-u"?): any O-linked word
+        heads = [o for o in parsed.linked(verb.index, "O") if o > verb.index
+                 and parsed.words[o].text.lower() not in sense_params().speaker]
+        obj = (heads[0], wordnet.lemma(parsed.words[heads[0]].text, "n")) if heads else None
+    if category not in object_categories or obj is None:
+        return None
+    if category != "feed" and (found := portion(obj[1])) is not None:
+        return "feed", f"portion: {obj[1]!r} is a portion taken by mouth (WordNet {found}); feed"
+    if not physical(obj[1]):
+        return "unclassified", (f"physical: {obj[1]!r} is no physical thing (no WordNet sense of it in "
+                                f"physical_noun_lexnames): nothing to {category}; rejected")
+    return None
