@@ -109,8 +109,21 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
     ``table`` and ``params`` default to ``tab/data/verbs.yaml`` and ``tab/data/classifier.yaml``."""
     params, table = params or classifier_params(), table or verb_table()
     command = check_command(text, params)
+    # several sentences ("Can I get some help with my soup? I can't lift the spoon."): the
+    # parser links one; the first that names a task gives it, the others say why
+    sentences = [s for s in re.split(r"(?<=[.?!])\s+(?=\S)", command) if s]
+    results = []
+    for sentence in sentences:
+        results.append(_sentence(command, sentence, table, params))
+        if results[-1].classified:
+            break
+    return results[-1] if results[-1].classified else results[0]
+
+
+def _sentence(command: str, sentence: str, table: VerbTable, params: ClassifierParams) -> Classification:
+    """One sentence of the command through the parser and the stages."""
     # the parser's dictionary knows words in lower case or capitalised, not shouted
-    parsed = parse(_informal_spelled_out(command.lower() if command.isupper() else command, params))
+    parsed = parse(_informal_spelled_out(sentence.lower() if sentence.isupper() else sentence, params))
     clues = clues_of(parsed, params)
     words = [w for w in parsed.words if any(c.isalpha() for c in w.text)]
     unknown = [w.text for w in words if not w.known]
@@ -162,7 +175,7 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
         return Classification(command, UNCLASSIFIED, None, clues, reason=f"rejected: {said}", steps=(said,))
     if (mouth := frames.to_mouth(parsed)) is not None:
         return _staged(command, clues, stages.Staged("feed", None, None, (mouth,)), table)
-    found = frames.without_negated(parsed, found)
+    found = frames.addressed_first(parsed, frames.without_negated(parsed, found))
     carrying |= frames.carried_by_objects(parsed, found, frozenset(params.carrier_verbs))
     result = _verb_stages(command, parsed, clues, table, params, found, carrying)
     if not result.classified and (staged := frames.fragment(parsed, table, frozenset(params.not_clues))):
@@ -214,6 +227,10 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
             (*steps, why)), steps=(*steps, why))
     if mapped_from is not None and category != "support" and (path := stages.path_to_support(parsed, phrase, table)):
         steps = (*steps, path)
+        return Classification(command, "support", verb, clues, scores, reason="; ".join(steps),
+                              mapped_from=mapped_from, steps=steps)
+    if mapped_from is not None and (moved := stages.speaker_moved(parsed, phrase, verb, table)):
+        steps = (*steps, moved)
         return Classification(command, "support", verb, clues, scores, reason="; ".join(steps),
                               mapped_from=mapped_from, steps=steps)
     if mapped_from is not None:
@@ -296,7 +313,7 @@ def _table_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], tabl
     in Table 3.1, the phrasal verb first ("sit down" as a unit, then "sit"); else None."""
     for verb in _candidates(found, carrying, params):
         if verb.phrasal and verb.phrasal not in table.vectors and wordnet.is_verb(verb.phrasal) \
-                and stages.object_of(parsed, verb.index) is None \
+                and stages.object_of(parsed, verb.index) is None and not frames.particle_object(parsed, verb) \
                 and not wordnet.shares_sense(verb.phrasal, frozenset(table.senses)):
             # an intransitive phrasal verb WordNet has as one unit ("move on", "stand by") is not
             # its head, unless it is a sense of a table verb ("sit down", "stand up"); with an

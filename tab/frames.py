@@ -32,6 +32,7 @@ from tab.parse import Parse, VerbPhrase, nouns
 from tab.stages import Staged, column_categories, governors, object_columns, object_of, sense_params
 
 _NEGATIONS = ("not", "never", "n't", "cannot")  # English's closed class of verb negators
+_PRONOUNS = frozenset("i me we us you it him her them this that these those one".split())  # closed class
 
 
 @dataclass(frozen=True)
@@ -74,6 +75,9 @@ def carried_by_objects(parsed: Parse, found: list[VerbPhrase], carrier_verbs: fr
     out = set()
     verb_at = {v.index for v in found}
     for verb in found:
+        if any(o in verb_at and parsed.words[o].pos == "verb" for o in parsed.linked(verb.index, "O") if o > verb.index):
+            out.add(verb.index)  # "need -O- getting" (the parser's reading of "need help getting out")
+            continue
         obj = object_of(parsed, verb.index)
         if obj is None:
             continue
@@ -183,10 +187,13 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
     words = list(parsed.words)
     end = next((i for i, w in enumerate(words) if w.text in _SEGMENT_ENDS and i > 0), len(words))
     segment = [w for w in words[:end] if w.pos != "punctuation" and w.lemma not in ("please",)]
-    if not segment or any(w.pos == "verb" and not _noun_like(w, not_clues) for w in segment):
-        return None
     params = sense_params()
     place_words = params.path_words | params.destination_words
+    determiners = {left for left, label, right in parsed.links if label.startswith("D") and left < right}
+    segment = [w for w in segment if w.index not in determiners]
+    if not segment or any(w.pos == "verb" and w.text.lower() not in place_words and not _noun_like(w, not_clues)
+                          for w in segment) or _names_no_thing(segment):
+        return None
     first_path = next((i for i, w in enumerate(segment) if w.text.lower() in place_words), None)
     things = [(i, wordnet.lemma(w.text, "n")) for i, w in enumerate(segment) if _noun_like(w, not_clues)
               and w.text.lower() not in place_words]
@@ -195,7 +202,7 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
     if first_path is not None and not before:
         return Staged("support", None, None, (f"fragment: {said!r} names a path first and no object: the user is "
                                               f"to go there; support",))
-    if not before or not all(portion(lemma) or physical(lemma, dominant=True) for _, lemma in before):
+    if not before or not all(portion(lemma) or physical(lemma) for _, lemma in before):
         return None  # "hello robot", "thank you": a greeting or a thanks names no object asked for
     run = [before[0]]  # the head of the first noun phrase: the last of its nouns ("the coffee can")
     for index, lemma in before[1:]:
@@ -256,7 +263,7 @@ def without_negated(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
     ("I can't hold the spoon", "can't stand that neighbour") is dropped; one without ("I can't
     get up") is tried last, as the body movement the user cannot make alone."""
     kept = [v for v in found if not negated(parsed, v.index)]
-    last = [v for v in found if v not in kept and object_of(parsed, v.index) is None]
+    last = [v for v in found if v not in kept and not [o for o in parsed.linked(v.index, "O") if o > v.index]]
     return kept + last
 
 
@@ -265,8 +272,8 @@ def object_check(parsed: Parse, verb: VerbPhrase, category: str,
     """The portion and physical stages on a verb's object: (new category, step), else None."""
     obj = object_of(parsed, verb.index)
     if obj is None:  # the parser may tag an object noun otherwise ("a minute.n-u"?): any O-linked word
-        heads = [o for o in parsed.linked(verb.index, "O") if o > verb.index
-                 and parsed.words[o].text.lower() not in sense_params().speaker]
+        heads = [o for o in parsed.linked(verb.index, "O") if o > verb.index and parsed.words[o].pos != "verb"
+                 and parsed.words[o].text.lower() not in _PRONOUNS]
         obj = (heads[0], wordnet.lemma(parsed.words[heads[0]].text, "n")) if heads else None
     if category not in object_categories or obj is None:
         return None
@@ -276,3 +283,49 @@ def object_check(parsed: Parse, verb: VerbPhrase, category: str,
         return "unclassified", (f"physical: {obj[1]!r} is no physical thing (no WordNet sense of it in "
                                 f"physical_noun_lexnames): nothing to {category}; rejected")
     return None
+
+
+def particle_object(parsed: Parse, verb: VerbPhrase) -> bool:
+    """The verb's particle is followed by a physical noun phrase ("pass over the tissues"): the
+    particle is a preposition of the object's way, the verb keeps its own sense."""
+    at = [i for i in range(verb.index + 1, len(parsed.words)) if parsed.words[i].text.lower() == verb.particle]
+    if not at or at[0] + 1 >= len(parsed.words):
+        return False
+    heads = dict(nouns(parsed))
+    objects = [o for o in parsed.linked(at[0], "J") if o > at[0] and o in heads]
+    return any(physical(heads[o]) for o in objects) or (
+        parsed.words[at[0] + 1].text.lower() in ("the", "a", "an", "my", "your", "some", "this", "that", "these")
+        and any(i in heads and physical(heads[i]) for i in range(at[0] + 2, min(at[0] + 5, len(parsed.words)))))
+
+
+def path_to_abstract(parsed: Parse, index: int) -> bool:
+    """A path or destination word of the verb's clause leads to a noun that is no physical thing
+    ("on to the news", "out of this contract"): the movement is a figure of speech."""
+    params = sense_params()
+    for position in range(index + 1, len(parsed.words)):
+        if parsed.words[position].pos == "verb" and position != index:
+            break
+        if parsed.words[position].text.lower() in params.path_words | params.destination_words:
+            for place in parsed.linked(position, "J"):
+                if place > position and not physical(wordnet.lemma(parsed.words[place].text, "n")):
+                    return True
+    return False
+
+
+def addressed_first(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
+    """The verbs whose subject, or whose governing modal's, is the addressee ("could you bring it
+    to me?") before the others: in a long sentence they carry the request, the others tell."""
+    def addressed(verb: VerbPhrase) -> bool:
+        return any(parsed.words[o].text.lower() == "you" for g in governors(parsed, verb.index)
+                   for o in parsed.linked(g, "S"))
+    return [v for v in found if addressed(v)] + [v for v in found if not addressed(v)]
+
+
+def _names_no_thing(segment) -> bool:
+    """Two words of the fragment make a WordNet noun that is no physical thing ("good night",
+    "thank you" is no noun but "hello" alone is one): a greeting or a farewell, not a request."""
+    texts = [w.text.lower() for w in segment]
+    for first, second in zip(texts, texts[1:]):
+        if wordnet.reader().synsets(f"{first}_{second}", "n") and not physical(f"{first}_{second}"):
+            return True
+    return False

@@ -257,9 +257,13 @@ def speaker_moved(parsed: Parse, verb: VerbPhrase, table_verb: str, table: VerbT
 
 
 def motion_allowed(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> bool:
-    """The verb may move the user's body: no object, or an object the support task allows ("the stairs")."""
+    """The verb may move the user's body: no object, or a place the body moves along ("climb the
+    stairs": ``traversed_columns``; "scoot the ottoman over" moves the ottoman); and no path to
+    something that is no place ("move on to the news", "get me out of this contract")."""
+    from tab.frames import path_to_abstract, traversed
+
     obj = object_of(parsed, verb.index)
-    return obj is None or "support" in object_columns(parsed, obj[0], obj[1], table)[0]
+    return (obj is None or traversed(obj[1], table)) and not path_to_abstract(parsed, verb.index)
 
 
 def after_mapping(parsed: Parse, verb: VerbPhrase, category: str, mapped: str,
