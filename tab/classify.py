@@ -175,7 +175,7 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
         return Classification(command, UNCLASSIFIED, None, clues, reason=f"rejected: {said}", steps=(said,))
     if (mouth := frames.to_mouth(parsed)) is not None:
         return _staged(command, clues, stages.Staged("feed", None, None, (mouth,)), table)
-    found = frames.addressed_first(parsed, frames.without_negated(parsed, found))
+    found = frames.addressed_first(parsed, frames.without_statements(parsed, frames.without_negated(parsed, found)))
     carrying |= frames.carried_by_objects(parsed, found, frozenset(params.carrier_verbs))
     result = _verb_stages(command, parsed, clues, table, params, found, carrying)
     if not result.classified and (staged := frames.fragment(parsed, table, frozenset(params.not_clues))):
@@ -187,10 +187,14 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
 def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, params: ClassifierParams,
                  found: list[VerbPhrase], carrying: set[int]) -> Classification:
     """The stages on the command's verbs: desire, table, wordnet, arguments, frame."""
-    staged = stages.desire(parsed, found, carrying, table)
+    staged = stages.desire(parsed, found, carrying, table) or frames.asked_for_with_for(parsed, found, table)
     if staged is not None:
         return _staged(command, clues, staged, table)
     chosen = _table_verb(parsed, found, carrying, table, params)
+    if chosen is not None and (leant := frames.addressee_part(parsed, chosen[3])):
+        steps = (*chosen[2], leant)
+        return Classification(command, "support", chosen[0], clues, similarities(chosen[0], table),
+                              reason="; ".join(steps), steps=steps)
     if chosen is not None and (moved := stages.speaker_moved(parsed, chosen[3], chosen[0], table)):
         verb = chosen[0]
         steps = (*chosen[2], moved)

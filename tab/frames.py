@@ -159,6 +159,8 @@ def arguments(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> tuple[str, s
         return "feed", f"arguments: {verb.phrasal or verb.lemma!r} is eating or drinking ({', '.join(lexnames)}); feed"
     if not senses or not lexnames <= frame_params().physical_lexnames:
         return None
+    if path_to_abstract(parsed, verb.index):
+        return None  # "get me out of this contract": a figure of speech
     what = f"{verb.phrasal or verb.lemma!r} is a physical action ({', '.join(sorted(lexnames))})"
     speaker = sense_params().speaker
     moved = [o for o in parsed.linked(verb.index, "O") if o > verb.index and parsed.words[o].text.lower() in speaker]
@@ -186,13 +188,17 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
     (all of them when there is none), when none of those is a verb but "please"; else None."""
     words = list(parsed.words)
     end = next((i for i, w in enumerate(words) if w.text in _SEGMENT_ENDS and i > 0), len(words))
+    places = sense_params().path_words | sense_params().destination_words
+    if end + 1 < len(words) and words[end].text == "," and words[end + 1].text.lower() in places:
+        # "These dirty cups, to the sink please": the place after the comma belongs to the phrase
+        end = next((i for i, w in enumerate(words) if w.text in _SEGMENT_ENDS and i > end + 1), len(words))
     segment = [w for w in words[:end] if w.pos != "punctuation" and w.lemma not in ("please",)]
     params = sense_params()
     place_words = params.path_words | params.destination_words
     determiners = {left for left, label, right in parsed.links if label.startswith("D") and left < right}
     segment = [w for w in segment if w.index not in determiners]
     if not segment or any(w.pos == "verb" and w.text.lower() not in place_words and not _noun_like(w, not_clues)
-                          for w in segment) or _names_no_thing(segment):
+                          and not _modifier(parsed, w, not_clues) for w in segment) or _names_no_thing(segment):
         return None
     first_path = next((i for i, w in enumerate(segment) if w.text.lower() in place_words), None)
     things = [(i, wordnet.lemma(w.text, "n")) for i, w in enumerate(segment) if _noun_like(w, not_clues)
@@ -306,7 +312,9 @@ def path_to_abstract(parsed: Parse, index: int) -> bool:
         if parsed.words[position].pos == "verb" and position != index:
             break
         if parsed.words[position].text.lower() in params.path_words | params.destination_words:
-            for place in parsed.linked(position, "J"):
+            # "out of this contract": the noun hangs from the "of" after the path word
+            ofs = [position + 1] if position + 1 < len(parsed.words) and parsed.words[position + 1].text.lower() == "of" else []
+            for place in [p for at in [position, *ofs] for p in parsed.linked(at, "J")]:
                 if place > position and not physical(wordnet.lemma(parsed.words[place].text, "n")):
                     return True
     return False
@@ -329,3 +337,68 @@ def _names_no_thing(segment) -> bool:
         if wordnet.reader().synsets(f"{first}_{second}", "n") and not physical(f"{first}_{second}"):
             return True
     return False
+
+
+def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
+    """Why the verb is no task asked for, else None: its subject is a third party ("that film
+    moved me", "the box belongs in the garage", "before it goes cold": only the addressee,
+    implicit in an imperative, or the speaker asks), or it is a passive after "be" ("I'm fed
+    up": a state)."""
+    own = set(sense_params().speaker) | {"you"}
+    for g in governors(parsed, verb.index):
+        for subject in parsed.linked(g, "S"):
+            if subject < g and parsed.words[subject].text.lower() not in own and parsed.words[subject].lemma not in own:
+                return f"{verb.lemma!r} has the subject {parsed.words[subject].text!r}, not the robot or the speaker"
+    for left, label, right in parsed.links:
+        if right == verb.index and label.startswith("Pv") and parsed.words[left].lemma in ("be", "'m", "'re", "'s"):
+            return f"{verb.lemma!r} is a passive after {parsed.words[left].text!r}: a state"
+    return None
+
+
+def without_statements(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
+    """The verbs with those ``told_about`` sets aside (statement stage)."""
+    return [v for v in found if told_about(parsed, v) is None]
+
+
+def addressee_part(parsed: Parse, verb: VerbPhrase) -> str | None:
+    """ "give me your arm": the object is a part of the addressee's body (WordNet noun.body with
+    "your"): the user is supported by the robot's arm, the support task; the step text, else None."""
+    obj = object_of(parsed, verb.index)
+    if obj is None or not any(parsed.words[d].text.lower() == "your" for d in parsed.linked(obj[0], "D")):
+        return None
+    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
+    if senses and senses[0].lexname() == "noun.body":
+        return f"object: {obj[1]!r} is a part of the addressee's body ({senses[0].name()}): support by it; support"
+    return None
+
+
+def asked_for_with_for(parsed: Parse, found: list[VerbPhrase], table: VerbTable) -> Staged | None:
+    """ "Could I trouble you for a cup of tea?", "can I ask you for the salt": the speaker, under a
+    modal, does something to the addressee "for" a thing: the construction asks for the thing,
+    whatever the verb; pass, or feed when the thing's column allows feed (as the desire stage)."""
+    from tab.stages import speaker_subject, under_modal
+
+    heads = dict(nouns(parsed))
+    for verb in found:
+        if not (speaker_subject(parsed, verb.index) and under_modal(parsed, verb.index)):
+            continue
+        if not any(parsed.words[o].text.lower() == "you" for o in parsed.linked(verb.index, "O")):
+            continue
+        for prep in parsed.linked(verb.index, "MV"):
+            if prep > verb.index and parsed.words[prep].text.lower() == "for":
+                for obj in parsed.linked(prep, "J"):
+                    if obj in heads and physical(heads[obj]):
+                        allowed, why = object_columns(parsed, obj, heads[obj], table)
+                        category = "feed" if "feed" in allowed else "pass"
+                        told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
+                        return Staged(category, None, None, (
+                            f"desire: the speaker asks, under a modal, to {verb.lemma!r} the addressee for "
+                            f"{heads[obj]!r}: a request to be given it", f"object: {told}; {category}"))
+    return None
+
+
+def _modifier(parsed: Parse, word, not_clues: frozenset[str]) -> bool:
+    """A word the parser tagged a verb that is an adjective before a noun ("these dirty.v cups")."""
+    nxt = word.index + 1
+    return bool(wordnet.reader().synsets(word.text.lower(), "a")) and nxt < len(parsed.words) \
+        and _noun_like(parsed.words[nxt], not_clues)
