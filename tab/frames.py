@@ -196,12 +196,18 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
     params = sense_params()
     place_words = params.path_words | params.destination_words
     determiners = {left for left, label, right in parsed.links if label.startswith("D") and left < right}
+    # a verb-tagged last word linking nothing after it, that WordNet has as a noun, ends a noun
+    # phrase the parser misread ("the coffee can": a modal with nothing to govern)
+    nounish = frozenset(w.index for w in words[:end] if w.pos == "verb" and w.index + 1 >= end
+                        and not any(left == w.index and right > w.index for left, _, right in parsed.links)
+                        and wordnet.reader().synsets(wordnet.lemma(w.text, "n"), "n"))
     segment = [w for w in segment if w.index not in determiners]
     if not segment or any(w.pos == "verb" and w.text.lower() not in place_words and not _noun_like(w, not_clues)
-                          and not _modifier(parsed, w, not_clues) for w in segment) or _names_no_thing(segment):
+                          and not _modifier(parsed, w, not_clues) and w.index not in nounish
+                          for w in segment) or _names_no_thing(segment):
         return None
     first_path = next((i for i, w in enumerate(segment) if w.text.lower() in place_words), None)
-    things = [(i, wordnet.lemma(w.text, "n")) for i, w in enumerate(segment) if _noun_like(w, not_clues)
+    things = [(i, wordnet.lemma(w.text, "n")) for i, w in enumerate(segment) if _noun_like(w, not_clues, nounish)
               and w.text.lower() not in place_words]
     before = [(i, lemma) for i, lemma in things if first_path is None or i < first_path]
     said = " ".join(w.text for w in segment)
@@ -244,12 +250,12 @@ def _asked_for(said: str, thing: str, table: VerbTable) -> Staged | None:
                                          f"its verb)", f"object: {told}; {category}"))
 
 
-def _noun_like(word, not_clues: frozenset[str]) -> bool:
+def _noun_like(word, not_clues: frozenset[str], nounish: frozenset[int] = frozenset()) -> bool:
     """A noun of the fragment: tagged so, or a word the parser left unlinked that WordNet has as
     a noun (and not as a closed-class word: determiners, pronouns have no WordNet entry)."""
     if word.lemma in not_clues or word.text.lower() in sense_params().speaker:
         return False
-    if word.pos == "noun":
+    if word.pos == "noun" or word.index in nounish:
         return True
     if word.pos not in ("other", "verb"):
         return False
@@ -400,5 +406,8 @@ def asked_for_with_for(parsed: Parse, found: list[VerbPhrase], table: VerbTable)
 def _modifier(parsed: Parse, word, not_clues: frozenset[str]) -> bool:
     """A word the parser tagged a verb that is an adjective before a noun ("these dirty.v cups")."""
     nxt = word.index + 1
+    persons = set(sense_params().speaker) | {"you"}
+    if any(parsed.words[s].text.lower() in persons for s in parsed.linked(word.index, "S") if s < word.index):
+        return False  # "I like cats": a verb with a person as its subject is a verb
     return bool(wordnet.reader().synsets(word.text.lower(), "a")) and nxt < len(parsed.words) \
         and _noun_like(parsed.words[nxt], not_clues)

@@ -187,10 +187,16 @@ commands:
   - {text: "help me step forward", category: support}
   - {text: "Could you help me walk a little?", category: support}
 
+  # ---- object fragments (relabelled 2026-12-25, issue 31, docs/commands.md "Fragments"): a
+  # person who says "Water please." means "bring me water"; these three were labelled
+  # unclassified after the thesis's "invalid command". They are now read as the request with
+  # its verb left out, by the same rule as "I'd like ...": pass, or feed when the object's
+  # column of Table 3.1 allows feed ("water"); a container ("a glass of ...", "the coffee can") pass.
+  - {text: "the coffee can", category: pass}
+  - {text: "a glass of water", category: pass}
+  - {text: "water please", category: feed}
+
   # ---- unclassified: no meaningful verb, distractors, not English
-  - {text: "the coffee can", category: unclassified}
-  - {text: "a glass of water", category: unclassified}
-  - {text: "water please", category: unclassified}
   - {text: "hello", category: unclassified}
   - {text: "hello robot", category: unclassified}
   - {text: "thank you", category: unclassified}

@@ -101,8 +101,7 @@ def test_a_verb_the_table_lacks_is_mapped_through_wordnet(command, verb, known, 
 
 
 @pytest.mark.parametrize("command,why", [
-    ("a glass of water", "no verb"),
-    ("the coffee can", "no usable verb"),  # parsed "the coffee | can ...": a modal verb carries none
+    # an object without a verb ("a glass of water") is an elided request now: tests/tab/test_frames.py
     ("help me", "carry another verb"),
     ("could you", "no"),
 ])
