@@ -351,7 +351,9 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
     implicit in an imperative, or the speaker asks), or it is a passive after "be" ("I'm fed
     up": a state)."""
     own = set(sense_params().speaker) | {"you"}
-    for g in governors(parsed, verb.index):
+    # the verb's governors, and the auxiliary of a progressive or passive ("are -Pg- shaking")
+    auxiliaries = [left for left, label, right in parsed.links if right == verb.index and label.startswith("P")]
+    for g in [*governors(parsed, verb.index), *auxiliaries]:
         for subject in parsed.linked(g, "S"):
             if subject < g and parsed.words[subject].text.lower() not in own and parsed.words[subject].lemma not in own:
                 return f"{verb.lemma!r} has the subject {parsed.words[subject].text!r}, not the robot or the speaker"
@@ -362,8 +364,12 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
 
 
 def without_statements(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
-    """The verbs with those ``told_about`` sets aside (statement stage)."""
-    return [v for v in found if told_about(parsed, v) is None]
+    """The verbs with those ``told_about`` sets aside (statement stage), and a path word the
+    parser tagged a verb at the head of the sentence ("Down.v the stairs, please": to drink
+    down): a fragment naming a path, read by the fragment stage."""
+    places = sense_params().path_words
+    return [v for v in found if told_about(parsed, v) is None
+            and not (v.index == 0 and parsed.words[0].text.lower() in places)]
 
 
 def addressee_part(parsed: Parse, verb: VerbPhrase) -> str | None:
