@@ -346,8 +346,11 @@ def _mapped_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], tab
     for verb in candidates:
         senses = base + tuple(sorted(sense.self_motion.items())) if stages.motion_allowed(parsed, verb, table) else base
         for form in (verb.phrasal, verb.lemma):
-            if not form or (form == verb.lemma and verb.phrasal and wordnet.is_verb(verb.phrasal)):
-                continue  # a phrasal verb WordNet knows is read as one unit, never as its head alone
+            if not form or (form == verb.lemma and verb.phrasal and wordnet.is_verb(verb.phrasal)
+                            and not frames.physical_path(parsed, verb.index, verb.particle)):
+                # a phrasal verb WordNet knows is read as one unit, not as its head alone, unless
+                # the head moves along a physical path ("step down from the curb")
+                continue
             mapping = wordnet.nearest_sense(form, senses, max_depth=params.wordnet_max_depth,
                                             max_synsets=params.wordnet_max_synsets,
                                             dominant_fraction=sense.dominant_fraction)

@@ -164,6 +164,14 @@ def arguments(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> tuple[str, s
     what = f"{verb.phrasal or verb.lemma!r} is a physical action ({', '.join(sorted(lexnames))})"
     speaker = sense_params().speaker
     moved = [o for o in parsed.linked(verb.index, "O") if o > verb.index and parsed.words[o].text.lower() in speaker]
+    leant = [p for p in parsed.linked(verb.index, "MV") if p > verb.index and parsed.words[p].text.lower() in ("on", "onto")
+             and any(parsed.words[o].text.lower() in set(speaker) | {"you"} for o in parsed.linked(p, "J"))]
+    if leant and obj is None:  # "lean on you", "hold onto me": the user's body against the robot's
+        return "support", f"arguments: {what} with the user and the robot against each other; support"
+    if obj is None:  # "these boxes stacked": a participle's object is the noun it modifies
+        heads = dict(nouns(parsed))
+        modified = [n for n in parsed.linked(verb.index, "Mv") if n < verb.index and n in heads]
+        obj = (modified[0], heads[modified[0]]) if modified else None
     if has_recipient(parsed, verb.index) or (obj is None and moved and _next_is_object(parsed, verb.index)):
         return "pass", f"arguments: {what} with the speaker as recipient; pass"
     if moved and obj is None:
@@ -267,7 +275,7 @@ def _noun_like(word, not_clues: frozenset[str], nounish: frozenset[int] = frozen
         return False
     # the parser may tag a fragment's first word a verb ("Plates in the dishwasher!"): the word
     # is read as the part of speech WordNet's tagged corpus uses it as more often
-    return word.pos == "other" or sum(as_noun) > sum(as_verb)
+    return word.pos == "other" or sum(as_noun) >= sum(as_verb)
 
 
 def without_negated(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
@@ -417,3 +425,21 @@ def _modifier(parsed: Parse, word, not_clues: frozenset[str]) -> bool:
         return False  # "I like cats": a verb with a person as its subject is a verb
     return bool(wordnet.reader().synsets(word.text.lower(), "a")) and nxt < len(parsed.words) \
         and _noun_like(parsed.words[nxt], not_clues)
+
+
+def physical_path(parsed: Parse, index: int, particle: str | None = None) -> bool:
+    """A path or destination word after the verb (not its own particle), before the next verb,
+    leads to a physical thing ("step down from the curb"; not "turn on the lights")."""
+    params = sense_params()
+    for position in range(index + 1, len(parsed.words)):
+        if parsed.words[position].pos == "verb":
+            break
+        if particle is not None and parsed.words[position].text.lower() == particle:
+            particle = None  # the first occurrence is the particle itself
+            continue
+        if parsed.words[position].text.lower() in params.path_words | params.destination_words:
+            places = parsed.linked(position, "J")
+            if any(p > position and parsed.words[p].text.lower() not in _PRONOUNS
+                   and physical(wordnet.lemma(parsed.words[p].text, "n")) for p in places):
+                return True
+    return False

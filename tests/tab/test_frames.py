@@ -155,3 +155,11 @@ def test_the_first_sentence_that_names_a_task_gives_it():
 @pytest.mark.parametrize("command,category", [("giv me the mug plz", "pass"), ("i want the red cup", "pass")])
 def test_text_message_spellings_and_a_lowercase_i(command, category):
     assert classify(command).category == category
+
+
+@pytest.mark.parametrize("command,category", [("let me lean on you", "support"),
+                                              ("Help me step down from the kerb.", "support"),
+                                              ("I need these chairs stacked in the hall.", "move")])
+def test_leaning_on_the_robot_a_physical_path_and_a_participles_object(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
