@@ -29,6 +29,7 @@ from tab.lexicon import ClassifierParams, VerbTable, classifier_params, verb_tab
 from tab.parse import Parse, VerbPhrase, nouns, of_phrases, parse, particle_indices, verbs
 
 UNCLASSIFIED = "unclassified"
+_NO_LINKAGE = "the parser links no structure"
 
 
 @dataclass(frozen=True)
@@ -115,6 +116,14 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
     results = []
     for sentence in sentences:
         results.append(_sentence(command, sentence, table, params))
+        if results[-1].reason.startswith(_NO_LINKAGE) and "," in sentence:
+            # a sentence too long to link whole ("Sorry to bother you, but would you mind passing
+            # me the remote?"): its clauses between commas, the first that names a task
+            for clause in (c.strip() for c in sentence.split(",")):
+                if clause and any(ch.isalpha() for ch in clause):
+                    results.append(_sentence(command, clause, table, params))
+                    if results[-1].classified:
+                        break
         if results[-1].classified:
             break
     return results[-1] if results[-1].classified else results[0]
@@ -129,7 +138,7 @@ def _sentence(command: str, sentence: str, table: VerbTable, params: ClassifierP
     unknown = [w.text for w in words if not w.known]
     if not parsed.words:
         return Classification(command, UNCLASSIFIED, None, clues,
-                              reason=f"the parser links no structure over the sentence (more than "
+                              reason=f"{_NO_LINKAGE} over the sentence (more than "
                                      f"{params.max_unlinked_words} words would stay unlinked)")
     if not words:
         return Classification(command, UNCLASSIFIED, None, clues, reason="no words in the command")

@@ -163,3 +163,9 @@ def test_text_message_spellings_and_a_lowercase_i(command, category):
 def test_leaning_on_the_robot_a_physical_path_and_a_participles_object(command, category):
     result = classify(command)
     assert result.category == category, result.reason
+
+
+def test_a_sentence_too_long_to_link_is_read_clause_by_clause():
+    result = classify("I know it is late and you must be tired after such a long day, but could you please "
+                      "bring me a glass of water?")
+    assert result.category == "pass" and _steps(result) == ["table"], result.reason
