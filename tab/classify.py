@@ -373,7 +373,8 @@ def _mapped_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], tab
                                              f"it to {mapping.known!r} ({step}, synset {mapping.synset}){motion}"), verb
     motion = tuple(sorted(sense.self_motion.items()))
     for verb in found:  # no content verb: a carrier that is itself a self-motion ("I'd like to go upstairs")
-        if verb in candidates or verb.lemma in params.light_verbs or not stages.motion_allowed(parsed, verb, table):
+        if verb in candidates or verb.lemma in params.light_verbs or not stages.motion_allowed(parsed, verb, table) \
+                or verb.index in carrying:  # "I'm going to sneeze": a "go" carrying a verb is no motion
             continue
         mapping = wordnet.nearest_sense(verb.lemma, motion, max_depth=0, max_synsets=params.wordnet_max_synsets,
                                         dominant_fraction=sense.dominant_fraction)

@@ -169,3 +169,8 @@ def test_a_sentence_too_long_to_link_is_read_clause_by_clause():
     result = classify("I know it is late and you must be tired after such a long day, but could you please "
                       "bring me a glass of water?")
     assert result.category == "pass" and _steps(result) == ["table"], result.reason
+
+
+def test_going_to_as_a_future_is_no_walk():
+    assert classify("I'm going to sneeze.").category == UNCLASSIFIED
+    assert classify("I want to go to the garden.").category == "support"
