@@ -17,16 +17,16 @@ Nothing of the text reaches Prolog, SQL or a shell from here.
 
 from __future__ import annotations
 
-import math
 import re
 import unicodedata
 from dataclasses import dataclass, field, replace
 
 from core.errors import shown
-from tab import frames, spelling, stages, wordnet
+from tab import fragments, frames, spelling, stages, wordnet
 from core.errors import CommandError
-from tab.lexicon import ClassifierParams, VerbTable, classifier_params, verb_table
-from tab.parse import Parse, VerbPhrase, nouns, of_phrases, parse, particle_indices, verbs
+from tab.lexicon import (ClassifierParams, VerbTable, classifier_params, close_categories, cosine,  # noqa: F401
+                         similarities, verb_table)
+from tab.parse import Parse, VerbPhrase, carriers, nouns, of_phrases, parse, particle_indices, verbs
 
 UNCLASSIFIED = "unclassified"
 _NO_LINKAGE = "the parser links no structure"
@@ -64,21 +64,6 @@ class Classification:
     @property
     def ambiguous(self) -> bool:
         return len(self.ambiguous_between) > 1
-
-
-def cosine(a: tuple[int, ...], b: tuple[int, ...]) -> float:
-    """Eq. 3.2: A.B / (|A| |B|); 0 when either vector is all zeros."""
-    dot = sum(x * y for x, y in zip(a, b))
-    norm = math.sqrt(sum(x * x for x in a)) * math.sqrt(sum(y * y for y in b))
-    return dot / norm if norm else 0.0
-
-
-def similarities(verb: str, table: VerbTable | None = None) -> dict[str, float]:
-    """Cosine similarity of ``verb``'s vector to each category keyword's vector."""
-    table = table or verb_table()
-    vector = table.vectors[verb]
-    return {category: round(cosine(vector, table.vectors[keyword]), 6)
-            for category, keyword in table.categories.items()}
 
 
 def check_command(text: object, params: ClassifierParams | None = None) -> str:
@@ -187,7 +172,7 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
     found = frames.addressed_first(parsed, frames.without_statements(parsed, frames.without_negated(parsed, found)))
     carrying |= frames.carried_by_objects(parsed, found, frozenset(params.carrier_verbs))
     result = _verb_stages(command, parsed, clues, table, params, found, carrying)
-    if not result.classified and (staged := frames.fragment(parsed, table, frozenset(params.not_clues))):
+    if not result.classified and (staged := fragments.fragment(parsed, table, frozenset(params.not_clues))):
         steps = (*result.steps, *staged.steps)
         return replace(_staged(command, clues, staged, table), steps=steps, reason="; ".join(steps))
     return result
@@ -280,31 +265,6 @@ def _staged(command: str, clues: Clues, staged: stages.Staged, table: VerbTable)
                 verb = mapping.known
     return Classification(command, staged.category, verb, clues, similarities(verb, table),
                           reason="; ".join(staged.steps), mapped_from=staged.mapped_from, steps=staged.steps)
-
-
-def close_categories(scores: dict[str, float], margin: float) -> tuple[str, ...]:
-    """The categories within ``margin`` of the best similarity, best first, when there are
-    at least two (an ambiguous verb); else ()."""
-    best = max(scores.values(), default=0.0)
-    close = tuple(sorted((c for c in scores if best - scores[c] <= margin), key=lambda c: -scores[c]))
-    return close if len(close) > 1 else ()
-
-
-def carriers(parsed: Parse) -> set[int]:
-    """Indices of the verbs that govern an infinitive verb (an ``I`` link to a later verb:
-    "could -I- help", "help -I- walk", "need -IV- stand"): they carry that verb's task. A verb
-    without an object whose "to"-infinitive the parser read as a purpose ("want -MVi- to -I-
-    lie": in order to, as it does before a full stop) carries it too: nothing else is its task."""
-    out = set()
-    objects = {left for left, label, right in parsed.links if label.startswith("O") and left < right}
-    for left, label, right in parsed.links:
-        if label.startswith("I") and left < right and parsed.words[left].pos == "verb" \
-                and parsed.words[right].pos == "verb":
-            out.add(left)
-        elif label.startswith("MVi") and left < right and left not in objects and parsed.words[left].pos == "verb" \
-                and any(parsed.words[v].pos == "verb" for v in parsed.linked(right, "I") if v > right):
-            out.add(left)
-    return out
 
 
 def _candidates(found: list[VerbPhrase], carrying: set[int], params: ClassifierParams) -> list[VerbPhrase]:

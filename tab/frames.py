@@ -14,10 +14,7 @@ to which thing, read from the Link Grammar linkage and WordNet (issue 31, second
   minute", "take care", "some advice" name none: rejected.
 * **arguments** -- a physical verb neither the table nor WordNet's mapping reaches ("snag",
   "toss", "hoist") is read by its arguments (``physical_verb_lexnames`` in senses.yaml).
-* **fragment** -- no verb (or a verbless phrase before the first comma: "My glasses, I can't
-  read the label"): an elided request; a path first ("out of bed") is the user moving
-  (support); an object sent to a place ("the boxes into the garage") is move; an object alone
-  is asked for, as in the desire stage (pass, or feed when its column allows feed).
+* **fragment** -- no verb: ``tab/fragments.py``.
 """
 
 from __future__ import annotations
@@ -188,96 +185,6 @@ def _next_is_object(parsed: Parse, index: int) -> bool:
     return bool(following) and following[0].text.lower() in ("a", "an", "the", "some", "my", "your", "that", "this")
 
 
-_SEGMENT_ENDS = (",", "!", "?", ";", ".")
-
-
-def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Staged | None:
-    """The fragment stage (module docstring) on the words before the first comma, "!" or "?"
-    (all of them when there is none), when none of those is a verb but "please"; else None."""
-    words = list(parsed.words)
-    end = next((i for i, w in enumerate(words) if w.text in _SEGMENT_ENDS and i > 0), len(words))
-    places = sense_params().path_words | sense_params().destination_words
-    if end + 1 < len(words) and words[end].text == "," and words[end + 1].text.lower() in places:
-        # "These dirty cups, to the sink please": the place after the comma belongs to the phrase
-        end = next((i for i, w in enumerate(words) if w.text in _SEGMENT_ENDS and i > end + 1), len(words))
-    segment = [w for w in words[:end] if w.pos != "punctuation" and w.lemma not in ("please",)]
-    params = sense_params()
-    place_words = params.path_words | params.destination_words
-    determiners = {left for left, label, right in parsed.links if label.startswith("D") and left < right}
-    # a verb-tagged last word linking nothing after it, that WordNet has as a noun, ends a noun
-    # phrase the parser misread ("the coffee can": a modal with nothing to govern)
-    nounish = frozenset(w.index for w in words[:end] if w.pos == "verb" and w.index + 1 >= end
-                        and not any(left == w.index and right > w.index for left, _, right in parsed.links)
-                        and wordnet.reader().synsets(wordnet.lemma(w.text, "n"), "n"))
-    segment = [w for w in segment if w.index not in determiners]
-    if not segment or any(w.pos == "verb" and w.text.lower() not in place_words and not _noun_like(w, not_clues)
-                          and not _modifier(parsed, w, not_clues) and w.index not in nounish
-                          for w in segment) or _names_no_thing(segment):
-        return None
-    first_path = next((i for i, w in enumerate(segment) if w.text.lower() in place_words), None)
-    things = [(i, wordnet.lemma(w.text, "n")) for i, w in enumerate(segment) if _noun_like(w, not_clues, nounish)
-              and w.text.lower() not in place_words]
-    before = [(i, lemma) for i, lemma in things if first_path is None or i < first_path]
-    said = " ".join(w.text for w in segment)
-    if first_path is not None and not before:
-        return Staged("support", None, None, (f"fragment: {said!r} names a path first and no object: the user is "
-                                              f"to go there; support",))
-    if not before or not all(portion(lemma) or physical(lemma) for _, lemma in before):
-        return None  # "hello robot", "thank you": a greeting or a thanks names no object asked for
-    run = [before[0]]  # the head of the first noun phrase: the last of its nouns ("the coffee can")
-    for index, lemma in before[1:]:
-        if index == run[-1][0] + 1:
-            run.append((index, lemma))
-    thing = run[-1][1]
-    if first_path is not None:
-        if traversed(thing, table):
-            return Staged("support", None, None, (f"fragment: {said!r}: {thing!r} is a place the body moves along; "
-                                                  f"support",))
-        after = [lemma for i, lemma in things if i > first_path]
-        if after and wordnet.noun_anchors(after[0], frame_params().mouth, dominant_fraction=params.dominant_fraction):
-            return Staged("feed", None, None, (f"fragment: {said!r} sends {thing!r} to the speaker's "
-                                               f"{after[0]!r}; feed",))
-        return Staged("move", None, None, (f"fragment: {said!r} sends {thing!r} to a place; move",))
-    return _asked_for(said, thing, table)
-
-
-def _asked_for(said: str, thing: str, table: VerbTable) -> Staged | None:
-    """An object alone: asked for as in the desire stage; a portion is fed; no physical thing: None."""
-    if (found := portion(thing)) is not None:
-        return Staged("feed", None, None, (f"fragment: {said!r} asks for {thing!r}, a portion taken by mouth "
-                                           f"(WordNet {found}); feed",))
-    if not physical(thing):
-        return None
-    allowed, why = column_categories(thing, table)
-    if traversed(thing, table):
-        return Staged("support", None, None, (f"fragment: {said!r}: {thing!r} is a place the body moves along; "
-                                              f"support",))
-    category = "feed" if "feed" in allowed else "pass"
-    told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
-    return Staged(category, None, None, (f"fragment: {said!r} asks to be given {thing!r} (a request without "
-                                         f"its verb)", f"object: {told}; {category}"))
-
-
-def _noun_like(word, not_clues: frozenset[str], nounish: frozenset[int] = frozenset()) -> bool:
-    """A noun of the fragment: tagged so, or a word the parser left unlinked that WordNet has as
-    a noun (and not as a closed-class word: determiners, pronouns have no WordNet entry)."""
-    if word.lemma in not_clues or word.text.lower() in sense_params().speaker:
-        return False
-    if word.pos == "noun" or word.index in nounish:
-        return True
-    if word.pos not in ("other", "verb"):
-        return False
-    wn = wordnet.reader()
-    noun, verb = wordnet.lemma(word.text, "n"), wordnet.lemma(word.text, "v")
-    as_noun = [lem.count() for s in wn.synsets(noun, "n") for lem in s.lemmas() if lem.name().lower() == noun]
-    as_verb = [lem.count() for s in wn.synsets(verb, "v") for lem in s.lemmas() if lem.name().lower() == verb]
-    if not as_noun or wn.synsets(word.text.lower(), "a"):
-        return False
-    # the parser may tag a fragment's first word a verb ("Plates in the dishwasher!"): the word
-    # is read as the part of speech WordNet's tagged corpus uses it as more often
-    return word.pos == "other" or sum(as_noun) >= sum(as_verb)
-
-
 def without_negated(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
     """The verbs with the negated ones set aside (negation stage): a negated verb with an object
     ("I can't hold the spoon", "can't stand that neighbour") is dropped; one without ("I can't
@@ -343,13 +250,46 @@ def addressed_first(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
     return [v for v in found if addressed(v)] + [v for v in found if not addressed(v)]
 
 
-def _names_no_thing(segment) -> bool:
-    """Two words of the fragment make a WordNet noun that is no physical thing ("good night",
-    "thank you" is no noun but "hello" alone is one): a greeting or a farewell, not a request."""
-    texts = [w.text.lower() for w in segment]
-    for first, second in zip(texts, texts[1:]):
-        if wordnet.reader().synsets(f"{first}_{second}", "n") and not physical(f"{first}_{second}"):
-            return True
+def asked_for_with_for(parsed: Parse, found: list[VerbPhrase], table: VerbTable) -> Staged | None:
+    """ "Could I trouble you for a cup of tea?", "can I ask you for the salt": the speaker, under a
+    modal, does something to the addressee "for" a thing: the construction asks for the thing,
+    whatever the verb; pass, or feed when the thing's column allows feed (as the desire stage)."""
+    from tab.stages import speaker_subject, under_modal
+
+    heads = dict(nouns(parsed))
+    for verb in found:
+        if not (speaker_subject(parsed, verb.index) and under_modal(parsed, verb.index)):
+            continue
+        if not any(parsed.words[o].text.lower() == "you" for o in parsed.linked(verb.index, "O")):
+            continue
+        for prep in parsed.linked(verb.index, "MV"):
+            if prep > verb.index and parsed.words[prep].text.lower() == "for":
+                for obj in parsed.linked(prep, "J"):
+                    if obj in heads and physical(heads[obj]):
+                        allowed, why = object_columns(parsed, obj, heads[obj], table)
+                        category = "feed" if "feed" in allowed else "pass"
+                        told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
+                        return Staged(category, None, None, (
+                            f"desire: the speaker asks, under a modal, to {verb.lemma!r} the addressee for "
+                            f"{heads[obj]!r}: a request to be given it", f"object: {told}; {category}"))
+    return None
+
+
+def physical_path(parsed: Parse, index: int, particle: str | None = None) -> bool:
+    """A path or destination word after the verb (not its own particle), before the next verb,
+    leads to a physical thing ("step down from the curb"; not "turn on the lights")."""
+    params = sense_params()
+    for position in range(index + 1, len(parsed.words)):
+        if parsed.words[position].pos == "verb":
+            break
+        if particle is not None and parsed.words[position].text.lower() == particle:
+            particle = None  # the first occurrence is the particle itself
+            continue
+        if parsed.words[position].text.lower() in params.path_words | params.destination_words:
+            places = parsed.linked(position, "J")
+            if any(p > position and parsed.words[p].text.lower() not in _PRONOUNS
+                   and physical(wordnet.lemma(parsed.words[p].text, "n")) for p in places):
+                return True
     return False
 
 
@@ -390,56 +330,3 @@ def addressee_part(parsed: Parse, verb: VerbPhrase) -> str | None:
     if senses and senses[0].lexname() == "noun.body":
         return f"object: {obj[1]!r} is a part of the addressee's body ({senses[0].name()}): support by it; support"
     return None
-
-
-def asked_for_with_for(parsed: Parse, found: list[VerbPhrase], table: VerbTable) -> Staged | None:
-    """ "Could I trouble you for a cup of tea?", "can I ask you for the salt": the speaker, under a
-    modal, does something to the addressee "for" a thing: the construction asks for the thing,
-    whatever the verb; pass, or feed when the thing's column allows feed (as the desire stage)."""
-    from tab.stages import speaker_subject, under_modal
-
-    heads = dict(nouns(parsed))
-    for verb in found:
-        if not (speaker_subject(parsed, verb.index) and under_modal(parsed, verb.index)):
-            continue
-        if not any(parsed.words[o].text.lower() == "you" for o in parsed.linked(verb.index, "O")):
-            continue
-        for prep in parsed.linked(verb.index, "MV"):
-            if prep > verb.index and parsed.words[prep].text.lower() == "for":
-                for obj in parsed.linked(prep, "J"):
-                    if obj in heads and physical(heads[obj]):
-                        allowed, why = object_columns(parsed, obj, heads[obj], table)
-                        category = "feed" if "feed" in allowed else "pass"
-                        told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
-                        return Staged(category, None, None, (
-                            f"desire: the speaker asks, under a modal, to {verb.lemma!r} the addressee for "
-                            f"{heads[obj]!r}: a request to be given it", f"object: {told}; {category}"))
-    return None
-
-
-def _modifier(parsed: Parse, word, not_clues: frozenset[str]) -> bool:
-    """A word the parser tagged a verb that is an adjective before a noun ("these dirty.v cups")."""
-    nxt = word.index + 1
-    persons = set(sense_params().speaker) | {"you"}
-    if any(parsed.words[s].text.lower() in persons for s in parsed.linked(word.index, "S") if s < word.index):
-        return False  # "I like cats": a verb with a person as its subject is a verb
-    return bool(wordnet.reader().synsets(word.text.lower(), "a")) and nxt < len(parsed.words) \
-        and _noun_like(parsed.words[nxt], not_clues)
-
-
-def physical_path(parsed: Parse, index: int, particle: str | None = None) -> bool:
-    """A path or destination word after the verb (not its own particle), before the next verb,
-    leads to a physical thing ("step down from the curb"; not "turn on the lights")."""
-    params = sense_params()
-    for position in range(index + 1, len(parsed.words)):
-        if parsed.words[position].pos == "verb":
-            break
-        if particle is not None and parsed.words[position].text.lower() == particle:
-            particle = None  # the first occurrence is the particle itself
-            continue
-        if parsed.words[position].text.lower() in params.path_words | params.destination_words:
-            places = parsed.linked(position, "J")
-            if any(p > position and parsed.words[p].text.lower() not in _PRONOUNS
-                   and physical(wordnet.lemma(parsed.words[p].text, "n")) for p in places):
-                return True
-    return False

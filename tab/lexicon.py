@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -118,3 +119,27 @@ def noun_synonyms() -> dict[str, tuple[str, ...]]:
     data = load_data("nouns.yaml")
     return {str(word).lower(): tuple(str(s).lower() for s in alternatives)
             for word, alternatives in (data.get("synonyms") or {}).items()}
+
+
+# -- Table 3.1's arithmetic (eq. 3.2) -------------------------------------------------------
+def cosine(a: tuple[int, ...], b: tuple[int, ...]) -> float:
+    """Eq. 3.2: A.B / (|A| |B|); 0 when either vector is all zeros."""
+    dot = sum(x * y for x, y in zip(a, b))
+    norm = math.sqrt(sum(x * x for x in a)) * math.sqrt(sum(y * y for y in b))
+    return dot / norm if norm else 0.0
+
+
+def similarities(verb: str, table: VerbTable | None = None) -> dict[str, float]:
+    """Cosine similarity of ``verb``'s vector to each category keyword's vector."""
+    table = table or verb_table()
+    vector = table.vectors[verb]
+    return {category: round(cosine(vector, table.vectors[keyword]), 6)
+            for category, keyword in table.categories.items()}
+
+
+def close_categories(scores: dict[str, float], margin: float) -> tuple[str, ...]:
+    """The categories within ``margin`` of the best similarity, best first, when there are
+    at least two (an ambiguous verb); else ()."""
+    best = max(scores.values(), default=0.0)
+    close = tuple(sorted((c for c in scores if best - scores[c] <= margin), key=lambda c: -scores[c]))
+    return close if len(close) > 1 else ()

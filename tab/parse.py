@@ -306,3 +306,20 @@ def known_to_parser(word: str) -> bool:
     dictionary, _, _ = _dictionary()
     with _lock:
         return lg.Clinkgrammar.dictionary_lookup_list(dictionary._obj, word.lower()) is not None
+
+
+def carriers(parsed: Parse) -> set[int]:
+    """Indices of the verbs that govern an infinitive verb (an ``I`` link to a later verb:
+    "could -I- help", "help -I- walk", "need -IV- stand"): they carry that verb's task. A verb
+    without an object whose "to"-infinitive the parser read as a purpose ("want -MVi- to -I-
+    lie": in order to, as it does before a full stop) carries it too: nothing else is its task."""
+    out = set()
+    objects = {left for left, label, right in parsed.links if label.startswith("O") and left < right}
+    for left, label, right in parsed.links:
+        if label.startswith("I") and left < right and parsed.words[left].pos == "verb" \
+                and parsed.words[right].pos == "verb":
+            out.add(left)
+        elif label.startswith("MVi") and left < right and left not in objects and parsed.words[left].pos == "verb" \
+                and any(parsed.words[v].pos == "verb" for v in parsed.linked(right, "I") if v > right):
+            out.add(left)
+    return out
