@@ -17,18 +17,19 @@ Nothing of the text reaches Prolog, SQL or a shell from here.
 
 from __future__ import annotations
 
-import math
 import re
 import unicodedata
 from dataclasses import dataclass, field, replace
 
 from core.errors import shown
-from tab import spelling, stages, wordnet
+from tab import fragments, frames, spelling, stages, wordnet
 from core.errors import CommandError
-from tab.lexicon import ClassifierParams, VerbTable, classifier_params, verb_table
-from tab.parse import Parse, VerbPhrase, nouns, of_phrases, parse, particle_indices, verbs
+from tab.lexicon import (ClassifierParams, VerbTable, classifier_params, close_categories, cosine,  # noqa: F401
+                         similarities, verb_table)
+from tab.parse import Parse, VerbPhrase, carriers, nouns, of_phrases, parse, particle_indices, verbs
 
 UNCLASSIFIED = "unclassified"
+_NO_LINKAGE = "the parser links no structure"
 
 
 @dataclass(frozen=True)
@@ -65,21 +66,6 @@ class Classification:
         return len(self.ambiguous_between) > 1
 
 
-def cosine(a: tuple[int, ...], b: tuple[int, ...]) -> float:
-    """Eq. 3.2: A.B / (|A| |B|); 0 when either vector is all zeros."""
-    dot = sum(x * y for x, y in zip(a, b))
-    norm = math.sqrt(sum(x * x for x in a)) * math.sqrt(sum(y * y for y in b))
-    return dot / norm if norm else 0.0
-
-
-def similarities(verb: str, table: VerbTable | None = None) -> dict[str, float]:
-    """Cosine similarity of ``verb``'s vector to each category keyword's vector."""
-    table = table or verb_table()
-    vector = table.vectors[verb]
-    return {category: round(cosine(vector, table.vectors[keyword]), 6)
-            for category, keyword in table.categories.items()}
-
-
 def check_command(text: object, params: ClassifierParams | None = None) -> str:
     """The command, stripped, or a ``CommandError`` naming what is wrong with it."""
     params = params or classifier_params()
@@ -109,14 +95,35 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
     ``table`` and ``params`` default to ``tab/data/verbs.yaml`` and ``tab/data/classifier.yaml``."""
     params, table = params or classifier_params(), table or verb_table()
     command = check_command(text, params)
+    # several sentences ("Can I get some help with my soup? I can't lift the spoon."): the
+    # parser links one; the first that names a task gives it, the others say why
+    sentences = [s for s in re.split(r"(?<=[.?!])\s+(?=\S)", command) if s]
+    results = []
+    for sentence in sentences:
+        results.append(_sentence(command, sentence, table, params))
+        if results[-1].reason.startswith(_NO_LINKAGE) and "," in sentence:
+            # a sentence too long to link whole ("Sorry to bother you, but would you mind passing
+            # me the remote?"): its clauses between commas, the first that names a task
+            for clause in (c.strip() for c in sentence.split(",")):
+                if clause and any(ch.isalpha() for ch in clause):
+                    results.append(_sentence(command, clause, table, params))
+                    if results[-1].classified:
+                        break
+        if results[-1].classified:
+            break
+    return results[-1] if results[-1].classified else results[0]
+
+
+def _sentence(command: str, sentence: str, table: VerbTable, params: ClassifierParams) -> Classification:
+    """One sentence of the command through the parser and the stages."""
     # the parser's dictionary knows words in lower case or capitalised, not shouted
-    parsed = parse(_informal_spelled_out(command.lower() if command.isupper() else command, params))
+    parsed = parse(_informal_spelled_out(sentence.lower() if sentence.isupper() else sentence, params))
     clues = clues_of(parsed, params)
     words = [w for w in parsed.words if any(c.isalpha() for c in w.text)]
     unknown = [w.text for w in words if not w.known]
     if not parsed.words:
         return Classification(command, UNCLASSIFIED, None, clues,
-                              reason=f"the parser links no structure over the sentence (more than "
+                              reason=f"{_NO_LINKAGE} over the sentence (more than "
                                      f"{params.max_unlinked_words} words would stay unlinked)")
     if not words:
         return Classification(command, UNCLASSIFIED, None, clues, reason="no words in the command")
@@ -133,7 +140,9 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
 
 
 def _informal_spelled_out(text: str, params: ClassifierParams) -> str:
-    """ "I wanna get up" -> "I want to get up" (``informal_spellings`` in tab/data/classifier.yaml)."""
+    """ "I wanna get up" -> "I want to get up" (``informal_spellings`` in tab/data/classifier.yaml);
+    the pronoun "i" typed in lower case as "I" (the parser's dictionary knows only the capital)."""
+    text = re.sub(r"\bi\b", "I", text)
     for informal, words in params.informal_spellings.items():
         text = re.sub(rf"\b{re.escape(informal)}\b", words, text, flags=re.IGNORECASE)
     return text
@@ -154,12 +163,32 @@ def _respelled(parsed: Parse, unknown: list[str], params: ClassifierParams) -> t
 
 
 def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, params: ClassifierParams) -> Classification:
-    """The stages on a parsed command (module docstring)."""
+    """The stages on a parsed command (module docstring; ``tab/stages.py``, ``tab/frames.py``)."""
     found, carrying = verbs(parsed), carriers(parsed)
-    staged = stages.desire(parsed, found, carrying, table)
+    if (said := stages.speech_act(parsed, found)) is not None:
+        return Classification(command, UNCLASSIFIED, None, clues, reason=f"rejected: {said}", steps=(said,))
+    if (mouth := frames.to_mouth(parsed)) is not None:
+        return _staged(command, clues, stages.Staged("feed", None, None, (mouth,)), table)
+    found = frames.addressed_first(parsed, frames.without_statements(parsed, frames.without_negated(parsed, found)))
+    carrying |= frames.carried_by_objects(parsed, found, frozenset(params.carrier_verbs))
+    result = _verb_stages(command, parsed, clues, table, params, found, carrying)
+    if not result.classified and (staged := fragments.fragment(parsed, table, frozenset(params.not_clues))):
+        steps = (*result.steps, *staged.steps)
+        return replace(_staged(command, clues, staged, table), steps=steps, reason="; ".join(steps))
+    return result
+
+
+def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, params: ClassifierParams,
+                 found: list[VerbPhrase], carrying: set[int]) -> Classification:
+    """The stages on the command's verbs: desire, table, wordnet, arguments, frame."""
+    staged = stages.desire(parsed, found, carrying, table) or frames.asked_for_with_for(parsed, found, table)
     if staged is not None:
         return _staged(command, clues, staged, table)
-    chosen = _table_verb(found, carrying, table, params)
+    chosen = _table_verb(parsed, found, carrying, table, params)
+    if chosen is not None and (leant := frames.addressee_part(parsed, chosen[3])):
+        steps = (*chosen[2], leant)
+        return Classification(command, "support", chosen[0], clues, similarities(chosen[0], table),
+                              reason="; ".join(steps), steps=steps)
     if chosen is not None and (moved := stages.speaker_moved(parsed, chosen[3], chosen[0], table)):
         verb = chosen[0]
         steps = (*chosen[2], moved)
@@ -169,9 +198,14 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
         chosen = _mapped_verb(parsed, found, carrying, table, params)
     if isinstance(chosen, str):
         carried = [v.index for v in found if v.lemma in params.carrier_verbs or v.index in carrying]
-        staged = stages.help_frame(parsed, carried, table)
+        staged = stages.help_frame(parsed, carried, table) or frames.help_with(parsed, table,
+                                                                              frozenset(params.carrier_verbs))
         if staged is not None:
             return _staged(command, clues, staged, table)
+        for verb in _candidates(found, carrying, params):
+            if (argued := frames.arguments(parsed, verb, table)) is not None:
+                return Classification(command, argued[0], None, clues, reason=f"{chosen}; {argued[1]}",
+                                      steps=(argued[1],), mapped_from=verb.phrasal or verb.lemma)
         return Classification(command, UNCLASSIFIED, None, clues, reason=f"rejected: {chosen}",
                               steps=(f"rejected: {chosen}",))
     verb, mapped_from, steps, phrase = chosen
@@ -193,10 +227,20 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
         steps = (*steps, path)
         return Classification(command, "support", verb, clues, scores, reason="; ".join(steps),
                               mapped_from=mapped_from, steps=steps)
+    if mapped_from is not None and (moved := stages.speaker_moved(parsed, phrase, verb, table)):
+        steps = (*steps, moved)
+        return Classification(command, "support", verb, clues, scores, reason="; ".join(steps),
+                              mapped_from=mapped_from, steps=steps)
     if mapped_from is not None:
         category, more = stages.after_mapping(parsed, phrase, category, verb, table, scores)
         steps = (*steps, *more)
         ambiguous = ambiguous if not more else ()
+    if (checked := frames.object_check(parsed, phrase, category, params.object_categories)) is not None:
+        category, step = checked
+        steps, ambiguous = (*steps, step), ()
+        if category == UNCLASSIFIED:
+            return Classification(command, UNCLASSIFIED, None, clues, scores, reason="; ".join(steps),
+                                  mapped_from=mapped_from, steps=tuple(steps))
     return Classification(command, category, verb, clues, scores, reason="; ".join(steps), mapped_from=mapped_from,
                           ambiguous_between=ambiguous, steps=tuple(steps))
 
@@ -223,25 +267,6 @@ def _staged(command: str, clues: Clues, staged: stages.Staged, table: VerbTable)
                           reason="; ".join(staged.steps), mapped_from=staged.mapped_from, steps=staged.steps)
 
 
-def close_categories(scores: dict[str, float], margin: float) -> tuple[str, ...]:
-    """The categories within ``margin`` of the best similarity, best first, when there are
-    at least two (an ambiguous verb); else ()."""
-    best = max(scores.values(), default=0.0)
-    close = tuple(sorted((c for c in scores if best - scores[c] <= margin), key=lambda c: -scores[c]))
-    return close if len(close) > 1 else ()
-
-
-def carriers(parsed: Parse) -> set[int]:
-    """Indices of the verbs that govern an infinitive verb (an ``I`` link to a later verb:
-    "could -I- help", "help -I- walk", "need -IV- stand"): they carry that verb's task."""
-    out = set()
-    for left, label, right in parsed.links:
-        if label.startswith("I") and left < right and parsed.words[left].pos == "verb" \
-                and parsed.words[right].pos == "verb":
-            out.add(left)
-    return out
-
-
 def _candidates(found: list[VerbPhrase], carrying: set[int], params: ClassifierParams) -> list[VerbPhrase]:
     """The content verbs: not light, not carrying another verb; a carrier with a particle that
     WordNet has as one verb ("go down", "get up") is a verb of its own."""
@@ -255,10 +280,18 @@ def _candidates(found: list[VerbPhrase], carrying: set[int], params: ClassifierP
     return out
 
 
-def _table_verb(found: list[VerbPhrase], carrying: set[int], table: VerbTable, params: ClassifierParams):
+def _table_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: VerbTable,
+                params: ClassifierParams):
     """Stage "table" (the thesis's): (table verb, None, steps, phrase) for the first content verb
     in Table 3.1, the phrasal verb first ("sit down" as a unit, then "sit"); else None."""
     for verb in _candidates(found, carrying, params):
+        if verb.phrasal and verb.phrasal not in table.vectors and wordnet.is_verb(verb.phrasal) \
+                and stages.object_of(parsed, verb.index) is None and not frames.particle_object(parsed, verb) \
+                and not wordnet.shares_sense(verb.phrasal, frozenset(table.senses)):
+            # an intransitive phrasal verb WordNet has as one unit ("move on", "stand by") is not
+            # its head, unless it is a sense of a table verb ("sit down", "stand up"); with an
+            # object ("take the bin out") the particle only says where the object goes
+            continue
         for form in (verb.phrasal, verb.lemma, _compound_head(verb.lemma)):
             if form in table.vectors:
                 head = (f" (the head of the compound {verb.lemma!r})",) if form != verb.lemma and "-" in verb.lemma else ("",)
@@ -282,8 +315,11 @@ def _mapped_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], tab
     for verb in candidates:
         senses = base + tuple(sorted(sense.self_motion.items())) if stages.motion_allowed(parsed, verb, table) else base
         for form in (verb.phrasal, verb.lemma):
-            if not form or (form == verb.lemma and verb.phrasal and wordnet.is_verb(verb.phrasal)):
-                continue  # a phrasal verb WordNet knows is read as one unit, never as its head alone
+            if not form or (form == verb.lemma and verb.phrasal and wordnet.is_verb(verb.phrasal)
+                            and not frames.physical_path(parsed, verb.index, verb.particle)):
+                # a phrasal verb WordNet knows is read as one unit, not as its head alone, unless
+                # the head moves along a physical path ("step down from the curb")
+                continue
             mapping = wordnet.nearest_sense(form, senses, max_depth=params.wordnet_max_depth,
                                             max_synsets=params.wordnet_max_synsets,
                                             dominant_fraction=sense.dominant_fraction)
@@ -297,7 +333,8 @@ def _mapped_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], tab
                                              f"it to {mapping.known!r} ({step}, synset {mapping.synset}){motion}"), verb
     motion = tuple(sorted(sense.self_motion.items()))
     for verb in found:  # no content verb: a carrier that is itself a self-motion ("I'd like to go upstairs")
-        if verb in candidates or verb.lemma in params.light_verbs or not stages.motion_allowed(parsed, verb, table):
+        if verb in candidates or verb.lemma in params.light_verbs or not stages.motion_allowed(parsed, verb, table) \
+                or verb.index in carrying:  # "I'm going to sneeze": a "go" carrying a verb is no motion
             continue
         mapping = wordnet.nearest_sense(verb.lemma, motion, max_depth=0, max_synsets=params.wordnet_max_synsets,
                                         dominant_fraction=sense.dominant_fraction)

@@ -1,0 +1,332 @@
+"""More stages of the classifier (``tab/classify.py``, after ``tab/stages.py``): who does what
+to which thing, read from the Link Grammar linkage and WordNet (issue 31, second round).
+
+* **negation** -- a verb under "not", "n't", "never" ("I can't hold the spoon", "I can't stand
+  that neighbour") says what the user cannot or does not want; it is never the task.
+* **help** -- "help" as a noun is a carrier like the verb ("I need help drinking my juice",
+  "can I get some help moving the bed"): the verb it carries (``Mg``) or the object of its
+  "with" ("some help with my soup") says the task, not the desire verb around it.
+* **complement** -- an object with a participle ("I want the sofa moved"): the participle is
+  the task, the desire verb carries it.
+* **portion** -- an object that is a portion taken by mouth ("a spoonful", "another sip"): feed.
+* **mouth** -- an object sent to the speaker's mouth or lips ("hold the cup to my lips"): feed.
+* **physical** -- the object of a pass, move or feed verb is a physical thing; "give me a
+  minute", "take care", "some advice" name none: rejected.
+* **arguments** -- a physical verb neither the table nor WordNet's mapping reaches ("snag",
+  "toss", "hoist") is read by its arguments (``physical_verb_lexnames`` in senses.yaml).
+* **fragment** -- no verb: ``tab/fragments.py``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+from core.errors import LanguageDataError
+from tab import wordnet
+from tab.lexicon import DATA_DIR, VerbTable, load_data
+from tab.parse import Parse, VerbPhrase, nouns
+from tab.stages import Staged, column_categories, governors, object_columns, object_of, sense_params
+
+_NEGATIONS = ("not", "never", "n't", "cannot")  # English's closed class of verb negators
+_PRONOUNS = frozenset("i me we us you it him her them this that these those one".split())  # closed class
+
+
+@dataclass(frozen=True)
+class FrameParams:
+    portions: tuple[tuple[str, str], ...]
+    mouth: tuple[tuple[str, str], ...]
+    physical_lexnames_noun: frozenset[str]
+    traversed: frozenset[str]
+    physical_lexnames: frozenset[str]
+    consumption_lexnames: frozenset[str]
+
+
+@lru_cache(maxsize=1)
+def frame_params() -> FrameParams:
+    data = load_data("senses.yaml")
+    try:
+        return FrameParams(tuple((str(s), "portion") for s in data["feeding_portions"]),
+                           tuple((str(s), "mouth") for s in data["feeding_destinations"]),
+                           frozenset(data["physical_noun_lexnames"]), frozenset(data["traversed_columns"]),
+                           frozenset(data["physical_verb_lexnames"]), frozenset(data["consumption_verb_lexnames"]))
+    except (KeyError, TypeError) as exc:
+        raise LanguageDataError(f"{DATA_DIR / 'senses.yaml'}: missing or malformed field: {exc}") from exc
+
+
+def negated(parsed: Parse, index: int) -> bool:
+    """The verb at ``index``, or a modal governing it, is negated ("can't stand", "don't let")."""
+    for verb in governors(parsed, index):
+        text = parsed.words[verb].text.lower()
+        if text.endswith(_NEGATIONS) and text != "not" or any(
+                parsed.words[o].text.lower() in _NEGATIONS for o in parsed.linked(verb, "N")):
+            return True
+        if verb > 0 and parsed.words[verb - 1].text.lower() in _NEGATIONS:
+            return True
+    return False
+
+
+def carried_by_objects(parsed: Parse, found: list[VerbPhrase], carrier_verbs: frozenset[str]) -> set[int]:
+    """Indices of the verbs whose object carries another verb: the noun of a carrier verb
+    ("need -O- help -Mg- drinking") or an object with a participle ("want -O- sofa -Mv- moved")."""
+    out = set()
+    verb_at = {v.index for v in found}
+    for verb in found:
+        if any(o in verb_at and parsed.words[o].pos == "verb" for o in parsed.linked(verb.index, "O") if o > verb.index):
+            out.add(verb.index)  # "need -O- getting" (the parser's reading of "need help getting out")
+            continue
+        obj = object_of(parsed, verb.index)
+        if obj is None:
+            continue
+        head = obj[0]
+        carried = [v for v in parsed.linked(head, "Mv") + parsed.linked(head, "Mg") if v > head and v in verb_at]
+        helped = obj[1] in carrier_verbs and any(parsed.words[p].text.lower() in sense_params().with_words
+                                                 for p in parsed.linked(head, "M") if p > head)
+        if carried or helped:
+            out.add(verb.index)
+    return out
+
+
+def help_with(parsed: Parse, table: VerbTable, carrier_verbs: frozenset[str]) -> Staged | None:
+    """ "some help with my soup": the object of the "with" of a carrier noun says the category."""
+    heads = dict(nouns(parsed))
+    for index, lemma in heads.items():
+        if lemma not in carrier_verbs:
+            continue
+        for prep in parsed.linked(index, "M"):
+            if prep > index and parsed.words[prep].text.lower() in sense_params().with_words:
+                for obj in parsed.linked(prep, "J"):
+                    if obj in heads:
+                        allowed, why = object_columns(parsed, obj, heads[obj], table)
+                        shared = [c for c in ("feed", "move", "support") if c in allowed]
+                        if shared:
+                            return Staged(shared[0], None, None, (
+                                f"help: {lemma!r} with {heads[obj]!r}: a task done together with the user on it",
+                                f"object: {why}: it allows {', '.join(allowed)}; {shared[0]}"))
+    return None
+
+
+def portion(noun: str) -> str | None:
+    """The WordNet synset that makes ``noun`` a portion taken by mouth, else None."""
+    found = wordnet.noun_anchors(noun.split()[-1], frame_params().portions,
+                                 dominant_fraction=sense_params().dominant_fraction)
+    return found[0] if found else None
+
+
+def physical(noun: str, dominant: bool = False) -> bool:
+    """Some sense of ``noun`` (some dominant sense, with ``dominant``: a fragment has no verb to
+    say which) is a physical thing (``physical_noun_lexnames``); True too for a noun WordNet
+    lacks (a brand name: no evidence against it)."""
+    head = noun.split()[-1]
+    synsets = wordnet.reader().synsets(head.replace(" ", "_"), "n")
+    if dominant:
+        synsets = wordnet.dominant_senses(head, "n", sense_params().dominant_fraction)
+    return not synsets or any(s.lexname() in frame_params().physical_lexnames_noun for s in synsets)
+
+
+def to_mouth(parsed: Parse) -> str | None:
+    """The step text when a destination word sends something to the speaker's mouth or lips."""
+    heads = dict(nouns(parsed))
+    for position, word in enumerate(parsed.words):
+        if word.text.lower() not in sense_params().destination_words:
+            continue
+        for place in parsed.linked(position, "J"):
+            lemma = heads.get(place) or parsed.words[place].lemma
+            if wordnet.noun_anchors(lemma, frame_params().mouth, dominant_fraction=sense_params().dominant_fraction):
+                return f"mouth: something goes {word.text!r} the speaker's {lemma!r}, to be eaten or drunk; feed"
+    return None
+
+
+def traversed(noun: str, table: VerbTable) -> bool:
+    """``noun`` is a place of a column the body moves along ("stairs": walk)."""
+    _, why = column_categories(noun, table)
+    return any(f"{column!r}" in why for column in frame_params().traversed)
+
+
+def arguments(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> tuple[str, str] | None:
+    """(category, step) for a physical verb no stage mapped, read by its arguments; else None."""
+    from tab.stages import has_destination, has_recipient
+
+    senses = wordnet.dominant_senses(verb.phrasal or verb.lemma, "v", sense_params().dominant_fraction) \
+        or wordnet.dominant_senses(verb.lemma, "v", sense_params().dominant_fraction)
+    lexnames = {s.lexname() for s in senses}
+    obj = object_of(parsed, verb.index)
+    if senses and lexnames <= frame_params().consumption_lexnames and (
+            obj is None or "feed" in object_columns(parsed, obj[0], obj[1], table)[0]):
+        return "feed", f"arguments: {verb.phrasal or verb.lemma!r} is eating or drinking ({', '.join(lexnames)}); feed"
+    if not senses or not lexnames <= frame_params().physical_lexnames:
+        return None
+    if path_to_abstract(parsed, verb.index):
+        return None  # "get me out of this contract": a figure of speech
+    what = f"{verb.phrasal or verb.lemma!r} is a physical action ({', '.join(sorted(lexnames))})"
+    speaker = sense_params().speaker
+    moved = [o for o in parsed.linked(verb.index, "O") if o > verb.index and parsed.words[o].text.lower() in speaker]
+    leant = [p for p in parsed.linked(verb.index, "MV") if p > verb.index and parsed.words[p].text.lower() in ("on", "onto")
+             and any(parsed.words[o].text.lower() in set(speaker) | {"you"} for o in parsed.linked(p, "J"))]
+    if leant and obj is None:  # "lean on you", "hold onto me": the user's body against the robot's
+        return "support", f"arguments: {what} with the user and the robot against each other; support"
+    if obj is None:  # "these boxes stacked": a participle's object is the noun it modifies
+        heads = dict(nouns(parsed))
+        modified = [n for n in parsed.linked(verb.index, "Mv") if n < verb.index and n in heads]
+        obj = (modified[0], heads[modified[0]]) if modified else None
+    if has_recipient(parsed, verb.index) or (obj is None and moved and _next_is_object(parsed, verb.index)):
+        return "pass", f"arguments: {what} with the speaker as recipient; pass"
+    if moved and obj is None:
+        return "support", f"arguments: {what} on the speaker's body; support"
+    if obj is not None and physical(obj[1]):
+        if has_destination(parsed, verb.index) or verb.particle:
+            return "move", f"arguments: {what} sending {obj[1]!r} to a place; move"
+    return None
+
+
+def _next_is_object(parsed: Parse, index: int) -> bool:
+    """ "toss me the remote": a noun phrase right after the speaker (the parser may not link it)."""
+    following = [w for w in parsed.words[index + 2:] if w.pos not in ("punctuation",)]
+    return bool(following) and following[0].text.lower() in ("a", "an", "the", "some", "my", "your", "that", "this")
+
+
+def without_negated(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
+    """The verbs with the negated ones set aside (negation stage): a negated verb with an object
+    ("I can't hold the spoon", "can't stand that neighbour") is dropped; one without ("I can't
+    get up") is tried last, as the body movement the user cannot make alone."""
+    kept = [v for v in found if not negated(parsed, v.index)]
+    last = [v for v in found if v not in kept and not [o for o in parsed.linked(v.index, "O") if o > v.index]]
+    return kept + last
+
+
+def object_check(parsed: Parse, verb: VerbPhrase, category: str,
+                 object_categories: frozenset[str]) -> tuple[str, str] | None:
+    """The portion and physical stages on a verb's object: (new category, step), else None."""
+    obj = object_of(parsed, verb.index)
+    if obj is None:  # the parser may tag an object noun otherwise ("a minute.n-u"?): any O-linked word
+        heads = [o for o in parsed.linked(verb.index, "O") if o > verb.index and parsed.words[o].pos != "verb"
+                 and parsed.words[o].text.lower() not in _PRONOUNS]
+        obj = (heads[0], wordnet.lemma(parsed.words[heads[0]].text, "n")) if heads else None
+    if category not in object_categories or obj is None:
+        return None
+    if category != "feed" and (found := portion(obj[1])) is not None:
+        return "feed", f"portion: {obj[1]!r} is a portion taken by mouth (WordNet {found}); feed"
+    if not physical(obj[1]):
+        return "unclassified", (f"physical: {obj[1]!r} is no physical thing (no WordNet sense of it in "
+                                f"physical_noun_lexnames): nothing to {category}; rejected")
+    return None
+
+
+def particle_object(parsed: Parse, verb: VerbPhrase) -> bool:
+    """The verb's particle is followed by a physical noun phrase ("pass over the tissues"): the
+    particle is a preposition of the object's way, the verb keeps its own sense."""
+    at = [i for i in range(verb.index + 1, len(parsed.words)) if parsed.words[i].text.lower() == verb.particle]
+    if not at or at[0] + 1 >= len(parsed.words):
+        return False
+    heads = dict(nouns(parsed))
+    objects = [o for o in parsed.linked(at[0], "J") if o > at[0] and o in heads]
+    return any(physical(heads[o]) for o in objects) or (
+        parsed.words[at[0] + 1].text.lower() in ("the", "a", "an", "my", "your", "some", "this", "that", "these")
+        and any(i in heads and physical(heads[i]) for i in range(at[0] + 2, min(at[0] + 5, len(parsed.words)))))
+
+
+def path_to_abstract(parsed: Parse, index: int) -> bool:
+    """A path or destination word of the verb's clause leads to a noun that is no physical thing
+    ("on to the news", "out of this contract"): the movement is a figure of speech."""
+    params = sense_params()
+    for position in range(index + 1, len(parsed.words)):
+        if parsed.words[position].pos == "verb" and position != index:
+            break
+        if parsed.words[position].text.lower() in params.path_words | params.destination_words:
+            # "out of this contract": the noun hangs from the "of" after the path word
+            ofs = [position + 1] if position + 1 < len(parsed.words) and parsed.words[position + 1].text.lower() == "of" else []
+            for place in [p for at in [position, *ofs] for p in parsed.linked(at, "J")]:
+                if place > position and not physical(wordnet.lemma(parsed.words[place].text, "n")):
+                    return True
+    return False
+
+
+def addressed_first(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
+    """The verbs whose subject, or whose governing modal's, is the addressee ("could you bring it
+    to me?") before the others: in a long sentence they carry the request, the others tell."""
+    def addressed(verb: VerbPhrase) -> bool:
+        return any(parsed.words[o].text.lower() == "you" for g in governors(parsed, verb.index)
+                   for o in parsed.linked(g, "S"))
+    return [v for v in found if addressed(v)] + [v for v in found if not addressed(v)]
+
+
+def asked_for_with_for(parsed: Parse, found: list[VerbPhrase], table: VerbTable) -> Staged | None:
+    """ "Could I trouble you for a cup of tea?", "can I ask you for the salt": the speaker, under a
+    modal, does something to the addressee "for" a thing: the construction asks for the thing,
+    whatever the verb; pass, or feed when the thing's column allows feed (as the desire stage)."""
+    from tab.stages import speaker_subject, under_modal
+
+    heads = dict(nouns(parsed))
+    for verb in found:
+        if not (speaker_subject(parsed, verb.index) and under_modal(parsed, verb.index)):
+            continue
+        if not any(parsed.words[o].text.lower() == "you" for o in parsed.linked(verb.index, "O")):
+            continue
+        for prep in parsed.linked(verb.index, "MV"):
+            if prep > verb.index and parsed.words[prep].text.lower() == "for":
+                for obj in parsed.linked(prep, "J"):
+                    if obj in heads and physical(heads[obj]):
+                        allowed, why = object_columns(parsed, obj, heads[obj], table)
+                        category = "feed" if "feed" in allowed else "pass"
+                        told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
+                        return Staged(category, None, None, (
+                            f"desire: the speaker asks, under a modal, to {verb.lemma!r} the addressee for "
+                            f"{heads[obj]!r}: a request to be given it", f"object: {told}; {category}"))
+    return None
+
+
+def physical_path(parsed: Parse, index: int, particle: str | None = None) -> bool:
+    """A path or destination word after the verb (not its own particle), before the next verb,
+    leads to a physical thing ("step down from the curb"; not "turn on the lights")."""
+    params = sense_params()
+    for position in range(index + 1, len(parsed.words)):
+        if parsed.words[position].pos == "verb":
+            break
+        if particle is not None and parsed.words[position].text.lower() == particle:
+            particle = None  # the first occurrence is the particle itself
+            continue
+        if parsed.words[position].text.lower() in params.path_words | params.destination_words:
+            places = parsed.linked(position, "J")
+            if any(p > position and parsed.words[p].text.lower() not in _PRONOUNS
+                   and physical(wordnet.lemma(parsed.words[p].text, "n")) for p in places):
+                return True
+    return False
+
+
+def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
+    """Why the verb is no task asked for, else None: its subject is a third party ("that film
+    moved me", "the box belongs in the garage", "before it goes cold": only the addressee,
+    implicit in an imperative, or the speaker asks), or it is a passive after "be" ("I'm fed
+    up": a state)."""
+    own = set(sense_params().speaker) | {"you"}
+    # the verb's governors, and the auxiliary of a progressive or passive ("are -Pg- shaking")
+    auxiliaries = [left for left, label, right in parsed.links if right == verb.index and label.startswith("P")]
+    for g in [*governors(parsed, verb.index), *auxiliaries]:
+        for subject in parsed.linked(g, "S"):
+            if subject < g and parsed.words[subject].text.lower() not in own and parsed.words[subject].lemma not in own:
+                return f"{verb.lemma!r} has the subject {parsed.words[subject].text!r}, not the robot or the speaker"
+    for left, label, right in parsed.links:
+        if right == verb.index and label.startswith("Pv") and parsed.words[left].lemma in ("be", "'m", "'re", "'s"):
+            return f"{verb.lemma!r} is a passive after {parsed.words[left].text!r}: a state"
+    return None
+
+
+def without_statements(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
+    """The verbs with those ``told_about`` sets aside (statement stage), and a path word the
+    parser tagged a verb at the head of the sentence ("Down.v the stairs, please": to drink
+    down): a fragment naming a path, read by the fragment stage."""
+    places = sense_params().path_words
+    return [v for v in found if told_about(parsed, v) is None
+            and not (v.index == 0 and parsed.words[0].text.lower() in places)]
+
+
+def addressee_part(parsed: Parse, verb: VerbPhrase) -> str | None:
+    """ "give me your arm": the object is a part of the addressee's body (WordNet noun.body with
+    "your"): the user is supported by the robot's arm, the support task; the step text, else None."""
+    obj = object_of(parsed, verb.index)
+    if obj is None or not any(parsed.words[d].text.lower() == "your" for d in parsed.linked(obj[0], "D")):
+        return None
+    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
+    if senses and senses[0].lexname() == "noun.body":
+        return f"object: {obj[1]!r} is a part of the addressee's body ({senses[0].name()}): support by it; support"
+    return None
