@@ -33,7 +33,7 @@ from motion.certify import motion_bounds
 from motion.collision import CollisionChecker, aabbs_overlap, grown_aabb
 from motion.kinematics import JointChain
 from motion.params import DEFAULT, MotionParams
-from motion.spheres.pair_tables import pair_table
+from motion.spheres.pair_tables import pair_table, unplanned_key
 from motion.spheres.primitives import Primitives, body_primitives, signed_distance
 from motion.spheres.bounds import sphere_bounds
 from motion.spheres.layout import GroupArrays, box_cells, held_group, link_group, pack, table_arrays
@@ -131,9 +131,11 @@ class SphereChecker:
         if not 1 <= len(columns) <= 2 or any(self.limits[1][c] <= self.limits[0][c] for c in columns):
             return None
         rates = bounds.pair_radius(link_a, link_b)
-        key = (robot_name(self.client, self.body), link_a, link_b, tuple(self.joints), self._joint_key)
+        state, slack_m = unplanned_key(self.client, self.body, self.joints, link_a, link_b)
+        key = (robot_name(self.client, self.body), link_a, link_b, tuple(self.joints), state)
         with self.exact.preserved_state():
-            return pair_table(self.exact, key, link_a, link_b, columns, rates, *self.limits, self.exact.configuration())
+            return pair_table(self.exact, key, link_a, link_b, columns, rates, *self.limits, self.exact.configuration(),
+                              slack_m=slack_m)
 
     def _unplanned_state(self) -> tuple:
         """The base pose and the joints not planned (fingers, head): the chain's constants."""

@@ -10,8 +10,14 @@ point of one link moves relative to the other by more than ``sum_j radius_j * |d
 between grid points the distance is at least a grid point's distance less that motion
 (``table_lookup.table_value``; ``PairTable.bound``: less half a cell's motion, anywhere in the cell).
 
-Tables depend on the unplanned joints too (the fingers' opening), so they are kept per
-robot, pair and unplanned state, in memory for the process.
+Tables depend on the unplanned joints too, but only on those between the pair's two links
+(the fingers' opening for a finger and the wrist; nothing for the wrist and the elbow), so
+they are kept per robot, pair and the state of those joints, in memory for the process. A
+prismatic joint's state is keyed in steps of ``PRISMATIC_STEP_M``: a table built at one
+opening serves every opening in the same step, its bound lowered by that step (no point of
+the pair moves relative to the other by more than the joint's travel). Keyed on every
+unplanned joint to 1e-9, as before, each grasp's finger opening rebuilt all 11 Panda tables
+(15 times in ``make demo``: about a third of the demo's CPU time).
 """
 
 from __future__ import annotations
@@ -23,6 +29,7 @@ import pybullet as p
 
 CAP_M = 0.1  # distances are measured up to this; beyond it a cell stores CAP_M
 STEPS = {1: 400, 2: 64}  # grid points per joint for tables over one or two joints
+PRISMATIC_STEP_M = 0.001  # an unplanned prismatic joint (a finger) between the pair is keyed in these steps
 
 _CACHE: dict = {}
 
@@ -34,10 +41,11 @@ class PairTable:
     grid point's cell (its value less half a cell's motion)."""
 
     def __init__(self, columns: np.ndarray, lower: np.ndarray, step: np.ndarray, values: np.ndarray,
-                 rates: np.ndarray):
+                 rates: np.ndarray, slack_m: float = 0.0):
         self.columns, self.lower, self.step, self.values = columns, lower, step, values
         self.rates = np.asarray(rates, float)
-        self.bound = values - float(np.sum(self.rates * step / 2))
+        self.slack_m = float(slack_m)  # how far unplanned joints may have moved the pair since (keyed in steps)
+        self.bound = values - float(np.sum(self.rates * step / 2)) - self.slack_m
 
     def lower_bound(self, q: np.ndarray) -> np.ndarray:
         """(N,) lower bounds of the pair's distance at configurations ``q`` (N, F)."""
@@ -72,10 +80,11 @@ def stack_tables(tables: list[PairTable]) -> list[tuple[list[int], StackedTables
 
 
 def build_table(checker, link_a: int, link_b: int, columns: list[int], rates: np.ndarray,
-                lower: np.ndarray, upper: np.ndarray, q_ref: np.ndarray) -> PairTable:
+                lower: np.ndarray, upper: np.ndarray, q_ref: np.ndarray, slack_m: float = 0.0) -> PairTable:
     """Tabulate PyBullet's distance of ``link_a``/``link_b`` over the planned joint ``columns``
     (the other planned joints at ``q_ref``: they do not move the pair apart); ``rates[j]``
-    bounds the pair's relative motion per radian of column ``j``."""
+    bounds the pair's relative motion per radian of column ``j``; ``slack_m`` is taken off
+    the bound (the unplanned joints' motion the table's key allows)."""
     steps = STEPS[len(columns)]
     grids = [np.linspace(lower[c], upper[c], steps) for c in columns]
     step = np.array([g[1] - g[0] for g in grids])
@@ -89,11 +98,43 @@ def build_table(checker, link_a: int, link_b: int, columns: list[int], rates: np
         points = p.getClosestPoints(body, body, CAP_M, linkIndexA=link_a, linkIndexB=link_b, physicsClientId=client)
         values[index] = min([pt[8] for pt in points] + [CAP_M])
     # a capped value is a lower bound too: the distance there is >= CAP_M
-    return PairTable(np.array(columns), np.array([g[0] for g in grids]), step, values, rates[columns])
+    return PairTable(np.array(columns), np.array([g[0] for g in grids]), step, values, rates[columns], slack_m)
 
 
-def pair_table(checker, key: tuple, *args) -> PairTable:
+def between(client: int, body: int, link_a: int, link_b: int) -> list[int]:
+    """The joints on the kinematic path between two links of ``body`` (a joint's index is its
+    child link's): those whose motion can move the two apart."""
+    def chain(link: int) -> list[int]:
+        links = []
+        while link != -1:
+            links.append(link)
+            link = p.getJointInfo(body, link, physicsClientId=client)[16]
+        return links
+
+    up_a, up_b = chain(link_a), chain(link_b)
+    return sorted(set(up_a) ^ set(up_b))
+
+
+def unplanned_key(client: int, body: int, joints, link_a: int, link_b: int) -> tuple[tuple, float]:
+    """(the key of the unplanned, unfixed joints between ``link_a`` and ``link_b``, the slack it allows):
+    a prismatic joint's position in steps of ``PRISMATIC_STEP_M`` (slack one step each), any
+    other joint's to 1e-9 (no slack)."""
+    key, slack = [], 0.0
+    for joint in between(client, body, link_a, link_b):
+        kind = p.getJointInfo(body, joint, physicsClientId=client)[2]
+        if joint in joints or kind == p.JOINT_FIXED:
+            continue
+        value = p.getJointState(body, joint, physicsClientId=client)[0]
+        if kind == p.JOINT_PRISMATIC:
+            key.append((joint, int(np.floor(value / PRISMATIC_STEP_M))))
+            slack += PRISMATIC_STEP_M
+        else:
+            key.append((joint, round(value, 9)))
+    return tuple(key), slack
+
+
+def pair_table(checker, key: tuple, *args, slack_m: float = 0.0) -> PairTable:
     """``build_table`` once per ``key`` (robot, pair, joints, unplanned state) in this process."""
     if key not in _CACHE:
-        _CACHE[key] = build_table(checker, *args)
+        _CACHE[key] = build_table(checker, *args, slack_m=slack_m)
     return _CACHE[key]
