@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Iterable
 
 import numpy as np
+import pybullet as p
 
 from core.geometry import Pose
 from motion.arm.planner import DEFAULT_COLLISION_MODEL, ArmMotionPlanner
@@ -29,6 +30,8 @@ __all__ = ["ArmPlanning", "IKAnswer"]
 #: the default of ``MotionParams.path_margin_m`` (why it is 5 mm is said there), kept under
 #: the name other packages import
 PATH_MARGIN_M = DEFAULT.path_margin_m
+#: the position tolerance of ``InverseKinematics.solve``'s default, which ``ik`` uses
+IK_POSITION_TOLERANCE_M = 0.005
 
 @dataclass
 class IKAnswer:
@@ -39,6 +42,7 @@ class IKAnswer:
     colliding: tuple[str, ...] = ()  # KB ids (or body names) hit by the reachable solutions
     colliding_bodies: frozenset[int] = frozenset()
     solution_hits: tuple[frozenset[int], ...] = ()  # per reachable solution: the bodies it hit
+    beyond_reach: bool = False  # known unreachable from the arm's reach bound, no IK run (``ArmPlanning.reach_bound``)
 
 
 class ArmPlanning:
@@ -67,6 +71,7 @@ class ArmPlanning:
         self.ik_random_seeds = int(ik_random_seeds)
         self.limits = tuple(np.asarray(v, float) for v in robot.arm_limits())
         self.hand_link = int(getattr(robot, "hand_link", robot.ee_link))
+        self._reach_bound: float | None = None
 
     # ------------------------------------------------------------ checkers
     def checker(self, *, exclude: Iterable[str] = (), held: HeldObject | None = None,
@@ -142,7 +147,10 @@ class ArmPlanning:
 
         The solution nearest the first of ``seeds`` (else the current configuration) is
         preferred (``InverseKinematics.solve``): it is tried first, then the ready and current configurations and random seeds drawn from
-        ``seed`` (so the answer does not depend on the queries before it)."""
+        ``seed`` (so the answer does not depend on the queries before it). A pose beyond the
+        arm's reach bound (``reach_bound``) is answered at once, without IK (``beyond_reach``)."""
+        if self.beyond_reach(pose):
+            return IKAnswer(None, beyond_reach=True)
         solver = self._solver(checker)
         candidates = self._ik_seeds(seeds, seed)
         with checker.preserved_state():
@@ -158,6 +166,8 @@ class ArmPlanning:
         a pregrasp from which the grasp is a short joint move, not a wrist flip away
         (``InverseKinematics.solve_approach``). Seeds as in ``ik``. When no pair exists,
         the answers say why (the pregrasp's, or the grasp's from the pregrasp)."""
+        if self.beyond_reach(first) or self.beyond_reach(second):
+            return self.ik(first, checker, seeds=seeds, seed=seed), IKAnswer(None, beyond_reach=self.beyond_reach(second))
         solver = self._solver(checker)
         candidates = self._ik_seeds(seeds, seed)
         with checker.preserved_state(), second_checker.preserved_state():
@@ -345,6 +355,33 @@ class ArmPlanning:
 
     def reach_to(self, point) -> float:
         return float(np.linalg.norm(np.asarray(point, float) - self.shoulder()))
+
+    def reach_bound(self) -> float:
+        """An upper bound of the end-effector's distance from the shoulder over every arm
+        configuration: the sum of the fixed distances between consecutive link frames on
+        the chain from the shoulder's link to the end-effector (each pair is rigid in one
+        link, so by the triangle inequality no configuration reaches farther). Computed
+        once per robot: a goal beyond it is known unreachable without IK, which otherwise
+        runs every seed to its iteration limit before it says so."""
+        if self._reach_bound is None:
+            client, body = self.robot.client, self.robot.body
+            chain, link = [], self.robot.ee_link
+            while link != self.robot.arm_joints[1]:
+                if link == -1:  # the end-effector does not hang below the shoulder: no bound
+                    self._reach_bound = math.inf
+                    return self._reach_bound
+                chain.append(link)
+                link = p.getJointInfo(body, link, physicsClientId=client)[16]
+            points = [self.shoulder()] + [np.asarray(p.getLinkState(body, k, computeForwardKinematics=True,
+                                                                    physicsClientId=client)[4])
+                                          for k in reversed(chain)]
+            self._reach_bound = float(sum(np.linalg.norm(b - a) for a, b in zip(points, points[1:])))
+        return self._reach_bound
+
+    def beyond_reach(self, pose: Pose, tolerance_m: float = IK_POSITION_TOLERANCE_M) -> bool:
+        """Whether ``pose`` lies farther from the shoulder than any configuration reaches
+        (``reach_bound``, plus the IK's position tolerance)."""
+        return self.reach_to(pose.position) > self.reach_bound() + tolerance_m
 
 
 def _obstacle_clearance(checker: CollisionChecker, q, cap: float) -> float:
