@@ -18,6 +18,7 @@ another branch.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
@@ -35,14 +36,21 @@ from motion.results import MotionResult, MotionStatus
 NEAR_RAD = DEFAULT.ik_near_rad
 
 
+def _norm(v: np.ndarray) -> float:
+    """``np.linalg.norm`` of a 1-D float vector, bit for bit (numpy computes sqrt(v.v) too),
+    without its dispatch: IK calls it some 10^5 times an episode."""
+    return math.sqrt(float(v.dot(v)))
+
+
 def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
     """Axis-angle vector (world frame) rotating ``current`` onto ``target``."""
     r = target @ current.T
-    angle = np.arccos(np.clip((np.trace(r) - 1.0) / 2.0, -1.0, 1.0))
+    cosine = (np.trace(r) - 1.0) / 2.0
+    angle = np.arccos(-1.0 if cosine < -1.0 else 1.0 if cosine > 1.0 else cosine)  # np.clip's answer, cheaper
     if angle < 1e-9:
         return np.zeros(3)
     axis = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
-    norm = np.linalg.norm(axis)
+    norm = _norm(axis)
     if norm < 1e-9:  # angle near pi: take the axis from the symmetric part
         w, v = np.linalg.eigh((r + r.T) / 2.0)
         axis = v[:, np.argmax(w)]
@@ -117,11 +125,20 @@ class InverseKinematics:
         state = p.getLinkState(self.body, self.ee_link, computeForwardKinematics=True, physicsClientId=self.client)
         return Pose(tuple(state[4]), tuple(state[5]))
 
+    def _target(self, target: Pose) -> tuple[np.ndarray, np.ndarray]:
+        """(position, rotation matrix) of ``target``, kept for the target last asked: a
+        refinement asks the same target at every step."""
+        kept = getattr(self, "_kept_target", None)
+        if kept is None or kept[0] is not target:
+            kept = self._kept_target = (target, np.asarray(target.position), rotation_from_quaternion(target.orientation))
+        return kept[1], kept[2]
+
     def _errors(self, q: np.ndarray, target: Pose) -> tuple[float, float, np.ndarray]:
         current = self.forward(q)
-        dp = np.asarray(target.position) - np.asarray(current.position)
-        dr = _rotation_error(rotation_from_quaternion(target.orientation), rotation_from_quaternion(current.orientation))
-        return float(np.linalg.norm(dp)), float(np.linalg.norm(dr)), np.concatenate([dp, dr])
+        position, rotation = self._target(target)
+        dp = position - np.asarray(current.position)
+        dr = _rotation_error(rotation, rotation_from_quaternion(current.orientation))
+        return _norm(dp), _norm(dr), np.concatenate([dp, dr])
 
     def _jacobian(self) -> np.ndarray:
         positions = self._all_positions()
@@ -170,10 +187,10 @@ class InverseKinematics:
                 break
             jac = self._jacobian()
             step = jac.T @ np.linalg.solve(jac @ jac.T + damping**2 * np.eye(6), error)
-            norm = np.linalg.norm(step)
+            norm = _norm(step)
             if norm > 0.3:
                 step *= 0.3 / norm
-            q = np.clip(q + step, self.lower, self.upper)
+            q = np.minimum(np.maximum(q + step, self.lower), self.upper)  # np.clip's answer, cheaper
         return best_q
 
     def _from_seed(self, seed: np.ndarray, target: Pose, position_tolerance: float, orientation_tolerance: float):
