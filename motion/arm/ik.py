@@ -146,7 +146,7 @@ class InverseKinematics:
         linear, angular = p.calculateJacobian(
             self.body, self.ee_link, [0.0, 0.0, 0.0], positions, zeros, zeros, physicsClientId=self.client
         )
-        jac = np.vstack([np.asarray(linear), np.asarray(angular)])
+        jac = np.array(linear + angular)  # the six rows as np.vstack gives them, without its dispatch
         offset = jac.shape[1] - len(self._movable)  # floating bases add 6 leading columns
         return jac[:, [offset + c for c in self._columns]]
 
