@@ -6,7 +6,9 @@ after-point within ``static_match_m`` (the camera stays put, as in the paper's s
 and it claims the after-points near its own. What no still object claims is clustered; those
 clusters are the moved objects, matched to the objects missing from their places by shape
 (sorted principal extents), so a stacked or hung object is separated from its support
-although the two touch.
+although the two touch. A cluster left over is a fragment of whichever object it lies nearest:
+of a moved one, it joins it; of a still one (a face of it the after views see and the before
+views did not), it is dropped, as that object keeps its before-points.
 """
 
 from __future__ import annotations
@@ -69,7 +71,9 @@ def track(before_points: np.ndarray, after_points: np.ndarray, params: Perceptio
     missing = [i for i in range(len(before)) if i not in still]
     rest = np.flatnonzero(owner < 0)
     groups = [rest[g] for g in clusters(after_cloud.points[rest], params)]
-    moved = _match_moved(before, missing, after_cloud, groups, what)
+    # what each still object claimed, to tell a left-over fragment of it from one of a moved object
+    claimed = {i: after_cloud.points[owner == i] for i in still}
+    moved = _match_moved(before, missing, after_cloud, groups, what, claimed)
     after.update({before[i].id: _part(after_cloud, _mask(len(owner), group), before[i].id) for i, group in moved})
     seconds = {"preprocessing": pre, "objects": time.perf_counter() - start}
     return Tracked(before, [after[o.id] for o in before], [before[i].id for i, _ in moved], seconds, what)
@@ -92,11 +96,14 @@ def _part(cloud: Cloud, mask: np.ndarray, id: str) -> Entity:
     return object_entity(cloud.points[mask], cloud.normals[mask], id)
 
 
-def _match_moved(before, missing, after_cloud, groups, what) -> list[tuple[int, np.ndarray]]:
+def _match_moved(before, missing, after_cloud, groups, what, claimed=None) -> list[tuple[int, np.ndarray]]:
     """Pair each object missing from its place with a cluster of unclaimed after-points, by shape.
 
-    Clusters left over when every missing object has one are fragments of what moved (a face
-    the cameras saw apart from the rest) and join the nearest moved object."""
+    Clusters left over when every missing object has one are fragments: of a moved object (a
+    face the cameras saw apart from the rest), which they join, or of a still object in
+    ``claimed`` (index -> the after-points it claimed), when one of those is nearer, and are
+    then dropped: given to a moved object that touches the still one they would make it
+    larger than it is and put the still object's surface on it."""
     if not missing and not groups:
         return []
     if groups and not missing:
@@ -113,10 +120,25 @@ def _match_moved(before, missing, after_cloud, groups, what) -> list[tuple[int, 
     if lost:
         raise DemonstrationError(f"{what}: {len(lost)} object(s) left their place and were not seen again; "
                                  f"a demonstration keeps every object in view")
+    matched = {missing[r]: groups[c] for r, c in zip(rows, cols)}
     for c, group in enumerate(groups):
         if c in cols:
             continue
-        centre = after_cloud.points[group].mean(axis=0)
-        nearest = min(paired, key=lambda i: np.linalg.norm(after_cloud.points[paired[i]].mean(axis=0) - centre))
-        paired[nearest] = np.concatenate([paired[nearest], group])
+        nearest = _nearest_owner(after_cloud.points[group], matched, after_cloud, claimed or {})
+        if nearest is not None:
+            paired[nearest] = np.concatenate([paired[nearest], group])
     return sorted(paired.items())
+
+
+def _nearest_owner(fragment, matched, after_cloud, claimed) -> int | None:
+    """The moved object (index) whose matched cluster is nearest ``fragment`` (closest points),
+    or None when a still object's claimed after-points are nearer still."""
+    tree = cKDTree(fragment)
+
+    def gap(points):
+        return float(tree.query(points, k=1)[0].min()) if len(points) else np.inf
+
+    moved_gap = {i: gap(after_cloud.points[g]) for i, g in matched.items()}
+    nearest = min(moved_gap, key=lambda i: (moved_gap[i], i))
+    still_gap = min((gap(points) for points in claimed.values()), default=np.inf)
+    return nearest if moved_gap[nearest] <= still_gap else None
