@@ -18,6 +18,8 @@ from tmi.context import HeldState, TmiContext
 #: the hand's sample points are up to 5 cm apart: neighbours grown by this catch a corner
 #: that would fall between them
 SAMPLE_MARGIN_M = 0.01
+#: surface points closer than this in height are on the same level
+LEVEL_TOL_M = 0.05
 
 __all__ = ["release_points", "empty_slots", "drop_points", "item_goal", "hand_shape", "hand_fits", "tried_last"]
 
@@ -32,8 +34,18 @@ def release_points(ctx: TmiContext, held: HeldState, furniture: ps.Furniture, *,
     else:
         points = empty_slots(ctx, held, furniture, fits=fits)
         if keep_clear:
-            points = _outside_corridor(ctx, held, furniture, points, keep_clear)
+            points = _same_level_first(held, _outside_corridor(ctx, held, furniture, points, keep_clear))
     return tried_last(points, failed, 0.5 * math.hypot(*held.size[:2]))
+
+
+def _same_level_first(held: HeldState, points: list[np.ndarray]) -> list[np.ndarray]:
+    """``points`` with those on the surface the held item was picked from first (in their
+    order): a relocation sets an item aside where the robot has just looked (the KB knows
+    what stands there), not on another level whose neighbours it may never have seen."""
+    if held.picked_at is None:
+        return points
+    floor = held.picked_at.position[2] - 0.5 * held.size[2]
+    return sorted(points, key=lambda p: abs(float(p[2]) - floor) > LEVEL_TOL_M)
 
 
 def tried_last(points: list[np.ndarray], failed: Iterable, radius: float) -> list[np.ndarray]:
@@ -66,7 +78,8 @@ def _outside_corridor(ctx: TmiContext, held: HeldState, furniture: ps.Furniture,
     """The slots not in the corridor in front of ``keep_clear`` (the item a relocation
     makes room for: putting the occluder there would block it again). Not seen yet (the held
     item was moved because it may hide it), it may stand anywhere behind where the held
-    item stood: the whole line of sight through that spot, front and back, is kept clear."""
+    item stood: the whole line of sight through that spot, front and back, is kept clear.
+    On the levels above it the column in front of it is kept clear too (the arm's links)."""
     beneficiary = ctx.kb.pose(keep_clear)
     unseen = beneficiary is None
     if unseen:
@@ -81,7 +94,13 @@ def _outside_corridor(ctx: TmiContext, held: HeldState, furniture: ps.Furniture,
 
     def in_corridor(point) -> bool:
         local = ps.local_xy(furniture, point)
-        return abs(point[2] - b_floor) < 0.05 and abs(local[1] - b[1]) < half and (unseen or local[0] > b[0] - half)
+        if abs(local[1] - b[1]) >= half:
+            return False
+        if abs(point[2] - b_floor) < LEVEL_TOL_M:
+            return unseen or local[0] > b[0] - half
+        # a level above: the arm reaching in under it passes below its front (its forearm
+        # and elbow ride higher than the hand), so an item set there blocks the approach
+        return point[2] > b_floor and local[0] > b[0] - half
 
     return [p for p in slots if not in_corridor(p)]
 
