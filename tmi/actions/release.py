@@ -36,9 +36,6 @@ from tmi.library import ActionSpec
 
 __all__ = ["ReleaseObject", "prerelease_distance", "retreat_goals", "rise_to_clear"]
 
-#: a released item whose up axis is within about 20 degrees of the intended one stands
-UPRIGHT_COS = math.cos(math.radians(20.0))
-
 
 class ReleaseObject(ActionHandler):
     """Release the held ``item`` on (or into) ``place``."""
@@ -221,24 +218,8 @@ class ReleaseObject(ActionHandler):
         observed = ctx.kb.pose(item) if item in seen else None
         if observed is None or not fl.release_ok(expected, observed.position,
                                                  tolerance_xy=ctx.params.release_tolerance_m):
-            off = None if observed is None else float(np.linalg.norm(np.asarray(observed.position[:2]) - expected[:2]))
-            if off is not None and self._rests_on(item, place, expected, observed, intended):
-                # set down a little aside (it slid as the fingers opened) but standing on the
-                # place at the height it was let go: the effect (on item place) holds, and a
-                # RELEASE_FAILED would replan only to find it there
-                return run.ok(f"released {item} on {place}, {off:.3f} m from the slot")
             return self._not_there(item, seen, run, f"expected at {np.round(expected, 3).tolist()} on {place},")
         return run.ok(f"released {item} on {place}")
-
-    def _rests_on(self, item: str, place: str, expected, observed: Pose, intended: Pose) -> bool:
-        """Whether the item seen at ``observed`` stands on ``place`` as it was let go: at that
-        height, its up axis within ``UPRIGHT_COS`` of the intended one (not fallen over), on
-        the place as the KB's ``on_physical/2`` says (not on something else)."""
-        if not fl.release_ok(expected, observed.position, tolerance_xy=math.inf):
-            return False
-        if float(observed.matrix()[:3, 2] @ intended.matrix()[:3, 2]) < UPRIGHT_COS:
-            return False
-        return bool(self.ctx.kb.ask("on_physical", item, place))
 
     def _not_there(self, item: str, seen: set[str], run: ActionRun, expectation: str) -> Outcome:
         """RELEASE_FAILED: where the item was seen instead; not seen, the KB forgets its pose."""
