@@ -240,14 +240,7 @@ def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key
         _check_address(ray)  # before any file is touched or bar drawn
     tasks = [_through_json(task, f"task {index}") for index, task in enumerate(tasks)]
     by_key = _tasks_by_key(tasks, key)
-    if resume is not None and out is not None and Path(out) != Path(resume):
-        raise RunnerError(f"--resume {resume} and --out {out}: a resumed run appends to the file it resumes")
-    path = Path(resume if resume is not None else out) if (resume or out) else None
-    finished = read_finished(path, by_key, key) if resume is not None else {}
-    if resume is not None:
-        _drop_cut_line(path)
-    if path is not None and resume is None:
-        path.write_text("")  # a new run starts a new file; --resume appends
+    path, finished = _run_file(out, resume, by_key, key)
     todo = [task for task in tasks if key_text(task[key]) not in finished]
     rows: dict[str, dict] = {index: record["row"] for index, record in finished.items()}
     crashed: dict[str, dict] = {}
@@ -269,14 +262,12 @@ def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key
         for position, row, error in results:
             task = todo[position]
             index = key_text(task[key])
+            record = _record(task, key, row, error)
             if error is None:
-                row = _through_json(row, f"episode {key}={task[key]!r}: its row")
-                rows[index] = row
-                wins += judge(row)
-                record = {"key": task[key], "task": task, "status": "done", "row": row}
+                rows[index] = record["row"]
+                wins += judge(record["row"])
             else:
                 crashed[index] = {"key": task[key], "task": task, "error": error}
-                record = {"key": task[key], "task": task, "status": "crashed", "error": error}
             if handle is not None:
                 handle.write(json.dumps(record) + "\n")
                 handle.flush()  # a killed run keeps every line written so far
@@ -292,6 +283,28 @@ def run_episodes(function: Callable[[dict], dict], tasks: Sequence[dict], *, key
     return EpisodeRun(rows=[rows[i] for i in order if i in rows], crashed=[crashed[i] for i in order if i in crashed],
                       resumed=len(finished), where="serial" if ray is None else f"ray:{ray}",
                       wall_s=time.perf_counter() - started, warm_s=warm["s"])
+
+
+def _run_file(out: str | Path | None, resume: str | Path | None, by_key: dict[str, dict],
+              key: str) -> tuple[Path | None, dict[str, dict]]:
+    """The JSON Lines file of the run and the records it already holds as finished (resumed)."""
+    if resume is not None and out is not None and Path(out) != Path(resume):
+        raise RunnerError(f"--resume {resume} and --out {out}: a resumed run appends to the file it resumes")
+    path = Path(resume if resume is not None else out) if (resume or out) else None
+    finished = read_finished(path, by_key, key) if resume is not None else {}
+    if resume is not None:
+        _drop_cut_line(path)
+    if path is not None and resume is None:
+        path.write_text("")  # a new run starts a new file; --resume appends
+    return path, finished
+
+
+def _record(task: dict, key: str, row: dict | None, error: str | None) -> dict:
+    """The JSON Lines record of one finished episode: its row (checked JSON-able), or its crash."""
+    if error is not None:
+        return {"key": task[key], "task": task, "status": "crashed", "error": error}
+    row = _through_json(row, f"episode {key}={task[key]!r}: its row")
+    return {"key": task[key], "task": task, "status": "done", "row": row}
 
 
 def _tasks_by_key(tasks: list[dict], key: str) -> dict[str, dict]:
