@@ -163,6 +163,21 @@ def let_go(ctx: TmiContext, memory: TmiMemory, item: str, failure: Outcome, run:
                                            f"and backed out", failure.objects)
 
 
+def check_held(ctx: TmiContext, memory: TmiMemory, item: str, run: ActionRun, action: str,
+               when: str) -> Outcome | None:
+    """None when the hand holds ``item`` as the TMI remembers; else the GRASP_LOST outcome of
+    an action (``ReleaseObject``, ``PlaceOn``, ...) that needs it held, the KB corrected."""
+    held = memory.held
+    if held is None or held.item != item:
+        if st.in_hand(ctx) != item:  # the KB may still believe it held: it is not
+            tell_not_held(ctx, item)
+        return run.failed(Cause.GRASP_LOST, f"{action}: expected to hold {item}, the hand holds "
+                                            f"{held.item if held else 'nothing'}", (item,))
+    if not st.holds(ctx, item, min(held.size[:2])):
+        return grasp_lost(ctx, memory, item, run, when, action=action)
+    return None
+
+
 def grasp_lost(ctx: TmiContext, memory: TmiMemory, item: str, run: ActionRun, when: str, *,
                action: str = "PickObject") -> Outcome:
     """The hand holds nothing although ``item`` was believed in it: open the hand, tell

@@ -112,12 +112,10 @@ class HangOn(ReleaseObject):
     def _perform(self, spec: ActionSpec, args: dict, run: ActionRun) -> Outcome:
         ctx, memory = self.ctx, self.memory
         item, onto = args["item"], args["onto"]
+        refused = rc.check_held(ctx, memory, item, run, "HangOn", "before hanging it")
+        if refused is not None:
+            return refused
         held = memory.held
-        if held is None or held.item != item:
-            return run.failed(Cause.GRASP_LOST, f"HangOn: expected to hold {item}, the hand holds "
-                                                f"{held.item if held else 'nothing'}", (item,))
-        if not st.holds(ctx, item, min(held.size[:2])):
-            return rc.grasp_lost(ctx, memory, item, run, "before hanging it", action="HangOn")
         pegs, hole = pegs_of(ctx, onto), hole_of(ctx, item)
         if not pegs or hole is None:
             what = "no peg of " + onto if not pegs else f"no hole of {item}"

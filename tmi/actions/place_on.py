@@ -19,7 +19,6 @@ from planners.actions import Cause, Outcome
 from tmi import failures as fl
 from tmi import make_safe as rc
 from tmi import poses as ps
-from tmi.actions import steps as st
 from tmi.actions.release import ReleaseObject
 from tmi.context import ActionRun
 from tmi.library import ActionSpec
@@ -40,12 +39,9 @@ class PlaceOn(ReleaseObject):
     def _perform(self, spec: ActionSpec, args: dict, run: ActionRun) -> Outcome:
         ctx, memory = self.ctx, self.memory
         item, onto, place = args["item"], args["onto"], args["place"]
-        held = memory.held
-        if held is None or held.item != item:
-            return run.failed(Cause.GRASP_LOST, f"PlaceOn: expected to hold {item}, the hand holds "
-                                                f"{held.item if held else 'nothing'}", (item,))
-        if not st.holds(ctx, item, min(held.size[:2])):
-            return rc.grasp_lost(ctx, memory, item, run, "before placing it", action="PlaceOn")
+        refused = rc.check_held(ctx, memory, item, run, "PlaceOn", "before placing it")
+        if refused is not None:
+            return refused
         pose, size = ctx.kb.pose(onto), ctx.kb.size(onto)
         if pose is None or size is None:
             return run.failed(Cause.NOT_FOUND, f"PlaceOn: where {onto} is is not known; look for it first", (onto,))

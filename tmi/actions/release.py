@@ -45,14 +45,10 @@ class ReleaseObject(ActionHandler):
     def _perform(self, spec: ActionSpec, args: dict, run: ActionRun) -> Outcome:
         ctx, memory = self.ctx, self.memory
         item, place = args["item"], args["place"]
+        refused = rc.check_held(ctx, memory, item, run, "ReleaseObject", "before releasing it")
+        if refused is not None:
+            return refused
         held = memory.held
-        if held is None or held.item != item:
-            if st.in_hand(ctx) != item:  # the KB may still believe it held: it is not
-                rc.tell_not_held(ctx, item)
-            return run.failed(Cause.GRASP_LOST, f"ReleaseObject: expected to hold {item}, the hand holds "
-                                                f"{held.item if held else 'nothing'}", (item,))
-        if not st.holds(ctx, item, min(held.size[:2])):
-            return rc.grasp_lost(ctx, memory, item, run, "before releasing it", action="ReleaseObject")
         furniture = ps.furniture_of(ctx.kb.kb, place)
         container = st.is_container(ctx, place)
         slots = release_points(ctx, held, furniture, container=container, keep_clear=args.get("beneficiary", ""),
