@@ -115,6 +115,13 @@ class VerbMapping:
     synset: str
 
 
+def _parents(synset, *, instances: bool = False) -> list:
+    """``synset``'s hypernyms (and instance hypernyms) by name: nltk keeps them in a set, whose
+    order follows the interpreter's hash seed, and the first one reached names the answer."""
+    parents = synset.hypernyms() + (synset.instance_hypernyms() if instances else [])
+    return sorted(parents, key=lambda parent: parent.name())
+
+
 def _up_hypernyms(verb: str, queue: deque, seen: set[str], known: dict[str, str], *, max_depth: int,
                   max_synsets: int) -> VerbMapping | None:
     """Breadth-first up the hypernyms of the (synset, depth) pairs in ``queue``: the first synset
@@ -126,7 +133,7 @@ def _up_hypernyms(verb: str, queue: deque, seen: set[str], known: dict[str, str]
         if synset.name() in known:
             return VerbMapping(verb, known[synset.name()], depth, synset.name())
         if depth < max_depth:
-            for parent in synset.hypernyms():
+            for parent in _parents(synset):
                 if parent.name() not in seen:
                     seen.add(parent.name())
                     queue.append((parent, depth + 1))
@@ -189,7 +196,7 @@ def has_sense_within(verb: str, targets: frozenset[str], *, max_depth: int, domi
         for synset in frontier:
             if synset.name() in targets:
                 return synset.name()
-        frontier = [parent for synset in frontier for parent in synset.hypernyms()]
+        frontier = [parent for synset in frontier for parent in _parents(synset)]
     return None
 
 
@@ -211,7 +218,7 @@ def noun_anchors(noun: str, anchors: tuple[tuple[str, str], ...], *, dominant_fr
                     return candidate.name(), table[candidate.name()]
             nxt = []
             for candidate in frontier:
-                for parent in candidate.hypernyms() + candidate.instance_hypernyms():
+                for parent in _parents(candidate, instances=True):
                     if parent.name() not in seen:
                         seen.add(parent.name())
                         nxt.append(parent)
