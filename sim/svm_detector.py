@@ -8,8 +8,10 @@ from it; a prediction below the confidence threshold is reported as class ``unkn
 the KB's beliefs (``beliefs``: any object with ``individuals(cls)``, ``pose_of(id)``,
 ``ask("believed_at", id, "F")`` and ``furniture_info(id)``, as ``kb.KnowledgeBase`` has):
 first the instances believed near where the segment is, then the ones whose pose is not
-known yet and that are believed on the furniture the segment is on. A segment no instance
-fits is reported unknown: the KB believes no object of that class there.
+known yet: those believed on the furniture the segment is on, then those believed nowhere,
+then those believed elsewhere (where an unseen item is stocked is a prior, not a fact: the
+item may stand anywhere). A segment no instance fits is reported unknown: every instance of
+that class the KB knows is already seen elsewhere.
 
 A segment that shows less than ``min_visible`` (the oracle's ``min_visible_fraction``) of
 the pixels its fitted cuboid would cover in this image (its class's size at the fitted
@@ -20,9 +22,13 @@ behind a box of its class showed only its top strip, was fitted 6 cm too deep, a
 grasp of it was out of reach), and naming it would take an instance the KB believes
 elsewhere. Not seen, it is the search's business: the planner moves what is in front of it.
 
-The robot's self filter is the one thing taken from the renderer's mask: the pixels of
-its own links and of what it holds (a real robot knows them from its model and joint
-state, not from a detector).
+Two things are taken from the renderer's mask, both what a real robot knows without a
+detector: the pixels of its own links and of what it holds (its self filter: its model and
+joint state), and the pixels of the furniture (its map: the furniture's pose, size and
+levels are known a priori). A segment mostly on the furniture (``MAX_FURNITURE_SHARE``) is
+structure the planes left, not an item: the front edge of a shelf's side panel, a tall thin
+strip between two boards, was classified MilkCarton at 0.94-0.97 and named as the milk
+carton believed in the storage.
 """
 
 from __future__ import annotations
@@ -41,6 +47,10 @@ from sim.cuboid_fit import cut_ends, fit_item
 ASSIGN_GATE_M = 0.12
 #: an instance not seen yet is one on its furniture: the detection within this of its footprint
 FOOTPRINT_MARGIN_M = 0.1
+#: a segment more of whose pixels than this show the map's furniture is structure, not an item
+MAX_FURNITURE_SHARE = 0.5
+#: the order in which unseen instances are given to a segment, by where the KB believes them
+BELIEF_RANKS = ("here", "nowhere", "elsewhere")
 
 
 class SvmDetector:
@@ -52,6 +62,7 @@ class SvmDetector:
         self.threshold = classifier.threshold if threshold is None else float(threshold)
         self.min_visible = float(min_visible)
         self.params = params
+        self.furniture_bodies = [world.body_of(f.id) for f in world.scene.furniture]
         classifier.check_classes({item.cls for item in world.scene.items}, scene=f"scene {world.scene.name}")
 
     def observe(self, view, projection, width: int, height: int):
@@ -66,9 +77,11 @@ class SvmDetector:
         image = segment_image(np.asarray(rgb, np.uint8).reshape(height, width, 4),
                               np.asarray(depth, float).reshape(shape), view, projection, exclude=own,
                               params=self.params)
-        vectors = [segment_features(s.mask, s.points, s.rgb, s.metres_per_pixel, s.support_z) for s in image.segments]
+        furniture = np.isin(seg, self.furniture_bodies)
+        segments = [s for s in image.segments if furniture[s.mask].mean() <= MAX_FURNITURE_SHARE]
+        vectors = [segment_features(s.mask, s.points, s.rgb, s.metres_per_pixel, s.support_z) for s in segments]
         predictions = self.classifier.predict(np.array(vectors), threshold=self.threshold) if vectors else []
-        return list(zip(image.segments, predictions)), image, own
+        return list(zip(segments, predictions)), image, own
 
     def detect(self, view, projection, width: int, height: int, eye, right, known_sizes: dict):
         """[(id, cls, fit, visible share, confidence)] of the segments in view."""
@@ -108,25 +121,31 @@ class SvmDetector:
                 if distance <= ASSIGN_GATE_M and names[d] is None and i not in taken:
                     names[d], _ = i, taken.add(i)
             unposed = [i for i in instances if poses[i] is None and i not in taken]
-            for d in indices:            # the rest: instances not seen yet, believed on the furniture it is on
-                if names[d] is None:
-                    here = [i for i in unposed if self._believed_here(i, detections[d][1])]
-                    if here:
-                        names[d] = here[0]
-                        unposed.remove(here[0])
-                        taken.add(here[0])
+            left = [d for d in indices if names[d] is None]
+            # then instances not seen yet: believed on the furniture the segment is on, then
+            # believed nowhere, then believed elsewhere (where an unseen item is stocked is a
+            # prior, not a fact: an item believed in the storage stood on the display)
+            for rank in BELIEF_RANKS:
+                for d in left:
+                    fitting = [i for i in unposed if names[d] is None
+                               and self._belief_rank(i, detections[d][1]) == rank]
+                    if fitting:
+                        names[d] = fitting[0]
+                        unposed.remove(fitting[0])
         return names
 
-    def _believed_here(self, instance: str, position: np.ndarray) -> bool:
-        """Whether ``position`` is over the footprint of the furniture ``instance`` is believed
-        on (within ``FOOTPRINT_MARGIN_M``); an instance believed nowhere may be anywhere."""
+    def _belief_rank(self, instance: str, position: np.ndarray) -> str:
+        """Where the KB believes the unseen ``instance`` is, against ``position``: "here" (over
+        the footprint of that furniture, within ``FOOTPRINT_MARGIN_M``), "nowhere" (no belief)
+        or "elsewhere"."""
         rows = self.beliefs.ask("believed_at", instance, "F")
         if not rows:
-            return True
+            return "nowhere"
         info = self.beliefs.furniture_info(rows[0]["F"])
         local = _local(info["pose"], position)
         depth, width = info["size"][0], info["size"][1]
-        return abs(local[0]) <= depth / 2 + FOOTPRINT_MARGIN_M and abs(local[1]) <= width / 2 + FOOTPRINT_MARGIN_M
+        inside = abs(local[0]) <= depth / 2 + FOOTPRINT_MARGIN_M and abs(local[1]) <= width / 2 + FOOTPRINT_MARGIN_M
+        return "here" if inside else "elsewhere"
 
 
 def visible_share(mask: np.ndarray, own: np.ndarray, fit, view, projection) -> float:
