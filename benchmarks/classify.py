@@ -8,7 +8,8 @@ confidence threshold, ``confident_accuracy`` the accuracy of the rest. Then the
 fulfillment benchmark's episodes (same seeds, same targets, same faults) run with
 ``detector="svm"`` and with ``detector="oracle"``.
 
-    .venv/bin/python benchmarks/classify.py [--renders 60] [--episodes 10] [--json] [--plot FILE]
+    .venv/bin/python benchmarks/classify.py [--renders 60] [--episodes 10] [--first-episode 0]
+        [--detectors svm,oracle] [--json] [--plot FILE]
 """
 
 from __future__ import annotations
@@ -100,6 +101,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=1000, help="seed of the held-out renders")
     parser.add_argument("--episodes", type=int, default=10, help="fulfillment episodes per detector (0: none)")
     parser.add_argument("--first-episode", type=int, default=0)
+    parser.add_argument("--detectors", default="svm,oracle",
+                        help="the detectors whose fulfillment runs (comma-separated; a figure not run is null)")
     parser.add_argument("--model", help="model file (default the shipped one)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", help="save the confusion matrix as an image")
@@ -111,10 +114,11 @@ def main(argv: list[str] | None = None) -> int:
                    pca_4_explained=pca_explained(model),
                    training={k: v for k, v in model.info.items() if k != "class_specs"})
     if arguments.episodes > 0:
-        svm = fulfillment(arguments.episodes, arguments.first_episode, "svm")
-        oracle = fulfillment(arguments.episodes, arguments.first_episode, "oracle")
-        summary.update(fulfillment_svm_success=svm["success"], fulfillment_oracle_success=oracle["success"],
-                       fulfillment_episodes={"svm": svm["episodes"], "oracle": oracle["episodes"]})
+        runs = {detector: fulfillment(arguments.episodes, arguments.first_episode, detector)
+                for detector in ("svm", "oracle") if detector in arguments.detectors.split(",")}
+        summary.update(fulfillment_svm_success=runs["svm"]["success"] if "svm" in runs else None,
+                       fulfillment_oracle_success=runs["oracle"]["success"] if "oracle" in runs else None,
+                       fulfillment_episodes={detector: run["episodes"] for detector, run in runs.items()})
     if arguments.plot:
         plot(summary["confusion"], summary["classes"], arguments.plot)
     if arguments.json:
@@ -129,8 +133,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"kernel              {summary['kernel']} (unknown below confidence {summary['threshold']})")
     print(f"PCA, 4 components   {summary['pca_4_explained']:.4f} of the chosen features' variance")
     if arguments.episodes > 0:
-        print(f"fulfillment svm     {summary['fulfillment_svm_success']:.2f} ({arguments.episodes} episodes)")
-        print(f"fulfillment oracle  {summary['fulfillment_oracle_success']:.2f}")
+        for detector in ("svm", "oracle"):
+            figure = summary[f"fulfillment_{detector}_success"]
+            if figure is not None:
+                print(f"fulfillment {detector:<7} {figure:.2f} ({arguments.episodes} episodes)")
     return 0
 
 

@@ -5,13 +5,15 @@ segmented (``perception.image.segment_image``, the point-cloud pipeline: structu
 regions), each segment's shape features go to the shape classifier, and the class comes
 from it; a prediction below the confidence threshold is reported as class ``unknown``
 (id ``unknown_<n>``), never guessed. Which *instance* of the class a segment is comes from
-the KB's beliefs (``beliefs``: any object with ``individuals(cls)``, ``pose_of(id)``,
+the KB's beliefs (``beliefs``: any object with ``individuals(cls)``, ``pose_of(id)``, ``class_of(id)``,
 ``ask("believed_at", id, "F")`` and ``furniture_info(id)``, as ``kb.KnowledgeBase`` has):
 first the instances believed near where the segment is, then the ones whose pose is not
-known yet: those believed on the furniture the segment is on, then those believed nowhere,
-then those believed elsewhere (where an unseen item is stocked is a prior, not a fact: the
-item may stand anywhere). A segment no instance fits is reported unknown: every instance of
-that class the KB knows is already seen elsewhere.
+known yet: those believed on the furniture the segment is on, then those believed nowhere;
+not a segment where the KB has seen an item of another class (that item, misclassified).
+A segment no instance fits is reported unknown: the KB believes no unseen object of that
+class there. So an item the KB believes elsewhere is not found by this detector (the
+oracle finds it): with a classifier that errs now and then, the belief is what keeps a
+misclassified segment from taking another item's name.
 
 A segment that shows less than ``min_visible`` (the oracle's ``min_visible_fraction``) of
 the pixels its fitted cuboid would cover in this image (its class's size at the fitted
@@ -49,8 +51,13 @@ ASSIGN_GATE_M = 0.12
 FOOTPRINT_MARGIN_M = 0.1
 #: a segment more of whose pixels than this show the map's furniture is structure, not an item
 MAX_FURNITURE_SHARE = 0.5
+#: two items' centres are never this close: a segment here is the item seen here before
+SAME_PLACE_M = 0.04
 #: the order in which unseen instances are given to a segment, by where the KB believes them
-BELIEF_RANKS = ("here", "nowhere", "elsewhere")
+#: (``SvmDetector._belief_rank``). One believed elsewhere is never given: naming it even after
+#: the robot had looked for it there in vain, a soda can taken for a SoupCan in the storage
+#: became the soup can hidden on the display, and the order failed (fulfillment seed 11)
+BELIEF_RANKS = ("here", "nowhere")
 
 
 class SvmDetector:
@@ -121,10 +128,10 @@ class SvmDetector:
                 if distance <= ASSIGN_GATE_M and names[d] is None and i not in taken:
                     names[d], _ = i, taken.add(i)
             unposed = [i for i in instances if poses[i] is None and i not in taken]
-            left = [d for d in indices if names[d] is None]
+            left = [d for d in indices if names[d] is None and not self._where_another_is(cls, detections[d][1])]
             # then instances not seen yet: believed on the furniture the segment is on, then
-            # believed nowhere, then believed elsewhere (where an unseen item is stocked is a
-            # prior, not a fact: an item believed in the storage stood on the display)
+            # believed nowhere (before: in name order, and a can believed nowhere took the name
+            # of the one believed in the storage, where the robot saw it first)
             for rank in BELIEF_RANKS:
                 for d in left:
                     fitting = [i for i in unposed if names[d] is None
@@ -133,6 +140,18 @@ class SvmDetector:
                         names[d] = fitting[0]
                         unposed.remove(fitting[0])
         return names
+
+    def _where_another_is(self, cls: str, position: np.ndarray) -> bool:
+        """Whether an item of another class was seen at ``position`` (within ``SAME_PLACE_M``):
+        then the segment is that item, taken for a ``cls`` from this side, not a new one (a
+        coffee can seen as a SoupCan took the name of the soup can believed on the display,
+        and the robot moved the coffee can aside for it until the replan limit)."""
+        for other in self.beliefs.individuals("Item"):
+            pose = self.beliefs.pose_of(other) if other != self.world.grasped else None
+            if pose is not None and self.beliefs.class_of(other) != cls \
+                    and float(np.linalg.norm(np.asarray(pose.position) - position)) <= SAME_PLACE_M:
+                return True
+        return False
 
     def _belief_rank(self, instance: str, position: np.ndarray) -> str:
         """Where the KB believes the unseen ``instance`` is, against ``position``: "here" (over

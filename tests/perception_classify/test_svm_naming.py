@@ -1,7 +1,7 @@
 """How the "svm" detector names what it sees: not the furniture of the robot's map (a shelf's
-side panel is not an item), an instance the KB has not seen yet even where the KB does not
-believe it stands (a stocking belief is a prior), and among unseen instances of the class
-first the one believed on the furniture the segment is on, then one believed nowhere."""
+side panel is not an item); among unseen instances of the class first the one believed on
+the furniture the segment is on, then one believed nowhere, never one believed elsewhere;
+not a segment where an item of another class was seen."""
 
 from __future__ import annotations
 
@@ -38,12 +38,20 @@ def seen_at_the_display(engine: Engine, item: str) -> dict:
     return {d.id: d for d in engine.perception.perceive(target)}
 
 
-@pytest.mark.parametrize("belief", ["storage_1", "null"])
-def test_an_unseen_item_believed_elsewhere_or_nowhere_is_named_where_it_is_seen(tmp_path, belief):
+def test_an_unseen_item_believed_nowhere_is_named_where_it_is_seen(tmp_path):
     # juice_bottle_1 is the only JuiceBottle; it stands on the display
-    with Engine(grocery_believing(tmp_path, {"juice_bottle_1": belief}), detector="svm") as engine:
+    with Engine(grocery_believing(tmp_path, {"juice_bottle_1": "null"}), detector="svm") as engine:
         detections = seen_at_the_display(engine, "juice_bottle_1")
         assert "juice_bottle_1" in detections and detections["juice_bottle_1"].cls == "JuiceBottle"
+
+
+def test_an_item_believed_elsewhere_is_not_named_even_after_it_was_not_found_there(tmp_path):
+    # a misclassified segment must not take the name of an item believed elsewhere (the
+    # belief is the guard; the oracle finds such an item, this detector does not)
+    with Engine(grocery_believing(tmp_path, {"juice_bottle_1": "storage_1"}), detector="svm") as engine:
+        assert "juice_bottle_1" not in seen_at_the_display(engine, "juice_bottle_1")
+        engine.kb.tell("not_found", "juice_bottle_1", "storage_1")     # what a failed FindObj tells
+        assert "juice_bottle_1" not in seen_at_the_display(engine, "juice_bottle_1")
 
 
 def test_of_two_unseen_instances_the_one_believed_on_this_furniture_is_named_first(tmp_path):
@@ -68,3 +76,16 @@ def test_the_shelf_side_panels_are_not_reported_as_items():
                 detections = engine.perception.perceive((0.0, target[1], look_z))
                 assert detections
                 assert all(d.cls not in ("MilkCarton", "unknown") for d in detections), detections
+
+
+def test_a_segment_where_an_item_of_another_class_was_seen_takes_no_unseen_name():
+    # the display's soup cans, unseen, could be any SoupCan segment on it, but not one standing
+    # where the KB has seen coffee_can_1: that is the coffee can taken for a SoupCan
+    with Engine("grocery", detector="svm") as engine:
+        seen = seen_at_the_display(engine, "coffee_can_1")["coffee_can_1"]
+        engine.kb.perceive("coffee_can_1", "CoffeeCan", seen.pose)           # what FindObj tells
+        where = seen.pose.position
+        beside = (where[0], where[1] + 0.3, where[2])
+        # the naming step alone (the classifier's answer given): same spot -> unknown; elsewhere -> named
+        assert engine.perception.svm._instances([("SoupCan", where)]) == [None]
+        assert engine.perception.svm._instances([("SoupCan", beside)]) == ["soup_can_1"]
