@@ -148,6 +148,11 @@ def _add_run_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--gui", action="store_true", help="open the PyBullet window")
     parser.add_argument("--report", type=Path, help="write the execution report here (JSON Lines, appended live)")
     parser.add_argument("--snapshots", type=Path, help="save a PNG of the scene after each action into this folder")
+    parser.add_argument("--detector", default="oracle",
+                        help="perception's detector: oracle (the simulator's segmentation names each detection) "
+                             "or svm (the shape classifier names the class, the KB's beliefs the instance)")
+    parser.add_argument("--classifier", type=Path, help="the shape-classifier model for --detector svm "
+                                                        "(default the shipped one; `knowplan train-classifier`)")
 
 
 def _engine(arguments, scene: str):
@@ -163,6 +168,8 @@ def _engine(arguments, scene: str):
         report_path=arguments.report,
         snapshots=arguments.snapshots,
         on_action=_print_progress,
+        detector=arguments.detector,
+        classifier=arguments.classifier,
     )
 
 

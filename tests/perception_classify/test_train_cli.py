@@ -54,3 +54,14 @@ def test_a_small_run_writes_a_model_of_the_scene_classes_that_refuses_other_scen
     with pytest.raises(UnknownClassesError, match=r"scene grocery: item classes ChipsTube, CookieBox, .*WaterBottle "
                                                   r"are unknown to the shape classifier.*train-classifier"):
         Engine("grocery", detector="svm", classifier=out)
+
+
+def test_the_run_commands_take_the_detector_and_refuse_a_bad_one_in_one_line(capsys):
+    assert main(["plan", "grocery", "(on coffee_can_1 counter_1)", "--detector", "yolo"]) == 2
+    assert capsys.readouterr().err.strip() == ("knowplan: OptionError: detector: unknown 'yolo'; "
+                                               "expected one of oracle, svm")
+    # the svm detector with a model of other classes: the scene's classes are named, one line
+    assert main(["plan", str(SCENE.parent / "two_classes.yaml"), "(on coffee_can_1 counter_1)",
+                 "--detector", "svm", "--classifier", str(Path(__file__).parents[2] / "no_model.npz")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("knowplan: ClassifierModelError") and "no_model.npz" in err and err.count("\n") == 1
