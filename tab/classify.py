@@ -26,7 +26,8 @@ from tab import fragments, frames, spelling, stages, wordnet
 from core.errors import CommandError
 from tab.lexicon import (ClassifierParams, VerbTable, classifier_params, close_categories, cosine,  # noqa: F401
                          similarities, verb_table)
-from tab.parse import Parse, VerbPhrase, carriers, nouns, of_phrases, parse, particle_indices, verbs
+from tab.parse import (Parse, VerbPhrase, carriers, known_to_parser, nouns, of_phrases, parse, particle_indices,
+                       verbs)
 
 UNCLASSIFIED = "unclassified"
 _NO_LINKAGE = "the parser links no structure"
@@ -141,8 +142,13 @@ def _sentence(command: str, sentence: str, table: VerbTable, params: ClassifierP
 
 def _informal_spelled_out(text: str, params: ClassifierParams) -> str:
     """ "I wanna get up" -> "I want to get up" (``informal_spellings`` in tab/data/classifier.yaml);
-    the pronoun "i" typed in lower case as "I" (the parser's dictionary knows only the capital)."""
+    the pronoun "i" typed in lower case as "I" (the parser's dictionary knows only the capital);
+    a capitalised first word the dictionary knows in lower case, in lower case."""
     text = re.sub(r"\bi\b", "I", text)
+    first = text.split(" ", 1)[0].rstrip(".,?!")
+    if first[:1].isupper() and first[1:].islower() and known_to_parser(first.lower()):
+        # a sentence's capital ("Tissues!": the parser does not downcase a one-word sentence)
+        text = first.lower() + text[len(first):]
     for informal, words in params.informal_spellings.items():
         text = re.sub(rf"\b{re.escape(informal)}\b", words, text, flags=re.IGNORECASE)
     return text

@@ -36,6 +36,11 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
     nounish = frozenset(w.index for w in words[:end] if w.pos == "verb" and w.index + 1 >= end
                         and not any(left == w.index and right > w.index for left, _, right in parsed.links)
                         and wordnet.reader().synsets(wordnet.lemma(w.text, "n"), "n"))
+    # an adjective-tagged last word after a determiner names the thing ("the remote, please")
+    # when its dominant noun sense is a physical thing
+    nounish |= {w.index for w in words[:end] if w.pos == "adjective" and w.index + 1 >= end
+                and any(d < w.index for d in parsed.linked(w.index, "D")) and wordnet.reader().synsets(w.text.lower(), "n")
+                and physical(w.text.lower(), dominant=True)}  # "the good, please": no thing
     segment = [w for w in segment if w.index not in determiners]
     if not segment or any(w.pos == "verb" and w.text.lower() not in place_words and not _noun_like(w, not_clues)
                           and not _modifier(parsed, w, not_clues) and w.index not in nounish

@@ -134,9 +134,11 @@ class Parse:
 
 def _split_word(raw: str) -> tuple[str, str, bool]:
     """``"tea.n-u"`` -> ("tea", "noun", True); ``"xqzv[?].v"`` -> ("xqzv", "verb", False);
-    ``"[me]"`` (a word the parser left unlinked) -> ("me", "other", True)."""
+    ``"[me]"`` (a word the parser left unlinked) -> ("me", "other", True); ``"[hlp]"`` -> ("hlp",
+    "other", False): an unlinked word is known when the dictionary has it."""
     if len(raw) > 2 and raw.startswith("[") and raw.endswith("]"):
-        return _split_word(raw[1:-1])
+        text, pos, known = _split_word(raw[1:-1])
+        return text, pos, known and (pos != "other" or not text.isalpha() or known_to_parser(text))
     known = "[" not in raw and ".#" not in raw
     plain = _GUESS.sub("", raw)
     if ".#" in plain:  # a spelling correction: "das.#this-p"

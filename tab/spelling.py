@@ -2,9 +2,14 @@
 edit away that WordNet knows best.
 
 Norvig's corrector over WordNet's and the parser's vocabulary: the candidates are the words
-one transposition, deletion, insertion or replacement away, tried in that order ("brign" ->
-bring, "feeed" -> feed, "stnd" -> stand); among one kind, a closed-class word the parser knows
-("teh" -> the) first, then the one WordNet's tagged corpus (SemCor counts) uses most. Only words the Link Grammar parser did not know are looked at, and only in a command the
+one transposition, deletion, insertion or replacement away. Those that keep the consonants as
+typed (doubled letters as one) come first: the slip is in the vowels, dropped or misheard as
+texting and spelling by ear do ("watr" -> water, not wart; "hlp" -> help, "glas" -> glass).
+Among them, then among the others, a letter swapped, doubled or left out before a wrong letter
+("feeed" -> feed); then a closed-class word the parser knows ("teh" -> the), then the one
+WordNet's tagged corpus (SemCor counts) uses most, a word spelled as its WordNet lemma before an
+inflection of the same count ("drnk" -> drink, not drank), then the edit kind in the order
+transposition, deletion, insertion ("brign" -> bring). Only words the Link Grammar parser did not know are looked at, and only in a command the
 parser took for English (``max_unknown_word_fraction``), so "xqzv plorf blick" stays unclassified.
 """
 
@@ -16,6 +21,7 @@ from functools import lru_cache
 from tab import wordnet
 
 MIN_LENGTH = 3  # shorter words have too many neighbours one edit away to guess from
+_VOWELS = frozenset("aeiou")
 
 
 def edits1(word: str) -> dict[str, int]:
@@ -64,5 +70,17 @@ def correction(word: str) -> str | None:
     word = word.lower()
     if len(word) < MIN_LENGTH or not word.isalpha() or wordnet.reader().lemmas(word):
         return None  # a WordNet word the parser lacks ("scrubber") is meant as written
-    scored = [(kind, -r, c) for c, kind in edits1(word).items() if (r := rank(c))]
-    return min(scored)[2] if scored else None
+    typed = consonants(word)
+    lemmas = wordnet.reader().lemmas
+    scored = [(consonants(c) != typed, kind == 3, -r, not lemmas(c), kind, c) for c, kind in edits1(word).items()
+              if (r := rank(c))]
+    return min(scored)[-1] if scored else None
+
+
+def consonants(word: str) -> str:
+    """The consonants of ``word`` in order, a doubled letter as one: "water", "watr" -> "wtr"."""
+    out = []
+    for char in word:
+        if char not in _VOWELS and (not out or out[-1] != char):
+            out.append(char)
+    return "".join(out)

@@ -113,7 +113,26 @@ def object_of(parsed: Parse, index: int) -> tuple[int, str] | None:
         if left == index and label.startswith("O") and right > index and right in heads \
                 and parsed.words[right].text.lower() not in speaker:
             return right, heads[right]
-    return None
+    return unlinked_object(parsed, index)
+
+
+_DETERMINERS = frozenset("the a an my your his her our their this that these those some".split())  # closed class
+
+
+def unlinked_object(parsed: Parse, index: int) -> tuple[int, str] | None:
+    """(index, noun lemma) of a noun phrase right after the verb that the parser left unlinked
+    ("scoot the ottoman over": "the" and "ottoman" link to nothing): a determiner, then a word
+    WordNet has as a physical noun; else None."""
+    from tab.frames import physical
+
+    at = index + 1
+    if at + 1 >= len(parsed.words) or parsed.words[at].text.lower() not in _DETERMINERS:
+        return None
+    linked = {i for left, _, right in parsed.links for i in (left, right)}
+    noun = wordnet.lemma(parsed.words[at + 1].text, "n")
+    if at in linked or at + 1 in linked or not wordnet.reader().synsets(noun, "n") or not physical(noun):
+        return None
+    return at + 1, noun
 
 
 def content_of(parsed: Parse, head: int) -> str | None:

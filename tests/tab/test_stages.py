@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from tab import UNCLASSIFIED, CommandError, classify
-from tab.spelling import correction, edits1
+from tab.spelling import consonants, correction, edits1
 from tab.stages import column_categories
 from tab.lexicon import verb_table
 
@@ -117,6 +117,21 @@ def test_an_object_the_verb_moves_never_makes_it_support():
 def test_a_typing_slip_is_respelled_before_the_stages(command, category, slip):
     result = classify(command)
     assert result.category == category and result.steps[0].startswith("spelling") and slip in result.reason
+
+
+@pytest.mark.parametrize("command,category,slips", [
+    ("hlp me wlk to the bthroom", "support", ("'hlp' as 'help'", "'bthroom' as 'bathroom'")),  # 'hlp' left unlinked
+    ("gve me the sugr", "pass", ("'gve' as 'give'", "'sugr' as 'sugar'")),
+])
+def test_dropped_vowels_are_respelled_keeping_the_consonants_typed(command, category, slips):
+    result = classify(command)
+    assert result.category == category and all(slip in result.reason for slip in slips), result.reason
+
+
+def test_a_respelling_keeps_the_typed_consonants_then_the_lemma():
+    assert correction("mlk") == "milk" and correction("tisue") == "tissue"  # not "elk" or "issue"
+    assert correction("drnk") == "drink"  # the lemma, not "drank" (the same SemCor count)
+    assert consonants("watter") == consonants("watr") == "wtr"
 
 
 def test_the_respelling_tries_swaps_first_and_leaves_nonsense_alone():
