@@ -177,11 +177,28 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
         return _staged(command, clues, stages.Staged("feed", None, None, (mouth,)), table)
     found = frames.addressed_first(parsed, frames.without_statements(parsed, frames.without_negated(parsed, found)))
     carrying |= frames.carried_by_objects(parsed, found, frozenset(params.carrier_verbs))
-    result = _verb_stages(command, parsed, clues, table, params, found, carrying)
+    result = _addressed_stages(command, parsed, clues, table, params, found, carrying) \
+        or _verb_stages(command, parsed, clues, table, params, found, carrying)
     if not result.classified and (staged := fragments.fragment(parsed, table, frozenset(params.not_clues))):
         steps = (*result.steps, *staged.steps)
         return replace(_staged(command, clues, staged, table), steps=steps, reason="; ".join(steps))
     return result
+
+
+def _addressed_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, params: ClassifierParams,
+                      found: list[VerbPhrase], carrying: set[int]) -> Classification | None:
+    """Stage "addressed": in a sentence that also tells ("I've been sitting here ... so would you
+    help me eat it"), the verbs asked of the robot (``frames.addressed``) through the verb stages
+    alone first; None when there are none, or no other content verb tells, or they decide nothing."""
+    asked = [v for v in found if frames.addressed(parsed, v.index)]
+    if not asked or not _candidates([v for v in found if v not in asked], carrying, params):
+        return None
+    result = _verb_stages(command, parsed, clues, table, params, asked, carrying)
+    if not result.classified:
+        return None
+    names = ", ".join(repr(v.phrasal or v.lemma) for v in asked)
+    steps = (f"addressed: {names} asked of the robot, the other verbs tell", *result.steps)
+    return replace(result, steps=steps, reason="; ".join(steps))
 
 
 def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, params: ClassifierParams,

@@ -242,12 +242,37 @@ def path_to_abstract(parsed: Parse, index: int) -> bool:
 
 
 def addressed_first(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
-    """The verbs whose subject, or whose governing modal's, is the addressee ("could you bring it
-    to me?") before the others: in a long sentence they carry the request, the others tell."""
-    def addressed(verb: VerbPhrase) -> bool:
-        return any(parsed.words[o].text.lower() == "you" for g in governors(parsed, verb.index)
-                   for o in parsed.linked(g, "S"))
-    return [v for v in found if addressed(v)] + [v for v in found if not addressed(v)]
+    """The verbs ``addressed`` to the robot ("could you bring it to me?") before the others, and
+    those of a subordinate clause ("when you get a chance", "while I climb them") last: in a
+    long sentence the first carry the request, the others tell its circumstances."""
+    asked = [v for v in found if addressed(parsed, v.index)]
+    subordinate = [v for v in found if v not in asked and in_subordinate_clause(parsed, v.index)]
+    return asked + [v for v in found if v not in asked and v not in subordinate] + subordinate
+
+
+def addressed(parsed: Parse, index: int) -> bool:
+    """The verb's subject, or its governing modal's, is the addressee: linked ("you -S- bring"),
+    or the "you" right after the modal of a question ("could you hold onto me": the parser may
+    leave it unlinked); a verb joined by "and" to such a verb is addressed too ("could you be a
+    dear and put ..."). Never a verb of a subordinate clause ("when you get a chance")."""
+    if in_subordinate_clause(parsed, index):
+        return False
+    heads = [index] + [c for c, label, right in parsed.links if right == index and label.startswith("VJr")]
+    modals = sense_params().request_modals
+    for head in heads:
+        for g in governors(parsed, head):
+            if any(parsed.words[o].text.lower() == "you" for o in parsed.linked(g, "S")):
+                return True
+            if g != index and parsed.words[g].text.lower() in modals and g + 1 < len(parsed.words) \
+                    and parsed.words[g + 1].text.lower() == "you":
+                return True
+    return False
+
+
+def in_subordinate_clause(parsed: Parse, index: int) -> bool:
+    """The verb heads a clause a subordinating conjunction opens ("when -CV- get", "while -CV-
+    climb", "before -CV- goes"): it tells when or why, not what is asked."""
+    return any(right == index and label.startswith("CV") and left < index for left, label, right in parsed.links)
 
 
 def asked_for_with_for(parsed: Parse, found: list[VerbPhrase], table: VerbTable) -> Staged | None:
@@ -308,6 +333,9 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
     for left, label, right in parsed.links:
         if right == verb.index and label.startswith("Pv") and parsed.words[left].lemma in ("be", "'m", "'re", "'s"):
             return f"{verb.lemma!r} is a passive after {parsed.words[left].text!r}: a state"
+        if left == verb.index and label.startswith("Pa") and verb.particle is None:
+            # a linking verb with an adjective complement ("I get dizzy", "it goes cold", "I feel sick")
+            return f"{verb.lemma!r} links its subject to the adjective {parsed.words[right].text!r}: a state"
     return None
 
 

@@ -168,7 +168,8 @@ def test_leaning_on_the_robot_a_physical_path_and_a_participles_object(command, 
 def test_a_sentence_too_long_to_link_is_read_clause_by_clause():
     result = classify("I know it is late and you must be tired after such a long day, but could you please "
                       "bring me a glass of water?")
-    assert result.category == "pass" and _steps(result) == ["table"], result.reason
+    # "addressed" (tests/tab/test_generalise.py): "could you bring" decides before "know"
+    assert result.category == "pass" and _steps(result) in (["table"], ["addressed", "table"]), result.reason
 
 
 def test_going_to_as_a_future_is_no_walk():

@@ -31,3 +31,25 @@ def test_an_object_the_parser_left_unlinked_still_makes_the_verb_move_it():
     result = classify("scoot the stool a little to the right")
     assert result.category == "move" and "'stool'" in result.reason, result.reason
     assert classify("Scoot over a bit").category == "support"  # no object: the user moves
+
+
+@pytest.mark.parametrize("command,category", [
+    ("I've been standing in the queue all day, so would you help me eat my dinner?", "feed"),  # not "stand"
+    ("When you walk past the kitchen, could you take these plates there?", "move"),  # not "walk"
+])
+def test_the_verbs_asked_of_the_robot_decide_before_those_that_tell(command, category):
+    result = classify(command)
+    assert result.category == category and _steps(result)[0] == "addressed", result.reason
+
+
+def test_a_subordinate_clause_is_never_the_request_and_a_linking_verb_tells_a_state():
+    from tab.frames import addressed, in_subordinate_clause, told_about
+    from tab.parse import parse, verbs
+
+    parsed = parse("could you fetch my coat when you go out")
+    by_lemma = {v.lemma: v for v in verbs(parsed)}
+    assert in_subordinate_clause(parsed, by_lemma["go"].index) and not addressed(parsed, by_lemma["go"].index)
+    assert addressed(parsed, by_lemma["fetch"].index)
+    parsed = parse("I get dizzy on the stairs")
+    get = next(v for v in verbs(parsed) if v.lemma == "get")
+    assert "adjective 'dizzy'" in told_about(parsed, get)
