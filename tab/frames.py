@@ -336,7 +336,23 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
         if left == verb.index and label.startswith("Pa") and verb.particle is None:
             # a linking verb with an adjective complement ("I get dizzy", "it goes cold", "I feel sick")
             return f"{verb.lemma!r} links its subject to the adjective {parsed.words[right].text!r}: a state"
+    if _to_addressee(parsed, verb.index):
+        return f"{verb.lemma!r} sends its object to the addressee (\"to you\"): the robot is not asked to give"
     return None
+
+
+def _to_addressee(parsed: Parse, index: int) -> bool:
+    """ "hand it to you", "shall I pass the salt to you": the verb has an object and a "to" of its
+    clause (before the next verb) whose object is "you"."""
+    if not [o for o in parsed.linked(index, "O") if o > index]:
+        return False
+    for position in range(index + 1, len(parsed.words)):
+        if parsed.words[position].pos == "verb" or parsed.words[position].text in (",", ";"):
+            return False
+        if parsed.words[position].text.lower() == "to" and any(
+                parsed.words[o].text.lower() == "you" for o in parsed.linked(position, "J") if o > position):
+            return True
+    return False
 
 
 def without_statements(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:

@@ -213,7 +213,7 @@ def verbs(parsed: Parse) -> list[VerbPhrase]:
     particles = classifier_params().particles
     out: list[VerbPhrase] = []
     for word in parsed.words:
-        if word.pos != "verb":
+        if word.pos != "verb" and not _unlinked_carried_verb(parsed, word):
             continue
         if word.text.lower() in particles and _particle_of_previous(parsed, word, out):
             # "go down the stairs", "help me up": the parser may tag the particle a verb
@@ -231,8 +231,27 @@ def verbs(parsed: Parse) -> list[VerbPhrase]:
                 and parsed.words[nxt + 1].text.lower() in particles \
                 and wordnet.is_verb(f"{word.lemma} {parsed.words[nxt + 1].text.lower()}"):
             particle = parsed.words[nxt + 1].text.lower()  # the particle after a one-word object: "get me up"
-        out.append(VerbPhrase(word.index, word.lemma, particle))
+        out.append(VerbPhrase(word.index, word.lemma if word.pos == "verb" else wordnet.lemma(word.text.lower(), "v"),
+                              particle))
     return out
+
+
+_OBJECT_PRONOUNS = frozenset("me us him her them".split())  # closed class
+
+
+def _unlinked_carried_verb(parsed: Parse, word: Word) -> bool:
+    """A word the parser left unlinked right after "VERB me" ("help me hobble over to the
+    window": "hobble" links nothing), that WordNet's tagged corpus uses as a verb more than as a
+    noun: the bare infinitive the verb carries."""
+    at = word.index
+    if word.pos != "other" or at < 2 or parsed.words[at - 2].pos != "verb" \
+            or parsed.words[at - 1].text.lower() not in _OBJECT_PRONOUNS \
+            or any(at in (left, right) for left, _, right in parsed.links):
+        return False
+    wn, text = wordnet.reader(), word.text.lower()
+    as_verb = sum(lem.count() for s in wn.synsets(text, "v") for lem in s.lemmas() if lem.name().lower() == wordnet.lemma(text, "v"))
+    as_noun = sum(lem.count() for s in wn.synsets(text, "n") for lem in s.lemmas() if lem.name().lower() == wordnet.lemma(text, "n"))
+    return bool(wn.synsets(text, "v")) and as_verb >= as_noun
 
 
 def _particle_of_previous(parsed: Parse, word: Word, found: list[VerbPhrase]) -> bool:

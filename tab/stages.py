@@ -326,7 +326,8 @@ def help_frame(parsed: Parse, carrier_indices: list[int], table: VerbTable) -> S
     words = parsed.words
     for index in carrier_indices:
         nxt = index + 1
-        if nxt + 1 >= len(words) or words[nxt].text.lower() not in params.speaker:
+        if nxt + 1 >= len(words) or words[nxt].text.lower() not in params.speaker \
+                or index in parsed.linked(nxt, "S"):  # "shall I pass ...": the speaker is the subject
             continue
         word = words[nxt + 1].text.lower()
         if word in params.path_words:

@@ -53,3 +53,21 @@ def test_a_subordinate_clause_is_never_the_request_and_a_linking_verb_tells_a_st
     parsed = parse("I get dizzy on the stairs")
     get = next(v for v in verbs(parsed) if v.lemma == "get")
     assert "adjective 'dizzy'" in told_about(parsed, get)
+
+
+@pytest.mark.parametrize("command", ["I must give the credit to you", "I want to hand this letter to you",
+                                     "Shall I pass the salt to you?"])
+def test_a_thing_sent_to_the_addressee_is_no_task_asked_of_the_robot(command):
+    result = classify(command)
+    assert result.category == UNCLASSIFIED, result.reason
+    assert classify("Could you give the cup to me").category == "pass"
+
+
+def test_a_bare_infinitive_the_parser_left_unlinked_is_the_carried_verb():
+    from tab.parse import parse, verbs
+
+    parsed = parse("help us hobble over to the car")  # the parser links "hobble" to nothing
+    assert [v.lemma for v in verbs(parsed)] == ["help", "hobble"]
+    result = classify("help us hobble over to the car")
+    assert result.category == "support" and "'hobble'" in result.reason, result.reason
+    assert [v.lemma for v in verbs(parse("give me the sugar"))] == ["give"]
