@@ -12,7 +12,7 @@ from __future__ import annotations
 from tab import wordnet
 from tab.frames import frame_params, physical, portion, traversed
 from tab.lexicon import VerbTable
-from tab.parse import Parse
+from tab.parse import Parse, nouns
 from tab.stages import Staged, column_categories, sense_params
 
 _SEGMENT_ENDS = (",", "!", "?", ";", ".")
@@ -128,3 +128,65 @@ def _modifier(parsed: Parse, word, not_clues: frozenset[str]) -> bool:
         return False  # "I like cats": a verb with a person as its subject is a verb
     return bool(wordnet.reader().synsets(word.text.lower(), "a")) and nxt < len(parsed.words) \
         and _noun_like(parsed.words[nxt], not_clues)
+
+
+_MOVERS = frozenset({"noun.person", "noun.animal"})  # the living move themselves
+
+
+def thing_to_place(parsed: Parse) -> Staged | None:
+    """Stage "place": a thing, not a person or an animal, is the subject of a verb of motion or
+    position (WordNet verb.motion, verb.stative) that sends it to a physical place ("the heavy
+    box belongs in the garage", "the basket needs to go upstairs"): said to the robot, the thing
+    is to be moved there; move. Light verbs ("the keys are on the table") say where it is."""
+    from tab.lexicon import classifier_params
+    from tab.parse import verbs
+
+    light = frozenset(classifier_params().light_verbs)
+    heads = dict(nouns(parsed))
+    for verb in verbs(parsed):
+        if verb.lemma in light:
+            continue
+        subject = _subject_of(parsed, verb.index)
+        if subject is None or subject not in heads or not physical(heads[subject]):
+            continue
+        senses = wordnet.dominant_senses(heads[subject].split()[-1], "n", sense_params().dominant_fraction)
+        lexnames = {s.lexname() for s in wordnet.dominant_senses(verb.lemma, "v", sense_params().dominant_fraction)}
+        if not senses or senses[0].lexname() in _MOVERS or not lexnames & {"verb.motion", "verb.stative"}:
+            continue
+        place = _place_after(parsed, verb.index)
+        if place is not None:
+            return Staged("move", None, None, (f"place: {heads[subject]!r}, a thing, is the subject of {verb.lemma!r} "
+                                               f"to {place!r}: it is to be moved there; move",))
+    return None
+
+
+def _subject_of(parsed: Parse, index: int) -> int | None:
+    """The verb's subject (an ``S`` link from the left), or that of the verb whose "to" governs it
+    ("the basket -S- needs -TO- to go")."""
+    subjects = [s for s in parsed.linked(index, "S") if s < index]
+    if subjects:
+        return subjects[0]
+    if index > 0 and parsed.words[index - 1].text.lower() == "to":
+        for left, label, right in parsed.links:
+            if right == index - 1 and label.startswith("TO") and left < right:
+                return _subject_of(parsed, left)
+    return None
+
+
+def _place_after(parsed: Parse, index: int) -> str | None:
+    """The place the verb's clause sends its subject to: a path adverb ("upstairs") or a
+    destination word whose object is a physical thing ("in the garage"), before the next verb."""
+    params = sense_params()
+    for position in range(index + 1, len(parsed.words)):
+        word = parsed.words[position]
+        if word.pos == "verb" or word.text in (",", ";"):
+            return None
+        text = word.text.lower()
+        if text in params.path_words and not parsed.linked(position, "J") and text not in params.destination_words:
+            return text  # "upstairs", "downstairs"
+        if text in params.destination_words | params.path_words:
+            for place in parsed.linked(position, "J"):
+                lemma = wordnet.lemma(parsed.words[place].text, "n")
+                if place > position and physical(lemma):
+                    return lemma
+    return None

@@ -71,3 +71,14 @@ def test_a_bare_infinitive_the_parser_left_unlinked_is_the_carried_verb():
     result = classify("help us hobble over to the car")
     assert result.category == "support" and "'hobble'" in result.reason, result.reason
     assert [v.lemma for v in verbs(parse("give me the sugar"))] == ["give"]
+
+
+@pytest.mark.parametrize("command,category", [
+    ("These shoes belong under the bed", "move"), ("The milk goes in the fridge", "move"),
+    ("The keys are on the table", UNCLASSIFIED),  # "be" says where it is
+    ("My daughter goes to the park", UNCLASSIFIED), ("The dog needs to go outside", UNCLASSIFIED),  # movers
+])
+def test_a_thing_the_subject_of_a_verb_of_motion_or_position_to_a_place_is_to_be_moved(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
+    assert (_steps(result) == ["place"]) == (category == "move"), result.reason
