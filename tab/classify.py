@@ -18,16 +18,14 @@ Nothing of the text reaches Prolog, SQL or a shell from here.
 from __future__ import annotations
 
 import re
-import unicodedata
 from dataclasses import dataclass, field, replace
 
-from core.errors import shown
+from core.errors import CommandError  # noqa: F401  (raised by check_command; tab.classify's public name)
 from tab import fragments, frames, spelling, stages, wordnet
-from core.errors import CommandError
 from tab.lexicon import (ClassifierParams, VerbTable, classifier_params, close_categories, cosine,  # noqa: F401
                          similarities, verb_table)
-from tab.parse import (Parse, VerbPhrase, carriers, known_to_parser, nouns, of_phrases, parse, particle_indices,
-                       verbs)
+from tab.parse import Parse, VerbPhrase, carriers, nouns, of_phrases, parse, particle_indices, verbs
+from tab.text import check_command, spelled_out  # noqa: F401  (check_command: tab.classify's public name)
 
 UNCLASSIFIED = "unclassified"
 _NO_LINKAGE = "the parser links no structure"
@@ -67,29 +65,6 @@ class Classification:
         return len(self.ambiguous_between) > 1
 
 
-def check_command(text: object, params: ClassifierParams | None = None) -> str:
-    """The command, stripped, or a ``CommandError`` naming what is wrong with it."""
-    params = params or classifier_params()
-    if not isinstance(text, str):
-        raise CommandError(f"command: expected text, got {type(text).__name__} {shown(text)}")
-    # NFKC: full-width and compatibility letters ("ｇｉｖｅ") read as the plain ones
-    stripped = " ".join(unicodedata.normalize("NFKC", text).split())
-    if not stripped:
-        raise CommandError(f"command: expected a sentence, got an empty text {shown(text)}")
-    if len(stripped) > params.max_command_chars:
-        raise CommandError(f"command: {len(stripped)} characters, more than the cap of {params.max_command_chars} "
-                           f"(max_command_chars in tab/data/classifier.yaml): {shown(stripped)}")
-    if len(stripped.split()) > params.max_command_words:
-        raise CommandError(f"command: {len(stripped.split())} words, more than the cap of {params.max_command_words} "
-                           f"(max_command_words in tab/data/classifier.yaml): {shown(stripped)}")
-    for position, char in enumerate(stripped):
-        if not (char.isalnum() or char == " " or char in params.allowed_punctuation):
-            raise CommandError(f"command: character {char!r} ({unicodedata.name(char, 'unnamed')}) at {position} is "
-                               f"not expected in a spoken sentence (letters, digits, spaces and "
-                               f"{params.allowed_punctuation!r} only): {shown(stripped)}")
-    return stripped
-
-
 def classify(text: str, *, table: VerbTable | None = None, params: ClassifierParams | None = None) -> Classification:
     """The task category of a spoken command (already transcribed to text).
 
@@ -118,7 +93,7 @@ def classify(text: str, *, table: VerbTable | None = None, params: ClassifierPar
 def _sentence(command: str, sentence: str, table: VerbTable, params: ClassifierParams) -> Classification:
     """One sentence of the command through the parser and the stages."""
     # the parser's dictionary knows words in lower case or capitalised, not shouted
-    parsed = parse(_informal_spelled_out(sentence.lower() if sentence.isupper() else sentence, params))
+    parsed = parse(spelled_out(sentence.lower() if sentence.isupper() else sentence, params))
     clues = clues_of(parsed, params)
     words = [w for w in parsed.words if any(c.isalpha() for c in w.text)]
     unknown = [w.text for w in words if not w.known]
@@ -138,20 +113,6 @@ def _sentence(command: str, sentence: str, table: VerbTable, params: ClassifierP
         steps = (f"spelling: {slips} (one typing slip away: the likeliest word, tab/spelling.py)", *result.steps)
         result = replace(result, steps=steps, reason="; ".join(steps))
     return result
-
-
-def _informal_spelled_out(text: str, params: ClassifierParams) -> str:
-    """ "I wanna get up" -> "I want to get up" (``informal_spellings`` in tab/data/classifier.yaml);
-    the pronoun "i" typed in lower case as "I" (the parser's dictionary knows only the capital);
-    a capitalised first word the dictionary knows in lower case, in lower case."""
-    text = re.sub(r"\bi\b", "I", text)
-    first = text.split(" ", 1)[0].rstrip(".,?!")
-    if first[:1].isupper() and first[1:].islower() and known_to_parser(first.lower()):
-        # a sentence's capital ("Tissues!": the parser does not downcase a one-word sentence)
-        text = first.lower() + text[len(first):]
-    for informal, words in params.informal_spellings.items():
-        text = re.sub(rf"\b{re.escape(informal)}\b", words, text, flags=re.IGNORECASE)
-    return text
 
 
 def _respelled(parsed: Parse, unknown: list[str], params: ClassifierParams) -> tuple[Parse, Clues, str]:
@@ -246,6 +207,11 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
             and not stages.has_noun(parsed):
         why = (f"rejected: {mapped_from!r} reaches {verb!r} only through hypernyms, and the command names "
                f"nothing to {category}")
+        return Classification(command, UNCLASSIFIED, None, clues, scores, mapped_from=mapped_from, reason="; ".join(
+            (*steps, why)), steps=(*steps, why))
+    if mapped_from is not None and category in ("pass", "move") and stages.object_of(parsed, phrase.index) is None \
+            and frames.path_to_abstract(parsed, phrase.index):
+        why = f"rejected: {mapped_from!r} has no object to {category}, and its path leads to no place (a figure of speech)"
         return Classification(command, UNCLASSIFIED, None, clues, scores, mapped_from=mapped_from, reason="; ".join(
             (*steps, why)), steps=(*steps, why))
     if mapped_from is not None and category != "support" and (path := stages.path_to_support(parsed, phrase, table)):
@@ -345,6 +311,9 @@ def _mapped_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], tab
                 # a phrasal verb WordNet knows is read as one unit, not as its head alone, unless
                 # the head moves along a physical path ("step down from the curb")
                 continue
+            if form == verb.lemma and form in table.vectors:  # "take me up to bed": 'take up' maps nowhere
+                return form, verb.phrasal, (f"phrasal: {verb.phrasal!r} reaches no table verb; along a physical path "
+                                            f"its head {form!r} is the verb of Table 3.1",), verb
             mapping = wordnet.nearest_sense(form, senses, max_depth=params.wordnet_max_depth,
                                             max_synsets=params.wordnet_max_synsets,
                                             dominant_fraction=sense.dominant_fraction)

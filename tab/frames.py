@@ -311,7 +311,7 @@ def physical_path(parsed: Parse, index: int, particle: str | None = None) -> boo
             particle = None  # the first occurrence is the particle itself
             continue
         if parsed.words[position].text.lower() in params.path_words | params.destination_words:
-            places = parsed.linked(position, "J")
+            places = parsed.linked(position, "J") + parsed.linked(position, "_I")  # "to bed": an idiom
             if any(p > position and parsed.words[p].text.lower() not in _PRONOUNS
                    and physical(wordnet.lemma(parsed.words[p].text, "n")) for p in places):
                 return True

@@ -264,9 +264,13 @@ def speech_act(parsed: Parse, found: list[VerbPhrase]) -> str | None:
 
 def speaker_moved(parsed: Parse, verb: VerbPhrase, table_verb: str, table: VerbTable) -> str | None:
     """A verb of the move row whose direct object is the speaker ("take me to the bathroom"):
-    the user's body is what moves, the support task; the step text, else None."""
+    the user's body is what moves, the support task; the step text, else None. Not when its path
+    leads to something that is no place ("bring me up to date on the news": a figure of speech)."""
+    from tab.frames import path_to_abstract
+
     keyword = table.categories.get("move")
-    if keyword is None or table.vectors.get(table_verb) != table.vectors[keyword]:
+    if keyword is None or table.vectors.get(table_verb) != table.vectors[keyword] \
+            or path_to_abstract(parsed, verb.index):
         return None
     speaker = sense_params().speaker
     for left, label, right in parsed.links:

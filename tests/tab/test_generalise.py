@@ -82,3 +82,13 @@ def test_a_thing_the_subject_of_a_verb_of_motion_or_position_to_a_place_is_to_be
     result = classify(command)
     assert result.category == category, result.reason
     assert (_steps(result) == ["place"]) == (category == "move"), result.reason
+
+
+def test_a_phrasal_verb_that_maps_nowhere_keeps_its_table_head_along_a_physical_path():
+    result = classify("please take me off to bed")  # "to bed": an idiom of the parser's dictionary
+    assert result.category == "support" and "head 'take'" in result.reason, result.reason
+
+
+def test_a_move_verb_without_an_object_whose_path_leads_to_no_place_is_a_figure_of_speech():
+    result = classify("bring me up to speed on the weather")
+    assert result.category == UNCLASSIFIED and "figure of speech" in result.reason, result.reason
