@@ -196,6 +196,11 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
                               steps=(f"rejected: {chosen}",))
     verb, mapped_from, steps, phrase = chosen
     scores = similarities(verb, table)
+    if max(scores, key=scores.get) == "pass" and (lent := frames.lent_body_part(parsed, phrase, table)):
+        steps = (*steps, *lent[1].split("; "))  # "give me a hand with these boxes"
+        return Classification(command, lent[0], verb if lent[0] != UNCLASSIFIED else None, clues, scores,
+                              mapped_from=mapped_from,
+                              reason="; ".join(steps), steps=steps)
     best = max(scores.values())
     if best <= 0.0:
         why = f"rejected: the verb {verb!r} is like no category (all similarities 0)"

@@ -374,3 +374,26 @@ def addressee_part(parsed: Parse, verb: VerbPhrase) -> str | None:
     if senses and senses[0].lexname() == "noun.body":
         return f"object: {obj[1]!r} is a part of the addressee's body ({senses[0].name()}): support by it; support"
     return None
+
+
+def lent_body_part(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> tuple[str, str] | None:
+    """ "give me a hand with these boxes": an indefinite part of the body (WordNet noun.body) is
+    no thing handed over but help lent; the object of its "with" says the task (as "help with
+    X"), none that names one leaves the command unclassified. (category, step), else None."""
+    obj = object_of(parsed, verb.index)
+    if obj is None or not any(parsed.words[d].text.lower() in ("a", "an") for d in parsed.linked(obj[0], "D")):
+        return None
+    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
+    if not senses or senses[0].lexname() != "noun.body":
+        return None
+    heads = dict(nouns(parsed))
+    withs = [p for p in parsed.linked(obj[0], "M") + parsed.linked(verb.index, "MV")
+             if p > obj[0] and parsed.words[p].text.lower() in sense_params().with_words]
+    lent = f"help: {verb.lemma!r} {obj[1]!r} is help lent, not a thing handed over ({senses[0].name()})"
+    for prep in withs:
+        for thing in (t for t in parsed.linked(prep, "J") if t in heads and physical(heads[t])):
+            allowed, why = object_columns(parsed, thing, heads[thing], table)
+            shared = [c for c in ("feed", "move", "support") if c in allowed]
+            if shared:
+                return shared[0], f"{lent}; object: with {heads[thing]!r}: {why}: it allows {', '.join(allowed)}; {shared[0]}"
+    return "unclassified", f"{lent}, with nothing it names for the robot to do; rejected"

@@ -92,3 +92,12 @@ def test_a_phrasal_verb_that_maps_nowhere_keeps_its_table_head_along_a_physical_
 def test_a_move_verb_without_an_object_whose_path_leads_to_no_place_is_a_figure_of_speech():
     result = classify("bring me up to speed on the weather")
     assert result.category == UNCLASSIFIED and "figure of speech" in result.reason, result.reason
+
+
+@pytest.mark.parametrize("command,category", [("give me a hand with these boxes", "move"),
+                                              ("could you give me a hand with my dinner", "feed"),
+                                              ("lend me a hand with my homework", UNCLASSIFIED),
+                                              ("give me your hand", "support"), ("pass me a hand towel", "pass")])
+def test_an_indefinite_body_part_given_is_help_lent_and_its_with_says_the_task(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
