@@ -137,15 +137,23 @@ def thing_to_place(parsed: Parse) -> Staged | None:
     """Stage "place": a thing, not a person or an animal, is the subject of a verb of motion or
     position (WordNet verb.motion, verb.stative) that sends it to a physical place ("the heavy
     box belongs in the garage", "the basket needs to go upstairs"): said to the robot, the thing
-    is to be moved there; move. Light verbs ("the keys are on the table") say where it is."""
+    is to be moved there; move. Light verbs ("the keys are on the table") say where it is, the
+    past ("it slipped under the bed") what happened; a verb addressed to the robot decides.""" 
     from tab.lexicon import classifier_params
     from tab.parse import verbs
 
+    from tab.frames import addressed
+
     light = frozenset(classifier_params().light_verbs)
+    empty = light | frozenset(classifier_params().carrier_verbs)  # "can you help?" asks nothing of its own
     heads = dict(nouns(parsed))
-    for verb in verbs(parsed):
-        if verb.lemma in light:
-            continue
+    found = verbs(parsed)
+    if any(addressed(parsed, v.index) and v.lemma not in empty for v in found):
+        return None  # "my glasses slipped under the bed, could you get them": the request decides
+    for verb in found:
+        text = parsed.words[verb.index].text.lower()
+        if verb.lemma in light or text not in (verb.lemma, f"{verb.lemma}s", f"{verb.lemma}es"):
+            continue  # only the present says where a thing goes ("belongs", "go"; not "slipped")
         subject = _subject_of(parsed, verb.index)
         if subject is None or subject not in heads or not physical(heads[subject]):
             continue

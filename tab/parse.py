@@ -240,12 +240,12 @@ _OBJECT_PRONOUNS = frozenset("me us him her them".split())  # closed class
 
 
 def _unlinked_carried_verb(parsed: Parse, word: Word) -> bool:
-    """A word the parser left unlinked right after "VERB me" ("help me hobble over to the
-    window": "hobble" links nothing), that WordNet's tagged corpus uses as a verb more than as a
+    """A word the parser left unlinked right after "VERB me", "me" the verb's object ("help me
+    hobble over to the window": "hobble" links nothing), that WordNet's tagged corpus uses as a verb more than as a
     noun: the bare infinitive the verb carries."""
     at = word.index
     if word.pos != "other" or at < 2 or parsed.words[at - 2].pos != "verb" \
-            or parsed.words[at - 1].text.lower() not in _OBJECT_PRONOUNS \
+            or parsed.words[at - 1].text.lower() not in _OBJECT_PRONOUNS or at - 1 not in parsed.linked(at - 2, "O") \
             or any(at in (left, right) for left, _, right in parsed.links):
         return False
     wn, text = wordnet.reader(), word.text.lower()

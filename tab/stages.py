@@ -270,8 +270,8 @@ def speaker_moved(parsed: Parse, verb: VerbPhrase, table_verb: str, table: VerbT
 
     keyword = table.categories.get("move")
     if keyword is None or table.vectors.get(table_verb) != table.vectors[keyword] \
-            or path_to_abstract(parsed, verb.index):
-        return None
+            or path_to_abstract(parsed, verb.index) or has_recipient(parsed, verb.index):
+        return None  # "pour me a cup of tea": the speaker receives the cup
     speaker = sense_params().speaker
     for left, label, right in parsed.links:
         if left == verb.index and label.startswith("O") and parsed.words[right].text.lower() in speaker:

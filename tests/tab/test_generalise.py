@@ -101,3 +101,15 @@ def test_a_move_verb_without_an_object_whose_path_leads_to_no_place_is_a_figure_
 def test_an_indefinite_body_part_given_is_help_lent_and_its_with_says_the_task(command, category):
     result = classify(command)
     assert result.category == category, result.reason
+
+
+def test_a_thing_that_went_somewhere_or_a_request_beside_it_is_no_place_stage():
+    result = classify("My keys slipped under the sofa, could you fetch them")
+    assert result.category == "pass" and "place" not in _steps(result), result.reason
+    result = classify("The suitcase needs to go downstairs, could you help?")  # "help" asks nothing of its own
+    assert result.category == "move" and _steps(result) == ["place"], result.reason
+
+
+def test_the_speaker_as_recipient_is_not_the_body_moved():
+    result = classify("could you pour me a mug of cocoa")  # "pour" -> move; "me" receives the mug
+    assert result.category == "pass" and "recipient" in _steps(result), result.reason
