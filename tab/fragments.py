@@ -183,7 +183,8 @@ def _subject_of(parsed: Parse, index: int) -> int | None:
 
 def _place_after(parsed: Parse, index: int) -> str | None:
     """The place the verb's clause sends its subject to: a path adverb ("upstairs") or a
-    destination word whose object is a physical thing ("in the garage"), before the next verb."""
+    destination word whose object is a physical thing, not a person or an animal ("in the
+    garage"), before the next verb."""
     params = sense_params()
     for position in range(index + 1, len(parsed.words)):
         word = parsed.words[position]
@@ -195,6 +196,7 @@ def _place_after(parsed: Parse, index: int) -> str | None:
         if text in params.destination_words | params.path_words:
             for place in parsed.linked(position, "J"):
                 lemma = wordnet.lemma(parsed.words[place].text, "n")
-                if place > position and physical(lemma):
-                    return lemma
+                senses = wordnet.dominant_senses(lemma, "n", sense_params().dominant_fraction)
+                if place > position and physical(lemma) and not (senses and senses[0].lexname() in _MOVERS):
+                    return lemma  # not a person ("the towel belongs to my husband": whose it is)
     return None

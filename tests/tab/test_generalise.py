@@ -77,6 +77,7 @@ def test_a_bare_infinitive_the_parser_left_unlinked_is_the_carried_verb():
     ("These shoes belong under the bed", "move"), ("The milk goes in the fridge", "move"),
     ("The keys are on the table", UNCLASSIFIED),  # "be" says where it is
     ("My daughter goes to the park", UNCLASSIFIED), ("The dog needs to go outside", UNCLASSIFIED),  # movers
+    ("The towel belongs to my husband", UNCLASSIFIED),  # a person is no place: whose it is
 ])
 def test_a_thing_the_subject_of_a_verb_of_motion_or_position_to_a_place_is_to_be_moved(command, category):
     result = classify(command)
