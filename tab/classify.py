@@ -103,7 +103,10 @@ def _sentence(command: str, sentence: str, table: VerbTable, params: ClassifierP
                                      f"{params.max_unlinked_words} words would stay unlinked)")
     if not words:
         return Classification(command, UNCLASSIFIED, None, clues, reason="no words in the command")
-    if len(unknown) / len(words) > params.max_unknown_word_fraction:
+    # English typed in haste: some word English as typed, every other one typing slip from one
+    # ("brng the blnket"; not "Hola", one slip from "hole")
+    if len(unknown) / len(words) > params.max_unknown_word_fraction and (
+            len(unknown) == len(words) or not all(map(spelling.correction, unknown))):
         return Classification(command, UNCLASSIFIED, None, clues,
                               reason=f"not English: {len(unknown)} of {len(words)} words unknown to the parser's "
                                      f"English dictionary ({', '.join(unknown[:5])})")

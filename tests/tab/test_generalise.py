@@ -114,3 +114,10 @@ def test_a_thing_that_went_somewhere_or_a_request_beside_it_is_no_place_stage():
 def test_the_speaker_as_recipient_is_not_the_body_moved():
     result = classify("could you pour me a mug of cocoa")  # "pour" -> move; "me" receives the mug
     assert result.category == "pass" and "recipient" in _steps(result), result.reason
+
+
+def test_english_typed_in_haste_is_english_when_every_unknown_word_is_one_slip_away():
+    result = classify("brng the blnket")  # 2 of 3 words unknown, both one slip from English
+    assert result.category == "pass" and _steps(result)[0] == "spelling", result.reason
+    for foreign in ("Gib mir bitte das Glas", "Dammi il bicchiere per favore"):  # not every word respelled
+        assert classify(foreign).reason.startswith("not English"), foreign
