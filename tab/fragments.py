@@ -12,7 +12,7 @@ from __future__ import annotations
 from tab import wordnet
 from tab.frames import frame_params, physical, portion, traversed
 from tab.lexicon import VerbTable
-from tab.parse import Parse
+from tab.parse import Parse, nouns
 from tab.stages import Staged, column_categories, sense_params
 
 _SEGMENT_ENDS = (",", "!", "?", ";", ".")
@@ -36,6 +36,11 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
     nounish = frozenset(w.index for w in words[:end] if w.pos == "verb" and w.index + 1 >= end
                         and not any(left == w.index and right > w.index for left, _, right in parsed.links)
                         and wordnet.reader().synsets(wordnet.lemma(w.text, "n"), "n"))
+    # an adjective-tagged last word after a determiner names the thing ("the remote, please")
+    # when its dominant noun sense is a physical thing
+    nounish |= {w.index for w in words[:end] if w.pos == "adjective" and w.index + 1 >= end
+                and any(d < w.index for d in parsed.linked(w.index, "D")) and wordnet.reader().synsets(w.text.lower(), "n")
+                and physical(w.text.lower(), dominant=True)}  # "the good, please": no thing
     segment = [w for w in segment if w.index not in determiners]
     if not segment or any(w.pos == "verb" and w.text.lower() not in place_words and not _noun_like(w, not_clues)
                           and not _modifier(parsed, w, not_clues) and w.index not in nounish
@@ -123,3 +128,75 @@ def _modifier(parsed: Parse, word, not_clues: frozenset[str]) -> bool:
         return False  # "I like cats": a verb with a person as its subject is a verb
     return bool(wordnet.reader().synsets(word.text.lower(), "a")) and nxt < len(parsed.words) \
         and _noun_like(parsed.words[nxt], not_clues)
+
+
+_MOVERS = frozenset({"noun.person", "noun.animal"})  # the living move themselves
+
+
+def thing_to_place(parsed: Parse) -> Staged | None:
+    """Stage "place": a thing, not a person or an animal, is the subject of a verb of motion or
+    position (WordNet verb.motion, verb.stative) that sends it to a physical place ("the heavy
+    box belongs in the garage", "the basket needs to go upstairs"): said to the robot, the thing
+    is to be moved there; move. Light verbs ("the keys are on the table") say where it is, the
+    past ("it slipped under the bed") what happened; a verb addressed to the robot decides.""" 
+    from tab.lexicon import classifier_params
+    from tab.parse import verbs
+
+    from tab.frames import addressed
+
+    light = frozenset(classifier_params().light_verbs)
+    empty = light | frozenset(classifier_params().carrier_verbs)  # "can you help?" asks nothing of its own
+    heads = dict(nouns(parsed))
+    found = verbs(parsed)
+    if any(addressed(parsed, v.index) and v.lemma not in empty for v in found):
+        return None  # "my glasses slipped under the bed, could you get them": the request decides
+    for verb in found:
+        text = parsed.words[verb.index].text.lower()
+        if verb.lemma in light or text not in (verb.lemma, f"{verb.lemma}s", f"{verb.lemma}es"):
+            continue  # only the present says where a thing goes ("belongs", "go"; not "slipped")
+        subject = _subject_of(parsed, verb.index)
+        if subject is None or subject not in heads or not physical(heads[subject]):
+            continue
+        senses = wordnet.dominant_senses(heads[subject].split()[-1], "n", sense_params().dominant_fraction)
+        lexnames = {s.lexname() for s in wordnet.dominant_senses(verb.lemma, "v", sense_params().dominant_fraction)}
+        if not senses or senses[0].lexname() in _MOVERS or not lexnames & {"verb.motion", "verb.stative"}:
+            continue
+        place = _place_after(parsed, verb.index)
+        if place is not None:
+            return Staged("move", None, None, (f"place: {heads[subject]!r}, a thing, is the subject of {verb.lemma!r} "
+                                               f"to {place!r}: it is to be moved there; move",))
+    return None
+
+
+def _subject_of(parsed: Parse, index: int) -> int | None:
+    """The verb's subject (an ``S`` link from the left), or that of the verb whose "to" governs it
+    ("the basket -S- needs -TO- to go")."""
+    subjects = [s for s in parsed.linked(index, "S") if s < index]
+    if subjects:
+        return subjects[0]
+    if index > 0 and parsed.words[index - 1].text.lower() == "to":
+        for left, label, right in parsed.links:
+            if right == index - 1 and label.startswith("TO") and left < right:
+                return _subject_of(parsed, left)
+    return None
+
+
+def _place_after(parsed: Parse, index: int) -> str | None:
+    """The place the verb's clause sends its subject to: a path adverb ("upstairs") or a
+    destination word whose object is a physical thing, not a person or an animal ("in the
+    garage"), before the next verb."""
+    params = sense_params()
+    for position in range(index + 1, len(parsed.words)):
+        word = parsed.words[position]
+        if word.pos == "verb" or word.text in (",", ";"):
+            return None
+        text = word.text.lower()
+        if text in params.path_words and not parsed.linked(position, "J") and text not in params.destination_words:
+            return text  # "upstairs", "downstairs"
+        if text in params.destination_words | params.path_words:
+            for place in parsed.linked(position, "J"):
+                lemma = wordnet.lemma(parsed.words[place].text, "n")
+                senses = wordnet.dominant_senses(lemma, "n", sense_params().dominant_fraction)
+                if place > position and physical(lemma) and not (senses and senses[0].lexname() in _MOVERS):
+                    return lemma  # not a person ("the towel belongs to my husband": whose it is)
+    return None

@@ -242,12 +242,37 @@ def path_to_abstract(parsed: Parse, index: int) -> bool:
 
 
 def addressed_first(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
-    """The verbs whose subject, or whose governing modal's, is the addressee ("could you bring it
-    to me?") before the others: in a long sentence they carry the request, the others tell."""
-    def addressed(verb: VerbPhrase) -> bool:
-        return any(parsed.words[o].text.lower() == "you" for g in governors(parsed, verb.index)
-                   for o in parsed.linked(g, "S"))
-    return [v for v in found if addressed(v)] + [v for v in found if not addressed(v)]
+    """The verbs ``addressed`` to the robot ("could you bring it to me?") before the others, and
+    those of a subordinate clause ("when you get a chance", "while I climb them") last: in a
+    long sentence the first carry the request, the others tell its circumstances."""
+    asked = [v for v in found if addressed(parsed, v.index)]
+    subordinate = [v for v in found if v not in asked and in_subordinate_clause(parsed, v.index)]
+    return asked + [v for v in found if v not in asked and v not in subordinate] + subordinate
+
+
+def addressed(parsed: Parse, index: int) -> bool:
+    """The verb's subject, or its governing modal's, is the addressee: linked ("you -S- bring"),
+    or the "you" right after the modal of a question ("could you hold onto me": the parser may
+    leave it unlinked); a verb joined by "and" to such a verb is addressed too ("could you be a
+    dear and put ..."). Never a verb of a subordinate clause ("when you get a chance")."""
+    if in_subordinate_clause(parsed, index):
+        return False
+    heads = [index] + [c for c, label, right in parsed.links if right == index and label.startswith("VJr")]
+    modals = sense_params().request_modals
+    for head in heads:
+        for g in governors(parsed, head):
+            if any(parsed.words[o].text.lower() == "you" for o in parsed.linked(g, "S")):
+                return True
+            if g != index and parsed.words[g].text.lower() in modals and g + 1 < len(parsed.words) \
+                    and parsed.words[g + 1].text.lower() == "you":
+                return True
+    return False
+
+
+def in_subordinate_clause(parsed: Parse, index: int) -> bool:
+    """The verb heads a clause a subordinating conjunction opens ("when -CV- get", "while -CV-
+    climb", "before -CV- goes"): it tells when or why, not what is asked."""
+    return any(right == index and label.startswith("CV") and left < index for left, label, right in parsed.links)
 
 
 def asked_for_with_for(parsed: Parse, found: list[VerbPhrase], table: VerbTable) -> Staged | None:
@@ -286,7 +311,7 @@ def physical_path(parsed: Parse, index: int, particle: str | None = None) -> boo
             particle = None  # the first occurrence is the particle itself
             continue
         if parsed.words[position].text.lower() in params.path_words | params.destination_words:
-            places = parsed.linked(position, "J")
+            places = parsed.linked(position, "J") + parsed.linked(position, "_I")  # "to bed": an idiom
             if any(p > position and parsed.words[p].text.lower() not in _PRONOUNS
                    and physical(wordnet.lemma(parsed.words[p].text, "n")) for p in places):
                 return True
@@ -308,7 +333,26 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
     for left, label, right in parsed.links:
         if right == verb.index and label.startswith("Pv") and parsed.words[left].lemma in ("be", "'m", "'re", "'s"):
             return f"{verb.lemma!r} is a passive after {parsed.words[left].text!r}: a state"
+        if left == verb.index and label.startswith("Pa") and verb.particle is None:
+            # a linking verb with an adjective complement ("I get dizzy", "it goes cold", "I feel sick")
+            return f"{verb.lemma!r} links its subject to the adjective {parsed.words[right].text!r}: a state"
+    if _to_addressee(parsed, verb.index):
+        return f"{verb.lemma!r} sends its object to the addressee (\"to you\"): the robot is not asked to give"
     return None
+
+
+def _to_addressee(parsed: Parse, index: int) -> bool:
+    """ "hand it to you", "shall I pass the salt to you": the verb has an object and a "to" of its
+    clause (before the next verb) whose object is "you"."""
+    if not [o for o in parsed.linked(index, "O") if o > index]:
+        return False
+    for position in range(index + 1, len(parsed.words)):
+        if parsed.words[position].pos == "verb" or parsed.words[position].text in (",", ";"):
+            return False
+        if parsed.words[position].text.lower() == "to" and any(
+                parsed.words[o].text.lower() == "you" for o in parsed.linked(position, "J") if o > position):
+            return True
+    return False
 
 
 def without_statements(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhrase]:
@@ -330,3 +374,26 @@ def addressee_part(parsed: Parse, verb: VerbPhrase) -> str | None:
     if senses and senses[0].lexname() == "noun.body":
         return f"object: {obj[1]!r} is a part of the addressee's body ({senses[0].name()}): support by it; support"
     return None
+
+
+def lent_body_part(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> tuple[str, str] | None:
+    """ "give me a hand with these boxes": an indefinite part of the body (WordNet noun.body) is
+    no thing handed over but help lent; the object of its "with" says the task (as "help with
+    X"), none that names one leaves the command unclassified. (category, step), else None."""
+    obj = object_of(parsed, verb.index)
+    if obj is None or not any(parsed.words[d].text.lower() in ("a", "an") for d in parsed.linked(obj[0], "D")):
+        return None
+    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
+    if not senses or senses[0].lexname() != "noun.body":
+        return None
+    heads = dict(nouns(parsed))
+    withs = [p for p in parsed.linked(obj[0], "M") + parsed.linked(verb.index, "MV")
+             if p > obj[0] and parsed.words[p].text.lower() in sense_params().with_words]
+    lent = f"help: {verb.lemma!r} {obj[1]!r} is help lent, not a thing handed over ({senses[0].name()})"
+    for prep in withs:
+        for thing in (t for t in parsed.linked(prep, "J") if t in heads and physical(heads[t])):
+            allowed, why = object_columns(parsed, thing, heads[thing], table)
+            shared = [c for c in ("feed", "move", "support") if c in allowed]
+            if shared:
+                return shared[0], f"{lent}; object: with {heads[thing]!r}: {why}: it allows {', '.join(allowed)}; {shared[0]}"
+    return "unclassified", f"{lent}, with nothing it names for the robot to do; rejected"

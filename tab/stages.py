@@ -113,7 +113,26 @@ def object_of(parsed: Parse, index: int) -> tuple[int, str] | None:
         if left == index and label.startswith("O") and right > index and right in heads \
                 and parsed.words[right].text.lower() not in speaker:
             return right, heads[right]
-    return None
+    return unlinked_object(parsed, index)
+
+
+_DETERMINERS = frozenset("the a an my your his her our their this that these those some".split())  # closed class
+
+
+def unlinked_object(parsed: Parse, index: int) -> tuple[int, str] | None:
+    """(index, noun lemma) of a noun phrase right after the verb that the parser left unlinked
+    ("scoot the ottoman over": "the" and "ottoman" link to nothing): a determiner, then a word
+    WordNet has as a physical noun; else None."""
+    from tab.frames import physical
+
+    at = index + 1
+    if at + 1 >= len(parsed.words) or parsed.words[at].text.lower() not in _DETERMINERS:
+        return None
+    linked = {i for left, _, right in parsed.links for i in (left, right)}
+    noun = wordnet.lemma(parsed.words[at + 1].text, "n")
+    if at in linked or at + 1 in linked or not wordnet.reader().synsets(noun, "n") or not physical(noun):
+        return None
+    return at + 1, noun
 
 
 def content_of(parsed: Parse, head: int) -> str | None:
@@ -245,10 +264,14 @@ def speech_act(parsed: Parse, found: list[VerbPhrase]) -> str | None:
 
 def speaker_moved(parsed: Parse, verb: VerbPhrase, table_verb: str, table: VerbTable) -> str | None:
     """A verb of the move row whose direct object is the speaker ("take me to the bathroom"):
-    the user's body is what moves, the support task; the step text, else None."""
+    the user's body is what moves, the support task; the step text, else None. Not when its path
+    leads to something that is no place ("bring me up to date on the news": a figure of speech)."""
+    from tab.frames import path_to_abstract
+
     keyword = table.categories.get("move")
-    if keyword is None or table.vectors.get(table_verb) != table.vectors[keyword]:
-        return None
+    if keyword is None or table.vectors.get(table_verb) != table.vectors[keyword] \
+            or path_to_abstract(parsed, verb.index) or has_recipient(parsed, verb.index):
+        return None  # "pour me a cup of tea": the speaker receives the cup
     speaker = sense_params().speaker
     for left, label, right in parsed.links:
         if left == verb.index and label.startswith("O") and parsed.words[right].text.lower() in speaker:
@@ -307,7 +330,8 @@ def help_frame(parsed: Parse, carrier_indices: list[int], table: VerbTable) -> S
     words = parsed.words
     for index in carrier_indices:
         nxt = index + 1
-        if nxt + 1 >= len(words) or words[nxt].text.lower() not in params.speaker:
+        if nxt + 1 >= len(words) or words[nxt].text.lower() not in params.speaker \
+                or index in parsed.linked(nxt, "S"):  # "shall I pass ...": the speaker is the subject
             continue
         word = words[nxt + 1].text.lower()
         if word in params.path_words:
