@@ -91,18 +91,35 @@ def _outside_corridor(ctx: TmiContext, held: HeldState, furniture: ps.Furniture,
     b = ps.local_xy(furniture, anchor.position)
     b_floor = anchor.position[2] - 0.5 * b_size[2]
     half = 0.5 * max(b_size[:2]) + 0.5 * math.hypot(*held.size[:2]) + 0.04
+    side = half if unseen else max(half, _blocked_from(ctx, held, furniture, keep_clear, b, b_floor))
 
     def in_corridor(point) -> bool:
         local = ps.local_xy(furniture, point)
+        if abs(point[2] - b_floor) < LEVEL_TOL_M:
+            return abs(local[1] - b[1]) < side and (unseen or local[0] > b[0] - half)
         if abs(local[1] - b[1]) >= half:
             return False
-        if abs(point[2] - b_floor) < LEVEL_TOL_M:
-            return unseen or local[0] > b[0] - half
         # a level above: the arm reaching in under it passes below its front (its forearm
         # and elbow ride higher than the hand), so an item set there blocks the approach
         return point[2] > b_floor and local[0] > b[0] - half
 
     return [p for p in slots if not in_corridor(p)]
+
+
+def _blocked_from(ctx: TmiContext, held: HeldState, furniture: ps.Furniture, beneficiary: str, b, b_floor) -> float:
+    """How far to the side of ``beneficiary`` (its footprint frame) the held item must stand
+    again on the beneficiary's level, when it was picked there while the KB held it in the
+    way (``occludes``: a blocked approach blamed it, or it stands in the line of sight): beyond
+    the spot it was picked from by its whole footprint. Where it stood, the approach (any of
+    its yaws, the arm's links) met it; a slot only a few centimetres off that spot is met
+    again, and the relocation would repeat until the replan limit. 0 when that does not apply."""
+    picked = held.picked_at
+    if picked is None or abs(picked.position[2] - 0.5 * held.size[2] - b_floor) >= LEVEL_TOL_M:
+        return 0.0
+    if not ctx.kb.ask("occludes", held.item, beneficiary):
+        return 0.0
+    was = abs(float(ps.local_xy(furniture, picked.position)[1] - b[1]))
+    return was + math.hypot(*held.size[:2])
 
 
 def drop_points(ctx: TmiContext, held: HeldState, furniture: ps.Furniture,
