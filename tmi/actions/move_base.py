@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -22,7 +23,7 @@ from tmi.actions.base import ActionHandler
 from tmi.context import ActionRun, TmiContext, TmiMemory
 from tmi.library import ActionSpec
 
-__all__ = ["MoveBase", "base_goal", "base_local", "follow_base"]
+__all__ = ["MoveBase", "base_goal", "base_local", "follow_base", "out_then_plan"]
 
 
 class MoveBase(ActionHandler):
@@ -110,8 +111,8 @@ def _base_global(ctx: TmiContext, memory: TmiMemory, goal: Pose, run: ActionRun,
         run.add("motion", time.perf_counter() - began)
         return None
     if not planner.is_valid(start[0], start[1]):
-        # already close to furniture (the local mode brought it there): back out straight
-        result = planner.approach_path(start, staging)
+        # already close to furniture (the local mode or a viewpoint brought it there)
+        result = out_then_plan(planner, start, staging, ctx.params)
     else:
         result = planner.plan(start, staging)
     run.add("motion", time.perf_counter() - began)
@@ -121,6 +122,39 @@ def _base_global(ctx: TmiContext, memory: TmiMemory, goal: Pose, run: ActionRun,
         return run.failed(Cause.BASE_BLOCKED, f"MoveBase: no base path to {staging.round(2).tolist()} "
                                               f"({result.status.name})", names)
     return follow_base(ctx, memory, result.path, run, phase=phase)
+
+
+def out_then_plan(planner: BasePlanner, start: np.ndarray, staging: np.ndarray, params):
+    """From a start too close to furniture for the disc model: straight out to the nearest
+    free pose, never nearer the furniture than at the start (away from the nearest
+    footprint, backwards, or toward the staging pose, in ``staging_step_m`` steps), then
+    the global plan from there, as one path. A straight line all the way to a far staging
+    pose (what it was) crosses the furniture between them (seen: after a look from a
+    viewpoint beside a rack, every move ran into it). No such pose within
+    ``staging_steps`` steps: the straight line to the staging pose, as before."""
+    def clearance(xy) -> float:
+        return min((f.distance(xy[0], xy[1]) for f in planner.footprints), default=math.inf)
+
+    here = clearance(start[:2])
+    eps = 0.01
+    away = np.array([clearance(start[:2] + [eps, 0.0]) - clearance(start[:2] - [eps, 0.0]),
+                     clearance(start[:2] + [0.0, eps]) - clearance(start[:2] - [0.0, eps])])
+    towards = staging[:2] - start[:2]
+    directions = [d / float(np.linalg.norm(d)) for d in (away, -np.array([math.cos(start[2]), math.sin(start[2])]),
+                                                          towards) if float(np.linalg.norm(d)) > 1e-9]
+    for k in range(1, params.staging_steps + 1):
+        for direction in directions:
+            xy = start[:2] + direction * params.staging_step_m * k
+            if not planner.is_valid(xy[0], xy[1]):
+                continue
+            out = planner.approach_path(start, np.array([xy[0], xy[1], start[2]]), radius=max(here - 1e-6, 0.0))
+            if not out.solved:
+                continue
+            rest = planner.plan(out.path[-1], staging)
+            return replace(rest, path=list(out.path) + list(rest.path[1:]) if rest.solved else [],
+                           validity_checks=out.validity_checks + rest.validity_checks,
+                           planning_time_s=out.planning_time_s + rest.planning_time_s)
+    return planner.approach_path(start, staging)
 
 
 def base_local(ctx: TmiContext, memory: TmiMemory, goal: Pose, run: ActionRun, *,
