@@ -115,6 +115,7 @@ class TmiParams:
     staging_step_m: float = 0.05           # the global goal backs off in these steps ...
     staging_steps: int = 20                # ... at most this many
     floor_margin_m: float = 3.0            # the base planner's floor around the furniture
+    carry_sweep_margin_m: float = 0.05     # kept around an item the arm holds out while the base moves
 
     def __post_init__(self):
         """Raises ``TmiParamsError`` naming the field and what it expects."""

@@ -23,7 +23,7 @@ from tmi.actions.base import ActionHandler
 from tmi.context import ActionRun, TmiContext, TmiMemory
 from tmi.library import ActionSpec
 
-__all__ = ["MoveBase", "base_goal", "base_local", "follow_base", "out_then_plan"]
+__all__ = ["MoveBase", "base_goal", "base_local", "follow_base", "out_then_plan", "carried_radius"]
 
 
 class MoveBase(ActionHandler):
@@ -65,8 +65,26 @@ def base_goal(ctx: TmiContext, memory: TmiMemory, target: str) -> Pose | None:
         return None
 
 
-def base_planner(ctx: TmiContext, run: ActionRun) -> BasePlanner:
-    """The SE2 planner over the furniture footprints the KB knows (a disc robot)."""
+def carried_radius(ctx: TmiContext, memory: TmiMemory) -> float:
+    """The disc the base sweeps: its own, or, while the arm holds an item out in a carry
+    pose (the folded arm could not take it), out to the hand and the item's far side, with
+    ``carry_sweep_margin_m`` to spare (the arm sways as the base turns). The base turning
+    near a shelf swung a carried box into it (the disc alone was planned)."""
+    radius = float(ctx.robot.radius)
+    held = memory.held
+    if held is None or st.at_ready(ctx, st.arm_q(ctx)):  # folded, the item rides within the disc
+        return radius
+    base = np.asarray(ctx.robot.base_pose().position[:2], float)
+    world_from_ee = ctx.robot.ee_pose()
+    item = world_from_ee.compose(held.ee_from_item)
+    hand = float(np.linalg.norm(np.asarray(world_from_ee.position[:2]) - base)) + ctx.params.hand_half_width_m
+    carried = float(np.linalg.norm(np.asarray(item.position[:2]) - base)) + 0.5 * math.hypot(*held.size[:2])
+    return max(radius, max(hand, carried) + ctx.params.carry_sweep_margin_m)
+
+
+def base_planner(ctx: TmiContext, run: ActionRun, radius: float | None = None) -> BasePlanner:
+    """The SE2 planner over the furniture footprints the KB knows (a disc robot of
+    ``radius``, by default the robot's)."""
     footprints, lo, hi = [], np.array([-5.0, -5.0]), np.array([5.0, 5.0])
     margin = ctx.params.floor_margin_m
     for furniture_id in ctx.kb.individuals("Furniture"):
@@ -77,7 +95,8 @@ def base_planner(ctx: TmiContext, run: ActionRun) -> BasePlanner:
         lo, hi = np.minimum(lo, corner - margin), np.maximum(hi, corner + margin)
     base = np.asarray(ctx.robot.base_pose().position[:2])
     lo, hi = np.minimum(lo, base - 1.0), np.maximum(hi, base + 1.0)
-    return BasePlanner(footprints, float(ctx.robot.radius), (lo[0], hi[0], lo[1], hi[1]), seed=run.query_seed(),
+    radius = float(ctx.robot.radius) if radius is None else float(radius)
+    return BasePlanner(footprints, radius, (lo[0], hi[0], lo[1], hi[1]), seed=run.query_seed(),
                        max_checks=run.query_checks(ctx.params.base_max_checks_per_query))
 
 
@@ -104,7 +123,7 @@ def _at(ctx: TmiContext, start: np.ndarray, goal: np.ndarray, tolerance_m: float
 
 def _base_global(ctx: TmiContext, memory: TmiMemory, goal: Pose, run: ActionRun, *, phase: str) -> Outcome | None:
     began = time.perf_counter()
-    planner = base_planner(ctx, run)
+    planner = base_planner(ctx, run, carried_radius(ctx, memory))
     start = _xyyaw(ctx.robot.base_pose())
     staging = _staging(ctx, planner, goal)
     if _at(ctx, start, staging, 0.02):
