@@ -371,7 +371,8 @@ class TaskManager(Replenishing, GivingUp):
             self.reactor.succeeded(action, self._wanted())
             role = self.recovery.role(action)
             if role is not None and role.kind not in (MOVE, FIND):
-                self.attempts.world_changed()  # something was moved: failed attempts may succeed now
+                # something was moved: failed attempts may succeed now (not one that blamed it)
+                self.attempts.world_changed(moved=role.value(action, "item"))
         return outcome
 
     def _record_failure(self, outcome: Outcome) -> Reaction:

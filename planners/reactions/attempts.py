@@ -78,6 +78,10 @@ class AttemptLog:
     #: conditions the robot does not go back to one of these)
     unmovable: set[str] = field(default_factory=set)
 
+    #: attempts kept through a move of the very objects they blamed (``world_changed(moved=)``):
+    #: one more failure is allowed for them (the next set-aside goes farther)
+    kept: set = field(default_factory=set)
+
     def failed(self, outcome: Outcome, base: str, *, limit: int | None = None) -> Attempt | None:
         """Record a failure; the attempt when it is exhausted (retrying it cannot differ).
 
@@ -87,9 +91,16 @@ class AttemptLog:
             return None
         attempt = Attempt.of(outcome, base)
         self.counts[attempt] += 1
-        return attempt if self.counts[attempt] >= (self.limit if limit is None else limit) else None
+        allowed = (self.limit if limit is None else limit) + (attempt in self.kept)
+        return attempt if self.counts[attempt] >= allowed else None
 
-    def world_changed(self) -> None:
-        """Something was moved: every attempt may end otherwise now."""
-        self.counts.clear()
+    def world_changed(self, moved: str | None = None) -> None:
+        """Something was moved: every attempt may end otherwise now, except one that blamed
+        the ``moved`` item itself (BLOCKED_BY it): the same blame after that item was set
+        aside means the move did not clear the way, and a relocation repeated until the
+        replan limit (seen: a sponge set aside seven times beside the bowl it blocked)."""
+        keep = {a: n for a, n in self.counts.items() if moved is not None and a.cause is Cause.BLOCKED_BY
+                and moved in a.objects}
+        self.counts = Counter(keep)
+        self.kept = set(keep)
         self.unmovable.clear()
