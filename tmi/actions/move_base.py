@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -22,7 +23,7 @@ from tmi.actions.base import ActionHandler
 from tmi.context import ActionRun, TmiContext, TmiMemory
 from tmi.library import ActionSpec
 
-__all__ = ["MoveBase", "base_goal", "base_local", "follow_base"]
+__all__ = ["MoveBase", "base_goal", "base_local", "follow_base", "out_then_plan", "carried_radius"]
 
 
 class MoveBase(ActionHandler):
@@ -64,8 +65,26 @@ def base_goal(ctx: TmiContext, memory: TmiMemory, target: str) -> Pose | None:
         return None
 
 
-def base_planner(ctx: TmiContext, run: ActionRun) -> BasePlanner:
-    """The SE2 planner over the furniture footprints the KB knows (a disc robot)."""
+def carried_radius(ctx: TmiContext, memory: TmiMemory) -> float:
+    """The disc the base sweeps: its own, or, while the arm holds an item out in a carry
+    pose (the folded arm could not take it), out to the hand and the item's far side, with
+    ``carry_sweep_margin_m`` to spare (the arm sways as the base turns). The base turning
+    near a shelf swung a carried box into it (the disc alone was planned)."""
+    radius = float(ctx.robot.radius)
+    held = memory.held
+    if held is None or st.at_ready(ctx, st.arm_q(ctx)):  # folded, the item rides within the disc
+        return radius
+    base = np.asarray(ctx.robot.base_pose().position[:2], float)
+    world_from_ee = ctx.robot.ee_pose()
+    item = world_from_ee.compose(held.ee_from_item)
+    hand = float(np.linalg.norm(np.asarray(world_from_ee.position[:2]) - base)) + ctx.params.hand_half_width_m
+    carried = float(np.linalg.norm(np.asarray(item.position[:2]) - base)) + 0.5 * math.hypot(*held.size[:2])
+    return max(radius, max(hand, carried) + ctx.params.carry_sweep_margin_m)
+
+
+def base_planner(ctx: TmiContext, run: ActionRun, radius: float | None = None) -> BasePlanner:
+    """The SE2 planner over the furniture footprints the KB knows (a disc robot of
+    ``radius``, by default the robot's)."""
     footprints, lo, hi = [], np.array([-5.0, -5.0]), np.array([5.0, 5.0])
     margin = ctx.params.floor_margin_m
     for furniture_id in ctx.kb.individuals("Furniture"):
@@ -76,7 +95,8 @@ def base_planner(ctx: TmiContext, run: ActionRun) -> BasePlanner:
         lo, hi = np.minimum(lo, corner - margin), np.maximum(hi, corner + margin)
     base = np.asarray(ctx.robot.base_pose().position[:2])
     lo, hi = np.minimum(lo, base - 1.0), np.maximum(hi, base + 1.0)
-    return BasePlanner(footprints, float(ctx.robot.radius), (lo[0], hi[0], lo[1], hi[1]), seed=run.query_seed(),
+    radius = float(ctx.robot.radius) if radius is None else float(radius)
+    return BasePlanner(footprints, radius, (lo[0], hi[0], lo[1], hi[1]), seed=run.query_seed(),
                        max_checks=run.query_checks(ctx.params.base_max_checks_per_query))
 
 
@@ -103,15 +123,15 @@ def _at(ctx: TmiContext, start: np.ndarray, goal: np.ndarray, tolerance_m: float
 
 def _base_global(ctx: TmiContext, memory: TmiMemory, goal: Pose, run: ActionRun, *, phase: str) -> Outcome | None:
     began = time.perf_counter()
-    planner = base_planner(ctx, run)
+    planner = base_planner(ctx, run, carried_radius(ctx, memory))
     start = _xyyaw(ctx.robot.base_pose())
     staging = _staging(ctx, planner, goal)
     if _at(ctx, start, staging, 0.02):
         run.add("motion", time.perf_counter() - began)
         return None
     if not planner.is_valid(start[0], start[1]):
-        # already close to furniture (the local mode brought it there): back out straight
-        result = planner.approach_path(start, staging)
+        # already close to furniture (the local mode or a viewpoint brought it there)
+        result = out_then_plan(planner, start, staging, ctx.params)
     else:
         result = planner.plan(start, staging)
     run.add("motion", time.perf_counter() - began)
@@ -121,6 +141,39 @@ def _base_global(ctx: TmiContext, memory: TmiMemory, goal: Pose, run: ActionRun,
         return run.failed(Cause.BASE_BLOCKED, f"MoveBase: no base path to {staging.round(2).tolist()} "
                                               f"({result.status.name})", names)
     return follow_base(ctx, memory, result.path, run, phase=phase)
+
+
+def out_then_plan(planner: BasePlanner, start: np.ndarray, staging: np.ndarray, params):
+    """From a start too close to furniture for the disc model: straight out to the nearest
+    free pose, never nearer the furniture than at the start (away from the nearest
+    footprint, backwards, or toward the staging pose, in ``staging_step_m`` steps), then
+    the global plan from there, as one path. A straight line all the way to a far staging
+    pose (what it was) crosses the furniture between them (seen: after a look from a
+    viewpoint beside a rack, every move ran into it). No such pose within
+    ``staging_steps`` steps: the straight line to the staging pose, as before."""
+    def clearance(xy) -> float:
+        return min((f.distance(xy[0], xy[1]) for f in planner.footprints), default=math.inf)
+
+    here = clearance(start[:2])
+    eps = 0.01
+    away = np.array([clearance(start[:2] + [eps, 0.0]) - clearance(start[:2] - [eps, 0.0]),
+                     clearance(start[:2] + [0.0, eps]) - clearance(start[:2] - [0.0, eps])])
+    towards = staging[:2] - start[:2]
+    directions = [d / float(np.linalg.norm(d)) for d in (away, -np.array([math.cos(start[2]), math.sin(start[2])]),
+                                                          towards) if float(np.linalg.norm(d)) > 1e-9]
+    for k in range(1, params.staging_steps + 1):
+        for direction in directions:
+            xy = start[:2] + direction * params.staging_step_m * k
+            if not planner.is_valid(xy[0], xy[1]):
+                continue
+            out = planner.approach_path(start, np.array([xy[0], xy[1], start[2]]), radius=max(here - 1e-6, 0.0))
+            if not out.solved:
+                continue
+            rest = planner.plan(out.path[-1], staging)
+            return replace(rest, path=list(out.path) + list(rest.path[1:]) if rest.solved else [],
+                           validity_checks=out.validity_checks + rest.validity_checks,
+                           planning_time_s=out.planning_time_s + rest.planning_time_s)
+    return planner.approach_path(start, staging)
 
 
 def base_local(ctx: TmiContext, memory: TmiMemory, goal: Pose, run: ActionRun, *,
