@@ -11,7 +11,10 @@ with the paper's recognisers) in ``--scenes`` new seeded tables with a peg rail 
 a loop (``evaluation.demos.hang_scene``: an item the teacher never hung), each checked by
 looking again (``hang_success``).
 
-    .venv/bin/python benchmarks/learning.py [--demos 6] [--scenes 20] [--json] [--plot FILE]
+    .venv/bin/python benchmarks/learning.py [--demos 6] [--scenes 20] [--first-scene 0] [--json] [--plot FILE]
+
+``--first-scene N``: the new scenes are ``stack_scene(seed)`` / ``hang_scene(seed)`` for seed in
+``range(N, N + scenes)`` (develop on some seeds, report on others).
 """
 
 from __future__ import annotations
@@ -86,21 +89,24 @@ def learn_curve(task: str, demos: int, params: PerceptionParams) -> dict:
     return result
 
 
-def run_stacking(task, scenes: int) -> dict:
-    return run_task(task, [stack_scene(seed, split="test") for seed in range(scenes)])
+def run_stacking(task, scenes: int, first: int = 0) -> dict:
+    seeds = range(first, first + scenes)
+    return run_task(task, [stack_scene(seed, split="test") for seed in seeds], seeds)
 
 
-def run_hanging(task, scenes: int) -> dict:
-    return run_task(task, [hang_scene(seed) for seed in range(scenes)])
+def run_hanging(task, scenes: int, first: int = 0) -> dict:
+    seeds = range(first, first + scenes)
+    return run_task(task, [hang_scene(seed) for seed in seeds], seeds)
 
 
-def run_task(task, scenes: list) -> dict:
-    """Do ``task`` in each new scene (seed = its index); success, seconds and one line per run."""
+def run_task(task, scenes: list, seeds=None) -> dict:
+    """Do ``task`` in each new scene (``seeds``: the scenes' seeds, default their indices);
+    success, seconds and one line per run."""
     from knowplan import Engine
     from knowplan.learning import do_task
     from sim.scene.model import scene_from_dict
     outcomes, grounding_s, execution_s, messages = [], [], [], []
-    for seed, scene in enumerate(scenes):
+    for seed, scene in zip(range(len(scenes)) if seeds is None else seeds, scenes):
         with Engine(scene_from_dict(scene), seed=seed) as engine:
             start = time.perf_counter()
             try:
@@ -124,6 +130,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--demos", type=int, default=6)
     parser.add_argument("--scenes", type=int, default=20, help="new scenes to do each task in (0: learning only)")
+    parser.add_argument("--first-scene", type=int, default=0,
+                        help="the new scenes' seeds are FIRST_SCENE .. FIRST_SCENE + SCENES - 1")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", default=None, help="save the Figure 8 curves to this PNG")
     args = parser.parse_args(argv)
@@ -134,18 +142,19 @@ def main(argv=None) -> int:
         results[task] = learn_curve(task, args.demos, params)
     from learn import LearnedTask, Rule
     stack = LearnedTask("stack", [Rule(*r) for r in results["stack"]["paper"]["rules"]])
-    print(f"doing stack in {args.scenes} new scenes", file=sys.stderr)
-    results["stack"].update(run_stacking(stack, args.scenes) if args.scenes > 0 else
+    print(f"doing stack in {args.scenes} new scenes from seed {args.first_scene}", file=sys.stderr)
+    results["stack"].update(run_stacking(stack, args.scenes, args.first_scene) if args.scenes > 0 else
                             {"success": None, "scenes": 0, "grounding_and_checks_s": None,
                              "planning_execution_s": None, "runs": []})
     results["stack"]["rules_match_paper"] = {tuple(r) for r in results["stack"]["paper"]["rules"]} == STACK_RULES
     results["hang"]["rules_match_table_3"] = {tuple(r) for r in results["hang"]["paper"]["rules"]} == TABLE_3
     hang = LearnedTask("hang", [Rule(*r) for r in results["hang"]["paper"]["rules"]])
-    print(f"doing hang in {args.scenes} new scenes", file=sys.stderr)
-    results["hang"].update(run_hanging(hang, args.scenes) if args.scenes > 0 and hang.rules else
+    print(f"doing hang in {args.scenes} new scenes from seed {args.first_scene}", file=sys.stderr)
+    results["hang"].update(run_hanging(hang, args.scenes, args.first_scene) if args.scenes > 0 and hang.rules else
                            {"success": None, "scenes": 0, "grounding_and_checks_s": None,
                             "planning_execution_s": None, "runs": []})
     results["hang_success"] = results["hang"]["success"]
+    results["first_scene"] = args.first_scene
     if args.json:
         print(json.dumps(results, indent=1, default=float))
     else:
