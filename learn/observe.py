@@ -3,7 +3,7 @@
 The before scene is segmented into objects (DBSCAN: they stand apart). In the after scene
 an object that did not move is found again in place: most of its before-points have an
 after-point within ``static_match_m`` (the camera stays put, as in the paper's section 3.5),
-and it claims the after-points near its own. What no still object claims is clustered; those
+and it claims the after-points near its own that lie on its surface (their normals agree). What no still object claims is clustered; those
 clusters are the moved objects, matched to the objects missing from their places by shape
 (sorted principal extents), so a stacked or hung object is separated from its support
 although the two touch. A cluster left over is a fragment of whichever object it lies nearest:
@@ -62,9 +62,7 @@ def track(before_points: np.ndarray, after_points: np.ndarray, params: Perceptio
         if np.isfinite(distance).mean() >= params.static_fraction:
             still.append(index)
     for index in still:
-        distance, _ = cKDTree(before[index].points).query(after_cloud.points, k=1,
-                                                           distance_upper_bound=params.static_match_m)
-        owner[(owner < 0) & np.isfinite(distance)] = index
+        owner[(owner < 0) & _on_surface(before[index], after_cloud, params)] = index
     # an object found again in place keeps what the before scene saw of it: the moved object
     # now hides part of it (the box top under the can), which is not a change of its shape
     after = {before[i].id: before[i] for i in still}
@@ -77,6 +75,23 @@ def track(before_points: np.ndarray, after_points: np.ndarray, params: Perceptio
     after.update({before[i].id: _part(after_cloud, _mask(len(owner), group), before[i].id) for i, group in moved})
     seconds = {"preprocessing": pre, "objects": time.perf_counter() - start}
     return Tracked(before, [after[o.id] for o in before], [before[i].id for i, _ in moved], seconds, what)
+
+
+def _on_surface(obj: Entity, cloud: Cloud, params: PerceptionParams) -> np.ndarray:
+    """Which of ``cloud``'s points lie on ``obj``'s before-surface: within ``static_match_m``
+    of one of its points whose normal agrees with theirs (``claim_normal_min``). A face of a
+    moved object resting on it (a loop's bar on a peg, a can's side on a box top) comes as
+    near, but meets it at an angle: it stays the moved object's."""
+    distance, nearest = cKDTree(obj.points).query(cloud.points, k=params.claim_neighbours,
+                                                  distance_upper_bound=params.static_match_m)
+    near = np.isfinite(distance)
+    if obj.normals is None or cloud.normals is None:
+        return near.any(axis=1)
+    agree = np.zeros_like(near)
+    rows, cols = np.nonzero(near)
+    agree[rows, cols] = np.abs(np.einsum("ij,ij->i", obj.normals[nearest[rows, cols]],
+                                         cloud.normals[rows])) >= params.claim_normal_min
+    return agree.any(axis=1)
 
 
 def _preprocess(points, params, what) -> Cloud:

@@ -118,7 +118,9 @@ def _holes_along(points: np.ndarray, rotation: np.ndarray, axis: int, params: Pe
         if area < params.hole_min_area_m2:
             continue
         centre_uv = low + (cells.mean(axis=0) + 0.5) * cell
-        extent_uv = (cells.max(axis=0) - cells.min(axis=0) + 1) * cell
+        # the rim lies inside the first occupied cell past the last empty one: half a cell out
+        # on each side (the empty cells alone are short of the aperture by a cell)
+        extent_uv = (cells.max(axis=0) - cells.min(axis=0) + 2) * cell
         near = np.all(np.abs(uv - centre_uv) <= extent_uv / 2 + 2 * cell, axis=1)
         depth = local[near, axis]
         centre_local = np.zeros(3)

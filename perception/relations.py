@@ -4,8 +4,8 @@ They compare positions and boxes (and, for ``touching``, the points):
 
 - ``below(a, b)``: a's centre is under b's box (within its footprint) and lower than its bottom.
 - ``above(a, b)``: a's centre is over b's box (within its footprint) and higher than its top.
-- ``inside(a, b)``: a's centre lies within b's cross-section and a meets b along b's
-  thinnest axis: a peg through a hole.
+- ``inside(a, b)``: a's centre lies within b's cross-section (with the footprint's slack,
+  ``relation_margin_m``) and a meets b along b's thinnest axis: a peg through a hole.
 - ``touching(a, b)``: their closest points are within ``touch_m``.
 """
 
@@ -36,8 +36,11 @@ def above(a: Entity, b: Entity, params: PerceptionParams) -> bool:
 
 
 def inside(a: Entity, b: Entity, params: PerceptionParams) -> bool:
-    """a's centre lies within b's cross-section (b's two larger axes) and a's box meets b's
-    along b's thinnest axis: a peg through a hole, or a thing within a box."""
+    """a's centre lies within b's cross-section (b's two larger axes, give or take
+    ``relation_margin_m``, as ``above`` and ``below`` take a footprint) and a's box meets b's
+    along b's thinnest axis: a peg through a hole, or a thing within a box. A peg resting on
+    the top edge of an aperture has its centre a peg's half width inside it, about what
+    perception's cells and a peg's tip make of the two."""
     floor = params.min_extent_m
     if b.bbox.extents.min() < floor:     # a flat feature (a surface, a base, a point) holds nothing
         return False
@@ -49,7 +52,7 @@ def inside(a: Entity, b: Entity, params: PerceptionParams) -> bool:
         if axis == thin:
             if corners[:, axis].max() < -b_ext[axis] / 2 or corners[:, axis].min() > b_ext[axis] / 2:
                 return False
-        elif abs(centre[axis]) > b_ext[axis] / 2:
+        elif abs(centre[axis]) > b_ext[axis] / 2 + params.relation_margin_m:
             return False
     return True
 

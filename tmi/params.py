@@ -68,6 +68,9 @@ class TmiParams:
     blame_step_rad: float = 0.05
     pick_pitches_deg: tuple[float, ...] = (0.0, 30.0, 40.0)  # level hand first, then tilted down
     tall_item_m: float = 0.18              # items this tall are also tried grasped higher up
+    #: a tilted hand whose palm would push on the item's near face goes in less deep until it
+    #: does not, keeping at least this fraction of the item's depth between the fingers
+    tilted_min_enclosed_fraction: float = 0.25
     tall_raise_fraction: float = 0.2       # ... this fraction of their height above the centre
     lift_m: float = 0.03                   # the lift off the support after closing
     pregrasp_outside_m: float = 0.03       # fingertips this far outside the furniture's front

@@ -66,3 +66,20 @@ def test_a_piece_of_the_moved_object_seen_apart_still_joins_it():
     block = next(o for o in tracked.after if o.id == tracked.moved[0])
     # the post (5.5 cm from the block, 25 cm from the board) is part of it
     assert block.points[:, 2].max() > 0.18 and block.points[:, 1].max() > moved[1] + 0.055
+
+
+def test_a_face_resting_on_a_still_object_stays_the_moved_objects():
+    # a block put on the board's top: its sides come down to the board's top face, their
+    # lowest centimetre as near the board's before-points as its own top is, but at right
+    # angles to it (a loop's bar on a peg lost its middle so, and with it its hole)
+    top = BOARD[1][2]
+    before = np.vstack([TABLE, box(*BOARD), box((0.25, 0.2), BLOCK)])
+    on_board = box(BOARD[0], BLOCK, faces=("top", "-x", "+x", "-y", "+y")) + [0.0, 0.0, top]
+    after = np.vstack([TABLE, box(*BOARD), on_board])
+    tracked = track(before, after)
+    assert len(tracked.moved) == 1
+    block = next(o for o in tracked.after if o.id == tracked.moved[0])
+    # its lowest voxels within a voxel of the board top (a still object claiming them: 1 cm up)
+    assert block.points[:, 2].min() < top + 0.007, block.points[:, 2].min() - top
+    board = next(o for o in tracked.after if o.id != tracked.moved[0])
+    assert board.points[:, 2].max() < top + 0.003      # the still board keeps its own points

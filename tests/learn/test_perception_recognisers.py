@@ -116,3 +116,15 @@ def test_depth_view_back_projects_and_drops_background():
         p.disconnect(client)
     assert len(points) == 16
     assert points[:, 2] == pytest.approx(0.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("loop_w, loop_h, yaw", [(0.064, 0.065, 0.3), (0.07, 0.075, 1.2), (0.067, 0.07, -0.5),
+                                                   (0.065, 0.072, 2.2)])
+def test_a_holes_extent_is_its_apertures_not_a_cell_short(loop_w, loop_h, yaw):
+    # a tag's loop (issue 27): the empty cells alone fell short of the aperture by about a
+    # cell (6 mm), and a peg resting on the aperture's top edge was not inside the hole
+    from evaluation.demos import loop_tag
+    tag = one_object(loop_tag(0.05, 0.2, loop_w, loop_h), yaw=yaw, position=(0.1, 0.0, 0.0))
+    (hole,) = F.hole(tag, P)
+    aperture = sorted([loop_w - 2 * 0.01, loop_h - 0.01])
+    assert sorted(hole.bbox.extents)[1:] == pytest.approx(aperture, abs=0.0035)

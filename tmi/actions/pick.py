@@ -28,7 +28,7 @@ from tmi.actions.looking import look, look_closely
 from tmi.context import ActionRun, HeldState
 from tmi.library import ActionSpec
 
-__all__ = ["PickObject", "pregrasp_distance"]
+__all__ = ["PickObject", "hand_variants", "palm_intrusion", "pregrasp_distance"]
 
 #: the failures after which the next base pose for the item is shifted
 _SHIFT_BASE_AFTER = (Cause.MOTION_FAILED, Cause.OUT_OF_REACH, Cause.GRASP_LOST)
@@ -73,14 +73,18 @@ class PickObject(ActionHandler):
         self.memory.world_signature = self._world_signature()
         tries: list[fl.TryRecord] = []
         max_tries = ctx.params.max_yaw_tries if spec.yaw_variation else 1
-        for grasp, offset in self._choices(grasps, shoulder, max_tries):
-            if run.tries and run.exhausted():
-                break
-            run.tries += 1
-            attempt = self._plan_try(spec, item, support, pose, grasp, offset, run)
-            tries.append(attempt.record)
-            if attempt.record.stage == "ok":
-                return pose, size, shape, grasp, attempt
+        choices = self._choices(grasps, shoulder, max_tries)
+        # every yaw with the hand variants that do not push the item first, then those that do
+        for pushing in (False, True):
+            for grasp, offset in choices:
+                variants = hand_variants(grasp, pose, size, ctx.params, ctx.gripper)[pushing]
+                if not variants or (run.tries and run.exhausted()):
+                    continue
+                run.tries += 1
+                attempt = self._plan_try(spec, item, support, pose, grasp, offset, variants, run)
+                tries.append(attempt.record)
+                if attempt.record.stage == "ok":
+                    return pose, size, shape, grasp, attempt
         diagnosis = fl.classify_motion_failures(item, tries, occluders=self._occluders(item),
                                                 timed_out=run.exhausted())
         return run.failed(diagnosis.cause, f"PickObject: {diagnosis.message}", diagnosis.objects)
@@ -118,15 +122,7 @@ class PickObject(ActionHandler):
         answers = self.ctx.kb.ask("occludes", "X", item)
         return tuple(sorted({a["X"] for a in answers if a.get("X") and a["X"] != item}))
 
-    def _variants(self, item_height: float) -> list[tuple[float, float]]:
-        """(pitch, raise) of the hand variants of a yaw: level, tilted, (tall) held higher."""
-        params = self.ctx.params
-        variants = [(pitch, 0.0) for pitch in params.pick_pitches_rad]
-        if item_height >= params.tall_item_m:  # the wrist clears the board below
-            variants.append((0.0, params.tall_raise_fraction * item_height))
-        return variants
-
-    def _plan_try(self, spec, item, support, pose, grasp, offset, run) -> st.Try:
+    def _plan_try(self, spec, item, support, pose, grasp, offset, variants, run) -> st.Try:
         """Goal poses of one try, IK for each, then a plan for every arm step (nothing moves)."""
         ctx, memory = self.ctx, self.memory
         attempt = st.Try(yaw=grasp.approach_yaw + offset)
@@ -134,13 +130,14 @@ class PickObject(ActionHandler):
         size = ctx.kb.size(item)
         centre_grasp = grasp
         support_furniture = st.furniture(ctx, support)
-        for pitch, raise_by in self._variants(size[2] if size else 0.0):
-            grasp = centre_grasp if not raise_by else replace(
-                centre_grasp, gcp=tuple(float(v) for v in np.asarray(centre_grasp.gcp) + raise_by * st.WORLD_Z))
+        for pitch, raise_by, back in variants:
+            moved = raise_by * st.WORLD_Z - back * gr.horizontal_gad(centre_grasp)
+            grasp = centre_grasp if not (raise_by or back) else replace(
+                centre_grasp, gcp=tuple(float(v) for v in np.asarray(centre_grasp.gcp) + moved))
             for flip in (False, True):
                 if records and run.exhausted():
                     break
-                key = self._ik_key(item, pose, grasp, offset, pitch, flip) + (round(raise_by, 3),)
+                key = self._ik_key(item, pose, grasp, offset, pitch, flip) + (round(raise_by, 3), round(back, 3))
                 known = memory.ik_failures.get(key)
                 if known is not None:  # this variant's IK already failed in this very state
                     records.append(known)
@@ -271,3 +268,54 @@ def _grasp_for_yaw(grasps: gr.GraspSet, yaw: float, shoulder) -> tuple[gr.Grasp,
         if best is None or abs(offset) < abs(best[1]):
             best = (g, offset)
     return best
+
+
+def hand_variants(grasp: gr.Grasp, pose: Pose, size, params,
+                  gripper: gr.GripperModel) -> tuple[list[tuple[float, float, float]], list[tuple[float, float, float]]]:
+    """(the hand variants that do not push the item, those that do), each a list of (pitch,
+    raise, back), for ``grasp`` of the item at ``pose`` (its cuboid's centre) of ``size``:
+    level, tilted, (tall) held higher.
+
+    A tilted palm leans into the item's near face above the fingers (``palm_intrusion``).
+    A tall item (``params.tall_item_m``) it tips over, or leaves askew in the hand, before
+    the fingers close: for one, the variants whose palm stays clear come first, then the
+    tilted ones going in ``back`` metres less deep so that their palm stays clear too (left
+    out when less than ``params.tilted_min_enclosed_fraction`` of the item's depth would be
+    between the fingers); the tilted ones at full depth are the pushing ones, tried at every
+    yaw only after every yaw's others (under a board, what else reaches it). A shorter item
+    keeps every variant in the first list, as it always had them."""
+    height = float(size[2]) if size else 0.0
+    tall = height >= params.tall_item_m
+    variants = [(pitch, 0.0) for pitch in params.pick_pitches_rad]
+    if tall:  # the wrist clears the board below
+        variants.append((0.0, params.tall_raise_fraction * height))
+    insert = float((np.asarray(grasp.gcp) - np.asarray(pose.position)) @ gr.horizontal_gad(grasp))
+    top = float(pose.position[2]) + 0.5 * height - float(grasp.gcp[2])
+    clear, shallower, pushing = [], [], []
+    for pitch, raise_by in variants:
+        into = palm_intrusion(0.5 * grasp.depth + insert, top - raise_by, pitch, finger_depth=gripper.finger_depth,
+                              half_thickness=params.hand_half_thickness_m)
+        if into <= 0.0 or not tall:
+            clear.append((pitch, raise_by, 0.0))
+            continue
+        back = into + gripper.palm_clearance
+        if 0.5 * grasp.depth + insert - back >= params.tilted_min_enclosed_fraction * grasp.depth:
+            shallower.append((pitch, raise_by, back))
+        pushing.append((pitch, raise_by, 0.0))
+    return clear + shallower, pushing
+
+def palm_intrusion(ahead_m: float, top_m: float, pitch: float, *, finger_depth: float, half_thickness: float) -> float:
+    """How far the palm of a hand tilted ``pitch`` radians downward at a grasp reaches past
+    the item's near face (0 when it stays in front of it).
+
+    ``ahead_m``: the near face's distance back from the fingertips along the level approach;
+    ``top_m``: the item's top above the fingertips. The palm lies ``finger_depth`` behind the
+    tips across the approach axis, ``half_thickness`` either side of it; tilted, its upper
+    half leans forward by ``sin(pitch)`` per metre up it, toward the item, so it meets the near
+    face wherever the item stands up to that height."""
+    c, s = math.cos(pitch), math.sin(pitch)
+    # the highest palm point still below the item's top (along the palm: up and forward)
+    up = min(half_thickness, (top_m - finger_depth * s) / c)
+    if up < -half_thickness:
+        return 0.0                                  # the whole palm is above the item
+    return max(0.0, -finger_depth * c + up * s + ahead_m)
