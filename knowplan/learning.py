@@ -21,6 +21,7 @@ import numpy as np
 from core.errors import DemonstrationError, QueryError, RuleFileError, TaskGroundingError
 from learn import Demonstration, LearnedTask, learn_task, load, recall, remember
 from learn.grounding import Grounding, ground, rules_hold
+from learn.task import REFERENCE
 from learn.observe import track
 from learn.scene import describe
 from perception import PerceptionParams, Recognisers, clouds_from_views, preprocess, segment
@@ -62,14 +63,15 @@ def support_of(scene, robot) -> object:
     return min(candidates, key=lambda f: (float(np.hypot(f.pose.x - base[0], f.pose.y - base[1])), f.id))
 
 
-def cloud_of_world(world: SimWorld, *, seed: int = 0) -> np.ndarray:
-    """One cloud of the workspace from the robot's camera (two looks) and the scene's cameras."""
+def cloud_of_world(world: SimWorld, *, seed: int = 0, look_at=()) -> np.ndarray:
+    """One cloud of the workspace from the robot's camera (two looks over the support, then one
+    at each point of ``look_at``) and the scene's cameras."""
     support = support_of(world.scene, world.robot)
     bounds = workspace_bounds(support, height_m=0.5)
     top = support.levels[0]
     centre = np.array([support.pose.x, support.pose.y])
     across = np.array([-np.sin(support.pose.yaw), np.cos(support.pose.yaw)]) * support.size[1] / 4
-    looks = [(*(centre + s * across), top) for s in (-1, 1)]
+    looks = [(*(centre + s * across), top) for s in (-1, 1)] + [tuple(float(v) for v in p) for p in look_at]
     return clouds_from_views(depth_views(world, look_points=looks, seed=seed), bounds=bounds)
 
 
@@ -136,7 +138,10 @@ def do_task(engine, task: LearnedTask, *, params: PerceptionParams = PerceptionP
     engine.post_goal(goal)
     execution = engine.run()
     engine.world.settle(1.0)              # physics is the judge: what stays where it was put
-    after = cloud_of_world(engine.world, seed=engine.seed + 1)
+    # the checking look: also at where the moved object was to go, the reference object (a
+    # thin loop hung on a peg, seen from above only, showed its far arm by a few points)
+    reference = next(o.center for o in objects if o.id == grounding.roles[REFERENCE])
+    after = cloud_of_world(engine.world, seed=engine.seed + 1, look_at=[reference])
     held = _check(task, grounding, before, after, recognisers, params)
     success = bool(execution.success and all(held.values()))
     message = "; ".join(f"{rule}: {'holds' if ok else 'does not hold'}" for rule, ok in held.items())

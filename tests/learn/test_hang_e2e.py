@@ -69,3 +69,13 @@ def test_a_compound_item_whose_boxes_do_not_fill_its_size_is_refused():
     del scene["items"][1]["boxes"]
     with pytest.raises(SceneError, match="boxes: expected for shape 'compound'"):
         scene_from_dict(scene)
+
+
+def test_a_tag_hung_on_a_rail_is_checked_from_a_look_at_the_rail():
+    # seed 107: seen only from the table's looks and the scene's cameras, the hung loop's far
+    # arm was a few points and no hole was found on it: the check also looks at the rail
+    from learn import LearnedTask
+    with Engine(scene_from_dict(hang_scene(107)), seed=107) as engine:
+        remember(engine.kb, LearnedTask("hang", TABLE_3))
+        report = engine.do("hang")
+    assert report.execution.success and report.success, report.message

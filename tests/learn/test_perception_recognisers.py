@@ -128,3 +128,18 @@ def test_a_holes_extent_is_its_apertures_not_a_cell_short(loop_w, loop_h, yaw):
     (hole,) = F.hole(tag, P)
     aperture = sorted([loop_w - 2 * 0.01, loop_h - 0.01])
     assert sorted(hole.bbox.extents)[1:] == pytest.approx(aperture, abs=0.0035)
+
+
+def test_a_peg_resting_on_the_top_edge_of_a_hole_seen_a_little_short_is_inside_it():
+    # the hole's plane is x-z (its normal y, along the peg); its aperture 5 cm square as seen
+    from perception import BBox, Entity
+    hole = Entity("hole", "o1.hole0", BBox(np.array([0.0, 0.0, 0.0]), np.eye(3), np.array([0.05, 0.02, 0.05])),
+                  np.zeros((0, 3)))
+
+    def peg_at(z):
+        return Entity("peg", "o0.peg0", BBox(np.array([0.0, 0.0, z]), np.eye(3), np.array([0.012, 0.09, 0.012])),
+                      np.zeros((0, 3)))
+    # resting on the aperture's top edge, its centre a few millimetres above the top the cells
+    # made of it (a cell short, a peg's lip on its bounding box): inside, with the footprint's slack
+    assert R.inside(peg_at(0.025 + 0.006), hole, P)
+    assert not R.inside(peg_at(0.025 + P.relation_margin_m + 0.005), hole, P)
