@@ -78,17 +78,20 @@ def track(before_points: np.ndarray, after_points: np.ndarray, params: Perceptio
 
 
 def _on_surface(obj: Entity, cloud: Cloud, params: PerceptionParams) -> np.ndarray:
-    """Which of ``cloud``'s points lie on ``obj``'s before-surface: within ``static_match_m``
-    of one of its points whose normal agrees with theirs (``claim_normal_min``). A face of a
-    moved object resting on it (a loop's bar on a peg, a can's side on a box top) comes as
-    near, but meets it at an angle: it stays the moved object's."""
+    """Which of ``cloud``'s points lie on ``obj``'s before-surface: within ``claim_close_m`` of
+    one of its points (the down-sampled points of one surface lie about that far apart), or
+    within ``static_match_m`` of one whose normal agrees with theirs (``claim_normal_min``). A
+    face of a moved object resting on it (a loop's bar on a peg, a can's side on a box top)
+    comes as near, but meets it at an angle: it stays the moved object's. (The still object's
+    own points right beside the moved one may have their normals bent by its points: the
+    close ones stay the still object's whatever their normals.)"""
     distance, nearest = cKDTree(obj.points).query(cloud.points, k=params.claim_neighbours,
                                                   distance_upper_bound=params.static_match_m)
     near = np.isfinite(distance)
     if obj.normals is None or cloud.normals is None:
         return near.any(axis=1)
-    agree = np.zeros_like(near)
-    rows, cols = np.nonzero(near)
+    agree = distance <= params.claim_close_m     # on it within the voxels' and the noise's play
+    rows, cols = np.nonzero(near & ~agree)
     agree[rows, cols] = np.abs(np.einsum("ij,ij->i", obj.normals[nearest[rows, cols]],
                                          cloud.normals[rows])) >= params.claim_normal_min
     return agree.any(axis=1)

@@ -38,6 +38,7 @@ class PerceptionParams:
     static_fraction: float = 0.6           # fraction of an object's points found again in place: it did not move
     moved_m: float = 0.02                  # centroid displacement above which an object moved
     claim_neighbours: int = 4              # a still object's before-points looked at per after-point
+    claim_close_m: float = 0.003           # an after-point this close to a still object's point is on it (voxels of one surface)
     claim_normal_min: float = 0.7          # ... and on it: |cos| between their normals at least this
     # ---- features (section 3.6)
     surface_min_up: float = 0.9            # |normal . z| of a support surface's points

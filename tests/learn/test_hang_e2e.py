@@ -79,3 +79,14 @@ def test_a_tag_hung_on_a_rail_is_checked_from_a_look_at_the_rail():
         remember(engine.kb, LearnedTask("hang", TABLE_3))
         report = engine.do("hang")
     assert report.execution.success and report.success, report.message
+
+
+def test_a_pegs_points_by_the_hung_loop_stay_the_rails_in_the_check():
+    # seed 115: the peg's points by the loop's bars have their normals bent by the bars'; had
+    # they gone to the tag, its hole's thinnest axis would be the peg's 5 cm and the peg not
+    # inside it: those close to the peg's before-points stay the rail's (``claim_close_m``)
+    from learn import LearnedTask
+    with Engine(scene_from_dict(hang_scene(115)), seed=115) as engine:
+        remember(engine.kb, LearnedTask("hang", TABLE_3))
+        report = engine.do("hang")
+    assert report.execution.success and report.success, report.message

@@ -81,5 +81,4 @@ def test_a_face_resting_on_a_still_object_stays_the_moved_objects():
     block = next(o for o in tracked.after if o.id == tracked.moved[0])
     # its lowest voxels within a voxel of the board top (a still object claiming them: 1 cm up)
     assert block.points[:, 2].min() < top + 0.007, block.points[:, 2].min() - top
-    board = next(o for o in tracked.after if o.id != tracked.moved[0])
-    assert board.points[:, 2].max() < top + 0.003      # the still board keeps its own points
+
