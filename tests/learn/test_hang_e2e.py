@@ -69,3 +69,24 @@ def test_a_compound_item_whose_boxes_do_not_fill_its_size_is_refused():
     del scene["items"][1]["boxes"]
     with pytest.raises(SceneError, match="boxes: expected for shape 'compound'"):
         scene_from_dict(scene)
+
+
+def test_a_tag_hung_on_a_rail_is_checked_from_a_look_at_the_rail():
+    # seed 107: seen only from the table's looks and the scene's cameras, the hung loop's far
+    # arm was a few points and no hole was found on it: the check also looks at the rail
+    from learn import LearnedTask
+    with Engine(scene_from_dict(hang_scene(107)), seed=107) as engine:
+        remember(engine.kb, LearnedTask("hang", TABLE_3))
+        report = engine.do("hang")
+    assert report.execution.success and report.success, report.message
+
+
+def test_a_pegs_points_by_the_hung_loop_stay_the_rails_in_the_check():
+    # seed 115: the peg's points by the loop's bars have their normals bent by the bars'; had
+    # they gone to the tag, its hole's thinnest axis would be the peg's 5 cm and the peg not
+    # inside it: those close to the peg's before-points stay the rail's (``claim_close_m``)
+    from learn import LearnedTask
+    with Engine(scene_from_dict(hang_scene(115)), seed=115) as engine:
+        remember(engine.kb, LearnedTask("hang", TABLE_3))
+        report = engine.do("hang")
+    assert report.execution.success and report.success, report.message
