@@ -32,6 +32,9 @@ class LearnedTask:
     recognisers: list = field(default_factory=list)
     why: str = ""
     seconds: dict = field(default_factory=dict)
+    #: each demonstration's scene graphs as learned from: {"demonstration", "moved", "before",
+    #: "after"}, the graphs as node-link JSON (``learn.scene.SceneGraph.to_json``), for the page
+    scenes: list = field(default_factory=list)
 
     def explain(self) -> list[str]:
         """Each rule in words; an empty task says why it is empty."""
@@ -88,7 +91,21 @@ def from_dict(data, *, source: str = "<memory>") -> LearnedTask:
     if not isinstance(history, list):
         raise RuleFileError(f"{source}: history: expected a list, got {shown(history)}")
     return LearnedTask(name, rules, demos, support, history, dict(data.get("support") or {}),
-                       list(data.get("recognisers") or []), str(data.get("why", "")), dict(data.get("seconds") or {}))
+                       list(data.get("recognisers") or []), str(data.get("why", "")), dict(data.get("seconds") or {}),
+                       _scenes(data.get("scenes", []), source))
+
+
+def _scenes(scenes, source: str) -> list:
+    """The demonstrations' scene graphs of a task file (none in files written before them)."""
+    if not isinstance(scenes, list):
+        raise RuleFileError(f"{source}: scenes: expected a list, got {shown(scenes)}")
+    for n, scene in enumerate(scenes):
+        graphs = [scene.get(side) for side in ("before", "after")] if isinstance(scene, dict) else [None]
+        if not all(isinstance(g, dict) and isinstance(g.get("nodes"), list) and isinstance(g.get("links"), list)
+                   for g in graphs):
+            raise RuleFileError(f"{source}: scenes[{n}]: expected {{demonstration, moved, before, after}} with "
+                                f"node-link graphs (nodes and links lists), got {shown(scene)}")
+    return scenes
 
 
 def _rule(row, where: str) -> Rule:

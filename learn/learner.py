@@ -72,7 +72,7 @@ def learn_task(name: str, demonstrations, *, min_support: int | None = None,
                on_demo: Callable[[int, LearnedTask, Observation], None] | None = None) -> LearnedTask:
     """Merge the hypotheses of ``demonstrations`` (``Demonstration`` or ``Tracked`` each) into
     ``name``'s rules."""
-    hypotheses, history, seconds = [], [], {}
+    hypotheses, history, seconds, scenes = [], [], {}, []
     task = LearnedTask(name, [], min_support=min_support, recognisers=list(recognisers.features + recognisers.relations))
     for index, demo in enumerate(demonstrations):
         observation = observe(demo, recognisers, params)
@@ -83,10 +83,13 @@ def learn_task(name: str, demonstrations, *, min_support: int | None = None,
         for stage, value in observation.seconds.items():
             seconds[stage] = seconds.get(stage, 0.0) + value
         history.append([r.as_row() for r in rules])
+        scenes.append({"demonstration": getattr(demo, "name", f"demonstration {index + 1}"),
+                       "moved": list(observation.moved), "before": observation.before.to_json(),
+                       "after": observation.after.to_json()})
         why = "; ".join(h.why for h in hypotheses if h.why and not rules)
         task = LearnedTask(name, rules, demonstrations=index + 1, min_support=min_support, history=list(history),
                            support={" ".join(r.as_row()): n for r, n in sorted(counts.items())},
-                           recognisers=task.recognisers, why=why, seconds=dict(seconds))
+                           recognisers=task.recognisers, why=why, seconds=dict(seconds), scenes=list(scenes))
         if on_demo is not None:
             on_demo(index + 1, task, observation)
     return task

@@ -1,5 +1,7 @@
 """The learned tasks as a view of the page (seed 003): each task's rules as a graph of roles
-and their features (vis-network nodes and edges, like the knowledge graph) and in words.
+and their features (vis-network nodes and edges, like the knowledge graph) and in words, and
+the scene graphs of the demonstrations it was learned from, before and after (objects, their
+features, the relations recognised between them; the objects that moved marked).
 
 ``GET /learned`` reads the tasks ``knowplan learn`` saved (``knowplan.learning.learned_dir()``);
 a file that is not a learned task is listed with the reason instead of a graph.
@@ -14,7 +16,7 @@ from fastapi import FastAPI
 from core.errors import RuleFileError
 from learn import load
 
-__all__ = ["add_learned_routes", "learned_view", "task_graph"]
+__all__ = ["add_learned_routes", "learned_view", "scene_graph", "task_graph"]
 
 
 def task_graph(task) -> dict[str, Any]:
@@ -33,6 +35,20 @@ def task_graph(task) -> dict[str, Any]:
     return {"nodes": sorted(nodes.values(), key=lambda n: n["id"]), "edges": edges}
 
 
+def scene_graph(node_link: dict, moved=()) -> dict[str, Any]:
+    """A demonstration's scene graph (node-link JSON) as vis-network nodes and edges: objects
+    (``moved`` ones marked) and their features (``has``), and the relations between features."""
+    nodes = []
+    for node in node_link["nodes"]:
+        feature = bool(node.get("parent"))
+        kind = "feature" if feature else ("moved" if node["id"] in moved else "object")
+        nodes.append({"id": node["id"], "label": node.get("type", node["id"]) if feature else node["id"],
+                      "kind": kind})
+    edges = [{"id": f"{link['source']}|{link.get('relation', '')}|{link['target']}|{n}", "from": link["source"],
+              "to": link["target"], "label": link.get("relation", "")} for n, link in enumerate(node_link["links"])]
+    return {"nodes": nodes, "edges": edges}
+
+
 def learned_view() -> dict[str, Any]:
     from knowplan.learning import learned_dir
     tasks = []
@@ -45,7 +61,11 @@ def learned_view() -> dict[str, Any]:
             continue
         tasks.append({"name": task.name, "demonstrations": task.demonstrations,
                       "rules": [rule.as_row() for rule in task.rules], "explain": task.explain(),
-                      "history": [len(rules) for rules in task.history], "graph": task_graph(task)})
+                      "history": [len(rules) for rules in task.history], "graph": task_graph(task),
+                      "scenes": [{"demonstration": scene.get("demonstration", ""),
+                                  "before": scene_graph(scene["before"], scene.get("moved", ())),
+                                  "after": scene_graph(scene["after"], scene.get("moved", ()))}
+                                 for scene in task.scenes]})
     return {"folder": str(folder), "tasks": tasks}
 
 

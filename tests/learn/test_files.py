@@ -44,6 +44,18 @@ def test_saved_and_loaded(tmp_path):
     assert again.rules == STACK.rules and again.demonstrations == 2 and again.name == "stack"
 
 
+def test_the_demonstrations_scene_graphs_are_saved_with_the_task(tmp_path):
+    from evaluation.demos import cached_demonstration
+    from learn import learn_task
+
+    task = learn_task("stack", [cached_demonstration("stack", 0, "mug")])
+    assert len(task.scenes) == 1 and task.scenes[0]["moved"]
+    after = task.scenes[0]["after"]
+    assert {link["relation"] for link in after["links"]} >= {"has", "touching"}
+    again = load(task.save(tmp_path / "stack.json"))
+    assert again.scenes == json.loads(json.dumps(task.scenes)) and again.rules == task.rules
+
+
 @pytest.mark.parametrize("text, field", [
     ("not json {", "expected JSON"),
     (json.dumps({"format": "other"}), "format"),
@@ -55,6 +67,10 @@ def test_saved_and_loaded(tmp_path):
                  "rules": [["object_7", "base", "touching", "object_0", "surface"]]}), "roles must be"),
     (json.dumps({"format": "knowplan-learned-task/1", "name": "stack", "rules": [], "min_support": 0}),
      "min_support"),
+    (json.dumps({"format": "knowplan-learned-task/1", "name": "stack", "rules": [], "scenes": {}}),
+     "scenes: expected a list"),
+    (json.dumps({"format": "knowplan-learned-task/1", "name": "stack", "rules": [],
+                 "scenes": [{"before": {"nodes": []}, "after": {"nodes": [], "links": []}}]}), r"scenes\[0\]"),
 ])
 def test_corrupt_rule_files_are_named(tmp_path, text, field):
     path = tmp_path / "bad.json"
