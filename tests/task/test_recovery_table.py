@@ -300,3 +300,36 @@ def test_every_step_has_an_implementation_and_both_domains_load():
     assert fulfillment.mobile and not tabletop.mobile
     aside = tabletop.roles["ReleaseAside"]  # (r o p dest i next): the beneficiary is the fifth
     assert (aside.kind, aside.index["item"], aside.index["beneficiary"]) == ("relocate", 1, 4)
+
+
+def test_a_hider_let_go_off_target_while_set_aside_uncovers_what_it_hid(planner):
+    """The relocation for a not-found item fails after the hand let the hider go (it fell
+    beside its slot): it has left the spot it hid, so the item is looked for there again
+    (not_found retracted) before anything else is moved (tabletop 1107: the next hider was
+    moved instead, fell to the floor, and the removals ran out)."""
+    truth = {"coffee_can_1": Spot("display_1", 0, 0.0, x=-0.05), "snack_can_1": Spot("display_1", 0, 0.0, x=0.1)}
+
+    def fall_beside(executor, action, outcome):
+        if action.name == "ReleaseAside" and not outcome.success:
+            spot, cls = Spot("display_1", 0, 0.3), class_of_id("snack_can_1")
+            executor.truth["snack_can_1"] = spot
+            executor.kb.released("snack_can_1", HAND, executor.tick())
+            executor.kb.perceive("snack_can_1", cls, world_pose(spot, SIZES[cls]), SIZES[cls], time=executor.tick())
+
+    kb, executor = _world(truth, fail={("ReleaseAside", "snack_can_1"): [(Cause.RELEASE_FAILED, ())]},
+                          on_action=fall_beside)
+    kb.perceive("snack_can_1", None, world_pose(truth["snack_can_1"], SIZES["SnackCan"]), SIZES["SnackCan"], time=1.0)
+    for place in ("display_1", "storage_1"):           # looked for where it is likely: not seen
+        kb.tell("not_found", "coffee_can_1", place)
+    manager = TaskManager(kb, executor, planner=planner)
+    manager.order("CoffeeCan")
+    [report] = manager.run(until_idle=False)
+    assert report.status is GoalStatus.ACHIEVED, report.reason
+    failed = _failed(report, Cause.RELEASE_FAILED)
+    assert str(report.actions[failed]).startswith("ReleaseAside(robot_1, snack_can_1, display_1, ")
+    before, after = executor.seen[failed], executor.after(report, failed)
+    assert ("coffee_can_1", "display_1") in before["not_found"]
+    assert ("coffee_can_1", "display_1") not in after["not_found"]       # look there again
+    assert ("snack_can_1", "coffee_can_1") in after["moved_for"]         # and never move it for it again
+    following = [str(a) for a in report.actions[failed + 1:] if a.name != "MoveBase"]
+    assert following[0] == "FindObj(robot_1, coffee_can_1, display_1)"

@@ -36,7 +36,8 @@ reactions:
     OUT_OF_REACH: {tell: [moved_for_beneficiary, detour_unreachable, unreachable_from, forget_base_near],
                    when_held: [moved_for_beneficiary, detour_unreachable, no_release, forget_base_near]}
     GRASP_LOST: [moved_for_beneficiary, forget_pose, forget_base_near]
-    RELEASE_FAILED: {tell: [moved_for_beneficiary, forget_pose], when_held: [moved_for_beneficiary, no_release]}
+    # let go, though not where it was meant to go: it has left the spot it hid, look there again
+    RELEASE_FAILED: {tell: [moved_for_beneficiary, uncovered, forget_pose], when_held: [moved_for_beneficiary, no_release]}
     default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, no_release]}
   place_on:
     success: [released]
