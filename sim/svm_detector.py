@@ -54,7 +54,7 @@ MAX_FURNITURE_SHARE = 0.5
 #: two items' centres are never this close: a segment here is the item seen here before
 SAME_PLACE_M = 0.04
 #: the order in which unseen instances are given to a segment, by where the KB believes them
-#: (``SvmDetector._belief_rank``). One believed elsewhere is never given: naming it even after
+#: (``_belief_rank``). One believed elsewhere is never given: naming it even after
 #: the robot had looked for it there in vain, a soda can taken for a SoupCan in the storage
 #: became the soup can hidden on the display, and the order failed (fulfillment seed 11)
 BELIEF_RANKS = ("here", "nowhere")
@@ -114,57 +114,70 @@ class SvmDetector:
     def _instances(self, detections: list[tuple[str, np.ndarray]]) -> list[str | None]:
         """The KB instance of each (class, position), or None (unknown class, no instance left)."""
         names: list[str | None] = [None] * len(detections)
-        taken: set[str] = set()
         by_class: dict[str, list[int]] = {}
         for index, (cls, _) in enumerate(detections):
             if cls != UNKNOWN:
                 by_class.setdefault(cls, []).append(index)
+        seen = self._seen_items()      # looked up once, not per segment (KB queries per call, not per pair)
         for cls, indices in sorted(by_class.items()):
             instances = [i for i in self.beliefs.individuals(cls) if i != self.world.grasped]
             poses = {i: self.beliefs.pose_of(i) for i in instances}
             pairs = sorted((float(np.linalg.norm(detections[d][1] - np.asarray(poses[i].position))), d, i)
                            for d in indices for i in instances if poses[i] is not None)
+            taken: set[str] = set()
             for distance, d, i in pairs:   # nearest belief first
                 if distance <= ASSIGN_GATE_M and names[d] is None and i not in taken:
-                    names[d], _ = i, taken.add(i)
-            unposed = [i for i in instances if poses[i] is None and i not in taken]
-            left = [d for d in indices if names[d] is None and not self._where_another_is(cls, detections[d][1])]
+                    names[d] = i
+                    taken.add(i)
+            unposed = [i for i in instances if poses[i] is None]
+            believed = {i: self._believed_furniture(i) for i in unposed}
+            left = [d for d in indices if names[d] is None and not _where_another_is(seen, cls, detections[d][1])]
+            ranks = {(d, i): _belief_rank(believed[i], detections[d][1]) for d in left for i in unposed}
             # then instances not seen yet: believed on the furniture the segment is on, then
             # believed nowhere (before: in name order, and a can believed nowhere took the name
             # of the one believed in the storage, where the robot saw it first)
             for rank in BELIEF_RANKS:
                 for d in left:
-                    fitting = [i for i in unposed if names[d] is None
-                               and self._belief_rank(i, detections[d][1]) == rank]
+                    fitting = [i for i in unposed if names[d] is None and ranks[d, i] == rank]
                     if fitting:
                         names[d] = fitting[0]
                         unposed.remove(fitting[0])
         return names
 
-    def _where_another_is(self, cls: str, position: np.ndarray) -> bool:
-        """Whether an item of another class was seen at ``position`` (within ``SAME_PLACE_M``):
-        then the segment is that item, taken for a ``cls`` from this side, not a new one (a
-        coffee can seen as a SoupCan took the name of the soup can believed on the display,
-        and the robot moved the coffee can aside for it until the replan limit)."""
-        for other in self.beliefs.individuals("Item"):
-            pose = self.beliefs.pose_of(other) if other != self.world.grasped else None
-            if pose is not None and self.beliefs.class_of(other) != cls \
-                    and float(np.linalg.norm(np.asarray(pose.position) - position)) <= SAME_PLACE_M:
-                return True
-        return False
+    def _seen_items(self) -> dict[str, tuple[str, np.ndarray]]:
+        """Every item the KB has a pose of (not the held one): id -> (class, position)."""
+        seen = {}
+        for item in self.beliefs.individuals("Item"):
+            pose = self.beliefs.pose_of(item) if item != self.world.grasped else None
+            if pose is not None:
+                seen[item] = (self.beliefs.class_of(item), np.asarray(pose.position, float))
+        return seen
 
-    def _belief_rank(self, instance: str, position: np.ndarray) -> str:
-        """Where the KB believes the unseen ``instance`` is, against ``position``: "here" (over
-        the footprint of that furniture, within ``FOOTPRINT_MARGIN_M``), "nowhere" (no belief)
-        or "elsewhere"."""
+    def _believed_furniture(self, instance: str) -> dict | None:
+        """The ``furniture_info`` of where the KB believes ``instance`` is stocked, or None."""
         rows = self.beliefs.ask("believed_at", instance, "F")
-        if not rows:
-            return "nowhere"
-        info = self.beliefs.furniture_info(rows[0]["F"])
-        local = _local(info["pose"], position)
-        depth, width = info["size"][0], info["size"][1]
-        inside = abs(local[0]) <= depth / 2 + FOOTPRINT_MARGIN_M and abs(local[1]) <= width / 2 + FOOTPRINT_MARGIN_M
-        return "here" if inside else "elsewhere"
+        return self.beliefs.furniture_info(rows[0]["F"]) if rows else None
+
+
+def _where_another_is(seen: dict, cls: str, position: np.ndarray) -> bool:
+    """Whether an item of another class was seen at ``position`` (within ``SAME_PLACE_M``):
+    then the segment is that item, taken for a ``cls`` from this side, not a new one (a
+    coffee can seen as a SoupCan took the name of the soup can believed on the display,
+    and the robot moved the coffee can aside for it until the replan limit)."""
+    return any(other_cls != cls and float(np.linalg.norm(where - position)) <= SAME_PLACE_M
+               for other_cls, where in seen.values())
+
+
+def _belief_rank(furniture: dict | None, position: np.ndarray) -> str:
+    """Where an unseen instance believed on ``furniture`` (its ``furniture_info``, None: no
+    belief) is against ``position``: "here" (over that furniture's footprint, within
+    ``FOOTPRINT_MARGIN_M``), "nowhere" (no belief) or "elsewhere"."""
+    if furniture is None:
+        return "nowhere"
+    local = _local(furniture["pose"], position)
+    depth, width = furniture["size"][0], furniture["size"][1]
+    inside = abs(local[0]) <= depth / 2 + FOOTPRINT_MARGIN_M and abs(local[1]) <= width / 2 + FOOTPRINT_MARGIN_M
+    return "here" if inside else "elsewhere"
 
 
 def visible_share(mask: np.ndarray, own: np.ndarray, fit, view, projection) -> float:
