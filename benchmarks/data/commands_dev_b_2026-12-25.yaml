@@ -1,0 +1,228 @@
+# Development set B of labelled spoken commands, written 2026-12-25 blind to the classifier and to every other labelled set.
+# category: pass | move | feed | support | unclassified
+# Reading of the thesis's four tasks: pass = the robot fetches an object and hands it to the user (to me / over here);
+# move = the robot relocates an object somewhere other than the user, alone or together with the user (heavy furniture, lift/lower, put away, take out);
+# feed = the robot helps the user eat or drink (spoon or cup to the mouth, more / another bite); support = support by arm for the user's own body:
+# stand, sit, lie down, get out of bed, walk on one level or on stairs. Anything else (other chores, pets, devices, questions, chat) is unclassified.
+developed: 2026-12-25
+commands:
+  - {text: "Bring me the remote control.", category: pass, kind: plain}
+  - {text: "Hand me that towel.", category: pass, kind: plain}
+  - {text: "Get me a banana from the fruit bowl.", category: pass, kind: plain}
+  - {text: "Fetch my slippers.", category: pass, kind: plain}
+  - {text: "Give me the blue cardigan.", category: pass, kind: plain}
+  - {text: "Pass the salt.", category: pass, kind: plain}
+  - {text: "Could you please bring me my pills?", category: pass, kind: polite}
+  - {text: "Would you be so kind as to hand me the newspaper?", category: pass, kind: polite}
+  - {text: "Please pass me the box of tissues.", category: pass, kind: polite}
+  - {text: "Excuse me, could you fetch my phone from the kitchen counter, please?", category: pass, kind: polite}
+  - {text: "Can you kindly get me a cushion for my back?", category: pass, kind: polite}
+  - {text: "I'd like a cup of coffee.", category: pass, kind: desire}
+  - {text: "Can I have the crossword book?", category: pass, kind: desire}
+  - {text: "May I have my hearing aid, please?", category: pass, kind: desire}
+  - {text: "I want my teddy!", category: pass, kind: desire}
+  - {text: "I would really like an orange juice right now.", category: pass, kind: desire}
+  - {text: "I need my inhaler, quick.", category: pass, kind: desire}
+  - {text: "Pick up my book off the floor and hand it back to me.", category: pass, kind: phrasal}
+  - {text: "Hand over the scissors, please.", category: pass, kind: phrasal}
+  - {text: "Could you dig out my address book and bring it over here?", category: pass, kind: phrasal}
+  - {text: "Pick up the post from the doormat and bring it in to me.", category: pass, kind: phrasal}
+  - {text: "fish my glasses out of the drawer for me", category: pass, kind: phrasal}
+  - {text: "Toss me the car keys.", category: pass, kind: unusual_verb}
+  - {text: "Chuck the charger over to me.", category: pass, kind: unusual_verb}
+  - {text: "Deliver the letter on the hall table to me, would you.", category: pass, kind: unusual_verb}
+  - {text: "Supply me with a clean hanky.", category: pass, kind: unusual_verb}
+  - {text: "Shove the biscuit tin my way.", category: pass, kind: unusual_verb}
+  - {text: "My cup of tea from the kitchen, please.", category: pass, kind: object_cue}
+  - {text: "The TV remote over here, please.", category: pass, kind: object_cue}
+  - {text: "some tissues over here?", category: pass, kind: object_cue}
+  - {text: "My cardigan off the hook, I'm cold.", category: pass, kind: object_cue}
+  - {text: "Tissues!", category: pass, kind: fragment}
+  - {text: "Remote, please.", category: pass, kind: fragment}
+  - {text: "My glasses.", category: pass, kind: fragment}
+  - {text: "Blanket? Over here.", category: pass, kind: fragment}
+  - {text: "brign me the remote", category: pass, kind: typo}
+  - {text: "can you pass me teh newspaper", category: pass, kind: typo}
+  - {text: "Pleas give me my phon", category: pass, kind: typo}
+  - {text: "fetch me a glass of walter", category: pass, kind: typo}
+  - {text: "get me my glassess from the bed side table", category: pass, kind: typo}
+  - {text: "When you've got a minute, and only if it's no bother, could you bring me the photo album from the shelf in the spare room so I can show my granddaughter?", category: pass, kind: long}
+  - {text: "My hands are shaking a bit today so I'd rather not get up; would you fetch me the television guide that's on the coffee table and put it in my hand?", category: pass, kind: long}
+  - {text: "The nurse said I should keep my water bottle close by, so please bring it over from the windowsill where she left it this morning.", category: pass, kind: long}
+  - {text: "Bring me a spoon so I can feed myself.", category: pass, kind: distractor}
+  - {text: "Could you hand me my walking stick? I'm going to stand up by myself.", category: pass, kind: distractor}
+  - {text: "Pass me the plate of sandwiches, I'll eat them on my own.", category: pass, kind: distractor}
+  - {text: "Before you move the sofa, give me my knitting.", category: pass, kind: distractor}
+  - {text: "Help me out by bringing over the handbag from the table.", category: pass, kind: distractor}
+  - {text: "Carry my cup of tea over to me.", category: pass, kind: distractor}
+  - {text: "Move the fruit bowl over here to me so I can reach an apple.", category: pass, kind: distractor}
+  - {text: "Move the armchair next to the window.", category: move, kind: plain}
+  - {text: "Put the books back on the shelf.", category: move, kind: plain}
+  - {text: "Let's shift the bed against the wall.", category: move, kind: plain}
+  - {text: "Carry the laundry basket to the bathroom.", category: move, kind: plain}
+  - {text: "Take the bin out.", category: move, kind: plain}
+  - {text: "Could you please help me move the fridge a little?", category: move, kind: polite}
+  - {text: "Would you mind helping me lift this table into the hall?", category: move, kind: polite}
+  - {text: "Please put the dishes in the sink, thank you.", category: move, kind: polite}
+  - {text: "Could you kindly carry the shopping bags into the kitchen?", category: move, kind: polite}
+  - {text: "I want the television moved to the other corner.", category: move, kind: desire}
+  - {text: "I'd like the plant pot carried out to the balcony.", category: move, kind: desire}
+  - {text: "I want these boxes stacked in the garage.", category: move, kind: desire}
+  - {text: "Put away the toys, please.", category: move, kind: phrasal}
+  - {text: "Clear off the dining table and stack the plates by the sink.", category: move, kind: phrasal}
+  - {text: "Help me lift up the mattress.", category: move, kind: phrasal}
+  - {text: "Take the recycling out to the kerb.", category: move, kind: phrasal}
+  - {text: "Haul the old microwave out to the car.", category: move, kind: unusual_verb}
+  - {text: "Drag the rug over to the door.", category: move, kind: unusual_verb}
+  - {text: "Relocate the bookcase to the study.", category: move, kind: unusual_verb}
+  - {text: "Heave the bucket of water onto the bench.", category: move, kind: unusual_verb}
+  - {text: "The wardrobe needs to go in the spare room.", category: move, kind: object_cue}
+  - {text: "The heavy box in the hallway, into the garage please.", category: move, kind: object_cue}
+  - {text: "This bed - over by the window.", category: move, kind: object_cue}
+  - {text: "The bottle of oil, onto the top shelf.", category: move, kind: object_cue}
+  - {text: "Higher, higher, keep the TV level!", category: move, kind: fragment}
+  - {text: "Sofa to the wall, now.", category: move, kind: fragment}
+  - {text: "Bins out.", category: move, kind: fragment}
+  - {text: "Fridge - lower it slowly.", category: move, kind: fragment}
+  - {text: "cary the box to the garage", category: move, kind: typo}
+  - {text: "pls move teh couch abit to the left", category: move, kind: typo}
+  - {text: "put the mugs away in the cubbard", category: move, kind: typo}
+  - {text: "help me lift this tabel", category: move, kind: typo}
+  - {text: "Since my daughter is coming to stay at the weekend, could you help me drag the single bed from the box room into the big bedroom and push it up against the radiator?", category: move, kind: long}
+  - {text: "The television is too close to the window and the sun glares on it in the afternoon, so let's pick it up together and carry it over to the far wall.", category: move, kind: long}
+  - {text: "Once the floor has dried, would you put all the kitchen chairs back under the table where they belong?", category: move, kind: long}
+  - {text: "Take the tray of dirty cups back to the kitchen.", category: move, kind: distractor}
+  - {text: "After dinner, please carry the leftover pizza to the fridge.", category: move, kind: distractor}
+  - {text: "Help me move the chair so I can sit down later.", category: move, kind: distractor}
+  - {text: "Don't bring it to me, put the parcel on the hall table.", category: move, kind: distractor}
+  - {text: "Carry the walking frame up the stairs.", category: move, kind: distractor}
+  - {text: "Feed me my porridge.", category: feed, kind: plain}
+  - {text: "Help me eat my dinner.", category: feed, kind: plain}
+  - {text: "Help me drink this tea.", category: feed, kind: plain}
+  - {text: "Feed Grandma her lunch.", category: feed, kind: plain}
+  - {text: "Spoon-feed me the yoghurt.", category: feed, kind: plain}
+  - {text: "Could you please help me eat my soup?", category: feed, kind: polite}
+  - {text: "Would you feed me some more rice, please?", category: feed, kind: polite}
+  - {text: "Please help him with his dinner, he can't hold the fork.", category: feed, kind: polite}
+  - {text: "Could you kindly hold the cup to my lips so I can drink?", category: feed, kind: polite}
+  - {text: "I'd like you to feed me the mashed potato.", category: feed, kind: desire}
+  - {text: "I want to eat, but my hands won't work today, can you help?", category: feed, kind: desire}
+  - {text: "I would like some help drinking my milk.", category: feed, kind: desire}
+  - {text: "I want more, another spoonful please.", category: feed, kind: desire}
+  - {text: "Hold up the straw so I can sip my juice.", category: feed, kind: phrasal}
+  - {text: "Cut up my meat and feed it to me.", category: feed, kind: phrasal}
+  - {text: "Bring the spoon up to my mouth.", category: feed, kind: phrasal}
+  - {text: "Pop a grape in my mouth.", category: feed, kind: unusual_verb}
+  - {text: "Tip the beaker so I can drink.", category: feed, kind: unusual_verb}
+  - {text: "Nourish me, robot, I'm famished.", category: feed, kind: unusual_verb}
+  - {text: "Shovel the peas into my mouth, I'm hopeless with this arm.", category: feed, kind: unusual_verb}
+  - {text: "My breakfast - I can't manage the spoon.", category: feed, kind: object_cue}
+  - {text: "Time for my lunch; I can't lift my arms.", category: feed, kind: object_cue}
+  - {text: "The porridge, spoon by spoon please.", category: feed, kind: object_cue}
+  - {text: "Dad's pureed dinner, a mouthful at a time.", category: feed, kind: object_cue}
+  - {text: "Another bite.", category: feed, kind: fragment}
+  - {text: "More soup... slowly.", category: feed, kind: fragment}
+  - {text: "Sip, please.", category: feed, kind: fragment}
+  - {text: "Next spoonful!", category: feed, kind: fragment}
+  - {text: "feeed me the rice", category: feed, kind: typo}
+  - {text: "halp me eat my sandwitch", category: feed, kind: typo}
+  - {text: "could you fed me some soup pls", category: feed, kind: typo}
+  - {text: "help me drnik my water", category: feed, kind: typo}
+  - {text: "My arthritis is terrible this morning and I can't grip the spoon, so would you mind feeding me the porridge slowly and waiting until I've swallowed each mouthful?", category: feed, kind: long}
+  - {text: "The carer usually helps me with my lunch at noon but she's late today, so could you give me my sandwiches bite by bite?", category: feed, kind: long}
+  - {text: "After the operation the doctor told me to keep drinking, so please hold the glass for me and let me take little sips until it's empty.", category: feed, kind: long}
+  - {text: "Don't just pass me the bowl, feed me the soup.", category: feed, kind: distractor}
+  - {text: "Bring the spoon to my mouth, I can't lift it.", category: feed, kind: distractor}
+  - {text: "Now that I'm sitting up, help me eat my toast.", category: feed, kind: distractor}
+  - {text: "Move the fork a bit closer to my mouth.", category: feed, kind: distractor}
+  - {text: "I can stand and walk fine, it's eating I need help with - feed me the stew.", category: feed, kind: distractor}
+  - {text: "Help me stand up.", category: support, kind: plain}
+  - {text: "Help me sit down on the sofa.", category: support, kind: plain}
+  - {text: "Help me walk to the bathroom.", category: support, kind: plain}
+  - {text: "Help me get out of bed.", category: support, kind: plain}
+  - {text: "Help me lie down.", category: support, kind: plain}
+  - {text: "Could you please help me up from this chair?", category: support, kind: polite}
+  - {text: "Would you give me your arm while I walk to the front door?", category: support, kind: polite}
+  - {text: "Please steady me, I'm a bit wobbly.", category: support, kind: polite}
+  - {text: "Could you kindly help Grandad onto the bed?", category: support, kind: polite}
+  - {text: "I want to go to the kitchen, but I need your arm.", category: support, kind: desire}
+  - {text: "I'd like to stand up now.", category: support, kind: desire}
+  - {text: "I'd like to take a little walk round the garden with you holding me.", category: support, kind: desire}
+  - {text: "I want to lie down for a nap.", category: support, kind: desire}
+  - {text: "Help me get up.", category: support, kind: phrasal}
+  - {text: "Help me climb up the stairs.", category: support, kind: phrasal}
+  - {text: "Help me step down from the kerb.", category: support, kind: phrasal}
+  - {text: "Hoist me up, I'm stuck in this armchair.", category: support, kind: unusual_verb}
+  - {text: "Prop me up while I get my balance.", category: support, kind: unusual_verb}
+  - {text: "Lower me into the bath chair gently.", category: support, kind: unusual_verb}
+  - {text: "Escort me to the toilet, I can't go alone.", category: support, kind: unusual_verb}
+  - {text: "The stairs - I can't do them by myself.", category: support, kind: object_cue}
+  - {text: "My bed, please, I'm tired and I can't get there alone.", category: support, kind: object_cue}
+  - {text: "The toilet, and hold on to me.", category: support, kind: object_cue}
+  - {text: "Up, please.", category: support, kind: fragment}
+  - {text: "Arm, please, I'm going to fall!", category: support, kind: fragment}
+  - {text: "Upstairs, with me.", category: support, kind: fragment}
+  - {text: "Sit me down.", category: support, kind: fragment}
+  - {text: "hepl me stand up", category: support, kind: typo}
+  - {text: "can you help me sit dwon", category: support, kind: typo}
+  - {text: "help me wlak to the loo", category: support, kind: typo}
+  - {text: "help me get outta bed plz", category: support, kind: typo}
+  - {text: "I've been sitting in this chair since lunch and my legs have gone stiff, so could you help me stand and then walk me slowly to the window so I can look at the garden?", category: support, kind: long}
+  - {text: "My physio says I must walk the length of the hall twice a day after my hip operation, so let's do that now with you holding my arm.", category: support, kind: long}
+  - {text: "It's getting dark and I always worry about the steps down to the cellar, so give me your arm and go one step ahead of me on the way down.", category: support, kind: long}
+  - {text: "After breakfast, take me out to the patio on your arm.", category: support, kind: distractor}
+  - {text: "Help me get to the table so I can eat.", category: support, kind: distractor}
+  - {text: "Don't bring me anything, just help me stand.", category: support, kind: distractor}
+  - {text: "Help me move to the other chair.", category: support, kind: distractor}
+  - {text: "Take me to the kitchen, I'm unsteady on my feet.", category: support, kind: distractor}
+  - {text: "Carry me? No - just hold me while I walk to the sofa.", category: support, kind: distractor}
+  - {text: "Turn off the lights.", category: unclassified, kind: plain}
+  - {text: "Switch on the radio.", category: unclassified, kind: plain}
+  - {text: "Open the curtains.", category: unclassified, kind: plain}
+  - {text: "Call my son.", category: unclassified, kind: plain}
+  - {text: "Set an alarm for seven.", category: unclassified, kind: plain}
+  - {text: "Could you please close the window?", category: unclassified, kind: polite}
+  - {text: "Would you read me the news headlines?", category: unclassified, kind: polite}
+  - {text: "Please remind me to take my tablets at six.", category: unclassified, kind: polite}
+  - {text: "Could you lock the front door, please?", category: unclassified, kind: polite}
+  - {text: "I want to watch the football.", category: unclassified, kind: desire}
+  - {text: "I'd like to hear some music.", category: unclassified, kind: desire}
+  - {text: "I wish it would stop raining.", category: unclassified, kind: desire}
+  - {text: "I'd love a chat about the old days.", category: unclassified, kind: desire}
+  - {text: "Turn up the heating.", category: unclassified, kind: phrasal}
+  - {text: "Switch off the telly.", category: unclassified, kind: phrasal}
+  - {text: "Look up the bus times.", category: unclassified, kind: phrasal}
+  - {text: "Ring up the doctor's surgery.", category: unclassified, kind: phrasal}
+  - {text: "Sing me a lullaby.", category: unclassified, kind: unusual_verb}
+  - {text: "Dim the lamp a little.", category: unclassified, kind: unusual_verb}
+  - {text: "Tell me a joke.", category: unclassified, kind: unusual_verb}
+  - {text: "The telly's too loud.", category: unclassified, kind: object_cue}
+  - {text: "The doorbell - someone's there.", category: unclassified, kind: object_cue}
+  - {text: "The thermostat, it's freezing in here.", category: unclassified, kind: object_cue}
+  - {text: "The lights in the hall.", category: unclassified, kind: object_cue}
+  - {text: "Hello!", category: unclassified, kind: fragment}
+  - {text: "Stop.", category: unclassified, kind: fragment}
+  - {text: "What?", category: unclassified, kind: fragment}
+  - {text: "Lights!", category: unclassified, kind: fragment}
+  - {text: "Never mind.", category: unclassified, kind: fragment}
+  - {text: "trun off the lihgts", category: unclassified, kind: typo}
+  - {text: "whats the wether like tomorow", category: unclassified, kind: typo}
+  - {text: "opne the blinds", category: unclassified, kind: typo}
+  - {text: "call my dauter", category: unclassified, kind: typo}
+  - {text: "When my grandson comes round later, remind me about the birthday card I've hidden in the drawer, because I always forget these things.", category: unclassified, kind: long}
+  - {text: "I was thinking about the summer we spent in Cornwall when the children were small; do you ever think about holidays?", category: unclassified, kind: long}
+  - {text: "If the postman comes while I'm napping, tell him to leave the parcel with next door and ring the bell only once.", category: unclassified, kind: long}
+  - {text: "What did I eat for breakfast yesterday?", category: unclassified, kind: distractor}
+  - {text: "Is it time to walk the dog?", category: unclassified, kind: distractor}
+  - {text: "Who moved my glasses?", category: unclassified, kind: distractor}
+  - {text: "Can you pass the time with me and chat?", category: unclassified, kind: distractor}
+  - {text: "Feed the cat.", category: unclassified, kind: distractor}
+  - {text: "Pass the message on to my daughter that I'm fine.", category: unclassified, kind: distractor}
+  - {text: "Do you know how to stand on one leg?", category: unclassified, kind: distractor}
+  - {text: "Give me a minute to think.", category: unclassified, kind: distractor}
+  - {text: "Water the plants on the balcony.", category: unclassified, kind: distractor}
+  - {text: "Bring up the weather forecast on the screen.", category: unclassified, kind: distractor}
+  - {text: "Alexa, add milk to the shopping list.", category: unclassified, kind: plain}
+  - {text: "Hey Google, what's the time?", category: unclassified, kind: plain}
+  - {text: "Purple monkey dishwasher.", category: unclassified, kind: plain}
+  - {text: "What's your name?", category: unclassified, kind: plain}
