@@ -17,7 +17,7 @@ Left out on purpose, as module constants where they are used: the sphere fitting
 ``motion.spheres.build`` (``MARGIN_M``, ``MAX_EDGE_M``, ``BULGES_M``, ...: they made the
 stored ``motion/spheres/data/*.json``, so changing one means rebuilding the data) and the
 distance tables of ``motion.spheres.pair_tables`` (``CAP_M``, ``STEPS``: cached per process
-by robot and link pair, not by these values); ``HULL_BELOW_M`` and ``HULL_PAD_M`` of
+by robot and link pair, and on disk by ``table_store`` with these values in the file's name); ``HULL_BELOW_M`` and ``HULL_PAD_M`` of
 ``motion.spheres.bounds``, read inside numba kernels as compile-time constants; the
 sentinels ``NEVER`` (kernel, checker) and ``HELD`` (certify); the name tuples and registries
 (``PLANNERS``, ``CANDIDATE_PLANNERS``, ``GOAL_TREE_PLANNERS``, ``BATCH_PLANNERS``,

@@ -134,7 +134,7 @@ class SphereChecker:
         state, slack_m = unplanned_key(self.client, self.body, self.joints, link_a, link_b)
         key = (robot_name(self.client, self.body), link_a, link_b, tuple(self.joints), state)
         with self.exact.preserved_state():
-            return pair_table(self.exact, key, link_a, link_b, columns, rates, *self.limits, self.exact.configuration(),
+            return pair_table(self.exact, key, link_a, link_b, columns, rates, *self.limits,
                               slack_m=slack_m)
 
     def _unplanned_state(self) -> tuple:

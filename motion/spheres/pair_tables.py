@@ -12,7 +12,9 @@ between grid points the distance is at least a grid point's distance less that m
 
 Tables depend on the unplanned joints too, but only on those between the pair's two links
 (the fingers' opening for a finger and the wrist; nothing for the wrist and the elbow), so
-they are kept per robot, pair and the state of those joints, in memory for the process. A
+they are kept per robot, pair and the state of those joints, in memory for the process and
+on disk between processes (``table_store``; built at a canonical configuration, so a table
+read from disk is the table a build would make). A
 prismatic joint's state is keyed in steps of ``PRISMATIC_STEP_M``: a table built at one
 opening serves every opening in the same step, its bound lowered by that step (no point of
 the pair moves relative to the other by more than the joint's travel). Keyed on every
@@ -22,10 +24,13 @@ unplanned joint to 1e-9, as before, each grasp's finger opening rebuilt all 11 P
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 
 import numpy as np
 import pybullet as p
+
+from motion.spheres import table_store
 
 CAP_M = 0.1  # distances are measured up to this; beyond it a cell stores CAP_M
 STEPS = {1: 400, 2: 64}  # grid points per joint for tables over one or two joints
@@ -80,25 +85,61 @@ def stack_tables(tables: list[PairTable]) -> list[tuple[list[int], StackedTables
 
 
 def build_table(checker, link_a: int, link_b: int, columns: list[int], rates: np.ndarray,
-                lower: np.ndarray, upper: np.ndarray, q_ref: np.ndarray, slack_m: float = 0.0) -> PairTable:
-    """Tabulate PyBullet's distance of ``link_a``/``link_b`` over the planned joint ``columns``
-    (the other planned joints at ``q_ref``: they do not move the pair apart); ``rates[j]``
-    bounds the pair's relative motion per radian of column ``j``; ``slack_m`` is taken off
-    the bound (the unplanned joints' motion the table's key allows)."""
+                lower: np.ndarray, upper: np.ndarray, state: tuple = (), slack_m: float = 0.0) -> PairTable:
+    """Tabulate PyBullet's distance of ``link_a``/``link_b`` over the planned joint ``columns``;
+    ``rates[j]`` bounds the pair's relative motion per radian of column ``j``; ``slack_m`` is
+    taken off the bound (the unplanned joints' motion the table's key allows).
+
+    Built at a canonical configuration, not the current one: the other planned joints at the
+    middle of their limits (they do not move the pair apart) and the unplanned joints between
+    the pair at their key ``state`` (a prismatic joint at its step's start), so a table is a
+    function of its key alone (``table_store`` keeps it between processes). Every joint of the
+    robot is put back exactly (position and velocity): building a table leaves the live
+    simulation as it was, so a run is the same whether a table was built or read."""
     steps = STEPS[len(columns)]
-    grids = [np.linspace(lower[c], upper[c], steps) for c in columns]
-    step = np.array([g[1] - g[0] for g in grids])
-    body, client = checker.body, checker.client
+    grids, step = _grid(columns, lower, upper)
+    body, client, joints = checker.body, checker.client, list(checker.joints)
     values = np.empty([steps] * len(columns))
-    q = np.array(q_ref, float)
-    for index in itertools.product(range(steps), repeat=len(columns)):
-        for k, c in enumerate(columns):
-            q[c] = grids[k][index[k]]
-        checker.set_configuration(q)
-        points = p.getClosestPoints(body, body, CAP_M, linkIndexA=link_a, linkIndexB=link_b, physicsClientId=client)
-        values[index] = min([pt[8] for pt in points] + [CAP_M])
+    q = (np.asarray(lower, float) + np.asarray(upper, float)) / 2.0
+    with _joints_restored(client, body):
+        for joint, value in _canonical(client, body, state):
+            p.resetJointState(body, joint, value, physicsClientId=client)
+        for index in itertools.product(range(steps), repeat=len(columns)):
+            for k, c in enumerate(columns):
+                q[c] = grids[k][index[k]]
+            p.resetJointStatesMultiDof(body, joints, [[float(v)] for v in q], physicsClientId=client)
+            points = p.getClosestPoints(body, body, CAP_M, linkIndexA=link_a, linkIndexB=link_b, physicsClientId=client)
+            values[index] = min([pt[8] for pt in points] + [CAP_M])
     # a capped value is a lower bound too: the distance there is >= CAP_M
     return PairTable(np.array(columns), np.array([g[0] for g in grids]), step, values, rates[columns], slack_m)
+
+
+def _grid(columns: list[int], lower: np.ndarray, upper: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
+    """Each tabulated column's grid points, and the grid's step per column."""
+    grids = [np.linspace(lower[c], upper[c], STEPS[len(columns)]) for c in columns]
+    return grids, np.array([g[1] - g[0] for g in grids])
+
+
+@contextlib.contextmanager
+def _joints_restored(client: int, body: int):
+    """Every joint of ``body`` back at its position and velocity on exit."""
+    joints = range(p.getNumJoints(body, physicsClientId=client))
+    states = [p.getJointState(body, j, physicsClientId=client)[:2] for j in joints]
+    try:
+        yield
+    finally:
+        for joint, (position, velocity) in zip(joints, states):
+            p.resetJointState(body, joint, position, velocity, physicsClientId=client)
+
+
+def _canonical(client: int, body: int, state: tuple) -> list[tuple[int, float]]:
+    """The joint positions a key ``state`` (``unplanned_key``) stands for: a prismatic joint at
+    the start of its step, any other at its keyed value."""
+    canonical = []
+    for joint, value in state:
+        prismatic = p.getJointInfo(body, joint, physicsClientId=client)[2] == p.JOINT_PRISMATIC
+        canonical.append((joint, value * PRISMATIC_STEP_M if prismatic else float(value)))
+    return canonical
 
 
 def between(client: int, body: int, link_a: int, link_b: int) -> list[int]:
@@ -133,8 +174,21 @@ def unplanned_key(client: int, body: int, joints, link_a: int, link_b: int) -> t
     return tuple(key), slack
 
 
-def pair_table(checker, key: tuple, *args, slack_m: float = 0.0) -> PairTable:
-    """``build_table`` once per ``key`` (robot, pair, joints, unplanned state) in this process."""
+def pair_table(checker, key: tuple, link_a: int, link_b: int, columns: list[int], rates: np.ndarray,
+               lower: np.ndarray, upper: np.ndarray, slack_m: float = 0.0) -> PairTable:
+    """The table of ``key`` (robot, pair, planned joints, ``unplanned_key`` state, last): from
+    memory, else from the disk store (``table_store``), else built and stored."""
     if key not in _CACHE:
-        _CACHE[key] = build_table(checker, *args, slack_m=slack_m)
+        state = key[-1]
+        name = table_store.table_name(table_store.robot_signature(checker.client, checker.body), key, columns,
+                                      lower, upper, (CAP_M, STEPS[len(columns)], PRISMATIC_STEP_M))
+        values = table_store.load(name, (STEPS[len(columns)],) * len(columns))
+        if values is None:
+            table = build_table(checker, link_a, link_b, columns, rates, lower, upper, state, slack_m=slack_m)
+            table_store.save(name, table.values)
+        else:
+            grids, step = _grid(columns, lower, upper)
+            table = PairTable(np.array(columns), np.array([g[0] for g in grids]), step, values,
+                              np.asarray(rates)[columns], slack_m)
+        _CACHE[key] = table
     return _CACHE[key]
