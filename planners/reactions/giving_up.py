@@ -36,7 +36,11 @@ class GivingUp:
         role = self.recovery.role(outcome.action)
         if role is not None and role.kind == MOVE:
             return None
-        return self.attempts.failed(outcome, base)
+        exhausted = self.attempts.failed(outcome, base)
+        item = role.value(outcome.action, "item") if role is not None else None
+        if exhausted is None and item and self.recovery.lifecycle.moves(role.kind, outcome):
+            self.attempts.failure_moved(item)  # its facts were retracted: what it blocked is tried again
+        return exhausted
 
     def _skip_unmovable(self, entry: RunningGoal, outcome: Outcome, attempt: Attempt) -> bool:
         """An exhausted attempt on an item the goal does not name: that item is in the way or
