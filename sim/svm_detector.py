@@ -24,21 +24,26 @@ behind a box of its class showed only its top strip, was fitted 6 cm too deep, a
 grasp of it was out of reach), and naming it would take an instance the KB believes
 elsewhere. Not seen, it is the search's business: the planner moves what is in front of it.
 
-Two things are taken from the renderer's mask, both what a real robot knows without a
-detector: the pixels of its own links and of what it holds (its self filter: its model and
-joint state), and the pixels of the furniture (its map: the furniture's pose, size and
-levels are known a priori). A segment mostly on the furniture (``MAX_FURNITURE_SHARE``) is
-structure the planes left, not an item: the front edge of a shelf's side panel, a tall thin
-strip between two boards, was classified MilkCarton at 0.94-0.97 and named as the milk
-carton believed in the storage.
+A fit that passes through a support level of the map's furniture (its cuboid reaches more
+than ``BOARD_CROSSING_M`` below a board's top and above it, over the board's footprint) is
+no pose an item can have: the segment was cut so that the fit was completed the wrong way
+(a cereal box seen only in its lower part was completed downwards through the board it
+stands on, 18 cm too low, missed its own belief and took the name of the box behind it; a
+juice bottle's fit sank 7 cm into its board). What the camera saw of it is real, so the
+item stands on that board when its points are above it (``settle``: the fit is raised onto
+the board), and under it otherwise (lowered onto the level below; with none, reported
+unknown and looked at again, closer: ``tmi/actions/looking.py``).
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import cv2
 import numpy as np
 import pybullet as p
 
+from core.geometry import Pose
 from perception.classify.model import UNKNOWN, ShapeClassifier
 from perception.params import SegmentParams
 from perception.image import segment_image
@@ -58,6 +63,8 @@ SAME_PLACE_M = 0.04
 #: the robot had looked for it there in vain, a soda can taken for a SoupCan in the storage
 #: became the soup can hidden on the display, and the order failed (fulfillment seed 11)
 BELIEF_RANKS = ("here", "nowhere")
+#: a fitted cuboid this far (m) below a board's top and above it passes through the board
+BOARD_CROSSING_M = 0.03
 
 
 class SvmDetector:
@@ -70,6 +77,7 @@ class SvmDetector:
         self.min_visible = float(min_visible)
         self.params = params
         self.furniture_bodies = [world.body_of(f.id) for f in world.scene.furniture]
+        self.boards = [beliefs.furniture_info(f.id) for f in world.scene.furniture]   # the map's levels
         classifier.check_classes({item.cls for item in world.scene.items}, scene=f"scene {world.scene.name}")
 
     def observe(self, view, projection, width: int, height: int):
@@ -101,10 +109,20 @@ class SvmDetector:
             visible = visible_share(segment.mask, own, fit, view, projection) if size else 1.0
             if visible < self.min_visible:
                 continue    # mostly hidden behind something: not seen (the module docstring)
-            fits.append((segment, prediction, fit, visible))
-        names = self._instances([(pr.cls, np.asarray(fit.pose.position)) for _, pr, fit, _ in fits])
+            settled = settle(fit, float(np.median(segment.points[:, 2])), self.boards) if size else fit
+            if settled is None:
+                prediction = replace(prediction, cls=UNKNOWN)    # no pose it can have (the docstring)
+            fits.append((prediction, settled or fit, visible))
+        return self.name_fits(fits)
+
+    def name_fits(self, fits: list) -> list:
+        """[(id, cls, fit, visible share, confidence)] of ``fits`` ([(prediction, fit, visible
+        share)]), one per place (``one_per_place``), named from the KB (``_instances``); what no
+        instance fits is ``unknown_<n>``."""
+        fits = one_per_place(fits)
+        names = self._instances([(pr.cls, np.asarray(fit.pose.position)) for pr, fit, _ in fits])
         out = []
-        for (segment, prediction, fit, visible), name in zip(fits, names):
+        for (prediction, fit, visible), name in zip(fits, names):
             cls = prediction.cls if name is not None else UNKNOWN
             if name is None:
                 name, visible = f"{UNKNOWN}_{len(out)}", 1.0
@@ -166,6 +184,53 @@ def _where_another_is(seen: dict, cls: str, position: np.ndarray) -> bool:
     and the robot moved the coffee can aside for it until the replan limit)."""
     return any(other_cls != cls and float(np.linalg.norm(where - position)) <= SAME_PLACE_M
                for other_cls, where in seen.values())
+
+
+def one_per_place(fits: list) -> list:
+    """``fits`` ([(prediction, fit, visible share)]) without those that stand where another
+    one of them does (centres within ``SAME_PLACE_M`` across, heights overlapping): one item
+    seen as two segments (a cereal box cut in two by what is in front of it gave a second
+    fit 10 cm above the first, named as the unseen box behind it). A recognised one is kept
+    before one of class unknown, then the most visible."""
+    kept: list[int] = []     # the recognised first, then the most visible
+    for index in sorted(range(len(fits)), key=lambda i: (fits[i][0].cls == UNKNOWN, -fits[i][2])):
+        fit = fits[index][1]
+        position, half = np.asarray(fit.pose.position, float), float(fit.size[2]) / 2
+        if not any(float(np.linalg.norm(position[:2] - np.asarray(fits[k][1].pose.position[:2]))) <= SAME_PLACE_M
+                   and abs(position[2] - float(fits[k][1].pose.position[2])) < half + float(fits[k][1].size[2]) / 2
+                   for k in kept):
+            kept.append(index)
+    return [fits[i] for i in sorted(kept)]
+
+
+def settle(fit, seen_z: float, furniture: list[dict]):
+    """``fit`` where it can stand: unchanged unless it passes through a support level of one
+    of ``furniture`` (their ``furniture_info``; over its footprint, more than
+    ``BOARD_CROSSING_M`` below the level's top and as far above it); then, with the seen
+    points (their median height ``seen_z``) above that level, raised onto it; below it,
+    lowered onto the next level down; None when there is none (no pose the item can have)."""
+    position = np.asarray(fit.pose.position, float)
+    half_height = float(fit.size[2]) / 2
+    bottom, top = position[2] - half_height, position[2] + half_height
+    for info in furniture:
+        local = _local(info["pose"], position)
+        if abs(local[0]) > info["size"][0] / 2 or abs(local[1]) > info["size"][1] / 2:
+            continue
+        levels = sorted(float(z) for z in info["levels"])
+        crossed = [z for z in levels if bottom < z - BOARD_CROSSING_M and top > z + BOARD_CROSSING_M]
+        if not crossed:
+            continue
+        under = [z for z in crossed if z <= seen_z]      # the boards the seen points are above
+        if under:
+            z = under[-1]
+        else:                                            # seen under the lowest board crossed
+            below = [level for level in levels if level < crossed[0]]
+            if not below:
+                return None
+            z = below[-1]
+        pose = Pose.from_xyz_yaw(float(position[0]), float(position[1]), z + half_height, fit.pose.yaw)
+        return replace(fit, pose=pose)
+    return fit
 
 
 def _belief_rank(furniture: dict | None, position: np.ndarray) -> str:

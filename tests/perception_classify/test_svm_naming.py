@@ -89,3 +89,58 @@ def test_a_segment_where_an_item_of_another_class_was_seen_takes_no_unseen_name(
         # the naming step alone (the classifier's answer given): same spot -> unknown; elsewhere -> named
         assert engine.perception.svm._instances([("SoupCan", where)]) == [None]
         assert engine.perception.svm._instances([("SoupCan", beside)]) == ["soup_can_1"]
+
+
+
+def test_a_fit_through_a_board_of_the_map_stands_on_the_board_its_points_are_above():
+    # fulfillment seed 2: cereal_box_1 seen only in its lower part was completed downwards through
+    # the board it stands on (centre z 1.094, 18 cm low), missed its own belief (0.14 m away, the
+    # gate is 0.12) and took the name of the box behind it
+    from perception.classify.model import Prediction
+    from sim.cuboid_fit import CuboidFit
+    from sim.svm_detector import settle
+
+    with Engine("grocery", detector="svm") as engine:
+        svm, size = engine.perception.svm, (0.16, 0.065, 0.24)
+        standing = engine.world.ground_truth_pose("cereal_box_1")
+        x, y, z = standing.position          # on level 2 (1.15) of display_1, levels 0.45, 0.8, 1.15
+
+        def fit_at(dz: float, dx: float = 0.0) -> CuboidFit:
+            return CuboidFit(type(standing).from_xyz_yaw(x + dx, y, z + dz, standing.yaw), size)
+
+        for dz in (0.0, 0.04, -0.025):        # on it, floating a little, sunk within the tolerance: kept
+            assert settle(fit_at(dz), 1.2, svm.boards) == fit_at(dz)
+        assert settle(fit_at(-0.176, dx=0.6), 1.2, svm.boards) == fit_at(-0.176, dx=0.6)  # no board there
+        raised = settle(fit_at(-0.176), 1.2, svm.boards)            # its points above the board: on it
+        assert raised.pose.position[2] == pytest.approx(1.15 + 0.12) and raised.size == size
+        lowered = settle(fit_at(-0.176), 1.05, svm.boards)          # seen under the board: the level below
+        assert lowered.pose.position[2] == pytest.approx(0.8 + 0.12)
+        assert settle(CuboidFit(type(standing).from_xyz_yaw(x, y, 0.45, 0.0), size), 0.4, svm.boards) is None
+        # named: the raised fit is cereal_box_1 seen before, not the unseen box behind it
+        engine.kb.perceive("cereal_box_1", "CerealBox", type(standing).from_xyz_yaw(x - 0.04, y, z - 0.04, 0.0))
+        box = Prediction("CerealBox", 0.98, "CerealBox")
+        assert [n[0] for n in svm.name_fits([(box, fit_at(-0.176), 0.56)])] == ["cereal_box_2"]
+        assert [n[0] for n in svm.name_fits([(box, raised, 0.56)])] == ["cereal_box_1"]
+
+
+def test_two_fits_standing_in_one_place_are_one_item_named_once():
+    # fulfillment seed 2: cereal_box_1 cut in two by what stands in front of it gave a second fit
+    # 10 cm above the first, which took the name of the unseen box behind it
+    from perception.classify.model import Prediction
+    from sim.cuboid_fit import CuboidFit
+
+    with Engine("grocery", detector="svm") as engine:
+        svm, size = engine.perception.svm, (0.16, 0.065, 0.24)
+        pose = engine.world.ground_truth_pose("cereal_box_1")
+        x, y, z = pose.position
+        box = Prediction("CerealBox", 0.98, "CerealBox")
+        unsure = Prediction("unknown", 0.5, "CerealBox")
+        low = CuboidFit(type(pose).from_xyz_yaw(x - 0.016, y - 0.012, z, 0.0), size)
+        high = CuboidFit(type(pose).from_xyz_yaw(x, y - 0.009, z + 0.1, 0.0), size)
+        behind = CuboidFit(type(pose).from_xyz_yaw(x - 0.18, y, z, 0.0), size)
+        named = svm.name_fits([(box, low, 0.56), (box, high, 0.50)])
+        assert [(n[0], n[2]) for n in named] == [("cereal_box_1", low)]
+        # an unrecognised segment in the same place gives way to the recognised one, whatever it shows
+        assert [n[0] for n in svm.name_fits([(unsure, high, 1.0), (box, low, 0.56)])] == ["cereal_box_1"]
+        # two boxes one behind the other are two items
+        assert [n[0] for n in svm.name_fits([(box, low, 0.56), (box, behind, 0.4)])] == ["cereal_box_1", "cereal_box_2"]
