@@ -32,7 +32,10 @@ stands on, 18 cm too low, missed its own belief and took the name of the box beh
 juice bottle's fit sank 7 cm into its board). What the camera saw of it is real, so the
 item stands on that board when its points are above it (``settle``: the fit is raised onto
 the board), and under it otherwise (lowered onto the level below; with none, reported
-unknown and looked at again, closer: ``tmi/actions/looking.py``).
+unknown and looked at again, closer: ``tmi/actions/looking.py``). Likewise a fit floating
+above the board or the item below it (cereal_box_1 seen only in its top part was completed
+upwards, 10 cm above its board, and missed its belief) is lowered onto it, unless what was
+seen of it would then stick out above it.
 """
 
 from __future__ import annotations
@@ -109,11 +112,23 @@ class SvmDetector:
             visible = visible_share(segment.mask, own, fit, view, projection) if size else 1.0
             if visible < self.min_visible:
                 continue    # mostly hidden behind something: not seen (the module docstring)
-            settled = settle(fit, float(np.median(segment.points[:, 2])), self.boards) if size else fit
+            fits.append((prediction, fit, visible, segment.points[:, 2]))
+        return self.name_fits(self._settled(fits))
+
+    def _settled(self, fits: list) -> list:
+        """[(prediction, fit, visible share)] with each fit of a known class ``settle``-d: on the
+        boards of the map or the tops of the others; one with no pose it can have is unknown."""
+        tops = [(*fit.pose.position[:2], fit.pose.position[2] + fit.size[2] / 2) for _, fit, _, _ in fits]
+        out = []
+        for index, (prediction, fit, visible, seen_z) in enumerate(fits):
+            if prediction.cls == UNKNOWN:
+                out.append((prediction, fit, visible))
+                continue
+            settled = settle(fit, seen_z, self.boards, tops[:index] + tops[index + 1:])
             if settled is None:
                 prediction = replace(prediction, cls=UNKNOWN)    # no pose it can have (the docstring)
-            fits.append((prediction, settled or fit, visible))
-        return self.name_fits(fits)
+            out.append((prediction, settled or fit, visible))
+        return out
 
     def name_fits(self, fits: list) -> list:
         """[(id, cls, fit, visible share, confidence)] of ``fits`` ([(prediction, fit, visible
@@ -203,12 +218,16 @@ def one_per_place(fits: list) -> list:
     return [fits[i] for i in sorted(kept)]
 
 
-def settle(fit, seen_z: float, furniture: list[dict]):
-    """``fit`` where it can stand: unchanged unless it passes through a support level of one
-    of ``furniture`` (their ``furniture_info``; over its footprint, more than
-    ``BOARD_CROSSING_M`` below the level's top and as far above it); then, with the seen
-    points (their median height ``seen_z``) above that level, raised onto it; below it,
-    lowered onto the next level down; None when there is none (no pose the item can have)."""
+def settle(fit, seen_z: np.ndarray, furniture: list[dict], tops: list = ()):
+    """``fit`` where it can stand, over the footprint of one of ``furniture`` (their
+    ``furniture_info``); elsewhere unchanged. ``seen_z``: the heights of its seen points.
+
+    A fit through a support level (more than ``BOARD_CROSSING_M`` below the level's top and as
+    far above it) is raised onto it when the seen points (their median) are above it, else
+    lowered onto the level below; None when there is none (no pose the item can have). A fit
+    floating more than ``BOARD_CROSSING_M`` above the highest support below it (a level, or
+    one of ``tops``: (x, y, z) of the tops of the other items seen) is lowered onto it, unless
+    its seen points would then stick out above it (it stands on something not seen)."""
     position = np.asarray(fit.pose.position, float)
     half_height = float(fit.size[2]) / 2
     bottom, top = position[2] - half_height, position[2] + half_height
@@ -218,16 +237,21 @@ def settle(fit, seen_z: float, furniture: list[dict]):
             continue
         levels = sorted(float(z) for z in info["levels"])
         crossed = [z for z in levels if bottom < z - BOARD_CROSSING_M and top > z + BOARD_CROSSING_M]
-        if not crossed:
-            continue
-        under = [z for z in crossed if z <= seen_z]      # the boards the seen points are above
-        if under:
-            z = under[-1]
-        else:                                            # seen under the lowest board crossed
+        if crossed:
+            under = [z for z in crossed if z <= float(np.median(seen_z))]   # boards the points are above
             below = [level for level in levels if level < crossed[0]]
-            if not below:
+            if not under and not below:
                 return None
-            z = below[-1]
+            z = under[-1] if under else below[-1]      # else seen under the lowest board crossed
+        else:
+            supports = [z for z in levels if z <= bottom + BOARD_CROSSING_M]
+            supports += [t[2] for t in tops if t[2] <= bottom + BOARD_CROSSING_M
+                         and float(np.linalg.norm(np.asarray(t[:2]) - position[:2])) <= 2 * SAME_PLACE_M]
+            if not supports or bottom - max(supports) <= BOARD_CROSSING_M:
+                return fit
+            z = max(supports)
+            if float(np.max(seen_z)) > z + 2 * half_height + BOARD_CROSSING_M:
+                return fit                              # lowered, its seen top would stick out
         pose = Pose.from_xyz_yaw(float(position[0]), float(position[1]), z + half_height, fit.pose.yaw)
         return replace(fit, pose=pose)
     return fit

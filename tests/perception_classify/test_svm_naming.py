@@ -9,6 +9,7 @@ import math
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from knowplan.engine import Engine
@@ -108,14 +109,21 @@ def test_a_fit_through_a_board_of_the_map_stands_on_the_board_its_points_are_abo
         def fit_at(dz: float, dx: float = 0.0) -> CuboidFit:
             return CuboidFit(type(standing).from_xyz_yaw(x + dx, y, z + dz, standing.yaw), size)
 
-        for dz in (0.0, 0.04, -0.025):        # on it, floating a little, sunk within the tolerance: kept
-            assert settle(fit_at(dz), 1.2, svm.boards) == fit_at(dz)
-        assert settle(fit_at(-0.176, dx=0.6), 1.2, svm.boards) == fit_at(-0.176, dx=0.6)  # no board there
-        raised = settle(fit_at(-0.176), 1.2, svm.boards)            # its points above the board: on it
+        for dz in (0.0, 0.025, -0.025):       # on it, floating or sunk within the tolerance: kept
+            assert settle(fit_at(dz), np.array([1.2]), svm.boards) == fit_at(dz)
+        assert settle(fit_at(-0.176, dx=0.6), np.array([1.2]), svm.boards) == fit_at(-0.176, dx=0.6)  # no board there
+        raised = settle(fit_at(-0.176), np.array([1.16, 1.2, 1.22]), svm.boards)            # its points above the board: on it
         assert raised.pose.position[2] == pytest.approx(1.15 + 0.12) and raised.size == size
-        lowered = settle(fit_at(-0.176), 1.05, svm.boards)          # seen under the board: the level below
+        lowered = settle(fit_at(-0.176), np.array([1.05]), svm.boards)          # seen under the board: the level below
         assert lowered.pose.position[2] == pytest.approx(0.8 + 0.12)
-        assert settle(CuboidFit(type(standing).from_xyz_yaw(x, y, 0.45, 0.0), size), 0.4, svm.boards) is None
+        assert settle(CuboidFit(type(standing).from_xyz_yaw(x, y, 0.45, 0.0), size), np.array([0.4]), svm.boards) is None
+        # floating 10 cm above its board (completed upwards from its top part): lowered onto it
+        floating = settle(fit_at(0.1), np.array([1.3, 1.35, 1.38]), svm.boards)
+        assert floating.pose.position[2] == pytest.approx(1.15 + 0.12)
+        # ... or onto the top of an item seen under it; and kept where lowering would hide its seen top
+        on_item = settle(fit_at(0.1), np.array([1.4, 1.44]), svm.boards, tops=[(x, y + 0.01, 1.2)])
+        assert on_item.pose.position[2] == pytest.approx(1.2 + 0.12)
+        assert settle(fit_at(0.1), np.array([1.3, 1.52]), svm.boards) == fit_at(0.1)
         # named: the raised fit is cereal_box_1 seen before, not the unseen box behind it
         engine.kb.perceive("cereal_box_1", "CerealBox", type(standing).from_xyz_yaw(x - 0.04, y, z - 0.04, 0.0))
         box = Prediction("CerealBox", 0.98, "CerealBox")
