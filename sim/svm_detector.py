@@ -40,6 +40,7 @@ seen of it would then stick out above it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import cv2
@@ -68,6 +69,9 @@ SAME_PLACE_M = 0.04
 BELIEF_RANKS = ("here", "nowhere")
 #: a fitted cuboid this far (m) below a board's top and above it passes through the board
 BOARD_CROSSING_M = 0.03
+#: a segment whose points stick out of its class's fitted cuboid by more (m) is not of that
+#: class's shape (``agrees``): it is given no unseen instance of the class
+GEOMETRY_SLACK_M = 0.03
 
 
 class SvmDetector:
@@ -112,22 +116,23 @@ class SvmDetector:
             visible = visible_share(segment.mask, own, fit, view, projection) if size else 1.0
             if visible < self.min_visible:
                 continue    # mostly hidden behind something: not seen (the module docstring)
-            fits.append((prediction, fit, visible, segment.points[:, 2]))
+            fits.append((prediction, fit, visible, segment.points))
         return self.name_fits(self._settled(fits))
 
     def _settled(self, fits: list) -> list:
-        """[(prediction, fit, visible share)] with each fit of a known class ``settle``-d: on the
-        boards of the map or the tops of the others; one with no pose it can have is unknown."""
+        """[(prediction, fit, visible share, agrees)] with each fit of a known class ``settle``-d:
+        on the boards of the map or the tops of the others; one with no pose it can have is
+        unknown. ``agrees``: whether the seen points fit in the class's cuboid (``agrees``)."""
         tops = [(*fit.pose.position[:2], fit.pose.position[2] + fit.size[2] / 2) for _, fit, _, _ in fits]
         out = []
-        for index, (prediction, fit, visible, seen_z) in enumerate(fits):
+        for index, (prediction, fit, visible, points) in enumerate(fits):
             if prediction.cls == UNKNOWN:
-                out.append((prediction, fit, visible))
+                out.append((prediction, fit, visible, True))
                 continue
-            settled = settle(fit, seen_z, self.boards, tops[:index] + tops[index + 1:])
+            settled = settle(fit, points[:, 2], self.boards, tops[:index] + tops[index + 1:])
             if settled is None:
                 prediction = replace(prediction, cls=UNKNOWN)    # no pose it can have (the docstring)
-            out.append((prediction, settled or fit, visible))
+            out.append((prediction, settled or fit, visible, agrees(fit, points)))
         return out
 
     def name_fits(self, fits: list) -> list:
@@ -135,20 +140,23 @@ class SvmDetector:
         share)]), one per place (``one_per_place``), named from the KB (``_instances``); what no
         instance fits is ``unknown_<n>``."""
         fits = one_per_place(fits)
-        names = self._instances([(pr.cls, np.asarray(fit.pose.position)) for pr, fit, _ in fits])
+        names = self._instances([(f[0].cls, np.asarray(f[1].pose.position), f[3] if len(f) > 3 else True)
+                                 for f in fits])
         out = []
-        for (prediction, fit, visible), name in zip(fits, names):
+        for (prediction, fit, visible, *_), name in zip(fits, names):
             cls = prediction.cls if name is not None else UNKNOWN
             if name is None:
                 name, visible = f"{UNKNOWN}_{len(out)}", 1.0
             out.append((name, cls, fit, round(visible, 3), prediction.confidence))
         return out
 
-    def _instances(self, detections: list[tuple[str, np.ndarray]]) -> list[str | None]:
-        """The KB instance of each (class, position), or None (unknown class, no instance left)."""
+    def _instances(self, detections: list[tuple]) -> list[str | None]:
+        """The KB instance of each (class, position[, agrees]), or None (unknown class, no instance
+        left). An unseen instance goes only to a detection whose geometry agrees with its class
+        (``agrees``, default True): one the KB has seen is named by where it was seen."""
         names: list[str | None] = [None] * len(detections)
         by_class: dict[str, list[int]] = {}
-        for index, (cls, _) in enumerate(detections):
+        for index, (cls, *_) in enumerate(detections):
             if cls != UNKNOWN:
                 by_class.setdefault(cls, []).append(index)
         seen = self._seen_items()      # looked up once, not per segment (KB queries per call, not per pair)
@@ -164,7 +172,8 @@ class SvmDetector:
                     taken.add(i)
             unposed = [i for i in instances if poses[i] is None]
             believed = {i: self._believed_furniture(i) for i in unposed}
-            left = [d for d in indices if names[d] is None and not _where_another_is(seen, cls, detections[d][1])]
+            left = [d for d in indices if names[d] is None and (len(detections[d]) < 3 or detections[d][2])
+                    and not _where_another_is(seen, cls, detections[d][1])]
             ranks = {(d, i): _belief_rank(believed[i], detections[d][1]) for d in left for i in unposed}
             # then instances not seen yet: believed on the furniture the segment is on, then
             # believed nowhere (before: in name order, and a can believed nowhere took the name
@@ -199,6 +208,18 @@ def _where_another_is(seen: dict, cls: str, position: np.ndarray) -> bool:
     and the robot moved the coffee can aside for it until the replan limit)."""
     return any(other_cls != cls and float(np.linalg.norm(where - position)) <= SAME_PLACE_M
                for other_cls, where in seen.values())
+
+
+def agrees(fit, points: np.ndarray) -> bool:
+    """Whether ``points`` (a segment's) fit in the cuboid ``fit`` of its class: their extents
+    along the fit's axes exceed its size by at most ``GEOMETRY_SLACK_M``. A segment of two
+    items (a juice bottle and the snack can behind it, 0.16 m across) taken for a CerealBox
+    (0.065 m across as fitted) does not, and is named no unseen cereal box."""
+    yaw = fit.pose.yaw
+    axes = np.array([[math.cos(yaw), math.sin(yaw)], [-math.sin(yaw), math.cos(yaw)]])
+    local = points[:, :2] @ axes.T
+    seen = [*np.ptp(local, axis=0), float(np.ptp(points[:, 2]))]
+    return all(extent - float(size) <= GEOMETRY_SLACK_M for extent, size in zip(seen, fit.size))
 
 
 def one_per_place(fits: list) -> list:

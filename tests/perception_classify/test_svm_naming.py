@@ -152,3 +152,28 @@ def test_two_fits_standing_in_one_place_are_one_item_named_once():
         assert [n[0] for n in svm.name_fits([(unsure, high, 1.0), (box, low, 0.56)])] == ["cereal_box_1"]
         # two boxes one behind the other are two items
         assert [n[0] for n in svm.name_fits([(box, low, 0.56), (box, behind, 0.4)])] == ["cereal_box_1", "cereal_box_2"]
+
+
+def test_a_segment_whose_points_stick_out_of_its_class_cuboid_takes_no_unseen_name():
+    # fulfillment seed 2: a juice bottle and the snack can behind it, one segment 0.16 m across,
+    # were taken for a CerealBox (fitted lying, 0.065 m across) and named the unseen cereal_box_2
+    from perception.classify.model import Prediction
+    from sim.cuboid_fit import CuboidFit
+    from sim.svm_detector import agrees
+
+    rng = np.random.default_rng(0)
+    box = Prediction("CerealBox", 0.94, "CerealBox")
+    with Engine("grocery", detector="svm") as engine:
+        svm, pose = engine.perception.svm, engine.world.ground_truth_pose("cereal_box_1")
+        fit = CuboidFit(pose, (0.065, 0.16, 0.24))          # yaw 0: 0.065 along x (depth), 0.16 along y
+        x, y, z = pose.position
+        inside = np.column_stack([rng.uniform(x - 0.03, x + 0.03, 200), rng.uniform(y - 0.08, y + 0.08, 200),
+                                  rng.uniform(z - 0.12, z + 0.12, 200)])
+        deep = inside + np.array([[0.0, 0.0, 0.0]] * 100 + [[-0.12, 0.0, 0.0]] * 100)   # a second item behind
+        assert agrees(fit, inside) and not agrees(fit, deep)
+        # named only where the geometry agrees (cereal_box_1 and 2 are unseen, believed on the display)
+        assert svm.name_fits([(box, fit, 0.8, False)])[0][:2] == ("unknown_0", "unknown")
+        assert svm.name_fits([(box, fit, 0.8, True)])[0][:2] == ("cereal_box_1", "CerealBox")
+        # a box the KB has seen there keeps its name whatever its segment shows (its belief names it)
+        engine.kb.perceive("cereal_box_1", "CerealBox", pose)
+        assert svm.name_fits([(box, fit, 0.8, False)])[0][:2] == ("cereal_box_1", "CerealBox")
