@@ -72,6 +72,9 @@ BOARD_CROSSING_M = 0.03
 #: a segment whose points stick out of its class's fitted cuboid by more (m) is not of that
 #: class's shape (``agrees``): it is given no unseen instance of the class
 GEOMETRY_SLACK_M = 0.03
+#: such a segment is two when a gap this wide (m) parts its points, each part this share of them
+SPLIT_GAP_M = 0.015
+MIN_PART_SHARE = 0.15
 
 
 class SvmDetector:
@@ -101,23 +104,40 @@ class SvmDetector:
                               params=self.params)
         furniture = np.isin(seg, self.furniture_bodies)
         segments = [s for s in image.segments if furniture[s.mask].mean() <= MAX_FURNITURE_SHARE]
+        return list(zip(segments, self._classify(segments))), image, own
+
+    def _classify(self, segments: list) -> list:
         vectors = [segment_features(s.mask, s.points, s.rgb, s.metres_per_pixel, s.support_z) for s in segments]
-        predictions = self.classifier.predict(np.array(vectors), threshold=self.threshold) if vectors else []
-        return list(zip(segments, predictions)), image, own
+        return self.classifier.predict(np.array(vectors), threshold=self.threshold) if vectors else []
 
     def detect(self, view, projection, width: int, height: int, eye, right, known_sizes: dict):
-        """[(id, cls, fit, visible share, confidence)] of the segments in view."""
+        """[(id, cls, fit, visible share, confidence)] of the segments in view. A segment of a
+        known class whose points do not fit in its cuboid (``agrees``) and that a gap parts in
+        two (``split_at_gap``: two items, one behind the other) is classified and fitted as two."""
         found, image, own = self.observe(view, projection, width, height)
+        camera = (view, projection, eye, right, own, image, known_sizes)
         fits = []
         for segment, prediction in found:
-            size = known_sizes.get(prediction.cls) if prediction.cls != UNKNOWN else None
-            cut = cut_ends(image.points, segment.mask, eye, robot=own, support=image.structure)
-            fit = fit_item(segment.points, eye, size, cut=cut, right=right)
-            visible = visible_share(segment.mask, own, fit, view, projection) if size else 1.0
-            if visible < self.min_visible:
-                continue    # mostly hidden behind something: not seen (the module docstring)
-            fits.append((prediction, fit, visible, segment.points))
+            fitted = self._fit(segment, prediction, camera)
+            parts = (split_at_gap(segment, fitted[1]) if fitted is not None and prediction.cls != UNKNOWN
+                     and not agrees(fitted[1], segment.points) else [])
+            if parts:
+                fitted_parts = [self._fit(part, pr, camera) for part, pr in zip(parts, self._classify(parts))]
+                fits += [f for f in fitted_parts if f is not None]
+            elif fitted is not None:
+                fits.append(fitted)
         return self.name_fits(self._settled(fits))
+
+    def _fit(self, segment, prediction, camera):
+        """(prediction, fit, visible share, points) of a segment, None when mostly hidden."""
+        view, projection, eye, right, own, image, known_sizes = camera
+        size = known_sizes.get(prediction.cls) if prediction.cls != UNKNOWN else None
+        cut = cut_ends(image.points, segment.mask, eye, robot=own, support=image.structure)
+        fit = fit_item(segment.points, eye, size, cut=cut, right=right)
+        visible = visible_share(segment.mask, own, fit, view, projection) if size else 1.0
+        if visible < self.min_visible:
+            return None    # mostly hidden behind something: not seen (the module docstring)
+        return prediction, fit, visible, segment.points
 
     def _settled(self, fits: list) -> list:
         """[(prediction, fit, visible share, agrees)] with each fit of a known class ``settle``-d:
@@ -220,6 +240,36 @@ def agrees(fit, points: np.ndarray) -> bool:
     local = points[:, :2] @ axes.T
     seen = [*np.ptp(local, axis=0), float(np.ptp(points[:, 2]))]
     return all(extent - float(size) <= GEOMETRY_SLACK_M for extent, size in zip(seen, fit.size))
+
+
+def split_at_gap(segment, fit) -> list:
+    """The two parts of ``segment`` on either side of the widest gap of its points along one of
+    ``fit``'s horizontal axes, when that gap is at least ``SPLIT_GAP_M`` and each part holds
+    ``MIN_PART_SHARE`` of the points; else []. Two cereal boxes one behind the other, 2 cm
+    apart, seen from the side are one segment 0.34 m deep (fulfillment seeds 2 and 3)."""
+    points = segment.points
+    best = None
+    for angle in (fit.pose.yaw, fit.pose.yaw + math.pi / 2):
+        along = points[:, :2] @ np.array([math.cos(angle), math.sin(angle)])
+        order = np.argsort(along)
+        gaps = np.diff(along[order])
+        if len(gaps) == 0:
+            continue
+        i = int(np.argmax(gaps))
+        small = min(i + 1, len(order) - i - 1)
+        if gaps[i] >= SPLIT_GAP_M and small >= MIN_PART_SHARE * len(order) and (best is None or gaps[i] > best[0]):
+            best = (float(gaps[i]), order[: i + 1], order[i + 1:])
+    if best is None:
+        return []
+    return [_part(segment, np.sort(index)) for index in best[1:]]
+
+
+def _part(segment, index: np.ndarray):
+    """The segment of the points ``index`` of ``segment``."""
+    mask = np.zeros(segment.mask.size, bool)
+    mask[segment.pixels[index]] = True
+    return replace(segment, mask=mask.reshape(segment.mask.shape), pixels=segment.pixels[index],
+                   points=segment.points[index], rgb=segment.rgb[index])
 
 
 def one_per_place(fits: list) -> list:

@@ -177,3 +177,16 @@ def test_a_segment_whose_points_stick_out_of_its_class_cuboid_takes_no_unseen_na
         # a box the KB has seen there keeps its name whatever its segment shows (its belief names it)
         engine.kb.perceive("cereal_box_1", "CerealBox", pose)
         assert svm.name_fits([(box, fit, 0.8, False)])[0][:2] == ("cereal_box_1", "CerealBox")
+
+
+def test_two_boxes_one_behind_the_other_seen_from_the_side_are_two_items():
+    # fulfillment seeds 2 and 3: from the side the two cereal boxes (2 cm apart, one behind the
+    # other) are one segment 0.34 m deep; it was reported unknown or named as one box in between
+    with Engine("grocery", detector="svm") as engine:
+        world = engine.world
+        front, back = (world.ground_truth_pose(i).position for i in ("cereal_box_1", "cereal_box_2"))
+        world.robot.set_base_pose(0.8, front[1] + CAMERA_Y_OFFSET + 0.4, math.pi)
+        boxes = [d for d in engine.perception.perceive((0.0, front[1], 1.27)) if d.cls == "CerealBox"]
+        assert len(boxes) == 2
+        for truth in (front, back):
+            assert min(np.linalg.norm(np.subtract(d.pose.position[:2], truth[:2])) for d in boxes) < 0.05
