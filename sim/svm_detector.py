@@ -134,6 +134,12 @@ class SvmDetector:
         size = known_sizes.get(prediction.cls) if prediction.cls != UNKNOWN else None
         cut = cut_ends(image.points, segment.mask, eye, robot=own, support=image.structure)
         fit = fit_item(segment.points, eye, size, cut=cut, right=right)
+        if size and fit.up_axis != 2:
+            near = near_part(segment, eye, size)
+            if near is not None:
+                upright = fit_item(near.points, eye, size, cut=cut, right=right)
+                if upright.up_axis == 2:
+                    segment, fit = near, upright
         visible = visible_share(segment.mask, own, fit, view, projection) if size else 1.0
         if visible < self.min_visible:
             return None    # mostly hidden behind something: not seen (the module docstring)
@@ -262,6 +268,21 @@ def split_at_gap(segment, fit) -> list:
     if best is None:
         return []
     return [_part(segment, np.sort(index)) for index in best[1:]]
+
+
+def near_part(segment, eye, size):
+    """The part of ``segment`` within its class's largest horizontal side (plus
+    ``GEOMETRY_SLACK_M``) of its point nearest ``eye`` along the line of sight, when the rest
+    holds some of its points; else None. A box seen from the side with a sliver of the box
+    behind it is deeper than it stands wide and was fitted lying, so that nothing could hide
+    behind it (fulfillment seed 2): the near part is the box, upright."""
+    direction = np.asarray(segment.centre[:2], float) - np.asarray(eye[:2], float)
+    direction /= max(float(np.linalg.norm(direction)), 1e-9)
+    along = segment.points[:, :2] @ direction
+    index = np.flatnonzero(along <= along.min() + max(float(size[0]), float(size[1])) + GEOMETRY_SLACK_M)
+    if len(index) == len(along) or len(index) < (1.0 - MIN_PART_SHARE) * len(along):
+        return None
+    return _part(segment, index)
 
 
 def _part(segment, index: np.ndarray):

@@ -190,3 +190,28 @@ def test_two_boxes_one_behind_the_other_seen_from_the_side_are_two_items():
         assert len(boxes) == 2
         for truth in (front, back):
             assert min(np.linalg.norm(np.subtract(d.pose.position[:2], truth[:2])) for d in boxes) < 0.05
+
+
+def test_the_sliver_of_a_box_behind_is_cut_off_a_box_seen_from_the_side():
+    # fulfillment seed 2: cereal_box_1 seen from the side with a sliver of cereal_box_2 behind it
+    # was 0.2 m deep, fitted lying (0.24 m along the line of sight), and nothing could hide behind it
+    from perception.image import Segment
+    from sim.svm_detector import near_part
+
+    rng = np.random.default_rng(1)
+    box = np.column_stack([rng.uniform(0.01, 0.17, 400), rng.uniform(-0.39, -0.325, 400), rng.uniform(1.15, 1.39, 400)])
+    sliver = np.column_stack([rng.uniform(-0.04, -0.01, 40), rng.uniform(-0.39, -0.325, 40), rng.uniform(1.15, 1.39, 40)])
+
+    def segment(points):
+        n = len(points)
+        return Segment(np.ones((1, n), bool), np.arange(n), points, np.zeros((n, 3), np.uint8), 0.003, 1.15, 1.0)
+
+    eye, size = (1.0, -0.36, 1.4), (0.16, 0.065, 0.24)
+    near = near_part(segment(np.vstack([box, sliver])), eye, size)
+    # the box whole, at most the sliver's near edge (within the slack of the box's depth)
+    assert near is not None and len(box) <= len(near.points) < len(box) + len(sliver) / 2
+    assert near.mask.sum() == len(near.points) and near.points[:, 0].min() >= 0.17 - 0.16 - 0.03 - 1e-9
+    assert near_part(segment(box), eye, size) is None                    # nothing beyond the box: kept whole
+    half = np.vstack([box, np.column_stack(
+        [rng.uniform(-0.17, -0.01, 300), rng.uniform(-0.39, -0.325, 300), rng.uniform(1.15, 1.39, 300)])])
+    assert near_part(segment(half), eye, size) is None                   # a second box, not a sliver
