@@ -36,6 +36,12 @@ unknown and looked at again, closer: ``tmi/actions/looking.py``). Likewise a fit
 above the board or the item below it (cereal_box_1 seen only in its top part was completed
 upwards, 10 cm above its board, and missed its belief) is lowered onto it, unless what was
 seen of it would then stick out above it.
+
+Two items one behind the other, alike in colour, can be one segment: one whose points stick
+out of its class's cuboid is split at the gap between them (``split_at_gap``), or cut to its
+near part when the far one is a sliver (``near_part``), and an unseen instance is given only
+to a segment whose points fit in its class's cuboid (``agrees``): a class taken from a
+segment of two items names no item the KB has not seen.
 """
 
 from __future__ import annotations
