@@ -31,6 +31,9 @@ from sim import load_scene  # noqa: E402
 from sim.classify_training import class_specs, labelled_samples  # noqa: E402
 
 
+DETECTORS = ("svm", "oracle")  # whose fulfillment the benchmark compares
+
+
 def held_out(model, renders: int, seed: int) -> dict:
     specs = class_specs(load_scene(model.info.get("scene", "grocery")))
     vectors, labels = labelled_samples(renders, specs, seed=seed)
@@ -95,6 +98,18 @@ def plot(confusion, classes, path: str) -> None:
     figure.savefig(path)
 
 
+def _check(parser: argparse.ArgumentParser, arguments: argparse.Namespace) -> None:
+    """Refuse what cannot be measured before anything is rendered (one line, exit 2)."""
+    if arguments.renders < 1:
+        parser.error(f"--renders: expected at least 1 held-out render, got {arguments.renders}")
+    if arguments.episodes < 0:
+        parser.error(f"--episodes: expected 0 or more, got {arguments.episodes}")
+    unknown = sorted(set(arguments.detectors.split(",")) - set(DETECTORS))
+    if unknown:
+        parser.error(f"--detectors: unknown {', '.join(unknown)}; expected a comma-separated list of "
+                     f"{', '.join(DETECTORS)}")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--renders", type=int, default=60, help="held-out images")
@@ -107,6 +122,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", help="save the confusion matrix as an image")
     arguments = parser.parse_args(argv)
+    _check(parser, arguments)
 
     model = load_classifier(arguments.model)
     summary = held_out(model, arguments.renders, arguments.seed)
@@ -115,7 +131,7 @@ def main(argv: list[str] | None = None) -> int:
                    training={k: v for k, v in model.info.items() if k != "class_specs"})
     if arguments.episodes > 0:
         runs = {detector: fulfillment(arguments.episodes, arguments.first_episode, detector)
-                for detector in ("svm", "oracle") if detector in arguments.detectors.split(",")}
+                for detector in DETECTORS if detector in arguments.detectors.split(",")}
         summary.update(fulfillment_svm_success=runs["svm"]["success"] if "svm" in runs else None,
                        fulfillment_oracle_success=runs["oracle"]["success"] if "oracle" in runs else None,
                        fulfillment_episodes={detector: run["episodes"] for detector, run in runs.items()})
@@ -133,7 +149,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"kernel              {summary['kernel']} (unknown below confidence {summary['threshold']})")
     print(f"PCA, 4 components   {summary['pca_4_explained']:.4f} of the chosen features' variance")
     if arguments.episodes > 0:
-        for detector in ("svm", "oracle"):
+        for detector in DETECTORS:
             figure = summary[f"fulfillment_{detector}_success"]
             if figure is not None:
                 print(f"fulfillment {detector:<7} {figure:.2f} ({arguments.episodes} episodes)")
