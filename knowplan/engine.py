@@ -247,6 +247,8 @@ class Engine:
             raise
         for goal_report in goal_reports:
             self._record_goal(goal_report)
+        if self.store is not None:
+            shared_world.release_items(self, goal_reports)  # ended goals' items: free for other robots
         return goal_reports, status, message
 
     def finish_run(self, status: str, message: str = "") -> ExecutionReport:

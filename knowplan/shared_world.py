@@ -7,7 +7,7 @@ after the store's latest event) and syncs the KB with
 what other robots wrote before each FindObj. ``claim_items(engine, goal)`` claims every
 item a goal names in the store before the goal is queued, so two robots never plan to
 pick the same item: the second is refused with ``ItemClaimed`` naming the robot that has
-it. ``store_state`` is what the report's final state says of the store (outages included).
+it; ``release_items`` drops them when the goal has ended. ``store_state`` is what the report's final state says of the store (outages included).
 """
 
 from __future__ import annotations
@@ -66,6 +66,20 @@ def claim_items(engine: "Engine", goal: Any) -> None:
         if holder != robot:
             raise ItemClaimed(f"goal {goal!r}: item {item!r} is claimed by robot {holder!r} in the store "
                               f"{engine.store.url}; this robot ({robot!r}) does not plan to pick it")
+
+
+def release_items(engine: "Engine", finished: list[Any]) -> list[str]:
+    """Drop this robot's claims of the items the ``finished`` goal reports named, except those
+    a goal still queued or running names: a delivered (or given-up) item is free for another
+    robot's later goal, e.g. its restocking. The released items."""
+    wanted = {item for goal in engine.manager.pending_goals() for item in goal_items(engine, goal.formula)}
+    released = []
+    for report in finished:
+        for item in goal_items(engine, report.goal.formula):
+            if item not in wanted and item not in released:
+                engine.store.release_claim(item)
+                released.append(item)
+    return released
 
 
 def store_state(store: WorldStore | None) -> dict[str, Any]:

@@ -185,6 +185,10 @@ class TaskManager(Replenishing, GivingUp):
         """The items a queued or running goal is about."""
         return {e.goal.item for e in self._entries() if e.goal.item}
 
+    def pending_goals(self) -> list[Goal]:
+        """The queued goals and the running one."""
+        return [e.goal for e in self._entries()]
+
     def _entries(self) -> list[RunningGoal]:
         return self.queue + ([self.current] if self.current else [])
 
