@@ -61,7 +61,11 @@ def negated(parsed: Parse, index: int) -> bool:
         if text.endswith(_NEGATIONS) and text != "not" or any(
                 parsed.words[o].text.lower() in _NEGATIONS for o in parsed.linked(verb, "N")):
             return True
-        if verb > 0 and parsed.words[verb - 1].text.lower() in _NEGATIONS:
+        before = verb - 1  # "don't just pass me the bowl": the negator before the verb's adverbs
+        while before > 0 and parsed.words[before].pos == "adverb":
+            before -= 1
+        if before >= 0 and (parsed.words[before].text.lower() in _NEGATIONS
+                            or parsed.words[before].text.lower().endswith("n't")):
             return True
     return False
 
@@ -206,7 +210,9 @@ def object_check(parsed: Parse, verb: VerbPhrase, category: str,
         return None
     if category != "feed" and (found := portion(obj[1])) is not None:
         return "feed", f"portion: {obj[1]!r} is a portion taken by mouth (WordNet {found}); feed"
-    if not physical(obj[1]):
+    gerund = parsed.words[obj[0]].text.lower().endswith("ing") and wordnet.is_verb(wordnet.lemma(obj[1], "v"))
+    if not physical(obj[1]) and not (gerund and physical_path(parsed, verb.index, verb.particle)):
+        # a gerund named for its act ("the recycling") sent along a path to a physical place is a thing
         return "unclassified", (f"physical: {obj[1]!r} is no physical thing (no WordNet sense of it in "
                                 f"physical_noun_lexnames): nothing to {category}; rejected")
     return None
@@ -236,7 +242,8 @@ def path_to_abstract(parsed: Parse, index: int) -> bool:
             # "out of this contract": the noun hangs from the "of" after the path word
             ofs = [position + 1] if position + 1 < len(parsed.words) and parsed.words[position + 1].text.lower() == "of" else []
             for place in [p for at in [position, *ofs] for p in parsed.linked(at, "J")]:
-                if place > position and not physical(wordnet.lemma(parsed.words[place].text, "n")):
+                if place > position and parsed.words[place].text.lower() not in _PRONOUNS \
+                        and not physical(wordnet.lemma(parsed.words[place].text, "n")):  # "to me": a person
                     return True
     return False
 

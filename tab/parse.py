@@ -191,6 +191,13 @@ def parse(text: str) -> Parse:
             pos = "punctuation"
         words.append(Word(new, word_text, _lemma(word_text, pos), pos, known))
     links = tuple((renumber[a], label, renumber[b]) for a, label, b in raw_links if a in renumber and b in renumber)
+    # a verb form a determiner introduces is a noun ("take the recycling out", "give me my
+    # knitting": a gerund used as a noun), when WordNet has the form as one
+    nominal = {b for a, label, b in links if label.startswith("D") and a < b and words[b].pos == "verb"
+               and wordnet.reader().synsets(words[b].text.lower(), "n")}
+    for index in nominal:
+        word = words[index]
+        words[index] = Word(index, word.text, _lemma(word.text, "noun"), "noun", word.known)
     return Parse(text, tuple(words), links, null_count)
 
 

@@ -1,0 +1,36 @@
+"""Classifier fixes found on development set B's misses (issue 31, fourth round), each on a
+sentence written for this test (not taken from any labelled set of ``benchmarks/data``), to
+show the mechanism, not the sentence. Real Link Grammar and real WordNet throughout.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from tab import UNCLASSIFIED, classify
+from tab.parse import parse, verbs
+
+
+def _steps(result) -> list[str]:
+    return [step.split(":", 1)[0] for step in result.steps]
+
+
+@pytest.mark.parametrize("command,category", [
+    ("Don't just give me the jug, pour it into the sink.", "move"),
+    ("Do not simply carry the lamp away, hand it to me.", "pass"),
+])
+def test_a_negated_imperative_with_adverbs_between_is_not_the_task(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
+
+
+def test_a_verb_form_after_a_determiner_is_a_noun():
+    parsed = parse("give me the washing")
+    assert [v.lemma for v in verbs(parsed)] == ["give"]
+    assert classify("After lunch, hand me my sewing.").category == "pass"
+
+
+def test_a_gerund_named_for_its_act_sent_to_a_place_is_a_thing():
+    result = classify("Carry the ironing up to the bedroom.")
+    assert result.category == "move", result.reason
+    assert classify("Give me a good scolding.").category == UNCLASSIFIED  # no path: an act, nothing handed
