@@ -30,7 +30,9 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
     segment = [w for w in words[:end] if w.pos != "punctuation" and w.lemma not in ("please",)]
     params = sense_params()
     place_words = params.path_words | params.destination_words
-    determiners = {left for left, label, right in parsed.links if label.startswith("D") and left < right}
+    # a noun before its content ("my cup -Dmu- of tea") is the thing asked for, not a determiner
+    determiners = {left for left, label, right in parsed.links if label.startswith("D") and left < right
+                   and (words[left].pos != "noun" or words[left].lemma in not_clues)}
     # a verb-tagged last word linking nothing after it, that WordNet has as a noun, ends a noun
     # phrase the parser misread ("the coffee can": a modal with nothing to govern)
     nounish = frozenset(w.index for w in words[:end] if w.pos == "verb" and w.index + 1 >= end
@@ -61,6 +63,9 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
         if index == run[-1][0] + 1:
             run.append((index, lemma))
     thing = run[-1][1]
+    if first_path is not None and (why := _fetched(parsed, segment[first_path:])):
+        asked = _asked_for(said, thing, table)
+        return asked and Staged(asked.category, None, None, (f"{asked.steps[0]}; {why}", *asked.steps[1:]))
     if first_path is not None:
         if traversed(thing, table):
             return Staged("support", None, None, (f"fragment: {said!r}: {thing!r} is a place the body moves along; "
@@ -88,6 +93,23 @@ def _asked_for(said: str, thing: str, table: VerbTable) -> Staged | None:
     told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
     return Staged(category, None, None, (f"fragment: {said!r} asks to be given {thing!r} (a request without "
                                          f"its verb)", f"object: {told}; {category}"))
+
+
+def _fetched(parsed: Parse, after) -> str | None:
+    """Why the path of a fragment's object is its fetching, not its moving elsewhere: its goal is
+    the speaker's place ("the remote over here", "to me": ``stages.goal_is_speaker``), or every
+    path word names a source ("off the hook", "from the kitchen", "out of the drawer"); else None."""
+    from tab.stages import goal_is_speaker
+
+    params = sense_params()
+    if (goal := goal_is_speaker(parsed, after[0].index - 1)) is not None:
+        return f"{goal!r}: the speaker's place is its goal"
+    places = [w for w in after if w.text.lower() in params.path_words | params.destination_words]
+    following = {w.index: parsed.words[w.index + 1].text.lower() if w.index + 1 < len(parsed.words) else ""
+                 for w in places}
+    if places and all(w.text.lower() in params.source_words or following[w.index] == "of" for w in places):
+        return f"{' '.join(w.text for w in places)!r} names where it is fetched from"
+    return None
 
 
 def _noun_like(word, not_clues: frozenset[str], nounish: frozenset[int] = frozenset()) -> bool:

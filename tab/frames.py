@@ -218,6 +218,13 @@ def object_check(parsed: Parse, verb: VerbPhrase, category: str,
     return None
 
 
+def has_object(parsed: Parse, verb: VerbPhrase) -> bool:
+    """The verb has an object that is not the speaker: a noun, or a pronoun ("bring it here")."""
+    speaker = sense_params().speaker
+    return object_of(parsed, verb.index) is not None or any(
+        o > verb.index and parsed.words[o].text.lower() not in speaker for o in parsed.linked(verb.index, "O"))
+
+
 def particle_object(parsed: Parse, verb: VerbPhrase) -> bool:
     """The verb's particle is followed by a physical noun phrase ("pass over the tissues"): the
     particle is a preposition of the object's way, the verb keeps its own sense."""

@@ -49,6 +49,8 @@ class SenseParams:
     request_modals: frozenset[str]
     anchors: tuple[tuple[str, str], ...]  # synset -> Table 3.1 noun
     speech_lexnames: frozenset[str] = frozenset()
+    speaker_place: frozenset[str] = frozenset()
+    source_words: frozenset[str] = frozenset()
 
 
 @lru_cache(maxsize=1)
@@ -63,7 +65,8 @@ def sense_params() -> SenseParams:
                            frozenset(data["path_words"]), frozenset(data["destination_words"]),
                            frozenset(data["with_words"]),
                            frozenset(str(m) for m in data["request_modals"]), anchors,
-                           frozenset(str(n) for n in data["speech_act_lexnames"]))
+                           frozenset(str(n) for n in data["speech_act_lexnames"]),
+                           frozenset(data["speaker_place_words"]), frozenset(data["source_words"]))
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise LanguageDataError(f"{DATA_DIR / 'senses.yaml'}: missing or malformed field: {exc}") from exc
 
@@ -160,6 +163,25 @@ def has_recipient(parsed: Parse, index: int) -> bool:
             if any(parsed.words[o].text.lower() in speaker for o in parsed.linked(position, "J")):
                 return True
     return False
+
+
+def goal_is_speaker(parsed: Parse, index: int) -> str | None:
+    """The words that make the speaker's place the goal of the verb's clause ("over here", "to
+    me"; ``speaker_place_words``, a path word whose object is the speaker), before the next verb;
+    else None. Not "for me": whom the task serves, not where the thing goes."""
+    params = sense_params()
+    goals = (params.path_words | params.destination_words) - params.source_words - {"for"}
+    for position in range(index + 1, len(parsed.words)):
+        word = parsed.words[position]
+        if position != index + 1 and word.pos == "verb" or word.text in (",", ";"):
+            break
+        text = word.text.lower()
+        if text in params.speaker_place:
+            return text
+        if text in goals and any(parsed.words[o].text.lower() in params.speaker for o in parsed.linked(position, "J")
+                                 if o > position):
+            return f"{text} {parsed.words[parsed.linked(position, 'J')[-1]].text}"
+    return None
 
 
 def has_destination(parsed: Parse, index: int) -> bool:

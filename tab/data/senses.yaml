@@ -36,6 +36,14 @@ path_words: [up, down, into, onto, "off", out, to, from, across, through, upstai
 # Prepositions that give the object a destination ("put the mug on the shelf"): the object is
 # moved to a place, so its own column does not make the command a hand-over.
 destination_words: ["on", "in", onto, into, to, at, inside, under, beside, behind, onto]
+# The speaker's place as a goal: a pro-form of place ("bring it over here") or a path word
+# whose object is the speaker ("over to me"): the thing ends with the user, a hand-over (pass),
+# whatever the verb ("carry my tea over to me"). "For me" says whom the task serves, not where
+# the thing goes ("carry these bags for me": move).
+speaker_place_words: [here]
+# Prepositions of a source: "the cardigan off the hook", "the tea from the kitchen" say where a
+# thing is fetched from, not where it goes (a path word followed by "of" is one too: "out of").
+source_words: [from, "off"]
 # The preposition of "help me with X": the object X says the category.
 with_words: [with]
 # Modals and auxiliaries that make "I have" / "I get" a request ("may I have", "I'll have").

@@ -159,9 +159,9 @@ def test_two_close_similarities_make_the_classification_ambiguous():
     # a verb that collocates with the nouns of both "move" and "pass" (a table of our own, not the thesis's)
     table = VerbTable(base.nouns, {**base.vectors, "haul": (0, 0, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0)}, base.categories,
                       base.printed)
-    result = classify("haul this box to me", table=table)
+    result = classify("haul this box to the kitchen", table=table)
     assert result.category == "move" and result.ambiguous_between == ("move", "pass")
-    narrow = classify("haul this box to me", table=table, params=replace(classifier_params(), ambiguity_margin=0.01))
+    narrow = classify("haul this box to the kitchen", table=table, params=replace(classifier_params(), ambiguity_margin=0.01))
     assert narrow.ambiguous_between == ()
 
 

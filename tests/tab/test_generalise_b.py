@@ -34,3 +34,25 @@ def test_a_gerund_named_for_its_act_sent_to_a_place_is_a_thing():
     result = classify("Carry the ironing up to the bedroom.")
     assert result.category == "move", result.reason
     assert classify("Give me a good scolding.").category == UNCLASSIFIED  # no path: an act, nothing handed
+
+
+@pytest.mark.parametrize("command,category", [
+    ("Push the footstool over to me.", "pass"),
+    ("Carry that parcel over here, would you?", "pass"),
+    ("Carry the shopping bags into the kitchen for me.", "move"),  # "for me": whom it serves, not the goal
+])
+def test_a_thing_moved_to_the_speaker_s_place_is_handed_over(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
+    assert bool({"goal", "recipient"} & set(_steps(result))) == (category == "pass"), result.reason
+
+
+@pytest.mark.parametrize("command,category", [
+    ("The newspaper from the lounge, please.", "pass"),
+    ("A blanket over here!", "pass"),
+    ("my coat off the peg", "pass"),
+    ("The jars into the cupboard, please.", "move"),  # a goal that is not the speaker: moved there
+])
+def test_a_fragment_s_source_or_the_speaker_s_place_asks_for_the_thing(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
