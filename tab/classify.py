@@ -222,7 +222,7 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
         why = f"rejected: {mapped_from!r} has no object to {category}, and its path leads to no place (a figure of speech)"
         return Classification(command, UNCLASSIFIED, None, clues, scores, mapped_from=mapped_from, reason="; ".join(
             (*steps, why)), steps=(*steps, why))
-    if mapped_from is not None and category != "support" and (path := stages.path_to_support(parsed, phrase, table)):
+    if category != "support" and (path := stages.path_to_support(parsed, phrase, table)):
         steps = (*steps, path)
         return Classification(command, "support", verb, clues, scores, reason="; ".join(steps),
                               mapped_from=mapped_from, steps=steps)

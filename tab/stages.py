@@ -264,13 +264,15 @@ def desire(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: Ve
 
 def speech_act(parsed: Parse, found: list[VerbPhrase]) -> str | None:
     """The speech stage (module docstring): the step text when a verb whose dominant senses are
-    all in ``speech_act_lexnames`` has the speaker as object and governs an infinitive
-    ("remind -O- me", "remind -I/TO- to -I- take"), else None."""
+    all in ``speech_act_lexnames`` has a person as object and governs an infinitive
+    ("remind -O- me", "remind -I/TO- to -I- take", "tell him to leave the parcel"), else None.
+    Not a verb with a subject of its own before it ("the doctor told me to keep drinking"):
+    that tells what was said, it asks nothing."""
     params = sense_params()
-    speaker = params.speaker
     for verb in found:
-        told = [o for o in parsed.linked(verb.index, "O") if o > verb.index
-                and parsed.words[o].text.lower() in speaker]
+        if any(s < verb.index for s in parsed.linked(verb.index, "S")):
+            continue
+        told = [o for o in parsed.linked(verb.index, "O") if o > verb.index and person(parsed.words[o].text)]
         done = [r for left, label, r in parsed.links if left == verb.index and label.startswith("I") and r > verb.index
                 and parsed.words[r].pos == "verb"]
         if not told or not done:
@@ -278,8 +280,8 @@ def speech_act(parsed: Parse, found: list[VerbPhrase]) -> str | None:
         senses = wordnet.dominant_senses(verb.lemma, "v", params.dominant_fraction)
         if senses and all(s.lexname() in params.speech_lexnames for s in senses):
             files = ", ".join(sorted({s.lexname() for s in senses}))
-            return (f"speech: {verb.lemma!r} ({senses[0].name()}, {files}) has the speaker as object and governs "
-                    f"{parsed.words[done[0]].lemma!r}: the user is to do that, the robot only to "
+            return (f"speech: {verb.lemma!r} ({senses[0].name()}, {files}) has a person as object and governs "
+                    f"{parsed.words[done[0]].lemma!r}: that person is to do that, the robot only to "
                     f"{verb.lemma}; none of the four tasks")
     return None
 
@@ -331,18 +333,20 @@ def after_mapping(parsed: Parse, verb: VerbPhrase, category: str, mapped: str,
 
 
 def path_to_support(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> str | None:
-    """The speaker moves along a path to a place of the support task ("help me get into the
-    chair": me -S- get -P/MV- into -J- chair): the step text, else None."""
+    """The speaker, moving nothing, goes along a path to a physical place ("help me get into the
+    chair": me -S- get -P/MV- into -J- chair; "help me move to the sofa"): the step text, else None."""
+    from tab.frames import has_object
+
     params = sense_params()
-    if not speaker_subject(parsed, verb.index) or object_of(parsed, verb.index) is not None:
+    if not speaker_subject(parsed, verb.index) or has_object(parsed, verb):
         return None
     heads = dict(nouns(parsed))
     for left, label, right in parsed.links:
         if left == verb.index and label.startswith(("P", "MV")) and parsed.words[right].text.lower() in params.path_words:
             for place in parsed.linked(right, "J"):
-                if place in heads and "support" in object_columns(parsed, place, heads[place], table)[0]:
-                    return (f"path: the speaker {verb.lemma!r} {parsed.words[right].text!r} the {heads[place]!r}, "
-                            f"a place of the support task; support")
+                if place in heads and place > right and physical_place(heads[place]):
+                    return (f"path: the speaker {verb.lemma!r} {parsed.words[right].text!r} the {heads[place]!r} "
+                            f"with nothing else moved: the user's body goes there; support")
     return None
 
 
@@ -352,11 +356,15 @@ def help_frame(parsed: Parse, carrier_indices: list[int], table: VerbTable) -> S
     words = parsed.words
     for index in carrier_indices:
         nxt = index + 1
-        if nxt + 1 >= len(words) or words[nxt].text.lower() not in params.speaker \
+        if nxt + 1 < len(words) and words[nxt].text.lower() in _DETERMINERS and person(words[nxt + 1].text):
+            nxt += 1  # "help my grandmother into the chair"
+        if nxt + 1 >= len(words) or not person(words[nxt].text) \
                 or index in parsed.linked(nxt, "S"):  # "shall I pass ...": the speaker is the subject
             continue
         word = words[nxt + 1].text.lower()
-        if word in params.path_words:
+        if word in params.path_words and not any(words[r].pos == "verb" and r > nxt + 1
+                                                     for r in parsed.linked(nxt + 1, "I")):
+            # not the "to" of an infinitive ("tell him to leave the parcel")
             return Staged("support", None, words[index].lemma, (
                 f"frame: {words[index].lemma!r} {words[nxt].text!r} {word!r}: the user is moved along a path; support",))
         heads = dict(nouns(parsed))
@@ -378,6 +386,28 @@ def help_frame(parsed: Parse, carrier_indices: list[int], table: VerbTable) -> S
                 f"done together with the user on the object",
                 f"object: {why}: it allows {', '.join(allowed)}; {shared[0]}"))
     return None
+
+
+_THIRD_PERSONS = frozenset("him her them".split())  # closed class: the object pronouns of persons
+
+
+def person(word: str) -> bool:
+    """The word names a person the robot may help: the speaker, an object pronoun ("help him
+    with his dinner"), or a noun with a dominant WordNet sense in noun.person ("help Grandad
+    onto the bed"); not an animal ("feed the cat" tends a pet)."""
+    text = word.lower()
+    if text in sense_params().speaker or text in _THIRD_PERSONS:
+        return True
+    senses = wordnet.dominant_senses(wordnet.lemma(text, "n"), "n", sense_params().dominant_fraction)
+    return any(s.lexname() == "noun.person" for s in senses)
+
+
+def physical_place(noun: str) -> bool:
+    """A physical thing that is no person or animal: a place a body can go to."""
+    from tab.frames import physical
+
+    senses = wordnet.dominant_senses(noun.split()[-1], "n", sense_params().dominant_fraction)
+    return physical(noun) and not (senses and senses[0].lexname() in ("noun.person", "noun.animal"))
 
 
 def has_noun(parsed: Parse) -> bool:

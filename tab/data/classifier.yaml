@@ -69,6 +69,8 @@ informal_spellings:
   gimme: give me
   lemme: let me
   gotcha: got you
+  outta: out of
+  kinda: kind of
   # the text-message spellings of "please" and "you"
   plz: please
   pls: please

@@ -56,3 +56,35 @@ def test_a_thing_moved_to_the_speaker_s_place_is_handed_over(command, category):
 def test_a_fragment_s_source_or_the_speaker_s_place_asks_for_the_thing(command, category):
     result = classify(command)
     assert result.category == category, result.reason
+
+
+@pytest.mark.parametrize("command,category", [
+    ("Help me shuffle over to the armchair.", "support"),
+    ("Can you help me get across to the window?", "support"),
+    ("Help me carry the tray to the window.", "move"),  # something else moved: not the user's body
+])
+def test_the_speaker_going_to_a_place_moving_nothing_is_supported(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
+
+
+@pytest.mark.parametrize("command,category", [
+    ("Please help my grandmother into the armchair.", "support"),
+    ("Help her with her porridge, please.", "feed"),
+])
+def test_the_person_helped_need_not_be_the_speaker(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
+
+
+def test_telling_a_person_to_do_something_is_speech_not_a_task():
+    result = classify("Ask her to bring the shopping in.")
+    assert result.category == UNCLASSIFIED and _steps(result) == ["speech"], result.reason
+    # told by someone else: a report, the request is elsewhere in the sentence
+    told = classify("The nurse told me to rest, so please pass me my book.")
+    assert told.category == "pass", told.reason
+
+
+def test_spoken_contractions_of_out_of_are_read_as_their_words():
+    result = classify("help me get outta this chair")
+    assert result.category == "support", result.reason
