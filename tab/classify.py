@@ -238,6 +238,9 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
         steps, ambiguous = (*steps, f"goal: {goal!r} makes the speaker's place the goal of what "
                                     f"{phrase.lemma!r} moves: a hand-over; pass"), ()
         category = "pass"
+    if (tended := frames.animal_patient(parsed, phrase, category)) is not None:
+        return Classification(command, UNCLASSIFIED, None, clues, scores, reason="; ".join((*steps, tended)),
+                              mapped_from=mapped_from, steps=(*steps, tended))
     if (checked := frames.object_check(parsed, phrase, category, params.object_categories)) is not None:
         category, step = checked
         steps, ambiguous = (*steps, step), ()

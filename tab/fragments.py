@@ -176,6 +176,8 @@ def thing_to_place(parsed: Parse) -> Staged | None:
         text = parsed.words[verb.index].text.lower()
         if verb.lemma in light or text not in (verb.lemma, f"{verb.lemma}s", f"{verb.lemma}es"):
             continue  # only the present says where a thing goes ("belongs", "go"; not "slipped")
+        if any(o > verb.index for o in parsed.linked(verb.index, "O")):
+            continue  # a verb with an object moves that, not its subject ("take me out to the patio")
         subject = _subject_of(parsed, verb.index)
         if subject is None or subject not in heads or not physical(heads[subject]):
             continue
@@ -193,7 +195,9 @@ def thing_to_place(parsed: Parse) -> Staged | None:
 def _subject_of(parsed: Parse, index: int) -> int | None:
     """The verb's subject (an ``S`` link from the left), or that of the verb whose "to" governs it
     ("the basket -S- needs -TO- to go")."""
-    subjects = [s for s in parsed.linked(index, "S") if s < index]
+    from tab.frames import comma_between
+
+    subjects = [s for s in parsed.linked(index, "S") if s < index and not comma_between(parsed, s, index)]
     if subjects:
         return subjects[0]
     if index > 0 and parsed.words[index - 1].text.lower() == "to":

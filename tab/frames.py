@@ -28,6 +28,7 @@ from tab.lexicon import DATA_DIR, VerbTable, load_data
 from tab.parse import Parse, VerbPhrase, nouns
 from tab.stages import Staged, column_categories, governors, object_columns, object_of, sense_params
 
+_WH_WORDS = frozenset("how what where when why which who whether".split())  # closed class
 _NEGATIONS = ("not", "never", "n't", "cannot")  # English's closed class of verb negators
 _PRONOUNS = frozenset("i me we us you it him her them this that these those one".split())  # closed class
 
@@ -218,6 +219,25 @@ def object_check(parsed: Parse, verb: VerbPhrase, category: str,
     return None
 
 
+_CARE_CATEGORIES = ("feed", "support")  # the tasks done to the user's own body
+
+
+def animal_patient(parsed: Parse, verb: VerbPhrase, category: str) -> str | None:
+    """The one fed or supported is an animal ("feed the dog", "walk the puppy": WordNet's
+    dominant sense in noun.animal): tending a pet is none of the four tasks, which serve a
+    person; the step text, else None."""
+    obj = object_of(parsed, verb.index)
+    speaker = sense_params().speaker
+    if category not in _CARE_CATEGORIES or obj is None or any(
+            parsed.words[o].text.lower() in speaker for o in parsed.linked(verb.index, "O")):
+        return None  # "feed me the fish": the speaker is fed
+    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
+    if senses and senses[0].lexname() == "noun.animal" and not any(s.lexname() == "noun.food" for s in senses):
+        return (f"patient: {obj[1]!r} is an animal ({senses[0].name()}): {category} serves a person, "
+                f"tending a pet is none of the four tasks; rejected")
+    return None
+
+
 def has_object(parsed: Parse, verb: VerbPhrase) -> bool:
     """The verb has an object that is not the speaker: a noun, or a pronoun ("bring it here")."""
     speaker = sense_params().speaker
@@ -286,7 +306,13 @@ def addressed(parsed: Parse, index: int) -> bool:
 def in_subordinate_clause(parsed: Parse, index: int) -> bool:
     """The verb heads a clause a subordinating conjunction opens ("when -CV- get", "while -CV-
     climb", "before -CV- goes"): it tells when or why, not what is asked."""
-    return any(right == index and label.startswith("CV") and left < index for left, label, right in parsed.links)
+    # the clause's auxiliary may carry the link ("now that -CV- I'm sitting up": 'm -O/P- sitting)
+    heads = [index] + [left for left, label, right in parsed.links if right == index and left < index
+                       and label.startswith(("P", "I", "O")) and parsed.words[left].lemma in _AUXILIARIES]
+    return any(right in heads and label.startswith("CV") and left < right for left, label, right in parsed.links)
+
+
+_AUXILIARIES = frozenset({"be", "'m", "'re", "'s", "have", "'ve", "do"})  # closed class
 
 
 def asked_for_with_for(parsed: Parse, found: list[VerbPhrase], table: VerbTable) -> Staged | None:
@@ -342,8 +368,18 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
     auxiliaries = [left for left, label, right in parsed.links if right == verb.index and label.startswith("P")]
     for g in [*governors(parsed, verb.index), *auxiliaries]:
         for subject in parsed.linked(g, "S"):
-            if subject < g and parsed.words[subject].text.lower() not in own and parsed.words[subject].lemma not in own:
+            if subject < g and not comma_between(parsed, subject, g) and parsed.words[subject].text.lower() not in own and parsed.words[subject].lemma not in own:
                 return f"{verb.lemma!r} has the subject {parsed.words[subject].text!r}, not the robot or the speaker"
+    for g in governors(parsed, verb.index):
+        word = parsed.words[g]
+        if word.pos == "verb" and word.lemma == "do" and not negated(parsed, g) \
+                and any(s > g for s in parsed.linked(g, "SI")) and g != verb.index:
+            # "did I eat ...?", "do you know ...?": do-support asks for information, not a task
+            return f"{verb.lemma!r} is asked about in a question with {word.text!r}: information, no request"
+    for left, label, right in parsed.links:
+        if right == verb.index and left < right and label.startswith(("IV", "I")) \
+                and parsed.words[left].text.lower() in _WH_WORDS:
+            return f"{verb.lemma!r} is in a question clause after {parsed.words[left].text!r} (\"how to ...\"): no request"
     for left, label, right in parsed.links:
         if right == verb.index and label.startswith("Pv") and parsed.words[left].lemma in ("be", "'m", "'re", "'s"):
             return f"{verb.lemma!r} is a passive after {parsed.words[left].text!r}: a state"
@@ -353,6 +389,12 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
     if _to_addressee(parsed, verb.index):
         return f"{verb.lemma!r} sends its object to the addressee (\"to you\"): the robot is not asked to give"
     return None
+
+
+def comma_between(parsed: Parse, left: int, right: int) -> bool:
+    """A comma lies between the two words: English puts none between a subject and its verb
+    ("After breakfast, take me out": the parser's "breakfast -S- take" is no subject)."""
+    return any(parsed.words[i].text == "," for i in range(left + 1, right))
 
 
 def _to_addressee(parsed: Parse, index: int) -> bool:

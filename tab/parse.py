@@ -195,6 +195,8 @@ def parse(text: str) -> Parse:
     # knitting": a gerund used as a noun), when WordNet has the form as one
     nominal = {b for a, label, b in links if label.startswith("D") and a < b and words[b].pos == "verb"
                and wordnet.reader().synsets(words[b].text.lower(), "n")}
+    # ... and one modifying a noun after it ("the dining -A/AN- table", "pureed -A- dinner"): a modifier
+    nominal |= {a for a, label, b in links if re.match(r"AN?(?![A-Z])", label) and a < b and words[a].pos == "verb"}
     for index in nominal:
         word = words[index]
         words[index] = Word(index, word.text, _lemma(word.text, "noun"), "noun", word.known)

@@ -88,3 +88,41 @@ def test_telling_a_person_to_do_something_is_speech_not_a_task():
 def test_spoken_contractions_of_out_of_are_read_as_their_words():
     result = classify("help me get outta this chair")
     assert result.category == "support", result.reason
+
+
+def test_a_verb_form_modifying_a_noun_is_no_verb():
+    parsed = parse("wipe the dining table")
+    assert [v.lemma for v in verbs(parsed)] == ["wipe"]
+
+
+def test_a_clause_opened_by_a_conjunction_through_its_auxiliary_tells_only():
+    result = classify("Now that I am standing up, pass me my stick.")
+    assert result.category == "pass", result.reason
+
+
+def test_no_subject_across_a_comma():
+    result = classify("After lunch, take me over to the garden bench.")
+    assert result.category == "support", result.reason
+
+
+@pytest.mark.parametrize("command", ["Did you carry the boxes upstairs?", "Where did I put my cup?",
+                                     "Do you know how to walk on stilts?"])
+def test_a_question_with_do_support_asks_for_information(command):
+    result = classify(command)
+    assert result.category == UNCLASSIFIED, result.reason
+
+
+def test_do_support_carrying_a_request_is_still_a_request():
+    result = classify("Do you mind handing me the pepper?")
+    assert result.category == "pass", result.reason
+
+
+@pytest.mark.parametrize("command,category", [
+    ("Please feed the goldfish.", UNCLASSIFIED),
+    ("Walk the puppy to the park.", UNCLASSIFIED),
+    ("Feed me the fish, please.", "feed"),  # the speaker is fed
+    ("Help me walk to the park.", "support"),
+])
+def test_an_animal_fed_or_walked_is_no_task_for_the_user(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
