@@ -84,7 +84,9 @@ def carried_by_objects(parsed: Parse, found: list[VerbPhrase], carrier_verbs: fr
         if obj is None:
             continue
         head = obj[0]
-        carried = [v for v in parsed.linked(head, "Mv") + parsed.linked(head, "Mg") if v > head and v in verb_at]
+        # a participle or relative after the object ("the sofa -Mv- moved", "the plant pot -B- carried out")
+        carried = [v for v in parsed.linked(head, "Mv") + parsed.linked(head, "Mg") + parsed.linked(head, "B")
+                   if v > head and v in verb_at]
         helped = obj[1] in carrier_verbs and any(parsed.words[p].text.lower() in sense_params().with_words
                                                  for p in parsed.linked(head, "M") if p > head)
         if carried or helped:
@@ -127,6 +129,20 @@ def physical(noun: str, dominant: bool = False) -> bool:
     if dominant:
         synsets = wordnet.dominant_senses(head, "n", sense_params().dominant_fraction)
     return not synsets or any(s.lexname() in frame_params().physical_lexnames_noun for s in synsets)
+
+
+def physical_first(noun: str) -> bool:
+    """Some sense of ``noun`` (of the compound whole when WordNet has it: "hearing aid") is a
+    lifeless physical thing, or WordNet lacks the noun: what a desire can ask to be handed ("I'd
+    love a chat": a conversation, or a bird; "the newspaper": a publication, and the paper)."""
+    whole = noun.replace(" ", "_")
+    word = whole if wordnet.reader().synsets(whole, "n") else noun.split()[-1]
+    synsets = wordnet.reader().synsets(word, "n")
+    things = frame_params().physical_lexnames_noun - _LIVING
+    return not synsets or any(s.lexname() in things for s in synsets)
+
+
+_LIVING = frozenset({"noun.animal", "noun.person", "noun.plant"})
 
 
 def to_mouth(parsed: Parse) -> str | None:
@@ -365,10 +381,11 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
     up": a state)."""
     own = set(sense_params().speaker) | {"you"}
     # the verb's governors, and the auxiliary of a progressive or passive ("are -Pg- shaking")
-    auxiliaries = [left for left, label, right in parsed.links if right == verb.index and label.startswith("P")]
+    auxiliaries = [left for left, label, right in parsed.links if right == verb.index and (label.startswith("P") or (
+        label.startswith("O") and left < right and parsed.words[left].lemma in _AUXILIARIES))]  # "are -O- shaking"
     for g in [*governors(parsed, verb.index), *auxiliaries]:
         for subject in parsed.linked(g, "S"):
-            if subject < g and not comma_between(parsed, subject, g) and parsed.words[subject].text.lower() not in own and parsed.words[subject].lemma not in own:
+            if subject < g and not comma_between(parsed, subject, g) and not _object_of_a_verb(parsed, subject) and parsed.words[subject].text.lower() not in own and parsed.words[subject].lemma not in own:
                 return f"{verb.lemma!r} has the subject {parsed.words[subject].text!r}, not the robot or the speaker"
     for g in governors(parsed, verb.index):
         word = parsed.words[g]
@@ -389,6 +406,17 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
     if _to_addressee(parsed, verb.index):
         return f"{verb.lemma!r} sends its object to the addressee (\"to you\"): the robot is not asked to give"
     return None
+
+
+def _object_of_a_verb(parsed: Parse, index: int) -> bool:
+    """The word, or the compound it ends ("the plant pot"), is the object of a verb before it: a
+    subject of a complement ("I'd like the plant pot carried out"), not of a statement."""
+    start = index
+    while start > 0 and any(left == start - 1 for left, label, right in parsed.links
+                            if right == start and label.startswith(("AN", "R"))):
+        start -= 1  # back over the compound's modifiers
+    return any(left < start and label.startswith("O") and right in (start, index)
+               for left, label, right in parsed.links)
 
 
 def comma_between(parsed: Parse, left: int, right: int) -> bool:

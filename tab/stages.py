@@ -138,6 +138,16 @@ def unlinked_object(parsed: Parse, index: int) -> tuple[int, str] | None:
     return at + 1, noun
 
 
+def container_of(parsed: Parse, head: int) -> tuple[int, str] | None:
+    """(index, lemma) of the measure noun the parser made a determiner of the noun at ``head``
+    ("a cup -D- of coffee": the cup, with what it holds), else None."""
+    heads = dict(nouns(parsed))
+    for left in parsed.linked(head, "D"):
+        if left < head and left in heads:
+            return left, heads[left]
+    return None
+
+
 def content_of(parsed: Parse, head: int) -> str | None:
     """Y of "X of Y" for the noun X at ``head`` ("a spoonful of porridge" -> "porridge")."""
     heads = dict(nouns(parsed))
@@ -252,6 +262,14 @@ def desire(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: Ve
             how = f"a liking or acquiring sense ({sense}) under a modal"
         if sense is None:
             continue
+        from tab.frames import addressee_part, physical_first, portion
+
+        if (leant := addressee_part(parsed, verb)) is not None:  # "I need your arm"
+            return Staged("support", None, verb.lemma, (
+                f"desire: the speaker is the subject of {verb.lemma!r}, to which WordNet gives {how}", leant))
+        obj = container_of(parsed, obj[0]) or obj  # "a cup of coffee": the cup is handed over
+        if not physical_first(obj[1]) and not portion(obj[1]):
+            continue  # "I'd love a chat": no thing to be given
         allowed, why = object_columns(parsed, obj[0], obj[1], table)
         category = "feed" if "feed" in allowed else "pass"
         told = f"{why}: it allows {', '.join(allowed)}" if allowed else "the object names no column of Table 3.1"

@@ -37,9 +37,12 @@ def check_command(text: object, params: ClassifierParams | None = None) -> str:
 
 def spelled_out(text: str, params: ClassifierParams) -> str:
     """ "I wanna get up" -> "I want to get up" (``informal_spellings`` in tab/data/classifier.yaml);
+    a spaced dash as the comma it stands for;
     the pronoun "i" typed in lower case as "I" (the parser's dictionary knows only the capital);
     a capitalised first word the dictionary knows in lower case, in lower case."""
     text = re.sub(r"\bi\b", "I", text)
+    # a dash between spaces joins two clauses as a comma does ("My breakfast - I can't manage the spoon")
+    text = re.sub(r"\s+-+\s+", ", ", text)
     first = text.split(" ", 1)[0].rstrip(".,?!")
     if first[:1].isupper() and first[1:].islower() and known_to_parser(first.lower()):
         # a sentence's capital ("Tissues!": the parser does not downcase a one-word sentence)

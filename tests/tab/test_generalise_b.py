@@ -126,3 +126,23 @@ def test_do_support_carrying_a_request_is_still_a_request():
 def test_an_animal_fed_or_walked_is_no_task_for_the_user(command, category):
     result = classify(command)
     assert result.category == category, result.reason
+
+
+@pytest.mark.parametrize("command,category", [
+    ("I'd love a mug of cocoa.", "pass"),  # the mug is handed over, with what it holds
+    ("I'd love a conversation.", UNCLASSIFIED),  # no thing to be given
+    ("I really need your arm now.", "support"),  # the addressee's body
+    ("I'd like the garden chair carried inside.", "move"),  # the participle after the compound is the task
+])
+def test_what_a_desire_asks_for(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
+
+
+@pytest.mark.parametrize("command,category", [
+    ("The porridge - my hands are shaking too much.", "feed"),
+    ("The steps - I'm scared of falling.", "support"),
+])
+def test_a_spaced_dash_joins_clauses_like_a_comma(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
