@@ -234,7 +234,8 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
         category, more = stages.after_mapping(parsed, phrase, category, verb, table, scores)
         steps = (*steps, *more)
         ambiguous = ambiguous if not more else ()
-    if category == "move" and (goal := stages.goal_is_speaker(parsed, phrase.index)) and frames.has_object(parsed, phrase):
+    if category == "move" and (goal := stages.final_goal_is_speaker(parsed, phrase.index)) \
+            and frames.has_object(parsed, phrase):
         steps, ambiguous = (*steps, f"goal: {goal!r} makes the speaker's place the goal of what "
                                     f"{phrase.lemma!r} moves: a hand-over; pass"), ()
         category = "pass"

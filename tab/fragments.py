@@ -44,6 +44,10 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
                 and any(d < w.index for d in parsed.linked(w.index, "D")) and wordnet.reader().synsets(w.text.lower(), "n")
                 and physical(w.text.lower(), dominant=True)}  # "the good, please": no thing
     segment = [w for w in segment if w.index not in determiners]
+    if any(w.text.lower() in ("not", "never", "no") or w.text.lower().endswith("n't") for w in segment):
+        return None  # "never mind", "not now": a refusal asks for nothing
+    if len(segment) == 1 and _used_as_verb(segment[0]):
+        return None  # "Stop.": an imperative alone, which WordNet's corpus uses as a verb far more
     if not segment or any(w.pos == "verb" and w.text.lower() not in place_words and not _noun_like(w, not_clues)
                           and not _modifier(parsed, w, not_clues) and w.index not in nounish
                           for w in segment) or _names_no_thing(segment):
@@ -130,6 +134,19 @@ def _noun_like(word, not_clues: frozenset[str], nounish: frozenset[int] = frozen
     # the parser may tag a fragment's first word a verb ("Plates in the dishwasher!"): the word
     # is read as the part of speech WordNet's tagged corpus uses it as more often
     return word.pos == "other" or sum(as_noun) >= sum(as_verb)
+
+
+def _used_as_verb(word) -> bool:
+    """WordNet's tagged corpus uses the word as a verb at least ``_VERB_TO_NOUN`` times as often
+    as a noun ("stop": 162 to 11; not "drink", "sip", "water"): a one-word command so is a verb."""
+    wn = wordnet.reader()
+    noun, verb = wordnet.lemma(word.text, "n"), wordnet.lemma(word.text, "v")
+    as_noun = sum(lem.count() for s in wn.synsets(noun, "n") for lem in s.lemmas() if lem.name().lower() == noun)
+    as_verb = sum(lem.count() for s in wn.synsets(verb, "v") for lem in s.lemmas() if lem.name().lower() == verb)
+    return as_verb >= _VERB_TO_NOUN * max(as_noun, 1)
+
+
+_VERB_TO_NOUN = 10  # an order of magnitude: "sip" (7 to 2) or "bite" (15 to 2) stay nouns asked for
 
 
 def _names_no_thing(segment) -> bool:

@@ -194,6 +194,18 @@ def goal_is_speaker(parsed: Parse, index: int) -> str | None:
     return None
 
 
+def final_goal_is_speaker(parsed: Parse, index: int) -> str | None:
+    """``goal_is_speaker`` for the verb, or for a verb joined to it by "and" after it ("pick up my
+    book and hand it to me": where the thing ends is the last verb's goal)."""
+    if (goal := goal_is_speaker(parsed, index)) is not None:
+        return goal
+    for conjunction in parsed.linked(index, "VJl"):
+        for later in parsed.linked(conjunction, "VJr"):
+            if later > index and (goal := goal_is_speaker(parsed, later)) is not None:
+                return f"{goal} (after {parsed.words[later].text!r})"
+    return None
+
+
 def has_destination(parsed: Parse, index: int) -> bool:
     """The verb's clause sends its object to a place ("put the mug on the shelf"): a destination
     preposition after the verb, before the next verb, whose object is not the speaker."""

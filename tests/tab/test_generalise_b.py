@@ -146,3 +146,19 @@ def test_what_a_desire_asks_for(command, category):
 def test_a_spaced_dash_joins_clauses_like_a_comma(command, category):
     result = classify(command)
     assert result.category == category, result.reason
+
+
+@pytest.mark.parametrize("command,category", [
+    ("Take the parcel off the mat and pass it over to me.", "pass"),  # the last verb's goal: the speaker
+    ("Pick up the cushions off the floor and put them on the sofa.", "move"),
+])
+def test_where_the_thing_ends_is_the_last_conjoined_verb_s_goal(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
+
+
+@pytest.mark.parametrize("command", ["Wait!", "Not now.", "No thanks."])
+def test_a_one_word_imperative_or_a_refusal_is_no_fragment_asking_for_a_thing(command):
+    result = classify(command)
+    assert result.category == UNCLASSIFIED and "fragment" not in _steps(result), result.reason
+    assert classify("Blanket!").category == "pass"  # a noun in WordNet's corpus
