@@ -67,6 +67,8 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
         if index == run[-1][0] + 1:
             run.append((index, lemma))
     thing = run[-1][1]
+    if wordnet.noun_anchors(thing.split()[-1], frame_params().operated, dominant_fraction=params.dominant_fraction):
+        return None  # "The lights in the hall.": a thing operated where it is (WordNet operated_in_place)
     if first_path is not None and (why := _fetched(parsed, segment[first_path:])):
         asked = _asked_for(said, thing, table)
         return asked and Staged(asked.category, None, None, (f"{asked.steps[0]}; {why}", *asked.steps[1:]))
@@ -93,6 +95,11 @@ def _asked_for(said: str, thing: str, table: VerbTable) -> Staged | None:
     if traversed(thing, table):
         return Staged("support", None, None, (f"fragment: {said!r}: {thing!r} is a place the body moves along; "
                                               f"support",))
+    goes = wordnet.noun_anchors(thing.split()[-1], frame_params().body_destinations,
+                                dominant_fraction=sense_params().dominant_fraction)
+    if goes is not None and "pass" not in allowed:
+        return Staged("support", None, None, (f"fragment: {said!r}: {thing!r} is a place the body goes to or rests "
+                                              f"on (WordNet {goes[0]}), not a thing handed over; support",))
     category = "feed" if "feed" in allowed else "pass"
     told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
     return Staged(category, None, None, (f"fragment: {said!r} asks to be given {thing!r} (a request without "

@@ -41,6 +41,8 @@ class FrameParams:
     traversed: frozenset[str]
     physical_lexnames: frozenset[str]
     consumption_lexnames: frozenset[str]
+    operated: tuple[tuple[str, str], ...] = ()
+    body_destinations: tuple[tuple[str, str], ...] = ()
 
 
 @lru_cache(maxsize=1)
@@ -50,7 +52,9 @@ def frame_params() -> FrameParams:
         return FrameParams(tuple((str(s), "portion") for s in data["feeding_portions"]),
                            tuple((str(s), "mouth") for s in data["feeding_destinations"]),
                            frozenset(data["physical_noun_lexnames"]), frozenset(data["traversed_columns"]),
-                           frozenset(data["physical_verb_lexnames"]), frozenset(data["consumption_verb_lexnames"]))
+                           frozenset(data["physical_verb_lexnames"]), frozenset(data["consumption_verb_lexnames"]),
+                           tuple((str(s), "operated") for s in data["operated_in_place"]),
+                           tuple((str(s), "destination") for s in data["body_destinations"]))
     except (KeyError, TypeError) as exc:
         raise LanguageDataError(f"{DATA_DIR / 'senses.yaml'}: missing or malformed field: {exc}") from exc
 

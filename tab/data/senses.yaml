@@ -97,3 +97,13 @@ physical_verb_lexnames: [verb.contact, verb.motion, verb.possession]
 # ... and a verb whose dominant senses are all in these (eating, drinking: "slurp", "munch")
 # with a food object, or none, is the feed task.
 consumption_verb_lexnames: [verb.consumption]
+
+# Things operated where they are, not carried: a control of a machine ("the thermostat", "the
+# doorbell", a switch) or a source of light ("the lights", "the lamp"). A command naming one
+# without a verb ("The lights in the hall.", "The thermostat, it's freezing") asks to switch,
+# set or ring it: none of the four tasks (the fragment stage leaves it unclassified).
+operated_in_place: [control.n.09, source_of_illumination.n.01]
+# Places the user's body goes to or rests on: furniture (a bed, a chair) or a room ("the
+# toilet"). Named alone, without a verb or a path ("My bed, please, I'm tired"), the user asks
+# to be taken there: support (a bed cannot be handed over).
+body_destinations: [furniture.n.01, room.n.01]

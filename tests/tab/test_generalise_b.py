@@ -162,3 +162,16 @@ def test_a_one_word_imperative_or_a_refusal_is_no_fragment_asking_for_a_thing(co
     result = classify(command)
     assert result.category == UNCLASSIFIED and "fragment" not in _steps(result), result.reason
     assert classify("Blanket!").category == "pass"  # a noun in WordNet's corpus
+
+
+@pytest.mark.parametrize("command", ["The light switch, please.", "The lamp in the study!", "The thermostat."])
+def test_a_fragment_naming_a_thing_operated_where_it_is_asks_for_none_of_the_tasks(command):
+    result = classify(command)
+    assert result.category == UNCLASSIFIED, result.reason
+    assert classify("The cushion, please.").category == "pass"
+
+
+@pytest.mark.parametrize("command", ["The armchair, please, my legs are aching.", "The bathroom, quickly!"])
+def test_a_fragment_naming_furniture_or_a_room_asks_to_be_taken_there(command):
+    result = classify(command)
+    assert result.category == "support", result.reason
