@@ -67,7 +67,8 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
         if index == run[-1][0] + 1:
             run.append((index, lemma))
     thing = run[-1][1]
-    if wordnet.noun_anchors(thing.split()[-1], frame_params().operated, dominant_fraction=params.dominant_fraction):
+    if wordnet.noun_anchors(thing.split()[-1], frame_params().operated, dominant_fraction=params.dominant_fraction) \
+            and (first_path is None or not _sent(segment[first_path:], params)):
         return None  # "The lights in the hall.": a thing operated where it is (WordNet operated_in_place)
     if first_path is not None and (why := _fetched(parsed, segment[first_path:])):
         asked = _asked_for(said, thing, table)
@@ -104,6 +105,12 @@ def _asked_for(said: str, thing: str, table: VerbTable) -> Staged | None:
     told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
     return Staged(category, None, None, (f"fragment: {said!r} asks to be given {thing!r} (a request without "
                                          f"its verb)", f"object: {told}; {category}"))
+
+
+def _sent(after, params) -> bool:
+    """A path word of the fragment sends its thing somewhere ("the lamp into the bedroom"), not
+    only says where it is ("the lights in the hall")."""
+    return any(w.text.lower() in params.path_words | (params.destination_words - {"in", "on", "at"}) for w in after)
 
 
 def _fetched(parsed: Parse, after) -> str | None:
