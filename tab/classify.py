@@ -230,7 +230,9 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
         steps = (*steps, moved)
         return Classification(command, "support", verb, clues, scores, reason="; ".join(steps),
                               mapped_from=mapped_from, steps=steps)
-    if mapped_from is not None:
+    if category == "support" and (purpose := frames.purpose_of_held_thing(parsed, phrase)) is not None:
+        steps, ambiguous, category = (*steps, purpose), (), "feed"
+    elif mapped_from is not None:
         category, more = stages.after_mapping(parsed, phrase, category, verb, table, scores)
         steps = (*steps, *more)
         ambiguous = ambiguous if not more else ()

@@ -258,6 +258,30 @@ def animal_patient(parsed: Parse, verb: VerbPhrase, category: str) -> str | None
     return None
 
 
+def purpose_of_held_thing(parsed: Parse, verb: VerbPhrase) -> str | None:
+    """A support verb whose object is a lifeless thing ("hold up the straw"): Table 3.1's support
+    row collocates with the body's postures only, so the thing is held for the purpose a
+    subordinate clause names; eating or drinking there ("so I can sip my juice": WordNet
+    verb.consumption) makes it feed. The step text, else None."""
+    obj = object_of(parsed, verb.index)
+    if obj is None or not physical_first(obj[1]):
+        return None
+    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
+    if senses and senses[0].lexname() in _LIVING | {"noun.body"}:
+        return None  # "hold up my arm", "support my husband": a body supported
+    from tab.parse import verbs
+
+    for later in verbs(parsed):
+        lexnames = {s.lexname() for s in wordnet.dominant_senses(later.lemma, "v", sense_params().dominant_fraction)}
+        purpose = in_subordinate_clause(parsed, later.index) or any(  # "so (that) I can eat": a purpose clause
+            parsed.words[i].text.lower() == "so" for i in range(verb.index + 1, later.index))
+        if later.index > verb.index and purpose and lexnames \
+                and lexnames <= frame_params().consumption_lexnames:
+            return (f"purpose: {obj[1]!r} is a thing, not the user's body, held so that the user can "
+                    f"{later.lemma!r} (verb.consumption); feed")
+    return None
+
+
 def has_object(parsed: Parse, verb: VerbPhrase) -> bool:
     """The verb has an object that is not the speaker: a noun, or a pronoun ("bring it here")."""
     speaker = sense_params().speaker

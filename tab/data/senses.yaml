@@ -35,7 +35,7 @@ speaker_words: [i, we, me, us]
 path_words: [up, down, into, onto, "off", out, to, from, across, through, upstairs, downstairs, over]
 # Prepositions that give the object a destination ("put the mug on the shelf"): the object is
 # moved to a place, so its own column does not make the command a hand-over.
-destination_words: ["on", "in", onto, into, to, at, inside, under, beside, behind, onto]
+destination_words: ["on", "in", onto, into, to, at, inside, under, beside, behind, by, near]
 # The speaker's place as a goal: a pro-form of place ("bring it over here") or a path word
 # whose object is the speaker ("over to me"): the thing ends with the user, a hand-over (pass),
 # whatever the verb ("carry my tea over to me"). "For me" says whom the task serves, not where

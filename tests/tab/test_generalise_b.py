@@ -175,3 +175,17 @@ def test_a_fragment_naming_a_thing_operated_where_it_is_asks_for_none_of_the_tas
 def test_a_fragment_naming_furniture_or_a_room_asks_to_be_taken_there(command):
     result = classify(command)
     assert result.category == "support", result.reason
+
+
+def test_near_or_by_a_place_is_a_destination():
+    result = classify("Stack the cushions near the fireplace.")
+    assert result.category == "move", result.reason
+
+
+@pytest.mark.parametrize("command,category", [
+    ("Hold the bowl steady so that I can eat.", "feed"),  # a thing held for eating
+    ("Hold my arm while I stand up.", "support"),  # the body held
+])
+def test_a_thing_held_is_held_for_the_purpose_its_clause_names(command, category):
+    result = classify(command)
+    assert result.category == category, result.reason
