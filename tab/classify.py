@@ -21,7 +21,7 @@ import re
 from dataclasses import dataclass, field, replace
 
 from core.errors import CommandError  # noqa: F401  (raised by check_command; tab.classify's public name)
-from tab import fragments, frames, spelling, stages, wordnet
+from tab import fragments, frames, roles, spelling, stages, wordnet
 from tab.lexicon import (ClassifierParams, VerbTable, classifier_params, close_categories, cosine,  # noqa: F401
                          similarities, verb_table)
 from tab.parse import Parse, VerbPhrase, carriers, nouns, of_phrases, parse, particle_indices, verbs
@@ -170,11 +170,11 @@ def _addressed_stages(command: str, parsed: Parse, clues: Clues, table: VerbTabl
 def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, params: ClassifierParams,
                  found: list[VerbPhrase], carrying: set[int]) -> Classification:
     """The stages on the command's verbs: desire, table, wordnet, arguments, frame."""
-    staged = stages.desire(parsed, found, carrying, table) or frames.asked_for_with_for(parsed, found, table)
+    staged = stages.desire(parsed, found, carrying, table) or roles.asked_for_with_for(parsed, found, table)
     if staged is not None:
         return _staged(command, clues, staged, table)
     chosen = _table_verb(parsed, found, carrying, table, params)
-    if chosen is not None and (leant := frames.addressee_part(parsed, chosen[3])):
+    if chosen is not None and (leant := roles.addressee_part(parsed, chosen[3])):
         steps = (*chosen[2], leant)
         return Classification(command, "support", chosen[0], clues, similarities(chosen[0], table),
                               reason="; ".join(steps), steps=steps)
@@ -199,7 +199,7 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
                               steps=(f"rejected: {chosen}",))
     verb, mapped_from, steps, phrase = chosen
     scores = similarities(verb, table)
-    if max(scores, key=scores.get) == "pass" and (lent := frames.lent_body_part(parsed, phrase, table)):
+    if max(scores, key=scores.get) == "pass" and (lent := roles.lent_body_part(parsed, phrase, table)):
         steps = (*steps, *lent[1].split("; "))  # "give me a hand with these boxes"
         return Classification(command, lent[0], verb if lent[0] != UNCLASSIFIED else None, clues, scores,
                               mapped_from=mapped_from,
@@ -230,20 +230,11 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
         steps = (*steps, moved)
         return Classification(command, "support", verb, clues, scores, reason="; ".join(steps),
                               mapped_from=mapped_from, steps=steps)
-    if category == "support" and (purpose := frames.purpose_of_held_thing(parsed, phrase)) is not None:
-        steps, ambiguous, category = (*steps, purpose), (), "feed"
-    elif mapped_from is not None:
-        category, more = stages.after_mapping(parsed, phrase, category, verb, table, scores)
-        steps = (*steps, *more)
-        ambiguous = ambiguous if not more else ()
-    if category == "move" and (goal := stages.final_goal_is_speaker(parsed, phrase.index)) \
-            and frames.has_object(parsed, phrase):
-        steps, ambiguous = (*steps, f"goal: {goal!r} makes the speaker's place the goal of what "
-                                    f"{phrase.lemma!r} moves: a hand-over; pass"), ()
-        category = "pass"
-    if (tended := frames.animal_patient(parsed, phrase, category)) is not None:
-        return Classification(command, UNCLASSIFIED, None, clues, scores, reason="; ".join((*steps, tended)),
-                              mapped_from=mapped_from, steps=(*steps, tended))
+    category, more = _role_stages(parsed, phrase, category, verb, mapped_from, table, scores)
+    steps, ambiguous = (*steps, *more), (ambiguous if not more else ())
+    if category == UNCLASSIFIED:
+        return Classification(command, UNCLASSIFIED, None, clues, scores, reason="; ".join(steps),
+                              mapped_from=mapped_from, steps=steps)
     if (checked := frames.object_check(parsed, phrase, category, params.object_categories)) is not None:
         category, step = checked
         steps, ambiguous = (*steps, step), ()
@@ -252,6 +243,25 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
                                   mapped_from=mapped_from, steps=tuple(steps))
     return Classification(command, category, verb, clues, scores, reason="; ".join(steps), mapped_from=mapped_from,
                           ambiguous_between=ambiguous, steps=tuple(steps))
+
+
+def _role_stages(parsed: Parse, phrase: VerbPhrase, category: str, verb: str, mapped_from: str | None,
+                 table: VerbTable, scores: dict[str, float]) -> tuple[str, tuple[str, ...]]:
+    """Stages purpose, recipient/object (a mapped verb), goal and patient on the chosen verb:
+    (category, the steps that changed it), ``tab/roles.py``."""
+    steps: tuple[str, ...] = ()
+    if category == "support" and (purpose := roles.purpose_of_held_thing(parsed, phrase)) is not None:
+        category, steps = "feed", (purpose,)  # "hold up the straw so I can sip"
+    elif mapped_from is not None:
+        category, more = stages.after_mapping(parsed, phrase, category, verb, table, scores)
+        steps = tuple(more)
+    if category == "move" and (goal := roles.final_goal_is_speaker(parsed, phrase.index)) \
+            and roles.has_object(parsed, phrase):
+        category, steps = "pass", (*steps, f"goal: {goal!r} makes the speaker's place the goal of what "
+                                           f"{phrase.lemma!r} moves: a hand-over; pass")
+    if (tended := roles.animal_patient(parsed, phrase, category)) is not None:
+        category, steps = UNCLASSIFIED, (*steps, tended)  # "feed the cat"
+    return category, steps
 
 
 def _staged(command: str, clues: Clues, staged: stages.Staged, table: VerbTable) -> Classification:

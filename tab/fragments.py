@@ -115,9 +115,9 @@ def _sent(after, params) -> bool:
 
 def _fetched(parsed: Parse, after) -> str | None:
     """Why the path of a fragment's object is its fetching, not its moving elsewhere: its goal is
-    the speaker's place ("the remote over here", "to me": ``stages.goal_is_speaker``), or every
+    the speaker's place ("the remote over here", "to me": ``roles.goal_is_speaker``), or every
     path word names a source ("off the hook", "from the kitchen", "out of the drawer"); else None."""
-    from tab.stages import goal_is_speaker
+    from tab.roles import goal_is_speaker
 
     params = sense_params()
     if (goal := goal_is_speaker(parsed, after[0].index - 1)) is not None:

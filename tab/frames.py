@@ -135,20 +135,6 @@ def physical(noun: str, dominant: bool = False) -> bool:
     return not synsets or any(s.lexname() in frame_params().physical_lexnames_noun for s in synsets)
 
 
-def physical_first(noun: str) -> bool:
-    """Some sense of ``noun`` (of the compound whole when WordNet has it: "hearing aid") is a
-    lifeless physical thing, or WordNet lacks the noun: what a desire can ask to be handed ("I'd
-    love a chat": a conversation, or a bird; "the newspaper": a publication, and the paper)."""
-    whole = noun.replace(" ", "_")
-    word = whole if wordnet.reader().synsets(whole, "n") else noun.split()[-1]
-    synsets = wordnet.reader().synsets(word, "n")
-    things = frame_params().physical_lexnames_noun - _LIVING
-    return not synsets or any(s.lexname() in things for s in synsets)
-
-
-_LIVING = frozenset({"noun.animal", "noun.person", "noun.plant"})
-
-
 def to_mouth(parsed: Parse) -> str | None:
     """The step text when a destination word sends something to the speaker's mouth or lips."""
     heads = dict(nouns(parsed))
@@ -239,56 +225,6 @@ def object_check(parsed: Parse, verb: VerbPhrase, category: str,
     return None
 
 
-_CARE_CATEGORIES = ("feed", "support")  # the tasks done to the user's own body
-
-
-def animal_patient(parsed: Parse, verb: VerbPhrase, category: str) -> str | None:
-    """The one fed or supported is an animal ("feed the dog", "walk the puppy": WordNet's
-    dominant sense in noun.animal): tending a pet is none of the four tasks, which serve a
-    person; the step text, else None."""
-    obj = object_of(parsed, verb.index)
-    speaker = sense_params().speaker
-    if category not in _CARE_CATEGORIES or obj is None or any(
-            parsed.words[o].text.lower() in speaker for o in parsed.linked(verb.index, "O")):
-        return None  # "feed me the fish": the speaker is fed
-    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
-    if senses and senses[0].lexname() == "noun.animal" and not any(s.lexname() == "noun.food" for s in senses):
-        return (f"patient: {obj[1]!r} is an animal ({senses[0].name()}): {category} serves a person, "
-                f"tending a pet is none of the four tasks; rejected")
-    return None
-
-
-def purpose_of_held_thing(parsed: Parse, verb: VerbPhrase) -> str | None:
-    """A support verb whose object is a lifeless thing ("hold up the straw"): Table 3.1's support
-    row collocates with the body's postures only, so the thing is held for the purpose a
-    subordinate clause names; eating or drinking there ("so I can sip my juice": WordNet
-    verb.consumption) makes it feed. The step text, else None."""
-    obj = object_of(parsed, verb.index)
-    if obj is None or not physical_first(obj[1]):
-        return None
-    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
-    if senses and senses[0].lexname() in _LIVING | {"noun.body"}:
-        return None  # "hold up my arm", "support my husband": a body supported
-    from tab.parse import verbs
-
-    for later in verbs(parsed):
-        lexnames = {s.lexname() for s in wordnet.dominant_senses(later.lemma, "v", sense_params().dominant_fraction)}
-        purpose = in_subordinate_clause(parsed, later.index) or any(  # "so (that) I can eat": a purpose clause
-            parsed.words[i].text.lower() == "so" for i in range(verb.index + 1, later.index))
-        if later.index > verb.index and purpose and lexnames \
-                and lexnames <= frame_params().consumption_lexnames:
-            return (f"purpose: {obj[1]!r} is a thing, not the user's body, held so that the user can "
-                    f"{later.lemma!r} (verb.consumption); feed")
-    return None
-
-
-def has_object(parsed: Parse, verb: VerbPhrase) -> bool:
-    """The verb has an object that is not the speaker: a noun, or a pronoun ("bring it here")."""
-    speaker = sense_params().speaker
-    return object_of(parsed, verb.index) is not None or any(
-        o > verb.index and parsed.words[o].text.lower() not in speaker for o in parsed.linked(verb.index, "O"))
-
-
 def particle_object(parsed: Parse, verb: VerbPhrase) -> bool:
     """The verb's particle is followed by a physical noun phrase ("pass over the tissues"): the
     particle is a preposition of the object's way, the verb keeps its own sense."""
@@ -357,31 +293,6 @@ def in_subordinate_clause(parsed: Parse, index: int) -> bool:
 
 
 _AUXILIARIES = frozenset({"be", "'m", "'re", "'s", "have", "'ve", "do"})  # closed class
-
-
-def asked_for_with_for(parsed: Parse, found: list[VerbPhrase], table: VerbTable) -> Staged | None:
-    """ "Could I trouble you for a cup of tea?", "can I ask you for the salt": the speaker, under a
-    modal, does something to the addressee "for" a thing: the construction asks for the thing,
-    whatever the verb; pass, or feed when the thing's column allows feed (as the desire stage)."""
-    from tab.stages import speaker_subject, under_modal
-
-    heads = dict(nouns(parsed))
-    for verb in found:
-        if not (speaker_subject(parsed, verb.index) and under_modal(parsed, verb.index)):
-            continue
-        if not any(parsed.words[o].text.lower() == "you" for o in parsed.linked(verb.index, "O")):
-            continue
-        for prep in parsed.linked(verb.index, "MV"):
-            if prep > verb.index and parsed.words[prep].text.lower() == "for":
-                for obj in parsed.linked(prep, "J"):
-                    if obj in heads and physical(heads[obj]):
-                        allowed, why = object_columns(parsed, obj, heads[obj], table)
-                        category = "feed" if "feed" in allowed else "pass"
-                        told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
-                        return Staged(category, None, None, (
-                            f"desire: the speaker asks, under a modal, to {verb.lemma!r} the addressee for "
-                            f"{heads[obj]!r}: a request to be given it", f"object: {told}; {category}"))
-    return None
 
 
 def physical_path(parsed: Parse, index: int, particle: str | None = None) -> bool:
@@ -474,38 +385,3 @@ def without_statements(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhras
     places = sense_params().path_words
     return [v for v in found if told_about(parsed, v) is None
             and not (v.index == 0 and parsed.words[0].text.lower() in places)]
-
-
-def addressee_part(parsed: Parse, verb: VerbPhrase) -> str | None:
-    """ "give me your arm": the object is a part of the addressee's body (WordNet noun.body with
-    "your"): the user is supported by the robot's arm, the support task; the step text, else None."""
-    obj = object_of(parsed, verb.index)
-    if obj is None or not any(parsed.words[d].text.lower() == "your" for d in parsed.linked(obj[0], "D")):
-        return None
-    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
-    if senses and senses[0].lexname() == "noun.body":
-        return f"object: {obj[1]!r} is a part of the addressee's body ({senses[0].name()}): support by it; support"
-    return None
-
-
-def lent_body_part(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> tuple[str, str] | None:
-    """ "give me a hand with these boxes": an indefinite part of the body (WordNet noun.body) is
-    no thing handed over but help lent; the object of its "with" says the task (as "help with
-    X"), none that names one leaves the command unclassified. (category, step), else None."""
-    obj = object_of(parsed, verb.index)
-    if obj is None or not any(parsed.words[d].text.lower() in ("a", "an") for d in parsed.linked(obj[0], "D")):
-        return None
-    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
-    if not senses or senses[0].lexname() != "noun.body":
-        return None
-    heads = dict(nouns(parsed))
-    withs = [p for p in parsed.linked(obj[0], "M") + parsed.linked(verb.index, "MV")
-             if p > obj[0] and parsed.words[p].text.lower() in sense_params().with_words]
-    lent = f"help: {verb.lemma!r} {obj[1]!r} is help lent, not a thing handed over ({senses[0].name()})"
-    for prep in withs:
-        for thing in (t for t in parsed.linked(prep, "J") if t in heads and physical(heads[t])):
-            allowed, why = object_columns(parsed, thing, heads[thing], table)
-            shared = [c for c in ("feed", "move", "support") if c in allowed]
-            if shared:
-                return shared[0], f"{lent}; object: with {heads[thing]!r}: {why}: it allows {', '.join(allowed)}; {shared[0]}"
-    return "unclassified", f"{lent}, with nothing it names for the robot to do; rejected"

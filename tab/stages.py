@@ -138,16 +138,6 @@ def unlinked_object(parsed: Parse, index: int) -> tuple[int, str] | None:
     return at + 1, noun
 
 
-def container_of(parsed: Parse, head: int) -> tuple[int, str] | None:
-    """(index, lemma) of the measure noun the parser made a determiner of the noun at ``head``
-    ("a cup -D- of coffee": the cup, with what it holds), else None."""
-    heads = dict(nouns(parsed))
-    for left in parsed.linked(head, "D"):
-        if left < head and left in heads:
-            return left, heads[left]
-    return None
-
-
 def content_of(parsed: Parse, head: int) -> str | None:
     """Y of "X of Y" for the noun X at ``head`` ("a spoonful of porridge" -> "porridge")."""
     heads = dict(nouns(parsed))
@@ -173,37 +163,6 @@ def has_recipient(parsed: Parse, index: int) -> bool:
             if any(parsed.words[o].text.lower() in speaker for o in parsed.linked(position, "J")):
                 return True
     return False
-
-
-def goal_is_speaker(parsed: Parse, index: int) -> str | None:
-    """The words that make the speaker's place the goal of the verb's clause ("over here", "to
-    me"; ``speaker_place_words``, a path word whose object is the speaker), before the next verb;
-    else None. Not "for me": whom the task serves, not where the thing goes."""
-    params = sense_params()
-    goals = (params.path_words | params.destination_words) - params.source_words - {"for"}
-    for position in range(index + 1, len(parsed.words)):
-        word = parsed.words[position]
-        if position != index + 1 and word.pos == "verb" or word.text in (",", ";"):
-            break
-        text = word.text.lower()
-        if text in params.speaker_place:
-            return text
-        if text in goals and any(parsed.words[o].text.lower() in params.speaker for o in parsed.linked(position, "J")
-                                 if o > position):
-            return f"{text} {parsed.words[parsed.linked(position, 'J')[-1]].text}"
-    return None
-
-
-def final_goal_is_speaker(parsed: Parse, index: int) -> str | None:
-    """``goal_is_speaker`` for the verb, or for a verb joined to it by "and" after it ("pick up my
-    book and hand it to me": where the thing ends is the last verb's goal)."""
-    if (goal := goal_is_speaker(parsed, index)) is not None:
-        return goal
-    for conjunction in parsed.linked(index, "VJl"):
-        for later in parsed.linked(conjunction, "VJr"):
-            if later > index and (goal := goal_is_speaker(parsed, later)) is not None:
-                return f"{goal} (after {parsed.words[later].text!r})"
-    return None
 
 
 def has_destination(parsed: Parse, index: int) -> bool:
@@ -274,7 +233,8 @@ def desire(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: Ve
             how = f"a liking or acquiring sense ({sense}) under a modal"
         if sense is None:
             continue
-        from tab.frames import addressee_part, physical_first, portion
+        from tab.frames import portion
+        from tab.roles import addressee_part, container_of, physical_first
 
         if (leant := addressee_part(parsed, verb)) is not None:  # "I need your arm"
             return Staged("support", None, verb.lemma, (
@@ -298,6 +258,8 @@ def speech_act(parsed: Parse, found: list[VerbPhrase]) -> str | None:
     ("remind -O- me", "remind -I/TO- to -I- take", "tell him to leave the parcel"), else None.
     Not a verb with a subject of its own before it ("the doctor told me to keep drinking"):
     that tells what was said, it asks nothing."""
+    from tab.roles import person
+
     params = sense_params()
     for verb in found:
         if any(s < verb.index for s in parsed.linked(verb.index, "S")):
@@ -365,7 +327,7 @@ def after_mapping(parsed: Parse, verb: VerbPhrase, category: str, mapped: str,
 def path_to_support(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> str | None:
     """The speaker, moving nothing, goes along a path to a physical place ("help me get into the
     chair": me -S- get -P/MV- into -J- chair; "help me move to the sofa"): the step text, else None."""
-    from tab.frames import has_object
+    from tab.roles import has_object, physical_place
 
     params = sense_params()
     if not speaker_subject(parsed, verb.index) or has_object(parsed, verb):
@@ -382,6 +344,8 @@ def path_to_support(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> str | 
 
 def help_frame(parsed: Parse, carrier_indices: list[int], table: VerbTable) -> Staged | None:
     """ "help me up the stairs" / "help me into bed" (support); "help me with my meal" (the object)."""
+    from tab.roles import person
+
     params = sense_params()
     words = parsed.words
     for index in carrier_indices:
@@ -416,28 +380,6 @@ def help_frame(parsed: Parse, carrier_indices: list[int], table: VerbTable) -> S
                 f"done together with the user on the object",
                 f"object: {why}: it allows {', '.join(allowed)}; {shared[0]}"))
     return None
-
-
-_THIRD_PERSONS = frozenset("him her them".split())  # closed class: the object pronouns of persons
-
-
-def person(word: str) -> bool:
-    """The word names a person the robot may help: the speaker, an object pronoun ("help him
-    with his dinner"), or a noun with a dominant WordNet sense in noun.person ("help Grandad
-    onto the bed"); not an animal ("feed the cat" tends a pet)."""
-    text = word.lower()
-    if text in sense_params().speaker or text in _THIRD_PERSONS:
-        return True
-    senses = wordnet.dominant_senses(wordnet.lemma(text, "n"), "n", sense_params().dominant_fraction)
-    return any(s.lexname() == "noun.person" for s in senses)
-
-
-def physical_place(noun: str) -> bool:
-    """A physical thing that is no person or animal: a place a body can go to."""
-    from tab.frames import physical
-
-    senses = wordnet.dominant_senses(noun.split()[-1], "n", sense_params().dominant_fraction)
-    return physical(noun) and not (senses and senses[0].lexname() in ("noun.person", "noun.animal"))
 
 
 def has_noun(parsed: Parse) -> bool:
