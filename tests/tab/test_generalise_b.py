@@ -157,11 +157,19 @@ def test_where_the_thing_ends_is_the_last_conjoined_verb_s_goal(command, categor
     assert result.category == category, result.reason
 
 
-@pytest.mark.parametrize("command", ["Wait!", "Not now.", "No thanks."])
-def test_a_one_word_imperative_or_a_refusal_is_no_fragment_asking_for_a_thing(command):
+@pytest.mark.parametrize("command", ["Never mind then.", "Not the tea.", "Wait!", "No thanks."])
+def test_a_refusal_or_a_one_word_imperative_is_no_fragment_asking_for_a_thing(command):
     result = classify(command)
     assert result.category == UNCLASSIFIED and "fragment" not in _steps(result), result.reason
     assert classify("Blanket!").category == "pass"  # a noun in WordNet's corpus
+
+
+def test_a_word_the_corpus_uses_ten_times_more_as_a_verb_is_a_verb_alone():
+    from tab.fragments import _used_as_verb
+
+    parsed = parse("stay with the tea sip")
+    used = {w.text: _used_as_verb(w) for w in parsed.words}
+    assert used["stay"] and not used["tea"] and not used["sip"]  # "sip": 7 verb to 2 noun uses
 
 
 @pytest.mark.parametrize("command", ["The light switch, please.", "The lamp in the study!", "The thermostat."])
