@@ -44,6 +44,11 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
                 and any(d < w.index for d in parsed.linked(w.index, "D")) and wordnet.reader().synsets(w.text.lower(), "n")
                 and physical(w.text.lower(), dominant=True)}  # "the good, please": no thing
     segment = [w for w in segment if w.index not in determiners]
+    if len(segment) == 1 and segment[0].pos in ("other", "adjective") and wordnet.reader().synsets(
+            wordnet.lemma(segment[0].text, "n"), "n") and physical(wordnet.lemma(segment[0].text, "n"), dominant=True):
+        # one word asked for alone ("Remote, please."): an adjective cannot be, so a word WordNet has as
+        # both names the thing when its dominant noun sense is physical ("Quiet, please": no thing)
+        nounish |= {segment[0].index}
     if any(w.text.lower() in ("not", "never", "no") or w.text.lower().endswith("n't") for w in segment):
         return None  # "never mind", "not now": a refusal asks for nothing
     if len(segment) == 1 and _used_as_verb(segment[0]):

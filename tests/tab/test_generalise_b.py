@@ -197,3 +197,10 @@ def test_near_or_by_a_place_is_a_destination():
 def test_a_thing_held_is_held_for_the_purpose_its_clause_names(command, category):
     result = classify(command)
     assert result.category == category, result.reason
+
+
+def test_one_word_asked_for_alone_names_a_thing_when_its_noun_sense_is_physical():
+    result = classify("Portable!")
+    assert result.category == "pass" and "fragment" in _steps(result), result.reason
+    assert classify("Quiet, please!").category == UNCLASSIFIED  # a noun of no physical thing
+    assert classify("Higher, please.").category == UNCLASSIFIED  # no noun at all
