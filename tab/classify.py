@@ -147,6 +147,8 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
         or _verb_stages(command, parsed, clues, table, params, found, carrying)
     if not result.classified and (staged := fragments.fragment(parsed, table, frozenset(params.not_clues))):
         steps = (*result.steps, *staged.steps)
+        if staged.category == UNCLASSIFIED:  # the fragment names why it asks for none of the tasks
+            return replace(result, steps=steps, reason="; ".join(steps))
         return replace(_staged(command, clues, staged, table), steps=steps, reason="; ".join(steps))
     return result
 

@@ -74,7 +74,9 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
     thing = run[-1][1]
     if wordnet.noun_anchors(thing.split()[-1], frame_params().operated, dominant_fraction=params.dominant_fraction) \
             and (first_path is None or not _sent(segment[first_path:], params)):
-        return None  # "The lights in the hall.": a thing operated where it is (WordNet operated_in_place)
+        return Staged("unclassified", None, None, (  # "The lights in the hall."
+            f"fragment: {said!r} names {thing!r}, a thing operated where it is (operated_in_place in "
+            f"senses.yaml), not one to hand over or move; none of the four tasks",))
     if first_path is not None and (why := _fetched(parsed, segment[first_path:])):
         asked = _asked_for(said, thing, table)
         return asked and Staged(asked.category, None, None, (f"{asked.steps[0]}; {why}", *asked.steps[1:]))

@@ -175,7 +175,7 @@ def test_a_word_the_corpus_uses_ten_times_more_as_a_verb_is_a_verb_alone():
 @pytest.mark.parametrize("command", ["The light switch, please.", "The lamp in the study!", "The thermostat."])
 def test_a_fragment_naming_a_thing_operated_where_it_is_asks_for_none_of_the_tasks(command):
     result = classify(command)
-    assert result.category == UNCLASSIFIED, result.reason
+    assert result.category == UNCLASSIFIED and "operated where it is" in result.reason, result.reason
     assert classify("The cushion, please.").category == "pass"
 
 
