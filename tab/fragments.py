@@ -30,7 +30,9 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
     segment = [w for w in words[:end] if w.pos != "punctuation" and w.lemma not in ("please",)]
     params = sense_params()
     place_words = params.path_words | params.destination_words
-    determiners = {left for left, label, right in parsed.links if label.startswith("D") and left < right}
+    # a noun before its content ("my cup -Dmu- of tea") is the thing asked for, not a determiner
+    determiners = {left for left, label, right in parsed.links if label.startswith("D") and left < right
+                   and (words[left].pos != "noun" or words[left].lemma in not_clues)}
     # a verb-tagged last word linking nothing after it, that WordNet has as a noun, ends a noun
     # phrase the parser misread ("the coffee can": a modal with nothing to govern)
     nounish = frozenset(w.index for w in words[:end] if w.pos == "verb" and w.index + 1 >= end
@@ -42,6 +44,15 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
                 and any(d < w.index for d in parsed.linked(w.index, "D")) and wordnet.reader().synsets(w.text.lower(), "n")
                 and physical(w.text.lower(), dominant=True)}  # "the good, please": no thing
     segment = [w for w in segment if w.index not in determiners]
+    if len(segment) == 1 and segment[0].pos in ("other", "adjective") and wordnet.reader().synsets(
+            wordnet.lemma(segment[0].text, "n"), "n") and physical(wordnet.lemma(segment[0].text, "n"), dominant=True):
+        # one word asked for alone ("Remote, please."): an adjective cannot be, so a word WordNet has as
+        # both names the thing when its dominant noun sense is physical ("Quiet, please": no thing)
+        nounish |= {segment[0].index}
+    if any(w.text.lower() in ("not", "never", "no") or w.text.lower().endswith("n't") for w in segment):
+        return None  # "never mind", "not now": a refusal asks for nothing
+    if len(segment) == 1 and _used_as_verb(segment[0]):
+        return None  # "Stop.": an imperative alone, which WordNet's corpus uses as a verb far more
     if not segment or any(w.pos == "verb" and w.text.lower() not in place_words and not _noun_like(w, not_clues)
                           and not _modifier(parsed, w, not_clues) and w.index not in nounish
                           for w in segment) or _names_no_thing(segment):
@@ -61,6 +72,14 @@ def fragment(parsed: Parse, table: VerbTable, not_clues: frozenset[str]) -> Stag
         if index == run[-1][0] + 1:
             run.append((index, lemma))
     thing = run[-1][1]
+    if wordnet.noun_anchors(thing.split()[-1], frame_params().operated, dominant_fraction=params.dominant_fraction) \
+            and (first_path is None or not _sent(segment[first_path:], params)):
+        return Staged("unclassified", None, None, (  # "The lights in the hall."
+            f"fragment: {said!r} names {thing!r}, a thing operated where it is (operated_in_place in "
+            f"senses.yaml), not one to hand over or move; none of the four tasks",))
+    if first_path is not None and (why := _fetched(parsed, segment[first_path:])):
+        asked = _asked_for(said, thing, table)
+        return asked and Staged(asked.category, None, None, (f"{asked.steps[0]}; {why}", *asked.steps[1:]))
     if first_path is not None:
         if traversed(thing, table):
             return Staged("support", None, None, (f"fragment: {said!r}: {thing!r} is a place the body moves along; "
@@ -84,10 +103,38 @@ def _asked_for(said: str, thing: str, table: VerbTable) -> Staged | None:
     if traversed(thing, table):
         return Staged("support", None, None, (f"fragment: {said!r}: {thing!r} is a place the body moves along; "
                                               f"support",))
+    goes = wordnet.noun_anchors(thing.split()[-1], frame_params().body_destinations,
+                                dominant_fraction=sense_params().dominant_fraction)
+    if goes is not None and "pass" not in allowed:
+        return Staged("support", None, None, (f"fragment: {said!r}: {thing!r} is a place the body goes to or rests "
+                                              f"on (WordNet {goes[0]}), not a thing handed over; support",))
     category = "feed" if "feed" in allowed else "pass"
     told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
     return Staged(category, None, None, (f"fragment: {said!r} asks to be given {thing!r} (a request without "
                                          f"its verb)", f"object: {told}; {category}"))
+
+
+def _sent(after, params) -> bool:
+    """A path word of the fragment sends its thing somewhere ("the lamp into the bedroom"), not
+    only says where it is ("the lights in the hall")."""
+    return any(w.text.lower() in params.path_words | (params.destination_words - {"in", "on", "at"}) for w in after)
+
+
+def _fetched(parsed: Parse, after) -> str | None:
+    """Why the path of a fragment's object is its fetching, not its moving elsewhere: its goal is
+    the speaker's place ("the remote over here", "to me": ``roles.goal_is_speaker``), or every
+    path word names a source ("off the hook", "from the kitchen", "out of the drawer"); else None."""
+    from tab.roles import goal_is_speaker
+
+    params = sense_params()
+    if (goal := goal_is_speaker(parsed, after[0].index - 1)) is not None:
+        return f"{goal!r}: the speaker's place is its goal"
+    places = [w for w in after if w.text.lower() in params.path_words | params.destination_words]
+    following = {w.index: parsed.words[w.index + 1].text.lower() if w.index + 1 < len(parsed.words) else ""
+                 for w in places}
+    if places and all(w.text.lower() in params.source_words or following[w.index] == "of" for w in places):
+        return f"{' '.join(w.text for w in places)!r} names where it is fetched from"
+    return None
 
 
 def _noun_like(word, not_clues: frozenset[str], nounish: frozenset[int] = frozenset()) -> bool:
@@ -108,6 +155,19 @@ def _noun_like(word, not_clues: frozenset[str], nounish: frozenset[int] = frozen
     # the parser may tag a fragment's first word a verb ("Plates in the dishwasher!"): the word
     # is read as the part of speech WordNet's tagged corpus uses it as more often
     return word.pos == "other" or sum(as_noun) >= sum(as_verb)
+
+
+def _used_as_verb(word) -> bool:
+    """WordNet's tagged corpus uses the word as a verb at least ``_VERB_TO_NOUN`` times as often
+    as a noun ("stop": 162 to 11; not "drink", "sip", "water"): a one-word command so is a verb."""
+    wn = wordnet.reader()
+    noun, verb = wordnet.lemma(word.text, "n"), wordnet.lemma(word.text, "v")
+    as_noun = sum(lem.count() for s in wn.synsets(noun, "n") for lem in s.lemmas() if lem.name().lower() == noun)
+    as_verb = sum(lem.count() for s in wn.synsets(verb, "v") for lem in s.lemmas() if lem.name().lower() == verb)
+    return as_verb >= _VERB_TO_NOUN * max(as_noun, 1)
+
+
+_VERB_TO_NOUN = 10  # an order of magnitude: "sip" (7 to 2) or "bite" (15 to 2) stay nouns asked for
 
 
 def _names_no_thing(segment) -> bool:
@@ -154,6 +214,8 @@ def thing_to_place(parsed: Parse) -> Staged | None:
         text = parsed.words[verb.index].text.lower()
         if verb.lemma in light or text not in (verb.lemma, f"{verb.lemma}s", f"{verb.lemma}es"):
             continue  # only the present says where a thing goes ("belongs", "go"; not "slipped")
+        if any(o > verb.index for o in parsed.linked(verb.index, "O")):
+            continue  # a verb with an object moves that, not its subject ("take me out to the patio")
         subject = _subject_of(parsed, verb.index)
         if subject is None or subject not in heads or not physical(heads[subject]):
             continue
@@ -171,7 +233,9 @@ def thing_to_place(parsed: Parse) -> Staged | None:
 def _subject_of(parsed: Parse, index: int) -> int | None:
     """The verb's subject (an ``S`` link from the left), or that of the verb whose "to" governs it
     ("the basket -S- needs -TO- to go")."""
-    subjects = [s for s in parsed.linked(index, "S") if s < index]
+    from tab.frames import comma_between
+
+    subjects = [s for s in parsed.linked(index, "S") if s < index and not comma_between(parsed, s, index)]
     if subjects:
         return subjects[0]
     if index > 0 and parsed.words[index - 1].text.lower() == "to":

@@ -28,6 +28,7 @@ from tab.lexicon import DATA_DIR, VerbTable, load_data
 from tab.parse import Parse, VerbPhrase, nouns
 from tab.stages import Staged, column_categories, governors, object_columns, object_of, sense_params
 
+_WH_WORDS = frozenset("how what where when why which who whether".split())  # closed class
 _NEGATIONS = ("not", "never", "n't", "cannot")  # English's closed class of verb negators
 _PRONOUNS = frozenset("i me we us you it him her them this that these those one".split())  # closed class
 
@@ -40,6 +41,8 @@ class FrameParams:
     traversed: frozenset[str]
     physical_lexnames: frozenset[str]
     consumption_lexnames: frozenset[str]
+    operated: tuple[tuple[str, str], ...] = ()
+    body_destinations: tuple[tuple[str, str], ...] = ()
 
 
 @lru_cache(maxsize=1)
@@ -49,7 +52,9 @@ def frame_params() -> FrameParams:
         return FrameParams(tuple((str(s), "portion") for s in data["feeding_portions"]),
                            tuple((str(s), "mouth") for s in data["feeding_destinations"]),
                            frozenset(data["physical_noun_lexnames"]), frozenset(data["traversed_columns"]),
-                           frozenset(data["physical_verb_lexnames"]), frozenset(data["consumption_verb_lexnames"]))
+                           frozenset(data["physical_verb_lexnames"]), frozenset(data["consumption_verb_lexnames"]),
+                           tuple((str(s), "operated") for s in data["operated_in_place"]),
+                           tuple((str(s), "destination") for s in data["body_destinations"]))
     except (KeyError, TypeError) as exc:
         raise LanguageDataError(f"{DATA_DIR / 'senses.yaml'}: missing or malformed field: {exc}") from exc
 
@@ -61,7 +66,11 @@ def negated(parsed: Parse, index: int) -> bool:
         if text.endswith(_NEGATIONS) and text != "not" or any(
                 parsed.words[o].text.lower() in _NEGATIONS for o in parsed.linked(verb, "N")):
             return True
-        if verb > 0 and parsed.words[verb - 1].text.lower() in _NEGATIONS:
+        before = verb - 1  # "don't just pass me the bowl": the negator before the verb's adverbs
+        while before > 0 and parsed.words[before].pos == "adverb":
+            before -= 1
+        if before >= 0 and (parsed.words[before].text.lower() in _NEGATIONS
+                            or parsed.words[before].text.lower().endswith("n't")):
             return True
     return False
 
@@ -79,7 +88,9 @@ def carried_by_objects(parsed: Parse, found: list[VerbPhrase], carrier_verbs: fr
         if obj is None:
             continue
         head = obj[0]
-        carried = [v for v in parsed.linked(head, "Mv") + parsed.linked(head, "Mg") if v > head and v in verb_at]
+        # a participle or relative after the object ("the sofa -Mv- moved", "the plant pot -B- carried out")
+        carried = [v for v in parsed.linked(head, "Mv") + parsed.linked(head, "Mg") + parsed.linked(head, "B")
+                   if v > head and v in verb_at]
         helped = obj[1] in carrier_verbs and any(parsed.words[p].text.lower() in sense_params().with_words
                                                  for p in parsed.linked(head, "M") if p > head)
         if carried or helped:
@@ -206,7 +217,9 @@ def object_check(parsed: Parse, verb: VerbPhrase, category: str,
         return None
     if category != "feed" and (found := portion(obj[1])) is not None:
         return "feed", f"portion: {obj[1]!r} is a portion taken by mouth (WordNet {found}); feed"
-    if not physical(obj[1]):
+    gerund = parsed.words[obj[0]].text.lower().endswith("ing") and wordnet.is_verb(wordnet.lemma(obj[1], "v"))
+    if not physical(obj[1]) and not (gerund and physical_path(parsed, verb.index, verb.particle)):
+        # a gerund named for its act ("the recycling") sent along a path to a physical place is a thing
         return "unclassified", (f"physical: {obj[1]!r} is no physical thing (no WordNet sense of it in "
                                 f"physical_noun_lexnames): nothing to {category}; rejected")
     return None
@@ -236,7 +249,8 @@ def path_to_abstract(parsed: Parse, index: int) -> bool:
             # "out of this contract": the noun hangs from the "of" after the path word
             ofs = [position + 1] if position + 1 < len(parsed.words) and parsed.words[position + 1].text.lower() == "of" else []
             for place in [p for at in [position, *ofs] for p in parsed.linked(at, "J")]:
-                if place > position and not physical(wordnet.lemma(parsed.words[place].text, "n")):
+                if place > position and parsed.words[place].text.lower() not in _PRONOUNS \
+                        and not physical(wordnet.lemma(parsed.words[place].text, "n")):  # "to me": a person
                     return True
     return False
 
@@ -272,32 +286,13 @@ def addressed(parsed: Parse, index: int) -> bool:
 def in_subordinate_clause(parsed: Parse, index: int) -> bool:
     """The verb heads a clause a subordinating conjunction opens ("when -CV- get", "while -CV-
     climb", "before -CV- goes"): it tells when or why, not what is asked."""
-    return any(right == index and label.startswith("CV") and left < index for left, label, right in parsed.links)
+    # the clause's auxiliary may carry the link ("now that -CV- I'm sitting up": 'm -O/P- sitting)
+    heads = [index] + [left for left, label, right in parsed.links if right == index and left < index
+                       and label.startswith(("P", "I", "O")) and parsed.words[left].lemma in _AUXILIARIES]
+    return any(right in heads and label.startswith("CV") and left < right for left, label, right in parsed.links)
 
 
-def asked_for_with_for(parsed: Parse, found: list[VerbPhrase], table: VerbTable) -> Staged | None:
-    """ "Could I trouble you for a cup of tea?", "can I ask you for the salt": the speaker, under a
-    modal, does something to the addressee "for" a thing: the construction asks for the thing,
-    whatever the verb; pass, or feed when the thing's column allows feed (as the desire stage)."""
-    from tab.stages import speaker_subject, under_modal
-
-    heads = dict(nouns(parsed))
-    for verb in found:
-        if not (speaker_subject(parsed, verb.index) and under_modal(parsed, verb.index)):
-            continue
-        if not any(parsed.words[o].text.lower() == "you" for o in parsed.linked(verb.index, "O")):
-            continue
-        for prep in parsed.linked(verb.index, "MV"):
-            if prep > verb.index and parsed.words[prep].text.lower() == "for":
-                for obj in parsed.linked(prep, "J"):
-                    if obj in heads and physical(heads[obj]):
-                        allowed, why = object_columns(parsed, obj, heads[obj], table)
-                        category = "feed" if "feed" in allowed else "pass"
-                        told = f"{why}: it allows {', '.join(allowed)}" if allowed else "it names no column of Table 3.1"
-                        return Staged(category, None, None, (
-                            f"desire: the speaker asks, under a modal, to {verb.lemma!r} the addressee for "
-                            f"{heads[obj]!r}: a request to be given it", f"object: {told}; {category}"))
-    return None
+_AUXILIARIES = frozenset({"be", "'m", "'re", "'s", "have", "'ve", "do"})  # closed class
 
 
 def physical_path(parsed: Parse, index: int, particle: str | None = None) -> bool:
@@ -325,11 +320,22 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
     up": a state)."""
     own = set(sense_params().speaker) | {"you"}
     # the verb's governors, and the auxiliary of a progressive or passive ("are -Pg- shaking")
-    auxiliaries = [left for left, label, right in parsed.links if right == verb.index and label.startswith("P")]
+    auxiliaries = [left for left, label, right in parsed.links if right == verb.index and (label.startswith("P") or (
+        label.startswith("O") and left < right and parsed.words[left].lemma in _AUXILIARIES))]  # "are -O- shaking"
     for g in [*governors(parsed, verb.index), *auxiliaries]:
         for subject in parsed.linked(g, "S"):
-            if subject < g and parsed.words[subject].text.lower() not in own and parsed.words[subject].lemma not in own:
+            if subject < g and not comma_between(parsed, subject, g) and not _object_of_a_verb(parsed, subject) and parsed.words[subject].text.lower() not in own and parsed.words[subject].lemma not in own:
                 return f"{verb.lemma!r} has the subject {parsed.words[subject].text!r}, not the robot or the speaker"
+    for g in governors(parsed, verb.index):
+        word = parsed.words[g]
+        if word.pos == "verb" and word.lemma == "do" and not negated(parsed, g) \
+                and any(s > g for s in parsed.linked(g, "SI")) and g != verb.index:
+            # "did I eat ...?", "do you know ...?": do-support asks for information, not a task
+            return f"{verb.lemma!r} is asked about in a question with {word.text!r}: information, no request"
+    for left, label, right in parsed.links:
+        if right == verb.index and left < right and label.startswith(("IV", "I")) \
+                and parsed.words[left].text.lower() in _WH_WORDS:
+            return f"{verb.lemma!r} is in a question clause after {parsed.words[left].text!r} (\"how to ...\"): no request"
     for left, label, right in parsed.links:
         if right == verb.index and label.startswith("Pv") and parsed.words[left].lemma in ("be", "'m", "'re", "'s"):
             return f"{verb.lemma!r} is a passive after {parsed.words[left].text!r}: a state"
@@ -339,6 +345,23 @@ def told_about(parsed: Parse, verb: VerbPhrase) -> str | None:
     if _to_addressee(parsed, verb.index):
         return f"{verb.lemma!r} sends its object to the addressee (\"to you\"): the robot is not asked to give"
     return None
+
+
+def _object_of_a_verb(parsed: Parse, index: int) -> bool:
+    """The word, or the compound it ends ("the plant pot"), is the object of a verb before it: a
+    subject of a complement ("I'd like the plant pot carried out"), not of a statement."""
+    start = index
+    while start > 0 and any(left == start - 1 for left, label, right in parsed.links
+                            if right == start and label.startswith(("AN", "R"))):
+        start -= 1  # back over the compound's modifiers
+    return any(left < start and label.startswith("O") and right in (start, index)
+               for left, label, right in parsed.links)
+
+
+def comma_between(parsed: Parse, left: int, right: int) -> bool:
+    """A comma lies between the two words: English puts none between a subject and its verb
+    ("After breakfast, take me out": the parser's "breakfast -S- take" is no subject)."""
+    return any(parsed.words[i].text == "," for i in range(left + 1, right))
 
 
 def _to_addressee(parsed: Parse, index: int) -> bool:
@@ -362,38 +385,3 @@ def without_statements(parsed: Parse, found: list[VerbPhrase]) -> list[VerbPhras
     places = sense_params().path_words
     return [v for v in found if told_about(parsed, v) is None
             and not (v.index == 0 and parsed.words[0].text.lower() in places)]
-
-
-def addressee_part(parsed: Parse, verb: VerbPhrase) -> str | None:
-    """ "give me your arm": the object is a part of the addressee's body (WordNet noun.body with
-    "your"): the user is supported by the robot's arm, the support task; the step text, else None."""
-    obj = object_of(parsed, verb.index)
-    if obj is None or not any(parsed.words[d].text.lower() == "your" for d in parsed.linked(obj[0], "D")):
-        return None
-    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
-    if senses and senses[0].lexname() == "noun.body":
-        return f"object: {obj[1]!r} is a part of the addressee's body ({senses[0].name()}): support by it; support"
-    return None
-
-
-def lent_body_part(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> tuple[str, str] | None:
-    """ "give me a hand with these boxes": an indefinite part of the body (WordNet noun.body) is
-    no thing handed over but help lent; the object of its "with" says the task (as "help with
-    X"), none that names one leaves the command unclassified. (category, step), else None."""
-    obj = object_of(parsed, verb.index)
-    if obj is None or not any(parsed.words[d].text.lower() in ("a", "an") for d in parsed.linked(obj[0], "D")):
-        return None
-    senses = wordnet.dominant_senses(obj[1].split()[-1], "n", sense_params().dominant_fraction)
-    if not senses or senses[0].lexname() != "noun.body":
-        return None
-    heads = dict(nouns(parsed))
-    withs = [p for p in parsed.linked(obj[0], "M") + parsed.linked(verb.index, "MV")
-             if p > obj[0] and parsed.words[p].text.lower() in sense_params().with_words]
-    lent = f"help: {verb.lemma!r} {obj[1]!r} is help lent, not a thing handed over ({senses[0].name()})"
-    for prep in withs:
-        for thing in (t for t in parsed.linked(prep, "J") if t in heads and physical(heads[t])):
-            allowed, why = object_columns(parsed, thing, heads[thing], table)
-            shared = [c for c in ("feed", "move", "support") if c in allowed]
-            if shared:
-                return shared[0], f"{lent}; object: with {heads[thing]!r}: {why}: it allows {', '.join(allowed)}; {shared[0]}"
-    return "unclassified", f"{lent}, with nothing it names for the robot to do; rejected"

@@ -49,6 +49,8 @@ class SenseParams:
     request_modals: frozenset[str]
     anchors: tuple[tuple[str, str], ...]  # synset -> Table 3.1 noun
     speech_lexnames: frozenset[str] = frozenset()
+    speaker_place: frozenset[str] = frozenset()
+    source_words: frozenset[str] = frozenset()
 
 
 @lru_cache(maxsize=1)
@@ -63,7 +65,8 @@ def sense_params() -> SenseParams:
                            frozenset(data["path_words"]), frozenset(data["destination_words"]),
                            frozenset(data["with_words"]),
                            frozenset(str(m) for m in data["request_modals"]), anchors,
-                           frozenset(str(n) for n in data["speech_act_lexnames"]))
+                           frozenset(str(n) for n in data["speech_act_lexnames"]),
+                           frozenset(data["speaker_place_words"]), frozenset(data["source_words"]))
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise LanguageDataError(f"{DATA_DIR / 'senses.yaml'}: missing or malformed field: {exc}") from exc
 
@@ -230,6 +233,15 @@ def desire(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: Ve
             how = f"a liking or acquiring sense ({sense}) under a modal"
         if sense is None:
             continue
+        from tab.frames import portion
+        from tab.roles import addressee_part, container_of, physical_first
+
+        if (leant := addressee_part(parsed, verb)) is not None:  # "I need your arm"
+            return Staged("support", None, verb.lemma, (
+                f"desire: the speaker is the subject of {verb.lemma!r}, to which WordNet gives {how}", leant))
+        obj = container_of(parsed, obj[0]) or obj  # "a cup of coffee": the cup is handed over
+        if not physical_first(obj[1]) and not portion(obj[1]):
+            continue  # "I'd love a chat": no thing to be given
         allowed, why = object_columns(parsed, obj[0], obj[1], table)
         category = "feed" if "feed" in allowed else "pass"
         told = f"{why}: it allows {', '.join(allowed)}" if allowed else "the object names no column of Table 3.1"
@@ -242,13 +254,17 @@ def desire(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: Ve
 
 def speech_act(parsed: Parse, found: list[VerbPhrase]) -> str | None:
     """The speech stage (module docstring): the step text when a verb whose dominant senses are
-    all in ``speech_act_lexnames`` has the speaker as object and governs an infinitive
-    ("remind -O- me", "remind -I/TO- to -I- take"), else None."""
+    all in ``speech_act_lexnames`` has a person as object and governs an infinitive
+    ("remind -O- me", "remind -I/TO- to -I- take", "tell him to leave the parcel"), else None.
+    Not a verb with a subject of its own before it ("the doctor told me to keep drinking"):
+    that tells what was said, it asks nothing."""
+    from tab.roles import person
+
     params = sense_params()
-    speaker = params.speaker
     for verb in found:
-        told = [o for o in parsed.linked(verb.index, "O") if o > verb.index
-                and parsed.words[o].text.lower() in speaker]
+        if any(s < verb.index for s in parsed.linked(verb.index, "S")):
+            continue
+        told = [o for o in parsed.linked(verb.index, "O") if o > verb.index and person(parsed.words[o].text)]
         done = [r for left, label, r in parsed.links if left == verb.index and label.startswith("I") and r > verb.index
                 and parsed.words[r].pos == "verb"]
         if not told or not done:
@@ -256,8 +272,8 @@ def speech_act(parsed: Parse, found: list[VerbPhrase]) -> str | None:
         senses = wordnet.dominant_senses(verb.lemma, "v", params.dominant_fraction)
         if senses and all(s.lexname() in params.speech_lexnames for s in senses):
             files = ", ".join(sorted({s.lexname() for s in senses}))
-            return (f"speech: {verb.lemma!r} ({senses[0].name()}, {files}) has the speaker as object and governs "
-                    f"{parsed.words[done[0]].lemma!r}: the user is to do that, the robot only to "
+            return (f"speech: {verb.lemma!r} ({senses[0].name()}, {files}) has a person as object and governs "
+                    f"{parsed.words[done[0]].lemma!r}: that person is to do that, the robot only to "
                     f"{verb.lemma}; none of the four tasks")
     return None
 
@@ -309,32 +325,40 @@ def after_mapping(parsed: Parse, verb: VerbPhrase, category: str, mapped: str,
 
 
 def path_to_support(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> str | None:
-    """The speaker moves along a path to a place of the support task ("help me get into the
-    chair": me -S- get -P/MV- into -J- chair): the step text, else None."""
+    """The speaker, moving nothing, goes along a path to a physical place ("help me get into the
+    chair": me -S- get -P/MV- into -J- chair; "help me move to the sofa"): the step text, else None."""
+    from tab.roles import has_object, physical_place
+
     params = sense_params()
-    if not speaker_subject(parsed, verb.index) or object_of(parsed, verb.index) is not None:
+    if not speaker_subject(parsed, verb.index) or has_object(parsed, verb):
         return None
     heads = dict(nouns(parsed))
     for left, label, right in parsed.links:
         if left == verb.index and label.startswith(("P", "MV")) and parsed.words[right].text.lower() in params.path_words:
             for place in parsed.linked(right, "J"):
-                if place in heads and "support" in object_columns(parsed, place, heads[place], table)[0]:
-                    return (f"path: the speaker {verb.lemma!r} {parsed.words[right].text!r} the {heads[place]!r}, "
-                            f"a place of the support task; support")
+                if place in heads and place > right and physical_place(heads[place]):
+                    return (f"path: the speaker {verb.lemma!r} {parsed.words[right].text!r} the {heads[place]!r} "
+                            f"with nothing else moved: the user's body goes there; support")
     return None
 
 
 def help_frame(parsed: Parse, carrier_indices: list[int], table: VerbTable) -> Staged | None:
     """ "help me up the stairs" / "help me into bed" (support); "help me with my meal" (the object)."""
+    from tab.roles import person
+
     params = sense_params()
     words = parsed.words
     for index in carrier_indices:
         nxt = index + 1
-        if nxt + 1 >= len(words) or words[nxt].text.lower() not in params.speaker \
+        if nxt + 1 < len(words) and words[nxt].text.lower() in _DETERMINERS and person(words[nxt + 1].text):
+            nxt += 1  # "help my grandmother into the chair"
+        if nxt + 1 >= len(words) or not person(words[nxt].text) \
                 or index in parsed.linked(nxt, "S"):  # "shall I pass ...": the speaker is the subject
             continue
         word = words[nxt + 1].text.lower()
-        if word in params.path_words:
+        if word in params.path_words and not any(words[r].pos == "verb" and r > nxt + 1
+                                                     for r in parsed.linked(nxt + 1, "I")):
+            # not the "to" of an infinitive ("tell him to leave the parcel")
             return Staged("support", None, words[index].lemma, (
                 f"frame: {words[index].lemma!r} {words[nxt].text!r} {word!r}: the user is moved along a path; support",))
         heads = dict(nouns(parsed))

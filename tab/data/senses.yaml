@@ -35,7 +35,15 @@ speaker_words: [i, we, me, us]
 path_words: [up, down, into, onto, "off", out, to, from, across, through, upstairs, downstairs, over]
 # Prepositions that give the object a destination ("put the mug on the shelf"): the object is
 # moved to a place, so its own column does not make the command a hand-over.
-destination_words: ["on", "in", onto, into, to, at, inside, under, beside, behind, onto]
+destination_words: ["on", "in", onto, into, to, at, inside, under, beside, behind, by, near]
+# The speaker's place as a goal: a pro-form of place ("bring it over here") or a path word
+# whose object is the speaker ("over to me"): the thing ends with the user, a hand-over (pass),
+# whatever the verb ("carry my tea over to me"). "For me" says whom the task serves, not where
+# the thing goes ("carry these bags for me": move).
+speaker_place_words: [here]
+# Prepositions of a source: "the cardigan off the hook", "the tea from the kitchen" say where a
+# thing is fetched from, not where it goes (a path word followed by "of" is one too: "out of").
+source_words: [from, "off"]
 # The preposition of "help me with X": the object X says the category.
 with_words: [with]
 # Modals and auxiliaries that make "I have" / "I get" a request ("may I have", "I'll have").
@@ -89,3 +97,13 @@ physical_verb_lexnames: [verb.contact, verb.motion, verb.possession]
 # ... and a verb whose dominant senses are all in these (eating, drinking: "slurp", "munch")
 # with a food object, or none, is the feed task.
 consumption_verb_lexnames: [verb.consumption]
+
+# Things operated where they are, not carried: a control of a machine ("the thermostat", "the
+# doorbell", a switch) or a source of light ("the lights", "the lamp"). A command naming one
+# without a verb ("The lights in the hall.", "The thermostat, it's freezing") asks to switch,
+# set or ring it: none of the four tasks (the fragment stage leaves it unclassified).
+operated_in_place: [control.n.09, source_of_illumination.n.01]
+# Places the user's body goes to or rests on: furniture (a bed, a chair) or a room ("the
+# toilet"). Named alone, without a verb or a path ("My bed, please, I'm tired"), the user asks
+# to be taken there: support (a bed cannot be handed over).
+body_destinations: [furniture.n.01, room.n.01]
