@@ -45,8 +45,8 @@ from kb.world import (
 #: Predicates computed by the rules (name -> arity); each also holds when told.
 COMPUTED_PREDICATES: dict[str, int] = {
     "instance_of": 2, "on_physical": 2, "on_level": 3, "in_front_of": 2, "behind": 2, "left_of": 2,
-    "right_of": 2, "near": 2, "inside": 2, "occludes": 2, "empty_slot": 3, "empty_hand": 1, "open_hand": 1,
-    "close_hand": 1, "grasped_by": 2, "robot_at": 2, "located": 1, "believed_at": 2, "may_hide": 2,
+    "right_of": 2, "near": 2, "inside": 2, "heaped_over": 2, "occludes": 2, "empty_slot": 3, "empty_hand": 1,
+    "open_hand": 1, "close_hand": 1, "grasped_by": 2, "robot_at": 2, "located": 1, "believed_at": 2, "may_hide": 2,
 }
 #: Predicates that hold only when told (other packages may declare more).
 TOLD_PREDICATES: dict[str, int] = {"not_found": 2, "unreachable_from": 2, "has_role": 2}

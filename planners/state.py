@@ -34,9 +34,11 @@ Mapping (KB -> PDDL):
 - told ``emptied(I)`` (the ShakeOut skill saw I empty) -> ``(emptied I)``
 - told ``hung_on(I, B)`` (HangOn saw I hang on B), I not held -> ``(hung_on I B)``
 - furniture of the ontology class ``Dock`` -> ``(dock_at D)``; told ``docked(R, D)`` -> ``(docked R D)``
-- ``empty_slot(F, L, S)`` -> ``(has_space F)``; a Basket B beside F with free room (``free_capacity``,
-  greedy non-overlapping empty slots) beyond what the goal still delivers into it ->
-  ``(clear_into F B)``; no such basket: F itself, any free spot of it -> ``(clear_into F F)``
+- ``empty_slot(F, L, S)`` -> ``(has_space F)``; where items in the way on F are set aside
+  (``aside_places``; room is ``free_capacity``, greedy non-overlapping empty slots, none in a
+  basket with an item ``heaped_over`` its rim): a Basket B beside F that the goal delivers
+  nothing into -> ``(clear_into F B)``; else F itself, any free spot of it -> ``(clear_into F F)``;
+  else a basket the goal delivers into, with room beyond what it still delivers there
 - where a held item O can be set down aside: ``(release_from O F)`` with F where the items it
   occludes are (or ``believed_at(O, F)``) only while the base stands close to O (told
   ``base_near``: a held item cannot be approached), minus told ``no_release(T, F)`` (a release
@@ -366,10 +368,7 @@ def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str], hidden_by:
 
 def _space_facts(kb: Any, state: SymbolicState, places: list[str], reserved: dict[str, int] | None = None) -> None:
     """``has_space`` where an empty slot is; ``clear_into P D``: where the items in the way on
-    P are set aside. A basket beside P while it has room beyond what the goal still delivers
-    into it (``reserved``: place -> goal items not yet set down there); else P itself (any
-    free spot of the same furniture, with room beyond its own reserve): an item moved only
-    because it is in the way never takes the room the delivery needs."""
+    P are set aside (``aside_places``)."""
     reserved = reserved or {}
     baskets = sorted(_instances(kb, "Basket") & set(places))
     free = {place: free_capacity(kb, place) for place in places}
@@ -377,16 +376,37 @@ def _space_facts(kb: Any, state: SymbolicState, places: list[str], reserved: dic
         if free[place]:
             state.add("has_space", place)
     for place in places:
-        aside = [b for b in baskets if b != place and free[b] > reserved.get(b, 0)]
-        if not aside and free[place] > reserved.get(place, 0):
-            aside = [place]
-        for dest in aside:
+        for dest in aside_places(place, baskets, free, reserved):
             state.add("clear_into", place, dest)
+
+
+def aside_places(place: str, baskets: list[str], free: dict[str, int], reserved: dict[str, int]) -> list[str]:
+    """Where the items in the way on ``place`` are set aside, the first kind that has room:
+    a basket beside it that the goal delivers nothing into; else ``place`` itself (any free
+    spot of the same furniture, with room beyond its own reserve); else a basket the goal
+    delivers into, while it has room beyond that (``reserved``: place -> goal items not yet
+    set down there). An item moved only because it is in the way never fills the delivery
+    target while another place has room (tabletop 1107: two set-asides filled the tote, the
+    goal's item then fell off the heap)."""
+    def spare(p: str) -> bool:
+        return free.get(p, 0) > reserved.get(p, 0)
+
+    others = [b for b in baskets if b != place]
+    for kind in ([b for b in others if not reserved.get(b) and spare(b)],
+                 [place] if spare(place) else [],
+                 [b for b in others if reserved.get(b) and spare(b)]):
+        if kind:
+            return kind
+    return []
 
 
 def free_capacity(kb: Any, place: str, size: tuple[float, float, float] = SLOT_SIZE) -> int:
     """How many items of ``size`` fit on ``place`` at once: the KB's empty slots (``empty_slot/3``,
-    the believed items' footprints kept clear), taken greedily so that no two overlap."""
+    the believed items' footprints kept clear), taken greedily so that no two overlap. A basket
+    with an item heaped over its rim (``heaped_over/2``: it rests on what lies inside) has none:
+    a drop there lands on the heap, whatever the floor's footprints leave."""
+    if _ask(kb, "heaped_over", "A", place):
+        return 0
     answers = [a["S"] for a in _ask(kb, "empty_slot", place, list(size), "S") if "S" in a]
     pose = kb.pose_of(place)
     yaw = pose.yaw if pose is not None else 0.0

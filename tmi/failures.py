@@ -215,7 +215,11 @@ def gripper_holds(opening: float, expected_width: float, *, min_opening: float, 
     return opening > min_opening and opening <= expected_width + slack
 
 
-def release_ok(intended, observed, *, tolerance_xy: float = 0.05, tolerance_z: float = 0.03) -> bool:
+#: a released item perceived farther than this in height from where it was set is not resting there
+RELEASE_TOLERANCE_Z_M = 0.03
+
+
+def release_ok(intended, observed, *, tolerance_xy: float = 0.05, tolerance_z: float = RELEASE_TOLERANCE_Z_M) -> bool:
     """Whether an object perceived at ``observed`` rests where it was released (``intended``)."""
     if observed is None:
         return False

@@ -360,12 +360,16 @@ def drop_points(
     prefer_xy=None,
     step: float = 0.04,
     fits: Callable[[np.ndarray], bool] | None = None,
+    hand_below: float | None = None,
 ) -> list[np.ndarray]:
     """Where to let go of an item over a container: world points (x, y, z) in the footprint.
 
     x, y: a grid over the inside of the walls, inset so that the item's footprint (its
     diagonal, any yaw) stays within them; z: the rim (the furniture's height) plus
-    ``clearance``. ``occupied`` are the items already inside as (x, y, top z, radius):
+    ``clearance``; with ``hand_below`` (how far the open hand reaches below the bottom of the
+    item it holds; negative: it stays above it) as low as the hand stays ``clearance`` above
+    the rim, down to ``clearance`` above the floor (a tall item dropped from the rim of a
+    shallow tray falls over). ``occupied`` are the items already inside as (x, y, top z, radius):
     points whose footprint overlaps one come last, raised above its top. The point is
     where the item's bottom is let go (as an ``empty_slot/3`` answer is the surface
     point). Best first: clear of the items inside and where the hand fits (``fits(point)``:
@@ -379,15 +383,19 @@ def drop_points(
     xs = np.arange(-x_max, x_max + 1e-9, step) if x_max > 0 else np.array([0.0])
     ys = np.arange(-y_max, y_max + 1e-9, step) if y_max > 0 else np.array([0.0])
     others = [np.asarray(o, float) for o in occupied]
+    floor = float(furniture.levels[0]) if furniture.levels else 0.0
     scored = []
     for lx in xs:
         for ly in ys:
             xy = _world_xy(furniture, (lx, ly))
-            z, blocked = float(height), 0
+            under, blocked = floor, 0
             for o in others:
                 if np.linalg.norm(o[:2] - xy) < half + o[3]:
-                    z, blocked = max(z, float(o[2])), 1
-            point = np.array([xy[0], xy[1], z + clearance])
+                    under, blocked = max(under, float(o[2])), 1
+            z = max(float(height), under) + clearance
+            if hand_below is not None:  # lower, while the hand clears the rim (never higher)
+                z = min(z, max(under + clearance, float(height) + clearance + hand_below))
+            point = np.array([xy[0], xy[1], z])
             reach = 0.0 if prefer_xy is None else float(np.linalg.norm(xy - np.asarray(prefer_xy)[:2]))
             unfit = int(fits is not None and not fits(point))
             scored.append(((blocked, unfit, round(reach, 3), round(math.hypot(lx, ly), 3)), point))

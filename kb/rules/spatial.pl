@@ -261,6 +261,21 @@ inside(A, B) :-
     Bottom >= Floor - T, Bottom < Height,
     \+ told(inside(A, B)).
 
+%% heaped_over(A, B): B is a Basket; A's centre is within B's footprint and A's bottom at
+%% or above B's rim (height) minus z_tol: A rests on what lies in B (a drop that ended on
+%% a heap), not inside it. Such a basket is full: a next drop there lands on A and falls.
+heaped_over(A, B) :- told(heaped_over(A, B)).
+heaped_over(A, B) :-
+    individual(B, Class), isa(Class, 'Basket'),
+    furniture(B, FX, FY, _, C, S, Depth, Width, Height),
+    free_item(A),
+    pose(A, X, Y, Z, _, _, _, SZ, _, _),
+    to_local(C, S, FX, FY, X, Y, LX, LY),
+    abs(LX) < Depth / 2, abs(LY) < Width / 2,
+    Bottom is Z - SZ / 2, z_tol(T),
+    Bottom >= Height - T,
+    \+ told(heaped_over(A, B)).
+
 /* -------------------------------------------------------------- occludes */
 
 %% occludes(O, T): on the same level O stands wholly in front of T (as in_front_of)

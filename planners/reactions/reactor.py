@@ -119,6 +119,13 @@ class Reactor:
         if not self._holds(ctx.item):
             self.kb.forget_pose(ctx.item)
 
+    def _heaped_over(self, ctx: _Context) -> None:
+        """Let go over a basket and seen resting on what lies in it, above the rim: told, so
+        that the basket stays full (``free_capacity``) when the item's pose is forgotten
+        next (to be looked for again); the lifecycle ends it when the item is seen or moved."""
+        for answer in self.kb.ask("heaped_over", ctx.item, "B"):
+            self._tell("heaped_over", ctx.item, answer["B"])
+
     def _forget_onto(self, ctx: _Context) -> None:
         """The item put on another was not seen where it was let go: where the other one is
         is in doubt too (it may have been moved, or seen wrong); look at both again."""

@@ -49,6 +49,7 @@ STEPS: dict[str, tuple[str, ...]] = {  # step -> the roles it reads (see recover
     "released": ("item",),
     "uncovered": ("item", "beneficiary", "place"),
     "forget_onto": ("onto",),
+    "heaped_over": ("item",),
 }
 _KIND = re.compile(r"[a-z][a-z0-9_]*\Z")
 

@@ -1,7 +1,7 @@
 """Set-aside places (issue 26): an item moved only because it may hide the target is set aside
-where there is room that the delivery does not need: the basket beside the table while it has
-room beyond the delivery, else a free spot of the table itself, off the line of sight through
-the spot it came from. Real simulator, perception, KB, planners on ``tabletop_clutter.yaml``."""
+where it does not fill the delivery target: a basket beside the table that the goal delivers
+nothing into, else a free spot of the table itself, off the line of sight through the spot it
+came from (the delivery basket only when the table is full). Real simulator, perception, KB, planners on ``tabletop_clutter.yaml``."""
 
 from __future__ import annotations
 
@@ -28,14 +28,16 @@ def tabletop():
     engine.close()
 
 
-def _fill_basket(kb, leave: int) -> None:
-    """Believed items in the basket until ``leave`` free places are left."""
-    n = 0
+def _fill_basket(kb, leave: int) -> list[str]:
+    """Believed items in the basket until ``leave`` free places are left; returns their ids."""
+    fillers: list[str] = []
     while free_capacity(kb, "basket_1") > leave:
         [slot] = kb.ask("empty_slot", "basket_1", list(FILLER), "P")[:1]
         x, y, z = slot["P"]
-        kb.perceive(f"filler_box_{n}", "TeaBox", Pose.from_xyz_yaw(x, y, z + FILLER[2] / 2, 0.0), FILLER, time=1e6 + n)
-        n += 1
+        fillers.append(f"filler_box_{len(fillers)}")
+        kb.perceive(fillers[-1], "TeaBox", Pose.from_xyz_yaw(x, y, z + FILLER[2] / 2, 0.0), FILLER,
+                    time=1e6 + len(fillers))
+    return fillers
 
 
 def _aside(state) -> set[str]:
@@ -43,15 +45,17 @@ def _aside(state) -> set[str]:
     return {f[2] for f in state.facts if f[0] == "clear_into" and f[1] == "table_1"}
 
 
-def test_the_basket_takes_what_is_in_the_way_while_it_has_room_beyond_the_delivery(tabletop):
+def test_the_basket_takes_what_is_in_the_way_only_when_the_goal_delivers_nothing_into_it(tabletop):
     kb = tabletop.kb
     assert free_capacity(kb, "basket_1") > 1
-    assert _aside(symbolic_state(kb, "robot_1", mobile=False, reserved={"basket_1": 1})) == {"basket_1"}
+    assert _aside(symbolic_state(kb, "robot_1", mobile=False, reserved={})) == {"basket_1"}
+    # the delivery target: the table's free spots take what is in the way, though the basket has room
+    assert _aside(symbolic_state(kb, "robot_1", mobile=False, reserved={"basket_1": 1})) == {"table_1"}
 
 
 def test_a_tabletop_with_a_full_basket_sets_an_occluder_aside_on_the_table(tabletop):
     kb = tabletop.kb
-    _fill_basket(kb, leave=1)  # one place left: the can's
+    fillers = _fill_basket(kb, leave=1)  # one place left: the can's
     state = symbolic_state(kb, "robot_1", mobile=False, reserved={"basket_1": 1})
     assert _aside(state) == {"table_1"}
     plan = tabletop.manager.planner.plan(state, f"(on {TARGET} basket_1)")
@@ -60,7 +64,12 @@ def test_a_tabletop_with_a_full_basket_sets_an_occluder_aside_on_the_table(table
     assert aside.args[1:4] == (HIDER, "table_1", "table_1"), actions
     assert actions[-1] == f"ReleaseObject(robot_1, {TARGET}, basket_1)", actions
     # carried out by the Task Manager: the box is set down on the table, off the line of
-    # sight through its old spot, the can shows and goes into the basket's last place
+    # sight through its old spot, the can shows and goes into the basket. The fillers were
+    # only believed (the real basket is empty): forgotten, so that the can is let go just above
+    # the real floor, not dropped from above believed boxes that are not there
+    for filler in fillers:
+        kb.remove_item(filler)
+    assert _aside(symbolic_state(kb, "robot_1", mobile=False, reserved={"basket_1": 1})) == {"table_1"}
     before = np.asarray(tabletop.world.ground_truth_pose(HIDER).position)
     tabletop.post_goal(f"(on {TARGET} basket_1)")
     report = tabletop.run(until_idle=False)

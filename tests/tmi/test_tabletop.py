@@ -1,5 +1,6 @@
 """The fixed-base platform (paper Figure 12b / 19b) on ``tabletop_clutter.yaml``: the arm
-on its post, the target hidden behind the clutter, drops into the basket, the full run."""
+on its post, the target hidden behind the clutter, drops into the basket, the full run (what
+was in the way set aside on the table: the basket is the delivery target)."""
 
 from __future__ import annotations
 
@@ -55,15 +56,18 @@ def test_release_aside_drops_the_occluder_into_the_basket(tabletop):
     assert tmi.execute(Action("FindObj", ("robot_1", "coffee_can_1", "table_1"))).success
 
 
-def test_the_demo_clears_the_way_into_the_basket_then_retrieves_the_target(tabletop):
+def test_the_demo_clears_the_way_on_the_table_then_retrieves_the_target_into_the_basket(tabletop):
     report = run_demo(tabletop, printer=lambda line: None)
     assert report.success, report.summary_text()
     names = [(a.name, a.args) for a in report.actions]
     first_find = names[0]
     assert first_find[0] == "FindObj" and not report.actions[0].success            # hidden at first
-    asides = [i for i, (name, args) in enumerate(names) if name == "ReleaseAside" and "basket_1" in args]
+    asides = [i for i, (name, args) in enumerate(names) if name == "ReleaseAside"]
     target_pick = next(i for i, (name, args) in enumerate(names) if name == "PickObject" and "coffee_can_1" in args)
     assert asides and asides[0] < target_pick
+    # the basket is the delivery target: what was in the way is set aside on the table (issue 26)
+    assert all(names[i][1][3] == "table_1" for i in asides), names
     assert names[-1][0] == "ReleaseObject" and list(names[-1][1][1:]) == ["coffee_can_1", "basket_1"]
     assert tabletop.kb.ask("on_physical", "coffee_can_1", "basket_1") == [{}]
-    assert tabletop.kb.ask("inside", "cereal_box_1", "basket_1") == [{}]
+    assert tabletop.kb.ask("on_physical", "cereal_box_1", "table_1") == [{}]
+    assert tabletop.kb.ask("inside", "X", "basket_1") == [{"X": "coffee_can_1"}]

@@ -70,7 +70,8 @@ class ReleaseObject(ActionHandler):
                 attempt = self._plan_try(spec, item, place, furniture, container, slot, yaw, world_from_ee, run)
                 tries.append(attempt.record)
                 if attempt.record.stage == "ok":
-                    outcome = self._execute(spec, item, place, container, attempt, run)
+                    outcome = self._execute(spec, item, place, container, attempt, run,
+                                            aside_for=args.get("beneficiary", ""))
                     self._remember(item, place, tried, outcome.success)
                     return outcome
         self._remember(item, place, tried, False)
@@ -124,7 +125,8 @@ class ReleaseObject(ActionHandler):
                                                validity_checks=rise.validity_checks + more.validity_checks)
 
     # ------------------------------------------------------------ execution
-    def _execute(self, spec, item, place, container: bool, attempt: st.Try, run: ActionRun) -> Outcome:
+    def _execute(self, spec, item, place, container: bool, attempt: st.Try, run: ActionRun, *,
+                 aside_for: str = "") -> Outcome:
         ctx, memory = self.ctx, self.memory
         intended = attempt.goals["item_goal"]
         opened = False
@@ -152,7 +154,7 @@ class ReleaseObject(ActionHandler):
                     # the item is already down; the empty hand stopped on its way out (it
                     # backed off and folded as best it could): whether the release worked
                     # is for perception to say, the stop itself does not undo it
-                    return self._check(item, place, container, intended, run)
+                    return self._check(item, place, container, intended, run, aside_for=aside_for)
             elif step.primitive == "gripper_open":
                 st.gripper(ctx, run, opening=True)
                 memory.held = None
@@ -162,7 +164,7 @@ class ReleaseObject(ActionHandler):
                 ctx.kb.released(item, ctx.robot.hand_id, now, pose=None if container else intended)
                 ctx.kb.set_hand(False, ctx.robot.gripper_opening(), now)
             elif step.primitive == "check_release":
-                return self._check(item, place, container, intended, run)
+                return self._check(item, place, container, intended, run, aside_for=aside_for)
         return run.ok(f"released {item} on {place}")
 
     def _replan_after_release(self, step, item: str, attempt: st.Try, run: ActionRun):
@@ -198,9 +200,12 @@ class ReleaseObject(ActionHandler):
                 break
         return result
 
-    def _check(self, item, place, container: bool, intended: Pose, run: ActionRun) -> Outcome:
+    def _check(self, item, place, container: bool, intended: Pose, run: ActionRun, *, aside_for: str = "") -> Outcome:
         """Perceive the slot again: the item must rest where it was released (dropped
-        into a basket: anywhere inside it, as the KB's ``inside/2`` says)."""
+        into a basket: anywhere inside it, as the KB's ``inside/2`` says). Set aside for
+        ``aside_for`` (a relocation), it must stand upright on ``place`` out of that item's
+        way, wherever on it: the slot was only a means (a grasp that pushed the item in the
+        hand sets it down a few centimetres off the slot, which is no failure of a set-aside)."""
         ctx = self.ctx
         if container:
             furniture = ps.furniture_of(ctx.kb.kb, place)
@@ -212,10 +217,21 @@ class ReleaseObject(ActionHandler):
         expected = np.asarray(intended.position) - np.array([0.0, 0.0, ctx.params.release_drop_m])
         seen = look(ctx, expected, run)
         observed = ctx.kb.pose(item) if item in seen else None
-        if observed is None or not fl.release_ok(expected, observed.position,
-                                                 tolerance_xy=ctx.params.release_tolerance_m):
-            return self._not_there(item, seen, run, f"expected at {np.round(expected, 3).tolist()} on {place},")
-        return run.ok(f"released {item} on {place}")
+        if observed is not None and fl.release_ok(expected, observed.position,
+                                                  tolerance_xy=ctx.params.release_tolerance_m):
+            return run.ok(f"released {item} on {place}")
+        if observed is not None and aside_for and self._out_of_the_way(item, place, aside_for, expected, observed):
+            off = float(np.linalg.norm(np.asarray(observed.position[:2]) - expected[:2]))
+            return run.ok(f"set {item} aside on {place}, {off:.3f} m from the slot and out of {aside_for}'s way")
+        return self._not_there(item, seen, run, f"expected at {np.round(expected, 3).tolist()} on {place},")
+
+    def _out_of_the_way(self, item: str, place: str, beneficiary: str, expected, observed: Pose) -> bool:
+        """Whether the item set aside was seen standing upright on ``place`` (at the slot's
+        height) where it neither occludes nor may hide ``beneficiary`` (the KB's rules)."""
+        kb = self.ctx.kb
+        upright = abs(float(observed.position[2]) - float(expected[2])) <= fl.RELEASE_TOLERANCE_Z_M
+        return (upright and bool(kb.ask("on_physical", item, place)) and not kb.ask("occludes", item, beneficiary)
+                and not kb.ask("may_hide", item, beneficiary))
 
     def _not_there(self, item: str, seen: set[str], run: ActionRun, expectation: str) -> Outcome:
         """RELEASE_FAILED: where the item was seen instead; not seen, the KB forgets its pose."""

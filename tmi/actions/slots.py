@@ -21,7 +21,8 @@ SAMPLE_MARGIN_M = 0.01
 #: surface points closer than this in height are on the same level
 LEVEL_TOL_M = 0.05
 
-__all__ = ["release_points", "empty_slots", "drop_points", "item_goal", "hand_shape", "hand_fits", "tried_last"]
+__all__ = ["release_points", "empty_slots", "drop_points", "item_goal", "hand_shape", "hand_fits", "hand_below_item",
+           "tried_last"]
 
 
 def release_points(ctx: TmiContext, held: HeldState, furniture: ps.Furniture, *, container: bool,
@@ -125,16 +126,28 @@ def _blocked_from(ctx: TmiContext, held: HeldState, furniture: ps.Furniture, ben
 def drop_points(ctx: TmiContext, held: HeldState, furniture: ps.Furniture,
                 fits: Callable[[np.ndarray], bool] | None = None) -> list[np.ndarray]:
     """Points over the basket's inside, just above its rim (and above what lies in it),
-    away from the items believed in it, where the hand fits; each is taken as the point
-    where the item's bottom is let go (as a slot's surface point)."""
+    away from the items believed in it or heaped over its rim, where the hand fits; each is
+    taken as the point where the item's bottom is let go (as a slot's surface point)."""
     occupied = []
-    for answer in ctx.kb.ask("inside", "A", furniture.id):
-        other = answer.get("A")
+    # what rests on the heap above the rim takes room too (a drop over it lands on it)
+    names = {a.get("A") for predicate in ("inside", "heaped_over") for a in ctx.kb.ask(predicate, "A", furniture.id)}
+    for other in sorted(names - {None, held.item}):
         pose, size = ctx.kb.pose(other), ctx.kb.size(other)
         if pose is not None and size is not None:
             occupied.append((pose.position[0], pose.position[1], pose.position[2] + 0.5 * size[2],
                              0.5 * math.hypot(size[0], size[1])))
-    return ps.drop_points(furniture, held.size, occupied=occupied, prefer_xy=ctx.motion.shoulder(), fits=fits)
+    return ps.drop_points(furniture, held.size, occupied=occupied, prefer_xy=ctx.motion.shoulder(), fits=fits,
+                          hand_below=hand_below_item(ctx, held))
+
+
+def hand_below_item(ctx: TmiContext, held: HeldState) -> float:
+    """How far the open hand's lowest point (fingers, hand body: ``hand_shape``) reaches below
+    the bottom of the item it lets go, from the grasp (negative: it stays above it); the same
+    at every point and yaw, the item set down upright as it stood."""
+    goal = item_goal(ctx, held, (0.0, 0.0, 0.0), 0.0, ctx.robot.ee_pose())
+    release = goal.compose(held.ee_from_item.inverse())
+    lowest = float(hand_shape(ctx).points(release)[:, 2].min())
+    return float(goal.position[2]) - 0.5 * held.size[2] - lowest
 
 
 def item_goal(ctx: TmiContext, held: HeldState, slot, yaw: float, world_from_ee: Pose) -> Pose:

@@ -31,6 +31,8 @@
 #     base_near (robot, target)     keep base_near(robot, item) in step with the base
 #     released (item)               retract occludes(item, _) and no_release(_, _): stale
 #     uncovered (item, beneficiary, place)  retract not_found(beneficiary, place), tell moved_for
+#     heaped_over (item)            tell heaped_over(item, B) where the item was seen resting above
+#                                   basket B's rim (B stays full when its pose is forgotten next)
 # lifecycle: what retracts each told fact (planners/reactions/lifecycle.py). After every
 #   action, before its reaction tells anything new, the events it brought end older facts:
 #   moves_item: kind -> outcomes (success, a cause, or default: any failure) after which the

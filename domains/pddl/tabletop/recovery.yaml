@@ -37,7 +37,9 @@ reactions:
                    when_held: [moved_for_beneficiary, detour_unreachable, no_release, forget_base_near]}
     GRASP_LOST: [moved_for_beneficiary, forget_pose, forget_base_near]
     # let go, though not where it was meant to go: it has left the spot it hid, look there again
-    RELEASE_FAILED: {tell: [moved_for_beneficiary, uncovered, forget_pose], when_held: [moved_for_beneficiary, no_release]}
+    # dropped onto what lies in a basket (above its rim): the basket stays full when the pose is forgotten
+    RELEASE_FAILED: {tell: [moved_for_beneficiary, uncovered, heaped_over, forget_pose],
+                     when_held: [moved_for_beneficiary, no_release]}
     default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, no_release]}
   place_on:
     success: [released]
@@ -69,3 +71,6 @@ lifecycle:  # as ../fulfillment/recovery.yaml
     unmovable:
       args: [item, robot]
       retracted_by: {moved: [item], displaced: [item, robot]}
+    heaped_over:
+      args: [item, basket]
+      retracted_by: {moved: [item], seen: [item]}
