@@ -36,10 +36,9 @@ Mapping (KB -> PDDL):
 - furniture of the ontology class ``Dock`` -> ``(dock_at D)``; told ``docked(R, D)`` -> ``(docked R D)``
 - ``empty_slot(F, L, S)`` -> ``(has_space F)``; where items in the way on F are set aside
   (``aside_places``; room is ``free_capacity``, greedy non-overlapping empty slots, none in a
-  basket with an item ``heaped_over`` its rim; not a basket with told ``no_release``): a Basket
-  B beside F that the goal delivers nothing into -> ``(clear_into F B)``; else F itself, any
-  free spot of it -> ``(clear_into F F)``; else a basket the goal delivers into, with room
-  beyond what it still delivers there
+  basket with an item ``heaped_over`` its rim): a Basket B beside F that the goal delivers
+  nothing into -> ``(clear_into F B)``; else F itself, any free spot of it -> ``(clear_into F F)``;
+  else a basket the goal delivers into, with room beyond what it still delivers there
 - where a held item O can be set down aside: ``(release_from O F)`` with F where the items it
   occludes are (or ``believed_at(O, F)``) only while the base stands close to O (told
   ``base_near``: a held item cannot be approached), minus told ``no_release(T, F)`` (a release
@@ -369,13 +368,11 @@ def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str], hidden_by:
 
 def _space_facts(kb: Any, state: SymbolicState, places: list[str], reserved: dict[str, int] | None = None) -> None:
     """``has_space`` where an empty slot is; ``clear_into P D``: where the items in the way on
-    P are set aside (``aside_places``; not a basket a release into failed with the item still
-    in the hand, told ``no_release``: tabletop 1107, the hand met the tall box inside)."""
+    P are set aside (``aside_places``)."""
     reserved = reserved or {}
-    refused = {a["F"] for a in told_answers(kb, NO_RELEASE, "T", "F")}  # a set-aside there failed in hand
-    baskets = sorted((_instances(kb, "Basket") & set(places)) - refused)
+    baskets = sorted(_instances(kb, "Basket") & set(places))
     free = {place: free_capacity(kb, place) for place in places}
-    for place in places:  # (refused baskets keep it: the delivery into them may still be due)
+    for place in places:
         if free[place]:
             state.add("has_space", place)
     for place in places:

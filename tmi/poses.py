@@ -41,7 +41,6 @@ __all__ = [
     "boxes_hit",
     "local_xy",
     "support_of",
-    "furniture_under",
     "KnowledgeBase",
 ]
 
@@ -231,10 +230,10 @@ def _believed_place(kb: KnowledgeBase, item: str) -> str | None:
         return believed[0] if believed else None
     if believed and _is_furniture(kb, believed[0]) and _over(furniture_of(kb, believed[0]), position):
         return believed[0]
-    return furniture_under(kb, position)
+    return _furniture_under(kb, position)
 
 
-def furniture_under(kb: KnowledgeBase, position) -> str | None:
+def _furniture_under(kb: KnowledgeBase, position) -> str | None:
     """The furniture with a level nearest below a world point over its footprint, if any."""
     best = None
     for individual in kb.individuals("Furniture"):

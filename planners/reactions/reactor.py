@@ -34,7 +34,7 @@ class _Context:
     wanted: str | None  # the current goal's item
 
     def __getattr__(self, name: str) -> str | None:  # ctx.item, ctx.place, ctx.robot, ...
-        if name in ("robot", "item", "place", "target", "beneficiary", "onto", "dest"):
+        if name in ("robot", "item", "place", "target", "beneficiary", "onto"):
             return self.role.value(self.action, name)
         raise AttributeError(name)
 
@@ -136,9 +136,8 @@ class Reactor:
             self.kb.retract(BASE_NEAR, ctx.robot, answer["I"])
 
     def _no_release(self, ctx: _Context) -> None:
-        """Still in the hand: not from here onto there (the relocation's dest, where it has
-        one); the next plan sets it down elsewhere."""
-        self._tell(NO_RELEASE, self.base_target(ctx.robot), ctx.dest or ctx.place)
+        """Still in the hand: not from here onto there; the next plan sets it down elsewhere."""
+        self._tell(NO_RELEASE, self.base_target(ctx.robot), ctx.place)
 
     def _moved_for_hidden(self, ctx: _Context) -> None:
         """A pick that cannot work of an item moved to look behind it counts as tried."""

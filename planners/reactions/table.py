@@ -33,16 +33,14 @@ FILE_NAME = "recovery.yaml"
 MOVE = "move"  # the kind of the base motion: detours apply to it; no move = fixed-base arm
 FIND = "find"  # the kind of looking for an item: it moves nothing
 SUCCESS, DEFAULT = "success", "default"  # reaction keys besides the causes
-#: onto: the item PlaceOn / HangOn put it on; dest: where a relocation sets its item down, when
-#: that is not its place (a tabletop's set-aside: place is the table it clears)
-ROLES = ("robot", "item", "place", "target", "beneficiary", "onto", "dest")
+ROLES = ("robot", "item", "place", "target", "beneficiary", "onto")  # onto: the item PlaceOn / HangOn put it on
 STEPS: dict[str, tuple[str, ...]] = {  # step -> the roles it reads (see recovery.yaml)
     "not_found": ("item", "place"),
     "occludes": ("item",),
     "unreachable_from": ("item", "place"),
     "forget_pose": ("item",),
     "forget_base_near": ("robot",),
-    "no_release": ("robot", "place"),  # the dest instead, where the action has one
+    "no_release": ("robot", "place"),
     "moved_for_hidden": ("item",),
     "moved_for_beneficiary": ("item", "beneficiary"),
     "base_blocked": ("robot", "target"),

@@ -9,7 +9,7 @@ from core.geometry import Pose
 from planners.actions import Action, Cause, Outcome
 from planners.reactions.reactor import Reactor
 from planners.reactions.table import load_recovery
-from planners.state import aside_places, free_capacity, symbolic_state
+from planners.state import aside_places, free_capacity
 from planners.task import load_domain
 
 from .conftest import put
@@ -76,26 +76,3 @@ def test_a_set_aside_dropped_on_the_heap_keeps_the_basket_full_when_its_pose_is_
     assert kb.ask("heaped_over", "can_1", "tote_1") == []
     assert free_capacity(kb, "tote_1") >= 2
 
-
-def test_a_set_aside_that_failed_in_the_hand_into_the_basket_goes_on_the_table_next(kb):
-    """The relocation into the tote failed with the item still held (the hand met the tall box
-    inside it): the told no_release names the tote, not the table it clears, and the next
-    plan's set-aside place is the table (it was the tote: the goal delivers elsewhere)."""
-    _tote(kb)
-    kb.add_furniture("table_1", "Table", pose=Pose.from_xyz_yaw(0.6, 0.0, 0.0, 0.0), size=(0.5, 0.9, 0.71),
-                     levels=[0.71])
-    kb.add_robot("robot_1", hand="hand_1", base_pose=Pose.from_xyz_yaw(0.0, 0.0, 0.0, 0.0), time=0.0)
-    reactor = Reactor(kb, load_recovery(load_domain("tabletop")))
-    put(kb, "box_1", 0.0, 0.1, FLOOR, cls="CookieBox", size=BOX)
-    put(kb, "can_1", 0.6, 0.1, 0.71, cls="SodaCan", size=CAN)
-    kb.grasped("can_1", "hand_1", time=2.0)
-
-    def aside() -> set[str]:
-        state = symbolic_state(kb, "robot_1", mobile=False, reserved={})
-        return {f[2] for f in state.facts if f[0] == "clear_into" and f[1] == "table_1"}
-
-    assert aside() == {"tote_1"}
-    action = Action("ReleaseAside", ("robot_1", "can_1", "table_1", "tote_1", "sponge_1", "sponge_1"))
-    reactor.failed(Outcome(action, False, Cause.BLOCKED_BY, ("box_1",)), "sponge_1")
-    assert [a["F"] for a in kb.ask("no_release", "T", "F")] == ["tote_1"]
-    assert aside() == {"table_1"}

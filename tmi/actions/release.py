@@ -51,8 +51,7 @@ class ReleaseObject(ActionHandler):
         held = memory.held
         furniture = ps.furniture_of(ctx.kb.kb, place)
         container = st.is_container(ctx, place)
-        keep_clear = args.get("beneficiary", "") or ("" if container else self._unseen_on(place, furniture))
-        slots = release_points(ctx, held, furniture, container=container, keep_clear=keep_clear,
+        slots = release_points(ctx, held, furniture, container=container, keep_clear=args.get("beneficiary", ""),
                                failed=memory.release_failures.get((item, place), ()))
         if not slots:
             return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: no empty slot for {item} on {place}")
@@ -78,17 +77,6 @@ class ReleaseObject(ActionHandler):
         self._remember(item, place, tried, False)
         diagnosis = fl.classify_motion_failures(item, tries, timed_out=run.exhausted())
         return run.failed(diagnosis.cause, f"ReleaseObject: {diagnosis.message}", diagnosis.objects)
-
-    def _unseen_on(self, place: str, furniture: ps.Furniture) -> str:
-        """An item believed on ``place`` and not seen (it may stand hidden there) when the held
-        item was picked from ``place``: a plain release there keeps the line of sight through
-        the spot it was picked from clear too, as a set-aside does (tabletop 1107: a hider whose
-        set-aside failed in the hand was put down right in front of the item it had hidden)."""
-        held, kb = self.memory.held, self.ctx.kb
-        if held.picked_at is None or ps.furniture_under(kb.kb, held.picked_at.position) != place:
-            return ""
-        unseen = sorted(a["I"] for a in kb.ask("believed_at", "I", place) if not kb.ask("located", a["I"]))
-        return unseen[0] if unseen else ""
 
     def _remember(self, item: str, place: str, slots, success: bool) -> None:
         """The slots of a failed release of ``item`` on ``place`` go last the next time (the

@@ -6,9 +6,7 @@
 #           reactions below; `move` is the base motion: detours of blocked base targets
 #           apply to it, and a domain without one is for a fixed-base arm)
 #   params: role -> PDDL parameter name (without '?'): robot, item, place, target
-#           (where a move goes), beneficiary (the item a relocation clears the way for),
-#           onto (the item PlaceOn / HangOn put it on), dest (where a relocation sets its
-#           item down, when that is not its place: no_release names it).
+#           (where a move goes), beneficiary (the item a relocation clears the way for).
 #           The parameter must reach the executive (annotations.yaml `args`).
 # reactions: kind -> when -> reaction; `when` is a failure cause (planners.actions.Cause,
 #   e.g. OUT_OF_REACH), `default` (any cause not listed, or none) or `success`.
@@ -24,7 +22,7 @@
 #     unreachable_from (item, place) tell unreachable_from(item, place): move closer
 #     forget_pose (item)            forget the item's pose unless it is held (perceive again)
 #     forget_base_near (robot)      the base is no longer close to an item (MoveBase again)
-#     no_release (robot, place)     tell no_release(base target, place or dest): set it down elsewhere
+#     no_release (robot, place)     tell no_release(base target, place): set it down elsewhere
 #     moved_for_hidden (item)       the item counts as moved for the not-found items it may hide
 #     moved_for_beneficiary (item, beneficiary)  the item counts as moved for the beneficiary
 #     base_blocked (robot, target)  retry once, then detour item <-> furniture front, then

@@ -3,8 +3,8 @@ actions:
   FindObj:       {kind: find, params: {robot: r, item: i, place: p}}
   PickObject:    {kind: pick, params: {robot: r, item: i, place: p}}
   ReleaseObject: {kind: release, params: {robot: r, item: i, place: p}}
-  # place is the table the object came from (where the beneficiary was not found), dest where it goes
-  ReleaseAside:  {kind: relocate, params: {robot: r, item: o, place: p, beneficiary: i, dest: dest}}
+  # place is the table the object came from (where the beneficiary was not found)
+  ReleaseAside:  {kind: relocate, params: {robot: r, item: o, place: p, beneficiary: i}}
   # learned tasks: the item ?i put on (or hung on) the item ?b that stands on ?p
   PlaceOn:       {kind: place_on, params: {robot: r, item: i, place: p, onto: b}}
   HangOn:        {kind: place_on, params: {robot: r, item: i, place: p, onto: b}}
@@ -31,18 +31,16 @@ reactions:
     RELEASE_FAILED: {tell: [forget_pose], when_held: [no_release]}
     default: {tell: [], when_held: [no_release]}
   relocate:
-    # the item was picked up, so it has left the spot where it may have hidden the beneficiary,
-    # whatever became of the set-aside: look there again (uncovered) before moving another one
     success: [released, uncovered]
-    BLOCKED_BY: {tell: [moved_for_beneficiary, uncovered, occludes],
-                 when_held: [moved_for_beneficiary, uncovered, no_release]}
-    OUT_OF_REACH: {tell: [moved_for_beneficiary, uncovered, detour_unreachable, unreachable_from, forget_base_near],
-                   when_held: [moved_for_beneficiary, uncovered, detour_unreachable, no_release, forget_base_near]}
-    GRASP_LOST: [moved_for_beneficiary, uncovered, forget_pose, forget_base_near]
+    BLOCKED_BY: {tell: [moved_for_beneficiary, occludes], when_held: [moved_for_beneficiary, no_release]}
+    OUT_OF_REACH: {tell: [moved_for_beneficiary, detour_unreachable, unreachable_from, forget_base_near],
+                   when_held: [moved_for_beneficiary, detour_unreachable, no_release, forget_base_near]}
+    GRASP_LOST: [moved_for_beneficiary, forget_pose, forget_base_near]
+    # let go, though not where it was meant to go: it has left the spot it hid, look there again
     # dropped onto what lies in a basket (above its rim): the basket stays full when the pose is forgotten
     RELEASE_FAILED: {tell: [moved_for_beneficiary, uncovered, heaped_over, forget_pose],
-                     when_held: [moved_for_beneficiary, uncovered, no_release]}
-    default: {tell: [moved_for_beneficiary, uncovered], when_held: [moved_for_beneficiary, uncovered, no_release]}
+                     when_held: [moved_for_beneficiary, no_release]}
+    default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, no_release]}
   place_on:
     success: [released]
     # not where it was let go (it fell off, or the other item is not where it was believed):
