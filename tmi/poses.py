@@ -370,9 +370,7 @@ def drop_points(
     item it holds; negative: it stays above it) as low as the hand stays ``clearance`` above
     the rim, down to ``clearance`` above the floor (a tall item dropped from the rim of a
     shallow tray falls over). ``occupied`` are the items already inside as (x, y, top z, radius):
-    points whose footprint overlaps one come last, raised above its top, and none over an item
-    whose top stands out over the rim (dropped onto it, the item would rest on a heap: seen in
-    a 5 cm deep tote, tabletop 1107, where the next drop then fell off the heap to the floor). The point is
+    points whose footprint overlaps one come last, raised above its top. The point is
     where the item's bottom is let go (as an ``empty_slot/3`` answer is the surface
     point). Best first: clear of the items inside and where the hand fits (``fits(point)``:
     the fingers and the palm clear of what stands up inside), then nearest ``prefer_xy``
@@ -394,8 +392,6 @@ def drop_points(
             for o in others:
                 if np.linalg.norm(o[:2] - xy) < half + o[3]:
                     under, blocked = max(under, float(o[2])), 1
-            if under > float(height):  # on an item that stands out over the rim: a heap, no drop
-                continue
             z = max(float(height), under) + clearance
             if hand_below is not None:  # lower, while the hand clears the rim (never higher)
                 z = min(z, max(under + clearance, float(height) + clearance + hand_below))

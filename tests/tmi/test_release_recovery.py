@@ -109,23 +109,25 @@ def test_no_empty_slot_on_the_target_fails_the_release_before_anything_moves(rig
     assert_held(rig)
 
 
-def test_no_drop_onto_what_stands_out_over_a_basket_s_rim(rig_factory):
-    """A box fills the basket and stands 15 cm above its rim: every drop point lies over it, and
-    a drop there would heap (the can rests on the box, not inside; tabletop 1107's next drop
-    fell off such a heap to the floor). No drop point: the release fails before anything moves,
-    the can still in the hand (it was dropped onto the box before)."""
+def test_dropped_onto_what_heaps_a_basket_is_not_inside_it(rig_factory):
     basket = {"id": "basket_1", "cls": "Basket", "pose": {"x": 1.0, "y": 1.0, "yaw": -1.5707963},
               "size": [0.3, 0.44, 0.55], "levels": [0.5], "board": 0.015}
+    # a box fills the basket and stands 15 cm above its rim: every drop point lies over it
     heap = {"id": "cereal_box_1", "cls": "CerealBox", "shape": "box", "size": [0.26, 0.40, 0.2], "mass": 0.5,
             "placement": {"on": "basket_1", "level": 0, "offset": [0.0, 0.0]}}
     rig = holding_rig(rig_factory, furnished(basket, items=[heap]))
     assert rig.kb.ask("inside", "cereal_box_1", "basket_1") == [{}]
     assert rig.tmi.execute(act("MoveBase", "soda_can_1", "basket_1")).success
     outcome = rig.tmi.execute(act("ReleaseObject", "soda_can_1", "basket_1"))
-    assert not outcome.success and outcome.cause is Cause.RELEASE_FAILED and outcome.objects == ()
-    assert outcome.message == "ReleaseObject: no empty slot for soda_can_1 on basket_1"
-    assert outcome.motions == []
-    assert_held(rig)
+    assert not outcome.success and outcome.cause is Cause.RELEASE_FAILED and outcome.objects == ("soda_can_1",)
+    assert "dropped over basket_1, not inside it: seen at" in outcome.message
+    assert released_planned(outcome) and kinds(outcome)[-2:] == ["retreat_replanned", "return_ready"]
+    # the KB: let go, believed where perception saw it, on the box, not inside the basket
+    assert rig.kb.ask("grasped_by", "soda_can_1", "H") == [] and rig.world.held_object() is None
+    truth = rig.world.ground_truth_pose("soda_can_1").position
+    assert truth[2] == pytest.approx(0.5 + 0.2 + 0.06, abs=0.01)
+    assert rig.kb.pose_of("soda_can_1").position == pytest.approx(truth, abs=0.01)
+    assert rig.kb.ask("inside", "soda_can_1", "basket_1") == []
 
 
 def test_an_item_seen_off_its_release_pose_fails_the_release_and_is_believed_where_seen(rig_factory):

@@ -15,7 +15,7 @@ from planners.state import free_capacity, symbolic_state
 from tmi import poses as ps
 
 TARGET, HIDER = "coffee_can_1", "cereal_box_1"
-FILLER = (0.1, 0.1, 0.03)  # what lies flat in the basket already (known only to the KB), below its rim
+FILLER = (0.1, 0.1, 0.12)  # what stands in the basket already (known only to the KB)
 
 
 @pytest.fixture(scope="module")
