@@ -34,9 +34,11 @@ Mapping (KB -> PDDL):
 - told ``emptied(I)`` (the ShakeOut skill saw I empty) -> ``(emptied I)``
 - told ``hung_on(I, B)`` (HangOn saw I hang on B), I not held -> ``(hung_on I B)``
 - furniture of the ontology class ``Dock`` -> ``(dock_at D)``; told ``docked(R, D)`` -> ``(docked R D)``
-- ``empty_slot(F, L, S)`` -> ``(has_space F)``; a Basket B beside F with free room (``free_capacity``,
-  greedy non-overlapping empty slots) beyond what the goal still delivers into it ->
-  ``(clear_into F B)``; no such basket: F itself, any free spot of it -> ``(clear_into F F)``
+- ``empty_slot(F, L, S)`` -> ``(has_space F)``; where items in the way on F are set aside
+  (``aside_places``; room is ``free_capacity``, greedy non-overlapping empty slots, none in a
+  basket with an item ``heaped_over`` its rim): a Basket B beside F that the goal delivers
+  nothing into -> ``(clear_into F B)``; else F itself, any free spot of it -> ``(clear_into F F)``;
+  else a basket the goal delivers into, with room beyond what it still delivers there
 - where a held item O can be set down aside: ``(release_from O F)`` with F where the items it
   occludes are (or ``believed_at(O, F)``) only while the base stands close to O (told
   ``base_near``: a held item cannot be approached), minus told ``no_release(T, F)`` (a release
@@ -51,6 +53,7 @@ from collections import defaultdict
 from typing import Any
 
 from core.errors import QueryError
+from planners.space import SLOT_SIZE, aside_places, free_capacity  # noqa: F401 - SLOT_SIZE re-exported
 from planners.task import SymbolicState
 
 BASE_NEAR = "base_near"  # told by the TaskManager: robot's base stands close to an item
@@ -67,7 +70,6 @@ UNMOVABLE = "unmovable"
 #: removals of items that may hide a not-found item, per item, unless the caller says (the
 #: Engine passes the TMI's ``TmiParams.max_hider_removals``)
 DEFAULT_MAX_UNCOVER = 3
-SLOT_SIZE = (0.1, 0.1, 0.2)  # footprint asked of empty_slot/3: fits the grocery items
 
 
 def _ask(kb: Any, predicate: str, *args: str) -> list[dict[str, str]]:
@@ -366,10 +368,7 @@ def _occlusion_facts(kb: Any, state: SymbolicState, items: list[str], hidden_by:
 
 def _space_facts(kb: Any, state: SymbolicState, places: list[str], reserved: dict[str, int] | None = None) -> None:
     """``has_space`` where an empty slot is; ``clear_into P D``: where the items in the way on
-    P are set aside. A basket beside P while it has room beyond what the goal still delivers
-    into it (``reserved``: place -> goal items not yet set down there); else P itself (any
-    free spot of the same furniture, with room beyond its own reserve): an item moved only
-    because it is in the way never takes the room the delivery needs."""
+    P are set aside (``aside_places``)."""
     reserved = reserved or {}
     baskets = sorted(_instances(kb, "Basket") & set(places))
     free = {place: free_capacity(kb, place) for place in places}
@@ -377,24 +376,5 @@ def _space_facts(kb: Any, state: SymbolicState, places: list[str], reserved: dic
         if free[place]:
             state.add("has_space", place)
     for place in places:
-        aside = [b for b in baskets if b != place and free[b] > reserved.get(b, 0)]
-        if not aside and free[place] > reserved.get(place, 0):
-            aside = [place]
-        for dest in aside:
+        for dest in aside_places(place, baskets, free, reserved):
             state.add("clear_into", place, dest)
-
-
-def free_capacity(kb: Any, place: str, size: tuple[float, float, float] = SLOT_SIZE) -> int:
-    """How many items of ``size`` fit on ``place`` at once: the KB's empty slots (``empty_slot/3``,
-    the believed items' footprints kept clear), taken greedily so that no two overlap."""
-    answers = [a["S"] for a in _ask(kb, "empty_slot", place, list(size), "S") if "S" in a]
-    pose = kb.pose_of(place)
-    yaw = pose.yaw if pose is not None else 0.0
-    c, s = math.cos(yaw), math.sin(yaw)
-    taken: list[tuple[float, float, float]] = []
-    for x, y, z in answers:
-        local = (c * x + s * y, -s * x + c * y, z)
-        if all(abs(local[2] - t[2]) > 1e-3 or abs(local[0] - t[0]) >= size[0] or abs(local[1] - t[1]) >= size[1]
-               for t in taken):
-            taken.append(local)
-    return len(taken)
