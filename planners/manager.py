@@ -14,7 +14,9 @@ cause tells for each action role (move, find, pick, release, relocate) is data: 
 ``planners.reactions.reactor.Reactor``; nothing here names an action. An item not found
 anywhere it may be is looked for behind the items that may hide it (KB ``may_hide``):
 each is moved aside once (told ``moved_for``), the stale ``not_found`` is retracted and
-the item is looked for again, at most ``max_uncover`` times; then the give-up rule.
+the item is looked for again, at most ``max_uncover`` times (a hider that slipped from the hand counts as
+tried: recovery.yaml's ``moved_for_hidden``); then the give-up rule. A look that did not see
+the item is a step of the search, not a replan (``_search_look``): the search bounds itself.
 
 An occluder that cannot be set down aside where it came from (``ReleaseAside`` fails
 while it is still held) is told ``no_release(base target, place)`` and the next plan
@@ -66,6 +68,7 @@ class RunningGoal:
     goal: Goal
     report: GoalReport
     remaining: list[Action] | None = None
+    looks: int = 0  # looks that found nothing and were not counted as replans (``_search_look``)
 
 
 def _home_of(kb: Any) -> str:
@@ -287,10 +290,26 @@ class TaskManager(Replenishing, GivingUp):
             role = self.recovery.role(outcome.action)
             reason = exhausted.describe(self.attempts.counts[exhausted], role.kind if role else "")
             return self._other_option(entry, reason + self._unmovable_note())
+        if self._search_look(entry, outcome):
+            return False
         if self._over_replan_limit(report):
             report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"
             return True
         return False
+
+    def _search_look(self, entry: RunningGoal, outcome: Outcome) -> bool:
+        """Whether a failure is a step of the search, not counted as a replan: a look that did
+        not see the item (NOT_FOUND) rules a place out, and the search is bounded by itself
+        (every place once, again only behind a removed hider: ``max_uncover``). Counting those
+        looks let a wrong belief spend the replan budget before the item's true place was
+        looked at (moving hiders at the believed place failed, each one a replan). The looks
+        not counted are bounded too: the places and the removals, twice over."""
+        if self._kind(outcome.action) != FIND or outcome.cause is not Cause.NOT_FOUND:
+            return False
+        if entry.looks >= 2 * (len(self.kb.individuals(cls="Furniture")) + self.max_uncover):
+            return False
+        entry.looks += 1
+        return True
 
     def _goal_holds(self, goal: Goal) -> bool:
         """Whether every atom of the goal holds in the KB's state now."""

@@ -133,8 +133,13 @@ class Reactor:
         self._tell(NO_RELEASE, self.base_target(ctx.robot), ctx.place)
 
     def _moved_for_hidden(self, ctx: _Context) -> None:
-        """A pick that cannot work of an item moved to look behind it counts as tried."""
-        self._tried(ctx.item, [a["T"] for a in self.kb.ask("may_hide", ctx.item, "T")])
+        """A pick that cannot work of an item moved to look behind it counts as tried: for the
+        items it may hide, and for those not found where it was picked (after a slip the KB may
+        no longer see it where it hid them: it counts all the same)."""
+        hidden = {a["T"] for a in self.kb.ask("may_hide", ctx.item, "T")}
+        if ctx.place:
+            hidden |= {a["T"] for a in self.kb.ask("not_found", "T", ctx.place)}
+        self._tried(ctx.item, sorted(hidden))
 
     def _moved_for_beneficiary(self, ctx: _Context) -> None:
         """A failed move aside for a not-found item counts as tried: the next plan tries another."""

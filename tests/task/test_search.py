@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from planners.actions import Action
+from planners.actions import Action, Cause
 from planners.manager import GoalStatus, TaskManager
 from planners.task import merge_moves
 
@@ -88,3 +88,45 @@ def test_merge_moves_folds_a_detour(planner):
     merged = merge_moves(moves, planner.domain)
     assert [str(a) for a in merged] == ["MoveBase(robot_1, display_1, storage_1)", "FindObj(robot_1, coffee_can_1, storage_1)"]
     assert merged[0].annotation == "I am moving from display_1 to storage_1"
+
+
+def test_a_wrong_belief_is_looked_past_when_the_hiders_there_slip(planner):
+    """Believed at the storage, truly on the display: every hider at the storage slips from the
+    gripper. Each slip counts as one of the removals (recovery.yaml: moved_for_hidden),
+    and the looks that find nothing are the search's steps, not replans, so the item's true
+    place is looked at within a small replan budget (before: the budget went on the hiders)."""
+    truth = {"coffee_can_1": Spot("display_1", 1, 0.0, x=0.08),
+             "cookie_box_1": Spot("storage_1", 1, -0.3, x=0.08), "cookie_box_2": Spot("storage_1", 1, 0.3, x=0.08),
+             "cookie_box_3": Spot("storage_1", 1, 0.0, x=0.08)}
+    believed = {i: "storage_1" for i in truth}
+    kb, executor = _world(truth, {}, believed)
+    executor.fail = {("PickObject", box): [(Cause.GRASP_LOST, ())] * 3
+                     for box in ("cookie_box_1", "cookie_box_2", "cookie_box_3")}
+
+    def slipped(executor, action, outcome):  # the slip knocked it: the KB no longer sees it there
+        if action.name == "PickObject" and action.args[1] == "cookie_box_1" and not outcome.success:
+            executor.truth["cookie_box_1"] = None
+            kb.forget_pose("cookie_box_1", executor.tick())
+
+    executor.on_action = slipped
+    manager = TaskManager(kb, executor, planner=planner, max_replans=3, max_uncover=3)
+    manager.post_goal("(on coffee_can_1 counter_1)")
+    report = manager.run()[0]
+    assert report.goal.formula == "(on coffee_can_1 counter_1)"
+    assert report.status is GoalStatus.ACHIEVED, report.reason
+    assert {a["X"] for a in kb.ask("moved_for", "X", "coffee_can_1")} == {"cookie_box_1", "cookie_box_2",
+                                                                          "cookie_box_3"}
+    hider_picks = [str(a) for a in report.actions if a.name == "PickObject" and a.args[1].startswith("cookie")]
+    assert len(hider_picks) == 3  # each hider tried once
+    assert report.replans <= 3 and kb.ask("on_physical", "coffee_can_1", "counter_1") == [{}]
+
+
+def test_looks_that_find_nothing_are_not_replans(planner):
+    """An item nowhere, no replan allowed: every place is still looked at once, then the give-up."""
+    truth = {"coffee_can_1": None}
+    kb, executor = _world(truth, {}, {"coffee_can_1": "display_1"})
+    manager = TaskManager(kb, executor, planner=planner, max_replans=0, max_uncover=0)
+    manager.post_goal("(on coffee_can_1 counter_1)")
+    [report] = manager.run()
+    assert report.status is GoalStatus.GAVE_UP and report.reason.startswith("coffee_can_1 not found at")
+    assert sum(a.name == "FindObj" for a in report.actions) == 3

@@ -74,7 +74,10 @@ reactions:
     NO_GRASP: [moved_for_hidden, forget_pose, forget_base_near]
     BLOCKED_BY: [occludes]
     OUT_OF_REACH: [detour_unreachable, unreachable_from, forget_base_near]
-    GRASP_LOST: [forget_base_near]  # the TMI looked where it stood after the slip: the KB knows
+    # the TMI looked where it stood after the slip: the KB knows. A slip is chance, so the
+    # attempt log never ends it: an item moved only to look behind it that slipped counts as
+    # one of the removals (moved_for_hidden), or slipping hiders spend the replan budget
+    GRASP_LOST: [moved_for_hidden, forget_base_near]
     default: [forget_pose, forget_base_near]  # MOTION_FAILED, NOT_FOUND, ...: Figure 17b
   release:
     success: [released]
