@@ -265,17 +265,25 @@ def _over(furniture: Furniture, position) -> bool:
 
 
 def viewpoint(
-    furniture: Furniture, point, attempt: int = 0, model: BasePoseModel = BasePoseModel()
+    furniture: Furniture, point, attempt: int = 0, model: BasePoseModel = BasePoseModel(), *,
+    span: float | None = None,
 ) -> Pose:
     """The ``attempt``-th base pose to look at ``point`` from: straight on first, then
-    shifted sideways (left, right) and backed off for a wider view."""
+    shifted sideways (left, right) and backed off for a wider view.
+
+    ``span``: the width to look over around ``point`` (a search of a whole furniture: its
+    width). The k-th pair of sideways views stands ``max(k * lateral_step, span / 2 / k)``
+    aside, so the first pair looks from in front of the ends: the robot's own arm, in front
+    of the camera, hides a wedge of the view beside the base's heading, and a fixed small
+    step left an item near a wide furniture's end in that wedge from every viewpoint."""
     if attempt <= 0:
         return base_pose_for_point(furniture, point, model)
     k = (attempt + 1) // 2
     side = 1.0 if attempt % 2 == 1 else -1.0
-    return base_pose_for_point(
-        furniture, point, model, lateral=side * k * model.lateral_step, back=k * model.back_step
-    )
+    aside = k * model.lateral_step
+    if span is not None and span > 0:
+        aside = max(aside, span / 2 / k)
+    return base_pose_for_point(furniture, point, model, lateral=side * aside, back=k * model.back_step)
 
 
 def choose_slot(

@@ -77,7 +77,9 @@ class FindObj(ActionHandler):
         """Drive to the ``view``-th viewpoint; whether that failed."""
         pose = self.ctx.kb.pose(item)
         point = pose.position if pose is not None else furniture.pose.position
-        goal = ps.viewpoint(furniture, point, view, self.ctx.base_model)
+        # no believed pose: the whole furniture is looked over, the sideways views go to its ends
+        span = None if pose is not None else furniture.size[1]
+        goal = ps.viewpoint(furniture, point, view, self.ctx.base_model, span=span)
         failure = base_local(self.ctx, self.memory, goal, run)
         if failure is None:
             st.tell_base(self.ctx)
