@@ -130,3 +130,20 @@ def test_looks_that_find_nothing_are_not_replans(planner):
     [report] = manager.run()
     assert report.status is GoalStatus.GAVE_UP and report.reason.startswith("coffee_can_1 not found at")
     assert sum(a.name == "FindObj" for a in report.actions) == 3
+
+
+def test_the_uncounted_looks_are_bounded(planner):
+    """The safety net under the search: past 2 x (furniture + max_uncover) looks that found
+    nothing, a look counts as a replan again (3 furniture, one removal: 8 looks free)."""
+    from planners.actions import Outcome
+    from planners.manager import RunningGoal
+
+    kb, executor = _world({"coffee_can_1": None}, {}, {"coffee_can_1": "display_1"})
+    manager = TaskManager(kb, executor, planner=planner, max_uncover=1)
+    manager.post_goal("(on coffee_can_1 counter_1)")
+    entry = manager.queue[0]
+    assert isinstance(entry, RunningGoal)
+    look = Outcome.failed(Action("FindObj", ("robot_1", "coffee_can_1", "display_1")), Cause.NOT_FOUND, "not seen")
+    assert [manager._search_look(entry, look) for _ in range(9)] == [True] * 8 + [False]
+    pick = Outcome.failed(Action("PickObject", ("robot_1", "coffee_can_1", "display_1")), Cause.NOT_FOUND, "gone")
+    assert not manager._search_look(RunningGoal(entry.goal, entry.report), pick)  # only looks are free
