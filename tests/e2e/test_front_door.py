@@ -84,15 +84,18 @@ def test_sigint_leaves_a_valid_report_of_everything_up_to_the_interruption(tmp_p
                "--report", str(report_path)]
     process = subprocess.Popen(command, cwd=REPO_ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                env={**os.environ, "PYTHONUNBUFFERED": "1"}, text=True)
+    seen = []
     try:
         for line in process.stdout:  # progress lines: "[ 0] ok  I am moving ..."
+            seen.append(line)
             if line.startswith("[ 1]"):
                 break
         process.send_signal(signal.SIGINT)
+        seen.append(process.stdout.read())
         process.wait(timeout=60)
     finally:
         process.kill()
-    assert process.returncode == 130
+    assert process.returncode == 130, "".join(seen)[-3000:]  # what the run printed, to read a miss
     report = ExecutionReport.load(report_path)
     assert report.status == "INTERRUPTED"
     assert report.goal == "(on coffee_can_1 counter_1)"

@@ -159,8 +159,9 @@ class HangOn(ReleaseObject):
                 best, score = yaw, value
         return best
 
-    def _check(self, item, place, container: bool, intended: Pose, run: ActionRun) -> Outcome:
-        """Look at the peg: the item must hang where it was let go (dropped by the clearance)."""
+    def _check(self, item, place, container: bool, intended: Pose, run: ActionRun, *, aside_for: str = "") -> Outcome:
+        """Look at the peg: the item must hang where it was let go (dropped by the clearance);
+        ``aside_for`` (a set-aside's beneficiary) does not apply: nothing is hung aside."""
         ctx = self.ctx
         expected = np.asarray(intended.position) - np.array([0.0, 0.0, HANG_CLEAR_M])
         seen = look(ctx, expected, run)
