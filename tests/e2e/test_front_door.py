@@ -82,8 +82,12 @@ def test_sigint_leaves_a_valid_report_of_everything_up_to_the_interruption(tmp_p
     report_path = tmp_path / "run.jsonl"
     command = [sys.executable, "-m", "knowplan.cli", "plan", "grocery", "(on coffee_can_1 counter_1)",
                "--report", str(report_path)]
+    # Ctrl-C at a shell: the CLI starts with SIGINT at its default. An ignored SIGINT is
+    # inherited across exec (a test runner's worker may ignore it), and Python then installs
+    # no KeyboardInterrupt: the run went on to the end and exited 0
     process = subprocess.Popen(command, cwd=REPO_ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                               env={**os.environ, "PYTHONUNBUFFERED": "1"}, text=True)
+                               env={**os.environ, "PYTHONUNBUFFERED": "1"}, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     seen = []
     try:
         for line in process.stdout:  # progress lines: "[ 0] ok  I am moving ..."
