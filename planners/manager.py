@@ -49,12 +49,12 @@ from typing import Any, Callable
 
 from core.errors import DomainError, OptionError, PlanNotFound, shown
 from planners.actions import Action, Cause, Executor, Outcome
-from planners.reactions.attempts import Attempt, AttemptLog
+from planners.reactions.attempts import AttemptLog
 from planners.reactions.giving_up import GivingUp
 from planners.replenish import Replenishing
 from planners.goal_check import check_goal_text
 from planners.goals import ORDER_PRIORITY, Goal, GoalReport, GoalStatus, check_priority
-from planners.reactions.reactor import BASE_BLOCKED_TRIES, Reactor
+from planners.reactions.reactor import Reactor
 from planners.reactions.table import FIND, MOVE, Reaction, load_recovery
 from planners.state import DEFAULT_MAX_UNCOVER, symbolic_state
 from planners.task import Plan, SymbolicState, TaskPlanner, check_name, parse_goal
@@ -301,20 +301,6 @@ class TaskManager(Replenishing, GivingUp):
             return True
         return False
 
-    def _search_look(self, entry: RunningGoal, outcome: Outcome) -> bool:
-        """Whether a failure is a step of the search, not counted as a replan: a look that did
-        not see the item (NOT_FOUND) rules a place out, and the search is bounded by itself
-        (every place once, again only behind a removed hider: ``max_uncover``). Counting those
-        looks let a wrong belief spend the replan budget before the item's true place was
-        looked at (moving hiders at the believed place failed, each one a replan). The looks
-        not counted are bounded too: the places and the removals, twice over."""
-        if self._kind(outcome.action) != FIND or outcome.cause is not Cause.NOT_FOUND:
-            return False
-        if entry.looks >= 2 * (len(self.kb.individuals(cls="Furniture")) + self.max_uncover):
-            return False
-        entry.looks += 1
-        return True
-
     def _goal_holds(self, goal: Goal) -> bool:
         """Whether every atom of the goal holds in the KB's state now."""
         state = self._state()
@@ -324,23 +310,6 @@ class TaskManager(Replenishing, GivingUp):
     def _kind(self, action: Action) -> str | None:
         role = self.recovery.role(action)
         return role.kind if role else None
-
-    def _exhausted_move(self, outcome: Outcome, base: str) -> Attempt | None:
-        """Base moves count in the attempt log too: the same failing MoveBase replanned from
-        the same spot stops like any other attempt. BASE_BLOCKED first runs the reactor's own
-        escalation (a retry, then the detour), so it counts once past those tries."""
-        if self._kind(outcome.action) != MOVE:
-            return None
-        allowed = BASE_BLOCKED_TRIES + 1 if outcome.cause is Cause.BASE_BLOCKED else None
-        return self.attempts.failed(outcome, base, limit=allowed)
-
-    def _over_replan_limit(self, report: GoalReport) -> bool:
-        """Count one replan; past the limit the goal has FAILED (the caller says why)."""
-        report.replans += 1
-        if report.replans > self.max_replans:
-            report.status = GoalStatus.FAILED
-            return True
-        return False
 
     def _state(self, report: GoalReport | None = None) -> SymbolicState:
         started = time.perf_counter()

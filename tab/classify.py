@@ -21,7 +21,7 @@ import re
 from dataclasses import dataclass, field, replace
 
 from core.errors import CommandError  # noqa: F401  (raised by check_command; tab.classify's public name)
-from tab import fragments, frames, roles, spelling, stages, wordnet
+from tab import fragments, frames, roles, spelling, stages, verb_choice, wordnet
 from tab.lexicon import (ClassifierParams, VerbTable, classifier_params, close_categories, cosine,  # noqa: F401
                          similarities, verb_table)
 from tab.parse import Parse, VerbPhrase, carriers, nouns, of_phrases, parse, particle_indices, verbs
@@ -159,7 +159,7 @@ def _addressed_stages(command: str, parsed: Parse, clues: Clues, table: VerbTabl
     help me eat it"), the verbs asked of the robot (``frames.addressed``) through the verb stages
     alone first; None when there are none, or no other content verb tells, or they decide nothing."""
     asked = [v for v in found if frames.addressed(parsed, v.index)]
-    if not asked or not _candidates([v for v in found if v not in asked], carrying, params):
+    if not asked or not verb_choice.content_verbs([v for v in found if v not in asked], carrying, params):
         return None
     result = _verb_stages(command, parsed, clues, table, params, asked, carrying)
     if not result.classified:
@@ -175,7 +175,7 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
     staged = stages.desire(parsed, found, carrying, table) or roles.asked_for_with_for(parsed, found, table)
     if staged is not None:
         return _staged(command, clues, staged, table)
-    chosen = _table_verb(parsed, found, carrying, table, params)
+    chosen = verb_choice.table_verb(parsed, found, carrying, table, params)
     if chosen is not None and (leant := roles.addressee_part(parsed, chosen[3])):
         steps = (*chosen[2], leant)
         return Classification(command, "support", chosen[0], clues, similarities(chosen[0], table),
@@ -186,14 +186,14 @@ def _verb_stages(command: str, parsed: Parse, clues: Clues, table: VerbTable, pa
         return Classification(command, "support", verb, clues, similarities(verb, table), reason="; ".join(steps),
                               steps=steps)
     if chosen is None:
-        chosen = _mapped_verb(parsed, found, carrying, table, params)
+        chosen = verb_choice.mapped_verb(parsed, found, carrying, table, params)
     if isinstance(chosen, str):
         carried = [v.index for v in found if v.lemma in params.carrier_verbs or v.index in carrying]
         staged = stages.help_frame(parsed, carried, table) or frames.help_with(parsed, table,
                                                                               frozenset(params.carrier_verbs))
         if staged is not None:
             return _staged(command, clues, staged, table)
-        for verb in _candidates(found, carrying, params):
+        for verb in verb_choice.content_verbs(found, carrying, params):
             if (argued := frames.arguments(parsed, verb, table)) is not None:
                 return Classification(command, argued[0], None, clues, reason=f"{chosen}; {argued[1]}",
                                       steps=(argued[1],), mapped_from=verb.phrasal or verb.lemma)
@@ -286,101 +286,6 @@ def _staged(command: str, clues: Clues, staged: stages.Staged, table: VerbTable)
                 verb = mapping.known
     return Classification(command, staged.category, verb, clues, similarities(verb, table),
                           reason="; ".join(staged.steps), mapped_from=staged.mapped_from, steps=staged.steps)
-
-
-def _candidates(found: list[VerbPhrase], carrying: set[int], params: ClassifierParams) -> list[VerbPhrase]:
-    """The content verbs: not light, not carrying another verb; a carrier with a particle that
-    WordNet has as one verb ("go down", "get up") is a verb of its own."""
-    out = []
-    for verb in found:
-        if verb.lemma in params.light_verbs and not verb.particle:
-            continue
-        if (verb.lemma in params.carrier_verbs or verb.index in carrying) and not verb.particle:
-            continue
-        out.append(verb)
-    return out
-
-
-def _table_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: VerbTable,
-                params: ClassifierParams):
-    """Stage "table" (the thesis's): (table verb, None, steps, phrase) for the first content verb
-    in Table 3.1, the phrasal verb first ("sit down" as a unit, then "sit"); else None."""
-    for verb in _candidates(found, carrying, params):
-        if verb.phrasal and verb.phrasal not in table.vectors and wordnet.is_verb(verb.phrasal) \
-                and stages.object_of(parsed, verb.index) is None and not frames.particle_object(parsed, verb) \
-                and not wordnet.shares_sense(verb.phrasal, frozenset(table.senses)):
-            # an intransitive phrasal verb WordNet has as one unit ("move on", "stand by") is not
-            # its head, unless it is a sense of a table verb ("sit down", "stand up"); with an
-            # object ("take the bin out") the particle only says where the object goes
-            continue
-        for form in (verb.phrasal, verb.lemma, _compound_head(verb.lemma)):
-            if form in table.vectors:
-                head = (f" (the head of the compound {verb.lemma!r})",) if form != verb.lemma and "-" in verb.lemma else ("",)
-                return form, None, (f"table: the verb {form!r} is in Table 3.1{head[0]}",), verb
-    return None
-
-
-def _compound_head(lemma: str) -> str | None:
-    """English compounds are right-headed: "spoon-feed" is a way to feed."""
-    return lemma.rsplit("-", 1)[-1] if "-" in lemma else None
-
-
-def _mapped_verb(parsed: Parse, found: list[VerbPhrase], carrying: set[int], table: VerbTable,
-                 params: ClassifierParams):
-    """Stages "phrasal" and "wordnet": the first content verb WordNet maps to a table verb from
-    its dominant senses (a phrasal verb as one WordNet unit first: get_up, lie_down), with the
-    self-motion senses when the verb moves the user's body; a reason string when none does."""
-    sense = stages.sense_params()
-    candidates = _candidates(found, carrying, params)
-    base = tuple(sorted(table.senses.items()))
-    for verb in candidates:
-        senses = base + tuple(sorted(sense.self_motion.items())) if stages.motion_allowed(parsed, verb, table) else base
-        for form in (verb.phrasal, verb.lemma):
-            if not form or (form == verb.lemma and verb.phrasal and wordnet.is_verb(verb.phrasal)
-                            and not frames.physical_path(parsed, verb.index, verb.particle)):
-                # a phrasal verb WordNet knows is read as one unit, not as its head alone, unless
-                # the head moves along a physical path ("step down from the curb")
-                continue
-            if form == verb.lemma and form in table.vectors:  # "take me up to bed": 'take up' maps nowhere
-                return form, verb.phrasal, (f"phrasal: {verb.phrasal!r} reaches no table verb; along a physical path "
-                                            f"its head {form!r} is the verb of Table 3.1",), verb
-            mapping = wordnet.nearest_sense(form, senses, max_depth=params.wordnet_max_depth,
-                                            max_synsets=params.wordnet_max_synsets,
-                                            dominant_fraction=sense.dominant_fraction)
-            if mapping is not None:
-                step = "a synonym" if mapping.depth == 0 else f"{mapping.depth} hypernym step(s)"
-                unit = [f"phrasal: {form!r} is one WordNet verb ({form.replace(' ', '_')})"] if form == verb.phrasal else []
-                own = ", ".join(sorted(k for k, v in table.senses.items() if v == mapping.known))
-                motion = (f" (self-motion, as {mapping.known!r} ({own}): the user's body moves)"
-                          if mapping.synset in sense.self_motion else "")
-                return mapping.known, form, (*unit, f"wordnet: the verb {form!r} is not in Table 3.1; WordNet maps "
-                                             f"it to {mapping.known!r} ({step}, synset {mapping.synset}){motion}"), verb
-    motion = tuple(sorted(sense.self_motion.items()))
-    for verb in found:  # no content verb: a carrier that is itself a self-motion ("I'd like to go upstairs")
-        if verb in candidates or verb.lemma in params.light_verbs or not stages.motion_allowed(parsed, verb, table) \
-                or verb.index in carrying:  # "I'm going to sneeze": a "go" carrying a verb is no motion
-            continue
-        mapping = wordnet.nearest_sense(verb.lemma, motion, max_depth=0, max_synsets=params.wordnet_max_synsets,
-                                        dominant_fraction=sense.dominant_fraction)
-        if mapping is not None and mapping.synset in {s for s, _ in _dominant_names(verb.lemma, sense)}:
-            return mapping.known, verb.lemma, (f"wordnet: no other verb; {verb.lemma!r} itself is a self-motion "
-                                               f"({mapping.synset}, its dominant sense), as {mapping.known!r}",), verb
-    if not found:
-        return "no verb in the command"
-    content = [v for v in found if v.lemma not in params.light_verbs]
-    if not content:
-        return (f"no usable verb: only {', '.join(repr(v.lemma) for v in found)}, which name no task "
-                f"(light_verbs in tab/data/classifier.yaml)")
-    if not candidates:
-        return (f"no usable verb: only {', '.join(repr(v.lemma) for v in content)}, which carry another verb "
-                f"(carrier_verbs in tab/data/classifier.yaml)")
-    names = ", ".join(repr(v.phrasal or v.lemma) for v in candidates)
-    return (f"no usable verb: {names} not in Table 3.1, and WordNet reaches no sense of a table verb within "
-            f"{params.wordnet_max_depth} hypernym levels of its dominant senses (far from every table verb)")
-
-
-def _dominant_names(lemma: str, sense: stages.SenseParams) -> list[tuple[str, str]]:
-    return [(s.name(), lemma) for s in wordnet.dominant_senses(lemma, "v", sense.dominant_fraction)]
 
 
 def clues_of(parsed: Parse, params: ClassifierParams | None = None) -> Clues:

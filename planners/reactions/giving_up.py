@@ -8,7 +8,8 @@ goes home empty-handed. An exhausted attempt on an item the goal does not name (
 because it is in the way of the goal's item or may hide it) ends only that item's option: it
 is told ``unmovable`` and the search goes on (other hiders, other places, another approach).
 No plan at all (``PlanNotFound``) gives up with where the item was looked for and what could
-not be moved.
+not be moved. The budgets that end a goal live here too: the replan limit, the looks of a
+search that are not replans, base moves in the attempt log.
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ from core.errors import DomainError, PlanNotFound
 from planners.actions import Cause, Outcome
 from planners.reactions.attempts import Attempt
 from planners.goals import Goal, GoalReport, GoalStatus
-from planners.reactions.table import MOVE
+from planners.reactions.reactor import BASE_BLOCKED_TRIES
+from planners.reactions.table import FIND, MOVE
 from planners.state import BASE_BLOCKED, BASE_NEAR, MOVED_FOR, UNMOVABLE, told_answers
 from planners.task import SymbolicState, parse_goal
 
@@ -183,3 +185,34 @@ class GivingUp:
         """A base move may end otherwise the next time (a slip, a detour): it may be repeated."""
         role = self.recovery.role(action)
         return role is not None and role.kind == MOVE
+
+    def _search_look(self, entry: RunningGoal, outcome: Outcome) -> bool:
+        """Whether a failure is a step of the search, not counted as a replan: a look that did
+        not see the item (NOT_FOUND) rules a place out, and the search is bounded by itself
+        (every place once, again only behind a removed hider: ``max_uncover``). Counting those
+        looks let a wrong belief spend the replan budget before the item's true place was
+        looked at (moving hiders at the believed place failed, each one a replan). The looks
+        not counted are bounded too: the places and the removals, twice over."""
+        if self._kind(outcome.action) != FIND or outcome.cause is not Cause.NOT_FOUND:
+            return False
+        if entry.looks >= 2 * (len(self.kb.individuals(cls="Furniture")) + self.max_uncover):
+            return False
+        entry.looks += 1
+        return True
+
+    def _exhausted_move(self, outcome: Outcome, base: str) -> Attempt | None:
+        """Base moves count in the attempt log too: the same failing MoveBase replanned from
+        the same spot stops like any other attempt. BASE_BLOCKED first runs the reactor's own
+        escalation (a retry, then the detour), so it counts once past those tries."""
+        if self._kind(outcome.action) != MOVE:
+            return None
+        allowed = BASE_BLOCKED_TRIES + 1 if outcome.cause is Cause.BASE_BLOCKED else None
+        return self.attempts.failed(outcome, base, limit=allowed)
+
+    def _over_replan_limit(self, report: GoalReport) -> bool:
+        """Count one replan; past the limit the goal has FAILED (the caller says why)."""
+        report.replans += 1
+        if report.replans > self.max_replans:
+            report.status = GoalStatus.FAILED
+            return True
+        return False

@@ -24,6 +24,7 @@ from tests.tmi.recovery_world import act, assert_held, kinds, scene, status_of
 from tests.tmi.test_release_recovery import COUNTER, furnished, holding_rig
 from tmi import poses as ps
 from tmi.actions.slots import empty_slots, hand_fits, release_points
+from tmi.hand_volume import HandShape, boxes_hit
 from tmi.params import TmiParams
 
 BASKET = {"id": "basket_1", "cls": "Basket", "pose": {"x": 1.0, "y": 1.0, "yaw": -1.5707963},
@@ -147,7 +148,7 @@ def test_the_way_home_after_a_give_up_does_not_repeat_the_failed_release():
 
 
 def test_the_open_hands_points_hit_a_tall_box_by_the_fingers_or_the_palm_and_no_other():
-    hand = ps.HandShape(opening=0.08, finger_depth=0.045, finger_half_width=0.01, half_width=0.105, length=0.065,
+    hand = HandShape(opening=0.08, finger_depth=0.045, finger_half_width=0.01, half_width=0.105, length=0.065,
                         half_thickness=0.035)
     # the tips at (0, 0, 1), approaching along world -x, the fingers across world y: the
     # fingers at y = +-0.05 over x 0 .. 0.045, the hand body over x 0.045 .. 0.11, |y| <= 0.105
@@ -157,8 +158,8 @@ def test_the_open_hands_points_hit_a_tall_box_by_the_fingers_or_the_palm_and_no_
     ahead = (Pose.from_xyz_yaw(-0.06, 0.0, 1.0, 0.0), (0.04, 0.04, 0.3))      # beyond the fingertips
     by_palm = (Pose.from_xyz_yaw(0.09, 0.09, 1.0, 0.0), (0.04, 0.04, 0.3))    # where the hand body is
     short = (Pose.from_xyz_yaw(0.02, 0.08, 0.85, 0.0), (0.06, 0.06, 0.1))     # below the hand
-    assert ps.boxes_hit(points, [by_tips, ahead, by_palm, short]) == [0, 2]
-    assert ps.boxes_hit(points, [ahead], margin=0.05) == [0]                   # grown to the fingertips
+    assert boxes_hit(points, [by_tips, ahead, by_palm, short]) == [0, 2]
+    assert boxes_hit(points, [ahead], margin=0.05) == [0]                   # grown to the fingertips
 
 
 def test_the_release_tolerance_must_be_above_zero():

@@ -13,6 +13,7 @@ import numpy as np
 
 from core.geometry import Pose, wrap_angle
 from tmi import poses as ps
+from tmi.hand_volume import HandShape, boxes_hit
 from tmi.context import HeldState, TmiContext
 
 #: the hand's sample points are up to 5 cm apart: neighbours grown by this catch a corner
@@ -163,10 +164,10 @@ def item_goal(ctx: TmiContext, held: HeldState, slot, yaw: float, world_from_ee:
     return Pose((float(slot[0]), float(slot[1]), centre_z), rotated.orientation)
 
 
-def hand_shape(ctx: TmiContext) -> ps.HandShape:
+def hand_shape(ctx: TmiContext) -> HandShape:
     """The open hand of this robot: the gripper's opening and fingers, the params' hand body."""
     params = ctx.params
-    return ps.HandShape(opening=float(ctx.robot.max_opening), finger_depth=ctx.gripper.finger_depth,
+    return HandShape(opening=float(ctx.robot.max_opening), finger_depth=ctx.gripper.finger_depth,
                         finger_half_width=params.finger_half_width_m, half_width=params.hand_half_width_m,
                         length=params.hand_length_m, half_thickness=params.hand_half_thickness_m)
 
@@ -188,6 +189,6 @@ def hand_fits(ctx: TmiContext, held: HeldState, furniture: ps.Furniture) -> Call
     def fits(point) -> bool:
         yaw = math.atan2(point[1] - shoulder[1], point[0] - shoulder[0])
         release = item_goal(ctx, held, point, yaw, world_from_ee).compose(to_ee)
-        return not ps.boxes_hit(shape.points(release), boxes, margin=SAMPLE_MARGIN_M)
+        return not boxes_hit(shape.points(release), boxes, margin=SAMPLE_MARGIN_M)
 
     return fits
