@@ -11,6 +11,13 @@ from tab import UNCLASSIFIED, classify
 from tab.parse import parse, verbs
 
 
+def assert_category(command: str, category: str):
+    """The command's category is ``category`` (a miss shows the classifier's reason); the result."""
+    result = classify(command)
+    assert result.category == category, result.reason
+    return result
+
+
 def _steps(result) -> list[str]:
     return [step.split(":", 1)[0] for step in result.steps]
 
@@ -20,8 +27,7 @@ def _steps(result) -> list[str]:
     ("Do not simply carry the lamp away, hand it to me.", "pass"),
 ])
 def test_a_negated_imperative_with_adverbs_between_is_not_the_task(command, category):
-    result = classify(command)
-    assert result.category == category, result.reason
+    assert_category(command, category)
 
 
 def test_a_verb_form_after_a_determiner_is_a_noun():
@@ -31,8 +37,7 @@ def test_a_verb_form_after_a_determiner_is_a_noun():
 
 
 def test_a_gerund_named_for_its_act_sent_to_a_place_is_a_thing():
-    result = classify("Carry the ironing up to the bedroom.")
-    assert result.category == "move", result.reason
+    assert_category("Carry the ironing up to the bedroom.", "move")
     assert classify("Give me a good scolding.").category == UNCLASSIFIED  # no path: an act, nothing handed
 
 
@@ -42,8 +47,7 @@ def test_a_gerund_named_for_its_act_sent_to_a_place_is_a_thing():
     ("Carry the shopping bags into the kitchen for me.", "move"),  # "for me": whom it serves, not the goal
 ])
 def test_a_thing_moved_to_the_speaker_s_place_is_handed_over(command, category):
-    result = classify(command)
-    assert result.category == category, result.reason
+    result = assert_category(command, category)
     assert bool({"goal", "recipient"} & set(_steps(result))) == (category == "pass"), result.reason
 
 
@@ -54,8 +58,7 @@ def test_a_thing_moved_to_the_speaker_s_place_is_handed_over(command, category):
     ("The jars into the cupboard, please.", "move"),  # a goal that is not the speaker: moved there
 ])
 def test_a_fragment_s_source_or_the_speaker_s_place_asks_for_the_thing(command, category):
-    result = classify(command)
-    assert result.category == category, result.reason
+    assert_category(command, category)
 
 
 @pytest.mark.parametrize("command,category", [
@@ -64,8 +67,7 @@ def test_a_fragment_s_source_or_the_speaker_s_place_asks_for_the_thing(command, 
     ("Help me carry the tray to the window.", "move"),  # something else moved: not the user's body
 ])
 def test_the_speaker_going_to_a_place_moving_nothing_is_supported(command, category):
-    result = classify(command)
-    assert result.category == category, result.reason
+    assert_category(command, category)
 
 
 @pytest.mark.parametrize("command,category", [
@@ -73,8 +75,7 @@ def test_the_speaker_going_to_a_place_moving_nothing_is_supported(command, categ
     ("Help her with her porridge, please.", "feed"),
 ])
 def test_the_person_helped_need_not_be_the_speaker(command, category):
-    result = classify(command)
-    assert result.category == category, result.reason
+    assert_category(command, category)
 
 
 def test_telling_a_person_to_do_something_is_speech_not_a_task():
@@ -86,8 +87,7 @@ def test_telling_a_person_to_do_something_is_speech_not_a_task():
 
 
 def test_spoken_contractions_of_out_of_are_read_as_their_words():
-    result = classify("help me get outta this chair")
-    assert result.category == "support", result.reason
+    assert_category("help me get outta this chair", "support")
 
 
 def test_a_verb_form_modifying_a_noun_is_no_verb():
@@ -96,25 +96,21 @@ def test_a_verb_form_modifying_a_noun_is_no_verb():
 
 
 def test_a_clause_opened_by_a_conjunction_through_its_auxiliary_tells_only():
-    result = classify("Now that I am standing up, pass me my stick.")
-    assert result.category == "pass", result.reason
+    assert_category("Now that I am standing up, pass me my stick.", "pass")
 
 
 def test_no_subject_across_a_comma():
-    result = classify("After lunch, take me over to the garden bench.")
-    assert result.category == "support", result.reason
+    assert_category("After lunch, take me over to the garden bench.", "support")
 
 
 @pytest.mark.parametrize("command", ["Did you carry the boxes upstairs?", "Where did I put my cup?",
                                      "Do you know how to walk on stilts?"])
 def test_a_question_with_do_support_asks_for_information(command):
-    result = classify(command)
-    assert result.category == UNCLASSIFIED, result.reason
+    assert_category(command, UNCLASSIFIED)
 
 
 def test_do_support_carrying_a_request_is_still_a_request():
-    result = classify("Do you mind handing me the pepper?")
-    assert result.category == "pass", result.reason
+    assert_category("Do you mind handing me the pepper?", "pass")
 
 
 @pytest.mark.parametrize("command,category", [
@@ -124,8 +120,7 @@ def test_do_support_carrying_a_request_is_still_a_request():
     ("Help me walk to the park.", "support"),
 ])
 def test_an_animal_fed_or_walked_is_no_task_for_the_user(command, category):
-    result = classify(command)
-    assert result.category == category, result.reason
+    assert_category(command, category)
 
 
 @pytest.mark.parametrize("command,category", [
@@ -135,8 +130,7 @@ def test_an_animal_fed_or_walked_is_no_task_for_the_user(command, category):
     ("I'd like the garden chair carried inside.", "move"),  # the participle after the compound is the task
 ])
 def test_what_a_desire_asks_for(command, category):
-    result = classify(command)
-    assert result.category == category, result.reason
+    assert_category(command, category)
 
 
 @pytest.mark.parametrize("command,category", [
@@ -144,8 +138,7 @@ def test_what_a_desire_asks_for(command, category):
     ("The steps - I'm scared of falling.", "support"),
 ])
 def test_a_spaced_dash_joins_clauses_like_a_comma(command, category):
-    result = classify(command)
-    assert result.category == category, result.reason
+    assert_category(command, category)
 
 
 @pytest.mark.parametrize("command,category", [
@@ -153,8 +146,7 @@ def test_a_spaced_dash_joins_clauses_like_a_comma(command, category):
     ("Pick up the cushions off the floor and put them on the sofa.", "move"),
 ])
 def test_where_the_thing_ends_is_the_last_conjoined_verb_s_goal(command, category):
-    result = classify(command)
-    assert result.category == category, result.reason
+    assert_category(command, category)
 
 
 @pytest.mark.parametrize("command", ["Never mind then.", "Not the tea.", "Wait!", "No thanks."])
@@ -181,13 +173,11 @@ def test_a_fragment_naming_a_thing_operated_where_it_is_asks_for_none_of_the_tas
 
 @pytest.mark.parametrize("command", ["The armchair, please, my legs are aching.", "The bathroom, quickly!"])
 def test_a_fragment_naming_furniture_or_a_room_asks_to_be_taken_there(command):
-    result = classify(command)
-    assert result.category == "support", result.reason
+    assert_category(command, "support")
 
 
 def test_near_or_by_a_place_is_a_destination():
-    result = classify("Stack the cushions near the fireplace.")
-    assert result.category == "move", result.reason
+    assert_category("Stack the cushions near the fireplace.", "move")
 
 
 @pytest.mark.parametrize("command,category", [
@@ -195,8 +185,7 @@ def test_near_or_by_a_place_is_a_destination():
     ("Hold my arm while I stand up.", "support"),  # the body held
 ])
 def test_a_thing_held_is_held_for_the_purpose_its_clause_names(command, category):
-    result = classify(command)
-    assert result.category == category, result.reason
+    assert_category(command, category)
 
 
 def test_one_word_asked_for_alone_names_a_thing_when_its_noun_sense_is_physical():
