@@ -356,6 +356,13 @@ class CollisionChecker:
         """Every body in collision at ``q``; the robot's own id stands for a self collision."""
         return self._collisions(q, first_only=False)
 
+    def link_boxes(self, q: Sequence[float]) -> list[AABB]:
+        """The robot links' bounding boxes (grown by the margin) at ``q``: where the arm
+        would be; the planned state is restored. Not a validity check (not counted)."""
+        with self.preserved_state():
+            self.set_configuration(q)
+            return list(self._link_boxes(self.body, self.links).values())
+
     @property
     def checks(self) -> int:
         return self.stats.checks

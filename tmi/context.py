@@ -75,6 +75,8 @@ class TmiMemory:
     #: (item, place) -> the slot points of its failed releases there (the next try takes another)
     release_failures: dict[tuple[str, str], list] = field(default_factory=dict)
     ik_failures: dict[tuple, Any] = field(default_factory=dict)  # IK verdicts that need no second query
+    #: item -> the arm's room its last blocked pick needed (a set-aside for it keeps out of it)
+    arm_room: dict[str, list] = field(default_factory=dict)
     world_signature: tuple = ()  # the believed item poses the IK verdicts were found in
     actions_run: int = 0  # index of the next action (part of every query's seed)
 
@@ -93,6 +95,7 @@ class ActionRun:
         self.motions: list[dict[str, Any]] = []
         self.tries = 0
         self.relooks = 0              # closer looks at unknown detections (tmi.actions.looking)
+        self.arm_room: list[tuple] = []  # link boxes of IK solutions movable objects spoiled (tmi.actions.arm_room)
         self.checks_used = 0
         self.timings = {"tmi": 0.0, "motion": 0.0, "execution": 0.0, "perception": 0.0}
         self.started = time.perf_counter()

@@ -67,6 +67,8 @@ class IKReport:
     #: what each reachable solution hit, in the order found (a solution hitting only
     #: movable objects says "relocate them"; one hitting furniture says nothing of them)
     solution_hits: list[frozenset[int]] = field(default_factory=list)
+    #: the joint vector of each of those solutions (same order): where the arm would have been
+    solution_qs: list[np.ndarray] = field(default_factory=list)
 
 
 class InverseKinematics:
@@ -292,6 +294,7 @@ class InverseKinematics:
                         if hits:
                             self.report.colliding_bodies |= hits
                             self.report.solution_hits.append(frozenset(hits))
+                            self.report.solution_qs.append(np.array(q, float))
                             continue
                     best, best_key = q, key
                     found_at = k if found_at is None else found_at

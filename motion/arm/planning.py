@@ -42,6 +42,7 @@ class IKAnswer:
     colliding: tuple[str, ...] = ()  # KB ids (or body names) hit by the reachable solutions
     colliding_bodies: frozenset[int] = frozenset()
     solution_hits: tuple[frozenset[int], ...] = ()  # per reachable solution: the bodies it hit
+    solution_qs: tuple[np.ndarray, ...] = ()  # per reachable solution that collided: its joint vector
     beyond_reach: bool = False  # known unreachable from the arm's reach bound, no IK run (``ArmPlanning.reach_bound``)
 
 
@@ -183,7 +184,8 @@ class ArmPlanning:
 
     def _answer(self, q, report) -> IKAnswer:
         bodies = frozenset(report.colliding_bodies)
-        return IKAnswer(q, report.reachable, self.names(bodies), bodies, tuple(report.solution_hits))
+        return IKAnswer(q, report.reachable, self.names(bodies), bodies, tuple(report.solution_hits),
+                        solution_qs=tuple(report.solution_qs))
 
     def movable_blockers(self, answer: IKAnswer, movable, ignore=()) -> tuple[str, ...]:
         """KB ids hit by the IK solutions that collided with movable objects only (not the

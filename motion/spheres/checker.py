@@ -275,6 +275,10 @@ class SphereChecker:
         self.alarm_count(q)
         return not self._touching(self._asked() - asked)
 
+    def link_boxes(self, q: Sequence[float]) -> list:
+        """The exact checker's ``link_boxes(q)`` (where the arm's links would be)."""
+        return self.exact.link_boxes(q)
+
     def colliding_bodies(self, q: Sequence[float]) -> set[int]:
         """The exact checker's ``colliding_bodies(q)``: none when the spheres clear ``q`` (one
         check, no PyBullet), else PyBullet's."""

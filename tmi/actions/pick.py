@@ -49,7 +49,10 @@ class PickObject(ActionHandler):
         failures = self.memory.pick_failures
         if outcome.success:
             failures.pop(item, None)
-        elif outcome.cause in _SHIFT_BASE_AFTER:
+            self.memory.arm_room.pop(item, None)
+        elif outcome.cause is Cause.BLOCKED_BY and run.arm_room:
+            self.memory.arm_room[item] = list(run.arm_room)  # a set-aside for it keeps out of it
+        if not outcome.success and outcome.cause in _SHIFT_BASE_AFTER:
             failures[item] = failures.get(item, 0) + 1
         return outcome
 

@@ -51,8 +51,10 @@ class ReleaseObject(ActionHandler):
         held = memory.held
         furniture = ps.furniture_of(ctx.kb.kb, place)
         container = st.is_container(ctx, place)
-        slots = release_points(ctx, held, furniture, container=container, keep_clear=args.get("beneficiary", ""),
-                               failed=memory.release_failures.get((item, place), ()))
+        beneficiary = args.get("beneficiary", "")
+        slots = release_points(ctx, held, furniture, container=container, keep_clear=beneficiary,
+                               failed=memory.release_failures.get((item, place), ()),
+                               arm_room=memory.arm_room.get(beneficiary, ()) if beneficiary else ())
         if not slots:
             return run.failed(Cause.RELEASE_FAILED, f"ReleaseObject: no empty slot for {item} on {place}")
         shoulder = ctx.motion.shoulder()

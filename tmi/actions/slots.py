@@ -7,12 +7,13 @@ relocation keeps the corridor in front of the item it makes room for clear.
 from __future__ import annotations
 
 import math
-from typing import Callable, Iterable
+from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
 from core.geometry import Pose, wrap_angle
 from tmi import poses as ps
+from tmi.actions.arm_room import outside_room
 from tmi.hand_volume import HandShape, boxes_hit
 from tmi.context import HeldState, TmiContext
 
@@ -27,16 +28,19 @@ __all__ = ["release_points", "empty_slots", "drop_points", "item_goal", "hand_sh
 
 
 def release_points(ctx: TmiContext, held: HeldState, furniture: ps.Furniture, *, container: bool,
-                   keep_clear: str = "", failed: Iterable = ()) -> list[np.ndarray]:
+                   keep_clear: str = "", failed: Iterable = (), arm_room: Sequence = ()) -> list[np.ndarray]:
     """Surface points to let the item go at: a basket's drop points or a surface's slots;
-    ``failed`` are the points of this item's failed releases here (tried last)."""
+    ``failed`` are the points of this item's failed releases here (tried last). Set aside for
+    ``keep_clear``, the slots are outside the corridor in front of it and, where any is,
+    outside ``arm_room`` (the links' boxes of its blocked pick: ``tmi.actions.arm_room``)."""
     fits = hand_fits(ctx, held, furniture)
     if container:  # a basket: drop it in from just above the rim
         points = drop_points(ctx, held, furniture, fits=fits)
     else:
         points = empty_slots(ctx, held, furniture, fits=fits)
         if keep_clear:
-            points = _same_level_first(held, _outside_corridor(ctx, held, furniture, points, keep_clear))
+            points = _outside_corridor(ctx, held, furniture, points, keep_clear)
+            points = _same_level_first(held, outside_room(points, held.size, arm_room) or points)
     return tried_last(points, failed, 0.5 * math.hypot(*held.size[:2]))
 
 

@@ -19,6 +19,7 @@ from motion import MotionStatus
 
 from tmi import failures as fl
 from tmi import poses as ps
+from tmi.actions.arm_room import blocked_room
 from tmi.context import ActionRun, TmiContext, TmiMemory
 
 __all__ = [
@@ -232,7 +233,7 @@ def plan_steps(ctx: TmiContext, memory: TmiMemory, spec, attempt: Try, goals: di
                 goal_q, answer = _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run,
                                                      known=known[0] if known else None)
                 if goal_q is None:
-                    return _ik_failure(ctx, step, goals, answer, yaw, item, run)
+                    return _ik_failure(ctx, step, goals, answer, yaw, item, run, checker=checker)
                 result = ctx.motion.plan(q, goal_q, checker, max_checks=run.query_checks(), seed=run.query_seed())
             if not result.solved:
                 return _motion_failure(ctx, step, result, goals, checker, q, goal_q, yaw=yaw, item=item, run=run)
@@ -264,13 +265,15 @@ def reach_precheck(ctx: TmiContext, memory: TmiMemory, spec, goals: dict, q, *, 
     checker = _checker_for(ctx, memory, first, q, item=item, support=support, held=held)
     answer = _ik(ctx, goals[first.goal], checker, run, seeds=[q])
     if answer.q is None:
-        return _ik_failure(ctx, first, goals, answer, yaw, item, run, check=f"reach pre-check ({first.goal})"), {}
+        return _ik_failure(ctx, first, goals, answer, yaw, item, run, check=f"reach pre-check ({first.goal})",
+                           checker=checker), {}
     line_checker = _checker_for(ctx, memory, line, answer.q, item=item, support=support, held=held)
     before = line_checker.checks
     line_answer = ctx.motion.ik(goals[line.goal], line_checker, seeds=[answer.q], seed=run.side_seed("reach pre-check"))
     run.charge(line_checker.checks - before)
     if line_answer.q is None:
-        return _ik_failure(ctx, line, goals, line_answer, yaw, item, run, check=f"reach pre-check ({line.goal})"), {}
+        return _ik_failure(ctx, line, goals, line_answer, yaw, item, run, check=f"reach pre-check ({line.goal})",
+                           checker=line_checker), {}
     return None, {first.name: (answer, checker)}
 
 
@@ -360,13 +363,16 @@ def _goal_configuration(ctx, step, goals, checker, q, previous_goal, held, run, 
     return answer.q, answer
 
 
-def _ik_failure(ctx, step, goals, answer, yaw: float, item: str, run: ActionRun, *, check: str = "") -> fl.TryRecord:
+def _ik_failure(ctx, step, goals, answer, yaw: float, item: str, run: ActionRun, *, check: str = "",
+                checker=None) -> fl.TryRecord:
     """The record of a try whose goal has no IK solution: unreachable, or every solution
     collides (then the movable bodies it hits are the blockers); ``check`` names the check
     that found it (``reach pre-check (grasp)``), else the IK of the step's goal."""
     stage = "ik_collision" if answer.reachable else "ik"
     status = MotionStatus.NO_IK if stage == "ik" else MotionStatus.GOAL_IN_COLLISION
     blockers = ctx.motion.movable_blockers(answer, lambda n: movable(ctx, n), ignore=(item,))
+    if blockers and checker is not None:
+        run.arm_room += blocked_room(answer, checker, ctx.motion.names, lambda n: movable(ctx, n), ignore=(item,))
     check = check or f"IK of the {step.goal}"
     run.motion(step.name, NoMotion(status), yaw_deg=math.degrees(yaw), blockers=list(blockers), check=check)
     return fl.TryRecord(yaw, stage, step.name, status.name, blockers,
