@@ -9,7 +9,10 @@ fulfillment benchmark's episodes (same seeds, same targets, same faults) run wit
 ``detector="svm"`` and with ``detector="oracle"``.
 
     .venv/bin/python benchmarks/classify.py [--renders 60] [--episodes 10] [--first-episode 0]
-        [--detectors svm,oracle] [--json] [--plot FILE]
+        [--detectors svm,oracle] [--json] [--plot FILE] [--ray auto|HOST:PORT] [--out FILE]
+
+The episodes go through the episode runner (``knowplan.episodes``): serially by default,
+on Ray with ``--ray``; each is named ``detector:seed`` in an ``--out`` / ``--resume`` file.
 """
 
 from __future__ import annotations
@@ -17,18 +20,14 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).parent))
-from fulfillment import COUNTER, FAULTS, choose_target, occluded_and_clear  # noqa: E402
-
-from knowplan.engine import Engine  # noqa: E402
-from perception.classify.model import UNKNOWN, load_classifier  # noqa: E402
-from sim import load_scene  # noqa: E402
-from sim.classify_training import class_specs, labelled_samples  # noqa: E402
+from evaluation.fulfillment import fulfillment_episode
+from knowplan.episodes import add_runner_arguments, main_of, report_crashed, run_episodes, runner_options
+from perception.classify.model import UNKNOWN, load_classifier
+from sim import load_scene
+from sim.classify_training import class_specs, labelled_samples
 
 
 DETECTORS = ("svm", "oracle")  # whose fulfillment the benchmark compares
@@ -62,20 +61,20 @@ def pca_explained(model, components: int = 4) -> float:
     return round(float(values[:components].sum() / values.sum()), 4)
 
 
-def fulfillment(episodes: int, first_seed: int, detector: str) -> dict:
-    scene = load_scene("grocery")
-    occluded, clear = occluded_and_clear(scene)
-    results = []
-    for seed in range(first_seed, first_seed + episodes):
-        target = choose_target(np.random.default_rng(seed), occluded, clear)
-        started = time.perf_counter()
-        with Engine("grocery", seed=seed, faults=FAULTS, detector=detector) as engine:
-            engine.post_goal(f"(on {target} {COUNTER})")
-            report = engine.run(until_idle=False)
-        results.append({"seed": seed, "target": target, "success": report.success, "status": report.status,
-                        "wall_s": round(time.perf_counter() - started, 1)})
-        print(f"  {detector} seed {seed} {target}: {report.status}", file=sys.stderr)
-    return {"success": sum(r["success"] for r in results) / max(1, len(results)), "episodes": results}
+def fulfillment(episodes: int, first_seed: int, detectors: list[str], **runner) -> dict[str, dict]:
+    """The fulfillment episodes of seeds ``first_seed`` .. with each detector, through the
+    episode runner (``runner``: ``ray``, ``out``, ``resume``, ... of ``run_episodes``); an
+    episode is named ``detector:seed``. A crashed episode counts as a failure."""
+    tasks = [{"episode": f"{detector}:{seed}", "seed": seed, "detector": detector}
+             for detector in detectors for seed in range(first_seed, first_seed + episodes)]
+    run = run_episodes(fulfillment_episode, tasks, key="episode", desc="episodes", **runner)
+    report_crashed(run, "episode")
+    runs = {}
+    for detector in detectors:
+        results = [{"seed": row["seed"], "target": row["target"], "success": row["success"], "status": row["status"],
+                    "wall_s": round(row["wall_s"], 1)} for row in run.rows if row["detector"] == detector]
+        runs[detector] = {"success": sum(r["success"] for r in results) / max(1, episodes), "episodes": results}
+    return runs
 
 
 def plot(confusion, classes, path: str) -> None:
@@ -121,6 +120,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--model", help="model file (default the shipped one)")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", help="save the confusion matrix as an image")
+    add_runner_arguments(parser)
     arguments = parser.parse_args(argv)
     _check(parser, arguments)
 
@@ -130,8 +130,9 @@ def main(argv: list[str] | None = None) -> int:
                    pca_4_explained=pca_explained(model),
                    training={k: v for k, v in model.info.items() if k != "class_specs"})
     if arguments.episodes > 0:
-        runs = {detector: fulfillment(arguments.episodes, arguments.first_episode, detector)
-                for detector in DETECTORS if detector in arguments.detectors.split(",")}
+        runs = fulfillment(arguments.episodes, arguments.first_episode,
+                           [detector for detector in DETECTORS if detector in arguments.detectors.split(",")],
+                           **runner_options(arguments))
         summary.update(fulfillment_svm_success=runs["svm"]["success"] if "svm" in runs else None,
                        fulfillment_oracle_success=runs["oracle"]["success"] if "oracle" in runs else None,
                        fulfillment_episodes={detector: run["episodes"] for detector, run in runs.items()})
@@ -157,4 +158,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main_of(main))

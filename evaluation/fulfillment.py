@@ -64,15 +64,16 @@ def target_of(seed: int) -> str:
     return choose_target(np.random.default_rng(seed), occluded, clear)
 
 
-def run_episode(seed: int, target: str, store: str | None = None) -> dict:
-    """One order; with ``store`` the KB is mirrored into that store (``kb.store``)."""
+def run_episode(seed: int, target: str, store: str | None = None, detector: str = "oracle") -> dict:
+    """One order; with ``store`` the KB is mirrored into that store (``kb.store``);
+    ``detector`` names the perception's detector (``benchmarks/classify.py`` runs ``svm``)."""
     started = time.perf_counter()
-    with Engine(SCENE, seed=seed, faults=FAULTS, store=store) as engine:
+    with Engine(SCENE, seed=seed, faults=FAULTS, store=store, detector=detector) as engine:
         engine.post_goal(f"(on {target} {COUNTER})")
         report = engine.run(until_idle=False)
         events = engine.store.written if engine.store is not None else None
     return {
-        "seed": seed, "target": target, "success": report.success, "status": report.status,
+        "seed": seed, "target": target, "detector": detector, "success": report.success, "status": report.status,
         "message": report.message,
         "replans": len(report.replans), "actions": len(report.actions), "digest": report.digest(),
         "wall_s": time.perf_counter() - started, "components": dict(report.timings),
@@ -82,9 +83,10 @@ def run_episode(seed: int, target: str, store: str | None = None) -> dict:
 
 
 def fulfillment_episode(task: dict) -> dict:
-    """The runner's episode function: task ``{"seed": s}`` (``"target"``, ``"store"`` optional)."""
+    """The runner's episode function: task ``{"seed": s}`` (``"target"``, ``"store"``,
+    ``"detector"`` optional)."""
     seed = int(task["seed"])
-    return run_episode(seed, task.get("target") or target_of(seed), task.get("store"))
+    return run_episode(seed, task.get("target") or target_of(seed), task.get("store"), task.get("detector", "oracle"))
 
 
 def warm_up() -> None:
