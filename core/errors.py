@@ -93,6 +93,10 @@ class CommandError(KnowplanError, ValueError):
     """A command text is malformed (names the value and what was expected)."""
 
 
+class CommandModelError(KnowplanError, ValueError):
+    """The command classifier's learned model file is missing, malformed or made for other features."""
+
+
 class LanguageToolMissing(KnowplanError, RuntimeError):
     """The Link Grammar parser or the WordNet files are not installed (names the Debian package)."""
 

@@ -65,10 +65,22 @@ class Classification:
         return len(self.ambiguous_between) > 1
 
 
-def classify(text: str, *, table: VerbTable | None = None, params: ClassifierParams | None = None) -> Classification:
+def classify(text: str, *, table: VerbTable | None = None, params: ClassifierParams | None = None,
+             learned: bool = True) -> Classification:
     """The task category of a spoken command (already transcribed to text).
 
-    ``table`` and ``params`` default to ``tab/data/verbs.yaml`` and ``tab/data/classifier.yaml``."""
+    ``table`` and ``params`` default to ``tab/data/verbs.yaml`` and ``tab/data/classifier.yaml``;
+    ``learned=False`` stops after the rule stages (the learned stage's input, ``tab/learned.py``)."""
+    result = _rules(text, table, params)
+    if not learned:
+        return result
+    from tab.learned import decide  # the final stage reads the rules' answer
+
+    return decide(result)
+
+
+def _rules(text: str, table: VerbTable | None, params: ClassifierParams | None) -> Classification:
+    """The thesis's Table 3.1 stage and the rule stages after it, sentence by sentence."""
     params, table = params or classifier_params(), table or verb_table()
     command = check_command(text, params)
     # several sentences ("Can I get some help with my soup? I can't lift the spoon."): the

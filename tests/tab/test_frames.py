@@ -12,7 +12,9 @@ from tab import UNCLASSIFIED, CommandError, classify
 
 
 def _steps(result) -> list[str]:
-    return [step.split(":", 1)[0] for step in result.steps]
+    """The rule stages that decided; the learned stage (tab/learned.py) is always the last step."""
+    assert result.steps[-1].startswith("learned: "), result.steps
+    return [step.split(":", 1)[0] for step in result.steps[:-1]]
 
 
 @pytest.mark.parametrize("command", ["Remind me to take my tablets.", "remind me to walk the dog",

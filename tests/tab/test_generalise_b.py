@@ -19,7 +19,9 @@ def assert_category(command: str, category: str):
 
 
 def _steps(result) -> list[str]:
-    return [step.split(":", 1)[0] for step in result.steps]
+    """The rule stages that decided; the learned stage (tab/learned.py) is always the last step."""
+    assert result.steps[-1].startswith("learned: "), result.steps
+    return [step.split(":", 1)[0] for step in result.steps[:-1]]
 
 
 @pytest.mark.parametrize("command,category", [

@@ -16,7 +16,9 @@ from tab.lexicon import verb_table
 
 
 def _steps(result) -> list[str]:
-    return [step.split(":", 1)[0] for step in result.steps]
+    """The rule stages that decided; the learned stage (tab/learned.py) is always the last step."""
+    assert result.steps[-1].startswith("learned: "), result.steps
+    return [step.split(":", 1)[0] for step in result.steps[:-1]]
 
 
 @pytest.mark.parametrize("command,category", [
@@ -161,7 +163,7 @@ def test_needing_an_object_asks_for_it_and_food_keeps_the_table_s_feed():
 
 def test_a_move_verb_whose_object_is_the_speaker_moves_the_user():
     result = classify("please take me to the kitchen")
-    assert result.category == "support" and result.steps[-1].startswith("object: the speaker")
+    assert result.category == "support" and result.steps[-2].startswith("object: the speaker")
 
 
 @pytest.mark.parametrize("command,category", [("gimme the tea box", "pass"), ("I wanna sit down", "support"),
