@@ -55,6 +55,9 @@ class Classification:
     mapped_from: str | None = None  # the command's own verb, when WordNet mapped it to ``verb``
     ambiguous_between: tuple[str, ...] = ()  # categories within the margin of the best, when more than one
     steps: tuple[str, ...] = ()  # the named stages that decided, in order ("table: ...", "desire: ...")
+    # the verbs of the sentence's parse (phrasal units joined), in order: a feature of the learned stage;
+    # None when the sentence was not parsed into words
+    parsed_verbs: tuple[str, ...] | None = field(default=None, compare=False, repr=False)
 
     @property
     def classified(self) -> bool:
@@ -123,7 +126,8 @@ def _sentence(command: str, sentence: str, table: VerbTable, params: ClassifierP
                               reason=f"not English: {len(unknown)} of {len(words)} words unknown to the parser's "
                                      f"English dictionary ({', '.join(unknown[:5])})")
     parsed, clues, slips = _respelled(parsed, unknown, params)
-    result = _classified(command, parsed, clues, table, params)
+    result = replace(_classified(command, parsed, clues, table, params),
+                     parsed_verbs=tuple(v.phrasal or v.lemma for v in verbs(parsed)))
     if slips:
         steps = (f"spelling: {slips} (one typing slip away: the likeliest word, tab/spelling.py)", *result.steps)
         result = replace(result, steps=steps, reason="; ".join(steps))

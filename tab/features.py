@@ -60,15 +60,14 @@ def features(result) -> dict[str, float]:
         if noun.split()[-1] not in cues["speaker"]:
             out.update({f"any_{k}": 1.0 for k in _noun_features(noun.split()[-1], tuple(cues["noun_depths"]))
                         if k.startswith(("nlex:", "ncol:"))})
-    out.update(_sentence_cues(result.text, cues))
+    out.update(_sentence_cues(result, cues))
     return out
 
 
-def _sentence_cues(text: str, cues: dict) -> dict[str, float]:
-    """Closed-class cues of the words as typed, and the WordNet files of every verb the parse finds."""
-    from tab.parse import parse, verbs
-
+def _sentence_cues(result, cues: dict) -> dict[str, float]:
+    """Closed-class cues of the words as typed, and the WordNet files of every verb of the parse."""
     out: dict[str, float] = {}
+    text = result.text
     words = _WORD.findall(text.lower())
     for name in ("negation", "speaker", "addressee", "question_words", "carriers"):
         if any(w in cues[name] for w in words):
@@ -83,18 +82,19 @@ def _sentence_cues(text: str, cues: dict) -> dict[str, float]:
         out["speaker_goal"] = 1.0
     if text.rstrip().endswith("?"):
         out["question"] = 1.0
-    sentence = re.split(r"(?<=[.?!;])\s+", text.strip())[0]
-    try:
-        parsed = parse(sentence) if len(sentence.split()) <= 25 else None
-    except Exception:  # a sentence the parser refuses gives no verb cues
-        parsed = None
-    for verb in verbs(parsed) if parsed is not None and parsed.words else ():
-        senses = _dominant(verb.phrasal or verb.lemma, "v") or _dominant(verb.lemma, "v")
-        if senses:
-            out[f"any_vlex:{senses[0].lexname()}"] = 1.0
-    if parsed is not None and parsed.words and not any(w.pos == "verb" for w in parsed.words):
+    for verb in result.parsed_verbs or ():
+        if (lexname := _verb_lexname(verb)) is not None:
+            out[f"any_vlex:{lexname}"] = 1.0
+    if result.parsed_verbs == ():
         out["verbless"] = 1.0
     return out
+
+
+@lru_cache(maxsize=4096)
+def _verb_lexname(verb: str) -> str | None:
+    """The WordNet file of the dominant sense of ``verb`` (a phrasal unit, else its head)."""
+    senses = _dominant(verb, "v") or _dominant(verb.split()[0], "v")
+    return senses[0].lexname() if senses else None
 
 
 def _dominant(word: str, pos: str) -> list:

@@ -87,6 +87,7 @@ class CommandModel:
                 "intercepts": [round(b, 6) for b in self.intercepts], "trained_on": list(self.trained_on)}
 
 
+@lru_cache(maxsize=1)
 def stage_params() -> dict:
     return load_data("learned.yaml")["model"]
 
