@@ -83,3 +83,41 @@ def test_foreign_model_file_refused(tmp_path, content, named):
 def test_missing_model_file_refused(tmp_path):
     with pytest.raises(CommandModelError, match="cannot be read"):
         load_model(tmp_path / "absent.json")
+
+
+def _transfer_benchmark():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "commands_transfer.py"
+    spec = importlib.util.spec_from_file_location("commands_transfer", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_transfer_scores_rules_model_and_refusals(tmp_path):
+    bench = _transfer_benchmark()
+    path = tmp_path / "set.yaml"
+    path.write_text('commands:\n'
+                    '  - {text: "Hand me the towel.", category: pass}\n'
+                    '  - {text: "Put the towel away; now.", category: move}\n', encoding="utf-8")
+    results = bench.rule_results(path)
+    assert results[1][0] is None  # a semicolon is refused (CommandError) and counts as a miss
+    assert bench.score(results, None, threshold=None) == {"accuracy": 0.5, "per_category": {"move": 0.0, "pass": 1.0}}
+    sends_to_move = _model("rule:pass", "move")
+    assert bench.score(results, sends_to_move, threshold=0.5)["accuracy"] == 0.0
+    vector = features(results[0][0])
+    assert "rule:pass" in vector and not any(k.startswith(bench.RULE_FEATURES) for k in bench.without_rules(vector))
+
+
+def test_transfer_refuses_options_it_cannot_measure():
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    done = subprocess.run([sys.executable, str(root / "benchmarks" / "commands_transfer.py"), "--thresholds", "1.5"],
+                          cwd=root, env={"PYTHONPATH": str(root), "PATH": "/usr/bin:/bin"}, capture_output=True,
+                          text=True)
+    assert done.returncode == 2 and "--thresholds must lie in [0, 1]" in done.stderr
