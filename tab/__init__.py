@@ -11,8 +11,11 @@ to KB instances; ``goal_for(grounding)`` writes the PDDL goal of an unambiguous 
 ('pass', 'pass', ('cup', 'tea'))
 >>> round(result.similarity["feed"], 6)
 0.755929
->>> classify("hello robot").reason
-'no verb in the command'
+>>> result = classify("hello robot")
+>>> result.steps[0], result.steps[-1].startswith("learned: unclassified")
+('rejected: no verb in the command', True)
+
+The last step is always the learned final stage (``tab/learned.py``) over the rules' answer.
 
 Needs the Debian packages link-grammar, python3-link-grammar and wordnet-base (the Makefile
 installs them); the first call loads the parser's dictionary and WordNet's index (~3-10 s).
