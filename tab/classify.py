@@ -55,6 +55,9 @@ class Classification:
     mapped_from: str | None = None  # the command's own verb, when WordNet mapped it to ``verb``
     ambiguous_between: tuple[str, ...] = ()  # categories within the margin of the best, when more than one
     steps: tuple[str, ...] = ()  # the named stages that decided, in order ("table: ...", "desire: ...")
+    # the verbs of the sentence's parse (phrasal units joined), in order: a feature of the learned stage;
+    # None when the sentence was not parsed into words
+    parsed_verbs: tuple[str, ...] | None = field(default=None, compare=False, repr=False)
 
     @property
     def classified(self) -> bool:
@@ -65,10 +68,22 @@ class Classification:
         return len(self.ambiguous_between) > 1
 
 
-def classify(text: str, *, table: VerbTable | None = None, params: ClassifierParams | None = None) -> Classification:
+def classify(text: str, *, table: VerbTable | None = None, params: ClassifierParams | None = None,
+             learned: bool = True) -> Classification:
     """The task category of a spoken command (already transcribed to text).
 
-    ``table`` and ``params`` default to ``tab/data/verbs.yaml`` and ``tab/data/classifier.yaml``."""
+    ``table`` and ``params`` default to ``tab/data/verbs.yaml`` and ``tab/data/classifier.yaml``;
+    ``learned=False`` stops after the rule stages (the learned stage's input, ``tab/learned.py``)."""
+    result = _rules(text, table, params)
+    if not learned:
+        return result
+    from tab.learned import decide  # the final stage reads the rules' answer
+
+    return decide(result)
+
+
+def _rules(text: str, table: VerbTable | None, params: ClassifierParams | None) -> Classification:
+    """The thesis's Table 3.1 stage and the rule stages after it, sentence by sentence."""
     params, table = params or classifier_params(), table or verb_table()
     command = check_command(text, params)
     # several sentences ("Can I get some help with my soup? I can't lift the spoon."): the
@@ -111,7 +126,8 @@ def _sentence(command: str, sentence: str, table: VerbTable, params: ClassifierP
                               reason=f"not English: {len(unknown)} of {len(words)} words unknown to the parser's "
                                      f"English dictionary ({', '.join(unknown[:5])})")
     parsed, clues, slips = _respelled(parsed, unknown, params)
-    result = _classified(command, parsed, clues, table, params)
+    result = replace(_classified(command, parsed, clues, table, params),
+                     parsed_verbs=tuple(v.phrasal or v.lemma for v in verbs(parsed)))
     if slips:
         steps = (f"spelling: {slips} (one typing slip away: the likeliest word, tab/spelling.py)", *result.steps)
         result = replace(result, steps=steps, reason="; ".join(steps))
