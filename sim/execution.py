@@ -283,6 +283,21 @@ def open_gripper(world, *, settle_s: float = 0.5) -> ExecutionResult:
                            details={"released": released})
 
 
+def hand_contacts(world, name: str) -> tuple[tuple[str, tuple[float, float, float], float], ...]:
+    """Where the robot touches ``name`` now: (link name, unit normal from the object toward
+    the robot, normal force in newtons) for each touching contact point, strongest first.
+    A released item still pressed on a finger or the palm shows here at once."""
+    robot, body = world.robot.body, world.body_of(name)
+    found = []
+    for contact in p.getContactPoints(bodyA=robot, bodyB=body, physicsClientId=world.client):
+        if contact[8] > 0.0005:          # a speculative point, not touching
+            continue
+        link = contact[3]
+        part = p.getJointInfo(robot, link, physicsClientId=world.client)[12].decode() if link >= 0 else "base"
+        found.append((part, tuple(float(v) for v in contact[7]), float(contact[9])))
+    return tuple(sorted(found, key=lambda c: -c[2]))
+
+
 def held_object(world) -> str | None:
     """The held object: a grasp constraint exists and the fingers did not close fully."""
     if world.grasp_constraint is None:

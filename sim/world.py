@@ -325,6 +325,10 @@ class SimWorld:
     def held_object(self) -> str | None:
         return execution.held_object(self)
 
+    def hand_contacts(self, name: str):
+        """What of the robot touches ``name`` now (``execution.hand_contacts``)."""
+        return execution.hand_contacts(self, name)
+
     # --------------------------------------------------------------- faults
     def trigger_extra_obstacle(self) -> str:
         """Spawn the configured extra obstacle now (a static box named ``obstacle_1``)."""

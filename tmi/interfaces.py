@@ -82,6 +82,11 @@ class ArmExecutor(Protocol):
 
     def held_object(self) -> Any: ...
 
+    def hand_contacts(self, name: str) -> Sequence[tuple[str, Sequence[float], float]]:
+        """Where the robot touches ``name`` now: (part, unit normal from it toward the
+        robot, normal force in newtons) per contact (a robot's tactile or force sensing)."""
+        ...
+
 
 class BaseExecutor(Protocol):
     """Runs base paths ((x, y, yaw) waypoints)."""

@@ -30,10 +30,10 @@ __all__ = ["TmiParams", "TmiParamsError"]
 #: ``grasp_look_frames`` may be 0: no close look before a grasp
 POSITIVE_INTEGERS = ("max_yaw_tries", "max_checks_per_query", "min_checks_per_query", "base_max_checks_per_query",
                      "max_checks_per_action", "look_frames", "find_viewpoints", "release_slots",
-                     "local_approach_attempts", "staging_steps")
+                     "local_approach_attempts", "staging_steps", "release_free_steps")
 #: limits and steps that must be above 0
 POSITIVE_NUMBERS = ("safety_time_s_per_action", "yaw_step_deg", "staging_step_m", "release_tolerance_m",
-                    "blame_step_rad")
+                    "blame_step_rad", "release_free_step_m")
 
 
 @dataclass(frozen=True)
@@ -97,6 +97,12 @@ class TmiParams:
     #: above the item's top before the hand backs out (rising, they slide along its sides;
     #: backing out level at once, they dragged a short can 1.3 cm toward a counter's edge)
     release_clear_m: float = 0.02
+    #: a released item still pressed on the open hand (at least this force): the hand backs
+    #: off along the contacts' normals, first in a step of this length (halved when the push
+    #: comes from the other side), at most this many steps, before it retreats
+    release_free_force_n: float = 0.5
+    release_free_step_m: float = 0.005
+    release_free_steps: int = 6
     #: the open hand as a slot is checked against its neighbours (the Panda hand): half
     #: thickness of a finger, and the hand body behind the palm (half width across the
     #: fingers, length along the approach, half thickness)

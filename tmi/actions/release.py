@@ -29,6 +29,7 @@ from tmi import poses as ps
 from tmi import make_safe as rc
 from tmi.actions import steps as st
 from tmi.actions.base import ActionHandler
+from tmi.actions.let_go import free_hand
 from tmi.actions.looking import look
 from tmi.actions.slots import item_goal, release_points
 from tmi.context import ActionRun, HeldState, TmiContext
@@ -163,6 +164,7 @@ class ReleaseObject(ActionHandler):
                 # believed where it was let go (on a surface) until the check perceives it
                 ctx.kb.released(item, ctx.robot.hand_id, now, pose=None if container else intended)
                 ctx.kb.set_hand(False, ctx.robot.gripper_opening(), now)
+                free_hand(ctx, memory, item, place, run)     # still touching it: off it first
             elif step.primitive == "check_release":
                 return self._check(item, place, container, intended, run, aside_for=aside_for)
         return run.ok(f"released {item} on {place}")

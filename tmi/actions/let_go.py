@@ -1,0 +1,64 @@
+"""Letting go cleanly (issue 25): right after the fingers opened, the robot's contact sensing
+says whether the released item still touches the hand (a can held askew wedges between a
+finger and the palm and stays pressed on them); if it does, the open hand backs off along the
+contacts' normals, away from the item, in small straight steps, until nothing touches it,
+before any retreat. Retreating with the item still pressed on a finger carried it along
+(seen: 10 cm back and 8 cm up off a counter, then it fell)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from core.geometry import Pose
+from tmi.actions import steps as st
+from tmi.context import ActionRun, TmiContext, TmiMemory
+
+__all__ = ["touching", "away_from", "free_hand"]
+
+
+def touching(ctx: TmiContext, item: str) -> tuple:
+    """The hand's contacts with ``item`` now: (part, normal toward the robot, force)."""
+    sense = getattr(ctx.arm_executor, "hand_contacts", None)
+    return tuple(sense(item)) if sense is not None else ()
+
+
+def away_from(contacts, min_weight_n: float = 0.1) -> np.ndarray | None:
+    """The unit direction that takes the hand off the item: the contacts' normals (each
+    from the item toward the robot) weighted by their forces (a light touch counts as
+    ``min_weight_n``); None when they cancel out (the item pinched from opposite sides)."""
+    total = np.zeros(3)
+    for _part, normal, force in contacts:
+        total += max(float(force), min_weight_n) * np.asarray(normal, float)
+    norm = float(np.linalg.norm(total))
+    return total / norm if norm > 1e-6 else None
+
+
+def free_hand(ctx: TmiContext, memory: TmiMemory, item: str, place: str, run: ActionRun) -> bool:
+    """Back the open hand off ``item`` while it still presses on it (a contact of at least
+    ``release_free_force_n``; a lighter touch the retreat slides past): at most
+    ``release_free_steps`` straight steps along ``away_from``, the first
+    ``release_free_step_m`` long, halved whenever the push comes from the other side (the
+    item between the fingers with a few millimetres of play: a full step sideways presses it
+    on the other finger). Each step is a ``release_free`` motion with the parts that
+    pressed. Whether the hand ends without pressing on the item."""
+    params = ctx.params
+    step, previous = params.release_free_step_m, None
+    for _ in range(params.release_free_steps):
+        contacts = [c for c in touching(ctx, item) if c[2] >= params.release_free_force_n]
+        if not contacts:
+            return True
+        direction = away_from(contacts)
+        ee = ctx.robot.ee_pose()
+        if direction is None:                       # pinched from both sides: back along the fingers
+            direction = -ee.matrix()[:3, 2]
+        if previous is not None and float(direction @ previous) < 0.0:
+            step *= 0.5
+        previous = direction
+        goal = Pose(tuple(float(v) for v in np.asarray(ee.position) + step * direction), ee.orientation)
+        result = ctx.motion.cartesian(st.arm_q(ctx), goal, ctx.motion.checker(exclude=[item, place]))
+        run.motion("release_free", result, touching=sorted({c[0] for c in contacts}),
+                   force_n=round(float(max(c[2] for c in contacts)), 2))
+        if not result.solved:
+            return False
+        st.follow(ctx, memory, result.path, run, allowed=(item, place), phase="release_free")
+    return not [c for c in touching(ctx, item) if c[2] >= params.release_free_force_n]
