@@ -72,6 +72,7 @@ class Grasp:
     yaw_range: float = math.inf
     face: str = ""  # which face the hand enters through: "+x", "-x", "+y", "-y", "side"
     clearance: float = math.inf  # free play of the open fingers about the item (``clearance``)
+    pitches: tuple[float, ...] = ()  # the only hand pitches it is taken at (() : the params'; ``tmi.lying``)
 
 
 @dataclass(frozen=True)
@@ -188,7 +189,8 @@ def synthesize_grasps(
     cuboid_pose: centre and orientation of the bounding cuboid (world frame).
     size: full extents (sx, sy, sz) along the cuboid's local axes.
     robot_xy: where the robot (its arm base) stands; only faces turned toward it are used.
-    shape: ``"box"`` (four faces) or ``"cylinder"`` (any horizontal approach, width = sx).
+    shape: ``"box"`` (four faces) or ``"cylinder"`` (upright: any horizontal approach, width = sx;
+        lying on its side: from above, across its diameter, ``tmi.lying``).
     allowed_yaw_range: (low, high) world yaws of the GAD the hand may take, e.g. for an
         object with limited reachable directions; its centre is the initial orientation.
     width_noise: how much wider than perceived the object may be (metres); each grasp's
@@ -212,7 +214,10 @@ def synthesize_grasps(
     view = _unit(np.array([to_object[0], to_object[1], 0.0]))
     view_yaw = math.atan2(view[1], view[0])
     if shape == "cylinder":
-        grasps = _cylinder_grasps(centre, size, view, view_yaw, gripper, allowed_yaw_range, object_id)
+        from tmi.lying import lying_cylinder_grasps  # it builds on this module's grasps
+        grasps = lying_cylinder_grasps(cuboid_pose, size, view, gripper, allowed_yaw_range, object_id)
+        if grasps is None:  # upright
+            grasps = _cylinder_grasps(centre, size, view, view_yaw, gripper, allowed_yaw_range, object_id)
     else:
         grasps = _box_grasps(cuboid_pose, centre, size, view, gripper, allowed_yaw_range, object_id)
     return _with_clearance(grasps, gripper, width_noise, min_clearance)

@@ -26,6 +26,7 @@ from tmi.actions import steps as st
 from tmi.actions.base import ActionHandler
 from tmi.actions.looking import look, look_closely
 from tmi.context import ActionRun, HeldState
+from tmi.lying import top_down
 from tmi.library import ActionSpec
 
 __all__ = ["PickObject", "hand_variants", "palm_intrusion", "pregrasp_distance"]
@@ -143,7 +144,7 @@ class PickObject(ActionHandler):
                     records.append(known)
                     continue
                 goals = self._goals(support, support_furniture, grasp, offset, pitch, flip)
-                held = ctx.motion.held(item, goals["grasp"], pose)
+                held = st.held_model(ctx, item, goals["grasp"], pose, size, self._shape_of(item))
                 record = st.plan_steps(ctx, memory, spec, attempt, goals, item=item, support=support, held=held,
                                        run=run)
                 records.append(record)
@@ -164,6 +165,12 @@ class PickObject(ActionHandler):
             # a tilted hand enters from nearer: farther out it would meet the board above
             pre = min(pre, params.pregrasp_max_tilted_m)
         grasp_ee = gr.grasp_pose(grasp, offset, flip=flip, pitch=pitch)
+        if top_down(grasp):  # from above: down onto it, and straight up with it
+            up = np.asarray(grasp.gcp) + params.pregrasp_min_m * st.WORLD_Z
+            lifted = gr.lift_pose(grasp, params.lift_m, offset, flip=flip, pitch=pitch)
+            return {"pregrasp": Pose(tuple(float(v) for v in up), grasp_ee.orientation), "grasp": grasp_ee,
+                    "lift": lifted, "postgrasp": Pose(tuple(float(v) for v in up + params.lift_m * st.WORLD_Z),
+                                                      grasp_ee.orientation)}
         # a tilted hand still enters level (just above the grasp height): along its own
         # axis it would come down from near the board above
         entry = (np.asarray(grasp.gcp) - pre * gr.horizontal_gad(grasp, offset)
@@ -263,8 +270,8 @@ def _grasp_for_yaw(grasps: gr.GraspSet, yaw: float, shoulder) -> tuple[gr.Grasp,
         if abs(offset) > g.yaw_range + 1e-9:
             continue
         gad = np.array([math.cos(yaw), math.sin(yaw)])
-        if gad @ (np.asarray(g.gcp[:2]) - np.asarray(shoulder[:2])) <= 0:
-            continue
+        if not top_down(g) and gad @ (np.asarray(g.gcp[:2]) - np.asarray(shoulder[:2])) <= 0:
+            continue  # a side grasp turned away from the robot (from above, any turn faces it)
         if best is None or abs(offset) < abs(best[1]):
             best = (g, offset)
     return best
@@ -284,6 +291,8 @@ def hand_variants(grasp: gr.Grasp, pose: Pose, size, params,
     between the fingers); the tilted ones at full depth are the pushing ones, tried at every
     yaw only after every yaw's others (under a board, what else reaches it). A shorter item
     keeps every variant in the first list, as it always had them."""
+    if grasp.pitches:  # a grasp taken at its own pitches only (from above: a lying cylinder)
+        return [(pitch, 0.0, 0.0) for pitch in grasp.pitches], []
     height = float(size[2]) if size else 0.0
     tall = height >= params.tall_item_m
     variants = [(pitch, 0.0) for pitch in params.pick_pitches_rad]

@@ -102,7 +102,7 @@ class ReleaseObject(ActionHandler):
         retreat, back_out = retreat_goals(ctx, held, None if container else furniture, goal, release, gad,
                                           prerelease)
         goals = {"prerelease": Pose(tuple(prerelease), release.orientation), "release": release, "retreat": retreat}
-        held_model = ctx.motion.held(item, release, goal)
+        held_model = st.held_model(ctx, item, release, goal, held.size, held.shape)
         attempt.record = st.plan_steps(ctx, self.memory, spec, attempt, goals, item=item, support=place,
                                        held=held_model, run=run)
         attempt.goals["item_goal"] = goal

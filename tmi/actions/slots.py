@@ -157,11 +157,24 @@ def item_goal(ctx: TmiContext, held: HeldState, slot, yaw: float, world_from_ee:
     grasp's. ``empty_slot/3`` answers the surface point: the centre is half its height up."""
     item_at_pick = held.picked_at or world_from_ee.compose(held.ee_from_item)
     ee_at_pick = item_at_pick.compose(held.ee_from_item.inverse())
-    z_axis = ee_at_pick.matrix()[:3, 2]
-    turn = Pose.from_xyz_yaw(0.0, 0.0, 0.0, wrap_angle(yaw - math.atan2(z_axis[1], z_axis[0])))
+    heading = hand_heading(ee_at_pick)
+    turn = Pose.from_xyz_yaw(0.0, 0.0, 0.0, wrap_angle(yaw - heading))
     rotated = turn.compose(Pose((0, 0, 0), item_at_pick.orientation))
     centre_z = float(slot[2]) + 0.5 * held.size[2] + ctx.params.release_drop_m
     return Pose((float(slot[0]), float(slot[1]), centre_z), rotated.orientation)
+
+
+def hand_heading(world_from_ee: Pose) -> float:
+    """The world yaw of the hand's level nominal direction: its approach axis (z) for a
+    level or tilted hand; for a hand pointing (nearly) straight down, whose z has no
+    heading, the direction its x axis points against (``grasps.hand_axes``: x = -GAD level
+    when the approach is turned straight down; the other way for the flipped hand, which
+    is the same grasp across the diameter)."""
+    matrix = world_from_ee.matrix()
+    z_axis, x_axis = matrix[:3, 2], matrix[:3, 0]
+    if math.hypot(z_axis[0], z_axis[1]) >= 0.5:
+        return math.atan2(float(z_axis[1]), float(z_axis[0]))
+    return math.atan2(float(-x_axis[1]), float(-x_axis[0]))
 
 
 def hand_shape(ctx: TmiContext) -> HandShape:
