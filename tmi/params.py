@@ -103,6 +103,9 @@ class TmiParams:
     release_free_force_n: float = 0.5
     release_free_step_m: float = 0.005
     release_free_steps: int = 6
+    #: the way out after a release stops on a touch of the released item, backs off it and
+    #: is planned again at most this many times (then it may touch it)
+    release_retreat_stops: int = 2
     #: the open hand as a slot is checked against its neighbours (the Panda hand): half
     #: thickness of a finger, and the hand body behind the palm (half width across the
     #: fingers, length along the approach, half thickness)

@@ -9,7 +9,8 @@ import copy
 import numpy as np
 import pytest
 
-from tests.tmi.recovery_world import act, scene, status_of
+from sim import FaultConfig
+from tests.tmi.recovery_world import act, kinds, scene, status_of
 from tests.tmi.test_release_recovery import COUNTER
 from tmi import poses as ps
 from tmi.actions.let_go import away_from
@@ -73,3 +74,27 @@ def test_a_can_pressed_on_the_palm_after_opening_is_backed_off_before_the_retrea
     assert truth[2] == pytest.approx(0.75 + 0.065, abs=0.005)               # upright on the counter
     assert world.ground_truth_pose("soda_can_1").matrix()[2, 2] > 0.99
     assert world.hand_contacts("soda_can_1") == ()
+
+
+def test_a_way_out_stopped_on_the_released_item_backs_off_and_goes_on(rig_factory):
+    # the released can touched 3 waypoints into the retreat (a safety stop on contact, as a
+    # settling item leaning on a finger causes): the hand backs off, plans the way out again
+    # and leaves; before, a touch of the released item never stopped the way out
+    stop = {"phase": "retreat", "after_waypoints": 3, "contact": "soda_can_1"}
+    spec = scene([copy.deepcopy(COFFEE)])
+    spec["furniture"].append(copy.deepcopy(COUNTER))
+    rig = rig_factory(spec, faults=FaultConfig(contact_stop=stop))
+    rig.tell_true_pose("soda_can_1")
+    for action in (act("MoveBase", "robot_1_start", "soda_can_1"), act("PickObject", "soda_can_1", "shelf_1"),
+                   act("MoveBase", "soda_can_1", "counter_1")):
+        outcome = rig.tmi.execute(action)
+        assert outcome.success, f"{action}: {outcome.cause} {outcome.message}"
+    outcome = rig.tmi.execute(act("ReleaseObject", "soda_can_1", "counter_1"))
+    assert outcome.success, f"{outcome.cause} {outcome.message}"
+    names = kinds(outcome)
+    assert "retreat_touched" in names                                  # the stop was seen as a touch of it
+    after = names[names.index("retreat_touched"):]
+    assert "retreat_replanned" in after                                # and the way out planned again
+    assert max(abs(rig.robot.arm_configuration() - rig.robot.ready_configuration)) < 0.05
+    assert rig.world.hand_contacts("soda_can_1") == ()
+    assert rig.kb.ask("on_physical", "soda_can_1", "counter_1") == [{}]

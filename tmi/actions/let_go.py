@@ -7,13 +7,16 @@ before any retreat. Retreating with the item still pressed on a finger carried i
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 
 from core.geometry import Pose
+from core.status import ExecutionStatus
 from tmi.actions import steps as st
 from tmi.context import ActionRun, TmiContext, TmiMemory
 
-__all__ = ["touching", "away_from", "free_hand"]
+__all__ = ["touching", "away_from", "free_hand", "retreat_watched"]
 
 
 def touching(ctx: TmiContext, item: str) -> tuple:
@@ -62,3 +65,25 @@ def free_hand(ctx: TmiContext, memory: TmiMemory, item: str, place: str, run: Ac
             return False
         st.follow(ctx, memory, result.path, run, allowed=(item, place), phase="release_free")
     return not [c for c in touching(ctx, item) if c[2] >= params.release_free_force_n]
+
+
+def retreat_watched(ctx: TmiContext, memory: TmiMemory, item: str, place: str, run: ActionRun, *, phase: str,
+                    plan_path: Callable[[], list | None], fallback) -> object:
+    """The open hand's way out after a release, stopped by any touch of the released item
+    (it is not among the contacts the motion may make): an item still settling after the
+    hand let go (a tall carton rocking back upright) leans on a finger and the way out drags
+    it along. Stopped on it, the hand backs off it (``free_hand``) and the way out is planned
+    again from there, at most ``release_retreat_stops`` times; then, the last time, touching
+    it is allowed (the hand must get out). ``plan_path`` plans the way out from where the
+    hand is (None: none found, ``fallback`` is followed). The executor's last result."""
+    result = None
+    stops = ctx.params.release_retreat_stops
+    for stop in range(stops + 1):
+        path = plan_path() or fallback
+        allowed = (place,) if stop < stops else (item, place)
+        result = st.follow(ctx, memory, path, run, allowed=allowed, phase=phase)
+        if result.status is not ExecutionStatus.COLLISION or item not in tuple(result.contacts):
+            return result
+        run.executed(f"{phase}_touched", result, touching=[item])
+        free_hand(ctx, memory, item, place, run)
+    return result

@@ -29,7 +29,7 @@ from tmi import poses as ps
 from tmi import make_safe as rc
 from tmi.actions import steps as st
 from tmi.actions.base import ActionHandler
-from tmi.actions.let_go import free_hand
+from tmi.actions.let_go import free_hand, retreat_watched
 from tmi.actions.looking import look
 from tmi.actions.slots import item_goal, release_points
 from tmi.context import ActionRun, HeldState, TmiContext
@@ -140,9 +140,12 @@ class ReleaseObject(ActionHandler):
             if step.primitive == "arm_plan":
                 allowed = (item, place) if step.near else ()
                 path = attempt.plans[step.name].path
-                if opened:  # the item now stands in the slot: plan around where it really is
-                    path = self._replan_after_release(step, item, attempt, run) or path
-                result = st.follow(ctx, memory, path, run, allowed=allowed, phase=step.name)
+                if opened:  # the item now stands in the slot: plan around where it really is, and
+                    # a touch of it stops the way out (``retreat_watched``)
+                    result = retreat_watched(ctx, memory, item, place, run, phase=step.name, fallback=path,
+                                             plan_path=lambda: self._replan_after_release(step, item, attempt, run))
+                else:
+                    result = st.follow(ctx, memory, path, run, allowed=allowed, phase=step.name)
                 failure = rc.execution_failure(ctx, memory, step.name, item, result, run, support=place,
                                                retrace_path=not opened)
                 if failure is not None and not opened:
