@@ -20,7 +20,7 @@ import numpy as np
 
 from core.geometry import Pose, rotation_from_quaternion
 
-__all__ = ["LYING_MARGIN_M", "TOP_DOWN_RAD", "lying_axis", "lying_cylinder_grasps", "fit_from_body", "top_down"]
+__all__ = ["LYING_MARGIN_M", "TOP_DOWN_RAD", "lying_axis", "lying_cylinder_grasps", "fit_from_body", "held_model", "top_down"]
 
 #: a cylinder is taken as lying only when its extents across the axis agree better than its
 #: footprint's by this much (a squat upright mug's height is close to its diameter)
@@ -104,3 +104,9 @@ def lying_cylinder_grasps(pose: Pose, size, view, gripper, allowed, object_id: s
                      width=diameter, approach_yaw=yaw, score=1.0, depth=length,
                      yaw_range=gr.yaw_limit(diameter, length, gripper), face="top", pitches=(TOP_DOWN_RAD,))
     return gr.GraspSet((grasp,), "", yaw, tuple(size))
+
+
+def held_model(motion, item: str, world_from_ee: Pose, world_from_item: Pose, size, shape: str):
+    """The item as ``motion`` (``interfaces.MotionPlanning``) attaches it to the hand at
+    ``world_from_ee``, its perceived cuboid at ``world_from_item`` (``fit_from_body``)."""
+    return motion.held(item, world_from_ee, world_from_item.compose(fit_from_body(size, shape)))

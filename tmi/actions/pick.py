@@ -26,7 +26,7 @@ from tmi.actions import steps as st
 from tmi.actions.base import ActionHandler
 from tmi.actions.looking import look, look_closely
 from tmi.context import ActionRun, HeldState
-from tmi.lying import top_down
+from tmi.lying import held_model, top_down
 from tmi.library import ActionSpec
 
 __all__ = ["PickObject", "hand_variants", "palm_intrusion", "pregrasp_distance"]
@@ -144,7 +144,7 @@ class PickObject(ActionHandler):
                     records.append(known)
                     continue
                 goals = self._goals(support, support_furniture, grasp, offset, pitch, flip)
-                held = st.held_model(ctx, item, goals["grasp"], pose, size, self._shape_of(item))
+                held = held_model(ctx.motion, item, goals["grasp"], pose, size, self._shape_of(item))
                 record = st.plan_steps(ctx, memory, spec, attempt, goals, item=item, support=support, held=held,
                                        run=run)
                 records.append(record)

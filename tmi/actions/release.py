@@ -34,6 +34,7 @@ from tmi.actions.looking import look
 from tmi.actions.slots import item_goal, release_points
 from tmi.context import ActionRun, HeldState, TmiContext
 from tmi.library import ActionSpec
+from tmi.lying import held_model
 
 __all__ = ["ReleaseObject", "prerelease_distance", "retreat_goals", "rise_to_clear"]
 
@@ -102,9 +103,9 @@ class ReleaseObject(ActionHandler):
         retreat, back_out = retreat_goals(ctx, held, None if container else furniture, goal, release, gad,
                                           prerelease)
         goals = {"prerelease": Pose(tuple(prerelease), release.orientation), "release": release, "retreat": retreat}
-        held_model = st.held_model(ctx, item, release, goal, held.size, held.shape)
+        attached = held_model(ctx.motion, item, release, goal, held.size, held.shape)
         attempt.record = st.plan_steps(ctx, self.memory, spec, attempt, goals, item=item, support=place,
-                                       held=held_model, run=run)
+                                       held=attached, run=run)
         attempt.goals["item_goal"] = goal
         if back_out is not None and attempt.record.stage == "ok":
             attempt.goals["retreat_back"] = back_out

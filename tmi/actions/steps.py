@@ -20,7 +20,7 @@ from motion import MotionStatus
 from tmi import failures as fl
 from tmi import poses as ps
 from tmi.context import ActionRun, TmiContext, TmiMemory
-from tmi.lying import fit_from_body
+from tmi.lying import held_model
 
 __all__ = [
     "WORLD_Z", "Try", "NoMotion", "arm_q", "at_ready", "follow", "follow_kwargs", "gripper", "held_object_model", "holds",
@@ -97,17 +97,11 @@ def gripper(ctx: TmiContext, run: ActionRun, *, opening: bool):
 
 def held_object_model(ctx: TmiContext, memory: TmiMemory):
     """The held item as the motion planning attaches it to the hand, if anything is held."""
-    if memory.held is None:
+    held, world_from_ee = memory.held, ctx.robot.ee_pose()
+    if held is None:
         return None
-    world_from_ee = ctx.robot.ee_pose()
-    held = memory.held
-    return held_model(ctx, held.item, world_from_ee, world_from_ee.compose(held.ee_from_item), held.size, held.shape)
-
-
-def held_model(ctx: TmiContext, item: str, world_from_ee: Pose, world_from_item: Pose, size, shape: str):
-    """The item as the motion planning attaches it to the hand at ``world_from_ee``, its
-    perceived cuboid at ``world_from_item`` (a lying cylinder's body turned onto its axis)."""
-    return ctx.motion.held(item, world_from_ee, world_from_item.compose(fit_from_body(size, shape)))
+    return held_model(ctx.motion, held.item, world_from_ee, world_from_ee.compose(held.ee_from_item), held.size,
+                      held.shape)
 
 
 def in_hand(ctx: TmiContext) -> str | None:
