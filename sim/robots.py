@@ -107,21 +107,7 @@ class Robot:
         self.set_base_pose(*base)
         self.set_arm_configuration(self.ready_configuration)
         self.set_gripper(self.max_opening)
-        self.finger_depth = self._measured_finger_depth()
         self.point_camera_at(self._default_look_point())
-
-    def _measured_finger_depth(self, longest: float = 0.12, fallback: float = 0.045) -> float:
-        """How far the palm lies behind the fingertips' frame (the end effector), along the
-        approach axis between the open fingers: measured on the model's collision geometry
-        (a ray from the tips back to the hand link), so that grasps keep the palm off the
-        item (the Panda's is 0.038 m; a figure of 0.045 m pressed items on the palm)."""
-        ee = self.link_pose(self.ee_link)
-        start = np.asarray(ee.position, float)
-        end = start - longest * ee.matrix()[:3, 2]
-        hit = p.rayTest(start.tolist(), end.tolist(), physicsClientId=self.client)[0]
-        if hit[0] != self.body or hit[1] != self.hand_link:
-            return fallback
-        return round(float(hit[2]) * longest, 4)
 
     # ----------------------------------------------------------------- joints
     def link_index(self, name: str) -> int:

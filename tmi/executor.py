@@ -75,7 +75,7 @@ class TaskMotionExecutor:
             kb=KbView(kb), robot=robot, perception=perception, arm_executor=arm_executor,
             base_executor=base_executor or arm_executor, scene=scene or arm_executor, motion=motion,
             library=library, clock=clock or time.time, params=params or TmiParams(),
-            gripper=gripper or _gripper_of(robot),
+            gripper=gripper or gr.GripperModel(max_opening=float(robot.max_opening)),
             base_model=base_model or ps.BasePoseModel(arm_offset=_arm_offset(robot, motion),
                                                       robot_radius=float(robot.radius)),
             shape_of=shape_of or (lambda item: "box"), max_reach=float(max_reach), seed=int(seed),
@@ -163,12 +163,3 @@ def _arm_offset(robot, motion: MotionPlanning) -> tuple[float, float]:
     """Where the arm's shoulder sits in the base frame (for base pose computation)."""
     local = robot.base_pose().inverse().transform_point(motion.shoulder())
     return (float(local[0]), float(local[1]))
-
-
-def _gripper_of(robot) -> gr.GripperModel:
-    """The gripper model of ``robot``: its opening, and the depth of its fingers from the tips
-    back to the palm where the robot knows it (``finger_depth``; else the model's default)."""
-    depth = getattr(robot, "finger_depth", None)
-    if depth is None:
-        return gr.GripperModel(max_opening=float(robot.max_opening))
-    return gr.GripperModel(max_opening=float(robot.max_opening), finger_depth=float(depth))
