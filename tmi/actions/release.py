@@ -29,10 +29,12 @@ from tmi import poses as ps
 from tmi import make_safe as rc
 from tmi.actions import steps as st
 from tmi.actions.base import ActionHandler
+from tmi.actions.let_go import free_hand, retreat_watched
 from tmi.actions.looking import look
 from tmi.actions.slots import item_goal, release_points
 from tmi.context import ActionRun, HeldState, TmiContext
 from tmi.library import ActionSpec
+from tmi.lying import held_model
 
 __all__ = ["ReleaseObject", "prerelease_distance", "retreat_goals", "rise_to_clear"]
 
@@ -103,9 +105,9 @@ class ReleaseObject(ActionHandler):
         retreat, back_out = retreat_goals(ctx, held, None if container else furniture, goal, release, gad,
                                           prerelease)
         goals = {"prerelease": Pose(tuple(prerelease), release.orientation), "release": release, "retreat": retreat}
-        held_model = ctx.motion.held(item, release, goal)
+        attached = held_model(ctx.motion, item, release, goal, held.size, held.shape)
         attempt.record = st.plan_steps(ctx, self.memory, spec, attempt, goals, item=item, support=place,
-                                       held=held_model, run=run)
+                                       held=attached, run=run)
         attempt.goals["item_goal"] = goal
         if back_out is not None and attempt.record.stage == "ok":
             attempt.goals["retreat_back"] = back_out
@@ -141,9 +143,12 @@ class ReleaseObject(ActionHandler):
             if step.primitive == "arm_plan":
                 allowed = (item, place) if step.near else ()
                 path = attempt.plans[step.name].path
-                if opened:  # the item now stands in the slot: plan around where it really is
-                    path = self._replan_after_release(step, item, attempt, run) or path
-                result = st.follow(ctx, memory, path, run, allowed=allowed, phase=step.name)
+                if opened:  # the item now stands in the slot: plan around where it really is, and
+                    # a touch of it stops the way out (``retreat_watched``)
+                    result = retreat_watched(ctx, memory, item, place, run, phase=step.name, fallback=path,
+                                             plan_path=lambda: self._replan_after_release(step, item, attempt, run))
+                else:
+                    result = st.follow(ctx, memory, path, run, allowed=allowed, phase=step.name)
                 failure = rc.execution_failure(ctx, memory, step.name, item, result, run, support=place,
                                                retrace_path=not opened)
                 if failure is not None and not opened:
@@ -165,6 +170,7 @@ class ReleaseObject(ActionHandler):
                 # believed where it was let go (on a surface) until the check perceives it
                 ctx.kb.released(item, ctx.robot.hand_id, now, pose=None if container else intended)
                 ctx.kb.set_hand(False, ctx.robot.gripper_opening(), now)
+                free_hand(ctx, memory, item, place, run)     # still touching it: off it first
             elif step.primitive == "check_release":
                 return self._check(item, place, container, intended, run, aside_for=aside_for)
         return run.ok(f"released {item} on {place}")

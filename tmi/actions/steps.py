@@ -21,6 +21,7 @@ from tmi import failures as fl
 from tmi import poses as ps
 from tmi.actions.arm_room import blocked_room
 from tmi.context import ActionRun, TmiContext, TmiMemory
+from tmi.lying import held_model
 
 __all__ = [
     "WORLD_Z", "Try", "NoMotion", "arm_q", "at_ready", "follow", "follow_kwargs", "gripper", "held_object_model", "holds",
@@ -97,10 +98,11 @@ def gripper(ctx: TmiContext, run: ActionRun, *, opening: bool):
 
 def held_object_model(ctx: TmiContext, memory: TmiMemory):
     """The held item as the motion planning attaches it to the hand, if anything is held."""
-    if memory.held is None:
+    held, world_from_ee = memory.held, ctx.robot.ee_pose()
+    if held is None:
         return None
-    world_from_ee = ctx.robot.ee_pose()
-    return ctx.motion.held(memory.held.item, world_from_ee, world_from_ee.compose(memory.held.ee_from_item))
+    return held_model(ctx.motion, held.item, world_from_ee, world_from_ee.compose(held.ee_from_item), held.size,
+                      held.shape)
 
 
 def in_hand(ctx: TmiContext) -> str | None:
