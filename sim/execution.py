@@ -85,12 +85,11 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=(), phase: str =
         return ExecutionResult(ExecutionStatus.INVALID, "arm", message="expected a list of 7-vectors")
     allowed = set(allowed_contacts) | ({held} if held else set())
     start_q = robot.arm_configuration()
-    waypoints = _interpolate([start_q] + path, ARM_STEP_RAD)
-    segment_ends = np.cumsum([len(_interpolate([a, b], ARM_STEP_RAD)) for a, b in zip([start_q] + path, path)])
+    waypoints, segment_ends = arm_waypoints([start_q] + path, ARM_STEP_RAD)
     slip_at = None                        # transport phase: midway through a carrying motion
     lift_slip_end = None                  # lift phase: by the end of the first segment at the latest
     if world.grasped and world.slip_pending:
-        lift_slip_end = len(_interpolate([start_q, path[0]], ARM_STEP_RAD)) - 1
+        lift_slip_end = int(segment_ends[0]) - 1
     elif world.grasped and world.injector.slip_in_transport():
         slip_at = len(waypoints) // 2
     # a contact already there at the start (a carried item resting a hair against a board)
@@ -170,13 +169,47 @@ def _slip(world, start_time: float, when: str) -> ExecutionResult:
                            details={"dropped": dropped, "when": when})
 
 
-def _interpolate(configurations, max_step: float) -> list[np.ndarray]:
-    """Waypoints no more than ``max_step`` apart (infinity norm), start excluded."""
-    result = []
-    for a, b in zip(configurations, configurations[1:]):
+def _straight_runs(configurations, tolerance: float = 1e-7) -> list[tuple[int, int]]:
+    """(first, last) vertex indices of the maximal runs of consecutive segments that go the
+    same way (unit directions within ``tolerance``); a repeated vertex joins its run."""
+    runs, first, direction = [], 0, None
+    for index in range(1, len(configurations)):
+        delta = configurations[index] - configurations[index - 1]
+        length = float(np.linalg.norm(delta))
+        if length == 0.0:
+            continue
+        unit = delta / length
+        if direction is not None and float(np.linalg.norm(unit - direction)) >= tolerance:
+            runs.append((first, index - 1))
+            first = index - 1
+        direction = unit
+    runs.append((first, len(configurations) - 1))
+    return runs
+
+
+def arm_waypoints(configurations, max_step: float) -> tuple[list[np.ndarray], np.ndarray]:
+    """(waypoints, reached): the path through ``configurations`` (start included) cut into
+    waypoints no more than ``max_step`` apart (infinity norm), start excluded, and for every
+    vertex after the start how many waypoints it takes to reach it.
+
+    A planned path comes densely interpolated (``motion.arm.planner.interpolate``: states
+    0.05 rad apart in the Euclidean norm) along a few straight edges; cutting each short
+    piece on its own rounds every piece up to whole steps (a 0.031 rad piece became two
+    of 0.0155), so the arm crawled through a third of its waypoints (the demo: 4,560 arm
+    waypoints where 3,004 follow the same edges). The pieces of one straight edge are cut
+    as that edge: the same geometric path, every corner a waypoint, the same top speed."""
+    configurations = [np.asarray(q, float) for q in configurations]
+    waypoints: list[np.ndarray] = []
+    reached = np.zeros(max(0, len(configurations) - 1), dtype=int)
+    for first, last in _straight_runs(configurations):
+        a, b = configurations[first], configurations[last]
         count = max(1, int(np.ceil(np.max(np.abs(b - a)) / max_step)))
-        result += [a + (b - a) * (k / count) for k in range(1, count + 1)]
-    return result
+        span = float(np.linalg.norm(b - a))
+        for vertex in range(first + 1, last + 1):   # the waypoint at or just past each vertex
+            along = float(np.linalg.norm(configurations[vertex] - a)) / span if span > 0 else 1.0
+            reached[vertex - 1] = len(waypoints) + min(count, max(1, int(np.ceil(along * count - 1e-9))))
+        waypoints += [a + (b - a) * (k / count) for k in range(1, count + 1)]
+    return waypoints, reached
 
 
 def _converge(world, q, steps: int = 60, tolerance: float = 2e-3) -> None:
