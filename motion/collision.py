@@ -348,6 +348,53 @@ class CollisionChecker:
                     report.held_links[link] = min(point[8] for point in points)
         return report
 
+    def hand_hits(self, q: Sequence[float], link: int, *, position_slack: float = 0.0,
+                  angle_slack: float = 0.0) -> set[int]:
+        """The fixed obstacles (a base of mass 0 without joints: furniture, the floor) that
+        the parts ``link`` carries rigidly overlap at ``q`` by more than the slack: every link
+        whose pose the planned joints decide exactly as they decide ``link``'s (for the hand:
+        the hand, its fingers, the flange), and the held object. Any configuration placing
+        ``link`` within ``position_slack`` (m) and ``angle_slack`` (rad) of where ``q`` puts it
+        (another IK solution of the same pose, within the IK's tolerances) hits them as well,
+        so no IK solution of that pose is free of them. Part of the check that found ``q``
+        colliding: not counted as a check of its own."""
+        self.set_configuration(q)
+        decided_by = self._moving_joints(link)
+        parts = self._link_boxes(self.body, [l for l in self.links if self._moving_joints(l) == decided_by])
+        origin = np.asarray(p.getLinkState(self.body, link, computeForwardKinematics=True,
+                                           physicsClientId=self.client)[4])
+
+        def depth(box) -> float:
+            """Nearer than this, the part is so in every such pose: it moves by at most the
+            slack at its farthest corner from ``link``'s origin."""
+            lever = max(float(np.linalg.norm(np.asarray(box[3 * k:3 * k + 3]) - origin)) for k in (0, 1))
+            return self.margin - (position_slack + angle_slack * lever)
+
+        def overlaps(body: int, obstacle: int, part: int | None, box) -> bool:
+            kwargs = {"linkIndexA": part} if part is not None else {}
+            points = p.getClosestPoints(body, obstacle, self.margin, physicsClientId=self.client, **kwargs)
+            return any(point[8] <= depth(box) for point in points)
+
+        hits: set[int] = set()
+        held_box = self._body_aabb(self.held.body) if self.held is not None else None
+        for obstacle, box in self._obstacle_boxes.items():
+            if not self._fixed(obstacle):
+                continue
+            if any(aabbs_overlap(part_box, box) and overlaps(self.body, obstacle, part, part_box)
+                   for part, part_box in parts.items()):
+                hits.add(obstacle)
+            elif held_box is not None and aabbs_overlap(held_box, box) and overlaps(self.held.body, obstacle, None,
+                                                                                     held_box):
+                hits.add(obstacle)
+        return hits
+
+    def _fixed(self, body: int) -> bool:
+        known = self.__dict__.setdefault("_fixed_bodies", {})
+        if body not in known:
+            known[body] = (p.getNumJoints(body, physicsClientId=self.client) == 0
+                           and p.getDynamicsInfo(body, -1, physicsClientId=self.client)[0] == 0.0)
+        return known[body]
+
     def is_valid(self, q: Sequence[float]) -> bool:
         """True when the robot at ``q`` touches no obstacle, itself, or (holding) the held object."""
         return not self._collisions(q, first_only=True)

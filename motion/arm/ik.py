@@ -67,6 +67,9 @@ class IKReport:
     #: what each reachable solution hit, in the order found (a solution hitting only
     #: movable objects says "relocate them"; one hitting furniture says nothing of them)
     solution_hits: list[frozenset[int]] = field(default_factory=list)
+    #: a solution's hand (what the end-effector link carries rigidly) hit a fixed obstacle:
+    #: every solution would, so the search ended there (``CollisionChecker.hand_hits``)
+    hand_blocked: bool = False
 
 
 class InverseKinematics:
@@ -292,6 +295,9 @@ class InverseKinematics:
                         if hits:
                             self.report.colliding_bodies |= hits
                             self.report.solution_hits.append(frozenset(hits))
+                            if self._hand_blocked(q, ee_pose, hits, position_tolerance, orientation_tolerance):
+                                self.report.hand_blocked = True
+                                return best
                             continue
                     best, best_key = q, key
                     found_at = k if found_at is None else found_at
@@ -302,6 +308,18 @@ class InverseKinematics:
             self._set(saved)
             if self.checker is not None and self.checker.held is not None:
                 self.checker.set_configuration(saved)
+
+    def _hand_blocked(self, q: np.ndarray, ee_pose: Pose, hits: set[int], position_tolerance: float,
+                      orientation_tolerance: float) -> bool:
+        """The hand at ``q`` (the pose asked) itself meets a fixed obstacle among ``hits``,
+        deeper than another solution's hand can lie from it (within the tolerances of the
+        pose, and this one's own error): no other seed can do better, every solution collides."""
+        hand_hits = getattr(self.checker, "hand_hits", None)
+        if hand_hits is None:
+            return False
+        dpos, drot, _ = self._errors(q, ee_pose)
+        return bool(hand_hits(q, self.ee_link, position_slack=position_tolerance + dpos,
+                              angle_slack=orientation_tolerance + drot) & hits)
 
     def solve_approach(
         self,
@@ -337,12 +355,16 @@ class InverseKinematics:
             for seed in candidates:
                 self.checker = checker
                 q1 = self.solve(first, seeds=[seed], restarts=0, collision_free=collision_free)
+                if q1 is None and self.report.hand_blocked:
+                    break  # the hand at ``first`` meets a fixed obstacle from every seed
                 if q1 is None or any(np.max(np.abs(q1 - other)) <= 1e-3 for other in firsts):
                     continue
                 firsts.append(q1)
                 self.checker = second_checker if second_checker is not None else checker
                 q2 = self.solve(second, seeds=[q1], collision_free=collision_free, near_rad=near_rad,
                                 restarts=restarts)
+                if q2 is None and self.report.hand_blocked:
+                    break  # and at ``second``, whatever the pregrasp
                 if q2 is None:
                     continue
                 gap = float(np.max(np.abs(q2 - q1)))
