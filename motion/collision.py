@@ -350,14 +350,11 @@ class CollisionChecker:
 
     def hand_hits(self, q: Sequence[float], link: int, *, position_slack: float = 0.0,
                   angle_slack: float = 0.0) -> set[int]:
-        """The fixed obstacles (a base of mass 0 without joints: furniture, the floor) that
-        the parts ``link`` carries rigidly overlap at ``q`` by more than the slack: every link
-        whose pose the planned joints decide exactly as they decide ``link``'s (for the hand:
-        the hand, its fingers, the flange), and the held object. Any configuration placing
-        ``link`` within ``position_slack`` (m) and ``angle_slack`` (rad) of where ``q`` puts it
-        (another IK solution of the same pose, within the IK's tolerances) hits them as well,
-        so no IK solution of that pose is free of them. Part of the check that found ``q``
-        colliding: not counted as a check of its own."""
+        """Fixed obstacles (jointless, mass 0: furniture, floor) that the parts ``link``
+        carries rigidly (links the planned joints place as they place ``link``: hand, fingers,
+        flange; the held object) overlap at ``q`` beyond the slack: any configuration putting
+        ``link`` within ``position_slack`` m and ``angle_slack`` rad of there hits them too.
+        Part of the check that found ``q`` colliding, not a check of its own."""
         self.set_configuration(q)
         decided_by = self._moving_joints(link)
         parts = self._link_boxes(self.body, [l for l in self.links if self._moving_joints(l) == decided_by])

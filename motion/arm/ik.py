@@ -311,9 +311,8 @@ class InverseKinematics:
 
     def _hand_blocked(self, q: np.ndarray, ee_pose: Pose, hits: set[int], position_tolerance: float,
                       orientation_tolerance: float) -> bool:
-        """The hand at ``q`` (the pose asked) itself meets a fixed obstacle among ``hits``,
-        deeper than another solution's hand can lie from it (within the tolerances of the
-        pose, and this one's own error): no other seed can do better, every solution collides."""
+        """The hand at ``q`` meets a fixed obstacle of ``hits`` deeper than another solution's
+        hand can lie from it (the pose's tolerances plus this one's error): every solution collides."""
         hand_hits = getattr(self.checker, "hand_hits", None)
         if hand_hits is None:
             return False
