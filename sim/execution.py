@@ -16,6 +16,7 @@ import pybullet as p
 
 from core.status import ExecutionStatus  # re-exported: sim.execution.ExecutionStatus
 from core.geometry import Pose
+from sim.waypoints import arm_waypoints  # re-exported: sim.execution.arm_waypoints
 
 ARM_STEP_RAD = 0.03       # interpolation step of arm paths
 BASE_STEP_M = 0.05        # interpolation step of base paths
@@ -85,12 +86,11 @@ def follow_arm_path(world, path, *, held=None, allowed_contacts=(), phase: str =
         return ExecutionResult(ExecutionStatus.INVALID, "arm", message="expected a list of 7-vectors")
     allowed = set(allowed_contacts) | ({held} if held else set())
     start_q = robot.arm_configuration()
-    waypoints = _interpolate([start_q] + path, ARM_STEP_RAD)
-    segment_ends = np.cumsum([len(_interpolate([a, b], ARM_STEP_RAD)) for a, b in zip([start_q] + path, path)])
+    waypoints, segment_ends = arm_waypoints([start_q] + path, ARM_STEP_RAD)
     slip_at = None                        # transport phase: midway through a carrying motion
     lift_slip_end = None                  # lift phase: by the end of the first segment at the latest
     if world.grasped and world.slip_pending:
-        lift_slip_end = len(_interpolate([start_q, path[0]], ARM_STEP_RAD)) - 1
+        lift_slip_end = int(segment_ends[0]) - 1
     elif world.grasped and world.injector.slip_in_transport():
         slip_at = len(waypoints) // 2
     # a contact already there at the start (a carried item resting a hair against a board)
@@ -168,15 +168,6 @@ def _slip(world, start_time: float, when: str) -> ExecutionResult:
     return ExecutionResult(ExecutionStatus.DROPPED, "arm", held=None, duration_s=world.time - start_time,
                            message=f"{dropped} slipped out of the hand {when}",
                            details={"dropped": dropped, "when": when})
-
-
-def _interpolate(configurations, max_step: float) -> list[np.ndarray]:
-    """Waypoints no more than ``max_step`` apart (infinity norm), start excluded."""
-    result = []
-    for a, b in zip(configurations, configurations[1:]):
-        count = max(1, int(np.ceil(np.max(np.abs(b - a)) / max_step)))
-        result += [a + (b - a) * (k / count) for k in range(1, count + 1)]
-    return result
 
 
 def _converge(world, q, steps: int = 60, tolerance: float = 2e-3) -> None:
