@@ -146,6 +146,10 @@ class PickObject(ActionHandler):
                 held = ctx.motion.held(item, goals["grasp"], pose)
                 record = st.plan_steps(ctx, memory, spec, attempt, goals, item=item, support=support, held=held,
                                        run=run)
+                if self._entry_failed(spec, record, goals) and not run.exhausted():
+                    nearer = self._goals(support, support_furniture, grasp, offset, pitch, flip,
+                                         pre=ctx.params.pregrasp_min_m)
+                    record = self._from_nearer(spec, attempt, goals, nearer, item, support, held, record, run)
                 records.append(record)
                 if record.stage == "ok":
                     attempt.record = record
@@ -157,9 +161,36 @@ class PickObject(ActionHandler):
         attempt.record = st.merge_records(attempt.yaw, records)
         return attempt
 
-    def _goals(self, support, support_furniture, grasp, offset, pitch, flip) -> dict[str, Pose]:
+    def _entry_failed(self, spec, record: fl.TryRecord, goals: dict) -> bool:
+        """Whether a try failed on its way in from the pregrasp, not at the grasp: the straight
+        line in cannot be followed, or the pregrasp itself has no IK solution, or only ones
+        that hit fixed things (nothing movable named), while the grasp lies within the arm's
+        reach. Then a nearer entry is another hand variant worth one more try."""
+        if record.stage == "line":
+            return True
+        first = spec.steps_with("arm_plan")[0].name
+        return (record.stage in ("ik", "ik_collision") and not record.blockers and record.motion == first
+                and self.ctx.motion.reach_to(goals["grasp"].position) <= self.ctx.max_reach)
+
+    def _from_nearer(self, spec, attempt: st.Try, goals: dict, nearer: dict, item, support, held,
+                     record: fl.TryRecord, run: ActionRun) -> fl.TryRecord:
+        """The try again with the hand entering and leaving ``TmiParams.pregrasp_min_m`` from
+        the grasp (``nearer``), when the way in from the pregrasp outside the furniture's front
+        failed (``_entry_failed``); the planner's motion to the nearer pregrasp is
+        collision-checked like any other. The first record is kept when the entry was already
+        that short, or when the nearer one says less (it failed before any line)."""
+        far = float(np.linalg.norm(np.subtract(goals["pregrasp"].position, goals["grasp"].position)))
+        if far <= self.ctx.params.pregrasp_min_m + 1e-6:
+            return record
+        retried = st.plan_steps(self.ctx, self.memory, spec, attempt, nearer, item=item, support=support, held=held,
+                                run=run)
+        return retried if retried.stage in ("ok", "plan", "line") else record
+
+    def _goals(self, support, support_furniture, grasp, offset, pitch, flip, *, pre=None) -> dict[str, Pose]:
+        """pregrasp, grasp, lift, postgrasp of one hand variant; ``pre``: how far the hand
+        enters from and leaves to (default: outside the furniture's front)."""
         params = self.ctx.params
-        pre = pregrasp_distance(self.ctx, support_furniture, grasp, offset)
+        pre = pregrasp_distance(self.ctx, support_furniture, grasp, offset) if pre is None else pre
         if pitch and st.board_above(support_furniture, grasp.gcp[2]):
             # a tilted hand enters from nearer: farther out it would meet the board above
             pre = min(pre, params.pregrasp_max_tilted_m)
