@@ -54,7 +54,10 @@ def run_order(world, order) -> dict:
             before = displacement.item_positions(engine.world)
             engine.post_goal(f"(on {order.item} {world.home})")
             report = engine.run(until_idle=False)
-            others = displacement.displaced_mm(before, displacement.item_positions(engine.world), order.item)
+            after = displacement.item_positions(engine.world)
+            others = displacement.displaced_mm(before, after, order.item)
+            picked = displacement.picked_items(engine.kb, before)
+            collateral = displacement.collateral_mm(before, after, order.item, picked)
             goal_mm = displacement.goal_offset_mm(engine.world, engine.kb, order.item) if report.success else None
     except Exception as error:  # noqa: BLE001 - an engine crash is a result here
         row.update(ok=False, success=False, digest="crash", reason=f"crash: {type(error).__name__}: {error}",
@@ -64,8 +67,20 @@ def run_order(world, order) -> dict:
     reasons = [g.get("reason") for g in report.goals if g.get("reason")]
     row.update(ok=bool(ok), success=report.success, digest=report.digest(), status=report.status,
                reason="; ".join(reasons) or report.message, wall_s=time.perf_counter() - started,
-               others_displaced_mm=others, goal_offset_mm=goal_mm)
+               others_displaced_mm=others, collateral_displaced_mm=collateral, goal_offset_mm=goal_mm,
+               collateral_items=_moved(before, after, order.item, picked))
     return row
+
+
+def _moved(before: dict, after: dict, goal_item: str, picked: set[str], *, over_mm: float = 10.0) -> dict[str, float]:
+    """The items the robot never picked that moved more than ``over_mm`` (name -> mm): which
+    neighbours an order pushed or dragged."""
+    moved = {}
+    for name in sorted(set(before) - picked - {goal_item}):
+        mm = displacement.displaced_mm({name: before[name]}, after, goal_item)
+        if mm and mm[0] > over_mm:
+            moved[name] = round(mm[0], 1)
+    return moved
 
 
 def run_world(task: tuple[int, bool]) -> list[dict]:
@@ -105,7 +120,10 @@ def summarise(rows: list[dict], worlds: int) -> dict:
         "median_s_to_give_up": statistics.median(give_up) if give_up else None,
         "by_situation": {s: _rate([r for r in rows if r["situation"] == s]) for s in SITUATIONS},
         "displaced_mm": displacement.summary([mm for r in rows for mm in r.get("others_displaced_mm", [])],
-                                             [r.get("goal_offset_mm") for r in rows]),
+                                             [r.get("goal_offset_mm") for r in rows],
+                                             [mm for r in rows for mm in r.get("collateral_displaced_mm", [])]),
+        "collateral": [{"world": r["world"], "item": r["item"], "moved_mm": r["collateral_items"]}
+                       for r in rows if r.get("collateral_items")],
         "digest": hashlib.sha256(" ".join(r["digest"] for r in rows).encode()).hexdigest()[:16],
     }
 
@@ -123,6 +141,8 @@ def print_table(summary: dict, rows: list[dict]) -> None:
         count = sum(r["situation"] == situation for r in rows)
         print(f"  {situation:<14} {show(rate)} ({count} orders)")
     print(f"displaced mm         {summary['displaced_mm']}")
+    for moved in summary["collateral"]:
+        print(f"  collateral: world {moved['world']} order {moved['item']}: {moved['moved_mm']}")
     print(f"digest               {summary['digest']}")
     for r in rows:
         print(f"  world {r['world']:>3} {r['item']:<20} {r['situation']:<13} {'ok' if r['ok'] else 'FAILED':<6} "

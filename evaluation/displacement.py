@@ -1,6 +1,8 @@
 """How far an order moved what it should not have: every item but the goal item, measured in
-the simulator before and after the order, and how far the goal item ended from the slot the
-robot meant to set it down on (the pose the KB was told at its last release).
+the simulator before and after the order (``others``), of them the items the robot never
+picked (``collateral``: a neighbour pushed or dragged, not one set aside on purpose), and how
+far the goal item ended from the slot the robot meant to set it down on (the pose the KB was
+told at its last release).
 
 Benchmarks and tests only: it reads the simulator's ground truth, which the engine never sees.
 """
@@ -23,6 +25,26 @@ def displaced_mm(before: dict[str, np.ndarray], after: dict[str, np.ndarray], go
     an item that left the world (handed over) is not counted."""
     return [float(np.linalg.norm(after[name] - start)) * 1000.0
             for name, start in before.items() if name != goal_item and name in after]
+
+
+def picked_items(kb, items) -> set[str]:
+    """The ``items`` the robot picked up (a Grasping event in the KB: the hand held it, whether
+    to deliver it or to set it aside); an item only pushed, knocked or slipped is not one."""
+    picked = set()
+    for name in items:
+        try:
+            events = kb.events(name)
+        except Exception:  # noqa: BLE001 - an id the KB never heard of was never picked
+            continue
+        if any(e["type"] == "Grasping" for e in events):
+            picked.add(name)
+    return picked
+
+
+def collateral_mm(before: dict[str, np.ndarray], after: dict[str, np.ndarray], goal_item: str,
+                  picked: set[str]) -> list[float]:
+    """How far (mm) each item moved that was neither the goal item nor ``picked`` (collateral)."""
+    return displaced_mm({n: p for n, p in before.items() if n not in picked}, after, goal_item)
 
 
 def release_slot(kb, item: str) -> tuple[float, float, float] | None:
@@ -49,8 +71,13 @@ def p95_max(values: list[float]) -> dict[str, Any]:
     return {"p95": round(float(np.percentile(values, 95)), 1), "max": round(max(values), 1)}
 
 
-def summary(others: list[float], goals: list[float | None]) -> dict[str, Any]:
-    """The benchmark's ``displaced_mm``: others' p95 and max over every order, goal items' too."""
+def summary(others: list[float], goals: list[float | None], collateral: list[float] | None = None) -> dict[str, Any]:
+    """The benchmark's ``displaced_mm``: others' p95 and max over every order, goal items' too,
+    and (``collateral`` given) those of the items the robot never picked."""
     kept = [g for g in goals if g is not None and math.isfinite(g)]
     other, goal = p95_max(others), p95_max(kept)
-    return {"others_p95": other["p95"], "others_max": other["max"], "goal_p95": goal["p95"], "goal_max": goal["max"]}
+    figures = {"others_p95": other["p95"], "others_max": other["max"], "goal_p95": goal["p95"], "goal_max": goal["max"]}
+    if collateral is not None:
+        side = p95_max(collateral)
+        figures.update(collateral_p95=side["p95"], collateral_max=side["max"])
+    return figures

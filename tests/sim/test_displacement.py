@@ -47,3 +47,31 @@ def test_the_goal_offset_is_horizontal_from_the_last_release_that_told_a_pose():
                                                                     "goal_p95": 12.0, "goal_max": 12.0}
     finally:
         world.close()
+
+
+def test_collateral_leaves_out_the_items_the_robot_picked():
+    # two items moved: one the hand held (set aside on purpose), one only pushed (collateral)
+    world = SimWorld(load_scene("grocery"))
+    kb = KnowledgeBase()
+    try:
+        goal, aside, pushed = world.item_ids()[:3]
+        before = displacement.item_positions(world)
+        for name in (goal, aside, pushed):
+            kb.add_item(name, world.class_of(name), size=world.size_of(name))
+        kb.add_robot("robot_1", hand="hand_1")
+        kb.grasped(aside, "hand_1", 1.0)
+        kb.released(aside, "hand_1", 2.0, pose=world.ground_truth_pose(aside))
+        shift(world, aside, 0.25)
+        shift(world, pushed, 0.04)
+        after = displacement.item_positions(world)
+        picked = displacement.picked_items(kb, before)
+        assert picked == {aside}                                   # never the pushed one, nor the unknown ids
+        others = sorted(displacement.displaced_mm(before, after, goal))
+        collateral = sorted(displacement.collateral_mm(before, after, goal, picked))
+        assert abs(others[-1] - 250.0) < 0.5 and abs(others[-2] - 40.0) < 0.5
+        assert len(collateral) == len(others) - 1 and abs(collateral[-1] - 40.0) < 0.5
+        figures = displacement.summary(others, [None], collateral)
+        assert figures["others_max"] == 250.0 and figures["collateral_max"] == 40.0
+        assert set(figures) == {"others_p95", "others_max", "goal_p95", "goal_max", "collateral_p95", "collateral_max"}
+    finally:
+        world.close()
