@@ -167,9 +167,27 @@ def warm_workers(warm_up: Callable[[], Any]) -> int:
     return len(set(ray.get([ray.remote(num_cpus=1)(_warm).remote(warm_up) for _ in range(count)])))
 
 
+#: the warm-ups this process has run (a Ray worker keeps it from one task to the next)
+_WARMED: set[str] = set()
+
+
 def _warm(warm_up: Callable[[], Any]) -> int:
-    warm_up()
+    """Run ``warm_up`` in this process unless it ran here already; this process's id."""
+    name = f"{warm_up.__module__}.{warm_up.__qualname__}"
+    if name not in _WARMED:
+        warm_up()
+        _WARMED.add(name)
     return os.getpid()
+
+
+def _warm_episode(function: Callable[[dict], dict], warm_up: Callable[[], Any] | None, task: dict) -> dict:
+    """A Ray task: the episode, in a worker warmed first. ``warm_workers`` warms the workers
+    Ray leased for its tasks, but Ray does not promise the episodes the same processes (a
+    busy or restarted worker is replaced by a fresh one): such a one warms before its first
+    episode here (seen: the fifth of six episodes ran cold on a loaded machine)."""
+    if warm_up is not None:
+        _warm(warm_up)
+    return function(task)
 
 
 def _on_ray(function: Callable, tasks: Sequence[dict], address: str,
@@ -183,8 +201,8 @@ def _on_ray(function: Callable, tasks: Sequence[dict], address: str,
             warm_workers(warm_up)
         ready()
         # max_retries counts re-runs after the worker process died (not Python exceptions)
-        remote = ray.remote(num_cpus=1, max_retries=1)(function)
-        pending = {remote.remote(task): index for index, task in enumerate(tasks)}
+        remote = ray.remote(num_cpus=1, max_retries=1)(_warm_episode)
+        pending = {remote.remote(function, warm_up, task): index for index, task in enumerate(tasks)}
         while pending:
             done, _ = ray.wait(list(pending), num_returns=1)
             for reference in done:

@@ -166,3 +166,24 @@ def test_every_episode_runs_warm_serially_and_on_ray(local_ray, monkeypatch):
     on_ray = run_episodes(warm_square, tasks, ray="auto", progress=False, warm_up=mark_warm)
     assert all(row["warm"] for row in on_ray.rows), on_ray.rows  # each worker warmed before its first episode
     assert [row["value"] for row in on_ray.rows] == [row["value"] for row in cold.rows]
+
+
+WARM_CALLS = []
+
+
+def counted_warm() -> None:
+    WARM_CALLS.append(os.getpid())
+    mark_warm()
+
+
+def test_a_worker_ray_did_not_warm_first_warms_before_its_first_episode_once(monkeypatch):
+    # Ray may give an episode a worker process the up-front warm-up never reached (a busy
+    # one replaced by a fresh one): the episode's task warms that process first, once
+    from knowplan import episodes
+    monkeypatch.setattr(episodes, "_WARMED", set())
+    monkeypatch.delenv("KP_TEST_WARMED_PID", raising=False)
+    WARM_CALLS.clear()
+    rows = [episodes._warm_episode(warm_square, counted_warm, {"seed": seed}) for seed in (2, 3)]
+    assert [row["warm"] for row in rows] == [True, True] and [row["value"] for row in rows] == [4, 9]
+    assert WARM_CALLS == [os.getpid()]                       # warmed once, before the first
+    assert episodes._warm_episode(warm_square, None, {"seed": 1})["value"] == 1   # no warm-up given

@@ -5,6 +5,8 @@ upright on the table out of the way. Real simulator, perception, KB on ``tableto
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -56,13 +58,19 @@ def test_a_can_goes_into_the_shallow_tray_upright(tabletop):
 
 
 def test_a_set_aside_pushed_in_the_hand_is_no_failure_when_it_stands_out_of_the_way(tabletop):
-    """The cereal box's grasp at a turned yaw pushes it 3 cm forward in the hand, so it is set
-    down 3.5 cm off the slot (more than release_tolerance_m): upright on the table and out of
-    the hidden can's way, the set-aside did its job (a delivery, with no item it makes room
-    for, is still checked against its slot: ``release_tolerance_m``)."""
+    """A grasp that pushes the item in the hand (seen: the cereal box's grasp at a turned yaw
+    pushed it 3 cm forward) leaves the TMI believing it where it is not, so it is set down
+    off the slot, by more than release_tolerance_m: upright on the table and out of the
+    hidden can's way, the set-aside did its job (a delivery, with no item it makes room for,
+    is still checked against its slot: ``release_tolerance_m``). The push is made here by
+    moving the belief of the item in the hand 4 cm towards the palm: the grasp that pushed
+    is gone since the box is picked at the first, straight yaw."""
     tmi, world, kb = tabletop.tmi, tabletop.world, tabletop.kb
     assert tmi.execute(Action("FindObj", ("robot_1", "cereal_box_1", "table_1"))).success
     assert tmi.execute(Action("PickObject", ("robot_1", "cereal_box_1", "table_1"))).success
+    held = tmi.memory.held
+    x, y, z = held.ee_from_item.position
+    tmi.memory.held = replace(held, ee_from_item=Pose((x, y, z - 0.04), held.ee_from_item.orientation))
     outcome = tmi.execute(Action("ReleaseAside", ("robot_1", "cereal_box_1", "table_1", "table_1", "coffee_can_1",
                                                   "coffee_can_1")))
     assert outcome.success, outcome.message
