@@ -26,8 +26,8 @@ import pybullet as p
 
 from core.errors import BackendError
 from core.geometry import Pose
+from motion.aabb import AABB, aabbs_overlap, grown_aabb, union_of
 
-AABB = tuple[float, float, float, float, float, float]  # xmin, ymin, zmin, xmax, ymax, zmax
 
 
 @dataclass(frozen=True)
@@ -77,25 +77,6 @@ class CollisionStats:
 
     checks: int = 0
     seconds: float = 0.0
-
-
-def aabbs_overlap(a: AABB, b: AABB) -> bool:
-    """Do boxes ``a`` and ``b`` overlap (touching counts)? Plain-float comparisons: numpy's
-    per-call overhead would dominate the check."""
-    return a[0] <= b[3] and b[0] <= a[3] and a[1] <= b[4] and b[1] <= a[4] and a[2] <= b[5] and b[2] <= a[5]
-
-
-def _union(boxes: Iterable[AABB]) -> AABB:
-    boxes = list(boxes)
-    return (
-        min(b[0] for b in boxes), min(b[1] for b in boxes), min(b[2] for b in boxes),
-        max(b[3] for b in boxes), max(b[4] for b in boxes), max(b[5] for b in boxes),
-    )
-
-
-def grown_aabb(lo, hi, margin: float) -> AABB:
-    """The box from corner ``lo`` to corner ``hi`` grown by ``margin`` on every side."""
-    return (lo[0] - margin, lo[1] - margin, lo[2] - margin, hi[0] + margin, hi[1] + margin, hi[2] + margin)
 
 
 class CollisionChecker:
@@ -208,7 +189,7 @@ class CollisionChecker:
 
     def _body_aabb(self, body: int) -> AABB:
         count = p.getNumJoints(body, physicsClientId=self.client)
-        return _union(grown_aabb(*p.getAABB(body, link, physicsClientId=self.client), self.margin) for link in range(-1, count))
+        return union_of(grown_aabb(*p.getAABB(body, link, physicsClientId=self.client), self.margin) for link in range(-1, count))
 
     def refresh(self) -> None:
         """Re-read the obstacles' bounding boxes (call after obstacles moved)."""
@@ -270,7 +251,7 @@ class CollisionChecker:
         self.set_configuration(q)
         hits: set[int] = set()
         boxes = self._link_boxes(self.body, self.links)
-        robot_box = _union(boxes.values())
+        robot_box = union_of(boxes.values())
         for obstacle, box in self._obstacle_boxes.items():
             if aabbs_overlap(robot_box, box) and self._touching(self.body, obstacle):
                 hits.add(obstacle)
@@ -318,7 +299,7 @@ class CollisionChecker:
         report = Clearance(cap)
         client, grow = self.client, cap - self.margin  # the cached obstacle boxes carry ``margin``
         boxes = {link: grown_aabb(*p.getAABB(self.body, link, physicsClientId=client), cap) for link in self.links}
-        robot_box = _union(boxes.values())
+        robot_box = union_of(boxes.values())
         held_box = None
         if self.held is not None:
             held_box = self._body_aabb(self.held.body)

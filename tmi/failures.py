@@ -27,6 +27,7 @@ __all__ = [
     "MAX_TRIES",
     "yaw_schedule",
     "TryRecord",
+    "merge_records",
     "Diagnosis",
     "classify_motion_failures",
     "best_approach_blockers",
@@ -227,3 +228,27 @@ def release_ok(intended, observed, *, tolerance_xy: float = 0.05, tolerance_z: f
     dy = observed[1] - intended[1]
     dz = observed[2] - intended[2]
     return math.hypot(dx, dy) <= tolerance_xy and abs(dz) <= tolerance_z
+
+
+def merge_records(yaw: float, records: list) -> TryRecord:
+    """One record for a yaw from its hand variants: the most informative failure (a plan
+    failure over a line that cannot be followed over an IK collision over no IK) and every
+    movable object any variant collides with, those blocking the most variants first (ties:
+    the earlier variant). A variant that meets only furniture does not clear the others'
+    blockers: with them moved, that approach's other variants may pass, and a failure with a
+    blocker is never "out of reach" (the rule that every colliding variant must name one
+    dropped the tea box in the way of a level hand because a tilted hand grazed the board)."""
+    if not records:
+        return TryRecord(yaw, "ik", status="NO_IK")
+    rank = {"plan": 0, "line": 1, "ik_collision": 2, "ik": 3}
+    best = min(records, key=lambda r: rank.get(r.stage, 4))
+    counts: Counter = Counter()
+    first: dict[str, int] = {}
+    for index, record in enumerate(records):
+        for blocker in dict.fromkeys(record.blockers):
+            counts[blocker] += 1
+            first.setdefault(blocker, index)
+    blockers = tuple(sorted(counts, key=lambda b: (-counts[b], first[b])))
+    checks = ", ".join(dict.fromkeys(r.check for r in records if r.check))
+    return TryRecord(yaw, best.stage, best.motion, best.status, blockers, best.reach, best.max_reach,
+                        best.message, check=checks if best.stage in ("ik", "ik_collision") else best.check)

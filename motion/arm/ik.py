@@ -19,13 +19,13 @@ another branch.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
 import numpy as np
 import pybullet as p
 
 from core.geometry import Pose, rotation_from_quaternion
+from motion.arm.ik_report import IKReport
 from motion.arm.planner import ArmMotionPlanner
 from motion.collision import CollisionChecker
 from motion.params import DEFAULT, MotionParams
@@ -57,21 +57,6 @@ def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
         return axis * angle
     return axis / norm * angle
 
-
-@dataclass
-class IKReport:
-    """What the last ``solve`` saw: reachable solutions that collided, and with what."""
-
-    reachable: int = 0
-    colliding_bodies: set[int] = field(default_factory=set)
-    #: what each reachable solution hit, in the order found (a solution hitting only
-    #: movable objects says "relocate them"; one hitting furniture says nothing of them)
-    solution_hits: list[frozenset[int]] = field(default_factory=list)
-    #: the joint vector of each of those solutions (same order): where the arm would have been
-    solution_qs: list[np.ndarray] = field(default_factory=list)
-    #: a solution's hand (what the end-effector link carries rigidly) hit a fixed obstacle:
-    #: every solution would, so the search ended there (``CollisionChecker.hand_hits``)
-    hand_blocked: bool = False
 
 
 class InverseKinematics:
@@ -292,16 +277,10 @@ class InverseKinematics:
                     key = (not near, float(np.linalg.norm(q - reference)))  # a near one beats any far one
                     if key >= best_key:  # no better than a valid one: no need to check it
                         continue
-                    if collision_free:
-                        hits = self.checker.colliding_bodies(q)
-                        if hits:
-                            self.report.colliding_bodies |= hits
-                            self.report.solution_hits.append(frozenset(hits))
-                            self.report.solution_qs.append(np.array(q, float))
-                            if self._hand_blocked(q, ee_pose, hits, position_tolerance, orientation_tolerance):
-                                self.report.hand_blocked = True
-                                return best
-                            continue
+                    if collision_free and (hits := self.checker.colliding_bodies(q)):
+                        if self._note_collision(q, hits, ee_pose, position_tolerance, orientation_tolerance):
+                            return best  # the hand itself is blocked: every solution would be
+                        continue
                     best, best_key = q, key
                     found_at = k if found_at is None else found_at
                     if near:
@@ -311,6 +290,15 @@ class InverseKinematics:
             self._set(saved)
             if self.checker is not None and self.checker.held is not None:
                 self.checker.set_configuration(saved)
+
+    def _note_collision(self, q: np.ndarray, hits: set[int], ee_pose: Pose, position_tolerance: float,
+                        orientation_tolerance: float) -> bool:
+        """Record a reachable solution in collision in ``self.report``; whether its hand is blocked."""
+        self.report.colliding_bodies |= hits
+        self.report.solution_hits.append(frozenset(hits))
+        self.report.solution_qs.append(np.array(q, float))
+        self.report.hand_blocked = self._hand_blocked(q, ee_pose, hits, position_tolerance, orientation_tolerance)
+        return self.report.hand_blocked
 
     def _hand_blocked(self, q: np.ndarray, ee_pose: Pose, hits: set[int], position_tolerance: float,
                       orientation_tolerance: float) -> bool:

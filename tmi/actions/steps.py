@@ -5,7 +5,6 @@ and planning one try's motions (IK for every goal, a motion between consecutive 
 from __future__ import annotations
 
 import math
-from collections import Counter
 import time
 from functools import partial
 from dataclasses import dataclass, field
@@ -18,6 +17,7 @@ from core.geometry import Pose, quaternion_from_rotation
 from motion import MotionStatus
 
 from tmi import failures as fl
+from tmi.failures import merge_records  # noqa: F401 - the pick merges its variants' records through here
 from tmi import poses as ps
 from tmi.actions.arm_room import blocked_room
 from tmi.context import ActionRun, TmiContext, TmiMemory
@@ -379,27 +379,3 @@ def _ik_failure(ctx, step, goals, answer, yaw: float, item: str, run: ActionRun,
     run.motion(step.name, NoMotion(status), yaw_deg=math.degrees(yaw), blockers=list(blockers), check=check)
     return fl.TryRecord(yaw, stage, step.name, status.name, blockers,
                         ctx.motion.reach_to(goals[step.goal].position), ctx.max_reach, check=check)
-
-
-def merge_records(yaw: float, records: list) -> fl.TryRecord:
-    """One record for a yaw from its hand variants: the most informative failure (a plan
-    failure over a line that cannot be followed over an IK collision over no IK) and every
-    movable object any variant collides with, those blocking the most variants first (ties:
-    the earlier variant). A variant that meets only furniture does not clear the others'
-    blockers: with them moved, that approach's other variants may pass, and a failure with a
-    blocker is never "out of reach" (the rule that every colliding variant must name one
-    dropped the tea box in the way of a level hand because a tilted hand grazed the board)."""
-    if not records:
-        return fl.TryRecord(yaw, "ik", status="NO_IK")
-    rank = {"plan": 0, "line": 1, "ik_collision": 2, "ik": 3}
-    best = min(records, key=lambda r: rank.get(r.stage, 4))
-    counts: Counter = Counter()
-    first: dict[str, int] = {}
-    for index, record in enumerate(records):
-        for blocker in dict.fromkeys(record.blockers):
-            counts[blocker] += 1
-            first.setdefault(blocker, index)
-    blockers = tuple(sorted(counts, key=lambda b: (-counts[b], first[b])))
-    checks = ", ".join(dict.fromkeys(r.check for r in records if r.check))
-    return fl.TryRecord(yaw, best.stage, best.motion, best.status, blockers, best.reach, best.max_reach,
-                        best.message, check=checks if best.stage in ("ik", "ik_collision") else best.check)
