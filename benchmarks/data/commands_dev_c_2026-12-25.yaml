@@ -1,0 +1,142 @@
+# Development set C of labelled spoken commands, written 2026-12-25 (issue 31, sixth round) to measure TRANSFER:
+# before any classifier change of that round, with verbs and nouns chosen to appear in none of commands.yaml, set A
+# and set B (checked by a script over their words and lemmas), the kinds the blind set found weakest weighted up
+# (unusual verbs, phrasal verbs, odd words in the typo kind, object cues, fragments), five categories of 26 each.
+# Never edited after the classifier of that day was first run on it.
+# category: pass | move | feed | support | unclassified
+# Reading of the thesis's four tasks (as set B): pass = the robot fetches an object and hands it to the user (to me / over here);
+# move = the robot relocates an object somewhere other than the user; feed = the robot helps the user eat or drink;
+# support = support by arm for the user's own body: stand, sit, lie down, get out of bed, walk on one level or on stairs.
+# Anything else (other chores, pets, devices, questions, chat, statements) is unclassified.
+developed: 2026-12-25
+commands:
+  - {text: "Retrieve my spectacles case.", category: pass, kind: unusual_verb}
+  - {text: "Lob me that ball of wool.", category: pass, kind: unusual_verb}
+  - {text: "Ferry the stapler across to me.", category: pass, kind: unusual_verb}
+  - {text: "Nab me the binoculars from the sideboard.", category: pass, kind: unusual_verb}
+  - {text: "Kindly furnish me with a fresh handkerchief.", category: pass, kind: unusual_verb}
+  - {text: "Root out my passport and slip it into my palm.", category: pass, kind: phrasal}
+  - {text: "Rustle up a notepad and a biro for me.", category: pass, kind: phrasal}
+  - {text: "Hunt down my crochet needle and send it over.", category: pass, kind: phrasal}
+  - {text: "Scoop up the dropped comb and return it to me.", category: pass, kind: phrasal}
+  - {text: "Track down the tweezers and plonk them beside me.", category: pass, kind: phrasal}
+  - {text: "My wristwatch off the nightstand, please.", category: pass, kind: object_cue}
+  - {text: "The calculator from the bureau over here?", category: pass, kind: object_cue}
+  - {text: "Those tweezers beside the mirror, this side please.", category: pass, kind: object_cue}
+  - {text: "My dressing gown from the banister rail, I'm chilly.", category: pass, kind: object_cue}
+  - {text: "Handkerchief!", category: pass, kind: fragment}
+  - {text: "A pencil, quickly.", category: pass, kind: fragment}
+  - {text: "My rosary beads, please.", category: pass, kind: fragment}
+  - {text: "Binoculars?", category: pass, kind: fragment}
+  - {text: "gimme the hairbrush", category: pass, kind: typo}
+  - {text: "giz the torch, ta", category: pass, kind: typo}
+  - {text: "retreive my calender from the hallstand", category: pass, kind: typo}
+  - {text: "Bung me the croissant, duck.", category: pass, kind: typo}
+  - {text: "Nip off and collect my spare dentures for me.", category: pass, kind: plain}
+  - {text: "Would you be a dear and locate my thimble for me?", category: pass, kind: polite}
+  - {text: "I'd welcome my shawl about now.", category: pass, kind: desire}
+  - {text: "The optician mailed my replacement lenses last week and I reckon the envelope ended up on the bureau in the den, so could you track it down and plop it in my lap?", category: pass, kind: long}
+  - {text: "Shunt the footstool against the skirting board.", category: move, kind: unusual_verb}
+  - {text: "Wheel the trolley into the conservatory.", category: move, kind: unusual_verb}
+  - {text: "Transfer the seedlings to the greenhouse.", category: move, kind: unusual_verb}
+  - {text: "Trundle the compost caddy down to the gate.", category: move, kind: unusual_verb}
+  - {text: "Shelve these paperbacks on the dresser.", category: move, kind: unusual_verb}
+  - {text: "Stow away the ironing board in the airing cupboard.", category: move, kind: phrasal}
+  - {text: "Tidy away the jigsaw into the sideboard.", category: move, kind: phrasal}
+  - {text: "Pack up the Christmas decorations and stash them in the loft.", category: move, kind: phrasal}
+  - {text: "Fold up the hearth mat and tuck it under the staircase.", category: move, kind: phrasal}
+  - {text: "Tote the deckchairs out onto the terrace.", category: move, kind: phrasal}
+  - {text: "The hamper back into the scullery.", category: move, kind: object_cue}
+  - {text: "Those flowerpots onto the terrace, please.", category: move, kind: object_cue}
+  - {text: "My easel into the conservatory.", category: move, kind: object_cue}
+  - {text: "The sewing machine up into the loft, please.", category: move, kind: object_cue}
+  - {text: "Deckchairs to the shed!", category: move, kind: fragment}
+  - {text: "Ironing board away.", category: move, kind: fragment}
+  - {text: "The vacuum cleaner, back in the cupboard.", category: move, kind: fragment}
+  - {text: "Logs onto the hearth.", category: move, kind: fragment}
+  - {text: "trundel the trolly to the conservetory", category: move, kind: typo}
+  - {text: "stow teh deckchair in the shedd", category: move, kind: typo}
+  - {text: "reposishun the footstol by the fire", category: move, kind: typo}
+  - {text: "Scooch the dresser a smidge leftwards.", category: move, kind: typo}
+  - {text: "Reposition the mirror on the landing.", category: move, kind: plain}
+  - {text: "Would you be good enough to shelve the encyclopedias in the den?", category: move, kind: polite}
+  - {text: "I'd prefer the fern repositioned in the alcove.", category: move, kind: desire}
+  - {text: "My nephew is staying over on Sunday and he'll require somewhere to sleep, so could you trundle the folding cot out of the loft and assemble it in the den next to the bureau?", category: move, kind: long}
+  - {text: "Ladle the broth into me, slowly.", category: feed, kind: unusual_verb}
+  - {text: "Coax a smidgen of custard into me, I've no appetite.", category: feed, kind: unusual_verb}
+  - {text: "Trickle some lemonade into my gob.", category: feed, kind: unusual_verb}
+  - {text: "Nurse me through this serving of gruel.", category: feed, kind: unusual_verb}
+  - {text: "Dollop the custard onto my tongue.", category: feed, kind: unusual_verb}
+  - {text: "Dole out the omelette to me morsel by morsel.", category: feed, kind: phrasal}
+  - {text: "Tilt up the flask so I can swig from it.", category: feed, kind: phrasal}
+  - {text: "Could you and I polish off this trifle, you wielding the dessertspoon?", category: feed, kind: phrasal}
+  - {text: "Ply me with kedgeree till I've wolfed it down.", category: feed, kind: phrasal}
+  - {text: "Angle the smoothie so I can knock it back.", category: feed, kind: phrasal}
+  - {text: "The minestrone, ladleful after ladleful.", category: feed, kind: object_cue}
+  - {text: "My supper, I can't grasp the utensils.", category: feed, kind: object_cue}
+  - {text: "The risotto, morsel by morsel.", category: feed, kind: object_cue}
+  - {text: "My milkshake, gulp by gulp.", category: feed, kind: object_cue}
+  - {text: "One more forkful.", category: feed, kind: fragment}
+  - {text: "Another nibble?", category: feed, kind: fragment}
+  - {text: "A swig of cocoa, please.", category: feed, kind: fragment}
+  - {text: "Second serving, slowly.", category: feed, kind: fragment}
+  - {text: "can ya tend me scoffin me brekkie", category: feed, kind: typo}
+  - {text: "nosh o'clock, ladle it in", category: feed, kind: typo}
+  - {text: "plz gimme a mouthfull of kedgeree", category: feed, kind: typo}
+  - {text: "Tend me while I sup my consomme.", category: feed, kind: typo}
+  - {text: "Attend to me with my broth.", category: feed, kind: plain}
+  - {text: "Would you be so good as to ladle a drop of chowder into me?", category: feed, kind: polite}
+  - {text: "I'd adore someone to spoon the trifle into me.", category: feed, kind: desire}
+  - {text: "Since the stroke my right wrist trembles too much to manage cutlery, so would you perch beside me and steer each forkful of the lasagne to my lips until the dish is clean?", category: feed, kind: long}
+  - {text: "Boost me onto the settee.", category: support, kind: unusual_verb}
+  - {text: "Ease me into the bathtub.", category: support, kind: unusual_verb}
+  - {text: "Shepherd me across the landing.", category: support, kind: unusual_verb}
+  - {text: "Brace me while I clamber into the minibus.", category: support, kind: unusual_verb}
+  - {text: "Accompany me to the conservatory, I'm unsure on my pins.", category: support, kind: unusual_verb}
+  - {text: "See me safely out of the hammock.", category: support, kind: phrasal}
+  - {text: "Hoick me up out of this beanbag.", category: support, kind: phrasal}
+  - {text: "Partner me as I shuffle along to the veranda.", category: support, kind: phrasal}
+  - {text: "Buttress me as I totter over to the wheelchair.", category: support, kind: phrasal}
+  - {text: "Settle me down on the divan.", category: support, kind: phrasal}
+  - {text: "The staircase - my knees are bad.", category: support, kind: object_cue}
+  - {text: "Into the bathtub, my joints ache.", category: support, kind: object_cue}
+  - {text: "My hammock - I can't clamber in alone.", category: support, kind: object_cue}
+  - {text: "The settee, I'm woozy.", category: support, kind: object_cue}
+  - {text: "Upsy-daisy!", category: support, kind: fragment}
+  - {text: "Onto the divan.", category: support, kind: fragment}
+  - {text: "Across the landing, slowly.", category: support, kind: fragment}
+  - {text: "Off this commode, quick.", category: support, kind: fragment}
+  - {text: "asist me onto the settee", category: support, kind: typo}
+  - {text: "gimme a leg up onto the bunk", category: support, kind: typo}
+  - {text: "steddy me on the staircase", category: support, kind: typo}
+  - {text: "wanna be upright, lend us a shoulder", category: support, kind: typo}
+  - {text: "Lead me to the wheelchair.", category: support, kind: plain}
+  - {text: "Would you kindly steer me to the lavatory?", category: support, kind: polite}
+  - {text: "I'd adore reclining on the chaise longue but I require bracing.", category: support, kind: desire}
+  - {text: "My physiotherapist says I must do three laps of the corridor daily and my knees buckle halfway, so could you clasp my elbow and pace beside me the whole distance?", category: support, kind: long}
+  - {text: "Defrost the freezer.", category: unclassified, kind: unusual_verb}
+  - {text: "Iron my blouse.", category: unclassified, kind: unusual_verb}
+  - {text: "Prune the roses.", category: unclassified, kind: unusual_verb}
+  - {text: "Dust the mantelpiece.", category: unclassified, kind: unusual_verb}
+  - {text: "Hoover the landing.", category: unclassified, kind: unusual_verb}
+  - {text: "Power down the laptop.", category: unclassified, kind: phrasal}
+  - {text: "Wipe down the worktop.", category: unclassified, kind: phrasal}
+  - {text: "Tune in to the snooker.", category: unclassified, kind: phrasal}
+  - {text: "Fill up the bird feeder.", category: unclassified, kind: phrasal}
+  - {text: "The casserole smells wonderful.", category: unclassified, kind: object_cue}
+  - {text: "The bannister feels loose.", category: unclassified, kind: object_cue}
+  - {text: "Is the lasagne ready yet?", category: unclassified, kind: object_cue}
+  - {text: "The hammock seems comfy.", category: unclassified, kind: object_cue}
+  - {text: "Cheerio!", category: unclassified, kind: fragment}
+  - {text: "Goodness me.", category: unclassified, kind: fragment}
+  - {text: "Bless you.", category: unclassified, kind: fragment}
+  - {text: "Righto.", category: unclassified, kind: fragment}
+  - {text: "wots the footy score", category: unclassified, kind: typo}
+  - {text: "Bonjour mon ami", category: unclassified, kind: typo}
+  - {text: "Buenas noches", category: unclassified, kind: typo}
+  - {text: "zxcvb pqow", category: unclassified, kind: typo}
+  - {text: "I ladled the custard myself earlier.", category: unclassified, kind: distractor}
+  - {text: "My godson ferried the hampers to the dump on Monday.", category: unclassified, kind: distractor}
+  - {text: "No call to brace me, I'm fine now.", category: unclassified, kind: distractor}
+  - {text: "Could you kindly demist the windscreen?", category: unclassified, kind: polite}
+  - {text: "My sister texted to say her poodle is dropping by on Saturday, so could you remember to hide anything chewable and warn me when the knocker goes?", category: unclassified, kind: long}
