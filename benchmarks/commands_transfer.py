@@ -1,12 +1,14 @@
 """Transfer of the command classifier: leave one labelled set out (issue 31).
 
-The three development sets (``commands.yaml``, set A ``commands_dev_2026-12-25.yaml``, set B
-``commands_dev_b_2026-12-25.yaml``) in turn: the learned stage (``tab/learned.py``) is fitted on
-two and scored on the third, for each variant (the model deciding alone, the hybrid where it
+The four development sets (``commands.yaml``, set A ``commands_dev_2026-12-25.yaml``, set B
+``commands_dev_b_2026-12-25.yaml``, set C ``commands_dev_c_2026-12-25.yaml``, written for transfer
+with verbs and nouns of none of the others) in turn: the learned stage (``tab/learned.py``) is
+fitted on the others and scored on the one left out, for each variant (the model deciding alone, the hybrid where it
 overrides the rules only with at least a probability, the model without the rules' answer and
 stages). The rule classifier learns nothing here, so its figure on each set is in-sample:
-every set was tuned on (``git log -- tab/``); the figure says what the rules reach, not how
-they transfer. Commands the text checks refuse (``CommandError``) count as misses, as in
+every set but C was tuned on (``git log -- tab/``); the figure says what the rules reach, not how
+they transfer. Set C's figure before the rules were changed for it is its transfer figure
+(benchmarks/README.md). Commands the text checks refuse (``CommandError``) count as misses, as in
 ``benchmarks/commands.py``. The frozen blind set is never read here.
 
     PYTHONPATH=. .venv/bin/python benchmarks/commands_transfer.py          # table
@@ -28,7 +30,7 @@ from tab.learned import decide, fit
 
 HERE = Path(__file__).resolve().parent
 SETS = {"commands": HERE / "data" / "commands.yaml", "A": HERE / "data" / "commands_dev_2026-12-25.yaml",
-        "B": HERE / "data" / "commands_dev_b_2026-12-25.yaml"}
+        "B": HERE / "data" / "commands_dev_b_2026-12-25.yaml", "C": HERE / "data" / "commands_dev_c_2026-12-25.yaml"}
 RULE_FEATURES = ("rule:", "step:", "last:", "mapped")  # what the rule stages add to Table 3.1's cosines
 
 
@@ -98,7 +100,7 @@ def main() -> None:
     for key, rows in figures.items():
         if key == "rules_in_sample":
             continue
-        print(f"leave one set out, {key} (trained on the other two, scored on the named one):")
+        print(f"leave one set out, {key} (trained on the others, scored on the named one):")
         variants = next(iter(rows.values())).keys()
         for variant in variants:
             cells = ", ".join(f"{name} {rows[name][variant]['accuracy']:.4f}" for name in rows)

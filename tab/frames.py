@@ -165,11 +165,12 @@ def arguments(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> tuple[str, s
     if senses and lexnames <= frame_params().consumption_lexnames and (
             obj is None or "feed" in object_columns(parsed, obj[0], obj[1], table)[0]):
         return "feed", f"arguments: {verb.phrasal or verb.lemma!r} is eating or drinking ({', '.join(lexnames)}); feed"
-    if not senses or not lexnames <= frame_params().physical_lexnames:
+    if not senses or senses[0].lexname() not in frame_params().physical_lexnames:
         return None
     if path_to_abstract(parsed, verb.index):
         return None  # "get me out of this contract": a figure of speech
-    what = f"{verb.phrasal or verb.lemma!r} is a physical action ({', '.join(sorted(lexnames))})"
+    # the most frequent sense says what the verb does ("steer": verb.motion before verb.social)
+    what = f"{verb.phrasal or verb.lemma!r} is a physical action ({senses[0].lexname()}, its most frequent sense)"
     speaker = sense_params().speaker
     moved = [o for o in parsed.linked(verb.index, "O") if o > verb.index and parsed.words[o].text.lower() in speaker]
     leant = [p for p in parsed.linked(verb.index, "MV") if p > verb.index and parsed.words[p].text.lower() in ("on", "onto")

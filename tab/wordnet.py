@@ -32,6 +32,7 @@ WORDNET_DIR = Path("/usr/share/wordnet")
 DEBIAN_PACKAGE = "wordnet-base"
 _REQUIRED = ("index.verb", "data.verb", "index.noun", "data.noun", "verb.exc", "noun.exc")
 _lock = threading.Lock()
+_CACHE_ENTRIES = 200_000  # WordNet has ~150,000 lemmas and ~210,000 sense keys
 
 
 def cache_dir() -> Path:
@@ -63,6 +64,13 @@ def check_wordnet_files(folder: Path = WORDNET_DIR) -> None:
                                   f"package {DEBIAN_PACKAGE!r} (apt-get install {DEBIAN_PACKAGE})")
 
 
+def _remember(cache: dict, key, value) -> None:
+    """Store ``value``; a full cache starts again (bounded: a server hearing new words for days)."""
+    if len(cache) >= _CACHE_ENTRIES:
+        cache.clear()
+    cache[key] = value
+
+
 @lru_cache(maxsize=1)
 def reader():
     """The one WordNet reader of the process (loading the index takes ~3 s, once)."""
@@ -87,6 +95,31 @@ def reader():
 
         def map_wn(self, version="wordnet"):
             return None
+
+        def lemma_count(self, lemma):
+            # nltk searches cntlist.rev on disk at every call (half of a command's classification
+            # time, issue 31): each sense key's count is read once per process, then remembered
+            key = (lemma._lang, lemma._key)
+            value = counts.get(key)
+            if value is None:
+                with _lock:  # one file handle: one search at a time
+                    value = super().lemma_count(lemma)
+                    _remember(counts, key, value)
+            return value
+
+        def synsets(self, lemma, pos=None, lang="eng", check_exceptions=True):
+            # the same words are looked up by many stages of one command: each lookup is built
+            # once per process (a new list each call, so no caller can change another's)
+            key = (lemma, pos, lang, check_exceptions)
+            value = found.get(key)
+            if value is None:
+                with _lock:
+                    value = tuple(super().synsets(lemma, pos, lang, check_exceptions))
+                    _remember(found, key, value)
+            return list(value)
+
+    counts: dict[tuple[str, str], int] = {}
+    found: dict[tuple, tuple] = {}
 
     with warnings.catch_warnings():  # "multilingual functions are not available": we use none
         warnings.simplefilter("ignore")
