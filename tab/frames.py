@@ -43,6 +43,7 @@ class FrameParams:
     consumption_lexnames: frozenset[str]
     operated: tuple[tuple[str, str], ...] = ()
     body_destinations: tuple[tuple[str, str], ...] = ()
+    into_words: frozenset[str] = frozenset()
 
 
 @lru_cache(maxsize=1)
@@ -54,7 +55,8 @@ def frame_params() -> FrameParams:
                            frozenset(data["physical_noun_lexnames"]), frozenset(data["traversed_columns"]),
                            frozenset(data["physical_verb_lexnames"]), frozenset(data["consumption_verb_lexnames"]),
                            tuple((str(s), "operated") for s in data["operated_in_place"]),
-                           tuple((str(s), "destination") for s in data["body_destinations"]))
+                           tuple((str(s), "destination") for s in data["body_destinations"]),
+                           frozenset(str(w) for w in data["into_body_words"]))
     except (KeyError, TypeError) as exc:
         raise LanguageDataError(f"{DATA_DIR / 'senses.yaml'}: missing or malformed field: {exc}") from exc
 
@@ -138,10 +140,14 @@ def physical(noun: str, dominant: bool = False) -> bool:
 def to_mouth(parsed: Parse) -> str | None:
     """The step text when a destination word sends something to the speaker's mouth or lips."""
     heads = dict(nouns(parsed))
+    speaker = sense_params().speaker
     for position, word in enumerate(parsed.words):
         if word.text.lower() not in sense_params().destination_words:
             continue
         for place in parsed.linked(position, "J"):
+            if word.text.lower() in frame_params().into_words and parsed.words[place].text.lower() in speaker:
+                # "ladle the broth into me": into the speaker's body is by mouth
+                return f"mouth: something goes {word.text!r} the speaker ({parsed.words[place].text!r}), to be eaten or drunk; feed"
             lemma = heads.get(place) or parsed.words[place].lemma
             if wordnet.noun_anchors(lemma, frame_params().mouth, dominant_fraction=sense_params().dominant_fraction):
                 return f"mouth: something goes {word.text!r} the speaker's {lemma!r}, to be eaten or drunk; feed"

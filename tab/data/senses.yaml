@@ -80,6 +80,8 @@ feeding_portions: [spoon.n.02, mouthful.n.01, morsel.n.02, taste.n.05, swallow.n
 # The speaker's mouth as a destination ("hold the cup to my lips"): the object goes to be
 # eaten or drunk, the feed task.
 feeding_destinations: [mouth.n.01, mouth.n.02, lip.n.01]
+# ... and the speaker as the inside a thing goes to ("ladle the broth into me"): only by mouth.
+into_body_words: [into, inside]
 # What can be passed, moved or fed is a physical thing: an object noun none of whose senses is
 # in these lexicographer files ("give me a minute", "take care", "some advice": time, act,
 # communication) names no object.

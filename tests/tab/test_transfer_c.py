@@ -54,3 +54,16 @@ def test_a_full_cache_starts_again(monkeypatch):
     wn = reader()
     for word in ("kettle", "teapot", "saucer"):
         assert wn.synsets(word, "n") == WordNetCorpusReader.synsets(wn, word, "n")
+
+
+def test_food_sent_into_the_speaker_goes_by_mouth():
+    fed = classify("Please tip a little porridge into me.", learned=False)
+    assert fed.category == "feed"
+    assert fed.steps[0].startswith("mouth: something goes 'into' the speaker ('me')")
+    assert classify("Could you pour the cocoa into me slowly?", learned=False).category == "feed"
+
+
+def test_into_a_place_or_onto_the_speaker_is_no_feeding():
+    assert classify("Pour the cocoa into the mug.", learned=False).category == "move"
+    assert classify("Help me into the bath.", learned=False).category == "support"
+    assert not classify("Put the blanket over me.", learned=False).steps[0].startswith("mouth")
