@@ -157,6 +157,8 @@ def _classified(command: str, parsed: Parse, clues: Clues, table: VerbTable, par
         return _staged(command, clues, stages.Staged("feed", None, None, (mouth,)), table)
     if (placed := fragments.thing_to_place(parsed)) is not None:
         return _staged(command, clues, placed, table)
+    if (alongside := roles.moving_alongside(parsed)) is not None:
+        return _staged(command, clues, stages.Staged("support", None, None, (alongside,)), table)
     found = frames.addressed_first(parsed, frames.without_statements(parsed, frames.without_negated(parsed, found)))
     carrying |= frames.carried_by_objects(parsed, found, frozenset(params.carrier_verbs))
     result = _addressed_stages(command, parsed, clues, table, params, found, carrying) \

@@ -193,3 +193,33 @@ def lent_body_part(parsed: Parse, verb: VerbPhrase, table: VerbTable) -> tuple[s
             if shared:
                 return shared[0], f"{lent}; object: with {heads[thing]!r}: {why}: it allows {', '.join(allowed)}; {shared[0]}"
     return "unclassified", f"{lent}, with nothing it names for the robot to do; rejected"
+
+
+_MEANWHILE = frozenset({"as", "while", "whilst"})  # closed class: conjunctions of the same time
+
+
+def moving_alongside(parsed: Parse) -> str | None:
+    """The speaker the only object of a verb asked of the robot, and the subject of a clause it
+    opens ("buttress me as I totter to the chair", "X me while I climb") whose verb's most
+    frequent sense is a motion (WordNet verb.motion): the robot is to be beside the user's
+    own moving body, the support task, whatever the first verb. The step text, else None."""
+    speaker, words = sense_params().speaker, parsed.words
+    for verb in verbs(parsed):
+        if in_subordinate_clause(parsed, verb.index):
+            continue
+        objects = [o for o in parsed.linked(verb.index, "O") if o > verb.index]
+        if len(objects) != 1 or words[objects[0]].text.lower() not in speaker:
+            return None
+        first = wordnet.dominant_senses(verb.lemma, "v", sense_params().dominant_fraction)
+        if first and first[0].lexname() in sense_params().speech_lexnames:
+            return None  # "tell me as I go": words, not a body beside the user's
+        for conj in (c for c in parsed.linked(verb.index, "MV") if words[c].text.lower() in _MEANWHILE):
+            subjects = [s for s in parsed.linked(conj, "Cs") if words[s].text.lower() in speaker]
+            for clause_verb in (c for c in parsed.linked(conj, "CV") if c > conj and subjects):
+                lemma = wordnet.lemma(words[clause_verb].text, "v")
+                senses = wordnet.dominant_senses(lemma, "v", sense_params().dominant_fraction)
+                if senses and senses[0].lexname() == "verb.motion":
+                    return (f"alongside: {verb.lemma!r} {words[objects[0]].text!r} while the speaker "
+                            f"{lemma!r}s ({senses[0].name()}, verb.motion): the user's own body moves; support")
+        return None
+    return None

@@ -67,3 +67,16 @@ def test_into_a_place_or_onto_the_speaker_is_no_feeding():
     assert classify("Pour the cocoa into the mug.", learned=False).category == "move"
     assert classify("Help me into the bath.", learned=False).category == "support"
     assert not classify("Put the blanket over me.", learned=False).steps[0].startswith("mouth")
+
+
+def test_the_speaker_moving_while_the_robot_acts_on_them_is_support():
+    flanked = classify("Flank me while I amble to the garden gate.", learned=False)
+    assert flanked.category == "support"
+    assert flanked.steps[0].startswith("alongside: 'flank' 'me' while the speaker 'amble's")
+    assert classify("Chaperone me as I wander down to the pond.", learned=False).category == "support"
+
+
+def test_no_support_alongside_for_words_another_time_or_a_thing_given():
+    for text in ("Tell me as I arrive.", "Tell me when I arrive.", "Give me the keys as I leave."):
+        assert not any(step.startswith("alongside") for step in classify(text, learned=False).steps), text
+    assert classify("Give me the keys as I leave.", learned=False).category == "pass"
