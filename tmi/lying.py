@@ -106,7 +106,9 @@ def lying_cylinder_grasps(pose: Pose, size, view, gripper, allowed, object_id: s
     return gr.GraspSet((grasp,), "", yaw, tuple(size))
 
 
-def held_model(motion, item: str, world_from_ee: Pose, world_from_item: Pose, size, shape: str):
+def held_model(motion, item: str, world_from_ee: Pose, world_from_item: Pose, size, shape: str, *,
+               settle_m: float = 0.0):
     """The item as ``motion`` (``interfaces.MotionPlanning``) attaches it to the hand at
-    ``world_from_ee``, its perceived cuboid at ``world_from_item`` (``fit_from_body``)."""
-    return motion.held(item, world_from_ee, world_from_item.compose(fit_from_body(size, shape)))
+    ``world_from_ee``, its perceived cuboid at ``world_from_item`` (``fit_from_body``);
+    ``settle_m``: moved out of a wall or board it overlaps by at most that (perception noise)."""
+    return motion.held(item, world_from_ee, world_from_item.compose(fit_from_body(size, shape)), settle_m=settle_m)

@@ -83,6 +83,9 @@ class TmiParams:
         (0.0, 0.0), (0.07, 0.0), (-0.07, 0.0), (0.0, 0.06), (0.12, 0.03), (-0.12, 0.03))
     # --- carrying and releasing
     held_margin_m: float = 0.02            # clearance around a carried object in free space
+    # a picked item's believed cuboid inside a wall or board by at most this (perception noise)
+    # is carried as if moved out of it (``motion.arm.settle``): else its model starts the way out colliding
+    held_settle_m: float = 0.02
     release_drop_m: float = 0.01           # the item is let go this far above its surface
     release_above_m: float = 0.05          # the prerelease is this far above the release
     retreat_m: float = 0.10                # the open hand backs (over a basket: rises) this far

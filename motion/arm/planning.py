@@ -20,6 +20,7 @@ import pybullet as p
 from core.geometry import Pose
 from motion.arm.planner import DEFAULT_COLLISION_MODEL, ArmMotionPlanner
 from motion.arm.ik import InverseKinematics
+from motion.arm.settle import settled_pose
 from motion.certify import certify_edge
 from motion.collision import CollisionChecker, HeldObject
 from motion.params import DEFAULT, MotionParams
@@ -97,11 +98,15 @@ class ArmPlanning:
                 return checker
         return self.checker(exclude=exclude, held=held)
 
-    def held(self, item: str, world_from_ee: Pose, world_from_item: Pose) -> HeldObject | None:
-        """The item attached to the hand as it will be once grasped at ``world_from_ee``."""
+    def held(self, item: str, world_from_ee: Pose, world_from_item: Pose, *,
+             settle_m: float = 0.0) -> HeldObject | None:
+        """The item attached to the hand as it will be once grasped at ``world_from_ee``;
+        ``settle_m``: first moved out of fixed bodies it overlaps by at most that (``settle``)."""
         body = self.scene.body_of(item)
         if body is None:
             return None
+        world_from_item = settled_pose(self.robot.client, body, world_from_item, self.scene.obstacle_bodies(),
+                                       max_depth_m=settle_m)
         world_from_hand = self._hand_from_ee_at(world_from_ee)
         return HeldObject(body, self.hand_link, world_from_hand.inverse().compose(world_from_item))
 

@@ -147,7 +147,8 @@ class PickObject(ActionHandler):
                     records.append(known)
                     continue
                 goals = self._goals(support, support_furniture, grasp, offset, pitch, flip)
-                held = held_model(ctx.motion, item, goals["grasp"], pose, size, self._shape_of(item))
+                held = held_model(ctx.motion, item, goals["grasp"], pose, size, self._shape_of(item),
+                                  settle_m=ctx.params.held_settle_m)
                 record = st.plan_steps(ctx, memory, spec, attempt, goals, item=item, support=support, held=held,
                                        run=run)
                 if self._entry_failed(spec, record, goals) and not run.exhausted():
