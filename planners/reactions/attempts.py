@@ -33,9 +33,12 @@ NEEDS = {
 }
 
 
-#: (action kind, cause) of an exhausted attempt naming no blocker: the arm does not get to
-#: the item from where the base can stand, whatever the planner's word for it was.
-UNREACHABLE = frozenset({("pick", Cause.MOTION_FAILED), ("pick", Cause.OUT_OF_REACH)})
+#: (action kind, cause) of an exhausted attempt naming no blocker, and how the give-up names
+#: it: out of reach only where the TMI's reach checks said so (OUT_OF_REACH: no IK solution,
+#: or only ones that hit fixed things, for every try); a pick whose motions failed otherwise
+#: (a planner that found no path, a hand line that could not be followed) is named for that
+UNREACHABLE = {("pick", Cause.OUT_OF_REACH): "out of the arm's reach (OUT_OF_REACH)",
+               ("pick", Cause.MOTION_FAILED): "no arm motion found, nothing movable in the way (MOTION_FAILED)"}
 
 
 @dataclass(frozen=True)
@@ -54,16 +57,16 @@ class Attempt:
 
     def describe(self, times: int, kind: str = "") -> str:
         """Why the option is exhausted; ``kind`` (the action's role) lets an unblocked pick
-        that found no motion twice be called what it is: out of reach."""
+        be called what its checks found (``UNREACHABLE``), with the TMI's last message: the
+        reach check that found it unreachable, or the stages its motions failed at."""
         cause = self.cause.name if self.cause else "failure"
         needs = NEEDS.get(self.cause, "a changed world")
         blame = f" by {', '.join(self.objects)}" if self.objects else ""
         text = (f"{self.action} failed {times} times with {cause}{blame} from {self.base} under unchanged "
                 f"conditions; a retry needs {needs}")
-        if (kind, self.cause) in UNREACHABLE and not self.objects:
-            # the TMI's message names the reach check that found it unreachable
-            why = f" ({self.why})" if self.cause is Cause.OUT_OF_REACH and self.why else ""
-            return f"out of the arm's reach (OUT_OF_REACH): {text}{why}"
+        label = UNREACHABLE.get((kind, self.cause))
+        if label and not self.objects:
+            return f"{label}: {text}" + (f" ({self.why})" if self.why else "")
         return text
 
 

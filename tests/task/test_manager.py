@@ -170,7 +170,9 @@ def test_a_failed_restock_is_not_posted_again_when_idle():
     # the same pick failing twice under unchanged conditions is not replanned a third time
     assert sum(a.name == "PickObject" for a in reports[0].actions) == 2
     assert "PickObject(robot_1, cookie_box_3, storage_1) failed 2 times with MOTION_FAILED" in reports[0].reason
-    assert reports[0].reason.startswith("out of the arm's reach (OUT_OF_REACH): ")  # no blocker, no motion
+    # no blocker, no motion, and no reach check said it is out of reach: named for what failed
+    assert reports[0].reason.startswith("no arm motion found, nothing movable in the way (MOTION_FAILED): ")
+    assert "out of the arm's reach" not in reports[0].reason
     assert manager.check_replenishment() == []
 
 
