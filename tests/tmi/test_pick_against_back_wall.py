@@ -11,7 +11,6 @@ import math
 from dataclasses import replace
 
 import numpy as np
-import pytest
 
 from core.geometry import Pose
 from planners.actions import Action
