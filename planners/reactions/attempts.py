@@ -81,8 +81,9 @@ class AttemptLog:
     #: attempts kept through a move of the very objects they blamed (``world_changed(moved=)``):
     #: one more failure is allowed for them (the next set-aside goes farther)
     kept: set = field(default_factory=set)
-    #: attempts whose blamed item a later failure moved (``failure_moved``): one more try each
-    knocked: set = field(default_factory=set)
+    #: attempts whose blamed item later failures moved (``failure_moved``): one more try per
+    #: knock (a slip is chance; the replan limit bounds the slips)
+    knocked: Counter = field(default_factory=Counter)
 
     def failed(self, outcome: Outcome, base: str, *, limit: int | None = None) -> Attempt | None:
         """Record a failure; the attempt when it is exhausted (retrying it cannot differ).
@@ -93,7 +94,7 @@ class AttemptLog:
             return None
         attempt = Attempt.of(outcome, base)
         self.counts[attempt] += 1
-        allowed = (self.limit if limit is None else limit) + (attempt in self.kept) + (attempt in self.knocked)
+        allowed = (self.limit if limit is None else limit) + (attempt in self.kept) + self.knocked[attempt]
         return attempt if self.counts[attempt] >= allowed else None
 
     def world_changed(self, moved: str | None = None) -> None:
@@ -105,13 +106,16 @@ class AttemptLog:
                 and moved in a.objects}
         self.counts = Counter(keep)
         self.kept = set(keep)
-        self.knocked &= self.kept
+        self.knocked = Counter({a: n for a, n in self.knocked.items() if a in self.kept})
         self.unmovable.clear()
 
     def failure_moved(self, item: str) -> None:
         """A failure moved ``item`` (its pick slipped and knocked it, it was let go on the
         way): the facts told about it are retracted, so a plan may try what it blocked
         again, and that may be blocked by it again. The attempts that blamed it get one more
-        try, once, on top of those a set-aside of it gives; no other count changes (nothing
-        else moved)."""
-        self.knocked |= {a for a in self.counts if a.cause is Cause.BLOCKED_BY and item in a.objects}
+        try per knock, on top of those a set-aside of it gives; no other count changes
+        (nothing else moved). Per knock, not once: a slip is chance (``BY_CHANCE``), and a
+        blocker that slipped twice ended the pick it blocked although the third pick of the
+        blocker could hold (fulfillment seed 1207: cereal_box_1 in front of cookie_box_2).
+        Each knock is a failure the replan limit counts, so the tries stay bounded."""
+        self.knocked.update(a for a in self.counts if a.cause is Cause.BLOCKED_BY and item in a.objects)

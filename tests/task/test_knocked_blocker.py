@@ -43,13 +43,31 @@ def _blocked(by: str) -> Outcome:
     return Outcome(PICK_CAN, False, Cause.BLOCKED_BY, (by,), f"the best approach collides with {by}")
 
 
-def test_an_item_moved_by_a_failure_gives_its_blames_one_more_try_once():
+def test_a_blocker_that_slipped_twice_is_picked_a_third_time(planner):
+    """Fulfillment seed 1207: cereal_box_1 blocked cookie_box_2 and slipped from the hand
+    twice (each slip chance); the third blame of the blocked pick ended the goal although
+    the next pick of the blocker could hold. Each knock gives one more try."""
+    kb = make_kb({item: "display_1" for item in TRUTH})
+    blocked, slipped = (Cause.BLOCKED_BY, ("cookie_box_2",)), (Cause.GRASP_LOST, ("cookie_box_2",))
+    executor = HidingExecutor(kb, dict(TRUTH), fail={("PickObject", "coffee_can_1"): [blocked] * 3,
+                                                     ("PickObject", "cookie_box_2"): [slipped, slipped]})
+    manager = TaskManager(kb, executor, planner=planner)
+    manager.post_goal("(on coffee_can_1 counter_1)")
+    [report] = manager.run(until_idle=False)
+    actions = [str(a) for a in report.actions]
+    assert report.status is GoalStatus.ACHIEVED, (report.reason, actions)
+    assert [o.cause for o in _picks(report, "cookie_box_2")] == [Cause.GRASP_LOST, Cause.GRASP_LOST, None], actions
+    assert [o.cause for o in _picks(report, "coffee_can_1")][-1] is None
+
+
+def test_an_item_moved_by_a_failure_gives_its_blames_one_more_try_per_knock():
     log = AttemptLog()
     assert log.failed(_blocked("cookie_box_2"), "coffee_can_1") is None
     log.failure_moved("cookie_box_2")
     assert log.failed(_blocked("cookie_box_2"), "coffee_can_1") is None   # the knock may have cleared it
-    log.failure_moved("cookie_box_2")                                     # one more try, not one per knock
-    assert log.failed(_blocked("cookie_box_2"), "coffee_can_1") is not None
+    log.failure_moved("cookie_box_2")                                     # a second slip: one more try
+    assert log.failed(_blocked("cookie_box_2"), "coffee_can_1") is None
+    assert log.failed(_blocked("cookie_box_2"), "coffee_can_1") is not None  # blamed again, no knock between
 
 
 def test_a_failure_that_moved_another_item_keeps_the_count():
