@@ -69,6 +69,7 @@ class RunningGoal:
     report: GoalReport
     remaining: list[Action] | None = None
     looks: int = 0  # looks that found nothing and were not counted as replans (``_search_look``)
+    slips: int = 0  # items lost from the hand that were not counted as replans (``_chance_slip``)
 
 
 def _home_of(kb: Any) -> str:
@@ -294,7 +295,7 @@ class TaskManager(Replenishing, GivingUp):
             role = self.recovery.role(outcome.action)
             reason = exhausted.describe(self.attempts.counts[exhausted], role.kind if role else "")
             return self._other_option(entry, reason + self._unmovable_note())
-        if self._search_look(entry, outcome):
+        if self._search_look(entry, outcome) or self._chance_slip(entry, outcome):
             return False
         if self._over_replan_limit(report):
             report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"

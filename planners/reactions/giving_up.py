@@ -9,7 +9,7 @@ because it is in the way of the goal's item or may hide it) ends only that item'
 is told ``unmovable`` and the search goes on (other hiders, other places, another approach).
 No plan at all (``PlanNotFound``) gives up with where the item was looked for and what could
 not be moved. The budgets that end a goal live here too: the replan limit, the looks of a
-search that are not replans, base moves in the attempt log.
+search and the slips from the hand that are not replans, base moves in the attempt log.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 
 from core.errors import DomainError, PlanNotFound
 from planners.actions import Cause, Outcome
-from planners.reactions.attempts import Attempt
+from planners.reactions.attempts import BY_CHANCE, Attempt
 from planners.goals import Goal, GoalReport, GoalStatus
 from planners.reactions.reactor import BASE_BLOCKED_TRIES
 from planners.reactions.table import FIND, MOVE
@@ -198,6 +198,18 @@ class GivingUp:
         if entry.looks >= 2 * (len(self.kb.individuals(cls="Furniture")) + self.max_uncover):
             return False
         entry.looks += 1
+        return True
+
+    def _chance_slip(self, entry: RunningGoal, outcome: Outcome) -> bool:
+        """Whether a failure is chance, not counted as a replan: an item lost from the hand
+        (``BY_CHANCE``: GRASP_LOST) says nothing about the plan, and the next grasp may hold.
+        Counting the slips let them spend the replan budget that the failures which do ask
+        for another plan need (fulfillment seed 1130: three slips, of two blockers and the
+        ordered can, left no replan for a release that missed its slot). Bounded by itself:
+        at most half the replan limit such slips per goal; the later ones count as replans."""
+        if outcome.cause not in BY_CHANCE or entry.slips >= self.max_replans // 2:
+            return False
+        entry.slips += 1
         return True
 
     def _exhausted_move(self, outcome: Outcome, base: str) -> Attempt | None:
