@@ -69,7 +69,7 @@ class RunningGoal:
     report: GoalReport
     remaining: list[Action] | None = None
     looks: int = 0  # looks that found nothing and were not counted as replans (``_search_look``)
-    slips: int = 0  # items lost from the hand that were not counted as replans (``_chance_slip``)
+    slips: int = 0  # replans after items lost from the hand, not counted against the limit (``_chance_slip``)
 
 
 def _home_of(kb: Any) -> str:
@@ -267,7 +267,7 @@ class TaskManager(Replenishing, GivingUp):
             if not plan.actions:
                 report.status = GoalStatus.ACHIEVED
                 return True
-            if ran_through and self._over_replan_limit(report):
+            if ran_through and self._over_replan_limit(report, entry.slips):
                 # a plan that runs through without reaching the goal (the world is not as
                 # the plan expected) counts like a failure, or it would repeat forever
                 report.reason = (f"gave up after {self.max_replans} replans; the plan ran through without "
@@ -295,9 +295,10 @@ class TaskManager(Replenishing, GivingUp):
             role = self.recovery.role(outcome.action)
             reason = exhausted.describe(self.attempts.counts[exhausted], role.kind if role else "")
             return self._other_option(entry, reason + self._unmovable_note())
-        if self._search_look(entry, outcome) or self._chance_slip(entry, outcome):
+        if self._search_look(entry, outcome):
             return False
-        if self._over_replan_limit(report):
+        self._chance_slip(entry, outcome)  # a slip's replan is free, up to a bound
+        if self._over_replan_limit(report, entry.slips):
             report.reason = f"gave up after {self.max_replans} replans; last failure {outcome.action}: {outcome.cause}"
             return True
         return False

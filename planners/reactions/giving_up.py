@@ -141,7 +141,8 @@ class GivingUp:
             report.reason = f"no plan for {entry.goal.formula}: {error.status}" + (f" ({error.why})" if error.why else "")
             blocked = sorted(a["T"] for a in self.kb.ask(BASE_BLOCKED, self.robot, "T"))
             if blocked:
-                report.reason += f" (the base cannot reach {', '.join(blocked)})"
+                why = [f"{t}: {self.reactor.base_why[t]}" for t in blocked if t in self.reactor.base_why]
+                report.reason += f" (the base cannot reach {', '.join(blocked)}" + (f"; {'; '.join(why)}" if why else "") + ")"
             report.reason += self._unmovable_note()
         report.status = GoalStatus.GAVE_UP if searched else GoalStatus.FAILED
         self._return_home(report)
@@ -201,8 +202,9 @@ class GivingUp:
         return True
 
     def _chance_slip(self, entry: RunningGoal, outcome: Outcome) -> bool:
-        """Whether a failure is chance, not counted as a replan: an item lost from the hand
-        (``BY_CHANCE``: GRASP_LOST) says nothing about the plan, and the next grasp may hold.
+        """Whether a failure is chance, its replan not counted against the limit (counted in
+        ``entry.slips``): an item lost from the hand (``BY_CHANCE``: GRASP_LOST) says nothing
+        about the plan, and the next grasp may hold.
         Counting the slips let them spend the replan budget that the failures which do ask
         for another plan need (fulfillment seed 1130: three slips, of two blockers and the
         ordered can, left no replan for a release that missed its slot). Bounded by itself:
@@ -221,10 +223,11 @@ class GivingUp:
         allowed = BASE_BLOCKED_TRIES + 1 if outcome.cause is Cause.BASE_BLOCKED else None
         return self.attempts.failed(outcome, base, limit=allowed)
 
-    def _over_replan_limit(self, report: GoalReport) -> bool:
-        """Count one replan; past the limit the goal has FAILED (the caller says why)."""
+    def _over_replan_limit(self, report: GoalReport, free: int = 0) -> bool:
+        """Count one replan; past the limit (not counting ``free`` ones: the goal's chance
+        slips) the goal has FAILED (the caller says why)."""
         report.replans += 1
-        if report.replans > self.max_replans:
+        if report.replans - free > self.max_replans:
             report.status = GoalStatus.FAILED
             return True
         return False

@@ -1,5 +1,5 @@
-"""An item lost from the hand (GRASP_LOST) is chance, not a wrong plan: it is not counted as
-a replan, up to half the replan limit per goal, so the failures that do ask for another plan
+"""An item lost from the hand (GRASP_LOST) is chance, not a wrong plan: its replan is not
+counted against the replan limit, up to half the replan limit per goal, so the failures that do ask for another plan
 keep their budget (fulfillment seed 1130: slips of two blockers and of the ordered can left
 no replan for a release that missed its slot). Real KB, real planners, scripted executor."""
 
@@ -28,7 +28,7 @@ def test_a_slip_leaves_the_replan_budget_to_the_failures_that_need_a_plan():
     kb, report = _run({("PickObject", "coffee_can_1"): [SLIP, SLIP, blocked]}, max_replans=2)
     actions = [str(a) for a in report.actions]
     assert report.status is GoalStatus.ACHIEVED, (report.reason, actions)
-    assert report.replans == 2  # the second slip and the blocked pick; the first slip is not counted
+    assert report.replans == 3  # every failure replans; the first slip is not counted against the limit
     assert kb.ask("on_physical", "coffee_can_1", "counter_1") == [{}]
 
 
