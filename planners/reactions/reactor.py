@@ -47,6 +47,7 @@ class Reactor:
         self._base_failures: dict[str, int] = {}  # base target -> BASE_BLOCKED count (this goal)
         self._detour: dict[str, str] = {}  # blocked base target -> the target stood at instead
         self._detoured: str | None = None  # the symbolic target of the last detoured move
+        self.base_why: dict[str, str] = {}  # base target -> the last BASE_BLOCKED message (this goal)
         self.ledger = Ledger(kb, table.lifecycle)  # what retracts the facts told here
         for name in TOLD:  # declared already, or computed (occludes): declare_told does nothing
             self.kb.declare_told(name, 2)
@@ -76,6 +77,7 @@ class Reactor:
         for name in (NO_RELEASE, BASE_BLOCKED):  # declared in __init__; nothing told is no error
             self.ledger.retract(name, "A", "B")
         self._base_failures.clear()
+        self.base_why.clear()
         self._detour.clear()
         self._detoured = None
 
@@ -162,6 +164,8 @@ class Reactor:
         other target of the pair item / furniture front, then never again."""
         robot, target = ctx.robot, ctx.target
         self._base_failures[target] = self._base_failures.get(target, 0) + 1
+        if ctx.outcome is not None and ctx.outcome.message:
+            self.base_why[target] = ctx.outcome.message  # the give-up reason says why
         if self._base_failures[target] < BASE_BLOCKED_TRIES:
             return
         detoured = [t for t, alt in self._detour.items() if alt == target]

@@ -91,6 +91,7 @@ def test_base_blocked_everywhere_gives_up_with_the_reason(planner):
     [report] = manager.run()
     assert report.status is GoalStatus.FAILED
     assert "cannot reach" in report.reason and "coffee_can_1" in report.reason
+    assert "coffee_can_1: scripted base_blocked" in report.reason  # the failed move's own message: why
     assert report.replans <= 4 < manager.max_replans  # bounded, well before the replan limit
     blocked = [str(o.action) for o in report.outcomes if o.cause is Cause.BASE_BLOCKED]
     assert len(blocked) == 4 and len(set(blocked)) == 2  # each base goal twice, never more

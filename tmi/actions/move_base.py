@@ -23,7 +23,7 @@ from tmi.actions.base import ActionHandler
 from tmi.context import ActionRun, TmiContext, TmiMemory
 from tmi.library import ActionSpec
 
-__all__ = ["MoveBase", "base_goal", "base_local", "follow_base", "out_then_plan", "carried_radius"]
+__all__ = ["MoveBase", "base_goal", "no_base_pose_why", "base_local", "follow_base", "out_then_plan", "carried_radius"]
 
 
 class MoveBase(ActionHandler):
@@ -36,7 +36,7 @@ class MoveBase(ActionHandler):
         began = time.perf_counter()
         goal = base_goal(ctx, memory, target)
         if goal is None:
-            return run.failed(Cause.BASE_BLOCKED, f"MoveBase: no base pose known for target {target!r}")
+            return run.failed(Cause.BASE_BLOCKED, no_base_pose_why(ctx, target))
         for step in spec.steps:
             if step.primitive == "base_plan":
                 failure = _base_global(ctx, memory, goal, run, phase=step.name)
@@ -63,6 +63,19 @@ def base_goal(ctx: TmiContext, memory: TmiMemory, target: str) -> Pose | None:
         return ps.base_pose_for_target(ctx.kb.kb, target, ctx.base_model, lateral=lateral, back=back)
     except ValueError:  # no support known for it, or an id the KB does not know
         return None
+
+
+def no_base_pose_why(ctx: TmiContext, target: str) -> str:
+    """Why ``base_goal`` found no pose for ``target``: an item seen last over no furniture
+    (fallen off it, onto the floor: seen in fulfillment seeds 1125 and 1382) has nothing to
+    stand in front of, which the give-up reason should say rather than only "the base
+    cannot reach" it."""
+    pose = ctx.kb.pose(target)
+    if pose is None:
+        return f"MoveBase: no base pose known for target {target!r} (no pose or furniture known for it)"
+    x, y, z = (float(v) for v in pose.position)
+    return (f"MoveBase: no base pose for target {target!r}: last seen at ({x:.2f}, {y:.2f}, {z:.2f}), "
+            f"over no furniture (fallen off it)")
 
 
 def carried_radius(ctx: TmiContext, memory: TmiMemory) -> float:
