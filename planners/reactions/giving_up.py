@@ -143,10 +143,20 @@ class GivingUp:
             if blocked:
                 why = [f"{t}: {self.reactor.base_why[t]}" for t in blocked if t in self.reactor.base_why]
                 report.reason += f" (the base cannot reach {', '.join(blocked)}" + (f"; {'; '.join(why)}" if why else "") + ")"
-            report.reason += self._unmovable_note()
+            report.reason += self._unmovable_note() + "".join(
+                self._mutual_note(name) for name in self._unheld_goal_items(entry.goal, state))
         report.status = GoalStatus.GAVE_UP if searched else GoalStatus.FAILED
         self._return_home(report)
         return None
+
+    def _mutual_note(self, item: str) -> str:
+        """What a give-up reason adds when ``item`` and an item in its way block each other
+        (``occludes`` both ways, told or computed): each must be moved before the other, so
+        no plan exists (fulfillment seed 1411: cereal_box_1, knocked back by a slip, blamed
+        on cereal_box_2 behind it, which it stands in front of)."""
+        before = {a["O"] for a in self.kb.ask("occludes", "O", item)}
+        mutual = sorted(o for o in before if o != item and self.kb.ask("occludes", item, o))
+        return f" ({item} and {', '.join(mutual)} are each in the other's way)" if mutual else ""
 
     def _sought_item(self, goal: Goal, state: SymbolicState) -> str | None:
         """The first item a goal formula names that is neither held nor located (searched for)."""
