@@ -9,7 +9,7 @@ because it is in the way of the goal's item or may hide it) ends only that item'
 is told ``unmovable`` and the search goes on (other hiders, other places, another approach).
 No plan at all (``PlanNotFound``) gives up with where the item was looked for and what could
 not be moved. The budgets that end a goal live here too: the replan limit, the looks of a
-search that are not replans, base moves in the attempt log.
+search and the slips from the hand that are not replans, base moves in the attempt log.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 
 from core.errors import DomainError, PlanNotFound
 from planners.actions import Cause, Outcome
-from planners.reactions.attempts import Attempt
+from planners.reactions.attempts import BY_CHANCE, Attempt
 from planners.goals import Goal, GoalReport, GoalStatus
 from planners.reactions.reactor import BASE_BLOCKED_TRIES
 from planners.reactions.table import FIND, MOVE
@@ -141,11 +141,22 @@ class GivingUp:
             report.reason = f"no plan for {entry.goal.formula}: {error.status}" + (f" ({error.why})" if error.why else "")
             blocked = sorted(a["T"] for a in self.kb.ask(BASE_BLOCKED, self.robot, "T"))
             if blocked:
-                report.reason += f" (the base cannot reach {', '.join(blocked)})"
-            report.reason += self._unmovable_note()
+                why = [f"{t}: {self.reactor.base_why[t]}" for t in blocked if t in self.reactor.base_why]
+                report.reason += f" (the base cannot reach {', '.join(blocked)}" + (f"; {'; '.join(why)}" if why else "") + ")"
+            report.reason += self._unmovable_note() + "".join(
+                self._mutual_note(name) for name in self._unheld_goal_items(entry.goal, state))
         report.status = GoalStatus.GAVE_UP if searched else GoalStatus.FAILED
         self._return_home(report)
         return None
+
+    def _mutual_note(self, item: str) -> str:
+        """What a give-up reason adds when ``item`` and an item in its way block each other
+        (``occludes`` both ways, told or computed): each must be moved before the other, so
+        no plan exists (fulfillment seed 1411: cereal_box_1, knocked back by a slip, blamed
+        on cereal_box_2 behind it, which it stands in front of)."""
+        before = {a["O"] for a in self.kb.ask("occludes", "O", item)}
+        mutual = sorted(o for o in before if o != item and self.kb.ask("occludes", item, o))
+        return f" ({item} and {', '.join(mutual)} are each in the other's way)" if mutual else ""
 
     def _sought_item(self, goal: Goal, state: SymbolicState) -> str | None:
         """The first item a goal formula names that is neither held nor located (searched for)."""
@@ -200,6 +211,19 @@ class GivingUp:
         entry.looks += 1
         return True
 
+    def _chance_slip(self, entry: RunningGoal, outcome: Outcome) -> bool:
+        """Whether a failure is chance, its replan not counted against the limit (counted in
+        ``entry.slips``): an item lost from the hand (``BY_CHANCE``: GRASP_LOST) says nothing
+        about the plan, and the next grasp may hold.
+        Counting the slips let them spend the replan budget that the failures which do ask
+        for another plan need (fulfillment seed 1130: three slips, of two blockers and the
+        ordered can, left no replan for a release that missed its slot). Bounded by itself:
+        at most half the replan limit such slips per goal; the later ones count as replans."""
+        if outcome.cause not in BY_CHANCE or entry.slips >= self.max_replans // 2:
+            return False
+        entry.slips += 1
+        return True
+
     def _exhausted_move(self, outcome: Outcome, base: str) -> Attempt | None:
         """Base moves count in the attempt log too: the same failing MoveBase replanned from
         the same spot stops like any other attempt. BASE_BLOCKED first runs the reactor's own
@@ -209,10 +233,11 @@ class GivingUp:
         allowed = BASE_BLOCKED_TRIES + 1 if outcome.cause is Cause.BASE_BLOCKED else None
         return self.attempts.failed(outcome, base, limit=allowed)
 
-    def _over_replan_limit(self, report: GoalReport) -> bool:
-        """Count one replan; past the limit the goal has FAILED (the caller says why)."""
+    def _over_replan_limit(self, report: GoalReport, free: int = 0) -> bool:
+        """Count one replan; past the limit (not counting ``free`` ones: the goal's chance
+        slips) the goal has FAILED (the caller says why)."""
         report.replans += 1
-        if report.replans > self.max_replans:
+        if report.replans - free > self.max_replans:
             report.status = GoalStatus.FAILED
             return True
         return False
