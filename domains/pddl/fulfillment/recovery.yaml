@@ -91,13 +91,14 @@ reactions:
     default: {tell: [], when_held: [no_release]}
   relocate:
     success: [released, uncovered]
-    BLOCKED_BY: {tell: [moved_for_beneficiary, occludes], when_held: [moved_for_beneficiary, no_release]}
+    # still in the hand after a failed set-aside: it has left the spot it hid all the same (uncovered)
+    BLOCKED_BY: {tell: [moved_for_beneficiary, occludes], when_held: [moved_for_beneficiary, uncovered, no_release]}
     OUT_OF_REACH: {tell: [moved_for_beneficiary, detour_unreachable, unreachable_from, forget_base_near],
-                   when_held: [moved_for_beneficiary, detour_unreachable, no_release, forget_base_near]}
+                   when_held: [moved_for_beneficiary, uncovered, detour_unreachable, no_release, forget_base_near]}
     GRASP_LOST: [moved_for_beneficiary, forget_pose, forget_base_near]
     # let go, though not where it was meant to go: it has left the spot it hid, look there again
-    RELEASE_FAILED: {tell: [moved_for_beneficiary, uncovered, forget_pose], when_held: [moved_for_beneficiary, no_release]}
-    default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, no_release]}
+    RELEASE_FAILED: {tell: [moved_for_beneficiary, uncovered, forget_pose], when_held: [moved_for_beneficiary, uncovered, no_release]}
+    default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, uncovered, no_release]}
   dock:         # a failed docking is tried again from a new plan (MoveBase to the dock first)
     default: [forget_base_near]
 

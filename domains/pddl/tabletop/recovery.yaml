@@ -32,15 +32,16 @@ reactions:
     default: {tell: [], when_held: [no_release]}
   relocate:
     success: [released, uncovered]
-    BLOCKED_BY: {tell: [moved_for_beneficiary, occludes], when_held: [moved_for_beneficiary, no_release]}
+    # still in the hand after a failed set-aside: it has left the spot it hid all the same (uncovered)
+    BLOCKED_BY: {tell: [moved_for_beneficiary, occludes], when_held: [moved_for_beneficiary, uncovered, no_release]}
     OUT_OF_REACH: {tell: [moved_for_beneficiary, detour_unreachable, unreachable_from, forget_base_near],
-                   when_held: [moved_for_beneficiary, detour_unreachable, no_release, forget_base_near]}
+                   when_held: [moved_for_beneficiary, uncovered, detour_unreachable, no_release, forget_base_near]}
     GRASP_LOST: [moved_for_beneficiary, forget_pose, forget_base_near]
     # let go, though not where it was meant to go: it has left the spot it hid, look there again
     # dropped onto what lies in a basket (above its rim): the basket stays full when the pose is forgotten
     RELEASE_FAILED: {tell: [moved_for_beneficiary, uncovered, heaped_over, forget_pose],
-                     when_held: [moved_for_beneficiary, no_release]}
-    default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, no_release]}
+                     when_held: [moved_for_beneficiary, uncovered, no_release]}
+    default: {tell: [moved_for_beneficiary], when_held: [moved_for_beneficiary, uncovered, no_release]}
   place_on:
     success: [released]
     # not where it was let go (it fell off, or the other item is not where it was believed):
