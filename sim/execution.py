@@ -274,10 +274,12 @@ def open_gripper(world, *, settle_s: float = 0.5) -> ExecutionResult:
                            details={"released": released})
 
 
-def hand_contacts(world, name: str) -> tuple[tuple[str, tuple[float, float, float], float], ...]:
+def hand_contacts(world, name: str) -> tuple[tuple[str, tuple[float, float, float], float, tuple], ...]:
     """Where the robot touches ``name`` now: (link name, unit normal from the object toward
-    the robot, normal force in newtons) for each touching contact point, strongest first.
-    A released item still pressed on a finger or the palm shows here at once."""
+    the robot, normal force in newtons, the contact point on the robot in the world frame)
+    for each touching contact point, strongest first. A released item still pressed on a
+    finger or the palm shows here at once; where the palm and the pads touch a held item
+    says where it sits in the hand (``tmi.actions.in_hand``)."""
     robot, body = world.robot.body, world.body_of(name)
     found = []
     for contact in p.getContactPoints(bodyA=robot, bodyB=body, physicsClientId=world.client):
@@ -285,7 +287,8 @@ def hand_contacts(world, name: str) -> tuple[tuple[str, tuple[float, float, floa
             continue
         link = contact[3]
         part = p.getJointInfo(robot, link, physicsClientId=world.client)[12].decode() if link >= 0 else "base"
-        found.append((part, tuple(float(v) for v in contact[7]), float(contact[9])))
+        found.append((part, tuple(float(v) for v in contact[7]), float(contact[9]),
+                      tuple(float(v) for v in contact[5])))
     return tuple(sorted(found, key=lambda c: -c[2]))
 
 

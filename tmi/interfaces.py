@@ -82,9 +82,11 @@ class ArmExecutor(Protocol):
 
     def held_object(self) -> Any: ...
 
-    def hand_contacts(self, name: str) -> Sequence[tuple[str, Sequence[float], float]]:
+    def hand_contacts(self, name: str) -> Sequence[tuple]:
         """Where the robot touches ``name`` now: (part, unit normal from it toward the
-        robot, normal force in newtons) per contact (a robot's tactile or force sensing)."""
+        robot, normal force in newtons[, contact point on the robot, world frame]) per
+        contact (a robot's tactile or force sensing; without the point, where the item
+        sits in the hand is not corrected: ``tmi.actions.in_hand``)."""
         ...
 
 

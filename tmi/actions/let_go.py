@@ -30,7 +30,8 @@ def away_from(contacts, min_weight_n: float = 0.1) -> np.ndarray | None:
     from the item toward the robot) weighted by their forces (a light touch counts as
     ``min_weight_n``); None when they cancel out (the item pinched from opposite sides)."""
     total = np.zeros(3)
-    for _part, normal, force in contacts:
+    for contact in contacts:
+        normal, force = contact[1], contact[2]
         total += max(float(force), min_weight_n) * np.asarray(normal, float)
     norm = float(np.linalg.norm(total))
     return total / norm if norm > 1e-6 else None

@@ -24,6 +24,7 @@ from tmi import poses as ps
 from tmi import make_safe as rc
 from tmi.actions import steps as st
 from tmi.actions.base import ActionHandler
+from tmi.actions.in_hand import settled_in_hand
 from tmi.actions.looking import look, look_closely
 from tmi.context import ActionRun, HeldState
 from tmi.lying import held_model, top_down
@@ -249,7 +250,9 @@ class PickObject(ActionHandler):
             elif step.primitive == "gripper_close":
                 st.gripper(ctx, run, opening=False)
                 # the hand now holds the item: it moves with the hand from here on
-                memory.held = HeldState(item, grasp_ee.inverse().compose(pose), size, shape, pose)
+                # where the palm and the pads touch it says where it really sits (in_hand)
+                memory.held = settled_in_hand(ctx, HeldState(item, grasp_ee.inverse().compose(pose), size, shape, pose),
+                                              ctx.robot.ee_pose())
             elif step.primitive == "check_grasp" and not st.holds(ctx, item, grasp.width):
                 return self._lost(item, pose, run, "after closing the gripper")
         return self._picked(item, pose, grasp, attempt, run)
