@@ -37,18 +37,21 @@ def away_from(contacts, min_weight_n: float = 0.1) -> np.ndarray | None:
     return total / norm if norm > 1e-6 else None
 
 
-def free_hand(ctx: TmiContext, memory: TmiMemory, item: str, place: str, run: ActionRun) -> bool:
+def free_hand(ctx: TmiContext, memory: TmiMemory, item: str, place: str, run: ActionRun, *,
+              force_n: float | None = None) -> bool:
     """Back the open hand off ``item`` while it still presses on it (a contact of at least
     ``release_free_force_n``; a lighter touch the retreat slides past): at most
     ``release_free_steps`` straight steps along ``away_from``, the first
     ``release_free_step_m`` long, halved whenever the push comes from the other side (the
     item between the fingers with a few millimetres of play: a full step sideways presses it
     on the other finger). Each step is a ``release_free`` motion with the parts that
-    pressed. Whether the hand ends without pressing on the item."""
+    pressed. Whether the hand ends without pressing on the item. ``force_n``: the least
+    force that counts as pressing (default ``release_free_force_n``; 0: any touch)."""
     params = ctx.params
+    least = params.release_free_force_n if force_n is None else float(force_n)
     step, previous = params.release_free_step_m, None
     for _ in range(params.release_free_steps):
-        contacts = [c for c in touching(ctx, item) if c[2] >= params.release_free_force_n]
+        contacts = [c for c in touching(ctx, item) if c[2] >= least]
         if not contacts:
             return True
         direction = away_from(contacts)
@@ -65,7 +68,7 @@ def free_hand(ctx: TmiContext, memory: TmiMemory, item: str, place: str, run: Ac
         if not result.solved:
             return False
         st.follow(ctx, memory, result.path, run, allowed=(item, place), phase="release_free")
-    return not [c for c in touching(ctx, item) if c[2] >= params.release_free_force_n]
+    return not [c for c in touching(ctx, item) if c[2] >= least]
 
 
 def retreat_watched(ctx: TmiContext, memory: TmiMemory, item: str, place: str, run: ActionRun, *, phase: str,
@@ -76,10 +79,17 @@ def retreat_watched(ctx: TmiContext, memory: TmiMemory, item: str, place: str, r
     it along. Stopped on it, the hand backs off it (``free_hand``) and the way out is planned
     again from there, at most ``release_retreat_stops`` times; then, the last time, touching
     it is allowed (the hand must get out). ``plan_path`` plans the way out from where the
-    hand is (None: none found, ``fallback`` is followed). The executor's last result."""
+    hand is (None: none found, ``fallback`` is followed). The executor's last result.
+
+    Each way out starts from a hand that does not touch the item at all: a contact there at
+    a motion's start is one the executor lets last while the motion leaves it (a carried
+    item resting on a board), so a light touch left by ``free_hand`` (under
+    ``release_free_force_n``) was dragged along (the demo's milk carton: 3.6 cm)."""
     result = None
     stops = ctx.params.release_retreat_stops
     for stop in range(stops + 1):
+        if stop < stops and touching(ctx, item):
+            free_hand(ctx, memory, item, place, run, force_n=0.0)
         path = plan_path() or fallback
         allowed = (place,) if stop < stops else (item, place)
         result = st.follow(ctx, memory, path, run, allowed=allowed, phase=phase)
