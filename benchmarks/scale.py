@@ -7,7 +7,8 @@
 2. ``--long N`` episodes (default 0: skipped, so ``make bench`` stays short) through the
    same runner (``--ray``, default a local Ray with every core): success rate with its 95 %
    Wilson interval, crashed episodes. ``--full`` is the issue's whole measurement in one
-   command: ``--episodes 8 --long 500`` (1 to 2 hours on an idle 2-core machine).
+   command: ``--episodes 16 --long 500`` (about an hour on an idle 2-core machine; 16, not 8,
+   because with 8 episodes of unequal length on 2 workers the longest one bounds the speed-up).
 3. The store (``kb.store``) on an ``oxigraph serve`` endpoint started here: events written
    per second by one KB, sync latency between two KBs attached to the endpoint (A perceives,
    B syncs; median and p95 of the time until B's KB has it), and the on-disk size of
@@ -141,11 +142,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--syncs", type=int, default=100, help="A->B sync samples")
     parser.add_argument("--store-episodes", type=int, default=3)
     parser.add_argument("--full", action="store_true",
-                        help="the issue's measurement: --episodes 8 --long 500 (1 to 2 hours on 2 idle cores)")
+                        help="the issue's measurement: --episodes 16 --long 500 (about an hour on 2 idle cores)")
     parser.add_argument("--json", action="store_true")
     arguments = parser.parse_args(argv)
     if arguments.full:
-        arguments.episodes, arguments.long = max(arguments.episodes, 8), 500
+        arguments.episodes, arguments.long = max(arguments.episodes, 16), 500
     loads = {"start": os.getloadavg()[0]}  # on a shared machine the seconds are partly other work's
     figures = compare(arguments.episodes, arguments.seed) if arguments.episodes else {}
     if arguments.long:
