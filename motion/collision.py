@@ -29,6 +29,12 @@ from core.geometry import Pose
 from motion.aabb import AABB, aabbs_overlap, grown_aabb, union_of
 
 
+def is_fixed(client: int, body: int) -> bool:
+    """Whether ``body`` can be neither moved by the robot nor move: no joints, no mass
+    (furniture, the floor)."""
+    return (p.getNumJoints(body, physicsClientId=client) == 0
+            and p.getDynamicsInfo(body, -1, physicsClientId=client)[0] == 0.0)
+
 
 @dataclass(frozen=True)
 class HeldObject:
@@ -369,8 +375,7 @@ class CollisionChecker:
     def _fixed(self, body: int) -> bool:
         known = self.__dict__.setdefault("_fixed_bodies", {})
         if body not in known:
-            known[body] = (p.getNumJoints(body, physicsClientId=self.client) == 0
-                           and p.getDynamicsInfo(body, -1, physicsClientId=self.client)[0] == 0.0)
+            known[body] = is_fixed(self.client, body)
         return known[body]
 
     def is_valid(self, q: Sequence[float]) -> bool:

@@ -17,17 +17,12 @@ import numpy as np
 import pybullet as p
 
 from core.geometry import Pose
+from motion.collision import is_fixed
 
-__all__ = ["settled_pose", "is_fixed"]
+__all__ = ["settled_pose"]
 
 #: rounds of pushing out (one overlap pushed out may reveal the next, e.g. wall then board)
 SETTLE_ROUNDS = 4
-
-
-def is_fixed(client: int, body: int) -> bool:
-    """Whether ``body`` can be neither moved by the robot nor move: no joints, no mass."""
-    return (p.getNumJoints(body, physicsClientId=client) == 0
-            and p.getDynamicsInfo(body, -1, physicsClientId=client)[0] == 0.0)
 
 
 def settled_pose(client: int, body: int, world_from_body: Pose, obstacles: Iterable[int], *,

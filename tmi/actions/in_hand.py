@@ -21,6 +21,7 @@ from dataclasses import replace
 import numpy as np
 
 from core.geometry import Pose
+from tmi.actions.let_go import touching
 from tmi.context import HeldState, TmiContext
 
 __all__ = ["half_extent_along", "settled_in_hand", "touch_points"]
@@ -34,9 +35,7 @@ FACE_DEG = 25.0
 
 def touch_points(ctx: TmiContext, item: str) -> list[tuple[np.ndarray, np.ndarray]]:
     """The hand's contacts with ``item`` that carry a position: (normal, point), world frame."""
-    sense = getattr(ctx.arm_executor, "hand_contacts", None)
-    contacts = tuple(sense(item)) if sense is not None else ()
-    return [(np.asarray(c[1], float), np.asarray(c[3], float)) for c in contacts if len(c) > 3]
+    return [(np.asarray(c[1], float), np.asarray(c[3], float)) for c in touching(ctx, item) if len(c) > 3]
 
 
 def half_extent_along(size, shape: str, normal_in_item) -> float:
